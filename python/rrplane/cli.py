@@ -24,6 +24,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from . import parameters
 from .dynamics import FRAMES, TERM_NAMES, inverse_dynamics
 from .errors import RrplaneError
 from .forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
@@ -32,7 +33,7 @@ from .paper import PAPER, STATION_ALTITUDE
 from .sweep_cli import add_parser as _add_sweep
 
 #: Platform kinds of ``--platform``.
-PLATFORMS: tuple[str, ...] = ("fixed", "rotating", "station", "general")
+PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
 
 
 class UsageError(Exception):
@@ -100,56 +101,66 @@ steps = _integer(1, "fewer than 1 step")
 # shared options (the arm, the platform, the law): reusable by `simulate` and `sweep`
 
 
+def _help(name: str) -> str:
+    """The help text of a parameter's option, from the parameter table."""
+    row = parameters.BY_NAME[name]
+    default = "" if row.default is None else f"; default {row.default:g}"
+    return f"{row.description} ({row.unit}{default})"
+
+
 def add_arm_options(p: argparse.ArgumentParser) -> None:
-    """--l1 --l2 --m1 --m2 (homogeneous bars; default: the paper's)."""
-    g = p.add_argument_group("arm (homogeneous bars)")
-    for name, unit, what in (("l1", "m", "length of OA"), ("l2", "m", "length of AB"),
-                             ("m1", "kg", "mass of OA"), ("m2", "kg", "mass of AB")):
-        g.add_argument(f"--{name}", type=positive, default=PAPER[name], metavar=unit.upper(),
-                       help=f"{what} ({unit}; default {PAPER[name]:g})")
+    """--l1 --l2 --m1 --m2 (default: the paper's) and --c1 --c2 --J1 --J2 --payload."""
+    g = p.add_argument_group("arm")
+    for name in parameters.names("arm"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
     """--A1 --A2 --omega0 (the law (1)-(2); default: the paper's)."""
     g = p.add_argument_group("motion law (1)-(2)")
-    g.add_argument("--A1", type=finite, default=PAPER["A1"], metavar="RAD",
-                   help=f"amplitude of phi1 (rad; default {PAPER['A1']:g})")
-    g.add_argument("--A2", type=finite, default=PAPER["A2"], metavar="RAD",
-                   help=f"amplitude of phi2 (rad; default {PAPER['A2']:g})")
-    g.add_argument("--omega0", type=positive, default=PAPER["omega0"], metavar="RAD/S",
-                   help="frequency of the law; the motion lasts 2 pi/omega0 "
-                        "(rad/s; default 2 pi)")
+    for name in parameters.names("motion"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper(), help=_help(name))
+
+
+#: The options of the platforms, by TOML key (``--omega-dot`` is ``omega_dot``): every
+#: platform parameter of the parameter table, and a station's ``field``.
+_PLATFORM_OPTIONS: tuple[str, ...] = tuple(dict.fromkeys(
+    k for kind in parameters.PLATFORM_KINDS for k in parameters.platform_keys(kind)))
+
+
+def _add_platform_option(g: Any, key: str, prefix: str = "", what: str = "") -> None:
+    """One platform option, --{prefix}{key}, described by the parameter table."""
+    flag = f"--{prefix}{key.replace('_', '-')}"
+    dest = f"{prefix.replace('-', '_')}{key}"
+    if key == "field":
+        g.add_argument(flag, dest=dest, choices=parameters.STATION_FIELDS,
+                       help=f"{what}station field: uniform (the paper's, default) or central "
+                            "(exact central field, with the gravity gradient)")
+        return
+    if key == "gravity":
+        g.add_argument(flag, dest=dest, type=finite, nargs=2, metavar=("GX", "GY"),
+                       help=f"{what}uniform field fixed in the platform frame (m/s^2; "
+                            f"default 0 0; {', '.join(parameters.BY_NAME['gravity_x'].kinds)})")
+        return
+    row = parameters.BY_NAME[key]
+    g.add_argument(flag, dest=dest, type=finite, metavar=row.unit.upper().replace(" ", ""),
+                   help=f"{what}{_help(key)}; applies to {', '.join(row.kinds)}")
 
 
 def add_platform_options(p: argparse.ArgumentParser) -> None:
     """--platform and the options of each kind (checked by :func:`platform_from_args`)."""
     g = p.add_argument_group("platform")
     g.add_argument("--platform", choices=PLATFORMS, default="fixed",
-                   help="fixed (default), rotating (rate --omega about O), station (circular "
-                        "orbit at --altitude or --radius, the paper's uniform field) or general "
-                        "(--omega, --omega-dot, --radius, --gravity)")
-    g.add_argument("--omega", type=finite, metavar="RAD/S",
-                   help="platform rate (rotating: default 1; general: default 0)")
-    g.add_argument("--omega-dot", type=finite, metavar="RAD/S2",
-                   help="angular acceleration of the platform (general only; default 0)")
-    g.add_argument("--altitude", type=nonnegative, metavar="M",
-                   help=f"station altitude (m; default {STATION_ALTITUDE:g})")
-    g.add_argument("--radius", type=nonnegative, metavar="M",
-                   help="distance of O from the rotation axis: the orbit radius for station, "
-                        "default 0 for general (m)")
-    g.add_argument("--gravity", type=finite, nargs=2, metavar=("GX", "GY"),
-                   help="uniform field fixed in the platform frame (general only; m/s^2; "
-                        "default 0 0)")
-
-
-_APPLIES: dict[str, tuple[str, ...]] = {
-    "fixed": (),
-    "rotating": ("omega",),
-    "station": ("altitude", "radius"),
-    "general": ("omega", "omega_dot", "radius", "gravity"),
-}
-#: The options of a platform, by attribute stem (``--omega-dot`` is ``omega_dot``).
-_PLATFORM_OPTIONS: tuple[str, ...] = ("omega", "omega_dot", "altitude", "radius", "gravity")
+                   help="fixed (default), rotating (rate --omega about O, default "
+                        f"{parameters.ROTATING_OMEGA:g} rad/s), spin-up (from rest to --omega "
+                        "over --spin-duration), station (circular orbit at --altitude or "
+                        "--radius, --field uniform or central) or general (every option)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key)
 
 
 def _platform(kind: str, values: dict[str, Any], flags: str = "--",
@@ -159,27 +170,20 @@ def _platform(kind: str, values: dict[str, Any], flags: str = "--",
     ``flags`` prefixes the option names and ``what`` names the kind's option in messages.
     """
     for name in _PLATFORM_OPTIONS:
-        if values.get(name) is not None and name not in _APPLIES[kind]:
+        if values.get(name) is not None and name not in parameters.platform_keys(kind):
             flag = flags + name.replace("_", "-")
             raise UsageError(f"{flag} does not apply to {what} {kind}")
-    omega, omega_dot, altitude, radius, gravity = (values.get(k) for k in _PLATFORM_OPTIONS)
-    if kind == "fixed":
-        return Platform.fixed()
-    if kind == "rotating":
-        return Platform.rotating(1.0 if omega is None else omega)
-    if kind == "station":
-        if altitude is not None and radius is not None:
-            raise UsageError(f"give {flags}altitude or {flags}radius for the station, not both")
-        if radius is not None:
-            return Platform.station(radius=radius)
-        return Platform.station(STATION_ALTITUDE if altitude is None else altitude)
-    gx, gy = gravity if gravity is not None else (0.0, 0.0)
-    return Platform(
-        0.0 if omega is None else omega,
-        0.0 if radius is None else radius,
-        (gx, gy),
-        omega_dot=0.0 if omega_dot is None else omega_dot,
-    )
+    if kind == "station" and values.get("altitude") is not None \
+            and values.get("radius") is not None:
+        raise UsageError(f"give {flags}altitude or {flags}radius for the station, not both")
+    if kind == "spin-up":
+        for name in ("omega", "spin_duration"):
+            if values.get(name) is None:
+                raise UsageError(f"{what} spin-up needs {flags}{name.replace('_', '-')}")
+    try:
+        return parameters.make_platform(kind, values)
+    except parameters.PlatformSpecError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def platform_from_args(args: argparse.Namespace) -> Platform:
@@ -188,8 +192,9 @@ def platform_from_args(args: argparse.Namespace) -> Platform:
 
 
 def arm_from_args(args: argparse.Namespace) -> Arm:
-    """The arm of --l1 --l2 --m1 --m2."""
-    return Arm(args.l1, args.l2, args.m1, args.m2)
+    """The arm of --l1 --l2 --m1 --m2 and the optional --c1 --c2 --J1 --J2 --payload."""
+    v = {k: getattr(args, k) for k in parameters.names("arm")}
+    return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
 
 
 def law_from_args(args: argparse.Namespace) -> Cycloidal:
@@ -343,14 +348,14 @@ def planned_platform_from_args(args: argparse.Namespace, platform: Platform) -> 
         for name, value in given.items():
             if value is not None:
                 raise UsageError(f"--planned-{name.replace('_', '-')} needs --planned-on "
-                                 "(fixed, rotating, station or general)")
+                                 f"({', '.join(PLATFORMS)})")
         return None
     values = dict(given)
     if kind == args.platform:
         station_given = kind == "station" and any(given[k] is not None
                                                   for k in ("altitude", "radius"))
         if not station_given:
-            for name in _APPLIES[kind]:
+            for name in parameters.platform_keys(kind):
                 if values[name] is None:
                     values[name] = getattr(args, name)
     elif kind in ("rotating", "general") and values["omega"] is None and args.platform != "fixed":
@@ -579,23 +584,14 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--torque", choices=TORQUES, default="feedforward",
                    help="torque source (default feedforward)")
     g.add_argument("--planned-on", choices=(*PLATFORMS, "same"), default="same",
-                   metavar="{fixed,rotating,station,general,same}",
+                   metavar="{" + ",".join((*PLATFORMS, "same")) + "}",
                    help="apply the torques planned for this platform (default same: the "
                         "simulated one), with the --planned-* options; options left out take "
                         "the simulated platform's when the kinds match, and a rotating or "
                         "general planned platform takes the simulated platform's rate "
                         "(rotating: 1 rad/s if the simulated platform is fixed)")
-    g.add_argument("--planned-omega", type=finite, metavar="RAD/S",
-                   help="rate of the planned platform (rotating, general)")
-    g.add_argument("--planned-omega-dot", type=finite, metavar="RAD/S2",
-                   help="angular acceleration of the planned platform (general)")
-    g.add_argument("--planned-altitude", type=nonnegative, metavar="M",
-                   help=f"altitude of the planned station (m; default {STATION_ALTITUDE:g})")
-    g.add_argument("--planned-radius", type=nonnegative, metavar="M",
-                   help="orbit radius of the planned station, or distance of O from the axis "
-                        "of the planned general platform (m)")
-    g.add_argument("--planned-gravity", type=finite, nargs=2, metavar=("GX", "GY"),
-                   help="uniform field of the planned general platform (m/s^2)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key, prefix="planned-", what="planned platform: ")
     g.add_argument("--kp", type=nonnegative, metavar="1/S2",
                    help=f"tracking: proportional gain (default {KP:g})")
     g.add_argument("--kd", type=nonnegative, metavar="1/S",

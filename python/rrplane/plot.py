@@ -27,8 +27,10 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import parameters
 from .dynamics import TERM_NAMES, InverseResult
-from .model import JointStates
+from .errors import ParameterError
+from .model import AngleSeries, JointStates
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr
@@ -75,23 +77,13 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "accelerations": ("ddphi", r"\ddot\varphi", "rad/s$^2$"),
 }
 
-#: Legend labels of the platform-frame terms (equations.md's term table).
-TERM_LABELS: dict[str, str] = {
-    "relative": "relative",
-    "transport": "transport",
-    "coriolis": "Coriolis",
-    "euler": "Euler",
-    "origin": "origin",
-    "gravity": "field",
-}
-#: Fixed colour of each term, the same in every figure.
+#: Legend labels of the platform-frame terms (from the table in :mod:`rrplane.parameters`).
+TERM_LABELS: dict[str, str] = {term.name: term.label for term in parameters.TERMS}
+#: Fixed colour of each term, the same in every figure (a colour per term of the table).
+_PALETTE = ("#4c72b0", "#dd8452", "#55a868", "#8172b3", "#c44e52", "#937860", "#da8bc3",
+            "#8c8c8c", "#ccb974", "#64b5cd")
 TERM_COLORS: dict[str, str] = {
-    "relative": "#4c72b0",
-    "transport": "#dd8452",
-    "coriolis": "#55a868",
-    "euler": "#8172b3",
-    "origin": "#c44e52",
-    "gravity": "#937860",
+    term.name: _PALETTE[i % len(_PALETTE)] for i, term in enumerate(parameters.TERMS)
 }
 
 BARS: tuple[str, str] = ("bar 1 (OA)", "bar 2 (AB)")
@@ -175,12 +167,16 @@ def _states_and_times(item: Any, t: ArrayLike | None) -> tuple[JointStates, NDAr
     if isinstance(item, JointStates):
         states = item
         times = t
+    elif isinstance(item, AngleSeries):  # a SimulationResult: angles and rates, with its t
+        states = item
+        times = getattr(item, "t", None) if t is None else t
     elif hasattr(item, "states"):
         states = item.states
         times = getattr(item, "t", None) if t is None else t
     else:
         raise TypeError(
-            f"plot_motion: expected rrplane.JointStates or a result with .states and .t, "
+            f"plot_motion: expected rrplane.JointStates, a SimulationResult or a result with "
+            ".states and .t, "
             f"got {type(item).__name__}"
         )
     if times is None:
@@ -199,7 +195,7 @@ def plot_motion(
     data: Any,
     t: ArrayLike | None = None,
     *,
-    quantities: str | Sequence[str] = ("angles", "rates", "accelerations"),
+    quantities: str | Sequence[str] | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
 ) -> Figure:
@@ -208,13 +204,16 @@ def plot_motion(
     Parameters
     ----------
     data:
-        A :class:`rrplane.JointStates` (with ``t``), an object with ``.states`` and ``.t`` (a
-        simulation result), or a mapping ``{label: either}`` for one line per case. States
-        with batch axes draw one line per design.
+        A :class:`rrplane.JointStates` (with ``t``), a :class:`rrplane.SimulationResult`
+        (angles and rates, at its own ``t``), an object with ``.states`` and ``.t``, or a
+        mapping ``{label: any of these}`` for one line per case. States with batch axes draw
+        one line per design.
     t:
         Times of the samples (s), for JointStates.
     quantities:
         ``"angles"``, ``"rates"``, ``"accelerations"`` or a sequence of them: one row each.
+        Default: all three, or angles and rates when a series has no accelerations (a
+        simulation result).
     title:
         Figure title.
     figsize:
@@ -225,12 +224,19 @@ def plot_motion(
     matplotlib.figure.Figure
         One row per quantity, one column per bar (bar 1 = OA, bar 2 = AB).
     """
+    series = [(label, *_states_and_times(item, t)) for label, item in _named(data, "plot_motion")]
+    has_acc = all(hasattr(s, "ddphi1") for _, s, _ in series)
+    if quantities is None:
+        quantities = tuple(QUANTITIES) if has_acc else ("angles", "rates")
     rows = [quantities] if isinstance(quantities, str) else list(quantities)
     for q in rows:
         if q not in QUANTITIES:
             known = ", ".join(QUANTITIES)
-            raise ValueError(f"plot_motion: quantity {q!r}; expected one of {known}")
-    series = [(label, *_states_and_times(item, t)) for label, item in _named(data, "plot_motion")]
+            raise ParameterError(f"plot_motion: quantity {q!r}; expected one of {known}")
+    if "accelerations" in rows and not has_acc:
+        raise ParameterError("plot_motion: quantities include 'accelerations', but a simulation "
+                             "result has angles and rates only; plot quantities=('angles', "
+                             "'rates')")
     labelled = len(series) > 1 or any(s.shape[:-1] for _, s, _ in series)
     height = 2.4 * len(rows) + (0.5 if labelled else 0.0) + (0.3 if title else 0.0)
     fig, axes = _figure(len(rows), 2, figsize or (7.0, height), sharex="col")

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from . import parameters
 from .errors import ParameterError, RrplaneError
 from .forward import Feedforward, Tracking
 from .model import Arm, Cycloidal, Platform
@@ -32,23 +33,16 @@ from .sweeps import (
     sweep,
 )
 
-#: Defaults of [arm] and [motion]: the paper's arm and law.
-DEFAULT_ARM: dict[str, float] = {"l1": 1.0, "l2": 1.0, "m1": 1.0, "m2": 1.0}
-DEFAULT_MOTION: dict[str, float] = {"A1": 1.0, "A2": 2.0, "omega0": 2.0 * math.pi}
-#: Default station altitude (m) and rate of a rotating platform (rad/s).
-DEFAULT_ALTITUDE = 400e3
-DEFAULT_OMEGA = 1.0
+#: Defaults of [arm] and [motion]: the paper's arm and law (the parameter table's defaults).
+DEFAULT_ARM: dict[str, float] = {k: parameters.BY_NAME[k].default  # type: ignore[misc]
+                                 for k in ("l1", "l2", "m1", "m2")}
+DEFAULT_MOTION: dict[str, float] = {k: parameters.BY_NAME[k].default  # type: ignore[misc]
+                                    for k in parameters.names("motion")}
 #: Default number of time samples.
 DEFAULT_COUNT = 1001
 
 _TOP_KEYS = ("kind", "frame", "reductions", "chunk_size", "threads", "arm", "platform", "motion",
              "t", "grid", "forward")
-_PLATFORM_KEYS: dict[str, tuple[str, ...]] = {
-    "fixed": (),
-    "rotating": ("omega",),
-    "station": ("altitude", "radius"),
-    "general": ("omega", "omega_dot", "radius", "gravity"),
-}
 _SIMULATE_KEYS = ("method", "rtol", "atol", "step", "max_step", "max_steps")
 _FORWARD_KEYS = ("torque", "kp", "kd", "feedforward", "plan_arm", "plan_platform") + _SIMULATE_KEYS
 _TORQUES = ("feedforward", "tracking", "none")
@@ -134,42 +128,37 @@ class _Reader:
         return str(value)
 
     def arm(self, table: Mapping[str, Any], where: str, defaults: bool) -> Arm:
-        self.keys(table, ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2"), where)
+        self.keys(table, parameters.names("arm"), where)
         v = {**(DEFAULT_ARM if defaults else {}),
              **{k: self.number(x, f"{where} {k}") for k, x in table.items()}}
         for k in DEFAULT_ARM:
             if k not in v:
                 raise self.fail(where, f"missing {k}")
-        extra = {k: v[k] for k in ("c1", "c2", "J1", "J2") if k in v}
+        extra = {k: v[k] for k in parameters.names("arm")[4:] if k in v}
         return Arm(v["l1"], v["l2"], v["m1"], v["m2"], **extra)
 
     def platform(self, table: Mapping[str, Any], where: str) -> Platform:
-        kind = self.choice(table.get("kind", "fixed"), f"{where} kind", tuple(_PLATFORM_KEYS))
-        rest = {k: x for k, x in table.items() if k != "kind"}
-        for k in rest:
-            if k not in _PLATFORM_KEYS[kind]:
-                applies = ", ".join(_PLATFORM_KEYS[kind]) or "no other key"
+        kind = self.choice(table.get("kind", "fixed"), f"{where} kind", parameters.PLATFORM_KINDS)
+        values: dict[str, Any] = {}
+        for k, x in table.items():
+            if k == "kind":
+                continue
+            if k not in parameters.platform_keys(kind):
+                applies = ", ".join(parameters.platform_keys(kind)) or "no other key"
                 raise self.fail(where, f"{k!r} does not apply to kind = {kind!r} "
                                        f"(it takes {applies})")
-        if kind == "fixed":
-            return Platform.fixed()
-        if kind == "rotating":
-            return Platform.rotating(self.number(rest.get("omega", DEFAULT_OMEGA),
-                                                 f"{where} omega"))
-        if kind == "station":
-            if "altitude" in rest and "radius" in rest:
-                raise self.fail(where, "give altitude or radius for a station, not both")
-            if "radius" in rest:
-                return Platform.station(radius=self.number(rest["radius"], f"{where} radius"))
-            return Platform.station(self.number(rest.get("altitude", DEFAULT_ALTITUDE),
-                                                f"{where} altitude"))
-        gravity = rest.get("gravity", [0.0, 0.0])
-        if not isinstance(gravity, list) or len(gravity) != 2:
-            raise self.fail(f"{where} gravity", f"expected [gx, gy], got {gravity!r}")
-        gx, gy = (self.number(g, f"{where} gravity") for g in gravity)
-        return Platform(self.number(rest.get("omega", 0.0), f"{where} omega"),
-                        self.number(rest.get("radius", 0.0), f"{where} radius"), (gx, gy),
-                        omega_dot=self.number(rest.get("omega_dot", 0.0), f"{where} omega_dot"))
+            if k == "gravity":
+                if not isinstance(x, list) or len(x) != 2:
+                    raise self.fail(f"{where} gravity", f"expected [gx, gy], got {x!r}")
+                values[k] = tuple(self.number(g, f"{where} gravity") for g in x)
+            elif k == "field":
+                values[k] = self.choice(x, f"{where} field", parameters.STATION_FIELDS)
+            else:
+                values[k] = self.number(x, f"{where} {k}")
+        try:
+            return parameters.make_platform(kind, values)
+        except parameters.PlatformSpecError as exc:
+            raise self.fail(where, str(exc)) from None
 
     def axis(self, name: str, value: Any) -> np.ndarray:
         where = f"[grid] {name}"
@@ -208,7 +197,7 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     frame = r.choice(doc.get("frame", "inertial"), "frame", ("inertial", "platform"))
     arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True)
     platform = r.platform(r.table(doc, "platform", "[platform]", None), "[platform]")
-    mt = r.table(doc, "motion", "[motion]", ("A1", "A2", "omega0"))
+    mt = r.table(doc, "motion", "[motion]", parameters.names("motion"))
     mv = {**DEFAULT_MOTION, **{k: r.number(x, f"[motion] {k}") for k, x in mt.items()}}
     motion = Cycloidal(mv["A1"], mv["A2"], mv["omega0"])
 

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _core, parameters
 from ._params import as_threads, as_times
 from .dynamics import FRAMES
 from .errors import ParameterError, RrplaneError
@@ -48,14 +48,14 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .forward import TorqueSource
 
-#: Arm parameters that can be swept.
-ARM_NAMES: tuple[str, ...] = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
+#: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
+ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)
 #: Platform parameters that can be swept (``altitude`` only on a station).
-PLATFORM_NAMES: tuple[str, ...] = (
-    "omega", "omega_dot", "radius", "gravity_x", "gravity_y", "spin_duration", "gradient_mu",
+PLATFORM_NAMES: tuple[str, ...] = tuple(
+    n for n in parameters.names("platform", sweepable=True) if n != "altitude"
 )
 #: Motion-law parameters that can be swept.
-MOTION_NAMES: tuple[str, ...] = ("A1", "A2", "omega0")
+MOTION_NAMES: tuple[str, ...] = parameters.names("motion", sweepable=True)
 #: Every name a grid may use.
 GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
 #: The station's parameters that follow from its altitude.
@@ -91,12 +91,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
 }
 #: Units of the grid's coordinates.
-COORD_UNITS: dict[str, str] = {
-    "l1": "m", "l2": "m", "m1": "kg", "m2": "kg", "c1": "m", "c2": "m",
-    "J1": "kg m^2", "J2": "kg m^2", "omega": "rad/s", "omega_dot": "rad/s^2", "radius": "m",
-    "gravity_x": "m/s^2", "gravity_y": "m/s^2", "altitude": "m", "A1": "rad", "A2": "rad",
-    "omega0": "rad/s",
-}
+COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES}
 
 #: Version of the store layout (part of the fingerprint).
 STORE_FORMAT = 1
@@ -201,9 +196,9 @@ def chunk_columns(
                                  gravity="central" if central else "uniform")
         platform = {k: np.atleast_1d(np.asarray(v, dtype=np.float64))
                     for k, v in orbit.params().items()}
-        for k in ("omega_dot", "spin_duration"):
-            c = col(k)
-            if c is not None:
+        # Everything the altitude does not determine keeps its swept or fixed value.
+        for k in PLATFORM_NAMES:
+            if k not in _STATION_DERIVED and (c := col(k)) is not None:
                 platform[k] = c
     else:
         platform = {k: c for k in PLATFORM_NAMES if (c := col(k)) is not None}
@@ -344,9 +339,13 @@ def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float |
 
 def _platform(p: dict[str, Any], kind: str = "general") -> Platform:
     """A Platform from parameters by the core's names."""
-    return Platform(p["omega"], p["radius"], (p["gravity_x"], p["gravity_y"]),
-                    omega_dot=p["omega_dot"], spin_duration=p.get("spin_duration") or 0.0,
-                    gradient_mu=p.get("gradient_mu") or 0.0, kind=kind)
+    def get(name: str) -> Any:  # a missing or None value is the table's default
+        value = p.get(name)
+        return parameters.BY_NAME[name].default if value is None else value
+
+    return Platform(get("omega"), get("radius"), (get("gravity_x"), get("gravity_y")),
+                    omega_dot=get("omega_dot"), spin_duration=get("spin_duration"),
+                    gradient_mu=get("gradient_mu"), kind=kind)
 
 
 def _check_torque(torque: Any) -> None:

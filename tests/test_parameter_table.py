@@ -1,0 +1,318 @@
+"""The parameter table reaches everywhere: constructors, the sweep grid, TOML, the CLI, docs.
+
+Reference: these tests use rrplane's single-design calls (``inverse_dynamics``, ``simulate``)
+as the reference for the sweep path, with the reductions recomputed here in numpy; the physics
+itself is checked against independent oracles elsewhere (SymPy, Pinocchio, mpmath).
+"""
+
+from __future__ import annotations
+
+import inspect
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rrplane
+from rrplane import parameters, sweeps
+from rrplane.cli import arm_from_args, build_parser, law_from_args, platform_from_args
+from rrplane.parameters import BY_NAME, PARAMETERS, PLATFORM_KINDS
+from rrplane.sweep_cli import parse_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Constructor arguments that are spelled differently from the table (the constructor's own
+#: keyword: the table's name). Everything else must be a table name.
+ALIASES = {
+    ("spin_up", "omega_final"): "omega",
+    ("spin_up", "duration"): "spin_duration",
+    ("station", "gravity"): "field",
+    ("Platform", "kind"): None,  # the platform's label, not a parameter
+}
+
+
+def _constructors() -> list[tuple[str, object]]:
+    p = rrplane.Platform
+    return [("Arm", rrplane.Arm), ("Platform", p), ("rotating", p.rotating),
+            ("spin_up", p.spin_up), ("station", p.station), ("Cycloidal", rrplane.Cycloidal),
+            ("Tracking", rrplane.Tracking)]
+
+
+@pytest.mark.parametrize("owner, ctor", _constructors(), ids=[c[0] for c in _constructors()])
+def test_every_constructor_parameter_is_in_the_table(owner: str, ctor: object) -> None:
+    for name in inspect.signature(ctor).parameters:  # type: ignore[arg-type]
+        if name in ("self", "motion", "arm", "platform", "feedforward"):
+            continue
+        name = ALIASES.get((owner, name), name)
+        if name is None or name == "field":
+            continue
+        known = set(BY_NAME) | {p.vector for p in PARAMETERS if p.vector}
+        assert name in known, f"{owner}({name}=...) is not in rrplane.parameters.PARAMETERS"
+
+
+def test_terms_table_matches_the_core() -> None:
+    assert tuple(t.name for t in parameters.TERMS) == rrplane.TERM_NAMES
+
+
+def test_docs_parameter_reference_is_generated_from_the_table() -> None:
+    text = (ROOT / "docs" / "parameters.md").read_text()
+    assert text == parameters.markdown_table(), (
+        "docs/parameters.md is stale: regenerate it as its first line says")
+
+
+def test_grid_names_are_the_sweepable_parameters_with_units() -> None:
+    sweepable = {p.name for p in PARAMETERS if p.sweepable}
+    assert set(sweeps.GRID_NAMES) == sweepable
+    for name in sweeps.GRID_NAMES:
+        assert sweeps.COORD_UNITS[name] == BY_NAME[name].unit
+
+
+# --------------------------------------------------------------------------------------------
+# TOML and CLI: every parameter, on every kind it applies to
+
+VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1": 0.2, "J2": 0.05,
+         "payload": 0.8, "omega": 0.9, "omega_dot": 0.05, "radius": 2.0, "gravity_x": 1.5,
+         "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
+         "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
+         "kp": 50.0, "kd": 10.0}
+
+
+def _platform_cases() -> list[tuple[str, str]]:
+    return [(kind, name) for name in parameters.names("platform") for kind in BY_NAME[name].kinds]
+
+
+def _expected_platform(kind: str, values: dict[str, float]) -> rrplane.Platform:
+    """The platform the API builds for these values (the reference for TOML and the CLI)."""
+    v = dict(values)
+    if kind == "rotating":
+        return rrplane.Platform.rotating(v.get("omega", 1.0))
+    if kind == "spin-up":
+        return rrplane.Platform.spin_up(v["omega"], v["spin_duration"], radius=v.get("radius", 0.0),
+                                        gravity=(v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)))
+    if kind == "station":
+        if "radius" in v:
+            return rrplane.Platform.station(radius=7e6, mu=v.get("mu", rrplane.MU_EARTH),
+                                            earth_radius=v.get("earth_radius",
+                                                               rrplane.EARTH_RADIUS))
+        return rrplane.Platform.station(v.get("altitude", 400e3), mu=v.get("mu", rrplane.MU_EARTH),
+                                        earth_radius=v.get("earth_radius", rrplane.EARTH_RADIUS))
+    return rrplane.Platform(v.get("omega", 0.0), v.get("radius", 0.0),
+                            (v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)),
+                            omega_dot=v.get("omega_dot", 0.0),
+                            spin_duration=v.get("spin_duration", 0.0),
+                            gradient_mu=v.get("gradient_mu", 0.0))
+
+
+def _case_values(kind: str, name: str) -> dict[str, float]:
+    values = {name: VALUE[name]}
+    if kind == "spin-up":
+        values.setdefault("omega", VALUE["omega"])
+        values.setdefault("spin_duration", VALUE["spin_duration"])
+    if name == "gradient_mu":
+        values["radius"] = 7e6
+    if kind == "station" and name == "radius":
+        values["radius"] = 7e6
+    return values
+
+
+def _same_platform(a: rrplane.Platform, b: rrplane.Platform) -> None:
+    for (k, x), y in zip(a.params().items(), b.params().values()):
+        assert float(np.asarray(x)) == pytest.approx(float(np.asarray(y)), rel=1e-15), k
+
+
+@pytest.mark.parametrize("kind, name", _platform_cases())
+def test_toml_reaches_every_platform_parameter(kind: str, name: str) -> None:
+    values = _case_values(kind, name)
+    table: dict[str, object] = {"kind": kind}
+    for k, v in values.items():
+        row = BY_NAME[k]
+        if row.vector:
+            g = list(table.get(row.vector, [0.0, 0.0]))  # type: ignore[arg-type]
+            g[row.component] = v
+            table[row.vector] = g
+        else:
+            table[k] = v
+    cfg = parse_config({"platform": table}, "test")
+    _same_platform(cfg.platform, _expected_platform(kind, values))
+
+
+@pytest.mark.parametrize("kind, name", _platform_cases())
+def test_cli_reaches_every_platform_parameter(kind: str, name: str) -> None:
+    values = _case_values(kind, name)
+    argv = ["torques", "--platform", kind, "--out", "x.csv"]
+    gravity = [0.0, 0.0]
+    for k, v in values.items():
+        row = BY_NAME[k]
+        if row.vector:
+            gravity[row.component] = v
+        else:
+            argv += [row.option, repr(v)]
+    if any(BY_NAME[k].vector for k in values):
+        argv += ["--gravity", *map(repr, gravity)]
+    args = build_parser().parse_args(argv)
+    _same_platform(platform_from_args(args), _expected_platform(kind, values))
+
+
+@pytest.mark.parametrize("name", parameters.names("arm") + parameters.names("motion"))
+def test_toml_and_cli_reach_every_arm_and_law_parameter(name: str) -> None:
+    owner = BY_NAME[name].owner
+    cfg = parse_config({owner: {name: VALUE[name]}}, "test")
+    args = build_parser().parse_args(["torques", BY_NAME[name].option, repr(VALUE[name]),
+                                      "--out", "x.csv"])
+    obj = arm_from_args(args) if owner == "arm" else law_from_args(args)
+    for got in (getattr(cfg, owner), obj):
+        assert float(np.asarray(getattr(got, name))) == VALUE[name]
+
+
+def test_station_field_reaches_toml_and_cli() -> None:
+    cfg = parse_config({"platform": {"kind": "station", "field": "central"}}, "test")
+    args = build_parser().parse_args(["torques", "--platform", "station", "--field", "central",
+                                      "--out", "x.csv"])
+    want = rrplane.Platform.station(400e3, gravity="central")
+    _same_platform(cfg.platform, want)
+    _same_platform(platform_from_args(args), want)
+
+
+def test_tracking_gains_reach_toml_and_cli() -> None:
+    cfg = parse_config({"kind": "forward", "forward": {"torque": "tracking", "kp": VALUE["kp"],
+                                                       "kd": VALUE["kd"]}}, "test")
+    assert float(cfg.torque.kp) == VALUE["kp"] and float(cfg.torque.kd) == VALUE["kd"]
+    args = build_parser().parse_args(["simulate", "--torque", "tracking", "--kp", "50",
+                                      "--kd", "10", "--out", "x.csv"])
+    assert (args.kp, args.kd) == (50.0, 10.0)
+
+
+def test_a_parameter_that_does_not_apply_is_refused_everywhere() -> None:
+    with pytest.raises(rrplane.ParameterError, match="spin_duration"):
+        parse_config({"platform": {"kind": "rotating", "spin_duration": 2.0}}, "test")
+    from rrplane.cli import UsageError
+    args = build_parser().parse_args(["torques", "--platform", "rotating", "--spin-duration", "2",
+                                      "--out", "x.csv"])
+    with pytest.raises(UsageError, match="--spin-duration"):
+        platform_from_args(args)
+
+
+# --------------------------------------------------------------------------------------------
+# a sweep over each sweepable name equals a loop of single calls
+
+GENERAL = dict(omega=0.7, radius=0.3, gravity=(0.5, -9.81), omega_dot=0.1)
+SWEEP_VALUES = {
+    "l1": [0.5, 1.0, 1.5], "l2": [0.6, 1.0, 1.4], "m1": [0.5, 1.0, 3.0], "m2": [0.2, 1.0, 2.0],
+    "c1": [0.2, 0.5, 0.8], "c2": [0.1, 0.5, 0.9], "J1": [0.01, 0.1, 0.3],
+    "J2": [0.02, 0.08, 0.2], "payload": [0.0, 0.5, 2.0], "omega": [0.0, 0.5, 2.0],
+    "omega_dot": [-0.2, 0.0, 0.3], "radius": [0.0, 1.0, 5.0], "gravity_x": [-9.81, 0.0, 2.0],
+    "gravity_y": [-9.81, 0.0, 2.0], "spin_duration": [0.0, 0.5, 2.0],
+    "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6],
+    "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
+}
+ARM = dict(l1=1.0, l2=1.0, m1=1.0, m2=1.0)
+LAW = dict(A1=1.0, A2=2.0, omega0=2 * np.pi)
+
+
+def _design(name: str, value: float) -> tuple[rrplane.Arm, rrplane.Platform, rrplane.Cycloidal]:
+    arm, law = dict(ARM), dict(LAW)
+    if name in arm or name in parameters.names("arm"):
+        arm[name] = value
+    if name in law:
+        law[name] = value
+    if name == "altitude":
+        platform = rrplane.Platform.station(value)
+    elif name == "gradient_mu":
+        platform = rrplane.Platform(1e-3, 7e6, gradient_mu=value)
+    else:
+        g = dict(GENERAL)
+        if name in ("gravity_x", "gravity_y"):
+            gx, gy = g["gravity"]  # type: ignore[misc]
+            g["gravity"] = (value, gy) if name == "gravity_x" else (gx, value)
+        elif name in ("omega", "omega_dot", "radius", "spin_duration"):
+            g[name] = value
+        platform = rrplane.Platform(g["omega"], g["radius"], g["gravity"],  # type: ignore[arg-type]
+                                    omega_dot=g["omega_dot"], spin_duration=g.get("spin_duration",
+                                                                                  0.0))
+    a = dict(arm)
+    return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a), platform,
+            rrplane.Cycloidal(**law))
+
+
+def _trapezoid(y: np.ndarray, t: np.ndarray) -> float:
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+
+
+@pytest.mark.parametrize("name", sweeps.GRID_NAMES)
+def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None:
+    values = np.array(SWEEP_VALUES[name])
+    arm, platform, law = _design(name, float(values[1]))
+    t = np.linspace(0.0, 1.0, 257)
+    ds = rrplane.sweep(arm, platform, law, t, {name: values})
+    assert ds[name].attrs["units"] == BY_NAME[name].unit
+    for i, v in enumerate(values):
+        a, p, m = _design(name, float(v))
+        r = rrplane.inverse_dynamics(a, p, m, t)
+        s = m.states(t)
+        p1, p2 = r.M1 * s.dphi1, r.M2 * (s.dphi2 - s.dphi1)
+        want = {
+            "M1_peak": np.max(np.abs(r.M1)), "M2_peak": np.max(np.abs(r.M2)),
+            "M1_rms": np.sqrt(_trapezoid(r.M1**2, t) / t[-1]),
+            "M2_rms": np.sqrt(_trapezoid(r.M2**2, t) / t[-1]),
+            "P1_peak": np.max(np.abs(p1)), "P2_peak": np.max(np.abs(p2)),
+            "work": _trapezoid(np.abs(p1) + np.abs(p2), t), "net_work": _trapezoid(p1 + p2, t),
+        }
+        for k, w in want.items():
+            got = float(ds[k].values[i])
+            assert got == pytest.approx(w, rel=1e-11, abs=1e-11 * want["M1_peak"]), (name, v, k)
+
+
+@pytest.mark.parametrize("name", ["payload", "spin_duration", "gradient_mu", "J2", "altitude"])
+def test_a_forward_sweep_over_each_name_equals_a_loop_of_simulations(name: str) -> None:
+    values = np.array(SWEEP_VALUES[name])
+    arm, platform, law = _design(name, float(values[1]))
+    t = np.linspace(0.0, 1.0, 51)
+    planned = rrplane.Feedforward(law, platform=rrplane.Platform.fixed())
+    ds = rrplane.sweep(arm, platform, None, t, {name: values}, kind="forward", torque=planned)
+    for i, v in enumerate(values):
+        a, p, m = _design(name, float(v))
+        sim = rrplane.simulate(a, p, rrplane.Feedforward(m, platform=rrplane.Platform.fixed()), t)
+        ref = m.states(t)
+        assert float(ds["phi2_err_peak"].values[i]) == pytest.approx(
+            np.max(np.abs(sim.phi2 - ref.phi2)), rel=1e-9, abs=1e-12)
+        assert float(ds["dphi1_final"].values[i]) == pytest.approx(
+            float(sim.dphi1[-1]), rel=1e-9, abs=1e-12)
+
+
+def test_every_platform_kind_is_buildable_from_the_table() -> None:
+    for kind in PLATFORM_KINDS:
+        values = {"omega": 1.0, "spin_duration": 2.0} if kind == "spin-up" else {}
+        assert isinstance(parameters.make_platform(kind, values), rrplane.Platform)
+
+
+def test_plot_torques_terms_on_a_central_field_station_has_every_term() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rrplane import plot
+
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 101)
+    r = rrplane.inverse_dynamics(rrplane.Arm(1, 1, 1, 1),
+                                 rrplane.Platform.station(400e3, gravity="central"), law, t,
+                                 frame="platform")
+    fig = plot.plot_torques(r, terms=True)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "field gradient" in labels and "total" in labels
+
+
+def test_plot_motion_takes_a_simulation_result() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rrplane import plot
+
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 51)
+    m = rrplane.simulate(rrplane.Arm(1, 1, 1, 1), rrplane.Platform.rotating(1.0),
+                         rrplane.Feedforward(law), t)
+    fig = plot.plot_motion(m)
+    lines = fig.axes[0].get_lines()
+    np.testing.assert_array_equal(lines[0].get_ydata(), m.phi1)
+    with pytest.raises(rrplane.ParameterError, match="accelerations"):
+        plot.plot_motion(m, quantities="accelerations")
