@@ -467,21 +467,26 @@ def test_tracking_with_the_exact_model_stays_on_the_reference() -> None:
         assert law_error(fb) > 1e-3
 
 
-def test_tracking_without_gains_is_the_feedforward() -> None:
+def test_tracking_without_gains_imposes_the_reference_acceleration() -> None:
+    # Zero gains leave M = Mhat(phi) phi_ref'' + hhat(phi, phi'), the model's inverse dynamics
+    # at the actual state: with the exact model the arm takes the reference's acceleration, so
+    # an initial error e0, e0' persists as e0 + e0' t (e = reference - phi).
     law = Cycloidal(*LAW)
-    a = simulate(BARS.arm(), GENERAL.platform(), Tracking(law, 0.0, 0.0, platform=STATION),
-                 T_TRACK, q0=(0.1, -0.1))
-    b = simulate(BARS.arm(), GENERAL.platform(), Feedforward(law, platform=STATION), T_TRACK,
-                 q0=(0.1, -0.1))
-    for key in SERIES:
-        assert np.array_equal(getattr(a, key), getattr(b, key)), key
+    a = simulate(BARS.arm(), GENERAL.platform(), Tracking(law, 0.0, 0.0), T_TRACK,
+                 q0=(0.1, -0.1), dq0=(0.5, 0.0), rtol=1e-12)
+    ref = law_states(*LAW, T_TRACK)
+    np.testing.assert_allclose(ref[0] - a.phi1, -0.1 - 0.5 * T_TRACK, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(ref[1] - a.phi2, 0.1, rtol=0, atol=1e-9)
+    # Started on the reference, it follows the reference as the feedforward does.
+    on = simulate(BARS.arm(), GENERAL.platform(), Tracking(law, 0.0, 0.0), T_TRACK)
+    ff = simulate(BARS.arm(), GENERAL.platform(), Feedforward(law), T_TRACK)
+    assert law_error(on) < 1e-8 and law_error(ff) < 1e-8
 
 
 def test_tracking_recovers_from_an_initial_offset() -> None:
-    # The controller is M = ID(reference) + M(phi) (kp e + kd e'): the feedforward is taken at
-    # the reference, not at the state, so the error obeys e'' + kd e' + kp e = 0 only to first
-    # order in e. Critically damped, kp = a^2, kd = 2 a, from e(0) = e0, e'(0) = 0, the linear
-    # law is e0 (1 + a t) exp(-a t); with e0 = 0.05 rad the nonlinear remainder is a few % of e0.
+    # The computed-torque law with the exact model makes the error obey e'' + kd e' + kp e = 0
+    # (tests/test_tracking_law.py checks it to 1e-8 against the closed forms). Critically
+    # damped, kp = a^2, kd = 2 a, from e(0) = e0, e'(0) = 0: e0 (1 + a t) exp(-a t).
     a, e0 = 20.0, 0.05
     law = Cycloidal(*LAW)
     r = simulate(BARS.arm(), GENERAL.platform(), Tracking(law, a * a, 2 * a), T_TRACK,
@@ -571,17 +576,22 @@ def test_max_steps_exceeded_names_the_batch_index_and_time() -> None:
 def test_blow_up_is_an_integration_error() -> None:
     law = Cycloidal(*LAW)
     t = np.linspace(0.0, 1.0, 101)
-    # RK4 with a step far beyond the stability limit of a stiff controller.
+    # RK4 with a step far beyond the stability limit of a stiff controller. Its model's arm is
+    # a little off: with an exact arm the computed torque cancels the velocity terms of the
+    # runaway state, whose acceleration then drowns in their rounding; it stalls at ~1e27 rad
+    # instead of overflowing.
+    off = Arm(1.1, 0.8, 2.0, 1.0)
     with pytest.raises(IntegrationError, match="batch index 0.*finite"):
-        simulate(BARS.arm(), Platform.fixed(), Tracking(law, 1e8, 0.0), t, method="rk4")
+        simulate(BARS.arm(), Platform.fixed(), Tracking(law, 1e8, 0.0, arm=off), t,
+                 method="rk4")
     # dopri5 under a torque that overflows the state: the step shrinks to nothing.
     huge = SampledTorque([0.0, 1.0], [1e300, 1e300], [0.0, 0.0])
     with pytest.raises(IntegrationError, match="batch index 0"):
         simulate(BARS.arm(), Platform.fixed(), huge, t)
     # In a batch, the failing design is the one named.
     with pytest.raises(IntegrationError, match="batch index 1"):
-        simulate(BARS.arm(), Platform.fixed(), Tracking(law, np.array([1.0, 1e8]), 0.0), t,
-                 method="rk4")
+        simulate(BARS.arm(), Platform.fixed(),
+                 Tracking(law, np.array([1.0, 1e8]), 0.0, arm=off), t, method="rk4")
 
 
 @pytest.mark.parametrize(

@@ -62,10 +62,32 @@ class SampledTorque:
 
 @dataclass(frozen=True, eq=False)
 class Tracking:
-    """Computed-torque control about the reference ``motion``:
-    ``M = ID(reference) + M(phi) (kp e + kd e')`` with ``e = reference - phi`` (absolute
-    angles), the feedforward ``ID`` planned for ``arm``/``platform`` (default: the simulated
-    ones) and dropped when ``feedforward=False``. Gains in 1/s^2 and 1/s."""
+    """Computed-torque control about the reference ``motion``.
+
+    The textbook law, ``M = Mhat(phi) (phi_ref'' + kd e' + kp e) + hhat(phi, phi', t)`` with
+    ``e = phi_ref - phi`` (absolute angles): the motor torques (M1, M2) are the inverse dynamics
+    of the controller's model at the actual state ``(phi, phi')`` and time, with the commanded
+    acceleration ``a = phi_ref'' + kd e' + kp e``. ``Mhat`` is the model's mass matrix and
+    ``hhat`` everything else (Coriolis-centrifugal, transport, Euler, origin and field terms,
+    the gravity gradient of a central field). The model is ``arm`` and ``platform`` (default:
+    the simulated ones); the simulated arm enters only through its state. With an exact model
+    the error obeys ``e'' + kd e' + kp e = 0`` from any initial error.
+
+    ``feedforward=False`` drops the reference acceleration from ``a``
+    (``M = Mhat(phi) (kd e' + kp e) + hhat``, the model's compensation kept): with an exact
+    model ``e'' + kd e' + kp e = phi_ref''``, a lag of about ``phi_ref'' / kp``.
+
+    Parameters
+    ----------
+    motion:
+        The reference law.
+    kp, kd:
+        Proportional (1/s^2) and derivative (1/s) gains; arrays broadcast over the batch.
+    feedforward:
+        Include ``phi_ref''`` in the commanded acceleration (default True).
+    arm, platform:
+        The controller's model (default: the simulated arm and platform).
+    """
 
     motion: Cycloidal
     kp: Param

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::gradient::gradient;
 use crate::integrate::{dopri5, rk4, Failure, Ode, Stats, Tolerances};
 use crate::inverse::{
-    inertial, inertial_with_gradient, motor_torques, platform_terms_with_gradient, Torques, Trig,
+    inertial, inertial_with_gradient, platform_terms_with_gradient, Torques, Trig,
 };
 use crate::model::{platform_state, Arm, Coeffs, Platform, PlatformState, Spin};
 use crate::motion::{Cycloidal, State};
@@ -109,13 +109,6 @@ fn jacobi_series(k: &Coeffs<f64>, p: &Platform, t: &[f64], row: &mut [&mut [f64]
 /// Time samples per block in [`jacobi_series`].
 const JACOBI_LANES: usize = 8;
 
-/// Generalized forces of the mass matrix times a vector: `M(phi) v`, as motor torques.
-#[inline(always)]
-fn mass_times<R: Real>(k: &Coeffs<R>, c: R, v: [R; 2]) -> Torques<R> {
-    let a12c = k.a12 * c;
-    motor_torques(k.a11 * v[0] + a12c * v[1], a12c * v[0] + k.a22 * v[1])
-}
-
 /// Where the motor torques come from, over a batch.
 #[derive(Debug, Clone, Copy)]
 pub enum TorqueColumns<'a> {
@@ -143,20 +136,27 @@ pub enum TorqueColumns<'a> {
         /// Cubic Hermite interpolation instead of linear.
         cubic: bool,
     },
-    /// Computed-torque control about a reference law:
-    /// `M = ID_plan(reference) [if feedforward] + M(phi) (kp e + kd e')`, `e = reference - phi`.
+    /// Computed-torque control about a reference law, all of it from the controller's model
+    /// (`arm`, `platform`) at the actual state `(phi, phi')` and time `t`:
+    /// `M = Mhat(phi) a + hhat(phi, phi', t)` with `a = phi_ref'' + kd e' + kp e`,
+    /// `e = phi_ref - phi` (absolute angles), i.e. the model's inverse dynamics at
+    /// `(phi, phi', a)` (see [`tracking_state`]). `hhat` is everything but the mass-matrix term
+    /// (Coriolis-centrifugal, transport, Euler, origin, field, gravity gradient), in motor
+    /// torques. With an exact model the error obeys `e'' + kd e' + kp e = 0`. Without
+    /// `feedforward` the reference acceleration is dropped from `a` (`a = kd e' + kp e`, the
+    /// model's linearization kept): then `e'' + kd e' + kp e = phi_ref''`.
     Tracking {
         /// The reference motion.
         law: CycloidalColumns<'a>,
-        /// The arm the feedforward is planned for.
+        /// The controller's model of the arm.
         arm: ArmColumns<'a>,
-        /// The platform the feedforward is planned for.
+        /// The controller's model of the platform.
         platform: PlatformColumns<'a>,
         /// Proportional gain (1/s^2).
         kp: &'a [f64],
         /// Derivative gain (1/s).
         kd: &'a [f64],
-        /// Include the planned inverse-dynamics torques.
+        /// Include the reference acceleration `phi_ref''` in the commanded acceleration.
         feedforward: bool,
     },
 }
@@ -189,9 +189,43 @@ fn gradient_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> [f64; 2] {
 /// The inverse-dynamics torques of state `x` at time `t`, planned for `arm` on `p`.
 #[inline(always)]
 fn planned(arm: &Arm, p: &Platform, x: &State<f64>, t: f64) -> Torques<f64> {
+    planned_trig(arm, p, x, &Trig::fast(x.phi1, x.phi2), t)
+}
+
+/// [`planned`] with the angles' trigonometry already at hand.
+#[inline(always)]
+fn planned_trig(arm: &Arm, p: &Platform, x: &State<f64>, tr: &Trig<f64>, t: f64) -> Torques<f64> {
     let grad = gradient_forces(arm, p, x.phi1, x.phi2);
-    let tr = Trig::fast(x.phi1, x.phi2);
-    inertial_with_gradient(&arm.coeffs(), &p.state_at(t), x, &tr, grad)
+    inertial_with_gradient(&arm.coeffs(), &p.state_at(t), x, tr, grad)
+}
+
+/// The state at which the computed-torque law evaluates the controller's inverse dynamics:
+/// the actual angles `phi` and rates `dphi` with the commanded acceleration
+/// `a = phi_ref'' [if feedforward] + kd e' + kp e`, `e = phi_ref - phi`, where `r` is the
+/// reference's state. Inverse dynamics is linear in the accelerations, so its torques at this
+/// state are `Mhat(phi) a + hhat(phi, phi', t)`.
+#[inline(always)]
+fn tracking_state<R: Real>(
+    r: &State<R>,
+    phi: [R; 2],
+    dphi: [R; 2],
+    kp: R,
+    kd: R,
+    feedforward: bool,
+) -> State<R> {
+    let (ff1, ff2) = if feedforward {
+        (r.ddphi1, r.ddphi2)
+    } else {
+        (R::splat(0.0), R::splat(0.0))
+    };
+    State {
+        phi1: phi[0],
+        phi2: phi[1],
+        dphi1: dphi[0],
+        dphi2: dphi[1],
+        ddphi1: ff1 + kd * (r.dphi1 - dphi[0]) + kp * (r.phi1 - phi[0]),
+        ddphi2: ff2 + kd * (r.dphi2 - dphi[1]) + kp * (r.phi2 - phi[1]),
+    }
 }
 
 /// Linear or cubic Hermite (Catmull-Rom slopes) interpolation of `(ts, ys)` at `t`, held
@@ -224,7 +258,8 @@ fn interpolate(ts: &[f64], ys: &[f64], t: f64, cubic: bool) -> f64 {
 
 impl Source<'_> {
     #[inline(always)]
-    fn torque(&self, t: f64, y: &[f64; 5], k: &Coeffs<f64>) -> Torques<f64> {
+    /// The motor torques at time `t`, state `y` (whose angles' trigonometry is `tr`).
+    fn torque(&self, t: f64, y: &[f64; 5], tr: &Trig<f64>) -> Torques<f64> {
         match *self {
             Source::Zero => Torques { m1: 0.0, m2: 0.0 },
             Source::Feedforward(law, plan_arm, plan_p) => {
@@ -235,21 +270,9 @@ impl Source<'_> {
                 m2: interpolate(ts, m2, t, cubic),
             },
             Source::Tracking(law, plan_arm, plan_p, kp, kd, ff) => {
-                let x = law_state(&law, t);
-                let v = [
-                    kp * (x.phi1 - y[0]) + kd * (x.dphi1 - y[2]),
-                    kp * (x.phi2 - y[1]) + kd * (x.dphi2 - y[3]),
-                ];
-                let fb = mass_times(k, (y[1] - y[0]).cos(), v);
-                if ff {
-                    let f = planned(&plan_arm, &plan_p, &x, t);
-                    Torques {
-                        m1: f.m1 + fb.m1,
-                        m2: f.m2 + fb.m2,
-                    }
-                } else {
-                    fb
-                }
+                let r = law_state(&law, t);
+                let x = tracking_state(&r, [y[0], y[1]], [y[2], y[3]], kp, kd, ff);
+                planned_trig(&plan_arm, &plan_p, &x, tr, t)
             }
         }
     }
@@ -267,10 +290,10 @@ struct System<'a> {
 impl Ode<5> for System<'_> {
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 5]) -> [f64; 5] {
-        let m = self.source.torque(t, y, &self.k);
+        let tr = Trig::fast(y[0], y[1]);
+        let m = self.source.torque(t, y, &tr);
         let p = self.platform.state_at(t);
         let grad = gradient_forces(&self.arm, &self.platform, y[0], y[1]);
-        let tr = Trig::fast(y[0], y[1]);
         let [a1, a2] = accelerations_trig(&self.k, &p, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
@@ -356,7 +379,8 @@ fn gather_law<const W: usize>(laws: &[Cycloidal; W], t: f64) -> State<Lanes<W>> 
 #[derive(Clone, Copy)]
 enum LaneSource<const W: usize> {
     Zero,
-    /// Law, planned coefficients and platforms; with Tracking, gains and the feedforward flag.
+    /// Law, planned coefficients and platforms (the controller's model, with Tracking); with
+    /// Tracking, gains and the feedforward flag.
     Law {
         laws: [Cycloidal; W],
         plan_k: Coeffs<Lanes<W>>,
@@ -385,27 +409,13 @@ impl<const W: usize> Ode<5, Lanes<W>> for LaneSystem<W> {
                 gains,
             } => {
                 let x = gather_law(laws, t);
-                let ff = |on: bool| {
-                    if on {
-                        let xt = Trig::new(x.phi1, x.phi2);
-                        inertial(plan_k, &gather_platform(plan_p, t), &x, &xt)
-                    } else {
-                        Torques { m1: zero, m2: zero }
-                    }
-                };
+                let pp = gather_platform(plan_p, t);
                 match gains {
-                    None => ff(true),
-                    Some((kp, kd, on)) => {
-                        let v = [
-                            *kp * (x.phi1 - y[0]) + *kd * (x.dphi1 - y[2]),
-                            *kp * (x.phi2 - y[1]) + *kd * (x.dphi2 - y[3]),
-                        ];
-                        let fb = mass_times(&self.k, tr.c, v);
-                        let f = ff(*on);
-                        Torques {
-                            m1: f.m1 + fb.m1,
-                            m2: f.m2 + fb.m2,
-                        }
+                    None => inertial(plan_k, &pp, &x, &Trig::new(x.phi1, x.phi2)),
+                    Some((kp, kd, ff)) => {
+                        let phi = [y[0], y[1]];
+                        let u = tracking_state(&x, phi, [y[2], y[3]], *kp, *kd, *ff);
+                        inertial(plan_k, &pp, &u, &tr)
                     }
                 }
             }
