@@ -912,6 +912,68 @@ mod tests {
     }
 
     #[test]
+    fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
+        // M(phi) phi'' + h = Mhat a + hhat with Mhat = M, hhat = h: phi'' = a, in the scalar
+        // source (with a central field) and in the lanes alike.
+        let arm = Arm::homogeneous(1.0, 0.8, 2.0, 1.0);
+        let k = arm.coeffs();
+        let p = Platform {
+            omega: 1.2,
+            omega_dot: 0.3,
+            radius: 3.0,
+            gx: -5.0,
+            gy: 1.0,
+            spin_duration: 0.0,
+            gradient_mu: 50.0,
+        };
+        let law = Cycloidal {
+            a1: 1.0,
+            a2: 2.0,
+            w0: std::f64::consts::TAU,
+        };
+        let (kp, kd) = (100.0, 7.0);
+        for i in 0..20 {
+            let x = i as f64;
+            let t = 0.05 * x;
+            let y = [
+                (0.3 * x).sin(),
+                (0.7 * x).cos(),
+                (1.1 * x).cos(),
+                (0.5 * x).sin(),
+                0.0,
+            ];
+            let r = law.state(t);
+            let want = [
+                r.ddphi1 + kd * (r.dphi1 - y[2]) + kp * (r.phi1 - y[0]),
+                r.ddphi2 + kd * (r.dphi2 - y[3]) + kp * (r.phi2 - y[1]),
+            ];
+            let tr = Trig::fast(y[0], y[1]);
+            let m = Source::Tracking(law, arm, p, kp, kd, true).torque(t, &y, &tr);
+            let grad = gradient_forces(&arm, &p, y[0], y[1]);
+            let ps = p.state_at(t);
+            let a = accelerations_trig(&k, &ps, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
+            assert!((a[0] - want[0]).abs() < 1e-11 && (a[1] - want[1]).abs() < 1e-11);
+            // The lanes (uniform field: no gradient there).
+            let uniform = Platform {
+                gradient_mu: 0.0,
+                ..p
+            };
+            let lanes = LaneSystem::<1> {
+                k: k.splat(),
+                platforms: PlatformLanes::gather(&[uniform]),
+                source: LaneSource::Law {
+                    laws: [law],
+                    plan_k: k.splat(),
+                    plan_p: PlatformLanes::gather(&[uniform]),
+                    gains: Some((Lanes::splat(kp), Lanes::splat(kd), true)),
+                },
+            };
+            let dy = lanes.rhs(t, &y.map(Lanes::splat));
+            assert!((dy[2].0[0] - want[0]).abs() < 1e-11 && (dy[3].0[0] - want[1]).abs() < 1e-11);
+        }
+    }
+
+    #[test]
     fn interpolation_is_exact_on_lines_and_cubics_hold_outside() {
         let ts = [0.0, 0.5, 1.5, 2.0];
         let ys = [1.0, 2.0, 4.0, 5.0]; // the line 1 + 2 t
