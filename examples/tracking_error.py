@@ -4,8 +4,9 @@ The paper's arm (l1 = l2 = 1 m, m1 = m2 = 1 kg) follows the paper's law (A1 = 1 
 omega0 = 2 pi rad/s) over one period. Its motor torques are planned by inverse dynamics for a
 fixed platform, then applied, open loop, to the arm on platforms rotating at 0.5, 1 and 2 rad/s
 and on a space station at 400 km; and again with the computed-torque controller
-``Tracking(law, kp, kd, platform=Platform.fixed())``, which adds ``M(phi) (kp e + kd e')`` to the
-same plan. The script prints the peak angle errors and plots the error over time.
+``Tracking(law, kp, kd, platform=Platform.fixed())``: the computed torque
+``Mhat(phi) (phi_ref'' + kd e' + kp e) + hhat(phi, phi')`` of the same fixed-platform model, at the
+actual state. The script prints the peak angle errors and plots the error over time.
 
 Usage::
 
