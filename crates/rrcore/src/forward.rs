@@ -257,8 +257,8 @@ fn interpolate(ts: &[f64], ys: &[f64], t: f64, cubic: bool) -> f64 {
 }
 
 impl Source<'_> {
-    #[inline(always)]
     /// The motor torques at time `t`, state `y` (whose angles' trigonometry is `tr`).
+    #[inline(always)]
     fn torque(&self, t: f64, y: &[f64; 5], tr: &Trig<f64>) -> Torques<f64> {
         match *self {
             Source::Zero => Torques { m1: 0.0, m2: 0.0 },
