@@ -1,6 +1,6 @@
 /*
  * The scalar compiled peer of benches/peers.py: the inertial-frame closed form of
- * shared/design/equations.md, one sample at a time, with libm's sin and cos.
+ * docs/theory.md §6.3, one sample at a time, with libm's sin and cos.
  *
  * For every time t[j] it evaluates the cycloidal law (1)-(2), then
  *
@@ -22,7 +22,7 @@
 #include <stddef.h>
 #include <time.h>
 
-/* Coefficients of equations.md, "Bars": A11, A12, A22, K1, K2. */
+/* Coefficients of docs/theory.md §3.1: A11, A12, A22, K1, K2. */
 typedef struct {
     double a11, a12, a22, k1, k2;
 } rr_coeffs;

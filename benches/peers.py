@@ -1,6 +1,6 @@
 """Time rrplane against its peers and write benches/RESULTS.md.
 
-Peers, each of the same equations (shared/design/equations.md):
+Peers, each of the same equations (docs/theory.md §6.3, §10.1):
 
 * inverse dynamics, station case, the cycloidal law evaluated per sample: a numpy closed form
   (chunked), a scalar C loop with libm sin/cos (``closed_form.c``, built here with the system C
@@ -72,7 +72,7 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Coeffs:
-    """Inertia coefficients of equations.md ("Bars"); arrays broadcast over a batch."""
+    """Inertia coefficients of docs/theory.md §3.1; arrays broadcast over a batch."""
 
     a11: Any
     a12: Any
@@ -207,7 +207,7 @@ def numpy_rk4(k: Coeffs, p: Plat, y0: FloatArray, t: FloatArray) -> FloatArray:
 
 
 def jacobi(k: Coeffs, p: Plat, y: FloatArray) -> FloatArray:
-    """The Jacobi integral H of equations.md (constant in free motion at constant W)."""
+    """The Jacobi integral H of docs/theory.md §9.3 (constant in free motion at constant W)."""
     phi1, phi2, d1, d2 = y[..., 0, :], y[..., 1, :], y[..., 2, :], y[..., 3, :]
     c = np.cos(phi2 - phi1)
     t_rel = 0.5 * (k.a11 * d1**2 + 2 * k.a12 * c * d1 * d2 + k.a22 * d2**2)

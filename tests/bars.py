@@ -1,5 +1,5 @@
 """The arm written out for the oracles, without rrplane: raw bar parameters and the
-coefficients A11, A12, A22, K1, K2 of equations.md (section "Bars"), a payload at B adding its
+coefficients A11, A12, A22, K1, K2 of docs/theory.md §3.1, a payload at B adding its
 point-mass terms. Shared by the test files whose oracles need the coefficients or the filled-in
 parameters (forward dynamics, gravity gradient, spin-up, payload)."""
 

@@ -3,7 +3,7 @@
 Every reference quantity here (the motion law, the coefficients A11 A12 A22 K1 K2, the energy
 T_rel, the angular momentum, the Jacobi integral H, the inverse-dynamics torques and the
 platform-frame equations of motion for SciPy) is written out in numpy from
-shared/design/equations.md, independently of the core.
+docs/theory.md (§6.3, §9.3, §10.1), independently of the core.
 
 Tolerances: the targets of the forward-dynamics issue are used as written; where an integrator
 tolerance was picked to reach a target it is stated next to the test (``RTOL_CONSERVE``).
@@ -47,7 +47,7 @@ LAW = (1.0, 2.0, 2.0 * math.pi)
 
 
 # --------------------------------------------------------------------------------------------
-# Independent reference formulas (equations.md), plain numpy
+# Independent reference formulas (docs/theory.md), plain numpy
 # --------------------------------------------------------------------------------------------
 
 
@@ -100,7 +100,7 @@ def law_states(a1: float, a2: float, w0: float, t: Array) -> tuple[Array, ...]:
 
 def inertial_torques(b: Bars, p: Plat, law: tuple[float, float, float], t: Array
                      ) -> tuple[Array, Array]:
-    """Motor torques M1, M2 of the law from the inertial-frame closed form of equations.md."""
+    """Motor torques M1, M2 of the law by the inertial-frame closed form, docs/theory.md §6.3."""
     p1, p2, d1, d2, a1, a2 = law_states(*law, t)
     w = p.w + p.wd * t
     s, c = np.sin(p2 - p1), np.cos(p2 - p1)
@@ -150,7 +150,7 @@ def momentum(b: Bars, r: SimulationResult) -> Array:
 
 
 def jacobi(b: Bars, p: Plat, r: SimulationResult) -> Array:
-    """The Jacobi integral H of equations.md ("Energy checks"), constant W."""
+    """The Jacobi integral H of docs/theory.md §9.3, constant W."""
     c = np.cos(r.phi2 - r.phi1)
     c1, s1, c2, s2 = np.cos(r.phi1), np.sin(r.phi1), np.cos(r.phi2), np.sin(r.phi2)
     j_o = b.A11 + b.A22 + 2 * b.A12 * c

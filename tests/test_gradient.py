@@ -395,7 +395,7 @@ def test_leading_order_is_the_tidal_potential_at_several_lengths() -> None:
 
 def own_jacobi(bars: Bars, platform: Platform, r: rrplane.SimulationResult,
                index: Array) -> Array:
-    """equations.md's H at the samples ``index`` of ``r``, plus the mpmath gradient potential
+    """H (docs/theory.md §9.3) at the samples ``index`` of ``r``, plus the mpmath gradient potential
     (:func:`mp_gradient`), for a constant rate."""
     a11, a12, a22, k1, k2 = bars.coefficients()
     w, big_r = float(platform.omega), float(platform.radius)
@@ -430,7 +430,7 @@ def test_jacobi_integral_with_the_central_field_is_constant(orbit: str) -> None:
 
     * ``.H`` varies by at most 1e-9 E + F; measured 1.2e-14 J (2.6e-9 E) at 400 km, 3.2e-16 J
       (1.7e-8 E) at GEO: rounding of the cancelling terms;
-    * the H computed here (equations.md's H, in mpmath, plus the mpmath gradient potential) at
+    * the H computed here (docs/theory.md §9.3, in mpmath, plus the mpmath gradient potential) at
       the simulated states varies by at most 1e-8 E (measured 1.6e-10 E at 400 km, 8e-10 E at
       GEO, not improved by tighter tolerances: the core's origin and field forces, each about
       K g_h, cancel in floating point to eps K g_h, 1e-8 of the gradient torque at GEO) and

@@ -6,7 +6,7 @@ Plane", INCAS Bulletin 11(4), 2019.  Homogeneous bars, the paper's symbols:
     A11 = (m1/3 + m2) l1^2 (7),  A22 = m2 l2^2 / 3 (8),  A12 = m2 l1 l2 / 2 (9),
     K1 = (m1/2 + m2) l1,  K2 = m2 l2 / 2,  B_i = K_i R (29)-(30),  D_i = K_i g_h (24)-(27),
 
-with the errata of shared/design/equations.md applied: D2 = m2 g_h l2 / 2 (27), B2 = m2 R l2 / 2
+with the errata of docs/theory.md §11 applied: D2 = m2 g_h l2 / 2 (27), B2 = m2 R l2 / 2
 ((30) is labelled B1), "A22 phi''_12" reads A22 phi2'' in (6) and (11), angles absolute from the
 platform x axis.  Each system gives the generalized forces Q1 = M1 - M2, Q2 = M2 (5).
 

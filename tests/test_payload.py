@@ -1,6 +1,6 @@
 """A payload: ``Arm(..., payload=mass)``, a point mass at B.
 
-It enters the inertia coefficients as a point mass at distance l2 from A (equations.md, Bars):
+It enters the inertia coefficients as a point mass at distance l2 from A (docs/theory.md §3.1):
 ``A11 += mp l1^2``, ``A12 += mp l1 l2``, ``A22 += mp l2^2``, ``K1 += mp l1``, ``K2 += mp l2``.
 Checks:
 
@@ -284,7 +284,7 @@ def test_payload_array_broadcasts() -> None:
 
 def test_jacobi_integral_with_a_payload() -> None:
     """Free motion on a rotating platform with O off the axis, in a field, with a payload: the
-    Jacobi integral of equations.md with the payload's coefficients (computed here) equals
+    Jacobi integral of docs/theory.md §9.3 with the payload's coefficients (computed here) equals
     ``.H`` (1e-13) and stays constant to 1e-9 of its largest term (dopri5 rtol 1e-12).
     Measured: drift 4e-11, |own H - .H| 3e-15."""
     l1, l2, m1, m2, mp = 1.0, 0.8, 1.2, 0.9, 1.5

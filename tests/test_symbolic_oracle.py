@@ -3,7 +3,7 @@
 The oracle derives the equations of motion from the inertial-frame Lagrangian (no code shared with
 the core) and evaluates them with mpmath at 40 digits, so its values are exact to the last bit of
 the float inputs.  Its derivation is first checked against the closed forms of the spec
-(shared/design/equations.md), which checks the spec itself.
+(docs/theory.md §6.3, §7.2), which checks the spec itself.
 
 Tolerance rule (one case = platform kind x bar kind x frame, N_CONFIGS x N_STATES random samples):
     for every sample and both torques, |M_rrplane - M_oracle| <= REL_TOL * max(|M_oracle|, S),
@@ -92,7 +92,7 @@ class _Coefficients:
 
 
 def _spec_coefficients(payload: bool = False) -> _Coefficients:
-    """equations.md, "Bars"; a payload mp at B adds its point-mass terms."""
+    """docs/theory.md §3.1; a payload mp at B adds its point-mass terms."""
     p = mp if payload else 0
     return _Coefficients(
         a11=m1 * c1**2 + J1 + m2 * l1**2 + p * l1**2,
@@ -104,7 +104,7 @@ def _spec_coefficients(payload: bool = False) -> _Coefficients:
 
 
 def _spec_inertial(k: _Coefficients) -> tuple[sp.Expr, sp.Expr]:
-    """equations.md, "Inertial-frame formulation": Q1, Q2 (general platform)."""
+    """docs/theory.md §6.3: Q1, Q2 (general platform)."""
     s, c = sp.sin(phi2 - phi1), sp.cos(phi2 - phi1)
     q1 = (
         k.a11 * ddphi1
@@ -128,7 +128,7 @@ def _spec_inertial(k: _Coefficients) -> tuple[sp.Expr, sp.Expr]:
 
 
 def _spec_platform_terms(k: _Coefficients) -> dict[str, tuple[sp.Expr, sp.Expr]]:
-    """equations.md, "Platform-frame formulation": the generalized inertial forces T C E O G."""
+    """docs/theory.md §7.2: the generalized inertial forces T C E O G."""
     s, c = sp.sin(phi2 - phi1), sp.cos(phi2 - phi1)
     return {
         "transport": (k.a12 * W**2 * s, -k.a12 * W**2 * s),

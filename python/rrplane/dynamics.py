@@ -16,7 +16,7 @@ from .model import Arm, Cycloidal, JointStates, Platform
 Frame = Literal["inertial", "platform"]
 Motion = Cycloidal | JointStates
 FRAMES: tuple[str, ...] = ("inertial", "platform")
-#: Names of the platform-frame contributions (equations.md's term table).
+#: Names of the platform-frame contributions (docs/theory.md §7.4).
 TERM_NAMES: tuple[str, ...] = tuple(_core.TERM_NAMES)
 
 

@@ -1,6 +1,6 @@
 //! Forward dynamics: how the arm moves under given motor torques.
 //!
-//! The joint accelerations come from the platform-frame equations of equations.md (relative
+//! The joint accelerations come from the platform-frame equations of docs/theory.md §10.1 (relative
 //! terms plus transport, Coriolis, Euler, origin and field forces) solved as a 2x2 system in the
 //! mass matrix. The torque sources are evaluated here, in Rust, at every stage of every step.
 
@@ -64,7 +64,7 @@ fn accelerations_trig<R: Real>(
     ]
 }
 
-/// The Jacobi integral of equations.md:
+/// The Jacobi integral of docs/theory.md §9.3:
 /// `H = T_rel - W^2 J_O/2 - W^2 R (K1 cos phi1 + K2 cos phi2) - K1 g.e1 - K2 g.e2`, with
 /// `e_i = (cos phi_i, sin phi_i)`. Constant in free motion at constant W; with motor torques,
 /// `dH/dt = M1 phi1' + M2 (phi2' - phi1')`.

@@ -1,4 +1,4 @@
-//! Motor torques of one sample, by the two formulations of equations.md.
+//! Motor torques of one sample, by the two formulations of docs/theory.md §6.3 and §7.2.
 //!
 //! [`inertial`] is the closed form of Lagrange's equations in the inertial frame (the paper's
 //! (6), (11), (28) generalized); [`platform_terms`] is the relative (platform-frame) form plus
@@ -139,7 +139,7 @@ pub fn inertial_with_gradient<R: Real>(
 
 /// What each physical effect contributes to the motor torques, in the platform frame.
 ///
-/// Each field is the contribution to (M1, M2) of one term of equations.md's table: `relative`
+/// Each field is the contribution to (M1, M2) of one term of docs/theory.md §7.2: `relative`
 /// is the left-hand side of the relative Lagrange equations; the others are the generalized
 /// inertial and field forces T, C, E, O, G (and the gravity gradient) moved to the torque side
 /// (their negatives), so the contributions add up to the motor torques ([`Terms::total`]).
@@ -183,7 +183,7 @@ impl<R: Real> Terms<R> {
 }
 
 /// Platform-frame formulation: relative Lagrange equations plus generalized inertial forces
-/// (table of equations.md, each term with its own sign there):
+/// (table of docs/theory.md §7.2, each term with its own sign there):
 ///
 /// ```text
 /// T = (+A12 W^2 s, -A12 W^2 s)            C = (+2 A12 W phi2' s, -2 A12 W phi1' s)

@@ -5,7 +5,7 @@
 //! two bars OA and AB, hinged at O on a platform that may rotate about an axis at distance R
 //! from O and carry a uniform field, driven by motors M1 (at O) and M2 (at A).
 //!
-//! The crate is pure Rust (no Python). The specification is `shared/design/equations.md`:
+//! The crate is pure Rust (no Python). The specification is docs/theory.md; by its §2,
 //! angles `phi1`, `phi2` are absolute (from the platform's x axis), M1 = Q1 + Q2 and M2 = Q2.
 //!
 //! * [`model`]: parameters of one design (arm, platform) and their derived coefficients;

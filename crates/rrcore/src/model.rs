@@ -100,7 +100,7 @@ pub fn default_inertia(m: f64, l: f64) -> f64 {
     m * l * l / 12.0
 }
 
-/// Inertia coefficients (equations.md, "Bars"):
+/// Inertia coefficients (docs/theory.md §3.1):
 /// `A11 = m1 c1^2 + J1 + m2 l1^2`, `A22 = m2 c2^2 + J2`, `A12 = m2 l1 c2`,
 /// first moments `K1 = m1 c1 + m2 l1`, `K2 = m2 c2`.
 #[derive(Debug, Clone, Copy, PartialEq)]
