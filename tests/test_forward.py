@@ -603,8 +603,6 @@ def test_blow_up_is_an_integration_error() -> None:
         (dict(max_steps=0), "max_steps"),
         (dict(torque="feedforward"), "torque"),
         (dict(torque=Cycloidal(*LAW)), "torque"),
-        (dict(torque=Feedforward("law")), "motion"),  # type: ignore[arg-type]
-        (dict(torque=Feedforward(Cycloidal(*LAW), platform="fixed")), "platform"),  # type: ignore[arg-type]
         (dict(torque=SampledTorque([0.0, 1.0, 1.0], [0.0] * 3, [0.0] * 3)), "increasing"),
         (dict(arm="arm"), "arm"),
         (dict(platform=None), "platform"),

@@ -17,7 +17,7 @@ from .dynamics import (
     equivalence,
     inverse_dynamics,
 )
-from .errors import IntegrationError, ParameterError, RrplaneError, ShapeError
+from .errors import IntegrationError, ParameterError, RrplaneError, ShapeError, UnitsWarning
 from .forward import (
     Feedforward,
     SampledTorque,
@@ -53,6 +53,7 @@ __all__ = [
     "SimulationResult",
     "TermTorques",
     "Tracking",
+    "UnitsWarning",
     "__version__",
     "equivalence",
     "inverse_dynamics",

@@ -1,9 +1,35 @@
-"""Conversion of user parameters (floats or arrays) into the core's structure of arrays."""
+"""Conversion and checking of user parameters: the one place where every public entry point
+(the model objects, inverse_dynamics, simulate, sweep) turns what it was given into what the
+core reads, refusing silent coercions with a :class:`ParameterError` that names the parameter.
+
+The rules, shared by every entry point:
+
+* a number is a real number: a Python ``int`` or ``float`` (or ``fractions.Fraction``), a numpy
+  integer or floating scalar, or a 0-d array of those. Refused: ``bool`` and ``numpy.bool_``
+  (``True`` is not 1.0), ``str`` and ``bytes`` (``"1.5"`` is text), complex numbers, ``None``,
+  dates, times and durations (``datetime``, ``timedelta``, ``numpy.datetime64``,
+  ``numpy.timedelta64``), integers too large for a float (``10**400``);
+* an array of numbers is a numpy array (or a list, tuple or array-like) whose dtype is integer
+  or floating. Refused: boolean, complex, string, bytes, object, datetime and structured
+  dtypes, lists holding any refused element, and numpy masked arrays (the mask would be lost:
+  pass ``.filled(value)`` or ``.compressed()``);
+* a count (``max_steps``, ``threads``, ``chunk_size``) is a Python or numpy integer, not a bool
+  and not a float, even an integral one (:func:`as_count`);
+* a flag is a Python or numpy bool, nothing else (``feedforward="no"`` is refused,
+  :func:`as_flag`);
+* a choice is one of the listed strings (:func:`as_choice`; the message lists them).
+
+Finiteness and physical domains are the core's to check (one rule, one message), except where
+a helper says otherwise.
+"""
 
 from __future__ import annotations
 
+import datetime as _dt
 import math
-from collections.abc import Mapping
+import numbers
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -13,21 +39,175 @@ from .errors import ParameterError, ShapeError
 #: A parameter: a number or an array of numbers (broadcast with numpy's rules).
 Param = float | NDArray[np.float64]
 
+#: The dtype kinds of an array of numbers: signed and unsigned integers, floats.
+_NUMERIC_KINDS = "iuf"
+_KIND_NAMES = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes",
+               "O": "Python objects", "M": "datetimes", "m": "timedeltas", "V": "records"}
+_TIME_TYPES = (_dt.date, _dt.time, _dt.timedelta, np.datetime64, np.timedelta64)
+
+
+def _short(value: object) -> str:
+    """``repr(value)``, shortened for a message."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:60] + " ... " + text[-12:]
+
+
+def _why_not_number(value: object) -> str | None:
+    """Why a scalar is not a real number (None if it is one)."""
+    if value is None:
+        return "a number is required, got None"
+    if isinstance(value, (bool, np.bool_)):
+        return "a boolean is not a number (write 1.0 or 0.0 if you mean one)"
+    if isinstance(value, (str, bytes)):
+        return "text is not a number (convert it with float() if you mean one)"
+    if isinstance(value, (complex, np.complexfloating)):
+        return "complex numbers are not accepted (the parameters are real)"
+    if isinstance(value, _TIME_TYPES):
+        return "dates, times and durations are not accepted (give seconds as a float)"
+    if not isinstance(value, numbers.Real):
+        return f"expected a real number, got a {type(value).__name__}"
+    return None
+
+
+def _scalar(name: str, value: Any) -> float:
+    why = _why_not_number(value)
+    if why is not None:
+        raise ParameterError(f"{name} = {_short(value)}: {why}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ParameterError(
+            f"{name} = {_short(value)}: too large for a float (at most about 1.8e308)"
+        ) from None
+    except (TypeError, ValueError) as exc:  # a Real subclass that will not convert
+        raise ParameterError(f"{name} = {_short(value)}: expected a real number") from exc
+
+
+def _check_leaves(name: str, value: Sequence[Any], index: tuple[int, ...] = ()) -> None:
+    """Refuse a list or tuple holding anything but real numbers (numpy would coerce a bool or
+    a numeric string silently)."""
+    for i, item in enumerate(value):
+        where = index + (i,)
+        if isinstance(item, (list, tuple)):
+            _check_leaves(name, item, where)
+        elif isinstance(item, np.ndarray):
+            _numeric_array(f"{name}[{', '.join(map(str, where))}]", item)
+        else:
+            _scalar(f"{name}[{', '.join(map(str, where))}]", item)
+
+
+def _numeric_array(name: str, arr: np.ndarray) -> None:
+    if isinstance(arr, np.ma.MaskedArray):
+        raise ParameterError(
+            f"{name}: a masked array is not accepted (its mask would be ignored); pass "
+            "arr.filled(value) or arr.compressed()"
+        )
+    if arr.dtype.kind not in _NUMERIC_KINDS:
+        what = _KIND_NAMES.get(arr.dtype.kind, f"dtype {arr.dtype}")
+        raise ParameterError(
+            f"{name}: an array of {what} (dtype {arr.dtype}) is not accepted; expected "
+            "integers or floats"
+        )
+
+
+def as_array(name: str, value: Any) -> NDArray[np.float64]:
+    """``value`` as a new float64 array (any shape, possibly empty), by this module's rules.
+
+    Raises
+    ------
+    ParameterError
+        ``value`` is not a real number or an array of real numbers (see the module's rules).
+    """
+    if isinstance(value, np.ma.MaskedArray):
+        _numeric_array(name, value)
+    if isinstance(value, (list, tuple)):
+        _check_leaves(name, value)
+    elif isinstance(value, (np.generic, str, bytes)) or (
+            not isinstance(value, np.ndarray) and not hasattr(value, "__array__")
+            and not isinstance(value, Sequence)):
+        return np.array(_scalar(name, value))
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError) as exc:  # ragged lists and the like
+        raise ParameterError(
+            f"{name} = {_short(value)}: expected a number or an array of numbers"
+        ) from exc
+    if raw.dtype.kind == "O" and raw.ndim == 0:  # an array-like wrapping one Python object
+        return np.array(_scalar(name, raw.item()))
+    _numeric_array(name, raw)
+    with np.errstate(over="ignore"):
+        return np.array(raw, dtype=np.float64)
+
 
 def as_param(name: str, value: ArrayLike) -> Param:
     """A float for a scalar, else a read-only float64 array; raises ParameterError otherwise."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(
-            f"{name} = {value!r}: expected a number or an array of numbers"
-        ) from exc
+    arr = as_array(name, value)
     if arr.ndim == 0:
         return float(arr)
     if arr.size == 0:
         raise ParameterError(f"{name}: empty array")
     arr.setflags(write=False)
     return arr
+
+
+def as_real(
+    name: str,
+    value: Any,
+    *,
+    positive: bool = False,
+    optional: bool = False,
+) -> float | None:
+    """A finite float (a single number, not an array).
+
+    ``positive=True`` also requires ``value > 0``; ``optional=True`` lets None through (the
+    caller's default).
+    """
+    if value is None and optional:
+        return None
+    if isinstance(value, np.ndarray) and value.ndim == 0 and not isinstance(
+            value, np.ma.MaskedArray):
+        value = value[()]
+    v = _scalar(name, value)
+    if not math.isfinite(v):
+        raise ParameterError(f"{name} = {v}: must be finite")
+    if positive and not v > 0:
+        raise ParameterError(f"{name} = {v:g}: must be positive")
+    return v
+
+
+def as_count(name: str, value: Any, *, least: int = 1, optional: bool = False) -> int | None:
+    """An integer ``>= least``: a Python or numpy integer, not a bool and not a float (``2.5``,
+    ``2.0`` and ``True`` are refused). ``optional=True`` lets None through."""
+    if value is None and optional:
+        return None
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ParameterError(
+            f"{name} = {_short(value)}: expected an integer >= {least}, got a "
+            f"{type(value).__name__}"
+        )
+    if value < least:
+        raise ParameterError(f"{name} = {value}: expected an integer >= {least}")
+    return int(value)
+
+
+def as_flag(name: str, value: Any) -> bool:
+    """A Python or numpy bool; anything else (``"no"``, ``0``, None) is refused."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterError(
+            f"{name} = {_short(value)}: expected True or False, got a {type(value).__name__}"
+        )
+    return bool(value)
+
+
+def as_choice(name: str, value: Any, choices: Sequence[str]) -> str:
+    """One of the strings ``choices`` (the message lists them)."""
+    if not isinstance(value, str) or value not in choices:
+        raise ParameterError(
+            f"{name} = {_short(value)}: expected one of {', '.join(map(repr, choices))}"
+        )
+    return value
 
 
 def shape_of(value: Param | None) -> tuple[int, ...]:
@@ -66,10 +246,7 @@ def size(shape: tuple[int, ...]) -> int:
 
 def as_times(t: ArrayLike, name: str = "t") -> NDArray[np.float64]:
     """A 1-D, non-empty float64 array of times (the core rejects non-finite values)."""
-    try:
-        arr = np.ascontiguousarray(t, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{name} = {t!r}: expected a 1-D array of times") from exc
+    arr = np.ascontiguousarray(as_array(name, t))
     if arr.ndim != 1 or arr.size == 0:
         raise ParameterError(
             f"{name}: expected a non-empty 1-D array of times, got shape {arr.shape}"
@@ -80,8 +257,64 @@ def as_times(t: ArrayLike, name: str = "t") -> NDArray[np.float64]:
 
 def as_threads(threads: object) -> int | None:
     """None (all cores) or a positive number of threads."""
-    if threads is None:
-        return None
-    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
-        raise ParameterError(f"threads = {threads!r}: expected None or a positive integer")
-    return int(threads)
+    return as_count("threads", threads, optional=True)
+
+
+#: Integration methods of :func:`rrplane.simulate`.
+METHODS: tuple[str, ...] = ("dopri5", "rk4")
+#: Formulations of :func:`rrplane.inverse_dynamics` and :func:`rrplane.sweep`.
+FRAMES: tuple[str, ...] = ("inertial", "platform")
+#: Kinds of :func:`rrplane.sweep`.
+SWEEP_KINDS: tuple[str, ...] = ("inverse", "forward")
+
+
+def simulate_keywords(options: Mapping[str, Any]) -> dict[str, Any]:
+    """The solver options of :func:`rrplane.simulate` (rtol, atol, step, max_step, max_steps,
+    method), checked by the rules of simulate; other keys are passed through unchanged."""
+    out = dict(options)
+    for key in ("rtol", "atol"):
+        if key in out:
+            out[key] = as_real(key, out[key], positive=True)
+    for key in ("step", "max_step"):
+        if key in out:
+            out[key] = as_real(key, out[key], positive=True, optional=True)
+    if "max_steps" in out:
+        out["max_steps"] = as_count("max_steps", out["max_steps"])
+    if "method" in out:
+        out["method"] = as_choice("method", out["method"], METHODS)
+    return out
+
+
+def check_sweep_keywords(
+    grid: Any = None,
+    *,
+    frame: Any = "inertial",
+    kind: Any = "inverse",
+    reduce: Any = None,
+    chunk_size: Any = None,
+    progress: Any = False,
+    simulate_options: Any = None,
+    threads: Any = None,
+) -> None:
+    """The type checks of :func:`rrplane.sweep`'s arguments (store and client aside), by the
+    same rules as every other entry point; the sweep itself checks names and domains."""
+    as_choice("frame", frame, FRAMES)
+    as_choice("kind", kind, SWEEP_KINDS)
+    if reduce is not None and not isinstance(reduce, str):
+        if not isinstance(reduce, (list, tuple)):
+            raise ParameterError(
+                f"reduce = {_short(reduce)}: expected a reduction name or a list of names")
+        for i, r in enumerate(reduce):
+            if not isinstance(r, str):
+                raise ParameterError(f"reduce[{i}] = {_short(r)}: expected a reduction name")
+    as_count("chunk_size", chunk_size, optional=True)
+    as_flag("progress", progress)
+    as_threads(threads)
+    if simulate_options is not None:
+        if not isinstance(simulate_options, Mapping):
+            raise ParameterError(f"simulate_options = {_short(simulate_options)}: expected a "
+                                 "mapping of simulate's keyword arguments")
+        simulate_keywords(simulate_options)
+    if isinstance(grid, Mapping):
+        for name, values in grid.items():
+            as_array(f"grid[{name!r}]", values)

@@ -9,13 +9,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import as_threads, as_times, broadcast_shape, columns, size
+from ._params import FRAMES, as_choice, as_threads, as_times, broadcast_shape, columns, size
 from .errors import ParameterError
 from .model import Arm, Cycloidal, JointStates, Platform
 
 Frame = Literal["inertial", "platform"]
 Motion = Cycloidal | JointStates
-FRAMES: tuple[str, ...] = ("inertial", "platform")
+__all__ = ["FRAMES", "TERM_NAMES", "Equivalence", "InverseResult", "TermTorques", "equivalence",
+           "inverse_dynamics"]
 #: Names of the platform-frame contributions (equations.md's term table).
 TERM_NAMES: tuple[str, ...] = tuple(_core.TERM_NAMES)
 
@@ -62,9 +63,7 @@ class Equivalence:
 
 
 def _check_frame(frame: str) -> str:
-    if frame not in FRAMES:
-        raise ParameterError(f"frame = {frame!r}: expected one of {', '.join(FRAMES)}")
-    return frame
+    return as_choice("frame", frame, FRAMES)
 
 
 def _inputs(

@@ -23,3 +23,8 @@ class ShapeError(ParameterError):
 
 class IntegrationError(RrplaneError, RuntimeError):
     """A numerical integration could not proceed (the message gives batch index and time)."""
+
+
+class UnitsWarning(UserWarning):
+    """A value that looks like it was given in the wrong unit (kilometres for metres, degrees
+    for radians); the message says which unit is expected and what the value would be in it."""

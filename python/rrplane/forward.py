@@ -13,12 +13,38 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import Param, as_param, as_threads, as_times, broadcast_shape, columns, size
+from ._params import (
+    METHODS,
+    Param,
+    as_array,
+    as_choice,
+    as_flag,
+    as_param,
+    as_threads,
+    as_times,
+    broadcast_shape,
+    columns,
+    simulate_keywords,
+    size,
+)
 from .errors import ParameterError
 from .model import AngleSeries, Arm, Cycloidal, Platform
 
 Method = Literal["dopri5", "rk4"]
-METHODS: tuple[str, ...] = ("dopri5", "rk4")
+__all__ = ["METHODS", "Feedforward", "SampledTorque", "SimulationResult", "Tracking",
+           "TorqueSource", "simulate"]
+#: Interpolation kinds of :class:`SampledTorque`.
+SAMPLED_KINDS: tuple[str, ...] = ("linear", "cubic")
+
+
+def _check_plan(motion: object, arm: object, platform: object) -> None:
+    """The law and the optional planning arm and platform of Feedforward and Tracking."""
+    if not isinstance(motion, Cycloidal):
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal")
+    if arm is not None and not isinstance(arm, Arm):
+        raise ParameterError(f"arm = {arm!r}: expected None or an rrplane.Arm")
+    if platform is not None and not isinstance(platform, Platform):
+        raise ParameterError(f"platform = {platform!r}: expected None or an rrplane.Platform")
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,6 +58,9 @@ class Feedforward:
     motion: Cycloidal
     arm: Arm | None = None
     platform: Platform | None = None
+
+    def __post_init__(self) -> None:
+        _check_plan(self.motion, self.arm, self.platform)
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,8 +83,7 @@ class SampledTorque:
                 raise ParameterError(
                     f"{name} has {m.shape[-1]} samples on its last axis, t has {ts.size}"
                 )
-        if kind not in ("linear", "cubic"):
-            raise ParameterError(f"kind = {kind!r}: expected 'linear' or 'cubic'")
+        kind = as_choice("kind", kind, SAMPLED_KINDS)
         for k, v in (("t", ts), ("M1", m1), ("M2", m2), ("kind", kind)):
             object.__setattr__(self, k, v)
 
@@ -84,10 +112,10 @@ class Tracking:
         arm: Arm | None = None,
         platform: Platform | None = None,
     ) -> None:
-        if not isinstance(motion, Cycloidal):
-            raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal")
+        _check_plan(motion, arm, platform)
         for k, v in (("motion", motion), ("kp", as_param("kp", kp)), ("kd", as_param("kd", kd)),
-                     ("feedforward", bool(feedforward)), ("arm", arm), ("platform", platform)):
+                     ("feedforward", as_flag("feedforward", feedforward)), ("arm", arm),
+                     ("platform", platform)):
             object.__setattr__(self, k, v)
 
 
@@ -157,6 +185,8 @@ def _initial(
         if default is None:
             return 0.0, 0.0
         return default[0], default[1]
+    if isinstance(value, (str, bytes, np.ma.MaskedArray)):
+        as_array(name, value)  # refused, with the reason (text would iterate as characters)
     if isinstance(value, np.ndarray):
         pair = list(value) if value.ndim > 0 else [value]
     else:
@@ -218,8 +248,9 @@ def simulate(
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
-    if method not in METHODS:
-        raise ParameterError(f"method = {method!r}: expected one of {', '.join(METHODS)}")
+    solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
+                                    max_step=max_step, max_steps=max_steps))
+    threads = as_threads(threads)
     t = as_times(t)
     kind, parts, law = _torque_parts(torque, arm, platform)
     default = None
@@ -245,12 +276,10 @@ def simulate(
                               np.ascontiguousarray(np.broadcast_to(m, shape + (nt,))).reshape(-1))
     out = _core.simulate(
         n, columns(arm.params(), shape), columns(platform.params(), shape), kind, torque_cols,
-        columns(initial, shape), t, method=method, rtol=float(rtol), atol=float(atol),
-        step=None if step is None else float(step),
-        max_step=None if max_step is None else float(max_step), max_steps=int(max_steps),
+        columns(initial, shape), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
-        threads=as_threads(threads),
+        threads=threads,
     )
     full = shape + t.shape
     series = {k: out[k].reshape(full) for k in ("phi1", "phi2", "dphi1", "dphi2", "H", "work")}

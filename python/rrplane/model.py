@@ -8,6 +8,7 @@ rules, so a bad value fails where it is written.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
@@ -15,13 +16,33 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import Param, as_param, as_times, broadcast_shape, columns, size
-from .errors import ParameterError
+from ._params import (
+    Param,
+    as_choice,
+    as_param,
+    as_real,
+    as_times,
+    broadcast_shape,
+    columns,
+    size,
+)
+from .errors import ParameterError, UnitsWarning
 
 #: Earth's gravitational parameter, eq. (22) of the paper (m^3/s^2).
 MU_EARTH = 3.986004418e14
 #: Mean Earth radius (m).
 EARTH_RADIUS = 6371e3
+#: Below this altitude (m) no orbit lasts (the Karman line, 100 km): a station altitude in
+#: (0, ORBIT_FLOOR) is taken for kilometres given as metres and warned about (UnitsWarning).
+ORBIT_FLOOR = 100e3
+#: A body smaller than this radius (m), or with a gravitational parameter below MU_FLOOR
+#: (m^3/s^2), is taken for kilometres given as metres and warned about (UnitsWarning).
+RADIUS_FLOOR = 100e3
+MU_FLOOR = 1e9
+#: Amplitudes of the motion law beyond two turns (rad) are taken for degrees (UnitsWarning).
+AMPLITUDE_CEILING = 4 * math.pi
+#: The kinds of Platform (labels of the constructors).
+PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station")
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,7 +79,9 @@ class Arm:
     ) -> None:
         given = dict(l1=l1, l2=l2, m1=m1, m2=m2, c1=c1, c2=c2, J1=J1, J2=J2, payload=payload)
         for name, value in given.items():
-            object.__setattr__(self, name, None if value is None else as_param(name, value))
+            optional = name not in ("l1", "l2", "m1", "m2")  # None: the homogeneous default
+            object.__setattr__(self, name, None if value is None and optional
+                               else as_param(name, value))
         shape = self.shape
         _core.validate(size(shape), arm=columns(self.params(), shape))
 
@@ -121,7 +144,7 @@ class Platform:
         object.__setattr__(self, "omega_dot", as_param("omega_dot", omega_dot))
         object.__setattr__(self, "spin_duration", as_param("spin_duration", spin_duration))
         object.__setattr__(self, "gradient_mu", as_param("gradient_mu", gradient_mu))
-        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
         shape = self.shape
         _core.validate(size(shape), platform=columns(self.params(), shape))
 
@@ -147,6 +170,7 @@ class Platform:
         """A platform that spins up from rest at t = 0 to ``omega_final`` (rad/s) over
         ``duration`` (s), smoothly (the cycloidal law applied to the rate: zero angular
         acceleration at both ends), then turns at ``omega_final``."""
+        omega_final = as_param("omega_final", omega_final)
         d = np.asarray(as_param("duration", duration))
         _check_all("duration", d, np.isfinite(d) & (d > 0), "must be positive and finite")
         return cls(omega=omega_final, radius=radius, gravity=gravity, spin_duration=duration,
@@ -169,16 +193,31 @@ class Platform:
         Earth's centre, and carries the paper's uniform field ``g_h = mu / R^2`` toward the
         Earth, ``gravity = (-g_h, 0)`` (gravity gradient neglected). ``gravity="central"`` keeps
         the gradient: the exact central field ``-mu r/|r|^3`` on every element of each bar.
+
+        Warns (:class:`rrplane.UnitsWarning`) when a value looks like kilometres: an altitude
+        between 0 and 100 km (``ORBIT_FLOOR``: no orbit lasts below the Karman line, so
+        ``altitude=400`` is taken for 400 km), an ``earth_radius`` below 100 km or a ``mu``
+        below 1e9 m^3/s^2 (Earth's is 3.986e14; in km^3/s^2 it reads 3.986e5).
         """
-        if gravity not in ("uniform", "central"):
-            raise ParameterError(f"gravity = {gravity!r}: expected 'uniform' or 'central'")
+        gravity = as_choice("gravity", gravity, ("uniform", "central"))
         mu = _positive_scalar("mu", mu)
         earth_radius = _positive_scalar("earth_radius", earth_radius)
+        if mu < MU_FLOOR:
+            _units_warning(f"mu = {mu:g} m^3/s^2: mu is in m^3/s^2: did you mean {mu * 1e9:g} "
+                           "m^3/s^2 (km^3/s^2 given)?")
+        if earth_radius < RADIUS_FLOOR:
+            _units_warning(f"earth_radius = {earth_radius:g} m: earth_radius is in metres: did "
+                           f"you mean {earth_radius * 1000:g} m?")
         if (altitude is None) == (radius is None):
             raise ParameterError("station: give exactly one of altitude or radius")
         if altitude is not None:
             h = np.asarray(as_param("altitude", altitude))
             _check_all("altitude", h, np.isfinite(h) & (h >= 0), "below the Earth's surface")
+            low = np.flatnonzero((h > 0) & (h < ORBIT_FLOOR))
+            if low.size:
+                a = float(h.reshape(-1)[low[0]])
+                _units_warning(f"altitude = {a:g} m: altitude is in metres: did you mean "
+                               f"{a * 1000:g} m? (no orbit lasts below {ORBIT_FLOOR / 1e3:g} km)")
             r = earth_radius + h
         else:
             r = np.asarray(as_param("radius", radius))
@@ -309,7 +348,9 @@ class Cycloidal:
     """The paper's motion law, eqs. (1)-(2).
 
     ``phi_i(t) = A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from 0 to
-    ``A_i`` (rad) over one period ``2 pi / omega0`` (s), at rest at both ends.
+    ``A_i`` (rad) over one period ``2 pi / omega0`` (s), at rest at both ends. An amplitude
+    beyond two turns (``|A_i| > 4 pi``, e.g. ``A1=90``) warns that it looks like degrees
+    (:class:`rrplane.UnitsWarning`).
     """
 
     A1: Param
@@ -322,6 +363,14 @@ class Cycloidal:
         object.__setattr__(self, "omega0", as_param("omega0", omega0))
         shape = self.shape
         _core.validate(size(shape), motion=columns(self.params(), shape))
+        for name in ("A1", "A2"):
+            a = np.abs(np.asarray(getattr(self, name)))
+            big = np.flatnonzero(a > AMPLITUDE_CEILING)
+            if big.size:
+                v = float(np.asarray(getattr(self, name)).reshape(-1)[big[0]])
+                _units_warning(f"{name} = {v:g} rad ({v / (2 * math.pi):.3g} turns): angles are "
+                               f"in radians: did you mean {math.radians(v):.6g} rad "
+                               f"({v:g} degrees)?")
 
     def params(self) -> dict[str, Param]:
         """The parameters by name."""
@@ -349,13 +398,16 @@ class Cycloidal:
 
 
 def _positive_scalar(name: str, value: float) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} = {value!r}: expected a number") from None
-    if not (math.isfinite(v) and v > 0):
+    v = as_real(name, value)
+    assert v is not None
+    if not v > 0:
         raise ParameterError(f"{name} = {v}: must be positive and finite")
     return v
+
+
+def _units_warning(message: str) -> None:
+    # stacklevel 3: the caller of the public constructor (this helper, then the constructor)
+    warnings.warn(message, UnitsWarning, stacklevel=3)
 
 
 def _check_all(name: str, values: np.ndarray, ok: np.ndarray, what: str) -> None:

@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core, parameters
-from ._params import as_threads, as_times
+from ._params import as_threads, as_times, check_sweep_keywords
 from .dynamics import FRAMES
 from .errors import ParameterError, RrplaneError
 from .forward import Feedforward, SampledTorque, Tracking, simulate
@@ -881,6 +881,8 @@ def sweep(
         xarray (always), zarr (``store``), dask (``client``) or tqdm (``progress``) missing.
     """
     _require("xarray")
+    check_sweep_keywords(grid, frame=frame, kind=kind, reduce=reduce, chunk_size=chunk_size,
+                         progress=progress, simulate_options=simulate_options, threads=threads)
     plan = make_plan(arm, platform, motion, t, grid, frame=frame, kind=kind, reduce=reduce,
                      torque=torque, simulate_options=simulate_options, threads=threads)
     n = plan.size
