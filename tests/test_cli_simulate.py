@@ -245,7 +245,7 @@ def test_python_m_help_and_error(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("usage: rrplane simulate")
     proc = run_module(["simulate", "--max-steps", "3", "--out", "x.csv"], tmp_path)
-    assert proc.returncode == 2
+    assert proc.returncode == 1  # a runtime failure (issue 10: usage errors are 2)
     assert proc.stdout == ""
     [line] = proc.stderr.splitlines()
     assert line.startswith("rrplane simulate: error: integration failed for batch index 0 at t")
@@ -274,7 +274,6 @@ BAD = [
     ["--rtol", "0"],
     ["--atol", "-1e-9"],
     ["--max-steps", "0"],
-    ["--max-steps", "3"],  # IntegrationError
     ["--method", "rk4", "--step", "inf"],
     ["--q0", "1"],
     ["--q0", "nan", "0"],

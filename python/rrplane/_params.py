@@ -69,10 +69,11 @@ def _why_not_number(value: object) -> str | None:
     return None
 
 
-def _scalar(name: str, value: Any) -> float:
+def _scalar(name: str, value: Any, element: bool = False) -> float:
     why = _why_not_number(value)
     if why is not None:
-        raise ParameterError(f"{name} = {_short(value)}: {why}")
+        lead = "expected an array of numbers; " if element else ""
+        raise ParameterError(f"{name} = {_short(value)}: {lead}{why}")
     try:
         return float(value)
     except OverflowError:
@@ -93,7 +94,7 @@ def _check_leaves(name: str, value: Sequence[Any], index: tuple[int, ...] = ()) 
         elif isinstance(item, np.ndarray):
             _numeric_array(f"{name}[{', '.join(map(str, where))}]", item)
         else:
-            _scalar(f"{name}[{', '.join(map(str, where))}]", item)
+            _scalar(f"{name}[{', '.join(map(str, where))}]", item, element=True)
 
 
 def _numeric_array(name: str, arr: np.ndarray) -> None:

@@ -6,7 +6,13 @@ applications, its conclusions tested, its errata: see :mod:`rrplane.paper`), ``t
 one design under a torque source of :mod:`rrplane.forward`, to CSV, optionally plotted) and
 ``equations`` (the equations of motion derived by SymPy, see :mod:`rrplane.symbolic`).
 
-Every error is one line on stderr and exit status 2. This module stays thin: the dynamics run in
+Every error is one line on stderr, never a traceback: exit status 2 for a usage error or bad
+input (a bad option, a parameter out of its domain, a bad configuration), 1 for a failure while
+running (an integration that cannot proceed, an I/O error such as an unwritable or full
+output, running out of memory, a corrupt store), 130 for Ctrl-C. Warnings (e.g.
+:class:`rrplane.UnitsWarning`) are one line each too. Every file written goes through
+:mod:`rrplane._io` (a temporary file beside the target, renamed into place when complete), so
+a failure never leaves a truncated output. This module stays thin: the dynamics run in
 the Rust core through :func:`rrplane.inverse_dynamics` and :func:`rrplane.simulate`, reports are
 built in :mod:`rrplane.paper` and figures in :mod:`rrplane.plot`.
 """
@@ -18,6 +24,7 @@ import math
 import os
 import re
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -25,12 +32,14 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import parameters
+from ._io import atomic_open, probe_writable
 from .dynamics import FRAMES, TERM_NAMES, inverse_dynamics
-from .errors import RrplaneError
+from .errors import ParameterError, RrplaneError
 from .forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
 from .model import Arm, Cycloidal, JointStates, Platform
 from .paper import PAPER, STATION_ALTITUDE
 from .sweep_cli import add_parser as _add_sweep
+from .sweeps import MissingDependencyError, SweepStoreError
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
@@ -223,17 +232,56 @@ def _use_agg() -> None:
     matplotlib.use("Agg")
 
 
+#: The suffix ``--plot`` adds to a name that has none.
+DEFAULT_PLOT_SUFFIX = ".png"
+
+
 def _check_dir(path: Path, option: str) -> None:
-    if not path.parent.exists():
+    if not path.parent.is_dir():
         raise UsageError(f"{option} {path}: directory {path.parent} does not exist")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a directory (give a file name)")
+    probe_writable(path)  # an unwritable directory fails now (OSError: status 1), not at the end
+
+
+def plot_formats() -> dict[str, str]:
+    """The figure formats matplotlib can write, by suffix (without the dot)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return dict(FigureCanvasBase.get_supported_filetypes())
+
+
+def plot_path(text: str) -> Path:
+    """The file ``--plot`` writes: ``text``, with ``.png`` added when it has no suffix;
+    UsageError for a suffix matplotlib cannot write (checked before any work starts)."""
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise UsageError("--plot needs matplotlib (pip install matplotlib)")
+    path = Path(text)
+    if not path.name or path.name in (".", ".."):
+        raise UsageError(f"--plot {text!r}: expected a file name")
+    if not path.suffix:
+        path = path.with_name(path.name + DEFAULT_PLOT_SUFFIX)
+    formats = plot_formats()
+    if path.suffix[1:].lower() not in formats:
+        raise UsageError(f"--plot {text}: matplotlib cannot write {path.suffix!r} files; "
+                         f"use one of {', '.join('.' + k for k in sorted(formats))}")
+    return path
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """Fail early (before computing) when --out or --plot points into a missing directory."""
+    """Fail early (before computing) when --out or --plot cannot be written: a missing or
+    unwritable directory, a directory in the file's place, a figure format matplotlib does not
+    have. ``args.plot`` becomes the path actually written (``.png`` added if it had no
+    suffix)."""
+    if args.plot is not None:
+        args.plot = str(plot_path(args.plot))
+        _check_dir(Path(args.plot), "--plot")
     if args.out != "-":
         _check_dir(Path(args.out), "--out")
-    if args.plot is not None:
-        _check_dir(Path(args.plot), "--plot")
+        if args.plot is not None and Path(args.plot).resolve() == Path(args.out).resolve():
+            raise UsageError(f"--out and --plot are the same file: {args.out}")
 
 
 def _times(args: argparse.Namespace, law: Cycloidal) -> np.ndarray:
@@ -245,10 +293,15 @@ def _times(args: argparse.Namespace, law: Cycloidal) -> np.ndarray:
 def _write_csv(out: str, names: Sequence[str], cols: Sequence[np.ndarray]) -> str:
     """Write the columns with a header line to the file ``out`` ('-': standard output), every
     number with 17 significant digits (read back exactly); returns where it went."""
-    to_stdout = out == "-"
-    np.savetxt(sys.stdout if to_stdout else Path(out), np.column_stack(cols), delimiter=",",
-               header=",".join(names), comments="", fmt="%.17g")
-    return "stdout" if to_stdout else out
+    table = np.column_stack(cols)
+    options: dict[str, Any] = dict(delimiter=",", header=",".join(names), comments="",
+                                   fmt="%.17g")
+    if out == "-":
+        np.savetxt(sys.stdout, table, **options)
+        return "stdout"
+    with atomic_open(out, "w", newline="") as f:  # a failure leaves no truncated CSV
+        np.savetxt(f, table, **options)
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -561,7 +614,9 @@ def _add_torques(sub: Any) -> None:
                    help="add the platform-frame contributions (implies --frame platform)")
     g.add_argument("--out", required=True, metavar="CSV",
                    help="CSV file to write ('-': standard output)")
-    g.add_argument("--plot", metavar="PNG", help="also draw the torques (PNG, PDF or SVG)")
+    g.add_argument("--plot", metavar="PNG",
+                   help="also draw the torques (PNG, PDF, SVG, ... by the suffix; .png is "
+                        "added to a name without one)")
     p.set_defaults(func=torques)
 
 
@@ -618,7 +673,8 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--out", required=True, metavar="CSV",
                    help="CSV file to write ('-': standard output)")
     g.add_argument("--plot", metavar="PNG",
-                   help="also draw the angles and tracking errors (PNG, PDF or SVG)")
+                   help="also draw the angles and tracking errors (PNG, PDF, SVG, ... by the "
+                        "suffix; .png is added to a name without one)")
     p.set_defaults(func=simulate_command)
 
 
@@ -663,19 +719,70 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Exit statuses: bad usage or input, a failure while running, Ctrl-C.
+EXIT_USAGE, EXIT_FAILURE, EXIT_INTERRUPTED = 2, 1, 130
+#: Errors that mean: the command line or its input is wrong (exit status 2).
+#: A SweepStoreError counts as one: the store given with --out does not fit the sweep (another
+#: sweep's, or damaged): the message says what to do with it.
+USAGE_ERRORS: tuple[type[BaseException], ...] = (UsageError, ParameterError,
+                                                 MissingDependencyError, SweepStoreError)
+
+
+def _describe_error(exc: BaseException) -> str:
+    """One line saying what went wrong, for any exception."""
+    if isinstance(exc, MemoryError):
+        detail = _one_line(exc)
+        return "out of memory" + (f": {detail}" if detail else "") + \
+            " (try fewer samples or a smaller batch)"
+    if isinstance(exc, (RrplaneError, UsageError)):
+        return _one_line(exc)
+    if isinstance(exc, OSError):
+        if exc.filename is not None and exc.strerror:
+            return f"{exc.filename}: {exc.strerror}"
+        return _one_line(exc) or type(exc).__name__
+    return (f"internal error: {type(exc).__name__}: {_one_line(exc)} "
+            "(please report it with the command line)")
+
+
+def exit_status(exc: BaseException) -> int:
+    """The exit status of a command that raised ``exc``."""
+    if isinstance(exc, KeyboardInterrupt):
+        return EXIT_INTERRUPTED
+    return EXIT_USAGE if isinstance(exc, USAGE_ERRORS) else EXIT_FAILURE
+
+
+def run_command(command: str, call: Callable[[], int]) -> int:
+    """Run ``call`` and turn whatever it raises into one line on stderr and an exit status
+    (see :func:`exit_status`); warnings are printed as one line each."""
+    def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
+        print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = show  # type: ignore[assignment]
+        try:
+            return int(call())
+        except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            return EXIT_FAILURE
+        except KeyboardInterrupt:
+            print(f"rrplane {command}: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Exception as exc:  # noqa: BLE001 (every failure is one line, never a traceback)
+            print(f"rrplane {command}: error: {_describe_error(exc)}", file=sys.stderr)
+            return exit_status(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (0, or 2 for bad arguments or parameters)."""
-    parser = build_parser()
+    """Entry point; returns the exit status: 0, 2 for bad usage or input, 1 for a failure
+    while running (integration, I/O, memory), 130 for Ctrl-C."""
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a usage error already reported
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
-    try:
-        return int(args.func(args))
-    except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 1
-    except (RrplaneError, UsageError, OSError) as exc:
-        print(f"rrplane {args.command}: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
+    except KeyboardInterrupt:
+        print("rrplane: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return run_command(args.command, lambda: args.func(args))

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import __version__
+from ._io import atomic_open, write_text
 from .dynamics import InverseResult, equivalence, inverse_dynamics
 from .model import MU_EARTH, Arm, Cycloidal, JointStates, Platform
 
@@ -185,7 +186,7 @@ def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray
 
 
 def _write_csv(path: Path, header: Sequence[str], rows: Sequence[dict]) -> None:
-    with path.open("w", newline="") as f:
+    with atomic_open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
         for row in rows:
@@ -1164,10 +1165,10 @@ def write_report(
     scale = float(max(_peak(fixed.M1), _peak(fixed.M2)))
     info = dict(altitude=altitude, omega=station.omega, vs_fixed=vs_fixed,
                 vs_fixed_rel=vs_fixed / scale)
-    (out / "conclusions.md").write_text(conclusions_markdown(findings, omega0, info))
+    write_text(out / "conclusions.md", conclusions_markdown(findings, omega0, info))
     wrote("conclusions.md")
     ev = errata_evidence(arm, law, t, altitude)
-    (out / "errata.md").write_text(errata_markdown(ev, omega0, altitude))
+    write_text(out / "errata.md", errata_markdown(ev, omega0, altitude))
     wrote("errata.md")
     return Report(out=out, files=files, peaks=peaks, equivalence=eq, findings=findings,
                   errata=ev)

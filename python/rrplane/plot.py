@@ -21,13 +21,16 @@ draws them.
 from __future__ import annotations
 
 import functools
+import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import parameters
+from ._io import atomic_path
 from .dynamics import TERM_NAMES, InverseResult
 from .errors import ParameterError
 from .model import AngleSeries, JointStates
@@ -542,11 +545,20 @@ def plot_sweep(
 
 
 def save(fig: Figure, path: Any, dpi: float = 150) -> None:
-    """Write ``fig`` (PNG, PDF, SVG by suffix) at ``dpi`` and close it."""
+    """Write ``fig`` (PNG, PDF, SVG by suffix) at ``dpi`` and close it.
+
+    A path is written atomically (a temporary file beside it, renamed into place once
+    complete: a failure leaves no truncated figure); a file object is written as it is.
+    """
     import matplotlib.pyplot as plt
 
     try:
-        fig.savefig(path, dpi=dpi)
+        if isinstance(path, (str, os.PathLike)):
+            fmt = Path(path).suffix[1:].lower() or None
+            with atomic_path(path) as tmp:
+                fig.savefig(tmp, dpi=dpi, format=fmt)
+        else:
+            fig.savefig(path, dpi=dpi)
     finally:
         plt.close(fig)
 

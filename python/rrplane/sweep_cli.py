@@ -305,7 +305,10 @@ def _headline(cfg: SweepConfig, ds: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep of ``args.config`` into the store ``args.out``; print the summary."""
-    cfg = load_config(args.config)
+    try:
+        cfg = load_config(args.config)
+    except OSError as exc:  # a missing or unreadable file is bad input (status 2)
+        raise ConfigError(f"{args.config}: cannot read: {exc.strerror or exc}") from None
     client = None
     if args.scheduler:
         try:
@@ -354,19 +357,11 @@ def add_parser(subparsers: Any) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m rrplane.sweep_cli CONFIG.toml --out STORE``: the subcommand on its own."""
-    parser = argparse.ArgumentParser(prog="rrplane")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_parser(sub)
-    try:
-        args = parser.parse_args(["sweep", *(sys.argv[1:] if argv is None else argv)])
-    except SystemExit as exc:
-        return exc.code if isinstance(exc.code, int) else 2
-    try:
-        return int(args.func(args))
-    except (RrplaneError, OSError) as exc:
-        print(f"rrplane sweep: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 2
+    """``python -m rrplane.sweep_cli CONFIG.toml --out STORE``: the subcommand on its own, with
+    the exit statuses and one-line errors of ``rrplane sweep`` (see :mod:`rrplane.cli`)."""
+    from .cli import main as rrplane_main
+
+    return rrplane_main(["sweep", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":  # pragma: no cover
