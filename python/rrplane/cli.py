@@ -259,8 +259,9 @@ def plot_path(text: str) -> Path:
     if importlib.util.find_spec("matplotlib") is None:
         raise UsageError("--plot needs matplotlib (pip install matplotlib)")
     path = Path(text)
-    if not path.name or path.name in (".", ".."):
-        raise UsageError(f"--plot {text!r}: expected a file name")
+    if not path.name or path.name in (".", "..") or text.endswith(("/", os.sep, ".")):
+        raise UsageError(f"--plot {text!r}: expected a file name (with a suffix such as .png, "
+                         "or none for .png)")
     if not path.suffix:
         path = path.with_name(path.name + DEFAULT_PLOT_SUFFIX)
     formats = plot_formats()
