@@ -111,8 +111,9 @@ def _numeric_array(name: str, arr: np.ndarray) -> None:
         )
 
 
-def as_array(name: str, value: Any) -> NDArray[np.float64]:
-    """``value`` as a new float64 array (any shape, possibly empty), by this module's rules.
+def as_array(name: str, value: Any, copy: bool = True) -> NDArray[np.float64]:
+    """``value`` as a float64 array (any shape, possibly empty), by this module's rules: a new
+    array, or with ``copy=False`` the caller's own when it already is a float64 array.
 
     Raises
     ------
@@ -137,7 +138,7 @@ def as_array(name: str, value: Any) -> NDArray[np.float64]:
         return np.array(_scalar(name, raw.item()))
     _numeric_array(name, raw)
     with np.errstate(over="ignore"):
-        return np.array(raw, dtype=np.float64)
+        return np.array(raw, dtype=np.float64) if copy else np.asarray(raw, dtype=np.float64)
 
 
 def as_param(name: str, value: ArrayLike) -> Param:
@@ -247,7 +248,7 @@ def size(shape: tuple[int, ...]) -> int:
 
 def as_times(t: ArrayLike, name: str = "t") -> NDArray[np.float64]:
     """A 1-D, non-empty float64 array of times (the core rejects non-finite values)."""
-    arr = np.ascontiguousarray(as_array(name, t))
+    arr = np.ascontiguousarray(as_array(name, t, copy=False))
     if arr.ndim != 1 or arr.size == 0:
         raise ParameterError(
             f"{name}: expected a non-empty 1-D array of times, got shape {arr.shape}"

@@ -758,8 +758,7 @@ def run_command(command: str, call: Callable[[], int]) -> int:
     def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
         print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("default")
+    with warnings.catch_warnings():  # the filters stay the user's; only the format changes
         warnings.showwarning = show  # type: ignore[assignment]
         try:
             return int(call())
