@@ -269,6 +269,17 @@ def test_numpy_integers_are_counts(value: Any) -> None:
     np.testing.assert_array_equal(got.phi1, ref.phi1)
 
 
+def test_count_bounds() -> None:
+    from rrplane._params import as_count
+
+    assert as_count("n", np.int16(7), least=7, most=7) == 7
+    with pytest.raises(ParameterError, match="n = 8: expected an integer <= 7"):
+        as_count("n", 8, most=7)
+    with pytest.raises(ParameterError, match="n = 6: expected an integer >= 7"):
+        as_count("n", 6, least=7)
+    assert as_count("n", None, optional=True) is None
+
+
 BAD_FLAGS: dict[str, Any] = {"'no'": "no", "'False'": "False", "0": 0, "1": 1, "None": None,
                              "1.0": 1.0, "array": np.array([True]), "list": [True]}
 

@@ -177,9 +177,11 @@ def as_real(
     return v
 
 
-def as_count(name: str, value: Any, *, least: int = 1, optional: bool = False) -> int | None:
-    """An integer ``>= least``: a Python or numpy integer, not a bool and not a float (``2.5``,
-    ``2.0`` and ``True`` are refused). ``optional=True`` lets None through."""
+def as_count(
+    name: str, value: Any, *, least: int = 1, most: int | None = None, optional: bool = False
+) -> int | None:
+    """An integer in ``[least, most]``: a Python or numpy integer, not a bool and not a float
+    (``2.5``, ``2.0`` and ``True`` are refused). ``optional=True`` lets None through."""
     if value is None and optional:
         return None
     if isinstance(value, np.ndarray) and value.ndim == 0:
@@ -191,6 +193,8 @@ def as_count(name: str, value: Any, *, least: int = 1, optional: bool = False) -
         )
     if value < least:
         raise ParameterError(f"{name} = {value}: expected an integer >= {least}")
+    if most is not None and value > most:
+        raise ParameterError(f"{name} = {value}: expected an integer <= {most}")
     return int(value)
 
 
