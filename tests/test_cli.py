@@ -174,8 +174,8 @@ def test_errata_md_gives_the_printed_d2_error_from_the_term_table(paper_dir) -> 
 def test_errata_md_gives_the_gravity_gradient_from_the_api(paper_dir) -> None:
     text = (paper_dir[0] / "errata.md").read_text()
     assert "## Gravity gradient" in text
-    stations = {"400 km": Platform.station(400e3, gravity="central"),
-                "geostationary": Platform.station(radius=report.GEO_RADIUS, gravity="central")}
+    stations = {"400 km": Platform.station(400e3, field="central"),
+                "geostationary": Platform.station(radius=report.GEO_RADIUS, field="central")}
     for orbit, station in stations.items():
         r = inverse_dynamics(ARM, station, LAW, T_PAPER, frame="platform")
         g = r.terms["gradient"]

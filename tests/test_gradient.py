@@ -1,4 +1,4 @@
-"""The gravity gradient: ``Platform.station(..., gravity="central")`` and ``gradient_mu``.
+"""The gravity gradient: ``Platform.station(..., field="central")`` and ``gradient_mu``.
 
 The exact central field ``-mu r/|r|^3`` on every element of each bar, minus the uniform field
 ``-mu/R^2`` toward the centre that the paper keeps, adds generalized forces the core integrates
@@ -270,7 +270,7 @@ def test_station_terms_have_a_gradient_entry() -> None:
     bars = random_bars(rng, "payload")
     st = _station_states(rng, 40)
     t = np.linspace(0.0, 100.0, 40)
-    central = inverse_dynamics(bars.arm(), Platform.station(400e3, gravity="central"), st, t,
+    central = inverse_dynamics(bars.arm(), Platform.station(400e3, field="central"), st, t,
                                frame="platform")
     uniform = inverse_dynamics(bars.arm(), Platform.station(400e3), st, t, frame="platform")
     assert central.terms is not None and uniform.terms is not None
@@ -302,7 +302,7 @@ def test_central_minus_uniform_is_the_gradient(frame: str) -> None:
     bars = random_bars(rng, "general")
     st = _station_states(rng, 40)
     t = np.linspace(0.0, 100.0, 40)
-    central = inverse_dynamics(bars.arm(), Platform.station(400e3, gravity="central"), st, t,
+    central = inverse_dynamics(bars.arm(), Platform.station(400e3, field="central"), st, t,
                                frame=frame)
     uniform = inverse_dynamics(bars.arm(), Platform.station(400e3), st, t, frame=frame)
     diff = np.stack([central.M1 - uniform.M1, central.M2 - uniform.M2])
@@ -323,16 +323,16 @@ def test_two_formulations_agree_with_the_gradient() -> None:
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     t = np.linspace(0.0, 1.0, 201)
     for radius in (R_LEO, R_GEO):
-        e = rrplane.equivalence(bars.arm(), Platform.station(radius=radius, gravity="central"),
+        e = rrplane.equivalence(bars.arm(), Platform.station(radius=radius, field="central"),
                                 law, t)
         print(f"equivalence with gradient at R = {radius:.4g} m: {e.max_rel:.2e}")
         assert e.max_rel <= 1e-13
 
 
 def test_station_parameters_with_the_central_field() -> None:
-    """``gravity="central"`` changes only ``gradient_mu`` (to mu); the uniform part stays."""
+    """``field="central"`` changes only ``gradient_mu`` (to mu); the uniform part stays."""
     a = Platform.station(400e3)
-    b = Platform.station(400e3, gravity="central")
+    b = Platform.station(400e3, field="central")
     assert float(a.gradient_mu) == 0.0 and float(b.gradient_mu) == MU
     assert (a.omega, a.radius, a.gravity) == (b.omega, b.radius, b.gravity)
 
@@ -440,7 +440,7 @@ def test_jacobi_integral_with_the_central_field_is_constant(orbit: str) -> None:
     """
     bars = Bars.homogeneous(1.0, 1.0, 1.0, 1.0, payload=0.5)
     radius = ORBITS[orbit]
-    platform = Platform.station(radius=radius, gravity="central")
+    platform = Platform.station(radius=radius, field="central")
     period = 2 * math.pi / float(platform.omega)
     t = np.linspace(0.0, period, 401)
     r = simulate(bars.arm(), platform, None, t, q0=(0.4, 1.5), dq0=(0.0, 0.0), rtol=1e-12,
@@ -509,7 +509,7 @@ def test_sweep_carries_the_gradient(frame: str) -> None:
         at = ds.sel(A1=a1)
         assert float(at["M1_peak"]) == pytest.approx(float(np.max(np.abs(r.M1))), rel=1e-14)
         assert float(at["M2_peak"]) == pytest.approx(float(np.max(np.abs(r.M2))), rel=1e-14)
-    station = Platform.station(400e3, gravity="central")
+    station = Platform.station(400e3, field="central")
     ds = rrplane.sweep(arm, station, law, t, {"A1": [1.0]}, frame=frame)
     r = inverse_dynamics(arm, station, law, t, frame=frame)
     assert float(ds["M1_peak"][0]) == pytest.approx(float(np.max(np.abs(r.M1))), rel=1e-14)

@@ -313,8 +313,8 @@ def _choice_calls() -> list[Any]:
          lambda v: simulate(ARM, FIXED, None, T, method=v)),
         ("SampledTorque", "kind", ("linear", "cubic"),
          lambda v: SampledTorque([0.0, 1.0], [0.0, 1.0], [0.0, 1.0], kind=v)),
-        ("Platform.station", "gravity", ("uniform", "central"),
-         lambda v: Platform.station(400e3, gravity=v)),
+        ("Platform.station", "field", ("uniform", "central"),
+         lambda v: Platform.station(400e3, field=v)),
         ("Platform", "kind", ("general", "fixed", "rotating", "spin-up", "station"),
          lambda v: Platform(kind=v)),
     ]

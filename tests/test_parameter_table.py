@@ -168,7 +168,7 @@ def test_station_field_reaches_toml_and_cli() -> None:
     cfg = parse_config({"platform": {"kind": "station", "field": "central"}}, "test")
     args = build_parser().parse_args(["torques", "--platform", "station", "--field", "central",
                                       "--out", "x.csv"])
-    want = rrplane.Platform.station(400e3, gravity="central")
+    want = rrplane.Platform.station(400e3, field="central")
     _same_platform(cfg.platform, want)
     _same_platform(platform_from_args(args), want)
 
@@ -294,7 +294,7 @@ def test_plot_torques_terms_on_a_central_field_station_has_every_term() -> None:
     law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
     t = np.linspace(0.0, 1.0, 101)
     r = rrplane.inverse_dynamics(rrplane.Arm(1, 1, 1, 1),
-                                 rrplane.Platform.station(400e3, gravity="central"), law, t,
+                                 rrplane.Platform.station(400e3, field="central"), law, t,
                                  frame="platform")
     fig = plot.plot_torques(r, terms=True)
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
@@ -316,3 +316,25 @@ def test_plot_motion_takes_a_simulation_result() -> None:
     np.testing.assert_array_equal(lines[0].get_ydata(), m.phi1)
     with pytest.raises(rrplane.ParameterError, match="accelerations"):
         plot.plot_motion(m, quantities="accelerations")
+
+
+def test_station_gravity_keyword_is_deprecated_for_field() -> None:
+    with pytest.warns(DeprecationWarning, match="field"):
+        old = rrplane.Platform.station(400e3, gravity="central")
+    _same_platform(old, rrplane.Platform.station(400e3, field="central"))
+    with pytest.raises(rrplane.ParameterError, match="field"):
+        rrplane.Platform.station(400e3, field="radial")
+
+
+def test_platforms_remember_how_they_were_built() -> None:
+    s = rrplane.Platform.station(500e3, mu=3.9e14, field="central")
+    assert dict(s.recipe) == {"altitude": 500e3, "mu": 3.9e14,
+                              "earth_radius": rrplane.EARTH_RADIUS, "field": "central"}
+    r = rrplane.Platform.station(radius=7e6)
+    assert r.recipe["radius"] == 7e6 and "altitude" not in r.recipe
+    u = rrplane.Platform.spin_up(2.0, 5.0, radius=1.0)
+    assert (u.recipe["omega_final"], u.recipe["duration"], u.recipe["radius"]) == (2.0, 5.0, 1.0)
+    assert rrplane.Platform.rotating(0.5).recipe["omega"] == 0.5
+    assert dict(rrplane.Platform(0.5).recipe) == {}
+    with pytest.raises(TypeError):
+        s.recipe["mu"] = 1.0  # type: ignore[index]

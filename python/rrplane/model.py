@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,6 +45,8 @@ MU_FLOOR = 1e9
 AMPLITUDE_CEILING = 4 * math.pi
 #: The kinds of Platform (labels of the constructors).
 PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station")
+#: Field models of a station: the paper's uniform field, or the central field with its gradient.
+STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,7 +116,7 @@ class Platform:
     along the cycloidal law, ``omega (tau - sin(2 pi tau)/(2 pi))`` with ``tau = t/D`` (see
     :meth:`spin_up`), then hold it. ``gradient_mu > 0`` replaces the uniform field by the exact
     central field of a body with that gravitational parameter, at distance ``radius`` from O
-    (``gravity`` is then its uniform part; see :meth:`station` with ``gravity="central"``).
+    (``gravity`` is then its uniform part; see :meth:`station` with ``field="central"``).
     """
 
     omega: Param = 0.0
@@ -122,6 +126,10 @@ class Platform:
     spin_duration: Param = 0.0
     gradient_mu: Param = 0.0
     kind: str = field(default="general", compare=False)
+    #: How the platform was built: the preset's own arguments (a station's altitude or radius,
+    #: mu, earth_radius and field; a spin-up's omega_final, duration, radius and gravity; a
+    #: rotating platform's omega), empty for a general platform. Read-only.
+    recipe: Mapping[str, Any] = field(default_factory=dict, compare=False)
 
     def __init__(
         self,
@@ -145,8 +153,14 @@ class Platform:
         object.__setattr__(self, "spin_duration", as_param("spin_duration", spin_duration))
         object.__setattr__(self, "gradient_mu", as_param("gradient_mu", gradient_mu))
         object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
+        object.__setattr__(self, "recipe", MappingProxyType({}))
         shape = self.shape
         _core.validate(size(shape), platform=columns(self.params(), shape))
+
+    def _built(self, **recipe: Any) -> Platform:
+        """This platform, remembering the preset's arguments (see :attr:`recipe`)."""
+        object.__setattr__(self, "recipe", MappingProxyType(recipe))
+        return self
 
     @classmethod
     def fixed(cls) -> Platform:
@@ -156,7 +170,8 @@ class Platform:
     @classmethod
     def rotating(cls, omega: ArrayLike) -> Platform:
         """A platform turning at the constant rate ``omega`` about O, no field (section 2.2)."""
-        return cls(omega=omega, kind="rotating")
+        p = cls(omega=omega, kind="rotating")
+        return p._built(omega=p.omega)
 
     @classmethod
     def spin_up(
@@ -173,8 +188,10 @@ class Platform:
         omega_final = as_param("omega_final", omega_final)
         d = np.asarray(as_param("duration", duration))
         _check_all("duration", d, np.isfinite(d) & (d > 0), "must be positive and finite")
-        return cls(omega=omega_final, radius=radius, gravity=gravity, spin_duration=duration,
-                   kind="spin-up")
+        p = cls(omega=omega_final, radius=radius, gravity=gravity, spin_duration=duration,
+                kind="spin-up")
+        return p._built(omega_final=p.omega, duration=p.spin_duration, radius=p.radius,
+                        gravity=p.gravity)
 
     @classmethod
     def station(
@@ -184,22 +201,33 @@ class Platform:
         radius: ArrayLike | None = None,
         mu: float = MU_EARTH,
         earth_radius: float = EARTH_RADIUS,
-        gravity: str = "uniform",
+        field: str = "uniform",
+        gravity: str | None = None,
     ) -> Platform:
         """A space station on a circular orbit (section 2.3).
 
         Give the ``altitude`` above the Earth's surface (m) or the orbit ``radius`` (m). The
         platform turns at the orbital rate ``sqrt(mu / R^3)``, with O at distance R from the
         Earth's centre, and carries the paper's uniform field ``g_h = mu / R^2`` toward the
-        Earth, ``gravity = (-g_h, 0)`` (gravity gradient neglected). ``gravity="central"`` keeps
-        the gradient: the exact central field ``-mu r/|r|^3`` on every element of each bar.
+        Earth, ``gravity = (-g_h, 0)`` (gravity gradient neglected). ``field="central"`` keeps
+        the gradient: the exact central field ``-mu r/|r|^3`` on every element of each bar
+        (docs/theory.md §4.6). ``field="central"`` is the old spelling of ``field="central"``:
+        still accepted, with a DeprecationWarning.
+
+        The platform remembers these arguments in :attr:`recipe` (``altitude`` or ``radius``,
+        ``mu``, ``earth_radius``, ``field``), so a sweep over altitudes rebuilds each station
+        from them.
 
         Warns (:class:`rrplane.UnitsWarning`) when a value looks like kilometres: an altitude
         between 0 and 100 km (``ORBIT_FLOOR``: no orbit lasts below the Karman line, so
         ``altitude=400`` is taken for 400 km), an ``earth_radius`` below 100 km or a ``mu``
         below 1e9 m^3/s^2 (Earth's is 3.986e14; in km^3/s^2 it reads 3.986e5).
         """
-        gravity = as_choice("gravity", gravity, ("uniform", "central"))
+        if gravity is not None:
+            warnings.warn("Platform.station(gravity=...) is deprecated: write field=... (gravity "
+                          "is the field vector everywhere else)", DeprecationWarning, stacklevel=2)
+            field = as_choice("gravity", gravity, STATION_FIELDS)
+        field = as_choice("field", field, STATION_FIELDS)
         mu = _positive_scalar("mu", mu)
         earth_radius = _positive_scalar("earth_radius", earth_radius)
         if mu < MU_FLOOR:
@@ -225,8 +253,11 @@ class Platform:
                        "below the Earth's surface (radius < earth_radius)")
         omega = np.sqrt(mu / r**3)
         g_h = mu / r**2
-        return cls(omega=omega, radius=r, gravity=(-g_h, 0.0), kind="station",
-                   gradient_mu=mu if gravity == "central" else 0.0)
+        p = cls(omega=omega, radius=r, gravity=(-g_h, 0.0), kind="station",
+                gradient_mu=mu if field == "central" else 0.0)
+        orbit = ({"altitude": as_param("altitude", altitude)} if altitude is not None
+                 else {"radius": p.radius})
+        return p._built(**orbit, mu=mu, earth_radius=earth_radius, field=field)
 
     def params(self) -> dict[str, Param]:
         """The parameters by the core's names."""

@@ -602,7 +602,7 @@ def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list
     rows = []
     for label, where in ((f"{altitude / 1e3:g} km", dict(altitude=altitude)),
                          ("geostationary", dict(radius=GEO_RADIUS))):
-        station = Platform.station(**where, gravity="central")
+        station = Platform.station(**where, field="central")
         r = inverse_dynamics(arm, station, law, t, frame="platform")
         assert r.terms is not None
         g = r.terms["gradient"]

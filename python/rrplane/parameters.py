@@ -18,13 +18,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .model import EARTH_RADIUS, MU_EARTH, Platform
+from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Platform
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general")
-#: Field models of a station (``field``): the paper's uniform field, or the central field with
-#: its gravity gradient.
-STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
 #: The rate of a ``rotating`` platform given no ``omega`` (rad/s).
 ROTATING_OMEGA = 1.0
 
@@ -196,7 +193,7 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
         orbit = ({"radius": given["radius"]} if "radius" in given
                  else {"altitude": get("altitude")})
         return Platform.station(**orbit, mu=get("mu"), earth_radius=get("earth_radius"),
-                                gravity=field)
+                                field=field)
     return Platform(get("omega"), get("radius"), gravity, omega_dot=get("omega_dot"),
                     spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"))
 

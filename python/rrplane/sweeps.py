@@ -193,7 +193,7 @@ def chunk_columns(
         # The station's constants come from Platform.station itself (one place for them).
         central = (plan.base.get("gradient_mu") or 0.0) > 0.0
         orbit = Platform.station(altitude=swept["altitude"],
-                                 gravity="central" if central else "uniform")
+                                 field="central" if central else "uniform")
         platform = {k: np.atleast_1d(np.asarray(v, dtype=np.float64))
                     for k, v in orbit.params().items()}
         # Everything the altitude does not determine keeps its swept or fixed value.
