@@ -325,7 +325,7 @@ def test_store_written_then_reused_without_computing(tmp_path: Path,
     assert identical(again, plain)
     read = open_sweep(store)
     assert identical(read, plain)
-    assert read.attrs["chunks_done"] == "8/8"
+    assert read.attrs["chunks_done"] == "12/12"  # 6 rows of omega in pieces of 3 and 2
     assert read.attrs["frame"] == "inertial"
 
 
@@ -335,15 +335,16 @@ def test_resume_computes_only_the_missing_chunks(tmp_path: Path,
     plain = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4)
     sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4, store=store)
     group = zarr.open_group(str(store), mode="r+")
-    # chunks 2 and 5 lost (never marked done), chunk 6 written with garbage but not marked
-    group["_done"][2] = False
-    group["_done"][5] = False
-    group["_done"][6] = False
-    group["M1_peak"][24:28] = -1.0
-    assert open_sweep(store).attrs["chunks_done"] == "5/8"
+    # chunks of (1, 3) designs: (m2 row, omega 0..2 or 3..4); chunks 2 and 5 lost (never
+    # marked done), chunk 6 written with garbage but not marked
+    group["_sweep/done"][2] = False
+    group["_sweep/done"][5] = False
+    group["_sweep/done"][6] = False
+    group["M1_peak"][3, 0:3] = -1.0
+    assert open_sweep(store).attrs["chunks_done"] == "9/12"
     counter = CountingChunks(monkeypatch)
     resumed = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4, store=store)
-    assert sorted(counter.calls) == [(8, 12), (20, 24), (24, 28)]
+    assert sorted(counter.calls) == [(5, 8), (13, 15), (15, 18)]
     assert identical(resumed, plain)
     assert identical(open_sweep(store), plain)
 
@@ -419,7 +420,7 @@ KILLED_SWEEP = textwrap.dedent("""
 
 def _done_count(store: Path) -> int:
     try:
-        return int(np.sum(zarr.open_group(str(store), mode="r")["_done"][:]))
+        return int(np.sum(zarr.open_group(str(store), mode="r")["_sweep/done"][:]))
     except Exception:  # noqa: BLE001 - not created yet
         return 0
 

@@ -67,9 +67,9 @@ def test_dask_with_a_store_and_resume_in_process(client: Client, tmp_path: Path)
     assert identical(dask, local)
     assert identical(open_sweep(store), local, attrs=False)
     group = zarr.open_group(str(store), mode="r+")
-    group["_done"][3:9] = False  # lose some chunks; resume them in-process
+    group["_sweep/done"][3:9] = False  # lose some chunks; resume them in-process
     assert identical(sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=64, store=store), local)
-    group["_done"][0:2] = False  # and on the cluster
+    group["_sweep/done"][0:2] = False  # and on the cluster
     assert identical(sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=64, store=store,
                            client=client), local)
 
@@ -100,7 +100,7 @@ def test_a_worker_killed_mid_sweep_still_gives_the_complete_result(client: Clien
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
             try:
-                done = int(np.sum(zarr.open_group(str(store), mode="r")["_done"][:]))
+                done = int(np.sum(zarr.open_group(str(store), mode="r")["_sweep/done"][:]))
             except Exception:  # noqa: BLE001 - not created yet
                 done = 0
             busy = [w for w, keys in client.processing().items() if keys and w in pids]

@@ -98,10 +98,10 @@ COORD_UNITS: dict[str, str] = {
     "omega0": "rad/s",
 }
 
-#: Version of the store layout (part of the fingerprint).
-STORE_FORMAT = 1
+#: Version of the store layout (part of the fingerprint). 2: N-d arrays with dimension names,
+#: crc32c checksums, metadata in ``_sweep`` (format 1 stores are refused).
+STORE_FORMAT = 2
 _META = "rrplane_sweep"
-_DONE = "_done"
 
 
 class SweepStoreError(RrplaneError, ValueError):
@@ -403,9 +403,15 @@ def make_plan(
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     t = as_times(t).copy()  # ours: the caller's array is left as it is
+    # Checked here too (the core's rule and message, as simulate gives them): before any store
+    # is created or any chunk runs.
     bad = np.flatnonzero(~np.isfinite(t))
-    if bad.size:  # checked here too: before any store is created
+    if bad.size:
         raise ParameterError(f"t = {t[bad[0]]} (at index {bad[0]}): times must be finite")
+    back = np.flatnonzero(np.diff(t) <= 0.0)
+    if back.size:
+        j = int(back[0]) + 1
+        raise ParameterError(f"t = {t[j]} (at index {j}): times must be strictly increasing")
     t.setflags(write=False)
     axes = _grid_axes(grid)
     station = platform.kind == "station"
@@ -584,95 +590,482 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
 
 
 # --------------------------------------------------------------------------------------------
+# the chunking: one sweep chunk is one block of whole trailing rows of the grid
+
+
+@dataclass(frozen=True)
+class Chunking:
+    """How a grid of ``shape`` is cut into chunks: each chunk is one zarr chunk of the N-d arrays.
+
+    A chunk fixes the indices of the axes before ``axis`` (one value each), takes a range of
+    ``chunks[axis]`` values of ``axis`` (shorter at its end) and every value of the axes after
+    it. In the C-order flattening of the grid a chunk is a contiguous range of designs, and the
+    chunks follow each other in order, so :func:`run_chunk` still gets ``start..stop``.
+    """
+
+    shape: tuple[int, ...]
+    chunks: tuple[int, ...]
+    axis: int
+
+    @property
+    def per_axis(self) -> int:
+        """Chunks along ``axis``."""
+        return 1 if not self.shape else -(-self.shape[self.axis] // self.chunks[self.axis])
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunks."""
+        return math.prod(self.shape[: max(self.axis, 0)]) * self.per_axis
+
+    def _split(self, i: int) -> tuple[int, int, int]:
+        """Chunk ``i`` as (leading flat index, range start and stop along ``axis``)."""
+        lead, q = divmod(i, self.per_axis)
+        c = self.chunks[self.axis]
+        return lead, q * c, min((q + 1) * c, self.shape[self.axis])
+
+    def bounds(self, i: int) -> tuple[int, int]:
+        """Flat design indices ``start, stop`` of chunk ``i``."""
+        if not self.shape:
+            return 0, 1
+        lead, lo, hi = self._split(i)
+        trailing = math.prod(self.shape[self.axis + 1:])
+        base = lead * self.shape[self.axis] * trailing
+        return base + lo * trailing, base + hi * trailing
+
+    def block(self, i: int) -> tuple[slice, ...]:
+        """Chunk ``i`` as slices of the N-d arrays."""
+        if not self.shape:
+            return ()
+        lead, lo, hi = self._split(i)
+        index = np.unravel_index(lead, self.shape[: self.axis]) if self.axis else ()
+        return (tuple(slice(int(k), int(k) + 1) for k in index) + (slice(lo, hi),)
+                + tuple(slice(0, s) for s in self.shape[self.axis + 1:]))
+
+    def key(self, i: int) -> str:
+        """Chunk ``i``'s key in a zarr v3 array (default chunk key encoding)."""
+        if not self.shape:
+            return "c"
+        starts = [s.start // c for s, c in zip(self.block(i), self.chunks)]
+        return "c/" + "/".join(str(k) for k in starts)
+
+
+def grid_chunking(shape: tuple[int, ...], chunk_size: int) -> Chunking:
+    """The chunks of at most ``chunk_size`` designs: whole trailing rows of the grid.
+
+    The first axis whose trailing rows (the product of the later axes' sizes) fit in
+    ``chunk_size`` is split into equal pieces of at most ``chunk_size // rows`` values.
+    """
+    if not shape:
+        return Chunking((), (), -1)
+    rows = [math.prod(shape[j + 1:]) for j in range(len(shape))]
+    axis = next(j for j in range(len(shape)) if rows[j] <= chunk_size)
+    most = min(shape[axis], chunk_size // rows[axis])
+    pieces = -(-shape[axis] // most)
+    c = -(-shape[axis] // pieces)  # balanced: no sliver at the end
+    return Chunking(tuple(shape), (1,) * axis + (c,) + tuple(shape[axis + 1:]), axis)
+
+
+# --------------------------------------------------------------------------------------------
 # the store
+#
+# Layout (zarr v3, STORE_FORMAT 2), readable by xarray.open_zarr:
+#   zarr.json            the group; attributes = the Dataset's attributes; consolidated metadata
+#   <variable>/          float64, the grid's shape, dimension_names = the swept names, one zarr
+#                        chunk per sweep chunk; attributes units, long_name
+#   <name>/              float64 1-D coordinate of each swept name, dimension_names = [name]
+#   _sweep/zarr.json     a group (ignored by xarray); attribute rrplane_sweep = the metadata
+#   _sweep/done/         bool, one flag per sweep chunk
+# Every array's codecs end with crc32c, so a changed byte in any chunk is detected.
+
+#: The paper whose model rrplane implements (the Dataset's ``references``).
+REFERENCES = "https://doi.org/10.13111/2066-8201.2019.11.4.11"
+_SWEEP = "_sweep"
+_DONE = "_sweep/done"
+#: Done flags per zarr chunk of ``_sweep/done`` (each write replaces one small file atomically).
+_DONE_CHUNK = 1024
+_WRITE_EMPTY = {"write_empty_chunks": True}  # a chunk of all NaN is still a file: it was written
 
 
-class _Store:
-    """A Zarr group holding one flat float64 array per variable (length N, chunks of
-    ``chunk_size``), the grid's coordinates, a 'done' flag per chunk and the metadata."""
-
-    def __init__(self, group: Any, meta: dict[str, Any]) -> None:
-        self.group = group
-        self.meta = meta
-
-    @classmethod
-    def open(cls, store: Any, meta: dict[str, Any], plan: SweepPlan) -> _Store:
-        zarr = _require("zarr")
-        where = store
-        if isinstance(store, (str, os.PathLike)):
-            where = os.fspath(store)
-            if os.path.exists(where) and not (os.path.isdir(where) and not os.listdir(where)):
-                group = _open_existing(zarr, where, mode="r+")
-                _check_meta(where, group.attrs.get(_META), meta)
-                return cls._ready(group, meta, plan)
-        else:
-            try:
-                group = zarr.open_group(store=where, mode="r+")
-            except (FileNotFoundError, KeyError, zarr.errors.NodeNotFoundError):
-                group = None
-            if group is not None:
-                _check_meta(repr(where), group.attrs.get(_META), meta)
-                return cls._ready(group, meta, plan)
-        group = zarr.open_group(store=where, mode="w-", attributes={_META: meta})
-        return cls._ready(group, meta, plan)
-
-    @classmethod
-    def _ready(cls, group: Any, meta: dict[str, Any], plan: SweepPlan) -> _Store:
-        """Create what is missing (a killed run may have stopped while creating the arrays)."""
-        n, cs, n_chunks = meta["n"], meta["chunk_size"], meta["n_chunks"]
-        present = set(group.array_keys())
-        for v in meta["variables"]:
-            if v not in present:
-                group.create_array(v, shape=(n,), chunks=(cs,), dtype="float64",
-                                   fill_value=np.nan, attributes=VARIABLES[v])
-        if _DONE not in present:
-            group.create_array(_DONE, shape=(n_chunks,), chunks=(1,), dtype="bool",
-                               fill_value=False, compressors=None)
-        coords = group.require_group("coords")
-        have = set(coords.array_keys())
-        for name, values in zip(plan.names, plan.values):
-            if name not in have:
-                coords.create_array(name, shape=values.shape, dtype="float64")
-            coords[name][:] = values
-        return cls(group, meta)
-
-    def done(self) -> NDArray[np.bool_]:
-        """One flag per chunk: its values are in the store."""
-        return np.asarray(self.group[_DONE][:], dtype=bool)
-
-    def read(self, variable: str) -> NDArray[np.float64]:
-        """The whole flat array of one variable (NaN where not computed)."""
-        return np.asarray(self.group[variable][:], dtype=np.float64)
-
-    def write(self, i: int, start: int, stop: int, values: Mapping[str, NDArray]) -> None:
-        """Write chunk ``i``'s values, then mark it done (a kill in between recomputes it)."""
-        for v in self.meta["variables"]:
-            self.group[v][start:stop] = values[v]
-        self.group[_DONE][i] = True
+def _variable_attrs(v: str) -> dict[str, str]:
+    """Units and long name of a data variable (a generic entry for a reduction not listed)."""
+    return dict(VARIABLES.get(v, {"long_name": f"{v} (reduction of the Rust core)"}))
 
 
-def _open_existing(zarr: Any, where: str, mode: str) -> Any:
+def _coord_attrs(name: str) -> dict[str, str]:
+    """Units and long name of a swept parameter's coordinate."""
+    attrs = {"long_name": f"swept parameter {name}"}
+    if name in COORD_UNITS:
+        attrs["units"] = COORD_UNITS[name]
+    return attrs
+
+
+def _codecs(zarr: Any) -> list[Any]:
+    """Compression, then a crc32c checksum as the last bytes-to-bytes codec."""
+    return [zarr.codecs.ZstdCodec(level=3), zarr.codecs.Crc32cCodec()]
+
+
+def _sync(coro: Any) -> Any:
+    from zarr.core.sync import sync
+
+    return sync(coro)
+
+
+def _get(store: Any, key: str) -> bytes | None:
+    from zarr.core.buffer import default_buffer_prototype
+
+    buf = _sync(store.get(key, prototype=default_buffer_prototype()))
+    return None if buf is None else buf.to_bytes()
+
+
+def _set(store: Any, key: str, data: bytes) -> None:
+    from zarr.core.buffer import default_buffer_prototype
+
+    _sync(store.set(key, default_buffer_prototype().buffer.from_bytes(data)))
+
+
+def _keys(store: Any, prefix: str) -> set[str]:
+    async def collect() -> set[str]:
+        return {k async for k in store.list_prefix(prefix)}
+
+    return _sync(collect())
+
+
+def _json(store: Any, key: str, where: str) -> Any:
+    """The JSON document ``key`` of the store (None if absent); SweepStoreError if unreadable."""
+    data = _get(store, key)
+    if data is None:
+        return None
     try:
-        return zarr.open_group(store=where, mode=mode)
-    except Exception as exc:  # noqa: BLE001 - any failure means: not our store
+        return json.loads(data)
+    except ValueError:
         raise SweepStoreError(
-            f"store {where}: exists and is not an rrplane sweep store ({type(exc).__name__}); "
-            "give a new path or an empty directory"
+            f"store {where}: {key} is not valid JSON (damaged or edited); delete the store and "
+            "rerun the sweep"
         ) from None
 
 
-def _check_meta(where: str, found: Any, meta: dict[str, Any]) -> None:
-    if not isinstance(found, Mapping) or "fingerprint" not in found:
-        raise SweepStoreError(f"store {where}: exists and is not an rrplane sweep store; give a "
-                              "new path or an empty directory")
-    if found["fingerprint"] == meta["fingerprint"]:
-        return
-    old = found.get("components", {})
-    differ = [k for k, v in meta["components"].items() if old.get(k) != v]
-    raise SweepStoreError(
-        f"store {where} holds a different sweep (differs in: {', '.join(differ) or 'unknown'}); "
-        "rerun with the same arguments to resume it, or give another store path"
+def _expected_documents(meta: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """Every node's zarr.json as this version writes it for ``meta``: created in memory by zarr
+    itself, so the comparison with a store covers every field (dtype, fill value, endianness,
+    shape, chunks, codecs, dimension names, attributes)."""
+    zarr = _require("zarr")
+    mem = zarr.storage.MemoryStore()
+    root = zarr.open_group(store=mem, mode="w", zarr_format=3, attributes=dict(meta["attrs"]))
+    names = list(meta["names"])
+    for v in meta["variables"]:
+        root.create_array(v, shape=tuple(meta["shape"]), chunks=tuple(meta["chunk_shape"]),
+                          dtype="float64", fill_value=np.nan, compressors=_codecs(zarr),
+                          dimension_names=names or None, attributes=_variable_attrs(v))
+    for name, size in zip(names, meta["shape"]):
+        root.create_array(name, shape=(size,), chunks=(size,), dtype="float64",
+                          fill_value=np.nan, compressors=_codecs(zarr), dimension_names=[name],
+                          attributes=_coord_attrs(name))
+    group = root.create_group(_SWEEP, attributes={_META: dict(meta)})
+    n_chunks = meta["n_chunks"]
+    group.create_array("done", shape=(n_chunks,), chunks=(min(n_chunks, _DONE_CHUNK),),
+                       dtype="bool", fill_value=False, compressors=[zarr.codecs.Crc32cCodec()])
+    docs = {}
+    for key in sorted(_keys(mem, "")):
+        if key.endswith("zarr.json"):
+            docs[key[: -len("zarr.json")].rstrip("/")] = json.loads(_get(mem, key) or b"")
+    return docs
+
+
+def _differences(found: Mapping[str, Any], want: Mapping[str, Any]) -> str:
+    keys = sorted(set(found) | set(want))
+    return ", ".join(k for k in keys if found.get(k) != want.get(k))
+
+
+def _store_object(zarr: Any, store: Any, read_only: bool) -> tuple[Any, str]:
+    """A zarr Store for ``store`` (a path or a zarr store) and how to name it in messages."""
+    if isinstance(store, (str, os.PathLike)):
+        where = os.fspath(store)
+        return zarr.storage.LocalStore(where, read_only=read_only), where
+    if isinstance(store, zarr.abc.store.Store):
+        return store, repr(store)
+    raise ParameterError(f"store = {store!r}: expected a directory path or a zarr store")
+
+
+def _read_meta(store: Any, where: str) -> dict[str, Any] | None:
+    """The sweep metadata of an existing store (None if the store is empty); SweepStoreError if
+    it is not a sweep store of this format."""
+    root = _json(store, "zarr.json", where)
+    if root is None:
+        if _keys(store, ""):
+            raise SweepStoreError(f"store {where}: exists and is not an rrplane sweep store; give "
+                                  "a new path or an empty directory")
+        return None
+    attrs = root.get("attributes") if isinstance(root, Mapping) else None
+    old = attrs.get(_META) if isinstance(attrs, Mapping) else None
+    if isinstance(old, Mapping):
+        raise SweepStoreError(
+            f"store {where}: written by an older rrplane (store format {old.get('format', 1)}); "
+            f"this version reads and writes format {STORE_FORMAT} only: delete the store (or "
+            "give another path) and rerun the sweep"
+        )
+    doc = _json(store, f"{_SWEEP}/zarr.json", where)
+    meta = doc.get("attributes", {}).get(_META) if isinstance(doc, Mapping) else None
+    if not isinstance(meta, Mapping) or "fingerprint" not in meta:
+        raise SweepStoreError(f"store {where}: exists and is not an rrplane sweep store (no "
+                              f"{_SWEEP}/zarr.json metadata); give a new path or an empty "
+                              "directory")
+    if meta.get("format") != STORE_FORMAT:
+        raise SweepStoreError(
+            f"store {where}: store format {meta.get('format')!r}; this version reads and writes "
+            f"format {STORE_FORMAT} only: delete the store (or give another path) and rerun"
+        )
+    want = {k: v for k, v in meta.items() if k != "checksum"}
+    try:
+        ok = meta.get("checksum") == _digest(want)
+    except ParameterError:
+        ok = False
+    if not ok:
+        raise SweepStoreError(f"store {where}: its metadata ({_SWEEP}/zarr.json) was edited "
+                              "(checksum mismatch); delete the store and rerun the sweep")
+    return dict(meta)
+
+
+def _check_documents(store: Any, where: str, docs: Mapping[str, dict[str, Any]],
+                     consolidated: bool) -> list[str]:
+    """Compare every node's metadata with what the sweep writes; the nodes that are missing.
+
+    Root: only the attributes and kind are compared (its consolidated metadata is checked
+    entry by entry when ``consolidated``).
+    """
+    missing = []
+    root = _json(store, "zarr.json", where) or {}
+    entries = (root.get("consolidated_metadata") or {}).get("metadata") if consolidated else None
+
+    def bare(doc: Any) -> Any:  # a group's copy of its children is not its metadata
+        if isinstance(doc, Mapping):
+            return {k: v for k, v in doc.items() if k != "consolidated_metadata"}
+        return doc
+
+    for path, want in docs.items():
+        key = f"{path}/zarr.json" if path else "zarr.json"
+        found = bare(root if not path else _json(store, key, where))
+        if found is None:
+            missing.append(path)
+            continue
+        if found != want:
+            what = _differences(found, want) if isinstance(found, Mapping) else "not a mapping"
+            raise SweepStoreError(
+                f"store {where}: the metadata of {path or 'the group'!r} ({key}) differs from "
+                f"what this sweep writes (in: {what}); it was edited: delete the store and rerun "
+                "the sweep"
+            )
+        if isinstance(entries, Mapping) and path and bare(entries.get(path)) != want:
+            raise SweepStoreError(
+                f"store {where}: the consolidated metadata (zarr.json) of {path!r} differs from "
+                "its own zarr.json; delete the store and rerun the sweep"
+            )
+    return missing
+
+
+def _corrupt(where: str, path: str, key: str, what: str, exc: BaseException) -> SweepStoreError:
+    return SweepStoreError(
+        f"store {where}: {what} {path}/{key} is corrupt ({type(exc).__name__}: {exc}); delete "
+        f"that chunk file (or the whole store) and rerun the sweep to recompute it"
     )
+
+
+class _Store:
+    """A sweep's zarr v3 store (see the layout above): verified when opened, written chunk by
+    chunk, read back lazily."""
+
+    def __init__(self, store: Any, where: str, meta: dict[str, Any], chunking: Chunking) -> None:
+        zarr = _require("zarr")
+        self.store, self.where, self.meta, self.chunking = store, where, meta, chunking
+        self._arrays: dict[str, Any] = {}
+        try:
+            self.group = zarr.open_group(store=store, mode="r" if store.read_only else "r+",
+                                         zarr_format=3, use_consolidated=False)
+        except Exception as exc:  # noqa: BLE001 - checked documents: anything else is damage
+            raise SweepStoreError(f"store {where}: cannot be opened ({type(exc).__name__}: "
+                                  f"{exc}); delete the store and rerun the sweep") from None
+
+    def _array(self, path: str) -> Any:
+        """The array ``path``, opened once (writes keep chunks of all NaN as files)."""
+        if path not in self._arrays:
+            self._arrays[path] = self.group[path].with_config(_WRITE_EMPTY)
+        return self._arrays[path]
+
+    @classmethod
+    def open(cls, store: Any, meta: dict[str, Any], chunking: Chunking,
+             plan: SweepPlan) -> _Store:
+        """Create the store, or check an existing one (same sweep, unchanged metadata) and
+        recreate the nodes that were deleted."""
+        zarr = _require("zarr")
+        obj, where = _store_object(zarr, store, read_only=False)
+        if isinstance(store, (str, os.PathLike)) and os.path.exists(where) \
+                and not os.path.isdir(where):
+            raise SweepStoreError(f"store {where}: exists and is not an rrplane sweep store (a "
+                                  "file); give a new path or an empty directory")
+        docs = _expected_documents(meta)
+        try:
+            found = _read_meta(obj, where)
+            if found is not None:
+                _check_meta(where, found, meta)
+                missing = _check_documents(obj, where, docs, consolidated=False)
+            else:
+                missing = list(docs)
+            # The root without consolidated metadata while we write (rewritten at the end),
+            # then every missing node as this version writes it.
+            for path in dict.fromkeys(["", *missing]):
+                key = f"{path}/zarr.json" if path else "zarr.json"
+                _set(obj, key, json.dumps(docs[path]).encode())
+            self = cls(obj, where, meta, chunking)
+            for name, values in zip(plan.names, plan.values):
+                self._array(name)[:] = values  # cheap, and repairs a damaged coordinate
+        except (RrplaneError, OSError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs, JSON: wrap them
+            raise SweepStoreError(f"store {where}: unusable ({type(exc).__name__}: {exc}); "
+                                  "delete the store and rerun the sweep") from None
+        return self
+
+    @classmethod
+    def open_existing(cls, store: Any) -> _Store:
+        """Open a finished or partial store read-only after checking its metadata."""
+        zarr = _require("zarr")
+        obj, where = _store_object(zarr, store, read_only=True)
+        if isinstance(store, (str, os.PathLike)) and not os.path.isdir(where):
+            raise SweepStoreError(f"store {where}: no such directory")
+        try:
+            meta = _read_meta(obj, where)
+            if meta is None:
+                raise SweepStoreError(f"store {where}: empty, not an rrplane sweep store")
+            docs = _expected_documents(meta)
+            missing = _check_documents(obj, where, docs, consolidated=True)
+            lost = [p for p in missing if p != _DONE]
+            if lost:
+                raise SweepStoreError(f"store {where}: {', '.join(map(repr, lost))} deleted; "
+                                      "rerun the sweep with the same arguments to recompute")
+            chunking = Chunking(tuple(meta["shape"]), tuple(meta["chunk_shape"]),
+                                int(meta["axis"]))
+            self = cls(obj, where, meta, chunking)
+            values = [self.coordinate(n) for n in meta["names"]]
+            if _digest({"names": tuple(meta["names"]), "values": tuple(values)}) \
+                    != meta["components"]["grid"]:
+                raise SweepStoreError(f"store {where}: the coordinates differ from the sweep's "
+                                      "grid (edited); delete the store and rerun the sweep")
+        except (RrplaneError, OSError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs, JSON: wrap them
+            raise SweepStoreError(f"store {where}: unusable ({type(exc).__name__}: {exc}); "
+                                  "delete the store and rerun the sweep") from None
+        return self
+
+    def coordinate(self, name: str) -> NDArray[np.float64]:
+        """A swept parameter's values as stored."""
+        try:
+            return np.asarray(self._array(name)[:], dtype=np.float64)
+        except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
+            raise _corrupt(self.where, name, "c/0", "the coordinate", exc) from None
+
+    def flags(self) -> NDArray[np.bool_]:
+        """The done flag of every chunk, as stored."""
+        if not _sync(self.store.exists(f"{_DONE}/zarr.json")):
+            return np.zeros(self.chunking.n_chunks, dtype=bool)
+        try:
+            return np.asarray(self._array(_DONE)[:], dtype=bool)
+        except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
+            raise SweepStoreError(
+                f"store {self.where}: the done flags ({_DONE}) are corrupt ({type(exc).__name__}:"
+                f" {exc}); delete the folder {_DONE} and rerun the sweep (every chunk is then "
+                "recomputed), or delete the store"
+            ) from None
+
+    def done(self, decode: bool = True) -> NDArray[np.bool_]:
+        """One flag per chunk: its values are in the store, in every variable.
+
+        A chunk counts as done when it is flagged and each variable's chunk file exists; with
+        ``decode`` each such file is also read (its checksum verified), one chunk at a time.
+        A file that does not decode raises SweepStoreError naming it.
+        """
+        done = self.flags()
+        ch = self.chunking
+        for v in self.meta["variables"]:
+            present = _keys(self.store, f"{v}/c")
+            for i in np.flatnonzero(done):
+                key = ch.key(int(i))
+                if f"{v}/{key}" not in present:
+                    done[i] = False
+                elif decode:
+                    try:
+                        self._array(v)[ch.block(int(i))]
+                    except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
+                        a, b = ch.bounds(int(i))
+                        raise _corrupt(self.where, v, key, f"chunk {i} (designs {a}..{b - 1}) of "
+                                       "variable", exc) from None
+        return done
+
+    def write(self, i: int, values: Mapping[str, NDArray[np.float64]]) -> None:
+        """Write chunk ``i``'s values, then mark it done (a kill in between recomputes it)."""
+        block = self.chunking.block(i)
+        shape = tuple(s.stop - s.start for s in block)
+        try:
+            for v in self.meta["variables"]:
+                self._array(v)[block] = np.asarray(values[v]).reshape(shape)
+            self._array(_DONE)[i] = True
+        except (RrplaneError, OSError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs: wrap them
+            raise SweepStoreError(
+                f"store {self.where}: writing chunk {i} failed ({type(exc).__name__}: {exc}); "
+                "delete the store and rerun the sweep"
+            ) from None
+
+    def consolidate(self) -> None:
+        """Consolidated metadata in the root zarr.json, for readers such as xarray."""
+        zarr = _require("zarr")
+        import warnings
+
+        with warnings.catch_warnings():
+            # "not part of the zarr v3 specification yet": xarray reads it, and so do we
+            warnings.simplefilter("ignore")
+            zarr.consolidate_metadata(self.store, zarr_format=3)
+
+    def dataset(self, chunks_done: bool) -> xr.Dataset:
+        """The store as a lazy Dataset (dask arrays backed by the zarr chunks)."""
+        xr = _require("xarray")
+        root = _json(self.store, "zarr.json", self.where) or {}
+        try:
+            import dask  # noqa: F401
+            chunks: Any = {}
+        except ImportError:  # lazily indexed arrays instead
+            chunks = None
+        try:
+            ds = xr.open_zarr(self.store, consolidated="consolidated_metadata" in root,
+                              zarr_format=3, chunks=chunks)
+        except Exception as exc:  # noqa: BLE001 - zarr, xarray: wrap them
+            raise SweepStoreError(f"store {self.where}: xarray cannot open it "
+                                  f"({type(exc).__name__}: {exc}); delete the store and rerun "
+                                  "the sweep") from None
+        ds = ds[list(self.meta["variables"])]
+        attrs = dict(self.meta["attrs"])
+        if chunks_done:
+            done = self.done(decode=False)
+            attrs["chunks_done"] = f"{int(done.sum())}/{done.size}"
+        ds.attrs = attrs
+        return ds
+
+
+def _check_meta(where: str, found: Mapping[str, Any], meta: dict[str, Any]) -> None:
+    if found["fingerprint"] != meta["fingerprint"]:
+        old = found.get("components", {})
+        differ = [k for k, v in meta["components"].items() if old.get(k) != v]
+        raise SweepStoreError(
+            f"store {where} holds a different sweep (differs in: "
+            f"{', '.join(differ) or 'unknown'}); rerun with the same arguments to resume it, or "
+            "give another store path"
+        )
+    if dict(found) != meta:
+        raise SweepStoreError(
+            f"store {where}: its metadata ({_SWEEP}/zarr.json) differs from this sweep's (in: "
+            f"{_differences(found, meta)}) although the fingerprint matches: delete the store "
+            "and rerun the sweep"
+        )
 
 
 # --------------------------------------------------------------------------------------------
@@ -712,6 +1105,8 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
 
     attrs: dict[str, Any] = {
         "title": f"rrplane sweep ({plan.kind} dynamics)",
+        "source": "rrplane.sweep: two-link robot arm on a moving platform",
+        "references": REFERENCES,
         "kind": plan.kind,
     }
     if plan.kind == "inverse":
@@ -742,29 +1137,40 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
 def _dataset(names: Sequence[str], values: Sequence[NDArray[np.float64]],
              variables: Sequence[str], flat: Mapping[str, NDArray[np.float64]],
              attrs: Mapping[str, Any]) -> xr.Dataset:
+    """An in-memory Dataset from the flat (C-order) results."""
     xr = _require("xarray")
     shape = tuple(v.size for v in values)
-    data = {v: (tuple(names), flat[v].reshape(shape), dict(VARIABLES[v])) for v in variables}
-    coords = {n: (n, np.asarray(v), {"units": COORD_UNITS[n]}) for n, v in zip(names, values)}
+    data = {v: (tuple(names), flat[v].reshape(shape), _variable_attrs(v)) for v in variables}
+    coords = {n: (n, np.asarray(v), _coord_attrs(n)) for n, v in zip(names, values)}
     return xr.Dataset(data, coords=coords, attrs=dict(attrs))
 
 
-def open_sweep(store: Any) -> xr.Dataset:
-    """Read a sweep store back as a Dataset (NaN for designs of chunks not yet computed;
-    ``attrs["chunks_done"]`` says how many of how many chunks are in)."""
-    zarr = _require("zarr")
-    where = os.fspath(store) if isinstance(store, (str, os.PathLike)) else store
-    group = (_open_existing(zarr, where, mode="r") if isinstance(where, str)
-             else zarr.open_group(store=where, mode="r"))
-    meta = group.attrs.get(_META)
-    if not isinstance(meta, Mapping) or "fingerprint" not in meta:
-        raise SweepStoreError(f"store {where}: not an rrplane sweep store")
-    names = list(meta["names"])
-    values = [np.asarray(group["coords"][n][:], dtype=np.float64) for n in names]
-    flat = {v: np.asarray(group[v][:], dtype=np.float64) for v in meta["variables"]}
-    done = np.asarray(group[_DONE][:], dtype=bool)
-    attrs = {**meta["attrs"], "chunks_done": f"{int(done.sum())}/{done.size}"}
-    return _dataset(names, values, meta["variables"], flat, attrs)
+def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
+    """Read a sweep store back as a lazy Dataset (dask arrays backed by the store's chunks).
+
+    Designs of chunks not computed yet are NaN; ``attrs["chunks_done"]`` says how many of how
+    many chunks are in (a chunk counts when it is flagged done and every variable's chunk file
+    exists).
+
+    Parameters
+    ----------
+    store:
+        The store's directory, or a zarr store object.
+    verify:
+        Also read every done chunk once (one at a time) to verify its checksum, so that a
+        corrupt chunk is reported here rather than when the lazy arrays are read. The metadata
+        of every array is always checked against what :func:`sweep` writes.
+
+    Raises
+    ------
+    SweepStoreError
+        Not a sweep store, a store of another format, edited metadata, deleted arrays, or (with
+        ``verify``) a chunk that fails its checksum.
+    """
+    opened = _Store.open_existing(store)
+    if verify:
+        opened.done(decode=True)
+    return opened.dataset(chunks_done=True)
 
 
 # --------------------------------------------------------------------------------------------
@@ -772,26 +1178,89 @@ def open_sweep(store: Any) -> xr.Dataset:
 
 
 OnResult = Callable[[int, Mapping[str, NDArray[np.float64]]], None]
-Bounds = list[tuple[int, int]]
 
 
-def _run_in_process(plan: SweepPlan, bounds: Bounds, todo: Sequence[int],
+def _run_in_process(plan: SweepPlan, chunking: Chunking, todo: Sequence[int],
                     accept: OnResult) -> None:
     for i in todo:
-        accept(i, run_chunk(plan, *bounds[i]))
+        accept(i, run_chunk(plan, *chunking.bounds(i)))
 
 
-def _run_on_client(client: Any, plan: SweepPlan, bounds: Bounds, todo: Sequence[int],
+def _check_client(client: Any) -> None:
+    if client is not None and not callable(getattr(client, "submit", None)):
+        raise ParameterError(f"client = {client!r}: expected a dask.distributed.Client (or None "
+                             "to run in-process)")
+
+
+def _run_on_client(client: Any, plan: SweepPlan, chunking: Chunking, todo: Sequence[int],
                    accept: OnResult) -> None:
-    """One Dask task per chunk; results written as they complete; the rest cancelled on error."""
+    """One Dask task per chunk, a bounded number in flight (so results never pile up in this
+    process); results written as they complete; the rest cancelled on error."""
     distributed = _require("distributed")
-    futures = {client.submit(run_chunk, plan, *bounds[i], pure=False): i for i in todo}
     try:
-        for future, values in distributed.as_completed(list(futures), with_results=True):
+        slots = sum(client.nthreads().values())
+    except Exception:  # noqa: BLE001 - a client without workers' info: a fixed window
+        slots = 2
+    window = max(4, 2 * slots)
+    pending = iter(todo)
+    futures: dict[Any, int] = {}
+    queue = distributed.as_completed(with_results=True)
+
+    def submit() -> None:
+        i = next(pending, None)
+        if i is not None:
+            future = client.submit(run_chunk, plan, *chunking.bounds(i), pure=False)
+            futures[future] = i
+            queue.add(future)
+
+    try:
+        for _ in range(window):
+            submit()
+        for future, values in queue:
             accept(futures.pop(future), values)
+            submit()
     finally:
         if futures:
             client.cancel(list(futures))
+
+
+def _available_memory() -> int | None:
+    """Bytes this process can still allocate, as far as Linux tells (None: unknown)."""
+    limits = []
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    limits.append(int(line.split()[1]) * 1024)
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+        if soft != resource.RLIM_INFINITY:
+            with open("/proc/self/statm", encoding="ascii") as f:
+                used = int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+            limits.append(soft - used)
+    except (ImportError, OSError, ValueError, IndexError):
+        pass
+    return min(limits) if limits else None
+
+
+def _in_memory_result(n: int, variables: Sequence[str]) -> dict[str, NDArray[np.float64]]:
+    """NaN-filled result arrays, after checking that they fit."""
+    need = 8 * n * len(variables)
+    message = (f"the sweep's result needs {need} bytes ({need / 2**30:.3g} GiB: {n} designs x "
+               f"{len(variables)} variables x 8 bytes) in memory, more than is available; pass "
+               "store= (a directory) to stream it to a Zarr store chunk by chunk, or sweep "
+               "fewer designs")
+    available = _available_memory()
+    if available is not None and need > available:
+        raise MemoryError(message)
+    try:
+        return {v: np.full(n, np.nan) for v in variables}
+    except MemoryError:
+        raise MemoryError(message) from None
 
 
 def sweep(
@@ -845,12 +1314,17 @@ def sweep(
     reduce:
         The variables to keep (default: all of the kind's).
     chunk_size:
-        Designs per chunk (default: :func:`default_chunk_size`); memory is O(chunk_size).
+        At most this many designs per chunk (default: :func:`default_chunk_size`); memory is
+        O(chunk_size). A chunk is a block of whole trailing rows of the grid (see
+        :func:`grid_chunking`), which is also one zarr chunk of the store's arrays.
     store:
         A Zarr store (a directory path, or a zarr store object): chunks are written as they
-        finish; rerunning with the same arguments resumes, computing only the missing chunks.
+        finish and nothing of the grid's size is held in memory; rerunning with the same
+        arguments resumes, computing only the chunks that are missing (after checking the
+        metadata and the checksum of every chunk it keeps).
     client:
-        A ``dask.distributed.Client``: chunks run as tasks on its workers. Default: in-process
+        A ``dask.distributed.Client`` (anything with ``submit``): chunks run as tasks on
+        its workers. Default: in-process
         on all cores.
     progress:
         Show a tqdm progress bar over chunks.
@@ -870,18 +1344,24 @@ def sweep(
     xarray.Dataset
         One data variable per reduction, of the grid's shape, with the grid's values as
         coordinates; attributes record the fixed parameters, t's range and size, the frame and
-        the package version.
+        the package version. With ``store`` it is the store's lazy Dataset (dask arrays backed
+        by its chunks), without it an in-memory one.
 
     Raises
     ------
     ParameterError
-        Unknown grid name, empty or non-finite values, bad fixed parameters or options.
+        Unknown grid name, empty or non-finite values, times not strictly increasing, bad
+        fixed parameters or options, a ``client`` that is not a Dask client.
     SweepStoreError
-        ``store`` holds a different sweep, or is not a sweep store.
+        ``store`` holds a different sweep, is not a sweep store (or of an older format), has
+        edited metadata or a corrupt chunk (the message names it and says what to do).
+    MemoryError
+        Without ``store``, the result (8 bytes per design and variable) does not fit in memory.
     MissingDependencyError
         xarray (always), zarr (``store``), dask (``client``) or tqdm (``progress``) missing.
     """
     _require("xarray")
+    _check_client(client)
     plan = make_plan(arm, platform, motion, t, grid, frame=frame, kind=kind, reduce=reduce,
                      torque=torque, simulate_options=simulate_options, threads=threads)
     n = plan.size
@@ -891,48 +1371,54 @@ def sweep(
             or chunk_size < 1:
         raise ParameterError(f"chunk_size = {chunk_size!r}: expected a positive integer")
     chunk_size = int(min(chunk_size, n))
-    bounds: Bounds = [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
+    chunking = grid_chunking(plan.shape, chunk_size)
     attrs = dataset_attrs(plan, chunk_size)
-    flat = {v: np.full(n, np.nan) for v in plan.variables}
-    todo = list(range(len(bounds)))
+    todo = list(range(chunking.n_chunks))
 
     writer: _Store | None = None
+    flat: dict[str, NDArray[np.float64]] = {}
     if store is not None:
         components = fingerprint_components(plan, chunk_size)
-        meta = {
+        meta: dict[str, Any] = {
             "format": STORE_FORMAT, "fingerprint": _digest(components),
             "components": components, "names": list(plan.names),
             "shape": list(plan.shape), "n": n, "chunk_size": chunk_size,
-            "n_chunks": len(bounds), "variables": list(plan.variables),
-            "attrs": json.loads(json.dumps(attrs)),
+            "chunk_shape": list(chunking.chunks), "axis": chunking.axis,
+            "n_chunks": chunking.n_chunks, "variables": list(plan.variables),
+            "attrs": attrs,
         }
-        writer = _Store.open(store, meta, plan)
-        done = writer.done()
-        if done.any():
-            for v in plan.variables:
-                flat[v][:] = writer.read(v)
+        meta = json.loads(json.dumps(meta))
+        meta["checksum"] = _digest(meta)
+        writer = _Store.open(store, meta, chunking, plan)
+        done = writer.done(decode=True)
         todo = [i for i in todo if not done[i]]
+    else:
+        flat = _in_memory_result(n, plan.variables)
 
     def accept(i: int, values: Mapping[str, NDArray[np.float64]]) -> None:
-        a, b = bounds[i]
-        for v in plan.variables:
-            flat[v][a:b] = values[v]
         if writer is not None:
-            writer.write(i, a, b, values)
+            writer.write(i, values)
+        else:
+            a, b = chunking.bounds(i)
+            for v in plan.variables:
+                flat[v][a:b] = values[v]
         if bar is not None:
             bar.update(1)
 
     bar = None
     if progress:
         tqdm = _require("tqdm")
-        bar = tqdm.tqdm(total=len(bounds), initial=len(bounds) - len(todo), unit="chunk",
-                        desc=f"rrplane sweep ({n} designs)")
+        bar = tqdm.tqdm(total=chunking.n_chunks, initial=chunking.n_chunks - len(todo),
+                        unit="chunk", desc=f"rrplane sweep ({n} designs)")
     try:
         if client is None:
-            _run_in_process(plan, bounds, todo, accept)
+            _run_in_process(plan, chunking, todo, accept)
         else:
-            _run_on_client(client, plan, bounds, todo, accept)
+            _run_on_client(client, plan, chunking, todo, accept)
     finally:
         if bar is not None:
             bar.close()
+    if writer is not None:
+        writer.consolidate()
+        return writer.dataset(chunks_done=False)
     return _dataset(plan.names, plan.values, plan.variables, flat, attrs)
