@@ -25,6 +25,7 @@ xarray, zarr, dask and tqdm are imported only when needed (``pip install 'rrplan
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -411,7 +412,8 @@ def make_plan(
     back = np.flatnonzero(np.diff(t) <= 0.0)
     if back.size:
         j = int(back[0]) + 1
-        raise ParameterError(f"t = {t[j]} (at index {j}): times must be strictly increasing")
+        value = np.format_float_positional(t[j], trim="-")  # as the core prints it
+        raise ParameterError(f"t = {value} (at index {j}): times must be strictly increasing")
     t.setflags(write=False)
     axes = _grid_axes(grid)
     station = platform.kind == "station"
@@ -723,6 +725,20 @@ def _set(store: Any, key: str, data: bytes) -> None:
     _sync(store.set(key, default_buffer_prototype().buffer.from_bytes(data)))
 
 
+def _get_many(store: Any, keys: Sequence[str]) -> list[bytes | None]:
+    """Several values read concurrently (one round trip to zarr's event loop)."""
+    import asyncio
+
+    from zarr.core.buffer import default_buffer_prototype
+
+    prototype = default_buffer_prototype()
+
+    async def fetch() -> list[Any]:
+        return await asyncio.gather(*(store.get(k, prototype=prototype) for k in keys))
+
+    return [None if b is None else b.to_bytes() for b in _sync(fetch())]
+
+
 def _keys(store: Any, prefix: str) -> set[str]:
     async def collect() -> set[str]:
         return {k async for k in store.list_prefix(prefix)}
@@ -736,19 +752,29 @@ def _json(store: Any, key: str, where: str) -> Any:
     if data is None:
         return None
     try:
-        return json.loads(data)
+        doc = json.loads(data)
     except ValueError:
+        doc = None
+    if not isinstance(doc, dict):
         raise SweepStoreError(
-            f"store {where}: {key} is not valid JSON (damaged or edited); delete the store and "
-            "rerun the sweep"
-        ) from None
+            f"store {where}: {key} is not a JSON object (damaged or edited); delete the store "
+            "and rerun the sweep"
+        )
+    return doc
 
 
 def _expected_documents(meta: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """A copy of :func:`_documents` for ``meta`` (cached: built by zarr in memory)."""
+    return json.loads(_documents(json.dumps(meta, sort_keys=True)))
+
+
+@functools.lru_cache(maxsize=8)
+def _documents(meta_json: str) -> str:
     """Every node's zarr.json as this version writes it for ``meta``: created in memory by zarr
     itself, so the comparison with a store covers every field (dtype, fill value, endianness,
     shape, chunks, codecs, dimension names, attributes)."""
     zarr = _require("zarr")
+    meta = json.loads(meta_json)
     mem = zarr.storage.MemoryStore()
     root = zarr.open_group(store=mem, mode="w", zarr_format=3, attributes=dict(meta["attrs"]))
     names = list(meta["names"])
@@ -768,7 +794,7 @@ def _expected_documents(meta: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     for key in sorted(_keys(mem, "")):
         if key.endswith("zarr.json"):
             docs[key[: -len("zarr.json")].rstrip("/")] = json.loads(_get(mem, key) or b"")
-    return docs
+    return json.dumps(docs)
 
 
 def _differences(found: Mapping[str, Any], want: Mapping[str, Any]) -> str:
@@ -862,9 +888,12 @@ def _check_documents(store: Any, where: str, docs: Mapping[str, dict[str, Any]],
     return missing
 
 
-def _corrupt(where: str, path: str, key: str, what: str, exc: BaseException) -> SweepStoreError:
+def _corrupt(where: str, path: str, key: str, what: str,
+             problem: BaseException | str) -> SweepStoreError:
+    if isinstance(problem, BaseException):
+        problem = f"{type(problem).__name__}: {problem}"
     return SweepStoreError(
-        f"store {where}: {what} {path}/{key} is corrupt ({type(exc).__name__}: {exc}); delete "
+        f"store {where}: {what} {path}/{key} is corrupt ({problem}); delete "
         f"that chunk file (or the whole store) and rerun the sweep to recompute it"
     )
 
@@ -988,25 +1017,50 @@ class _Store:
         for v in self.meta["variables"]:
             present = _keys(self.store, f"{v}/c")
             for i in np.flatnonzero(done):
-                key = ch.key(int(i))
-                if f"{v}/{key}" not in present:
+                if f"{v}/{ch.key(int(i))}" not in present:
                     done[i] = False
-                elif decode:
-                    try:
-                        self._array(v)[ch.block(int(i))]
-                    except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
-                        a, b = ch.bounds(int(i))
-                        raise _corrupt(self.where, v, key, f"chunk {i} (designs {a}..{b - 1}) of "
-                                       "variable", exc) from None
+        if decode:
+            self._verify([(v, int(i)) for v in self.meta["variables"]
+                          for i in np.flatnonzero(done)])
         return done
+
+    def _verify(self, chunks: Sequence[tuple[str, int]]) -> None:
+        """Check the crc32c checksum of each chunk file (the last 4 bytes, little-endian, of
+        the crc32c of the rest: the zarr v3 crc32c codec), read in batches of about 32 MiB."""
+        import google_crc32c
+
+        ch = self.chunking
+        per_batch = max(1, 2**25 // (8 * max(1, math.prod(ch.chunks))))
+        for first in range(0, len(chunks), per_batch):
+            batch = chunks[first:first + per_batch]
+            keys = [f"{v}/{ch.key(i)}" for v, i in batch]
+            for (v, i), data in zip(batch, _get_many(self.store, keys)):
+                if data is None:
+                    problem = "the file disappeared while it was read"
+                elif len(data) < 4:
+                    problem = f"{len(data)} bytes, shorter than its checksum"
+                elif google_crc32c.value(data[:-4]) != int.from_bytes(data[-4:], "little"):
+                    problem = "crc32c checksum mismatch"
+                else:
+                    continue
+                a, b = ch.bounds(i)
+                raise _corrupt(self.where, v, ch.key(i),
+                               f"chunk {i} (designs {a}..{b - 1}) of variable", problem)
 
     def write(self, i: int, values: Mapping[str, NDArray[np.float64]]) -> None:
         """Write chunk ``i``'s values, then mark it done (a kill in between recomputes it)."""
         block = self.chunking.block(i)
         shape = tuple(s.stop - s.start for s in block)
         try:
-            for v in self.meta["variables"]:
-                self._array(v)[block] = np.asarray(values[v]).reshape(shape)
+            import asyncio
+
+            arrays = [(self._array(v).async_array, np.asarray(values[v]).reshape(shape))
+                      for v in self.meta["variables"]]
+
+            async def variables() -> None:  # all at once: compression runs concurrently
+                await asyncio.gather(*(a.setitem(block, x) for a, x in arrays))
+
+            _sync(variables())
             self._array(_DONE)[i] = True
         except (RrplaneError, OSError):
             raise
