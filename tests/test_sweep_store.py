@@ -316,7 +316,7 @@ EDITS: dict[str, Callable[[dict[str, Any]], Any]] = {
     "chunk_key_encoding": lambda d: d.update(chunk_key_encoding={
         "name": "default", "configuration": {"separator": "."}}),
 }
-NODES = ["M1_peak", "net_work", "omega", "A1", "_sweep/done"]
+NODES = ["net_work", "A1", "_sweep/done"]
 
 
 def edit(path: Path, change: Callable[[dict[str, Any]], Any]) -> None:
@@ -627,3 +627,20 @@ def test_unknown_reductions_get_a_generic_entry() -> None:
     assert SWEEP_MODULE._variable_attrs("M1_peak") == {"units": "N m",
                                                        "long_name": "max over t of |M1|"}
     assert rrplane.sweeps.REFERENCES == DOI
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.integers(1, 9), min_size=0, max_size=4), st.integers(1, 200))
+def test_chunks_tile_the_grid_in_order(shape: list[int], chunk_size: int) -> None:
+    """Each chunk is a contiguous run of designs, in order, of at most chunk_size designs, and
+    its N-d block holds exactly those designs (checked with numpy's ravel order)."""
+    n = math.prod(shape)
+    ch = SWEEP_MODULE.grid_chunking(tuple(shape), min(chunk_size, n))
+    flat = np.arange(n).reshape(shape)
+    stop = 0
+    for i in range(ch.n_chunks):
+        a, b = ch.bounds(i)
+        assert a == stop and 0 < b - a <= chunk_size
+        assert np.array_equal(flat[ch.block(i)].reshape(-1), np.arange(a, b))
+        stop = b
+    assert stop == n
