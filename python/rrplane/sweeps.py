@@ -4,21 +4,27 @@
 torques (``kind="inverse"``) or simulated motion (``kind="forward"``) over time to a few numbers,
 returned as an :class:`xarray.Dataset` with one dimension per swept parameter.
 
-How it runs. The grid's outer product is flattened in C order and cut into chunks of
-``chunk_size`` consecutive designs. For each chunk the parameter columns are built with numpy
+How it runs. The grid's outer product is flattened in C order and cut into chunks of at most
+``chunk_size`` consecutive designs, each a block of whole trailing rows of the grid
+(:func:`grid_chunking`). For each chunk the parameter columns are built with numpy
 (swept parameters as columns of the chunk's length, the others as length-1 columns) and handed to
 the Rust core, which computes the torques and reduces them while it goes
 (``rrplane._core.reduce_inverse``): the time series are never materialized, so memory is bounded
 by the chunk size whatever the grid's size. Each design is reduced by itself, in time order, so the
 results do not depend on the chunking, the number of threads or the machine a chunk ran on.
 
-* ``store``: a Zarr store (a directory). Each finished chunk is written at once, then marked
-  done; a sweep restarted with the same arguments computes only the missing chunks. A store
-  written by a different sweep raises :class:`SweepStoreError`. :func:`open_sweep` reads a store
-  back as a Dataset.
+* ``store``: a Zarr v3 store (a directory) that ``xarray.open_zarr`` reads: N-d arrays with
+  dimension names, coordinates, attributes, consolidated metadata, a crc32c checksum on every
+  chunk (layout: "the store" below). Each finished chunk is written at once, then marked done;
+  nothing of the grid's size is held in memory. A sweep restarted with the same arguments
+  checks the metadata, trusts a chunk only if it is flagged done, exists and passes its
+  checksum, and computes the rest. A store written by a different sweep, with edited metadata
+  or a corrupt chunk raises :class:`SweepStoreError`. :func:`open_sweep` reads a store back as
+  a lazy Dataset.
 * ``client``: a :class:`dask.distributed.Client`. Each missing chunk becomes one task
-  (:func:`run_chunk`, fed plain numpy arrays); results are gathered as they complete and written
-  to the store. A worker lost mid-sweep makes Dask run its tasks again elsewhere.
+  (:func:`run_chunk`, fed plain numpy arrays), a bounded number in flight; results are gathered
+  as they complete and written to the store. A worker lost mid-sweep makes Dask run its tasks
+  again elsewhere.
 
 xarray, zarr, dask and tqdm are imported only when needed (``pip install 'rrplane[sweep]'``).
 """
