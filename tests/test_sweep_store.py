@@ -642,5 +642,8 @@ def test_chunks_tile_the_grid_in_order(shape: list[int], chunk_size: int) -> Non
         a, b = ch.bounds(i)
         assert a == stop and 0 < b - a <= chunk_size
         assert np.array_equal(flat[ch.block(i)].reshape(-1), np.arange(a, b))
+        # the zarr chunk key: chunk-grid index of the block's first corner
+        key = "c/" + "/".join(str(s.start // c) for s, c in zip(ch.block(i), ch.chunks))
+        assert ch.key(i) == (key if shape else "c")
         stop = b
     assert stop == n

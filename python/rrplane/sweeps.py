@@ -653,8 +653,14 @@ class Chunking:
         """Chunk ``i``'s key in a zarr v3 array (default chunk key encoding)."""
         if not self.shape:
             return "c"
-        starts = [s.start // c for s, c in zip(self.block(i), self.chunks)]
-        return "c/" + "/".join(str(k) for k in starts)
+        lead, q = divmod(i, self.per_axis)
+        index = []
+        for size in reversed(self.shape[: self.axis]):  # plain ints: called per chunk
+            lead, k = divmod(lead, size)
+            index.append(k)
+        index.reverse()
+        index += [q] + [0] * (len(self.shape) - self.axis - 1)
+        return "c/" + "/".join(map(str, index))
 
 
 def grid_chunking(shape: tuple[int, ...], chunk_size: int) -> Chunking:
@@ -1020,10 +1026,12 @@ class _Store:
         """
         done = self.flags()
         ch = self.chunking
+        flagged = [int(i) for i in np.flatnonzero(done)]
+        keys = [ch.key(i) for i in flagged]
         for v in self.meta["variables"]:
             present = _keys(self.store, f"{v}/c")
-            for i in np.flatnonzero(done):
-                if f"{v}/{ch.key(int(i))}" not in present:
+            for i, key in zip(flagged, keys):
+                if f"{v}/{key}" not in present:
                     done[i] = False
         if decode:
             self._verify([(v, int(i)) for v in self.meta["variables"]
