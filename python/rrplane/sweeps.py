@@ -1071,11 +1071,14 @@ class _Store:
             arrays = [(self._array(v).async_array, np.asarray(values[v]).reshape(shape))
                       for v in self.meta["variables"]]
 
-            async def variables() -> None:  # all at once: compression runs concurrently
-                await asyncio.gather(*(a.setitem(block, x) for a, x in arrays))
+            flags = self._array(_DONE).async_array
 
-            _sync(variables())
-            self._array(_DONE)[i] = True
+            async def chunk() -> None:
+                # the variables at once (compression runs concurrently), then the flag
+                await asyncio.gather(*(a.setitem(block, x) for a, x in arrays))
+                await flags.setitem(i, True)
+
+            _sync(chunk())
         except (RrplaneError, OSError):
             raise
         except Exception as exc:  # noqa: BLE001 - zarr, numcodecs: wrap them
