@@ -647,3 +647,28 @@ def test_chunks_tile_the_grid_in_order(shape: list[int], chunk_size: int) -> Non
         assert ch.key(i) == (key if shape else "c")
         stop = b
     assert stop == n
+
+
+def test_a_reduction_the_core_adds_is_stored_and_opened(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """A new name in _core.REDUCTIONS (e.g. a per-design non-finite flag) flows through the
+    store and xarray with a generic entry: no KeyError anywhere."""
+    real = SWEEP_MODULE._core
+
+    class Core:
+        REDUCTIONS = (*real.REDUCTIONS, "extra_flag")
+
+        @staticmethod
+        def reduce_inverse(*args: Any, **kw: Any) -> dict[str, Any]:
+            out = dict(real.reduce_inverse(*args, **kw))
+            out["extra_flag"] = (np.asarray(out["M1_peak"]) > 5.0).astype(np.float64)
+            return out
+
+    monkeypatch.setattr(SWEEP_MODULE, "_core", Core)
+    monkeypatch.setattr(SWEEP_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
+    store = tmp_path / "x.zarr"
+    got = run(store)
+    ds = xr.open_zarr(store)
+    assert "extra_flag" in ds.data_vars and ds["extra_flag"].attrs["long_name"]
+    assert np.array_equal(ds["extra_flag"].values, (got["M1_peak"].values > 5.0) * 1.0)
+    assert identical(open_sweep(store), got)
