@@ -2,8 +2,9 @@
 
 Every reference quantity here (the motion law, the coefficients A11 A12 A22 K1 K2, the energy
 T_rel, the angular momentum, the Jacobi integral H, the inverse-dynamics torques and the
-platform-frame equations of motion for SciPy) is written out in numpy from
-docs/theory.md (§6.3, §9.3, §10.1), independently of the core.
+platform-frame equations of motion for SciPy) is the numpy transcription of docs/theory.md
+(§6.3, §9.3, §10.1) in tests/oracles, independent of the core. Reference: the batch and
+thread tests use rrplane's own single calls (and one thread) as the reference.
 
 Tolerances: the targets of the forward-dynamics issue are used as written; where an integrator
 tolerance was picked to reach a target it is stated next to the test (``RTOL_CONSERVE``).
@@ -14,14 +15,17 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from bars import Bars
 from numpy.typing import NDArray
 
 import rrplane
+from oracles import closed_form
+from oracles.bars import Bars
+from oracles.closed_form import Plat, inertial_torques, platform_rhs
+from oracles.constants import GENERAL, GENERAL_BARS, LAW
+from oracles.motion import law_states
 from rrplane import (
     Arm,
     Cycloidal,
@@ -42,43 +46,15 @@ Array = NDArray[np.float64]
 #: targets with a margin of about ten; the targets themselves are never loosened.
 RTOL_CONSERVE = 1e-12
 ATOL_CONSERVE = 1e-14
-#: The paper's law (A1 = 1 rad, A2 = 2 rad over one second).
-LAW = (1.0, 2.0, 2.0 * math.pi)
 
 
 # --------------------------------------------------------------------------------------------
-# Independent reference formulas (docs/theory.md), plain numpy
+# Independent reference formulas: tests/oracles (docs/theory.md, plain numpy)
 # --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Plat:
-    """A platform's raw parameters: rate W = w + wd t, hinge radius R, field (gx, gy)."""
-
-    w: float = 0.0
-    r: float = 0.0
-    gx: float = 0.0
-    gy: float = 0.0
-    wd: float = 0.0
-
-    def platform(self) -> Platform:
-        """The same platform as an rrplane.Platform."""
-        return Platform(omega=self.w, radius=self.r, gravity=(self.gx, self.gy),
-                        omega_dot=self.wd)
-
-    @classmethod
-    def of(cls, p: Platform) -> Plat:
-        """The raw parameters of a (scalar) rrplane.Platform."""
-        return cls(float(p.omega), float(p.radius), float(p.gravity[0]), float(p.gravity[1]),
-                   float(p.omega_dot))
-
 
 #: A non-homogeneous arm (general centres and inertias exercise every coefficient formula).
-BARS = Bars(1.0, 0.8, 2.0, 1.0, c1=0.4, c2=0.5, j1=0.1, j2=0.03)
-#: The paper's arm.
-PAPER = Bars(1.0, 1.0, 1.0, 1.0)
+BARS = GENERAL_BARS
 STATION = Platform.station(400e3)
-GENERAL = Plat(w=1.3, r=2.0, gx=0.7, gy=-9.81)
 #: The three cases of the paper and a general platform (rate, radius and field all nonzero).
 PLATFORMS = {
     "fixed": Platform.fixed(),
@@ -88,74 +64,20 @@ PLATFORMS = {
 }
 
 
-def law_states(a1: float, a2: float, w0: float, t: Array) -> tuple[Array, ...]:
-    """Eqs. (1)-(2): phi1, phi2, phi1', phi2', phi1'', phi2''."""
-    out: list[Array] = []
-    gs = [a * w0 / (2 * math.pi) for a in (a1, a2)]
-    out += [g * (t - np.sin(w0 * t) / w0) for g in gs]
-    out += [g * (1 - np.cos(w0 * t)) for g in gs]
-    out += [g * w0 * np.sin(w0 * t) for g in gs]
-    return tuple(out)
-
-
-def inertial_torques(b: Bars, p: Plat, law: tuple[float, float, float], t: Array
-                     ) -> tuple[Array, Array]:
-    """Motor torques M1, M2 of the law by the inertial-frame closed form, docs/theory.md §6.3."""
-    p1, p2, d1, d2, a1, a2 = law_states(*law, t)
-    w = p.w + p.wd * t
-    s, c = np.sin(p2 - p1), np.cos(p2 - p1)
-    q1 = (b.A11 * a1 + b.A12 * c * a2 - b.A12 * s * (d2 + w) ** 2
-          + b.K1 * p.r * w**2 * np.sin(p1) + b.K1 * p.r * p.wd * np.cos(p1)
-          + p.wd * (b.A11 + b.A12 * c) - b.K1 * (-p.gx * np.sin(p1) + p.gy * np.cos(p1)))
-    q2 = (b.A12 * c * a1 + b.A22 * a2 + b.A12 * s * (d1 + w) ** 2
-          + b.K2 * p.r * w**2 * np.sin(p2) + b.K2 * p.r * p.wd * np.cos(p2)
-          + p.wd * (b.A12 * c + b.A22) - b.K2 * (-p.gx * np.sin(p2) + p.gy * np.cos(p2)))
-    return q1 + q2, q2
-
-
-def platform_rhs(t: float, y: Array, b: Bars, p: Plat, m1: float, m2: float) -> Array:
-    """The platform-frame equations (20), (33) generalized, solved for the accelerations:
-    ``M(phi) phi'' = Q + T + C + E + O + G - (velocity terms of the left side)``."""
-    p1, p2, d1, d2 = y
-    w = p.w + p.wd * t
-    s, c = math.sin(p2 - p1), math.cos(p2 - p1)
-    q1, q2 = m1 - m2, m2
-    rhs1 = (q1 + b.A12 * s * d2**2                                     # left-side term moved
-            + b.A12 * w**2 * s                                         # transport
-            + 2 * b.A12 * w * d2 * s                                   # Coriolis
-            - p.wd * (b.A11 + b.A12 * c)                               # Euler
-            - b.K1 * p.r * (w**2 * math.sin(p1) + p.wd * math.cos(p1))  # origin
-            + b.K1 * (-p.gx * math.sin(p1) + p.gy * math.cos(p1)))     # field
-    rhs2 = (q2 - b.A12 * s * d1**2
-            - b.A12 * w**2 * s
-            - 2 * b.A12 * w * d1 * s
-            - p.wd * (b.A12 * c + b.A22)
-            - b.K2 * p.r * (w**2 * math.sin(p2) + p.wd * math.cos(p2))
-            + b.K2 * (-p.gx * math.sin(p2) + p.gy * math.cos(p2)))
-    mass = np.array([[b.A11, b.A12 * c], [b.A12 * c, b.A22]])
-    acc = np.linalg.solve(mass, [rhs1, rhs2])
-    return np.array([d1, d2, acc[0], acc[1]])
-
-
 def kinetic(b: Bars, r: SimulationResult) -> Array:
     """Relative kinetic energy T_rel from the result's angles and rates."""
-    c = np.cos(r.phi2 - r.phi1)
-    return 0.5 * (b.A11 * r.dphi1**2 + 2 * b.A12 * c * r.dphi1 * r.dphi2 + b.A22 * r.dphi2**2)
+    return closed_form.kinetic(b.coefficients(), r.phi1, r.phi2, r.dphi1, r.dphi2)
 
 
 def momentum(b: Bars, r: SimulationResult) -> Array:
     """Angular momentum about O on a fixed platform."""
-    c = np.cos(r.phi2 - r.phi1)
-    return (b.A11 + b.A12 * c) * r.dphi1 + (b.A12 * c + b.A22) * r.dphi2
+    return closed_form.momentum(b.coefficients(), r.phi1, r.phi2, r.dphi1, r.dphi2)
 
 
 def jacobi(b: Bars, p: Plat, r: SimulationResult) -> Array:
     """The Jacobi integral H of docs/theory.md §9.3, constant W."""
-    c = np.cos(r.phi2 - r.phi1)
-    c1, s1, c2, s2 = np.cos(r.phi1), np.sin(r.phi1), np.cos(r.phi2), np.sin(r.phi2)
-    j_o = b.A11 + b.A22 + 2 * b.A12 * c
-    return (kinetic(b, r) - p.w**2 * j_o / 2 - p.w**2 * p.r * (b.K1 * c1 + b.K2 * c2)
-            - b.K1 * (p.gx * c1 + p.gy * s1) - b.K2 * (p.gx * c2 + p.gy * s2))
+    return closed_form.jacobi(b.coefficients(), p.w, p.r, p.gx, p.gy, r.phi1, r.phi2, r.dphi1,
+                              r.dphi2)
 
 
 def angle_error(r: SimulationResult, ref: tuple[Array, ...]) -> float:

@@ -19,10 +19,11 @@ The field ``g = (gx, gy)`` is fixed in the platform frame, while Pinocchio's ``m
 an inertial vector: it is set at each sample to ``Rot_z(theta) (gx, gy, 0)``. RNEA is
 instantaneous, so setting it per sample is exact.
 
-Nothing here uses rrplane or the spec's closed forms: the chain is built from first principles and
-checked by hand calculations in ``test_pinocchio.py``. For the station the chain is Earth-centred
-(lever arms of about 7e6 m) and RNEA cancels terms of size m v^2 (v = W R, the orbital speed),
-which leaves an absolute error of about eps m v^2: some 5e-10 of the torques at 400 km.
+Nothing here uses rrplane or the spec's closed forms: the chain is built from first principles
+and checked by hand calculations in ``tests/test_pinocchio.py``. For the station the chain is
+Earth-centred (lever arms of about 7e6 m) and RNEA cancels terms of size m v^2 (v = W R, the
+orbital speed), which leaves an absolute error of about eps m v^2: some 5e-10 of the torques at
+400 km.
 """
 
 from __future__ import annotations
@@ -34,11 +35,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-MU_EARTH: float = 3.986004418e14
-"""Earth's gravitational parameter mu (m^3/s^2), eq. (22) of the paper."""
-
-EARTH_RADIUS: float = 6371e3
-"""Mean Earth radius (m) used for the station."""
+from oracles.constants import EARTH_RADIUS, EPS, MU_EARTH, STATION_ERROR_FACTOR
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
@@ -75,6 +72,13 @@ def station_platform(
     return StationPlatform(
         omega=math.sqrt(mu / radius**3), radius=radius, gx=-mu / radius**2, gy=0.0
     )
+
+
+def station_allowance(omega: float, radius: float, mass: float) -> float:
+    """Absolute error (N m) Pinocchio's Earth-centred kinematics may add on a station:
+    ``c eps v^2 m``, v = W R the orbital speed, m the arm's whole mass, c =
+    STATION_ERROR_FACTOR (derivation and measured figures: ``tests/test_pinocchio.py``)."""
+    return STATION_ERROR_FACTOR * EPS * (omega * radius) ** 2 * mass
 
 
 def _bar_inertia(mass: float, centre: float, inertia_z: float) -> pin.Inertia:
@@ -209,3 +213,30 @@ def pinocchio_torques(
         tau = pin.rnea(model, data, q, v, a)
         out[:, k] = tau[1], tau[2]
     return out[0].reshape(shape), out[1].reshape(shape)
+
+
+def platform_joint_torque(l1: float, l2: float, m1: float, m2: float, c1: float, c2: float,
+                          J1: float, J2: float, radius: float, payload: float, w: FloatArray,
+                          wd: FloatArray, theta: FloatArray, phi1: FloatArray, phi2: FloatArray,
+                          dphi1: FloatArray, dphi2: FloatArray, motor1: FloatArray,
+                          motor2: FloatArray) -> FloatArray:
+    """The torque of the platform joint (joint 1 of the chain) at the given states, no field.
+
+    The accelerations follow from Pinocchio's own equations of motion with the platform joint's
+    acceleration prescribed: ``M a + h = tau`` with ``a0 = W'``, ``tau1 = M1``, ``tau2 = M2``
+    (the motors ``motor1``, ``motor2``), solved for ``a1, a2``; then ``tau0 = (M a + h)[0]``.
+    """
+    model = build_model(l1, l2, m1, m2, c1, c2, J1, J2, radius, payload=payload)
+    model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    out = np.empty(np.size(w))
+    for k in range(out.size):
+        q = np.array([theta[k], phi1[k], phi2[k] - phi1[k]])
+        v = np.array([w[k], dphi1[k], dphi2[k] - dphi1[k]])
+        mass = pin.crba(model, data, q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        h = pin.nonLinearEffects(model, data, q, v)
+        rhs = np.array([motor1[k], motor2[k]]) - h[1:] - mass[1:, 0] * wd[k]
+        a = np.concatenate([[wd[k]], np.linalg.solve(mass[1:, 1:], rhs)])
+        out[k] = mass[0] @ a + h[0]
+    return out
