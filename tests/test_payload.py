@@ -13,8 +13,12 @@ Checks:
 * the payload is equivalent to a heavier bar AB with its centre and inertia moved by the
   parallel-axis theorem (uniform fields; the gravity gradient sees the payload as a point);
 * ``payload=0`` is the arm without payload; forward dynamics conserves the Jacobi integral
-  with the payload's coefficients (written out here); sweeps carry the payload;
+  with the payload's coefficients (tests/oracles); sweeps carry the payload;
   ``Arm(payload=-1)`` raises ParameterError naming ``payload``.
+
+The oracles (Pinocchio chain, coefficients, Jacobi integral, the parallel-axis body) are in
+tests/oracles. Reference: the batch and sweep tests use rrplane's own scalar calls and
+``inverse_dynamics`` as the reference.
 """
 
 from __future__ import annotations
@@ -25,11 +29,14 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from bars import Bars
 from numpy.typing import NDArray
-from pinocchio_oracle import pinocchio_torques, station_platform
 
 import rrplane
+from oracles import closed_form
+from oracles.bars import Bars
+from oracles.constants import FRAMES, PIN_REL_TOL, STATION_ALTITUDE, SYMPY_REL_TOL
+from oracles.pinocchio_chain import pinocchio_torques, station_allowance, station_platform
+from oracles.samples import random_states
 from rrplane import (
     Arm,
     Cycloidal,
@@ -42,13 +49,6 @@ from rrplane import (
 
 Array = NDArray[np.float64]
 
-PIN_REL_TOL: float = 1e-10
-"""Pinocchio agreement, relative to the largest |M| of a case (tests/test_pinocchio.py)."""
-SYMPY_REL_TOL: float = 1e-12
-"""SymPy agreement, relative to the largest |M| of a case (tests/test_symbolic_oracle.py)."""
-EPS: float = float(np.finfo(np.float64).eps)
-STATION_ALTITUDE: float = 400e3
-FRAMES = ("inertial", "platform")
 PLATFORMS = ("fixed", "rotating", "general", "station")
 BARS = ("homogeneous", "general")
 N_DESIGNS = 3
@@ -101,12 +101,6 @@ def random_design(rng: np.random.Generator, kind: str, bars: str) -> Design:
     return Design(l1, l2, m1, m2, c1, c2, j1, j2, mp, **plat)
 
 
-def random_states(rng: np.random.Generator, n: int) -> JointStates:
-    """Random absolute angles, rates and accelerations."""
-    return JointStates(*rng.uniform(-math.pi, math.pi, (2, n)), *rng.uniform(-3, 3, (2, n)),
-                       *rng.uniform(-10, 10, (2, n)))
-
-
 TIMES = np.linspace(0.0, 1.0, N_STATES)
 """Sample times: they matter through W(t) = omega + omega_dot t only."""
 
@@ -121,11 +115,11 @@ def pinocchio(d: Design, st: JointStates) -> Array:
         theta, st.phi1, st.phi2, st.dphi1, st.dphi2, st.ddphi1, st.ddphi2, payload=mp))
 
 
-def station_allowance(d: Design) -> float:
+def design_allowance(d: Design) -> float:
     """Pinocchio's own rounding on the station, with Earth-centred lever arms: 2 eps v^2 m,
     v = W R the orbital speed, m the arm's whole mass (tests/test_pinocchio.py's rule, the
     payload's mass included)."""
-    return 2.0 * EPS * (d.omega * d.radius) ** 2 * (d.m1 + d.m2 + d.payload)
+    return station_allowance(d.omega, d.radius, d.m1 + d.m2 + d.payload)
 
 
 def core(d: Design, kind: str, st: JointStates, frame: str) -> Array:
@@ -154,7 +148,7 @@ def test_payload_matches_pinocchio(kind: str, bars: str, frame: str) -> None:
         got.append(core(d, kind, st, frame))
         ref.append(pinocchio(d, st))
         if kind == "station":
-            allowance = max(allowance, station_allowance(d))
+            allowance = max(allowance, design_allowance(d))
     g, f = np.stack(got), np.stack(ref)
     scale = float(np.max(np.abs(f)))
     err = float(np.max(np.abs(g - f)))
@@ -230,16 +224,6 @@ def test_the_oracles_see_the_payload() -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def equivalent_bar(d: Design) -> Arm:
-    """Bar AB and the payload as one rigid body: mass m2 + mp, centre (m2 c2 + mp l2)/(m2 + mp)
-    from A, inertia about that centre by the parallel-axis theorem."""
-    l1, l2, m1, m2, c1, c2, j1, j2, mp = d.full()
-    m = m2 + mp
-    c = (m2 * c2 + mp * l2) / m
-    j = j2 + m2 * (c2 - c) ** 2 + mp * (l2 - c) ** 2
-    return Arm(l1, l2, m1, m, c1=c1, c2=c, J1=j1, J2=j)
-
-
 @pytest.mark.parametrize("frame", FRAMES)
 @pytest.mark.parametrize("kind", PLATFORMS)
 def test_payload_is_a_heavier_bar(kind: str, frame: str) -> None:
@@ -249,7 +233,7 @@ def test_payload_is_a_heavier_bar(kind: str, frame: str) -> None:
     d = random_design(rng, kind, "general")
     st = random_states(rng, N_STATES)
     a = core(d, kind, st, frame)
-    r = inverse_dynamics(equivalent_bar(d), d.platform(kind), st, TIMES, frame=frame)
+    r = inverse_dynamics(d.payload_in_bar().arm(), d.platform(kind), st, TIMES, frame=frame)
     b = np.stack([r.M1, r.M2])
     rel = float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
     print(f"payload vs heavier bar {kind}/{frame}: {rel:.2e}")
@@ -284,24 +268,16 @@ def test_payload_array_broadcasts() -> None:
 
 def test_jacobi_integral_with_a_payload() -> None:
     """Free motion on a rotating platform with O off the axis, in a field, with a payload: the
-    Jacobi integral of docs/theory.md §9.3 with the payload's coefficients (computed here) equals
+    Jacobi integral of docs/theory.md §9.3 with the payload's coefficients (tests/oracles) equals
     ``.H`` (1e-13) and stays constant to 1e-9 of its largest term (dopri5 rtol 1e-12).
     Measured: drift 4e-11, |own H - .H| 3e-15."""
     l1, l2, m1, m2, mp = 1.0, 0.8, 1.2, 0.9, 1.5
     omega, radius, (gx, gy) = 1.3, 0.6, (0.5, -3.0)
-    a11 = (m1 / 3 + m2 + mp) * l1**2
-    a12 = (m2 / 2 + mp) * l1 * l2
-    a22 = (m2 / 3 + mp) * l2**2
-    k1, k2 = (m1 / 2 + m2 + mp) * l1, (m2 / 2 + mp) * l2
+    k = Bars.homogeneous(l1, l2, m1, m2, payload=mp).coefficients()
     t = np.linspace(0.0, 10.0, 1001)
     r = rrplane.simulate(Arm(l1, l2, m1, m2, payload=mp), Platform(omega, radius, (gx, gy)),
                          None, t, q0=(0.3, -0.5), dq0=(1.0, -2.0), rtol=1e-12, atol=1e-14)
-    c = np.cos(r.phi2 - r.phi1)
-    parts = [0.5 * (a11 * r.dphi1**2 + 2 * a12 * c * r.dphi1 * r.dphi2 + a22 * r.dphi2**2),
-             -0.5 * omega**2 * (a11 + a22 + 2 * a12 * c),
-             -omega**2 * radius * (k1 * np.cos(r.phi1) + k2 * np.cos(r.phi2)),
-             -k1 * (gx * np.cos(r.phi1) + gy * np.sin(r.phi1)),
-             -k2 * (gx * np.cos(r.phi2) + gy * np.sin(r.phi2))]
+    parts = closed_form.jacobi_parts(k, omega, radius, gx, gy, r.phi1, r.phi2, r.dphi1, r.dphi2)
     h = sum(parts)
     scale = max(float(np.max(np.abs(p))) for p in parts)
     drift = float(np.ptp(h)) / scale

@@ -1,10 +1,10 @@
 """rrplane.inverse_dynamics against an independent Pinocchio RNEA oracle.
 
-The oracle (``pinocchio_oracle``) models the arm as a chain of three revolute-Z joints: the
-platform itself (angle theta, prescribed rate W and acceleration W'), the hinge O at R along the
-platform's x axis, and the hinge A. It is first checked against hand calculations that use neither
-rrplane nor the spec's closed forms, then compared with both of rrplane's formulations
-(``frame="inertial"`` and ``frame="platform"``).
+The oracle (``tests/oracles/pinocchio_chain.py``) models the arm as a chain of three revolute-Z
+joints: the platform itself (angle theta, prescribed rate W and acceleration W'), the hinge O at
+R along the platform's x axis, and the hinge A. It is first checked against hand calculations
+that use neither rrplane nor the spec's closed forms, then compared with both of rrplane's
+formulations (``frame="inertial"`` and ``frame="platform"``).
 
 Tolerance rule. A case is one platform kind x bar kind x frame, evaluated on 200 random samples
 (4 random designs x 50 random joint states). With S the largest |M1| or |M2| that Pinocchio gives
@@ -24,12 +24,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from pinocchio_oracle import MU_EARTH, pinocchio_torques, station_platform
 
 import rrplane
-
-REL_TOL: float = 1e-10
-"""Required agreement, relative to the largest |M| of the case's sample set."""
+from oracles.constants import EARTH_RADIUS, FRAMES, GEO_ALTITUDE, MU_EARTH, STATION_ALTITUDE
+from oracles.constants import PIN_REL_TOL as REL_TOL
+from oracles.motion import law_states
+from oracles.pinocchio_chain import pinocchio_torques, station_allowance, station_platform
 
 N_DESIGNS: int = 4
 """Random designs (arm and platform) per case, evaluated in one batched call (S = (4,))."""
@@ -37,15 +37,9 @@ N_DESIGNS: int = 4
 N_STATES: int = 50
 """Random joint states per design (N_DESIGNS * N_STATES = 200 samples per case)."""
 
-EPS: float = float(np.finfo(np.float64).eps)
-
-STATION_ERROR_FACTOR: float = 2.0
-"""Multiplier c of eps v^2 (m1 + m2) in the station allowance (see ``_station_allowance``)."""
-
-ALTITUDES: dict[str, float] = {"station_400km": 400e3, "station_geo": 35786e3}
+ALTITUDES: dict[str, float] = {"station_400km": STATION_ALTITUDE, "station_geo": GEO_ALTITUDE}
 """Station cases: the paper's 400 km orbit and, as the higher orbit, the geostationary one."""
 
-FRAMES = ("inertial", "platform")
 CASES = ("fixed", "rotating", "general", "accelerating", *ALTITUDES)
 BARS = ("homogeneous", "general")
 
@@ -182,8 +176,7 @@ def test_oracle_locked_arm_on_the_station_is_weightless() -> None:
         m1=m1, c1=0.4, j1=0.1, m2=0.0, j2=0.0, omega=station.omega, radius=station.radius,
         gravity=(station.gx, station.gy), theta=ANGLES, phi1=ANGLES, phi2=ANGLES,
     )  # fmt: skip
-    speed = station.omega * station.radius
-    assert np.max(np.abs(m1_torque)) < STATION_ERROR_FACTOR * EPS * m1 * speed**2
+    assert np.max(np.abs(m1_torque)) < station_allowance(station.omega, station.radius, m1)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -304,13 +297,14 @@ def _station_allowance(case: str, d: Designs) -> float:
     against a 40-digit evaluation of the spec's closed form at the same states, c stayed below
     0.91 over 20000 random samples at 400 km and at GEO (lengths <= 2 m, masses <= 5 kg), and
     is 0.29 to 0.42 on the sample sets here, where rrplane itself is within 1e-15 of the 40-digit
-    values. The allowance takes c = 2. Relative to the largest torque of a set (22 to 180 N m
-    here) that is 1.5e-9 to 1.1e-8 at 400 km, against measured disagreements of 2e-10 to 1.5e-9.
+    values. The allowance takes c = 2 (``STATION_ERROR_FACTOR``). Relative to the largest torque
+    of a set (22 to 180 N m here) that is 1.5e-9 to 1.1e-8 at 400 km, against measured
+    disagreements of 2e-10 to 1.5e-9.
     """
     if case not in ALTITUDES:
         return 0.0
     s = station_platform(ALTITUDES[case])
-    return STATION_ERROR_FACTOR * EPS * (s.omega * s.radius) ** 2 * float(np.max(d.m1 + d.m2))
+    return station_allowance(s.omega, s.radius, float(np.max(d.m1 + d.m2)))
 
 
 def _assert_agree(case: str, label: str, d: Designs, core: np.ndarray, oracle: np.ndarray) -> None:
@@ -384,18 +378,14 @@ def test_cycloidal_motion_on_an_accelerating_platform_matches_pinocchio(frame: s
     """
     a1, a2, w0 = 1.2, -2.1, 2.0 * math.pi / 3.0
     t = np.linspace(0.0, 3.0, 61)
-    k1, k2 = a1 * w0 / (2 * math.pi), a2 * w0 / (2 * math.pi)
-    phi = [k * (t - np.sin(w0 * t) / w0) for k in (k1, k2)]
-    dphi = [k * (1.0 - np.cos(w0 * t)) for k in (k1, k2)]
-    ddphi = [k * w0 * np.sin(w0 * t) for k in (k1, k2)]
+    p1, p2, d1, d2, dd1, dd2 = law_states(a1, a2, w0, t)
     omega, omega_dot, radius, gravity = 0.4, -0.3, 2.5, (1.5, -9.81)
     arm = dict(l1=1.1, l2=0.7, m1=3.0, m2=1.2, c1=0.4, c2=0.5, j1=0.35, j2=0.06)
     oracle = np.stack(
         _oracle(
             **arm, omega=omega + omega_dot * t, omega_dot=omega_dot, radius=radius,
             gravity=gravity, theta=omega * t + 0.5 * omega_dot * t**2,
-            phi1=phi[0], phi2=phi[1], dphi1=dphi[0], dphi2=dphi[1],
-            ddphi1=ddphi[0], ddphi2=ddphi[1],
+            phi1=p1, phi2=p2, dphi1=d1, dphi2=d2, ddphi1=dd1, ddphi2=dd2,
         )
     )  # fmt: skip
     res = rrplane.inverse_dynamics(
@@ -414,7 +404,7 @@ def test_cycloidal_motion_on_an_accelerating_platform_matches_pinocchio(frame: s
 def test_station_platform_parameters(altitude: float) -> None:
     """Platform.station gives R = 6371 km + h, W = sqrt(mu / R^3) and g = (-mu / R^2, 0)."""
     plat = rrplane.Platform.station(altitude)
-    radius = 6371e3 + altitude
+    radius = EARTH_RADIUS + altitude
     assert float(plat.radius) == pytest.approx(radius, rel=1e-15)
     assert float(plat.omega) == pytest.approx(math.sqrt(MU_EARTH / radius**3), rel=1e-15)
     gx, gy = plat.gravity

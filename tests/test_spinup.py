@@ -1,6 +1,7 @@
 """A platform whose rate varies: ``Platform.spin_up`` and ``Platform(omega_dot=...)``.
 
-The rate law (written out here, independently of the core): with ``tau = clamp(t/D, 0, 1)``,
+The rate law (tests/oracles/motion.py, independently of the core): with
+``tau = clamp(t/D, 0, 1)``,
 
     W(t)  = omega s(tau) + omega_dot t,        s(tau) = tau - sin(2 pi tau)/(2 pi)
     W'(t) = omega s'(t) + omega_dot,           s'(t) = (1 - cos(2 pi tau))/D  for 0 < t < D, else 0
@@ -19,21 +20,27 @@ The rate law (written out here, independently of the core): with ``tau = clamp(t
   the axis (``tau_p = dL/dt``); free and driven motion;
 * forward dynamics with torques planned on the spin-up platform follows the law; sweeps carry
   the spin-up; bad durations raise ParameterError naming the parameter.
+
+Reference: the batch and sweep tests use rrplane's own single calls and ``inverse_dynamics``
+as the reference, and the two-formulation test rrplane's ``equivalence``; the physics is
+checked against the independent oracles in tests/oracles (Pinocchio, SymPy, the energies).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 import pytest
-from bars import Bars
 from numpy.typing import NDArray
-from pinocchio_oracle import build_model, pinocchio_torques
 
 import rrplane
+from oracles.bars import Bars
+from oracles.constants import FRAMES, PIN_REL_TOL, SYMPY_REL_TOL
+from oracles.energy import angular_momentum, inertial_energy
+from oracles.motion import Rate, law_states
+from oracles.pinocchio_chain import pinocchio_torques, platform_joint_torque
+from oracles.samples import max_rel, random_states
 from rrplane import (
     Arm,
     Cycloidal,
@@ -48,64 +55,10 @@ from rrplane import (
 
 Array = NDArray[np.float64]
 
-PIN_REL_TOL: float = 1e-10
-"""Pinocchio agreement, relative to the largest |M| of a case (tests/test_pinocchio.py)."""
-SYMPY_REL_TOL: float = 1e-12
-"""SymPy agreement, relative to the largest |M| of a case (tests/test_symbolic_oracle.py)."""
-FRAMES = ("inertial", "platform")
-
 
 # --------------------------------------------------------------------------------------------
-# The rate law, written out
+# The rate law (tests/oracles/motion.py)
 # --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Rate:
-    """A platform rate ``omega s(t) + omega_dot t`` (``duration = 0``: no spin-up)."""
-
-    omega: float
-    duration: float = 0.0
-    omega_dot: float = 0.0
-
-    def w(self, t: Array) -> Array:
-        """W(t) (rad/s)."""
-        return self.omega * self._s(t) + self.omega_dot * t
-
-    def wd(self, t: Array) -> Array:
-        """W'(t) (rad/s^2)."""
-        if self.duration == 0.0:
-            ds = np.zeros_like(t)
-        else:
-            tau = np.clip(t / self.duration, 0.0, 1.0)
-            ds = np.where((t > 0) & (t < self.duration),
-                          (1.0 - np.cos(2 * np.pi * tau)) / self.duration, 0.0)
-        return self.omega * ds + self.omega_dot
-
-    def theta(self, t: Array) -> Array:
-        """The platform angle, the integral of W from 0 (rad)."""
-        d = self.duration
-        if d == 0.0:
-            base = self.omega * t
-        else:
-            tau = np.clip(t / d, 0.0, 1.0)
-            inside = d * (tau**2 / 2 - (1 - np.cos(2 * np.pi * tau)) / (4 * np.pi**2))
-            base = self.omega * (inside + np.maximum(t - d, 0.0))
-        return base + self.omega_dot * t**2 / 2
-
-    def _s(self, t: Array) -> Array:
-        if self.duration == 0.0:
-            return np.ones_like(t)
-        tau = np.clip(t / self.duration, 0.0, 1.0)
-        return tau - np.sin(2 * np.pi * tau) / (2 * np.pi)
-
-    def platform(self, radius: float = 0.0, gravity: tuple[float, float] = (0.0, 0.0)
-                 ) -> Platform:
-        """The rrplane platform of this rate."""
-        if self.omega_dot == 0.0 and self.duration > 0.0:
-            return Platform.spin_up(self.omega, self.duration, radius=radius, gravity=gravity)
-        return Platform(self.omega, radius, gravity, omega_dot=self.omega_dot,
-                        spin_duration=self.duration)
 
 
 def test_the_rate_law_written_here_is_consistent() -> None:
@@ -138,12 +91,6 @@ def random_design(rng: np.random.Generator, bars: str) -> Bars:
     return Bars(l1, l2, m1, m2, c1, c2, j1, j2, payload)
 
 
-def random_states(rng: np.random.Generator, n: int) -> JointStates:
-    """Random absolute angles, rates and accelerations."""
-    return JointStates(*rng.uniform(-math.pi, math.pi, (2, n)), *rng.uniform(-3, 3, (2, n)),
-                       *rng.uniform(-10, 10, (2, n)))
-
-
 #: The rate cases: a spin-up (platform at O's axis, no field), a spin-up with O off the axis in
 #: a field, a spin-up on top of a constant acceleration, and a slow spin-up with the spin-up's
 #: end inside the samples.
@@ -169,11 +116,6 @@ def oracle_torques(d: Bars, rate: Rate, radius: float, gravity: tuple[float, flo
     return np.stack(pinocchio_torques(
         l1, l2, m1, m2, c1, c2, j1, j2, rate.w(t), rate.wd(t), radius, gravity[0], gravity[1],
         rate.theta(t), st.phi1, st.phi2, st.dphi1, st.dphi2, st.ddphi1, st.ddphi2, payload=mp))
-
-
-def max_rel(core: Array, ref: Array) -> float:
-    """max |core - ref| over the largest |ref| (the oracle tests' normwise rule)."""
-    return float(np.max(np.abs(core - ref)) / np.max(np.abs(ref)))
 
 
 # --------------------------------------------------------------------------------------------
@@ -209,10 +151,7 @@ def test_cycloidal_motion_on_a_spin_up_platform_matches_pinocchio(frame: str) ->
     rate, radius, gravity = Rate(1.8, 2.0), 1.5, (0.0, -9.81)
     a1, a2, w0 = 1.0, 2.0, math.pi / 2  # one period: 4 s
     t = np.linspace(0.0, 4.0, 81)
-    k1, k2 = a1 * w0 / (2 * math.pi), a2 * w0 / (2 * math.pi)
-    st = JointStates(k1 * (t - np.sin(w0 * t) / w0), k2 * (t - np.sin(w0 * t) / w0),
-                     k1 * (1 - np.cos(w0 * t)), k2 * (1 - np.cos(w0 * t)),
-                     k1 * w0 * np.sin(w0 * t), k2 * w0 * np.sin(w0 * t))
+    st = JointStates(*law_states(a1, a2, w0, t))
     d = Bars(1.1, 0.7, 3.0, 1.2, 0.4, 0.5, 0.35, 0.06, 0.8)
     r = inverse_dynamics(d.arm(), rate.platform(radius, gravity), Cycloidal(a1, a2, w0), t,
                          frame=frame)
@@ -281,70 +220,12 @@ def test_spin_up_terms() -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def inertial_energy(d: Bars, radius: float, w: Array, phi1: Array, phi2: Array,
-                    dphi1: Array, dphi2: Array) -> Array:
-    """Kinetic energy in the inertial frame (no field): velocities in platform axes,
-    ``v_O = W R e2``, bar i turning at ``W + phi_i'``."""
-    l1, l2, m1, m2, c1, c2, j1, j2, mp = d.full()
-    o1, o2 = w + dphi1, w + dphi2
-    n1 = (-np.sin(phi1), np.cos(phi1))
-    n2 = (-np.sin(phi2), np.cos(phi2))
-    vo = (0.0, w * radius)
-
-    def vel(a: float, b: float) -> tuple[Array, Array]:
-        """Velocity of the point at a along OA, then b along AB."""
-        return (vo[0] + a * o1 * n1[0] + b * o2 * n2[0], vo[1] + a * o1 * n1[1] + b * o2 * n2[1])
-
-    def sq(v: tuple[Array, Array]) -> Array:
-        return v[0] ** 2 + v[1] ** 2
-
-    return 0.5 * (m1 * sq(vel(c1, 0.0)) + j1 * o1**2 + m2 * sq(vel(l1, c2)) + j2 * o2**2
-                  + mp * sq(vel(l1, l2)))
-
-
-def angular_momentum(d: Bars, radius: float, w: Array, phi1: Array, phi2: Array,
-                     dphi1: Array, dphi2: Array) -> Array:
-    """The arm's angular momentum about the rotation axis, inertial frame (platform axes)."""
-    l1, l2, m1, m2, c1, c2, j1, j2, mp = d.full()
-    o1, o2 = w + dphi1, w + dphi2
-    e1, e2 = (np.cos(phi1), np.sin(phi1)), (np.cos(phi2), np.sin(phi2))
-    n1, n2 = (-e1[1], e1[0]), (-e2[1], e2[0])
-
-    def moment(m: float, a: float, b: float) -> Array:
-        x = radius + a * e1[0] + b * e2[0]
-        y = a * e1[1] + b * e2[1]
-        vx = a * o1 * n1[0] + b * o2 * n2[0]
-        vy = w * radius + a * o1 * n1[1] + b * o2 * n2[1]
-        return m * (x * vy - y * vx)
-
-    return (moment(m1, c1, 0.0) + j1 * o1 + moment(m2, l1, c2) + j2 * o2
-            + moment(mp, l1, l2))
-
-
 def pinocchio_platform_torque(d: Bars, radius: float, rate: Rate, r: rrplane.SimulationResult,
                               m1: Array, m2: Array) -> Array:
-    """The torque of the platform joint (Pinocchio's joint 0) at the simulated states.
-
-    The accelerations follow from Pinocchio's own equations of motion with the platform joint's
-    acceleration prescribed: ``M a + h = tau`` with ``a0 = W'``, ``tau1 = M1``, ``tau2 = M2``
-    (the motors), solved for ``a1, a2``; then ``tau0 = (M a + h)[0]``.
-    """
-    l1, l2, mm1, mm2, c1, c2, j1, j2, mp = d.full()
-    model = build_model(l1, l2, mm1, mm2, c1, c2, j1, j2, radius, payload=mp)
-    model.gravity = pin.Motion.Zero()
-    data = model.createData()
-    w, wd, th = rate.w(r.t), rate.wd(r.t), rate.theta(r.t)
-    out = np.empty(r.t.size)
-    for k in range(r.t.size):
-        q = np.array([th[k], r.phi1[k], r.phi2[k] - r.phi1[k]])
-        v = np.array([w[k], r.dphi1[k], r.dphi2[k] - r.dphi1[k]])
-        mass = pin.crba(model, data, q)
-        mass = np.triu(mass) + np.triu(mass, 1).T
-        h = pin.nonLinearEffects(model, data, q, v)
-        rhs = np.array([m1[k], m2[k]]) - h[1:] - mass[1:, 0] * wd[k]
-        a = np.concatenate([[wd[k]], np.linalg.solve(mass[1:, 1:], rhs)])
-        out[k] = mass[0] @ a + h[0]
-    return out
+    """The torque of the platform joint (Pinocchio's joint 0) at the simulated states, the
+    platform's acceleration prescribed (tests/oracles/pinocchio_chain.py)."""
+    return platform_joint_torque(*d.full()[:8], radius, d.payload, rate.w(r.t), rate.wd(r.t),
+                                 rate.theta(r.t), r.phi1, r.phi2, r.dphi1, r.dphi2, m1, m2)
 
 
 ENERGY_DESIGN = Bars(1.0, 0.8, 1.5, 1.0, 0.45, 0.5, 0.12, 0.06, 0.7)
