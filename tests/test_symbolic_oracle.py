@@ -3,7 +3,8 @@
 The oracle derives the equations of motion from the inertial-frame Lagrangian (no code shared with
 the core) and evaluates them with mpmath at 40 digits, so its values are exact to the last bit of
 the float inputs.  Its derivation is first checked against the closed forms of the spec
-(docs/theory.md §6.3, §7.2), which checks the spec itself.
+(docs/theory.md §6.3, §7.2, §9.3, written once in tests/oracles/closed_form.py and evaluated
+here on SymPy symbols), which checks the spec itself.
 
 Tolerance rule (one case = platform kind x bar kind x frame, N_CONFIGS x N_STATES random samples):
     for every sample and both torques, |M_rrplane - M_oracle| <= REL_TOL * max(|M_oracle|, S),
@@ -14,7 +15,6 @@ The rule is fixed: never loosen it to make a failure pass, find out which side i
 
 from __future__ import annotations
 
-import inspect
 import math
 import subprocess
 import sys
@@ -26,25 +26,19 @@ import pytest
 import sympy as sp
 
 import rrplane
+from oracles import closed_form
+from oracles.bars import coefficients
+from oracles.constants import EARTH_RADIUS as R_EARTH
+from oracles.constants import FRAMES, MU_EARTH, STATION_ALTITUDE
+from oracles.constants import SYMPY_REL_TOL as REL_TOL
+from oracles.samples import max_rel_pairs as _max_rel
 from rrplane import symbolic
-
-REL_TOL: float = 1e-12
-"""Agreement required, relative to the largest |M| of the case's sample set (see the module doc)."""
 
 N_CONFIGS: int = 4
 """Random (arm, platform) configurations per case."""
 
 N_STATES: int = 50
 """Random joint states per configuration."""
-
-MU_EARTH: float = 3.986004418e14
-"""Earth's gravitational parameter (m^3/s^2), eq. (22)."""
-
-R_EARTH: float = 6371e3
-"""Earth radius (m) used by the paper's station."""
-
-STATION_ALTITUDE: float = 400e3
-"""Altitude of the station (m)."""
 
 PLATFORM_CASES = ("fixed", "rotating", "station", "general")
 """Platform kinds of the torque comparisons."""
@@ -58,12 +52,7 @@ evaluation is off by about one ulp of the cancelling terms (W^2 R and g_h agree 
 ~1.5e-14 N m, i.e. ~2e-12 of S, which is the inputs' conditioning, not an error of the core."""
 
 BAR_KINDS = ("homogeneous", "general")
-FRAMES = ("inertial", "platform")
 TERM_NAMES = ("relative", "transport", "coriolis", "euler", "origin", "gravity")
-
-SUPPORTS_OMEGA_DOT: bool = "omega_dot" in inspect.signature(rrplane.Platform).parameters
-"""W' != 0 is tested once the API's Platform takes ``omega_dot`` (rate omega + omega_dot t)."""
-
 
 # --------------------------------------------------------------------------------------------------
 # The derivation against the spec's closed forms (symbolic; no rrplane core involved).
@@ -80,78 +69,30 @@ def _vanishes(expr: sp.Expr) -> bool:
     return sp.expand(sp.expand_trig(sp.expand(expr))) == 0
 
 
-@dataclass(frozen=True)
-class _Coefficients:
-    """The spec's A11, A12, A22, K1, K2 (symbolic)."""
-
-    a11: sp.Expr
-    a12: sp.Expr
-    a22: sp.Expr
-    k1: sp.Expr
-    k2: sp.Expr
+#: The joint states as SymPy symbols, in the order of tests/oracles/closed_form.py.
+STATE = (phi1, phi2, dphi1, dphi2, ddphi1, ddphi2)
+SYMBOLIC = dict(sin=sp.sin, cos=sp.cos)
 
 
-def _spec_coefficients(payload: bool = False) -> _Coefficients:
-    """docs/theory.md §3.1; a payload mp at B adds its point-mass terms."""
-    p = mp if payload else 0
-    return _Coefficients(
-        a11=m1 * c1**2 + J1 + m2 * l1**2 + p * l1**2,
-        a12=m2 * l1 * c2 + p * l1 * l2,
-        a22=m2 * c2**2 + J2 + p * l2**2,
-        k1=m1 * c1 + m2 * l1 + p * l1,
-        k2=m2 * c2 + p * l2,
-    )
+def _spec_coefficients(payload: bool = False) -> tuple[sp.Expr, ...]:
+    """docs/theory.md §3.1 (A11, A12, A22, K1, K2); a payload mp at B adds its point-mass
+    terms."""
+    return coefficients(l1, l2, m1, m2, c1, c2, J1, J2, mp if payload else 0)
 
 
-def _spec_inertial(k: _Coefficients) -> tuple[sp.Expr, sp.Expr]:
+def _spec_inertial(k: tuple[sp.Expr, ...]) -> tuple[sp.Expr, sp.Expr]:
     """docs/theory.md §6.3: Q1, Q2 (general platform)."""
-    s, c = sp.sin(phi2 - phi1), sp.cos(phi2 - phi1)
-    q1 = (
-        k.a11 * ddphi1
-        + k.a12 * c * ddphi2
-        - k.a12 * s * (dphi2 + W) ** 2
-        + k.k1 * R * W**2 * sp.sin(phi1)
-        + k.k1 * R * dW * sp.cos(phi1)
-        + dW * (k.a11 + k.a12 * c)
-        - k.k1 * (-gx * sp.sin(phi1) + gy * sp.cos(phi1))
-    )
-    q2 = (
-        k.a12 * c * ddphi1
-        + k.a22 * ddphi2
-        + k.a12 * s * (dphi1 + W) ** 2
-        + k.k2 * R * W**2 * sp.sin(phi2)
-        + k.k2 * R * dW * sp.cos(phi2)
-        + dW * (k.a12 * c + k.a22)
-        - k.k2 * (-gx * sp.sin(phi2) + gy * sp.cos(phi2))
-    )
-    return q1, q2
+    return closed_form.inertial_forces(k, W, dW, R, gx, gy, STATE, **SYMBOLIC)
 
 
-def _spec_platform_terms(k: _Coefficients) -> dict[str, tuple[sp.Expr, sp.Expr]]:
+def _spec_platform_terms(k: tuple[sp.Expr, ...]) -> dict[str, tuple[sp.Expr, sp.Expr]]:
     """docs/theory.md §7.2: the generalized inertial forces T C E O G."""
-    s, c = sp.sin(phi2 - phi1), sp.cos(phi2 - phi1)
-    return {
-        "transport": (k.a12 * W**2 * s, -k.a12 * W**2 * s),
-        "coriolis": (2 * k.a12 * W * dphi2 * s, -2 * k.a12 * W * dphi1 * s),
-        "euler": (-dW * (k.a11 + k.a12 * c), -dW * (k.a12 * c + k.a22)),
-        "origin": (
-            -k.k1 * R * (W**2 * sp.sin(phi1) + dW * sp.cos(phi1)),
-            -k.k2 * R * (W**2 * sp.sin(phi2) + dW * sp.cos(phi2)),
-        ),
-        "gravity": (
-            k.k1 * (-gx * sp.sin(phi1) + gy * sp.cos(phi1)),
-            k.k2 * (-gx * sp.sin(phi2) + gy * sp.cos(phi2)),
-        ),
-    }
+    return closed_form.platform_forces(k, W, dW, R, gx, gy, STATE, **SYMBOLIC)
 
 
-def _spec_relative_lhs(k: _Coefficients) -> tuple[sp.Expr, sp.Expr]:
+def _spec_relative_lhs(k: tuple[sp.Expr, ...]) -> tuple[sp.Expr, sp.Expr]:
     """Left-hand sides of the relative Lagrange equations (platform-frame formulation)."""
-    s, c = sp.sin(phi2 - phi1), sp.cos(phi2 - phi1)
-    return (
-        k.a11 * ddphi1 + k.a12 * c * ddphi2 - k.a12 * s * dphi2**2,
-        k.a12 * c * ddphi1 + k.a22 * ddphi2 + k.a12 * s * dphi1**2,
-    )
+    return closed_form.relative_lhs(k, STATE, **SYMBOLIC)
 
 
 @pytest.mark.parametrize("payload", [False, True], ids=["no-payload", "payload"])
@@ -246,16 +187,7 @@ def test_spec_jacobi_integral_rate_is_the_motor_power() -> None:
     """Constant W: dH/dt of the spec's Jacobi integral equals M1 phi1' + M2 (phi2' - phi1')."""
     eq = symbolic.derive("general")
     k = _spec_coefficients(payload=True)
-    c = sp.cos(phi2 - phi1)
-    t_rel = (k.a11 * dphi1**2 + 2 * k.a12 * c * dphi1 * dphi2 + k.a22 * dphi2**2) / 2
-    j_o = k.a11 + k.a22 + 2 * k.a12 * c
-    h = (
-        t_rel
-        - W**2 * j_o / 2
-        - W**2 * R * (k.k1 * sp.cos(phi1) + k.k2 * sp.cos(phi2))
-        - k.k1 * (gx * sp.cos(phi1) + gy * sp.sin(phi1))
-        - k.k2 * (gx * sp.cos(phi2) + gy * sp.sin(phi2))
-    )
+    h = closed_form.jacobi(k, W, R, gx, gy, phi1, phi2, dphi1, dphi2, **SYMBOLIC)
     dh_dt = sum(
         sp.diff(h, q) * dq + sp.diff(h, dq) * ddq
         for q, dq, ddq in ((phi1, dphi1, ddphi1), (phi2, dphi2, ddphi2))
@@ -378,9 +310,8 @@ def _random_platform(
     omega = float(rng.uniform(-3.0, 3.0))
     radius = float(rng.uniform(0.0, 5.0))
     gravity = (float(rng.uniform(-10.0, 10.0)), float(rng.uniform(-10.0, 10.0)))
-    omega_dot = float(rng.uniform(-2.0, 2.0)) if SUPPORTS_OMEGA_DOT else 0.0
-    kwargs = {"omega_dot": omega_dot} if SUPPORTS_OMEGA_DOT else {}
-    plat = rrplane.Platform(omega=omega, radius=radius, gravity=gravity, **kwargs)
+    omega_dot = float(rng.uniform(-2.0, 2.0))
+    plat = rrplane.Platform(omega=omega, radius=radius, gravity=gravity, omega_dot=omega_dot)
     values = {"W": omega, "dW": omega_dot, "R": radius, "gx": gravity[0], "gy": gravity[1]}
     return plat, omega_dot, values
 
@@ -459,19 +390,6 @@ def _oracle(case: str, bars: str) -> list[dict[str, np.ndarray]]:
             out.append(d)
         _ORACLE_CACHE[key] = out
     return _ORACLE_CACHE[key]
-
-
-def _max_rel(pairs: list[tuple[np.ndarray, np.ndarray]]) -> float:
-    """max |got - ref| / max(|ref|, S) over ``pairs`` of (got, ref), S = the largest |ref|.
-
-    This is the module's tolerance rule; S is taken over all the pairs given (one case).
-    """
-    scale = max(float(np.max(np.abs(ref))) for _, ref in pairs)
-    assert scale > 0
-    return max(
-        float(np.max(np.abs(np.asarray(got) - ref) / np.maximum(np.abs(ref), scale)))
-        for got, ref in pairs
-    )
 
 
 def _times() -> np.ndarray:
