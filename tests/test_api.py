@@ -1,4 +1,10 @@
-"""Shapes, broadcasting, batches and the motion law, checked against independent arithmetic."""
+"""Shapes, broadcasting, batches and the motion law, checked against independent arithmetic.
+
+The motion law (1)-(2) and the station's constants come from tests/oracles. Reference: the
+batch, thread-count, terms and equivalence tests use rrplane's own single calls, one thread and
+its own two formulations as the reference; the physics is checked against the independent
+oracles in tests/oracles.
+"""
 
 from __future__ import annotations
 
@@ -11,22 +17,24 @@ import numpy as np
 import pytest
 
 import rrplane
+from oracles.constants import EARTH_RADIUS, MU_EARTH, STATION_ALTITUDE
+from oracles.motion import law_states
 from rrplane import Arm, Cycloidal, JointStates, Platform
 
 T = np.linspace(0.0, 1.0, 41)
 
 
 def test_cycloidal_law_against_closed_form() -> None:
-    # Eqs. (1)-(2) written out by hand, independent of the core's evaluation.
+    # Eqs. (1)-(2) as tests/oracles writes them, independent of the core's evaluation.
     law = Cycloidal(np.array([1.0, -0.5]), 2.0, np.array([[2 * math.pi], [3.0]]))
     st = law.states(T)
     assert st.phi1.shape == (2, 2, T.size)
     w0 = np.array([[2 * math.pi], [3.0]])[..., None]
     a1 = np.array([1.0, -0.5])[None, :, None]
-    g = a1 * w0 / (2 * math.pi)
-    np.testing.assert_allclose(st.phi1, g * (T - np.sin(w0 * T) / w0), rtol=1e-14, atol=1e-15)
-    np.testing.assert_allclose(st.dphi1, g * (1 - np.cos(w0 * T)), rtol=1e-14, atol=1e-15)
-    np.testing.assert_allclose(st.ddphi1, g * w0 * np.sin(w0 * T), rtol=1e-14, atol=1e-14)
+    phi1, _, dphi1, _, ddphi1, _ = law_states(a1, 2.0, w0, T)
+    np.testing.assert_allclose(st.phi1, phi1, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(st.dphi1, dphi1, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(st.ddphi1, ddphi1, rtol=1e-14, atol=1e-14)
     angles, rates, acc = st
     assert angles.shape == (2, 2, 2, T.size)
     np.testing.assert_array_equal(rates[1], st.dphi2)
@@ -103,10 +111,10 @@ def test_terms_add_up_and_vanish_where_physics_says() -> None:
 
 def test_station_constants() -> None:
     p = Platform.station(400e3)
-    r = 6371e3 + 400e3
+    r = EARTH_RADIUS + STATION_ALTITUDE
     assert float(p.radius) == r
-    assert float(p.omega) == pytest.approx(math.sqrt(3.986004418e14 / r**3), rel=1e-15)
-    assert float(p.gravity[0]) == pytest.approx(-3.986004418e14 / r**2, rel=1e-15)
+    assert float(p.omega) == pytest.approx(math.sqrt(MU_EARTH / r**3), rel=1e-15)
+    assert float(p.gravity[0]) == pytest.approx(-MU_EARTH / r**2, rel=1e-15)
     assert p.kind == "station"
     # An array of altitudes gives a batch of stations.
     assert Platform.station(np.array([400e3, 35786e3])).shape == (2,)

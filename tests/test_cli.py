@@ -3,6 +3,9 @@
 Most commands run in-process through ``rrplane.cli.main`` (fast); a few run as
 ``python -m rrplane`` / the ``rrplane`` script in a subprocess, in a temporary directory.
 Numbers written to CSV are compared with ``rrplane.inverse_dynamics`` computed here.
+
+Reference: rrplane's own API (CLI vs API, plots vs data); the physics is checked against the
+independent oracles in tests/oracles.
 """
 
 from __future__ import annotations

@@ -4,6 +4,9 @@ tracking comparisons, --help, and one-line errors (status 2).
 The command runs in-process through ``rrplane.cli.main`` in ``tmp_path``; ``python -m rrplane``
 runs once in a subprocess. Every number written is compared with ``rrplane.simulate`` (and
 ``rrplane.Cycloidal.states`` for the reference) computed here with the same arguments.
+
+Reference: rrplane's own API (CLI vs API, plots vs data); the physics is checked against the
+independent oracles in tests/oracles.
 """
 
 from __future__ import annotations

@@ -1,4 +1,7 @@
-"""Bad input raises rrplane.ParameterError naming the parameter and its value; nothing crashes."""
+"""Bad input raises rrplane.ParameterError naming the parameter and its value; nothing crashes.
+
+Each test asserts a specific error (type and message); no reference values are involved.
+"""
 
 from __future__ import annotations
 

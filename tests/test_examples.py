@@ -1,4 +1,8 @@
-"""The example scripts run, write their plots and print what the API computes."""
+"""The example scripts run, write their plots and print what the API computes.
+
+Reference: rrplane's own API, called here with the examples' arguments; the physics is checked
+against the independent oracles in tests/oracles.
+"""
 
 from __future__ import annotations
 

@@ -1,5 +1,9 @@
 """rrplane.plot: the figures draw the API's numbers, label their axes with units, keep their
-labels apart, save to PNGs of the expected size, and do not pick a backend on import."""
+labels apart, save to PNGs of the expected size, and do not pick a backend on import.
+
+Reference: rrplane's own data (the figures against the arrays they draw); the physics is
+checked against the independent oracles in tests/oracles.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,8 @@
-"""Property tests over random parameters (hypothesis): identities the physics guarantees."""
+"""Property tests over random parameters (hypothesis): identities the physics guarantees.
+
+Reference: rrplane's own calls (the other frame, the unscaled arm, single calls) are the
+reference of each identity; the physics is checked against the independent oracles in tests/oracles.
+"""
 
 from __future__ import annotations
 

@@ -4,6 +4,10 @@ forward kind, the command line.
 The reference reductions are computed here with numpy from the full series of
 ``rrplane.inverse_dynamics`` and ``Cycloidal.states`` (the torques themselves are checked against
 independent oracles elsewhere). Dask runs are in test_sweep_dask.py.
+
+Reference: rrplane's own single-design calls (``inverse_dynamics``, ``simulate``), its in-memory
+results for the stores and its API for the command line; the physics is checked against the
+independent oracles in tests/oracles.
 """
 
 from __future__ import annotations

@@ -2,6 +2,9 @@
 
 Results must be bitwise identical to the in-process run, with or without a store, and a worker
 killed with SIGKILL mid-sweep must still give the complete, identical result.
+
+Reference: rrplane's own in-process sweep; the physics is checked against the independent
+oracles in tests/oracles.
 """
 
 from __future__ import annotations
