@@ -7,29 +7,30 @@ model (its ``arm`` and ``platform``) at the actual state. With an exact model th
 ``M(phi) phi'' + h = Mhat a + hhat`` gives ``phi'' = a``, so the error obeys the linear
 ``e'' + kd e' + kp e = 0`` whatever the platform and the initial error (``feedforward=False``
 drops ``phi_ref''`` from ``a``: then ``e'' + kd e' + kp e = phi_ref''``). With a mismatched model
-nothing cancels, and the closed loop is integrated here from scratch: the arm's Lagrange
-equations are derived below in numpy, independently of the core.
+nothing cancels, and the closed loop is integrated here from scratch with SciPy: the arm's
+Lagrange equations are those of tests/oracles/closed_form.py (``lagrange``), independent of the
+core. The law and the rate law are tests/oracles' too.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from bars import Bars
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
+from oracles.bars import Bars
+from oracles.closed_form import Plat, lagrange
+from oracles.constants import LAW
+from oracles.motion import law_states
 from rrplane import Cycloidal, Platform, Tracking, simulate
 
 Array = NDArray[np.float64]
 
-#: The reference law (A1, A2, omega0): the paper's, 1 rad and 2 rad over one second.
-LAW = (1.0, 2.0, 2.0 * math.pi)
 T = np.linspace(0.0, 1.0, 101)
 #: A general arm: off-centre masses, own inertias and a payload (every coefficient exercised).
 ARM = Bars(1.0, 0.8, 2.0, 1.0, c1=0.4, c2=0.5, j1=0.1, j2=0.03, payload=0.2)
@@ -54,9 +55,8 @@ TIGHT = dict(rtol=1e-12, atol=1e-13)
 
 def reference(t: Array) -> tuple[Array, Array, Array]:
     """The law (1)-(2): per angle (shape 2 + t.shape) the angle, rate and acceleration."""
-    a1, a2, w0 = LAW
-    g = np.array([a1, a2])[:, None] * w0 / (2 * math.pi)
-    return (g * (t - np.sin(w0 * t) / w0), g * (1 - np.cos(w0 * t)), g * w0 * np.sin(w0 * t))
+    p1, p2, d1, d2, a1, a2 = law_states(*LAW, t)
+    return np.stack([p1, p2]), np.stack([d1, d2]), np.stack([a1, a2])
 
 
 def homogeneous(e0: Array, v0: Array, kp: Array, kd: Array, t: Array) -> tuple[Array, Array]:
@@ -193,61 +193,6 @@ def test_exact_model_error_obeys_the_linear_law_anywhere(
 # --------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Plat:
-    """A platform's raw parameters: rate ``w s(t) + wd t`` (``s = 1``, or the cycloidal spin-up
-    over ``spin`` seconds), hinge radius ``r``, uniform field ``(gx, gy)`` in the platform frame."""
-
-    w: float = 0.0
-    r: float = 0.0
-    gx: float = 0.0
-    gy: float = 0.0
-    wd: float = 0.0
-    spin: float = 0.0
-
-    def platform(self) -> Platform:
-        """The same platform as an rrplane.Platform."""
-        return Platform(self.w, self.r, (self.gx, self.gy), omega_dot=self.wd,
-                        spin_duration=self.spin)
-
-    def rate(self, t: float) -> tuple[float, float]:
-        """W(t) and W'(t)."""
-        if self.spin == 0.0:
-            return self.w + self.wd * t, self.wd
-        tau = min(max(t / self.spin, 0.0), 1.0)
-        s = tau - math.sin(2 * math.pi * tau) / (2 * math.pi)
-        ds = (1 - math.cos(2 * math.pi * tau)) / self.spin
-        return self.w * s + self.wd * t, self.w * ds + self.wd
-
-
-def lagrange(b: Bars, p: Plat, t: float, phi: Array, dphi: Array) -> tuple[Array, Array]:
-    """Mass matrix and bias forces of ``Q = M(phi) phi'' + h`` (generalized forces of the
-    relative angles), from Lagrange's equations in the inertial frame.
-
-    Absolute bar angles ``theta_i = phi_i + Theta``, ``Theta' = W``; O at ``R e(Theta)``. With
-    the coefficients A, K of the bars (tests/bars.py) the kinetic energy is
-    ``T = (total mass) R^2 W^2 / 2 + R W (K1 theta1' cos phi1 + K2 theta2' cos phi2)
-    + A11 theta1'^2 / 2 + A12 cos(phi2 - phi1) theta1' theta2' + A22 theta2'^2 / 2`` and the
-    field's potential ``V = -K1 (gx cos phi1 + gy sin phi1) - K2 (gx cos phi2 + gy sin phi2)``
-    (plus a function of t). ``d/dt dT/dphi_i' - dT/dphi_i + dV/dphi_i`` works out to
-    ``h1 = W'(A11 + A12 c) - A12 s (phi2' + W)^2 + K1 R (W^2 s1 + W' c1)
-    - K1 (gy c1 - gx s1)``, ``h2 = W'(A12 c + A22) + A12 s (phi1' + W)^2
-    + K2 R (W^2 s2 + W' c2) - K2 (gy c2 - gx s2)``, ``s, c`` of ``phi2 - phi1``.
-    """
-    a11, a12, a22, k1, k2 = b.coefficients()
-    w, wd = p.rate(t)
-    s, c = math.sin(phi[1] - phi[0]), math.cos(phi[1] - phi[0])
-    s1, c1, s2, c2 = math.sin(phi[0]), math.cos(phi[0]), math.sin(phi[1]), math.cos(phi[1])
-    mass = np.array([[a11, a12 * c], [a12 * c, a22]])
-    h = np.array([
-        wd * (a11 + a12 * c) - a12 * s * (dphi[1] + w) ** 2 + k1 * p.r * (w**2 * s1 + wd * c1)
-        - k1 * (p.gy * c1 - p.gx * s1),
-        wd * (a12 * c + a22) + a12 * s * (dphi[0] + w) ** 2 + k2 * p.r * (w**2 * s2 + wd * c2)
-        - k2 * (p.gy * c2 - p.gx * s2),
-    ])
-    return mass, h
-
-
 def closed_loop(arm: Bars, plat: Plat, model: Bars, model_plat: Plat, kp: float, kd: float,
                 y0: tuple[float, float, float, float]) -> Array:
     """The controlled arm integrated by SciPy (DOP853, rtol 1e-12): rows phi1, phi2, phi1',
@@ -262,10 +207,10 @@ def closed_loop(arm: Bars, plat: Plat, model: Bars, model_plat: Plat, kp: float,
         dref = np.array([st.dphi1[0], st.dphi2[0]])
         ddref = np.array([st.ddphi1[0], st.ddphi2[0]])
         a = ddref + kd * (dref - dphi) + kp * (ref - phi)
-        mass_c, h_c = lagrange(model, model_plat, t, phi, dphi)
+        mass_c, h_c = lagrange(model.coefficients(), model_plat, t, phi, dphi)
         q_c = mass_c @ a + h_c
         m1, m2 = q_c[0] + q_c[1], q_c[1]  # virtual work: Q1 = M1 - M2, Q2 = M2
-        mass, h = lagrange(arm, plat, t, phi, dphi)
+        mass, h = lagrange(arm.coefficients(), plat, t, phi, dphi)
         acc = np.linalg.solve(mass, np.array([m1 - m2, m2]) - h)
         return np.array([dphi[0], dphi[1], acc[0], acc[1], m1 * dphi[0] + m2 * (dphi[1] - dphi[0])])
 
@@ -345,7 +290,8 @@ def test_the_simulated_arm_does_not_leak_into_the_controller() -> None:
     t = np.linspace(0.0, 1e-6, 3)
     works = [simulate(b.arm(), model.platform(), source, t, q0=(0.1, -0.1), dq0=(1.0, 2.0),
                       **TIGHT).work[-1] for b in (ARM, ARM.scaled(1.5))]
-    mass_c, h_c = lagrange(OTHER, model, 0.0, np.array([0.1, -0.1]), np.array([1.0, 2.0]))
+    mass_c, h_c = lagrange(OTHER.coefficients(), model, 0.0, np.array([0.1, -0.1]),
+                           np.array([1.0, 2.0]))
     a = 100.0 * np.array([-0.1, 0.1]) + 20.0 * np.array([-1.0, -2.0])
     q = mass_c @ a + h_c
     power = (q[0] + q[1]) * 1.0 + q[1] * (2.0 - 1.0)

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oracles.bars import Bars
-from oracles.motion import law_states
+from oracles.motion import Rate, law_states
 from rrplane import Platform
 
 Array = NDArray[np.float64]
@@ -34,18 +34,26 @@ Pair = tuple[Any, Any]
 
 @dataclass(frozen=True)
 class Plat:
-    """A platform's raw parameters: rate W = w + wd t, hinge radius R, field (gx, gy)."""
+    """A platform's raw parameters: rate W = w s(t) + wd t (s = 1, or the cycloidal spin-up
+    over ``spin`` seconds, :class:`oracles.motion.Rate`), hinge radius R, uniform field
+    (gx, gy) in the platform frame."""
 
     w: float = 0.0
     r: float = 0.0
     gx: float = 0.0
     gy: float = 0.0
     wd: float = 0.0
+    spin: float = 0.0
 
     def platform(self) -> Platform:
         """The same platform as an rrplane.Platform."""
         return Platform(omega=self.w, radius=self.r, gravity=(self.gx, self.gy),
-                        omega_dot=self.wd)
+                        omega_dot=self.wd, spin_duration=self.spin)
+
+    def rate(self, t: float) -> tuple[float, float]:
+        """W(t) and W'(t) at one time."""
+        rate, at = Rate(self.w, self.spin, self.wd), np.array([t])
+        return float(rate.w(at)[0]), float(rate.wd(at)[0])
 
     @classmethod
     def of(cls, p: Platform) -> Plat:
@@ -159,6 +167,29 @@ def mass_matrix(k: tuple, phi1: float, phi2: float) -> Array:
     a11, a12, a22, _, _ = k
     c = math.cos(phi2 - phi1)
     return np.array([[a11, a12 * c], [a12 * c, a22]])
+
+
+def lagrange(k: tuple, p: Plat, t: float, phi: Array, dphi: Array) -> tuple[Array, Array]:
+    """Mass matrix and bias forces of ``Q = M(phi) phi'' + h`` (generalized forces of the
+    relative angles), from Lagrange's equations in the inertial frame.
+
+    Absolute bar angles ``theta_i = phi_i + Theta``, ``Theta' = W``; O at ``R e(Theta)``. With
+    the coefficients A, K of the bars (oracles.bars) the kinetic energy is
+    ``T = (total mass) R^2 W^2 / 2 + R W (K1 theta1' cos phi1 + K2 theta2' cos phi2)
+    + A11 theta1'^2 / 2 + A12 cos(phi2 - phi1) theta1' theta2' + A22 theta2'^2 / 2`` and the
+    field's potential ``V = -K1 (gx cos phi1 + gy sin phi1) - K2 (gx cos phi2 + gy sin phi2)``
+    (plus a function of t). ``d/dt dT/dphi_i' - dT/dphi_i + dV/dphi_i`` works out to
+    ``h1 = W'(A11 + A12 c) - A12 s (phi2' + W)^2 + K1 R (W^2 s1 + W' c1)
+    - K1 (gy c1 - gx s1)``, ``h2 = W'(A12 c + A22) + A12 s (phi1' + W)^2
+    + K2 R (W^2 s2 + W' c2) - K2 (gy c2 - gx s2)``, ``s, c`` of ``phi2 - phi1``.
+
+    That is the inertial closed form (§6.3) at zero accelerations, at the rate W(t), W'(t) of
+    ``p``.
+    """
+    w, wd = p.rate(t)
+    st = (phi[0], phi[1], dphi[0], dphi[1], 0.0, 0.0)
+    h = inertial_forces(k, w, wd, p.r, p.gx, p.gy, st, sin=math.sin, cos=math.cos)
+    return mass_matrix(k, phi[0], phi[1]), np.array(h)
 
 
 def platform_rhs(t: float, y: Array, b: Bars, p: Plat, m1: float, m2: float) -> Array:
