@@ -1,8 +1,9 @@
 """The parameter table reaches everywhere: constructors, the sweep grid, TOML, the CLI, docs.
 
 Reference: these tests use rrplane's single-design calls (``inverse_dynamics``, ``simulate``)
-as the reference for the sweep path, with the reductions recomputed here in numpy; the physics
-itself is checked against independent oracles elsewhere (SymPy, Pinocchio, mpmath).
+as the reference for the sweep path, with the reductions recomputed in numpy
+(tests/oracles/reductions.py); the physics itself is checked against the independent oracles
+in tests/oracles (SymPy, Pinocchio, mpmath).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 
 import rrplane
+from oracles.reductions import reductions
 from rrplane import parameters, sweeps
 from rrplane.cli import arm_from_args, build_parser, law_from_args, platform_from_args
 from rrplane.parameters import BY_NAME, PARAMETERS, PLATFORM_KINDS
@@ -234,10 +236,6 @@ def _design(name: str, value: float) -> tuple[rrplane.Arm, rrplane.Platform, rrp
             rrplane.Cycloidal(**law))
 
 
-def _trapezoid(y: np.ndarray, t: np.ndarray) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
-
-
 @pytest.mark.parametrize("name", sweeps.GRID_NAMES)
 def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None:
     values = np.array(SWEEP_VALUES[name])
@@ -249,14 +247,7 @@ def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None
         a, p, m = _design(name, float(v))
         r = rrplane.inverse_dynamics(a, p, m, t)
         s = m.states(t)
-        p1, p2 = r.M1 * s.dphi1, r.M2 * (s.dphi2 - s.dphi1)
-        want = {
-            "M1_peak": np.max(np.abs(r.M1)), "M2_peak": np.max(np.abs(r.M2)),
-            "M1_rms": np.sqrt(_trapezoid(r.M1**2, t) / t[-1]),
-            "M2_rms": np.sqrt(_trapezoid(r.M2**2, t) / t[-1]),
-            "P1_peak": np.max(np.abs(p1)), "P2_peak": np.max(np.abs(p2)),
-            "work": _trapezoid(np.abs(p1) + np.abs(p2), t), "net_work": _trapezoid(p1 + p2, t),
-        }
+        want = reductions(r.M1, r.M2, s.dphi1, s.dphi2, t)
         for k, w in want.items():
             got = float(ds[k].values[i])
             assert got == pytest.approx(w, rel=1e-11, abs=1e-11 * want["M1_peak"]), (name, v, k)

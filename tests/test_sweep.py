@@ -30,6 +30,7 @@ import xarray as xr
 import zarr
 
 import rrplane
+from oracles.reductions import reductions
 from rrplane import (
     Arm,
     Cycloidal,
@@ -61,30 +62,15 @@ T = np.linspace(0.0, 1.0, 151) ** 1.3
 PLATFORM = Platform(0.7, 0.5, (0.3, -9.81))
 
 
-def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Trapezoidal rule over the last axis (plain numpy, no np.trapezoid needed)."""
-    return np.sum(0.5 * (y[..., 1:] + y[..., :-1]) * np.diff(t), axis=-1)
-
-
 def reference(arm: Arm, platform: Platform, law: Any, t: np.ndarray,
               frame: str = "inertial") -> dict[str, np.ndarray]:
-    """The eight reductions from the full series, in numpy."""
+    """The eight reductions from the full series of rrplane's single call, in numpy
+    (tests/oracles/reductions.py)."""
     r = inverse_dynamics(arm, platform, law, t, frame=frame)
     st = law.states(t) if isinstance(law, Cycloidal) else law
     d1 = np.broadcast_to(st.dphi1, r.M1.shape)
     d2 = np.broadcast_to(st.dphi2, r.M1.shape)
-    p1, p2 = r.M1 * d1, r.M2 * (d2 - d1)
-    span = t[-1] - t[0]
-    return {
-        "M1_peak": np.max(np.abs(r.M1), axis=-1),
-        "M2_peak": np.max(np.abs(r.M2), axis=-1),
-        "M1_rms": np.sqrt(trapezoid(r.M1**2, t) / span),
-        "M2_rms": np.sqrt(trapezoid(r.M2**2, t) / span),
-        "P1_peak": np.max(np.abs(p1), axis=-1),
-        "P2_peak": np.max(np.abs(p2), axis=-1),
-        "work": trapezoid(np.abs(p1) + np.abs(p2), t),
-        "net_work": trapezoid(p1 + p2, t),
-    }
+    return reductions(r.M1, r.M2, d1, d2, t)
 
 
 def along(values: Any, axis: int, ndim: int) -> np.ndarray:

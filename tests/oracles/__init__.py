@@ -17,7 +17,8 @@ oracle value is ever read back from rrplane.
 * :mod:`oracles.paper`: the paper's printed systems (6), (11), (20), (28), (33);
 * :mod:`oracles.pinocchio_chain`: the Pinocchio chain (RNEA) of the arm on its platform;
 * :mod:`oracles.gradient`: the gravity gradient by mpmath quadrature and the tidal potential;
-* :mod:`oracles.samples`: random joint states and the normwise error rules.
+* :mod:`oracles.samples`: random joint states and the normwise error rules;
+* :mod:`oracles.reductions`: the sweep's eight reductions of a time series.
 
 ``tests`` is on ``sys.path`` (``pythonpath`` in pyproject's ``[tool.pytest.ini_options]``), so
 a test file imports ``from oracles.bars import Bars``.
