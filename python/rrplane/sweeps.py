@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core, parameters
-from ._params import as_threads, as_times
+from ._params import as_threads, as_times, check_sweep_keywords
 from .dynamics import FRAMES
 from .errors import ParameterError, RrplaneError
 from .forward import Feedforward, SampledTorque, Tracking, simulate
@@ -193,7 +193,7 @@ def chunk_columns(
         # The station's constants come from Platform.station itself (one place for them).
         central = (plan.base.get("gradient_mu") or 0.0) > 0.0
         orbit = Platform.station(altitude=swept["altitude"],
-                                 gravity="central" if central else "uniform")
+                                 field="central" if central else "uniform")
         platform = {k: np.atleast_1d(np.asarray(v, dtype=np.float64))
                     for k, v in orbit.params().items()}
         # Everything the altitude does not determine keeps its swept or fixed value.
@@ -881,6 +881,8 @@ def sweep(
         xarray (always), zarr (``store``), dask (``client``) or tqdm (``progress``) missing.
     """
     _require("xarray")
+    check_sweep_keywords(grid, frame=frame, kind=kind, reduce=reduce, chunk_size=chunk_size,
+                         progress=progress, simulate_options=simulate_options, threads=threads)
     plan = make_plan(arm, platform, motion, t, grid, frame=frame, kind=kind, reduce=reduce,
                      torque=torque, simulate_options=simulate_options, threads=threads)
     n = plan.size
