@@ -1,0 +1,648 @@
+"""The calls the fuzz cases make, run inside a worker process (see :mod:`.harness`).
+
+Each function takes plain picklable arguments (the raw values a user would pass), builds the
+rrplane objects, calls one public entry point and checks what the documentation promises
+beyond finiteness (shapes, consistency between entry points); a broken promise raises
+:class:`~.harness.Wrong`. Every number checked against is computed here independently (closed
+forms of the cycloidal law, numpy reductions), never read back from the code under test.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+import rrplane
+from rrplane import _core
+
+from .harness import Wrong, check_finite
+
+ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
+PLATFORM_KEYS = ("omega", "radius", "omega_dot", "spin_duration", "gradient_mu")
+
+
+def _shape(value: Any) -> tuple[int, ...]:
+    """The shape numpy gives a raw value (raises Wrong if the value had no shape and yet was
+    accepted)."""
+    try:
+        return tuple(np.shape(value))
+    except ValueError as exc:  # ragged: must have been refused
+        raise Wrong(f"a ragged value {value!r} was accepted") from exc
+
+
+def _expect_shape(what: str, got: tuple[int, ...], want: tuple[int, ...]) -> None:
+    if tuple(got) != tuple(want):
+        raise Wrong(f"{what} has shape {tuple(got)}, documented {tuple(want)}")
+
+
+# ---------------------------------------------------------------------------------------------
+# model objects
+
+
+def make_arm(spec: Mapping[str, Any]) -> rrplane.Arm:
+    return rrplane.Arm(**spec)
+
+
+def arm_shape(spec: Mapping[str, Any]) -> tuple[int, ...]:
+    return tuple(np.broadcast_shapes(*(_shape(v) for v in spec.values() if v is not None)))
+
+
+def make_platform(spec: tuple[str, Mapping[str, Any]]) -> rrplane.Platform:
+    kind, kw = spec
+    if kind == "general":
+        return rrplane.Platform(**kw)
+    if kind == "fixed":
+        return rrplane.Platform.fixed()
+    if kind == "rotating":
+        return rrplane.Platform.rotating(**kw)
+    if kind == "station":
+        return rrplane.Platform.station(**kw)
+    if kind == "spin_up":
+        return rrplane.Platform.spin_up(**kw)
+    raise AssertionError(kind)
+
+
+def platform_shape(spec: tuple[str, Mapping[str, Any]]) -> tuple[int, ...]:
+    kind, kw = spec
+    shapes = []
+    for k, v in kw.items():
+        if k == "gravity" and not isinstance(v, str):
+            shapes += [_shape(g) for g in v]
+        elif k in ("mu", "earth_radius", "gravity", "kind"):
+            continue
+        elif v is not None:
+            shapes.append(_shape(v))
+    return tuple(np.broadcast_shapes(*shapes)) if shapes else ()
+
+
+def make_motion(spec: tuple[str, Any]) -> rrplane.Cycloidal | rrplane.JointStates:
+    kind, kw = spec
+    if kind == "cycloidal":
+        return rrplane.Cycloidal(**kw)
+    return rrplane.JointStates(**kw)
+
+
+def motion_shape(spec: tuple[str, Any]) -> tuple[int, ...]:
+    kind, kw = spec
+    if kind == "cycloidal":
+        return tuple(np.broadcast_shapes(*(_shape(v) for v in kw.values())))
+    return _shape(kw["phi1"])[:-1] if _shape(kw["phi1"]) else ()
+
+
+def arm(spec: dict[str, Any]) -> rrplane.Arm:
+    a = make_arm(spec)
+    _expect_shape("Arm.shape", a.shape, arm_shape(spec))
+    return a
+
+
+KINDS = ("fixed", "rotating", "station", "spin-up", "general")
+
+
+def platform(spec: tuple[str, dict[str, Any]]) -> rrplane.Platform:
+    p = make_platform(spec)
+    if not (isinstance(p.kind, str) and p.kind in KINDS):
+        raise Wrong(f"Platform accepted kind={p.kind!r} (known: {', '.join(KINDS)})")
+    _expect_shape("Platform.shape", p.shape, platform_shape(spec))
+    return p
+
+
+def cycloidal(kw: dict[str, Any], t: Any = None) -> Any:
+    law = rrplane.Cycloidal(**kw)
+    s = motion_shape(("cycloidal", kw))
+    _expect_shape("Cycloidal.shape", law.shape, s)
+    if t is None:
+        return law
+    states = law.states(t)
+    want = s + _shape(t)
+    for name in rrplane.JointStates.NAMES:
+        _expect_shape(f"Cycloidal.states(t).{name}", getattr(states, name).shape, want)
+    # closed form of eqs. (1)-(2), independent of the core
+    tt = np.asarray(t, dtype=float)
+    for a_name, p, dp in (("A1", states.phi1, states.dphi1), ("A2", states.phi2, states.dphi2)):
+        A = np.asarray(kw[a_name], dtype=float)[..., None] if s else float(kw[a_name])
+        w = np.asarray(kw["omega0"], dtype=float)[..., None] if s else float(kw["omega0"])
+        with np.errstate(all="ignore"):
+            ref = A * w / (2 * np.pi) * (tt - np.sin(w * tt) / w)
+            dref = A * w / (2 * np.pi) * (1 - np.cos(w * tt))
+        for got, want_v, nm in ((p, ref, "phi"), (dp, dref, "dphi")):
+            want_v = np.broadcast_to(want_v, got.shape)
+            ok = np.isfinite(want_v)
+            scale = np.max(np.abs(want_v[ok]), initial=1.0)
+            if ok.any() and not np.allclose(got[ok], want_v[ok], rtol=1e-9, atol=1e-9 * scale):
+                raise Wrong(f"Cycloidal.states {nm} of {a_name} differs from the closed form")
+    return states
+
+
+def joint_states(kw: dict[str, Any]) -> rrplane.JointStates:
+    js = rrplane.JointStates(**kw)
+    want = _shape(kw["phi1"]) or (1,)
+    _expect_shape("JointStates.shape", js.shape, want)
+    return js
+
+
+def sampled_torque(t: Any, M1: Any, M2: Any, kind: str = "linear") -> rrplane.SampledTorque:  # noqa: N803
+    s = rrplane.SampledTorque(t, M1, M2, kind)
+    ts = np.asarray(s.t)
+    if ts.size > 1 and not np.all(np.diff(ts) > 0):
+        raise Wrong(f"SampledTorque accepted times that are not increasing: {ts.tolist()}")
+    return s
+
+
+def tracking(motion: dict[str, Any], kp: Any, kd: Any, feedforward: Any = True) -> Any:
+    tr = rrplane.Tracking(rrplane.Cycloidal(**motion), kp, kd, feedforward)
+    if not (isinstance(feedforward, (bool, np.bool_)) or (
+            type(feedforward) is int and feedforward in (0, 1))):
+        raise Wrong(f"Tracking accepted feedforward={feedforward!r} as {tr.feedforward}")
+    return tr
+
+
+# ---------------------------------------------------------------------------------------------
+# inverse dynamics
+
+
+def inverse_dynamics(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
+                     motion: tuple[str, Any], t: Any, frame: Any = "inertial",
+                     threads: Any = None) -> rrplane.InverseResult:
+    res = rrplane.inverse_dynamics(make_arm(arm), make_platform(platform), make_motion(motion),
+                                   t, frame=frame, threads=threads)
+    s = tuple(np.broadcast_shapes(arm_shape(arm), platform_shape(platform),
+                                  motion_shape(motion)))
+    want = s + _shape(t)
+    _expect_shape("M1", res.M1.shape, want)
+    _expect_shape("M2", res.M2.shape, want)
+    if res.terms is not None:
+        check_finite(res)
+        for k in ("M1", "M2"):
+            total = sum(getattr(term, k) for term in res.terms.values())
+            ref = getattr(res, k)
+            scale = max(float(np.max(np.abs(ref), initial=0.0)), 1e-300)
+            if not np.allclose(total, ref, rtol=1e-9, atol=1e-9 * scale):
+                raise Wrong(f"platform-frame terms do not add up to {k}")
+    return res
+
+
+def equivalence(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
+                motion: tuple[str, Any], t: Any) -> rrplane.Equivalence:
+    eq = rrplane.equivalence(make_arm(arm), make_platform(platform), make_motion(motion), t)
+    check_finite(eq)
+    if not eq.max_rel <= 1e-6:
+        raise Wrong(f"the two frames disagree: max_rel = {eq.max_rel}")
+    return eq
+
+
+# ---------------------------------------------------------------------------------------------
+# forward dynamics
+
+
+def make_torque(spec: tuple[Any, ...]) -> Any:
+    kind = spec[0]
+    if kind == "none":
+        return None
+    if kind == "feedforward":
+        _, law, plan_arm, plan_platform = spec
+        return rrplane.Feedforward(rrplane.Cycloidal(**law),
+                                   None if plan_arm is None else make_arm(plan_arm),
+                                   None if plan_platform is None else make_platform(plan_platform))
+    if kind == "tracking":
+        _, law, kp, kd, ff = spec
+        return rrplane.Tracking(rrplane.Cycloidal(**law), kp, kd, ff)
+    if kind == "sampled":
+        _, ts, m1, m2, interp = spec
+        return rrplane.SampledTorque(ts, m1, m2, interp)
+    if kind == "raw":
+        return spec[1]
+    raise AssertionError(kind)
+
+
+def torque_shape(spec: tuple[Any, ...]) -> tuple[int, ...]:
+    kind = spec[0]
+    if kind == "feedforward":
+        shapes = [motion_shape(("cycloidal", spec[1]))]
+        if spec[2] is not None:
+            shapes.append(arm_shape(spec[2]))
+        if spec[3] is not None:
+            shapes.append(platform_shape(spec[3]))
+        return tuple(np.broadcast_shapes(*shapes))
+    if kind == "tracking":
+        return tuple(np.broadcast_shapes(motion_shape(("cycloidal", spec[1])), _shape(spec[2]),
+                                         _shape(spec[3])))
+    if kind == "sampled":
+        return tuple(np.broadcast_shapes(_shape(spec[2])[:-1], _shape(spec[3])[:-1]))
+    return ()
+
+
+def _pair_shape(v: Any) -> tuple[int, ...]:
+    if v is None:
+        return ()
+    return tuple(np.broadcast_shapes(_shape(v[0]), _shape(v[1])))
+
+
+def simulate(arm: dict[str, Any], platform: tuple[str, dict[str, Any]], torque: tuple[Any, ...],
+             t: Any, options: dict[str, Any]) -> rrplane.SimulationResult:
+    res = rrplane.simulate(make_arm(arm), make_platform(platform), make_torque(torque), t,
+                           **options)
+    tt = np.asarray(t, dtype=float)
+    if tt.size > 1 and not np.all(np.diff(tt) > 0):
+        raise Wrong(f"simulate accepted t that is not strictly increasing: {tt.tolist()}")
+    s = tuple(np.broadcast_shapes(arm_shape(arm), platform_shape(platform), torque_shape(torque),
+                                  _pair_shape(options.get("q0")), _pair_shape(options.get("dq0"))))
+    for k in ("phi1", "phi2", "dphi1", "dphi2", "H", "work"):
+        _expect_shape(k, getattr(res, k).shape, s + _shape(t))
+    _expect_shape("accepted", res.accepted.shape, s)
+    return res
+
+
+# ---------------------------------------------------------------------------------------------
+# sweeps and stores
+
+OWNER = {**{k: "arm" for k in ARM_KEYS},
+         **{k: "platform" for k in ("omega", "omega_dot", "radius", "gravity_x", "gravity_y",
+                                      "spin_duration", "gradient_mu")},
+         **{k: "motion" for k in ("A1", "A2", "omega0")}}
+
+
+def _design(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any],
+            names: list[str], values: list[float]) -> tuple[Any, Any, dict[str, Any]]:
+    a, p, m = dict(arm), dict(platform), dict(law)
+    g = list(p.pop("gravity", (0.0, 0.0)))
+    for n, v in zip(names, values):
+        owner = OWNER[n]
+        if n == "gravity_x":
+            g[0] = v
+        elif n == "gravity_y":
+            g[1] = v
+        elif owner == "arm":
+            a[n] = v
+        elif owner == "platform":
+            p[n] = v
+        else:
+            m[n] = v
+    return rrplane.Arm(**a), rrplane.Platform(gravity=tuple(g), **p), m
+
+
+def _reductions_by_loop(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any],
+                        t: np.ndarray, names: list[str], values: list[float],
+                        frame: str) -> dict[str, float]:
+    """The inverse reductions of one design, from a single inverse_dynamics call and numpy."""
+    a, p, m = _design(arm, platform, law, names, values)
+    r = rrplane.inverse_dynamics(a, p, rrplane.Cycloidal(**m), t, frame=frame)
+    w = m["omega0"]
+    dp1 = m["A1"] * w / (2 * np.pi) * (1 - np.cos(w * t))
+    dp2 = m["A2"] * w / (2 * np.pi) * (1 - np.cos(w * t))
+    p1, p2 = r.M1 * dp1, r.M2 * (dp2 - dp1)
+    span = t[-1] - t[0]
+    trap = np.trapezoid
+    out = {"M1_peak": np.max(np.abs(r.M1)), "M2_peak": np.max(np.abs(r.M2)),
+           "P1_peak": np.max(np.abs(p1)), "P2_peak": np.max(np.abs(p2)),
+           "work": trap(np.abs(p1) + np.abs(p2), t), "net_work": trap(p1 + p2, t)}
+    if span > 0:
+        out["M1_rms"] = math.sqrt(trap(r.M1**2, t) / span)
+        out["M2_rms"] = math.sqrt(trap(r.M2**2, t) / span)
+    return {k: float(v) for k, v in out.items()}
+
+
+def sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t: Any,
+          grid: dict[str, Any], options: dict[str, Any], store: bool = False,
+          loop_check: bool = True) -> Any:
+    """rrplane.sweep on a general platform; with ``store``, also open_sweep and a resume."""
+    tmp = tempfile.mkdtemp(prefix="rrplane-adv-store-") if store else None
+    try:
+        kw = dict(options)
+        if store:
+            kw["store"] = os.path.join(tmp, "s.zarr")
+        motion = rrplane.Cycloidal(**law)
+        ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform), motion, t, grid,
+                           **kw)
+        check_finite(ds)
+        names = list(grid)
+        for v in ds.data_vars.values():
+            if tuple(v.dims) != tuple(names):
+                raise Wrong(f"variable dims {v.dims} are not the grid's order {tuple(names)}")
+        for n in names:
+            want = np.asarray(grid[n], dtype=float).reshape(-1)
+            if not np.array_equal(np.asarray(ds[n].values, dtype=float), want):
+                raise Wrong(f"coordinate {n} = {ds[n].values.tolist()} is not the grid's "
+                            f"{want.tolist()}")
+        for name in ("work", "M1_rms", "M2_rms", "M1_peak", "M2_peak", "P1_peak", "P2_peak"):
+            if name in ds and np.any(ds[name].values < 0):
+                raise Wrong(f"{name} < 0 (min {float(ds[name].min())}): t = "
+                            f"{np.asarray(t).tolist()}")
+        if options.get("kind", "inverse") == "inverse" and loop_check:
+            tt = np.asarray(t, dtype=float)
+            flat_idx = [0, int(np.prod(ds[next(iter(ds.data_vars))].shape)) - 1]
+            shape = tuple(len(np.asarray(grid[n]).reshape(-1)) for n in names)
+            for fi in sorted(set(flat_idx)):
+                idx = np.unravel_index(fi, shape) if shape else ()
+                vals = [float(np.asarray(grid[n], dtype=float).reshape(-1)[i])
+                        for n, i in zip(names, idx)]
+                ref = _reductions_by_loop(arm, platform, law, tt, names, vals,
+                                          options.get("frame", "inertial"))
+                for var, want in ref.items():
+                    if var not in ds:
+                        continue
+                    got = float(ds[var].values[idx] if shape else ds[var].values)
+                    scale = max(abs(want), 1e-300)
+                    if not (abs(got - want) <= 1e-9 * scale + 1e-300):
+                        raise Wrong(f"sweep {var} at {dict(zip(names, vals))} = {got!r}, a "
+                                    f"single inverse_dynamics call gives {want!r}")
+        if store:
+            back = rrplane.open_sweep(kw["store"])
+            _same(ds, back, "open_sweep")
+            again = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform), motion, t,
+                                  grid, **kw)
+            _same(ds, again, "a resumed sweep")
+        return ds
+    finally:
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _same(a: Any, b: Any, what: str) -> None:
+    for name in a.data_vars:
+        x, y = np.asarray(a[name].values), np.asarray(b[name].values)
+        if x.shape != y.shape or not np.array_equal(x, y, equal_nan=True):
+            raise Wrong(f"{what} returned {name} = {y.reshape(-1)[:4].tolist()}..., the sweep "
+                        f"{x.reshape(-1)[:4].tolist()}...")
+
+
+def forward_sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t: Any,
+                  grid: dict[str, Any], torque: tuple[Any, ...],
+                  options: dict[str, Any]) -> Any:
+    ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform),
+                       rrplane.Cycloidal(**law), t, grid, kind="forward",
+                       torque=make_torque(torque), **options)
+    check_finite(ds)
+    return ds
+
+
+STORE_DAMAGE = ("delete-chunk", "delete-variable", "flip-byte", "truncate", "fill-value",
+                "dtype", "endian", "delete-done", "garbage-json", "empty-file")
+
+
+def damaged_store(damage: str, which: int) -> Any:
+    """Write a small sweep to a store, damage it, then open_sweep and resume: each must
+    either raise an rrplane error or give back exactly the values the sweep returned."""
+    import json
+
+    tmp = tempfile.mkdtemp(prefix="rrplane-adv-dmg-")
+    try:
+        where = os.path.join(tmp, "s.zarr")
+        args = (rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(1.0),
+                rrplane.Cycloidal(1.0, 2.0, 2 * np.pi), np.linspace(0.0, 1.0, 21),
+                {"m2": np.linspace(0.5, 2.0, 6), "omega": np.array([0.0, 1.0])})
+        ref = rrplane.sweep(*args, chunk_size=4, store=where)
+        files = sorted(os.path.join(d, f) for d, _, fs in os.walk(where) for f in fs)
+        chunks = [f for f in files if os.path.basename(f) != "zarr.json"
+                  and "/coords/" not in f and "/_done/" not in f]
+        metas = [f for f in files if os.path.basename(f) == "zarr.json"
+                 and os.path.dirname(f) != where and "/coords" not in f
+                 and "_done" not in f]
+        if damage == "delete-chunk":
+            os.remove(chunks[which % len(chunks)])
+        elif damage == "delete-variable":
+            shutil.rmtree(os.path.dirname(metas[which % len(metas)]))
+        elif damage in ("flip-byte", "truncate", "empty-file"):
+            f = chunks[which % len(chunks)]
+            data = bytearray(open(f, "rb").read())
+            if damage == "flip-byte":
+                data[(which * 7919) % len(data)] ^= 1 << (which % 8)
+            elif damage == "truncate":
+                data = data[: len(data) // 2]
+            else:
+                data = bytearray()
+            open(f, "wb").write(bytes(data))
+        elif damage in ("fill-value", "dtype", "endian"):
+            f = metas[which % len(metas)]
+            meta = json.load(open(f))
+            if damage == "fill-value":
+                meta["fill_value"] = 123.0
+            elif damage == "dtype":
+                meta["data_type"] = "float32"
+            else:
+                for c in meta.get("codecs", []):
+                    if c.get("name") == "bytes":
+                        c.setdefault("configuration", {})["endian"] = "big"
+            json.dump(meta, open(f, "w"))
+        elif damage == "delete-done":
+            shutil.rmtree(os.path.join(where, "_done"), ignore_errors=True)
+        elif damage == "garbage-json":
+            open(os.path.join(where, "zarr.json"), "w").write("{not json")
+        for what, call in (("open_sweep", lambda: rrplane.open_sweep(where)),
+                           ("a resumed sweep", lambda: rrplane.sweep(*args, chunk_size=4,
+                                                                     store=where))):
+            try:
+                got = call()
+            except rrplane.RrplaneError:
+                continue
+            _same(ref, got, f"{what} of a store with damage {damage!r}")
+            if what == "open_sweep" and got.attrs.get("chunks_done") == "3/3" and \
+                    damage != "delete-done":
+                pass
+        return ref
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def open_sweep(store: Any) -> Any:
+    if isinstance(store, str) and "{tmp}" in store:
+        tmp = tempfile.mkdtemp(prefix="rrplane-adv-open-")
+        try:
+            path = store.replace("{tmp}", tmp)
+            if path.endswith(".file"):
+                open(path, "w").write("x")
+            elif path.endswith(".dir"):
+                os.makedirs(path)
+            return rrplane.open_sweep(path)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+    return rrplane.open_sweep(store)
+
+
+# ---------------------------------------------------------------------------------------------
+# the private core
+
+
+def core(fn: str, args: tuple[Any, ...], kwargs: dict[str, Any], n: int | None = None,
+         nt: int | None = None) -> Any:
+    """Call ``rrplane._core.<fn>`` with raw arguments; check the documented output lengths."""
+    out = getattr(_core, fn)(*args, **kwargs)
+    if n is not None and nt is not None:
+        per = n * nt
+        arrays = out.values() if isinstance(out, dict) else out
+        for a in arrays:
+            a = np.asarray(a)
+            want = n if (fn == "reduce_inverse" or a.dtype.kind in "iu") else per
+            if fn == "simulate" and a.size == n:
+                continue
+            if a.size != want:
+                raise Wrong(f"_core.{fn} returned {a.size} values, documented {want}")
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# threads
+
+
+def threads_agree(call: str, n: int, thread_counts: tuple[Any, ...]) -> Any:
+    """Results must not depend on the number of threads (documented): bitwise."""
+    m2 = np.linspace(0.5, 2.0, n)
+    a = rrplane.Arm(1.0, 1.3, 1.0, m2)
+    p = rrplane.Platform(0.7, 0.2, (0.0, -9.81), omega_dot=0.1)
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 101)
+    results = []
+    for k in thread_counts:
+        if call == "inverse":
+            r = rrplane.inverse_dynamics(a, p, law, t, threads=k, frame="platform")
+            results.append(np.stack([r.M1, r.M2]))
+        elif call == "simulate":
+            r = rrplane.simulate(a, p, rrplane.Tracking(law, 50.0, 10.0), t, threads=k,
+                                 q0=(0.01, 0.0))
+            results.append(np.stack([r.phi1, r.phi2, r.work]))
+        else:
+            ds = rrplane.sweep(rrplane.Arm(1.0, 1.3, 1.0, 1.0), p, law, t, {"m2": m2},
+                               threads=k, chunk_size=max(1, n // 3))
+            results.append(np.stack([ds[v].values for v in ds.data_vars]))
+    for k, r in zip(thread_counts[1:], results[1:]):
+        if not np.array_equal(r, results[0]):
+            d = float(np.max(np.abs(r - results[0])))
+            raise Wrong(f"{call}: threads={k} differs from threads={thread_counts[0]} "
+                        f"(max abs diff {d})")
+    return results[0]
+
+
+def _threads_alive() -> int:
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("Threads:"):
+                return int(line.split()[1])
+    return -1
+
+
+def thread_pools(values: tuple[int, ...], bound: int) -> int:
+    """Calls with many distinct ``threads=`` values must not leave unbounded threads alive."""
+    a = rrplane.Arm(1.0, 1.0, 1.0, np.linspace(1.0, 2.0, 8))
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 11)
+    before = _threads_alive()
+    for k in values:
+        rrplane.inverse_dynamics(a, rrplane.Platform.fixed(), law, t, threads=k)
+    alive = _threads_alive()
+    if alive - before > bound:
+        raise Wrong(f"{len(values)} distinct threads= values left {alive - before} more "
+                    f"threads alive (bound {bound})")
+    return alive
+
+
+# ---------------------------------------------------------------------------------------------
+# the command line
+
+_NONFINITE = __import__("re").compile(r"(?<![A-Za-z_])(nan|inf|infinity)(?![A-Za-z_])", 2)
+
+
+def cli(argv: list[str], files: dict[str, str] | None = None, timeout: float = 90.0) -> int:
+    """``python -m rrplane ARGV`` in a subprocess: status 0, 1 or 2; a failure is one line on
+    stderr without a traceback; a success writes finite numbers."""
+    tmp = tempfile.mkdtemp(prefix="rrplane-adv-cli-")
+    try:
+        for name, text in (files or {}).items():
+            with open(os.path.join(tmp, name), "w") as f:
+                f.write(text)
+        args = [a.replace("{tmp}", tmp) for a in argv]
+        env = {**os.environ, "MPLBACKEND": "Agg"}
+        proc = subprocess.run([sys.executable, "-m", "rrplane", *args], cwd=tmp, env=env,
+                              capture_output=True, text=True, timeout=timeout)
+        rc, err, out = proc.returncode, proc.stderr, proc.stdout
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        if "Traceback" in err or any(m in err for m in ("panicked", "PanicException",
+                                                         "Fatal Python error")):
+            raise Wrong(f"status {rc} with a traceback: {' | '.join(lines[-3:])}")
+        if rc not in (0, 1, 2):
+            raise Wrong(f"exit status {rc}: {' | '.join(lines[-3:])}")
+        if rc != 0:
+            if len(lines) != 1:
+                raise Wrong(f"status {rc} with {len(lines)} lines on stderr: "
+                            f"{' | '.join(lines[:3])}")
+            return rc
+        if _NONFINITE.search(out):
+            raise Wrong(f"status 0 but stdout shows a non-finite number: "
+                        f"{_NONFINITE.search(out).group(0)!r} in {out[:200]!r}")
+        if "--out" in args:
+            target = args[args.index("--out") + 1]
+            path = target if os.path.isabs(target) else os.path.join(tmp, target)
+            if argv and argv[0] in ("torques", "simulate") and os.path.isfile(path):
+                data = np.genfromtxt(path, delimiter=",", skip_header=1)
+                check_finite(np.asarray(data, dtype=float), f"CSV {target}")
+            elif argv and argv[0] == "sweep":
+                check_finite(rrplane.open_sweep(path), f"store {target}")
+        return rc
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# memory-sized requests (run with RLIMIT_AS; MemoryError or an rrplane error expected)
+
+
+def memory(what: str, n: int, nt: int) -> Any:
+    if what == "inverse-arm-t":
+        a = rrplane.Arm(1.0, 1.0, 1.0, np.linspace(1.0, 2.0, n))
+        return rrplane.inverse_dynamics(a, rrplane.Platform.rotating(1.0),
+                                        rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, nt))
+    if what == "inverse-broadcast":
+        a = rrplane.Arm(np.ones(n), 1.0, 1.0, 1.0)
+        p = rrplane.Platform(np.ones((nt, 1)))
+        return rrplane.inverse_dynamics(a, p, rrplane.Cycloidal(1.0, 2.0, 6.0),
+                                        np.linspace(0, 1, 3))
+    if what == "simulate-arm-t":
+        a = rrplane.Arm(1.0, 1.0, 1.0, np.linspace(1.0, 2.0, n))
+        return rrplane.simulate(a, rrplane.Platform.fixed(), None, np.linspace(0, 1, nt),
+                                method="rk4")
+    if what == "states":
+        return rrplane.Cycloidal(np.ones(n), 2.0, 6.0).states(np.linspace(0, 1, nt))
+    if what == "sweep":
+        return rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(),
+                             rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, 3),
+                             {"m2": np.linspace(1, 2, n), "omega": np.linspace(0, 1, nt)})
+    if what == "sweep-store":
+        tmp = tempfile.mkdtemp(prefix="rrplane-adv-mem-")
+        try:
+            return rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(),
+                                 rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, 3),
+                                 {"m2": np.linspace(1, 2, n), "omega": np.linspace(0, 1, nt)},
+                                 store=os.path.join(tmp, "s.zarr"), chunk_size=n * nt)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+    one = {"l1": np.ones(1), "l2": np.ones(1), "m1": np.ones(1), "m2": np.ones(1)}
+    law = {"A1": np.ones(1), "A2": np.ones(1), "omega0": np.full(1, 6.0)}
+    t = np.linspace(0.0, 1.0, nt)
+    if what == "core-inverse":
+        return _core.inverse_dynamics(n, one, {}, law, t, frame="platform", terms=True)
+    if what == "core-reduce":
+        return _core.reduce_inverse(n, one, {}, law, t)
+    if what == "core-states":
+        return _core.joint_states(n, law, t)
+    if what == "core-simulate":
+        init = {k: np.zeros(1) for k in ("phi1", "phi2", "dphi1", "dphi2")}
+        return _core.simulate(n, one, {}, "zero", {}, init, t, method="rk4")
+    if what == "core-validate":
+        return _core.validate(n, arm=one)
+    raise AssertionError(what)
+
+
+ENTRIES: dict[str, Callable[..., Any]] = {
+    "Arm": arm, "Platform": platform, "Cycloidal": cycloidal, "JointStates": joint_states,
+    "SampledTorque": sampled_torque, "Tracking": tracking,
+    "inverse_dynamics": inverse_dynamics, "equivalence": equivalence, "simulate": simulate,
+    "sweep": sweep, "sweep_forward": forward_sweep, "store_damage": damaged_store,
+    "open_sweep": open_sweep, "_core": core, "threads": threads_agree,
+    "thread_pools": thread_pools, "cli": cli, "memory": memory,
+}
