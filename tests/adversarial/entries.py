@@ -336,7 +336,7 @@ def sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t:
                 raise Wrong(f"{name} < 0 (min {float(ds[name].min())}): t = "
                             f"{np.asarray(t).tolist()}")
         if options.get("kind", "inverse") == "inverse" and loop_check:
-            tt = np.asarray(t, dtype=float)
+            tt = np.atleast_1d(np.asarray(t, dtype=float))
             flat_idx = [0, int(np.prod(ds[next(iter(ds.data_vars))].shape)) - 1]
             shape = tuple(len(np.asarray(grid[n]).reshape(-1)) for n in names)
             for fi in sorted(set(flat_idx)):
@@ -623,16 +623,18 @@ def memory(what: str, n: int, nt: int) -> Any:
             shutil.rmtree(tmp, ignore_errors=True)
     one = {"l1": np.ones(1), "l2": np.ones(1), "m1": np.ones(1), "m2": np.ones(1)}
     law = {"A1": np.ones(1), "A2": np.ones(1), "omega0": np.full(1, 6.0)}
+    plat = {k: np.zeros(1) for k in ("omega", "omega_dot", "radius", "gravity_x", "gravity_y",
+                                     "spin_duration", "gradient_mu")}
     t = np.linspace(0.0, 1.0, nt)
     if what == "core-inverse":
-        return _core.inverse_dynamics(n, one, {}, law, t, frame="platform", terms=True)
+        return _core.inverse_dynamics(n, one, plat, law, t, frame="platform", terms=True)
     if what == "core-reduce":
-        return _core.reduce_inverse(n, one, {}, law, t)
+        return _core.reduce_inverse(n, one, plat, law, t)
     if what == "core-states":
         return _core.joint_states(n, law, t)
     if what == "core-simulate":
         init = {k: np.zeros(1) for k in ("phi1", "phi2", "dphi1", "dphi2")}
-        return _core.simulate(n, one, {}, "zero", {}, init, t, method="rk4")
+        return _core.simulate(n, one, plat, "zero", {}, init, t, method="rk4")
     if what == "core-validate":
         return _core.validate(n, arm=one)
     raise AssertionError(what)

@@ -66,6 +66,9 @@ class Case:
     rlimit_as: int | None = None
     #: The entry point counted and reported (default: ``entry``), e.g. "Platform.station".
     label: str = ""
+    #: Names of further exception types that count as a refusal (the private binding's
+    #: argument errors, ValueError/TypeError), never PanicException or SystemError.
+    tolerate: tuple[str, ...] = ()
 
     @property
     def name(self) -> str:
@@ -163,6 +166,8 @@ def run_one(case: Case) -> dict[str, Any]:
     except BaseException as exc:  # noqa: BLE001 - PanicException is a BaseException
         if isinstance(exc, KeyboardInterrupt):
             raise
+        if type(exc).__name__ in case.tolerate:
+            return {"status": "error", "detail": f"{type(exc).__name__}: {_short(exc)}"}
         tb = traceback.extract_tb(exc.__traceback__)
         where = f"{Path(tb[-1].filename).name}:{tb[-1].lineno}" if tb else "?"
         return {"status": "exception",
