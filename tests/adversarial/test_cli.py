@@ -1,0 +1,102 @@
+"""Fuzz of the command line, ``python -m rrplane ...`` in a subprocess (under RLIMIT_AS = 4 GiB):
+exit status 0, 1 (runtime failure) or 2 (usage, bad input); a failure is one line on stderr
+and never a traceback; a success prints and writes finite numbers only."""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+from .conftest import draw
+from .harness import Case, assert_no_failures, run_cases
+
+NUMBERS = ["nan", "inf", "-inf", "1e400", "1e308", "1e200", "-1", "0", "-0", "1e-300", "abc",
+           "", "0x10", "1_000", "10**12", "9" * 30, "5e-324", "1e12"]
+SAMPLES = ["1", "0", "-5", "2.5", "1e3", "1000000000000", "9" * 20, "3", "2"]
+FLOAT_OPTIONS = ["--omega", "--omega-dot", "--altitude", "--radius", "--A1", "--A2", "--omega0",
+                 "--l1", "--l2", "--m1", "--m2", "--t-end"]
+SIM_OPTIONS = ["--kp", "--kd", "--rtol", "--atol", "--max-step", "--step", "--planned-omega",
+               "--planned-altitude"]
+PLATFORMS = ["fixed", "rotating", "station", "general"]
+OUT = ["{tmp}/a.csv", "{tmp}/nodir/a.csv", "{tmp}", "a.csv", "/proc/rrplane.csv"]
+PLOT = ["{tmp}/x.txt", "{tmp}/x", "{tmp}/x.png", "{tmp}/nodir/x.png"]
+
+
+@st.composite
+def _torques(draw_: st.DrawFn) -> list[str]:
+    cmd = draw_(st.sampled_from(["torques", "simulate"]))
+    argv = [cmd, "--platform", draw_(st.sampled_from(PLATFORMS)),
+            "--out", draw_(st.sampled_from(OUT[:1] * 4 + OUT))]
+    for _ in range(draw_(st.integers(1, 2))):
+        opts = FLOAT_OPTIONS + (SIM_OPTIONS if cmd == "simulate" else [])
+        argv += [draw_(st.sampled_from(opts)), draw_(st.sampled_from(NUMBERS))]
+    if draw_(st.booleans()):
+        argv += ["--samples", draw_(st.sampled_from(SAMPLES))]
+    if cmd == "simulate":
+        if draw_(st.booleans()):
+            argv += ["--method", draw_(st.sampled_from(["rk4", "dopri5"]))]
+        if draw_(st.booleans()):
+            argv += ["--max-steps", draw_(st.sampled_from(["0", "1", "2.5", "10**30",
+                                                           "99999999999999999999"]))]
+        if draw_(st.booleans()):
+            argv += ["--torque", draw_(st.sampled_from(["tracking", "zero"])),
+                     "--kp", "10", "--kd", "2"]
+    elif draw_(st.booleans()):
+        argv += ["--frame", "platform", "--terms"]
+    return argv
+
+
+FIXED = [
+    ["demo", "--samples", "1000000000000"], ["demo", "--omega0", "1e-300"],
+    ["demo", "--omega0", "1e300"], ["demo", "--samples", "3"],
+    ["equations", "--width", "5"], ["equations", "--platform", "nope"],
+    ["paper", "--samples", "1", "--out", "{tmp}/p"], ["nope"], [], ["--version"],
+    ["torques", "--out", "{tmp}/a.csv", "--plot", "{tmp}/x.txt"],
+    ["torques", "--out", "{tmp}/a.csv", "--platform", "rotating", "--omega", "1e200"],
+    ["torques", "--out", "{tmp}/a.csv", "--A1", "1e300"],
+    ["torques", "--out", "{tmp}/a.csv", "--samples", "1000000000000"],
+    ["torques", "--out", "{tmp}/a.csv", "--platform", "station", "--altitude", "400"],
+    ["simulate", "--out", "{tmp}/a.csv", "--method", "rk4", "--step", "1e-300"],
+    ["simulate", "--out", "{tmp}/a.csv", "--samples", "1000000000000"],
+    ["simulate", "--out", "{tmp}/a.csv", "--q0", "nan", "0"],
+    ["simulate", "--out", "{tmp}/a.csv", "--q0", "-1e-3", "0"],
+]
+
+BASE_TOML = """
+[arm]
+l1 = 1.0
+l2 = 1.0
+m1 = 1.0
+m2 = 1.0
+[platform]
+kind = "rotating"
+omega = 1.0
+[t]
+count = 21
+[grid]
+m2 = [0.5, 1.0]
+"""
+TOMLS = [
+    BASE_TOML, BASE_TOML.replace("omega = 1.0", "omega = nan"),
+    BASE_TOML.replace("omega = 1.0", "omega = 1e300"),
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "omega = [1e200]"),
+    BASE_TOML.replace("count = 21", "count = 1000000000000"),
+    BASE_TOML.replace("count = 21", "count = 1\nstart = 1.0\nstop = 0.0"),
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "payload = [0.0, 1.0]"),
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "m2 = []"),
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "m2 = {start = 1, stop = 2, num = 0}"),
+    "threads = 0\n" + BASE_TOML, "threads = 100000\n" + BASE_TOML,
+    "chunk_size = 99999999999999999999\n" + BASE_TOML, "not toml [[[",
+    BASE_TOML.replace("l1 = 1.0", "l1 = -1.0"), BASE_TOML.replace("l1 = 1.0", "l1 = true"),
+    "kind = \"forward\"\n" + BASE_TOML + "[forward]\nmethod = \"rk4\"\nrtol = nan\n",
+]
+
+
+def test_cli() -> None:
+    argvs = FIXED + draw(_torques(), 20)
+    cases = [Case("cli", {"argv": a}, rlimit_as=4 << 30,
+                  label=f"cli {a[0] if a else '(none)'}") for a in argvs]
+    for i, text in enumerate(TOMLS):
+        argv = ["sweep", "{tmp}/c.toml", "--out", "{tmp}/s.zarr", "--no-progress"]
+        cases.append(Case("cli", {"argv": argv, "files": {"c.toml": text}},
+                          rlimit_as=4 << 30, label="cli sweep"))
+    assert_no_failures(run_cases(cases, timeout=25.0), "cli")
