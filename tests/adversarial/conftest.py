@@ -51,7 +51,7 @@ def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: Any)
     w(f"{'total':<28}{total:>6}")
     if FAILURES:
         terminalreporter.section(f"rrplane adversarial: {len(FAILURES)} failure classes")
-        for key, (count, rep, detail, label) in sorted(FAILURES.items()):
+        for key, (count, rep, detail, _label) in sorted(FAILURES.items()):
             w(f"[{count}x] {key}")
             w(f"    {rep}")
             w(f"    -> {' '.join(str(detail).split())[:400]}")

@@ -249,7 +249,7 @@ def _kill(proc: subprocess.Popen[str]) -> str:
     return _stderr(proc)
 
 
-def run_cases(cases: list[Case], timeout: float = 8.0, startup: float = 60.0,
+def run_cases(cases: list[Case], timeout: float = 6.0, startup: float = 60.0,
               threads: str | None = "2") -> list[Outcome]:
     """Run ``cases`` in worker subprocesses; one Outcome per case, in order.
 

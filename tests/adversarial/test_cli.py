@@ -95,8 +95,8 @@ def test_cli() -> None:
     argvs = FIXED + draw(_torques(), 20)
     cases = [Case("cli", {"argv": a}, rlimit_as=4 << 30,
                   label=f"cli {a[0] if a else '(none)'}") for a in argvs]
-    for i, text in enumerate(TOMLS):
+    for text in TOMLS:
         argv = ["sweep", "{tmp}/c.toml", "--out", "{tmp}/s.zarr", "--no-progress"]
         cases.append(Case("cli", {"argv": argv, "files": {"c.toml": text}},
                           rlimit_as=4 << 30, label="cli sweep"))
-    assert_no_failures(run_cases(cases, timeout=25.0), "cli")
+    assert_no_failures(run_cases(cases, timeout=20.0), "cli")

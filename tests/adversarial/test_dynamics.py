@@ -57,15 +57,15 @@ def _inverse_spec() -> st.SearchStrategy[dict]:
 
 def test_inverse_dynamics() -> None:
     cases = [Case("inverse_dynamics", kw, label=f"inverse_dynamics[{kw['frame']}]")
-             if kw["frame"] in ("inertial", "platform")
+             if isinstance(kw["frame"], str) and kw["frame"] in ("inertial", "platform")
              else Case("inverse_dynamics", kw, label="inverse_dynamics[frame?]")
-             for kw in draw(_inverse_spec(), 400)]
+             for kw in draw(_inverse_spec(), 600)]
     assert_no_failures(run_cases(cases), "inverse_dynamics")
 
 
 def test_equivalence() -> None:
     cases = [Case("equivalence", {k: kw[k] for k in ("arm", "platform", "motion", "t")})
-             for kw in draw(_inverse_spec(), 120)]
+             for kw in draw(_inverse_spec(), 150)]
     assert_no_failures(run_cases(cases), "equivalence")
 
 
@@ -124,8 +124,9 @@ def test_simulate() -> None:
     )
     cases = [Case("simulate", {"arm": a, "platform": p, "torque": tq, "t": t, "options": o},
                   label=f"simulate[{o.get('method')}]"
-                  if o.get("method") in ("dopri5", "rk4") else "simulate[method?]")
-             for a, p, tq, t, o in draw(spec, 350)]
+                  if isinstance(o.get("method"), str) and o["method"] in ("dopri5", "rk4")
+                  else "simulate[method?]")
+             for a, p, tq, t, o in draw(spec, 450)]
     assert_no_failures(run_cases(cases), "simulate")
 
 
@@ -139,4 +140,4 @@ def test_integration_budget() -> None:
                                                                      None, None),
                                "t": np.array([0.0, 1.0]), "options": o},
                   label=f"simulate[{o['method']}]") for o in options]
-    assert_no_failures(run_cases(cases, timeout=10.0), "simulate budget")
+    assert_no_failures(run_cases(cases, timeout=8.0), "simulate budget")

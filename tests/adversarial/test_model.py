@@ -12,24 +12,24 @@ from .harness import Case, assert_no_failures, run_cases
 
 
 def test_arm() -> None:
-    cases = [Case("Arm", {"spec": spec}) for spec in draw(s.arm_spec(), 150)]
+    cases = [Case("Arm", {"spec": spec}) for spec in draw(s.arm_spec(), 300)]
     assert_no_failures(run_cases(cases), "Arm")
 
 
 def test_platform_constructors() -> None:
     cases = [Case("Platform", {"spec": spec}, label=f"Platform.{spec[0]}")
-             for spec in draw(s.platform_spec(), 250)]
+             for spec in draw(s.platform_spec(), 400)]
     assert_no_failures(run_cases(cases), "Platform")
 
 
 def test_cycloidal_and_states() -> None:
-    specs = draw(st.tuples(s.law_spec(), st.one_of(st.none(), s.hostile_times())), 150)
+    specs = draw(st.tuples(s.law_spec(), st.one_of(st.none(), s.hostile_times())), 250)
     cases = [Case("Cycloidal", {"kw": kw, "t": t}) for kw, t in specs]
     assert_no_failures(run_cases(cases), "Cycloidal")
 
 
 def test_joint_states() -> None:
-    cases = [Case("JointStates", {"kw": kw}) for kw in draw(s.states_spec(5), 100)]
+    cases = [Case("JointStates", {"kw": kw}) for kw in draw(s.states_spec(5), 150)]
     assert_no_failures(run_cases(cases), "JointStates")
 
 
@@ -49,7 +49,7 @@ def test_sampled_torque() -> None:
                   st.just(np.arange(5.0)), st.just(np.arange(5.0)), st.just("linear")),
     )
     cases = [Case("SampledTorque", {"t": t, "M1": m1, "M2": m2, "kind": k})
-             for t, m1, m2, k in draw(spec, 100)]
+             for t, m1, m2, k in draw(spec, 150)]
     assert_no_failures(run_cases(cases), "SampledTorque")
 
 
@@ -59,5 +59,5 @@ def test_tracking() -> None:
                      st.one_of(st.booleans(), s.hostile_scalar(),
                                st.sampled_from(["no", "false", 0, 1, np.bool_(False)])))
     cases = [Case("Tracking", {"motion": m, "kp": kp, "kd": kd, "feedforward": ff})
-             for m, kp, kd, ff in draw(spec, 100)]
+             for m, kp, kd, ff in draw(spec, 150)]
     assert_no_failures(run_cases(cases), "Tracking")

@@ -22,4 +22,4 @@ def test_threads_bounded() -> None:
              for k in (100_000, 2**63)]
     cases.append(Case("thread_pools", {"values": tuple(range(1, 41)), "bound": 128},
                       label="thread_pools"))
-    assert_no_failures(run_cases(cases, timeout=10.0), "threads bounded")
+    assert_no_failures(run_cases(cases, timeout=6.0), "threads bounded")
