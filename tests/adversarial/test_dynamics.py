@@ -87,13 +87,16 @@ def _torque_spec() -> st.SearchStrategy[tuple]:
 def _options() -> st.SearchStrategy[dict]:
     method = st.sampled_from(["dopri5", "rk4"])
     hostile = st.one_of(s.hostile_scalar(), st.sampled_from([1e-300, 5e-324, 1e300, 0.0, -1.0]))
+    # tiny positive steps are the step-budget class, tried once each in test_integration_budget
+    # (each costs a full watchdog period while it is not fixed)
+    steps = hostile.filter(lambda v: not (isinstance(v, float) and 0.0 < v < 1e-6))
     one = st.one_of(
         st.builds(lambda v: {"rtol": v}, hostile), st.builds(lambda v: {"atol": v}, hostile),
-        st.builds(lambda v: {"max_step": v}, hostile),
+        st.builds(lambda v: {"max_step": v}, steps),
         st.builds(lambda v: {"max_steps": v},
                   st.one_of(st.sampled_from([0, 1, 2, -5, 2.5, 10**30, 2**64, True, "10"]),
                             s.hostile_scalar())),
-        st.builds(lambda v: {"step": v}, st.one_of(hostile, st.sampled_from([1e-9, 1e-12]))),
+        st.builds(lambda v: {"step": v}, steps),
         st.builds(lambda v: {"q0": v}, st.one_of(s.hostile_array(),
                                                  st.tuples(s.hostile_array(), st.just(0.0)))),
         st.builds(lambda v: {"dq0": v}, st.one_of(s.hostile_array(),

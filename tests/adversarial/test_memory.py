@@ -28,4 +28,4 @@ def test_memory_sized() -> None:
         for n, nt in sorted(set(draw(_sizes(kind), 3))):
             cases.append(Case("memory", {"what": kind, "n": n, "nt": nt}, memory_ok=True,
                               rlimit_as=3 << 30, label=f"memory[{kind}]"))
-    assert_no_failures(run_cases(cases, timeout=15.0), "memory-sized")
+    assert_no_failures(run_cases(cases, timeout=10.0), "memory-sized")
