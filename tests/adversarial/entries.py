@@ -38,6 +38,57 @@ def _shape(value: Any) -> tuple[int, ...]:
         raise Wrong(f"a ragged value {value!r} was accepted") from exc
 
 
+def _odd(value: Any) -> str | None:
+    """Why a raw value must not be taken as a number (issue 10, class 7), or None."""
+    import datetime
+    if isinstance(value, np.ma.MaskedArray):
+        return "a masked array" if np.ma.getmaskarray(value).any() else None
+    if isinstance(value, (bool, np.bool_)):
+        return "a boolean"
+    if isinstance(value, (str, bytes, np.str_, np.bytes_)):
+        return "a string"
+    if isinstance(value, (complex, np.complexfloating)):
+        return "a complex number"
+    if isinstance(value, (datetime.date, datetime.timedelta, np.datetime64, np.timedelta64)):
+        return "a date or duration"
+    if isinstance(value, np.ndarray):
+        kinds = {"b": "a boolean array", "U": "a string array", "S": "a bytes array",
+                 "c": "a complex array", "M": "a datetime array", "m": "a timedelta array",
+                 "O": "an object array"}
+        return kinds.get(value.dtype.kind)
+    if isinstance(value, (list, tuple)):
+        for v in value:
+            why = _odd(v)
+            if why:
+                return why
+    return None
+
+
+def no_coercion(**values: Any) -> None:
+    """Raise Wrong if a call that succeeded took a non-number as a number."""
+    for name, value in values.items():
+        why = _odd(value)
+        if why:
+            raise Wrong(f"{name} = {_brief(value)} ({why}) was silently accepted as a number")
+
+
+def _brief(value: Any) -> str:
+    r = repr(value).replace("\n", " ")
+    return r if len(r) < 80 else r[:77] + "..."
+
+
+def _platform_numbers(spec: tuple[str, Mapping[str, Any]]) -> dict[str, Any]:
+    kind, kw = spec
+    out = {}
+    for k, v in kw.items():
+        if k == "gravity" and isinstance(v, str) and kind == "station":
+            continue
+        if k == "kind":
+            continue
+        out[f"platform.{k}"] = v
+    return out
+
+
 def _expect_shape(what: str, got: tuple[int, ...], want: tuple[int, ...]) -> None:
     if tuple(got) != tuple(want):
         raise Wrong(f"{what} has shape {tuple(got)}, documented {tuple(want)}")
@@ -99,6 +150,7 @@ def motion_shape(spec: tuple[str, Any]) -> tuple[int, ...]:
 
 def arm(spec: dict[str, Any]) -> rrplane.Arm:
     a = make_arm(spec)
+    no_coercion(**spec)
     _expect_shape("Arm.shape", a.shape, arm_shape(spec))
     return a
 
@@ -107,7 +159,17 @@ KINDS = ("fixed", "rotating", "station", "spin-up", "general")
 
 
 def platform(spec: tuple[str, dict[str, Any]]) -> rrplane.Platform:
-    p = make_platform(spec)
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        p = make_platform(spec)
+    no_coercion(**_platform_numbers(spec))
+    h = spec[1].get("altitude")
+    if spec[0] == "station" and isinstance(h, (int, float)) and not isinstance(h, bool) \
+            and 0 < h < 2000 and not caught:
+        raise Wrong(f"Platform.station(altitude={h!r}) (metres) gave no warning that the "
+                    "altitude looks like kilometres")
     if not (isinstance(p.kind, str) and p.kind in KINDS):
         raise Wrong(f"Platform accepted kind={p.kind!r} (known: {', '.join(KINDS)})")
     _expect_shape("Platform.shape", p.shape, platform_shape(spec))
@@ -116,11 +178,13 @@ def platform(spec: tuple[str, dict[str, Any]]) -> rrplane.Platform:
 
 def cycloidal(kw: dict[str, Any], t: Any = None) -> Any:
     law = rrplane.Cycloidal(**kw)
+    no_coercion(**kw)
     s = motion_shape(("cycloidal", kw))
     _expect_shape("Cycloidal.shape", law.shape, s)
     if t is None:
         return law
     states = law.states(t)
+    no_coercion(t=t)
     want = s + _shape(t)
     for name in rrplane.JointStates.NAMES:
         _expect_shape(f"Cycloidal.states(t).{name}", getattr(states, name).shape, want)
@@ -143,6 +207,7 @@ def cycloidal(kw: dict[str, Any], t: Any = None) -> Any:
 
 def joint_states(kw: dict[str, Any]) -> rrplane.JointStates:
     js = rrplane.JointStates(**kw)
+    no_coercion(**kw)
     want = _shape(kw["phi1"]) or (1,)
     _expect_shape("JointStates.shape", js.shape, want)
     return js
@@ -150,6 +215,7 @@ def joint_states(kw: dict[str, Any]) -> rrplane.JointStates:
 
 def sampled_torque(t: Any, M1: Any, M2: Any, kind: str = "linear") -> rrplane.SampledTorque:  # noqa: N803
     s = rrplane.SampledTorque(t, M1, M2, kind)
+    no_coercion(t=t, M1=M1, M2=M2)
     ts = np.asarray(s.t)
     if ts.size > 1 and not np.all(np.diff(ts) > 0):
         raise Wrong(f"SampledTorque accepted times that are not increasing: {ts.tolist()}")
@@ -158,6 +224,7 @@ def sampled_torque(t: Any, M1: Any, M2: Any, kind: str = "linear") -> rrplane.Sa
 
 def tracking(motion: dict[str, Any], kp: Any, kd: Any, feedforward: Any = True) -> Any:
     tr = rrplane.Tracking(rrplane.Cycloidal(**motion), kp, kd, feedforward)
+    no_coercion(kp=kp, kd=kd, **motion)
     if not (isinstance(feedforward, (bool, np.bool_)) or (
             type(feedforward) is int and feedforward in (0, 1))):
         raise Wrong(f"Tracking accepted feedforward={feedforward!r} as {tr.feedforward}")
@@ -173,6 +240,7 @@ def inverse_dynamics(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
                      threads: Any = None) -> rrplane.InverseResult:
     res = rrplane.inverse_dynamics(make_arm(arm), make_platform(platform), make_motion(motion),
                                    t, frame=frame, threads=threads)
+    no_coercion(t=t, **arm, **_platform_numbers(platform), **motion[1])
     s = tuple(np.broadcast_shapes(arm_shape(arm), platform_shape(platform),
                                   motion_shape(motion)))
     want = s + _shape(t)
@@ -249,6 +317,10 @@ def simulate(arm: dict[str, Any], platform: tuple[str, dict[str, Any]], torque: 
              t: Any, options: dict[str, Any]) -> rrplane.SimulationResult:
     res = rrplane.simulate(make_arm(arm), make_platform(platform), make_torque(torque), t,
                            **options)
+    no_coercion(t=t, **arm, **_platform_numbers(platform),
+                **{f"options.{k}": v for k, v in options.items() if k != "method"})
+    if "max_steps" in options and not isinstance(options["max_steps"], (int, np.integer)):
+        raise Wrong(f"max_steps = {options['max_steps']!r} (not an integer) was accepted")
     tt = np.asarray(t, dtype=float)
     if tt.size > 1 and not np.all(np.diff(tt) > 0):
         raise Wrong(f"simulate accepted t that is not strictly increasing: {tt.tolist()}")
@@ -322,6 +394,7 @@ def sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t:
         ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform), motion, t, grid,
                            **kw)
         check_finite(ds)
+        no_coercion(t=t, **{f"grid.{k}": v for k, v in grid.items()})
         names = list(grid)
         for v in ds.data_vars.values():
             if tuple(v.dims) != tuple(names):
@@ -413,7 +486,7 @@ def damaged_store(damage: str, which: int) -> Any:
             f = chunks[which % len(chunks)]
             data = bytearray(open(f, "rb").read())
             if damage == "flip-byte":
-                data[(which * 7919) % len(data)] ^= 1 << (which % 8)
+                data[(len(data) // 2 + which) % len(data)] ^= 1 << (which % 8)
             elif damage == "truncate":
                 data = data[: len(data) // 2]
             else:
@@ -571,7 +644,18 @@ def cli(argv: list[str], files: dict[str, str] | None = None, timeout: float = 9
             if len(lines) != 1:
                 raise Wrong(f"status {rc} with {len(lines)} lines on stderr: "
                             f"{' | '.join(lines[:3])}")
+            if rc == 2 and "--out" in args and argv[0] in ("torques", "simulate"):
+                target = args[args.index("--out") + 1]
+                path = target if os.path.isabs(target) else os.path.join(tmp, target)
+                if os.path.isfile(path):
+                    raise Wrong(f"status 2 (bad input) but {target} was written: bad input "
+                                "must be refused before any work starts")
             return rc
+        for said in __import__("re").findall(r"wrote (\S+)", out):
+            where = said if os.path.isabs(said) else os.path.join(tmp, said)
+            if not os.path.exists(where):
+                raise Wrong(f"printed 'wrote {said}' but no such file exists "
+                            f"({sorted(os.listdir(os.path.dirname(where) or tmp))[:5]})")
         if _NONFINITE.search(out):
             raise Wrong(f"status 0 but stdout shows a non-finite number: "
                         f"{_NONFINITE.search(out).group(0)!r} in {out[:200]!r}")

@@ -51,6 +51,7 @@ FIXED = [
     ["equations", "--width", "5"], ["equations", "--platform", "nope"],
     ["paper", "--samples", "1", "--out", "{tmp}/p"], ["nope"], [], ["--version"],
     ["torques", "--out", "{tmp}/a.csv", "--plot", "{tmp}/x.txt"],
+    ["torques", "--out", "{tmp}/a.csv", "--plot", "{tmp}/noext"],
     ["torques", "--out", "{tmp}/a.csv", "--platform", "rotating", "--omega", "1e200"],
     ["torques", "--out", "{tmp}/a.csv", "--A1", "1e300"],
     ["torques", "--out", "{tmp}/a.csv", "--samples", "1000000000000"],

@@ -70,6 +70,7 @@ def test_sweep_inverse() -> None:
                   st.just(T), st.just({})),
         # NaN torques (omega0 = 1e300 overflows the law): peaks must not drop them
         st.tuples(st.just({"omega0": np.array([6.0, 1e300])}), st.just(T), st.just({})),
+        st.tuples(st.just({"omega": np.array([1e200])}), st.just(T), st.just({})),
     )
     cases = [Case("sweep", {"arm": ARM, "platform": PLATFORM, "law": LAW, "t": t, "grid": g,
                             "options": o}, label="sweep[inverse]")
