@@ -212,21 +212,20 @@ def _worker_main(batch_path: str, start: int) -> None:
 # the parent side
 
 
-def _spawn(batch_path: str, start: int, env: dict[str, str]) -> subprocess.Popen[str]:
+def _spawn(batch_path: str, start: int, env: dict[str, str]) -> subprocess.Popen[bytes]:
     # stderr goes to a file: a pipe nobody reads would block a worker that warns a lot
     err = open(batch_path + f".{start}.err", "w+")  # noqa: SIM115 - closed by _stderr
     proc = subprocess.Popen(
         [sys.executable, "-X", "faulthandler", "-c",
          f"import sys; from {PACKAGE}.harness import _worker_main; "
          f"_worker_main(sys.argv[1], int(sys.argv[2]))", batch_path, str(start)],
-        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=err, text=True,
-        start_new_session=True,
+        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=err, start_new_session=True,
     )
     proc.errfile = err  # type: ignore[attr-defined]
     return proc
 
 
-def _stderr(proc: subprocess.Popen[str]) -> str:
+def _stderr(proc: subprocess.Popen[bytes]) -> str:
     f = proc.errfile  # type: ignore[attr-defined]
     f.flush()
     f.seek(0)
@@ -235,7 +234,7 @@ def _stderr(proc: subprocess.Popen[str]) -> str:
     return text
 
 
-def _kill(proc: subprocess.Popen[str]) -> str:
+def _kill(proc: subprocess.Popen[bytes]) -> str:
     import signal
 
     try:
@@ -274,20 +273,33 @@ def run_cases(cases: list[Case], timeout: float = 6.0, startup: float = 60.0,
             nxt = start
             began = time.monotonic()
             limit = startup + timeout
+            fd = proc.stdout.fileno()
+            buf = b""
+            pending: list[bytes] = []
+            eof = False
             while True:
-                left = limit - (time.monotonic() - began)
-                if left <= 0:
-                    err = _kill(proc)
-                    i = nxt if current is None else current
-                    outcomes[i] = Outcome(cases[i], "hang",
-                                          f"no result within {timeout:g} s" + _tail(err))
-                    start = i + 1
-                    break
-                ready, _, _ = select.select([proc.stdout], [], [], min(left, 1.0))
-                if not ready:
+                # read the pipe unbuffered: a buffered readline() would keep lines that
+                # select() cannot see, and a finished case would look like a hang
+                if not pending and not eof:
+                    left = limit - (time.monotonic() - began)
+                    if left <= 0:
+                        err = _kill(proc)
+                        i = nxt if current is None else current
+                        outcomes[i] = Outcome(cases[i], "hang",
+                                              f"no result within {timeout:g} s" + _tail(err))
+                        start = i + 1
+                        break
+                    ready, _, _ = select.select([fd], [], [], min(left, 1.0))
+                    if not ready:
+                        continue
+                    data = os.read(fd, 1 << 16)
+                    if not data:
+                        eof = True
+                    buf += data
+                    *lines, buf = buf.split(b"\n")
+                    pending.extend(lines)
                     continue
-                line = proc.stdout.readline()
-                if not line:  # the worker died
+                if not pending:  # eof: the worker died
                     rc = proc.wait()
                     err = _stderr(proc)
                     i = nxt if current is None else current
@@ -304,6 +316,7 @@ def run_cases(cases: list[Case], timeout: float = 6.0, startup: float = 60.0,
                     outcomes[i] = Outcome(cases[i], "crash", how + _tail(err))
                     start = i + 1
                     break
+                line = pending.pop(0).decode("utf-8", "replace")
                 if not line.startswith("{"):
                     continue
                 msg = json.loads(line)
