@@ -16,6 +16,8 @@ KINDS = ("inverse-arm-t", "inverse-broadcast", "simulate-arm-t", "states", "swee
 
 def _sizes(kind: str) -> st.SearchStrategy[tuple[int, int]]:
     """(n, nt) with n * nt in 1e10 .. 1e18; Python-level arrays of n stay <= 1e6 values."""
+    if kind in ("core-reduce", "core-validate"):  # outputs of n values: n itself is huge
+        return st.tuples(st.sampled_from([10**12, 10**15, 10**18]), st.just(1000))
     if kind.startswith("core"):
         return st.tuples(st.sampled_from([10**7, 10**9, 10**12, 10**15]),
                          st.sampled_from([1000, 10**3, 10**4]))
