@@ -732,3 +732,50 @@ ENTRIES: dict[str, Callable[..., Any]] = {
     "open_sweep": open_sweep, "_core": core, "threads": threads_agree,
     "thread_pools": thread_pools, "cli": cli, "memory": memory,
 }
+
+
+# ---------------------------------------------------------------------------------------------
+# Ctrl-C
+
+INTERRUPTIBLE = {
+    "simulate-rk4": "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(), "
+                    "None, np.array([0.0, 1e4]), method='rk4', step=1e-7)",
+    "sweep": "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(), "
+             "rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
+             "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)})",
+}
+
+
+def interrupt(what: str, after: float = 2.0, within: float = 3.0) -> int:
+    """Ctrl-C (SIGINT) during a long computation must stop it within ``within`` seconds with
+    KeyboardInterrupt (issue 10, class 3)."""
+    import signal
+    import time
+
+    code = f"import numpy as np, rrplane\nprint('go', flush=True)\n{INTERRUPTIBLE[what]}\n"
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        proc.stdout.readline()  # imported: the computation starts now
+        time.sleep(after)
+        if proc.poll() is not None:
+            raise Wrong(f"{what} finished within {after} s: not a long computation")
+        proc.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
+        try:
+            _, err = proc.communicate(timeout=within)
+        except subprocess.TimeoutExpired:
+            raise Wrong(f"Ctrl-C did not stop {what} within {within} s") from None
+        if "KeyboardInterrupt" not in err or any(m in err for m in ("panicked",
+                                                                     "Fatal Python error")):
+            raise Wrong(f"Ctrl-C during {what}: status {proc.returncode}, stderr "
+                        f"{' | '.join(err.splitlines()[-2:])}")
+        return int((time.monotonic() - t0) * 1000)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+ENTRIES["interrupt"] = interrupt

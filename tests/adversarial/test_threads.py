@@ -23,3 +23,9 @@ def test_threads_bounded() -> None:
     cases.append(Case("thread_pools", {"values": tuple(range(1, 41)), "bound": 128},
                       label="thread_pools"))
     assert_no_failures(run_cases(cases, timeout=6.0), "threads bounded")
+
+
+def test_ctrl_c_stops_long_computations() -> None:
+    cases = [Case("interrupt", {"what": w}, label=f"Ctrl-C[{w}]") for w in ("simulate-rk4",
+                                                                          "sweep")]
+    assert_no_failures(run_cases(cases, timeout=40.0), "Ctrl-C")
