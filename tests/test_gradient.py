@@ -195,7 +195,9 @@ def core_gradient(bars: Bars, radius: float, phi1: Array, phi2: Array,
                   frame: str = "inertial") -> Array:
     """The gradient's motor torques from the API: the arm held at rest on
     :func:`gradient_alone`, shape (2, n)."""
-    t = np.zeros(phi1.size)
+    # Any strictly increasing times (every entry point requires them): the platform does not
+    # turn, so the torques of explicit states do not depend on t.
+    t = np.arange(phi1.size, dtype=np.float64)
     r = inverse_dynamics(bars.arm(), gradient_alone(radius), at_rest(phi1, phi2), t, frame=frame)
     return np.stack([r.M1, r.M2])
 

@@ -17,7 +17,14 @@ from .dynamics import (
     equivalence,
     inverse_dynamics,
 )
-from .errors import IntegrationError, ParameterError, RrplaneError, ShapeError
+from .errors import (
+    IntegrationError,
+    InternalError,
+    NonFiniteError,
+    ParameterError,
+    RrplaneError,
+    ShapeError,
+)
 from .forward import (
     Feedforward,
     SampledTorque,
@@ -42,8 +49,10 @@ __all__ = [
     "Equivalence",
     "Feedforward",
     "IntegrationError",
+    "InternalError",
     "InverseResult",
     "JointStates",
+    "NonFiniteError",
     "ParameterError",
     "Platform",
     "RrplaneError",

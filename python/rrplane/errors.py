@@ -1,6 +1,7 @@
 """Exceptions raised by rrplane.
 
-The Rust core's error variants map one to one onto these classes (see crates/rrcore-py).
+The Rust core's error variants map one to one onto these classes (see crates/rrcore-py);
+its allocation failures raise MemoryError and an interrupt KeyboardInterrupt.
 """
 
 from __future__ import annotations
@@ -23,3 +24,16 @@ class ShapeError(ParameterError):
 
 class IntegrationError(RrplaneError, RuntimeError):
     """A numerical integration could not proceed (the message gives batch index and time)."""
+
+
+class NonFiniteError(ParameterError):
+    """A result came out infinite or NaN although every input is finite.
+
+    Some input is extreme enough for the arithmetic to overflow (e.g. ``omega=1e200``) or an
+    arm reaches the centre of a central field. The message names the design index, the time
+    sample and the inputs of that design that are extreme.
+    """
+
+
+class InternalError(RrplaneError, RuntimeError):
+    """A bug in rrplane's core (a Rust panic caught at the binding): please report it."""

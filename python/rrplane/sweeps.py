@@ -83,6 +83,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "P2_peak": {"units": "W", "long_name": "max over t of |P2|, P2 = M2 (dphi2 - dphi1)"},
     "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
     "net_work": {"units": "J", "long_name": "int (P1 + P2) dt (trapezoidal rule)"},
+    "nonfinite": {"units": "1", "long_name": "1 if any torque or power sample is not finite"},
     "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
     "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
     "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},

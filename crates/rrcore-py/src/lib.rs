@@ -5,96 +5,258 @@
 //! the exceptions of `rrplane.errors`. No dynamics is computed here.
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use rrcore::batch::{
     self, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch, MotionColumns,
     PlatformColumns, StateColumns, TERM_NAMES,
 };
+use rrcore::error::Stop;
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns};
 use rrcore::integrate::Tolerances;
 use rrcore::sweep;
 use rrcore::Error;
-use std::collections::HashMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::mpsc::{channel, RecvTimeoutError};
 use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Duration;
 
-/// Maps a core error to the matching exception class of `rrplane.errors`.
-fn to_py(py: Python<'_>, e: Error) -> PyErr {
-    let class = match e {
-        Error::Parameter { .. } => "ParameterError",
-        Error::Shape { .. } => "ShapeError",
-        Error::Integration { .. } => "IntegrationError",
-    };
-    let msg = e.to_string();
-    match py
-        .import("rrplane.errors")
-        .and_then(|m| m.getattr(class))
-        .and_then(|c| c.call1((msg.clone(),)))
-    {
-        Ok(exc) => PyErr::from_value(exc),
-        Err(_) => PyValueError::new_err(msg),
+/// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
+/// this only cost memory and start-up time on any machine rrplane targets.
+pub const MAX_THREADS: usize = 256;
+
+/// Thread pools kept alive for reuse (least recently used dropped first).
+const POOLS_KEPT: usize = 4;
+
+/// How often a running computation re-attaches to check for Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// The exception classes of `rrplane.errors` the binding raises.
+#[derive(Debug, Clone, Copy)]
+enum Class {
+    Parameter,
+    Shape,
+    Integration,
+    NonFinite,
+    Internal,
+}
+
+impl Class {
+    fn name(self) -> &'static str {
+        match self {
+            Class::Parameter => "ParameterError",
+            Class::Shape => "ShapeError",
+            Class::Integration => "IntegrationError",
+            Class::NonFinite => "NonFiniteError",
+            Class::Internal => "InternalError",
+        }
     }
 }
 
-/// A rayon pool of `k` threads, built once per size and kept (building one per call cost
-/// 0.25-4 ms, more than a small call's work).
-fn pool(k: usize) -> Result<Arc<rayon::ThreadPool>, String> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    if k == 0 {
-        return Err("must be at least 1".into());
+/// An exception of `rrplane.errors` with message `msg`.
+fn rr_err(py: Python<'_>, class: Class, msg: impl Into<String>) -> PyErr {
+    let msg = msg.into();
+    match py
+        .import("rrplane.errors")
+        .and_then(|m| m.getattr(class.name()))
+        .and_then(|c| c.call1((msg,)))
+    {
+        Ok(exc) => PyErr::from_value(exc),
+        // Only when rrplane.errors itself cannot be imported: say so.
+        Err(e) => e,
     }
+}
+
+fn param_err(py: Python<'_>, msg: impl Into<String>) -> PyErr {
+    rr_err(py, Class::Parameter, msg)
+}
+
+/// Maps a core error to its exception: every variant is listed (no message matching).
+fn to_py(py: Python<'_>, e: Error) -> PyErr {
+    let class = match &e {
+        Error::Parameter { .. } => Class::Parameter,
+        Error::Shape { .. } => Class::Shape,
+        Error::Integration { .. } => Class::Integration,
+        Error::NonFinite { .. } => Class::NonFinite,
+        Error::Memory { .. } => return PyMemoryError::new_err(e.to_string()),
+        Error::Cancelled => return PyKeyboardInterrupt::new_err(e.to_string()),
+    };
+    rr_err(py, class, e.to_string())
+}
+
+/// The message of a caught panic.
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+fn internal(py: Python<'_>, p: &(dyn std::any::Any + Send)) -> PyErr {
+    rr_err(
+        py,
+        Class::Internal,
+        format!(
+            "internal error in rrplane's core (a bug; please report it with the call that \
+             caused it): {}",
+            panic_message(p)
+        ),
+    )
+}
+
+/// Runs a binding entry with a last net for panics: a panic becomes rrplane's InternalError
+/// instead of pyo3's PanicException (a BaseException that `except Exception` misses). Not
+/// the fix for any input: the entries return errors; this only keeps a bug from escaping.
+fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => Err(internal(py, &*p)),
+    }
+}
+
+/// A rayon pool of `k` threads (1 ..= MAX_THREADS). The last [`POOLS_KEPT`] sizes used are
+/// kept (building one per call cost 0.25-4 ms, more than a small call's work); an older one is
+/// dropped, and its threads exit once its last user is done.
+fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
+    /// The cached pools by size, least recently used first.
+    type Pools = Vec<(usize, Arc<rayon::ThreadPool>)>;
+    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
     let mut pools = POOLS
         .get_or_init(Default::default)
         .lock()
-        .map_err(|e| e.to_string())?;
-    if let Some(p) = pools.get(&k) {
-        return Ok(p.clone());
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(i) = pools.iter().position(|(size, _)| *size == k) {
+        let entry = pools.remove(i);
+        let p = entry.1.clone();
+        pools.push(entry);
+        return Ok(p);
     }
     let p = Arc::new(
         rayon::ThreadPoolBuilder::new()
             .num_threads(k)
             .build()
-            .map_err(|e| e.to_string())?,
+            .map_err(|e| {
+                param_err(
+                    py,
+                    format!("threads = {k}: the system cannot start that many threads ({e})"),
+                )
+            })?,
     );
-    pools.insert(k, p.clone());
+    pools.push((k, p.clone()));
+    if pools.len() > POOLS_KEPT {
+        pools.remove(0);
+    }
     Ok(p)
 }
 
 /// Runs `f` with the GIL released, on a pool of `threads` threads when given (else rayon's
 /// global pool, sized by RAYON_NUM_THREADS or the core count), mapping errors.
+///
+/// The work runs as a task of the pool while this thread waits for it, re-attaching every
+/// [`SIGNAL_POLL`] to run Python's signal handlers: when one raises (Ctrl-C), the [`Stop`]
+/// flag the core polls between chunks is raised, the work ends within milliseconds and the
+/// handler's exception (KeyboardInterrupt) is returned. A panic in the core becomes
+/// InternalError.
 fn run<T: Send>(
     py: Python<'_>,
     threads: Option<usize>,
-    f: impl FnOnce() -> rrcore::Result<T> + Send,
+    f: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
 ) -> PyResult<T> {
-    let out = py.detach(|| match threads {
-        None => Ok(f()),
-        Some(k) => pool(k).map(|p| p.install(f)),
+    let pool = threads.map(|k| pool(py, k)).transpose()?;
+    let stop = Stop::new();
+    let mut pending: Option<PyErr> = None;
+    let outcome = py.detach(|| match &pool {
+        Some(p) => p.in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
+        None => rayon::in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
     });
-    match out {
-        Ok(r) => r.map_err(|e| to_py(py, e)),
-        Err(msg) => Err(to_py(
+    if let Some(e) = pending {
+        return Err(e);
+    }
+    match outcome {
+        Some(Ok(r)) => r.map_err(|e| to_py(py, e)),
+        Some(Err(p)) => Err(internal(py, &*p)),
+        None => Err(rr_err(
             py,
-            Error::Parameter {
-                name: "threads".into(),
-                value: threads.unwrap_or(0) as f64,
-                index: None,
-                reason: if msg.contains("at least") {
-                    "must be at least 1"
-                } else {
-                    "no thread pool"
-                },
-            },
+            Class::Internal,
+            "internal error: the core's task ended without a result",
         )),
     }
 }
 
-/// `k` output arrays of `len` zeros, allocated by numpy: its allocator asks the kernel for
-/// huge pages on large arrays, so the core's first writes fault ~500 times less than into a
-/// fresh `Vec` (measured: the difference is most of the cost of big inverse-dynamics calls).
-fn zeros<'py>(py: Python<'py>, k: usize, len: usize) -> Vec<Bound<'py, PyArray1<f64>>> {
-    (0..k).map(|_| PyArray1::zeros(py, len, false)).collect()
+/// Spawns `f` into the scope's pool and waits for its result, running Python's signal handlers
+/// every [`SIGNAL_POLL`]; the first exception they raise is kept in `pending` and raises
+/// `stop`. `None` if the task ended without a result (it cannot: its panics are caught).
+type Outcome<T> = Option<std::thread::Result<rrcore::Result<T>>>;
+
+fn wait_for<'scope, T, F>(
+    s: &rayon::Scope<'scope>,
+    f: F,
+    stop: &'scope Stop,
+    pending: &mut Option<PyErr>,
+) -> Outcome<T>
+where
+    T: Send + 'scope,
+    F: FnOnce(&Stop) -> rrcore::Result<T> + Send + 'scope,
+{
+    let (tx, rx) = channel();
+    s.spawn(move |_| {
+        let _ = tx.send(catch_unwind(AssertUnwindSafe(|| f(stop))));
+    });
+    loop {
+        match rx.recv_timeout(SIGNAL_POLL) {
+            Ok(r) => return Some(r),
+            Err(RecvTimeoutError::Timeout) => {
+                if pending.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        *pending = Some(e);
+                        stop.raise();
+                    }
+                }
+            }
+            Err(RecvTimeoutError::Disconnected) => return None,
+        }
+    }
+}
+
+/// `k` output arrays of `len` zeros, allocated by numpy (`numpy.zeros`: its allocator asks the
+/// kernel for huge pages on large arrays, so the core's first writes fault ~500 times less
+/// than into a fresh `Vec`). The size is checked first; a failed allocation is a MemoryError
+/// naming the bytes asked for (rust-numpy's own constructors panic on a null pointer).
+fn zeros<'py, T: numpy::Element>(
+    py: Python<'py>,
+    k: usize,
+    len: usize,
+    dtype: &str,
+    what: &str,
+) -> PyResult<Vec<Bound<'py, PyArray1<T>>>> {
+    let size = std::mem::size_of::<T>();
+    let bytes = k
+        .checked_mul(len)
+        .and_then(|v| v.checked_mul(size))
+        .filter(|&b| b <= isize::MAX as usize);
+    let describe =
+        |b: String| format!("cannot allocate {b} for {what} ({k} arrays of {len} values)");
+    let Some(bytes) = bytes else {
+        return Err(PyMemoryError::new_err(describe(format!(
+            "{k} x {len} x {size} bytes (more than the address space)"
+        ))));
+    };
+    let numpy_zeros = py.import("numpy")?.getattr("zeros")?;
+    let mut out = Vec::new();
+    out.try_reserve_exact(k)
+        .map_err(|_| PyMemoryError::new_err(describe(format!("{bytes} bytes"))))?;
+    for _ in 0..k {
+        let a = numpy_zeros.call1((len, dtype)).map_err(|e| {
+            if e.is_instance_of::<PyMemoryError>(py) {
+                PyMemoryError::new_err(describe(format!("{bytes} bytes")))
+            } else {
+                e
+            }
+        })?;
+        out.push(a.cast_into::<PyArray1<T>>()?);
+    }
+    Ok(out)
 }
 
 /// Mutable views of freshly made output arrays (no other reference to them exists yet).
@@ -102,34 +264,136 @@ fn writers<'py>(arrays: &[Bound<'py, PyArray1<f64>>]) -> Vec<PyReadwriteArray1<'
     arrays.iter().map(|a| a.readwrite()).collect()
 }
 
-fn slices<'a>(w: &'a mut [PyReadwriteArray1<'_, f64>]) -> PyResult<Vec<&'a mut [f64]>> {
+fn slices<'a>(
+    py: Python<'_>,
+    w: &'a mut [PyReadwriteArray1<'_, f64>],
+) -> PyResult<Vec<&'a mut [f64]>> {
     w.iter_mut()
         .map(|a| {
             a.as_slice_mut()
-                .map_err(|_| PyValueError::new_err("output array is not contiguous"))
+                .map_err(|_| rr_err(py, Class::Internal, "output array is not contiguous"))
         })
         .collect()
 }
 
-/// The times as a slice.
-fn times<'a>(t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
+/// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
+fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let bad = || param_err(py, format!("{name} = {v}: expected a non-negative integer"));
+    if v.is_instance_of::<PyBool>()
+        || v.is_instance_of::<PyFloat>()
+        || v.is_instance_of::<PyString>()
+    {
+        return Err(bad());
+    }
+    v.extract::<usize>().map_err(|_| bad())
+}
+
+/// `threads=`: None, or an integer in `1 ..= MAX_THREADS`.
+fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let bad = || {
+        param_err(
+            py,
+            format!("threads = {v}: expected None or an integer from 1 to {MAX_THREADS}"),
+        )
+    };
+    let k = count_arg(py, "threads", v).map_err(|_| bad())?;
+    if k == 0 || k > MAX_THREADS {
+        return Err(bad());
+    }
+    Ok(Some(k))
+}
+
+/// A real-number argument: a Python or numpy number (not a bool or a string).
+fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let bad = || param_err(py, format!("{name} = {v}: expected a real number"));
+    if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
+        return Err(bad());
+    }
+    if !(v.is_instance_of::<PyFloat>() || v.is_instance_of::<PyInt>() || v.hasattr("__float__")?) {
+        return Err(bad());
+    }
+    v.extract::<f64>().map_err(|_| bad())
+}
+
+/// A flag argument: exactly True or False (or a numpy bool).
+fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    v.extract::<bool>()
+        .map_err(|_| param_err(py, format!("{name} = {v}: expected True or False")))
+}
+
+/// A string argument.
+fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
+    v.extract::<String>()
+        .map_err(|_| param_err(py, format!("{name} = {v}: expected a string")))
+}
+
+/// A dict argument of name -> array.
+fn dict_arg<'a, 'py>(
+    py: Python<'py>,
+    name: &str,
+    v: &'a Bound<'py, PyAny>,
+) -> PyResult<&'a Bound<'py, PyDict>> {
+    v.cast::<PyDict>().map_err(|_| {
+        param_err(
+            py,
+            format!(
+                "{name}: expected a dict of names to 1-D float64 arrays, got {}",
+                type_name(v)
+            ),
+        )
+    })
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The times: a 1-D, contiguous float64 array.
+fn times_arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    let t: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
+        param_err(
+            py,
+            format!(
+                "t: expected a 1-D float64 numpy array, got {}",
+                type_name(v)
+            ),
+        )
+    })?;
+    if t.as_slice().is_err() {
+        return Err(param_err(py, "t: array is not contiguous"));
+    }
+    Ok(t)
+}
+
+/// The times as a slice (contiguity checked by [`times_arg`]).
+fn times<'a>(py: Python<'_>, t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
     t.as_slice()
-        .map_err(|_| PyValueError::new_err("t: array is not contiguous"))
+        .map_err(|_| param_err(py, "t: array is not contiguous"))
 }
 
 /// Arrays held for the duration of a call, looked up by name.
 struct Inputs<'py> {
+    py: Python<'py>,
     arrays: Vec<(String, PyReadonlyArray1<'py, f64>)>,
 }
 
 impl<'py> Inputs<'py> {
-    fn new() -> Self {
-        Inputs { arrays: Vec::new() }
+    fn new(py: Python<'py>) -> Self {
+        Inputs {
+            py,
+            arrays: Vec::new(),
+        }
     }
 
     /// Takes every entry of each `(prefix, dict)`.
-    fn of(dicts: &[(&str, &Bound<'py, PyDict>)]) -> PyResult<Self> {
-        let mut inputs = Inputs::new();
+    fn of(py: Python<'py>, dicts: &[(&str, &Bound<'py, PyAny>)]) -> PyResult<Self> {
+        let mut inputs = Inputs::new(py);
         for (prefix, d) in dicts {
             inputs.take(prefix, d)?;
         }
@@ -137,11 +401,21 @@ impl<'py> Inputs<'py> {
     }
 
     /// Takes every entry of `d` (name -> 1-D float64 array).
-    fn take(&mut self, prefix: &str, d: &Bound<'py, PyDict>) -> PyResult<()> {
-        for (k, v) in d.iter() {
-            let name: String = k.extract()?;
+    fn take(&mut self, prefix: &str, d: &Bound<'py, PyAny>) -> PyResult<()> {
+        let py = self.py;
+        let what = prefix.trim_end_matches('.');
+        for (k, v) in dict_arg(py, what, d)?.iter() {
+            let name: String = k
+                .extract()
+                .map_err(|_| param_err(py, format!("{what}: key {k} is not a string")))?;
             let arr: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
-                PyValueError::new_err(format!("{name}: expected a 1-D float64 numpy array"))
+                param_err(
+                    py,
+                    format!(
+                        "{prefix}{name}: expected a 1-D float64 numpy array, got {}",
+                        type_name(&v)
+                    ),
+                )
             })?;
             self.arrays.push((format!("{prefix}{name}"), arr));
         }
@@ -154,13 +428,13 @@ impl<'py> Inputs<'py> {
             Some((_, a)) => a
                 .as_slice()
                 .map(Some)
-                .map_err(|_| PyValueError::new_err(format!("{key}: array is not contiguous"))),
+                .map_err(|_| param_err(self.py, format!("{key}: array is not contiguous"))),
         }
     }
 
     fn need(&self, key: &str) -> PyResult<&[f64]> {
         self.get(key)?
-            .ok_or_else(|| PyValueError::new_err(format!("missing input {key}")))
+            .ok_or_else(|| param_err(self.py, format!("missing input {key}")))
     }
 
     fn motion<'a>(&'a self, n: usize, t: &'a [f64]) -> PyResult<MotionBatch<'a>> {
@@ -226,74 +500,91 @@ impl<'py> Inputs<'py> {
     }
 }
 
-fn frame_of(name: &str) -> PyResult<Frame> {
-    match name {
+fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
+    match str_arg(py, "frame", v)?.as_str() {
         "inertial" => Ok(Frame::Inertial),
         "platform" => Ok(Frame::Platform),
-        other => Err(PyValueError::new_err(format!(
-            "frame = {other:?}: expected 'inertial' or 'platform'"
-        ))),
+        other => Err(param_err(
+            py,
+            format!("frame = {other:?}: expected 'inertial' or 'platform'"),
+        )),
     }
 }
 
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term.
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame="inertial", terms=false, threads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
-    n: usize,
-    arm: &Bound<'py, PyDict>,
-    platform: &Bound<'py, PyDict>,
-    motion: &Bound<'py, PyDict>,
-    t: PyReadonlyArray1<'py, f64>,
-    frame: &str,
-    terms: bool,
-    threads: Option<usize>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    terms: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let frame = frame_of(frame)?;
-    let inputs = Inputs::of(&[("arm.", arm), ("platform.", platform), ("motion.", motion)])?;
-    let t = times(&t)?;
-    let batch = inputs.batch(n, t)?;
-    let len = n
-        .checked_mul(t.len())
-        .ok_or_else(|| PyValueError::new_err("batch too large"))?;
-    let nterms = if terms && frame == Frame::Platform {
-        2 * TERM_NAMES.len()
-    } else {
-        0
-    };
-    let arrays = zeros(py, 2 + nterms, len);
-    {
-        let mut w = writers(&arrays);
-        let mut bufs = slices(&mut w)?;
-        let rest = bufs.split_off(2);
-        let m2 = bufs.pop().expect("two buffers");
-        let m1 = bufs.pop().expect("two buffers");
-        run(py, threads, || {
-            let out = InverseOut {
-                m1,
-                m2,
-                terms: (nterms > 0).then_some(rest),
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
+        let threads = threads_arg(py, threads)?;
+        let inputs = Inputs::of(
+            py,
+            &[("arm.", arm), ("platform.", platform), ("motion.", motion)],
+        )?;
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let batch = inputs.batch(n, t)?;
+        // Every input is checked before anything is allocated.
+        batch.validate().map_err(|e| to_py(py, e))?;
+        let len = batch.motion.samples();
+        let nterms = if terms && frame == Frame::Platform {
+            2 * TERM_NAMES.len()
+        } else {
+            0
+        };
+        let arrays = zeros::<f64>(py, 2 + nterms, len, "float64", "the torques")?;
+        {
+            let mut w = writers(&arrays);
+            let mut bufs = slices(py, &mut w)?;
+            let rest = bufs.split_off(2);
+            let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
+                return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
             };
-            batch::inverse_dynamics(&batch, frame, out)
-        })?;
-    }
-    let out = PyDict::new(py);
-    let mut arrays = arrays.into_iter();
-    for key in ["M1", "M2"] {
-        out.set_item(key, arrays.next())?;
-    }
-    for (i, a) in arrays.enumerate() {
-        let key = format!(
-            "{}.{}",
-            TERM_NAMES[i / 2],
-            if i % 2 == 0 { "M1" } else { "M2" }
-        );
-        out.set_item(key, a)?;
-    }
-    Ok(out)
+            run(py, threads, |stop| {
+                let out = InverseOut {
+                    m1,
+                    m2,
+                    terms: (nterms > 0).then_some(rest),
+                };
+                batch::inverse_dynamics_until(&batch, frame, out, stop)
+            })?;
+        }
+        let out = PyDict::new(py);
+        let mut arrays = arrays.into_iter();
+        for key in ["M1", "M2"] {
+            out.set_item(key, arrays.next())?;
+        }
+        for (i, a) in arrays.enumerate() {
+            let key = format!(
+                "{}.{}",
+                TERM_NAMES[i / 2],
+                if i % 2 == 0 { "M1" } else { "M2" }
+            );
+            out.set_item(key, a)?;
+        }
+        Ok(out)
+    })
+}
+
+/// Six mutable output slices.
+fn six<'a>(py: Python<'_>, bufs: Vec<&'a mut [f64]>) -> PyResult<[&'a mut [f64]; 6]> {
+    bufs.try_into()
+        .map_err(|_| rr_err(py, Class::Internal, "six output buffers expected"))
 }
 
 /// Joint states of a motion (law or explicit states) at the times `t`, for `n` designs: a
@@ -302,27 +593,27 @@ fn inverse_dynamics<'py>(
 #[pyo3(signature = (n, motion, t))]
 fn joint_states<'py>(
     py: Python<'py>,
-    n: usize,
-    motion: &Bound<'py, PyDict>,
-    t: PyReadonlyArray1<'py, f64>,
+    n: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
 ) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
-    let mut inputs = Inputs::new();
-    inputs.take("motion.", motion)?;
-    let t = times(&t)?;
-    let motion = inputs.motion(n, t)?;
-    let len = n
-        .checked_mul(t.len())
-        .ok_or_else(|| PyValueError::new_err("batch too large"))?;
-    let arrays = zeros(py, 6, len);
-    {
-        let mut w = writers(&arrays);
-        let bufs = slices(&mut w)?;
-        let out: [&mut [f64]; 6] = bufs
-            .try_into()
-            .map_err(|_| PyValueError::new_err("six buffers"))?;
-        run(py, None, || batch::joint_states(&motion, out))?;
-    }
-    Ok(arrays)
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let inputs = Inputs::of(py, &[("motion.", motion)])?;
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let motion = inputs.motion(n, t)?;
+        motion.validate().map_err(|e| to_py(py, e))?;
+        let arrays = zeros::<f64>(py, 6, motion.samples(), "float64", "the joint states")?;
+        {
+            let mut w = writers(&arrays);
+            let out = six(py, slices(py, &mut w)?)?;
+            run(py, None, |stop| {
+                batch::joint_states_until(&motion, out, stop)
+            })?;
+        }
+        Ok(arrays)
+    })
 }
 
 /// Validates arm, platform and/or motion parameters (dicts of 1-D arrays, each of length 1 or
@@ -332,179 +623,256 @@ fn joint_states<'py>(
 #[pyo3(signature = (n, arm=None, platform=None, motion=None))]
 fn validate<'py>(
     py: Python<'py>,
-    n: usize,
-    arm: Option<&Bound<'py, PyDict>>,
-    platform: Option<&Bound<'py, PyDict>>,
-    motion: Option<&Bound<'py, PyDict>>,
+    n: &Bound<'py, PyAny>,
+    arm: Option<&Bound<'py, PyAny>>,
+    platform: Option<&Bound<'py, PyAny>>,
+    motion: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<()> {
-    let mut inputs = Inputs::new();
-    let check = |r: rrcore::Result<()>| r.map_err(|e| to_py(py, e));
-    if let Some(arm) = arm {
-        inputs.take("arm.", arm)?;
-    }
-    if let Some(platform) = platform {
-        inputs.take("platform.", platform)?;
-    }
-    if let Some(motion) = motion {
-        inputs.take("motion.", motion)?;
-    }
-    if arm.is_some() {
-        check(inputs.arm("arm.")?.validate(n))?;
-    }
-    if platform.is_some() {
-        check(inputs.platform("platform.")?.validate(n))?;
-    }
-    if motion.is_some() {
-        check(inputs.law("motion.")?.validate(n))?;
-    }
-    Ok(())
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let mut inputs = Inputs::new(py);
+        let check = |r: rrcore::Result<()>| r.map_err(|e| to_py(py, e));
+        let (arm, platform, motion) = (
+            arm.filter(|v| !v.is_none()),
+            platform.filter(|v| !v.is_none()),
+            motion.filter(|v| !v.is_none()),
+        );
+        if let Some(arm) = arm {
+            inputs.take("arm.", arm)?;
+        }
+        if let Some(platform) = platform {
+            inputs.take("platform.", platform)?;
+        }
+        if let Some(motion) = motion {
+            inputs.take("motion.", motion)?;
+        }
+        if arm.is_some() {
+            check(inputs.arm("arm.")?.validate(n))?;
+        }
+        if platform.is_some() {
+            check(inputs.platform("platform.")?.validate(n))?;
+        }
+        if motion.is_some() {
+            check(inputs.law("motion.")?.validate(n))?;
+        }
+        Ok(())
+    })
 }
 
 /// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
 /// `torque` holds its arrays (`law.*`, `arm.*`, `platform.*` for the plan; `t`, `M1`, `M2`;
 /// `kp`, `kd`). `initial` holds `phi1`, `phi2`, `dphi1`, `dphi2`. Returns a dict of flat
 /// arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`, `rejected` (`n`).
+/// `max_steps` bounds the steps of either method (RK4 refuses a step needing more).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method="dopri5",
-    rtol=1e-10, atol=1e-12, step=None, max_step=None, min_step=0.0, max_steps=1_000_000,
-    cubic=false, feedforward=true, threads=None))]
+#[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
+    rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
+    cubic=None, feedforward=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
-    n: usize,
-    arm: &Bound<'py, PyDict>,
-    platform: &Bound<'py, PyDict>,
-    torque_kind: &str,
-    torque: &Bound<'py, PyDict>,
-    initial: &Bound<'py, PyDict>,
-    t: PyReadonlyArray1<'py, f64>,
-    method: &str,
-    rtol: f64,
-    atol: f64,
-    step: Option<f64>,
-    max_step: Option<f64>,
-    min_step: f64,
-    max_steps: u64,
-    cubic: bool,
-    feedforward: bool,
-    threads: Option<usize>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    torque_kind: &Bound<'py, PyAny>,
+    torque: &Bound<'py, PyAny>,
+    initial: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    method: Option<&Bound<'py, PyAny>>,
+    rtol: Option<&Bound<'py, PyAny>>,
+    atol: Option<&Bound<'py, PyAny>>,
+    step: Option<&Bound<'py, PyAny>>,
+    max_step: Option<&Bound<'py, PyAny>>,
+    min_step: Option<&Bound<'py, PyAny>>,
+    max_steps: Option<&Bound<'py, PyAny>>,
+    cubic: Option<&Bound<'py, PyAny>>,
+    feedforward: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut inputs = Inputs::new();
-    inputs.take("arm.", arm)?;
-    inputs.take("platform.", platform)?;
-    inputs.take("torque.", torque)?;
-    inputs.take("initial.", initial)?;
-    let t = times(&t)?;
-    let torque = match torque_kind {
-        "zero" => TorqueColumns::Zero,
-        "feedforward" => TorqueColumns::Feedforward {
-            law: inputs.law("torque.law.")?,
-            arm: inputs.arm("torque.arm.")?,
-            platform: inputs.platform("torque.platform.")?,
-        },
-        "sampled" => TorqueColumns::Sampled {
-            t: inputs.need("torque.t")?,
-            m1: inputs.need("torque.M1")?,
-            m2: inputs.need("torque.M2")?,
-            cubic,
-        },
-        "tracking" => TorqueColumns::Tracking {
-            law: inputs.law("torque.law.")?,
-            arm: inputs.arm("torque.arm.")?,
-            platform: inputs.platform("torque.platform.")?,
-            kp: inputs.need("torque.kp")?,
-            kd: inputs.need("torque.kd")?,
-            feedforward,
-        },
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "torque kind {other:?} is unknown"
-            )));
+    guarded(py, || {
+        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
+        let real = |name: &str, v: Option<&Bound<'py, PyAny>>, default: Option<f64>| {
+            given(v)
+                .map(|v| float_arg(py, name, &v))
+                .transpose()
+                .map(|x| x.or(default))
+        };
+        let flag = |name: &str, v: Option<&Bound<'py, PyAny>>, default: bool| {
+            given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
+        };
+        let n = count_arg(py, "n", n)?;
+        let method =
+            given(method).map_or(Ok("dopri5".to_string()), |m| str_arg(py, "method", &m))?;
+        let rtol = real("rtol", rtol, Some(1e-10))?.unwrap_or(1e-10);
+        let atol = real("atol", atol, Some(1e-12))?.unwrap_or(1e-12);
+        let step = real("step", step, None)?;
+        let max_step = real("max_step", max_step, None)?;
+        let min_step = real("min_step", min_step, Some(0.0))?.unwrap_or(0.0);
+        let max_steps = match given(max_steps) {
+            None => 1_000_000,
+            Some(v) => {
+                let k = count_arg(py, "max_steps", &v)?;
+                if k == 0 {
+                    return Err(param_err(py, "max_steps = 0: must be at least 1"));
+                }
+                k as u64
+            }
+        };
+        let cubic = flag("cubic", cubic, false)?;
+        let feedforward = flag("feedforward", feedforward, true)?;
+        let threads = threads_arg(py, threads)?;
+        let torque_kind = str_arg(py, "torque_kind", torque_kind)?;
+        let inputs = Inputs::of(
+            py,
+            &[
+                ("arm.", arm),
+                ("platform.", platform),
+                ("torque.", torque),
+                ("initial.", initial),
+            ],
+        )?;
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let torque = match torque_kind.as_str() {
+            "zero" => TorqueColumns::Zero,
+            "feedforward" => TorqueColumns::Feedforward {
+                law: inputs.law("torque.law.")?,
+                arm: inputs.arm("torque.arm.")?,
+                platform: inputs.platform("torque.platform.")?,
+            },
+            "sampled" => TorqueColumns::Sampled {
+                t: inputs.need("torque.t")?,
+                m1: inputs.need("torque.M1")?,
+                m2: inputs.need("torque.M2")?,
+                cubic,
+            },
+            "tracking" => TorqueColumns::Tracking {
+                law: inputs.law("torque.law.")?,
+                arm: inputs.arm("torque.arm.")?,
+                platform: inputs.platform("torque.platform.")?,
+                kp: inputs.need("torque.kp")?,
+                kd: inputs.need("torque.kd")?,
+                feedforward,
+            },
+            other => {
+                return Err(param_err(
+                    py,
+                    format!(
+                        "torque_kind = {other:?}: expected 'zero', 'feedforward', 'sampled' or \
+                         'tracking'"
+                    ),
+                ));
+            }
+        };
+        let method = match method.as_str() {
+            "rk4" => Method::Rk4 { step, max_steps },
+            "dopri5" => Method::Dopri5(Tolerances {
+                rtol,
+                atol,
+                max_step: max_step.unwrap_or(f64::INFINITY),
+                min_step,
+                max_steps,
+            }),
+            other => {
+                return Err(param_err(
+                    py,
+                    format!("method = {other:?}: expected 'rk4' or 'dopri5'"),
+                ));
+            }
+        };
+        let batch = SimBatch {
+            n,
+            arm: inputs.arm("arm.")?,
+            platform: inputs.platform("platform.")?,
+            torque,
+            q0: [inputs.need("initial.phi1")?, inputs.need("initial.phi2")?],
+            dq0: [inputs.need("initial.dphi1")?, inputs.need("initial.dphi2")?],
+            t,
+        };
+        // Every input is checked before anything is allocated.
+        batch.validate(&method).map_err(|e| to_py(py, e))?;
+        let len = n.saturating_mul(t.len());
+        let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
+        let counts = zeros::<u64>(py, 2, n, "uint64", "the step counts")?;
+        let stats = {
+            let mut w = writers(&arrays);
+            let series = six(py, slices(py, &mut w)?)?;
+            run(py, threads, |stop| {
+                forward::simulate_until(&batch, method, SimOut { series }, stop)
+            })?
+        };
+        for (a, pick) in counts.iter().zip([
+            (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
+            |s| s.rejected,
+        ]) {
+            let mut w = a.readwrite();
+            let buf = w
+                .as_slice_mut()
+                .map_err(|_| rr_err(py, Class::Internal, "output array is not contiguous"))?;
+            for (x, s) in buf.iter_mut().zip(&stats) {
+                *x = pick(s);
+            }
         }
-    };
-    let method = match method {
-        "rk4" => Method::Rk4 { step },
-        "dopri5" => Method::Dopri5(Tolerances {
-            rtol,
-            atol,
-            max_step: max_step.unwrap_or(f64::INFINITY),
-            min_step,
-            max_steps,
-        }),
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "method = {other:?}: expected 'rk4' or 'dopri5'"
-            )));
+        let out = PyDict::new(py);
+        for (name, a) in forward::SERIES_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
         }
-    };
-    let batch = SimBatch {
-        n,
-        arm: inputs.arm("arm.")?,
-        platform: inputs.platform("platform.")?,
-        torque,
-        q0: [inputs.need("initial.phi1")?, inputs.need("initial.phi2")?],
-        dq0: [inputs.need("initial.dphi1")?, inputs.need("initial.dphi2")?],
-        t,
-    };
-    let len = n
-        .checked_mul(t.len())
-        .ok_or_else(|| PyValueError::new_err("batch too large"))?;
-    let arrays = zeros(py, 6, len);
-    let stats = {
-        let mut w = writers(&arrays);
-        let bufs = slices(&mut w)?;
-        let series: [&mut [f64]; 6] = bufs
+        let [accepted, rejected]: [Bound<'py, PyArray1<u64>>; 2] = counts
             .try_into()
-            .map_err(|_| PyValueError::new_err("six buffers"))?;
-        run(py, threads, || {
-            forward::simulate(&batch, method, SimOut { series })
-        })?
-    };
-    let out = PyDict::new(py);
-    for (name, a) in ["phi1", "phi2", "dphi1", "dphi2", "H", "work"]
-        .iter()
-        .zip(arrays)
-    {
-        out.set_item(name, a)?;
-    }
-    let accepted: Vec<u64> = stats.iter().map(|s| s.accepted).collect();
-    let rejected: Vec<u64> = stats.iter().map(|s| s.rejected).collect();
-    out.set_item("accepted", PyArray1::from_vec(py, accepted))?;
-    out.set_item("rejected", PyArray1::from_vec(py, rejected))?;
-    Ok(out)
+            .map_err(|_| rr_err(py, Class::Internal, "two count arrays expected"))?;
+        out.set_item("accepted", accepted)?;
+        out.set_item("rejected", rejected)?;
+        Ok(out)
+    })
 }
 
-/// Sweep reductions of a batch (see rrcore::sweep): a dict of eight arrays of `n` values.
+/// Sweep reductions of a batch (see rrcore::sweep): a dict of the arrays of `n` values named
+/// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
+/// power sample).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame="inertial", threads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn reduce_inverse<'py>(
     py: Python<'py>,
-    n: usize,
-    arm: &Bound<'py, PyDict>,
-    platform: &Bound<'py, PyDict>,
-    motion: &Bound<'py, PyDict>,
-    t: PyReadonlyArray1<'py, f64>,
-    frame: &str,
-    threads: Option<usize>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let frame = frame_of(frame)?;
-    let inputs = Inputs::of(&[("arm.", arm), ("platform.", platform), ("motion.", motion)])?;
-    let t = times(&t)?;
-    let batch = inputs.batch(n, t)?;
-    let red = run(py, threads, || {
-        let mut v: [Vec<f64>; 8] = std::array::from_fn(|_| vec![0.0; n]);
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let threads = threads_arg(py, threads)?;
+        let inputs = Inputs::of(
+            py,
+            &[("arm.", arm), ("platform.", platform), ("motion.", motion)],
+        )?;
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let batch = inputs.batch(n, t)?;
+        batch.validate().map_err(|e| to_py(py, e))?;
+        batch::check_times("t", t, 2).map_err(|e| to_py(py, e))?;
+        let k = sweep::REDUCTIONS.len();
+        let arrays = zeros::<f64>(py, k, n, "float64", "the sweep reductions")?;
         {
-            let [a, b, c, d, e, f, g, h] = &mut v;
-            sweep::reduce_inverse(&batch, frame, [a, b, c, d, e, f, g, h])?;
+            let mut w = writers(&arrays);
+            let bufs = slices(py, &mut w)?;
+            let out: [&mut [f64]; 9] = bufs
+                .try_into()
+                .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
+            run(py, threads, |stop| {
+                sweep::reduce_inverse_until(&batch, frame, out, stop)
+            })?;
         }
-        Ok(v)
-    })?;
-    let out = PyDict::new(py);
-    for (name, v) in sweep::REDUCTIONS.iter().zip(red) {
-        out.set_item(name, PyArray1::from_vec(py, v))?;
-    }
-    Ok(out)
+        let out = PyDict::new(py);
+        for (name, a) in sweep::REDUCTIONS.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
+        Ok(out)
+    })
 }
 
 /// The extension module.
@@ -518,5 +886,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
+    m.add("MAX_THREADS", MAX_THREADS)?;
     Ok(())
 }

@@ -213,7 +213,17 @@ fn bench_simulate(c: &mut Criterion) {
     group.throughput(Throughput::Elements((designs * steps) as u64));
     group.bench_function("rk4_batch", |b| {
         pool.install(|| {
-            b.iter(|| run_simulation(&m2, &t, Method::Rk4 { step: None }, &mut series))
+            b.iter(|| {
+                run_simulation(
+                    &m2,
+                    &t,
+                    Method::Rk4 {
+                        step: None,
+                        max_steps: 1_000_000,
+                    },
+                    &mut series,
+                )
+            })
         });
     });
 

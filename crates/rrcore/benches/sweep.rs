@@ -55,11 +55,15 @@ fn bench_reductions(c: &mut Criterion) {
             t: &t,
         },
     };
-    let mut out: [Vec<f64>; 8] = std::array::from_fn(|_| vec![0.0; n]);
+    let mut out: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
     let mut run = || {
-        let [a, b, c, d, e, f, g, h] = &mut out;
-        reduce_inverse(black_box(&batch), Frame::Inertial, [a, b, c, d, e, f, g, h])
-            .expect("a valid batch");
+        let [a, b, c, d, e, f, g, h, k] = &mut out;
+        reduce_inverse(
+            black_box(&batch),
+            Frame::Inertial,
+            [a, b, c, d, e, f, g, h, k],
+        )
+        .expect("a valid batch");
         black_box(&out);
     };
     let pool = one_thread();

@@ -8,7 +8,7 @@
 //! every sample is computed by the same code whatever the split, so results do not depend on
 //! the number of threads.
 
-use crate::error::{Error, Result};
+use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::gradient::gradient;
 use crate::inverse::{inertial_with_gradient, platform_terms_with_gradient, Terms, Torques, Trig};
 use crate::model::{default_centre, default_inertia, Arm, Coeffs, Platform};
@@ -45,6 +45,45 @@ fn check_len(name: &str, col: &[f64], n: usize) -> Result<()> {
             },
         })
     }
+}
+
+/// The designs a validation must visit: `n` when some column has a value per design, else one
+/// (a batch of shared values is checked once, however large `n` is).
+fn distinct(cols: &[Option<&[f64]>], n: usize) -> usize {
+    if cols.iter().flatten().any(|c| c.len() > 1) {
+        n
+    } else {
+        n.min(1)
+    }
+}
+
+/// The one check of output times for every entry point: at least `min_len` samples, all
+/// finite, strictly increasing. The error names the index of the first offender.
+pub fn check_times(name: &str, t: &[f64], min_len: usize) -> Result<()> {
+    if t.len() < min_len.max(1) {
+        return Err(Error::Shape {
+            name: name.into(),
+            got: t.len(),
+            expected: format!("at least {} time samples", min_len.max(1)),
+        });
+    }
+    if let Some(j) = t.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Parameter {
+            name: name.into(),
+            value: t[j],
+            index: Some(j),
+            reason: "times must be finite",
+        });
+    }
+    if let Some(j) = t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(Error::Parameter {
+            name: name.into(),
+            value: t[j + 1],
+            index: Some(j + 1),
+            reason: "times must be strictly increasing",
+        });
+    }
+    Ok(())
 }
 
 /// Adds the batch index to a parameter error (only for batched columns).
@@ -148,12 +187,14 @@ impl ArmColumns<'_> {
 
     /// Checks lengths against `n` and every design's values.
     pub fn validate(&self, n: usize) -> Result<()> {
-        for (name, col) in self.columns() {
+        let cols = self.columns();
+        for (name, col) in cols {
             if let Some(col) = col {
                 check_len(name, col, n)?;
             }
         }
-        (0..n).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
+        let m = distinct(&cols.map(|(_, c)| c), n);
+        (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
     }
 }
 
@@ -232,7 +273,17 @@ impl PlatformColumns<'_> {
                 check_len(name, col, n)?;
             }
         }
-        (0..n).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
+        let all = [
+            Some(self.omega),
+            Some(self.omega_dot),
+            Some(self.radius),
+            Some(self.gx),
+            Some(self.gy),
+            self.spin_duration,
+            self.gradient_mu,
+        ];
+        let m = distinct(&all, n);
+        (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
     }
 }
 
@@ -263,7 +314,8 @@ impl CycloidalColumns<'_> {
         for (name, col) in [("A1", self.a1), ("A2", self.a2), ("omega0", self.w0)] {
             check_len(name, col, n)?;
         }
-        (0..n).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
+        let m = distinct(&[Some(self.a1), Some(self.a2), Some(self.w0)], n);
+        (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
     }
 }
 
@@ -297,12 +349,13 @@ impl StateColumns<'_> {
     }
 
     fn validate(&self, n: usize, nt: usize) -> Result<()> {
+        let all = checked_len(n, nt, "the joint states")?;
         for (name, col) in self.columns() {
-            if col.len() != nt && col.len() != n * nt {
+            if col.len() != nt && col.len() != all {
                 return Err(Error::Shape {
                     name: name.to_string(),
                     got: col.len(),
-                    expected: format!("{nt} (the times) or {} (designs x times)", n * nt),
+                    expected: format!("{nt} (the times) or {all} (designs x times)"),
                 });
             }
             if let Some(i) = col.iter().position(|v| !v.is_finite()) {
@@ -348,23 +401,42 @@ impl MotionBatch<'_> {
                 expected: "at least one design".into(),
             });
         }
-        if let Some(j) = self.t.iter().position(|v| !v.is_finite()) {
-            return Err(Error::Parameter {
-                name: "t".into(),
-                value: self.t[j],
-                index: Some(j),
-                reason: "times must be finite",
-            });
-        }
+        check_times("t", self.t, 1)?;
+        checked_len(self.n, self.t.len(), "the designs' time series")?;
         match &self.motion {
             MotionColumns::Cycloidal(law) => law.validate(self.n),
             MotionColumns::States(states) => states.validate(self.n, self.t.len()),
         }
     }
 
-    /// Number of samples, `n * T`.
+    /// Number of samples, `n * T` (saturating; [`MotionBatch::validate`] refuses a batch
+    /// whose count overflows).
     pub fn samples(&self) -> usize {
-        self.n * self.t.len()
+        self.n.saturating_mul(self.t.len())
+    }
+
+    /// The design's motion parameters (the law's; explicit states have none per design).
+    pub(crate) fn params(&self, b: usize) -> Vec<(&'static str, f64)> {
+        match &self.motion {
+            MotionColumns::Cycloidal(law) => {
+                let l = law.get(b);
+                vec![("A1", l.a1), ("A2", l.a2), ("omega0", l.w0)]
+            }
+            MotionColumns::States(_) => Vec::new(),
+        }
+    }
+
+    /// The explicit states of design `b` at sample `j` (none for a law).
+    pub(crate) fn state_params(&self, b: usize, j: usize) -> Vec<(&'static str, f64)> {
+        let nt = self.t.len();
+        match &self.motion {
+            MotionColumns::Cycloidal(_) => Vec::new(),
+            MotionColumns::States(s) => s
+                .columns()
+                .iter()
+                .map(|(k, c)| (*k, if c.len() == nt { c[j] } else { c[b * nt + j] }))
+                .collect(),
+        }
     }
 
     /// Splits the flat samples `start .. start + len` by design: yields `(b, j0, j1, k0)` for
@@ -738,33 +810,179 @@ pub struct InverseOut<'a> {
     pub terms: Option<Vec<&'a mut [f64]>>,
 }
 
+/// Where the first non-finite output value is: flat sample index, output buffer, value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct NonFiniteAt {
+    pub index: usize,
+    pub buf: usize,
+    pub value: f64,
+}
+
+/// The first value of `buf` that is not finite. Fast path without branches (`x * 0` is 0 for a
+/// finite `x` and NaN otherwise; eight sums let the compiler vectorize), so checking every
+/// output while it is still in cache costs about a percent of computing it.
+#[inline]
+pub(crate) fn first_nonfinite(buf: &[f64]) -> Option<usize> {
+    let mut acc = [0.0f64; 8];
+    let mut blocks = buf.chunks_exact(8);
+    for c in &mut blocks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * 0.0;
+        }
+    }
+    let tail: f64 = blocks.remainder().iter().map(|v| v * 0.0).sum();
+    if acc.iter().sum::<f64>() + tail == 0.0 {
+        None
+    } else {
+        buf.iter().position(|v| !v.is_finite())
+    }
+}
+
 /// Splits every buffer into consecutive chunks of [`CHUNK`] values and runs `f(start, chunk)`
-/// on the chunks in parallel.
-pub(crate) fn for_each_chunk<F>(bufs: Vec<&mut [f64]>, f: F)
+/// on the chunks in parallel (see [`for_each_chunk_of`]).
+pub(crate) fn for_each_chunk<F>(
+    bufs: Vec<&mut [f64]>,
+    scan: usize,
+    stop: &Stop,
+    f: F,
+) -> Result<Option<NonFiniteAt>>
 where
     F: Fn(usize, &mut [&mut [f64]]) + Sync + Send,
 {
-    for_each_chunk_of(CHUNK, bufs, f)
+    for_each_chunk_of(CHUNK, bufs, scan, stop, f)
 }
 
-/// [`for_each_chunk`] with chunks of `chunk` values.
-pub(crate) fn for_each_chunk_of<F>(chunk: usize, bufs: Vec<&mut [f64]>, f: F)
+/// [`for_each_chunk`] with chunks of `chunk` values. Each chunk first polls `stop` (a raised
+/// flag skips the remaining chunks and returns [`Error::Cancelled`]), and after `f` scans its
+/// first `scan` buffers for non-finite values; the lowest such sample is returned.
+pub(crate) fn for_each_chunk_of<F>(
+    chunk: usize,
+    bufs: Vec<&mut [f64]>,
+    scan: usize,
+    stop: &Stop,
+    f: F,
+) -> Result<Option<NonFiniteAt>>
 where
     F: Fn(usize, &mut [&mut [f64]]) + Sync + Send,
 {
     let len = bufs.first().map_or(0, |b| b.len());
-    let mut chunks: Vec<Vec<&mut [f64]>> = (0..len.div_ceil(chunk))
-        .map(|_| Vec::with_capacity(bufs.len()))
-        .collect();
+    let count = len.div_ceil(chunk);
+    let mut chunks: Vec<Vec<&mut [f64]>> = try_vec(count, "the chunk table")?;
+    for _ in 0..count {
+        chunks.push(try_vec(bufs.len(), "the chunk table")?);
+    }
     for buf in bufs {
         for (k, c) in buf.chunks_mut(chunk).enumerate() {
             chunks[k].push(c);
         }
     }
-    chunks
-        .into_par_iter()
-        .enumerate()
-        .for_each(|(k, mut c)| f(k * chunk, &mut c));
+    let first = std::sync::Mutex::new(None::<NonFiniteAt>);
+    chunks.into_par_iter().enumerate().for_each(|(k, mut c)| {
+        if stop.raised() {
+            return;
+        }
+        f(k * chunk, &mut c);
+        for (i, buf) in c.iter().take(scan).enumerate() {
+            if let Some(j) = first_nonfinite(buf) {
+                let at = NonFiniteAt {
+                    index: k * chunk + j,
+                    buf: i,
+                    value: buf[j],
+                };
+                // Rare (an error follows), so a lock is fine; keep the lowest sample.
+                let mut g = first.lock().unwrap_or_else(|e| e.into_inner());
+                if g.is_none_or(|g| (at.index, at.buf) < (g.index, g.buf)) {
+                    *g = Some(at);
+                }
+            }
+        }
+    });
+    stop.check()?;
+    Ok(first.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Words on which inputs of a design are extreme, for an error on a non-finite result:
+/// magnitudes of at least 1e15 or (non-zero) at most 1e-15, and an arm long enough to reach
+/// the centre of a central field. Lists the largest inputs when none is extreme.
+pub(crate) fn extreme_hint(
+    params: &[(&str, f64)],
+    arm: Option<&Arm>,
+    p: Option<&Platform>,
+) -> String {
+    let mut notes: Vec<String> = params
+        .iter()
+        .filter(|(_, v)| v.abs() >= 1e15 || (*v != 0.0 && v.abs() <= 1e-15))
+        .map(|(k, v)| format!("{k} = {v:e}"))
+        .collect();
+    if let (Some(a), Some(p)) = (arm, p) {
+        let reach = a.l1 + a.l2;
+        if p.gradient_mu > 0.0 && reach >= p.radius {
+            notes.push(format!(
+                "the arm (l1 + l2 = {reach:e}) can reach the centre of the central field \
+                 (radius = {:e})",
+                p.radius
+            ));
+        }
+    }
+    if !notes.is_empty() {
+        return format!(
+            "extreme inputs of this design (the arithmetic overflows): {}",
+            notes.join(", ")
+        );
+    }
+    let mut big: Vec<&(&str, f64)> = params.iter().collect();
+    big.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    let top: Vec<String> = big
+        .iter()
+        .take(3)
+        .map(|(k, v)| format!("{k} = {v:e}"))
+        .collect();
+    format!(
+        "no input of this design is extreme; its largest are {}",
+        top.join(", ")
+    )
+}
+
+/// An arm's and a platform's parameters by their public names.
+pub(crate) fn design_params(a: &Arm, p: &Platform) -> Vec<(&'static str, f64)> {
+    vec![
+        ("l1", a.l1),
+        ("l2", a.l2),
+        ("m1", a.m1),
+        ("m2", a.m2),
+        ("c1", a.c1),
+        ("c2", a.c2),
+        ("J1", a.j1),
+        ("J2", a.j2),
+        ("payload", a.payload),
+        ("omega", p.omega),
+        ("omega_dot", p.omega_dot),
+        ("radius", p.radius),
+        ("gravity_x", p.gx),
+        ("gravity_y", p.gy),
+        ("spin_duration", p.spin_duration),
+        ("gradient_mu", p.gradient_mu),
+    ]
+}
+
+impl Batch<'_> {
+    /// [`Error::NonFinite`] for output `output` found at flat sample `at`.
+    pub(crate) fn nonfinite(&self, output: &'static str, at: NonFiniteAt) -> Error {
+        let nt = self.motion.t.len();
+        let (b, j) = (at.index / nt, at.index % nt);
+        let (arm, p) = (self.arm.get(b), self.platform.get(b));
+        let mut params = design_params(&arm, &p);
+        params.extend(self.motion.params(b));
+        params.extend(self.motion.state_params(b, j));
+        Error::NonFinite {
+            output,
+            value: at.value,
+            design: b,
+            sample: j,
+            t: self.motion.t[j],
+            hint: extreme_hint(&params, Some(&arm), Some(&p)),
+        }
+    }
 }
 
 fn check_out(name: &str, buf: &[f64], len: usize) -> Result<()> {
@@ -939,6 +1157,17 @@ impl Design {
 ///
 /// With [`Frame::Platform`] and `out.terms` given, also each term's contributions.
 pub fn inverse_dynamics(batch: &Batch<'_>, frame: Frame, out: InverseOut<'_>) -> Result<()> {
+    inverse_dynamics_until(batch, frame, out, &NEVER)
+}
+
+/// [`inverse_dynamics`], stopping early with [`Error::Cancelled`] once `stop` is raised.
+/// A non-finite torque is an [`Error::NonFinite`] naming the first design and sample.
+pub fn inverse_dynamics_until(
+    batch: &Batch<'_>,
+    frame: Frame,
+    out: InverseOut<'_>,
+    stop: &Stop,
+) -> Result<()> {
     batch.validate()?;
     let len = batch.motion.samples();
     check_out("M1", out.m1, len)?;
@@ -959,10 +1188,14 @@ pub fn inverse_dynamics(batch: &Batch<'_>, frame: Frame, out: InverseOut<'_>) ->
         bufs.extend(terms);
     }
     let shared = batch.motion.shared();
-    for_each_chunk(bufs, |start, bufs| {
+    // M1 and M2 are scanned: a non-finite term makes its total non-finite too.
+    let bad = for_each_chunk(bufs, 2, stop, |start, bufs| {
         inverse_chunk(batch, frame, shared.as_ref(), with_terms, start, bufs)
-    });
-    Ok(())
+    })?;
+    match bad {
+        Some(at) => Err(batch.nonfinite(["M1", "M2"][at.buf], at)),
+        None => Ok(()),
+    }
 }
 
 /// States of the flat samples `start ..` into six buffers, by the same lane code as the
@@ -995,20 +1228,45 @@ impl simd::Kernel for StatesChunk<'_, '_, '_> {
 /// The joint states of every sample (the law evaluated, or the explicit states broadcast),
 /// into six buffers of `n * T`: phi1, phi2, dphi1, dphi2, ddphi1, ddphi2.
 pub fn joint_states(motion: &MotionBatch<'_>, out: [&mut [f64]; 6]) -> Result<()> {
+    joint_states_until(motion, out, &NEVER)
+}
+
+/// [`joint_states`], stopping early with [`Error::Cancelled`] once `stop` is raised. A
+/// non-finite state (an extreme law) is an [`Error::NonFinite`].
+pub fn joint_states_until(
+    motion: &MotionBatch<'_>,
+    out: [&mut [f64]; 6],
+    stop: &Stop,
+) -> Result<()> {
     motion.validate()?;
     let len = motion.samples();
     for buf in out.iter() {
         check_out("states", buf, len)?;
     }
-    for_each_chunk(out.into(), |start, bufs| {
+    let bad = for_each_chunk(out.into(), 6, stop, |start, bufs| {
         simd::dispatch(StatesChunk {
             motion,
             start,
             bufs,
         })
-    });
-    Ok(())
+    })?;
+    let Some(at) = bad else { return Ok(()) };
+    let nt = motion.t.len();
+    let (b, j) = (at.index / nt, at.index % nt);
+    let mut params = motion.params(b);
+    params.extend(motion.state_params(b, j));
+    Err(Error::NonFinite {
+        output: STATE_NAMES[at.buf],
+        value: at.value,
+        design: b,
+        sample: j,
+        t: motion.t[j],
+        hint: extreme_hint(&params, None, None),
+    })
 }
+
+/// Names of [`joint_states`]' outputs, in order.
+pub const STATE_NAMES: [&str; 6] = ["phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2"];
 
 #[cfg(test)]
 mod tests {

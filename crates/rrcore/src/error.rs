@@ -1,6 +1,10 @@
 //! Errors returned on bad input; nothing in the crate panics on user data.
+//!
+//! Also the cancellation flag of long computations ([`Stop`]) and fallible allocation
+//! ([`try_vec`]): a size that comes from the caller is never allocated infallibly.
 
 use std::fmt;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Every way a call into the core can fail.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -37,6 +41,37 @@ pub enum Error {
         /// Why it failed.
         reason: String,
     },
+    /// A buffer of the size the input asks for cannot be allocated.
+    #[error("cannot allocate {bytes} bytes for {what}")]
+    Memory {
+        /// The size asked for (`usize::MAX` when the size itself overflows).
+        bytes: usize,
+        /// What the buffer is for.
+        what: String,
+    },
+    /// A result is not finite although every input is: some input is extreme enough for the
+    /// arithmetic to overflow (or to divide by zero).
+    #[error(
+        "{output} = {value} for design {design} at sample {sample} (t = {t}): the result is \
+         not finite; {hint}"
+    )]
+    NonFinite {
+        /// The output (e.g. `M1`, `phi1`, `H`).
+        output: &'static str,
+        /// The value found.
+        value: f64,
+        /// Flattened batch index of the design.
+        design: usize,
+        /// Index of the time sample.
+        sample: usize,
+        /// The time of that sample.
+        t: f64,
+        /// Which inputs of the design are extreme (or that none is).
+        hint: String,
+    },
+    /// The caller's [`Stop`] flag was raised; the outputs are incomplete.
+    #[error("the computation was interrupted")]
+    Cancelled,
 }
 
 fn at(index: Option<usize>) -> impl fmt::Display {
@@ -65,4 +100,59 @@ impl Error {
             reason,
         }
     }
+}
+
+/// A flag that stops a long computation: the core polls it between chunks of work (and every
+/// few hundred integration steps) and returns [`Error::Cancelled`] once it is raised. The core
+/// never raises it itself; a caller (the Python binding, on Ctrl-C) does.
+#[derive(Debug, Default)]
+pub struct Stop(AtomicBool);
+
+impl Stop {
+    /// A flag that is not raised.
+    pub const fn new() -> Self {
+        Stop(AtomicBool::new(false))
+    }
+
+    /// Raises the flag: every computation polling it stops soon.
+    pub fn raise(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether the flag was raised.
+    #[inline(always)]
+    pub fn raised(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// `Err(Error::Cancelled)` once the flag is raised.
+    pub fn check(&self) -> Result<()> {
+        if self.raised() {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// A flag nobody raises, for callers that do not cancel.
+pub static NEVER: Stop = Stop::new();
+
+/// An empty vector with room for `len` values, or [`Error::Memory`] naming `what` and the
+/// bytes asked for (an allocation failure must not abort the process).
+pub fn try_vec<T>(len: usize, what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| Error::Memory {
+        bytes: len.saturating_mul(std::mem::size_of::<T>()),
+        what: what.to_string(),
+    })?;
+    Ok(v)
+}
+
+/// `n * m` values, or [`Error::Memory`] when the count overflows `usize`.
+pub fn checked_len(n: usize, m: usize, what: &str) -> Result<usize> {
+    n.checked_mul(m).ok_or_else(|| Error::Memory {
+        bytes: usize::MAX,
+        what: format!("{what} ({n} x {m} values)"),
+    })
 }

@@ -4,10 +4,13 @@
 //! terms plus transport, Coriolis, Euler, origin and field forces) solved as a 2x2 system in the
 //! mass matrix. The torque sources are evaluated here, in Rust, at every stage of every step.
 
-use crate::batch::{at, ArmColumns, CycloidalColumns, PlatformColumns};
-use crate::error::{Error, Result};
+use crate::batch::{
+    at, check_times, design_params, extreme_hint, first_nonfinite, ArmColumns, CycloidalColumns,
+    NonFiniteAt, PlatformColumns,
+};
+use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::gradient::gradient;
-use crate::integrate::{dopri5, rk4, Failure, Ode, Stats, Tolerances};
+use crate::integrate::{dopri5, rk4, Failure, Ode, Stats, Tolerances, INTERRUPTED};
 use crate::inverse::{
     inertial, inertial_with_gradient, motor_torques, platform_terms_with_gradient, Torques, Trig,
 };
@@ -418,12 +421,20 @@ impl<const W: usize> Ode<5, Lanes<W>> for LaneSystem<W> {
     }
 }
 
+/// One design's six output series (phi1, phi2, phi1', phi2', H, work), `T` values each.
+type Row<'c> = [&'c mut [f64]; 6];
+
+/// Names of the output series, in the order of [`SimOut::series`].
+pub const SERIES_NAMES: [&str; 6] = ["phi1", "phi2", "dphi1", "dphi2", "H", "work"];
+
 /// One group of lanes: RK4 over designs `first .. first + rows.len()`.
 struct Rk4Group<'a, 'b, 'c> {
     batch: &'a SimBatch<'a>,
     first: usize,
     step: Option<f64>,
-    rows: &'b mut [Vec<&'c mut [f64]>],
+    max_steps: u64,
+    stop: &'a Stop,
+    rows: &'b mut [Row<'c>],
 }
 
 impl Rk4Group<'_, '_, '_> {
@@ -485,16 +496,24 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
         let rows = self.rows;
         // The callback only scatters the lanes (closures are compiled apart from the
         // dispatched kernel); H is computed after, in time lanes, by the kernel itself.
-        let result = rk4(&sys, batch.t, y0, self.step, |j, y| {
-            for (l, row) in rows.iter_mut().enumerate() {
-                for i in 0..4 {
-                    row[i][j] = y[i].0[l];
+        let result = rk4(
+            &sys,
+            batch.t,
+            y0,
+            self.step,
+            self.max_steps,
+            self.stop,
+            |j, y| {
+                for (l, row) in rows.iter_mut().enumerate() {
+                    for i in 0..4 {
+                        row[i][j] = y[i].0[l];
+                    }
+                    row[5][j] = y[4].0[l];
                 }
-                row[5][j] = y[4].0[l];
-            }
-        });
+            },
+        );
         for (row, (k, p)) in rows.iter_mut().zip(arms.iter().zip(platforms.iter())) {
-            jacobi_series(k, p, batch.t, row);
+            jacobi_series(k, p, batch.t, &mut row[..]);
         }
         result.map_err(|f| (self.first + f.lane, f))
     }
@@ -505,8 +524,9 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
 struct ScalarDesign<'a, 'b, 'c> {
     batch: &'a SimBatch<'a>,
     method: Method,
+    stop: &'a Stop,
     b: usize,
-    row: &'b mut Vec<&'c mut [f64]>,
+    row: &'b mut Row<'c>,
 }
 
 impl simd::Kernel for ScalarDesign<'_, '_, '_> {
@@ -540,8 +560,10 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             }
         };
         match self.method {
-            Method::Rk4 { step } => rk4(&sys, batch.t, y0, step, write),
-            Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, write),
+            Method::Rk4 { step, max_steps } => {
+                rk4(&sys, batch.t, y0, step, max_steps, self.stop, write)
+            }
+            Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, self.stop, write),
         }
     }
 }
@@ -553,6 +575,9 @@ pub enum Method {
     Rk4 {
         /// Largest step (default: the output spacing).
         step: Option<f64>,
+        /// Most steps allowed (over all the output intervals); more needed is an error before
+        /// any step is taken.
+        max_steps: u64,
     },
     /// Adaptive Dormand–Prince 5(4) with dense output.
     Dopri5(Tolerances),
@@ -584,26 +609,6 @@ pub struct SimOut<'a> {
     pub series: [&'a mut [f64]; 6],
 }
 
-fn strictly_increasing(name: &str, t: &[f64]) -> Result<()> {
-    if let Some(j) = t.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Parameter {
-            name: name.into(),
-            value: t[j],
-            index: Some(j),
-            reason: "times must be finite",
-        });
-    }
-    if let Some(j) = t.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(Error::Parameter {
-            name: name.into(),
-            value: t[j + 1],
-            index: Some(j + 1),
-            reason: "times must be strictly increasing",
-        });
-    }
-    Ok(())
-}
-
 fn finite_column(name: &str, col: &[f64], n: usize) -> Result<()> {
     if col.len() != 1 && col.len() != n {
         return Err(Error::Shape {
@@ -627,14 +632,15 @@ impl SimBatch<'_> {
     /// Checks every input; after this only the integration itself can fail.
     pub fn validate(&self, method: &Method) -> Result<()> {
         let n = self.n;
-        if n == 0 || self.t.is_empty() {
+        if n == 0 {
             return Err(Error::Shape {
-                name: if n == 0 { "batch" } else { "t" }.into(),
+                name: "batch".into(),
                 got: 0,
-                expected: "at least one".into(),
+                expected: "at least one design".into(),
             });
         }
-        strictly_increasing("t", self.t)?;
+        check_times("t", self.t, 1)?;
+        checked_len(n, self.t.len(), "the designs' time series")?;
         self.arm.validate(n)?;
         self.platform.validate(n)?;
         for (name, col) in [("q0[0]", self.q0[0]), ("q0[1]", self.q0[1])] {
@@ -651,20 +657,14 @@ impl SimBatch<'_> {
                 platform.validate(n)?;
             }
             TorqueColumns::Sampled { t, m1, m2, .. } => {
-                if t.is_empty() {
-                    return Err(Error::Shape {
-                        name: "torque.t".into(),
-                        got: 0,
-                        expected: "at least one sample".into(),
-                    });
-                }
-                strictly_increasing("torque.t", t)?;
+                check_times("torque.t", t, 1)?;
+                let all = checked_len(n, t.len(), "the sampled torques")?;
                 for (name, col) in [("torque.M1", m1), ("torque.M2", m2)] {
-                    if col.len() != t.len() && col.len() != n * t.len() {
+                    if col.len() != t.len() && col.len() != all {
                         return Err(Error::Shape {
                             name: name.into(),
                             got: col.len(),
-                            expected: format!("{} or {}", t.len(), n * t.len()),
+                            expected: format!("{} or {all}", t.len()),
                         });
                     }
                     if let Some(i) = col.iter().position(|v| !v.is_finite()) {
@@ -693,8 +693,11 @@ impl SimBatch<'_> {
             }
         }
         match method {
-            Method::Rk4 { step: Some(h) } if !(h.is_finite() && *h > 0.0) => {
+            Method::Rk4 { step: Some(h), .. } if !(h.is_finite() && *h > 0.0) => {
                 Err(Error::parameter("step", *h, "must be positive and finite"))
+            }
+            Method::Rk4 { max_steps: 0, .. } => {
+                Err(Error::parameter("max_steps", 0.0, "must be at least 1"))
             }
             Method::Dopri5(tol) => {
                 let positive = |name: &str, v: f64| {
@@ -768,25 +771,79 @@ impl SimBatch<'_> {
 
 /// Integrates every design of the batch (in parallel, one design per task), writing the output
 /// series; returns each design's step counts. The first failing design (lowest index) is
-/// reported as [`Error::Integration`].
+/// reported as [`Error::Integration`]; a non-finite output value (e.g. the Jacobi integral of
+/// an extreme platform rate) as [`Error::NonFinite`].
 pub fn simulate(batch: &SimBatch<'_>, method: Method, out: SimOut<'_>) -> Result<Vec<Stats>> {
+    simulate_until(batch, method, out, &NEVER)
+}
+
+/// The first non-finite value of a design's output row, as a flat sample index.
+fn row_nonfinite(b: usize, nt: usize, row: &Row<'_>) -> Option<NonFiniteAt> {
+    row.iter().enumerate().find_map(|(i, buf)| {
+        first_nonfinite(buf).map(|j| NonFiniteAt {
+            index: b * nt + j,
+            buf: i,
+            value: buf[j],
+        })
+    })
+}
+
+/// What went wrong first (lowest design index) over the parallel tasks.
+#[derive(Default)]
+struct FirstProblem {
+    failure: Option<(usize, Failure)>,
+    nonfinite: Option<NonFiniteAt>,
+}
+
+impl FirstProblem {
+    fn fail(&mut self, b: usize, f: Failure) {
+        if self.failure.as_ref().is_none_or(|(i, _)| b < *i) {
+            self.failure = Some((b, f));
+        }
+    }
+
+    fn bad(&mut self, at: NonFiniteAt) {
+        if self
+            .nonfinite
+            .is_none_or(|g| (at.index, at.buf) < (g.index, g.buf))
+        {
+            self.nonfinite = Some(at);
+        }
+    }
+}
+
+/// [`simulate`], stopping early with [`Error::Cancelled`] once `stop` is raised.
+pub fn simulate_until(
+    batch: &SimBatch<'_>,
+    method: Method,
+    out: SimOut<'_>,
+    stop: &Stop,
+) -> Result<Vec<Stats>> {
     batch.validate(&method)?;
     let (n, nt) = (batch.n, batch.t.len());
+    let len = checked_len(n, nt, "the simulation's series")?;
     for buf in out.series.iter() {
-        if buf.len() != n * nt {
+        if buf.len() != len {
             return Err(Error::Shape {
                 name: "series".into(),
                 got: buf.len(),
-                expected: (n * nt).to_string(),
+                expected: len.to_string(),
             });
         }
     }
-    let mut rows: Vec<Vec<&mut [f64]>> = (0..n).map(|_| Vec::with_capacity(6)).collect();
-    for buf in out.series {
-        for (b, row) in buf.chunks_mut(nt).enumerate() {
-            rows[b].push(row);
-        }
+    let mut rows: Vec<Row<'_>> = try_vec(n, "the simulation's rows")?;
+    let mut parts = out.series.map(|s| s.chunks_mut(nt));
+    for _ in 0..n {
+        // Every series holds n rows of nt values (checked above).
+        rows.push(parts.each_mut().map(|p| p.next().unwrap_or_default()));
     }
+    let mut stats: Vec<Stats> = try_vec(n, "the step counts")?;
+    stats.resize(n, Stats::default());
+    let problem = std::sync::Mutex::new(FirstProblem::default());
+    let report = |f: &dyn Fn(&mut FirstProblem)| {
+        // Rare (an error follows), so a lock is fine.
+        f(&mut problem.lock().unwrap_or_else(|e| e.into_inner()))
+    };
     // The lanes take the common case; sampled torques and the gravity gradient (per-sample
     // table lookups, per-lane quadrature) keep the scalar path.
     let plan_gradient = match batch.torque {
@@ -799,58 +856,91 @@ pub fn simulate(batch: &SimBatch<'_>, method: Method, out: SimOut<'_>) -> Result
         && !matches!(batch.torque, TorqueColumns::Sampled { .. })
         && !batch.platform.has_gradient()
         && !plan_gradient;
-    if let (true, Method::Rk4 { step }) = (lanes, method) {
+    if let (true, Method::Rk4 { step, max_steps }) = (lanes, method) {
         // RK4 with a law-based (or no) torque: groups of designs in vector lanes.
-        let groups: Vec<std::result::Result<Stats, (usize, Failure)>> = rows
-            .par_chunks_mut(RK4_LANES)
+        rows.par_chunks_mut(RK4_LANES)
+            .zip(stats.par_chunks_mut(RK4_LANES))
             .enumerate()
-            .map(|(g, rows)| {
-                simd::dispatch(Rk4Group {
-                    batch,
-                    first: g * RK4_LANES,
-                    step,
-                    rows,
-                })
-            })
-            .collect();
-        let mut stats = Vec::with_capacity(n);
-        for (g, r) in groups.into_iter().enumerate() {
-            match r {
-                Ok(s) => stats.extend(std::iter::repeat_n(s, RK4_LANES.min(n - g * RK4_LANES))),
-                Err((index, f)) => {
-                    return Err(Error::Integration {
-                        index,
-                        t: f.t,
-                        reason: f.reason,
-                    })
+            .for_each(|(g, (rows, stats))| {
+                let first = g * RK4_LANES;
+                if stop.raised() {
+                    return;
                 }
-            }
-        }
-        return Ok(stats);
+                let r = simd::dispatch(Rk4Group {
+                    batch,
+                    first,
+                    step,
+                    max_steps,
+                    stop,
+                    rows,
+                });
+                match r {
+                    Ok(s) => stats.fill(s),
+                    Err((b, f)) => report(&|p| p.fail(b, f.clone())),
+                }
+                for (l, row) in rows.iter().enumerate() {
+                    if let Some(at) = row_nonfinite(first + l, nt, row) {
+                        report(&|p| p.bad(at));
+                        break;
+                    }
+                }
+            });
+    } else {
+        rows.par_iter_mut()
+            .zip(stats.par_iter_mut())
+            .enumerate()
+            .for_each(|(b, (row, stats))| {
+                if stop.raised() {
+                    return;
+                }
+                let r = simd::dispatch(ScalarDesign {
+                    batch,
+                    method,
+                    stop,
+                    b,
+                    row,
+                });
+                match r {
+                    Ok(s) => *stats = s,
+                    Err(f) => report(&|p| p.fail(b, f.clone())),
+                }
+                if let Some(at) = row_nonfinite(b, nt, row) {
+                    report(&|p| p.bad(at));
+                }
+            });
     }
-    let results: Vec<std::result::Result<Stats, Failure>> = rows
-        .into_par_iter()
-        .enumerate()
-        .map(|(b, mut row)| {
-            simd::dispatch(ScalarDesign {
-                batch,
-                method,
-                b,
-                row: &mut row,
-            })
-        })
-        .collect();
-    results
-        .into_iter()
-        .enumerate()
-        .map(|(b, r)| {
-            r.map_err(|f| Error::Integration {
-                index: b,
-                t: f.t,
-                reason: f.reason,
-            })
-        })
-        .collect()
+    stop.check()?;
+    let problem = problem.into_inner().unwrap_or_else(|e| e.into_inner());
+    if let Some((index, f)) = problem.failure {
+        if f.reason == INTERRUPTED {
+            return Err(Error::Cancelled);
+        }
+        let (arm, p) = (batch.arm.get(index), batch.platform.get(index));
+        let hint = extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p));
+        let reason = if hint.starts_with("extreme") {
+            format!("{}; {hint}", f.reason)
+        } else {
+            f.reason
+        };
+        return Err(Error::Integration {
+            index,
+            t: f.t,
+            reason,
+        });
+    }
+    if let Some(at) = problem.nonfinite {
+        let (b, j) = (at.index / nt, at.index % nt);
+        let (arm, p) = (batch.arm.get(b), batch.platform.get(b));
+        return Err(Error::NonFinite {
+            output: SERIES_NAMES[at.buf],
+            value: at.value,
+            design: b,
+            sample: j,
+            t: batch.t[j],
+            hint: extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p)),
+        });
+    }
+    Ok(stats)
 }
 
 #[cfg(test)]

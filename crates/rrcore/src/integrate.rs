@@ -5,7 +5,15 @@
 //! allocation and report failures as values. Both write the state at every requested output
 //! time into a caller-provided callback.
 
+use crate::error::Stop;
 use crate::real::Real;
+
+/// Steps between two polls of the [`Stop`] flag (a poll is one relaxed load; this keeps even a
+/// single long integration responsive to Ctrl-C within milliseconds).
+const POLL_STEPS: u64 = 256;
+
+/// The reason of a [`Failure`] caused by a raised [`Stop`] flag.
+pub const INTERRUPTED: &str = "interrupted";
 
 /// A system `y' = f(t, y)` with `N` states of scalar type `S` (`f64`, or lanes that carry
 /// several systems integrated together with the same steps).
@@ -64,28 +72,63 @@ pub fn rk4_step<const N: usize, S: Real>(f: &impl Ode<N, S>, t: f64, y: &[S; N],
     )
 }
 
+/// Steps RK4 takes over the interval `dt` with the largest step `step`.
+#[inline(always)]
+fn rk4_steps(dt: f64, step: Option<f64>) -> f64 {
+    // The relative slack keeps an interval that is a whole number of steps (up to rounding,
+    // e.g. 0.005 / 0.001 = 5.000000000000001) from gaining an extra step.
+    step.map_or(1.0, |s| (dt / s * (1.0 - 1e-12)).ceil().max(1.0))
+}
+
+/// The total number of RK4 steps through the times `t` with the largest step `step` (as a
+/// float: with an absurd step it exceeds every integer type). Checked against `max_steps`
+/// before integrating, so a tiny step fails at once instead of running for years.
+pub fn rk4_step_count(t: &[f64], step: Option<f64>) -> f64 {
+    t.windows(2).map(|w| rk4_steps(w[1] - w[0], step)).sum()
+}
+
 /// RK4 with a fixed step through the output times `t` (increasing). Each interval
 /// `[t_j, t_j+1]` is split into `ceil(dt / step)` equal steps (one step when `step` is None).
 /// `out(j, y)` receives the state at `t[j]`, starting with `y0` at `t[0]`. With lanes, the
-/// integration fails when any lane stops being finite.
+/// integration fails when any lane stops being finite. Fails at once when the steps needed
+/// exceed `max_steps`, and with the reason [`INTERRUPTED`] once `stop` is raised.
 #[inline(always)]
 pub fn rk4<const N: usize, S: Real>(
     f: &impl Ode<N, S>,
     t: &[f64],
     y0: [S; N],
     step: Option<f64>,
+    max_steps: u64,
+    stop: &Stop,
     mut out: impl FnMut(usize, &[S; N]),
 ) -> Result<Stats, Failure> {
+    let needed = rk4_step_count(t, step);
+    if needed > max_steps as f64 {
+        return Err(Failure {
+            t: t[0],
+            reason: format!(
+                "RK4 needs {needed:.3e} steps with step = {:e}, more than max_steps = \
+                 {max_steps} (raise step or max_steps)",
+                step.unwrap_or(f64::NAN)
+            ),
+            lane: 0,
+        });
+    }
     let mut y = y0;
     let mut stats = Stats::default();
     out(0, &y);
     for j in 1..t.len() {
         let dt = t[j] - t[j - 1];
-        // The relative slack keeps an interval that is a whole number of steps (up to
-        // rounding, e.g. 0.005 / 0.001 = 5.000000000000001) from gaining an extra step.
-        let m = step.map_or(1.0, |s| (dt / s * (1.0 - 1e-12)).ceil().max(1.0)) as u64;
+        let m = rk4_steps(dt, step) as u64;
         let h = dt / m as f64;
         for i in 0..m {
+            if i % POLL_STEPS == 0 && stop.raised() {
+                return Err(Failure {
+                    t: t[j - 1] + i as f64 * h,
+                    reason: INTERRUPTED.into(),
+                    lane: 0,
+                });
+            }
             y = rk4_step(f, t[j - 1] + i as f64 * h, &y, h);
         }
         stats.accepted += m;
@@ -223,13 +266,15 @@ fn initial_step<const N: usize>(
 ///
 /// Steps are chosen by the error estimate alone (no shortening to hit output times, except the
 /// last step, which ends at `t[last]`); the states at the output times come from the method's
-/// fourth-order dense output. `out(j, y)` receives the state at `t[j]`.
+/// fourth-order dense output. `out(j, y)` receives the state at `t[j]`. Fails with the reason
+/// [`INTERRUPTED`] once `stop` is raised.
 #[inline(always)]
 pub fn dopri5<const N: usize>(
     f: &impl Ode<N>,
     t: &[f64],
     y0: [f64; N],
     tol: &Tolerances,
+    stop: &Stop,
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
     let mut stats = Stats::default();
@@ -248,7 +293,15 @@ pub fn dopri5<const N: usize>(
     let mut next = 1; // next output index
     let mut rejected_last = false;
     while next < t.len() {
-        if stats.accepted + stats.rejected >= tol.max_steps {
+        let steps = stats.accepted + stats.rejected;
+        if steps % POLL_STEPS == 0 && stop.raised() {
+            return Err(Failure {
+                t: tc,
+                reason: INTERRUPTED.into(),
+                lane: 0,
+            });
+        }
+        if steps >= tol.max_steps {
             return Err(Failure {
                 t: tc,
                 reason: format!("max_steps = {} exceeded", tol.max_steps),
@@ -348,6 +401,7 @@ pub fn dopri5<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::NEVER;
 
     /// Harmonic oscillator y'' = -y: exact solution cos t.
     struct Osc;
@@ -366,7 +420,7 @@ mod tests {
         let err = |n: usize| {
             let t = times(n, 10.0);
             let mut last = [0.0; 2];
-            rk4(&Osc, &t, [1.0, 0.0], None, |j, y| {
+            rk4(&Osc, &t, [1.0, 0.0], None, 1000, &NEVER, |j, y| {
                 if j == n - 1 {
                     last = *y
                 }
@@ -388,7 +442,7 @@ mod tests {
             };
             let t = times(37, 20.0);
             let mut worst: f64 = 0.0;
-            let stats = dopri5(&Osc, &t, [1.0, 0.0], &tol, |j, y| {
+            let stats = dopri5(&Osc, &t, [1.0, 0.0], &tol, &NEVER, |j, y| {
                 worst = worst.max((y[0] - t[j].cos()).abs());
             })
             .unwrap();
@@ -404,7 +458,47 @@ mod tests {
             max_steps: 3,
             ..Tolerances::default()
         };
-        let e = dopri5(&Osc, &times(5, 100.0), [1.0, 0.0], &tol, |_, _| {}).unwrap_err();
+        let e = dopri5(&Osc, &times(5, 100.0), [1.0, 0.0], &tol, &NEVER, |_, _| {}).unwrap_err();
         assert!(e.reason.contains("max_steps"), "{e:?}");
+    }
+
+    #[test]
+    fn rk4_refuses_a_step_count_beyond_its_budget_before_stepping() {
+        let t = times(11, 1.0);
+        // 10 intervals of 0.1 with step 1e-3: exactly 1000 steps.
+        assert_eq!(rk4_step_count(&t, Some(1e-3)), 1000.0);
+        let mut calls = 0;
+        let ok = rk4(&Osc, &t, [1.0, 0.0], Some(1e-3), 1000, &NEVER, |_, _| {
+            calls += 1
+        });
+        assert_eq!(ok.unwrap().accepted, 1000);
+        for step in [1e-4, 1e-300, f64::MIN_POSITIVE] {
+            let mut calls = 0;
+            let e = rk4(&Osc, &t, [1.0, 0.0], Some(step), 1000, &NEVER, |_, _| {
+                calls += 1
+            })
+            .unwrap_err();
+            assert!(e.reason.contains("max_steps = 1000"), "{e:?}");
+            assert_eq!(calls, 0, "no output before the budget check");
+        }
+    }
+
+    #[test]
+    fn a_raised_stop_flag_interrupts_both_integrators() {
+        let stop = Stop::new();
+        stop.raise();
+        let t = times(3, 1.0);
+        let e = rk4(&Osc, &t, [1.0, 0.0], Some(1e-6), u64::MAX, &stop, |_, _| {}).unwrap_err();
+        assert_eq!(e.reason, INTERRUPTED);
+        let e = dopri5(
+            &Osc,
+            &t,
+            [1.0, 0.0],
+            &Tolerances::default(),
+            &stop,
+            |_, _| {},
+        )
+        .unwrap_err();
+        assert_eq!(e.reason, INTERRUPTED);
     }
 }

@@ -4,20 +4,31 @@
 //! With `P1 = M1 phi1'` and `P2 = M2 (phi2' - phi1')` the motors' powers and integrals by the
 //! trapezoidal rule over `t`, each design gets:
 //! `M1_peak, M2_peak = max |M|`, `M1_rms, M2_rms = sqrt(int M^2 dt / (t_last - t_0))`,
-//! `P1_peak, P2_peak = max |P|`, `work = int (|P1| + |P2|) dt`, `net_work = int (P1 + P2) dt`.
+//! `P1_peak, P2_peak = max |P|`, `work = int (|P1| + |P2|) dt`, `net_work = int (P1 + P2) dt`,
+//! and `nonfinite`: 1 when any torque or power sample of the design is not finite, else 0.
+//! A peak over samples of which one is NaN is NaN (never the maximum of the others).
 //! The integrals are sums `sum_j w_j f_j` with the trapezoid weights of `t`. Each design is
 //! reduced by one task, in a fixed order (lane-wise over its times, then across the lanes), so
 //! the result does not depend on how the designs are spread over threads.
 
 use crate::batch::{
-    for_each_chunk_of, with_variant, Batch, Design, DesignWork, Frame, SharedMotion, StateSource, W,
+    check_times, for_each_chunk_of, with_variant, Batch, Design, DesignWork, Frame, SharedMotion,
+    StateSource, W,
 };
-use crate::error::{Error, Result};
+use crate::error::{try_vec, Error, Result, Stop, NEVER};
 use crate::real::{Lanes, Real};
 
 /// Names of the reductions, in the order of [`reduce_inverse`]'s outputs.
-pub const REDUCTIONS: [&str; 8] = [
-    "M1_peak", "M2_peak", "M1_rms", "M2_rms", "P1_peak", "P2_peak", "work", "net_work",
+pub const REDUCTIONS: [&str; 9] = [
+    "M1_peak",
+    "M2_peak",
+    "M1_rms",
+    "M2_rms",
+    "P1_peak",
+    "P2_peak",
+    "work",
+    "net_work",
+    "nonfinite",
 ];
 
 /// Designs per parallel task.
@@ -26,27 +37,41 @@ const DESIGNS_PER_TASK: usize = 16;
 /// Trapezoid weights of the times: `int f dt = sum w_j f_j` with `w_j = (t_j+1 - t_j-1)/2`
 /// (half intervals at the ends), padded with zeros to whole lane blocks so the tail lanes
 /// (which repeat the last sample) weigh nothing.
-fn trapezoid_weights(t: &[f64]) -> Vec<f64> {
+fn trapezoid_weights(t: &[f64]) -> Result<Vec<f64>> {
     let nt = t.len();
-    let mut w = vec![0.0; nt.div_ceil(W) * W];
+    let len = nt.div_ceil(W) * W;
+    let mut w = try_vec(len, "the trapezoid weights")?;
+    w.resize(len, 0.0);
     for j in 1..nt {
         let h = 0.5 * (t[j] - t[j - 1]);
         w[j - 1] += h;
         w[j] += h;
     }
-    w
+    Ok(w)
 }
 
 /// Lane-wise running maxima of |M1|, |M2|, |P1|, |P2| and weighted sums of M1^2, M2^2,
-/// |P1| + |P2| and P1 + P2, reduced across lanes in a fixed order at the end.
+/// |P1| + |P2| and P1 + P2, reduced across lanes in a fixed order at the end; `bad` turns NaN
+/// once any of the four is not finite.
 struct Acc {
     peak: [Lanes<W>; 4],
     sum: [Lanes<W>; 4],
+    bad: Lanes<W>,
 }
 
 #[inline(always)]
 fn abs(x: Lanes<W>) -> Lanes<W> {
     x.max(-x)
+}
+
+/// The larger of `a` and `b`, NaN when either is NaN (`f64::max` drops a NaN).
+#[inline(always)]
+fn max_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || a > b {
+        a
+    } else {
+        b
+    }
 }
 
 impl Acc {
@@ -56,6 +81,7 @@ impl Acc {
         Acc {
             peak: [z; 4],
             sum: [z; 4],
+            bad: z,
         }
     }
 
@@ -64,16 +90,21 @@ impl Acc {
         let (p1, p2) = (m1 * d1, m2 * (d2 - d1));
         let v = [abs(m1), abs(m2), abs(p1), abs(p2)];
         for (pk, x) in self.peak.iter_mut().zip(v) {
-            *pk = pk.max(x);
+            for (a, b) in pk.0.iter_mut().zip(x.0) {
+                *a = max_nan(*a, b);
+            }
         }
+        // x * 0 is 0 for a finite x, NaN for an infinite or NaN one.
+        self.bad = self.bad + (v[0] + v[1] + v[2] + v[3]) * Lanes::splat(0.0);
         self.sum[0] = self.sum[0] + w * m1 * m1;
         self.sum[1] = self.sum[1] + w * m2 * m2;
         self.sum[2] = self.sum[2] + w * (v[2] + v[3]);
         self.sum[3] = self.sum[3] + w * (p1 + p2);
     }
 
-    fn finish(&self, span: f64) -> [f64; 8] {
-        let max = |x: &Lanes<W>| x.0.iter().fold(0.0f64, |a, &v| a.max(v));
+    fn finish(&self, span: f64) -> [f64; 9] {
+        let max = |x: &Lanes<W>| x.0.iter().fold(0.0f64, |a, &v| max_nan(a, v));
+        let bad = self.bad.0.iter().any(|v| *v != 0.0);
         let sum = |x: &Lanes<W>| x.0.iter().sum::<f64>();
         let rms = |s: f64| if span > 0.0 { (s / span).sqrt() } else { 0.0 };
         [
@@ -85,6 +116,7 @@ impl Acc {
             max(&self.peak[3]),
             sum(&self.sum[2]),
             sum(&self.sum[3]),
+            if bad { 1.0 } else { 0.0 },
         ]
     }
 }
@@ -145,10 +177,21 @@ impl DesignWork for ReduceDesign<'_> {
     }
 }
 
-/// Reduces the torques of every design of the batch over its times into eight buffers of `n`
-/// values (see [`REDUCTIONS`] and the module docs).
-pub fn reduce_inverse(batch: &Batch<'_>, frame: Frame, out: [&mut [f64]; 8]) -> Result<()> {
+/// Reduces the torques of every design of the batch over its times into nine buffers of `n`
+/// values (see [`REDUCTIONS`] and the module docs). The times need at least two samples.
+pub fn reduce_inverse(batch: &Batch<'_>, frame: Frame, out: [&mut [f64]; 9]) -> Result<()> {
+    reduce_inverse_until(batch, frame, out, &NEVER)
+}
+
+/// [`reduce_inverse`], stopping early with [`Error::Cancelled`] once `stop` is raised.
+pub fn reduce_inverse_until(
+    batch: &Batch<'_>,
+    frame: Frame,
+    out: [&mut [f64]; 9],
+    stop: &Stop,
+) -> Result<()> {
     batch.validate()?;
+    check_times("t", batch.motion.t, 2)?;
     let n = batch.motion.n;
     if let Some(buf) = out.iter().find(|b| b.len() != n) {
         return Err(Error::Shape {
@@ -158,8 +201,9 @@ pub fn reduce_inverse(batch: &Batch<'_>, frame: Frame, out: [&mut [f64]; 8]) -> 
         });
     }
     let shared = batch.motion.shared();
-    let weights = trapezoid_weights(batch.motion.t);
-    for_each_chunk_of(DESIGNS_PER_TASK, out.into(), |start, out| {
+    let weights = trapezoid_weights(batch.motion.t)?;
+    // Non-finite reductions are reported per design (`nonfinite`), not as an error.
+    for_each_chunk_of(DESIGNS_PER_TASK, out.into(), 0, stop, |start, out| {
         ReduceChunk {
             batch,
             frame,
@@ -169,7 +213,7 @@ pub fn reduce_inverse(batch: &Batch<'_>, frame: Frame, out: [&mut [f64]; 8]) -> 
             out,
         }
         .run()
-    });
+    })?;
     Ok(())
 }
 
@@ -199,10 +243,10 @@ mod tests {
             },
         };
         let n = m2.len();
-        let mut red: [Vec<f64>; 8] = std::array::from_fn(|_| vec![0.0; n]);
+        let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
         {
-            let [a, b, c, d, e, f, g, h] = &mut red;
-            reduce_inverse(&batch, Frame::Inertial, [a, b, c, d, e, f, g, h]).unwrap();
+            let [a, b, c, d, e, f, g, h, k] = &mut red;
+            reduce_inverse(&batch, Frame::Inertial, [a, b, c, d, e, f, g, h, k]).unwrap();
         }
         let nt = t.len();
         let (mut s1, mut s2) = (vec![0.0; n * nt], vec![0.0; n * nt]);
@@ -243,6 +287,7 @@ mod tests {
                 max(&p2),
                 trap(&|j| p1[j].abs() + p2[j].abs()),
                 trap(&|j| p1[j] + p2[j]),
+                0.0,
             ];
             for (i, w) in want.iter().enumerate() {
                 assert!(
