@@ -762,8 +762,36 @@ impl Batch<'_> {
     pub fn validate(&self) -> Result<()> {
         self.motion.validate()?;
         self.arm.validate(self.motion.n)?;
-        self.platform.validate(self.motion.n)
+        self.platform.validate(self.motion.n)?;
+        check_reach(&self.arm, &self.platform, self.motion.n)
     }
+}
+
+/// With a central field, the arm must not reach the body's centre: `l1 + l2 < radius` for
+/// every design. (The field is singular there; the quadrature would return finite but
+/// meaningless torques, or none.) Call after both columns are validated.
+pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usize) -> Result<()> {
+    if !p.has_gradient() {
+        return Ok(());
+    }
+    let cols = [Some(arm.l1), Some(arm.l2), Some(p.radius), p.gradient_mu];
+    (0..distinct(&cols, n)).try_for_each(|i| {
+        let (a, pl) = (arm.get(i), p.get(i));
+        if pl.gradient_mu > 0.0 && a.l1 + a.l2 >= pl.radius {
+            Err(indexed(
+                Error::parameter(
+                    "radius",
+                    pl.radius,
+                    "must exceed the arm's reach l1 + l2 with a central field \
+                     (gradient_mu > 0): the arm would reach the body's centre",
+                ),
+                i,
+                n,
+            ))
+        } else {
+            Ok(())
+        }
+    })
 }
 
 /// Which formulation computes the torques.
@@ -1405,6 +1433,110 @@ mod tests {
         assert!(matches!(e, Error::Shape { .. }), "{e}");
         let e = err(&owned(10, 5), 49);
         assert!(matches!(e, Error::Shape { .. }), "{e}");
+    }
+
+    #[test]
+    fn times_must_be_non_empty_finite_and_strictly_increasing() {
+        let cases: [(&[f64], Option<usize>); 7] = [
+            (&[], None),
+            (&[0.0, 1.0, 1.0], Some(2)),
+            (&[0.0, 2.0, 1.0, 3.0], Some(2)),
+            (&[3.0, 2.0, 1.0], Some(1)),
+            (&[0.0, f64::NAN, 1.0], Some(1)),
+            (&[0.0, 1.0, f64::INFINITY], Some(2)),
+            (&[0.0, -0.0], Some(1)),
+        ];
+        for (t, index) in cases {
+            let e = check_times("t", t, 1).unwrap_err();
+            match (e, index) {
+                (Error::Shape { got: 0, .. }, None) => {}
+                (Error::Parameter { index: Some(i), .. }, Some(j)) => assert_eq!(i, j, "{t:?}"),
+                (e, _) => panic!("{t:?}: {e}"),
+            }
+        }
+        assert!(check_times("t", &[0.5], 1).is_ok());
+        assert!(matches!(
+            check_times("t", &[0.5], 2),
+            Err(Error::Shape { got: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn shared_columns_are_validated_once_whatever_n() {
+        // usize::MAX / 2 designs of shared values: one visit, not a loop over n.
+        let arm = ArmColumns::homogeneous(&[1.0], &[1.0], &[1.0], &[1.0]);
+        assert!(arm.validate(usize::MAX / 2).is_ok());
+        let bad = ArmColumns::homogeneous(&[1.0], &[1.0], &[-1.0], &[1.0]);
+        assert!(bad.validate(usize::MAX / 2).is_err());
+        let t = [0.0, 1.0, 2.0];
+        let motion = MotionBatch {
+            n: usize::MAX / 2,
+            motion: MotionColumns::Cycloidal(CycloidalColumns {
+                a1: &[1.0],
+                a2: &[1.0],
+                w0: &[1.0],
+            }),
+            t: &t,
+        };
+        // n * T overflows: refused as a memory error, before anything is allocated.
+        assert!(matches!(motion.validate(), Err(Error::Memory { .. })));
+    }
+
+    #[test]
+    fn a_raised_stop_flag_cancels_and_extreme_inputs_are_named() {
+        let o = owned(40, 200);
+        let b = batch(&o);
+        let stop = Stop::new();
+        stop.raise();
+        let (mut m1, mut m2) = (vec![0.0; 8000], vec![0.0; 8000]);
+        let out = InverseOut {
+            m1: &mut m1,
+            m2: &mut m2,
+            terms: None,
+        };
+        let e = inverse_dynamics_until(&b, Frame::Inertial, out, &stop).unwrap_err();
+        assert_eq!(e, Error::Cancelled);
+        // Design 7 spins at 1e200 rad/s: its torques overflow, the error names it.
+        let mut o = owned(40, 200);
+        o.omega[7] = 1e200;
+        let b = batch(&o);
+        let out = InverseOut {
+            m1: &mut m1,
+            m2: &mut m2,
+            terms: None,
+        };
+        match inverse_dynamics(&b, Frame::Inertial, out).unwrap_err() {
+            Error::NonFinite {
+                design,
+                sample,
+                hint,
+                ..
+            } => {
+                assert_eq!((design, sample), (7, 0));
+                assert!(hint.contains("omega = 1e200"), "{hint}");
+            }
+            e => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn an_arm_reaching_the_centre_of_a_central_field_is_refused() {
+        let o = owned(3, 5);
+        let mut b = batch(&o);
+        // l1 up to 0.52, l2 = 1: reach about 1.5 against a radius of 1.5 for design 2 only.
+        let radius = [100.0, 100.0, 1.5];
+        b.platform = PlatformColumns {
+            radius: &radius,
+            gradient_mu: Some(&[1.0]),
+            ..b.platform
+        };
+        b.motion.n = 3;
+        match b.validate().unwrap_err() {
+            Error::Parameter {
+                name, index, value, ..
+            } => assert_eq!((name.as_str(), index, value), ("radius", Some(2), 1.5)),
+            e => panic!("{e}"),
+        }
     }
 
     #[test]

@@ -5,8 +5,8 @@
 //! mass matrix. The torque sources are evaluated here, in Rust, at every stage of every step.
 
 use crate::batch::{
-    at, check_times, design_params, extreme_hint, first_nonfinite, ArmColumns, CycloidalColumns,
-    NonFiniteAt, PlatformColumns,
+    at, check_reach, check_times, design_params, extreme_hint, first_nonfinite, ArmColumns,
+    CycloidalColumns, NonFiniteAt, PlatformColumns,
 };
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::gradient::gradient;
@@ -643,6 +643,7 @@ impl SimBatch<'_> {
         checked_len(n, self.t.len(), "the designs' time series")?;
         self.arm.validate(n)?;
         self.platform.validate(n)?;
+        check_reach(&self.arm, &self.platform, n)?;
         for (name, col) in [("q0[0]", self.q0[0]), ("q0[1]", self.q0[1])] {
             finite_column(name, col, n)?;
         }
@@ -655,6 +656,7 @@ impl SimBatch<'_> {
                 law.validate(n)?;
                 arm.validate(n)?;
                 platform.validate(n)?;
+                check_reach(&arm, &platform, n)?;
             }
             TorqueColumns::Sampled { t, m1, m2, .. } => {
                 check_times("torque.t", t, 1)?;

@@ -298,4 +298,51 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn peaks_propagate_nan_and_flag_non_finite_samples() {
+        let z = Lanes::splat(0.0);
+        let one = Lanes::splat(1.0);
+        let mut lanes = [1.0; W];
+        lanes[3] = 5.0;
+        // Finite samples: peak 5, not flagged.
+        let mut acc = Acc::new();
+        acc.push(one, Lanes(lanes), one, one, z);
+        let r = acc.finish(1.0);
+        assert_eq!((r[0], r[8]), (5.0, 0.0));
+        // One NaN sample among larger finite ones: M1_peak is NaN, M2_peak is not.
+        let mut nan = lanes;
+        nan[9] = f64::NAN;
+        acc.push(one, Lanes(nan), Lanes::splat(2.0), one, z);
+        let r = acc.finish(1.0);
+        assert!(r[0].is_nan(), "{r:?}");
+        assert_eq!((r[1], r[8]), (2.0, 1.0));
+        // An infinite power (finite torque) is flagged and peaks at infinity.
+        let mut acc = Acc::new();
+        acc.push(one, one, one, Lanes::splat(f64::INFINITY), z);
+        let r = acc.finish(1.0);
+        assert_eq!((r[4], r[8]), (f64::INFINITY, 1.0));
+    }
+
+    #[test]
+    fn reductions_need_two_times() {
+        let t = [0.0];
+        let batch = Batch {
+            arm: ArmColumns::homogeneous(&[1.0], &[0.8], &[1.0], &[1.0]),
+            platform: PlatformColumns::uniform(&[1.2], &[0.5], &[0.0], &[-9.81]),
+            motion: MotionBatch {
+                n: 1,
+                motion: MotionColumns::Cycloidal(CycloidalColumns {
+                    a1: &[1.0],
+                    a2: &[2.0],
+                    w0: &[1.0],
+                }),
+                t: &t,
+            },
+        };
+        let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; 1]);
+        let [a, b, c, d, e, f, g, h, k] = &mut red;
+        let err = reduce_inverse(&batch, Frame::Inertial, [a, b, c, d, e, f, g, h, k]);
+        assert!(matches!(err, Err(Error::Shape { got: 1, .. })), "{err:?}");
+    }
 }
