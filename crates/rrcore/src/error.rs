@@ -42,7 +42,7 @@ pub enum Error {
         reason: String,
     },
     /// A buffer of the size the input asks for cannot be allocated.
-    #[error("cannot allocate {bytes} bytes for {what}")]
+    #[error("{}", memory_message(*.bytes, .what))]
     Memory {
         /// The size asked for (`usize::MAX` when the size itself overflows).
         bytes: usize,
@@ -72,6 +72,14 @@ pub enum Error {
     /// The caller's [`Stop`] flag was raised; the outputs are incomplete.
     #[error("the computation was interrupted")]
     Cancelled,
+}
+
+fn memory_message(bytes: usize, what: &str) -> String {
+    if bytes == usize::MAX {
+        format!("cannot allocate {what}: the size is more than the address space")
+    } else {
+        format!("cannot allocate {bytes} bytes for {what}")
+    }
 }
 
 fn at(index: Option<usize>) -> impl fmt::Display {
