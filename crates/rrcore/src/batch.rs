@@ -67,6 +67,10 @@ pub fn check_times(name: &str, t: &[f64], min_len: usize) -> Result<()> {
             expected: format!("at least {} time samples", min_len.max(1)),
         });
     }
+    // Fast path, vectorized (it reads every time of every call).
+    if simd::dispatch(Increasing(t)) && first_nonfinite(t).is_none() {
+        return Ok(());
+    }
     if let Some(j) = t.iter().position(|v| !v.is_finite()) {
         return Err(Error::Parameter {
             name: name.into(),
@@ -851,18 +855,60 @@ pub(crate) struct NonFiniteAt {
 /// output while it is still in cache costs about a percent of computing it.
 #[inline]
 pub(crate) fn first_nonfinite(buf: &[f64]) -> Option<usize> {
-    let mut acc = [0.0f64; 8];
-    let mut blocks = buf.chunks_exact(8);
-    for c in &mut blocks {
-        for (a, v) in acc.iter_mut().zip(c) {
-            *a += v * 0.0;
-        }
-    }
-    let tail: f64 = blocks.remainder().iter().map(|v| v * 0.0).sum();
-    if acc.iter().sum::<f64>() + tail == 0.0 {
+    if simd::dispatch(AllFinite(buf)) {
         None
     } else {
         buf.iter().position(|v| !v.is_finite())
+    }
+}
+
+/// Whether every value is finite, compiled for the widest vectors (see `simd`).
+struct AllFinite<'a>(&'a [f64]);
+
+impl simd::Kernel for AllFinite<'_> {
+    type Output = bool;
+    #[inline(always)]
+    fn run(self) -> bool {
+        let mut acc = [0.0f64; 16];
+        let mut blocks = self.0.chunks_exact(16);
+        for c in &mut blocks {
+            for (a, v) in acc.iter_mut().zip(c) {
+                *a += v * 0.0;
+            }
+        }
+        let tail: f64 = blocks.remainder().iter().map(|v| v * 0.0).sum();
+        acc.iter().sum::<f64>() + tail == 0.0
+    }
+}
+
+/// Whether the times increase strictly (a NaN fails `>`), compiled for the widest vectors.
+struct Increasing<'a>(&'a [f64]);
+
+impl simd::Kernel for Increasing<'_> {
+    type Output = bool;
+    #[inline(always)]
+    fn run(self) -> bool {
+        let t = self.0;
+        if t.len() < 2 {
+            return true;
+        }
+        // Branch-free over blocks: count the steps that increase (a NaN fails `>`).
+        let (a, b) = (&t[..t.len() - 1], &t[1..]);
+        let mut good = [0u64; 8];
+        let mut ca = a.chunks_exact(8);
+        let mut cb = b.chunks_exact(8);
+        for (x, y) in (&mut ca).zip(&mut cb) {
+            for l in 0..8 {
+                good[l] += u64::from(y[l] > x[l]);
+            }
+        }
+        let tail = ca
+            .remainder()
+            .iter()
+            .zip(cb.remainder())
+            .filter(|(x, y)| y > x)
+            .count();
+        good.iter().sum::<u64>() + tail as u64 == a.len() as u64
     }
 }
 

@@ -1005,4 +1005,57 @@ mod tests {
             assert_eq!(interpolate(&ts, &ys, 3.0, cubic), 5.0);
         }
     }
+
+    fn free_batch<'a>(omega: &'a [f64], t: &'a [f64]) -> SimBatch<'a> {
+        SimBatch {
+            n: omega.len(),
+            arm: ArmColumns::homogeneous(&[1.0], &[0.8], &[1.0], &[0.5]),
+            platform: PlatformColumns::uniform(omega, &[0.5], &[0.0], &[-9.81]),
+            torque: TorqueColumns::Zero,
+            q0: [&[0.3], &[1.0]],
+            dq0: [&[0.0], &[0.0]],
+            t,
+        }
+    }
+
+    fn sim(b: &SimBatch<'_>, method: Method, stop: &Stop) -> Result<Vec<Stats>> {
+        let len = b.n * b.t.len();
+        let mut series: Vec<Vec<f64>> = (0..6).map(|_| vec![0.0; len]).collect();
+        let mut it = series.iter_mut();
+        let series = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());
+        simulate_until(b, method, SimOut { series }, stop)
+    }
+
+    #[test]
+    fn drivers_budget_cancel_and_name_extreme_designs() {
+        let t: Vec<f64> = (0..11).map(|j| j as f64 / 10.0).collect();
+        let omega = [1.0, 2.0, 1e200, 0.5];
+        let rk4 = |step, max_steps| Method::Rk4 { step, max_steps };
+        // Design 2 spins at 1e200 rad/s: both integrators fail on it, naming the rate.
+        for method in [rk4(None, 1000), Method::Dopri5(Tolerances::default())] {
+            match sim(&free_batch(&omega, &t), method, &NEVER).unwrap_err() {
+                Error::Integration { index, reason, .. } => {
+                    assert_eq!(index, 2);
+                    assert!(reason.contains("omega = 1e200"), "{reason}");
+                }
+                e => panic!("{e}"),
+            }
+        }
+        // 10 intervals of 0.1 with step 1e-3: 1000 steps per design, within a budget of 1000.
+        let ok = [1.0, 2.0];
+        let stats = sim(&free_batch(&ok, &t), rk4(Some(1e-3), 1000), &NEVER).unwrap();
+        assert!(stats.iter().all(|s| s.accepted == 1000), "{stats:?}");
+        let e = sim(&free_batch(&ok, &t), rk4(Some(1e-3), 999), &NEVER).unwrap_err();
+        assert!(e.to_string().contains("max_steps = 999"), "{e}");
+        // A raised flag stops both paths.
+        let stop = Stop::new();
+        stop.raise();
+        for method in [
+            rk4(Some(1e-9), u64::MAX),
+            Method::Dopri5(Tolerances::default()),
+        ] {
+            let e = sim(&free_batch(&ok, &t), method, &stop).unwrap_err();
+            assert_eq!(e, Error::Cancelled);
+        }
+    }
 }
