@@ -3,6 +3,12 @@
 //! This crate only moves data: it reads numpy arrays (1-D, contiguous, float64; the Python
 //! layer guarantees that), runs the core with the GIL released, and turns `rrcore::Error` into
 //! the exceptions of `rrplane.errors`. No dynamics is computed here.
+//!
+//! No entry can crash the interpreter: every argument is converted by hand (a wrong type is a
+//! ParameterError), every input is validated before an output is allocated, outputs come from
+//! `numpy.zeros` (a failure is a MemoryError with the bytes asked for), a running computation
+//! answers Ctrl-C within ~50 ms (KeyboardInterrupt), and a panic, should one remain, becomes
+//! `rrplane.errors.InternalError`.
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError};
@@ -184,11 +190,12 @@ fn run<T: Send>(
     }
 }
 
+/// What a task of [`run`] returned (or its panic); `None` if it ended without a result.
+type Outcome<T> = Option<std::thread::Result<rrcore::Result<T>>>;
+
 /// Spawns `f` into the scope's pool and waits for its result, running Python's signal handlers
 /// every [`SIGNAL_POLL`]; the first exception they raise is kept in `pending` and raises
 /// `stop`. `None` if the task ended without a result (it cannot: its panics are caught).
-type Outcome<T> = Option<std::thread::Result<rrcore::Result<T>>>;
-
 fn wait_for<'scope, T, F>(
     s: &rayon::Scope<'scope>,
     f: F,
