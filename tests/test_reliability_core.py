@@ -308,6 +308,7 @@ def test_extreme_rate_in_a_batch_names_its_design(b: int, omega: float) -> None:
     assert isinstance(info.value, ParameterError)
 
 
+@pytest.mark.filterwarnings("ignore::rrplane.UnitsWarning")  # huge amplitudes on purpose
 @FEW
 @given(a1=st.floats(1e160, 1e300), sign=st.sampled_from([1.0, -1.0]))
 def test_extreme_amplitude_is_an_error_in_torques_and_flagged_in_sweeps(a1: float,
@@ -321,6 +322,7 @@ def test_extreme_amplitude_is_an_error_in_torques_and_flagged_in_sweeps(a1: floa
     np.testing.assert_array_equal(ds["nonfinite"].values, [1.0, 1.0])
 
 
+@pytest.mark.filterwarnings("ignore::rrplane.UnitsWarning")  # huge amplitudes on purpose
 @FEW
 @given(a1=st.floats(1e308, 1.7e308), sign=st.sampled_from([1.0, -1.0]))
 def test_an_amplitude_whose_accelerations_overflow_is_an_error_in_states(a1: float,

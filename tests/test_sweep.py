@@ -4,6 +4,10 @@ forward kind, the command line.
 The reference reductions are computed here with numpy from the full series of
 ``rrplane.inverse_dynamics`` and ``Cycloidal.states`` (the torques themselves are checked against
 independent oracles elsewhere). Dask runs are in test_sweep_dask.py.
+
+Reference: rrplane's own single-design calls (``inverse_dynamics``, ``simulate``), its in-memory
+results for the stores and its API for the command line; the physics is checked against the
+independent oracles in tests/oracles.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ import xarray as xr
 import zarr
 
 import rrplane
+from oracles.reductions import reductions
 from rrplane import (
     Arm,
     Cycloidal,
@@ -57,30 +62,15 @@ T = np.linspace(0.0, 1.0, 151) ** 1.3
 PLATFORM = Platform(0.7, 0.5, (0.3, -9.81))
 
 
-def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Trapezoidal rule over the last axis (plain numpy, no np.trapezoid needed)."""
-    return np.sum(0.5 * (y[..., 1:] + y[..., :-1]) * np.diff(t), axis=-1)
-
-
 def reference(arm: Arm, platform: Platform, law: Any, t: np.ndarray,
               frame: str = "inertial") -> dict[str, np.ndarray]:
-    """The eight reductions from the full series, in numpy."""
+    """The eight reductions from the full series of rrplane's single call, in numpy
+    (tests/oracles/reductions.py)."""
     r = inverse_dynamics(arm, platform, law, t, frame=frame)
     st = law.states(t) if isinstance(law, Cycloidal) else law
     d1 = np.broadcast_to(st.dphi1, r.M1.shape)
     d2 = np.broadcast_to(st.dphi2, r.M1.shape)
-    p1, p2 = r.M1 * d1, r.M2 * (d2 - d1)
-    span = t[-1] - t[0]
-    return {
-        "M1_peak": np.max(np.abs(r.M1), axis=-1),
-        "M2_peak": np.max(np.abs(r.M2), axis=-1),
-        "M1_rms": np.sqrt(trapezoid(r.M1**2, t) / span),
-        "M2_rms": np.sqrt(trapezoid(r.M2**2, t) / span),
-        "P1_peak": np.max(np.abs(p1), axis=-1),
-        "P2_peak": np.max(np.abs(p2), axis=-1),
-        "work": trapezoid(np.abs(p1) + np.abs(p2), t),
-        "net_work": trapezoid(p1 + p2, t),
-    }
+    return reductions(r.M1, r.M2, d1, d2, t)
 
 
 def along(values: Any, axis: int, ndim: int) -> np.ndarray:
@@ -325,7 +315,7 @@ def test_store_written_then_reused_without_computing(tmp_path: Path,
     assert identical(again, plain)
     read = open_sweep(store)
     assert identical(read, plain)
-    assert read.attrs["chunks_done"] == "8/8"
+    assert read.attrs["chunks_done"] == "12/12"  # 6 rows of omega in pieces of 3 and 2
     assert read.attrs["frame"] == "inertial"
 
 
@@ -335,15 +325,16 @@ def test_resume_computes_only_the_missing_chunks(tmp_path: Path,
     plain = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4)
     sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4, store=store)
     group = zarr.open_group(str(store), mode="r+")
-    # chunks 2 and 5 lost (never marked done), chunk 6 written with garbage but not marked
-    group["_done"][2] = False
-    group["_done"][5] = False
-    group["_done"][6] = False
-    group["M1_peak"][24:28] = -1.0
-    assert open_sweep(store).attrs["chunks_done"] == "5/8"
+    # chunks of (1, 3) designs: (m2 row, omega 0..2 or 3..4); chunks 2 and 5 lost (never
+    # marked done), chunk 6 written with garbage but not marked
+    group["_sweep/done"][2] = False
+    group["_sweep/done"][5] = False
+    group["_sweep/done"][6] = False
+    group["M1_peak"][3, 0:3] = -1.0
+    assert open_sweep(store).attrs["chunks_done"] == "9/12"
     counter = CountingChunks(monkeypatch)
     resumed = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4, store=store)
-    assert sorted(counter.calls) == [(8, 12), (20, 24), (24, 28)]
+    assert sorted(counter.calls) == [(5, 8), (13, 15), (15, 18)]
     assert identical(resumed, plain)
     assert identical(open_sweep(store), plain)
 
@@ -419,7 +410,7 @@ KILLED_SWEEP = textwrap.dedent("""
 
 def _done_count(store: Path) -> int:
     try:
-        return int(np.sum(zarr.open_group(str(store), mode="r")["_done"][:]))
+        return int(np.sum(zarr.open_group(str(store), mode="r")["_sweep/done"][:]))
     except Exception:  # noqa: BLE001 - not created yet
         return 0
 

@@ -24,6 +24,7 @@ from .errors import (
     ParameterError,
     RrplaneError,
     ShapeError,
+    UnitsWarning,
 )
 from .forward import (
     Feedforward,
@@ -62,6 +63,7 @@ __all__ = [
     "SimulationResult",
     "TermTorques",
     "Tracking",
+    "UnitsWarning",
     "__version__",
     "equivalence",
     "inverse_dynamics",

@@ -6,7 +6,13 @@ applications, its conclusions tested, its errata: see :mod:`rrplane.paper`), ``t
 one design under a torque source of :mod:`rrplane.forward`, to CSV, optionally plotted) and
 ``equations`` (the equations of motion derived by SymPy, see :mod:`rrplane.symbolic`).
 
-Every error is one line on stderr and exit status 2. This module stays thin: the dynamics run in
+Every error is one line on stderr, never a traceback: exit status 2 for a usage error or bad
+input (a bad option, a parameter out of its domain, a bad configuration), 1 for a failure while
+running (an integration that cannot proceed, an I/O error such as an unwritable or full
+output, running out of memory, a corrupt store), 130 for Ctrl-C. Warnings (e.g.
+:class:`rrplane.UnitsWarning`) are one line each too. Every file written goes through
+:mod:`rrplane._io` (a temporary file beside the target, renamed into place when complete), so
+a failure never leaves a truncated output. This module stays thin: the dynamics run in
 the Rust core through :func:`rrplane.inverse_dynamics` and :func:`rrplane.simulate`, reports are
 built in :mod:`rrplane.paper` and figures in :mod:`rrplane.plot`.
 """
@@ -18,21 +24,25 @@ import math
 import os
 import re
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
 import numpy as np
 
+from . import parameters
+from ._io import atomic_open, probe_writable
 from .dynamics import FRAMES, TERM_NAMES, inverse_dynamics
-from .errors import RrplaneError
+from .errors import ParameterError, RrplaneError
 from .forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
 from .model import Arm, Cycloidal, JointStates, Platform
 from .paper import PAPER, STATION_ALTITUDE
 from .sweep_cli import add_parser as _add_sweep
+from .sweeps import MissingDependencyError, SweepStoreError
 
 #: Platform kinds of ``--platform``.
-PLATFORMS: tuple[str, ...] = ("fixed", "rotating", "station", "general")
+PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
 
 
 class UsageError(Exception):
@@ -100,56 +110,66 @@ steps = _integer(1, "fewer than 1 step")
 # shared options (the arm, the platform, the law): reusable by `simulate` and `sweep`
 
 
+def _help(name: str) -> str:
+    """The help text of a parameter's option, from the parameter table."""
+    row = parameters.BY_NAME[name]
+    default = "" if row.default is None else f"; default {row.default:g}"
+    return f"{row.description} ({row.unit}{default})"
+
+
 def add_arm_options(p: argparse.ArgumentParser) -> None:
-    """--l1 --l2 --m1 --m2 (homogeneous bars; default: the paper's)."""
-    g = p.add_argument_group("arm (homogeneous bars)")
-    for name, unit, what in (("l1", "m", "length of OA"), ("l2", "m", "length of AB"),
-                             ("m1", "kg", "mass of OA"), ("m2", "kg", "mass of AB")):
-        g.add_argument(f"--{name}", type=positive, default=PAPER[name], metavar=unit.upper(),
-                       help=f"{what} ({unit}; default {PAPER[name]:g})")
+    """--l1 --l2 --m1 --m2 (default: the paper's) and --c1 --c2 --J1 --J2 --payload."""
+    g = p.add_argument_group("arm")
+    for name in parameters.names("arm"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
     """--A1 --A2 --omega0 (the law (1)-(2); default: the paper's)."""
     g = p.add_argument_group("motion law (1)-(2)")
-    g.add_argument("--A1", type=finite, default=PAPER["A1"], metavar="RAD",
-                   help=f"amplitude of phi1 (rad; default {PAPER['A1']:g})")
-    g.add_argument("--A2", type=finite, default=PAPER["A2"], metavar="RAD",
-                   help=f"amplitude of phi2 (rad; default {PAPER['A2']:g})")
-    g.add_argument("--omega0", type=positive, default=PAPER["omega0"], metavar="RAD/S",
-                   help="frequency of the law; the motion lasts 2 pi/omega0 "
-                        "(rad/s; default 2 pi)")
+    for name in parameters.names("motion"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper(), help=_help(name))
+
+
+#: The options of the platforms, by TOML key (``--omega-dot`` is ``omega_dot``): every
+#: platform parameter of the parameter table, and a station's ``field``.
+_PLATFORM_OPTIONS: tuple[str, ...] = tuple(dict.fromkeys(
+    k for kind in parameters.PLATFORM_KINDS for k in parameters.platform_keys(kind)))
+
+
+def _add_platform_option(g: Any, key: str, prefix: str = "", what: str = "") -> None:
+    """One platform option, --{prefix}{key}, described by the parameter table."""
+    flag = f"--{prefix}{key.replace('_', '-')}"
+    dest = f"{prefix.replace('-', '_')}{key}"
+    if key == "field":
+        g.add_argument(flag, dest=dest, choices=parameters.STATION_FIELDS,
+                       help=f"{what}station field: uniform (the paper's, default) or central "
+                            "(exact central field, with the gravity gradient)")
+        return
+    if key == "gravity":
+        g.add_argument(flag, dest=dest, type=finite, nargs=2, metavar=("GX", "GY"),
+                       help=f"{what}uniform field fixed in the platform frame (m/s^2; "
+                            f"default 0 0; {', '.join(parameters.BY_NAME['gravity_x'].kinds)})")
+        return
+    row = parameters.BY_NAME[key]
+    g.add_argument(flag, dest=dest, type=finite, metavar=row.unit.upper().replace(" ", ""),
+                   help=f"{what}{_help(key)}; applies to {', '.join(row.kinds)}")
 
 
 def add_platform_options(p: argparse.ArgumentParser) -> None:
     """--platform and the options of each kind (checked by :func:`platform_from_args`)."""
     g = p.add_argument_group("platform")
     g.add_argument("--platform", choices=PLATFORMS, default="fixed",
-                   help="fixed (default), rotating (rate --omega about O), station (circular "
-                        "orbit at --altitude or --radius, the paper's uniform field) or general "
-                        "(--omega, --omega-dot, --radius, --gravity)")
-    g.add_argument("--omega", type=finite, metavar="RAD/S",
-                   help="platform rate (rotating: default 1; general: default 0)")
-    g.add_argument("--omega-dot", type=finite, metavar="RAD/S2",
-                   help="angular acceleration of the platform (general only; default 0)")
-    g.add_argument("--altitude", type=nonnegative, metavar="M",
-                   help=f"station altitude (m; default {STATION_ALTITUDE:g})")
-    g.add_argument("--radius", type=nonnegative, metavar="M",
-                   help="distance of O from the rotation axis: the orbit radius for station, "
-                        "default 0 for general (m)")
-    g.add_argument("--gravity", type=finite, nargs=2, metavar=("GX", "GY"),
-                   help="uniform field fixed in the platform frame (general only; m/s^2; "
-                        "default 0 0)")
-
-
-_APPLIES: dict[str, tuple[str, ...]] = {
-    "fixed": (),
-    "rotating": ("omega",),
-    "station": ("altitude", "radius"),
-    "general": ("omega", "omega_dot", "radius", "gravity"),
-}
-#: The options of a platform, by attribute stem (``--omega-dot`` is ``omega_dot``).
-_PLATFORM_OPTIONS: tuple[str, ...] = ("omega", "omega_dot", "altitude", "radius", "gravity")
+                   help="fixed (default), rotating (rate --omega about O, default "
+                        f"{parameters.ROTATING_OMEGA:g} rad/s), spin-up (from rest to --omega "
+                        "over --spin-duration), station (circular orbit at --altitude or "
+                        "--radius, --field uniform or central) or general (every option)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key)
 
 
 def _platform(kind: str, values: dict[str, Any], flags: str = "--",
@@ -159,27 +179,20 @@ def _platform(kind: str, values: dict[str, Any], flags: str = "--",
     ``flags`` prefixes the option names and ``what`` names the kind's option in messages.
     """
     for name in _PLATFORM_OPTIONS:
-        if values.get(name) is not None and name not in _APPLIES[kind]:
+        if values.get(name) is not None and name not in parameters.platform_keys(kind):
             flag = flags + name.replace("_", "-")
             raise UsageError(f"{flag} does not apply to {what} {kind}")
-    omega, omega_dot, altitude, radius, gravity = (values.get(k) for k in _PLATFORM_OPTIONS)
-    if kind == "fixed":
-        return Platform.fixed()
-    if kind == "rotating":
-        return Platform.rotating(1.0 if omega is None else omega)
-    if kind == "station":
-        if altitude is not None and radius is not None:
-            raise UsageError(f"give {flags}altitude or {flags}radius for the station, not both")
-        if radius is not None:
-            return Platform.station(radius=radius)
-        return Platform.station(STATION_ALTITUDE if altitude is None else altitude)
-    gx, gy = gravity if gravity is not None else (0.0, 0.0)
-    return Platform(
-        0.0 if omega is None else omega,
-        0.0 if radius is None else radius,
-        (gx, gy),
-        omega_dot=0.0 if omega_dot is None else omega_dot,
-    )
+    if kind == "station" and values.get("altitude") is not None \
+            and values.get("radius") is not None:
+        raise UsageError(f"give {flags}altitude or {flags}radius for the station, not both")
+    if kind == "spin-up":
+        for name in ("omega", "spin_duration"):
+            if values.get(name) is None:
+                raise UsageError(f"{what} spin-up needs {flags}{name.replace('_', '-')}")
+    try:
+        return parameters.make_platform(kind, values)
+    except parameters.PlatformSpecError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def platform_from_args(args: argparse.Namespace) -> Platform:
@@ -188,8 +201,9 @@ def platform_from_args(args: argparse.Namespace) -> Platform:
 
 
 def arm_from_args(args: argparse.Namespace) -> Arm:
-    """The arm of --l1 --l2 --m1 --m2."""
-    return Arm(args.l1, args.l2, args.m1, args.m2)
+    """The arm of --l1 --l2 --m1 --m2 and the optional --c1 --c2 --J1 --J2 --payload."""
+    v = {k: getattr(args, k) for k in parameters.names("arm")}
+    return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
 
 
 def law_from_args(args: argparse.Namespace) -> Cycloidal:
@@ -218,17 +232,57 @@ def _use_agg() -> None:
     matplotlib.use("Agg")
 
 
+#: The suffix ``--plot`` adds to a name that has none.
+DEFAULT_PLOT_SUFFIX = ".png"
+
+
 def _check_dir(path: Path, option: str) -> None:
-    if not path.parent.exists():
+    if not path.parent.is_dir():
         raise UsageError(f"{option} {path}: directory {path.parent} does not exist")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a directory (give a file name)")
+    probe_writable(path)  # an unwritable directory fails now (OSError: status 1), not at the end
+
+
+def plot_formats() -> dict[str, str]:
+    """The figure formats matplotlib can write, by suffix (without the dot)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return dict(FigureCanvasBase.get_supported_filetypes())
+
+
+def plot_path(text: str) -> Path:
+    """The file ``--plot`` writes: ``text``, with ``.png`` added when it has no suffix;
+    UsageError for a suffix matplotlib cannot write (checked before any work starts)."""
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise UsageError("--plot needs matplotlib (pip install matplotlib)")
+    path = Path(text)
+    if not path.name or path.name in (".", "..") or text.endswith(("/", os.sep, ".")):
+        raise UsageError(f"--plot {text!r}: expected a file name (with a suffix such as .png, "
+                         "or none for .png)")
+    if not path.suffix:
+        path = path.with_name(path.name + DEFAULT_PLOT_SUFFIX)
+    formats = plot_formats()
+    if path.suffix[1:].lower() not in formats:
+        raise UsageError(f"--plot {text}: matplotlib cannot write {path.suffix!r} files; "
+                         f"use one of {', '.join('.' + k for k in sorted(formats))}")
+    return path
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """Fail early (before computing) when --out or --plot points into a missing directory."""
+    """Fail early (before computing) when --out or --plot cannot be written: a missing or
+    unwritable directory, a directory in the file's place, a figure format matplotlib does not
+    have. ``args.plot`` becomes the path actually written (``.png`` added if it had no
+    suffix)."""
+    if args.plot is not None:
+        args.plot = str(plot_path(args.plot))
+        _check_dir(Path(args.plot), "--plot")
     if args.out != "-":
         _check_dir(Path(args.out), "--out")
-    if args.plot is not None:
-        _check_dir(Path(args.plot), "--plot")
+        if args.plot is not None and Path(args.plot).resolve() == Path(args.out).resolve():
+            raise UsageError(f"--out and --plot are the same file: {args.out}")
 
 
 def _times(args: argparse.Namespace, law: Cycloidal) -> np.ndarray:
@@ -240,10 +294,15 @@ def _times(args: argparse.Namespace, law: Cycloidal) -> np.ndarray:
 def _write_csv(out: str, names: Sequence[str], cols: Sequence[np.ndarray]) -> str:
     """Write the columns with a header line to the file ``out`` ('-': standard output), every
     number with 17 significant digits (read back exactly); returns where it went."""
-    to_stdout = out == "-"
-    np.savetxt(sys.stdout if to_stdout else Path(out), np.column_stack(cols), delimiter=",",
-               header=",".join(names), comments="", fmt="%.17g")
-    return "stdout" if to_stdout else out
+    table = np.column_stack(cols)
+    options: dict[str, Any] = dict(delimiter=",", header=",".join(names), comments="",
+                                   fmt="%.17g")
+    if out == "-":
+        np.savetxt(sys.stdout, table, **options)
+        return "stdout"
+    with atomic_open(out, "w", newline="") as f:  # a failure leaves no truncated CSV
+        np.savetxt(f, table, **options)
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -343,14 +402,14 @@ def planned_platform_from_args(args: argparse.Namespace, platform: Platform) -> 
         for name, value in given.items():
             if value is not None:
                 raise UsageError(f"--planned-{name.replace('_', '-')} needs --planned-on "
-                                 "(fixed, rotating, station or general)")
+                                 f"({', '.join(PLATFORMS)})")
         return None
     values = dict(given)
     if kind == args.platform:
         station_given = kind == "station" and any(given[k] is not None
                                                   for k in ("altitude", "radius"))
         if not station_given:
-            for name in _APPLIES[kind]:
+            for name in parameters.platform_keys(kind):
                 if values[name] is None:
                     values[name] = getattr(args, name)
     elif kind in ("rotating", "general") and values["omega"] is None and args.platform != "fixed":
@@ -556,7 +615,9 @@ def _add_torques(sub: Any) -> None:
                    help="add the platform-frame contributions (implies --frame platform)")
     g.add_argument("--out", required=True, metavar="CSV",
                    help="CSV file to write ('-': standard output)")
-    g.add_argument("--plot", metavar="PNG", help="also draw the torques (PNG, PDF or SVG)")
+    g.add_argument("--plot", metavar="PNG",
+                   help="also draw the torques (PNG, PDF, SVG, ... by the suffix; .png is "
+                        "added to a name without one)")
     p.set_defaults(func=torques)
 
 
@@ -579,23 +640,14 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--torque", choices=TORQUES, default="feedforward",
                    help="torque source (default feedforward)")
     g.add_argument("--planned-on", choices=(*PLATFORMS, "same"), default="same",
-                   metavar="{fixed,rotating,station,general,same}",
+                   metavar="{" + ",".join((*PLATFORMS, "same")) + "}",
                    help="apply the torques planned for this platform (default same: the "
                         "simulated one), with the --planned-* options; options left out take "
                         "the simulated platform's when the kinds match, and a rotating or "
                         "general planned platform takes the simulated platform's rate "
                         "(rotating: 1 rad/s if the simulated platform is fixed)")
-    g.add_argument("--planned-omega", type=finite, metavar="RAD/S",
-                   help="rate of the planned platform (rotating, general)")
-    g.add_argument("--planned-omega-dot", type=finite, metavar="RAD/S2",
-                   help="angular acceleration of the planned platform (general)")
-    g.add_argument("--planned-altitude", type=nonnegative, metavar="M",
-                   help=f"altitude of the planned station (m; default {STATION_ALTITUDE:g})")
-    g.add_argument("--planned-radius", type=nonnegative, metavar="M",
-                   help="orbit radius of the planned station, or distance of O from the axis "
-                        "of the planned general platform (m)")
-    g.add_argument("--planned-gravity", type=finite, nargs=2, metavar=("GX", "GY"),
-                   help="uniform field of the planned general platform (m/s^2)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key, prefix="planned-", what="planned platform: ")
     g.add_argument("--kp", type=nonnegative, metavar="1/S2",
                    help=f"tracking: proportional gain (default {KP:g})")
     g.add_argument("--kd", type=nonnegative, metavar="1/S",
@@ -622,7 +674,8 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--out", required=True, metavar="CSV",
                    help="CSV file to write ('-': standard output)")
     g.add_argument("--plot", metavar="PNG",
-                   help="also draw the angles and tracking errors (PNG, PDF or SVG)")
+                   help="also draw the angles and tracking errors (PNG, PDF, SVG, ... by the "
+                        "suffix; .png is added to a name without one)")
     p.set_defaults(func=simulate_command)
 
 
@@ -667,19 +720,69 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Exit statuses: bad usage or input, a failure while running, Ctrl-C.
+EXIT_USAGE, EXIT_FAILURE, EXIT_INTERRUPTED = 2, 1, 130
+#: Errors that mean: the command line or its input is wrong (exit status 2).
+#: A SweepStoreError counts as one: the store given with --out does not fit the sweep (another
+#: sweep's, or damaged): the message says what to do with it.
+USAGE_ERRORS: tuple[type[BaseException], ...] = (UsageError, ParameterError,
+                                                 MissingDependencyError, SweepStoreError)
+
+
+def _describe_error(exc: BaseException) -> str:
+    """One line saying what went wrong, for any exception."""
+    if isinstance(exc, MemoryError):
+        detail = _one_line(exc)
+        return "out of memory" + (f": {detail}" if detail else "") + \
+            " (try fewer samples or a smaller batch)"
+    if isinstance(exc, (RrplaneError, UsageError)):
+        return _one_line(exc)
+    if isinstance(exc, OSError):
+        if exc.filename is not None and exc.strerror:
+            return f"{exc.filename}: {exc.strerror}"
+        return _one_line(exc) or type(exc).__name__
+    return (f"internal error: {type(exc).__name__}: {_one_line(exc)} "
+            "(please report it with the command line)")
+
+
+def exit_status(exc: BaseException) -> int:
+    """The exit status of a command that raised ``exc``."""
+    if isinstance(exc, KeyboardInterrupt):
+        return EXIT_INTERRUPTED
+    return EXIT_USAGE if isinstance(exc, USAGE_ERRORS) else EXIT_FAILURE
+
+
+def run_command(command: str, call: Callable[[], int]) -> int:
+    """Run ``call`` and turn whatever it raises into one line on stderr and an exit status
+    (see :func:`exit_status`); warnings are printed as one line each."""
+    def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
+        print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
+
+    with warnings.catch_warnings():  # the filters stay the user's; only the format changes
+        warnings.showwarning = show  # type: ignore[assignment]
+        try:
+            return int(call())
+        except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            return EXIT_FAILURE
+        except KeyboardInterrupt:
+            print(f"rrplane {command}: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Exception as exc:  # noqa: BLE001 (every failure is one line, never a traceback)
+            print(f"rrplane {command}: error: {_describe_error(exc)}", file=sys.stderr)
+            return exit_status(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (0, or 2 for bad arguments or parameters)."""
-    parser = build_parser()
+    """Entry point; returns the exit status: 0, 2 for bad usage or input, 1 for a failure
+    while running (integration, I/O, memory), 130 for Ctrl-C."""
     try:
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a usage error already reported
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
-    try:
-        return int(args.func(args))
-    except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 1
-    except (RrplaneError, UsageError, OSError) as exc:
-        print(f"rrplane {args.command}: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
+    except KeyboardInterrupt:
+        print("rrplane: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return run_command(args.command, lambda: args.func(args))

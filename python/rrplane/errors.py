@@ -37,3 +37,8 @@ class NonFiniteError(ParameterError):
 
 class InternalError(RrplaneError, RuntimeError):
     """A bug in rrplane's core (a Rust panic caught at the binding): please report it."""
+
+
+class UnitsWarning(UserWarning):
+    """A value that looks like it was given in the wrong unit (kilometres for metres, degrees
+    for radians); the message says which unit is expected and what the value would be in it."""
