@@ -17,7 +17,15 @@ from .dynamics import (
     equivalence,
     inverse_dynamics,
 )
-from .errors import IntegrationError, ParameterError, RrplaneError, ShapeError, UnitsWarning
+from .errors import (
+    IntegrationError,
+    InternalError,
+    NonFiniteError,
+    ParameterError,
+    RrplaneError,
+    ShapeError,
+    UnitsWarning,
+)
 from .forward import (
     Feedforward,
     SampledTorque,
@@ -42,8 +50,10 @@ __all__ = [
     "Equivalence",
     "Feedforward",
     "IntegrationError",
+    "InternalError",
     "InverseResult",
     "JointStates",
+    "NonFiniteError",
     "ParameterError",
     "Platform",
     "RrplaneError",
