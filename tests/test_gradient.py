@@ -420,7 +420,10 @@ def test_gradient_needs_a_radius() -> None:
         Platform(radius=1.0, gradient_mu=math.inf)
 
 
-def test_station_gravity_must_be_uniform_or_central() -> None:
-    """An unknown field kind is refused, naming ``gravity``."""
-    with pytest.raises(ParameterError, match=r"^gravity = 'bogus'"):
+def test_station_field_must_be_uniform_or_central() -> None:
+    """An unknown field kind is refused, naming ``field`` (or the deprecated ``gravity``)."""
+    with pytest.raises(ParameterError, match=r"^field = 'bogus'"):
+        Platform.station(400e3, field="bogus")
+    with pytest.warns(DeprecationWarning), pytest.raises(ParameterError,
+                                                         match=r"^gravity = 'bogus'"):
         Platform.station(400e3, gravity="bogus")
