@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -26,3 +27,11 @@ def run_module(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
     env = {k: v for k, v in os.environ.items() if k not in ("MPLBACKEND", "DISPLAY")}
     return subprocess.run([sys.executable, "-m", "rrplane", *args], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=120)
+
+
+def interruptible() -> None:
+    """``preexec_fn`` of a child process a test will interrupt with SIGINT: restores SIGINT's
+    default disposition, which a shell running the tests in the background (or a CI runner)
+    may have set to ignored; Python installs its KeyboardInterrupt handler at start-up only
+    when SIGINT is not ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

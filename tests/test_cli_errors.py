@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from cli_runner import run, run_module
+from cli_runner import interruptible, run, run_module
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -301,7 +301,8 @@ def test_interrupted_paper_is_130_and_leaves_no_partial_file(tmp_path: Path) -> 
     env = {k: v for k, v in os.environ.items() if k not in ("MPLBACKEND", "DISPLAY")}
     proc = subprocess.Popen([sys.executable, "-m", "rrplane", "paper", "--out", "report",
                              "--samples", "201"], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=interruptible)
     assert proc.stdout is not None
     first = proc.stdout.readline()  # the first figure is written: now in the middle
     assert first.startswith("wrote "), first

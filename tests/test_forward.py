@@ -535,7 +535,6 @@ def test_blow_up_is_an_integration_error() -> None:
         (dict(max_steps=0), "max_steps"),
         (dict(torque="feedforward"), "torque"),
         (dict(torque=Cycloidal(*LAW)), "torque"),
-        (dict(torque=SampledTorque([0.0, 1.0, 1.0], [0.0] * 3, [0.0] * 3)), "increasing"),
         (dict(arm="arm"), "arm"),
         (dict(platform=None), "platform"),
     ],
@@ -555,6 +554,10 @@ def test_sampled_torque_shape_mismatch() -> None:
         SampledTorque([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], [[1.0, 2.0, 3.0, 4.0]])
     with pytest.raises(ParameterError, match="kind"):
         SampledTorque([0.0, 1.0], [1.0, 2.0], [1.0, 2.0], kind="quadratic")
+    # Times that do not increase are refused at construction (the core's rule and message).
+    for ts in ([0.0, 1.0, 1.0], [0.0, 2.0, 1.0]):
+        with pytest.raises(ParameterError, match=r"torque t = \S+ \(at index 2\).*increasing"):
+            SampledTorque(ts, [0.0] * 3, [0.0] * 3)
     # Rows per design that do not broadcast with the batch.
     two_rows = SampledTorque([0.0, 1.0], np.ones((2, 2)), np.ones((2, 2)))
     with pytest.raises(ShapeError, match="broadcast"):

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_runner import interruptible
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -414,13 +415,13 @@ def call():
     elif kind == "dopri5":
         rp.simulate(rp.Arm(1, 1, 1, 1), rp.Platform(1.0, 0.5, (0.0, -9.81)), None,
                     np.array([0.0, 1e9]), q0=(0.3, 1.0), dq0=(1.0, -2.0), rtol=1e-13,
-                    atol=1e-15, max_steps=10**15)
+                    atol=1e-15, max_steps=_core.MAX_STEPS)
     elif kind == "rk4":
         rp.simulate(rp.Arm(1, 1, 1, 1), rp.Platform.rotating(1.0), None,
-                    np.array([0.0, 1e4]), method="rk4", step=1e-8, max_steps=10**15)
+                    np.array([0.0, 10.0]), method="rk4", step=1e-8, max_steps=_core.MAX_STEPS)
     elif kind == "rk4_threads":
         rp.simulate(rp.Arm(1, 1, 1, np.linspace(1, 2, 16)), rp.Platform.rotating(1.0), None,
-                    np.array([0.0, 1e4]), method="rk4", step=1e-8, max_steps=10**15,
+                    np.array([0.0, 10.0]), method="rk4", step=1e-8, max_steps=_core.MAX_STEPS,
                     threads=2)
 print("ready", flush=True)
 try:
@@ -441,7 +442,7 @@ def test_ctrl_c_stops_a_long_computation_with_keyboard_interrupt(kind: str,
     script = tmp_path / "long.py"
     script.write_text(textwrap.dedent(SIGINT_SCRIPT))
     proc = subprocess.Popen([sys.executable, str(script), kind], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:
         assert proc.stdout is not None
         assert proc.stdout.readline().strip() == "ready"
@@ -603,3 +604,22 @@ def test_exceptions_are_exported_and_typed() -> None:
     assert issubclass(NonFiniteError, ParameterError)
     assert issubclass(rp.InternalError, RrplaneError)
     assert not issubclass(rp.InternalError, ValueError)
+
+
+@pytest.mark.parametrize("method, options", [
+    ("dopri5", {"max_step": 1e-15}), ("dopri5", {"max_step": 1e-9, "max_steps": 10**9}),
+    ("rk4", {"step": 1e-15}), ("rk4", {"step": 1e-9, "max_steps": 10**9}),
+])
+def test_a_step_cap_beyond_the_budget_fails_at_once(method: str, options: dict) -> None:
+    """Both integrators refuse, before stepping, a step cap needing more steps than the budget
+    (10 s at 1e-9 is 1e10 steps, above the largest budget, MAX_STEPS = 1e9)."""
+    with pytest.raises(IntegrationError, match="max_steps"):
+        rp.simulate(Arm(1, 1, 1, 1), rp.Platform.rotating(1.0), None, np.array([0.0, 10.0]),
+                    method=method, **options)
+
+
+@pytest.mark.parametrize("max_steps", [0, _core.MAX_STEPS + 1, 10**18])
+def test_the_step_budget_is_bounded(max_steps: int) -> None:
+    with pytest.raises(ParameterError, match=f"max_steps = {max_steps}"):
+        rp.simulate(Arm(1, 1, 1, 1), rp.Platform.fixed(), None, np.array([0.0, 1.0]),
+                    max_steps=max_steps)

@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import zarr
+from cli_runner import interruptible
 
 import rrplane
 from oracles.reductions import reductions
@@ -671,7 +672,7 @@ def test_cli_interrupted_with_ctrl_c_resumes(tmp_path: Path) -> None:
     store = tmp_path / "long.zarr"
     proc = subprocess.Popen([sys.executable, "-m", "rrplane.sweep_cli", str(config), "--out",
                              str(store), "--no-progress"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:
         deadline = time.monotonic() + 60
         while _done_count(store) < 2:

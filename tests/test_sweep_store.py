@@ -148,9 +148,10 @@ def test_deleted_chunk_files_are_recomputed(master: Path, plain: xr.Dataset,
         for v, i in lost:
             (store / v / chunks[i][0]).unlink()
         ranges = sorted({chunks[i][1] for _, i in lost})
-        # open_sweep no longer claims them done; their designs read NaN
-        before = open_sweep(store)
-        assert before.attrs["chunks_done"] == f"{len(chunks) - len(ranges)}/{len(chunks)}"
+        # open_sweep refuses a store that lost chunks it had marked done (never NaN as if
+        # fine); a resume recomputes exactly those
+        with pytest.raises(SweepStoreError, match="marked done but its file .* is missing"):
+            open_sweep(store)
         with monkeypatch.context() as m:
             counter = CountingChunks(m)
             resumed = run(store)
@@ -221,7 +222,9 @@ def test_done_flags_set_for_chunks_never_written_are_not_trusted(
         assert open_sweep(store).attrs["chunks_done"] == f"{k}/{n}"
         flags = zarr.open_group(str(store), mode="r+")["_sweep/done"]
         flags[:] = True
-        assert open_sweep(store).attrs["chunks_done"] == f"{k}/{n}"
+        if k < n:  # flags claiming chunks that are not there: refused, never read as NaN
+            with pytest.raises(SweepStoreError, match="marked done but its file"):
+                open_sweep(store)
         with monkeypatch.context() as m:
             counter = CountingChunks(m)
             assert identical(run(store), plain)
@@ -451,7 +454,10 @@ def test_xarray_opens_a_finished_store(tmp_path: Path, grid: dict[str, Any],
 
 
 def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Dataset,
-                                                   tmp_path: Path) -> None:
+                                                   tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    # A result larger than RESULT_IN_MEMORY stays the store's lazy Dataset (here: all of them).
+    monkeypatch.setattr(SWEEP_MODULE, "RESULT_IN_MEMORY", 0)
     for ds in (open_sweep(master), open_sweep(master, verify=False),
                run(zarr.storage.MemoryStore())):
         assert all(isinstance(ds[v].data, dask.array.Array) for v in ds.data_vars)
@@ -462,6 +468,19 @@ def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Datas
     # a lazy selection reads only what it needs and is the right number
     one = ds["M2_peak"].sel(m2=GRID["m2"][3], omega=GRID["omega"][1], A1=1.5)
     assert float(one) == float(plain["M2_peak"].values[3, 1, 1])
+
+
+def test_a_small_store_sweep_is_returned_in_memory_and_outlives_its_store(
+        tmp_path: Path, plain: xr.Dataset) -> None:
+    """Below RESULT_IN_MEMORY the result is loaded: deleting the store afterwards cannot turn
+    its values into NaN (zarr would read the missing chunks as the fill value)."""
+    import shutil
+
+    store = tmp_path / "small.zarr"
+    ds = run(store)
+    assert all(isinstance(ds[v].data, np.ndarray) for v in ds.data_vars)
+    shutil.rmtree(store)
+    assert identical(ds, plain)
 
 
 def test_a_partial_store_opens_in_xarray(tmp_path: Path, plain: xr.Dataset,

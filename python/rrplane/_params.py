@@ -250,14 +250,27 @@ def size(shape: tuple[int, ...]) -> int:
     return math.prod(shape)
 
 
-def as_times(t: ArrayLike, name: str = "t") -> NDArray[np.float64]:
-    """A 1-D, non-empty float64 array of times (the core rejects non-finite values)."""
-    arr = np.ascontiguousarray(as_array(name, t, copy=False))
-    if arr.ndim != 1 or arr.size == 0:
+def as_times(t: ArrayLike, name: str = "t", *, check: bool = False,
+             min_len: int = 1) -> NDArray[np.float64]:
+    """A 1-D, non-empty float64 array of times.
+
+    A single number is refused (``t = 0.5``: write ``[0.5]``), so results always have the times
+    as their last axis. The core checks that the times are finite and strictly increasing in
+    the pass that reads them; ``check=True`` applies that same rule here, at once (a sweep
+    before any chunk runs, a SampledTorque at construction), with at least ``min_len``
+    samples.
+    """
+    raw = as_array(name, t, copy=False)
+    if raw.ndim != 1 or raw.size == 0:
+        hint = f" (write [{float(raw)}] for one instant)" if raw.ndim == 0 else ""
         raise ParameterError(
-            f"{name}: expected a non-empty 1-D array of times, got shape {arr.shape}"
+            f"{name}: expected a non-empty 1-D array of times, got shape {raw.shape}{hint}"
         )
-    # Finiteness is checked by the core (same message), in the same pass that reads t.
+    arr = np.ascontiguousarray(raw)
+    if check:
+        from . import _core
+
+        _core.check_times(name, arr, min_len)
     return arr
 
 

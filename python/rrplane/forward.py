@@ -75,7 +75,7 @@ class SampledTorque:
     kind: str = "linear"
 
     def __init__(self, t: ArrayLike, M1: ArrayLike, M2: ArrayLike, kind: str = "linear") -> None:  # noqa: N803
-        ts = as_times(t, "torque t")
+        ts = as_times(t, "torque t", check=True)
         m1 = np.atleast_1d(as_param("M1", M1))
         m2 = np.atleast_1d(as_param("M2", M2))
         for name, m in (("M1", m1), ("M2", m2)):
@@ -135,7 +135,14 @@ class Tracking:
         platform: Platform | None = None,
     ) -> None:
         _check_plan(motion, arm, platform)
-        for k, v in (("motion", motion), ("kp", as_param("kp", kp)), ("kd", as_param("kd", kd)),
+        gains = {"kp": as_param("kp", kp), "kd": as_param("kd", kd)}
+        for name, g in gains.items():  # the core's rule, at construction: where it is written
+            bad = np.flatnonzero(~np.isfinite(np.asarray(g).reshape(-1)))
+            if bad.size:
+                raise ParameterError(f"{name} = {np.asarray(g).reshape(-1)[bad[0]]}"
+                                     f"{f' (at index {bad[0]})' if np.ndim(g) else ''}: "
+                                     "gains must be finite")
+        for k, v in (("motion", motion), *gains.items(),
                      ("feedforward", as_flag("feedforward", feedforward)), ("arm", arm),
                      ("platform", platform)):
             object.__setattr__(self, k, v)

@@ -332,6 +332,14 @@ def run(args: argparse.Namespace) -> int:
     print(_headline(cfg, ds))
     print(f"results in {args.out}" + ("" if client is None else f" (Dask: {args.scheduler})"))
     print(summary(ds))
+    if "nonfinite" in ds.data_vars:
+        bad = int(np.count_nonzero(np.asarray(ds["nonfinite"].values) == 1.0))
+        if bad:  # never a NaN table passed off as a result: the run failed for these designs
+            print(f"rrplane sweep: error: {bad} of {ds['nonfinite'].size} designs gave "
+                  "non-finite torques (nonfinite = 1 in the store; their peaks and integrals "
+                  "are NaN): some parameter of theirs is extreme enough to overflow",
+                  file=sys.stderr)
+            return 1
     return 0
 
 

@@ -101,6 +101,10 @@ VARIABLES: dict[str, dict[str, str]] = {
 #: Units of the grid's coordinates.
 COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES}
 
+#: Largest result (bytes) that ``sweep(..., store=...)`` returns loaded in memory; a larger one
+#: is returned as the store's lazy Dataset.
+RESULT_IN_MEMORY = 256 * 2**20
+
 #: Version of the store layout (part of the fingerprint). 2: N-d arrays with dimension names,
 #: crc32c checksums, metadata in ``_sweep`` (format 1 stores are refused).
 STORE_FORMAT = 2
@@ -409,17 +413,9 @@ def make_plan(
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
-    t = as_times(t).copy()  # ours: the caller's array is left as it is
-    # Checked here too (the core's rule and message, as simulate gives them): before any store
-    # is created or any chunk runs.
-    bad = np.flatnonzero(~np.isfinite(t))
-    if bad.size:
-        raise ParameterError(f"t = {t[bad[0]]} (at index {bad[0]}): times must be finite")
-    back = np.flatnonzero(np.diff(t) <= 0.0)
-    if back.size:
-        j = int(back[0]) + 1
-        value = np.format_float_positional(t[j], trim="-")  # as the core prints it
-        raise ParameterError(f"t = {value} (at index {j}): times must be strictly increasing")
+    # The core's rule, checked before any store is created or any chunk runs; the reductions'
+    # integrals need two samples. Ours: the caller's array is left as it is.
+    t = as_times(t, check=True, min_len=2).copy()
     t.setflags(write=False)
     axes = _grid_axes(grid)
     station = platform.kind == "station"
@@ -1017,12 +1013,14 @@ class _Store:
                 "recomputed), or delete the store"
             ) from None
 
-    def done(self, decode: bool = True) -> NDArray[np.bool_]:
+    def done(self, decode: bool = True, lost_ok: bool = True) -> NDArray[np.bool_]:
         """One flag per chunk: its values are in the store, in every variable.
 
         A chunk counts as done when it is flagged and each variable's chunk file exists; with
         ``decode`` each such file is also read (its checksum verified), one chunk at a time.
-        A file that does not decode raises SweepStoreError naming it.
+        A file that does not decode raises SweepStoreError naming it. A chunk flagged done
+        whose file is missing was lost: with ``lost_ok`` (a resume) it is simply not done and
+        is computed again; otherwise (reading the store) it raises SweepStoreError.
         """
         done = self.flags()
         ch = self.chunking
@@ -1032,6 +1030,12 @@ class _Store:
             present = _keys(self.store, f"{v}/c")
             for i, key in zip(flagged, keys):
                 if f"{v}/{key}" not in present:
+                    if not lost_ok:
+                        a, b = ch.bounds(i)
+                        raise SweepStoreError(
+                            f"store {self.where}: chunk {i} (designs {a}..{b - 1}) of variable "
+                            f"{v} is marked done but its file {v}/{key} is missing: run the "
+                            "same sweep again with this store to recompute it")
                     done[i] = False
         if decode:
             self._verify([(v, int(i)) for v in self.meta["variables"]
@@ -1236,11 +1240,11 @@ def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
     ------
     SweepStoreError
         Not a sweep store, a store of another format, edited metadata, deleted arrays, or (with
-        ``verify``) a chunk that fails its checksum.
+        ``verify``) a chunk that fails its checksum or is marked done but missing.
     """
     opened = _Store.open_existing(store)
     if verify:
-        opened.done(decode=True)
+        opened.done(decode=True, lost_ok=False)
     return opened.dataset(chunks_done=True)
 
 
@@ -1415,8 +1419,10 @@ def sweep(
     xarray.Dataset
         One data variable per reduction, of the grid's shape, with the grid's values as
         coordinates; attributes record the fixed parameters, t's range and size, the frame and
-        the package version. With ``store`` it is the store's lazy Dataset (dask arrays backed
-        by its chunks), without it an in-memory one.
+        the package version. With ``store``, a result of at most ``RESULT_IN_MEMORY`` bytes
+        (256 MiB) is read back from the store into memory; a larger one is the store's lazy
+        Dataset (dask arrays backed by its chunks: keep the store until it is computed).
+        Without a store, an in-memory one.
 
     Raises
     ------
@@ -1493,5 +1499,11 @@ def sweep(
             bar.close()
     if writer is not None:
         writer.consolidate()
-        return writer.dataset(chunks_done=False)
+        ds = writer.dataset(chunks_done=False)
+        # A result that fits comfortably is returned in memory, so it does not depend on the
+        # store staying as it is (zarr reads a chunk deleted later as NaN, its fill value);
+        # a larger one stays the store's lazy Dataset.
+        if n * len(plan.variables) * 8 <= RESULT_IN_MEMORY:
+            ds = ds.load()
+        return ds
     return _dataset(plan.names, plan.values, plan.variables, flat, attrs)

@@ -19,6 +19,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
+from cli_runner import interruptible
 
 import rrplane
 from rrplane import _core
@@ -640,6 +641,8 @@ def cli(argv: list[str], files: dict[str, str] | None = None, timeout: float = 9
             raise Wrong(f"status {rc} with a traceback: {' | '.join(lines[-3:])}")
         if rc not in (0, 1, 2):
             raise Wrong(f"exit status {rc}: {' | '.join(lines[-3:])}")
+        # Warnings (a unit slip, a deprecation) are lines of their own, "...: warning: ...".
+        lines = [ln for ln in lines if ": warning: " not in ln]
         if rc != 0:
             if len(lines) != 1:
                 raise Wrong(f"status {rc} with {len(lines)} lines on stderr: "
@@ -738,8 +741,10 @@ ENTRIES: dict[str, Callable[..., Any]] = {
 # Ctrl-C
 
 INTERRUPTIBLE = {
+    # 1e9 steps (the largest budget, rrplane._core.MAX_STEPS): about two minutes of work.
     "simulate-rk4": "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(), "
-                    "None, np.array([0.0, 1e4]), method='rk4', step=1e-7)",
+                    "None, np.array([0.0, 100.0]), method='rk4', step=1e-7, "
+                    "max_steps=rrplane._core.MAX_STEPS)",
     "sweep": "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(), "
              "rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
              "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)})",
@@ -754,7 +759,7 @@ def interrupt(what: str, after: float = 2.0, within: float = 3.0) -> int:
 
     code = f"import numpy as np, rrplane\nprint('go', flush=True)\n{INTERRUPTIBLE[what]}\n"
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:
         assert proc.stdout is not None
         proc.stdout.readline()  # imported: the computation starts now

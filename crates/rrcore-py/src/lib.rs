@@ -20,7 +20,7 @@ use rrcore::batch::{
 };
 use rrcore::error::Stop;
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns};
-use rrcore::integrate::Tolerances;
+use rrcore::integrate::{Tolerances, MAX_STEPS};
 use rrcore::sweep;
 use rrcore::Error;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -34,6 +34,9 @@ pub const MAX_THREADS: usize = 256;
 
 /// Thread pools kept alive for reuse (least recently used dropped first).
 const POOLS_KEPT: usize = 4;
+
+/// Threads the kept pools may hold together (beyond the most recent pool).
+const THREADS_KEPT: usize = 64;
 
 /// How often a running computation re-attaches to check for Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
@@ -122,8 +125,9 @@ fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 }
 
 /// A rayon pool of `k` threads (1 ..= MAX_THREADS). The last [`POOLS_KEPT`] sizes used are
-/// kept (building one per call cost 0.25-4 ms, more than a small call's work); an older one is
-/// dropped, and its threads exit once its last user is done.
+/// kept, fewer when they would hold more than [`THREADS_KEPT`] threads (building one per call
+/// cost 0.25-4 ms, more than a small call's work); an older one is dropped, and its threads
+/// exit once its last user is done.
 fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
     /// The cached pools by size, least recently used first.
     type Pools = Vec<(usize, Arc<rayon::ThreadPool>)>;
@@ -150,7 +154,10 @@ fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
             })?,
     );
     pools.push((k, p.clone()));
-    if pools.len() > POOLS_KEPT {
+    // Bounded both in pools and in idle threads: forty distinct sizes in a loop must not leave
+    // hundreds of threads behind. The pool just built always stays.
+    let threads = |pools: &Pools| pools.iter().map(|(size, _)| size).sum::<usize>();
+    while pools.len() > POOLS_KEPT || (pools.len() > 1 && threads(&pools) > THREADS_KEPT) {
         pools.remove(0);
     }
     Ok(p)
@@ -719,8 +726,11 @@ fn simulate<'py>(
             None => 1_000_000,
             Some(v) => {
                 let k = count_arg(py, "max_steps", &v)?;
-                if k == 0 {
-                    return Err(param_err(py, "max_steps = 0: must be at least 1"));
+                if k == 0 || k as u64 > MAX_STEPS {
+                    return Err(param_err(
+                        py,
+                        format!("max_steps = {k}: expected an integer from 1 to {MAX_STEPS}"),
+                    ));
                 }
                 k as u64
             }
@@ -882,6 +892,25 @@ fn reduce_inverse<'py>(
     })
 }
 
+/// Checks times by the core's one rule (at least `min_len` samples, finite, strictly
+/// increasing), raising ParameterError or ShapeError named `name`: the Python layer checks
+/// every `t` it is given (a sweep's before any chunk runs, a SampledTorque's at construction)
+/// with this, so there is one rule and one message.
+#[pyfunction]
+#[pyo3(signature = (name, t, min_len=1))]
+fn check_times<'py>(
+    py: Python<'py>,
+    name: &str,
+    t: &Bound<'py, PyAny>,
+    min_len: usize,
+) -> PyResult<()> {
+    guarded(py, || {
+        let t = times_arg(py, t)?;
+        let s = times(py, &t)?;
+        batch::check_times(name, s, min_len).map_err(|e| to_py(py, e))
+    })
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -890,9 +919,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
+    m.add_function(wrap_pyfunction!(check_times, m)?)?;
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
+    m.add("MAX_STEPS", MAX_STEPS)?;
     Ok(())
 }

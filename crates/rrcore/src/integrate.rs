@@ -144,6 +144,11 @@ pub fn rk4<const N: usize, S: Real>(
     Ok(stats)
 }
 
+/// The largest step budget (`max_steps`) accepted for one trajectory, by either method: at
+/// 10-100 ns a step, about 10-100 s of work, far beyond any motion of this arm; a budget
+/// above it would let a call run for hours before it could fail.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
 /// Settings of [`dopri5`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
@@ -277,10 +282,24 @@ pub fn dopri5<const N: usize>(
     stop: &Stop,
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
+    let (t0, t_end) = (t[0], t[t.len() - 1]);
+    // A step cap that needs more steps than the budget fails at once (as RK4's does), instead
+    // of running for years before max_steps is reached.
+    let needed = (t_end - t0) / tol.max_step;
+    if needed > tol.max_steps as f64 {
+        return Err(Failure {
+            t: t0,
+            reason: format!(
+                "dopri5 needs at least {needed:.3e} steps with max_step = {:e}, more than \
+                 max_steps = {} (raise max_step or max_steps)",
+                tol.max_step, tol.max_steps
+            ),
+            lane: 0,
+        });
+    }
     let mut stats = Stats::default();
     let mut y = y0;
     out(0, &y);
-    let (t0, t_end) = (t[0], t[t.len() - 1]);
     if t.len() == 1 || t_end == t0 {
         for j in 1..t.len() {
             out(j, &y);
@@ -460,6 +479,33 @@ mod tests {
         };
         let e = dopri5(&Osc, &times(5, 100.0), [1.0, 0.0], &tol, &NEVER, |_, _| {}).unwrap_err();
         assert!(e.reason.contains("max_steps"), "{e:?}");
+    }
+
+    #[test]
+    fn dopri5_refuses_a_max_step_beyond_its_budget_before_stepping() {
+        // Over 100 s, max_step = 1e-3 needs at least 1e5 steps: refused with max_steps 1e4
+        // before the right-hand side is called once; accepted (and run) with 2e5.
+        let calls = std::cell::Cell::new(0u64);
+        let counted = |t: f64, y: &[f64; 2]| {
+            calls.set(calls.get() + 1);
+            Osc.rhs(t, y)
+        };
+        struct F<G>(G);
+        impl<G: Fn(f64, &[f64; 2]) -> [f64; 2]> Ode<2> for F<G> {
+            fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
+                (self.0)(t, y)
+            }
+        }
+        let tol = |max_steps| Tolerances {
+            max_step: 1e-3,
+            max_steps,
+            ..Tolerances::default()
+        };
+        let t = times(3, 100.0);
+        let e = dopri5(&F(counted), &t, [1.0, 0.0], &tol(10_000), &NEVER, |_, _| {}).unwrap_err();
+        assert!(e.reason.contains("needs at least 1.000e5 steps"), "{e:?}");
+        assert_eq!(calls.get(), 0);
+        assert!(dopri5(&F(counted), &t, [1.0, 0.0], &tol(200_000), &NEVER, |_, _| {}).is_ok());
     }
 
     #[test]
