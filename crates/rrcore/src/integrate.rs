@@ -505,7 +505,15 @@ mod tests {
         let e = dopri5(&F(counted), &t, [1.0, 0.0], &tol(10_000), &NEVER, |_, _| {}).unwrap_err();
         assert!(e.reason.contains("needs at least 1.000e5 steps"), "{e:?}");
         assert_eq!(calls.get(), 0);
-        assert!(dopri5(&F(counted), &t, [1.0, 0.0], &tol(200_000), &NEVER, |_, _| {}).is_ok());
+        assert!(dopri5(
+            &F(counted),
+            &t,
+            [1.0, 0.0],
+            &tol(200_000),
+            &NEVER,
+            |_, _| {}
+        )
+        .is_ok());
     }
 
     #[test]
