@@ -26,7 +26,9 @@ from cli_runner import run, run_module
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rrplane import _io, cli
+from rrplane import _io
+from rrplane.cli import commands as cli_commands
+from rrplane.cli import simulate as cli_simulate
 
 
 def _one_error_line(stderr: str, command: str, kind: str = "error") -> str:
@@ -212,7 +214,7 @@ def test_every_failure_is_one_line(workdir: Path, monkeypatch: pytest.MonkeyPatc
     def fail(*args: Any, **kwargs: Any) -> None:
         raise exc
 
-    monkeypatch.setattr(cli, "inverse_dynamics", fail)
+    monkeypatch.setattr(cli_commands, "inverse_dynamics", fail)
     code, _, stderr = run(["torques", "--out", "m.csv"])
     assert code == status
     assert "Traceback" not in stderr and len(stderr.splitlines()) == 1, stderr
@@ -387,7 +389,7 @@ def test_interrupt_before_any_output_is_130(workdir: Path, monkeypatch: pytest.M
     def interrupted(*args: Any, **kwargs: Any) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "simulate", interrupted)
+    monkeypatch.setattr(cli_simulate, "simulate", interrupted)
     code, stdout, stderr = run(["simulate", "--out", "m.csv"])
     assert code == 130 and stdout == ""
     assert stderr == "rrplane simulate: interrupted\n"

@@ -52,8 +52,8 @@ from rrplane.sweeps import (
     sweep,
 )
 
-#: The module rrplane.sweeps (``rrplane.sweep`` is its main function).
-SWEEP_MODULE = sys.modules["rrplane.sweeps"]
+#: The module that runs the chunks, rrplane.sweep.run (``rrplane.sweep`` is its main function).
+SWEEP_MODULE = sys.modules["rrplane.sweep.run"]
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
 LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
@@ -290,7 +290,7 @@ GRID = {"m2": np.linspace(0.5, 2.0, 6), "omega": np.linspace(0.0, 2.0, 5)}
 
 
 class CountingChunks:
-    """Wraps rrplane.sweeps.run_chunk, counting the chunks computed."""
+    """Wraps rrplane.sweep.run.run_chunk, counting the chunks computed."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[tuple[int, int]] = []

@@ -42,6 +42,11 @@ from rrplane import Arm, Cycloidal, Feedforward, ParameterError, Platform, simul
 from rrplane.sweeps import SweepStoreError, open_sweep, sweep
 
 SWEEP_MODULE = sys.modules["rrplane.sweeps"]
+#: The modules of rrplane.sweep whose globals the tests replace: the runner (run_chunk), the
+#: chunks (_core) and the plan (INVERSE_REDUCTIONS).
+RUN_MODULE = sys.modules["rrplane.sweep.run"]
+CHUNKS_MODULE = sys.modules["rrplane.sweep.chunks"]
+PLAN_MODULE = sys.modules["rrplane.sweep.plan"]
 DOI = "https://doi.org/10.13111/2066-8201.2019.11.4.11"
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
@@ -90,12 +95,12 @@ def identical(a: xr.Dataset, b: xr.Dataset) -> bool:
 
 
 class CountingChunks:
-    """Wraps rrplane.sweeps.run_chunk, recording the design ranges computed."""
+    """Wraps rrplane.sweep.run.run_chunk, recording the design ranges computed."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[tuple[int, int]] = []
-        self.real = SWEEP_MODULE.run_chunk
-        monkeypatch.setattr(SWEEP_MODULE, "run_chunk", self)
+        self.real = RUN_MODULE.run_chunk
+        monkeypatch.setattr(RUN_MODULE, "run_chunk", self)
 
     def __call__(self, plan: Any, start: int, stop: int) -> Any:
         self.calls.append((start, stop))
@@ -204,7 +209,7 @@ def test_done_flags_set_for_chunks_never_written_are_not_trusted(
     the chunks whose files do not exist rather than return their NaN."""
     with tempfile.TemporaryDirectory() as d:
         store = Path(d) / "s.zarr"
-        real = SWEEP_MODULE.run_chunk
+        real = RUN_MODULE.run_chunk
         calls: list[int] = []
 
         def stop_after_k(plan: Any, start: int, stop: int) -> Any:
@@ -214,7 +219,7 @@ def test_done_flags_set_for_chunks_never_written_are_not_trusted(
             return real(plan, start, stop)
 
         with monkeypatch.context() as m:
-            m.setattr(SWEEP_MODULE, "run_chunk", stop_after_k)
+            m.setattr(RUN_MODULE, "run_chunk", stop_after_k)
             with pytest.raises(KeyboardInterrupt):
                 run(store)
         n = len(zarr_chunks(store, "work"))
@@ -467,7 +472,7 @@ def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Datas
 def test_a_partial_store_opens_in_xarray(tmp_path: Path, plain: xr.Dataset,
                                          monkeypatch: pytest.MonkeyPatch) -> None:
     store = tmp_path / "p.zarr"
-    real = SWEEP_MODULE.run_chunk
+    real = RUN_MODULE.run_chunk
     seen: list[tuple[int, int]] = []
 
     def three(plan: Any, start: int, stop: int) -> Any:
@@ -476,7 +481,7 @@ def test_a_partial_store_opens_in_xarray(tmp_path: Path, plain: xr.Dataset,
         seen.append((start, stop))
         return real(plan, start, stop)
 
-    monkeypatch.setattr(SWEEP_MODULE, "run_chunk", three)
+    monkeypatch.setattr(RUN_MODULE, "run_chunk", three)
     with pytest.raises(KeyboardInterrupt):
         run(store)
     monkeypatch.undo()
@@ -502,7 +507,7 @@ HUGE = textwrap.dedent("""
     import numpy as np
     import rrplane
     from rrplane.sweeps import open_sweep
-    module = sys.modules["rrplane.sweeps"]
+    module = sys.modules["rrplane.sweep.run"]
     real, seen = module.run_chunk, []
 
     def three_chunks(plan, start, stop):  # then stop, as Ctrl-C would
@@ -664,8 +669,8 @@ def test_a_reduction_the_core_adds_is_stored_and_opened(tmp_path: Path,
             out["extra_flag"] = (np.asarray(out["M1_peak"]) > 5.0).astype(np.float64)
             return out
 
-    monkeypatch.setattr(SWEEP_MODULE, "_core", Core)
-    monkeypatch.setattr(SWEEP_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
+    monkeypatch.setattr(CHUNKS_MODULE, "_core", Core)
+    monkeypatch.setattr(PLAN_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
     store = tmp_path / "x.zarr"
     got = run(store)
     ds = xr.open_zarr(store)

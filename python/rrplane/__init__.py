@@ -26,7 +26,7 @@ from .forward import (
     simulate,
 )
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
-from .sweeps import SweepStoreError, open_sweep, sweep
+from .sweep import SweepStoreError, open_sweep, sweep
 
 try:
     __version__ = version("rrplane")

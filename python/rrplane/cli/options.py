@@ -1,0 +1,191 @@
+"""Options shared by the commands: value types, and the arm, platform, law and time options
+read from the parameter table (:mod:`rrplane.parameters`), with the ``*_from_args`` builders.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable
+from typing import Any
+
+from .. import parameters
+from ..model import Arm, Cycloidal, Platform
+
+#: Platform kinds of ``--platform``.
+PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
+
+
+class UsageError(Exception):
+    """A bad combination of options (reported like an argparse error: one line, status 2)."""
+
+
+def _one_line(text: object) -> str:
+    return " ".join(str(text).split())
+
+
+# --------------------------------------------------------------------------------------------
+# value types
+
+
+def _number(kind: str, test: Callable[[float], bool]) -> Callable[[str], float]:
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not (math.isfinite(value) and test(value)):
+            raise argparse.ArgumentTypeError(f"{text!r} is not {kind}")
+        return value
+
+    return parse
+
+
+finite = _number("a finite number", lambda v: True)
+positive = _number("a positive number", lambda v: v > 0)
+nonnegative = _number("a number >= 0", lambda v: v >= 0)
+
+
+def _integer(least: int, what: str) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{value} is {what}")
+        return value
+
+    return parse
+
+
+samples = _integer(2, "fewer than 2 samples")
+columns = _integer(20, "too narrow (at least 20 columns)")
+steps = _integer(1, "fewer than 1 step")
+
+
+# --------------------------------------------------------------------------------------------
+# shared options (the arm, the platform, the law): reusable by `simulate` and `sweep`
+
+
+def _help(name: str) -> str:
+    """The help text of a parameter's option, from the parameter table."""
+    row = parameters.BY_NAME[name]
+    default = "" if row.default is None else f"; default {row.default:g}"
+    return f"{row.description} ({row.unit}{default})"
+
+
+def add_arm_options(p: argparse.ArgumentParser) -> None:
+    """--l1 --l2 --m1 --m2 (default: the paper's) and --c1 --c2 --J1 --J2 --payload."""
+    g = p.add_argument_group("arm")
+    for name in parameters.names("arm"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
+
+
+def add_law_options(p: argparse.ArgumentParser) -> None:
+    """--A1 --A2 --omega0 (the law (1)-(2); default: the paper's)."""
+    g = p.add_argument_group("motion law (1)-(2)")
+    for name in parameters.names("motion"):
+        row = parameters.BY_NAME[name]
+        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper(), help=_help(name))
+
+
+#: The options of the platforms, by TOML key (``--omega-dot`` is ``omega_dot``): every
+#: platform parameter of the parameter table, and a station's ``field``.
+_PLATFORM_OPTIONS: tuple[str, ...] = tuple(dict.fromkeys(
+    k for kind in parameters.PLATFORM_KINDS for k in parameters.platform_keys(kind)))
+
+
+def _add_platform_option(g: Any, key: str, prefix: str = "", what: str = "") -> None:
+    """One platform option, --{prefix}{key}, described by the parameter table."""
+    flag = f"--{prefix}{key.replace('_', '-')}"
+    dest = f"{prefix.replace('-', '_')}{key}"
+    if key == "field":
+        g.add_argument(flag, dest=dest, choices=parameters.STATION_FIELDS,
+                       help=f"{what}station field: uniform (the paper's, default) or central "
+                            "(exact central field, with the gravity gradient)")
+        return
+    if key == "gravity":
+        g.add_argument(flag, dest=dest, type=finite, nargs=2, metavar=("GX", "GY"),
+                       help=f"{what}uniform field fixed in the platform frame (m/s^2; "
+                            f"default 0 0; {', '.join(parameters.BY_NAME['gravity_x'].kinds)})")
+        return
+    row = parameters.BY_NAME[key]
+    g.add_argument(flag, dest=dest, type=finite, metavar=row.unit.upper().replace(" ", ""),
+                   help=f"{what}{_help(key)}; applies to {', '.join(row.kinds)}")
+
+
+def add_platform_options(p: argparse.ArgumentParser) -> None:
+    """--platform and the options of each kind (checked by :func:`platform_from_args`)."""
+    g = p.add_argument_group("platform")
+    g.add_argument("--platform", choices=PLATFORMS, default="fixed",
+                   help="fixed (default), rotating (rate --omega about O, default "
+                        f"{parameters.ROTATING_OMEGA:g} rad/s), spin-up (from rest to --omega "
+                        "over --spin-duration), station (circular orbit at --altitude or "
+                        "--radius, --field uniform or central) or general (every option)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key)
+
+
+def _platform(kind: str, values: dict[str, Any], flags: str = "--",
+              what: str = "--platform") -> Platform:
+    """The platform of kind ``kind`` with the options ``values`` (None: the kind's default).
+
+    ``flags`` prefixes the option names and ``what`` names the kind's option in messages.
+    """
+    for name in _PLATFORM_OPTIONS:
+        if values.get(name) is not None and name not in parameters.platform_keys(kind):
+            flag = flags + name.replace("_", "-")
+            raise UsageError(f"{flag} does not apply to {what} {kind}")
+    if kind == "station" and values.get("altitude") is not None \
+            and values.get("radius") is not None:
+        raise UsageError(f"give {flags}altitude or {flags}radius for the station, not both")
+    if kind == "spin-up":
+        for name in ("omega", "spin_duration"):
+            if values.get(name) is None:
+                raise UsageError(f"{what} spin-up needs {flags}{name.replace('_', '-')}")
+    try:
+        return parameters.make_platform(kind, values)
+    except parameters.PlatformSpecError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def platform_from_args(args: argparse.Namespace) -> Platform:
+    """The platform of --platform and its options; UsageError for options that do not apply."""
+    return _platform(args.platform, {k: getattr(args, k) for k in _PLATFORM_OPTIONS})
+
+
+def arm_from_args(args: argparse.Namespace) -> Arm:
+    """The arm of --l1 --l2 --m1 --m2 and the optional --c1 --c2 --J1 --J2 --payload."""
+    v = {k: getattr(args, k) for k in parameters.names("arm")}
+    return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
+
+
+def law_from_args(args: argparse.Namespace) -> Cycloidal:
+    """The law of --A1 --A2 --omega0."""
+    return Cycloidal(args.A1, args.A2, args.omega0)
+
+
+def _describe(platform: Platform) -> str:
+    """A short text naming a scalar platform, for figure titles."""
+    w = float(platform.omega)
+    if platform.kind == "fixed":
+        return "fixed platform"
+    if platform.kind == "rotating":
+        return f"rotating platform, ω = {w:g} rad/s"
+    if platform.kind == "station":
+        return f"station, orbit radius {float(platform.radius) / 1e3:.6g} km (ω = {w:.3g} rad/s)"
+    gx, gy = (float(g) for g in platform.gravity)
+    return (f"platform ω = {w:g} rad/s, ω' = {float(platform.omega_dot):g} rad/s², "
+            f"R = {float(platform.radius):g} m, g = ({gx:g}, {gy:g}) m/s²")
+
+
+def add_time_options(g: Any) -> None:
+    """--t-end --samples (to a parser or an argument group; read by :func:`_times`)."""
+    g.add_argument("--t-end", type=positive, metavar="S",
+                   help="end of the time span (s; default one period of the law)")
+    g.add_argument("--samples", type=samples, default=1001,
+                   help="number of time samples from 0 to --t-end (default 1001)")

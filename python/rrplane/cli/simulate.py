@@ -1,0 +1,244 @@
+"""The ``simulate`` command: forward dynamics of one design under a torque source, to CSV."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+import numpy as np
+
+from .. import parameters
+from ..forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
+from ..model import Cycloidal, JointStates, Platform
+from .options import (
+    _PLATFORM_OPTIONS,
+    PLATFORMS,
+    UsageError,
+    _add_platform_option,
+    _describe,
+    _platform,
+    add_arm_options,
+    add_law_options,
+    add_platform_options,
+    add_time_options,
+    arm_from_args,
+    finite,
+    law_from_args,
+    nonnegative,
+    platform_from_args,
+    positive,
+    steps,
+)
+from .output import _check_outputs, _times, _use_agg, _write_csv
+
+#: Torque sources of ``simulate --torque``.
+TORQUES: tuple[str, ...] = ("feedforward", "zero", "tracking")
+#: Default gains of ``--torque tracking`` (1/s^2, 1/s): critically damped at 10 rad/s.
+KP, KD = 100.0, 20.0
+
+
+def planned_platform_from_args(args: argparse.Namespace, platform: Platform) -> Platform | None:
+    """The platform of --planned-on and its --planned-* options (None: the simulated one).
+
+    Options left out default to the simulated platform's when both have the same kind; a
+    rotating or general planned platform otherwise takes the simulated platform's rate (a
+    rotating one 1 rad/s when the simulated platform is fixed).
+    """
+    given = {k: getattr(args, f"planned_{k}") for k in _PLATFORM_OPTIONS}
+    kind = args.planned_on
+    if kind == "same":
+        for name, value in given.items():
+            if value is not None:
+                raise UsageError(f"--planned-{name.replace('_', '-')} needs --planned-on "
+                                 f"({', '.join(PLATFORMS)})")
+        return None
+    values = dict(given)
+    if kind == args.platform:
+        station_given = kind == "station" and any(given[k] is not None
+                                                  for k in ("altitude", "radius"))
+        if not station_given:
+            for name in parameters.platform_keys(kind):
+                if values[name] is None:
+                    values[name] = getattr(args, name)
+    elif kind in ("rotating", "general") and values["omega"] is None and args.platform != "fixed":
+        values["omega"] = float(platform.omega)
+    return _platform(kind, values, flags="--planned-", what="--planned-on")
+
+
+def _torque_from_args(
+    args: argparse.Namespace, law: Cycloidal, platform: Platform
+) -> tuple[TorqueSource, str]:
+    """The torque source of --torque, --planned-on, --kp, --kd and a text describing it."""
+    if args.torque != "tracking":
+        for flag in ("kp", "kd"):
+            if getattr(args, flag) is not None:
+                raise UsageError(f"--{flag} applies to --torque tracking only")
+    if args.torque == "zero":
+        if args.planned_on != "same":
+            raise UsageError("--planned-on does not apply to --torque zero (no torques planned)")
+        planned_platform_from_args(args, platform)  # reject stray --planned-* options
+        return None, "zero torque (free motion)"
+    planned = planned_platform_from_args(args, platform)
+    plan = "" if planned is None else f", planned for the {_describe(planned)}"
+    if args.torque == "feedforward":
+        return Feedforward(law, platform=planned), f"feedforward torques{plan}"
+    kp = KP if args.kp is None else args.kp
+    kd = KD if args.kd is None else args.kd
+    return (Tracking(law, kp, kd, platform=planned),
+            f"tracking (kp = {kp:g} 1/s², kd = {kd:g} 1/s){plan}")
+
+
+def _solver_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """The keyword arguments of :func:`rrplane.simulate` given by --method and its options."""
+    only = {"rk4": ("step",), "dopri5": ("rtol", "atol", "max_step", "max_steps")}
+    for method, names in only.items():
+        for name in names:
+            if getattr(args, name) is not None and args.method != method:
+                raise UsageError(f"--{name.replace('_', '-')} applies to --method {method} only")
+    return {name: getattr(args, name) for name in only[args.method]
+            if getattr(args, name) is not None}
+
+
+def _initial_from_args(
+    args: argparse.Namespace, law: Cycloidal, t: np.ndarray
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(q0, dq0): --q0 and --dq0, each by default the law's state at the first time."""
+    start = law.states(t[:1])
+    q0 = args.q0 or (float(start.phi1[0]), float(start.phi2[0]))
+    dq0 = args.dq0 or (float(start.dphi1[0]), float(start.dphi2[0]))
+    return (q0[0], q0[1]), (dq0[0], dq0[1])
+
+
+def _plot_simulation(
+    result: SimulationResult,
+    reference: JointStates | None,
+    errors: tuple[np.ndarray, np.ndarray] | None,
+    title: str,
+) -> Any:
+    """The figure of ``simulate --plot``: the simulated angles (with the reference law when
+    there is one) and, below, the tracking errors, one column per bar, in plot.py's style."""
+    import matplotlib
+
+    from .. import plot
+
+    with matplotlib.rc_context(plot.STYLE):
+        nrows = 1 if errors is None else 2
+        height = 2.4 * nrows + (0.5 if reference is not None else 0.0) + 0.3
+        fig, axes = plot._figure(nrows, 2, (7.0, height), sharex="col")
+        handles: list[Any] = []
+        for b in range(2):
+            ax = axes[0, b]
+            lines = []
+            if reference is not None:
+                lines += ax.plot(result.t, getattr(reference, f"phi{b + 1}"), color="0.45",
+                                 linestyle="--", linewidth=1.2)
+            lines += ax.plot(result.t, getattr(result, f"phi{b + 1}"), **plot._style(0))
+            ax.set_title(plot.BARS[b])
+            ax.set_ylabel(f"$\\varphi_{b + 1}$ (rad)")
+            handles = lines
+            if errors is not None:
+                axes[1, b].plot(result.t, errors[b], color="C3")
+                axes[1, b].axhline(0.0, color="0.3", linewidth=0.6)
+                axes[1, b].set_ylabel(f"$e_{b + 1}$ (rad)")
+            axes[nrows - 1, b].set_xlabel("t (s)")
+        if reference is not None:
+            plot._legend(fig, handles, ["reference (law)", "simulated"])
+        fig.suptitle(title)
+    return fig
+
+
+def simulate_command(args: argparse.Namespace) -> int:
+    """Forward dynamics of one design under a torque source, to CSV (and optionally a figure)."""
+    _check_outputs(args)
+    arm = arm_from_args(args)
+    platform = platform_from_args(args)
+    law = law_from_args(args)
+    torque, told = _torque_from_args(args, law, platform)
+    solver = _solver_from_args(args)
+    t = _times(args, law)
+    q0, dq0 = _initial_from_args(args, law, t)
+    r = simulate(arm, platform, torque, t, q0=q0, dq0=dq0, method=args.method, **solver)
+    names = ["t", "phi1", "phi2", "dphi1", "dphi2", "H", "work"]
+    cols = [r.t, r.phi1, r.phi2, r.dphi1, r.dphi2, r.H, r.work]
+    reference: JointStates | None = None
+    errors: tuple[np.ndarray, np.ndarray] | None = None
+    if torque is not None:  # a law: the reference motion, and how far the arm is from it
+        reference = law.states(t)
+        errors = (reference.phi1 - r.phi1, reference.phi2 - r.phi2)
+        names += ["phi1_ref", "phi2_ref", "e1", "e2"]
+        cols += [reference.phi1, reference.phi2, *errors]
+    where = _write_csv(args.out, names, cols)
+    if errors is not None:
+        how = (f"peak |e1| = {np.max(np.abs(errors[0])):.6g} rad, "
+               f"peak |e2| = {np.max(np.abs(errors[1])):.6g} rad")
+    else:
+        how = "free motion"
+    print(f"wrote {where} ({t.size} samples, {args.torque}; {how}; {int(r.accepted)} steps, "
+          f"{int(r.rejected)} rejected)", file=sys.stderr if args.out == "-" else sys.stdout)
+    if args.plot is not None:
+        _use_agg()
+        from .. import plot
+
+        title = f"{_describe(platform)}; {told}"
+        plot.save(_plot_simulation(r, reference, errors, title), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _add_simulate(sub: Any) -> None:
+    p = sub.add_parser(
+        "simulate", help="forward dynamics of one design under motor torques, to CSV",
+        description="Integrate the motion of one arm on one platform under the motor torques "
+                    "of --torque: feedforward (the inverse dynamics of the law (1)-(2), planned "
+                    "for the simulated platform or, with --planned-on, for another one), zero "
+                    "(free motion) or tracking (computed torque about the law with gains --kp, "
+                    "--kd). Columns t, phi1, phi2 (rad), dphi1, dphi2 (rad/s), H (Jacobi "
+                    "integral, J), work (cumulative motor work, J) and, for feedforward and "
+                    "tracking, phi1_ref, phi2_ref (the law) and e1, e2 (reference minus "
+                    "simulated, rad). The arm starts on the law at t = 0 unless --q0, --dq0 "
+                    "say otherwise.")
+    add_platform_options(p)
+    add_law_options(p)
+    add_arm_options(p)
+    g = p.add_argument_group("torques")
+    g.add_argument("--torque", choices=TORQUES, default="feedforward",
+                   help="torque source (default feedforward)")
+    g.add_argument("--planned-on", choices=(*PLATFORMS, "same"), default="same",
+                   metavar="{" + ",".join((*PLATFORMS, "same")) + "}",
+                   help="apply the torques planned for this platform (default same: the "
+                        "simulated one), with the --planned-* options; options left out take "
+                        "the simulated platform's when the kinds match, and a rotating or "
+                        "general planned platform takes the simulated platform's rate "
+                        "(rotating: 1 rad/s if the simulated platform is fixed)")
+    for key in _PLATFORM_OPTIONS:
+        _add_platform_option(g, key, prefix="planned-", what="planned platform: ")
+    g.add_argument("--kp", type=nonnegative, metavar="1/S2",
+                   help=f"tracking: proportional gain (default {KP:g})")
+    g.add_argument("--kd", type=nonnegative, metavar="1/S",
+                   help=f"tracking: derivative gain (default {KD:g})")
+    g = p.add_argument_group("initial state (default: the law at t = 0)")
+    g.add_argument("--q0", type=finite, nargs=2, metavar=("PHI1", "PHI2"),
+                   help="initial absolute angles (rad)")
+    g.add_argument("--dq0", type=finite, nargs=2, metavar=("DPHI1", "DPHI2"),
+                   help="initial rates (rad/s)")
+    g = p.add_argument_group("integrator")
+    g.add_argument("--method", choices=METHODS, default="dopri5",
+                   help="dopri5 (default: adaptive Dormand-Prince 5(4)) or rk4 (fixed steps: "
+                        "the sample spacing, or --step)")
+    g.add_argument("--rtol", type=positive, help="dopri5: relative tolerance (default 1e-10)")
+    g.add_argument("--atol", type=positive, help="dopri5: absolute tolerance (default 1e-12)")
+    g.add_argument("--max-step", type=positive, metavar="S",
+                   help="dopri5: largest step (s; default none)")
+    g.add_argument("--max-steps", type=steps, metavar="N",
+                   help="dopri5: most steps before giving up (default 1000000)")
+    g.add_argument("--step", type=positive, metavar="S",
+                   help="rk4: largest step (s; default the sample spacing)")
+    g = p.add_argument_group("output")
+    add_time_options(g)
+    g.add_argument("--out", required=True, metavar="CSV",
+                   help="CSV file to write ('-': standard output)")
+    g.add_argument("--plot", metavar="PNG",
+                   help="also draw the angles and tracking errors (PNG, PDF, SVG, ... by the "
+                        "suffix; .png is added to a name without one)")
+    p.set_defaults(func=simulate_command)

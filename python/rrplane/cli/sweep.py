@@ -1,0 +1,104 @@
+"""``rrplane sweep CONFIG.toml --out results.zarr``: a parameter sweep described by a TOML file.
+
+The file gives the base parameters, the grid, the times, the reductions (format: docs/sweep.md);
+the results go to a Zarr store, so an interrupted run started again resumes. ``--scheduler``
+runs the chunks on a Dask cluster. When done, a table of each variable's min and max is printed.
+
+:func:`add_parser` adds the subcommand to the ``rrplane`` parser; :func:`run` carries it out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ..errors import RrplaneError
+from ..sweep.config import ConfigError, SweepConfig, load_config
+from ..sweep.errors import MissingDependencyError
+from ..sweep.plan import VARIABLES
+
+
+def summary(ds: Any) -> str:
+    """A table of each data variable's unit, min and max."""
+    lines = [f"{'variable':<16}{'unit':<8}{'min':>16}{'max':>16}"]
+    for name, var in ds.data_vars.items():
+        values = np.asarray(var.values)
+        lo, hi = (float(np.nanmin(values)), float(np.nanmax(values))) if values.size else (
+            math.nan, math.nan)
+        lines.append(f"{name:<16}{var.attrs.get('units', ''):<8}{lo:>16.6g}{hi:>16.6g}")
+    return "\n".join(lines)
+
+
+def _headline(cfg: SweepConfig, ds: Any) -> str:
+    dims = " x ".join(f"{d} {n}" for d, n in ds.sizes.items()) or "one design"
+    designs = math.prod(ds.sizes.values())
+    what = (f"inverse dynamics ({cfg.frame} frame)" if cfg.kind == "inverse"
+            else "forward dynamics")
+    return (f"rrplane sweep: {designs} designs ({dims}), {cfg.t.size} samples over "
+            f"[{cfg.t[0]:g}, {cfg.t[-1]:g}] s, {what}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep of ``args.config`` into the store ``args.out``; print the summary."""
+    try:
+        cfg = load_config(args.config)
+    except OSError as exc:  # a missing or unreadable file is bad input (status 2)
+        raise ConfigError(f"{args.config}: cannot read: {exc.strerror or exc}") from None
+    client = None
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError as exc:
+            raise MissingDependencyError("--scheduler needs dask.distributed "
+                                         "(pip install 'rrplane[sweep]')") from exc
+        try:
+            client = Client(args.scheduler, timeout="30s")
+        except (OSError, TimeoutError) as exc:
+            raise RrplaneError(f"--scheduler {args.scheduler}: cannot connect: {exc}") from None
+    try:
+        ds = cfg.run(store=args.out, client=client, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print(f"rrplane sweep: interrupted; the finished chunks are in {args.out}: run the same "
+              "command again to resume", file=sys.stderr)
+        return 130
+    finally:
+        if client is not None:
+            client.close()
+    print(_headline(cfg, ds))
+    print(f"results in {args.out}" + ("" if client is None else f" (Dask: {args.scheduler})"))
+    print(summary(ds))
+    return 0
+
+
+def add_parser(subparsers: Any) -> None:
+    """Add the ``sweep`` subcommand to an argparse subparsers object (its ``func`` is
+    :func:`run`)."""
+    reductions = ", ".join(VARIABLES)
+    p = subparsers.add_parser(
+        "sweep", help="parameter sweep from a TOML file into a resumable Zarr store",
+        description="Sweep the outer product of a grid of parameters (a TOML file: base "
+                    "parameters, grid, times, reductions; see docs/sweep.md), reducing each "
+                    f"design's dynamics to: {reductions}. The results go to --out as they are "
+                    "computed; rerunning the same command resumes an interrupted sweep. A "
+                    "table of each variable's min and max is printed at the end.")
+    p.add_argument("config", metavar="CONFIG.toml", help="the sweep's configuration")
+    p.add_argument("--out", required=True, metavar="STORE.zarr",
+                   help="Zarr store (directory) for the results; resumed if it holds this sweep")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the chunks on the Dask cluster of this scheduler "
+                        "(e.g. tcp://host:8786); default: in-process on all cores")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m rrplane.sweep_cli CONFIG.toml --out STORE``: the subcommand on its own, with
+    the exit statuses and one-line errors of ``rrplane sweep`` (see :mod:`rrplane.cli`)."""
+    from .main import main as rrplane_main
+
+    return rrplane_main(["sweep", *(sys.argv[1:] if argv is None else argv)])

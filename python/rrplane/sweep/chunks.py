@@ -1,0 +1,213 @@
+"""Chunks of a sweep: the parameter columns of a chunk, computing it, and the grid's chunking.
+
+:func:`run_chunk` calls the Rust core (``rrplane._core.reduce_inverse``) for ``kind="inverse"``
+or :func:`rrplane.simulate` per design for ``kind="forward"``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import _core
+from ..errors import RrplaneError
+from ..forward import Feedforward, Tracking, simulate
+from ..model import Arm, Cycloidal, Platform
+
+if TYPE_CHECKING:  # pragma: no cover
+    pass
+
+from .plan import _STATION_DERIVED, ARM_NAMES, MOTION_NAMES, PLATFORM_NAMES, SweepPlan, _platform
+
+
+def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    """The swept parameters of the designs ``start..stop`` (flat C-order indices)."""
+    if not plan.names:
+        return {}
+    index = np.unravel_index(np.arange(start, stop), plan.shape)
+    return {name: values[i] for name, values, i in zip(plan.names, plan.values, index)}
+
+
+def chunk_columns(
+    plan: SweepPlan, start: int, stop: int
+) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
+           dict[str, NDArray[np.float64]]]:
+    """Core columns (arm, platform, motion) of the designs ``start..stop``.
+
+    Swept parameters are columns of length ``stop - start``, the others of length 1. On a station
+    whose altitude is swept, omega, radius and the field are derived from it as
+    :meth:`Platform.station` does.
+    """
+    swept = _design_values(plan, start, stop)
+
+    def col(name: str) -> NDArray[np.float64] | None:
+        if name in swept:
+            return swept[name]
+        value = plan.base.get(name)
+        return None if value is None else np.array([value])
+
+    arm = {k: c for k in ARM_NAMES if (c := col(k)) is not None}
+    if "altitude" in swept:
+        # The station's constants come from Platform.station itself (one place for them).
+        central = (plan.base.get("gradient_mu") or 0.0) > 0.0
+        orbit = Platform.station(altitude=swept["altitude"],
+                                 field="central" if central else "uniform")
+        platform = {k: np.atleast_1d(np.asarray(v, dtype=np.float64))
+                    for k, v in orbit.params().items()}
+        # Everything the altitude does not determine keeps its swept or fixed value.
+        for k in PLATFORM_NAMES:
+            if k not in _STATION_DERIVED and (c := col(k)) is not None:
+                platform[k] = c
+    else:
+        platform = {k: c for k in PLATFORM_NAMES if (c := col(k)) is not None}
+    if plan.states is not None:
+        motion = plan.states.columns((), plan.t.size)
+    else:
+        motion = {k: c for k in MOTION_NAMES if (c := col(k)) is not None}
+    return arm, platform, motion
+
+
+def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    """The reductions of the designs ``start..stop``: one array of ``stop - start`` per variable.
+
+    A module-level function of picklable arguments, so it runs as a Dask task; the core releases
+    the GIL. Errors name the designs of the chunk.
+    """
+    try:
+        if plan.kind == "inverse":
+            return _inverse_chunk(plan, start, stop)
+        return _forward_chunk(plan, start, stop)
+    except RrplaneError as exc:
+        raise type(exc)(f"designs {start}..{stop - 1} of the sweep: {exc}") from exc
+
+
+def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    arm, platform, motion = chunk_columns(plan, start, stop)
+    out = _core.reduce_inverse(stop - start, arm, platform, motion, plan.t, frame=plan.frame,
+                               threads=plan.threads)
+    return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
+
+
+def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:
+    return float(c[0]) if c.size == 1 else c
+
+
+def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    n = stop - start
+    arm_c, plat_c, mot_c = chunk_columns(plan, start, stop)
+    a = {k: _scalar_or_column(v) for k, v in arm_c.items()}
+    arm = Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a)
+    p = {k: _scalar_or_column(v) for k, v in plat_c.items()}
+    platform = _platform(p, kind=plan.platform_kind)
+    m = {k: _scalar_or_column(v) for k, v in mot_c.items()}
+    law = Cycloidal(m["A1"], m["A2"], m["omega0"])
+    torque = plan.torque
+    if isinstance(torque, Feedforward):
+        torque = Feedforward(law, arm=torque.arm, platform=torque.platform)
+    elif isinstance(torque, Tracking):
+        torque = Tracking(law, torque.kp, torque.kd, torque.feedforward, arm=torque.arm,
+                          platform=torque.platform)
+    ref = law.states(plan.t)
+    options = dict(plan.options)
+    options.setdefault("q0", (ref.phi1[..., 0], ref.phi2[..., 0]))
+    options.setdefault("dq0", (ref.dphi1[..., 0], ref.dphi2[..., 0]))
+    res = simulate(arm, platform, torque, plan.t, threads=plan.threads, **options)
+
+    def per_design(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        x = np.asarray(x, dtype=np.float64)
+        return np.ascontiguousarray(np.broadcast_to(x.reshape(-1) if x.size > 1 else x, (n,)))
+
+    out = {
+        "phi1_err_peak": np.max(np.abs(res.phi1 - ref.phi1), axis=-1),
+        "phi2_err_peak": np.max(np.abs(res.phi2 - ref.phi2), axis=-1),
+        "phi1_final": res.phi1[..., -1],
+        "phi2_final": res.phi2[..., -1],
+        "dphi1_final": res.dphi1[..., -1],
+        "dphi2_final": res.dphi2[..., -1],
+    }
+    return {v: per_design(out[v]) for v in plan.variables}
+
+
+# the chunking: one sweep chunk is one block of whole trailing rows of the grid
+
+
+@dataclass(frozen=True)
+class Chunking:
+    """How a grid of ``shape`` is cut into chunks: each chunk is one zarr chunk of the N-d arrays.
+
+    A chunk fixes the indices of the axes before ``axis`` (one value each), takes a range of
+    ``chunks[axis]`` values of ``axis`` (shorter at its end) and every value of the axes after
+    it. In the C-order flattening of the grid a chunk is a contiguous range of designs, and the
+    chunks follow each other in order, so :func:`run_chunk` still gets ``start..stop``.
+    """
+
+    shape: tuple[int, ...]
+    chunks: tuple[int, ...]
+    axis: int
+
+    @property
+    def per_axis(self) -> int:
+        """Chunks along ``axis``."""
+        return 1 if not self.shape else -(-self.shape[self.axis] // self.chunks[self.axis])
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunks."""
+        return math.prod(self.shape[: max(self.axis, 0)]) * self.per_axis
+
+    def _split(self, i: int) -> tuple[int, int, int]:
+        """Chunk ``i`` as (leading flat index, range start and stop along ``axis``)."""
+        lead, q = divmod(i, self.per_axis)
+        c = self.chunks[self.axis]
+        return lead, q * c, min((q + 1) * c, self.shape[self.axis])
+
+    def bounds(self, i: int) -> tuple[int, int]:
+        """Flat design indices ``start, stop`` of chunk ``i``."""
+        if not self.shape:
+            return 0, 1
+        lead, lo, hi = self._split(i)
+        trailing = math.prod(self.shape[self.axis + 1:])
+        base = lead * self.shape[self.axis] * trailing
+        return base + lo * trailing, base + hi * trailing
+
+    def block(self, i: int) -> tuple[slice, ...]:
+        """Chunk ``i`` as slices of the N-d arrays."""
+        if not self.shape:
+            return ()
+        lead, lo, hi = self._split(i)
+        index = np.unravel_index(lead, self.shape[: self.axis]) if self.axis else ()
+        return (tuple(slice(int(k), int(k) + 1) for k in index) + (slice(lo, hi),)
+                + tuple(slice(0, s) for s in self.shape[self.axis + 1:]))
+
+    def key(self, i: int) -> str:
+        """Chunk ``i``'s key in a zarr v3 array (default chunk key encoding)."""
+        if not self.shape:
+            return "c"
+        lead, q = divmod(i, self.per_axis)
+        index = []
+        for size in reversed(self.shape[: self.axis]):  # plain ints: called per chunk
+            lead, k = divmod(lead, size)
+            index.append(k)
+        index.reverse()
+        index += [q] + [0] * (len(self.shape) - self.axis - 1)
+        return "c/" + "/".join(map(str, index))
+
+
+def grid_chunking(shape: tuple[int, ...], chunk_size: int) -> Chunking:
+    """The chunks of at most ``chunk_size`` designs: whole trailing rows of the grid.
+
+    The first axis whose trailing rows (the product of the later axes' sizes) fit in
+    ``chunk_size`` is split into equal pieces of at most ``chunk_size // rows`` values.
+    """
+    if not shape:
+        return Chunking((), (), -1)
+    rows = [math.prod(shape[j + 1:]) for j in range(len(shape))]
+    axis = next(j for j in range(len(shape)) if rows[j] <= chunk_size)
+    most = min(shape[axis], chunk_size // rows[axis])
+    pieces = -(-shape[axis] // most)
+    c = -(-shape[axis] // pieces)  # balanced: no sliver at the end
+    return Chunking(tuple(shape), (1,) * axis + (c,) + tuple(shape[axis + 1:]), axis)

@@ -1,0 +1,122 @@
+"""The labelled result: variable and coordinate attributes, the Dataset, :func:`open_sweep`."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..forward import Feedforward, SampledTorque
+from ..model import EARTH_RADIUS
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray as xr
+
+from .errors import _require
+from .plan import SweepPlan
+from .store import REFERENCES, _coord_attrs, _Store, _variable_attrs
+
+# the Dataset
+
+
+def _describe_torque(torque: Any) -> str:
+    if torque is None:
+        return "none (free motion)"
+    if isinstance(torque, SampledTorque):
+        return f"SampledTorque ({torque.kind}, {torque.t.size} samples)"
+    arm = "the simulated arm" if torque.arm is None else repr(torque.arm)
+    platform = "the simulated platform" if torque.platform is None else repr(torque.platform)
+    if isinstance(torque, Feedforward):
+        return f"Feedforward planned for {arm} on {platform}"
+    kp, kd = (float(np.asarray(g).reshape(-1)[0]) for g in (torque.kp, torque.kd))
+    return (f"Tracking kp={kp!r} kd={kd!r} feedforward={torque.feedforward} planned for {arm} "
+            f"on {platform}")
+
+
+def _attr_value(v: Any) -> str | int | float | list[float]:
+    """An attribute value that JSON and netCDF can hold."""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_)):
+        return int(v)
+    try:
+        values = [float(x) for x in np.asarray(v, dtype=np.float64).ravel()]
+    except (TypeError, ValueError):
+        return repr(v)
+    return values[0] if len(values) == 1 else values
+
+
+def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
+    """Attributes of the result: the fixed parameters, t's range and size, frame, version."""
+    from .. import __version__
+
+    attrs: dict[str, Any] = {
+        "title": f"rrplane sweep ({plan.kind} dynamics)",
+        "source": "rrplane.sweep: two-link robot arm on a moving platform",
+        "references": REFERENCES,
+        "kind": plan.kind,
+    }
+    if plan.kind == "inverse":
+        attrs["frame"] = plan.frame
+    attrs["swept"] = " ".join(plan.names)
+    attrs["platform_kind"] = plan.platform_kind
+    for k, v in plan.base.items():
+        if v is not None:
+            attrs[k] = v
+    if plan.platform_kind == "station" and "altitude" not in plan.names:
+        radius = plan.base.get("radius")
+        if radius is not None:
+            attrs["altitude"] = radius - EARTH_RADIUS
+    if plan.states is not None:
+        attrs["motion"] = "explicit joint states"
+    attrs.update(t_start=float(plan.t[0]), t_stop=float(plan.t[-1]), t_size=int(plan.t.size))
+    if plan.kind == "forward":
+        attrs["torque"] = _describe_torque(plan.torque)
+        attrs["reference"] = "the torque source's motion law (Cycloidal), swept A1 A2 omega0"
+        for k, v in plan.options.items():
+            if v is not None:
+                attrs[f"simulate_{k}"] = _attr_value(v)
+    attrs["chunk_size"] = chunk_size
+    attrs["rrplane_version"] = __version__
+    return attrs
+
+
+def _dataset(names: Sequence[str], values: Sequence[NDArray[np.float64]],
+             variables: Sequence[str], flat: Mapping[str, NDArray[np.float64]],
+             attrs: Mapping[str, Any]) -> xr.Dataset:
+    """An in-memory Dataset from the flat (C-order) results."""
+    xr = _require("xarray")
+    shape = tuple(v.size for v in values)
+    data = {v: (tuple(names), flat[v].reshape(shape), _variable_attrs(v)) for v in variables}
+    coords = {n: (n, np.asarray(v), _coord_attrs(n)) for n, v in zip(names, values)}
+    return xr.Dataset(data, coords=coords, attrs=dict(attrs))
+
+
+def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
+    """Read a sweep store back as a lazy Dataset (dask arrays backed by the store's chunks).
+
+    Designs of chunks not computed yet are NaN; ``attrs["chunks_done"]`` says how many of how
+    many chunks are in (a chunk counts when it is flagged done and every variable's chunk file
+    exists).
+
+    Parameters
+    ----------
+    store:
+        The store's directory, or a zarr store object.
+    verify:
+        Also read every done chunk once (one at a time) to verify its checksum, so that a
+        corrupt chunk is reported here rather than when the lazy arrays are read. The metadata
+        of every array is always checked against what :func:`sweep` writes.
+
+    Raises
+    ------
+    SweepStoreError
+        Not a sweep store, a store of another format, edited metadata, deleted arrays, or (with
+        ``verify``) a chunk that fails its checksum.
+    """
+    opened = _Store.open_existing(store)
+    if verify:
+        opened.done(decode=True)
+    return opened.dataset(chunks_done=True)

@@ -1,0 +1,363 @@
+"""The sweep plan: the names a grid may use, its axes and their validation, :func:`make_plan`.
+
+A :class:`SweepPlan` holds everything a chunk needs as plain picklable values, so a Dask
+worker can compute any chunk from the plan alone.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _core, parameters
+from .._params import as_threads, as_times
+from ..dynamics import FRAMES
+from ..errors import ParameterError
+from ..forward import Feedforward, SampledTorque, Tracking
+from ..model import MU_EARTH, Arm, Cycloidal, JointStates, Platform
+
+if TYPE_CHECKING:  # pragma: no cover
+    pass
+
+
+
+
+#: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
+ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)
+#: Platform parameters that can be swept (``altitude`` only on a station).
+PLATFORM_NAMES: tuple[str, ...] = tuple(
+    n for n in parameters.names("platform", sweepable=True) if n != "altitude"
+)
+#: Motion-law parameters that can be swept.
+MOTION_NAMES: tuple[str, ...] = parameters.names("motion", sweepable=True)
+#: Every name a grid may use.
+GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
+#: The station's parameters that follow from its altitude.
+_STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
+
+#: Reductions of ``kind="inverse"`` (computed in the Rust core).
+INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
+#: Reductions of ``kind="forward"`` (computed with numpy per chunk).
+FORWARD_REDUCTIONS: tuple[str, ...] = (
+    "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
+)
+KINDS: tuple[str, ...] = ("inverse", "forward")
+#: Keyword arguments of :func:`rrplane.simulate` that ``simulate_options`` may set.
+SIMULATE_OPTIONS: tuple[str, ...] = (
+    "method", "rtol", "atol", "step", "max_step", "max_steps", "q0", "dq0",
+)
+
+#: Units and descriptions of the data variables.
+VARIABLES: dict[str, dict[str, str]] = {
+    "M1_peak": {"units": "N m", "long_name": "max over t of |M1|"},
+    "M2_peak": {"units": "N m", "long_name": "max over t of |M2|"},
+    "M1_rms": {"units": "N m", "long_name": "sqrt(int M1^2 dt / (t[-1] - t[0]))"},
+    "M2_rms": {"units": "N m", "long_name": "sqrt(int M2^2 dt / (t[-1] - t[0]))"},
+    "P1_peak": {"units": "W", "long_name": "max over t of |P1|, P1 = M1 dphi1"},
+    "P2_peak": {"units": "W", "long_name": "max over t of |P2|, P2 = M2 (dphi2 - dphi1)"},
+    "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
+    "net_work": {"units": "J", "long_name": "int (P1 + P2) dt (trapezoidal rule)"},
+    "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
+    "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
+    "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},
+    "phi2_final": {"units": "rad", "long_name": "phi2 at t[-1]"},
+    "dphi1_final": {"units": "rad/s", "long_name": "dphi1 at t[-1]"},
+    "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
+}
+#: Units of the grid's coordinates.
+COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES}
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "<required with kind='forward'>"
+
+
+_MISSING: Any = _Missing()
+
+
+@dataclass(frozen=True, eq=False)
+class SweepPlan:
+    """The inputs of every chunk of one sweep: plain numbers, numpy arrays and model objects.
+
+    Built by :func:`sweep`; passed to :func:`run_chunk` (in-process or as a Dask task).
+    """
+
+    kind: str
+    frame: str
+    names: tuple[str, ...]
+    values: tuple[NDArray[np.float64], ...]
+    base: dict[str, float | None]
+    platform_kind: str
+    t: NDArray[np.float64]
+    states: JointStates | None
+    torque: Any
+    options: dict[str, Any]
+    variables: tuple[str, ...]
+    threads: int | None
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the grid: one axis per swept name."""
+        return tuple(v.size for v in self.values)
+
+    @property
+    def size(self) -> int:
+        """Number of designs."""
+        return math.prod(self.shape)
+
+
+def _grid_axes(grid: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
+    if not isinstance(grid, Mapping):
+        raise ParameterError(f"grid = {grid!r}: expected a mapping of names to 1-D value arrays")
+    axes: dict[str, NDArray[np.float64]] = {}
+    for name, values in grid.items():
+        if name not in GRID_NAMES:
+            raise ParameterError(
+                f"grid: unknown parameter {name!r}; known: {', '.join(GRID_NAMES)}"
+            )
+        try:
+            arr = np.array(values, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ParameterError(
+                f"grid[{name!r}] = {values!r}: expected a 1-D array of numbers"
+            ) from exc
+        if arr.ndim != 1:
+            raise ParameterError(f"grid[{name!r}]: expected a 1-D array, got shape {arr.shape}")
+        if arr.size == 0:
+            raise ParameterError(f"grid[{name!r}]: empty")
+        bad = np.flatnonzero(~np.isfinite(arr))
+        if bad.size:
+            raise ParameterError(
+                f"grid[{name!r}] = {arr[bad[0]]} (at index {bad[0]}): values must be finite"
+            )
+        arr.setflags(write=False)
+        axes[name] = arr
+    return axes
+
+
+def _fixed_value(owner: str, name: str, value: Any) -> float | None:
+    """A non-swept parameter as a float (None: the core's default); arrays must hold one value."""
+    if value is None:
+        return None
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.size != 1:
+        raise ParameterError(
+            f"{owner}.{name} has shape {arr.shape}: a sweep's fixed parameters are single "
+            f"values; put the values to sweep in grid[{name!r}]"
+        )
+    return float(arr.reshape(-1)[0])
+
+
+def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float | None]) -> None:
+    """Check each swept parameter's values by the model's rules, the others at their base value
+    (swept ones at their first value)."""
+    first: dict[str, Any] = {**base, **{k: float(v[0]) for k, v in axes.items()}}
+    if "altitude" in axes:
+        orbit = Platform.station(altitude=first["altitude"])
+        first.update(omega=orbit.omega, radius=orbit.radius, gravity_x=orbit.gravity[0],
+                     gravity_y=orbit.gravity[1])
+    for name, values in axes.items():
+        p = {**first, name: values}
+        if name in ARM_NAMES:
+            extra = {k: p[k] for k in ARM_NAMES[4:] if p.get(k) is not None}
+            Arm(p["l1"], p["l2"], p["m1"], p["m2"], **extra)
+        elif name == "altitude":
+            Platform.station(altitude=values)
+        elif name in PLATFORM_NAMES:
+            _platform(p)
+        else:
+            Cycloidal(p["A1"], p["A2"], p["omega0"])
+
+
+def _platform(p: dict[str, Any], kind: str = "general") -> Platform:
+    """A Platform from parameters by the core's names."""
+    def get(name: str) -> Any:  # a missing or None value is the table's default
+        value = p.get(name)
+        return parameters.BY_NAME[name].default if value is None else value
+
+    return Platform(get("omega"), get("radius"), (get("gravity_x"), get("gravity_y")),
+                    omega_dot=get("omega_dot"), spin_duration=get("spin_duration"),
+                    gradient_mu=get("gradient_mu"), kind=kind)
+
+
+def _check_torque(torque: Any) -> None:
+    if torque is None:
+        return
+    if isinstance(torque, (Feedforward, Tracking)):
+        if not isinstance(torque.motion, Cycloidal):
+            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal")
+        for what in ("arm", "platform"):
+            obj = getattr(torque, what)
+            if obj is not None:
+                for k, v in obj.params().items():
+                    _fixed_value(f"torque.{what}", k, v)
+        if isinstance(torque, Tracking):
+            _fixed_value("torque", "kp", torque.kp)
+            _fixed_value("torque", "kd", torque.kd)
+        return
+    if isinstance(torque, SampledTorque):
+        if torque.M1.ndim != 1 or torque.M2.ndim != 1:
+            raise ParameterError("torque: a sweep's SampledTorque must be shared by every "
+                                 "design (M1, M2 of shape t.shape)")
+        return
+    raise ParameterError(
+        f"torque = {torque!r}: expected Feedforward, SampledTorque, Tracking or None"
+    )
+
+
+def _same_law(a: Cycloidal, b: Cycloidal) -> bool:
+    return all(np.array_equal(np.asarray(x), np.asarray(y))
+               for x, y in zip(a.params().values(), b.params().values()))
+
+
+def make_plan(
+    arm: Arm,
+    platform: Platform,
+    motion: Cycloidal | JointStates | None,
+    t: ArrayLike,
+    grid: Mapping[str, ArrayLike],
+    *,
+    frame: str = "inertial",
+    kind: str = "inverse",
+    reduce: Sequence[str] | None = None,
+    torque: Any = _MISSING,
+    simulate_options: Mapping[str, Any] | None = None,
+    threads: int | None = None,
+) -> SweepPlan:
+    """Validate the arguments of :func:`sweep` and gather them into a :class:`SweepPlan`."""
+    if kind not in KINDS:
+        raise ParameterError(f"kind = {kind!r}: expected one of {', '.join(KINDS)}")
+    if frame not in FRAMES:
+        raise ParameterError(f"frame = {frame!r}: expected one of {', '.join(FRAMES)}")
+    if not isinstance(arm, Arm):
+        raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
+    if not isinstance(platform, Platform):
+        raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
+    t = as_times(t).copy()  # ours: the caller's array is left as it is
+    # Checked here too (the core's rule and message, as simulate gives them): before any store
+    # is created or any chunk runs.
+    bad = np.flatnonzero(~np.isfinite(t))
+    if bad.size:
+        raise ParameterError(f"t = {t[bad[0]]} (at index {bad[0]}): times must be finite")
+    back = np.flatnonzero(np.diff(t) <= 0.0)
+    if back.size:
+        j = int(back[0]) + 1
+        value = np.format_float_positional(t[j], trim="-")  # as the core prints it
+        raise ParameterError(f"t = {value} (at index {j}): times must be strictly increasing")
+    t.setflags(write=False)
+    axes = _grid_axes(grid)
+    station = platform.kind == "station"
+    if "altitude" in axes and not station:
+        raise ParameterError("grid['altitude']: only a station platform (Platform.station) "
+                             "has an altitude")
+    if station:
+        clash = [k for k in _STATION_DERIVED if k in axes]
+        if clash:
+            raise ParameterError(
+                f"grid[{clash[0]!r}]: a station's omega, radius and field follow from its "
+                "altitude; sweep 'altitude', or use a general rrplane.Platform"
+            )
+
+    # the torque source and the motion law
+    options: dict[str, Any] = {}
+    if kind == "inverse":
+        if torque is not _MISSING:
+            raise ParameterError("torque: only kind='forward' takes a torque source")
+        if simulate_options:
+            raise ParameterError("simulate_options: only kind='forward' simulates")
+        torque = None
+    else:
+        if torque is _MISSING:
+            raise ParameterError(
+                "kind='forward' needs torque= (Feedforward, Tracking, SampledTorque, or None for "
+                "free motion)"
+            )
+        _check_torque(torque)
+        law = getattr(torque, "motion", None)
+        if motion is None:
+            motion = law
+        elif law is not None and (not isinstance(motion, Cycloidal) or not _same_law(law, motion)):
+            raise ParameterError(
+                "motion and torque.motion differ: with kind='forward' the reference of the "
+                "angle errors is the torque source's law; pass the same Cycloidal (or None)"
+            )
+        if not isinstance(motion, Cycloidal):
+            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal "
+                                 "reference law (or a torque source that has one)")
+        for key, value in dict(simulate_options or {}).items():
+            if key not in SIMULATE_OPTIONS:
+                raise ParameterError(f"simulate_options: unknown option {key!r}; known: "
+                                     f"{', '.join(SIMULATE_OPTIONS)}")
+            options[key] = value
+
+    states = None
+    if isinstance(motion, JointStates):
+        if len(motion.shape) != 1:
+            raise ParameterError(f"motion: joint states of shape {motion.shape}: a sweep needs "
+                                 "states shared by every design (shape t.shape)")
+        if motion.shape[0] != t.size:
+            raise ParameterError(f"motion: joint states have {motion.shape[0]} samples, "
+                                 f"t has {t.size}")
+        clash = [k for k in MOTION_NAMES if k in axes]
+        if clash:
+            raise ParameterError(f"grid[{clash[0]!r}]: explicit joint states have no law to sweep")
+        states = motion
+    elif not isinstance(motion, Cycloidal):
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal or JointStates")
+
+    # the fixed parameters
+    swept = set(axes)
+    if "altitude" in axes:
+        swept |= set(_STATION_DERIVED)
+    base: dict[str, float | None] = {}
+    for k, v in arm.params().items():
+        base[k] = None if k in swept else _fixed_value("arm", k, v)
+    for k, v in platform.params().items():
+        base[k] = None if k in swept else _fixed_value("platform", k, v)
+    if isinstance(motion, Cycloidal):
+        for k, v in motion.params().items():
+            base[k] = None if k in swept else _fixed_value("motion", k, v)
+    if "altitude" in axes:
+        w, r = (float(np.asarray(x).reshape(-1)[0]) for x in (platform.omega, platform.radius))
+        if not math.isclose(w * w * r**3, MU_EARTH, rel_tol=1e-9):
+            raise ParameterError("grid['altitude']: the base station must orbit the Earth "
+                                 "(Platform.station with the default mu)")
+    _validate_axes(axes, base)
+
+    names = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
+    if reduce is None:
+        variables = names
+    else:
+        if isinstance(reduce, str):
+            reduce = [reduce]
+        variables = tuple(reduce)
+        for v in variables:
+            if v not in names:
+                raise ParameterError(f"reduce: unknown reduction {v!r} for kind={kind!r}; "
+                                     f"known: {', '.join(names)}")
+        if not variables or len(set(variables)) != len(variables):
+            raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")
+    threads = as_threads(threads)
+    return SweepPlan(
+        kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
+        platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
+        variables=variables, threads=threads,
+    )
+
+
+def default_chunk_size(plan: SweepPlan) -> int:
+    """Designs per chunk when ``chunk_size`` is None: about 1/64 of the sweep, within
+    1024..65536 for ``kind="inverse"`` (no series are held) and at most about 2^21 / len(t)
+    for ``kind="forward"`` (whose chunks hold the simulated series)."""
+    n = plan.size
+    if plan.kind == "inverse":
+        size = min(65536, max(1024, math.ceil(n / 64)))
+    else:
+        size = max(1, min(1024, 2**21 // plan.t.size, math.ceil(n / 64)))
+    return max(1, min(n, size))
