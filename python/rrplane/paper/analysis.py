@@ -1,0 +1,454 @@
+"""The numbers behind the report: the conclusions sweep, its analysis into :class:`Findings`,
+the thresholds at the paper's amplitudes, and the numerical evidence of the errata.
+
+All dynamics come from :func:`rrplane.inverse_dynamics` (the Rust core); this module only
+reduces (max |M|, differences, counts, extrema).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import __version__
+from ..dynamics import equivalence, inverse_dynamics
+from ..model import Arm, Cycloidal, JointStates, Platform
+from ..presets import (
+    GEO_RADIUS,
+    PAPER,
+    PAPER_RATES,
+    paper_law,
+)
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    import xarray as xr
+from .cases import (
+    REL_TOL,
+    SWEEP_A1,
+    SWEEP_A2,
+    SWEEP_OMEGA,
+    SWEEP_OMEGA0_FACTORS,
+    SWEEP_SAMPLES,
+    _peak,
+)
+
+# --------------------------------------------------------------------------------------------
+# the conclusions sweep
+
+
+def sweep(
+    arm: Arm,
+    A1: NDArray[np.float64] = SWEEP_A1,  # noqa: N803 (the paper's symbol)
+    A2: NDArray[np.float64] = SWEEP_A2,  # noqa: N803
+    omega: NDArray[np.float64] = SWEEP_OMEGA,
+    omega0: Sequence[float] = tuple(f * PAPER["omega0"] for f in SWEEP_OMEGA0_FACTORS),
+    samples: int = SWEEP_SAMPLES,
+) -> xr.Dataset:
+    """Peak |M1|, |M2| of the law (1)-(2) on a rotating platform over a parameter grid.
+
+    One :func:`rrplane.inverse_dynamics` call per ``omega0`` (the law's period depends on it,
+    and the times are shared by a batch): inside it A1, A2 and the platform rate broadcast to
+    the batch shape ``(A1, A2, omega)``, sampled at ``samples`` instants over one period.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``M1_peak``, ``M2_peak`` (N m) on dims ``(omega0, A1, A2, omega)``.
+    """
+    import xarray as xr
+
+    a1 = np.asarray(A1, dtype=float)
+    a2 = np.asarray(A2, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    w0s = np.asarray(omega0, dtype=float)
+    tau = np.linspace(0.0, 1.0, samples)
+    shape = (w0s.size, a1.size, a2.size, w.size)
+    p1 = np.empty(shape)
+    p2 = np.empty(shape)
+    platform = Platform.rotating(w)
+    for i, w0 in enumerate(w0s):
+        law = Cycloidal(a1[:, None, None], a2[None, :, None], w0)
+        r = inverse_dynamics(arm, platform, law, tau * float(law.period))
+        p1[i] = _peak(r.M1)
+        p2[i] = _peak(r.M2)
+    dims = ("omega0", "A1", "A2", "omega")
+    return xr.Dataset(
+        {
+            "M1_peak": (dims, p1, {"long_name": r"peak $|M_1|$", "units": "N m"}),
+            "M2_peak": (dims, p2, {"long_name": r"peak $|M_2|$", "units": "N m"}),
+        },
+        coords={
+            "omega0": ("omega0", w0s, {"long_name": r"$\omega_0$", "units": "rad/s"}),
+            "A1": ("A1", a1, {"long_name": "$A_1$", "units": "rad"}),
+            "A2": ("A2", a2, {"long_name": "$A_2$", "units": "rad"}),
+            "omega": ("omega", w, {"long_name": r"platform rate $\omega$", "units": "rad/s"}),
+        },
+        attrs={"samples_per_period": samples, "rrplane": __version__},
+    )
+
+
+def relative_to_fixed(ds: xr.Dataset) -> xr.Dataset:
+    """Change of the peaks from their value on the fixed platform (omega = 0), in percent."""
+    out = 100.0 * (ds / ds.sel(omega=0.0) - 1.0)
+    for k in ("M1", "M2"):
+        out[f"{k}_peak"].attrs = {"long_name": rf"peak $|M_{k[1]}|$ change", "units": "%"}
+    for name, coord in ds.coords.items():
+        out[name].attrs = dict(coord.attrs)
+    return out
+
+
+def _drops(p: NDArray, axis: int) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """Steps along ``axis`` where ``p`` falls by more than REL_TOL, and the relative changes."""
+    n = p.shape[axis]
+    lo = np.take(p, np.arange(n - 1), axis=axis)
+    hi = np.take(p, np.arange(1, n), axis=axis)
+    scale = np.maximum(np.maximum(lo, hi), 1e-300)
+    rel = (hi - lo) / scale
+    return rel < -REL_TOL, rel
+
+
+@dataclass
+class AmplitudeStat:
+    """Decreases of one peak torque as one amplitude grows by a grid step, in one regime
+    (``fixed``: omega = 0; ``co``: omega > 0; ``counter``: omega < 0)."""
+
+    torque: str
+    along: str
+    regime: str
+    steps: int
+    drops: int
+    closer: int  # drops whose step brings A1 and A2 closer together
+    worst: float  # most negative relative change of a step
+    A1_range: tuple[float, float] | None
+    A2_range: tuple[float, float] | None
+    min_ratio: float | None  # smallest |omega|/omega0 with a drop
+    new_min_ratio: float | None  # the same, for steps that do not drop on the fixed platform
+
+    @property
+    def fraction(self) -> float:
+        """Share of the steps that decrease."""
+        return self.drops / self.steps if self.steps else 0.0
+
+
+@dataclass
+class RateStat:
+    """How one peak torque changes as |omega| grows from 0, for one sense of rotation, over the
+    (omega0, A1, A2) combinations off the diagonal A1 = A2 (where the platform has no effect)."""
+
+    torque: str
+    sense: str  # "co" (omega > 0) or "counter" (omega < 0)
+    combos: int
+    monotone: int  # combos that never decrease as |omega| grows
+    dipping: int  # combos that fall below the fixed-platform value somewhere
+    worst: float  # most negative peak/peak(0) - 1
+    worst_at: dict[str, float]
+    recover: tuple[float, float, float] | None  # min, median, max |omega|/omega0 ending the dips
+    unrecovered: int  # dipping combos still below the fixed value at the grid's largest |omega|
+    dip_ratio: tuple[float, float] | None  # range of A2/A1 of the dipping combos
+    calm_ratio: tuple[float, float] | None  # range of A2/A1 of the others
+    end_change: dict[float, tuple[float, float]]  # omega0 -> change range at the largest |omega|
+
+
+@dataclass
+class Threshold:
+    """At the paper's amplitudes, on a fine grid of rates: where a peak torque sits below its
+    fixed-platform value."""
+
+    torque: str
+    sense: str
+    worst: float  # most negative change (0 if none)
+    worst_omega: float
+    end_omega: float | None  # |omega| beyond which the peak stays above the fixed value
+
+
+@dataclass
+class Findings:
+    """Numbers of conclusions.md."""
+
+    grid: dict[str, NDArray[np.float64]]
+    samples: int
+    designs: int
+    scaling_error: float
+    amplitude: list[AmplitudeStat] = field(default_factory=list)
+    ratio_path: dict[str, tuple[int, int, float]] = field(default_factory=dict)
+    paper_steps: dict[str, list[tuple[float, float, str]]] = field(default_factory=dict)
+    rate: list[RateStat] = field(default_factory=list)
+    paper_table: list[dict[str, float]] = field(default_factory=list)
+    thresholds: list[Threshold] = field(default_factory=list)
+    # |change| of the peaks for |omega|/omega0 <= SMALL_RATE: median, 90th percentile, max
+    small_rate: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+
+
+#: |omega|/omega0 below which conclusions.md reports the largest change of the peaks.
+SMALL_RATE = 0.1
+
+
+def _range(values: NDArray) -> tuple[float, float] | None:
+    return (float(values.min()), float(values.max())) if values.size else None
+
+
+def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = ()) -> Findings:
+    """Test the paper's conclusions on a :func:`sweep` dataset (dims omega0, A1, A2, omega).
+
+    The grid must hold the paper's amplitudes (A1 = 1 rad, A2 = 2 rad, each with a grid step
+    above it) and rates (PAPER_RATES), as the default grid does. Only reductions of the peaks
+    happen here (differences, ratios, counts, extrema).
+    """
+    ds = ds.transpose("omega0", "A1", "A2", "omega")
+    w0 = ds["omega0"].values
+    a1 = ds["A1"].values
+    a2 = ds["A2"].values
+    w = ds["omega"].values
+    grid = {"omega0": w0, "A1": a1, "A2": a2, "omega": w}
+    f = Findings(grid=grid, samples=int(ds.attrs.get("samples_per_period", 0)),
+                 designs=int(ds["M1_peak"].size), scaling_error=_scaling_error(ds),
+                 thresholds=list(thresholds))
+    ratio = np.abs(w)[None, :] / w0[:, None]  # (omega0, omega)
+    regimes = {"fixed": w == 0, "co": w > 0, "counter": w < 0}
+    off = ~np.isclose(a1[:, None], a2[None, :])  # (A1, A2): off the diagonal
+    ratio_a = a2[None, :] / a1[:, None]
+    for torque in ("M1", "M2"):
+        p = ds[f"{torque}_peak"].values
+        for along, axis in (("A1", 1), ("A2", 2)):
+            drop, rel = _drops(p, axis)
+            # coordinates of each step's upper end, and whether the step brings A1, A2 closer
+            c1 = np.broadcast_to((a1[1:] if axis == 1 else a1)[None, :, None, None], drop.shape)
+            c2 = np.broadcast_to((a2[1:] if axis == 2 else a2)[None, None, :, None], drop.shape)
+            lo1 = np.broadcast_to((a1[:-1] if axis == 1 else a1)[None, :, None, None], drop.shape)
+            lo2 = np.broadcast_to((a2[:-1] if axis == 2 else a2)[None, None, :, None], drop.shape)
+            closer = np.abs(c2 - c1) < np.abs(lo2 - lo1) - 1e-12
+            rat = np.broadcast_to(ratio[:, None, None, :], drop.shape)
+            new = drop & ~drop[..., w == 0]  # drops where the fixed platform's step rises
+            for regime, mask in regimes.items():
+                d = drop[..., mask]
+                r = rel[..., mask]
+                f.amplitude.append(AmplitudeStat(
+                    torque=torque, along=along, regime=regime, steps=int(d.size),
+                    drops=int(d.sum()), closer=int((d & closer[..., mask]).sum()),
+                    worst=float(r.min()) if r.size else 0.0,
+                    A1_range=_range(c1[..., mask][d]), A2_range=_range(c2[..., mask][d]),
+                    min_ratio=float(rat[..., mask][d].min()) if d.any() else None,
+                    new_min_ratio=float(rat[..., mask][new[..., mask]].min())
+                    if new[..., mask].any() else None,
+                ))
+        # the paper's ratio, A2 = 2 A1, both amplitudes growing together
+        i1, i2 = _ratio_path(a1, a2)
+        if i1.size >= 2:
+            drop, rel = _drops(p[:, i1, i2, :], 1)
+            f.ratio_path[torque] = (int(drop.size), int(drop.sum()), float(rel.min()))
+        # one step up in either amplitude from the paper's (A1, A2), at the paper's rates
+        j1 = int(np.flatnonzero(np.isclose(a1, PAPER["A1"]))[0])
+        j2 = int(np.flatnonzero(np.isclose(a2, PAPER["A2"]))[0])
+        f.paper_steps[torque] = []
+        for x in PAPER_RATES:
+            k = int(np.flatnonzero(np.isclose(w, x))[0])
+            for i, y in enumerate(w0):
+                here = p[i, j1, j2, k] * (1 - REL_TOL)
+                for name, up in (("A1", p[i, j1 + 1, j2, k]), ("A2", p[i, j1, j2 + 1, k])):
+                    if up < here:
+                        f.paper_steps[torque].append((float(y), float(x), name))
+        for sense, sel in (("co", w >= 0), ("counter", w <= 0)):
+            order = np.argsort(np.abs(w[sel]))
+            ws = np.abs(w[sel][order])
+            q = p[..., sel][..., order]  # |omega| increasing from 0
+            # a fall below the largest peak at any smaller |omega| breaks monotonicity
+            drop = q < np.maximum.accumulate(q, axis=-1) * (1 - REL_TOL)
+            change = q / q[..., :1] - 1.0
+            below = change < -REL_TOL
+            offd = np.broadcast_to(off[None], below.shape[:-1])
+            dipping = below.any(-1) & offd
+            last = np.where(below, ws, -np.inf).max(-1)  # last |omega| below the fixed value
+            rec = (last / w0[:, None, None])[dipping]
+            masked = np.where(offd[..., None], change, np.inf)
+            k = np.unravel_index(int(np.argmin(masked)), change.shape)
+            ra = np.broadcast_to(ratio_a[None], offd.shape)
+            f.rate.append(RateStat(
+                torque=torque, sense=sense, combos=int(offd.sum()),
+                monotone=int((~drop.any(-1) & offd).sum()), dipping=int(dipping.sum()),
+                worst=float(masked.min()),
+                worst_at=dict(omega0=float(w0[k[0]]), A1=float(a1[k[1]]), A2=float(a2[k[2]]),
+                              omega=float(ws[k[3]]) * (1 if sense == "co" else -1)),
+                recover=(float(rec.min()), float(np.median(rec)), float(rec.max()))
+                if rec.size else None,
+                unrecovered=int((below[..., -1] & offd).sum()),
+                dip_ratio=_range(ra[dipping]),
+                calm_ratio=_range(ra[offd & ~dipping]),
+                end_change={float(x): (float(change[i, ..., -1][off].min()),
+                                       float(change[i, ..., -1][off].max()))
+                            for i, x in enumerate(w0)},
+            ))
+        small = np.broadcast_to(((ratio <= SMALL_RATE + 1e-12) & (w != 0))[:, None, None, :]
+                                & off[None, :, :, None], p.shape)
+        change = np.abs(p / p[..., w == 0] - 1.0)[small]
+        f.small_rate[torque] = (float(np.median(change)), float(np.quantile(change, 0.9)),
+                                float(change.max()))
+    for x in w0:
+        at = ds.sel(omega0=x, A1=PAPER["A1"], A2=PAPER["A2"])
+        for rate in PAPER_RATES:
+            row = dict(omega0=float(x), omega=rate)
+            for torque in ("M1", "M2"):
+                v = at[f"{torque}_peak"]
+                row[torque] = float(v.sel(omega=rate))
+                row[f"{torque}_change"] = float(v.sel(omega=rate) / v.sel(omega=0.0) - 1.0)
+            f.paper_table.append(row)
+    return f
+
+
+def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Threshold]:
+    """Where the peaks of the paper's motion sit below their fixed-platform values, on a fine
+    grid |omega| <= omega0 (one inverse_dynamics call over all the rates)."""
+    w = np.linspace(-omega0, omega0, 2 * points - 1)
+    w[points - 1] = 0.0
+    law = paper_law(omega0)
+    r = inverse_dynamics(arm, Platform.rotating(w), law,
+                         np.linspace(0.0, float(law.period), SWEEP_SAMPLES))
+    out = []
+    for torque, m in (("M1", r.M1), ("M2", r.M2)):
+        p = _peak(m)
+        change = p / p[points - 1] - 1.0
+        for sense, sel in (("co", w >= 0), ("counter", w <= 0)):
+            ws, c = w[sel], change[sel]
+            below = c < -REL_TOL
+            k = int(np.argmin(c))
+            out.append(Threshold(
+                torque=torque, sense=sense,
+                worst=float(min(c[k], 0.0)), worst_omega=float(ws[k]) if c[k] < 0 else 0.0,
+                end_omega=float(np.abs(ws[below]).max()) if below.any() else None,
+            ))
+    return out
+
+
+def _first_rate(grid: dict[str, NDArray[np.float64]]) -> float:
+    """The smallest nonzero |omega|/omega0 of the grid."""
+    w = np.abs(grid["omega"])
+    return float(w[w > 0].min() / grid["omega0"].max())
+
+
+def _ratio_path(a1: NDArray, a2: NDArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Grid indices (i1, i2) with A2[i2] = 2 A1[i1]."""
+    i1, i2 = [], []
+    for i, x in enumerate(a1):
+        j = np.flatnonzero(np.isclose(a2, 2 * x))
+        if j.size:
+            i1.append(i)
+            i2.append(int(j[0]))
+    return np.array(i1, dtype=np.intp), np.array(i2, dtype=np.intp)
+
+
+def _scaling_error(ds: xr.Dataset) -> float:
+    """Largest relative difference of peak/omega0^2 between omega0 values at equal omega/omega0."""
+    w0 = ds["omega0"].values
+    w = ds["omega"].values
+    worst = 0.0
+    for i in range(w0.size):
+        for j in range(i + 1, w0.size):
+            scale = w0[j] / w0[i]
+            for kj, x in enumerate(w):
+                ki = np.flatnonzero(np.isclose(w, x / scale, rtol=0, atol=1e-12))
+                if not ki.size:
+                    continue
+                for torque in ("M1", "M2"):
+                    v = ds[f"{torque}_peak"].values
+                    a = v[i, :, :, ki[0]] / w0[i] ** 2
+                    b = v[j, :, :, kj] / w0[j] ** 2
+                    worst = max(worst, float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300))))
+    return worst
+
+
+# --------------------------------------------------------------------------------------------
+# errata evidence
+
+
+def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:
+    """Numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
+
+    * D2 of (27): the printed D2 = m2 g_h l2 doubles bar 2's field force, which only enters
+      the phi2 equation, so it adds the field's contribution to M2 once more, to M1 and to
+      M2: dM1 = dM2 = terms['gravity'].M2. Cross-checked by a second route: the field term of
+      an arm whose bar 2 has its centre at B (c2 = l2, so K2 = m2 l2 = printed D2 / g_h),
+      minus the field term of the homogeneous arm. Linearity of the field term is checked
+      with the station's field doubled.
+    * A22 of (6), (11): reading A22 phi''_12 for A22 phi2'' changes Q2 (hence M1 and M2) by
+      -A22 phi1''. The API gives A22 phi1'' as the M2 of an auxiliary state (angles and rates
+      0, phi1'' = 0, phi2'' = the law's phi1''), where M2 = Q2 = A22 phi2''.
+    * B2 of (30): with B2 = K2 R the origin and field terms cancel on the station.
+    * Angles/motors: the generalized force of phi1 is Q1 = M1 - M2, not M1.
+    """
+    station = Platform.station(altitude)
+    r = inverse_dynamics(arm, station, law, t, frame="platform")
+    assert r.terms is not None
+    g = r.terms["gravity"]
+    o = r.terms["origin"]
+    # route 1: bar 2's share of the field term, once more
+    d1 = (g.M2, g.M2)
+    # route 2: an arm whose bar 2 has K2 = m2 l2 (centre at B), same bar 1
+    arm_b = Arm(arm.l1, arm.l2, arm.m1, arm.m2, c1=arm.c1, c2=arm.l2, J1=arm.J1, J2=arm.J2)
+    gb = inverse_dynamics(arm_b, station, law, t, frame="platform").terms["gravity"]
+    d2 = (gb.M1 - g.M1, gb.M2 - g.M2)
+    # linearity: the same station with its field doubled
+    doubled = Platform(station.omega, station.radius,
+                       (2 * station.gravity[0], 2 * station.gravity[1]), kind="general")
+    g2 = inverse_dynamics(arm, doubled, law, t, frame="platform").terms["gravity"]
+    rotating = inverse_dynamics(arm, Platform.rotating(float(station.omega)), law, t)
+    printed = (r.M1 + d1[0], r.M2 + d1[1])
+    fixed = inverse_dynamics(arm, Platform.fixed(), law, t)
+    st = law.states(t)
+    zero = np.zeros_like(t)
+    aux = inverse_dynamics(arm, Platform.fixed(),
+                           JointStates(zero, zero, zero, zero, zero, st.ddphi1), t)
+    return {
+        "g_h": float(-station.gravity[0]),
+        "omega_orbit": float(station.omega),
+        "radius": float(station.radius),
+        "M1_peak": float(_peak(r.M1)),
+        "M2_peak": float(_peak(r.M2)),
+        "d2_dM1": float(_peak(d1[0])),
+        "d2_dM2": float(_peak(d1[1])),
+        "d2_routes": float(max(_peak(d1[0] - d2[0]), _peak(d1[1] - d2[1]))),
+        "d2_linearity": float(max(_peak(g2.M1 - 2 * g.M1), _peak(g2.M2 - 2 * g.M2))),
+        "d2_printed_vs_rotating": float(max(_peak(printed[0] - rotating.M1),
+                                            _peak(printed[1] - rotating.M2))),
+        "d2_printed_M2_peak": float(_peak(printed[1])),
+        "corrected_vs_rotating": float(max(_peak(r.M1 - rotating.M1), _peak(r.M2 - rotating.M2))),
+        "origin_peak": (float(_peak(o.M1)), float(_peak(o.M2))),
+        "gravity_peak": (float(_peak(g.M1)), float(_peak(g.M2))),
+        "origin_plus_gravity": float(max(_peak(o.M1 + g.M1), _peak(o.M2 + g.M2))),
+        "a22_dM": float(_peak(aux.M2)),
+        "a22_aux_M1_minus_M2": float(_peak(aux.M1 - aux.M2)),
+        "fixed_M1_peak": float(_peak(fixed.M1)),
+        "fixed_M2_peak": float(_peak(fixed.M2)),
+        "q1_peak": float(_peak(fixed.M1 - fixed.M2)),
+        "q1_error": float(_peak(fixed.M2)),
+        "equivalence_rel": float(equivalence(arm, station, law, t).max_rel),
+        "gradient": gradient_rows(arm, law, t, altitude),
+    }
+
+
+def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list[dict]:
+    """The gravity gradient the paper neglects (section 2.3), at ``altitude`` and on the
+    geostationary orbit: per orbit its peak contribution to M1 and M2 (``terms['gradient']`` of
+    the station with the exact central field, platform frame), the peak |M1|, |M2| of that
+    station, and the ratios of the two (``M1_ratio = M1_gradient / M1_peak``)."""
+    rows = []
+    for label, where in ((f"{altitude / 1e3:g} km", dict(altitude=altitude)),
+                         ("geostationary", dict(radius=GEO_RADIUS))):
+        station = Platform.station(**where, field="central")
+        r = inverse_dynamics(arm, station, law, t, frame="platform")
+        assert r.terms is not None
+        g = r.terms["gradient"]
+        row: dict[str, Any] = dict(orbit=label, radius=float(station.radius),
+                                   omega=float(station.omega))
+        for k in ("M1", "M2"):
+            row[f"{k}_gradient"] = float(_peak(getattr(g, k)))
+            row[f"{k}_peak"] = float(_peak(getattr(r, k)))
+            row[f"{k}_ratio"] = row[f"{k}_gradient"] / row[f"{k}_peak"]
+        rows.append(row)
+    return rows
+
+
+# --------------------------------------------------------------------------------------------
+# markdown

@@ -1,0 +1,147 @@
+"""The paper's cases (section 3): platforms, peak torques, agreement of the formulations.
+
+The paper's arm, law and rates are :mod:`rrplane.presets`; this module builds the cases and the
+rows of peaks.csv and equivalence.csv, and names the report's files and the sweep's grid.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._io import atomic_open
+from ..dynamics import equivalence, inverse_dynamics
+from ..model import Arm, Cycloidal, Platform
+from ..presets import (
+    PAPER_RATES,
+    STATION_ALTITUDE,
+    paper_platforms,
+)
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    pass
+
+
+
+#: Rate of the rotating platform whose torque terms fig8 shows (rad/s).
+TERMS_OMEGA = 2.0
+
+
+#: The conclusions sweep: amplitudes (rad), platform rates (rad/s), omega0 as multiples of the
+#: paper's, time samples per period, and the relative drop that counts as a decrease.
+SWEEP_A1: NDArray[np.float64] = 0.25 * np.arange(1, 13)
+SWEEP_A2: NDArray[np.float64] = 0.25 * np.arange(1, 17)
+SWEEP_OMEGA: NDArray[np.float64] = 0.125 * np.arange(-32, 33)
+SWEEP_OMEGA0_FACTORS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0)
+SWEEP_SAMPLES = 801
+REL_TOL = 1e-4
+#: (A1, A2) pairs (rad) of fig9's columns.
+AMPLITUDE_PAIRS: tuple[tuple[float, float], ...] = ((0.5, 1.0), (1.0, 2.0), (2.0, 4.0), (2.0, 1.0))
+
+#: Every file write_report produces, in order.
+OUTPUTS: tuple[str, ...] = (
+    "fig4_angles.png",
+    "fig5_rates.png",
+    "fig6_accelerations.png",
+    "fig7_torques.png",
+    "fig8_terms.png",
+    "peaks.csv",
+    "equivalence.csv",
+    "fig9_conclusions.png",
+    "conclusions.md",
+    "errata.md",
+)
+PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
+EQUIVALENCE_HEADER: tuple[str, ...] = (
+    "case",
+    "omega",
+    "inertial_vs_platform_M1",
+    "inertial_vs_platform_M2",
+    "inertial_vs_platform_rel",
+    "vs_rotating_same_omega_M1",
+    "vs_rotating_same_omega_M2",
+)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One platform case of the paper: ``key`` is fixed, rotating or station."""
+
+    key: str
+    label: str
+    platform: Platform
+
+    @property
+    def omega(self) -> float:
+        """The platform's rate (rad/s); the orbital rate for the station."""
+        return float(self.platform.omega)
+
+
+def paper_cases(
+    altitude: float = STATION_ALTITUDE, rates: Sequence[float] = PAPER_RATES
+) -> list[Case]:
+    """Fixed platform (rate 0), rotating platforms at the other ``rates``, the station."""
+    labels = {"fixed": lambda p: "fixed (ω = 0)",
+              "rotating": lambda p: f"rotating, ω = {float(p.omega):g} rad/s",
+              "station": lambda p: (f"station {altitude / 1e3:g} km "
+                                    f"(ω = {float(p.omega):.3g} rad/s)")}
+    return [Case(kind, labels[kind](p), p) for kind, p in paper_platforms(altitude, rates)]
+
+
+def _peak(m: NDArray[np.float64], axis: int = -1) -> Any:
+    return np.max(np.abs(m), axis=axis)
+
+
+def peak_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
+    """peaks.csv: ``case, omega, M1_peak, M2_peak`` (max over t of |M|, N m) per case."""
+    rows = []
+    for c in cases:
+        r = inverse_dynamics(arm, c.platform, law, t)
+        rows.append(dict(case=c.key, omega=c.omega, M1_peak=float(_peak(r.M1)),
+                         M2_peak=float(_peak(r.M2))))
+    return rows
+
+
+def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
+    """equivalence.csv, per case: the largest |inertial - platform-frame| torque differences
+    (N m, and relative to the largest torque), and the largest |case - Platform.rotating(omega)|
+    at the case's own rate (N m; for the station this is the weightlessness check, for the fixed
+    platform a check against rotating(0); a rotating case is its own reference, so 0)."""
+    rows = []
+    for c in cases:
+        e = equivalence(arm, c.platform, law, t)
+        r = inverse_dynamics(arm, c.platform, law, t)
+        ref = inverse_dynamics(arm, Platform.rotating(c.omega), law, t)
+        rows.append(dict(
+            case=c.key,
+            omega=c.omega,
+            inertial_vs_platform_M1=e.M1_max_abs,
+            inertial_vs_platform_M2=e.M2_max_abs,
+            inertial_vs_platform_rel=e.max_rel,
+            vs_rotating_same_omega_M1=float(_peak(r.M1 - ref.M1)),
+            vs_rotating_same_omega_M2=float(_peak(r.M2 - ref.M2)),
+        ))
+    return rows
+
+
+def _write_csv(path: Path, header: Sequence[str], rows: Sequence[dict]) -> None:
+    with atomic_open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([repr(v) if isinstance(v, float) else v for v in (row[h] for h in header)])
+
+
+def format_peaks(rows: Sequence[dict]) -> str:
+    """The peak table as printed by ``rrplane paper``."""
+    lines = [f"{'case':<10}{'omega (rad/s)':>16}{'M1_peak (N m)':>17}{'M2_peak (N m)':>17}"]
+    for r in rows:
+        lines.append(f"{r['case']:<10}{r['omega']:>16.6g}{r['M1_peak']:>17.6f}"
+                     f"{r['M2_peak']:>17.6f}")
+    return "\n".join(lines)
