@@ -12,9 +12,10 @@ All dynamics come from :func:`rrplane.inverse_dynamics` and :meth:`rrplane.Cyclo
 and plots. Matplotlib and xarray are imported only where they are needed.
 
 Modules: :mod:`~rrplane.paper.cases` (the cases, peaks.csv, equivalence.csv),
-:mod:`~rrplane.paper.analysis` (the conclusions sweep, :class:`Findings`, the errata evidence),
-:mod:`~rrplane.paper.conclusions` (conclusions.md), :mod:`~rrplane.paper.figures` (the figures,
-drawn by :mod:`rrplane.plot`), :mod:`~rrplane.paper.report` (errata.md, :func:`write_report`).
+:mod:`~rrplane.paper.analysis` (the conclusions sweep, :class:`Findings`),
+:mod:`~rrplane.paper.conclusions` (conclusions.md), :mod:`~rrplane.paper.errata` (errata.md and
+its evidence), :mod:`~rrplane.paper.figures` (the figures, drawn by :mod:`rrplane.plot`),
+:mod:`~rrplane.paper.report` (:func:`write_report`).
 The paper's parameters are :mod:`rrplane.presets`.
 """
 
@@ -35,8 +36,6 @@ from .analysis import (
     RateStat,
     Threshold,
     analyse,
-    errata_evidence,
-    gradient_rows,
     paper_thresholds,
     relative_to_fixed,
     sweep,
@@ -60,7 +59,8 @@ from .cases import (
     peak_rows,
 )
 from .conclusions import conclusions_markdown
-from .report import Report, errata_markdown, write_report
+from .errata import errata_evidence, errata_markdown, gradient_rows
+from .report import Report, write_report
 
 __all__ = [
     "AMPLITUDE_PAIRS",

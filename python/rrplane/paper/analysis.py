@@ -9,16 +9,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .. import __version__
-from ..dynamics import equivalence, inverse_dynamics
-from ..model import Arm, Cycloidal, JointStates, Platform
+from ..dynamics import inverse_dynamics
+from ..model import Arm, Cycloidal, Platform
 from ..presets import (
-    GEO_RADIUS,
     PAPER,
     PAPER_RATES,
     paper_law,
@@ -357,98 +356,3 @@ def _scaling_error(ds: xr.Dataset) -> float:
                     b = v[j, :, :, kj] / w0[j] ** 2
                     worst = max(worst, float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300))))
     return worst
-
-
-# --------------------------------------------------------------------------------------------
-# errata evidence
-
-
-def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:
-    """Numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
-
-    * D2 of (27): the printed D2 = m2 g_h l2 doubles bar 2's field force, which only enters
-      the phi2 equation, so it adds the field's contribution to M2 once more, to M1 and to
-      M2: dM1 = dM2 = terms['gravity'].M2. Cross-checked by a second route: the field term of
-      an arm whose bar 2 has its centre at B (c2 = l2, so K2 = m2 l2 = printed D2 / g_h),
-      minus the field term of the homogeneous arm. Linearity of the field term is checked
-      with the station's field doubled.
-    * A22 of (6), (11): reading A22 phi''_12 for A22 phi2'' changes Q2 (hence M1 and M2) by
-      -A22 phi1''. The API gives A22 phi1'' as the M2 of an auxiliary state (angles and rates
-      0, phi1'' = 0, phi2'' = the law's phi1''), where M2 = Q2 = A22 phi2''.
-    * B2 of (30): with B2 = K2 R the origin and field terms cancel on the station.
-    * Angles/motors: the generalized force of phi1 is Q1 = M1 - M2, not M1.
-    """
-    station = Platform.station(altitude)
-    r = inverse_dynamics(arm, station, law, t, frame="platform")
-    assert r.terms is not None
-    g = r.terms["gravity"]
-    o = r.terms["origin"]
-    # route 1: bar 2's share of the field term, once more
-    d1 = (g.M2, g.M2)
-    # route 2: an arm whose bar 2 has K2 = m2 l2 (centre at B), same bar 1
-    arm_b = Arm(arm.l1, arm.l2, arm.m1, arm.m2, c1=arm.c1, c2=arm.l2, J1=arm.J1, J2=arm.J2)
-    gb = inverse_dynamics(arm_b, station, law, t, frame="platform").terms["gravity"]
-    d2 = (gb.M1 - g.M1, gb.M2 - g.M2)
-    # linearity: the same station with its field doubled
-    doubled = Platform(station.omega, station.radius,
-                       (2 * station.gravity[0], 2 * station.gravity[1]), kind="general")
-    g2 = inverse_dynamics(arm, doubled, law, t, frame="platform").terms["gravity"]
-    rotating = inverse_dynamics(arm, Platform.rotating(float(station.omega)), law, t)
-    printed = (r.M1 + d1[0], r.M2 + d1[1])
-    fixed = inverse_dynamics(arm, Platform.fixed(), law, t)
-    st = law.states(t)
-    zero = np.zeros_like(t)
-    aux = inverse_dynamics(arm, Platform.fixed(),
-                           JointStates(zero, zero, zero, zero, zero, st.ddphi1), t)
-    return {
-        "g_h": float(-station.gravity[0]),
-        "omega_orbit": float(station.omega),
-        "radius": float(station.radius),
-        "M1_peak": float(_peak(r.M1)),
-        "M2_peak": float(_peak(r.M2)),
-        "d2_dM1": float(_peak(d1[0])),
-        "d2_dM2": float(_peak(d1[1])),
-        "d2_routes": float(max(_peak(d1[0] - d2[0]), _peak(d1[1] - d2[1]))),
-        "d2_linearity": float(max(_peak(g2.M1 - 2 * g.M1), _peak(g2.M2 - 2 * g.M2))),
-        "d2_printed_vs_rotating": float(max(_peak(printed[0] - rotating.M1),
-                                            _peak(printed[1] - rotating.M2))),
-        "d2_printed_M2_peak": float(_peak(printed[1])),
-        "corrected_vs_rotating": float(max(_peak(r.M1 - rotating.M1), _peak(r.M2 - rotating.M2))),
-        "origin_peak": (float(_peak(o.M1)), float(_peak(o.M2))),
-        "gravity_peak": (float(_peak(g.M1)), float(_peak(g.M2))),
-        "origin_plus_gravity": float(max(_peak(o.M1 + g.M1), _peak(o.M2 + g.M2))),
-        "a22_dM": float(_peak(aux.M2)),
-        "a22_aux_M1_minus_M2": float(_peak(aux.M1 - aux.M2)),
-        "fixed_M1_peak": float(_peak(fixed.M1)),
-        "fixed_M2_peak": float(_peak(fixed.M2)),
-        "q1_peak": float(_peak(fixed.M1 - fixed.M2)),
-        "q1_error": float(_peak(fixed.M2)),
-        "equivalence_rel": float(equivalence(arm, station, law, t).max_rel),
-        "gradient": gradient_rows(arm, law, t, altitude),
-    }
-
-
-def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list[dict]:
-    """The gravity gradient the paper neglects (section 2.3), at ``altitude`` and on the
-    geostationary orbit: per orbit its peak contribution to M1 and M2 (``terms['gradient']`` of
-    the station with the exact central field, platform frame), the peak |M1|, |M2| of that
-    station, and the ratios of the two (``M1_ratio = M1_gradient / M1_peak``)."""
-    rows = []
-    for label, where in ((f"{altitude / 1e3:g} km", dict(altitude=altitude)),
-                         ("geostationary", dict(radius=GEO_RADIUS))):
-        station = Platform.station(**where, field="central")
-        r = inverse_dynamics(arm, station, law, t, frame="platform")
-        assert r.terms is not None
-        g = r.terms["gradient"]
-        row: dict[str, Any] = dict(orbit=label, radius=float(station.radius),
-                                   omega=float(station.omega))
-        for k in ("M1", "M2"):
-            row[f"{k}_gradient"] = float(_peak(getattr(g, k)))
-            row[f"{k}_peak"] = float(_peak(getattr(r, k)))
-            row[f"{k}_ratio"] = row[f"{k}_gradient"] / row[f"{k}_peak"]
-        rows.append(row)
-    return rows
-
-
-# --------------------------------------------------------------------------------------------
-# markdown

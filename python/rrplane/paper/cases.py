@@ -10,7 +10,7 @@ import csv
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,11 +23,6 @@ from ..presets import (
     STATION_ALTITUDE,
     paper_platforms,
 )
-
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    pass
-
-
 
 #: Rate of the rotating platform whose torque terms fig8 shows (rad/s).
 TERMS_OMEGA = 2.0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,9 +10,6 @@ from .. import __version__
 from ..presets import (
     PAPER_RATES,
 )
-
-if TYPE_CHECKING:  # pragma: no cover - typing only
-    pass
 from .analysis import SMALL_RATE, AmplitudeStat, Findings, RateStat, Threshold, _first_rate
 from .cases import REL_TOL, SWEEP_OMEGA0_FACTORS
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,10 +16,6 @@ from .. import _core
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
 from ..model import Arm, Cycloidal, Platform
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
-
 from .plan import _STATION_DERIVED, ARM_NAMES, MOTION_NAMES, PLATFORM_NAMES, SweepPlan, _platform
 
 

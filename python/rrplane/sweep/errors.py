@@ -2,14 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import RrplaneError
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
-
-
 
 
 class SweepStoreError(RrplaneError, ValueError):

@@ -5,15 +5,11 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Mapping
 from dataclasses import fields, is_dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ..errors import ParameterError
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
-
 from .plan import SweepPlan, _Missing
 
 #: Version of the store layout (part of the fingerprint). 2: N-d arrays with dimension names,

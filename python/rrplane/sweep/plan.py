@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,12 +20,6 @@ from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
 from ..model import MU_EARTH, Arm, Cycloidal, JointStates, Platform
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
-
-
-
 
 #: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
 ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)
