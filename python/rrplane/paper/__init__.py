@@ -38,6 +38,7 @@ from .analysis import (
     analyse,
     paper_thresholds,
     relative_to_fixed,
+    sampling_error,
     sweep,
 )
 from .cases import (
@@ -87,6 +88,7 @@ __all__ = [
     "Report",
     "Threshold",
     "analyse",
+    "sampling_error",
     "conclusions_markdown",
     "equivalence_rows",
     "errata_evidence",

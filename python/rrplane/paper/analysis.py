@@ -162,6 +162,7 @@ class Threshold:
     worst: float  # most negative change (0 if none)
     worst_omega: float
     end_omega: float | None  # |omega| beyond which the peak stays above the fixed value
+    step: float = 0.0  # the step of the grid of rates (rad/s)
 
 
 @dataclass
@@ -180,22 +181,33 @@ class Findings:
     thresholds: list[Threshold] = field(default_factory=list)
     # |change| of the peaks for |omega|/omega0 <= SMALL_RATE: median, 90th percentile, max
     small_rate: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    # A2/A1 of the design with the largest of those changes
+    small_rate_ratio: dict[str, float] = field(default_factory=dict)
+    # largest |peak / peak(omega = 0) - 1| on the grid's diagonal A1 = A2 (None: no diagonal)
+    diagonal_change: float | None = None
+    # largest relative change of a peak at the paper's amplitudes when sampled SAMPLING_FACTOR
+    # times finer (None: not computed), see sampling_error
+    sampling_error: float | None = None
 
 
 #: |omega|/omega0 below which conclusions.md reports the largest change of the peaks.
 SMALL_RATE = 0.1
+#: How many times finer :func:`sampling_error` samples a period.
+SAMPLING_FACTOR = 8
 
 
 def _range(values: NDArray) -> tuple[float, float] | None:
     return (float(values.min()), float(values.max())) if values.size else None
 
 
-def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = ()) -> Findings:
+def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
+            sampling: float | None = None) -> Findings:
     """Test the paper's conclusions on a :func:`sweep` dataset (dims omega0, A1, A2, omega).
 
     The grid must hold the paper's amplitudes (A1 = 1 rad, A2 = 2 rad, each with a grid step
     above it) and rates (PAPER_RATES), as the default grid does. Only reductions of the peaks
-    happen here (differences, ratios, counts, extrema).
+    happen here (differences, ratios, counts, extrema). ``thresholds`` (from
+    :func:`paper_thresholds`) and ``sampling`` (from :func:`sampling_error`) are stored as given.
     """
     ds = ds.transpose("omega0", "A1", "A2", "omega")
     w0 = ds["omega0"].values
@@ -205,7 +217,7 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = ()) -> Findings:
     grid = {"omega0": w0, "A1": a1, "A2": a2, "omega": w}
     f = Findings(grid=grid, samples=int(ds.attrs.get("samples_per_period", 0)),
                  designs=int(ds["M1_peak"].size), scaling_error=_scaling_error(ds),
-                 thresholds=list(thresholds))
+                 thresholds=list(thresholds), sampling_error=sampling)
     ratio = np.abs(w)[None, :] / w0[:, None]  # (omega0, omega)
     regimes = {"fixed": w == 0, "co": w > 0, "counter": w < 0}
     off = ~np.isclose(a1[:, None], a2[None, :])  # (A1, A2): off the diagonal
@@ -285,6 +297,12 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = ()) -> Findings:
         change = np.abs(p / p[..., w == 0] - 1.0)[small]
         f.small_rate[torque] = (float(np.median(change)), float(np.quantile(change, 0.9)),
                                 float(change.max()))
+        everywhere = np.abs(p / p[..., w == 0] - 1.0)
+        k = np.unravel_index(int(np.argmax(np.where(small, everywhere, -np.inf))), p.shape)
+        f.small_rate_ratio[torque] = float(a2[k[2]] / a1[k[1]])
+        if (~off).any():
+            diagonal = float(everywhere[:, ~off, :].max())
+            f.diagonal_change = max(diagonal, f.diagonal_change or 0.0)
     for x in w0:
         at = ds.sel(omega0=x, A1=PAPER["A1"], A2=PAPER["A2"])
         for rate in PAPER_RATES:
@@ -317,8 +335,24 @@ def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Thresho
                 torque=torque, sense=sense,
                 worst=float(min(c[k], 0.0)), worst_omega=float(ws[k]) if c[k] < 0 else 0.0,
                 end_omega=float(np.abs(ws[below]).max()) if below.any() else None,
+                step=float(w[1] - w[0]),
             ))
     return out
+
+
+def sampling_error(arm: Arm, omega0: float, samples: int = SWEEP_SAMPLES,
+                   factor: int = SAMPLING_FACTOR) -> float:
+    """How well ``samples`` instants per period resolve a peak: the largest relative change of
+    peak |M1|, |M2| of the paper's motion on the platforms rotating at ±PAPER_RATES when the
+    period is sampled ``factor`` times finer (the fine instants include the coarse ones)."""
+    w = np.array(sorted({*PAPER_RATES, *(-x for x in PAPER_RATES)}))
+    law = paper_law(omega0)
+    coarse = inverse_dynamics(arm, Platform.rotating(w), law,
+                              np.linspace(0.0, float(law.period), samples))
+    fine = inverse_dynamics(arm, Platform.rotating(w), law,
+                            np.linspace(0.0, float(law.period), (samples - 1) * factor + 1))
+    return float(max(np.max(np.abs(_peak(getattr(coarse, k)) / _peak(getattr(fine, k)) - 1.0))
+                     for k in ("M1", "M2")))
 
 
 def _first_rate(grid: dict[str, NDArray[np.float64]]) -> float:

@@ -5,13 +5,35 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .. import __version__
 from ..presets import (
+    PAPER,
     PAPER_RATES,
 )
-from .analysis import SMALL_RATE, AmplitudeStat, Findings, RateStat, Threshold, _first_rate
+from .analysis import (
+    SAMPLING_FACTOR,
+    SMALL_RATE,
+    AmplitudeStat,
+    Findings,
+    RateStat,
+    Threshold,
+    _first_rate,
+)
 from .cases import REL_TOL, SWEEP_OMEGA0_FACTORS
+
+#: Share of the (omega0, A1, A2) cases whose peak never decreases as |omega| grows above which
+#: "the torques grow generally with the platform's rate" counts as holding for a motor and a
+#: sense of rotation.
+GENERALLY = 0.9
+#: Relative differences up to which two computed peaks count as equal (scaling, the diagonal,
+#: the station's cancelling terms): far above rounding, far below any physical effect.
+EQUAL = 1e-9
+#: Relative difference from the fixed platform below which the rate does not matter.
+IMMATERIAL = 1e-3
+#: The motors, by the torque they exert.
+MOTOR = {"M1": "the motor at O", "M2": "the motor at A"}
 
 
 def _pct(x: float) -> str:
@@ -63,32 +85,49 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         "",
         "## Method",
         "",
-        "- Arm and law: the paper's (l1 = l2 = 1 m, m1 = m2 = 1 kg, homogeneous bars; law "
-        "(1)-(2)), on a rotating platform (hinge on the axis, no field).",
+        f"- Arm and law: the paper's (l1 = {PAPER['l1']:g} m, l2 = {PAPER['l2']:g} m, "
+        f"m1 = {PAPER['m1']:g} kg, m2 = {PAPER['m2']:g} kg, homogeneous bars; law (1)-(2)), "
+        "on a rotating platform (hinge on the axis, no field).",
         f"- Grid: A1 = {g['A1'][0]:g}...{g['A1'][-1]:g} rad, A2 = {g['A2'][0]:g}..."
         f"{g['A2'][-1]:g} rad (steps of {g['A1'][1] - g['A1'][0]:g} rad), platform rate "
         f"ω = {g['omega'][0]:g}...{g['omega'][-1]:g} rad/s (steps of "
         f"{g['omega'][1] - g['omega'][0]:g} rad/s), ω0 = {w0s} rad/s "
         f"({', '.join(f'{x:g}' for x in SWEEP_OMEGA0_FACTORS)} times the report's "
-        f"ω0 = {omega0:.4g} rad/s): {f.designs} designs. Both amplitudes are positive, so "
-        "ω > 0 turns the platform with the arm's motion and ω < 0 against it; the paper's "
-        "rates are all ≥ 0.",
+        f"ω0 = {omega0:.4g} rad/s): {f.designs} designs. "
+        + ("Both amplitudes are positive on the whole grid, so ω > 0 turns the platform with "
+           "the arm's motion and ω < 0 against it"
+           if (g["A1"] > 0).all() and (g["A2"] > 0).all() else
+           "Where both amplitudes are positive, ω > 0 turns the platform with the arm's motion "
+           "and ω < 0 against it")
+        + ("; the paper's rates are all ≥ 0." if min(PAPER_RATES) >= 0 else "."),
         f"- Peak torque: the maximum over one period of |M1| or |M2|, sampled at {f.samples} "
         "instants (t in units of the law's period); one `inverse_dynamics` call per ω0 "
         "evaluates the whole A1 × A2 × ω grid.",
-        f"- A change counts as a decrease when the peak falls by more than {100 * REL_TOL:g} % "
-        "(the time sampling resolves a peak to about 1e-5). On the diagonal A1 = A2 the bars "
-        "keep φ2 − φ1 = 0 and the platform has no effect at all (the transport and Coriolis "
-        "terms carry sin(φ2 − φ1)); the statistics over ω leave the diagonal out.",
+        f"- A change counts as a decrease when the peak falls by more than {100 * REL_TOL:g} %"
+        + ("" if f.sampling_error is None else
+           f" (sampling the period {SAMPLING_FACTOR} times finer changes a peak of the paper's "
+           f"motion by at most {f.sampling_error:.1e})")
+        + ". On the diagonal A1 = A2 the bars keep φ2 − φ1 = 0, and the transport and Coriolis "
+        "terms carry sin(φ2 − φ1)"
+        + ("" if f.diagonal_change is None else
+           f": there the peaks differ from the fixed platform's by at most "
+           f"{f.diagonal_change:.1e} (relative)")
+        + "; the statistics over ω leave the diagonal out.",
         "",
         "## Scaling: only ω/ω0 matters",
         "",
         "With t measured in periods, φ'' and φ'² scale as ω0², the Coriolis term as ω ω0 and "
         "the transport term as ω²: every torque is ω0² times a function of (A1, A2, ω/ω0). "
-        "The sweep bears it out: at equal ω/ω0, peak/ω0² agrees between the ω0 values to "
-        f"{f.scaling_error:.1e} (relative; the ω0 values differ by powers of two, so even the "
-        "rounding scales). \"The platform's rate\" is thus only meaningful relative to the "
-        f"law's frequency: at ω0 = {omega0:.4g} rad/s the paper's rates ω ≤ "
+        + (("The sweep bears it out: at equal ω/ω0, peak/ω0² agrees between the ω0 values to "
+            f"{f.scaling_error:.1e} (relative"
+            + ("; the ω0 values differ by powers of two, so even the rounding scales"
+               if _powers_of_two(g["omega0"]) else "")
+            + "). \"The platform's rate\" is thus only meaningful relative to the law's "
+            "frequency")
+           if f.scaling_error <= EQUAL else
+           ("The sweep does not bear it out: at equal ω/ω0, peak/ω0² differs between the ω0 "
+            f"values by up to {f.scaling_error:.1e} (relative)"))
+        + f": at ω0 = {omega0:.4g} rad/s the paper's rates ω ≤ "
         f"{max(PAPER_RATES):g} rad/s are ω/ω0 ≤ {max(PAPER_RATES) / omega0:.3g}. The paper "
         "does not print ω0, so its figures cannot be matched quantitatively.",
         "",
@@ -154,7 +193,9 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         if x <= first * (1 + 1e-9):
             out.append(f"- On rotating platforms, peak |{torque}| against {along} has decreases "
                        "the fixed platform does not have from the smallest rate of the grid on "
-                       f"(|ω|/ω0 = {x:.3g}), next to the fixed platform's own.")
+                       f"(|ω|/ω0 = {x:.3g})"
+                       + (", next to the fixed platform's own."
+                          if amp[(torque, along, "fixed")].drops else "."))
     for s in f.amplitude:
         if s.regime != "fixed" or not s.drops:
             continue
@@ -162,9 +203,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
             f"- On the fixed platform, peak |{s.torque}| falls as {s.along} grows in "
             f"{_share(s.drops, s.steps)} of the steps, by up to {-100 * s.worst:.1f} % a step, "
             f"at A1 = {_rng(s.A1_range, 'rad')}, A2 = {_rng(s.A2_range, 'rad')}; "
-            f"{s.closer} of these {s.drops} steps bring A1 and A2 closer."
-            + (" There |M2| is dominated by the velocity coupling A12 sin(φ2 − φ1) φ1'², "
-               "which shrinks with |φ2 − φ1|." if (s.torque, s.along) == ("M2", "A2") else ""))
+            f"{s.closer} of these {s.drops} steps bring A1 and A2 closer.")
     ndrop = sum(s.drops for s in rot)
     nclose = sum(s.closer for s in rot)
     nstep = sum(s.steps for s in rot)
@@ -174,8 +213,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
             f"- On rotating platforms, {_share(ndrop, nstep)} of the steps decrease a peak "
             f"(by up to {-100 * worst.worst:.0f} % a step: peak |{worst.torque}| against "
             f"{worst.along}); {_share(nclose, ndrop)} of these decreases are steps that bring "
-            "A1 and A2 closer, which shrinks the transport and Coriolis terms (they carry "
-            "sin(φ2 − φ1)).")
+            "A1 and A2 closer.")
     for torque, (steps, drops, worst) in f.ratio_path.items():
         if drops:
             out.append(f"- Along A2 = 2 A1, peak |{torque}| decreases in {_share(drops, steps)} "
@@ -197,8 +235,10 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
                    f"{_pct(row['M1_change'])} | {row['M2']:.4f} | {_pct(row['M2_change'])} |")
     out.append("")
     if f.thresholds:
-        out.append(f"On a finer grid of rates (|ω| ≤ ω0, steps of ω0/800) at the paper's "
-                   f"amplitudes and ω0 = {omega0:.4g} rad/s:")
+        step = max(t.step for t in f.thresholds)
+        steps = f", steps of ω0/{omega0 / step:.4g}" if step > 0 else ""
+        out.append(f"On a finer grid of rates (|ω| ≤ ω0{steps}) at the paper's amplitudes and "
+                   f"ω0 = {omega0:.4g} rad/s:")
         out.append("")
         for t in f.thresholds:
             side = "with the arm (ω > 0)" if t.sense == "co" else "against the arm (ω < 0)"
@@ -206,8 +246,9 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
                 out.append(f"- peak |{t.torque}|, {side}: never below its fixed-platform value.")
             else:
                 out.append(
-                    f"- peak |{t.torque}|, {side}: below its fixed-platform value up to "
-                    f"|ω| = {t.end_omega:.4g} rad/s (|ω|/ω0 = {t.end_omega / omega0:.3g}), "
+                    f"- peak |{t.torque}|, {side}: below its fixed-platform value at rates as "
+                    f"large as |ω| = {t.end_omega:.4g} rad/s "
+                    f"(|ω|/ω0 = {t.end_omega / omega0:.3g}), "
                     f"lowest {_pct(t.worst)} at ω = {t.worst_omega:.4g} rad/s.")
         out.append("")
     out += [
@@ -235,7 +276,8 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         "values by (median / 90th percentile / largest) "
         + _and([f"{100 * v[0]:.2g} / {100 * v[1]:.2g} / {100 * v[2]:.3g} % (|{k}|)"
                 for k, v in f.small_rate.items()])
-        + "; the largest changes sit at extreme amplitude ratios (A2/A1 far from 1)."
+        + "; the largest at A2/A1 = "
+        + _and([f"{r:.3g} (|{k}|)" for k, r in f.small_rate_ratio.items()]) + "."
         + f" At the grid's largest rate, |ω| = {wmax:g} rad/s, "
         "peak |M2| (with the arm) changes by "
         + _and([f"{_pct(lo)} to {_pct(hi)} for ω0 = {x:.4g}"
@@ -247,9 +289,10 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         f"The orbital rate at {station['altitude'] / 1e3:g} km is {station['omega']:.4g} rad/s, "
         f"ω/ω0 = {station['omega'] / omega0:.2g}: the station's torques differ from the fixed "
         f"platform's by at most {station['vs_fixed']:.2e} N m "
-        f"({100 * station['vs_fixed_rel']:.1e} % of the largest torque). The field and the "
-        "acceleration of O cancel (weightlessness; see errata.md), so the statements about "
-        "ω are immaterial on the station.",
+        f"({100 * station['vs_fixed_rel']:.1e} % of the largest torque)"
+        + (", so the statements about ω are immaterial on the station."
+           if station["vs_fixed_rel"] < IMMATERIAL else ".")
+        + _cancel(station),
         "",
         "## Verdict",
         "",
@@ -259,6 +302,46 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
     return "\n".join(out)
 
 
+def _powers_of_two(x: NDArray[np.float64]) -> bool:
+    """Whether every value of ``x`` is a power of two times the first."""
+    e = np.log2(np.asarray(x, dtype=float) / float(x[0]))
+    return bool(np.all(e == np.round(e)))
+
+
+def _cancel(station: dict[str, float]) -> str:
+    """The station's sentence on the field and the acceleration of O (from errata_evidence's
+    ``origin_plus_gravity`` and ``field_peak``), or nothing if they were not given."""
+    if "origin_plus_gravity" not in station or "field_peak" not in station:
+        return ""
+    total, peak = station["origin_plus_gravity"], station["field_peak"]
+    verb = "cancel" if total <= EQUAL * peak else "do not cancel"
+    return (f" The field and the acceleration of O {verb}: their terms peak at {peak:.4g} N m, "
+            f"their sum at {total:.1e} N m (see errata.md).")
+
+
+def _grows(s: RateStat) -> bool:
+    """Whether "the torques grow generally with the rate" holds for this motor and sense."""
+    return s.combos > 0 and s.monotone >= GENERALLY * s.combos
+
+
+def _rate_clause(s: RateStat) -> str:
+    """What one motor does as |omega| grows in one sense, with its verdict."""
+    motor = MOTOR[s.torque]
+    if _grows(s):
+        text = (f"holds for {motor} (peak |{s.torque}| grows monotonically in "
+                f"{_share(s.monotone, s.combos)} of the cases")
+        text += (f"; the others dip by at most {-100 * s.worst:.2f} %)" if s.worst < -REL_TOL
+                 else ")")
+        return text
+    text = (f"fails for {motor}: peak |{s.torque}| grows monotonically in only "
+            f"{_share(s.monotone, s.combos)} of the cases and falls below its fixed-platform "
+            f"value in {_share(s.dipping, s.combos)} (by up to {-100 * s.worst:.1f} %)")
+    if s.recover:
+        text += (f", growing past it only beyond |ω|/ω0 ≈ {s.recover[1]:.2g} (median; "
+                 f"{s.recover[0]:.2g}-{s.recover[2]:.2g})")
+    return text
+
+
 def _verdict(
     f: Findings,
     omega0: float,
@@ -266,7 +349,7 @@ def _verdict(
     rate: dict[tuple[str, str], RateStat],
     thr: dict[tuple[str, str], Threshold],
 ) -> list[str]:
-    """The verdict bullets, each from the numbers."""
+    """The verdict bullets, each claim decided by the numbers."""
     fixed_ok = [f"|{t}| against {a}" for t in ("M1", "M2") for a in ("A1", "A2")
                 if amp[(t, a, "fixed")].drops == 0]
     fixed_bad = [amp[(t, a, "fixed")] for t in ("M1", "M2") for a in ("A1", "A2")
@@ -279,9 +362,17 @@ def _verdict(
             f"peak |{s.torque}| against {s.along} at A1 = {_rng(s.A1_range, 'rad')}, "
             f"A2 = {_rng(s.A2_range, 'rad')}" for s in fixed_bad])
     shares = [100 * s.fraction for s in rot]
-    text += (f". On a rotating platform {min(shares):.0f}-{max(shares):.0f} % of the steps "
-             "(depending on the torque, the amplitude and the sense of rotation) go the other "
-             "way, mostly where the step brings A1 and A2 closer.")
+    ndrop = sum(s.drops for s in rot)
+    nclose = sum(s.closer for s in rot)
+    if ndrop:
+        text += (f". On a rotating platform {min(shares):.0f}-{max(shares):.0f} % of the steps "
+                 "(depending on the torque, the amplitude and the sense of rotation) go the "
+                 "other way, "
+                 + (f"mostly where the step brings A1 and A2 closer ({_share(nclose, ndrop)})."
+                    if 2 * nclose > ndrop else
+                    f"{_share(nclose, ndrop)} of them where the step brings A1 and A2 closer."))
+    else:
+        text += ". On a rotating platform no step of the grid goes the other way."
     n_exc = sum(len(v) for v in f.paper_steps.values())
     n_all = 2 * len(PAPER_RATES) * f.grid["omega0"].size * len(f.paper_steps)
     text += (f" At the paper's own amplitudes and rates it holds in {n_all - n_exc} of "
@@ -291,40 +382,57 @@ def _verdict(
         text += f"; the exceptions occur only at ω/ω0 ≥ {least:.2g}"
     text += "."
     bullets = [text]
-    co1, co2 = rate[("M1", "co")], rate[("M2", "co")]
-    cn1, cn2 = rate[("M1", "counter")], rate[("M2", "counter")]
-    text = (f"*The torques grow generally with the platform's rate* holds for the motor at A "
-            f"when the platform turns with the arm (peak |M2| grows monotonically in "
-            f"{_share(co2.monotone, co2.combos)} of the cases")
-    text += (f"; the others dip by at most {-100 * co2.worst:.2f} %)" if co2.worst < -REL_TOL
-             else ")")
-    text += (f", but not for the motor at O: peak |M1| first falls below its fixed-platform "
-             f"value in {_share(co1.dipping, co1.combos)} of the cases (by up to "
-             f"{-100 * co1.worst:.1f} %)")
-    if co1.recover:
-        text += (f" and grows past it only beyond |ω|/ω0 ≈ {co1.recover[1]:.2g} (median; "
-                 f"{co1.recover[0]:.2g}-{co1.recover[2]:.2g})")
-    t1 = thr.get(("M1", "co"))
-    if t1 is not None and t1.end_omega is not None:
-        below = [x for x in PAPER_RATES if 0 < x <= t1.end_omega]
-        text += (f". With the paper's amplitudes and ω0 = {omega0:.4g} rad/s, peak |M1| stays "
-                 f"below the fixed-platform value up to ω = {t1.end_omega:.3g} rad/s")
-        if below:
-            text += (", i.e. at " + ("all" if len(below) == len(PAPER_RATES) - 1 else "some")
-                     + " of the paper's rates (" + ", ".join(f"{x:g}" for x in below)
-                     + " rad/s): the conclusion fails for M1 in the paper's own example")
+    senses = {sense: {k: _grows(rate[(k, sense)]) for k in ("M1", "M2")}
+              for sense in ("co", "counter")}
+    text = ("*The torques grow generally with the platform's rate* (here: in at least "
+            f"{100 * GENERALLY:.0f} % of the cases the peak never decreases as |ω| grows), with "
+            "the platform turning with the arm (ω > 0): "
+            + "; ".join(_rate_clause(rate[(k, "co")]) for k in ("M2", "M1")))
+    for k in ("M1", "M2"):
+        t = thr.get((k, "co"))
+        below = [row["omega"] for row in f.paper_table
+                 if np.isclose(row["omega0"], omega0) and row["omega"] > 0
+                 and row[f"{k}_change"] < -REL_TOL]
+        if t is None or t.end_omega is None or not below:
+            continue
+        nonzero = [x for x in PAPER_RATES if x > 0]
+        text += (f". With the paper's amplitudes and ω0 = {omega0:.4g} rad/s, peak |{k}| is "
+                 f"below its fixed-platform value at rates as large as ω = {t.end_omega:.3g} "
+                 "rad/s, "
+                 "and at " + ("all" if len(below) == len(nonzero) else "some")
+                 + " of the paper's rates (" + ", ".join(f"{x:g}" for x in below)
+                 + f" rad/s): the conclusion fails for {k} in the paper's own example")
     bullets.append(text + ".")
-    bullets.append(
-        f"Against the arm (ω < 0) the roles swap: peak |M2| dips in "
-        f"{_share(cn2.dipping, cn2.combos)} of the cases, by up to {-100 * cn2.worst:.0f} %, "
-        f"while peak |M1| grows monotonically in {_share(cn1.monotone, cn1.combos)}. The "
-        "sense of rotation matters because the Coriolis term is odd in ω; the paper only "
-        "looks at ω > 0.")
-    med = max(v[0] for v in f.small_rate.values())
-    bullets.append(
-        "What holds on the whole grid: the rotating platform's effect on the peaks is set by "
-        "ω/ω0 alone, it vanishes for A1 = A2, and its sign depends on the motor, on the sense of "
-        f"rotation and on A2/A1; for |ω|/ω0 ≤ {SMALL_RATE:g} it is typically small (median "
-        f"{100 * med:.2g} %) but can reach {100 * max(v[2] for v in f.small_rate.values()):.0f} "
-        "% at extreme amplitude ratios.")
+    swap = all(senses["co"][k] != senses["counter"][k] for k in ("M1", "M2")) and \
+        senses["co"]["M1"] != senses["co"]["M2"]
+    text = ("Against the arm (ω < 0)" + (" the roles swap: " if swap else ": ")
+            + "; ".join(_rate_clause(rate[(k, "counter")]) for k in ("M1", "M2")) + ".")
+    if any(senses["co"][k] != senses["counter"][k] for k in ("M1", "M2")):
+        text += " The sense of rotation matters (the Coriolis term is odd in ω)"
+        text += ("; the paper's rates are all ≥ 0, so it only looks at ω > 0."
+                 if min(PAPER_RATES) >= 0 else ".")
+    bullets.append(text)
+    holds = []
+    if f.scaling_error <= EQUAL:
+        holds.append(f"the rotating platform's effect on the peaks is set by ω/ω0 alone (to "
+                     f"{f.scaling_error:.1e})")
+    if f.diagonal_change is not None and f.diagonal_change <= EQUAL:
+        holds.append(f"it vanishes for A1 = A2 (to {f.diagonal_change:.1e})")
+    depends = []
+    if any(v["M1"] != v["M2"] for v in senses.values()):
+        depends.append("the motor")
+    if any(senses["co"][k] != senses["counter"][k] for k in ("M1", "M2")):
+        depends.append("the sense of rotation")
+    if any(0 < s.dipping < s.combos for s in f.rate):
+        depends.append("the amplitudes")
+    if depends:
+        holds.append(f"whether a peak grows with |ω| depends on {_and(depends)}")
+    if f.small_rate:
+        med = max(v[0] for v in f.small_rate.values())
+        k = max(f.small_rate, key=lambda k: f.small_rate[k][2])
+        top = f" (at A2/A1 = {f.small_rate_ratio[k]:.3g})" if k in f.small_rate_ratio else ""
+        holds.append(f"for |ω|/ω0 ≤ {SMALL_RATE:g} the median change of a peak is "
+                     f"{100 * med:.2g} %, the largest {100 * f.small_rate[k][2]:.0f} %{top}")
+    if holds:
+        bullets.append("What holds on the whole grid: " + "; ".join(holds) + ".")
     return bullets

@@ -18,7 +18,7 @@ from ..presets import (
     paper_times,
 )
 from . import figures
-from .analysis import Findings, analyse, paper_thresholds, sweep
+from .analysis import Findings, analyse, paper_thresholds, sampling_error, sweep
 from .cases import (
     EQUIVALENCE_HEADER,
     PEAKS_HEADER,
@@ -111,17 +111,18 @@ def write_report(
     wrote("equivalence.csv")
 
     ds = sweep(arm, omega0=tuple(k * omega0 for k in SWEEP_OMEGA0_FACTORS))
-    findings = analyse(ds, paper_thresholds(arm, omega0))
+    findings = analyse(ds, paper_thresholds(arm, omega0), sampling_error(arm, omega0))
     figure(figures.conclusions_figure(ds), "fig9_conclusions.png")
     fixed = results[cases[0].label]
     st = results[station.label]
     vs_fixed = float(max(_peak(st.M1 - fixed.M1), _peak(st.M2 - fixed.M2)))
     scale = float(max(_peak(fixed.M1), _peak(fixed.M2)))
+    ev = errata_evidence(arm, law, t, altitude)
     info = dict(altitude=altitude, omega=station.omega, vs_fixed=vs_fixed,
-                vs_fixed_rel=vs_fixed / scale)
+                vs_fixed_rel=vs_fixed / scale, origin_plus_gravity=ev["origin_plus_gravity"],
+                field_peak=max(ev["gravity_peak"]))
     write_text(out / "conclusions.md", conclusions_markdown(findings, omega0, info))
     wrote("conclusions.md")
-    ev = errata_evidence(arm, law, t, altitude)
     write_text(out / "errata.md", errata_markdown(ev, omega0, altitude))
     wrote("errata.md")
     return Report(out=out, files=files, peaks=peaks, equivalence=eq, findings=findings,
