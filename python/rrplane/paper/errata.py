@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__
+from .. import __version__, presets
 from ..dynamics import equivalence, inverse_dynamics
 from ..model import Arm, Cycloidal, JointStates, Platform
 from ..presets import GEO_RADIUS
@@ -34,7 +34,7 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
     * B2 of (30): with B2 = K2 R the origin and field terms cancel on the station.
     * Angles/motors: the generalized force of phi1 is Q1 = M1 - M2, not M1.
     """
-    station = Platform.station(altitude)
+    station = presets.station(altitude)
     r = inverse_dynamics(arm, station, law, t, frame="platform")
     assert r.terms is not None
     g = r.terms["gravity"]
@@ -200,7 +200,7 @@ def _gradient_section(rows: Sequence[dict]) -> list[str]:
         "",
         "The paper's station field is uniform, g_h = μ/R² toward the Earth over the whole arm. "
         "The exact central field −μ r/|r|³ on every element of each bar "
-        "(`Platform.station(..., gravity=\"central\")`) adds the gravity gradient: to leading "
+        "(`Platform.station(..., field=\"central\")`) adds the gravity gradient: to leading "
         "order the tidal torques of Hill's frame, of order 3 ω² J. Its contribution to the "
         "motor torques over the paper's motion is `terms['gradient']` of that station "
         "(platform frame); peak |M| is the station's with the central field, and the ratio is "
