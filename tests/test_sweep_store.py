@@ -5,7 +5,7 @@ lost chunks and equals an uninterrupted sweep bitwise; a flipped bit, a truncate
 metadata or an old-format store is refused with SweepStoreError (never a raw zarr, numcodecs,
 JSON or KeyError exception); ``xarray.open_zarr`` reads a finished store and equals the
 in-memory Dataset; ``open_sweep`` is lazy; a sweep with a store streams (a grid whose result is
-64 GB runs under a 3 GiB address-space limit); bad ``t`` and bad ``client`` are refused before
+72 GB runs under a 3 GiB address-space limit); bad ``t`` and bad ``client`` are refused before
 any work.
 
 The expected chunk files and design ranges are derived here from zarr's own metadata of the
@@ -546,7 +546,7 @@ def _limit_address_space() -> None:
 
 
 def test_a_huge_sweep_with_a_store_streams_in_bounded_memory(tmp_path: Path) -> None:
-    """10^9 designs: 64 GB of results, under a 3 GiB address-space limit."""
+    """10^9 designs: 72 GB of results (nine reductions), under a 3 GiB address-space limit."""
     store = tmp_path / "huge.zarr"
     proc = subprocess.run([sys.executable, "-c", HUGE, str(store)], capture_output=True,
                           text=True, timeout=300, preexec_fn=_limit_address_space,
@@ -566,7 +566,10 @@ def test_a_huge_sweep_with_a_store_streams_in_bounded_memory(tmp_path: Path) -> 
                                          Platform(omega, 0.5, (0.3, -9.81)),
                                          Cycloidal(1.0, 2.0, 6.0), t)
             assert math.isclose(out["corner"][i][j], float(np.max(np.abs(r.M1))), rel_tol=1e-12)
-    assert "store=" in out["no_store"] and str(10**9 * 8 * 8) in out["no_store"]
+    # One float64 per design and reduction (nine since the core added `nonfinite`).
+    n_vars = len(rrplane.sweeps.INVERSE_REDUCTIONS)
+    assert n_vars == 9
+    assert "store=" in out["no_store"] and str(10**9 * n_vars * 8) in out["no_store"]
     assert out["maxrss"] < 3 << 30
 
 
