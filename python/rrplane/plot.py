@@ -40,12 +40,15 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from .forward import SimulationResult
+
 __all__ = [
     "QUANTITIES",
     "STYLE",
     "TERM_COLORS",
     "TERM_LABELS",
     "plot_motion",
+    "plot_simulation",
     "plot_sweep",
     "plot_torques",
 ]
@@ -539,6 +542,41 @@ def plot_sweep(
             if r == len(ys) - 1:
                 ax.set_xlabel(_label(ds[x], x))
     _legend(fig, handles, labels, ncols=6)
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+@_styled
+def plot_simulation(
+    result: SimulationResult,
+    reference: JointStates | None = None,
+    errors: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    title: str | None = None,
+) -> Figure:
+    """The simulated angles of ``result`` (with the ``reference`` law's when given, dashed) and,
+    below them, the tracking ``errors`` when given: one column per bar."""
+    nrows = 1 if errors is None else 2
+    height = 2.4 * nrows + (0.5 if reference is not None else 0.0) + 0.3
+    fig, axes = _figure(nrows, 2, (7.0, height), sharex="col")
+    handles: list[Any] = []
+    for b in range(2):
+        ax = axes[0, b]
+        lines = []
+        if reference is not None:
+            lines += ax.plot(result.t, getattr(reference, f"phi{b + 1}"), color="0.45",
+                             linestyle="--", linewidth=1.2)
+        lines += ax.plot(result.t, getattr(result, f"phi{b + 1}"), **_style(0))
+        ax.set_title(BARS[b])
+        ax.set_ylabel(f"$\\varphi_{b + 1}$ (rad)")
+        handles = lines
+        if errors is not None:
+            axes[1, b].plot(result.t, errors[b], color="C3")
+            axes[1, b].axhline(0.0, color="0.3", linewidth=0.6)
+            axes[1, b].set_ylabel(f"$e_{b + 1}$ (rad)")
+        axes[nrows - 1, b].set_xlabel("t (s)")
+    if reference is not None:
+        _legend(fig, handles, ["reference (law)", "simulated"])
     if title:
         fig.suptitle(title)
     return fig

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from .. import parameters
-from ..forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
+from ..forward import METHODS, Feedforward, TorqueSource, Tracking, simulate
 from ..model import Cycloidal, JointStates, Platform
 from .options import (
     _PLATFORM_OPTIONS,
@@ -110,44 +110,6 @@ def _initial_from_args(
     return (q0[0], q0[1]), (dq0[0], dq0[1])
 
 
-def _plot_simulation(
-    result: SimulationResult,
-    reference: JointStates | None,
-    errors: tuple[np.ndarray, np.ndarray] | None,
-    title: str,
-) -> Any:
-    """The figure of ``simulate --plot``: the simulated angles (with the reference law when
-    there is one) and, below, the tracking errors, one column per bar, in plot.py's style."""
-    import matplotlib
-
-    from .. import plot
-
-    with matplotlib.rc_context(plot.STYLE):
-        nrows = 1 if errors is None else 2
-        height = 2.4 * nrows + (0.5 if reference is not None else 0.0) + 0.3
-        fig, axes = plot._figure(nrows, 2, (7.0, height), sharex="col")
-        handles: list[Any] = []
-        for b in range(2):
-            ax = axes[0, b]
-            lines = []
-            if reference is not None:
-                lines += ax.plot(result.t, getattr(reference, f"phi{b + 1}"), color="0.45",
-                                 linestyle="--", linewidth=1.2)
-            lines += ax.plot(result.t, getattr(result, f"phi{b + 1}"), **plot._style(0))
-            ax.set_title(plot.BARS[b])
-            ax.set_ylabel(f"$\\varphi_{b + 1}$ (rad)")
-            handles = lines
-            if errors is not None:
-                axes[1, b].plot(result.t, errors[b], color="C3")
-                axes[1, b].axhline(0.0, color="0.3", linewidth=0.6)
-                axes[1, b].set_ylabel(f"$e_{b + 1}$ (rad)")
-            axes[nrows - 1, b].set_xlabel("t (s)")
-        if reference is not None:
-            plot._legend(fig, handles, ["reference (law)", "simulated"])
-        fig.suptitle(title)
-    return fig
-
-
 def simulate_command(args: argparse.Namespace) -> int:
     """Forward dynamics of one design under a torque source, to CSV (and optionally a figure)."""
     _check_outputs(args)
@@ -181,7 +143,7 @@ def simulate_command(args: argparse.Namespace) -> int:
         from .. import plot
 
         title = f"{_describe(platform)}; {told}"
-        plot.save(_plot_simulation(r, reference, errors, title), args.plot)
+        plot.save(plot.plot_simulation(r, reference, errors, title), args.plot)
         print(f"wrote {args.plot}")
     return 0
 
