@@ -1,4 +1,4 @@
-"""errata.md's text and :func:`write_report`: every file ``rrplane paper --out DIR`` writes."""
+""":func:`write_report`: every file ``rrplane paper --out DIR`` writes, and what it wrote."""
 
 from __future__ import annotations
 

@@ -1,0 +1,157 @@
+"""Figures of a parameter sweep's Dataset (:func:`plot_sweep`)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+from .style import _figure, _legend, _style, _styled
+
+# --------------------------------------------------------------------------------------------
+# sweeps
+
+
+def _label(da: Any, fallback: str) -> str:
+    """``long_name (units)`` of a DataArray or coordinate, from its attrs."""
+    name = str(da.attrs.get("long_name", fallback))
+    units = da.attrs.get("units")
+    return f"{name} ({units})" if units else name
+
+
+def _fmt(value: Any) -> str:
+    v = value.item() if hasattr(value, "item") else value
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def _coord_text(ds: Any, dim: str, i: int) -> str:
+    """``name = value units`` for every coordinate along ``dim`` at position i."""
+    parts = []
+    for name, coord in ds.coords.items():
+        if coord.dims == (dim,):
+            units = coord.attrs.get("units")
+            value = _fmt(coord.values[i])
+            label = coord.attrs.get("long_name", name)
+            parts.append(f"{label} = {value}" + (f" {units}" if units else ""))
+    return ", ".join(parts) if parts else f"{dim} = {i}"
+
+
+@_styled
+def plot_sweep(
+    dataset: xr.Dataset,
+    x: str,
+    y: str | Sequence[str],
+    hue: str | None = None,
+    *,
+    col: str | None = None,
+    sel: Mapping[str, Any] | None = None,
+    hline: float | None = None,
+    vline: float | None = None,
+    yscale: str = "linear",
+    linthresh: float = 1.0,
+    title: str | None = None,
+    figsize: tuple[float, float] | None = None,
+) -> Figure:
+    """Sweep results: ``y`` against ``x``, one line per ``hue`` value, one panel per ``col``.
+
+    Parameters
+    ----------
+    dataset:
+        An :class:`xarray.Dataset` (e.g. peak torques on a grid of parameters). Axis labels
+        come from the ``long_name`` and ``units`` attributes of variables and coordinates.
+    x:
+        Dimension along the horizontal axis.
+    y:
+        Data variable, or several: one row of panels each.
+    hue:
+        Dimension drawn as one line per value (with a legend).
+    col:
+        Dimension drawn as one column of panels per value; the panel titles list every
+        coordinate along it.
+    sel:
+        Values of the other dimensions, ``{dim: value}`` (nearest match). Dimensions of
+        length 1 are dropped; any other dimension left over is an error.
+    hline, vline:
+        Horizontal / vertical reference lines (e.g. 1 for ratios, 0 for a signed rate).
+    yscale, linthresh:
+        ``"linear"``, ``"log"`` or ``"symlog"`` (linear within ``linthresh`` of 0,
+        logarithmic beyond: small and large changes both visible).
+    title:
+        Figure title.
+    figsize:
+        Inches; default 2.6 wide per column (at least 7) and 2.5 per row.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import xarray as xr
+
+    if not isinstance(dataset, xr.Dataset):
+        raise TypeError(f"plot_sweep: expected an xarray.Dataset, got {type(dataset).__name__}")
+    ys = [y] if isinstance(y, str) else list(y)
+    missing = [v for v in ys if v not in dataset.data_vars]
+    if missing:
+        have = ", ".join(map(str, dataset.data_vars))
+        raise ValueError(f"plot_sweep: no variable {', '.join(missing)}; have {have}")
+    ds = dataset[ys]
+    if sel:
+        ds = ds.sel(dict(sel), method="nearest")
+    ds = ds.squeeze(drop=False)
+    wanted = [d for d in (x, hue, col) if d is not None]
+    for d in wanted:
+        if d not in ds.dims:
+            have = ", ".join(map(str, ds.dims))
+            raise ValueError(f"plot_sweep: {d!r} is not a dimension; have {have}")
+    if yscale not in ("linear", "log", "symlog"):
+        raise ValueError(f"plot_sweep: yscale {yscale!r}; expected linear, log or symlog")
+    if len(set(wanted)) != len(wanted):
+        raise ValueError("plot_sweep: x, hue and col must be different dimensions")
+    extra = sorted(str(d) for d in ds.dims if d not in wanted)
+    if extra:
+        raise ValueError(
+            f"plot_sweep: dimension(s) {', '.join(extra)} are not drawn; "
+            "fix them with sel={dim: value} or use them as hue or col"
+        )
+    ncols = ds.sizes[col] if col else 1
+    nhue = ds.sizes[hue] if hue else 1
+    height = 2.5 * len(ys) + (0.5 if hue else 0.0) + (0.3 if title else 0.0)
+    size = figsize or (max(7.0, 2.6 * ncols), height)
+    fig, axes = _figure(len(ys), ncols, size, sharex=True, sharey="row")
+    xs = ds[x].values
+    handles: list[Any] = []
+    labels: list[str] = []
+    for r, var in enumerate(ys):
+        da = ds[var]
+        for c in range(ncols):
+            ax = axes[r, c]
+            panel = da.isel({col: c}) if col else da
+            for h in range(nhue):
+                line_da = panel.isel({hue: h}) if hue else panel
+                (line,) = ax.plot(xs, line_da.transpose(x).values, **_style(h))
+                if hue and r == 0 and c == 0:
+                    handles.append(line)
+                    labels.append(_coord_text(ds, hue, h))
+            if hline is not None:
+                ax.axhline(hline, color="0.3", linewidth=0.8, linestyle="--")
+            if vline is not None:
+                ax.axvline(vline, color="0.3", linewidth=0.8, linestyle="--")
+            if yscale == "symlog":
+                ax.set_yscale("symlog", linthresh=linthresh)
+            elif yscale != "linear":
+                ax.set_yscale(yscale)
+            if c == 0:
+                ax.set_ylabel(_label(da, var))
+            if r == 0 and col:
+                ax.set_title(_coord_text(ds, col, c))
+            if r == len(ys) - 1:
+                ax.set_xlabel(_label(ds[x], x))
+    _legend(fig, handles, labels, ncols=6)
+    if title:
+        fig.suptitle(title)
+    return fig
