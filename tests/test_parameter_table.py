@@ -329,3 +329,20 @@ def test_platforms_remember_how_they_were_built() -> None:
     assert dict(rrplane.Platform(0.5).recipe) == {}
     with pytest.raises(TypeError):
         s.recipe["mu"] = 1.0  # type: ignore[index]
+
+
+def test_an_altitude_sweep_builds_each_station_from_the_base_station_recipe() -> None:
+    """A station with its own mu and the central field: every swept altitude is built the same
+    way (the recipe), equal to single calls on Platform.station(altitude, mu=..., field=...)."""
+    mu = 4.9048695e12  # the Moon's
+    base = rrplane.Platform.station(100e3, mu=mu, earth_radius=1737.4e3, field="central")
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 101)
+    arm = rrplane.Arm(1, 1, 1, 1)
+    altitudes = np.array([100e3, 200e3, 500e3])
+    ds = rrplane.sweep(arm, base, law, t, {"altitude": altitudes})
+    for i, h in enumerate(altitudes):
+        p = rrplane.Platform.station(h, mu=mu, earth_radius=1737.4e3, field="central")
+        r = rrplane.inverse_dynamics(arm, p, law, t)
+        assert float(ds["M1_peak"].values[i]) == pytest.approx(np.max(np.abs(r.M1)), rel=1e-12)
+        assert float(ds["M2_peak"].values[i]) == pytest.approx(np.max(np.abs(r.M2)), rel=1e-12)

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from .. import _core
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
-from ..model import Arm, Cycloidal, Platform
+from ..model import Arm, Cycloidal
 from .plan import _STATION_DERIVED, ARM_NAMES, MOTION_NAMES, PLATFORM_NAMES, SweepPlan, _platform
 
 
@@ -48,9 +48,7 @@ def chunk_columns(
     arm = {k: c for k in ARM_NAMES if (c := col(k)) is not None}
     if "altitude" in swept:
         # The station's constants come from Platform.station itself (one place for them).
-        central = (plan.base.get("gradient_mu") or 0.0) > 0.0
-        orbit = Platform.station(altitude=swept["altitude"],
-                                 field="central" if central else "uniform")
+        orbit = plan.orbit(swept["altitude"])
         platform = {k: np.atleast_1d(np.asarray(v, dtype=np.float64))
                     for k, v in orbit.params().items()}
         # Everything the altitude does not determine keeps its swept or fixed value.

@@ -71,7 +71,7 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "frame": plan.frame,
         "grid": _digest({"names": plan.names, "values": plan.values}),
         "fixed parameters": _digest({"base": plan.base, "platform": plan.platform_kind,
-                                     "states": plan.states}),
+                                     "station": plan.station, "states": plan.states}),
         "t": _digest(plan.t),
         "torque": _digest(plan.torque),
         "simulate_options": _digest(plan.options),

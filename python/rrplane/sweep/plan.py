@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -19,7 +19,7 @@ from .._params import as_threads, as_times
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
-from ..model import MU_EARTH, Arm, Cycloidal, JointStates, Platform
+from ..model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 
 #: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
 ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)
@@ -95,6 +95,13 @@ class SweepPlan:
     options: dict[str, Any]
     variables: tuple[str, ...]
     threads: int | None
+    #: A station's recipe (mu, earth_radius, field: :attr:`Platform.recipe` without the orbit),
+    #: from which each swept altitude's station is built; empty for other platforms.
+    station: dict[str, Any] = field(default_factory=dict)
+
+    def orbit(self, altitude: Any) -> Platform:
+        """The station at ``altitude`` (m) built as the sweep's base station was."""
+        return Platform.station(altitude=altitude, **self.station)
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -149,12 +156,13 @@ def _fixed_value(owner: str, name: str, value: Any) -> float | None:
     return float(arr.reshape(-1)[0])
 
 
-def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float | None]) -> None:
+def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float | None],
+                   station: Mapping[str, Any]) -> None:
     """Check each swept parameter's values by the model's rules, the others at their base value
-    (swept ones at their first value)."""
+    (swept ones at their first value); ``station`` is the base station's recipe."""
     first: dict[str, Any] = {**base, **{k: float(v[0]) for k, v in axes.items()}}
     if "altitude" in axes:
-        orbit = Platform.station(altitude=first["altitude"])
+        orbit = Platform.station(altitude=first["altitude"], **station)
         first.update(omega=orbit.omega, radius=orbit.radius, gravity_x=orbit.gravity[0],
                      gravity_y=orbit.gravity[1])
     for name, values in axes.items():
@@ -163,7 +171,7 @@ def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float |
             extra = {k: p[k] for k in ARM_NAMES[4:] if p.get(k) is not None}
             Arm(p["l1"], p["l2"], p["m1"], p["m2"], **extra)
         elif name == "altitude":
-            Platform.station(altitude=values)
+            Platform.station(altitude=values, **station)
         elif name in PLATFORM_NAMES:
             _platform(p)
         else:
@@ -239,11 +247,11 @@ def make_plan(
     t = as_times(t, check=True, min_len=2).copy()
     t.setflags(write=False)
     axes = _grid_axes(grid)
-    station = platform.kind == "station"
-    if "altitude" in axes and not station:
+    is_station = platform.kind == "station"
+    if "altitude" in axes and not is_station:
         raise ParameterError("grid['altitude']: only a station platform (Platform.station) "
                              "has an altitude")
-    if station:
+    if is_station:
         clash = [k for k in _STATION_DERIVED if k in axes]
         if clash:
             raise ParameterError(
@@ -310,12 +318,16 @@ def make_plan(
     if isinstance(motion, Cycloidal):
         for k, v in motion.params().items():
             base[k] = None if k in swept else _fixed_value("motion", k, v)
-    if "altitude" in axes:
-        w, r = (float(np.asarray(x).reshape(-1)[0]) for x in (platform.omega, platform.radius))
-        if not math.isclose(w * w * r**3, MU_EARTH, rel_tol=1e-9):
-            raise ParameterError("grid['altitude']: the base station must orbit the Earth "
-                                 "(Platform.station with the default mu)")
-    _validate_axes(axes, base)
+    # A station remembers how it was built: each swept altitude's station is built the same way
+    # (its mu, earth_radius and field), nothing is reverse-engineered from omega and radius.
+    station: dict[str, Any] = {}
+    if is_station:
+        recipe = platform.recipe  # empty for Platform(..., kind="station") built by hand
+        station = {"mu": recipe.get("mu", MU_EARTH),
+                   "earth_radius": recipe.get("earth_radius", EARTH_RADIUS),
+                   "field": recipe.get("field", "central" if float(np.max(
+                       platform.gradient_mu)) > 0 else "uniform")}
+    _validate_axes(axes, base, station)
 
     names = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
     if reduce is None:
@@ -334,7 +346,7 @@ def make_plan(
     return SweepPlan(
         kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
-        variables=variables, threads=threads,
+        variables=variables, threads=threads, station=station,
     )
 
 
