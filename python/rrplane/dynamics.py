@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import FRAMES, as_choice, as_threads, as_times, broadcast_shape, columns, size
+from ._params import FRAMES, as_choice, as_threads, as_times, broadcast_shape, size
 from .errors import ParameterError
 from .model import Arm, Cycloidal, JointStates, Platform
 
@@ -68,7 +68,8 @@ def _check_frame(frame: str) -> str:
 
 def _inputs(
     arm: Arm, platform: Platform, motion: Motion, t: ArrayLike
-) -> tuple[int, tuple[int, ...], dict, dict, dict, NDArray[np.float64]]:
+) -> tuple[int, tuple[int, ...], _core.ArmColumns, _core.PlatformColumns,
+           _core.LawColumns | _core.StateColumns, NDArray[np.float64]]:
     """Validated, flattened inputs of a batch call: (n, S, arm, platform, motion columns, t)."""
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
@@ -76,10 +77,11 @@ def _inputs(
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     t = as_times(t)
     parts = {**arm.params(), **platform.params()}
+    motion_cols: _core.LawColumns | _core.StateColumns
     if isinstance(motion, Cycloidal):
         parts.update(motion.params())
         shape = broadcast_shape(parts)
-        motion_cols = columns(motion.params(), shape)
+        motion_cols = motion.columns(shape)
     elif isinstance(motion, JointStates):
         lead = motion.shape[:-1]
         shape = broadcast_shape({**parts, "joint states (leading axes)": np.empty(lead)})
@@ -89,8 +91,8 @@ def _inputs(
     return (
         size(shape),
         shape,
-        columns(arm.params(), shape),
-        columns(platform.params(), shape),
+        arm.columns(shape),
+        platform.columns(shape),
         motion_cols,
         t,
     )

@@ -1,7 +1,9 @@
-"""Exceptions raised by rrplane.
+"""Exceptions raised by rrplane (defined here, once; the binding raises these classes).
 
-The Rust core's error variants map one to one onto these classes (see crates/rrcore-py);
-its allocation failures raise MemoryError and an interrupt KeyboardInterrupt.
+The Rust core's error variants map one to one onto these classes (crates/rrcore-py/src/
+errors.rs lists every variant): the attributes below are set from the variant's fields, never
+parsed from the message. Errors raised in Python leave the attributes they do not know as None.
+The core's allocation failures raise MemoryError and an interrupt KeyboardInterrupt.
 """
 
 from __future__ import annotations
@@ -10,20 +12,72 @@ from __future__ import annotations
 class RrplaneError(Exception):
     """Base class of every error rrplane raises on purpose."""
 
+    def fields(self) -> dict[str, object]:
+        """The error's attributes (to re-raise it with a longer message: ``type(e)(msg,
+        **e.fields())``)."""
+        return dict(vars(self))
+
 
 class ParameterError(RrplaneError, ValueError):
     """A parameter is outside its physical domain, not finite, or of the wrong kind.
 
     The message names the parameter and its offending value.
+
+    Attributes
+    ----------
+    name:
+        The parameter's name (e.g. ``"m1"``, ``"arm.l1"``, ``"threads"``), or None.
+    value:
+        The offending value (a float from the core, the object given for a wrong type), or
+        None.
+    index:
+        Flattened batch index of the offending value when the parameter is an array, or None.
+    reason:
+        What the value must satisfy (from the core), or None.
     """
+
+    def __init__(self, message: str = "", *, name: str | None = None, value: object = None,
+                 index: int | None = None, reason: str | None = None) -> None:
+        super().__init__(message)
+        self.name = name
+        self.value = value
+        self.index = index
+        self.reason = reason
 
 
 class ShapeError(ParameterError):
-    """Input arrays whose shapes do not fit together (do not broadcast, wrong length)."""
+    """Input arrays whose shapes do not fit together (do not broadcast, wrong length).
+
+    ``got`` is the length found and ``expected`` what was expected, in words (from the core).
+    """
+
+    def __init__(self, message: str = "", *, name: str | None = None, value: object = None,
+                 index: int | None = None, reason: str | None = None, got: int | None = None,
+                 expected: str | None = None) -> None:
+        super().__init__(message, name=name, value=value, index=index, reason=reason)
+        self.got = got
+        self.expected = expected
 
 
 class IntegrationError(RrplaneError, RuntimeError):
-    """A numerical integration could not proceed (the message gives batch index and time)."""
+    """A numerical integration could not proceed (the message gives batch index and time).
+
+    Attributes
+    ----------
+    index:
+        Flattened batch index of the failing trajectory, or None.
+    t:
+        Time reached when it failed, or None.
+    reason:
+        Why it failed, or None.
+    """
+
+    def __init__(self, message: str = "", *, index: int | None = None, t: float | None = None,
+                 reason: str | None = None) -> None:
+        super().__init__(message)
+        self.index = index
+        self.t = t
+        self.reason = reason
 
 
 class NonFiniteError(ParameterError):
@@ -32,7 +86,20 @@ class NonFiniteError(ParameterError):
     Some input is extreme enough for the arithmetic to overflow (e.g. ``omega=1e200``) or an
     arm reaches the centre of a central field. The message names the design index, the time
     sample and the inputs of that design that are extreme.
+
+    ``name`` is the output (``"M1"``, ``"H"``, ...), ``value`` the value found, ``index`` the
+    design (flattened batch index), ``sample`` the time sample, ``t`` its time and ``hint``
+    which inputs are extreme.
     """
+
+    def __init__(self, message: str = "", *, name: str | None = None, value: object = None,
+                 index: int | None = None, reason: str | None = None,
+                 sample: int | None = None, t: float | None = None,
+                 hint: str | None = None) -> None:
+        super().__init__(message, name=name, value=value, index=index, reason=reason)
+        self.sample = sample
+        self.t = t
+        self.hint = hint
 
 
 class InternalError(RrplaneError, RuntimeError):

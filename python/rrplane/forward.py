@@ -174,27 +174,46 @@ def _plan(torque: Feedforward | Tracking, arm: Arm, platform: Platform) -> tuple
     return plan_arm, plan_platform
 
 
+class _Plan:
+    """The parameters of a feedforward or tracking source: its law, the arm and platform it
+    plans for, and the tracking gains (empty for feedforward)."""
+
+    def __init__(self, law: Cycloidal, arm: Arm, platform: Platform,
+                 gains: dict[str, Param]) -> None:
+        self.law, self.arm, self.platform, self.gains = law, arm, platform, gains
+
+    def labelled(self) -> dict[str, Param | None]:
+        """Every parameter, labelled for broadcasting's messages (``law.A1``, ``kp``)."""
+        return {
+            **{f"law.{k}": v for k, v in self.law.params().items()},
+            **{f"arm.{k}": v for k, v in self.arm.params().items()},
+            **{f"platform.{k}": v for k, v in self.platform.params().items()},
+            **self.gains,
+        }
+
+    def columns(self, shape: tuple[int, ...]) -> _core.TorqueColumns:
+        """The core's columns of the source broadcast to the batch shape ``shape``."""
+        return _core.TorqueColumns(law=self.law.columns(shape), arm=self.arm.columns(shape),
+                                   platform=self.platform.columns(shape),
+                                   **columns(self.gains, shape))
+
+
 def _torque_parts(
     torque: TorqueSource, arm: Arm, platform: Platform
-) -> tuple[str, dict[str, Param | None], Cycloidal | None]:
-    """(kind, parameters by the core's names, the motion law if any)."""
+) -> tuple[str, _Plan | None, Cycloidal | None]:
+    """(kind, the plan of a feedforward or tracking source, the motion law if any)."""
     if torque is None:
-        return "zero", {}, None
+        return "zero", None, None
     if isinstance(torque, (Feedforward, Tracking)):
         if not isinstance(torque.motion, Cycloidal):
             raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal")
         plan_arm, plan_platform = _plan(torque, arm, platform)
-        parts: dict[str, Param | None] = {
-            **{f"law.{k}": v for k, v in torque.motion.params().items()},
-            **{f"arm.{k}": v for k, v in plan_arm.params().items()},
-            **{f"platform.{k}": v for k, v in plan_platform.params().items()},
-        }
         if isinstance(torque, Tracking):
-            parts.update(kp=torque.kp, kd=torque.kd)
-            return "tracking", parts, torque.motion
-        return "feedforward", parts, torque.motion
+            gains = {"kp": torque.kp, "kd": torque.kd}
+            return "tracking", _Plan(torque.motion, plan_arm, plan_platform, gains), torque.motion
+        return "feedforward", _Plan(torque.motion, plan_arm, plan_platform, {}), torque.motion
     if isinstance(torque, SampledTorque):
-        return "sampled", {}, None
+        return "sampled", None, None
     raise ParameterError(
         f"torque = {torque!r}: expected Feedforward, SampledTorque, Tracking or None"
     )
@@ -274,7 +293,8 @@ def simulate(
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)
     t = as_times(t)
-    kind, parts, law = _torque_parts(torque, arm, platform)
+    kind, plan, law = _torque_parts(torque, arm, platform)
+    parts = {} if plan is None else plan.labelled()
     default = None
     if law is not None:
         st = law.states(t[:1])
@@ -288,17 +308,19 @@ def simulate(
         shape_parts["torque M2 (leading axes)"] = np.empty(torque.M2.shape[:-1])
     shape = broadcast_shape(shape_parts)  # type: ignore[arg-type]
     n = size(shape)
-    torque_cols = columns(parts, shape)
     if isinstance(torque, SampledTorque):
         nt = torque.t.size
-        torque_cols["t"] = torque.t
+        samples = {}
         for k in ("M1", "M2"):
             m = getattr(torque, k)
-            torque_cols[k] = (np.ascontiguousarray(m) if m.ndim == 1 else
-                              np.ascontiguousarray(np.broadcast_to(m, shape + (nt,))).reshape(-1))
+            samples[k] = (np.ascontiguousarray(m) if m.ndim == 1 else
+                          np.ascontiguousarray(np.broadcast_to(m, shape + (nt,))).reshape(-1))
+        torque_cols = _core.TorqueColumns(t=torque.t, **samples)
+    else:
+        torque_cols = _core.TorqueColumns() if plan is None else plan.columns(shape)
     out = _core.simulate(
-        n, columns(arm.params(), shape), columns(platform.params(), shape), kind, torque_cols,
-        columns(initial, shape), t, **solver,
+        n, arm.columns(shape), platform.columns(shape), kind, torque_cols,
+        _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
         threads=threads,

@@ -87,12 +87,16 @@ class Arm:
             object.__setattr__(self, name, None if value is None and optional
                                else as_param(name, value))
         shape = self.shape
-        _core.validate(size(shape), arm=columns(self.params(), shape))
+        _core.validate(size(shape), arm=self.columns(shape))
 
     def params(self) -> dict[str, Param | None]:
         """The parameters by name (None: homogeneous default)."""
         names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
         return {k: getattr(self, k) for k in names}
+
+    def columns(self, shape: tuple[int, ...]) -> _core.ArmColumns:
+        """The core's columns of the arm broadcast to the batch shape ``shape``."""
+        return _core.ArmColumns(**columns(self.params(), shape))
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -155,7 +159,7 @@ class Platform:
         object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
         object.__setattr__(self, "recipe", MappingProxyType({}))
         shape = self.shape
-        _core.validate(size(shape), platform=columns(self.params(), shape))
+        _core.validate(size(shape), platform=self.columns(shape))
 
     def _built(self, **recipe: Any) -> Platform:
         """This platform, remembering the preset's arguments (see :attr:`recipe`)."""
@@ -259,6 +263,10 @@ class Platform:
                  else {"radius": p.radius})
         return p._built(**orbit, mu=mu, earth_radius=earth_radius, field=field)
 
+    def columns(self, shape: tuple[int, ...]) -> _core.PlatformColumns:
+        """The core's columns of the platform broadcast to the batch shape ``shape``."""
+        return _core.PlatformColumns(**columns(self.params(), shape))
+
     def params(self) -> dict[str, Param]:
         """The parameters by the core's names."""
         return {
@@ -356,19 +364,20 @@ class JointStates(AngleSeries):
         """``angles, rates, accelerations = states``."""
         return iter((self.angles, self.rates, self.accelerations))
 
-    def columns(self, shape: tuple[int, ...], nt: int) -> dict[str, NDArray[np.float64]]:
+    def columns(self, shape: tuple[int, ...], nt: int) -> _core.StateColumns:
         """Flat columns for the core: length ``nt`` if shared, else ``prod(shape) * nt``."""
         if self.shape[-1] != nt:
             raise ParameterError(
                 f"joint states have {self.shape[-1]} samples on their last axis, t has {nt}"
             )
         if len(self.shape) == 1:
-            return {k: np.ascontiguousarray(getattr(self, k)) for k in self.NAMES}
+            return _core.StateColumns(
+                **{k: np.ascontiguousarray(getattr(self, k)) for k in self.NAMES})
         full = shape + (nt,)
-        return {
+        return _core.StateColumns(**{
             k: np.ascontiguousarray(np.broadcast_to(getattr(self, k), full)).reshape(-1)
             for k in self.NAMES
-        }
+        })
 
     def __repr__(self) -> str:
         return f"JointStates(shape={self.shape})"
@@ -393,7 +402,7 @@ class Cycloidal:
         object.__setattr__(self, "A2", as_param("A2", A2))
         object.__setattr__(self, "omega0", as_param("omega0", omega0))
         shape = self.shape
-        _core.validate(size(shape), motion=columns(self.params(), shape))
+        _core.validate(size(shape), motion=self.columns(shape))
         for name in ("A1", "A2"):
             a = np.abs(np.asarray(getattr(self, name)))
             big = np.flatnonzero(a > AMPLITUDE_CEILING)
@@ -406,6 +415,10 @@ class Cycloidal:
     def params(self) -> dict[str, Param]:
         """The parameters by name."""
         return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0}
+
+    def columns(self, shape: tuple[int, ...]) -> _core.LawColumns:
+        """The core's columns of the law broadcast to the batch shape ``shape``."""
+        return _core.LawColumns(**columns(self.params(), shape))
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -421,7 +434,7 @@ class Cycloidal:
         """Angles, rates and accelerations at the times ``t``, each of shape ``S + t.shape``."""
         t = as_times(t)
         shape = self.shape
-        flat = _core.joint_states(size(shape), columns(self.params(), shape), t)
+        flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
 
     def __repr__(self) -> str:

@@ -181,7 +181,7 @@ def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[
 def chunk_columns(
     plan: SweepPlan, start: int, stop: int
 ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
-           dict[str, NDArray[np.float64]]]:
+           dict[str, NDArray[np.float64]] | _core.StateColumns]:
     """Core columns (arm, platform, motion) of the designs ``start..stop``.
 
     Swept parameters are columns of length ``stop - start``, the others of length 1. On a station
@@ -233,7 +233,9 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    out = _core.reduce_inverse(stop - start, arm, platform, motion, plan.t, frame=plan.frame,
+    law = motion if isinstance(motion, _core.StateColumns) else _core.LawColumns(**motion)
+    out = _core.reduce_inverse(stop - start, _core.ArmColumns(**arm),
+                               _core.PlatformColumns(**platform), law, plan.t, frame=plan.frame,
                                threads=plan.threads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
 
@@ -245,6 +247,7 @@ def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:
 def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     n = stop - start
     arm_c, plat_c, mot_c = chunk_columns(plan, start, stop)
+    assert isinstance(mot_c, dict)  # a forward sweep follows a motion law, never joint states
     a = {k: _scalar_or_column(v) for k, v in arm_c.items()}
     arm = Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a)
     p = {k: _scalar_or_column(v) for k, v in plat_c.items()}

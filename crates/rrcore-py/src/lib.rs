@@ -10,19 +10,23 @@
 //! answers Ctrl-C within ~50 ms (KeyboardInterrupt), and a panic, should one remain, becomes
 //! `rrplane.errors.InternalError`.
 
+mod columns;
+mod errors;
+
+use columns::{
+    group_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
+    StateColumns, TorqueColumns,
+};
+use errors::{param_err, rr_err, to_py, Class};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1};
-use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
-use rrcore::batch::{
-    self, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch, MotionColumns,
-    PlatformColumns, StateColumns, TERM_NAMES,
-};
+use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch, TERM_NAMES};
 use rrcore::error::Stop;
-use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns};
+use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
 use rrcore::integrate::Tolerances;
 use rrcore::sweep;
-use rrcore::Error;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::mpsc::{channel, RecvTimeoutError};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -37,59 +41,6 @@ const POOLS_KEPT: usize = 4;
 
 /// How often a running computation re-attaches to check for Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-/// The exception classes of `rrplane.errors` the binding raises.
-#[derive(Debug, Clone, Copy)]
-enum Class {
-    Parameter,
-    Shape,
-    Integration,
-    NonFinite,
-    Internal,
-}
-
-impl Class {
-    fn name(self) -> &'static str {
-        match self {
-            Class::Parameter => "ParameterError",
-            Class::Shape => "ShapeError",
-            Class::Integration => "IntegrationError",
-            Class::NonFinite => "NonFiniteError",
-            Class::Internal => "InternalError",
-        }
-    }
-}
-
-/// An exception of `rrplane.errors` with message `msg`.
-fn rr_err(py: Python<'_>, class: Class, msg: impl Into<String>) -> PyErr {
-    let msg = msg.into();
-    match py
-        .import("rrplane.errors")
-        .and_then(|m| m.getattr(class.name()))
-        .and_then(|c| c.call1((msg,)))
-    {
-        Ok(exc) => PyErr::from_value(exc),
-        // Only when rrplane.errors itself cannot be imported: say so.
-        Err(e) => e,
-    }
-}
-
-fn param_err(py: Python<'_>, msg: impl Into<String>) -> PyErr {
-    rr_err(py, Class::Parameter, msg)
-}
-
-/// Maps a core error to its exception: every variant is listed (no message matching).
-fn to_py(py: Python<'_>, e: Error) -> PyErr {
-    let class = match &e {
-        Error::Parameter { .. } => Class::Parameter,
-        Error::Shape { .. } => Class::Shape,
-        Error::Integration { .. } => Class::Integration,
-        Error::NonFinite { .. } => Class::NonFinite,
-        Error::Memory { .. } => return PyMemoryError::new_err(e.to_string()),
-        Error::Cancelled => return PyKeyboardInterrupt::new_err(e.to_string()),
-    };
-    rr_err(py, class, e.to_string())
-}
 
 /// The message of a caught panic.
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
@@ -145,6 +96,8 @@ fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
             .map_err(|e| {
                 param_err(
                     py,
+                    "threads",
+                    None,
                     format!("threads = {k}: the system cannot start that many threads ({e})"),
                 )
             })?,
@@ -285,7 +238,7 @@ fn slices<'a>(
 
 /// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
 fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    let bad = || param_err(py, format!("{name} = {v}: expected a non-negative integer"));
+    let bad = || param_err(py, name, Some(v), format!("{name} = {v}: expected a non-negative integer"));
     if v.is_instance_of::<PyBool>()
         || v.is_instance_of::<PyFloat>()
         || v.is_instance_of::<PyString>()
@@ -303,6 +256,8 @@ fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<
     let bad = || {
         param_err(
             py,
+            "threads",
+            Some(v),
             format!("threads = {v}: expected None or an integer from 1 to {MAX_THREADS}"),
         )
     };
@@ -315,7 +270,7 @@ fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<
 
 /// A real-number argument: a Python or numpy number (not a bool or a string).
 fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let bad = || param_err(py, format!("{name} = {v}: expected a real number"));
+    let bad = || param_err(py, name, Some(v), format!("{name} = {v}: expected a real number"));
     if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
         return Err(bad());
     }
@@ -328,30 +283,13 @@ fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> 
 /// A flag argument: exactly True or False (or a numpy bool).
 fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
     v.extract::<bool>()
-        .map_err(|_| param_err(py, format!("{name} = {v}: expected True or False")))
+        .map_err(|_| param_err(py, name, Some(v), format!("{name} = {v}: expected True or False")))
 }
 
 /// A string argument.
 fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
     v.extract::<String>()
-        .map_err(|_| param_err(py, format!("{name} = {v}: expected a string")))
-}
-
-/// A dict argument of name -> array.
-fn dict_arg<'a, 'py>(
-    py: Python<'py>,
-    name: &str,
-    v: &'a Bound<'py, PyAny>,
-) -> PyResult<&'a Bound<'py, PyDict>> {
-    v.cast::<PyDict>().map_err(|_| {
-        param_err(
-            py,
-            format!(
-                "{name}: expected a dict of names to 1-D float64 arrays, got {}",
-                type_name(v)
-            ),
-        )
-    })
+        .map_err(|_| param_err(py, name, Some(v), format!("{name} = {v}: expected a string")))
 }
 
 fn type_name(v: &Bound<'_, PyAny>) -> String {
@@ -366,6 +304,8 @@ fn times_arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<PyReadonly
     let t: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
         param_err(
             py,
+            "t",
+            Some(v),
             format!(
                 "t: expected a 1-D float64 numpy array, got {}",
                 type_name(v)
@@ -373,7 +313,7 @@ fn times_arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<PyReadonly
         )
     })?;
     if t.as_slice().is_err() {
-        return Err(param_err(py, "t: array is not contiguous"));
+        return Err(param_err(py, "t", None, "t: array is not contiguous"));
     }
     Ok(t)
 }
@@ -381,130 +321,7 @@ fn times_arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<PyReadonly
 /// The times as a slice (contiguity checked by [`times_arg`]).
 fn times<'a>(py: Python<'_>, t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
     t.as_slice()
-        .map_err(|_| param_err(py, "t: array is not contiguous"))
-}
-
-/// Arrays held for the duration of a call, looked up by name.
-struct Inputs<'py> {
-    py: Python<'py>,
-    arrays: Vec<(String, PyReadonlyArray1<'py, f64>)>,
-}
-
-impl<'py> Inputs<'py> {
-    fn new(py: Python<'py>) -> Self {
-        Inputs {
-            py,
-            arrays: Vec::new(),
-        }
-    }
-
-    /// Takes every entry of each `(prefix, dict)`.
-    fn of(py: Python<'py>, dicts: &[(&str, &Bound<'py, PyAny>)]) -> PyResult<Self> {
-        let mut inputs = Inputs::new(py);
-        for (prefix, d) in dicts {
-            inputs.take(prefix, d)?;
-        }
-        Ok(inputs)
-    }
-
-    /// Takes every entry of `d` (name -> 1-D float64 array).
-    fn take(&mut self, prefix: &str, d: &Bound<'py, PyAny>) -> PyResult<()> {
-        let py = self.py;
-        let what = prefix.trim_end_matches('.');
-        for (k, v) in dict_arg(py, what, d)?.iter() {
-            let name: String = k
-                .extract()
-                .map_err(|_| param_err(py, format!("{what}: key {k} is not a string")))?;
-            let arr: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
-                param_err(
-                    py,
-                    format!(
-                        "{prefix}{name}: expected a 1-D float64 numpy array, got {}",
-                        type_name(&v)
-                    ),
-                )
-            })?;
-            self.arrays.push((format!("{prefix}{name}"), arr));
-        }
-        Ok(())
-    }
-
-    fn get(&self, key: &str) -> PyResult<Option<&[f64]>> {
-        match self.arrays.iter().find(|(k, _)| k == key) {
-            None => Ok(None),
-            Some((_, a)) => a
-                .as_slice()
-                .map(Some)
-                .map_err(|_| param_err(self.py, format!("{key}: array is not contiguous"))),
-        }
-    }
-
-    fn need(&self, key: &str) -> PyResult<&[f64]> {
-        self.get(key)?
-            .ok_or_else(|| param_err(self.py, format!("missing input {key}")))
-    }
-
-    fn motion<'a>(&'a self, n: usize, t: &'a [f64]) -> PyResult<MotionBatch<'a>> {
-        let motion = if self.get("motion.A1")?.is_some() {
-            MotionColumns::Cycloidal(self.law("motion.")?)
-        } else {
-            MotionColumns::States(StateColumns {
-                phi1: self.need("motion.phi1")?,
-                phi2: self.need("motion.phi2")?,
-                dphi1: self.need("motion.dphi1")?,
-                dphi2: self.need("motion.dphi2")?,
-                ddphi1: self.need("motion.ddphi1")?,
-                ddphi2: self.need("motion.ddphi2")?,
-            })
-        };
-        Ok(MotionBatch { n, motion, t })
-    }
-
-    fn arm(&self, prefix: &str) -> PyResult<ArmColumns<'_>> {
-        let need = |k: &str| self.need(&format!("{prefix}{k}"));
-        let get = |k: &str| self.get(&format!("{prefix}{k}"));
-        Ok(ArmColumns {
-            l1: need("l1")?,
-            l2: need("l2")?,
-            m1: need("m1")?,
-            m2: need("m2")?,
-            c1: get("c1")?,
-            c2: get("c2")?,
-            j1: get("J1")?,
-            j2: get("J2")?,
-            payload: get("payload")?,
-        })
-    }
-
-    fn platform(&self, prefix: &str) -> PyResult<PlatformColumns<'_>> {
-        let need = |k: &str| self.need(&format!("{prefix}{k}"));
-        Ok(PlatformColumns {
-            omega: need("omega")?,
-            omega_dot: need("omega_dot")?,
-            radius: need("radius")?,
-            gx: need("gravity_x")?,
-            gy: need("gravity_y")?,
-            spin_duration: self.get(&format!("{prefix}spin_duration"))?,
-            gradient_mu: self.get(&format!("{prefix}gradient_mu"))?,
-        })
-    }
-
-    fn law(&self, prefix: &str) -> PyResult<CycloidalColumns<'_>> {
-        let need = |k: &str| self.need(&format!("{prefix}{k}"));
-        Ok(CycloidalColumns {
-            a1: need("A1")?,
-            a2: need("A2")?,
-            w0: need("omega0")?,
-        })
-    }
-
-    fn batch<'a>(&'a self, n: usize, t: &'a [f64]) -> PyResult<Batch<'a>> {
-        Ok(Batch {
-            arm: self.arm("arm.")?,
-            platform: self.platform("platform.")?,
-            motion: self.motion(n, t)?,
-        })
-    }
+        .map_err(|_| param_err(py, "t", None, "t: array is not contiguous"))
 }
 
 fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
@@ -513,6 +330,8 @@ fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
         "platform" => Ok(Frame::Platform),
         other => Err(param_err(
             py,
+            "frame",
+            Some(v),
             format!("frame = {other:?}: expected 'inertial' or 'platform'"),
         )),
     }
@@ -520,6 +339,7 @@ fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
 
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term.
+/// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
@@ -539,13 +359,22 @@ fn inverse_dynamics<'py>(
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
         let threads = threads_arg(py, threads)?;
-        let inputs = Inputs::of(
-            py,
-            &[("arm.", arm), ("platform.", platform), ("motion.", motion)],
-        )?;
+        let (arm, platform, motion) = (
+            group_arg::<ArmColumns>(py, arm)?.read(py)?,
+            group_arg::<PlatformColumns>(py, platform)?.read(py)?,
+            motion_arg(py, motion)?.read(py)?,
+        );
         let t = times_arg(py, t)?;
         let t = times(py, &t)?;
-        let batch = inputs.batch(n, t)?;
+        let batch = Batch {
+            arm: arm.arm()?,
+            platform: platform.platform()?,
+            motion: MotionBatch {
+                n,
+                motion: motion.motion()?,
+                t,
+            },
+        };
         // Every input is checked before anything is allocated.
         batch.validate().map_err(|e| to_py(py, e))?;
         let len = batch.motion.samples();
@@ -594,8 +423,8 @@ fn six<'a>(py: Python<'_>, bufs: Vec<&'a mut [f64]>) -> PyResult<[&'a mut [f64];
         .map_err(|_| rr_err(py, Class::Internal, "six output buffers expected"))
 }
 
-/// Joint states of a motion (law or explicit states) at the times `t`, for `n` designs: a
-/// tuple of six flat arrays phi1, phi2, dphi1, dphi2, ddphi1, ddphi2.
+/// Joint states of a motion (LawColumns or StateColumns) at the times `t`, for `n` designs: a
+/// list of six flat arrays phi1, phi2, dphi1, dphi2, ddphi1, ddphi2.
 #[pyfunction]
 #[pyo3(signature = (n, motion, t))]
 fn joint_states<'py>(
@@ -606,10 +435,14 @@ fn joint_states<'py>(
 ) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
-        let inputs = Inputs::of(py, &[("motion.", motion)])?;
+        let held = motion_arg(py, motion)?.read(py)?;
         let t = times_arg(py, t)?;
         let t = times(py, &t)?;
-        let motion = inputs.motion(n, t)?;
+        let motion = MotionBatch {
+            n,
+            motion: held.motion()?,
+            t,
+        };
         motion.validate().map_err(|e| to_py(py, e))?;
         let arrays = zeros::<f64>(py, 6, motion.samples(), "float64", "the joint states")?;
         {
@@ -623,9 +456,9 @@ fn joint_states<'py>(
     })
 }
 
-/// Validates arm, platform and/or motion parameters (dicts of 1-D arrays, each of length 1 or
-/// `n`), raising the core's ParameterError for the first bad value. Lets the Python model
-/// objects fail at construction with the core's own rules.
+/// Validates arm, platform and/or motion-law parameters (ArmColumns, PlatformColumns,
+/// LawColumns; each array of length 1 or `n`), raising the core's ParameterError for the first
+/// bad value. Lets the Python model objects fail at construction with the core's own rules.
 #[pyfunction]
 #[pyo3(signature = (n, arm=None, platform=None, motion=None))]
 fn validate<'py>(
@@ -637,40 +470,36 @@ fn validate<'py>(
 ) -> PyResult<()> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
-        let mut inputs = Inputs::new(py);
         let check = |r: rrcore::Result<()>| r.map_err(|e| to_py(py, e));
-        let (arm, platform, motion) = (
-            arm.filter(|v| !v.is_none()),
-            platform.filter(|v| !v.is_none()),
-            motion.filter(|v| !v.is_none()),
-        );
-        if let Some(arm) = arm {
-            inputs.take("arm.", arm)?;
+        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
+        let arm = given(arm)
+            .map(|v| group_arg::<ArmColumns>(py, &v)?.read(py))
+            .transpose()?;
+        let platform = given(platform)
+            .map(|v| group_arg::<PlatformColumns>(py, &v)?.read(py))
+            .transpose()?;
+        let motion = given(motion)
+            .map(|v| group_arg::<LawColumns>(py, &v)?.read(py))
+            .transpose()?;
+        if let Some(arm) = &arm {
+            check(arm.arm()?.validate(n))?;
         }
-        if let Some(platform) = platform {
-            inputs.take("platform.", platform)?;
+        if let Some(platform) = &platform {
+            check(platform.platform()?.validate(n))?;
         }
-        if let Some(motion) = motion {
-            inputs.take("motion.", motion)?;
-        }
-        if arm.is_some() {
-            check(inputs.arm("arm.")?.validate(n))?;
-        }
-        if platform.is_some() {
-            check(inputs.platform("platform.")?.validate(n))?;
-        }
-        if motion.is_some() {
-            check(inputs.law("motion.")?.validate(n))?;
+        if let Some(motion) = &motion {
+            check(motion.law()?.validate(n))?;
         }
         Ok(())
     })
 }
 
 /// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
-/// `torque` holds its arrays (`law.*`, `arm.*`, `platform.*` for the plan; `t`, `M1`, `M2`;
-/// `kp`, `kd`). `initial` holds `phi1`, `phi2`, `dphi1`, `dphi2`. Returns a dict of flat
-/// arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`, `rejected` (`n`).
-/// `max_steps` bounds the steps of either method (RK4 refuses a step needing more).
+/// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,
+/// `M2`; `kp`, `kd`). `initial` (InitialColumns) holds `phi1`, `phi2`, `dphi1`, `dphi2`.
+/// Returns a dict of flat arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`,
+/// `rejected` (`n`). `max_steps` bounds the steps of either method (RK4 refuses a step needing
+/// more). Unset tolerances are the core's (`DEFAULT_*`).
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
@@ -697,30 +526,33 @@ fn simulate<'py>(
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
+        let defaults = Tolerances::default();
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
-        let real = |name: &str, v: Option<&Bound<'py, PyAny>>, default: Option<f64>| {
-            given(v)
-                .map(|v| float_arg(py, name, &v))
-                .transpose()
-                .map(|x| x.or(default))
+        let real = |name: &str, v: Option<&Bound<'py, PyAny>>| {
+            given(v).map(|v| float_arg(py, name, &v)).transpose()
         };
         let flag = |name: &str, v: Option<&Bound<'py, PyAny>>, default: bool| {
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
         let method =
-            given(method).map_or(Ok("dopri5".to_string()), |m| str_arg(py, "method", &m))?;
-        let rtol = real("rtol", rtol, Some(1e-10))?.unwrap_or(1e-10);
-        let atol = real("atol", atol, Some(1e-12))?.unwrap_or(1e-12);
-        let step = real("step", step, None)?;
-        let max_step = real("max_step", max_step, None)?;
-        let min_step = real("min_step", min_step, Some(0.0))?.unwrap_or(0.0);
+            given(method).map_or(Ok(DEFAULT_METHOD.to_string()), |m| str_arg(py, "method", &m))?;
+        let rtol = real("rtol", rtol)?.unwrap_or(defaults.rtol);
+        let atol = real("atol", atol)?.unwrap_or(defaults.atol);
+        let step = real("step", step)?;
+        let max_step = real("max_step", max_step)?;
+        let min_step = real("min_step", min_step)?.unwrap_or(defaults.min_step);
         let max_steps = match given(max_steps) {
-            None => 1_000_000,
+            None => defaults.max_steps,
             Some(v) => {
                 let k = count_arg(py, "max_steps", &v)?;
                 if k == 0 {
-                    return Err(param_err(py, "max_steps = 0: must be at least 1"));
+                    return Err(param_err(
+                        py,
+                        "max_steps",
+                        Some(&v),
+                        "max_steps = 0: must be at least 1",
+                    ));
                 }
                 k as u64
             }
@@ -728,42 +560,52 @@ fn simulate<'py>(
         let cubic = flag("cubic", cubic, false)?;
         let feedforward = flag("feedforward", feedforward, true)?;
         let threads = threads_arg(py, threads)?;
-        let torque_kind = str_arg(py, "torque_kind", torque_kind)?;
-        let inputs = Inputs::of(
-            py,
-            &[
-                ("arm.", arm),
-                ("platform.", platform),
-                ("torque.", torque),
-                ("initial.", initial),
-            ],
-        )?;
+        let torque_kind_name = str_arg(py, "torque_kind", torque_kind)?;
+        let arm = group_arg::<ArmColumns>(py, arm)?.read(py)?;
+        let platform = group_arg::<PlatformColumns>(py, platform)?.read(py)?;
+        let torque = TorqueColumns::arg(py, torque)?;
+        let torque = torque.get();
+        let initial = group_arg::<InitialColumns>(py, initial)?.read(py)?;
         let t = times_arg(py, t)?;
         let t = times(py, &t)?;
-        let torque = match torque_kind.as_str() {
-            "zero" => TorqueColumns::Zero,
-            "feedforward" => TorqueColumns::Feedforward {
-                law: inputs.law("torque.law.")?,
-                arm: inputs.arm("torque.arm.")?,
-                platform: inputs.platform("torque.platform.")?,
+        let source = torque.arrays().read(py)?;
+        // The plan's groups, read only for the kinds that use them.
+        let planned = matches!(torque_kind_name.as_str(), "feedforward" | "tracking");
+        let plan = if planned {
+            Some((
+                torque.group(py, "law")?.read(py)?,
+                torque.group(py, "arm")?.read(py)?,
+                torque.group(py, "platform")?.read(py)?,
+            ))
+        } else {
+            None
+        };
+        let torque = match (torque_kind_name.as_str(), &plan) {
+            ("zero", _) => TorqueSource::Zero,
+            ("feedforward", Some((law, plan_arm, plan_platform))) => TorqueSource::Feedforward {
+                law: law.law()?,
+                arm: plan_arm.arm()?,
+                platform: plan_platform.platform()?,
             },
-            "sampled" => TorqueColumns::Sampled {
-                t: inputs.need("torque.t")?,
-                m1: inputs.need("torque.M1")?,
-                m2: inputs.need("torque.M2")?,
+            ("sampled", _) => TorqueSource::Sampled {
+                t: source.required("t")?,
+                m1: source.required("M1")?,
+                m2: source.required("M2")?,
                 cubic,
             },
-            "tracking" => TorqueColumns::Tracking {
-                law: inputs.law("torque.law.")?,
-                arm: inputs.arm("torque.arm.")?,
-                platform: inputs.platform("torque.platform.")?,
-                kp: inputs.need("torque.kp")?,
-                kd: inputs.need("torque.kd")?,
+            ("tracking", Some((law, plan_arm, plan_platform))) => TorqueSource::Tracking {
+                law: law.law()?,
+                arm: plan_arm.arm()?,
+                platform: plan_platform.platform()?,
+                kp: source.required("kp")?,
+                kd: source.required("kd")?,
                 feedforward,
             },
-            other => {
+            (other, _) => {
                 return Err(param_err(
                     py,
+                    "torque_kind",
+                    Some(torque_kind),
                     format!(
                         "torque_kind = {other:?}: expected 'zero', 'feedforward', 'sampled' or \
                          'tracking'"
@@ -776,24 +618,27 @@ fn simulate<'py>(
             "dopri5" => Method::Dopri5(Tolerances {
                 rtol,
                 atol,
-                max_step: max_step.unwrap_or(f64::INFINITY),
+                max_step: max_step.unwrap_or(defaults.max_step),
                 min_step,
                 max_steps,
             }),
             other => {
                 return Err(param_err(
                     py,
+                    "method",
+                    None,
                     format!("method = {other:?}: expected 'rk4' or 'dopri5'"),
                 ));
             }
         };
+        let (q0, dq0) = initial.initial()?;
         let batch = SimBatch {
             n,
-            arm: inputs.arm("arm.")?,
-            platform: inputs.platform("platform.")?,
+            arm: arm.arm()?,
+            platform: platform.platform()?,
             torque,
-            q0: [inputs.need("initial.phi1")?, inputs.need("initial.phi2")?],
-            dq0: [inputs.need("initial.dphi1")?, inputs.need("initial.dphi2")?],
+            q0,
+            dq0,
             t,
         };
         // Every input is checked before anything is allocated.
@@ -835,7 +680,7 @@ fn simulate<'py>(
 
 /// Sweep reductions of a batch (see rrcore::sweep): a dict of the arrays of `n` values named
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
-/// power sample).
+/// power sample). Arguments as for [`inverse_dynamics`].
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
@@ -853,13 +698,22 @@ fn reduce_inverse<'py>(
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
-        let inputs = Inputs::of(
-            py,
-            &[("arm.", arm), ("platform.", platform), ("motion.", motion)],
-        )?;
+        let (arm, platform, motion) = (
+            group_arg::<ArmColumns>(py, arm)?.read(py)?,
+            group_arg::<PlatformColumns>(py, platform)?.read(py)?,
+            motion_arg(py, motion)?.read(py)?,
+        );
         let t = times_arg(py, t)?;
         let t = times(py, &t)?;
-        let batch = inputs.batch(n, t)?;
+        let batch = Batch {
+            arm: arm.arm()?,
+            platform: platform.platform()?,
+            motion: MotionBatch {
+                n,
+                motion: motion.motion()?,
+                t,
+            },
+        };
         batch.validate().map_err(|e| to_py(py, e))?;
         batch::check_times("t", t, 2).map_err(|e| to_py(py, e))?;
         let k = sweep::REDUCTIONS.len();
@@ -882,6 +736,9 @@ fn reduce_inverse<'py>(
     })
 }
 
+/// The integration method `simulate` uses when none is given.
+const DEFAULT_METHOD: &str = "dopri5";
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -890,9 +747,22 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
+    m.add_class::<ArmColumns>()?;
+    m.add_class::<PlatformColumns>()?;
+    m.add_class::<LawColumns>()?;
+    m.add_class::<StateColumns>()?;
+    m.add_class::<InitialColumns>()?;
+    m.add_class::<TorqueColumns>()?;
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
+    // The solver's defaults, read from the core (Python's signatures and help use these).
+    let tol = Tolerances::default();
+    m.add("DEFAULT_METHOD", DEFAULT_METHOD)?;
+    m.add("DEFAULT_RTOL", tol.rtol)?;
+    m.add("DEFAULT_ATOL", tol.atol)?;
+    m.add("DEFAULT_MIN_STEP", tol.min_step)?;
+    m.add("DEFAULT_MAX_STEPS", tol.max_steps)?;
     Ok(())
 }

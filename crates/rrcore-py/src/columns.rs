@@ -1,0 +1,560 @@
+//! The typed column groups that cross from Python into the core: `ArmColumns`,
+//! `PlatformColumns`, `LawColumns`, `StateColumns`, `InitialColumns` and `TorqueColumns`.
+//!
+//! Each group's field names are written once, in its [`Schema`] here; Python builds a group
+//! with keyword arguments (`_core.ArmColumns(l1=..., l2=..., ...)`, each a 1-D contiguous
+//! float64 array of length 1 or n) and reads the names back from the class's `FIELDS`. An
+//! unknown or missing field is a ParameterError at construction, so a key cannot be spelled
+//! differently on the two sides. The binding's entries also accept a plain dict of the same
+//! fields, checked by the same code.
+
+use crate::errors::{param_err, rr_err, Class};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use pyo3::PyClass;
+use rrcore::batch;
+
+/// The fields of a column group: its name in messages, its class and `(field, required)`.
+pub struct Schema {
+    /// The group's name in messages (`arm.l1`).
+    pub what: &'static str,
+    /// The Python class.
+    pub class: &'static str,
+    /// The fields and whether each is required.
+    pub fields: &'static [(&'static str, bool)],
+}
+
+impl Schema {
+    fn names(&self) -> Vec<&'static str> {
+        self.fields.iter().map(|(f, _)| *f).collect()
+    }
+}
+
+pub const ARM: Schema = Schema {
+    what: "arm",
+    class: "ArmColumns",
+    fields: &[
+        ("l1", true),
+        ("l2", true),
+        ("m1", true),
+        ("m2", true),
+        ("c1", false),
+        ("c2", false),
+        ("J1", false),
+        ("J2", false),
+        ("payload", false),
+    ],
+};
+
+pub const PLATFORM: Schema = Schema {
+    what: "platform",
+    class: "PlatformColumns",
+    fields: &[
+        ("omega", true),
+        ("omega_dot", true),
+        ("radius", true),
+        ("gravity_x", true),
+        ("gravity_y", true),
+        ("spin_duration", false),
+        ("gradient_mu", false),
+    ],
+};
+
+pub const LAW: Schema = Schema {
+    what: "motion",
+    class: "LawColumns",
+    fields: &[("A1", true), ("A2", true), ("omega0", true)],
+};
+
+pub const STATES: Schema = Schema {
+    what: "motion",
+    class: "StateColumns",
+    fields: &[
+        ("phi1", true),
+        ("phi2", true),
+        ("dphi1", true),
+        ("dphi2", true),
+        ("ddphi1", true),
+        ("ddphi2", true),
+    ],
+};
+
+pub const INITIAL: Schema = Schema {
+    what: "initial",
+    class: "InitialColumns",
+    fields: &[
+        ("phi1", true),
+        ("phi2", true),
+        ("dphi1", true),
+        ("dphi2", true),
+    ],
+};
+
+/// The array fields of a torque source (its law, arm and platform are groups of their own).
+pub const TORQUE: Schema = Schema {
+    what: "torque",
+    class: "TorqueColumns",
+    fields: &[
+        ("t", false),
+        ("M1", false),
+        ("M2", false),
+        ("kp", false),
+        ("kd", false),
+    ],
+};
+
+/// The checked arrays of one group, in the order of its schema's fields.
+pub struct Columns {
+    schema: &'static Schema,
+    arrays: Vec<Option<Py<PyArray1<f64>>>>,
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+impl Columns {
+    /// Reads the fields of `schema` from `fields` (name -> 1-D contiguous float64 array; None
+    /// for an optional field means: not given). Unknown and missing fields are refused.
+    pub fn from_dict(
+        py: Python<'_>,
+        schema: &'static Schema,
+        fields: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let what = schema.what;
+        let mut arrays: Vec<Option<Py<PyArray1<f64>>>> = schema.fields.iter().map(|_| None).collect();
+        if let Some(fields) = fields {
+            for (k, v) in fields.iter() {
+                let name: String = k.extract().map_err(|_| {
+                    param_err(py, what, Some(&k), format!("{what}: key {k} is not a string"))
+                })?;
+                let Some(i) = schema.fields.iter().position(|(f, _)| *f == name) else {
+                    return Err(param_err(
+                        py,
+                        &format!("{what}.{name}"),
+                        None,
+                        format!(
+                            "{what}.{name}: {} has no field {name:?} (its fields: {})",
+                            schema.class,
+                            schema.names().join(", ")
+                        ),
+                    ));
+                };
+                if v.is_none() && !schema.fields[i].1 {
+                    continue;
+                }
+                let key = format!("{what}.{name}");
+                let arr = v.cast::<PyArray1<f64>>().map_err(|_| {
+                    param_err(
+                        py,
+                        &key,
+                        Some(&v),
+                        format!("{key}: expected a 1-D float64 numpy array, got {}", type_name(&v)),
+                    )
+                })?;
+                if !arr.is_contiguous() {
+                    return Err(param_err(py, &key, None, format!("{key}: array is not contiguous")));
+                }
+                arrays[i] = Some(arr.clone().unbind());
+            }
+        }
+        for ((name, required), a) in schema.fields.iter().zip(&arrays) {
+            if *required && a.is_none() {
+                let key = format!("{what}.{name}");
+                return Err(param_err(py, &key, None, format!("missing input {key}")));
+            }
+        }
+        Ok(Columns { schema, arrays })
+    }
+
+    fn clone_ref(&self, py: Python<'_>) -> Self {
+        Columns {
+            schema: self.schema,
+            arrays: self
+                .arrays
+                .iter()
+                .map(|a| a.as_ref().map(|a| a.clone_ref(py)))
+                .collect(),
+        }
+    }
+
+    /// Read access to the arrays for the duration of a call.
+    pub fn read<'py>(&self, py: Python<'py>) -> PyResult<Held<'py>> {
+        let arrays = self
+            .arrays
+            .iter()
+            .zip(self.schema.fields)
+            .map(|(a, (name, _))| {
+                a.as_ref()
+                    .map(|a| {
+                        a.bind(py).try_readonly().map_err(|_| {
+                            let key = format!("{}.{name}", self.schema.what);
+                            param_err(py, &key, None, format!("{key}: array is being written"))
+                        })
+                    })
+                    .transpose()
+            })
+            .collect::<PyResult<_>>()?;
+        Ok(Held {
+            py,
+            schema: self.schema,
+            arrays,
+        })
+    }
+}
+
+/// The arrays of one group, borrowed for reading while a call runs.
+pub struct Held<'py> {
+    py: Python<'py>,
+    schema: &'static Schema,
+    arrays: Vec<Option<PyReadonlyArray1<'py, f64>>>,
+}
+
+impl Held<'_> {
+    /// The field `name` of the schema, if given.
+    fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
+        let what = self.schema.what;
+        let Some(i) = self.schema.fields.iter().position(|(f, _)| *f == name) else {
+            return Err(rr_err(
+                self.py,
+                Class::Internal,
+                format!("internal error: {} has no field {name}", self.schema.class),
+            ));
+        };
+        match &self.arrays[i] {
+            None => Ok(None),
+            Some(a) => a.as_slice().map(Some).map_err(|_| {
+                let key = format!("{what}.{name}");
+                param_err(self.py, &key, None, format!("{key}: array is not contiguous"))
+            }),
+        }
+    }
+
+    /// A required field (present by construction).
+    fn need(&self, name: &str) -> PyResult<&[f64]> {
+        self.get(name)?.ok_or_else(|| {
+            let key = format!("{}.{name}", self.schema.what);
+            param_err(self.py, &key, None, format!("missing input {key}"))
+        })
+    }
+
+    pub fn arm(&self) -> PyResult<batch::ArmColumns<'_>> {
+        Ok(batch::ArmColumns {
+            l1: self.need("l1")?,
+            l2: self.need("l2")?,
+            m1: self.need("m1")?,
+            m2: self.need("m2")?,
+            c1: self.get("c1")?,
+            c2: self.get("c2")?,
+            j1: self.get("J1")?,
+            j2: self.get("J2")?,
+            payload: self.get("payload")?,
+        })
+    }
+
+    pub fn platform(&self) -> PyResult<batch::PlatformColumns<'_>> {
+        Ok(batch::PlatformColumns {
+            omega: self.need("omega")?,
+            omega_dot: self.need("omega_dot")?,
+            radius: self.need("radius")?,
+            gx: self.need("gravity_x")?,
+            gy: self.need("gravity_y")?,
+            spin_duration: self.get("spin_duration")?,
+            gradient_mu: self.get("gradient_mu")?,
+        })
+    }
+
+    pub fn law(&self) -> PyResult<batch::CycloidalColumns<'_>> {
+        Ok(batch::CycloidalColumns {
+            a1: self.need("A1")?,
+            a2: self.need("A2")?,
+            w0: self.need("omega0")?,
+        })
+    }
+
+    pub fn states(&self) -> PyResult<batch::StateColumns<'_>> {
+        Ok(batch::StateColumns {
+            phi1: self.need("phi1")?,
+            phi2: self.need("phi2")?,
+            dphi1: self.need("dphi1")?,
+            dphi2: self.need("dphi2")?,
+            ddphi1: self.need("ddphi1")?,
+            ddphi2: self.need("ddphi2")?,
+        })
+    }
+
+    /// A motion: the law's columns if this is a law, else the joint states.
+    pub fn motion(&self) -> PyResult<batch::MotionColumns<'_>> {
+        if self.schema.class == LAW.class {
+            Ok(batch::MotionColumns::Cycloidal(self.law()?))
+        } else {
+            Ok(batch::MotionColumns::States(self.states()?))
+        }
+    }
+
+    /// `(phi, dphi)` of the initial state.
+    pub fn initial(&self) -> PyResult<([&[f64]; 2], [&[f64]; 2])> {
+        Ok((
+            [self.need("phi1")?, self.need("phi2")?],
+            [self.need("dphi1")?, self.need("dphi2")?],
+        ))
+    }
+
+    /// An optional field of a torque source.
+    pub fn field(&self, name: &str) -> PyResult<Option<&[f64]>> {
+        self.get(name)
+    }
+
+    /// A field a torque kind needs.
+    pub fn required(&self, name: &str) -> PyResult<&[f64]> {
+        self.need(name)
+    }
+}
+
+/// A Python class of one column group.
+pub trait Group: PyClass + Sync {
+    const SCHEMA: &'static Schema;
+    fn columns(&self) -> &Columns;
+}
+
+/// A group argument: an instance of `G`'s class or a dict of its fields.
+pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns>
+where
+    G: PyClass<Frozen = pyo3::pyclass::boolean_struct::True>,
+{
+    if let Ok(g) = v.cast::<G>() {
+        return Ok(g.get().columns().clone_ref(py));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        return Columns::from_dict(py, G::SCHEMA, Some(d));
+    }
+    let what = G::SCHEMA.what;
+    Err(param_err(
+        py,
+        what,
+        Some(v),
+        format!(
+            "{what}: expected rrplane._core.{} (or a dict of its fields), got {}",
+            G::SCHEMA.class,
+            type_name(v)
+        ),
+    ))
+}
+
+/// A motion argument: `LawColumns`, `StateColumns`, or a dict of either's fields (a law when
+/// it has `A1`).
+pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
+    if v.cast::<StateColumns>().is_ok() {
+        return group_arg::<StateColumns>(py, v);
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        if !d.contains("A1")? {
+            return group_arg::<StateColumns>(py, v);
+        }
+    }
+    if v.cast::<LawColumns>().is_ok() || v.cast::<PyDict>().is_ok() {
+        return group_arg::<LawColumns>(py, v);
+    }
+    Err(param_err(
+        py,
+        "motion",
+        Some(v),
+        format!(
+            "motion: expected rrplane._core.LawColumns or StateColumns (or a dict of their \
+             fields), got {}",
+            type_name(v)
+        ),
+    ))
+}
+
+macro_rules! group_class {
+    ($(#[$doc:meta])* $rust:ident, $schema:ident) => {
+        $(#[$doc])*
+        #[pyclass(frozen, module = "rrplane._core")]
+        pub struct $rust(Columns);
+
+        impl Group for $rust {
+            const SCHEMA: &'static Schema = &$schema;
+            fn columns(&self) -> &Columns {
+                &self.0
+            }
+        }
+
+        #[pymethods]
+        impl $rust {
+            #[new]
+            #[pyo3(signature = (**fields))]
+            fn new(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+                Columns::from_dict(py, &$schema, fields).map(Self)
+            }
+
+            /// The field names, in order.
+            #[classattr]
+            #[allow(non_snake_case)]
+            fn FIELDS() -> Vec<&'static str> {
+                $schema.names()
+            }
+
+            /// The array of a field (None when an optional field is not given).
+            fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {
+                field_of(py, &self.0, name)
+            }
+
+            fn __repr__(&self, py: Python<'_>) -> String {
+                repr_of(py, &self.0)
+            }
+        }
+    };
+}
+
+fn field_of(py: Python<'_>, c: &Columns, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {
+    match c.schema.fields.iter().position(|(f, _)| *f == name) {
+        Some(i) => Ok(c.arrays[i].as_ref().map(|a| a.clone_ref(py))),
+        None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+            "{} has no field {name:?}",
+            c.schema.class
+        ))),
+    }
+}
+
+fn repr_of(py: Python<'_>, c: &Columns) -> String {
+    let parts: Vec<String> = c
+        .schema
+        .fields
+        .iter()
+        .zip(&c.arrays)
+        .filter_map(|((name, _), a)| a.as_ref().map(|a| format!("{name}=<{} values>", a.bind(py).len())))
+        .collect();
+    format!("{}({})", c.schema.class, parts.join(", "))
+}
+
+group_class!(
+    /// Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload.
+    ArmColumns,
+    ARM
+);
+group_class!(
+    /// Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
+    /// spin_duration, gradient_mu.
+    PlatformColumns,
+    PLATFORM
+);
+group_class!(
+    /// A cycloidal motion law: A1, A2, omega0.
+    LawColumns,
+    LAW
+);
+group_class!(
+    /// Explicit joint states (one row of len(t) samples per design).
+    StateColumns,
+    STATES
+);
+group_class!(
+    /// An initial state: phi1, phi2, dphi1, dphi2.
+    InitialColumns,
+    INITIAL
+);
+
+/// The columns of a torque source: its motion law, planning arm and platform (feedforward and
+/// tracking), its samples `t`, `M1`, `M2` (sampled) and gains `kp`, `kd` (tracking). Which
+/// fields are needed depends on the kind passed to `simulate`.
+#[pyclass(frozen, module = "rrplane._core")]
+pub struct TorqueColumns {
+    law: Option<Columns>,
+    arm: Option<Columns>,
+    platform: Option<Columns>,
+    arrays: Columns,
+}
+
+/// The group fields of a torque source.
+const TORQUE_GROUPS: [&str; 3] = ["law", "arm", "platform"];
+
+impl TorqueColumns {
+    /// From keyword fields (a group may be its class or a dict of its fields).
+    pub fn from_dict(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let rest = PyDict::new(py);
+        let (mut law, mut arm, mut platform) = (None, None, None);
+        if let Some(fields) = fields {
+            for (k, v) in fields.iter() {
+                let key: Option<String> = k.extract().ok();
+                match key.as_deref() {
+                    _ if v.is_none() => {}
+                    Some("law") => law = Some(group_arg::<LawColumns>(py, &v)?),
+                    Some("arm") => arm = Some(group_arg::<ArmColumns>(py, &v)?),
+                    Some("platform") => platform = Some(group_arg::<PlatformColumns>(py, &v)?),
+                    _ => rest.set_item(k, v)?,
+                }
+            }
+        }
+        Ok(TorqueColumns {
+            law,
+            arm,
+            platform,
+            arrays: Columns::from_dict(py, &TORQUE, Some(&rest))?,
+        })
+    }
+
+    /// A required group: law, arm or platform.
+    pub fn group(&self, py: Python<'_>, name: &str) -> PyResult<&Columns> {
+        let g = match name {
+            "law" => &self.law,
+            "arm" => &self.arm,
+            _ => &self.platform,
+        };
+        g.as_ref().ok_or_else(|| {
+            let key = format!("torque.{name}");
+            param_err(py, &key, None, format!("missing input {key}"))
+        })
+    }
+
+    pub fn arrays(&self) -> &Columns {
+        &self.arrays
+    }
+
+    /// A torque argument: a `TorqueColumns` or a dict of its fields.
+    pub fn arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, TorqueColumns>> {
+        if let Ok(t) = v.cast::<TorqueColumns>() {
+            return Ok(t.clone());
+        }
+        if let Ok(d) = v.cast::<PyDict>() {
+            return Bound::new(py, TorqueColumns::from_dict(py, Some(d))?);
+        }
+        Err(param_err(
+            py,
+            "torque",
+            Some(v),
+            format!(
+                "torque: expected rrplane._core.TorqueColumns (or a dict of its fields), got {}",
+                type_name(v)
+            ),
+        ))
+    }
+}
+
+#[pymethods]
+impl TorqueColumns {
+    #[new]
+    #[pyo3(signature = (**fields))]
+    fn new(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        TorqueColumns::from_dict(py, fields)
+    }
+
+    /// The field names, in order: the groups, then the arrays.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn FIELDS() -> Vec<&'static str> {
+        TORQUE_GROUPS.iter().copied().chain(TORQUE.names()).collect()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let groups: Vec<String> = [("law", &self.law), ("arm", &self.arm), ("platform", &self.platform)]
+            .iter()
+            .filter_map(|(n, g)| g.as_ref().map(|g| format!("{n}={}", repr_of(py, g))))
+            .collect();
+        format!("TorqueColumns({}; {})", groups.join(", "), repr_of(py, &self.arrays))
+    }
+}
