@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core, parameters
+from ._core import ArmColumns, LawColumns, PlatformColumns, StateColumns
 from ._params import as_threads, as_times, check_sweep_keywords
 from .dynamics import FRAMES
 from .errors import ParameterError, RrplaneError
@@ -181,7 +182,7 @@ def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[
 def chunk_columns(
     plan: SweepPlan, start: int, stop: int
 ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
-           dict[str, NDArray[np.float64]] | _core.StateColumns]:
+           dict[str, NDArray[np.float64]] | StateColumns]:
     """Core columns (arm, platform, motion) of the designs ``start..stop``.
 
     Swept parameters are columns of length ``stop - start``, the others of length 1. On a station
@@ -233,10 +234,9 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    law = motion if isinstance(motion, _core.StateColumns) else _core.LawColumns(**motion)
-    out = _core.reduce_inverse(stop - start, _core.ArmColumns(**arm),
-                               _core.PlatformColumns(**platform), law, plan.t, frame=plan.frame,
-                               threads=plan.threads)
+    law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
+    out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
+                               plan.t, frame=plan.frame, threads=plan.threads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
 
 
