@@ -44,7 +44,8 @@ class Case:
 
     def peaks(self) -> tuple[float, float, float, float]:
         """Peak |e1|, |e2| open loop, then with the controller."""
-        return tuple(float(np.max(np.abs(e))) for e in (*self.open_loop, *self.tracking))
+        e1, e2, t1, t2 = (float(np.max(np.abs(e))) for e in (*self.open_loop, *self.tracking))
+        return e1, e2, t1, t2
 
 
 def platforms(altitude: float = ALTITUDE) -> list[tuple[str, Platform]]:

@@ -35,7 +35,17 @@ from . import parameters
 from ._io import atomic_open, probe_writable
 from .dynamics import FRAMES, TERM_NAMES, inverse_dynamics
 from .errors import ParameterError, RrplaneError
-from .forward import METHODS, Feedforward, SimulationResult, TorqueSource, Tracking, simulate
+from .forward import (
+    DEFAULT_ATOL,
+    DEFAULT_MAX_STEPS,
+    DEFAULT_RTOL,
+    METHODS,
+    Feedforward,
+    SimulationResult,
+    TorqueSource,
+    Tracking,
+    simulate,
+)
 from .model import Arm, Cycloidal, JointStates, Platform
 from .paper import PAPER, STATION_ALTITUDE
 from .sweep_cli import add_parser as _add_sweep
@@ -661,12 +671,14 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--method", choices=METHODS, default="dopri5",
                    help="dopri5 (default: adaptive Dormand-Prince 5(4)) or rk4 (fixed steps: "
                         "the sample spacing, or --step)")
-    g.add_argument("--rtol", type=positive, help="dopri5: relative tolerance (default 1e-10)")
-    g.add_argument("--atol", type=positive, help="dopri5: absolute tolerance (default 1e-12)")
+    g.add_argument("--rtol", type=positive,
+                   help=f"dopri5: relative tolerance (default {DEFAULT_RTOL:g})")
+    g.add_argument("--atol", type=positive,
+                   help=f"dopri5: absolute tolerance (default {DEFAULT_ATOL:g})")
     g.add_argument("--max-step", type=positive, metavar="S",
                    help="dopri5: largest step (s; default none)")
     g.add_argument("--max-steps", type=steps, metavar="N",
-                   help="dopri5: most steps before giving up (default 1000000)")
+                   help=f"dopri5: most steps before giving up (default {DEFAULT_MAX_STEPS})")
     g.add_argument("--step", type=positive, metavar="S",
                    help="rk4: largest step (s; default the sample spacing)")
     g = p.add_argument_group("output")

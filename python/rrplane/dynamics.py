@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -62,8 +62,8 @@ class Equivalence:
     torque_scale: float
 
 
-def _check_frame(frame: str) -> str:
-    return as_choice("frame", frame, FRAMES)
+def _check_frame(frame: str) -> Frame:
+    return cast(Frame, as_choice("frame", frame, FRAMES))
 
 
 def _inputs(

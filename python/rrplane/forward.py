@@ -30,6 +30,11 @@ from ._params import (
 from .errors import ParameterError
 from .model import AngleSeries, Arm, Cycloidal, Platform
 
+#: The solver's defaults, read from the core (``rrcore::integrate::Tolerances::default``).
+DEFAULT_RTOL: float = _core.DEFAULT_RTOL
+DEFAULT_ATOL: float = _core.DEFAULT_ATOL
+DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
+
 Method = Literal["dopri5", "rk4"]
 __all__ = ["METHODS", "Feedforward", "SampledTorque", "SimulationResult", "Tracking",
            "TorqueSource", "simulate"]
@@ -193,9 +198,10 @@ class _Plan:
 
     def columns(self, shape: tuple[int, ...]) -> _core.TorqueColumns:
         """The core's columns of the source broadcast to the batch shape ``shape``."""
+        gains = columns(self.gains, shape)
         return _core.TorqueColumns(law=self.law.columns(shape), arm=self.arm.columns(shape),
                                    platform=self.platform.columns(shape),
-                                   **columns(self.gains, shape))
+                                   kp=gains.get("kp"), kd=gains.get("kd"))
 
 
 def _torque_parts(
@@ -249,11 +255,11 @@ def simulate(
     q0: ArrayLike | None = None,
     dq0: ArrayLike | None = None,
     method: Method = "dopri5",
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
     step: float | None = None,
     max_step: float | None = None,
-    max_steps: int = 1_000_000,
+    max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
@@ -274,6 +280,9 @@ def simulate(
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
         ``max_step``, ``max_steps``) and dense output at ``t``; ``"rk4"``: classic RK4 with
         the spacing of ``t`` as its step, or ``step`` to refine it.
+    rtol, atol, max_steps:
+        Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
+        :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
     threads:
         Number of threads (default: all cores); results do not depend on it.
 
@@ -315,7 +324,7 @@ def simulate(
             m = getattr(torque, k)
             samples[k] = (np.ascontiguousarray(m) if m.ndim == 1 else
                           np.ascontiguousarray(np.broadcast_to(m, shape + (nt,))).reshape(-1))
-        torque_cols = _core.TorqueColumns(t=torque.t, **samples)
+        torque_cols = _core.TorqueColumns(t=torque.t, M1=samples["M1"], M2=samples["M2"])
     else:
         torque_cols = _core.TorqueColumns() if plan is None else plan.columns(shape)
     out = _core.simulate(

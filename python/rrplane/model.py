@@ -12,7 +12,7 @@ import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -85,7 +85,7 @@ class Arm:
         for name, value in given.items():
             optional = name not in ("l1", "l2", "m1", "m2")  # None: the homogeneous default
             object.__setattr__(self, name, None if value is None and optional
-                               else as_param(name, value))
+                               else as_param(name, cast(ArrayLike, value)))
         shape = self.shape
         _core.validate(size(shape), arm=self.columns(shape))
 
@@ -252,7 +252,7 @@ class Platform:
                                f"{a * 1000:g} m? (no orbit lasts below {ORBIT_FLOOR / 1e3:g} km)")
             r = earth_radius + h
         else:
-            r = np.asarray(as_param("radius", radius))
+            r = np.asarray(as_param("radius", cast(ArrayLike, radius)))
             _check_all("radius", r, np.isfinite(r) & (r >= earth_radius),
                        "below the Earth's surface (radius < earth_radius)")
         omega = np.sqrt(mu / r**3)
@@ -460,7 +460,7 @@ def _check_all(name: str, values: np.ndarray, ok: np.ndarray, what: str) -> None
         raise ParameterError(f"{name} = {values.reshape(-1)[i]}: {what}")
 
 
-def _repr(obj: object, params: dict[str, object]) -> str:
+def _repr(obj: object, params: Mapping[str, object]) -> str:
     def fmt(v: object) -> str:
         return f"array{v.shape}" if isinstance(v, np.ndarray) else repr(v)
 

@@ -24,7 +24,7 @@ import functools
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -107,7 +107,7 @@ def _styled(fn: F) -> F:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         import matplotlib
 
-        with matplotlib.rc_context(STYLE):
+        with matplotlib.rc_context(cast(Any, STYLE)):
             return fn(*args, **kwargs)
 
     return wrapper  # type: ignore[return-value]
@@ -165,8 +165,11 @@ def _named(data: Any, what: str) -> list[tuple[str | None, Any]]:
 # motion
 
 
-def _states_and_times(item: Any, t: ArrayLike | None) -> tuple[JointStates, NDArray[np.float64]]:
+def _states_and_times(
+    item: Any, t: ArrayLike | None
+) -> tuple[JointStates | AngleSeries, NDArray[np.float64]]:
     """The joint states and times of one series (JointStates + t, or an object with both)."""
+    states: JointStates | AngleSeries
     if isinstance(item, JointStates):
         states = item
         times = t
@@ -368,7 +371,8 @@ def plot_torques(
                 )
         shown = [
             k for k in TERM_NAMES
-            if any(np.any(getattr(r.terms[k], m) != 0) for _, r in series for m in ("M1", "M2"))
+            if any(np.any(getattr((r.terms or {})[k], m) != 0)
+                   for _, r in series for m in ("M1", "M2"))
         ]
         import matplotlib.pyplot as plt
 
@@ -379,10 +383,10 @@ def plot_torques(
             axes = rows[row].subplots(1, 2, sharex=True, squeeze=False)
             if label:
                 rows[row].suptitle(label)
-            for b, m in enumerate(("M1", "M2")):
+            for b, key in enumerate(("M1", "M2")):
                 ax = axes[0, b]
-                _stack(ax, r.t, {k: getattr(r.terms[k], m) for k in shown})
-                ax.plot(r.t, getattr(r, m), color="black", linewidth=1.3)
+                _stack(ax, r.t, {k: getattr((r.terms or {})[k], key) for k in shown})
+                ax.plot(r.t, getattr(r, key), color="black", linewidth=1.3)
                 ax.axhline(0.0, color="0.3", linewidth=0.6)
                 ax.set_ylabel(f"$M_{b + 1}$ (N m)")
                 ax.set_title(_panel_title(b), fontsize=STYLE["xtick.labelsize"])

@@ -211,6 +211,7 @@ def chunk_columns(
                 platform[k] = c
     else:
         platform = {k: c for k in PLATFORM_NAMES if (c := col(k)) is not None}
+    motion: dict[str, NDArray[np.float64]] | StateColumns
     if plan.states is not None:
         motion = plan.states.columns((), plan.t.size)
     else:
@@ -510,9 +511,9 @@ def make_plan(
         if isinstance(reduce, str):
             reduce = [reduce]
         variables = tuple(reduce)
-        for v in variables:
-            if v not in names:
-                raise ParameterError(f"reduce: unknown reduction {v!r} for kind={kind!r}; "
+        for var in variables:
+            if var not in names:
+                raise ParameterError(f"reduce: unknown reduction {var!r} for kind={kind!r}; "
                                      f"known: {', '.join(names)}")
         if not variables or len(set(variables)) != len(variables):
             raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")

@@ -28,6 +28,7 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import cast
 
 try:
     import mpmath
@@ -200,7 +201,8 @@ def _harmonics(coefficient: sp.Expr) -> sp.Expr:
     by_power: dict[tuple[int, int, int], sp.Expr] = {}
     for term in sp.Add.make_args(laurent):
         powers = term.as_powers_dict()
-        key = tuple(int(powers.pop(z, 0)) for z in _Z)
+        k0, k1, k2 = (int(powers.pop(z, 0)) for z in _Z)
+        key = (k0, k1, k2)
         rest = sp.Mul(*(b**e for b, e in powers.items()))
         by_power[key] = by_power.get(key, sp.S.Zero) + rest
     if any(key[0] != 0 for key in by_power):
@@ -358,7 +360,7 @@ def _evaluate_all(eq: Equations, values: Mapping[str, float], dps: int) -> list[
         missing = [n for n in names if n not in v]
         if missing:
             raise KeyError(f"missing values for {missing}")
-        return [float(x) for x in fn(*(v[n] for n in names))]
+        return [float(cast(float, x)) for x in fn(*(v[n] for n in names))]
 
 
 def evaluate(eq: Equations, values: Mapping[str, float], *, dps: int = 40) -> tuple[float, float]:

@@ -1,0 +1,115 @@
+"""Type stub of the extension module ``rrplane._core`` (crates/rrcore-py).
+
+Hand-written; tests/test_typing.py checks every name, signature and field list here against the
+built module. Arrays are 1-D, contiguous float64 of length 1 (shared) or n (one per design).
+"""
+
+from typing import Any, Final
+
+import numpy as np
+from numpy.typing import NDArray
+
+_Array = NDArray[np.float64]
+
+REDUCTIONS: Final[list[str]]
+SIMD: Final[str]
+TERM_NAMES: Final[list[str]]
+MAX_THREADS: Final[int]
+DEFAULT_METHOD: Final[str]
+DEFAULT_RTOL: Final[float]
+DEFAULT_ATOL: Final[float]
+DEFAULT_MIN_STEP: Final[float]
+DEFAULT_MAX_STEPS: Final[int]
+
+class ArmColumns:
+    """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, l1: _Array, l2: _Array, m1: _Array, m2: _Array,
+                 c1: _Array | None = ..., c2: _Array | None = ..., J1: _Array | None = ...,
+                 J2: _Array | None = ..., payload: _Array | None = ...) -> None: ...
+    l1: _Array
+    l2: _Array
+    m1: _Array
+    m2: _Array
+    c1: _Array | None
+    c2: _Array | None
+    J1: _Array | None
+    J2: _Array | None
+    payload: _Array | None
+
+class PlatformColumns:
+    """Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
+    spin_duration, gradient_mu."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, omega: _Array, omega_dot: _Array, radius: _Array,
+                 gravity_x: _Array, gravity_y: _Array, spin_duration: _Array | None = ...,
+                 gradient_mu: _Array | None = ...) -> None: ...
+    omega: _Array
+    omega_dot: _Array
+    radius: _Array
+    gravity_x: _Array
+    gravity_y: _Array
+    spin_duration: _Array | None
+    gradient_mu: _Array | None
+
+class LawColumns:
+    """A cycloidal motion law: A1, A2, omega0."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, A1: _Array, A2: _Array, omega0: _Array) -> None: ...
+    A1: _Array
+    A2: _Array
+    omega0: _Array
+
+class StateColumns:
+    """Explicit joint states (one row of len(t) samples per design)."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, phi1: _Array, phi2: _Array, dphi1: _Array, dphi2: _Array,
+                 ddphi1: _Array, ddphi2: _Array) -> None: ...
+    phi1: _Array
+    phi2: _Array
+    dphi1: _Array
+    dphi2: _Array
+    ddphi1: _Array
+    ddphi2: _Array
+
+class InitialColumns:
+    """An initial state: phi1, phi2, dphi1, dphi2."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, phi1: _Array, phi2: _Array, dphi1: _Array,
+                 dphi2: _Array) -> None: ...
+    phi1: _Array
+    phi2: _Array
+    dphi1: _Array
+    dphi2: _Array
+
+class TorqueColumns:
+    """The columns of a torque source (which are needed depends on the kind)."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, law: LawColumns | None = ..., arm: ArmColumns | None = ...,
+                 platform: PlatformColumns | None = ..., t: _Array | None = ...,
+                 M1: _Array | None = ..., M2: _Array | None = ..., kp: _Array | None = ...,
+                 kd: _Array | None = ...) -> None: ...
+
+def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
+                     motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
+                     terms: bool | None = None,
+                     threads: int | None = None) -> dict[str, _Array]: ...
+def joint_states(n: int, motion: LawColumns | StateColumns, t: _Array) -> list[_Array]: ...
+def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
+             motion: LawColumns | None = None) -> None: ...
+def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
+             torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
+             method: str | None = None, rtol: float | None = None, atol: float | None = None,
+             step: float | None = None, max_step: float | None = None,
+             min_step: float | None = None, max_steps: int | None = None,
+             cubic: bool | None = None, feedforward: bool | None = None,
+             threads: int | None = None) -> dict[str, NDArray[Any]]: ...
+def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
+                   motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
+                   threads: int | None = None) -> dict[str, _Array]: ...
