@@ -27,13 +27,13 @@ import sys
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, cast
 
 import numpy as np
 
 from . import parameters
 from ._io import atomic_open, probe_writable
-from .dynamics import FRAMES, TERM_NAMES, inverse_dynamics
+from .dynamics import FRAMES, TERM_NAMES, Frame, inverse_dynamics
 from .errors import ParameterError, RrplaneError
 from .forward import (
     DEFAULT_ATOL,
@@ -371,7 +371,7 @@ def torques(args: argparse.Namespace) -> int:
     platform = platform_from_args(args)
     law = law_from_args(args)
     t = _times(args, law)
-    r = inverse_dynamics(arm, platform, law, t, frame=frame)
+    r = inverse_dynamics(arm, platform, law, t, frame=cast(Frame, frame))
     names = ["t", "M1", "M2"]
     cols = [r.t, r.M1, r.M2]
     if args.terms and r.terms is not None:
@@ -483,7 +483,7 @@ def _plot_simulation(
 
     from . import plot
 
-    with matplotlib.rc_context(plot.STYLE):
+    with matplotlib.rc_context(cast(Any, plot.STYLE)):
         nrows = 1 if errors is None else 2
         height = 2.4 * nrows + (0.5 if reference is not None else 0.0) + 0.3
         fig, axes = plot._figure(nrows, 2, (7.0, height), sharex="col")
@@ -771,7 +771,7 @@ def run_command(command: str, call: Callable[[], int]) -> int:
         print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
 
     with warnings.catch_warnings():  # the filters stay the user's; only the format changes
-        warnings.showwarning = show  # type: ignore[assignment]
+        warnings.showwarning = show
         try:
             return int(call())
         except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly

@@ -70,10 +70,11 @@ GEO_RADIUS = (MU_EARTH * (SIDEREAL_DAY / (2 * math.pi)) ** 2) ** (1 / 3)
 
 #: The conclusions sweep: amplitudes (rad), platform rates (rad/s), omega0 as multiples of the
 #: paper's, time samples per period, and the relative drop that counts as a decrease.
-SWEEP_A1: NDArray[np.float64] = 0.25 * np.arange(1, 13)
-SWEEP_A2: NDArray[np.float64] = 0.25 * np.arange(1, 17)
-SWEEP_OMEGA: NDArray[np.float64] = 0.125 * np.arange(-32, 33)
+SWEEP_A1: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 13), dtype=np.float64)
+SWEEP_A2: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 17), dtype=np.float64)
+SWEEP_OMEGA: NDArray[np.float64] = np.asarray(0.125 * np.arange(-32, 33), dtype=np.float64)
 SWEEP_OMEGA0_FACTORS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0)
+_SWEEP_OMEGA0: tuple[float, ...] = tuple(x * PAPER["omega0"] for x in SWEEP_OMEGA0_FACTORS)
 SWEEP_SAMPLES = 801
 REL_TOL = 1e-4
 #: (A1, A2) pairs (rad) of fig9's columns.
@@ -211,7 +212,7 @@ def sweep(
     A1: NDArray[np.float64] = SWEEP_A1,  # noqa: N803 (the paper's symbol)
     A2: NDArray[np.float64] = SWEEP_A2,  # noqa: N803
     omega: NDArray[np.float64] = SWEEP_OMEGA,
-    omega0: Sequence[float] = tuple(f * PAPER["omega0"] for f in SWEEP_OMEGA0_FACTORS),
+    omega0: Sequence[float] = _SWEEP_OMEGA0,
     samples: int = SWEEP_SAMPLES,
 ) -> xr.Dataset:
     """Peak |M1|, |M2| of the law (1)-(2) on a rotating platform over a parameter grid.
@@ -430,14 +431,14 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = ()) -> Findings:
             last = np.where(below, ws, -np.inf).max(-1)  # last |omega| below the fixed value
             rec = (last / w0[:, None, None])[dipping]
             masked = np.where(offd[..., None], change, np.inf)
-            k = np.unravel_index(int(np.argmin(masked)), change.shape)
+            ix = np.unravel_index(int(np.argmin(masked)), change.shape)
             ra = np.broadcast_to(ratio_a[None], offd.shape)
             f.rate.append(RateStat(
                 torque=torque, sense=sense, combos=int(offd.sum()),
                 monotone=int((~drop.any(-1) & offd).sum()), dipping=int(dipping.sum()),
                 worst=float(masked.min()),
-                worst_at=dict(omega0=float(w0[k[0]]), A1=float(a1[k[1]]), A2=float(a2[k[2]]),
-                              omega=float(ws[k[3]]) * (1 if sense == "co" else -1)),
+                worst_at=dict(omega0=float(w0[ix[0]]), A1=float(a1[ix[1]]), A2=float(a2[ix[2]]),
+                              omega=float(ws[ix[3]]) * (1 if sense == "co" else -1)),
                 recover=(float(rec.min()), float(np.median(rec)), float(rec.max()))
                 if rec.size else None,
                 unrecovered=int((below[..., -1] & offd).sum()),
@@ -547,18 +548,18 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
     station = Platform.station(altitude)
     r = inverse_dynamics(arm, station, law, t, frame="platform")
     assert r.terms is not None
-    g = r.terms["gravity"]
-    o = r.terms["origin"]
+    g = (r.terms or {})["gravity"]
+    o = (r.terms or {})["origin"]
     # route 1: bar 2's share of the field term, once more
     d1 = (g.M2, g.M2)
     # route 2: an arm whose bar 2 has K2 = m2 l2 (centre at B), same bar 1
     arm_b = Arm(arm.l1, arm.l2, arm.m1, arm.m2, c1=arm.c1, c2=arm.l2, J1=arm.J1, J2=arm.J2)
-    gb = inverse_dynamics(arm_b, station, law, t, frame="platform").terms["gravity"]
+    gb = (inverse_dynamics(arm_b, station, law, t, frame="platform").terms or {})["gravity"]
     d2 = (gb.M1 - g.M1, gb.M2 - g.M2)
     # linearity: the same station with its field doubled
     doubled = Platform(station.omega, station.radius,
                        (2 * station.gravity[0], 2 * station.gravity[1]), kind="general")
-    g2 = inverse_dynamics(arm, doubled, law, t, frame="platform").terms["gravity"]
+    g2 = (inverse_dynamics(arm, doubled, law, t, frame="platform").terms or {})["gravity"]
     rotating = inverse_dynamics(arm, Platform.rotating(float(station.omega)), law, t)
     printed = (r.M1 + d1[0], r.M2 + d1[1])
     fixed = inverse_dynamics(arm, Platform.fixed(), law, t)
@@ -711,8 +712,8 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         for along in ("A1", "A2"):
             cells = [_share(amp[(torque, along, r)].drops, amp[(torque, along, r)].steps)
                      for r in ("fixed", "co", "counter")]
-            ratios = [amp[(torque, along, r)].new_min_ratio for r in ("co", "counter")]
-            ratios = [x for x in ratios if x is not None]
+            maybe = [amp[(torque, along, r)].new_min_ratio for r in ("co", "counter")]
+            ratios = [x for x in maybe if x is not None]
             first = f"{min(ratios):.3g}" if ratios else "none"
             out.append(f"| \\|{torque}\\| | {along} | " + " | ".join(cells) + f" | {first} |")
     out += ["", "Where it holds:", ""]
@@ -733,7 +734,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
                    "paper's rates and every ω0 of the grid"
                    + (" (exceptions below)." if exceptions else "."))
     rot = [s for s in f.amplitude if s.regime != "fixed"]
-    first = _first_rate(g)
+    first_rate = _first_rate(g)
     for s in rot:
         if s.new_min_ratio is None and s.regime == "co":
             other = amp[(s.torque, s.along, "counter")]
@@ -745,7 +746,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
     for torque, along, x in late:
         y = amp[(torque, along, "counter")].new_min_ratio
         x = min(x, y) if y is not None else x
-        if x > first * (1 + 1e-9):
+        if x > first_rate * (1 + 1e-9):
             out.append(f"- On rotating platforms, peak |{torque}| against {along} keeps the "
                        f"fixed platform's behaviour while |ω|/ω0 < {x:.3g}.")
     out += ["", "Where it fails:", ""]
@@ -757,7 +758,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
     for torque, along, x in late:
         y = amp[(torque, along, "counter")].new_min_ratio
         x = min(x, y) if y is not None else x
-        if x <= first * (1 + 1e-9):
+        if x <= first_rate * (1 + 1e-9):
             out.append(f"- On rotating platforms, peak |{torque}| against {along} has decreases "
                        "the fixed platform does not have from the smallest rate of the grid on "
                        f"(|ω|/ω0 = {x:.3g}), next to the fixed platform's own.")
@@ -782,10 +783,10 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
             f"{worst.along}); {_share(nclose, ndrop)} of these decreases are steps that bring "
             "A1 and A2 closer, which shrinks the transport and Coriolis terms (they carry "
             "sin(φ2 − φ1)).")
-    for torque, (steps, drops, worst) in f.ratio_path.items():
+    for torque, (steps, drops, path_worst) in f.ratio_path.items():
         if drops:
             out.append(f"- Along A2 = 2 A1, peak |{torque}| decreases in {_share(drops, steps)} "
-                       f"of the steps (worst {_pct(worst)}).")
+                       f"of the steps (worst {_pct(path_worst)}).")
     out += [
         "",
         "## Conclusion 2: \"the torques grow generally with the platform's rate\"",
@@ -825,16 +826,18 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         "\\|ω\\|/ω0 (min / median / max) |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for s in f.rate:
-        rec = "-" if s.recover is None else " / ".join(f"{x:.3g}" for x in s.recover)
-        if s.unrecovered:
-            rec += f"; {s.unrecovered} not ended by \\|ω\\| = {wmax:g} rad/s"
-        at = s.worst_at
-        worst = (f"{_pct(s.worst)} (A1 = {at['A1']:g}, A2 = {at['A2']:g}, ω0 = "
-                 f"{at['omega0']:.4g}, ω = {at['omega']:g})" if s.worst < -REL_TOL else "none")
-        out.append(f"| \\|{s.torque}\\| | {_REGIME[s.sense]} | {_share(s.monotone, s.combos)} | "
-                   f"{_share(s.dipping, s.combos)} | {_rng(s.dip_ratio)} | "
-                   f"{_rng(s.calm_ratio)} | {worst} | {rec} |")
+    for rs in f.rate:
+        rec = "-" if rs.recover is None else " / ".join(f"{x:.3g}" for x in rs.recover)
+        if rs.unrecovered:
+            rec += f"; {rs.unrecovered} not ended by \\|ω\\| = {wmax:g} rad/s"
+        at = rs.worst_at
+        worst_text = (f"{_pct(rs.worst)} (A1 = {at['A1']:g}, A2 = {at['A2']:g}, ω0 = "
+                      f"{at['omega0']:.4g}, ω = {at['omega']:g})" if rs.worst < -REL_TOL
+                      else "none")
+        out.append(f"| \\|{rs.torque}\\| | {_REGIME[rs.sense]} | "
+                   f"{_share(rs.monotone, rs.combos)} | "
+                   f"{_share(rs.dipping, rs.combos)} | {_rng(rs.dip_ratio)} | "
+                   f"{_rng(rs.calm_ratio)} | {worst_text} | {rec} |")
     out.append("")
     out.append(
         f"For 0 < |ω|/ω0 ≤ {SMALL_RATE:g} (A1 ≠ A2) the peaks change from their fixed-platform "
