@@ -126,11 +126,17 @@ impl Columns {
         fields: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let what = schema.what;
-        let mut arrays: Vec<Option<Py<PyArray1<f64>>>> = schema.fields.iter().map(|_| None).collect();
+        let mut arrays: Vec<Option<Py<PyArray1<f64>>>> =
+            schema.fields.iter().map(|_| None).collect();
         if let Some(fields) = fields {
             for (k, v) in fields.iter() {
                 let name: String = k.extract().map_err(|_| {
-                    param_err(py, what, Some(&k), format!("{what}: key {k} is not a string"))
+                    param_err(
+                        py,
+                        what,
+                        Some(&k),
+                        format!("{what}: key {k} is not a string"),
+                    )
                 })?;
                 let Some(i) = schema.fields.iter().position(|(f, _)| *f == name) else {
                     return Err(param_err(
@@ -153,11 +159,19 @@ impl Columns {
                         py,
                         &key,
                         Some(&v),
-                        format!("{key}: expected a 1-D float64 numpy array, got {}", type_name(&v)),
+                        format!(
+                            "{key}: expected a 1-D float64 numpy array, got {}",
+                            type_name(&v)
+                        ),
                     )
                 })?;
                 if !arr.is_contiguous() {
-                    return Err(param_err(py, &key, None, format!("{key}: array is not contiguous")));
+                    return Err(param_err(
+                        py,
+                        &key,
+                        None,
+                        format!("{key}: array is not contiguous"),
+                    ));
                 }
                 arrays[i] = Some(arr.clone().unbind());
             }
@@ -207,6 +221,9 @@ impl Columns {
     }
 }
 
+/// Two columns: `(phi1, phi2)` or `(dphi1, dphi2)`.
+type Pair<'a> = [&'a [f64]; 2];
+
 /// The arrays of one group, borrowed for reading while a call runs.
 pub struct Held<'py> {
     py: Python<'py>,
@@ -229,7 +246,12 @@ impl Held<'_> {
             None => Ok(None),
             Some(a) => a.as_slice().map(Some).map_err(|_| {
                 let key = format!("{what}.{name}");
-                param_err(self.py, &key, None, format!("{key}: array is not contiguous"))
+                param_err(
+                    self.py,
+                    &key,
+                    None,
+                    format!("{key}: array is not contiguous"),
+                )
             }),
         }
     }
@@ -297,16 +319,11 @@ impl Held<'_> {
     }
 
     /// `(phi, dphi)` of the initial state.
-    pub fn initial(&self) -> PyResult<([&[f64]; 2], [&[f64]; 2])> {
+    pub fn initial(&self) -> PyResult<(Pair<'_>, Pair<'_>)> {
         Ok((
             [self.need("phi1")?, self.need("phi2")?],
             [self.need("dphi1")?, self.need("dphi2")?],
         ))
-    }
-
-    /// An optional field of a torque source.
-    pub fn field(&self, name: &str) -> PyResult<Option<&[f64]>> {
-        self.get(name)
     }
 
     /// A field a torque kind needs.
@@ -316,16 +333,13 @@ impl Held<'_> {
 }
 
 /// A Python class of one column group.
-pub trait Group: PyClass + Sync {
+pub trait Group: PyClass<Frozen = pyo3::pyclass::boolean_struct::True> + Sync {
     const SCHEMA: &'static Schema;
     fn columns(&self) -> &Columns;
 }
 
 /// A group argument: an instance of `G`'s class or a dict of its fields.
-pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns>
-where
-    G: PyClass<Frozen = pyo3::pyclass::boolean_struct::True>,
-{
+pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
     if let Ok(g) = v.cast::<G>() {
         return Ok(g.get().columns().clone_ref(py));
     }
@@ -427,7 +441,10 @@ fn repr_of(py: Python<'_>, c: &Columns) -> String {
         .fields
         .iter()
         .zip(&c.arrays)
-        .filter_map(|((name, _), a)| a.as_ref().map(|a| format!("{name}=<{} values>", a.bind(py).len())))
+        .filter_map(|((name, _), a)| {
+            a.as_ref()
+                .map(|a| format!("{name}=<{} values>", a.bind(py).len()))
+        })
         .collect();
     format!("{}({})", c.schema.class, parts.join(", "))
 }
@@ -547,14 +564,26 @@ impl TorqueColumns {
     #[classattr]
     #[allow(non_snake_case)]
     fn FIELDS() -> Vec<&'static str> {
-        TORQUE_GROUPS.iter().copied().chain(TORQUE.names()).collect()
+        TORQUE_GROUPS
+            .iter()
+            .copied()
+            .chain(TORQUE.names())
+            .collect()
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
-        let groups: Vec<String> = [("law", &self.law), ("arm", &self.arm), ("platform", &self.platform)]
-            .iter()
-            .filter_map(|(n, g)| g.as_ref().map(|g| format!("{n}={}", repr_of(py, g))))
-            .collect();
-        format!("TorqueColumns({}; {})", groups.join(", "), repr_of(py, &self.arrays))
+        let groups: Vec<String> = [
+            ("law", &self.law),
+            ("arm", &self.arm),
+            ("platform", &self.platform),
+        ]
+        .iter()
+        .filter_map(|(n, g)| g.as_ref().map(|g| format!("{n}={}", repr_of(py, g))))
+        .collect();
+        format!(
+            "TorqueColumns({}; {})",
+            groups.join(", "),
+            repr_of(py, &self.arrays)
+        )
     }
 }

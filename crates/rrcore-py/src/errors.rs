@@ -96,13 +96,11 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
             kw.set_item("got", got)?;
             kw.set_item("expected", expected)
         }),
-        Error::Integration { index, t, reason } => {
-            raise_with(py, Class::Integration, msg, |kw| {
-                kw.set_item("index", index)?;
-                kw.set_item("t", t)?;
-                kw.set_item("reason", reason)
-            })
-        }
+        Error::Integration { index, t, reason } => raise_with(py, Class::Integration, msg, |kw| {
+            kw.set_item("index", index)?;
+            kw.set_item("t", t)?;
+            kw.set_item("reason", reason)
+        }),
         Error::NonFinite {
             output,
             value,

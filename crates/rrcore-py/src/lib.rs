@@ -14,8 +14,8 @@ mod columns;
 mod errors;
 
 use columns::{
-    group_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
-    StateColumns, TorqueColumns,
+    group_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns, StateColumns,
+    TorqueColumns,
 };
 use errors::{param_err, rr_err, to_py, Class};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1};
@@ -238,7 +238,14 @@ fn slices<'a>(
 
 /// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
 fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    let bad = || param_err(py, name, Some(v), format!("{name} = {v}: expected a non-negative integer"));
+    let bad = || {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a non-negative integer"),
+        )
+    };
     if v.is_instance_of::<PyBool>()
         || v.is_instance_of::<PyFloat>()
         || v.is_instance_of::<PyString>()
@@ -270,7 +277,14 @@ fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<
 
 /// A real-number argument: a Python or numpy number (not a bool or a string).
 fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let bad = || param_err(py, name, Some(v), format!("{name} = {v}: expected a real number"));
+    let bad = || {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a real number"),
+        )
+    };
     if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
         return Err(bad());
     }
@@ -282,14 +296,26 @@ fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> 
 
 /// A flag argument: exactly True or False (or a numpy bool).
 fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
-    v.extract::<bool>()
-        .map_err(|_| param_err(py, name, Some(v), format!("{name} = {v}: expected True or False")))
+    v.extract::<bool>().map_err(|_| {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected True or False"),
+        )
+    })
 }
 
 /// A string argument.
 fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
-    v.extract::<String>()
-        .map_err(|_| param_err(py, name, Some(v), format!("{name} = {v}: expected a string")))
+    v.extract::<String>().map_err(|_| {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a string"),
+        )
+    })
 }
 
 fn type_name(v: &Bound<'_, PyAny>) -> String {
@@ -535,8 +561,9 @@ fn simulate<'py>(
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
-        let method =
-            given(method).map_or(Ok(DEFAULT_METHOD.to_string()), |m| str_arg(py, "method", &m))?;
+        let method = given(method).map_or(Ok(DEFAULT_METHOD.to_string()), |m| {
+            str_arg(py, "method", &m)
+        })?;
         let rtol = real("rtol", rtol)?.unwrap_or(defaults.rtol);
         let atol = real("atol", atol)?.unwrap_or(defaults.atol);
         let step = real("step", step)?;
