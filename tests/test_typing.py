@@ -146,3 +146,12 @@ def test_mypy_finds_no_errors() -> None:
     out, err, status = api.run(["--config-file", str(ROOT / "pyproject.toml"),
                                 str(ROOT / "python" / "rrplane"), str(ROOT / "examples")])
     assert status == 0, out + err
+
+
+def test_column_fields_read_back_as_given() -> None:
+    """A field reads back as the very array given; an optional one not given is None."""
+    one, two = np.ones(1), np.full(3, 2.0)
+    cols = _core.ArmColumns(l1=one, l2=two, m1=one, m2=one)
+    assert cols.l2 is two and cols.J1 is None
+    with pytest.raises(AttributeError):
+        cols.j1  # noqa: B018 (the attribute access is the test)
