@@ -1,5 +1,6 @@
-//! The typed column groups that cross from Python into the core: `ArmColumns`,
-//! `PlatformColumns`, `LawColumns`, `StateColumns`, `InitialColumns` and `TorqueColumns`.
+//! The column groups that cross from Python into the core: their schemas (field names,
+//! written once), the checked arrays of a group ([`Columns`]) and their read views ([`Held`])
+//! that become rrcore's column structs. The Python classes are in `classes.rs`.
 //!
 //! Each group's field names are written once, in its [`Schema`] here; Python builds a group
 //! with keyword arguments (`_core.ArmColumns(l1=..., l2=..., ...)`, each a 1-D contiguous
@@ -12,7 +13,6 @@ use crate::errors::{param_err, rr_err, Class};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use pyo3::PyClass;
 use rrcore::batch;
 
 /// The fields of a column group: its name in messages, its class and `(field, required)`.
@@ -26,7 +26,7 @@ pub struct Schema {
 }
 
 impl Schema {
-    fn names(&self) -> Vec<&'static str> {
+    pub fn names(&self) -> Vec<&'static str> {
         self.fields.iter().map(|(f, _)| *f).collect()
     }
 }
@@ -110,7 +110,7 @@ pub struct Columns {
     arrays: Vec<Option<Py<PyArray1<f64>>>>,
 }
 
-fn type_name(v: &Bound<'_, PyAny>) -> String {
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
     v.get_type()
         .name()
         .map(|n| n.to_string())
@@ -185,7 +185,7 @@ impl Columns {
         Ok(Columns { schema, arrays })
     }
 
-    fn clone_ref(&self, py: Python<'_>) -> Self {
+    pub fn clone_ref(&self, py: Python<'_>) -> Self {
         Columns {
             schema: self.schema,
             arrays: self
@@ -332,100 +332,7 @@ impl Held<'_> {
     }
 }
 
-/// A Python class of one column group.
-pub trait Group: PyClass<Frozen = pyo3::pyclass::boolean_struct::True> + Sync {
-    const SCHEMA: &'static Schema;
-    fn columns(&self) -> &Columns;
-}
-
-/// A group argument: an instance of `G`'s class or a dict of its fields.
-pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
-    if let Ok(g) = v.cast::<G>() {
-        return Ok(g.get().columns().clone_ref(py));
-    }
-    if let Ok(d) = v.cast::<PyDict>() {
-        return Columns::from_dict(py, G::SCHEMA, Some(d));
-    }
-    let what = G::SCHEMA.what;
-    Err(param_err(
-        py,
-        what,
-        Some(v),
-        format!(
-            "{what}: expected rrplane._core.{} (or a dict of its fields), got {}",
-            G::SCHEMA.class,
-            type_name(v)
-        ),
-    ))
-}
-
-/// A motion argument: `LawColumns`, `StateColumns`, or a dict of either's fields (a law when
-/// it has `A1`).
-pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
-    if v.cast::<StateColumns>().is_ok() {
-        return group_arg::<StateColumns>(py, v);
-    }
-    if let Ok(d) = v.cast::<PyDict>() {
-        if !d.contains("A1")? {
-            return group_arg::<StateColumns>(py, v);
-        }
-    }
-    if v.cast::<LawColumns>().is_ok() || v.cast::<PyDict>().is_ok() {
-        return group_arg::<LawColumns>(py, v);
-    }
-    Err(param_err(
-        py,
-        "motion",
-        Some(v),
-        format!(
-            "motion: expected rrplane._core.LawColumns or StateColumns (or a dict of their \
-             fields), got {}",
-            type_name(v)
-        ),
-    ))
-}
-
-macro_rules! group_class {
-    ($(#[$doc:meta])* $rust:ident, $schema:ident) => {
-        $(#[$doc])*
-        #[pyclass(frozen, module = "rrplane._core")]
-        pub struct $rust(Columns);
-
-        impl Group for $rust {
-            const SCHEMA: &'static Schema = &$schema;
-            fn columns(&self) -> &Columns {
-                &self.0
-            }
-        }
-
-        #[pymethods]
-        impl $rust {
-            #[new]
-            #[pyo3(signature = (**fields))]
-            fn new(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-                Columns::from_dict(py, &$schema, fields).map(Self)
-            }
-
-            /// The field names, in order.
-            #[classattr]
-            #[allow(non_snake_case)]
-            fn FIELDS() -> Vec<&'static str> {
-                $schema.names()
-            }
-
-            /// The array of a field (None when an optional field is not given).
-            fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {
-                field_of(py, &self.0, name)
-            }
-
-            fn __repr__(&self, py: Python<'_>) -> String {
-                repr_of(py, &self.0)
-            }
-        }
-    };
-}
-
-fn field_of(py: Python<'_>, c: &Columns, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {
+pub fn field_of(py: Python<'_>, c: &Columns, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {
     match c.schema.fields.iter().position(|(f, _)| *f == name) {
         Some(i) => Ok(c.arrays[i].as_ref().map(|a| a.clone_ref(py))),
         None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
@@ -435,7 +342,7 @@ fn field_of(py: Python<'_>, c: &Columns, name: &str) -> PyResult<Option<Py<PyArr
     }
 }
 
-fn repr_of(py: Python<'_>, c: &Columns) -> String {
+pub fn repr_of(py: Python<'_>, c: &Columns) -> String {
     let parts: Vec<String> = c
         .schema
         .fields
@@ -447,143 +354,4 @@ fn repr_of(py: Python<'_>, c: &Columns) -> String {
         })
         .collect();
     format!("{}({})", c.schema.class, parts.join(", "))
-}
-
-group_class!(
-    /// Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload.
-    ArmColumns,
-    ARM
-);
-group_class!(
-    /// Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
-    /// spin_duration, gradient_mu.
-    PlatformColumns,
-    PLATFORM
-);
-group_class!(
-    /// A cycloidal motion law: A1, A2, omega0.
-    LawColumns,
-    LAW
-);
-group_class!(
-    /// Explicit joint states (one row of len(t) samples per design).
-    StateColumns,
-    STATES
-);
-group_class!(
-    /// An initial state: phi1, phi2, dphi1, dphi2.
-    InitialColumns,
-    INITIAL
-);
-
-/// The columns of a torque source: its motion law, planning arm and platform (feedforward and
-/// tracking), its samples `t`, `M1`, `M2` (sampled) and gains `kp`, `kd` (tracking). Which
-/// fields are needed depends on the kind passed to `simulate`.
-#[pyclass(frozen, module = "rrplane._core")]
-pub struct TorqueColumns {
-    law: Option<Columns>,
-    arm: Option<Columns>,
-    platform: Option<Columns>,
-    arrays: Columns,
-}
-
-/// The group fields of a torque source.
-const TORQUE_GROUPS: [&str; 3] = ["law", "arm", "platform"];
-
-impl TorqueColumns {
-    /// From keyword fields (a group may be its class or a dict of its fields).
-    pub fn from_dict(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let rest = PyDict::new(py);
-        let (mut law, mut arm, mut platform) = (None, None, None);
-        if let Some(fields) = fields {
-            for (k, v) in fields.iter() {
-                let key: Option<String> = k.extract().ok();
-                match key.as_deref() {
-                    _ if v.is_none() => {}
-                    Some("law") => law = Some(group_arg::<LawColumns>(py, &v)?),
-                    Some("arm") => arm = Some(group_arg::<ArmColumns>(py, &v)?),
-                    Some("platform") => platform = Some(group_arg::<PlatformColumns>(py, &v)?),
-                    _ => rest.set_item(k, v)?,
-                }
-            }
-        }
-        Ok(TorqueColumns {
-            law,
-            arm,
-            platform,
-            arrays: Columns::from_dict(py, &TORQUE, Some(&rest))?,
-        })
-    }
-
-    /// A required group: law, arm or platform.
-    pub fn group(&self, py: Python<'_>, name: &str) -> PyResult<&Columns> {
-        let g = match name {
-            "law" => &self.law,
-            "arm" => &self.arm,
-            _ => &self.platform,
-        };
-        g.as_ref().ok_or_else(|| {
-            let key = format!("torque.{name}");
-            param_err(py, &key, None, format!("missing input {key}"))
-        })
-    }
-
-    pub fn arrays(&self) -> &Columns {
-        &self.arrays
-    }
-
-    /// A torque argument: a `TorqueColumns` or a dict of its fields.
-    pub fn arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, TorqueColumns>> {
-        if let Ok(t) = v.cast::<TorqueColumns>() {
-            return Ok(t.clone());
-        }
-        if let Ok(d) = v.cast::<PyDict>() {
-            return Bound::new(py, TorqueColumns::from_dict(py, Some(d))?);
-        }
-        Err(param_err(
-            py,
-            "torque",
-            Some(v),
-            format!(
-                "torque: expected rrplane._core.TorqueColumns (or a dict of its fields), got {}",
-                type_name(v)
-            ),
-        ))
-    }
-}
-
-#[pymethods]
-impl TorqueColumns {
-    #[new]
-    #[pyo3(signature = (**fields))]
-    fn new(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        TorqueColumns::from_dict(py, fields)
-    }
-
-    /// The field names, in order: the groups, then the arrays.
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn FIELDS() -> Vec<&'static str> {
-        TORQUE_GROUPS
-            .iter()
-            .copied()
-            .chain(TORQUE.names())
-            .collect()
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> String {
-        let groups: Vec<String> = [
-            ("law", &self.law),
-            ("arm", &self.arm),
-            ("platform", &self.platform),
-        ]
-        .iter()
-        .filter_map(|(n, g)| g.as_ref().map(|g| format!("{n}={}", repr_of(py, g))))
-        .collect();
-        format!(
-            "TorqueColumns({}; {})",
-            groups.join(", "),
-            repr_of(py, &self.arrays)
-        )
-    }
 }

@@ -9,359 +9,37 @@
 //! `numpy.zeros` (a failure is a MemoryError with the bytes asked for), a running computation
 //! answers Ctrl-C within ~50 ms (KeyboardInterrupt), and a panic, should one remain, becomes
 //! `rrplane.errors.InternalError`.
+//!
+//! Here: the entries and the module. `columns.rs`: the column groups' schemas and read views;
+//! `classes.rs`: their Python classes (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the
+//! exceptions of `rrplane.errors`; `args.rs`: scalar arguments; `run.rs`: pools, the GIL
+//! released with Ctrl-C polled, and output allocation.
 
+mod args;
+mod classes;
 mod columns;
 mod errors;
+mod run;
 
-use columns::{
+use args::{bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg};
+use run::{guarded, run, slices, writers, zeros};
+
+use classes::{
     group_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns, StateColumns,
     TorqueColumns,
 };
 use errors::{param_err, rr_err, to_py, Class};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1};
-use pyo3::exceptions::PyMemoryError;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
+use pyo3::types::PyDict;
 use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch, TERM_NAMES};
-use rrcore::error::Stop;
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
 use rrcore::integrate::Tolerances;
 use rrcore::sweep;
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::mpsc::{channel, RecvTimeoutError};
-use std::sync::{Arc, Mutex, OnceLock};
-use std::time::Duration;
 
 /// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
 /// this only cost memory and start-up time on any machine rrplane targets.
 pub const MAX_THREADS: usize = 256;
-
-/// Thread pools kept alive for reuse (least recently used dropped first).
-const POOLS_KEPT: usize = 4;
-
-/// How often a running computation re-attaches to check for Ctrl-C.
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
-
-/// The message of a caught panic.
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
-fn internal(py: Python<'_>, p: &(dyn std::any::Any + Send)) -> PyErr {
-    rr_err(
-        py,
-        Class::Internal,
-        format!(
-            "internal error in rrplane's core (a bug; please report it with the call that \
-             caused it): {}",
-            panic_message(p)
-        ),
-    )
-}
-
-/// Runs a binding entry with a last net for panics: a panic becomes rrplane's InternalError
-/// instead of pyo3's PanicException (a BaseException that `except Exception` misses). Not
-/// the fix for any input: the entries return errors; this only keeps a bug from escaping.
-fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(r) => r,
-        Err(p) => Err(internal(py, &*p)),
-    }
-}
-
-/// A rayon pool of `k` threads (1 ..= MAX_THREADS). The last [`POOLS_KEPT`] sizes used are
-/// kept (building one per call cost 0.25-4 ms, more than a small call's work); an older one is
-/// dropped, and its threads exit once its last user is done.
-fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
-    /// The cached pools by size, least recently used first.
-    type Pools = Vec<(usize, Arc<rayon::ThreadPool>)>;
-    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
-    let mut pools = POOLS
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(i) = pools.iter().position(|(size, _)| *size == k) {
-        let entry = pools.remove(i);
-        let p = entry.1.clone();
-        pools.push(entry);
-        return Ok(p);
-    }
-    let p = Arc::new(
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(k)
-            .build()
-            .map_err(|e| {
-                param_err(
-                    py,
-                    "threads",
-                    None,
-                    format!("threads = {k}: the system cannot start that many threads ({e})"),
-                )
-            })?,
-    );
-    pools.push((k, p.clone()));
-    if pools.len() > POOLS_KEPT {
-        pools.remove(0);
-    }
-    Ok(p)
-}
-
-/// Runs `f` with the GIL released, on a pool of `threads` threads when given (else rayon's
-/// global pool, sized by RAYON_NUM_THREADS or the core count), mapping errors.
-///
-/// The work runs as a task of the pool while this thread waits for it, re-attaching every
-/// [`SIGNAL_POLL`] to run Python's signal handlers: when one raises (Ctrl-C), the [`Stop`]
-/// flag the core polls between chunks is raised, the work ends within milliseconds and the
-/// handler's exception (KeyboardInterrupt) is returned. A panic in the core becomes
-/// InternalError.
-fn run<T: Send>(
-    py: Python<'_>,
-    threads: Option<usize>,
-    f: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
-) -> PyResult<T> {
-    let pool = threads.map(|k| pool(py, k)).transpose()?;
-    let stop = Stop::new();
-    let mut pending: Option<PyErr> = None;
-    let outcome = py.detach(|| match &pool {
-        Some(p) => p.in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
-        None => rayon::in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
-    });
-    if let Some(e) = pending {
-        return Err(e);
-    }
-    match outcome {
-        Some(Ok(r)) => r.map_err(|e| to_py(py, e)),
-        Some(Err(p)) => Err(internal(py, &*p)),
-        None => Err(rr_err(
-            py,
-            Class::Internal,
-            "internal error: the core's task ended without a result",
-        )),
-    }
-}
-
-/// What a task of [`run`] returned (or its panic); `None` if it ended without a result.
-type Outcome<T> = Option<std::thread::Result<rrcore::Result<T>>>;
-
-/// Spawns `f` into the scope's pool and waits for its result, running Python's signal handlers
-/// every [`SIGNAL_POLL`]; the first exception they raise is kept in `pending` and raises
-/// `stop`. `None` if the task ended without a result (it cannot: its panics are caught).
-fn wait_for<'scope, T, F>(
-    s: &rayon::Scope<'scope>,
-    f: F,
-    stop: &'scope Stop,
-    pending: &mut Option<PyErr>,
-) -> Outcome<T>
-where
-    T: Send + 'scope,
-    F: FnOnce(&Stop) -> rrcore::Result<T> + Send + 'scope,
-{
-    let (tx, rx) = channel();
-    s.spawn(move |_| {
-        let _ = tx.send(catch_unwind(AssertUnwindSafe(|| f(stop))));
-    });
-    loop {
-        match rx.recv_timeout(SIGNAL_POLL) {
-            Ok(r) => return Some(r),
-            Err(RecvTimeoutError::Timeout) => {
-                if pending.is_none() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        *pending = Some(e);
-                        stop.raise();
-                    }
-                }
-            }
-            Err(RecvTimeoutError::Disconnected) => return None,
-        }
-    }
-}
-
-/// `k` output arrays of `len` zeros, allocated by numpy (`numpy.zeros`: its allocator asks the
-/// kernel for huge pages on large arrays, so the core's first writes fault ~500 times less
-/// than into a fresh `Vec`). The size is checked first; a failed allocation is a MemoryError
-/// naming the bytes asked for (rust-numpy's own constructors panic on a null pointer).
-fn zeros<'py, T: numpy::Element>(
-    py: Python<'py>,
-    k: usize,
-    len: usize,
-    dtype: &str,
-    what: &str,
-) -> PyResult<Vec<Bound<'py, PyArray1<T>>>> {
-    let size = std::mem::size_of::<T>();
-    let bytes = k
-        .checked_mul(len)
-        .and_then(|v| v.checked_mul(size))
-        .filter(|&b| b <= isize::MAX as usize);
-    let describe =
-        |b: String| format!("cannot allocate {b} for {what} ({k} arrays of {len} values)");
-    let Some(bytes) = bytes else {
-        return Err(PyMemoryError::new_err(describe(format!(
-            "{k} x {len} x {size} bytes (more than the address space)"
-        ))));
-    };
-    let numpy_zeros = py.import("numpy")?.getattr("zeros")?;
-    let mut out = Vec::new();
-    out.try_reserve_exact(k)
-        .map_err(|_| PyMemoryError::new_err(describe(format!("{bytes} bytes"))))?;
-    for _ in 0..k {
-        let a = numpy_zeros.call1((len, dtype)).map_err(|e| {
-            if e.is_instance_of::<PyMemoryError>(py) {
-                PyMemoryError::new_err(describe(format!("{bytes} bytes")))
-            } else {
-                e
-            }
-        })?;
-        out.push(a.cast_into::<PyArray1<T>>()?);
-    }
-    Ok(out)
-}
-
-/// Mutable views of freshly made output arrays (no other reference to them exists yet).
-fn writers<'py>(arrays: &[Bound<'py, PyArray1<f64>>]) -> Vec<PyReadwriteArray1<'py, f64>> {
-    arrays.iter().map(|a| a.readwrite()).collect()
-}
-
-fn slices<'a>(
-    py: Python<'_>,
-    w: &'a mut [PyReadwriteArray1<'_, f64>],
-) -> PyResult<Vec<&'a mut [f64]>> {
-    w.iter_mut()
-        .map(|a| {
-            a.as_slice_mut()
-                .map_err(|_| rr_err(py, Class::Internal, "output array is not contiguous"))
-        })
-        .collect()
-}
-
-/// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
-fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    let bad = || {
-        param_err(
-            py,
-            name,
-            Some(v),
-            format!("{name} = {v}: expected a non-negative integer"),
-        )
-    };
-    if v.is_instance_of::<PyBool>()
-        || v.is_instance_of::<PyFloat>()
-        || v.is_instance_of::<PyString>()
-    {
-        return Err(bad());
-    }
-    v.extract::<usize>().map_err(|_| bad())
-}
-
-/// `threads=`: None, or an integer in `1 ..= MAX_THREADS`.
-fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
-    let Some(v) = v.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    let bad = || {
-        param_err(
-            py,
-            "threads",
-            Some(v),
-            format!("threads = {v}: expected None or an integer from 1 to {MAX_THREADS}"),
-        )
-    };
-    let k = count_arg(py, "threads", v).map_err(|_| bad())?;
-    if k == 0 || k > MAX_THREADS {
-        return Err(bad());
-    }
-    Ok(Some(k))
-}
-
-/// A real-number argument: a Python or numpy number (not a bool or a string).
-fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let bad = || {
-        param_err(
-            py,
-            name,
-            Some(v),
-            format!("{name} = {v}: expected a real number"),
-        )
-    };
-    if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
-        return Err(bad());
-    }
-    if !(v.is_instance_of::<PyFloat>() || v.is_instance_of::<PyInt>() || v.hasattr("__float__")?) {
-        return Err(bad());
-    }
-    v.extract::<f64>().map_err(|_| bad())
-}
-
-/// A flag argument: exactly True or False (or a numpy bool).
-fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
-    v.extract::<bool>().map_err(|_| {
-        param_err(
-            py,
-            name,
-            Some(v),
-            format!("{name} = {v}: expected True or False"),
-        )
-    })
-}
-
-/// A string argument.
-fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
-    v.extract::<String>().map_err(|_| {
-        param_err(
-            py,
-            name,
-            Some(v),
-            format!("{name} = {v}: expected a string"),
-        )
-    })
-}
-
-fn type_name(v: &Bound<'_, PyAny>) -> String {
-    v.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "?".into())
-}
-
-/// The times: a 1-D, contiguous float64 array.
-fn times_arg<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
-    let t: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
-        param_err(
-            py,
-            "t",
-            Some(v),
-            format!(
-                "t: expected a 1-D float64 numpy array, got {}",
-                type_name(v)
-            ),
-        )
-    })?;
-    if t.as_slice().is_err() {
-        return Err(param_err(py, "t", None, "t: array is not contiguous"));
-    }
-    Ok(t)
-}
-
-/// The times as a slice (contiguity checked by [`times_arg`]).
-fn times<'a>(py: Python<'_>, t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
-    t.as_slice()
-        .map_err(|_| param_err(py, "t", None, "t: array is not contiguous"))
-}
-
-fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
-    match str_arg(py, "frame", v)?.as_str() {
-        "inertial" => Ok(Frame::Inertial),
-        "platform" => Ok(Frame::Platform),
-        other => Err(param_err(
-            py,
-            "frame",
-            Some(v),
-            format!("frame = {other:?}: expected 'inertial' or 'platform'"),
-        )),
-    }
-}
 
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term.

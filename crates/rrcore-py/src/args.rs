@@ -1,0 +1,139 @@
+//! The scalar arguments of the entries (counts, threads, reals, flags, strings, times,
+//! frame), converted by hand so that a wrong type is a ParameterError naming the argument.
+
+use crate::errors::param_err;
+use crate::MAX_THREADS;
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+use rrcore::batch::Frame;
+
+/// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
+pub fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let bad = || {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a non-negative integer"),
+        )
+    };
+    if v.is_instance_of::<PyBool>()
+        || v.is_instance_of::<PyFloat>()
+        || v.is_instance_of::<PyString>()
+    {
+        return Err(bad());
+    }
+    v.extract::<usize>().map_err(|_| bad())
+}
+
+/// `threads=`: None, or an integer in `1 ..= MAX_THREADS`.
+pub fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let bad = || {
+        param_err(
+            py,
+            "threads",
+            Some(v),
+            format!("threads = {v}: expected None or an integer from 1 to {MAX_THREADS}"),
+        )
+    };
+    let k = count_arg(py, "threads", v).map_err(|_| bad())?;
+    if k == 0 || k > MAX_THREADS {
+        return Err(bad());
+    }
+    Ok(Some(k))
+}
+
+/// A real-number argument: a Python or numpy number (not a bool or a string).
+pub fn float_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let bad = || {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a real number"),
+        )
+    };
+    if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
+        return Err(bad());
+    }
+    if !(v.is_instance_of::<PyFloat>() || v.is_instance_of::<PyInt>() || v.hasattr("__float__")?) {
+        return Err(bad());
+    }
+    v.extract::<f64>().map_err(|_| bad())
+}
+
+/// A flag argument: exactly True or False (or a numpy bool).
+pub fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    v.extract::<bool>().map_err(|_| {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected True or False"),
+        )
+    })
+}
+
+/// A string argument.
+pub fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
+    v.extract::<String>().map_err(|_| {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!("{name} = {v}: expected a string"),
+        )
+    })
+}
+
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The times: a 1-D, contiguous float64 array.
+pub fn times_arg<'py>(
+    py: Python<'py>,
+    v: &Bound<'py, PyAny>,
+) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    let t: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
+        param_err(
+            py,
+            "t",
+            Some(v),
+            format!(
+                "t: expected a 1-D float64 numpy array, got {}",
+                type_name(v)
+            ),
+        )
+    })?;
+    if t.as_slice().is_err() {
+        return Err(param_err(py, "t", None, "t: array is not contiguous"));
+    }
+    Ok(t)
+}
+
+/// The times as a slice (contiguity checked by [`times_arg`]).
+pub fn times<'a>(py: Python<'_>, t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
+    t.as_slice()
+        .map_err(|_| param_err(py, "t", None, "t: array is not contiguous"))
+}
+
+pub fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
+    match str_arg(py, "frame", v)?.as_str() {
+        "inertial" => Ok(Frame::Inertial),
+        "platform" => Ok(Frame::Platform),
+        other => Err(param_err(
+            py,
+            "frame",
+            Some(v),
+            format!("frame = {other:?}: expected 'inertial' or 'platform'"),
+        )),
+    }
+}
