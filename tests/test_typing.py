@@ -155,3 +155,14 @@ def test_column_fields_read_back_as_given() -> None:
     assert cols.l2 is two and cols.J1 is None
     with pytest.raises(AttributeError):
         cols.j1  # noqa: B018 (the attribute access is the test)
+
+
+def test_error_fields_survive_pickling() -> None:
+    """Dask moves exceptions between processes by pickle: the fields travel with them."""
+    import pickle
+
+    with pytest.raises(ParameterError) as err:
+        rrplane.Arm([1.0, -2.0], 1.0, 1.0, 1.0)
+    back = pickle.loads(pickle.dumps(err.value))
+    assert type(back) is ParameterError and str(back) == str(err.value)
+    assert (back.name, back.value, back.index) == ("l1", -2.0, 1)
