@@ -22,11 +22,13 @@ from typing import Any
 
 import numpy as np
 import pytest
-from cli_runner import run, run_module
+from cli_runner import interruptible, run, run_module
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from rrplane import _io, cli
+from rrplane import _io
+from rrplane.cli import commands as cli_commands
+from rrplane.cli import simulate as cli_simulate
 
 
 def _one_error_line(stderr: str, command: str, kind: str = "error") -> str:
@@ -212,7 +214,7 @@ def test_every_failure_is_one_line(workdir: Path, monkeypatch: pytest.MonkeyPatc
     def fail(*args: Any, **kwargs: Any) -> None:
         raise exc
 
-    monkeypatch.setattr(cli, "inverse_dynamics", fail)
+    monkeypatch.setattr(cli_commands, "inverse_dynamics", fail)
     code, _, stderr = run(["torques", "--out", "m.csv"])
     assert code == status
     assert "Traceback" not in stderr and len(stderr.splitlines()) == 1, stderr
@@ -301,7 +303,8 @@ def test_interrupted_paper_is_130_and_leaves_no_partial_file(tmp_path: Path) -> 
     env = {k: v for k, v in os.environ.items() if k not in ("MPLBACKEND", "DISPLAY")}
     proc = subprocess.Popen([sys.executable, "-m", "rrplane", "paper", "--out", "report",
                              "--samples", "201"], cwd=tmp_path, env=env, text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=interruptible)
     assert proc.stdout is not None
     first = proc.stdout.readline()  # the first figure is written: now in the middle
     assert first.startswith("wrote "), first
@@ -387,7 +390,7 @@ def test_interrupt_before_any_output_is_130(workdir: Path, monkeypatch: pytest.M
     def interrupted(*args: Any, **kwargs: Any) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "simulate", interrupted)
+    monkeypatch.setattr(cli_simulate, "simulate", interrupted)
     code, stdout, stderr = run(["simulate", "--out", "m.csv"])
     assert code == 130 and stdout == ""
     assert stderr == "rrplane simulate: interrupted\n"

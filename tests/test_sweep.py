@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import zarr
+from cli_runner import interruptible
 
 import rrplane
 from oracles.reductions import reductions
@@ -52,8 +53,8 @@ from rrplane.sweeps import (
     sweep,
 )
 
-#: The module rrplane.sweeps (``rrplane.sweep`` is its main function).
-SWEEP_MODULE = sys.modules["rrplane.sweeps"]
+#: The module that runs the chunks, rrplane.sweep.run (``rrplane.sweep`` is its main function).
+SWEEP_MODULE = sys.modules["rrplane.sweep.run"]
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
 LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
@@ -290,7 +291,7 @@ GRID = {"m2": np.linspace(0.5, 2.0, 6), "omega": np.linspace(0.0, 2.0, 5)}
 
 
 class CountingChunks:
-    """Wraps rrplane.sweeps.run_chunk, counting the chunks computed."""
+    """Wraps rrplane.sweep.run.run_chunk, counting the chunks computed."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[tuple[int, int]] = []
@@ -671,7 +672,7 @@ def test_cli_interrupted_with_ctrl_c_resumes(tmp_path: Path) -> None:
     store = tmp_path / "long.zarr"
     proc = subprocess.Popen([sys.executable, "-m", "rrplane.sweep_cli", str(config), "--out",
                              str(store), "--no-progress"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:
         deadline = time.monotonic() + 60
         while _done_count(store) < 2:

@@ -42,6 +42,11 @@ from rrplane import Arm, Cycloidal, Feedforward, ParameterError, Platform, simul
 from rrplane.sweeps import SweepStoreError, open_sweep, sweep
 
 SWEEP_MODULE = sys.modules["rrplane.sweeps"]
+#: The modules of rrplane.sweep whose globals the tests replace: the runner (run_chunk), the
+#: chunks (_core) and the plan (INVERSE_REDUCTIONS).
+RUN_MODULE = sys.modules["rrplane.sweep.run"]
+CHUNKS_MODULE = sys.modules["rrplane.sweep.chunks"]
+PLAN_MODULE = sys.modules["rrplane.sweep.plan"]
 DOI = "https://doi.org/10.13111/2066-8201.2019.11.4.11"
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
@@ -90,12 +95,12 @@ def identical(a: xr.Dataset, b: xr.Dataset) -> bool:
 
 
 class CountingChunks:
-    """Wraps rrplane.sweeps.run_chunk, recording the design ranges computed."""
+    """Wraps rrplane.sweep.run.run_chunk, recording the design ranges computed."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[tuple[int, int]] = []
-        self.real = SWEEP_MODULE.run_chunk
-        monkeypatch.setattr(SWEEP_MODULE, "run_chunk", self)
+        self.real = RUN_MODULE.run_chunk
+        monkeypatch.setattr(RUN_MODULE, "run_chunk", self)
 
     def __call__(self, plan: Any, start: int, stop: int) -> Any:
         self.calls.append((start, stop))
@@ -148,9 +153,10 @@ def test_deleted_chunk_files_are_recomputed(master: Path, plain: xr.Dataset,
         for v, i in lost:
             (store / v / chunks[i][0]).unlink()
         ranges = sorted({chunks[i][1] for _, i in lost})
-        # open_sweep no longer claims them done; their designs read NaN
-        before = open_sweep(store)
-        assert before.attrs["chunks_done"] == f"{len(chunks) - len(ranges)}/{len(chunks)}"
+        # open_sweep refuses a store that lost chunks it had marked done (never NaN as if
+        # fine); a resume recomputes exactly those
+        with pytest.raises(SweepStoreError, match="marked done but its file .* is missing"):
+            open_sweep(store)
         with monkeypatch.context() as m:
             counter = CountingChunks(m)
             resumed = run(store)
@@ -204,7 +210,7 @@ def test_done_flags_set_for_chunks_never_written_are_not_trusted(
     the chunks whose files do not exist rather than return their NaN."""
     with tempfile.TemporaryDirectory() as d:
         store = Path(d) / "s.zarr"
-        real = SWEEP_MODULE.run_chunk
+        real = RUN_MODULE.run_chunk
         calls: list[int] = []
 
         def stop_after_k(plan: Any, start: int, stop: int) -> Any:
@@ -214,14 +220,16 @@ def test_done_flags_set_for_chunks_never_written_are_not_trusted(
             return real(plan, start, stop)
 
         with monkeypatch.context() as m:
-            m.setattr(SWEEP_MODULE, "run_chunk", stop_after_k)
+            m.setattr(RUN_MODULE, "run_chunk", stop_after_k)
             with pytest.raises(KeyboardInterrupt):
                 run(store)
         n = len(zarr_chunks(store, "work"))
         assert open_sweep(store).attrs["chunks_done"] == f"{k}/{n}"
         flags = zarr.open_group(str(store), mode="r+")["_sweep/done"]
         flags[:] = True
-        assert open_sweep(store).attrs["chunks_done"] == f"{k}/{n}"
+        if k < n:  # flags claiming chunks that are not there: refused, never read as NaN
+            with pytest.raises(SweepStoreError, match="marked done but its file"):
+                open_sweep(store)
         with monkeypatch.context() as m:
             counter = CountingChunks(m)
             assert identical(run(store), plain)
@@ -451,7 +459,10 @@ def test_xarray_opens_a_finished_store(tmp_path: Path, grid: dict[str, Any],
 
 
 def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Dataset,
-                                                   tmp_path: Path) -> None:
+                                                   tmp_path: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    # A result larger than RESULT_IN_MEMORY stays the store's lazy Dataset (here: all of them).
+    monkeypatch.setattr(sys.modules["rrplane.sweep.run"], "RESULT_IN_MEMORY", 0)
     for ds in (open_sweep(master), open_sweep(master, verify=False),
                run(zarr.storage.MemoryStore())):
         assert all(isinstance(ds[v].data, dask.array.Array) for v in ds.data_vars)
@@ -464,10 +475,23 @@ def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Datas
     assert float(one) == float(plain["M2_peak"].values[3, 1, 1])
 
 
+def test_a_small_store_sweep_is_returned_in_memory_and_outlives_its_store(
+        tmp_path: Path, plain: xr.Dataset) -> None:
+    """Below RESULT_IN_MEMORY the result is loaded: deleting the store afterwards cannot turn
+    its values into NaN (zarr would read the missing chunks as the fill value)."""
+    import shutil
+
+    store = tmp_path / "small.zarr"
+    ds = run(store)
+    assert all(isinstance(ds[v].data, np.ndarray) for v in ds.data_vars)
+    shutil.rmtree(store)
+    assert identical(ds, plain)
+
+
 def test_a_partial_store_opens_in_xarray(tmp_path: Path, plain: xr.Dataset,
                                          monkeypatch: pytest.MonkeyPatch) -> None:
     store = tmp_path / "p.zarr"
-    real = SWEEP_MODULE.run_chunk
+    real = RUN_MODULE.run_chunk
     seen: list[tuple[int, int]] = []
 
     def three(plan: Any, start: int, stop: int) -> Any:
@@ -476,7 +500,7 @@ def test_a_partial_store_opens_in_xarray(tmp_path: Path, plain: xr.Dataset,
         seen.append((start, stop))
         return real(plan, start, stop)
 
-    monkeypatch.setattr(SWEEP_MODULE, "run_chunk", three)
+    monkeypatch.setattr(RUN_MODULE, "run_chunk", three)
     with pytest.raises(KeyboardInterrupt):
         run(store)
     monkeypatch.undo()
@@ -502,7 +526,7 @@ HUGE = textwrap.dedent("""
     import numpy as np
     import rrplane
     from rrplane.sweeps import open_sweep
-    module = sys.modules["rrplane.sweeps"]
+    module = sys.modules["rrplane.sweep.run"]
     real, seen = module.run_chunk, []
 
     def three_chunks(plan, start, stop):  # then stop, as Ctrl-C would
@@ -667,8 +691,8 @@ def test_a_reduction_the_core_adds_is_stored_and_opened(tmp_path: Path,
             out["extra_flag"] = (np.asarray(out["M1_peak"]) > 5.0).astype(np.float64)
             return out
 
-    monkeypatch.setattr(SWEEP_MODULE, "_core", Core)
-    monkeypatch.setattr(SWEEP_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
+    monkeypatch.setattr(CHUNKS_MODULE, "_core", Core)
+    monkeypatch.setattr(PLAN_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
     store = tmp_path / "x.zarr"
     got = run(store)
     ds = xr.open_zarr(store)

@@ -15,6 +15,7 @@ REDUCTIONS: Final[list[str]]
 SIMD: Final[str]
 TERM_NAMES: Final[list[str]]
 MAX_THREADS: Final[int]
+MAX_STEPS: Final[int]
 DEFAULT_METHOD: Final[str]
 DEFAULT_RTOL: Final[float]
 DEFAULT_ATOL: Final[float]
@@ -110,6 +111,7 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              min_step: float | None = None, max_steps: int | None = None,
              cubic: bool | None = None, feedforward: bool | None = None,
              threads: int | None = None) -> dict[str, NDArray[Any]]: ...
+def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
                    threads: int | None = None) -> dict[str, _Array]: ...

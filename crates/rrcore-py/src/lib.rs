@@ -34,7 +34,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch, TERM_NAMES};
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
-use rrcore::integrate::Tolerances;
+use rrcore::integrate::{Tolerances, MAX_STEPS};
 use rrcore::sweep;
 
 /// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
@@ -251,12 +251,12 @@ fn simulate<'py>(
             None => defaults.max_steps,
             Some(v) => {
                 let k = count_arg(py, "max_steps", &v)?;
-                if k == 0 {
+                if k == 0 || k as u64 > MAX_STEPS {
                     return Err(param_err(
                         py,
                         "max_steps",
                         Some(&v),
-                        "max_steps = 0: must be at least 1",
+                        format!("max_steps = {k}: expected an integer from 1 to {MAX_STEPS}"),
                     ));
                 }
                 k as u64
@@ -441,6 +441,25 @@ fn reduce_inverse<'py>(
     })
 }
 
+/// Checks times by the core's one rule (at least `min_len` samples, finite, strictly
+/// increasing), raising ParameterError or ShapeError named `name`: the Python layer checks
+/// every `t` it is given (a sweep's before any chunk runs, a SampledTorque's at construction)
+/// with this, so there is one rule and one message.
+#[pyfunction]
+#[pyo3(signature = (name, t, min_len=1))]
+fn check_times<'py>(
+    py: Python<'py>,
+    name: &str,
+    t: &Bound<'py, PyAny>,
+    min_len: usize,
+) -> PyResult<()> {
+    guarded(py, || {
+        let t = times_arg(py, t)?;
+        let s = times(py, &t)?;
+        batch::check_times(name, s, min_len).map_err(|e| to_py(py, e))
+    })
+}
+
 /// The integration method `simulate` uses when none is given.
 const DEFAULT_METHOD: &str = "dopri5";
 
@@ -452,6 +471,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
+    m.add_function(wrap_pyfunction!(check_times, m)?)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;
@@ -462,6 +482,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
+    m.add("MAX_STEPS", MAX_STEPS)?;
     // The solver's defaults, read from the core (Python's signatures and help use these).
     let tol = Tolerances::default();
     m.add("DEFAULT_METHOD", DEFAULT_METHOD)?;

@@ -14,6 +14,9 @@ use std::time::Duration;
 /// Thread pools kept alive for reuse (least recently used dropped first).
 const POOLS_KEPT: usize = 4;
 
+/// Threads the kept pools may hold together (beyond the most recent pool).
+const THREADS_KEPT: usize = 64;
+
 /// How often a running computation re-attaches to check for Ctrl-C.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
@@ -48,8 +51,9 @@ pub fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T
 }
 
 /// A rayon pool of `k` threads (1 ..= MAX_THREADS). The last [`POOLS_KEPT`] sizes used are
-/// kept (building one per call cost 0.25-4 ms, more than a small call's work); an older one is
-/// dropped, and its threads exit once its last user is done.
+/// kept, fewer when they would hold more than [`THREADS_KEPT`] threads (building one per call
+/// cost 0.25-4 ms, more than a small call's work); an older one is dropped, and its threads
+/// exit once its last user is done.
 pub fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
     /// The cached pools by size, least recently used first.
     type Pools = Vec<(usize, Arc<rayon::ThreadPool>)>;
@@ -78,7 +82,10 @@ pub fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
             })?,
     );
     pools.push((k, p.clone()));
-    if pools.len() > POOLS_KEPT {
+    // Bounded both in pools and in idle threads: forty distinct sizes in a loop must not leave
+    // hundreds of threads behind. The pool just built always stays.
+    let threads = |pools: &Pools| pools.iter().map(|(size, _)| size).sum::<usize>();
+    while pools.len() > POOLS_KEPT || (pools.len() > 1 && threads(&pools) > THREADS_KEPT) {
         pools.remove(0);
     }
     Ok(p)
