@@ -9,11 +9,11 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from ..dynamics import FRAMES, TERM_NAMES, inverse_dynamics
+from ..dynamics import FRAMES, TERM_NAMES, Frame, inverse_dynamics
 from ..presets import PAPER, STATION_ALTITUDE, paper_arm, paper_law, paper_platforms, paper_times
 from .options import (
     PLATFORMS,
@@ -85,7 +85,7 @@ def torques(args: argparse.Namespace) -> int:
     platform = platform_from_args(args)
     law = law_from_args(args)
     t = _times(args, law)
-    r = inverse_dynamics(arm, platform, law, t, frame=frame)
+    r = inverse_dynamics(arm, platform, law, t, frame=cast(Frame, frame))
     names = ["t", "M1", "M2"]
     cols = [r.t, r.M1, r.M2]
     if args.terms and r.terms is not None:

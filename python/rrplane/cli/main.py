@@ -104,7 +104,7 @@ def run_command(command: str, call: Callable[[], int]) -> int:
         print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
 
     with warnings.catch_warnings():  # the filters stay the user's; only the format changes
-        warnings.showwarning = show  # type: ignore[assignment]
+        warnings.showwarning = show
         try:
             return int(call())
         except BrokenPipeError:  # e.g. `rrplane equations | head`: stop quietly

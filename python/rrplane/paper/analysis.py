@@ -38,13 +38,16 @@ from .cases import (
 # --------------------------------------------------------------------------------------------
 # the conclusions sweep
 
+#: The omega0 values of the conclusions sweep (rad/s).
+_SWEEP_OMEGA0: tuple[float, ...] = tuple(x * PAPER["omega0"] for x in SWEEP_OMEGA0_FACTORS)
+
 
 def sweep(
     arm: Arm,
     A1: NDArray[np.float64] = SWEEP_A1,  # noqa: N803 (the paper's symbol)
     A2: NDArray[np.float64] = SWEEP_A2,  # noqa: N803
     omega: NDArray[np.float64] = SWEEP_OMEGA,
-    omega0: Sequence[float] = tuple(f * PAPER["omega0"] for f in SWEEP_OMEGA0_FACTORS),
+    omega0: Sequence[float] = _SWEEP_OMEGA0,
     samples: int = SWEEP_SAMPLES,
 ) -> xr.Dataset:
     """Peak |M1|, |M2| of the law (1)-(2) on a rotating platform over a parameter grid.
@@ -275,14 +278,14 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
             last = np.where(below, ws, -np.inf).max(-1)  # last |omega| below the fixed value
             rec = (last / w0[:, None, None])[dipping]
             masked = np.where(offd[..., None], change, np.inf)
-            k = np.unravel_index(int(np.argmin(masked)), change.shape)
+            ix = np.unravel_index(int(np.argmin(masked)), change.shape)
             ra = np.broadcast_to(ratio_a[None], offd.shape)
             f.rate.append(RateStat(
                 torque=torque, sense=sense, combos=int(offd.sum()),
                 monotone=int((~drop.any(-1) & offd).sum()), dipping=int(dipping.sum()),
                 worst=float(masked.min()),
-                worst_at=dict(omega0=float(w0[k[0]]), A1=float(a1[k[1]]), A2=float(a2[k[2]]),
-                              omega=float(ws[k[3]]) * (1 if sense == "co" else -1)),
+                worst_at=dict(omega0=float(w0[ix[0]]), A1=float(a1[ix[1]]), A2=float(a2[ix[2]]),
+                              omega=float(ws[ix[3]]) * (1 if sense == "co" else -1)),
                 recover=(float(rec.min()), float(np.median(rec)), float(rec.max()))
                 if rec.size else None,
                 unrecovered=int((below[..., -1] & offd).sum()),
@@ -298,8 +301,8 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
         f.small_rate[torque] = (float(np.median(change)), float(np.quantile(change, 0.9)),
                                 float(change.max()))
         everywhere = np.abs(p / p[..., w == 0] - 1.0)
-        k = np.unravel_index(int(np.argmax(np.where(small, everywhere, -np.inf))), p.shape)
-        f.small_rate_ratio[torque] = float(a2[k[2]] / a1[k[1]])
+        ix = np.unravel_index(int(np.argmax(np.where(small, everywhere, -np.inf))), p.shape)
+        f.small_rate_ratio[torque] = float(a2[ix[2]] / a1[ix[1]])
         if (~off).any():
             diagonal = float(everywhere[:, ~off, :].max())
             f.diagonal_change = max(diagonal, f.diagonal_change or 0.0)

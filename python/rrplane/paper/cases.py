@@ -30,9 +30,9 @@ TERMS_OMEGA = 2.0
 
 #: The conclusions sweep: amplitudes (rad), platform rates (rad/s), omega0 as multiples of the
 #: paper's, time samples per period, and the relative drop that counts as a decrease.
-SWEEP_A1: NDArray[np.float64] = 0.25 * np.arange(1, 13)
-SWEEP_A2: NDArray[np.float64] = 0.25 * np.arange(1, 17)
-SWEEP_OMEGA: NDArray[np.float64] = 0.125 * np.arange(-32, 33)
+SWEEP_A1: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 13), dtype=np.float64)
+SWEEP_A2: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 17), dtype=np.float64)
+SWEEP_OMEGA: NDArray[np.float64] = np.asarray(0.125 * np.arange(-32, 33), dtype=np.float64)
 SWEEP_OMEGA0_FACTORS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0)
 SWEEP_SAMPLES = 801
 REL_TOL = 1e-4

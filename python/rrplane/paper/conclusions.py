@@ -144,8 +144,8 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         for along in ("A1", "A2"):
             cells = [_share(amp[(torque, along, r)].drops, amp[(torque, along, r)].steps)
                      for r in ("fixed", "co", "counter")]
-            ratios = [amp[(torque, along, r)].new_min_ratio for r in ("co", "counter")]
-            ratios = [x for x in ratios if x is not None]
+            maybe = [amp[(torque, along, r)].new_min_ratio for r in ("co", "counter")]
+            ratios = [x for x in maybe if x is not None]
             first = f"{min(ratios):.3g}" if ratios else "none"
             out.append(f"| \\|{torque}\\| | {along} | " + " | ".join(cells) + f" | {first} |")
     out += ["", "Where it holds:", ""]
@@ -166,7 +166,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
                    "paper's rates and every ω0 of the grid"
                    + (" (exceptions below)." if exceptions else "."))
     rot = [s for s in f.amplitude if s.regime != "fixed"]
-    first = _first_rate(g)
+    first_rate = _first_rate(g)
     for s in rot:
         if s.new_min_ratio is None and s.regime == "co":
             other = amp[(s.torque, s.along, "counter")]
@@ -178,7 +178,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
     for torque, along, x in late:
         y = amp[(torque, along, "counter")].new_min_ratio
         x = min(x, y) if y is not None else x
-        if x > first * (1 + 1e-9):
+        if x > first_rate * (1 + 1e-9):
             out.append(f"- On rotating platforms, peak |{torque}| against {along} keeps the "
                        f"fixed platform's behaviour while |ω|/ω0 < {x:.3g}.")
     out += ["", "Where it fails:", ""]
@@ -190,7 +190,7 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
     for torque, along, x in late:
         y = amp[(torque, along, "counter")].new_min_ratio
         x = min(x, y) if y is not None else x
-        if x <= first * (1 + 1e-9):
+        if x <= first_rate * (1 + 1e-9):
             out.append(f"- On rotating platforms, peak |{torque}| against {along} has decreases "
                        "the fixed platform does not have from the smallest rate of the grid on "
                        f"(|ω|/ω0 = {x:.3g})"
@@ -214,10 +214,10 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
             f"(by up to {-100 * worst.worst:.0f} % a step: peak |{worst.torque}| against "
             f"{worst.along}); {_share(nclose, ndrop)} of these decreases are steps that bring "
             "A1 and A2 closer.")
-    for torque, (steps, drops, worst) in f.ratio_path.items():
+    for torque, (path_steps, drops, path_worst) in f.ratio_path.items():
         if drops:
-            out.append(f"- Along A2 = 2 A1, peak |{torque}| decreases in {_share(drops, steps)} "
-                       f"of the steps (worst {_pct(worst)}).")
+            out.append(f"- Along A2 = 2 A1, peak |{torque}| decreases in "
+                       f"{_share(drops, path_steps)} of the steps (worst {_pct(path_worst)}).")
     out += [
         "",
         "## Conclusion 2: \"the torques grow generally with the platform's rate\"",
@@ -260,16 +260,18 @@ def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) 
         "\\|ω\\|/ω0 (min / median / max) |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for s in f.rate:
-        rec = "-" if s.recover is None else " / ".join(f"{x:.3g}" for x in s.recover)
-        if s.unrecovered:
-            rec += f"; {s.unrecovered} not ended by \\|ω\\| = {wmax:g} rad/s"
-        at = s.worst_at
-        worst = (f"{_pct(s.worst)} (A1 = {at['A1']:g}, A2 = {at['A2']:g}, ω0 = "
-                 f"{at['omega0']:.4g}, ω = {at['omega']:g})" if s.worst < -REL_TOL else "none")
-        out.append(f"| \\|{s.torque}\\| | {_REGIME[s.sense]} | {_share(s.monotone, s.combos)} | "
-                   f"{_share(s.dipping, s.combos)} | {_rng(s.dip_ratio)} | "
-                   f"{_rng(s.calm_ratio)} | {worst} | {rec} |")
+    for rs in f.rate:
+        rec = "-" if rs.recover is None else " / ".join(f"{x:.3g}" for x in rs.recover)
+        if rs.unrecovered:
+            rec += f"; {rs.unrecovered} not ended by \\|ω\\| = {wmax:g} rad/s"
+        at = rs.worst_at
+        worst_text = (f"{_pct(rs.worst)} (A1 = {at['A1']:g}, A2 = {at['A2']:g}, ω0 = "
+                      f"{at['omega0']:.4g}, ω = {at['omega']:g})" if rs.worst < -REL_TOL
+                      else "none")
+        out.append(f"| \\|{rs.torque}\\| | {_REGIME[rs.sense]} | "
+                   f"{_share(rs.monotone, rs.combos)} | "
+                   f"{_share(rs.dipping, rs.combos)} | {_rng(rs.dip_ratio)} | "
+                   f"{_rng(rs.calm_ratio)} | {worst_text} | {rec} |")
     out.append("")
     out.append(
         f"For 0 < |ω|/ω0 ≤ {SMALL_RATE:g} (A1 ≠ A2) the peaks change from their fixed-platform "

@@ -43,12 +43,12 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
     d1 = (g.M2, g.M2)
     # route 2: an arm whose bar 2 has K2 = m2 l2 (centre at B), same bar 1
     arm_b = Arm(arm.l1, arm.l2, arm.m1, arm.m2, c1=arm.c1, c2=arm.l2, J1=arm.J1, J2=arm.J2)
-    gb = inverse_dynamics(arm_b, station, law, t, frame="platform").terms["gravity"]
+    gb = (inverse_dynamics(arm_b, station, law, t, frame="platform").terms or {})["gravity"]
     d2 = (gb.M1 - g.M1, gb.M2 - g.M2)
     # linearity: the same station with its field doubled
     doubled = Platform(station.omega, station.radius,
                        (2 * station.gravity[0], 2 * station.gravity[1]), kind="general")
-    g2 = inverse_dynamics(arm, doubled, law, t, frame="platform").terms["gravity"]
+    g2 = (inverse_dynamics(arm, doubled, law, t, frame="platform").terms or {})["gravity"]
     rotating = inverse_dynamics(arm, Platform.rotating(float(station.omega)), law, t)
     printed = (r.M1 + d1[0], r.M2 + d1[1])
     fixed = inverse_dynamics(arm, Platform.fixed(), law, t)

@@ -33,8 +33,11 @@ from .style import (
 # motion
 
 
-def _states_and_times(item: Any, t: ArrayLike | None) -> tuple[JointStates, NDArray[np.float64]]:
+def _states_and_times(
+    item: Any, t: ArrayLike | None
+) -> tuple[JointStates | AngleSeries, NDArray[np.float64]]:
     """The joint states and times of one series (JointStates + t, or an object with both)."""
+    states: JointStates | AngleSeries
     if isinstance(item, JointStates):
         states = item
         times = t

@@ -122,7 +122,8 @@ def plot_torques(
                 )
         shown = [
             k for k in TERM_NAMES
-            if any(np.any(getattr(r.terms[k], m) != 0) for _, r in series for m in ("M1", "M2"))
+            if any(np.any(getattr((r.terms or {})[k], m) != 0)
+                   for _, r in series for m in ("M1", "M2"))
         ]
         import matplotlib.pyplot as plt
 
@@ -133,10 +134,10 @@ def plot_torques(
             axes = rows[row].subplots(1, 2, sharex=True, squeeze=False)
             if label:
                 rows[row].suptitle(label)
-            for b, m in enumerate(("M1", "M2")):
+            for b, key in enumerate(("M1", "M2")):
                 ax = axes[0, b]
-                _stack(ax, r.t, {k: getattr(r.terms[k], m) for k in shown})
-                ax.plot(r.t, getattr(r, m), color="black", linewidth=1.3)
+                _stack(ax, r.t, {k: getattr((r.terms or {})[k], key) for k in shown})
+                ax.plot(r.t, getattr(r, key), color="black", linewidth=1.3)
                 ax.axhline(0.0, color="0.3", linewidth=0.6)
                 ax.set_ylabel(f"$M_{b + 1}$ (N m)")
                 ax.set_title(_panel_title(b), fontsize=STYLE["xtick.labelsize"])

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _core
+from .._core import ArmColumns, LawColumns, PlatformColumns, StateColumns
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
 from ..model import Arm, Cycloidal
@@ -30,7 +31,7 @@ def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[
 def chunk_columns(
     plan: SweepPlan, start: int, stop: int
 ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
-           dict[str, NDArray[np.float64]]]:
+           dict[str, NDArray[np.float64]] | StateColumns]:
     """Core columns (arm, platform, motion) of the designs ``start..stop``.
 
     Swept parameters are columns of length ``stop - start``, the others of length 1. On a station
@@ -57,6 +58,7 @@ def chunk_columns(
                 platform[k] = c
     else:
         platform = {k: c for k in PLATFORM_NAMES if (c := col(k)) is not None}
+    motion: dict[str, NDArray[np.float64]] | StateColumns
     if plan.states is not None:
         motion = plan.states.columns((), plan.t.size)
     else:
@@ -80,8 +82,9 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    out = _core.reduce_inverse(stop - start, arm, platform, motion, plan.t, frame=plan.frame,
-                               threads=plan.threads)
+    law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
+    out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
+                               plan.t, frame=plan.frame, threads=plan.threads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
 
 
@@ -92,6 +95,7 @@ def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:
 def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     n = stop - start
     arm_c, plat_c, mot_c = chunk_columns(plan, start, stop)
+    assert isinstance(mot_c, dict)  # a forward sweep follows a motion law, never joint states
     a = {k: _scalar_or_column(v) for k, v in arm_c.items()}
     arm = Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a)
     p = {k: _scalar_or_column(v) for k, v in plat_c.items()}

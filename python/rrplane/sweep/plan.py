@@ -336,9 +336,9 @@ def make_plan(
         if isinstance(reduce, str):
             reduce = [reduce]
         variables = tuple(reduce)
-        for v in variables:
-            if v not in names:
-                raise ParameterError(f"reduce: unknown reduction {v!r} for kind={kind!r}; "
+        for var in variables:
+            if var not in names:
+                raise ParameterError(f"reduce: unknown reduction {var!r} for kind={kind!r}; "
                                      f"known: {', '.join(names)}")
         if not variables or len(set(variables)) != len(variables):
             raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")
