@@ -718,3 +718,15 @@ def test_rrplane_command_line_has_the_sweep_subcommand(tmp_path: Path) -> None:
                          "--no-progress"])
     assert code == 0, err.getvalue()
     assert "M1_peak" in out.getvalue()
+
+
+def test_a_chunk_error_names_its_designs_and_keeps_the_core_error_fields() -> None:
+    """An error inside a chunk is re-raised with the chunk's designs in the message and the
+    core's fields (index, t, reason) unchanged. Reference: the core's own error."""
+    law, t = Cycloidal(1.0, 2.0, 2 * np.pi), np.linspace(0, 1, 11)
+    with pytest.raises(rrplane.IntegrationError) as info:
+        sweep(Arm(1.0, 1.0, 1.0, 1.0), Platform.rotating(1.0), law, t,
+              {"omega": [1.0, 1e200]}, kind="forward", torque=None, chunk_size=1)
+    e = info.value
+    assert str(e).startswith("designs 1..1 of the sweep: ")
+    assert (e.index, e.t) == (0, 0.0) and "omega = 1e200" in e.reason

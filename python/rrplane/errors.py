@@ -15,7 +15,7 @@ class RrplaneError(Exception):
     def fields(self) -> dict[str, object]:
         """The error's attributes (to re-raise it with a longer message: ``type(e)(msg,
         **e.fields())``)."""
-        return dict(vars(self))
+        return {k: v for k, v in vars(self).items() if not k.startswith("_")}
 
 
 class ParameterError(RrplaneError, ValueError):

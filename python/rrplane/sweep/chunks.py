@@ -77,7 +77,10 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
             return _inverse_chunk(plan, start, stop)
         return _forward_chunk(plan, start, stop)
     except RrplaneError as exc:
-        raise type(exc)(f"designs {start}..{stop - 1} of the sweep: {exc}") from exc
+        # The same error with the chunk's designs named, its attributes (name, value, index...)
+        # kept.
+        raise type(exc)(f"designs {start}..{stop - 1} of the sweep: {exc}",
+                        **exc.fields()) from exc
 
 
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
