@@ -8,23 +8,32 @@
 //! The crate is pure Rust (no Python). The specification is docs/theory.md; by its §2,
 //! angles `phi1`, `phi2` are absolute (from the platform's x axis), M1 = Q1 + Q2 and M2 = Q2.
 //!
-//! * [`model`]: parameters of one design (arm, platform) and their derived coefficients;
-//! * [`motion`]: the paper's cycloidal motion law and explicit joint states;
-//! * [`inverse`]: the torques of one sample, in the inertial and in the platform frame;
-//! * [`batch`]: structure-of-arrays batches over designs and times, run in parallel;
-//! * [`forward`], [`integrate`]: forward dynamics under motor torques, RK4 and Dormand–Prince.
+//! Where things live (one concept per room; algorithms apart from batching):
+//!
+//! * [`model`]: one design's parameters (arm, platform, motion law) and derived coefficients;
+//! * [`columns`]: the structure-of-arrays columns of a batch and the one set of validators;
+//! * [`lanes`]: the scalar type (`f64` or lanes), SIMD dispatch, lane load/store and scans;
+//! * [`algorithm`]: inverse dynamics, accelerations, Jacobi integral, gravity gradient,
+//!   torque laws and integrators, each once, generic over the scalar type;
+//! * [`batch`]: batches over designs and times run in parallel: motion, inverse dynamics,
+//!   simulation, reductions;
+//! * [`error`]: the error type and cancellation.
+//!
+//! The older flat paths (`rrcore::forward`, `rrcore::sweep`, `rrcore::simd`, ...) are kept as
+//! re-exports of their new rooms, so callers need not change.
 
+pub mod algorithm;
 pub mod batch;
+pub mod columns;
 pub mod error;
-pub mod forward;
-pub mod gradient;
-pub mod integrate;
-pub mod inverse;
+pub mod lanes;
 pub mod model;
-pub mod motion;
-pub mod real;
-pub mod simd;
-pub mod sweep;
+
+pub use algorithm::{gradient, integrate, inverse};
+pub use batch::reduce as sweep;
+pub use batch::simulate as forward;
+pub use lanes::{real, simd};
+pub use model::motion;
 
 pub use error::{Error, Result};
 pub use model::{Arm, Coeffs, Platform, PlatformState};

@@ -6,7 +6,7 @@
 //! time into a caller-provided callback.
 
 use crate::error::Stop;
-use crate::real::Real;
+use crate::lanes::real::Real;
 
 /// Steps between two polls of the [`Stop`] flag (a poll is one relaxed load; this keeps even a
 /// single long integration responsive to Ctrl-C within milliseconds).

@@ -11,12 +11,14 @@
 //! reduced by one task, in a fixed order (lane-wise over its times, then across the lanes), so
 //! the result does not depend on how the designs are spread over threads.
 
-use crate::batch::{
-    check_times, for_each_chunk_of, with_variant, Batch, Design, DesignWork, Frame, SharedMotion,
-    StateSource, W,
-};
+use crate::batch::inverse::{Design, Frame};
+use crate::batch::motion::{with_variant, DesignWork, SharedMotion, StateSource};
+use crate::batch::parallel::for_each_chunk_of;
+use crate::batch::Batch;
+use crate::columns::check_times;
 use crate::error::{try_vec, Error, Result, Stop, NEVER};
-use crate::real::{Lanes, Real};
+use crate::lanes::real::{Lanes, Real};
+use crate::lanes::W;
 
 /// Names of the reductions, in the order of [`reduce_inverse`]'s outputs.
 pub const REDUCTIONS: [&str; 9] = [

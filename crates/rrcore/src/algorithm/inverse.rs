@@ -6,9 +6,9 @@
 //! their agreement is the numerical form of the paper's "the two methods lead to identical
 //! results".
 
+use crate::lanes::real::{fast_sin_cos, Real};
+use crate::model::motion::State;
 use crate::model::{Coeffs, PlatformState};
-use crate::motion::State;
-use crate::real::{fast_sin_cos, Real};
 use nalgebra::{Matrix2, Vector2};
 
 /// The two motor torques: M1 (platform on OA, at O) and M2 (OA on AB, at A), N m.

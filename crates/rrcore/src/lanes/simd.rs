@@ -1,6 +1,6 @@
 //! Runtime CPU dispatch: one build runs everywhere and uses the widest vectors the CPU has.
 //!
-//! The kernels are generic `#[inline(always)]` code over [`crate::real::Lanes`]; [`dispatch`]
+//! The kernels are generic `#[inline(always)]` code over [`crate::lanes::real::Lanes`]; [`dispatch`]
 //! calls them from a function compiled for AVX-512 or AVX2 when the CPU supports it, so the
 //! same source is vectorized for each target. Because no kernel fuses multiply-add, the result
 //! bits do not depend on the path taken. `RRPLANE_SIMD=baseline|avx2|avx512` forces a path

@@ -1,8 +1,8 @@
 //! Joint motion: the paper's cycloidal law, eqs. (1)-(2), and explicit joint states.
 
+use crate::columns::{finite, positive};
 use crate::error::Result;
-use crate::model::{finite, positive};
-use crate::real::Real;
+use crate::lanes::real::Real;
 use std::f64::consts::PI;
 
 /// Angles, rates and accelerations of both bars at one instant (absolute angles, from the

@@ -1,0 +1,54 @@
+//! Forward dynamics of one design: the joint accelerations under given motor torques, from
+//! the platform-frame equations of docs/theory.md §10.1 (relative terms plus transport,
+//! Coriolis, Euler, origin and field forces) solved as a 2x2 system in the mass matrix.
+
+use crate::algorithm::inverse::{platform_terms_with_gradient, Torques, Trig};
+use crate::lanes::real::Real;
+use crate::model::{Coeffs, PlatformState, State};
+
+/// Joint accelerations `(phi1'', phi2'')` of the arm at angles `phi`, rates `dphi`, under the
+/// motor torques `m`: `M(phi) phi'' = Q - h`, with `Q1 = M1 - M2`, `Q2 = M2` and `h` the
+/// platform-frame terms at zero acceleration.
+#[inline(always)]
+pub fn accelerations<R: Real>(
+    k: &Coeffs<R>,
+    p: &PlatformState<R>,
+    phi: [R; 2],
+    dphi: [R; 2],
+    m: Torques<R>,
+) -> [R; 2] {
+    let zero = R::splat(0.0);
+    accelerations_trig(k, p, &Trig::new(phi[0], phi[1]), phi, dphi, m, [zero, zero])
+}
+
+/// [`accelerations`] with the angles' trigonometry already at hand.
+#[inline(always)]
+pub(crate) fn accelerations_trig<R: Real>(
+    k: &Coeffs<R>,
+    p: &PlatformState<R>,
+    tr: &Trig<R>,
+    phi: [R; 2],
+    dphi: [R; 2],
+    m: Torques<R>,
+    grad: [R; 2],
+) -> [R; 2] {
+    let zero = R::splat(0.0);
+    let x = State {
+        phi1: phi[0],
+        phi2: phi[1],
+        dphi1: dphi[0],
+        dphi2: dphi[1],
+        ddphi1: zero,
+        ddphi2: zero,
+    };
+    // Motor torques that would hold the arm at zero acceleration, in motor form.
+    let h = platform_terms_with_gradient(k, p, &x, tr, grad).total();
+    let r1 = (m.m1 - h.m1) - (m.m2 - h.m2);
+    let r2 = m.m2 - h.m2;
+    let a12c = k.a12 * tr.c;
+    let det = k.a11 * k.a22 - a12c * a12c;
+    [
+        (k.a22 * r1 - a12c * r2) / det,
+        (k.a11 * r2 - a12c * r1) / det,
+    ]
+}

@@ -1,0 +1,76 @@
+//! Batches over designs and times, in structure-of-arrays form, run in parallel.
+//!
+//! A batch has `n` parameter sets (designs, [`crate::columns`]) and `T` shared time samples.
+//! Outputs are flat arrays of `n * T` values, design-major (`out[b * T + j]`).
+//!
+//! The work is split into fixed chunks of the flat sample index and spread over rayon's pool
+//! ([`parallel`]); every sample is computed by the same code whatever the split, so results do
+//! not depend on the number of threads.
+//!
+//! * [`motion`]: the designs' motion over the times, and its cache shared by all designs;
+//! * [`inverse`]: inverse dynamics of a batch;
+//! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
+//! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
+
+pub mod inverse;
+pub mod motion;
+pub(crate) mod parallel;
+pub mod reduce;
+pub mod simulate;
+
+use crate::columns::check_reach;
+use crate::error::{Error, Result};
+use parallel::{design_params, extreme_hint, NonFiniteAt};
+
+// The batch's public paths (the binding and the benches use them).
+pub use crate::columns::{
+    check_times, ArmColumns, CycloidalColumns, MotionColumns, PlatformColumns, StateColumns,
+    TorqueColumns,
+};
+pub use inverse::{inverse_dynamics, inverse_dynamics_until, Frame, InverseOut, TERM_NAMES};
+pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
+pub use parallel::CHUNK;
+
+/// A batch of designs (arm and platform) with their motion.
+#[derive(Debug, Clone, Copy)]
+pub struct Batch<'a> {
+    /// The arms.
+    pub arm: ArmColumns<'a>,
+    /// The platforms.
+    pub platform: PlatformColumns<'a>,
+    /// The designs' count, motion and times.
+    pub motion: MotionBatch<'a>,
+}
+
+impl Batch<'_> {
+    /// Checks every input; after this the kernels cannot fail.
+    pub fn validate(&self) -> Result<()> {
+        self.motion.validate()?;
+        self.arm.validate(self.motion.n)?;
+        self.platform.validate(self.motion.n)?;
+        check_reach(&self.arm, &self.platform, self.motion.n)
+    }
+}
+
+impl Batch<'_> {
+    /// [`Error::NonFinite`] for output `output` found at flat sample `at`.
+    pub(crate) fn nonfinite(&self, output: &'static str, at: NonFiniteAt) -> Error {
+        let nt = self.motion.t.len();
+        let (b, j) = (at.index / nt, at.index % nt);
+        let (arm, p) = (self.arm.get(b), self.platform.get(b));
+        let mut params = design_params(&arm, &p);
+        params.extend(self.motion.params(b));
+        params.extend(self.motion.state_params(b, j));
+        Error::NonFinite {
+            output,
+            value: at.value,
+            design: b,
+            sample: j,
+            t: self.motion.t[j],
+            hint: extreme_hint(&params, Some(&arm), Some(&p)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

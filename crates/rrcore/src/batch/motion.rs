@@ -1,0 +1,419 @@
+//! The designs' motion over the shared times: a law per design or explicit states
+//! ([`MotionBatch`]), the part every design shares computed once ([`SharedMotion`]), where a
+//! kernel's block of states comes from ([`StateSource`]), and the joint states as output.
+
+use super::inverse::check_out;
+use super::parallel::{extreme_hint, for_each_chunk};
+use crate::algorithm::inverse::Trig;
+use crate::columns::{check_times, MotionColumns};
+use crate::error::{checked_len, Error, Result, Stop, NEVER};
+use crate::lanes::io::load_lanes;
+use crate::lanes::real::{Lanes, Real};
+use crate::lanes::{simd, W};
+use crate::model::State;
+
+/// How `n` designs move at the shared times `t`.
+#[derive(Debug, Clone, Copy)]
+pub struct MotionBatch<'a> {
+    /// Number of designs.
+    pub n: usize,
+    /// The joints' motion.
+    pub motion: MotionColumns<'a>,
+    /// Time samples shared by all designs (s).
+    pub t: &'a [f64],
+}
+
+impl MotionBatch<'_> {
+    /// Checks the design count, the times and the motion.
+    pub fn validate(&self) -> Result<()> {
+        if self.n == 0 {
+            return Err(Error::Shape {
+                name: "batch".into(),
+                got: 0,
+                expected: "at least one design".into(),
+            });
+        }
+        check_times("t", self.t, 1)?;
+        checked_len(self.n, self.t.len(), "the designs' time series")?;
+        match &self.motion {
+            MotionColumns::Cycloidal(law) => law.validate(self.n),
+            MotionColumns::States(states) => states.validate(self.n, self.t.len()),
+        }
+    }
+
+    /// Number of samples, `n * T` (saturating; [`MotionBatch::validate`] refuses a batch
+    /// whose count overflows).
+    pub fn samples(&self) -> usize {
+        self.n.saturating_mul(self.t.len())
+    }
+
+    /// The design's motion parameters (the law's; explicit states have none per design).
+    pub(crate) fn params(&self, b: usize) -> Vec<(&'static str, f64)> {
+        match &self.motion {
+            MotionColumns::Cycloidal(law) => {
+                let l = law.get(b);
+                vec![("A1", l.a1), ("A2", l.a2), ("omega0", l.w0)]
+            }
+            MotionColumns::States(_) => Vec::new(),
+        }
+    }
+
+    /// The explicit states of design `b` at sample `j` (none for a law).
+    pub(crate) fn state_params(&self, b: usize, j: usize) -> Vec<(&'static str, f64)> {
+        let nt = self.t.len();
+        match &self.motion {
+            MotionColumns::Cycloidal(_) => Vec::new(),
+            MotionColumns::States(s) => s
+                .columns()
+                .iter()
+                .map(|(k, c)| (*k, if c.len() == nt { c[j] } else { c[b * nt + j] }))
+                .collect(),
+        }
+    }
+
+    /// Splits the flat samples `start .. start + len` by design: yields `(b, j0, j1, k0)` for
+    /// design `b`'s times `j0..j1`, whose outputs start at `k0` within the range. (An iterator,
+    /// not a callback: the loop body must stay inside the dispatched kernel, see `simd`.)
+    #[inline(always)]
+    pub(crate) fn segments(
+        &self,
+        start: usize,
+        len: usize,
+    ) -> impl Iterator<Item = (usize, usize, usize, usize)> {
+        let nt = self.t.len();
+        let end = start + len;
+        let mut idx = start;
+        std::iter::from_fn(move || {
+            if idx >= end {
+                return None;
+            }
+            let b = idx / nt;
+            let seg_end = end.min((b + 1) * nt);
+            let seg = (b, idx - b * nt, seg_end - b * nt, idx - start);
+            idx = seg_end;
+            Some(seg)
+        })
+    }
+
+    /// The states of design `b` at `W` times `t[j0 + l]` (lanes past `j1` repeat the last
+    /// time, so every sample is computed by the same code wherever it falls).
+    #[inline(always)]
+    pub(crate) fn lanes<const W: usize>(
+        &self,
+        b: usize,
+        j0: usize,
+        j1: usize,
+        clock: Option<(Lanes<W>, Lanes<W>)>,
+    ) -> (Lanes<W>, State<Lanes<W>>) {
+        let nt = self.t.len();
+        let t = load_lanes(self.t, 0, j0, j1);
+        let x = match &self.motion {
+            MotionColumns::Cycloidal(law) => match clock {
+                Some(sc) => law.get(b).state_from(t, sc),
+                None => law.get(b).state(t),
+            },
+            MotionColumns::States(s) => {
+                let base = |c: &[f64]| if c.len() == nt { 0 } else { b * nt };
+                let pick = |c: &[f64]| load_lanes(c, base(c), j0, j1);
+                State {
+                    phi1: pick(s.phi1),
+                    phi2: pick(s.phi2),
+                    dphi1: pick(s.dphi1),
+                    dphi2: pick(s.dphi2),
+                    ddphi1: pick(s.ddphi1),
+                    ddphi2: pick(s.ddphi2),
+                }
+            }
+        };
+        (t, x)
+    }
+}
+
+/// What every design of a batch shares of its motion, computed once per call: a sweep over
+/// arms and platforms then pays only the dynamics' arithmetic per design, and a sweep over
+/// amplitudes skips the law's own `sin_cos`. Computed by the same lane code as the per-design
+/// path, so the results are the same bits either way.
+pub(crate) struct SharedMotion {
+    /// Full: t, phi1, phi2, dphi1, dphi2, ddphi1, ddphi2, s1, c1, s2, c2, s, c.
+    /// Clock only (one `w0`, amplitudes per design): t, sin(w0 t), cos(w0 t).
+    /// Each column padded to whole lane blocks by repeating the last time.
+    cols: Vec<Vec<f64>>,
+}
+
+/// Largest time count for which [`SharedMotion`] is built (its columns must stay small).
+const SHARED_MAX_TIMES: usize = 1 << 16;
+
+struct SharedKernel<'a> {
+    motion: &'a MotionBatch<'a>,
+    cols: &'a mut [Vec<f64>],
+}
+
+impl simd::Kernel for SharedKernel<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let nt = self.motion.t.len();
+        let full = self.cols.len() == 13;
+        for jb in (0..nt).step_by(W) {
+            let (t, x) = self.motion.lanes::<W>(0, jb, nt, None);
+            let z = Lanes::splat(0.0);
+            let vals: [Lanes<W>; 13] = if full {
+                let tr = Trig::new(x.phi1, x.phi2);
+                [
+                    t, x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2, tr.s1, tr.c1, tr.s2,
+                    tr.c2, tr.s, tr.c,
+                ]
+            } else {
+                let MotionColumns::Cycloidal(law) = &self.motion.motion else {
+                    return;
+                };
+                let (s, c) = (Lanes::splat(law.w0[0]) * t).sin_cos();
+                [t, s, c, z, z, z, z, z, z, z, z, z, z]
+            };
+            for (col, v) in self.cols.iter_mut().zip(vals) {
+                col[jb..jb + W].copy_from_slice(&v.0);
+            }
+        }
+        // The extra block repeats the last sample (its lanes are never stored).
+        let end = nt.div_ceil(W) * W;
+        for col in self.cols.iter_mut() {
+            let last = col[nt - 1];
+            col[end..].fill(last);
+        }
+    }
+}
+
+impl MotionBatch<'_> {
+    /// The shared part of the motion, when there is one worth caching.
+    pub(crate) fn shared(&self) -> Option<SharedMotion> {
+        let nt = self.t.len();
+        let ncols = match &self.motion {
+            MotionColumns::Cycloidal(l) if l.w0.len() == 1 => {
+                if l.a1.len() == 1 && l.a2.len() == 1 {
+                    13
+                } else {
+                    3
+                }
+            }
+            MotionColumns::States(s) if s.columns().iter().all(|(_, c)| c.len() == nt) => 13,
+            _ => return None,
+        };
+        if self.n < 2 || nt > SHARED_MAX_TIMES {
+            return None;
+        }
+        // One extra block, so a block starting at any time (segments start anywhere) fits.
+        let padded = nt.div_ceil(W) * W + W;
+        let mut cols: Vec<Vec<f64>> = (0..ncols).map(|_| vec![0.0; padded]).collect();
+        simd::dispatch(SharedKernel {
+            motion: self,
+            cols: &mut cols,
+        });
+        Some(SharedMotion { cols })
+    }
+}
+
+impl SharedMotion {
+    #[inline(always)]
+    fn col(&self, i: usize, jb: usize) -> Lanes<W> {
+        let mut a = [0.0; W];
+        a.copy_from_slice(&self.cols[i][jb..jb + W]);
+        Lanes(a)
+    }
+
+    /// Whether the whole motion is cached (else only the law's clock).
+    fn is_full(&self) -> bool {
+        self.cols.len() == 13
+    }
+}
+
+/// Where a block's times, joint states and their trigonometry come from. Chosen once per
+/// design segment, so that each dispatched kernel has a single source: a kernel holding all
+/// three (a branch per block) ran the common case 30% slower.
+pub(crate) trait StateSource: Copy {
+    /// The block of design `b` starting at time `jb` (lanes past `j1` repeat a sample).
+    fn states(
+        &self,
+        motion: &MotionBatch<'_>,
+        b: usize,
+        jb: usize,
+        j1: usize,
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>);
+}
+
+/// The law (or explicit states) evaluated per design.
+#[derive(Clone, Copy)]
+pub(crate) struct Computed;
+
+/// The whole motion from the cache (every design moves the same way).
+#[derive(Clone, Copy)]
+pub(crate) struct FullCache<'a>(&'a SharedMotion);
+
+/// The law's clock `sin, cos (w0 t)` from the cache, the rest per design.
+#[derive(Clone, Copy)]
+pub(crate) struct ClockCache<'a>(&'a SharedMotion);
+
+impl StateSource for Computed {
+    #[inline(always)]
+    fn states(
+        &self,
+        m: &MotionBatch<'_>,
+        b: usize,
+        jb: usize,
+        j1: usize,
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
+        let (t, x) = m.lanes::<W>(b, jb, j1, None);
+        (t, x, Trig::new(x.phi1, x.phi2))
+    }
+}
+
+impl StateSource for FullCache<'_> {
+    #[inline(always)]
+    fn states(
+        &self,
+        _: &MotionBatch<'_>,
+        _: usize,
+        jb: usize,
+        _: usize,
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
+        let c = |i| self.0.col(i, jb);
+        let x = State {
+            phi1: c(1),
+            phi2: c(2),
+            dphi1: c(3),
+            dphi2: c(4),
+            ddphi1: c(5),
+            ddphi2: c(6),
+        };
+        let tr = Trig {
+            s1: c(7),
+            c1: c(8),
+            s2: c(9),
+            c2: c(10),
+            s: c(11),
+            c: c(12),
+        };
+        (c(0), x, tr)
+    }
+}
+
+impl StateSource for ClockCache<'_> {
+    #[inline(always)]
+    fn states(
+        &self,
+        m: &MotionBatch<'_>,
+        b: usize,
+        jb: usize,
+        j1: usize,
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
+        let clock = (self.0.col(1, jb), self.0.col(2, jb));
+        let (t, x) = m.lanes::<W>(b, jb, j1, Some(clock));
+        (t, x, Trig::new(x.phi1, x.phi2))
+    }
+}
+
+/// Work to run on one design with a state source and a spin-up flag fixed at compile time.
+pub(crate) trait DesignWork {
+    /// What it returns.
+    type Output;
+    /// Does it.
+    fn run<S: StateSource, const SPIN: bool>(self, src: S) -> Self::Output;
+}
+
+/// Runs `work` dispatched (see `simd`) with the source and spin-up variant of `design`.
+#[inline(always)]
+pub(crate) fn with_variant<K: DesignWork>(
+    shared: Option<&SharedMotion>,
+    spins: bool,
+    work: K,
+) -> K::Output {
+    struct Run<K, S, const SPIN: bool>(K, S);
+    impl<K: DesignWork, S: StateSource, const SPIN: bool> simd::Kernel for Run<K, S, SPIN> {
+        type Output = K::Output;
+        #[inline(always)]
+        fn run(self) -> K::Output {
+            self.0.run::<S, SPIN>(self.1)
+        }
+    }
+    match (shared, spins) {
+        (None, false) => simd::dispatch(Run::<K, Computed, false>(work, Computed)),
+        (None, true) => simd::dispatch(Run::<K, Computed, true>(work, Computed)),
+        (Some(sh), false) if sh.is_full() => {
+            simd::dispatch(Run::<K, FullCache, false>(work, FullCache(sh)))
+        }
+        (Some(sh), true) if sh.is_full() => {
+            simd::dispatch(Run::<K, FullCache, true>(work, FullCache(sh)))
+        }
+        (Some(sh), false) => simd::dispatch(Run::<K, ClockCache, false>(work, ClockCache(sh))),
+        (Some(sh), true) => simd::dispatch(Run::<K, ClockCache, true>(work, ClockCache(sh))),
+    }
+}
+
+/// States of the flat samples `start ..` into six buffers, by the same lane code as the
+/// torques (so a law's states and the torques computed from it see the same angles).
+struct StatesChunk<'a, 'b, 'c> {
+    motion: &'a MotionBatch<'a>,
+    start: usize,
+    bufs: &'b mut [&'c mut [f64]],
+}
+
+impl simd::Kernel for StatesChunk<'_, '_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let len = self.bufs[0].len();
+        for (b, j0, j1, k0) in self.motion.segments(self.start, len) {
+            for jb in (j0..j1).step_by(W) {
+                let (_, x) = self.motion.lanes::<W>(b, jb, j1, None);
+                let k = k0 + (jb - j0);
+                let m = W.min(j1 - jb);
+                let vals = [x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2];
+                for (buf, v) in self.bufs.iter_mut().zip(vals) {
+                    buf[k..k + m].copy_from_slice(&v.0[..m]);
+                }
+            }
+        }
+    }
+}
+
+/// The joint states of every sample (the law evaluated, or the explicit states broadcast),
+/// into six buffers of `n * T`: phi1, phi2, dphi1, dphi2, ddphi1, ddphi2.
+pub fn joint_states(motion: &MotionBatch<'_>, out: [&mut [f64]; 6]) -> Result<()> {
+    joint_states_until(motion, out, &NEVER)
+}
+
+/// [`joint_states`], stopping early with [`Error::Cancelled`] once `stop` is raised. A
+/// non-finite state (an extreme law) is an [`Error::NonFinite`].
+pub fn joint_states_until(
+    motion: &MotionBatch<'_>,
+    out: [&mut [f64]; 6],
+    stop: &Stop,
+) -> Result<()> {
+    motion.validate()?;
+    let len = motion.samples();
+    for buf in out.iter() {
+        check_out("states", buf, len)?;
+    }
+    let bad = for_each_chunk(out.into(), 6, stop, |start, bufs| {
+        simd::dispatch(StatesChunk {
+            motion,
+            start,
+            bufs,
+        })
+    })?;
+    let Some(at) = bad else { return Ok(()) };
+    let nt = motion.t.len();
+    let (b, j) = (at.index / nt, at.index % nt);
+    let mut params = motion.params(b);
+    params.extend(motion.state_params(b, j));
+    Err(Error::NonFinite {
+        output: STATE_NAMES[at.buf],
+        value: at.value,
+        design: b,
+        sample: j,
+        t: motion.t[j],
+        hint: extreme_hint(&params, None, None),
+    })
+}
+
+/// Names of [`joint_states`]' outputs, in order.
+pub const STATE_NAMES: [&str; 6] = ["phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2"];

@@ -1,0 +1,150 @@
+//! One design integrated by itself (dopri5, sampled torques, the gravity gradient), in `f64`.
+
+use super::{Method, Row, SimBatch};
+use crate::algorithm::energy::jacobi;
+use crate::algorithm::forward::accelerations_trig;
+use crate::algorithm::gradient::gradient;
+use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
+use crate::algorithm::inverse::{inertial_with_gradient, Torques, Trig};
+use crate::algorithm::torque::{interpolate, tracking_state};
+use crate::columns::at;
+use crate::error::Stop;
+use crate::lanes::real::fast_sin_cos;
+use crate::lanes::simd;
+use crate::model::{Arm, Coeffs, Cycloidal, Platform, State};
+
+/// One design's torque source.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Source<'a> {
+    Zero,
+    Feedforward(Cycloidal, Arm, Platform),
+    Sampled(&'a [f64], &'a [f64], &'a [f64], bool),
+    Tracking(Cycloidal, Arm, Platform, f64, f64, bool),
+}
+
+/// The law's state at `t` by the polynomial `sin_cos` (scalar kernels run dispatched).
+#[inline(always)]
+pub(super) fn law_state(law: &Cycloidal, t: f64) -> State<f64> {
+    law.state_from(t, fast_sin_cos(law.w0 * t))
+}
+
+/// The gravity gradient's generalized forces on `arm` (zero for a uniform field).
+#[inline(always)]
+pub(super) fn gradient_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> [f64; 2] {
+    if p.gradient_mu == 0.0 {
+        [0.0, 0.0]
+    } else {
+        gradient(arm, p.radius, p.gradient_mu, phi1, phi2).0
+    }
+}
+
+/// The inverse-dynamics torques of state `x` at time `t`, planned for `arm` on `p`.
+#[inline(always)]
+pub(super) fn planned(arm: &Arm, p: &Platform, x: &State<f64>, t: f64) -> Torques<f64> {
+    planned_trig(arm, p, x, &Trig::fast(x.phi1, x.phi2), t)
+}
+
+/// [`planned`] with the angles' trigonometry already at hand.
+#[inline(always)]
+pub(super) fn planned_trig(
+    arm: &Arm,
+    p: &Platform,
+    x: &State<f64>,
+    tr: &Trig<f64>,
+    t: f64,
+) -> Torques<f64> {
+    let grad = gradient_forces(arm, p, x.phi1, x.phi2);
+    inertial_with_gradient(&arm.coeffs(), &p.state_at(t), x, tr, grad)
+}
+
+impl Source<'_> {
+    /// The motor torques at time `t`, state `y` (whose angles' trigonometry is `tr`).
+    #[inline(always)]
+    pub(super) fn torque(&self, t: f64, y: &[f64; 5], tr: &Trig<f64>) -> Torques<f64> {
+        match *self {
+            Source::Zero => Torques { m1: 0.0, m2: 0.0 },
+            Source::Feedforward(law, plan_arm, plan_p) => {
+                planned(&plan_arm, &plan_p, &law_state(&law, t), t)
+            }
+            Source::Sampled(ts, m1, m2, cubic) => Torques {
+                m1: interpolate(ts, m1, t, cubic),
+                m2: interpolate(ts, m2, t, cubic),
+            },
+            Source::Tracking(law, plan_arm, plan_p, kp, kd, ff) => {
+                let r = law_state(&law, t);
+                let x = tracking_state(&r, [y[0], y[1]], [y[2], y[3]], kp, kd, ff);
+                planned_trig(&plan_arm, &plan_p, &x, tr, t)
+            }
+        }
+    }
+}
+
+/// One design's equations of motion, with the cumulative motor work as a fifth state:
+/// `y = [phi1, phi2, phi1', phi2', work]`.
+pub(super) struct System<'a> {
+    arm: Arm,
+    k: Coeffs<f64>,
+    platform: Platform,
+    source: Source<'a>,
+}
+
+impl Ode<5> for System<'_> {
+    #[inline(always)]
+    fn rhs(&self, t: f64, y: &[f64; 5]) -> [f64; 5] {
+        let tr = Trig::fast(y[0], y[1]);
+        let m = self.source.torque(t, y, &tr);
+        let p = self.platform.state_at(t);
+        let grad = gradient_forces(&self.arm, &self.platform, y[0], y[1]);
+        let [a1, a2] = accelerations_trig(&self.k, &p, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
+        [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
+    }
+}
+
+/// One design integrated by itself (dopri5, sampled torques, the gravity gradient), run
+/// dispatched so its polynomial `sin_cos` uses hardware FMA.
+pub(super) struct ScalarDesign<'a, 'b, 'c> {
+    pub(super) batch: &'a SimBatch<'a>,
+    pub(super) method: Method,
+    pub(super) stop: &'a Stop,
+    pub(super) b: usize,
+    pub(super) row: &'b mut Row<'c>,
+}
+
+impl simd::Kernel for ScalarDesign<'_, '_, '_> {
+    type Output = std::result::Result<Stats, Failure>;
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        let (batch, b, row) = (self.batch, self.b, self.row);
+        let arm = batch.arm.get(b);
+        let sys = System {
+            arm,
+            k: arm.coeffs(),
+            platform: batch.platform.get(b),
+            source: batch.source(b),
+        };
+        let y0 = [
+            at(batch.q0[0], b),
+            at(batch.q0[1], b),
+            at(batch.dq0[0], b),
+            at(batch.dq0[1], b),
+            0.0,
+        ];
+        let write = |j: usize, y: &[f64; 5]| {
+            let p = sys.platform.state_at(batch.t[j]);
+            let mut h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]]);
+            if sys.platform.gradient_mu != 0.0 {
+                let pl = &sys.platform;
+                h += gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+            }
+            for (buf, v) in row.iter_mut().zip([y[0], y[1], y[2], y[3], h, y[4]]) {
+                buf[j] = v;
+            }
+        };
+        match self.method {
+            Method::Rk4 { step, max_steps } => {
+                rk4(&sys, batch.t, y0, step, max_steps, self.stop, write)
+            }
+            Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, self.stop, write),
+        }
+    }
+}

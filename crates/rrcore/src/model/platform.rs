@@ -1,0 +1,151 @@
+//! The platform the arm stands on: its rate law (constant, constant acceleration, cycloidal
+//! spin-up), the hinge's distance from the axis, the uniform field and the central field's
+//! parameter; the presets built from physical constants ([`Platform::station`]).
+
+use crate::columns::{finite, non_negative};
+use crate::error::{Error, Result};
+use crate::lanes::real::Real;
+
+/// The platform: a rate about an axis normal to the plane, hinge O at `radius` from the axis
+/// on the platform's x axis, uniform field `(gx, gy)` fixed in the platform frame.
+///
+/// The rate is `omega s(t) + omega_dot t`, with `s = 1` or, when `spin_duration = D > 0`, the
+/// cycloidal spin-up `s(t) = tau - sin(2 pi tau)/(2 pi)`, `tau = clamp(t/D, 0, 1)`: from rest to
+/// `omega` over `D` with zero acceleration at both ends. With `gradient_mu > 0` the field is
+/// the exact central field of a body of that gravitational parameter at distance `radius`
+/// (the uniform part `(gx, gy)` plus the gravity gradient, see [`crate::gradient`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Platform {
+    /// Rate at t = 0 (rad/s).
+    pub omega: f64,
+    /// Constant angular acceleration (rad/s^2).
+    pub omega_dot: f64,
+    /// Distance of O from the rotation axis (m).
+    pub radius: f64,
+    /// Field along the platform's x axis (m/s^2).
+    pub gx: f64,
+    /// Field along the platform's y axis (m/s^2).
+    pub gy: f64,
+    /// Duration of the spin-up from rest to `omega` (s); 0 for a constant rate.
+    pub spin_duration: f64,
+    /// Gravitational parameter of the central body for the gravity gradient (m^3/s^2); 0
+    /// for a uniform field.
+    pub gradient_mu: f64,
+}
+
+impl Platform {
+    /// Checks that every parameter is finite, the radius, spin-up duration and gradient
+    /// parameter are not negative, and a gradient has a centre to point to.
+    pub fn validate(&self) -> Result<()> {
+        finite("omega", self.omega)?;
+        finite("omega_dot", self.omega_dot)?;
+        non_negative("radius", self.radius)?;
+        finite("gravity_x", self.gx)?;
+        finite("gravity_y", self.gy)?;
+        non_negative("spin_duration", self.spin_duration)?;
+        non_negative("gradient_mu", self.gradient_mu)?;
+        if self.gradient_mu > 0.0 && self.radius <= 0.0 {
+            return Err(Error::parameter(
+                "radius",
+                self.radius,
+                "must be positive with a gravity gradient (the distance from the body's centre)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The platform's rate and acceleration at time `t`.
+    #[inline(always)]
+    pub fn state_at<R: Real>(&self, t: R) -> PlatformState<R> {
+        if self.spin_duration > 0.0 {
+            self.state_with::<R, true>(t)
+        } else {
+            self.state_with::<R, false>(t)
+        }
+    }
+
+    /// [`Platform::state_at`] with the spin-up decided at compile time (`SPIN` must be
+    /// `spin_duration > 0`): vector kernels pick the variant per design, outside their time
+    /// loop, so the rare spin-up's `sin_cos` does not weigh on the common case.
+    #[inline(always)]
+    pub fn state_with<R: Real, const SPIN: bool>(&self, t: R) -> PlatformState<R> {
+        let s = R::splat;
+        let spin = SPIN.then(|| Spin {
+            duration: s(self.spin_duration),
+            on: s(1.0),
+        });
+        let (omega, omega_dot) = (s(self.omega), s(self.omega_dot));
+        platform_state(
+            omega,
+            omega_dot,
+            s(self.radius),
+            s(self.gx),
+            s(self.gy),
+            spin,
+            t,
+        )
+    }
+}
+
+/// Rate and acceleration during a spin-up.
+#[inline(always)]
+fn spin_rate<R: Real>(omega: R, omega_dot: R, Spin { duration, on }: Spin<R>, t: R) -> (R, R) {
+    let (zero, one) = (R::splat(0.0), R::splat(1.0));
+    let two_pi = R::splat(std::f64::consts::TAU);
+    let tau = (t / duration).max(zero).min(one);
+    let (sn, cs) = (two_pi * tau).sin_cos();
+    // Blend so that lanes with `on = 0` get exactly s = 1, s' = 0.
+    let s = one + on * ((tau - sn / two_pi) - one);
+    let ds = on * ((one - cs) / duration);
+    (omega * s + omega_dot * t, omega * ds + omega_dot)
+}
+
+/// A spin-up, for [`platform_state`]: its duration (positive in every lane) and `on`, 1 in the
+/// lanes that spin up and 0 in those at a constant rate.
+#[derive(Debug, Clone, Copy)]
+pub struct Spin<R> {
+    /// Duration (s).
+    pub duration: R,
+    /// 1 where the lane spins up, 0 where its rate is constant.
+    pub on: R,
+}
+
+/// The platform's state at time `t` from its parameters (lanes may hold several platforms):
+/// rate `omega s(t) + omega_dot t`, acceleration `omega s'(t) + omega_dot` (see [`Platform`]).
+#[inline(always)]
+pub fn platform_state<R: Real>(
+    omega: R,
+    omega_dot: R,
+    radius: R,
+    gx: R,
+    gy: R,
+    spin: Option<Spin<R>>,
+    t: R,
+) -> PlatformState<R> {
+    let (w, wd) = match spin {
+        None => (omega + omega_dot * t, omega_dot),
+        Some(spin) => spin_rate(omega, omega_dot, spin, t),
+    };
+    PlatformState {
+        w,
+        wd,
+        r: radius,
+        gx,
+        gy,
+    }
+}
+
+/// What the dynamics needs of the platform at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlatformState<R> {
+    /// Rate W (rad/s).
+    pub w: R,
+    /// Angular acceleration W' (rad/s^2).
+    pub wd: R,
+    /// Hinge distance R from the axis (m).
+    pub r: R,
+    /// Field, platform x (m/s^2).
+    pub gx: R,
+    /// Field, platform y (m/s^2).
+    pub gy: R,
+}
