@@ -132,54 +132,104 @@ impl MotionBatch<'_> {
 /// What every design of a batch shares of its motion, computed once per call: a sweep over
 /// arms and platforms then pays only the dynamics' arithmetic per design, and a sweep over
 /// amplitudes skips the law's own `sin_cos`. Computed by the same lane code as the per-design
-/// path, so the results are the same bits either way.
-pub(crate) struct SharedMotion {
-    /// Full: t, phi1, phi2, dphi1, dphi2, ddphi1, ddphi2, s1, c1, s2, c2, s, c.
-    /// Clock only (one `w0`, amplitudes per design): t, sin(w0 t), cos(w0 t).
-    /// Each column padded to whole lane blocks by repeating the last time.
-    cols: Vec<Vec<f64>>,
+/// path, so the results are the same bits either way. Each column is padded to whole lane
+/// blocks plus one by repeating the last time.
+pub(crate) enum SharedMotion {
+    /// Every design moves the same way (one law, or explicit states shared by all).
+    Full(Box<FullMotion>),
+    /// One `w0` with amplitudes per design: the law's clock only.
+    Clock(Clock),
+}
+
+/// The whole shared motion: times, joint states and their trigonometry.
+pub(crate) struct FullMotion {
+    t: Vec<f64>,
+    phi: [Vec<f64>; 2],
+    dphi: [Vec<f64>; 2],
+    ddphi: [Vec<f64>; 2],
+    /// `sin phi1, cos phi1, sin phi2, cos phi2, sin(phi2 - phi1), cos(phi2 - phi1)`.
+    trig: [Vec<f64>; 6],
+}
+
+impl FullMotion {
+    /// Every column, in the order [`FullKernel`] fills them.
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 13] {
+        let FullMotion {
+            t,
+            phi: [p1, p2],
+            dphi: [d1, d2],
+            ddphi: [a1, a2],
+            trig: [s1, c1, s2, c2, s, c],
+        } = self;
+        [t, p1, p2, d1, d2, a1, a2, s1, c1, s2, c2, s, c]
+    }
+}
+
+/// The law's clock `sin(w0 t)`, `cos(w0 t)` at the shared times.
+pub(crate) struct Clock {
+    sin: Vec<f64>,
+    cos: Vec<f64>,
 }
 
 /// Largest time count for which [`SharedMotion`] is built (its columns must stay small).
 const SHARED_MAX_TIMES: usize = 1 << 16;
 
-struct SharedKernel<'a> {
+/// Fills the columns of the full shared motion, [`W`] times at a time.
+struct FullKernel<'a> {
     motion: &'a MotionBatch<'a>,
-    cols: &'a mut [Vec<f64>],
+    out: &'a mut FullMotion,
 }
 
-impl simd::Kernel for SharedKernel<'_> {
+impl simd::Kernel for FullKernel<'_> {
     type Output = ();
     #[inline(always)]
     fn run(self) {
         let nt = self.motion.t.len();
-        let full = self.cols.len() == 13;
+        let o = self.out;
         for jb in (0..nt).step_by(W) {
             let (t, x) = self.motion.lanes::<W>(0, jb, nt, None);
-            let z = Lanes::splat(0.0);
-            let vals: [Lanes<W>; 13] = if full {
-                let tr = Trig::new(x.phi1, x.phi2);
-                [
-                    t, x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2, tr.s1, tr.c1, tr.s2,
-                    tr.c2, tr.s, tr.c,
-                ]
-            } else {
-                let MotionColumns::Cycloidal(law) = &self.motion.motion else {
-                    return;
-                };
-                let (s, c) = (Lanes::splat(law.w0[0]) * t).sin_cos();
-                [t, s, c, z, z, z, z, z, z, z, z, z, z]
-            };
-            for (col, v) in self.cols.iter_mut().zip(vals) {
+            let tr = Trig::new(x.phi1, x.phi2);
+            let vals = [
+                t, x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2, tr.s1, tr.c1, tr.s2,
+                tr.c2, tr.s, tr.c,
+            ];
+            for (col, v) in o.columns_mut().into_iter().zip(vals) {
                 col[jb..jb + W].copy_from_slice(&v.0);
             }
         }
-        // The extra block repeats the last sample (its lanes are never stored).
-        let end = nt.div_ceil(W) * W;
-        for col in self.cols.iter_mut() {
-            let last = col[nt - 1];
-            col[end..].fill(last);
+        pad(nt, o.columns_mut());
+    }
+}
+
+/// Fills the law's clock, [`W`] times at a time (`w0` is shared: a one-value column).
+struct ClockKernel<'a> {
+    t: &'a [f64],
+    w0: f64,
+    out: &'a mut Clock,
+}
+
+impl simd::Kernel for ClockKernel<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let nt = self.t.len();
+        let o = self.out;
+        for jb in (0..nt).step_by(W) {
+            let t = load_lanes::<W>(self.t, 0, jb, nt);
+            let (s, c) = (Lanes::splat(self.w0) * t).sin_cos();
+            o.sin[jb..jb + W].copy_from_slice(&s.0);
+            o.cos[jb..jb + W].copy_from_slice(&c.0);
         }
+        pad(nt, [&mut o.sin, &mut o.cos]);
+    }
+}
+
+/// The extra block repeats the last sample (its lanes are never stored).
+fn pad<'c>(nt: usize, cols: impl IntoIterator<Item = &'c mut Vec<f64>>) {
+    let end = nt.div_ceil(W) * W;
+    for col in cols {
+        let last = col[nt - 1];
+        col[end..].fill(last);
     }
 }
 
@@ -187,43 +237,57 @@ impl MotionBatch<'_> {
     /// The shared part of the motion, when there is one worth caching.
     pub(crate) fn shared(&self) -> Option<SharedMotion> {
         let nt = self.t.len();
-        let ncols = match &self.motion {
-            MotionColumns::Cycloidal(l) if l.w0.len() == 1 => {
-                if l.a1.len() == 1 && l.a2.len() == 1 {
-                    13
-                } else {
-                    3
-                }
-            }
-            MotionColumns::States(s) if s.columns().iter().all(|(_, c)| c.len() == nt) => 13,
-            _ => return None,
-        };
         if self.n < 2 || nt > SHARED_MAX_TIMES {
             return None;
         }
         // One extra block, so a block starting at any time (segments start anywhere) fits.
         let padded = nt.div_ceil(W) * W + W;
-        let mut cols: Vec<Vec<f64>> = (0..ncols).map(|_| vec![0.0; padded]).collect();
-        simd::dispatch(SharedKernel {
-            motion: self,
-            cols: &mut cols,
-        });
-        Some(SharedMotion { cols })
+        let col = || vec![0.0; padded];
+        let full = || {
+            let mut out = FullMotion {
+                t: col(),
+                phi: [col(), col()],
+                dphi: [col(), col()],
+                ddphi: [col(), col()],
+                trig: std::array::from_fn(|_| col()),
+            };
+            simd::dispatch(FullKernel {
+                motion: self,
+                out: &mut out,
+            });
+            SharedMotion::Full(Box::new(out))
+        };
+        match &self.motion {
+            MotionColumns::Cycloidal(l) if l.w0.len() == 1 => {
+                if l.a1.len() == 1 && l.a2.len() == 1 {
+                    Some(full())
+                } else {
+                    let mut out = Clock {
+                        sin: col(),
+                        cos: col(),
+                    };
+                    simd::dispatch(ClockKernel {
+                        t: self.t,
+                        w0: l.w0[0],
+                        out: &mut out,
+                    });
+                    Some(SharedMotion::Clock(out))
+                }
+            }
+            MotionColumns::States(s) if s.columns().iter().all(|(_, c)| c.len() == nt) => {
+                Some(full())
+            }
+            _ => None,
+        }
     }
 }
 
-impl SharedMotion {
-    #[inline(always)]
-    fn col(&self, i: usize, jb: usize) -> Lanes<W> {
-        let mut a = [0.0; W];
-        a.copy_from_slice(&self.cols[i][jb..jb + W]);
-        Lanes(a)
-    }
-
-    /// Whether the whole motion is cached (else only the law's clock).
-    fn is_full(&self) -> bool {
-        self.cols.len() == 13
-    }
+/// Lanes `col[jb .. jb + W]` of a padded shared column.
+#[inline(always)]
+fn block(col: &[f64], jb: usize) -> Lanes<W> {
+    let mut a = [0.0; W];
+    a.copy_from_slice(&col[jb..jb + W]);
+    Lanes(a)
 }
 
 /// Where a block's times, joint states and their trigonometry come from. Chosen once per
@@ -246,11 +310,11 @@ pub(crate) struct Computed;
 
 /// The whole motion from the cache (every design moves the same way).
 #[derive(Clone, Copy)]
-pub(crate) struct FullCache<'a>(&'a SharedMotion);
+pub(crate) struct FullCache<'a>(&'a FullMotion);
 
 /// The law's clock `sin, cos (w0 t)` from the cache, the rest per design.
 #[derive(Clone, Copy)]
-pub(crate) struct ClockCache<'a>(&'a SharedMotion);
+pub(crate) struct ClockCache<'a>(&'a Clock);
 
 impl StateSource for Computed {
     #[inline(always)]
@@ -275,24 +339,24 @@ impl StateSource for FullCache<'_> {
         jb: usize,
         _: usize,
     ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let c = |i| self.0.col(i, jb);
+        let m = self.0;
         let x = State {
-            phi1: c(1),
-            phi2: c(2),
-            dphi1: c(3),
-            dphi2: c(4),
-            ddphi1: c(5),
-            ddphi2: c(6),
+            phi1: block(&m.phi[0], jb),
+            phi2: block(&m.phi[1], jb),
+            dphi1: block(&m.dphi[0], jb),
+            dphi2: block(&m.dphi[1], jb),
+            ddphi1: block(&m.ddphi[0], jb),
+            ddphi2: block(&m.ddphi[1], jb),
         };
         let tr = Trig {
-            s1: c(7),
-            c1: c(8),
-            s2: c(9),
-            c2: c(10),
-            s: c(11),
-            c: c(12),
+            s1: block(&m.trig[0], jb),
+            c1: block(&m.trig[1], jb),
+            s2: block(&m.trig[2], jb),
+            c2: block(&m.trig[3], jb),
+            s: block(&m.trig[4], jb),
+            c: block(&m.trig[5], jb),
         };
-        (c(0), x, tr)
+        (block(&m.t, jb), x, tr)
     }
 }
 
@@ -305,7 +369,7 @@ impl StateSource for ClockCache<'_> {
         jb: usize,
         j1: usize,
     ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let clock = (self.0.col(1, jb), self.0.col(2, jb));
+        let clock = (block(&self.0.sin, jb), block(&self.0.cos, jb));
         let (t, x) = m.lanes::<W>(b, jb, j1, Some(clock));
         (t, x, Trig::new(x.phi1, x.phi2))
     }
@@ -337,14 +401,18 @@ pub(crate) fn with_variant<K: DesignWork>(
     match (shared, spins) {
         (None, false) => simd::dispatch(Run::<K, Computed, false>(work, Computed)),
         (None, true) => simd::dispatch(Run::<K, Computed, true>(work, Computed)),
-        (Some(sh), false) if sh.is_full() => {
-            simd::dispatch(Run::<K, FullCache, false>(work, FullCache(sh)))
+        (Some(SharedMotion::Full(m)), false) => {
+            simd::dispatch(Run::<K, FullCache, false>(work, FullCache(m.as_ref())))
         }
-        (Some(sh), true) if sh.is_full() => {
-            simd::dispatch(Run::<K, FullCache, true>(work, FullCache(sh)))
+        (Some(SharedMotion::Full(m)), true) => {
+            simd::dispatch(Run::<K, FullCache, true>(work, FullCache(m.as_ref())))
         }
-        (Some(sh), false) => simd::dispatch(Run::<K, ClockCache, false>(work, ClockCache(sh))),
-        (Some(sh), true) => simd::dispatch(Run::<K, ClockCache, true>(work, ClockCache(sh))),
+        (Some(SharedMotion::Clock(c)), false) => {
+            simd::dispatch(Run::<K, ClockCache, false>(work, ClockCache(c)))
+        }
+        (Some(SharedMotion::Clock(c)), true) => {
+            simd::dispatch(Run::<K, ClockCache, true>(work, ClockCache(c)))
+        }
     }
 }
 
