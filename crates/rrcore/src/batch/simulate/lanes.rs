@@ -5,8 +5,8 @@ use super::{Row, SimBatch};
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::forward::accelerations_trig;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
-use crate::algorithm::inverse::{inertial, Torques, Trig};
-use crate::algorithm::torque::tracking_state;
+use crate::algorithm::inverse::{Torques, Trig};
+use crate::algorithm::torque::{feedforward, tracking, Gains};
 use crate::columns::{at, ArmColumns, CycloidalColumns, PlatformColumns, TorqueColumns};
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
@@ -102,7 +102,7 @@ pub(super) enum LaneSource<const W: usize> {
         laws: [Cycloidal; W],
         plan_k: Coeffs<Lanes<W>>,
         plan_p: PlatformLanes<W>,
-        gains: Option<(Lanes<W>, Lanes<W>, bool)>,
+        gains: Option<Gains<Lanes<W>>>,
     },
 }
 
@@ -127,13 +127,19 @@ impl<const W: usize> Ode<5, Lanes<W>> for LaneSystem<W> {
             } => {
                 let x = gather_law(laws, t);
                 let pp = gather_platform(plan_p, t);
+                // No gravity gradient in lanes (it keeps the scalar path).
                 match gains {
-                    None => inertial(plan_k, &pp, &x, &Trig::new(x.phi1, x.phi2)),
-                    Some((kp, kd, ff)) => {
-                        let phi = [y[0], y[1]];
-                        let u = tracking_state(&x, phi, [y[2], y[3]], *kp, *kd, *ff);
-                        inertial(plan_k, &pp, &u, &tr)
-                    }
+                    None => feedforward(plan_k, &pp, &x, &Trig::new(x.phi1, x.phi2), [zero, zero]),
+                    Some(g) => tracking(
+                        plan_k,
+                        &pp,
+                        &x,
+                        [y[0], y[1]],
+                        [y[2], y[3]],
+                        *g,
+                        &tr,
+                        [zero, zero],
+                    ),
                 }
             }
         };
@@ -218,7 +224,16 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             } => {
                 let kp = Lanes::from_fn(|l| at(kp, b[l]));
                 let kd = Lanes::from_fn(|l| at(kd, b[l]));
-                law_source(law, arm, platform, Some((kp, kd, *feedforward)))
+                law_source(
+                    law,
+                    arm,
+                    platform,
+                    Some(Gains {
+                        kp,
+                        kd,
+                        feedforward: *feedforward,
+                    }),
+                )
             }
             _ => LaneSource::Zero,
         };

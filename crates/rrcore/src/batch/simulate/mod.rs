@@ -9,14 +9,14 @@ mod scalar;
 use crate::algorithm::integrate::{Failure, Stats, Tolerances, INTERRUPTED};
 use crate::batch::parallel::{design_params, extreme_hint, NonFiniteAt};
 use crate::columns::{
-    at, check_reach, check_times, finite_column, series_column, ArmColumns, PlatformColumns,
+    check_reach, check_times, finite_column, series_column, ArmColumns, PlatformColumns,
 };
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
 use lanes::{Rk4Group, RK4_LANES};
 use rayon::prelude::*;
-use scalar::{ScalarDesign, Source};
+use scalar::ScalarDesign;
 
 // Kept at this path for the binding and the benches.
 pub use crate::algorithm::energy::jacobi;
@@ -159,42 +159,6 @@ impl SimBatch<'_> {
                 Ok(())
             }
             _ => Ok(()),
-        }
-    }
-
-    fn source(&self, b: usize) -> Source<'_> {
-        match self.torque {
-            TorqueColumns::Zero => Source::Zero,
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                Source::Feedforward(law.get(b), arm.get(b), platform.get(b))
-            }
-            TorqueColumns::Sampled { t, m1, m2, cubic } => {
-                let row = |c: &'_ [f64]| -> (usize, usize) {
-                    if c.len() == t.len() {
-                        (0, t.len())
-                    } else {
-                        (b * t.len(), (b + 1) * t.len())
-                    }
-                };
-                let (a1, e1) = row(m1);
-                let (a2, e2) = row(m2);
-                Source::Sampled(t, &m1[a1..e1], &m2[a2..e2], cubic)
-            }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                feedforward,
-            } => Source::Tracking(
-                law.get(b),
-                arm.get(b),
-                platform.get(b),
-                at(kp, b),
-                at(kd, b),
-                feedforward,
-            ),
         }
     }
 }
@@ -376,12 +340,12 @@ pub fn simulate_until(
 #[cfg(test)]
 mod tests {
     use super::lanes::{LaneSource, LaneSystem, PlatformLanes};
-    use super::scalar::gradient_forces;
+    use super::scalar::{gradient_forces, Source};
     use super::*;
     use crate::algorithm::forward::accelerations_trig;
     use crate::algorithm::integrate::Ode;
     use crate::algorithm::inverse::{inertial, Trig};
-    use crate::algorithm::torque::interpolate;
+    use crate::algorithm::torque::{interpolate, Gains};
     use crate::lanes::real::{Lanes, Real};
     use crate::model::{Arm, Cycloidal, Platform, State};
 
@@ -465,7 +429,17 @@ mod tests {
                 r.ddphi2 + kd * (r.dphi2 - y[3]) + kp * (r.phi2 - y[1]),
             ];
             let tr = Trig::fast(y[0], y[1]);
-            let m = Source::Tracking(law, arm, p, kp, kd, true).torque(t, &y, &tr);
+            let m = Source::Tracking(
+                law,
+                arm,
+                p,
+                Gains {
+                    kp,
+                    kd,
+                    feedforward: true,
+                },
+            )
+            .torque(t, &y, &tr);
             let grad = gradient_forces(&arm, &p, y[0], y[1]);
             let ps = p.state_at(t);
             let a = accelerations_trig(&k, &ps, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
@@ -482,7 +456,11 @@ mod tests {
                     laws: [law],
                     plan_k: k.splat(),
                     plan_p: PlatformLanes::gather(&[uniform]),
-                    gains: Some((Lanes::splat(kp), Lanes::splat(kd), true)),
+                    gains: Some(Gains {
+                        kp: Lanes::splat(kp),
+                        kd: Lanes::splat(kd),
+                        feedforward: true,
+                    }),
                 },
             };
             let dy = lanes.rhs(t, &y.map(Lanes::splat));

@@ -5,9 +5,9 @@ use crate::algorithm::energy::jacobi;
 use crate::algorithm::forward::accelerations_trig;
 use crate::algorithm::gradient::gradient;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
-use crate::algorithm::inverse::{inertial_with_gradient, Torques, Trig};
-use crate::algorithm::torque::{interpolate, tracking_state};
-use crate::columns::at;
+use crate::algorithm::inverse::{Torques, Trig};
+use crate::algorithm::torque::{feedforward, interpolate, tracking, Gains};
+use crate::columns::{at, TorqueColumns};
 use crate::error::Stop;
 use crate::lanes::real::fast_sin_cos;
 use crate::lanes::simd;
@@ -19,7 +19,7 @@ pub(super) enum Source<'a> {
     Zero,
     Feedforward(Cycloidal, Arm, Platform),
     Sampled(&'a [f64], &'a [f64], &'a [f64], bool),
-    Tracking(Cycloidal, Arm, Platform, f64, f64, bool),
+    Tracking(Cycloidal, Arm, Platform, Gains<f64>),
 }
 
 /// The law's state at `t` by the polynomial `sin_cos` (scalar kernels run dispatched).
@@ -38,25 +38,6 @@ pub(super) fn gradient_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> 
     }
 }
 
-/// The inverse-dynamics torques of state `x` at time `t`, planned for `arm` on `p`.
-#[inline(always)]
-pub(super) fn planned(arm: &Arm, p: &Platform, x: &State<f64>, t: f64) -> Torques<f64> {
-    planned_trig(arm, p, x, &Trig::fast(x.phi1, x.phi2), t)
-}
-
-/// [`planned`] with the angles' trigonometry already at hand.
-#[inline(always)]
-pub(super) fn planned_trig(
-    arm: &Arm,
-    p: &Platform,
-    x: &State<f64>,
-    tr: &Trig<f64>,
-    t: f64,
-) -> Torques<f64> {
-    let grad = gradient_forces(arm, p, x.phi1, x.phi2);
-    inertial_with_gradient(&arm.coeffs(), &p.state_at(t), x, tr, grad)
-}
-
 impl Source<'_> {
     /// The motor torques at time `t`, state `y` (whose angles' trigonometry is `tr`).
     #[inline(always)]
@@ -64,16 +45,20 @@ impl Source<'_> {
         match *self {
             Source::Zero => Torques { m1: 0.0, m2: 0.0 },
             Source::Feedforward(law, plan_arm, plan_p) => {
-                planned(&plan_arm, &plan_p, &law_state(&law, t), t)
+                let r = law_state(&law, t);
+                let grad = gradient_forces(&plan_arm, &plan_p, r.phi1, r.phi2);
+                let rt = Trig::fast(r.phi1, r.phi2);
+                feedforward(&plan_arm.coeffs(), &plan_p.state_at(t), &r, &rt, grad)
             }
             Source::Sampled(ts, m1, m2, cubic) => Torques {
                 m1: interpolate(ts, m1, t, cubic),
                 m2: interpolate(ts, m2, t, cubic),
             },
-            Source::Tracking(law, plan_arm, plan_p, kp, kd, ff) => {
+            Source::Tracking(law, plan_arm, plan_p, gains) => {
                 let r = law_state(&law, t);
-                let x = tracking_state(&r, [y[0], y[1]], [y[2], y[3]], kp, kd, ff);
-                planned_trig(&plan_arm, &plan_p, &x, tr, t)
+                let grad = gradient_forces(&plan_arm, &plan_p, y[0], y[1]);
+                let (k, p) = (plan_arm.coeffs(), plan_p.state_at(t));
+                tracking(&k, &p, &r, [y[0], y[1]], [y[2], y[3]], gains, tr, grad)
             }
         }
     }
@@ -145,6 +130,47 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
                 rk4(&sys, batch.t, y0, step, max_steps, self.stop, write)
             }
             Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, self.stop, write),
+        }
+    }
+}
+
+impl SimBatch<'_> {
+    /// Design `b`'s torque source.
+    pub(super) fn source(&self, b: usize) -> Source<'_> {
+        match self.torque {
+            TorqueColumns::Zero => Source::Zero,
+            TorqueColumns::Feedforward { law, arm, platform } => {
+                Source::Feedforward(law.get(b), arm.get(b), platform.get(b))
+            }
+            TorqueColumns::Sampled { t, m1, m2, cubic } => {
+                let row = |c: &'_ [f64]| -> (usize, usize) {
+                    if c.len() == t.len() {
+                        (0, t.len())
+                    } else {
+                        (b * t.len(), (b + 1) * t.len())
+                    }
+                };
+                let (a1, e1) = row(m1);
+                let (a2, e2) = row(m2);
+                Source::Sampled(t, &m1[a1..e1], &m2[a2..e2], cubic)
+            }
+            TorqueColumns::Tracking {
+                law,
+                arm,
+                platform,
+                kp,
+                kd,
+                feedforward,
+            } => Source::Tracking(
+                law.get(b),
+                arm.get(b),
+                platform.get(b),
+                Gains {
+                    kp: at(kp, b),
+                    kd: at(kd, b),
+                    feedforward,
+                },
+            ),
         }
     }
 }
