@@ -23,22 +23,20 @@ use rrcore::batch::{ArmColumns, PlatformColumns};
 use rrcore::forward::{accelerations, simulate, Method, SimBatch, SimOut, TorqueColumns};
 use rrcore::integrate::{rk4_step, Ode, Tolerances};
 use rrcore::inverse::Torques;
+use rrcore::model::StationField;
 use rrcore::{Arm, Coeffs, Platform};
 use std::f64::consts::FRAC_PI_2;
 use std::hint::black_box;
 use std::time::Duration;
 
-/// Earth's gravitational parameter (m^3/s^2), eq. (22).
-const MU: f64 = 3.986004418e14;
-/// Orbit radius of the station case: 400 km above a 6371 km Earth (m).
-const R_STATION: f64 = 6371e3 + 400e3;
+/// Altitude of the station case (m): 400 km, as in the paper (Platform::station's constants).
+const ALTITUDE: f64 = 400e3;
 /// States per iteration of the accelerations benches.
 const STATES: usize = 100_000;
 
 /// The four platform cases of the inverse benches, with the arm each uses.
 fn cases() -> [(&'static str, Arm, Platform); 4] {
     let unit = Arm::homogeneous(1.0, 1.0, 1.0, 1.0);
-    let r = R_STATION;
     [
         ("fixed", unit, Platform::default()),
         (
@@ -52,12 +50,7 @@ fn cases() -> [(&'static str, Arm, Platform); 4] {
         (
             "station",
             unit,
-            Platform {
-                omega: (MU / (r * r * r)).sqrt(),
-                radius: r,
-                gx: -MU / (r * r),
-                ..Platform::default()
-            },
+            Platform::station(ALTITUDE, StationField::Uniform),
         ),
         (
             "general",

@@ -24,16 +24,15 @@ use rrcore::batch::{
     inverse_dynamics, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch,
     MotionColumns, PlatformColumns, StateColumns,
 };
-use rrcore::Cycloidal;
+use rrcore::model::StationField;
+use rrcore::{Cycloidal, Platform};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
 /// Samples (designs x times) computed per iteration.
 const SAMPLES: usize = 100_000;
-/// Earth's gravitational parameter (m^3/s^2), eq. (22).
-const MU: f64 = 3.986004418e14;
-/// Orbit radius of the station case: 400 km above a 6371 km Earth (m).
-const R_STATION: f64 = 6371e3 + 400e3;
+/// Altitude of the station case (m): 400 km, as in the paper (Platform::station's constants).
+const ALTITUDE: f64 = 400e3;
 
 /// One platform case's columns (each of length 1) and whether its bars are general.
 struct Columns {
@@ -67,14 +66,8 @@ impl Columns {
 
 /// The station of the paper's section 2.3: orbital rate, uniform field toward the Earth.
 fn station() -> Columns {
-    let r = R_STATION;
-    Columns::new(
-        (MU / (r * r * r)).sqrt(),
-        0.0,
-        r,
-        (-MU / (r * r), 0.0),
-        false,
-    )
+    let p = Platform::station(ALTITUDE, StationField::Uniform);
+    Columns::new(p.omega, 0.0, p.radius, (p.gx, p.gy), false)
 }
 
 /// The four platform cases: fixed, rotating, station, and a general one (varying rate, offset

@@ -14,14 +14,14 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rrcore::batch::{
     ArmColumns, Batch, CycloidalColumns, Frame, MotionBatch, MotionColumns, PlatformColumns,
 };
+use rrcore::model::StationField;
 use rrcore::sweep::reduce_inverse;
+use rrcore::Platform;
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
-/// Earth's gravitational parameter (m^3/s^2), eq. (22).
-const MU: f64 = 3.986004418e14;
-/// Orbit radius of the station case: 400 km above a 6371 km Earth (m).
-const R_STATION: f64 = 6371e3 + 400e3;
+/// Altitude of the station case (m): 400 km, as in the paper (Platform::station's constants).
+const ALTITUDE: f64 = 400e3;
 /// Lengths (and masses) of AB per axis of the design grid.
 const SIDE: usize = 100;
 /// Samples per design.
@@ -40,8 +40,8 @@ fn bench_reductions(c: &mut Criterion) {
     let t: Vec<f64> = (0..SAMPLES)
         .map(|j| j as f64 / (SAMPLES - 1) as f64)
         .collect();
-    let r = R_STATION;
-    let (omega, radius, gx) = ([(MU / (r * r * r)).sqrt()], [r], [-MU / (r * r)]);
+    let p = Platform::station(ALTITUDE, StationField::Uniform);
+    let (omega, radius, gx) = ([p.omega], [p.radius], [p.gx]);
     let batch = Batch {
         arm: ArmColumns::homogeneous(&[1.0], &l2, &[1.0], &m2),
         platform: PlatformColumns::uniform(&omega, &radius, &gx, &[0.0]),

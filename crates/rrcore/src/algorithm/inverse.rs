@@ -273,7 +273,7 @@ pub fn bias_forces(k: &Coeffs<f64>, p: &PlatformState<f64>, x: &State<f64>) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Arm, Platform};
+    use crate::model::{Arm, Platform, StationField};
 
     fn sample_states() -> Vec<State<f64>> {
         // Deterministic spread of states (no RNG crate needed).
@@ -337,15 +337,8 @@ mod tests {
     #[test]
     fn station_origin_and_field_cancel() {
         // With g_h = W^2 R the O and G terms cancel (weightlessness), so (28) reduces to (11).
-        let mu: f64 = 3.986004418e14;
-        let r = 6371e3 + 400e3;
-        let w = (mu / (r * r * r)).sqrt();
-        let station = Platform {
-            omega: w,
-            radius: r,
-            gx: -mu / (r * r),
-            ..Platform::default()
-        };
+        let station = Platform::station(400e3, StationField::Uniform);
+        let w = station.omega;
         let rotating = Platform {
             omega: w,
             ..Platform::default()

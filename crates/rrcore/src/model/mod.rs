@@ -8,7 +8,9 @@ pub mod platform;
 
 pub use arm::{default_centre, default_inertia, Arm, Coeffs};
 pub use motion::{Cycloidal, State};
-pub use platform::{platform_state, Platform, PlatformState, Spin};
+pub use platform::{
+    platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
+};
 
 #[cfg(test)]
 mod tests {

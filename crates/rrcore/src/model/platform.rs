@@ -33,7 +33,46 @@ pub struct Platform {
     pub gradient_mu: f64,
 }
 
+/// Gravitational parameter of the Earth (m^3/s^2), the default of [`Platform::station`].
+pub const MU_EARTH: f64 = 3.986004418e14;
+
+/// Mean radius of the Earth (m), the default of [`Platform::station`].
+pub const EARTH_RADIUS: f64 = 6371e3;
+
+/// The field a [`Platform::station`] carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StationField {
+    /// The paper's uniform field `g_h = mu / r^2` toward the Earth (gradient neglected).
+    Uniform,
+    /// The exact central field `-mu r/|r|^3` on every element of each bar.
+    Central,
+}
+
 impl Platform {
+    /// A station in circular orbit at `altitude` (m) above the Earth ([`MU_EARTH`],
+    /// [`EARTH_RADIUS`]): hinge at the orbit radius `r`, orbital rate `sqrt(mu / r^3)`,
+    /// field `(-mu / r^2, 0)` toward the Earth, and with [`StationField::Central`] the gravity
+    /// gradient (docs/theory.md §4.6). The same constants as the Python `Platform.station`.
+    pub fn station(altitude: f64, field: StationField) -> Self {
+        Self::orbit(MU_EARTH, EARTH_RADIUS + altitude, field)
+    }
+
+    /// A station in circular orbit of radius `r` (m) about a body of gravitational parameter
+    /// `mu` (m^3/s^2); see [`Platform::station`].
+    pub fn orbit(mu: f64, r: f64, field: StationField) -> Self {
+        Platform {
+            omega: (mu / (r * r * r)).sqrt(),
+            radius: r,
+            gx: -mu / (r * r),
+            gradient_mu: if field == StationField::Central {
+                mu
+            } else {
+                0.0
+            },
+            ..Platform::default()
+        }
+    }
+
     /// Checks that every parameter is finite, the radius, spin-up duration and gradient
     /// parameter are not negative, and a gradient has a centre to point to.
     pub fn validate(&self) -> Result<()> {
