@@ -1,3 +1,6 @@
+//! Tests of the batches: against single samples, thread-count independence, validation and
+//! errors, cancellation, the central field's reach, the terms, both frames, the shared-motion cache.
+
 use super::*;
 use crate::algorithm::inverse::Trig;
 use crate::error::Stop;
