@@ -71,7 +71,8 @@ FORWARD_SPAN = 10.0
 LAW = (1.0, 2.0, 2.0 * math.pi)
 
 
-#: The sweep's reductions, per design, as rrcore defines them (crates/rrcore/src/sweep.rs): with
+#: The sweep's reductions, per design, as rrcore defines them
+#: (crates/rrcore/src/batch/reduce.rs): with
 #: the motors' powers P1 = M1 phi1', P2 = M2 (phi2' - phi1') and trapezoids over t, peak |M_i|,
 #: rms M_i = sqrt(int M_i^2 dt / span), peak |P_i|, work = int (|P1| + |P2|) dt and
 #: net_work = int (P1 + P2) dt.

@@ -160,7 +160,7 @@ def write_markdown(path: Path, rep: Report, args: argparse.Namespace, env: dict[
         " by the Jacobi integral; rrplane's dopri5 and SciPy's DOP853 (same rtol = atol) are"
         " both checked against DOP853 at 1e-13.",
         "- Sweep: A2 x l2 x m2 on the station, 1000 samples of one period, the eight reductions"
-        " of rrcore's sweep.rs (peak |M_i|, rms M_i, peak |P_i|, work = int |P1| + |P2|,"
+        " of rrcore's batch/reduce.rs (peak |M_i|, rms M_i, peak |P_i|, work = int |P1| + |P2|,"
         " net_work = int P1 + P2, trapezoids); numpy's time per design-sample is measured on"
         " the first designs of the grid only (the whole grid would take minutes). rrplane.sweep"
         " gets the grid {A2, l2, m2}; the core's reducer alone is timed for reference.",

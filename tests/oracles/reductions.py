@@ -1,5 +1,5 @@
 """The sweep's eight reductions of a design's time series, in plain numpy (the definitions of
-docs/sweep.md and crates/rrcore/src/sweep.rs, written out): with the motors' powers
+docs/sweep.md and crates/rrcore/src/batch/reduce.rs, written out): with the motors' powers
 ``P1 = M1 phi1'``, ``P2 = M2 (phi2' - phi1')`` and trapezoids over t, the peaks of |M_i|, the
 rms ``sqrt(int M_i^2 dt / span)``, the peaks of |P_i|, ``work = int (|P1| + |P2|) dt`` and
 ``net_work = int (P1 + P2) dt``.
