@@ -142,7 +142,7 @@ def test_nonfinite_errors_carry_design_and_sample() -> None:
 
 
 def test_mypy_finds_no_errors() -> None:
-    api = pytest.importorskip("mypy.api")
+    import mypy.api as api  # a test dependency: missing, this fails (it never skips)
     out, err, status = api.run(["--config-file", str(ROOT / "pyproject.toml"),
                                 str(ROOT / "python" / "rrplane"), str(ROOT / "examples")])
     assert status == 0, out + err
