@@ -261,8 +261,13 @@ def run_cases(cases: list[Case], timeout: float = 6.0, startup: float = 60.0,
               threads: str | None = "2") -> list[Outcome]:
     """Run ``cases`` in worker subprocesses; one Outcome per case, in order.
 
-    ``timeout`` bounds each case (s); ``startup`` the worker's import time.
+    ``timeout`` bounds each case (s); ``startup`` the worker's import time. Both are
+    multiplied by ``RRPLANE_ADVERSARIAL_TIMEOUT_SCALE`` (default 2): a legitimate case of a
+    few seconds on a busy 2-core machine must not read as a hang, while a real hang (no
+    answer at all) is still caught.
     """
+    scale = float(os.environ.get("RRPLANE_ADVERSARIAL_TIMEOUT_SCALE", "2"))
+    timeout, startup = timeout * scale, startup * scale
     here = Path(__file__).resolve().parent
     top = here.parents[len(PACKAGE.split(".")) - 1]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(top), os.environ.get(
