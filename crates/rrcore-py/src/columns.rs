@@ -294,7 +294,7 @@ impl Held<'_> {
         Ok(batch::CycloidalColumns {
             a1: self.need("A1")?,
             a2: self.need("A2")?,
-            w0: self.need("omega0")?,
+            omega0: self.need("omega0")?,
         })
     }
 

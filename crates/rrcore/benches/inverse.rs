@@ -92,11 +92,11 @@ fn arm<'a>(general: bool, m2: &'a [f64]) -> ArmColumns<'a> {
     }
 }
 
-/// The law of the README's example: A1 = 1, A2 = 2, w0 = 2 pi (period 1 s).
+/// The law of the README's example: A1 = 1, A2 = 2, omega0 = 2 pi (period 1 s).
 const LAW: CycloidalColumns<'static> = CycloidalColumns {
     a1: &[1.0],
     a2: &[2.0],
-    w0: &[TAU],
+    omega0: &[TAU],
 };
 
 /// `n` times spread over one period of the law.
@@ -175,7 +175,7 @@ fn bench_station_variants(c: &mut Criterion) {
     let law = Cycloidal {
         a1: 1.0,
         a2: 2.0,
-        w0: TAU,
+        omega0: TAU,
     };
     let states: Vec<_> = t.iter().map(|&tj| law.state(tj)).collect();
     let col = |f: fn(&rrcore::State<f64>) -> f64| states.iter().map(f).collect::<Vec<f64>>();

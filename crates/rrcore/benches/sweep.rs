@@ -50,7 +50,7 @@ fn bench_reductions(c: &mut Criterion) {
             motion: MotionColumns::Cycloidal(CycloidalColumns {
                 a1: &[1.0],
                 a2: &[2.0],
-                w0: &[TAU],
+                omega0: &[TAU],
             }),
             t: &t,
         },

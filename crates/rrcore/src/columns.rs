@@ -400,7 +400,7 @@ pub struct CycloidalColumns<'a> {
     /// Amplitude of AB.
     pub a2: &'a [f64],
     /// Angular frequency.
-    pub w0: &'a [f64],
+    pub omega0: &'a [f64],
 }
 
 impl CycloidalColumns<'_> {
@@ -410,16 +410,16 @@ impl CycloidalColumns<'_> {
         Cycloidal {
             a1: at(self.a1, i),
             a2: at(self.a2, i),
-            w0: at(self.w0, i),
+            omega0: at(self.omega0, i),
         }
     }
 
     /// Checks lengths against `n` and every design's values.
     pub fn validate(&self, n: usize) -> Result<()> {
-        for (name, col) in [("A1", self.a1), ("A2", self.a2), ("omega0", self.w0)] {
+        for (name, col) in [("A1", self.a1), ("A2", self.a2), ("omega0", self.omega0)] {
             check_len(name, col, n)?;
         }
-        let m = distinct(&[Some(self.a1), Some(self.a2), Some(self.w0)], n);
+        let m = distinct(&[Some(self.a1), Some(self.a2), Some(self.omega0)], n);
         (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
     }
 }

@@ -52,7 +52,7 @@ impl MotionBatch<'_> {
         match &self.motion {
             MotionColumns::Cycloidal(law) => {
                 let l = law.get(b);
-                vec![("A1", l.a1), ("A2", l.a2), ("omega0", l.w0)]
+                vec![("A1", l.a1), ("A2", l.a2), ("omega0", l.omega0)]
             }
             MotionColumns::States(_) => Vec::new(),
         }
@@ -137,7 +137,7 @@ impl MotionBatch<'_> {
 pub(crate) enum SharedMotion {
     /// Every design moves the same way (one law, or explicit states shared by all).
     Full(Box<FullMotion>),
-    /// One `w0` with amplitudes per design: the law's clock only.
+    /// One `omega0` with amplitudes per design: the law's clock only.
     Clock(Clock),
 }
 
@@ -165,7 +165,7 @@ impl FullMotion {
     }
 }
 
-/// The law's clock `sin(w0 t)`, `cos(w0 t)` at the shared times.
+/// The law's clock `sin(omega0 t)`, `cos(omega0 t)` at the shared times.
 pub(crate) struct Clock {
     sin: Vec<f64>,
     cos: Vec<f64>,
@@ -201,10 +201,10 @@ impl simd::Kernel for FullKernel<'_> {
     }
 }
 
-/// Fills the law's clock, [`W`] times at a time (`w0` is shared: a one-value column).
+/// Fills the law's clock, [`W`] times at a time (`omega0` is shared: a one-value column).
 struct ClockKernel<'a> {
     t: &'a [f64],
-    w0: f64,
+    omega0: f64,
     out: &'a mut Clock,
 }
 
@@ -216,7 +216,7 @@ impl simd::Kernel for ClockKernel<'_> {
         let o = self.out;
         for jb in (0..nt).step_by(W) {
             let t = load_lanes::<W>(self.t, 0, jb, nt);
-            let (s, c) = (Lanes::splat(self.w0) * t).sin_cos();
+            let (s, c) = (Lanes::splat(self.omega0) * t).sin_cos();
             o.sin[jb..jb + W].copy_from_slice(&s.0);
             o.cos[jb..jb + W].copy_from_slice(&c.0);
         }
@@ -258,7 +258,7 @@ impl MotionBatch<'_> {
             SharedMotion::Full(Box::new(out))
         };
         match &self.motion {
-            MotionColumns::Cycloidal(l) if l.w0.len() == 1 => {
+            MotionColumns::Cycloidal(l) if l.omega0.len() == 1 => {
                 if l.a1.len() == 1 && l.a2.len() == 1 {
                     Some(full())
                 } else {
@@ -268,7 +268,7 @@ impl MotionBatch<'_> {
                     };
                     simd::dispatch(ClockKernel {
                         t: self.t,
-                        w0: l.w0[0],
+                        omega0: l.omega0[0],
                         out: &mut out,
                     });
                     Some(SharedMotion::Clock(out))
@@ -312,7 +312,7 @@ pub(crate) struct Computed;
 #[derive(Clone, Copy)]
 pub(crate) struct FullCache<'a>(&'a FullMotion);
 
-/// The law's clock `sin, cos (w0 t)` from the cache, the rest per design.
+/// The law's clock `sin, cos (omega0 t)` from the cache, the rest per design.
 #[derive(Clone, Copy)]
 pub(crate) struct ClockCache<'a>(&'a Clock);
 

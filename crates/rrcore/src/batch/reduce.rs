@@ -239,7 +239,7 @@ mod tests {
                 motion: MotionColumns::Cycloidal(CycloidalColumns {
                     a1: &[1.0],
                     a2: &[2.0],
-                    w0: &[std::f64::consts::TAU],
+                    omega0: &[std::f64::consts::TAU],
                 }),
                 t: &t,
             },
@@ -337,7 +337,7 @@ mod tests {
                 motion: MotionColumns::Cycloidal(CycloidalColumns {
                     a1: &[1.0],
                     a2: &[2.0],
-                    w0: &[1.0],
+                    omega0: &[1.0],
                 }),
                 t: &t,
             },

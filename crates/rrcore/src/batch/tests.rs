@@ -41,7 +41,7 @@ fn batch(o: &Owned) -> Batch<'_> {
             motion: MotionColumns::Cycloidal(CycloidalColumns {
                 a1: &[1.0],
                 a2: &o.a2,
-                w0: &[std::f64::consts::TAU],
+                omega0: &[std::f64::consts::TAU],
             }),
             t: &o.t,
         },
@@ -180,7 +180,7 @@ fn shared_columns_are_validated_once_whatever_n() {
         motion: MotionColumns::Cycloidal(CycloidalColumns {
             a1: &[1.0],
             a2: &[1.0],
-            w0: &[1.0],
+            omega0: &[1.0],
         }),
         t: &t,
     };
@@ -304,7 +304,7 @@ fn shared_motion_cache_gives_the_same_bits() {
     // All designs share the law (a2 of length 1): the cache is used; a one-design batch
     // computes the law itself. Odd sizes put segment starts off the lane blocks.
     // With one amplitude for all, the whole motion is shared; with amplitudes per design,
-    // only the law's clock (sin, cos of w0 t).
+    // only the law's clock (sin, cos of omega0 t).
     for a2 in [vec![2.0], (0..13).map(|i| 0.5 + 0.2 * i as f64).collect()] {
         shared_case(a2);
     }

@@ -25,7 +25,7 @@ pub(super) enum Source<'a> {
 /// The law's state at `t` by the polynomial `sin_cos` (scalar kernels run dispatched).
 #[inline(always)]
 pub(super) fn law_state(law: &Cycloidal, t: f64) -> State<f64> {
-    law.state_from(t, fast_sin_cos(law.w0 * t))
+    law.state_from(t, fast_sin_cos(law.omega0 * t))
 }
 
 /// The gravity gradient's generalized forces on `arm` (zero for a uniform field).

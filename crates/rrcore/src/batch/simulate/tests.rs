@@ -72,7 +72,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
     let law = Cycloidal {
         a1: 1.0,
         a2: 2.0,
-        w0: std::f64::consts::TAU,
+        omega0: std::f64::consts::TAU,
     };
     let (kp, kd) = (100.0, 7.0);
     for i in 0..20 {
