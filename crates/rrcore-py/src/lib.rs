@@ -41,6 +41,38 @@ use rrcore::sweep;
 /// this only cost memory and start-up time on any machine rrplane targets.
 pub const MAX_THREADS: usize = 256;
 
+/// Reads the columns and times of a batch call, checks every input (before anything is
+/// allocated) and hands the batch to `f`: the one place where inverse_dynamics and
+/// reduce_inverse build their input.
+fn with_batch<'py, T>(
+    py: Python<'py>,
+    n: usize,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    f: impl FnOnce(&Batch<'_>) -> PyResult<T>,
+) -> PyResult<T> {
+    let (arm, platform, motion) = (
+        group_arg::<ArmColumns>(py, arm)?.read(py)?,
+        group_arg::<PlatformColumns>(py, platform)?.read(py)?,
+        motion_arg(py, motion)?.read(py)?,
+    );
+    let t = times_arg(py, t)?;
+    let t = times(py, &t)?;
+    let batch = Batch {
+        arm: arm.arm()?,
+        platform: platform.platform()?,
+        motion: MotionBatch {
+            n,
+            motion: motion.motion()?,
+            t,
+        },
+    };
+    batch.validate().map_err(|e| to_py(py, e))?;
+    f(&batch)
+}
+
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term.
 /// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
@@ -63,61 +95,48 @@ fn inverse_dynamics<'py>(
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
         let threads = threads_arg(py, threads)?;
-        let (arm, platform, motion) = (
-            group_arg::<ArmColumns>(py, arm)?.read(py)?,
-            group_arg::<PlatformColumns>(py, platform)?.read(py)?,
-            motion_arg(py, motion)?.read(py)?,
-        );
-        let t = times_arg(py, t)?;
-        let t = times(py, &t)?;
-        let batch = Batch {
-            arm: arm.arm()?,
-            platform: platform.platform()?,
-            motion: MotionBatch {
-                n,
-                motion: motion.motion()?,
-                t,
-            },
-        };
-        // Every input is checked before anything is allocated.
-        batch.validate().map_err(|e| to_py(py, e))?;
-        let len = batch.motion.samples();
-        let nterms = if terms && frame == Frame::Platform {
-            2 * TERM_NAMES.len()
-        } else {
-            0
-        };
-        let arrays = zeros::<f64>(py, 2 + nterms, len, "float64", "the torques")?;
-        {
-            let mut w = writers(&arrays);
-            let mut bufs = slices(py, &mut w)?;
-            let rest = bufs.split_off(2);
-            let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
-                return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
+        with_batch(py, n, arm, platform, motion, t, |batch| {
+            let len = batch.motion.samples();
+            let nterms = if terms && frame == Frame::Platform {
+                2 * TERM_NAMES.len()
+            } else {
+                0
             };
-            run(py, threads, |stop| {
-                let out = InverseOut {
-                    m1,
-                    m2,
-                    terms: (nterms > 0).then_some(rest),
+            let arrays = zeros::<f64>(py, 2 + nterms, len, "float64", "the torques")?;
+            {
+                let mut w = writers(&arrays);
+                let mut bufs = slices(py, &mut w)?;
+                let rest = bufs.split_off(2);
+                let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
+                    return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
                 };
-                batch::inverse_dynamics_until(&batch, frame, out, stop)
-            })?;
-        }
-        let out = PyDict::new(py);
-        let mut arrays = arrays.into_iter();
-        for key in ["M1", "M2"] {
-            out.set_item(key, arrays.next())?;
-        }
-        for (i, a) in arrays.enumerate() {
-            let key = format!(
-                "{}.{}",
-                TERM_NAMES[i / 2],
-                if i % 2 == 0 { "M1" } else { "M2" }
-            );
-            out.set_item(key, a)?;
-        }
-        Ok(out)
+                run(py, threads, |stop| {
+                    let out = InverseOut {
+                        m1,
+                        m2,
+                        terms: (nterms > 0).then_some(rest),
+                    };
+                    batch::inverse_dynamics_until(batch, frame, out, stop)
+                })?;
+            }
+            Ok(arrays)
+        })
+        .and_then(|arrays| {
+            let out = PyDict::new(py);
+            let mut arrays = arrays.into_iter();
+            for key in ["M1", "M2"] {
+                out.set_item(key, arrays.next())?;
+            }
+            for (i, a) in arrays.enumerate() {
+                let key = format!(
+                    "{}.{}",
+                    TERM_NAMES[i / 2],
+                    if i % 2 == 0 { "M1" } else { "M2" }
+                );
+                out.set_item(key, a)?;
+            }
+            Ok(out)
+        })
     })
 }
 
@@ -403,36 +422,22 @@ fn reduce_inverse<'py>(
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
-        let (arm, platform, motion) = (
-            group_arg::<ArmColumns>(py, arm)?.read(py)?,
-            group_arg::<PlatformColumns>(py, platform)?.read(py)?,
-            motion_arg(py, motion)?.read(py)?,
-        );
-        let t = times_arg(py, t)?;
-        let t = times(py, &t)?;
-        let batch = Batch {
-            arm: arm.arm()?,
-            platform: platform.platform()?,
-            motion: MotionBatch {
-                n,
-                motion: motion.motion()?,
-                t,
-            },
-        };
-        batch.validate().map_err(|e| to_py(py, e))?;
-        batch::check_times("t", t, 2).map_err(|e| to_py(py, e))?;
-        let k = sweep::REDUCTIONS.len();
-        let arrays = zeros::<f64>(py, k, n, "float64", "the sweep reductions")?;
-        {
-            let mut w = writers(&arrays);
-            let bufs = slices(py, &mut w)?;
-            let out: [&mut [f64]; 9] = bufs
-                .try_into()
-                .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
-            run(py, threads, |stop| {
-                sweep::reduce_inverse_until(&batch, frame, out, stop)
-            })?;
-        }
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            batch::check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
+            let k = sweep::REDUCTIONS.len();
+            let arrays = zeros::<f64>(py, k, n, "float64", "the sweep reductions")?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                let out: [&mut [f64]; 9] = bufs
+                    .try_into()
+                    .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
+                run(py, threads, |stop| {
+                    sweep::reduce_inverse_until(batch, frame, out, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
         let out = PyDict::new(py);
         for (name, a) in sweep::REDUCTIONS.iter().zip(arrays) {
             out.set_item(name, a)?;
