@@ -39,20 +39,25 @@ PNG_SIZES = {
     "fig6_accelerations.png": (1050, 480),
     "fig7_torques.png": (1050, 540),
     "fig8_terms.png": (1050, 960),
-    "fig9_conclusions.png": (1560, 870),
+    "fig9_conclusions.png": (1050, 840),
+    "fig9b_conclusions_sweep.png": (1560, 870),
+    "fig10_amplitudes.png": (1050, 870),
 }
 
 
 def read_csv(path: Path) -> tuple[list[str], list[dict[str, str]]]:
+    """The header as written and the rows keyed by the bare column names (``M1_peak`` for the
+    column ``M1_peak (N m)``)."""
     with path.open(newline="") as f:
         reader = csv.DictReader(f)
-        rows = list(reader)
+        rows = [{k.split(" (")[0]: v for k, v in row.items()} for row in reader]
         return list(reader.fieldnames or []), rows
 
 
 def read_columns(path: Path) -> dict[str, np.ndarray]:
     header, rows = read_csv(path)
-    return {h: np.array([float(r[h]) for r in rows]) for h in header}
+    names = [h.split(" (")[0] for h in header]
+    return {h: np.array([float(r[h]) for r in rows]) for h in names}
 
 
 def peak(m: np.ndarray) -> float:
@@ -96,7 +101,7 @@ def test_paper_figures_decode_with_the_expected_size(paper_dir, name: str) -> No
 
 def test_peaks_csv_equals_the_api(paper_dir) -> None:
     header, rows = read_csv(paper_dir[0] / "peaks.csv")
-    assert header == ["case", "omega", "M1_peak", "M2_peak"]
+    assert header == ["case", "omega (rad/s)", "M1_peak (N m)", "M2_peak (N m)"]
     station = Platform.station(400e3)
     platforms = [Platform.fixed(), Platform.rotating(0.5), Platform.rotating(1.0),
                  Platform.rotating(2.0), station]
@@ -113,7 +118,9 @@ def test_peaks_csv_equals_the_api(paper_dir) -> None:
 
 def test_equivalence_csv_equals_the_api(paper_dir) -> None:
     header, rows = read_csv(paper_dir[0] / "equivalence.csv")
-    assert header == list(report.EQUIVALENCE_HEADER)
+    assert header == ["case", "omega (rad/s)", "inertial_vs_platform_M1 (N m)",
+                      "inertial_vs_platform_M2 (N m)", "inertial_vs_platform_rel (1)",
+                      "vs_rotating_same_omega_M1 (N m)", "vs_rotating_same_omega_M2 (N m)"]
     assert [r["case"] for r in rows] == ["fixed", "rotating", "rotating", "rotating", "station"]
     for row in rows:
         omega = float(row["omega"])

@@ -100,17 +100,37 @@ def test_plot_motion_draws_the_states() -> None:
 def test_plot_motion_cases_batches_and_results() -> None:
     batch = Cycloidal(np.array([0.5, 1.0, 1.5]), 2.0, 2 * math.pi).states(T)
     result_like = SimpleNamespace(states=LAW.states(T), t=T)  # e.g. a simulation result
-    fig = rp.plot_motion({"paper": LAW.states(T), "batch": batch, "sim": result_like}, T,
-                         quantities="rates", title="rates")
+    other = Cycloidal(1.0, 2.5, 2 * math.pi).states(T)
+    fig = rp.plot_motion({"paper": LAW.states(T), "batch": batch, "sim": result_like,
+                          "other": other}, T, quantities="rates", title="rates")
     axes = data_axes(fig)
     assert len(axes) == 2
-    assert len(axes[0].get_lines()) == 5
+    # paper, batch [1] (A1 = 1) and sim are the same series: drawn once, one legend entry
+    assert len(axes[0].get_lines()) == 4
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert labels == ["paper", "batch [0]", "batch [1]", "batch [2]", "sim"]
-    np.testing.assert_array_equal(axes[1].get_lines()[3].get_ydata(), batch.dphi2[2])
+    assert labels == ["paper, batch [1], sim (identical)", "batch [0]", "batch [2]", "other"]
+    np.testing.assert_array_equal(axes[1].get_lines()[2].get_ydata(), batch.dphi2[2])
+    np.testing.assert_array_equal(axes[1].get_lines()[0].get_ydata(), LAW.states(T).dphi2)
     styles = {(ln.get_color(), str(ln.get_linestyle())) for ln in axes[0].get_lines()}
-    assert len(styles) == 5  # coinciding curves stay distinguishable
+    assert len(styles) == 4  # curves that merely come close stay distinguishable
     assert_laid_out(fig)
+
+
+def test_plot_motion_says_when_every_case_is_the_same() -> None:
+    cases = {f"case {k}": LAW.states(T) for k in range(5)}
+    fig = rp.plot_motion(cases, T)
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["all 5 cases (identical)"]
+    assert all(len(ax.get_lines()) == 1 for ax in data_axes(fig))
+
+
+def test_long_titles_wrap_inside_the_figure() -> None:
+    title = " ".join(["a long title that would run off the canvas"] * 6)
+    fig = rp.plot_motion(LAW.states(T), T, title=title)
+    text = fig._suptitle.get_text()
+    assert text.replace("\n", " ") == title and text.count("\n") >= 2
+    fig.canvas.draw()
+    box = fig._suptitle.get_window_extent(fig.canvas.get_renderer())
+    assert box.x0 >= fig.bbox.x0 and box.x1 <= fig.bbox.x1
 
 
 def test_plot_motion_errors() -> None:
@@ -151,7 +171,7 @@ def test_plot_torques_several_cases() -> None:
     assert_laid_out(fig)
 
 
-def test_plot_torques_terms_stack_to_the_total() -> None:
+def test_plot_torques_terms_draw_each_term_and_name_the_cancelling_pair() -> None:
     rows = {
         "rotating": inverse_dynamics(ARM, Platform.rotating(2.0), LAW, T, frame="platform"),
         "station": inverse_dynamics(ARM, Platform.station(400e3), LAW, T, frame="platform"),
@@ -160,20 +180,37 @@ def test_plot_torques_terms_stack_to_the_total() -> None:
     axes = data_axes(fig)
     assert len(axes) == 4
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    # euler vanishes at a constant rate and is left out; the field is called "field"
-    assert labels == ["relative", "transport", "Coriolis", "origin", "field", "total"]
-    assert [sf._suptitle.get_text() for sf in fig.subfigs] == ["rotating", "station"]
+    # euler vanishes at a constant rate and is left out; legends use the API's term names
+    assert labels == ["relative", "transport", "coriolis", "origin", "gravity (field)", "total"]
+    titles = [sf._suptitle.get_text() for sf in fig.subfigs]
+    assert titles[0] == "rotating"
+    # the station's origin and uniform-field terms cancel (docs/theory.md §7.6): said so
+    assert titles[1].startswith("station\norigin and gravity cancel (M1: each peaks at")
+    names = ("relative", "transport", "coriolis", "origin", "gravity")
     for ax, (r, m) in zip(axes, [(rows["rotating"], "M1"), (rows["rotating"], "M2"),
                                  (rows["station"], "M1"), (rows["station"], "M2")]):
-        total = [ln for ln in ax.get_lines() if ln.get_color() == "black"]
+        lines = ax.get_lines()
+        total = [ln for ln in lines if ln.get_color() == "black"]
         np.testing.assert_array_equal(total[0].get_ydata(), getattr(r, m))
-        # the stacked bands reach the sum of the positive and of the negative parts
-        parts = [getattr(r.terms[k], m) for k in ("relative", "transport", "coriolis",
-                                                  "origin", "gravity")]
-        up = sum(np.clip(p, 0, None) for p in parts)
-        top = max(c.get_paths()[0].vertices[:, 1].max() for c in ax.collections)
-        assert top == pytest.approx(up.max(), rel=1e-12)
+        # one line per term (no stacked areas whose edges kink where a term changes sign)
+        assert not ax.collections
+        drawn = [ln.get_ydata() for ln in lines if ln.get_color() != "black"
+                 and len(ln.get_ydata()) == T.size]
+        for k, y in zip(names, drawn):
+            np.testing.assert_array_equal(y, getattr(r.terms[k], m))
     assert_laid_out(fig)
+
+
+def test_cancelling_pairs_needs_two_large_terms_and_a_small_sum() -> None:
+    t = np.linspace(0.0, 1.0, 11)
+    big = np.sin(t) * 10.0
+    found = rp.torques.cancelling_pairs({"a": big, "b": -big + 1e-3, "c": big})
+    assert [(a, b) for a, b, _, _ in found] == [("a", "b"), ("b", "c")]
+    assert found[0][2] == pytest.approx(np.max(np.abs(big)), rel=1e-3)
+    assert found[0][3] == pytest.approx(1e-3)
+    # a sum only ten times below the terms is not a cancellation; two tiny terms are ignored
+    assert rp.torques.cancelling_pairs({"a": big, "b": -0.9 * big}) == []
+    assert rp.torques.cancelling_pairs({"a": big, "b": 1e-3 * big, "c": -1e-3 * big}) == []
 
 
 def test_plot_torques_errors() -> None:
@@ -224,6 +261,21 @@ def test_plot_sweep_scales(dataset) -> None:
     fig = rp.plot_sweep(dataset.sel(A1=1.0, omega0=math.pi), x="A2", y="M2_peak",
                         hue="omega", yscale="symlog", linthresh=0.5)
     assert data_axes(fig)[0].get_yscale() == "symlog"
+
+
+def test_plot_sweep_marks_values_on_every_line(dataset) -> None:
+    cut = dataset.sel(A1=1.0, A2=2.0)
+    fig = rp.plot_sweep(cut, x="omega", y="M1_peak", hue="omega0", mark=[1.0, 2.0])
+    ax = data_axes(fig)[0]
+    dots = [(float(ln.get_xdata()[0]), float(ln.get_ydata()[0])) for ln in ax.get_lines()
+            if ln.get_marker() == "o"]
+    want = [(w, float(cut["M1_peak"].sel(omega=w).isel(omega0=h)))
+            for h in range(2) for w in (1.0, 2.0)]
+    assert dots == want
+    texts = [t.get_text() for t in ax.texts]
+    assert texts == [f"{v:+.2g} N m" for _, v in want]
+    with pytest.raises(ValueError, match="mark = 1.5"):
+        rp.plot_sweep(cut, x="omega", y="M1_peak", hue="omega0", mark=[1.5])
 
 
 def test_plot_sweep_errors(dataset) -> None:

@@ -140,8 +140,9 @@ def _add_paper(sub: Any) -> None:
         description="Write, into --out: fig4_angles.png, fig5_rates.png, "
                     "fig6_accelerations.png, fig7_torques.png (the paper's Figs. 4-7), "
                     "fig8_terms.png (torques split by term), peaks.csv, equivalence.csv, "
-                    "conclusions.md with fig9_conclusions.png (the paper's conclusions tested "
-                    "on a sweep) and errata.md (the corrections, with numbers).")
+                    "conclusions.md with fig9_conclusions.png, fig9b_conclusions_sweep.png and "
+                    "fig10_amplitudes.png (the paper's conclusions tested on a sweep) and "
+                    "errata.md (the corrections, with numbers).")
     p.add_argument("--out", default="rrplane-paper", metavar="DIR",
                    help="output directory, created if missing (default rrplane-paper)")
     p.add_argument("--omega0", type=positive, default=PAPER["omega0"], metavar="RAD/S",

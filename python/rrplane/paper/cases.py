@@ -49,6 +49,8 @@ OUTPUTS: tuple[str, ...] = (
     "peaks.csv",
     "equivalence.csv",
     "fig9_conclusions.png",
+    "fig9b_conclusions_sweep.png",
+    "fig10_amplitudes.png",
     "conclusions.md",
     "errata.md",
 )
@@ -125,10 +127,28 @@ def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray
     return rows
 
 
+#: Units of the report's CSV columns: each header is written ``name (units)``.
+COLUMN_UNITS: dict[str, str] = {
+    "omega": "rad/s",
+    "M1_peak": "N m",
+    "M2_peak": "N m",
+    "inertial_vs_platform_M1": "N m",
+    "inertial_vs_platform_M2": "N m",
+    "inertial_vs_platform_rel": "1",
+    "vs_rotating_same_omega_M1": "N m",
+    "vs_rotating_same_omega_M2": "N m",
+}
+
+
+def csv_header(names: Sequence[str]) -> list[str]:
+    """The CSV header of ``names``: ``name (units)`` where the column has units."""
+    return [f"{h} ({COLUMN_UNITS[h]})" if h in COLUMN_UNITS else h for h in names]
+
+
 def _write_csv(path: Path, header: Sequence[str], rows: Sequence[dict]) -> None:
     with atomic_open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(header)
+        w.writerow(csv_header(header))
         for row in rows:
             w.writerow([repr(v) if isinstance(v, float) else v for v in (row[h] for h in header)])
 

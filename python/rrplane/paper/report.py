@@ -12,6 +12,7 @@ from ..dynamics import InverseResult, inverse_dynamics
 from ..model import Platform
 from ..presets import (
     PAPER,
+    PAPER_RATES,
     STATION_ALTITUDE,
     paper_arm,
     paper_law,
@@ -112,7 +113,9 @@ def write_report(
 
     ds = sweep(arm, omega0=tuple(k * omega0 for k in SWEEP_OMEGA0_FACTORS))
     findings = analyse(ds, paper_thresholds(arm, omega0), sampling_error(arm, omega0))
-    figure(figures.conclusions_figure(ds), "fig9_conclusions.png")
+    figure(figures.conclusions_figure(ds, omega0, PAPER_RATES), "fig9_conclusions.png")
+    figure(figures.conclusions_sweep_figure(ds, PAPER_RATES), "fig9b_conclusions_sweep.png")
+    figure(figures.amplitudes_figure(ds, omega0, PAPER_RATES), "fig10_amplitudes.png")
     fixed = results[cases[0].label]
     st = results[station.label]
     vs_fixed = float(max(_peak(st.M1 - fixed.M1), _peak(st.M2 - fixed.M2)))

@@ -27,6 +27,7 @@ from .style import (
     _named,
     _style,
     _styled,
+    _suptitle,
 )
 
 # --------------------------------------------------------------------------------------------
@@ -81,7 +82,8 @@ def plot_motion(
         A :class:`rrplane.JointStates` (with ``t``), a :class:`rrplane.SimulationResult`
         (angles and rates, at its own ``t``), an object with ``.states`` and ``.t``, or a
         mapping ``{label: any of these}`` for one line per case. States with batch axes draw
-        one line per design.
+        one line per design. Series that are identical in every plotted quantity are drawn
+        once, with one legend entry naming them (``all 5 cases (identical)``).
     t:
         Times of the samples (s), for JointStates.
     quantities:
@@ -114,21 +116,36 @@ def plot_motion(
     labelled = len(series) > 1 or any(s.shape[:-1] for _, s, _ in series)
     height = 2.4 * len(rows) + (0.5 if labelled else 0.0) + (0.3 if title else 0.0)
     fig, axes = _figure(len(rows), 2, figsize or (7.0, height), sharex="col")
-    handles: list[Any] = []
-    labels: list[str] = []
-    k = 0
+    # series identical in every plotted quantity (the same relative motion on several
+    # platforms, by construction) are drawn once, with one legend entry naming them all
+    groups: dict[bytes, tuple[list[str], Any, NDArray[np.float64], tuple[int, ...]]] = {}
+    n_items = 0
     for label, states, times in series:
         for index in _batch_index(states.shape[:-1]):
             name = _item_label(label, index)
-            for r, q in enumerate(rows):
-                stem = QUANTITIES[q][0]
-                for b in range(2):
-                    y = getattr(states, f"{stem}{b + 1}")[index]
-                    (line,) = axes[r, b].plot(times, y, **_style(k))
-            if labelled:
-                handles.append(line)
-                labels.append(name if name is not None else f"case {k + 1}")
-            k += 1
+            name = name if name is not None else f"case {n_items + 1}"
+            key = np.concatenate(
+                [times] + [np.asarray(getattr(states, f"{QUANTITIES[q][0]}{b + 1}")[index],
+                                      dtype=float).ravel() for q in rows for b in range(2)]
+            ).tobytes()
+            groups.setdefault(key, ([], states, times, index))[0].append(name)
+            n_items += 1
+    handles: list[Any] = []
+    labels: list[str] = []
+    for k, (names, states, times, index) in enumerate(groups.values()):
+        for r, q in enumerate(rows):
+            stem = QUANTITIES[q][0]
+            for b in range(2):
+                y = getattr(states, f"{stem}{b + 1}")[index]
+                (line,) = axes[r, b].plot(times, y, **_style(k))
+        if labelled:
+            handles.append(line)
+            if len(names) == 1:
+                labels.append(names[0])
+            elif len(names) == n_items:
+                labels.append(f"all {n_items} cases (identical)")
+            else:
+                labels.append(", ".join(names) + " (identical)")
     for r, q in enumerate(rows):
         _, symbol, unit = QUANTITIES[q]
         for b in range(2):
@@ -140,7 +157,7 @@ def plot_motion(
                 ax.set_xlabel("t (s)")
     _legend(fig, handles, labels)
     if title:
-        fig.suptitle(title)
+        _suptitle(fig, title)
     return fig
 
 
@@ -175,5 +192,5 @@ def plot_simulation(
     if reference is not None:
         _legend(fig, handles, ["reference (law)", "simulated"])
     if title:
-        fig.suptitle(title)
+        _suptitle(fig, title)
     return fig

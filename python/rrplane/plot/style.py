@@ -101,6 +101,18 @@ def _style(i: int) -> dict[str, Any]:
     return {"color": f"C{i % 10}", "linestyle": LINESTYLES[i % len(LINESTYLES)]}
 
 
+def _suptitle(fig: Any, title: str) -> None:
+    """``fig.suptitle(title)`` with each line wrapped to the figure's width (a long title never
+    runs off the canvas). ``fig`` may be a figure or a subfigure."""
+    import textwrap
+
+    size = float(STYLE["figure.titlesize"])
+    width = fig.figure.get_figwidth()  # a subfigure's .figure is its root figure
+    chars = max(20, int(width * 72 / (0.52 * size)))  # serif glyphs average ~0.52 em
+    lines = [w for line in title.split("\n") for w in (textwrap.wrap(line, chars) or [""])]
+    fig.suptitle("\n".join(lines))
+
+
 def _legend(fig: Figure, handles: Sequence[Any], labels: Sequence[str], ncols: int = 6) -> None:
     """One legend for the whole figure, below the panels (never over a curve), with as many
     columns as fit the figure's width."""

@@ -5,11 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr
     from matplotlib.figure import Figure
 
-from .style import _figure, _legend, _style, _styled
+from .style import STYLE, _figure, _legend, _style, _styled, _suptitle
 
 # --------------------------------------------------------------------------------------------
 # sweeps
@@ -54,6 +56,7 @@ def plot_sweep(
     vline: float | None = None,
     yscale: str = "linear",
     linthresh: float = 1.0,
+    mark: Sequence[float] | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
 ) -> Figure:
@@ -81,6 +84,9 @@ def plot_sweep(
     yscale, linthresh:
         ``"linear"``, ``"log"`` or ``"symlog"`` (linear within ``linthresh`` of 0,
         logarithmic beyond: small and large changes both visible).
+    mark:
+        Values of ``x`` to mark on every line with a dot and the line's value there (e.g. the
+        rates a paper reports); each must be a value of the ``x`` coordinate.
     title:
         Figure title.
     figsize:
@@ -118,12 +124,19 @@ def plot_sweep(
             f"plot_sweep: dimension(s) {', '.join(extra)} are not drawn; "
             "fix them with sel={dim: value} or use them as hue or col"
         )
+    xs = ds[x].values
+    marks = [] if mark is None else [float(v) for v in mark]
+    at = []
+    for v in marks:
+        hit = np.flatnonzero(np.isclose(xs, v, rtol=1e-12, atol=0.0))
+        if hit.size == 0:
+            raise ValueError(f"plot_sweep: mark = {v!r} is not a value of {x!r}")
+        at.append(int(hit[0]))
     ncols = ds.sizes[col] if col else 1
     nhue = ds.sizes[hue] if hue else 1
     height = 2.5 * len(ys) + (0.5 if hue else 0.0) + (0.3 if title else 0.0)
     size = figsize or (max(7.0, 2.6 * ncols), height)
     fig, axes = _figure(len(ys), ncols, size, sharex=True, sharey="row")
-    xs = ds[x].values
     handles: list[Any] = []
     labels: list[str] = []
     for r, var in enumerate(ys):
@@ -133,7 +146,16 @@ def plot_sweep(
             panel = da.isel({col: c}) if col else da
             for h in range(nhue):
                 line_da = panel.isel({hue: h}) if hue else panel
-                (line,) = ax.plot(xs, line_da.transpose(x).values, **_style(h))
+                values = line_da.transpose(x).values
+                (line,) = ax.plot(xs, values, **_style(h))
+                units = da.attrs.get("units", "")
+                for j, i in enumerate(at):
+                    ax.plot(xs[i], values[i], "o", color=line.get_color(), markersize=4)
+                    ax.annotate(f"{values[i]:+.2g}{' ' + units if units else ''}",
+                                (xs[i], values[i]), textcoords="offset points",
+                                xytext=(4, -12 if (h + j) % 2 else 5),
+                                fontsize=float(STYLE["xtick.labelsize"]) - 1.5,
+                                color=line.get_color())
                 if hue and r == 0 and c == 0:
                     handles.append(line)
                     labels.append(_coord_text(ds, hue, h))
@@ -153,5 +175,5 @@ def plot_sweep(
                 ax.set_xlabel(_label(ds[x], x))
     _legend(fig, handles, labels, ncols=6)
     if title:
-        fig.suptitle(title)
+        _suptitle(fig, title)
     return fig

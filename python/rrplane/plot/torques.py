@@ -10,7 +10,6 @@ from numpy.typing import NDArray
 from ..dynamics import TERM_NAMES, InverseResult
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
-    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 from .style import (
@@ -25,6 +24,7 @@ from .style import (
     _panel_title,
     _style,
     _styled,
+    _suptitle,
 )
 
 # --------------------------------------------------------------------------------------------
@@ -41,18 +41,36 @@ def _results(result: Any) -> list[tuple[str | None, InverseResult]]:
     return out
 
 
-def _stack(ax: Axes, t: NDArray[np.float64], parts: dict[str, NDArray[np.float64]]) -> None:
-    """Signed stacked areas: positive parts stacked up from 0, negative parts down from 0."""
-    up = np.zeros_like(t)
-    down = np.zeros_like(t)
-    for name, y in parts.items():
-        pos = np.clip(y, 0.0, None)
-        neg = np.clip(y, None, 0.0)
-        color = TERM_COLORS[name]
-        ax.fill_between(t, up, up + pos, color=color, alpha=0.75, linewidth=0)
-        ax.fill_between(t, down, down + neg, color=color, alpha=0.75, linewidth=0)
-        up = up + pos
-        down = down + neg
+def term_legend(name: str) -> str:
+    """A term's legend entry: its name in the API (``result.terms[name]``), with the table's
+    label beside it where that says more (``gravity (field)``)."""
+    label = TERM_LABELS[name]
+    return name if label.lower() == name else f"{name} ({label})"
+
+
+#: Two terms "cancel" when each peaks at least this many times higher than their sum does.
+CANCEL_RATIO = 20.0
+
+
+def cancelling_pairs(parts: dict[str, NDArray[np.float64]]) -> list[tuple[str, str, float, float]]:
+    """Pairs of terms that nearly cancel: ``(a, b, peak of the smaller, peak of the sum)``.
+
+    A pair counts when each term's peak |value| is at least :data:`CANCEL_RATIO` times the peak
+    of their sum, and the smaller of the two is at least a tenth of the largest term's peak (so
+    two tiny terms are not reported). The station's origin and field terms are the case in
+    point: each is as large as the torque, their sum is a millionth of it.
+    """
+    peaks = {k: float(np.max(np.abs(v))) for k, v in parts.items()}
+    largest = max(peaks.values(), default=0.0)
+    names = list(parts)
+    out = []
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            small = min(peaks[a], peaks[b])
+            both = float(np.max(np.abs(parts[a] + parts[b])))
+            if small > 0.1 * largest and small >= CANCEL_RATIO * both:
+                out.append((a, b, small, both))
+    return out
 
 
 @_styled
@@ -72,10 +90,11 @@ def plot_torques(
         batch results draw one line per design).
     terms:
         Split each torque into the platform-frame contributions (relative, transport,
-        Coriolis, Euler, origin, field), stacked: positive contributions above zero, negative
-        ones below, the total as a black line. Needs results computed with
-        ``frame="platform"``, each for a single design; one row per result. Terms that vanish
-        in every result are left out.
+        Coriolis, Euler, origin, field, field gradient): one coloured line per term, the total
+        as a black line; two terms that nearly cancel (see :func:`cancelling_pairs`) are
+        named in a note on the panel. Needs results computed with ``frame="platform"``, each
+        for a single design; one row per result. Terms that vanish in every result are left
+        out.
     title:
         Figure title.
     figsize:
@@ -134,20 +153,35 @@ def plot_torques(
             axes = rows[row].subplots(1, 2, sharex=True, squeeze=False)
             if label:
                 rows[row].suptitle(label)
+            cancel: dict[tuple[str, str], list[tuple[str, float, float]]] = {}
             for b, key in enumerate(("M1", "M2")):
                 ax = axes[0, b]
-                _stack(ax, r.t, {k: getattr((r.terms or {})[k], key) for k in shown})
-                ax.plot(r.t, getattr(r, key), color="black", linewidth=1.3)
+                parts = {k: getattr((r.terms or {})[k], key) for k in shown}
+                # one line per term: a signed stacked area would draw kinks where a term
+                # changes sign, and hide which term is which; the total underneath, wider,
+                # so that a term equal to it stays visible on top
+                ax.plot(r.t, getattr(r, key), color="black", linewidth=2.4, zorder=1.5)
+                for name, y in parts.items():
+                    ax.plot(r.t, y, color=TERM_COLORS[name], linewidth=1.1, zorder=2)
                 ax.axhline(0.0, color="0.3", linewidth=0.6)
                 ax.set_ylabel(f"$M_{b + 1}$ (N m)")
                 ax.set_title(_panel_title(b), fontsize=STYLE["xtick.labelsize"])
                 ax.set_xlabel("t (s)")
+                for one, other, small, both in cancelling_pairs(parts):
+                    cancel.setdefault((one, other), []).append((key, small, both))
+            if cancel:
+                said = "; ".join(
+                    f"{a} and {b} cancel (" + "; ".join(
+                        f"{m}: each peaks at {small:.3g} N m, their sum at {both:.2g} N m"
+                        for m, small, both in where) + ")"
+                    for (a, b), where in cancel.items())
+                heading = f"{label}\n{said}" if label else said
+                _suptitle(rows[row], heading)
         from matplotlib.lines import Line2D
-        from matplotlib.patches import Patch
 
-        handles = [Patch(color=TERM_COLORS[k], alpha=0.75) for k in shown]
-        handles.append(Line2D([], [], color="black", linewidth=1.3))
-        _legend(fig, handles, [TERM_LABELS[k] for k in shown] + ["total"], ncols=7)
+        handles = [Line2D([], [], color=TERM_COLORS[k], linewidth=1.1) for k in shown]
+        handles.append(Line2D([], [], color="black", linewidth=2.4))
+        _legend(fig, handles, [term_legend(k) for k in shown] + ["total"], ncols=7)
     if title:
-        fig.suptitle(title)
+        _suptitle(fig, title)
     return fig
