@@ -53,6 +53,7 @@ OUTPUTS: tuple[str, ...] = (
     "fig10_amplitudes.png",
     "conclusions.md",
     "errata.md",
+    "index.html",
 )
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
 EQUIVALENCE_HEADER: tuple[str, ...] = (

@@ -18,7 +18,7 @@ from ..presets import (
     paper_law,
     paper_times,
 )
-from . import figures
+from . import figures, html
 from .analysis import Findings, analyse, paper_thresholds, sampling_error, sweep
 from .cases import (
     EQUIVALENCE_HEADER,
@@ -128,5 +128,17 @@ def write_report(
     wrote("conclusions.md")
     write_text(out / "errata.md", errata_markdown(ev, omega0, altitude))
     wrote("errata.md")
+    params = {
+        "arm": (f"l1 = {arm.l1:g} m, l2 = {arm.l2:g} m, m1 = {arm.m1:g} kg, m2 = {arm.m2:g} kg "
+                "(homogeneous bars)"),
+        "law": (f"cycloidal (1)-(2): A1 = {PAPER['A1']:g} rad, A2 = {PAPER['A2']:g} rad, "
+                f"ω0 = {omega0:.6g} rad/s (period {float(law.period):.6g} s)"),
+        "samples": f"{samples} instants over one period",
+        "platforms": "; ".join(c.label for c in cases),
+        "station": f"altitude {altitude / 1e3:g} km, uniform field g_h (gradient neglected)",
+        "terms (fig. 8)": f"rotating at ω = {terms_omega:g} rad/s and the station",
+    }
+    html.write_index(out, list(files), params)
+    wrote("index.html")
     return Report(out=out, files=files, peaks=peaks, equivalence=eq, findings=findings,
                   errata=ev)
