@@ -63,6 +63,27 @@ def test_dask_result_is_identical_to_the_in_process_run(client: Client) -> None:
                                      frame="platform", reduce=["M2_rms", "net_work"]))
 
 
+def test_each_task_computes_on_its_workers_threads(client: Client) -> None:
+    """A task's core pool is its worker's size (1 here), not every core of the machine; an
+    explicit threads= wins; outside a worker the default stays (all cores)."""
+    from rrplane.sweep import chunks
+
+    futures = [client.submit(chunks.task_threads, None, pure=False) for _ in range(8)]
+    assert [f.result() for f in futures] == [1] * 8
+    assert client.submit(chunks.task_threads, 3, pure=False).result() == 3
+    assert chunks.task_threads(None) is None
+
+
+def test_a_threaded_worker_gives_its_tasks_its_thread_count() -> None:
+    from rrplane.sweep import chunks
+
+    with LocalCluster(n_workers=1, processes=False, threads_per_worker=3,
+                      dashboard_address=":0") as cluster, Client(cluster) as c:
+        assert c.submit(chunks.task_threads, None, pure=False).result() == 3
+        local = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=150)
+        assert identical(sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=150, client=c), local)
+
+
 def test_dask_with_a_store_and_resume_in_process(client: Client, tmp_path: Path) -> None:
     store = tmp_path / "d.zarr"
     local = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=64)

@@ -7,6 +7,7 @@ or :func:`rrplane.simulate` per design for ``kind="forward"``.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,16 +67,41 @@ def chunk_columns(
     return arm, platform, motion
 
 
+def task_threads(threads: int | None) -> int | None:
+    """The core's thread count for a chunk: ``threads`` when given; inside a Dask worker, the
+    worker's own thread count; otherwise None (all cores).
+
+    Without this every task on a cluster would start a pool of all the machine's cores: two
+    single-thread worker processes on two cores would run four compute threads. A worker's
+    concurrent tasks share one pool of its size (the core caches pools by size), so a worker
+    of k threads computes on k threads whatever the number of its tasks in flight.
+    """
+    if threads is not None:
+        return threads
+    distributed = sys.modules.get("distributed")  # never imported here for an in-process run
+    if distributed is None:
+        return None
+    try:
+        worker = distributed.get_worker()
+    except ValueError:  # not inside a worker's task
+        return None
+    state = getattr(worker, "state", worker)
+    nthreads = getattr(state, "nthreads", None)
+    return int(nthreads) if nthreads else None
+
+
 def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     """The reductions of the designs ``start..stop``: one array of ``stop - start`` per variable.
 
     A module-level function of picklable arguments, so it runs as a Dask task; the core releases
-    the GIL. Errors name the designs of the chunk.
+    the GIL, and on a worker it computes on the worker's threads (:func:`task_threads`). Errors
+    name the designs of the chunk.
     """
+    threads = task_threads(plan.threads)
     try:
         if plan.kind == "inverse":
-            return _inverse_chunk(plan, start, stop)
-        return _forward_chunk(plan, start, stop)
+            return _inverse_chunk(plan, start, stop, threads)
+        return _forward_chunk(plan, start, stop, threads)
     except RrplaneError as exc:
         # The same error with the chunk's designs named, its attributes (name, value, index...)
         # kept.
@@ -83,11 +109,12 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
                         **exc.fields()) from exc
 
 
-def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
+                   threads: int | None) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
     law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
     out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
-                               plan.t, frame=plan.frame, threads=plan.threads)
+                               plan.t, frame=plan.frame, threads=threads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
 
 
@@ -95,7 +122,8 @@ def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:
     return float(c[0]) if c.size == 1 else c
 
 
-def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+def _forward_chunk(plan: SweepPlan, start: int, stop: int,
+                   threads: int | None) -> dict[str, NDArray[np.float64]]:
     n = stop - start
     arm_c, plat_c, mot_c = chunk_columns(plan, start, stop)
     assert isinstance(mot_c, dict)  # a forward sweep follows a motion law, never joint states
@@ -115,7 +143,7 @@ def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[
     options = dict(plan.options)
     options.setdefault("q0", (ref.phi1[..., 0], ref.phi2[..., 0]))
     options.setdefault("dq0", (ref.dphi1[..., 0], ref.dphi2[..., 0]))
-    res = simulate(arm, platform, torque, plan.t, threads=plan.threads, **options)
+    res = simulate(arm, platform, torque, plan.t, threads=threads, **options)
 
     def per_design(x: NDArray[np.float64]) -> NDArray[np.float64]:
         x = np.asarray(x, dtype=np.float64)

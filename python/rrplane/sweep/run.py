@@ -193,7 +193,9 @@ def sweep(
         ``kind="forward"`` only: keyword arguments of :func:`rrplane.simulate` (method, rtol,
         atol, step, max_step, max_steps, q0, dq0).
     threads:
-        Threads per chunk in the core (default: all cores); results do not depend on it.
+        Threads per chunk in the core (default: all cores in-process; on a Dask worker, the
+        worker's thread count, so a cluster never runs more compute threads than it has
+        worker threads); results do not depend on it.
 
     Returns
     -------
