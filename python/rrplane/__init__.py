@@ -33,6 +33,7 @@ from .forward import (
     Tracking,
     simulate,
 )
+from .kinematics import Kinematics, PointKinematics, kinematics
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 from .sweep import SweepStoreError, open_sweep, sweep
 
@@ -53,9 +54,11 @@ __all__ = [
     "InternalError",
     "InverseResult",
     "JointStates",
+    "Kinematics",
     "NonFiniteError",
     "ParameterError",
     "Platform",
+    "PointKinematics",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",
@@ -67,6 +70,7 @@ __all__ = [
     "__version__",
     "equivalence",
     "inverse_dynamics",
+    "kinematics",
     "open_sweep",
     "simulate",
     "sweep",

@@ -21,6 +21,7 @@ DEFAULT_RTOL: Final[float]
 DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
 DEFAULT_MAX_STEPS: Final[int]
+KINEMATICS_NAMES: Final[list[str]]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -115,3 +116,6 @@ def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
                    threads: int | None = None) -> dict[str, _Array]: ...
+def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
+               motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
+               threads: int | None = None) -> dict[str, _Array]: ...

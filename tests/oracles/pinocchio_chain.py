@@ -240,3 +240,36 @@ def platform_joint_torque(l1: float, l2: float, m1: float, m2: float, c1: float,
         a = np.concatenate([[wd[k]], np.linalg.solve(mass[1:, 1:], rhs)])
         out[k] = mass[0] @ a + h[0]
     return out
+
+
+def pinocchio_points(
+    l1: float, l2: float, c1: float, c2: float, radius: float,
+    theta: float, w: float, wd: float,
+    phi1: float, phi2: float, dphi1: float, dphi2: float, ddphi1: float, ddphi2: float,
+) -> dict[str, FloatArray]:
+    """Position, velocity and classical acceleration in world axes of the points A, B, C1, C2
+    from Pinocchio's forward kinematics of the chain (one sample): ``{name: [x, y, vx, vy, ax,
+    ay]}``. A point ``p`` fixed in joint frame i moves with ``v_p = v + w x p`` and accelerates
+    with ``a_p = a + dw x p + w x v_p`` (the frame's spatial velocity ``(v, w)`` and spatial
+    acceleration ``(a, dw)`` at its origin, in local axes), rotated into world axes by ``oMi``.
+
+    With ``theta = w = wd = radius = 0`` the chain's world frame is the platform frame at O,
+    and the result is the motion relative to the platform.
+    """
+    model = build_model(l1, l2, 1.0, 1.0, c1, c2, 0.1, 0.1, radius)
+    data = model.createData()
+    q = np.array([theta, phi1, phi2 - phi1])
+    v = np.array([w, dphi1, dphi2 - dphi1])
+    a = np.array([wd, ddphi1, ddphi2 - ddphi1])
+    pin.forwardKinematics(model, data, q, v, a)
+    out: dict[str, FloatArray] = {}
+    for name, joint, along in (("A", 3, 0.0), ("B", 3, l2), ("C1", 2, c1), ("C2", 3, c2)):
+        frame = data.oMi[joint]
+        p = np.array([along, 0.0, 0.0])
+        vel, acc = data.v[joint], data.a[joint]
+        v_p = vel.linear + np.cross(vel.angular, p)
+        a_p = acc.linear + np.cross(acc.angular, p) + np.cross(vel.angular, v_p)
+        rot = frame.rotation
+        pos = frame.translation + rot @ p
+        out[name] = np.array([pos[0], pos[1], *(rot @ v_p)[:2], *(rot @ a_p)[:2]])
+    return out

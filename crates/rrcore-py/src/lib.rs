@@ -13,8 +13,10 @@
 //! Here: the entries and the module. `columns.rs`: the column groups' schemas and read views;
 //! `classes.rs`: their Python classes (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the
 //! exceptions of `rrplane.errors`; `args.rs`: scalar arguments; `run.rs`: pools, the GIL
-//! released with Ctrl-C polled, and output allocation.
+//! released with Ctrl-C polled, and output allocation; `accessors.rs`: kinematics (and the
+//! other accessors of one design's dynamics).
 
+mod accessors;
 mod args;
 mod classes;
 mod columns;
@@ -477,6 +479,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
+    accessors::register(m)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;

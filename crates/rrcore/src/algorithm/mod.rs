@@ -5,6 +5,7 @@
 //! * [`forward`]: joint accelerations under given torques (the mass-matrix solve);
 //! * [`energy`]: the Jacobi integral;
 //! * [`gradient`]: the central field's gravity-gradient forces and potential;
+//! * [`kinematics`]: positions, velocities, accelerations of A, B and the centres;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
 //! * [`integrate`]: the RK4 and Dormand–Prince integrators.
 
@@ -13,4 +14,5 @@ pub mod forward;
 pub mod gradient;
 pub mod integrate;
 pub mod inverse;
+pub mod kinematics;
 pub mod torque;

@@ -9,10 +9,12 @@
 //!
 //! * [`motion`]: the designs' motion over the times, and its cache shared by all designs;
 //! * [`inverse`]: inverse dynamics of a batch;
+//! * [`kinematics`]: positions, velocities and accelerations of the arm's points;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
 
 pub mod inverse;
+pub mod kinematics;
 pub mod motion;
 pub(crate) mod parallel;
 pub mod reduce;

@@ -93,6 +93,23 @@ impl Platform {
         Ok(())
     }
 
+    /// The platform's angle `theta(t)` with `theta(0) = 0` and `theta' = W` (docs/theory.md
+    /// §4.3): `omega t + omega_dot t^2 / 2`, or through a spin-up
+    /// `omega [D (tau^2/2 - (1 - cos 2 pi tau)/(4 pi^2)) + max(t - D, 0)] + omega_dot t^2 / 2`.
+    /// The dynamics never needs it; the inertial kinematics does.
+    pub fn angle_at(&self, t: f64) -> f64 {
+        let turn = if self.spin_duration > 0.0 {
+            let d = self.spin_duration;
+            let tau = (t / d).clamp(0.0, 1.0);
+            let two_pi = std::f64::consts::TAU;
+            d * (0.5 * tau * tau - (1.0 - (two_pi * tau).cos()) / (two_pi * two_pi))
+                + (t - d).max(0.0)
+        } else {
+            t
+        };
+        self.omega * turn + 0.5 * self.omega_dot * t * t
+    }
+
     /// The platform's rate and acceleration at time `t`.
     #[inline(always)]
     pub fn state_at<R: Real>(&self, t: R) -> PlatformState<R> {

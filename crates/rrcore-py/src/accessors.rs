@@ -1,0 +1,62 @@
+//! The accessors users of rigid-body libraries expect, beside inverse and forward dynamics:
+//! the arm's kinematics (positions, velocities, accelerations of its points).
+
+use crate::args::{count_arg, frame_of, threads_arg};
+use crate::run::{guarded, run, slices, writers, zeros};
+use crate::with_batch;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrcore::batch::kinematics::{kinematics_until, KINEMATICS_NAMES, OUTPUTS};
+use rrcore::batch::Frame;
+
+/// Kinematics of a batch: a dict of flat arrays of `n * len(t)` values, `A.x`, `A.y`, `A.vx`,
+/// ..., `C2.ay` and `theta` (the platform's angle); `frame` "platform" (relative to O, as seen
+/// on the platform) or "inertial" (origin on the rotation axis).
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn kinematics<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Platform), |f| frame_of(py, f))?;
+        let threads = threads_arg(py, threads)?;
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            let arrays = zeros::<f64>(
+                py,
+                OUTPUTS,
+                batch.motion.samples(),
+                "float64",
+                "the kinematics",
+            )?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                run(py, threads, |stop| {
+                    kinematics_until(batch, frame, bufs, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (name, a) in KINEMATICS_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
+        Ok(out)
+    })
+}
+
+/// Registers the accessors and their constants.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(kinematics, m)?)?;
+    m.add("KINEMATICS_NAMES", KINEMATICS_NAMES.to_vec())?;
+    Ok(())
+}
