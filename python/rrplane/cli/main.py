@@ -18,6 +18,7 @@ from typing import Any, NoReturn
 
 from ..errors import ParameterError, RrplaneError
 from ..sweep.errors import MissingDependencyError, SweepStoreError
+from .animate import _add_animate
 from .commands import _add_demo, _add_equations, _add_paper, _add_torques
 from .options import UsageError, _one_line
 from .simulate import _add_simulate
@@ -47,6 +48,7 @@ COMMANDS: tuple[Callable[[Any], object], ...] = (
     _add_paper,
     _add_torques,
     _add_simulate,
+    _add_animate,
     _add_equations,
     _add_sweep,
 )

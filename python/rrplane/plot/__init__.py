@@ -7,7 +7,8 @@ Usable from a notebook::
     rp.plot_motion(law.states(t), t)
     rp.plot_torques(r, terms=True)
 
-Every function returns a :class:`matplotlib.figure.Figure` laid out with matplotlib's
+Every function but :func:`animate` (which writes a GIF or MP4 and returns its path) returns a
+:class:`matplotlib.figure.Figure` laid out with matplotlib's
 constrained layout (no overlapping labels) and draws nothing itself. Importing this package does
 not import :mod:`matplotlib.pyplot` and does not choose a backend: a notebook keeps its own, and
 the command line selects Agg before it plots. :mod:`xarray` is only needed by
@@ -20,9 +21,11 @@ draws them.
 Modules: :mod:`~rrplane.plot.style` (the shared style, :func:`save`),
 :mod:`~rrplane.plot.motion` (:func:`plot_motion`, :func:`plot_simulation`),
 :mod:`~rrplane.plot.torques` (:func:`plot_torques`), :mod:`~rrplane.plot.sweep`
-(:func:`plot_sweep`).
+(:func:`plot_sweep`), :mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`: the
+arm in motion, positions from :func:`rrplane.kinematics`).
 """
 
+from .animation import animate, plot_arm
 from .motion import plot_motion, plot_simulation
 from .style import (
     BARS,
@@ -45,6 +48,8 @@ __all__ = [
     "STYLE",
     "TERM_COLORS",
     "TERM_LABELS",
+    "animate",
+    "plot_arm",
     "plot_motion",
     "plot_simulation",
     "plot_sweep",
