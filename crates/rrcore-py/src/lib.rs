@@ -32,7 +32,9 @@ use errors::{param_err, rr_err, to_py, Class};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch, TERM_NAMES};
+use rrcore::batch::{
+    self, Batch, Frame, InverseOut, LoadsOut, MotionBatch, LOAD_NAMES, TERM_NAMES,
+};
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
 use rrcore::integrate::{Tolerances, MAX_STEPS};
 use rrcore::sweep;
@@ -74,10 +76,13 @@ fn with_batch<'py, T>(
 }
 
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
-/// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term.
+/// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term. With
+/// `loads`, also the loads on the platform `Fx`, `Fy`, `Mz`, `M0` (LOAD_NAMES) and, with
+/// `terms` in the platform frame, `<term>.Fx` ... `<term>.M0`.
 /// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
+    loads=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
@@ -89,24 +94,40 @@ fn inverse_dynamics<'py>(
     frame: Option<&Bound<'py, PyAny>>,
     terms: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
+        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
+        let terms = terms && frame == Frame::Platform;
+        // Output names, in the order of the buffers.
+        let mut names: Vec<String> = vec!["M1".into(), "M2".into()];
+        if terms {
+            for t in TERM_NAMES {
+                names.extend([format!("{t}.M1"), format!("{t}.M2")]);
+            }
+        }
+        if loads {
+            names.extend(LOAD_NAMES.iter().map(|s| s.to_string()));
+            if terms {
+                for t in TERM_NAMES {
+                    names.extend(LOAD_NAMES.iter().map(|l| format!("{t}.{l}")));
+                }
+            }
+        }
         with_batch(py, n, arm, platform, motion, t, |batch| {
             let len = batch.motion.samples();
-            let nterms = if terms && frame == Frame::Platform {
-                2 * TERM_NAMES.len()
-            } else {
-                0
-            };
-            let arrays = zeros::<f64>(py, 2 + nterms, len, "float64", "the torques")?;
+            let arrays = zeros::<f64>(py, names.len(), len, "float64", "the torques")?;
             {
                 let mut w = writers(&arrays);
                 let mut bufs = slices(py, &mut w)?;
-                let rest = bufs.split_off(2);
+                let nt = if terms { 2 * TERM_NAMES.len() } else { 0 };
+                let mut rest = bufs.split_off(2);
+                let mut load_bufs = rest.split_off(nt);
+                let load_terms = load_bufs.split_off(load_bufs.len().min(LOAD_NAMES.len()));
                 let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
                     return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
                 };
@@ -114,25 +135,20 @@ fn inverse_dynamics<'py>(
                     let out = InverseOut {
                         m1,
                         m2,
-                        terms: (nterms > 0).then_some(rest),
+                        terms: terms.then_some(rest),
                     };
-                    batch::inverse_dynamics_until(batch, frame, out, stop)
+                    let loads = loads.then(|| LoadsOut {
+                        loads: load_bufs,
+                        terms: terms.then_some(load_terms),
+                    });
+                    batch::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop)
                 })?;
             }
             Ok(arrays)
         })
         .and_then(|arrays| {
             let out = PyDict::new(py);
-            let mut arrays = arrays.into_iter();
-            for key in ["M1", "M2"] {
-                out.set_item(key, arrays.next())?;
-            }
-            for (i, a) in arrays.enumerate() {
-                let key = format!(
-                    "{}.{}",
-                    TERM_NAMES[i / 2],
-                    if i % 2 == 0 { "M1" } else { "M2" }
-                );
+            for (key, a) in names.iter().zip(arrays) {
                 out.set_item(key, a)?;
             }
             Ok(out)
@@ -404,9 +420,10 @@ fn simulate<'py>(
 
 /// Sweep reductions of a batch (see rrcore::sweep): a dict of the arrays of `n` values named
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
-/// power sample). Arguments as for [`inverse_dynamics`].
+/// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
+/// Arguments as for [`inverse_dynamics`].
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None, loads=None))]
 #[allow(clippy::too_many_arguments)]
 fn reduce_inverse<'py>(
     py: Python<'py>,
@@ -417,29 +434,42 @@ fn reduce_inverse<'py>(
     t: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
+        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let mut names: Vec<&str> = sweep::REDUCTIONS.to_vec();
+        if loads {
+            names.extend(sweep::LOAD_REDUCTIONS);
+        }
         let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
             batch::check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
-            let k = sweep::REDUCTIONS.len();
-            let arrays = zeros::<f64>(py, k, n, "float64", "the sweep reductions")?;
+            let arrays = zeros::<f64>(py, names.len(), n, "float64", "the sweep reductions")?;
             {
                 let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
+                let mut bufs = slices(py, &mut w)?;
+                let rest = bufs.split_off(sweep::REDUCTIONS.len());
                 let out: [&mut [f64]; 9] = bufs
                     .try_into()
                     .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
+                let load_out: Option<[&mut [f64]; 5]> = if loads {
+                    Some(rest.try_into().map_err(|_| {
+                        rr_err(py, Class::Internal, "five load reduction buffers expected")
+                    })?)
+                } else {
+                    None
+                };
                 run(py, threads, |stop| {
-                    sweep::reduce_inverse_until(batch, frame, out, stop)
+                    sweep::reduce_inverse_with_loads_until(batch, frame, out, load_out, stop)
                 })?;
             }
             Ok(arrays)
         })?;
         let out = PyDict::new(py);
-        for (name, a) in sweep::REDUCTIONS.iter().zip(arrays) {
+        for (name, a) in names.iter().zip(arrays) {
             out.set_item(name, a)?;
         }
         Ok(out)
@@ -486,6 +516,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
+    m.add("LOAD_NAMES", LOAD_NAMES.to_vec())?;
+    m.add("LOAD_REDUCTIONS", sweep::LOAD_REDUCTIONS.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
     m.add("MAX_STEPS", MAX_STEPS)?;
     // The solver's defaults, read from the core (Python's signatures and help use these).

@@ -62,10 +62,13 @@ fn kernel(ux: f64, uy: f64) -> (f64, f64, f64) {
 /// Accumulates the gradient's generalized forces and potential of a point mass `m` at
 /// `rho = (x, y)` (m, from O) whose position moves with `phi1`, `phi2` by `d1`, `d2`
 /// (`d rho / d phi_k`).
+/// Also the force `f` and the moment `mz` about O of the difference (for the loads).
 struct Sum {
     inv_r: f64,
     q: [f64; 2],
     v: f64,
+    f: [f64; 2],
+    mz: f64,
 }
 
 impl Sum {
@@ -79,6 +82,9 @@ impl Sum {
         self.q[0] += ax * d1[0] + ay * d1[1];
         self.q[1] += ax * d2[0] + ay * d2[1];
         self.v -= m * v;
+        self.f[0] += ax;
+        self.f[1] += ay;
+        self.mz += rho[0] * ay - rho[1] * ax;
     }
 }
 
@@ -86,6 +92,23 @@ impl Sum {
 /// angles `phi1`, `phi2`, for O at distance `radius` from a body of gravitational parameter
 /// `mu`.
 pub fn gradient(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64; 2], f64) {
+    let sum = integrate(arm, radius, phi1, phi2);
+    // Q = (mu/R^2) sum m a~ . d rho/d phi, with a~ the dimensionless difference above.
+    let g = mu * sum.inv_r * sum.inv_r;
+    ([g * sum.q[0], g * sum.q[1]], mu * sum.inv_r * sum.v)
+}
+
+/// The gravity gradient's force on the whole arm (N, platform axes) and its moment about O
+/// (N m), `[Fx, Fy, Mz]`: the field's part the loads of [`crate::algorithm::loads`] add to the
+/// uniform field's weight. Same quadrature as [`gradient`].
+pub fn gradient_wrench(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> [f64; 3] {
+    let sum = integrate(arm, radius, phi1, phi2);
+    let g = mu * sum.inv_r * sum.inv_r;
+    [g * sum.f[0], g * sum.f[1], g * sum.mz]
+}
+
+/// The quadrature over the bars and the payload.
+fn integrate(arm: &Arm, radius: f64, phi1: f64, phi2: f64) -> Sum {
     let (s1, c1) = phi1.sin_cos();
     let (s2, c2) = phi2.sin_cos();
     let (e1, n1) = ([c1, s1], [-s1, c1]);
@@ -95,6 +118,8 @@ pub fn gradient(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64;
         inv_r: 1.0 / radius,
         q: [0.0; 2],
         v: 0.0,
+        f: [0.0; 2],
+        mz: 0.0,
     };
     let a = [arm.l1 * e1[0], arm.l1 * e1[1]]; // A, from O
     let da = [arm.l1 * n1[0], arm.l1 * n1[1]]; // d A / d phi1
@@ -114,9 +139,7 @@ pub fn gradient(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64;
         let rho = [a[0] + arm.l2 * e2[0], a[1] + arm.l2 * e2[1]];
         sum.point(arm.payload, rho, da, [arm.l2 * n2[0], arm.l2 * n2[1]]);
     }
-    // Q = (mu/R^2) sum m a~ . d rho/d phi, with a~ the dimensionless difference above.
-    let g = mu * sum.inv_r * sum.inv_r;
-    ([g * sum.q[0], g * sum.q[1]], mu * sum.inv_r * sum.v)
+    sum
 }
 
 #[cfg(test)]

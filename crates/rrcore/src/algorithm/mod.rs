@@ -3,6 +3,8 @@
 //!
 //! * [`inverse`]: motor torques of a motion, inertial and platform frame (with its terms);
 //! * [`forward`]: joint accelerations under given torques (the mass-matrix solve);
+//! * [`loads`]: the loads on the platform (force and torque at O, the drive's torque), inertial
+//!   and platform frame (with its terms);
 //! * [`energy`]: the Jacobi integral;
 //! * [`gradient`]: the central field's gravity-gradient forces and potential;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
@@ -13,4 +15,5 @@ pub mod forward;
 pub mod gradient;
 pub mod integrate;
 pub mod inverse;
+pub mod loads;
 pub mod torque;

@@ -27,7 +27,10 @@ pub use crate::columns::{
     check_times, ArmColumns, CycloidalColumns, MotionColumns, PlatformColumns, StateColumns,
     TorqueColumns,
 };
-pub use inverse::{inverse_dynamics, inverse_dynamics_until, Frame, InverseOut, TERM_NAMES};
+pub use inverse::{
+    inverse_dynamics, inverse_dynamics_until, inverse_dynamics_with_loads,
+    inverse_dynamics_with_loads_until, Frame, InverseOut, LoadsOut, LOAD_NAMES, TERM_NAMES,
+};
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
 pub use parallel::CHUNK;
 

@@ -7,10 +7,15 @@
 //! `P1_peak, P2_peak = max |P|`, `work = int (|P1| + |P2|) dt`, `net_work = int (P1 + P2) dt`,
 //! and `nonfinite`: 1 when any torque or power sample of the design is not finite, else 0.
 //! A peak over samples of which one is NaN is NaN (never the maximum of the others).
+//! With the loads on the platform (docs/theory.md §12; [`reduce_inverse_with_loads`]) also
+//! `F_peak = max |F|` (the force at O), `Mz_peak = max |Mz|`, `M0_peak = max |M0|`,
+//! `M0_rms` and `angular_impulse = int M0 dt`, the angular momentum the platform's drive (a
+//! station's wheels) must supply over the motion; non-finite loads show in their peaks (NaN).
 //! The integrals are sums `sum_j w_j f_j` with the trapezoid weights of `t`. Each design is
 //! reduced by one task, in a fixed order (lane-wise over its times, then across the lanes), so
 //! the result does not depend on how the designs are spread over threads.
 
+use crate::algorithm::loads::Loads;
 use crate::batch::inverse::{Design, Frame};
 use crate::batch::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use crate::batch::parallel::for_each_chunk_of;
@@ -32,6 +37,11 @@ pub const REDUCTIONS: [&str; 9] = [
     "net_work",
     "nonfinite",
 ];
+
+/// Names of the reductions of the loads, in the order of [`reduce_inverse_with_loads`]'s
+/// `loads` outputs.
+pub const LOAD_REDUCTIONS: [&str; 5] =
+    ["F_peak", "Mz_peak", "M0_peak", "M0_rms", "angular_impulse"];
 
 /// Designs per parallel task.
 const DESIGNS_PER_TASK: usize = 16;
@@ -123,9 +133,57 @@ impl Acc {
     }
 }
 
+/// Lane-wise running maxima of |F|, |Mz|, |M0| and weighted sums of M0^2 and M0.
+struct LoadAcc {
+    peak: [Lanes<W>; 3],
+    sum: [Lanes<W>; 2],
+}
+
+impl LoadAcc {
+    #[inline(always)]
+    fn new() -> Self {
+        let z = Lanes::splat(0.0);
+        LoadAcc {
+            peak: [z; 3],
+            sum: [z; 2],
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, w: Lanes<W>, l: &Loads<Lanes<W>>) {
+        let f = Lanes::from_fn(|i| l.fx.0[i].hypot(l.fy.0[i]));
+        let v = [f, abs(l.mz), abs(l.m0)];
+        for (pk, x) in self.peak.iter_mut().zip(v) {
+            for (a, b) in pk.0.iter_mut().zip(x.0) {
+                *a = max_nan(*a, b);
+            }
+        }
+        self.sum[0] = self.sum[0] + w * l.m0 * l.m0;
+        self.sum[1] = self.sum[1] + w * l.m0;
+    }
+
+    fn finish(&self, span: f64) -> [f64; 5] {
+        let max = |x: &Lanes<W>| x.0.iter().fold(0.0f64, |a, &v| max_nan(a, v));
+        let sum = |x: &Lanes<W>| x.0.iter().sum::<f64>();
+        let rms = if span > 0.0 {
+            (sum(&self.sum[0]) / span).sqrt()
+        } else {
+            0.0
+        };
+        [
+            max(&self.peak[0]),
+            max(&self.peak[1]),
+            max(&self.peak[2]),
+            rms,
+            sum(&self.sum[1]),
+        ]
+    }
+}
+
 struct ReduceChunk<'a, 'b, 'c> {
     batch: &'a Batch<'a>,
     frame: Frame,
+    loads: bool,
     shared: Option<&'a SharedMotion>,
     weights: &'a [f64],
     start: usize,
@@ -141,11 +199,17 @@ impl ReduceChunk<'_, '_, '_> {
             let work = ReduceDesign {
                 batch: self.batch,
                 frame: self.frame,
+                loads: self.loads,
                 weights: self.weights,
                 design: &design,
             };
-            let acc = with_variant(self.shared, design.spins(), work);
-            for (buf, v) in self.out.iter_mut().zip(acc.finish(span)) {
+            let (acc, loads) = with_variant(self.shared, design.spins(), work);
+            let loads = loads.map(|l| l.finish(span));
+            let values = acc
+                .finish(span)
+                .into_iter()
+                .chain(loads.into_iter().flatten());
+            for (buf, v) in self.out.iter_mut().zip(values) {
                 buf[k] = v;
             }
         }
@@ -156,26 +220,45 @@ impl ReduceChunk<'_, '_, '_> {
 struct ReduceDesign<'a> {
     batch: &'a Batch<'a>,
     frame: Frame,
+    loads: bool,
     weights: &'a [f64],
     design: &'a Design,
 }
 
 impl DesignWork for ReduceDesign<'_> {
-    type Output = Acc;
+    type Output = (Acc, Option<LoadAcc>);
     #[inline(always)]
-    fn run<S: StateSource, const SPIN: bool>(self, src: S) -> Acc {
+    fn run<S: StateSource, const SPIN: bool>(self, src: S) -> Self::Output {
+        if self.loads {
+            self.run_with::<S, SPIN, true>(src)
+        } else {
+            self.run_with::<S, SPIN, false>(src)
+        }
+    }
+}
+
+impl ReduceDesign<'_> {
+    #[inline(always)]
+    fn run_with<S: StateSource, const SPIN: bool, const LOADS: bool>(
+        self,
+        src: S,
+    ) -> (Acc, Option<LoadAcc>) {
         let nt = self.batch.motion.t.len();
         let mut acc = Acc::new();
+        let mut loads = LOADS.then(LoadAcc::new);
         for jb in (0..nt).step_by(W) {
             let blk = self
                 .design
-                .block::<S, SPIN>(self.batch, self.frame, src, jb, nt);
+                .block_with::<S, SPIN, LOADS>(self.batch, self.frame, src, jb, nt);
             let mut w = [0.0; W];
             w.copy_from_slice(&self.weights[jb..jb + W]);
             let (m, x) = (&blk.total, &blk.x);
             acc.push(Lanes(w), m.m1, m.m2, x.dphi1, x.dphi2);
+            if let (Some(la), Some(l)) = (loads.as_mut(), blk.loads.as_ref()) {
+                la.push(Lanes(w), l);
+            }
         }
-        acc
+        (acc, loads)
     }
 }
 
@@ -192,9 +275,35 @@ pub fn reduce_inverse_until(
     out: [&mut [f64]; 9],
     stop: &Stop,
 ) -> Result<()> {
+    reduce_inverse_with_loads_until(batch, frame, out, None, stop)
+}
+
+/// [`reduce_inverse`] and the reductions of the loads ([`LOAD_REDUCTIONS`]) into five more
+/// buffers of `n` values, in one pass.
+pub fn reduce_inverse_with_loads(
+    batch: &Batch<'_>,
+    frame: Frame,
+    out: [&mut [f64]; 9],
+    loads: [&mut [f64]; 5],
+) -> Result<()> {
+    reduce_inverse_with_loads_until(batch, frame, out, Some(loads), &NEVER)
+}
+
+/// [`reduce_inverse_with_loads`] (loads optional), stopping early with [`Error::Cancelled`]
+/// once `stop` is raised.
+pub fn reduce_inverse_with_loads_until(
+    batch: &Batch<'_>,
+    frame: Frame,
+    out: [&mut [f64]; 9],
+    loads: Option<[&mut [f64]; 5]>,
+    stop: &Stop,
+) -> Result<()> {
     batch.validate()?;
     check_times("t", batch.motion.t, 2)?;
     let n = batch.motion.n;
+    let with_loads = loads.is_some();
+    let mut out: Vec<&mut [f64]> = out.into();
+    out.extend(loads.into_iter().flatten());
     if let Some(buf) = out.iter().find(|b| b.len() != n) {
         return Err(Error::Shape {
             name: "reductions".into(),
@@ -205,10 +314,11 @@ pub fn reduce_inverse_until(
     let shared = batch.motion.shared();
     let weights = trapezoid_weights(batch.motion.t)?;
     // Non-finite reductions are reported per design (`nonfinite`), not as an error.
-    for_each_chunk_of(DESIGNS_PER_TASK, out.into(), 0, stop, |start, out| {
+    for_each_chunk_of(DESIGNS_PER_TASK, out, 0, stop, |start, out| {
         ReduceChunk {
             batch,
             frame,
+            loads: with_loads,
             shared: shared.as_ref(),
             weights: &weights,
             start,
