@@ -26,6 +26,7 @@ from .errors import (
     ShapeError,
     UnitsWarning,
 )
+from .loads import LOAD_NAMES, LOAD_REDUCTIONS, LoadTerm, Loads
 from .forward import (
     Feedforward,
     SampledTorque,
@@ -43,6 +44,8 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "EARTH_RADIUS",
+    "LOAD_NAMES",
+    "LOAD_REDUCTIONS",
     "MU_EARTH",
     "TERM_NAMES",
     "Arm",
@@ -53,6 +56,8 @@ __all__ = [
     "InternalError",
     "InverseResult",
     "JointStates",
+    "LoadTerm",
+    "Loads",
     "NonFiniteError",
     "ParameterError",
     "Platform",

@@ -14,6 +14,8 @@ _Array = NDArray[np.float64]
 REDUCTIONS: Final[list[str]]
 SIMD: Final[str]
 TERM_NAMES: Final[list[str]]
+LOAD_NAMES: Final[list[str]]
+LOAD_REDUCTIONS: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
 DEFAULT_METHOD: Final[str]
@@ -41,12 +43,12 @@ class ArmColumns:
 
 class PlatformColumns:
     """Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
-    spin_duration, gradient_mu."""
+    spin_duration, gradient_mu, inertia."""
 
     FIELDS: Final[list[str]]
     def __init__(self, *, omega: _Array, omega_dot: _Array, radius: _Array,
                  gravity_x: _Array, gravity_y: _Array, spin_duration: _Array | None = ...,
-                 gradient_mu: _Array | None = ...) -> None: ...
+                 gradient_mu: _Array | None = ..., inertia: _Array | None = ...) -> None: ...
     omega: _Array
     omega_dot: _Array
     radius: _Array
@@ -54,6 +56,7 @@ class PlatformColumns:
     gravity_y: _Array
     spin_duration: _Array | None
     gradient_mu: _Array | None
+    inertia: _Array | None
 
 class LawColumns:
     """A cycloidal motion law: A1, A2, omega0."""
@@ -99,8 +102,8 @@ class TorqueColumns:
 
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
-                     terms: bool | None = None,
-                     threads: int | None = None) -> dict[str, _Array]: ...
+                     terms: bool | None = None, threads: int | None = None,
+                     loads: bool | None = None) -> dict[str, _Array]: ...
 def joint_states(n: int, motion: LawColumns | StateColumns, t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
              motion: LawColumns | None = None) -> None: ...
@@ -114,4 +117,5 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
-                   threads: int | None = None) -> dict[str, _Array]: ...
+                   threads: int | None = None,
+                   loads: bool | None = None) -> dict[str, _Array]: ...

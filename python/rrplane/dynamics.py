@@ -9,8 +9,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import FRAMES, as_choice, as_threads, as_times, broadcast_shape, size
+from ._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
 from .errors import ParameterError
+from .loads import LOAD_NAMES, LoadTerm, Loads
 from .model import Arm, Cycloidal, JointStates, Platform
 
 Frame = Literal["inertial", "platform"]
@@ -36,7 +37,8 @@ class InverseResult:
     ``M1`` is the torque of the motor at O (platform on OA), ``M2`` of the motor at A (OA on
     AB), both of shape ``S + t.shape``. With ``frame="platform"``, ``terms`` maps each term of
     the platform-frame formulation (relative, transport, coriolis, euler, origin, gravity) to its
-    contribution; the contributions add up to ``M1`` and ``M2``.
+    contribution; the contributions add up to ``M1`` and ``M2``. With ``loads=True``,
+    :attr:`loads` holds the loads on the platform (:class:`rrplane.Loads`).
     """
 
     t: NDArray[np.float64]
@@ -44,6 +46,21 @@ class InverseResult:
     M2: NDArray[np.float64]
     frame: str
     terms: dict[str, TermTorques] | None = None
+    computed_loads: Loads | None = None
+
+    @property
+    def loads(self) -> Loads:
+        """The loads on the platform (:class:`rrplane.Loads`).
+
+        Raises
+        ------
+        ParameterError
+            The result was computed without ``loads=True``.
+        """
+        if self.computed_loads is None:
+            raise ParameterError("loads = False: this result has no loads; call "
+                                 "inverse_dynamics(..., loads=True)")
+        return self.computed_loads
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -106,6 +123,7 @@ def inverse_dynamics(
     *,
     frame: Frame = "inertial",
     threads: int | None = None,
+    loads: bool = False,
 ) -> InverseResult:
     """Motor torques M1, M2 that make the arm follow ``motion`` on ``platform``.
 
@@ -125,17 +143,27 @@ def inverse_dynamics(
     threads:
         Number of threads (default: all cores, or ``RAYON_NUM_THREADS``). Results do not depend
         on it.
+    loads:
+        Also compute the loads on the platform (``result.loads``: the force and torque the arm
+        exerts at O and the drive's torque M0, docs/theory.md §12), by the same frame; with
+        ``frame="platform"`` split by term too.
 
     Returns
     -------
     InverseResult
-        ``M1``, ``M2`` of shape ``S + t.shape`` (N m).
+        ``M1``, ``M2`` of shape ``S + t.shape`` (N m); ``loads`` with ``loads=True``.
+
+    Raises
+    ------
+    ParameterError
+        A bad parameter, frame or flag (``loads`` must be True or False).
     """
     frame = _check_frame(frame)
+    with_loads = as_flag("loads", loads)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
     out = _core.inverse_dynamics(
         n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
-        threads=as_threads(threads),
+        threads=as_threads(threads), loads=with_loads,
     )
     full = shape + t.shape
 
@@ -145,7 +173,15 @@ def inverse_dynamics(
     terms = None
     if frame == "platform":
         terms = {k: TermTorques(get(f"{k}.M1"), get(f"{k}.M2")) for k in TERM_NAMES}
-    return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms)
+    computed = None
+    if with_loads:
+        load_terms = None
+        if frame == "platform":
+            load_terms = {k: LoadTerm(*(get(f"{k}.{q}") for q in LOAD_NAMES))
+                          for k in TERM_NAMES}
+        computed = Loads(*(get(q) for q in LOAD_NAMES), terms=load_terms)
+    return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
+                         computed_loads=computed)
 
 
 def equivalence(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike) -> Equivalence:

@@ -121,6 +121,9 @@ class Platform:
     :meth:`spin_up`), then hold it. ``gradient_mu > 0`` replaces the uniform field by the exact
     central field of a body with that gravitational parameter, at distance ``radius`` from O
     (``gravity`` is then its uniform part; see :meth:`station` with ``field="central"``).
+    ``inertia`` (kg m^2, >= 0, default 0) is the platform's own moment of inertia about its
+    axis: the drive's torque ``M0`` of the loads on the platform includes ``inertia W'``
+    (``inverse_dynamics(..., loads=True)``, docs/theory.md §12).
     """
 
     omega: Param = 0.0
@@ -129,6 +132,7 @@ class Platform:
     omega_dot: Param = 0.0
     spin_duration: Param = 0.0
     gradient_mu: Param = 0.0
+    inertia: Param = 0.0
     kind: str = field(default="general", compare=False)
     #: How the platform was built: the preset's own arguments (a station's altitude or radius,
     #: mu, earth_radius and field; a spin-up's omega_final, duration, radius and gravity; a
@@ -144,6 +148,7 @@ class Platform:
         omega_dot: ArrayLike = 0.0,
         spin_duration: ArrayLike = 0.0,
         gradient_mu: ArrayLike = 0.0,
+        inertia: ArrayLike = 0.0,
         kind: str = "general",
     ) -> None:
         try:
@@ -156,6 +161,7 @@ class Platform:
         object.__setattr__(self, "omega_dot", as_param("omega_dot", omega_dot))
         object.__setattr__(self, "spin_duration", as_param("spin_duration", spin_duration))
         object.__setattr__(self, "gradient_mu", as_param("gradient_mu", gradient_mu))
+        object.__setattr__(self, "inertia", as_param("inertia", inertia))
         object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
         object.__setattr__(self, "recipe", MappingProxyType({}))
         shape = self.shape
@@ -185,17 +191,20 @@ class Platform:
         *,
         radius: ArrayLike = 0.0,
         gravity: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+        inertia: ArrayLike = 0.0,
     ) -> Platform:
         """A platform that spins up from rest at t = 0 to ``omega_final`` (rad/s) over
         ``duration`` (s), smoothly (the cycloidal law applied to the rate: zero angular
-        acceleration at both ends), then turns at ``omega_final``."""
+        acceleration at both ends), then turns at ``omega_final``. ``inertia`` is the
+        platform's own moment of inertia about its axis (kg m^2), which the drive's torque
+        ``M0`` of the loads includes."""
         omega_final = as_param("omega_final", omega_final)
         d = np.asarray(as_param("duration", duration))
         _check_all("duration", d, np.isfinite(d) & (d > 0), "must be positive and finite")
         p = cls(omega=omega_final, radius=radius, gravity=gravity, spin_duration=duration,
-                kind="spin-up")
+                inertia=inertia, kind="spin-up")
         return p._built(omega_final=p.omega, duration=p.spin_duration, radius=p.radius,
-                        gravity=p.gravity)
+                        gravity=p.gravity, inertia=p.inertia)
 
     @classmethod
     def station(
@@ -277,6 +286,7 @@ class Platform:
             "gravity_y": self.gravity[1],
             "spin_duration": self.spin_duration,
             "gradient_mu": self.gradient_mu,
+            "inertia": self.inertia,
         }
 
     @property

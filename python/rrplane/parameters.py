@@ -91,6 +91,9 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter("gradient_mu", "m^3/s^2", "platform",
               "gravitational parameter of a central field's body at radius from O (0: uniform "
               "field)", kinds=_GENERAL, default=0.0),
+    Parameter("inertia", "kg m^2", "platform",
+              "the platform's own moment of inertia about its axis: the drive's torque M0 of "
+              "the loads includes inertia W'", kinds=("spin-up", "general"), default=0.0),
     Parameter("altitude", "m", "platform", "station altitude above the Earth's surface",
               kinds=("station",), default=400e3),
     Parameter("mu", "m^3/s^2", "platform", "station: the Earth's gravitational parameter",
@@ -182,7 +185,7 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
             raise PlatformSpecError("platform kind 'spin-up' needs omega (the final rate) and "
                                     "spin_duration")
         return Platform.spin_up(given["omega"], given["spin_duration"], radius=get("radius"),
-                                gravity=gravity)
+                                gravity=gravity, inertia=get("inertia"))
     if kind == "station":
         if "altitude" in given and "radius" in given:
             raise PlatformSpecError("give altitude or radius for a station, not both")
@@ -195,7 +198,8 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
         return Platform.station(**orbit, mu=get("mu"), earth_radius=get("earth_radius"),
                                 field=field)
     return Platform(get("omega"), get("radius"), gravity, omega_dot=get("omega_dot"),
-                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"))
+                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"),
+                    inertia=get("inertia"))
 
 
 @dataclass(frozen=True)

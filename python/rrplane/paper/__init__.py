@@ -5,7 +5,8 @@ paper's Figs. 4-7, the torque split into the platform-frame terms (fig8), the pe
 (peaks.csv), the agreement of the two formulations (equivalence.csv), a parameter sweep that tests
 the paper's two numerical conclusions (conclusions.md, fig9) and the numerical evidence for the
 errata of docs/theory.md §11 (errata.md), with the size of the gravity gradient the paper neglects
-on its station (errata.md, "Gravity gradient").
+on its station (errata.md, "Gravity gradient"), and the loads the arm puts on each platform
+(fig10, loads.csv, loads.md; docs/theory.md §12).
 
 All dynamics come from :func:`rrplane.inverse_dynamics` and :meth:`rrplane.Cycloidal.states`
 (the Rust core); this package only reduces (max |M|, differences of returned torques), formats
@@ -15,7 +16,8 @@ Modules: :mod:`~rrplane.paper.cases` (the cases, peaks.csv, equivalence.csv),
 :mod:`~rrplane.paper.analysis` (the conclusions sweep, :class:`Findings`),
 :mod:`~rrplane.paper.conclusions` (conclusions.md), :mod:`~rrplane.paper.errata` (errata.md and
 its evidence), :mod:`~rrplane.paper.figures` (the figures, drawn by :mod:`rrplane.plot`),
-:mod:`~rrplane.paper.report` (:func:`write_report`).
+:mod:`~rrplane.paper.loads` (the loads on the platform), :mod:`~rrplane.paper.report`
+(:func:`write_report`).
 The paper's parameters are :mod:`rrplane.presets`.
 """
 
@@ -61,12 +63,14 @@ from .cases import (
 )
 from .conclusions import conclusions_markdown
 from .errata import errata_evidence, errata_markdown, gradient_rows
+from .loads import LOADS_HEADER, load_results, load_rows, loads_markdown
 from .report import Report, write_report
 
 __all__ = [
     "AMPLITUDE_PAIRS",
     "EQUIVALENCE_HEADER",
     "GEO_RADIUS",
+    "LOADS_HEADER",
     "OUTPUTS",
     "PAPER",
     "PAPER_RATES",
@@ -95,6 +99,9 @@ __all__ = [
     "errata_markdown",
     "format_peaks",
     "gradient_rows",
+    "load_results",
+    "load_rows",
+    "loads_markdown",
     "paper_arm",
     "paper_cases",
     "paper_law",

@@ -51,6 +51,9 @@ OUTPUTS: tuple[str, ...] = (
     "fig9_conclusions.png",
     "conclusions.md",
     "errata.md",
+    "fig10_loads.png",
+    "loads.csv",
+    "loads.md",
 )
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
 EQUIVALENCE_HEADER: tuple[str, ...] = (

@@ -33,6 +33,7 @@ from .cases import (
 )
 from .conclusions import conclusions_markdown
 from .errata import errata_evidence, errata_markdown
+from .loads import LOADS_HEADER, load_results, load_rows, loads_figure, loads_markdown
 
 # --------------------------------------------------------------------------------------------
 # the report
@@ -48,6 +49,7 @@ class Report:
     equivalence: list[dict]
     findings: Findings
     errata: dict[str, Any]
+    loads: list[dict]
 
 
 def write_report(
@@ -125,5 +127,13 @@ def write_report(
     wrote("conclusions.md")
     write_text(out / "errata.md", errata_markdown(ev, omega0, altitude))
     wrote("errata.md")
+
+    loaded = load_results(arm, cases, law, t)
+    figure(loads_figure(loaded, sub), "fig10_loads.png")
+    loads = load_rows(cases, loaded)
+    _write_csv(out / "loads.csv", LOADS_HEADER, loads)
+    wrote("loads.csv")
+    write_text(out / "loads.md", loads_markdown(cases, loads, loaded, sub))
+    wrote("loads.md")
     return Report(out=out, files=files, peaks=peaks, equivalence=eq, findings=findings,
-                  errata=ev)
+                  errata=ev, loads=loads)

@@ -17,7 +17,15 @@ from .._core import ArmColumns, LawColumns, PlatformColumns, StateColumns
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
 from ..model import Arm, Cycloidal
-from .plan import _STATION_DERIVED, ARM_NAMES, MOTION_NAMES, PLATFORM_NAMES, SweepPlan, _platform
+from .plan import (
+    _STATION_DERIVED,
+    ARM_NAMES,
+    LOAD_REDUCTIONS,
+    MOTION_NAMES,
+    PLATFORM_NAMES,
+    SweepPlan,
+    _platform,
+)
 
 
 def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
@@ -86,8 +94,10 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
     law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
+    # The loads are computed only when one of their reductions is asked for.
+    loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
     out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
-                               plan.t, frame=plan.frame, threads=plan.threads)
+                               plan.t, frame=plan.frame, threads=plan.threads, loads=loads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
 
 

@@ -34,8 +34,10 @@ GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTIO
 #: The station's parameters that follow from its altitude.
 _STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
 
-#: Reductions of ``kind="inverse"`` (computed in the Rust core).
-INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
+#: Reductions of the loads on the platform (computed in the Rust core when one is asked for).
+LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
+#: Reductions of ``kind="inverse"`` (computed in the Rust core): the torques', then the loads'.
+INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS) + LOAD_REDUCTIONS
 #: Reductions of ``kind="forward"`` (computed with numpy per chunk).
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
@@ -57,6 +59,15 @@ VARIABLES: dict[str, dict[str, str]] = {
     "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
     "net_work": {"units": "J", "long_name": "int (P1 + P2) dt (trapezoidal rule)"},
     "nonfinite": {"units": "1", "long_name": "1 if any torque or power sample is not finite"},
+    "F_peak": {"units": "N", "long_name": "max over t of |F|, the arm's force on the platform at O"},
+    "Mz_peak": {"units": "N m",
+                "long_name": "max over t of |Mz|, the arm's torque on the platform about O"},
+    "M0_peak": {"units": "N m",
+                "long_name": "max over t of |M0|, the platform drive's torque about its axis"},
+    "M0_rms": {"units": "N m", "long_name": "sqrt(int M0^2 dt / (t[-1] - t[0]))"},
+    "angular_impulse": {"units": "N m s",
+                        "long_name": "int M0 dt (trapezoidal rule), the angular momentum the "
+                                     "platform's drive supplies over the motion"},
     "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
     "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
     "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},
@@ -186,7 +197,7 @@ def _platform(p: dict[str, Any], kind: str = "general") -> Platform:
 
     return Platform(get("omega"), get("radius"), (get("gravity_x"), get("gravity_y")),
                     omega_dot=get("omega_dot"), spin_duration=get("spin_duration"),
-                    gradient_mu=get("gradient_mu"), kind=kind)
+                    gradient_mu=get("gradient_mu"), inertia=get("inertia"), kind=kind)
 
 
 def _check_torque(torque: Any) -> None:
@@ -337,6 +348,10 @@ def make_plan(
             reduce = [reduce]
         variables = tuple(reduce)
         for var in variables:
+            if kind == "forward" and var in LOAD_REDUCTIONS:
+                raise ParameterError(f"reduce: {var!r} is a reduction of the loads on the "
+                                     "platform, which need prescribed motion: use "
+                                     "kind='inverse'")
             if var not in names:
                 raise ParameterError(f"reduce: unknown reduction {var!r} for kind={kind!r}; "
                                      f"known: {', '.join(names)}")

@@ -6,6 +6,7 @@ use crate::algorithm::inverse::Trig;
 use crate::error::Stop;
 
 use crate::algorithm::inverse::inertial;
+use crate::model::State;
 
 struct Owned {
     l1: Vec<f64>,
@@ -348,6 +349,128 @@ fn shared_case(a2: Vec<f64>) {
             let row = i * o.t.len()..(i + 1) * o.t.len();
             assert_eq!(&m1[row.clone()], &s1[..]);
             assert_eq!(&m2[row], &s2[..]);
+        }
+    }
+}
+
+/// Torques and loads of a batch (with the platform frame's terms of both when asked).
+fn run_loads(b: &Batch<'_>, frame: Frame, terms: bool) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let len = b.motion.samples();
+    let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
+    let mut loads = vec![vec![0.0; len]; 4];
+    let mut parts = vec![vec![0.0; len]; 4 * TERM_NAMES.len()];
+    let out = InverseOut {
+        m1: &mut m1,
+        m2: &mut m2,
+        terms: None,
+    };
+    let lo = LoadsOut {
+        loads: loads.iter_mut().map(|p| p.as_mut_slice()).collect(),
+        terms: terms.then(|| parts.iter_mut().map(|p| p.as_mut_slice()).collect()),
+    };
+    inverse_dynamics_with_loads(b, frame, out, lo).unwrap();
+    (vec![m1, m2], [loads, parts].concat())
+}
+
+#[test]
+fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
+    use crate::algorithm::loads::{self, Bodies};
+    let o = owned(70, 90);
+    let mut b = batch(&o);
+    b.arm.payload = Some(&[0.4]);
+    b.platform.inertia = Some(&[2.0]);
+    b.platform.spin_duration = Some(&[0.5]);
+    let (m, inertial_loads) = run_loads(&b, Frame::Inertial, false);
+    let (mp, platform_loads) = run_loads(&b, Frame::Platform, true);
+    let nt = o.t.len();
+    let len = b.motion.samples();
+    for i in 0..len {
+        // The loads do not change the torques; Mz = -M1 to rounding.
+        assert!((m[0][i] - mp[0][i]).abs() < 1e-12 * m[0][i].abs().max(1.0));
+        assert!((inertial_loads[2][i] + m[0][i]).abs() < 1e-12 * m[0][i].abs().max(1.0));
+        for q in 0..4 {
+            let (a, p) = (inertial_loads[q][i], platform_loads[q][i]);
+            assert!((a - p).abs() < 1e-12 * a.abs().max(1.0), "{q} {i}: {a} {p}");
+            let sum: f64 = (0..TERM_NAMES.len())
+                .map(|k| platform_loads[4 + 4 * k + q][i])
+                .sum();
+            assert!((sum - p).abs() < 1e-12 * p.abs().max(1.0), "{q} {i}: {sum} {p}");
+        }
+    }
+    for i in (0..len).step_by(53) {
+        let (d, j) = (i / nt, i % nt);
+        let (arm, pl) = (b.arm.get(d), b.platform.get(d));
+        let x = b.motion.lanes::<1>(d, j, j + 1, None).1;
+        let x = State {
+            phi1: x.phi1.0[0],
+            phi2: x.phi2.0[0],
+            dphi1: x.dphi1.0[0],
+            dphi2: x.dphi2.0[0],
+            ddphi1: x.ddphi1.0[0],
+            ddphi2: x.ddphi2.0[0],
+        };
+        let one = loads::inertial(
+            &Bodies::of(&arm),
+            &pl.state_at(o.t[j]),
+            pl.inertia,
+            &x,
+            &Trig::new(x.phi1, x.phi2),
+            [0.0; 3],
+        );
+        for (q, v) in [one.fx, one.fy, one.mz, one.m0].iter().enumerate() {
+            let got = inertial_loads[q][i];
+            assert!((got - v).abs() < 1e-12 * v.abs().max(1.0), "{q} {i}: {got} {v}");
+        }
+    }
+}
+
+#[test]
+#[allow(clippy::needless_range_loop)]
+fn load_reductions_match_the_series() {
+    use crate::batch::reduce::reduce_inverse_with_loads;
+    let o = owned(21, 77);
+    let mut b = batch(&o);
+    b.platform.inertia = Some(&[1.5]);
+    let (_, l) = run_loads(&b, Frame::Inertial, false);
+    let n = b.motion.n;
+    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
+    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
+    {
+        let [a, bb, c, d, e, f, g, h, k] = &mut red;
+        let [p, q, r, s, u] = &mut lr;
+        reduce_inverse_with_loads(
+            &b,
+            Frame::Platform,
+            [a, bb, c, d, e, f, g, h, k],
+            [p, q, r, s, u],
+        )
+        .unwrap();
+    }
+    let t = &o.t;
+    let nt = t.len();
+    for d in 0..n {
+        let row = |q: usize| &l[q][d * nt..(d + 1) * nt];
+        let trap = |f: &dyn Fn(usize) -> f64| -> f64 {
+            (1..nt)
+                .map(|j| 0.5 * (t[j] - t[j - 1]) * (f(j) + f(j - 1)))
+                .sum()
+        };
+        let max = |f: &dyn Fn(usize) -> f64| (0..nt).fold(0.0f64, |a, j| a.max(f(j).abs()));
+        let (fx, fy, mz, m0) = (row(0), row(1), row(2), row(3));
+        let span = t[nt - 1] - t[0];
+        let want = [
+            max(&|j| fx[j].hypot(fy[j])),
+            max(&|j| mz[j]),
+            max(&|j| m0[j]),
+            (trap(&|j| m0[j] * m0[j]) / span).sqrt(),
+            trap(&|j| m0[j]),
+        ];
+        for (i, w) in want.iter().enumerate() {
+            assert!(
+                (lr[i][d] - w).abs() <= 1e-12 * w.abs().max(1.0),
+                "{i} {d}: {} {w}",
+                lr[i][d]
+            );
         }
     }
 }
