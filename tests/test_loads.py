@@ -95,32 +95,33 @@ def test_against_pinocchio(case: str, bars: str, frame: str) -> None:
         assert np.allclose(want[3], -want[2], rtol=0, atol=1e-12 * np.max(np.abs(want[2])))
 
 
-def station_allowance(omega: float, radius: float, mass: float) -> tuple[float, float]:
-    """Pinocchio's own rounding on the station's Earth-centred chain: its velocities are of the
-    orbital speed v = W R, its accelerations of v W = g_h, and RNEA's cancellations leave about
-    eps m v W on the force (N) and eps m v^2 on the torques about O; M0 is a torque about the
-    Earth's centre, R times the force, so eps m v W R = eps m v^2 too. Returns (force, torque)
-    allowances with a factor 4."""
+def station_allowance(omega: float, radius: float, mass: float) -> float:
+    """Pinocchio's own rounding of the torque about O on the station's Earth-centred chain: its
+    velocities are of the orbital speed v = W R, and RNEA's cancellations leave about eps m v^2
+    on the torques about the joints (as for the motor torques, tests/test_pinocchio.py). Returns
+    4 eps m v^2 (N m)."""
     v = omega * radius
-    return 4 * EPS * mass * v * omega, 4 * EPS * mass * v * v
+    return 4 * EPS * mass * v * v
 
 
 @pytest.mark.parametrize("frame", ["inertial", "platform"])
 def test_station_against_pinocchio(frame: str) -> None:
-    """The paper's station (400 km, uniform field): the arm's loads agree with Pinocchio within
-    its Earth-centred rounding (measured: force to about 2e-15 N, Mz to about 4e-8 N m, M0 to
-    about 1e-8 relative; the allowance is stated in :func:`station_allowance`)."""
+    """The paper's station (400 km, uniform field). Measured: the force at O agrees to 3.4e-13
+    of its peak (8e-12 N) and M0, a torque about the Earth's centre of about 1.4e8 N m, to
+    1.8e-13 (2.5e-5 N m): both within the plain 1e-10. Mz agrees to 7.7e-9 N m (2.4e-10 of
+    its peak), within Pinocchio's Earth-centred rounding eps m v^2 = 2.6e-8 N m
+    (:func:`station_allowance`)."""
     r = EARTH_RADIUS + STATION_ALTITUDE
     w = math.sqrt(MU_EARTH / r**3)
     bars = BARS["payload"]
     t, s = _states(7, 40)
     want = _oracle(bars, Rate(w), r, (-MU_EARTH / r**2, 0.0), 0.0, t, s)
     got = _core(bars, rrplane.Platform.station(STATION_ALTITUDE), t, s, frame)
-    af, am = station_allowance(w, r, bars.m1 + bars.m2 + bars.payload)
+    allowance = station_allowance(w, r, bars.m1 + bars.m2 + bars.payload)
     d = np.abs(got - want)
-    assert np.max(d[:2]) <= PIN_REL_TOL * np.max(np.abs(want[:2])) + af, np.max(d[:2])
-    assert np.max(d[2]) <= PIN_REL_TOL * np.max(np.abs(want[2])) + am, np.max(d[2])
-    assert np.max(d[3]) <= PIN_REL_TOL * np.max(np.abs(want[3])) + am, np.max(d[3])
+    assert np.max(d[:2]) <= PIN_REL_TOL * np.max(np.abs(want[:2])), np.max(d[:2])
+    assert np.max(d[2]) <= PIN_REL_TOL * np.max(np.abs(want[2])) + allowance, np.max(d[2])
+    assert np.max(d[3]) <= PIN_REL_TOL * np.max(np.abs(want[3])), np.max(d[3])
 
 
 def test_gradient_against_mpmath() -> None:
@@ -288,3 +289,32 @@ def test_a_non_finite_load_is_reported() -> None:
     with pytest.raises(rrplane.NonFiniteError):
         rrplane.inverse_dynamics(arm, rrplane.Platform(1e200), law, np.linspace(0, 1, 5),
                                  loads=True)
+
+
+def test_sweep_reductions_of_the_loads() -> None:
+    """F_peak, Mz_peak, M0_peak, M0_rms and angular_impulse of a sweep (reduced in the core)
+    against numpy on the loads' series of single calls (max, and the trapezoid on uneven
+    times); their units and long names are in the Dataset."""
+    arm = rrplane.Arm(1.0, 1.0, 1.0, 1.0)
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.linspace(0.0, 1.0, 101) ** 1.2
+    inertia = np.array([0.0, 2.0, 7.0])
+    platform = rrplane.Platform(0.5, 1.5, (0.0, -9.81), omega_dot=0.4)
+    names = list(rrplane.LOAD_REDUCTIONS)
+    ds = rrplane.sweep(arm, platform, law, t, {"inertia": inertia}, reduce=["M1_peak", *names])
+    assert ds["angular_impulse"].attrs["units"] == "N m s" and ds["F_peak"].attrs["units"] == "N"
+    assert "drive" in ds["M0_peak"].attrs["long_name"]
+    for i, ip in enumerate(inertia):
+        p = rrplane.Platform(0.5, 1.5, (0.0, -9.81), omega_dot=0.4, inertia=ip)
+        lo = rrplane.inverse_dynamics(arm, p, law, t, loads=True).loads
+        span = t[-1] - t[0]
+        trap = float(np.sum(0.5 * np.diff(t) * (lo.M0[1:] + lo.M0[:-1])))
+        rms = math.sqrt(float(np.sum(0.5 * np.diff(t) * (lo.M0[1:] ** 2 + lo.M0[:-1] ** 2)))
+                        / span)
+        want = {"F_peak": np.max(np.hypot(lo.Fx, lo.Fy)), "Mz_peak": np.max(np.abs(lo.Mz)),
+                "M0_peak": np.max(np.abs(lo.M0)), "M0_rms": rms, "angular_impulse": trap}
+        for k, w in want.items():
+            assert float(ds[k].values[i]) == pytest.approx(w, rel=1e-12, abs=1e-12), (k, ip)
+    # The platform's inertia adds Ip (W(t_end) - W(t_0)) to the angular impulse.
+    gain = ds["angular_impulse"].values - ds["angular_impulse"].values[0]
+    assert np.allclose(gain, inertia * 0.4 * (t[-1] - t[0]), rtol=1e-12)

@@ -76,7 +76,7 @@ VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1":
          "payload": 0.8, "omega": 0.9, "omega_dot": 0.05, "radius": 2.0, "gravity_x": 1.5,
          "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
          "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
-         "kp": 50.0, "kd": 10.0}
+         "kp": 50.0, "kd": 10.0, "inertia": 4.5}
 
 
 def _platform_cases() -> list[tuple[str, str]]:
@@ -90,7 +90,8 @@ def _expected_platform(kind: str, values: dict[str, float]) -> rrplane.Platform:
         return rrplane.Platform.rotating(v.get("omega", 1.0))
     if kind == "spin-up":
         return rrplane.Platform.spin_up(v["omega"], v["spin_duration"], radius=v.get("radius", 0.0),
-                                        gravity=(v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)))
+                                        gravity=(v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)),
+                                        inertia=v.get("inertia", 0.0))
     if kind == "station":
         if "radius" in v:
             return rrplane.Platform.station(radius=7e6, mu=v.get("mu", rrplane.MU_EARTH),
@@ -102,7 +103,8 @@ def _expected_platform(kind: str, values: dict[str, float]) -> rrplane.Platform:
                             (v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)),
                             omega_dot=v.get("omega_dot", 0.0),
                             spin_duration=v.get("spin_duration", 0.0),
-                            gradient_mu=v.get("gradient_mu", 0.0))
+                            gradient_mu=v.get("gradient_mu", 0.0),
+                            inertia=v.get("inertia", 0.0))
 
 
 def _case_values(kind: str, name: str) -> dict[str, float]:
@@ -204,7 +206,7 @@ SWEEP_VALUES = {
     "J2": [0.02, 0.08, 0.2], "payload": [0.0, 0.5, 2.0], "omega": [0.0, 0.5, 2.0],
     "omega_dot": [-0.2, 0.0, 0.3], "radius": [0.0, 1.0, 5.0], "gravity_x": [-9.81, 0.0, 2.0],
     "gravity_y": [-9.81, 0.0, 2.0], "spin_duration": [0.0, 0.5, 2.0],
-    "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6],
+    "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6], "inertia": [0.0, 1.0, 5.0],
     "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
 }
 ARM = dict(l1=1.0, l2=1.0, m1=1.0, m2=1.0)

@@ -26,7 +26,6 @@ from .errors import (
     ShapeError,
     UnitsWarning,
 )
-from .loads import LOAD_NAMES, LOAD_REDUCTIONS, LoadTerm, Loads
 from .forward import (
     Feedforward,
     SampledTorque,
@@ -34,6 +33,7 @@ from .forward import (
     Tracking,
     simulate,
 )
+from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 from .sweep import SweepStoreError, open_sweep, sweep
 

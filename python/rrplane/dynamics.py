@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
 from .errors import ParameterError
-from .loads import LOAD_NAMES, LoadTerm, Loads
+from .loads import LOAD_NAMES, Loads, LoadTerm
 from .model import Arm, Cycloidal, JointStates, Platform
 
 Frame = Literal["inertial", "platform"]
@@ -177,9 +177,10 @@ def inverse_dynamics(
     if with_loads:
         load_terms = None
         if frame == "platform":
-            load_terms = {k: LoadTerm(*(get(f"{k}.{q}") for q in LOAD_NAMES))
+            load_terms = {k: LoadTerm(*[get(f"{k}.{q}") for q in LOAD_NAMES])
                           for k in TERM_NAMES}
-        computed = Loads(*(get(q) for q in LOAD_NAMES), terms=load_terms)
+        fx, fy, mz, m0 = (get(q) for q in LOAD_NAMES)
+        computed = Loads(fx, fy, mz, m0, terms=load_terms)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
                          computed_loads=computed)
 
