@@ -318,3 +318,21 @@ def test_sweep_reductions_of_the_loads() -> None:
     # The platform's inertia adds Ip (W(t_end) - W(t_0)) to the angular impulse.
     gain = ds["angular_impulse"].values - ds["angular_impulse"].values[0]
     assert np.allclose(gain, inertia * 0.4 * (t[-1] - t[0]), rtol=1e-12)
+
+
+def test_toml_reaches_the_load_reductions() -> None:
+    """The TOML configuration names load reductions (and the platform's inertia) like any
+    other; the configured sweep's values equal the API's single calls."""
+    from rrplane.sweep.config import parse_config
+
+    cfg = parse_config({"reductions": ["F_peak", "angular_impulse"],
+                        "platform": {"kind": "general", "omega": 0.5, "omega_dot": 0.2,
+                                     "inertia": 3.0},
+                        "grid": {"m2": [1.0, 2.0]}}, "test")
+    assert cfg.reduce == ["F_peak", "angular_impulse"]
+    assert float(cfg.platform.inertia) == 3.0
+    ds = cfg.run()
+    assert set(ds.data_vars) == {"F_peak", "angular_impulse"}
+    lo = rrplane.inverse_dynamics(rrplane.Arm(1.0, 1.0, 1.0, 2.0), cfg.platform, cfg.motion,
+                                  cfg.t, loads=True).loads
+    assert float(ds["F_peak"].values[1]) == pytest.approx(float(np.max(lo.F)), rel=1e-12)

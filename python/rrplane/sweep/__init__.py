@@ -49,6 +49,7 @@ from .plan import (
     GRID_NAMES,
     INVERSE_REDUCTIONS,
     KINDS,
+    LOAD_REDUCTIONS,
     MOTION_NAMES,
     PLATFORM_NAMES,
     SIMULATE_OPTIONS,
@@ -62,6 +63,7 @@ from .store import REFERENCES
 
 __all__ = [
     "ARM_NAMES", "COORD_UNITS", "FORWARD_REDUCTIONS", "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS",
+    "LOAD_REDUCTIONS",
     "MOTION_NAMES", "PLATFORM_NAMES", "REFERENCES", "SIMULATE_OPTIONS", "STORE_FORMAT",
     "VARIABLES", "Chunking", "ConfigError", "MissingDependencyError", "SweepConfig", "SweepPlan",
     "SweepStoreError", "chunk_columns", "dataset_attrs", "default_chunk_size",

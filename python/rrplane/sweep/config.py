@@ -18,7 +18,7 @@ from .. import parameters
 from ..errors import ParameterError
 from ..forward import Feedforward, Tracking
 from ..model import Arm, Cycloidal, Platform
-from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS
+from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS, LOAD_REDUCTIONS
 from .run import sweep
 
 #: Defaults of [arm] and [motion]: the paper's arm and law (the parameter table's defaults).
@@ -202,7 +202,8 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
 
     reduce = None
     if "reductions" in doc:
-        names = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
+        names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS if kind == "inverse"
+                 else FORWARD_REDUCTIONS)
         red = doc["reductions"]
         if not isinstance(red, list) or not red:
             raise r.fail("reductions", f"expected a non-empty list of names, got {red!r}")

@@ -34,10 +34,11 @@ GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTIO
 #: The station's parameters that follow from its altitude.
 _STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
 
-#: Reductions of the loads on the platform (computed in the Rust core when one is asked for).
+#: Reductions of ``kind="inverse"`` (computed in the Rust core), the default set.
+INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
+#: Reductions of the loads on the platform (computed in the Rust core, in the same pass, when
+#: one is asked for by name: ``reduce=["M0_peak", ...]``; not in the default set).
 LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
-#: Reductions of ``kind="inverse"`` (computed in the Rust core): the torques', then the loads'.
-INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS) + LOAD_REDUCTIONS
 #: Reductions of ``kind="forward"`` (computed with numpy per chunk).
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
@@ -341,9 +342,9 @@ def make_plan(
                        platform.gradient_mu)) > 0 else "uniform")}
     _validate_axes(axes, base, station)
 
-    names = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
+    names = INVERSE_REDUCTIONS + LOAD_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
     if reduce is None:
-        variables = names
+        variables = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
     else:
         if isinstance(reduce, str):
             reduce = [reduce]

@@ -161,14 +161,17 @@ def sweep(
         ``M1_peak M2_peak`` (max |M|), ``M1_rms M2_rms`` (sqrt(int M^2 dt / (t[-1] - t[0]))),
         ``P1_peak P2_peak`` (max |P|, with the motor powers P1 = M1 dphi1 and
         P2 = M2 (dphi2 - dphi1)), ``work`` (int (|P1| + |P2|) dt) and ``net_work``
-        (int (P1 + P2) dt), integrals by the trapezoidal rule over ``t``.
+        (int (P1 + P2) dt), integrals by the trapezoidal rule over ``t``; on request (by name
+        in ``reduce``) also the loads on the platform, ``F_peak`` (N), ``Mz_peak``,
+        ``M0_peak``, ``M0_rms`` (N m) and ``angular_impulse`` (int M0 dt, N m s).
         ``"forward"``: :func:`rrplane.simulate` under ``torque`` from the reference law's state
         at ``t[0]``, reduced per chunk to ``phi1_err_peak phi2_err_peak``
         (max over t of |phi_i - phi_i_ref|, the reference being the torque source's law with
         the swept A1 A2 omega0) and the final state ``phi1_final phi2_final dphi1_final
         dphi2_final`` at ``t[-1]``.
     reduce:
-        The variables to keep (default: all of the kind's).
+        The variables to keep (default: all of the kind's torque or state variables; the
+        loads' reductions only when named).
     chunk_size:
         At most this many designs per chunk (default: :func:`default_chunk_size`); memory is
         O(chunk_size). A chunk is a block of whole trailing rows of the grid (see
