@@ -40,6 +40,7 @@ PNG_SIZES = {
     "fig7_torques.png": (1050, 540),
     "fig8_terms.png": (1050, 960),
     "fig9_conclusions.png": (1560, 870),
+    "fig10_loads.png": (1200, 1200),
 }
 
 
@@ -129,6 +130,32 @@ def test_equivalence_csv_equals_the_api(paper_dir) -> None:
         assert float(row["vs_rotating_same_omega_M1"]) == peak(a.M1 - b.M1)
         assert float(row["vs_rotating_same_omega_M2"]) == peak(a.M2 - b.M2)
         assert float(row["vs_rotating_same_omega_M1"]) < 1e-12  # weightlessness on the station
+
+
+def test_loads_csv_equals_the_api(paper_dir) -> None:
+    """loads.csv: the peaks of the loads of each of the paper's cases equal the API's, the
+    angular impulse is the core's reduction of M0, and the computed statements of loads.md
+    name what dominates (the station: weightless, M0 carried by R Fy)."""
+    header, rows = read_csv(paper_dir[0] / "loads.csv")
+    assert header == list(report.LOADS_HEADER)
+    platforms = [Platform.fixed(), Platform.rotating(0.5), Platform.rotating(1.0),
+                 Platform.rotating(2.0), Platform.station(400e3)]
+    assert [r["case"] for r in rows] == ["fixed", "rotating", "rotating", "rotating", "station"]
+    for row, platform in zip(rows, platforms):
+        lo = inverse_dynamics(ARM, platform, LAW, T_PAPER, loads=True).loads
+        assert float(row["F_peak"]) == pytest.approx(peak(np.hypot(lo.Fx, lo.Fy)), rel=1e-14)
+        assert float(row["Mz_peak"]) == pytest.approx(peak(lo.Mz), rel=1e-13)
+        assert float(row["M0_peak"]) == pytest.approx(peak(lo.M0), rel=1e-12)
+        ds = rrplane.sweep(ARM, platform, LAW, T_PAPER, {"m2": [1.0]},
+                           reduce=["angular_impulse"])
+        assert float(row["angular_impulse"]) == pytest.approx(
+            float(ds["angular_impulse"].values[0]), rel=1e-9, abs=1e-9)
+    # On R = 0 platforms the drive holds -Mz; the station's M0 is R Fy, 10^6 times larger.
+    assert all(float(r["M0_peak"]) == float(r["Mz_peak"]) for r in rows[:4])
+    assert float(rows[-1]["M0_peak"]) > 1e6 * float(rows[-1]["Mz_peak"])
+    text = (paper_dir[0] / "loads.md").read_text()
+    assert "origin and field forces cancel" in text and "R Fy" in text
+    assert text.count("M0 = -Mz") == 4
 
 
 def test_conclusions_md_reports_the_sweep(paper_dir) -> None:
