@@ -394,7 +394,10 @@ fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
             let sum: f64 = (0..TERM_NAMES.len())
                 .map(|k| platform_loads[4 + 4 * k + q][i])
                 .sum();
-            assert!((sum - p).abs() < 1e-12 * p.abs().max(1.0), "{q} {i}: {sum} {p}");
+            assert!(
+                (sum - p).abs() < 1e-12 * p.abs().max(1.0),
+                "{q} {i}: {sum} {p}"
+            );
         }
     }
     for i in (0..len).step_by(53) {
@@ -419,7 +422,10 @@ fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
         );
         for (q, v) in [one.fx, one.fy, one.mz, one.m0].iter().enumerate() {
             let got = inertial_loads[q][i];
-            assert!((got - v).abs() < 1e-12 * v.abs().max(1.0), "{q} {i}: {got} {v}");
+            assert!(
+                (got - v).abs() < 1e-12 * v.abs().max(1.0),
+                "{q} {i}: {got} {v}"
+            );
         }
     }
 }
