@@ -236,12 +236,32 @@ def tracking(motion: dict[str, Any], kp: Any, kd: Any, feedforward: Any = True) 
 # inverse dynamics
 
 
+def _check_loads(res: rrplane.InverseResult) -> None:
+    """The loads have the torques' shape, are finite (a non-finite one must have raised) and,
+    in the platform frame, their terms add up to them."""
+    lo = res.loads
+    for q in rrplane.LOAD_NAMES:
+        v = getattr(lo, q)
+        _expect_shape(q, v.shape, res.M1.shape)
+        if not np.all(np.isfinite(v)):
+            raise Wrong(f"loads.{q} is not finite and no NonFiniteError was raised")
+        if lo.terms is not None:
+            total = sum(getattr(term, q) for term in lo.terms.values())
+            scale = max(float(np.max(np.abs(v), initial=0.0)), 1e-300)
+            if not np.allclose(total, v, rtol=1e-9, atol=1e-9 * scale):
+                raise Wrong(f"platform-frame load terms do not add up to {q}")
+
+
 def inverse_dynamics(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
                      motion: tuple[str, Any], t: Any, frame: Any = "inertial",
-                     threads: Any = None) -> rrplane.InverseResult:
+                     threads: Any = None, loads: Any = False) -> rrplane.InverseResult:
     res = rrplane.inverse_dynamics(make_arm(arm), make_platform(platform), make_motion(motion),
-                                   t, frame=frame, threads=threads)
+                                   t, frame=frame, threads=threads, loads=loads)
     no_coercion(t=t, **arm, **_platform_numbers(platform), **motion[1])
+    if not isinstance(loads, (bool, np.bool_)):
+        raise Wrong(f"inverse_dynamics accepted loads={loads!r}")
+    if loads:
+        _check_loads(res)
     s = tuple(np.broadcast_shapes(arm_shape(arm), platform_shape(platform),
                                   motion_shape(motion)))
     want = s + _shape(t)

@@ -119,7 +119,8 @@ def valid_general() -> st.SearchStrategy[dict]:
         "omega": st.one_of(st.floats(-3, 3), VALID_ARRAYS),
         "radius": st.floats(0, 2),
         "gravity": st.tuples(st.floats(-10, 10), st.floats(-10, 10)),
-    }, optional={"omega_dot": st.floats(-1, 1), "spin_duration": st.floats(0.1, 2.0)})
+    }, optional={"omega_dot": st.floats(-1, 1), "spin_duration": st.floats(0.1, 2.0),
+                 "inertia": st.floats(0, 10)})
 
 
 def platform_spec() -> st.SearchStrategy[tuple]:
@@ -127,7 +128,7 @@ def platform_spec() -> st.SearchStrategy[tuple]:
     general = st.one_of(
         st.builds(_mutate, valid_general(),
                   st.sampled_from(("omega", "radius", "omega_dot", "spin_duration",
-                                   "gradient_mu", "kind")), hostile_array()),
+                                   "gradient_mu", "inertia", "kind")), hostile_array()),
         st.builds(lambda b, g: _mutate(b, "gravity", g), valid_general(),
                   st.one_of(hostile_scalar(), st.tuples(hostile_array(), st.floats(-1, 1)),
                             st.tuples(st.floats(-1, 1), hostile_array()),

@@ -19,7 +19,8 @@ def _inverse_spec() -> st.SearchStrategy[dict]:
     valid = st.fixed_dictionaries({
         "arm": s.valid_arm(), "platform": s.valid_general().map(lambda k: ("general", k)),
         "motion": s.valid_law().map(lambda k: ("cycloidal", k)), "t": st.just(T),
-        "frame": st.sampled_from(["inertial", "platform"]), "threads": st.just(None)})
+        "frame": st.sampled_from(["inertial", "platform"]), "threads": st.just(None),
+        "loads": st.booleans()})
 
     def swap(base: dict, key: str, value: object) -> dict:
         return {**base, key: value}
@@ -31,6 +32,8 @@ def _inverse_spec() -> st.SearchStrategy[dict]:
         st.builds(swap, valid, st.just("t"), s.hostile_times()),
         st.builds(swap, valid, st.just("frame"),
                   st.one_of(st.sampled_from(["Inertial", "", "both"]), s.hostile_scalar())),
+        st.builds(swap, valid, st.just("loads"),
+                  st.sampled_from([1, 0, "yes", None, 1.0, np.int64(1), np.bool_(True)])),
         st.builds(swap, valid, st.just("threads"),
                   st.sampled_from([0, -1, 1, 2, 3, 2.0, True, "2", 10**30, 10**400, 1.5,
                                    np.int64(2), np.uint8(1), None, "all", math.nan])),
