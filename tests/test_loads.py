@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -336,3 +337,31 @@ def test_toml_reaches_the_load_reductions() -> None:
     lo = rrplane.inverse_dynamics(rrplane.Arm(1.0, 1.0, 1.0, 2.0), cfg.platform, cfg.motion,
                                   cfg.t, loads=True).loads
     assert float(ds["F_peak"].values[1]) == pytest.approx(float(np.max(lo.F)), rel=1e-12)
+
+
+def test_the_sweep_command_line_writes_the_load_reductions(tmp_path: Path) -> None:
+    """``rrplane sweep config.toml`` with load reductions in the TOML: the store holds them with
+    their units, equal to the API's sweep."""
+    import contextlib
+    import io
+
+    import xarray as xr
+
+    from rrplane import cli
+
+    config = tmp_path / "loads.toml"
+    config.write_text('reductions = ["M0_peak", "angular_impulse"]\n'
+                      '[platform]\nkind = "spin-up"\nomega = 1.0\nspin_duration = 0.5\n'
+                      'inertia = 2.0\n[grid]\nm2 = [1.0, 2.0]\n')
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        code = cli.main(["sweep", str(config), "--out", str(tmp_path / "r.zarr"),
+                         "--no-progress"])
+    assert code == 0, err.getvalue()
+    ds = xr.open_zarr(tmp_path / "r.zarr")
+    assert ds["angular_impulse"].attrs["units"] == "N m s"
+    from rrplane.sweep.config import load_config
+
+    want = load_config(config).run()
+    assert np.array_equal(ds["M0_peak"].values, want["M0_peak"].values)
+    assert np.array_equal(ds["angular_impulse"].values, want["angular_impulse"].values)

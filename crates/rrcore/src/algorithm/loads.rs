@@ -3,7 +3,7 @@
 //! torque `M0` the platform's drive must supply about the rotation axis to keep the prescribed
 //! rate law.
 //!
-//! Two formulations, separate code as for the motor torques (§12.5): [`inertial`] is the
+//! Two formulations, separate code as for the motor torques (§12.3): [`inertial`] is the
 //! Newton–Euler balance of each body (bar OA, bar AB, payload) with its inertial acceleration
 //! written from the absolute rates `phi_i' + W`; [`platform_terms`] splits the same balance by
 //! the effects of the platform frame (relative, transport, Coriolis, Euler, origin, field,
