@@ -16,6 +16,8 @@ oracle value is ever read back from rrplane.
   point velocities (first principles);
 * :mod:`oracles.paper`: the paper's printed systems (6), (11), (20), (28), (33);
 * :mod:`oracles.pinocchio_chain`: the Pinocchio chain (RNEA) of the arm on its platform;
+* :mod:`oracles.pinocchio_loads`: the loads on the platform from that chain (the platform
+  joint's torque, the hinge's transmitted force) and the gradient's force and moment by mpmath;
 * :mod:`oracles.gradient`: the gravity gradient by mpmath quadrature and the tidal potential;
 * :mod:`oracles.samples`: random joint states and the normwise error rules;
 * :mod:`oracles.reductions`: the sweep's eight reductions of a time series.
