@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import image as mpimg  # noqa: E402
 from matplotlib.layout_engine import ConstrainedLayoutEngine  # noqa: E402
 
+import rrplane  # noqa: E402
 from rrplane import Arm, Cycloidal, Platform, inverse_dynamics  # noqa: E402
 from rrplane import paper as report  # noqa: E402
 from rrplane import plot as rp  # noqa: E402
@@ -211,6 +212,23 @@ def test_cancelling_pairs_needs_two_large_terms_and_a_small_sum() -> None:
     # a sum only ten times below the terms is not a cancellation; two tiny terms are ignored
     assert rp.torques.cancelling_pairs({"a": big, "b": -0.9 * big}) == []
     assert rp.torques.cancelling_pairs({"a": big, "b": 1e-3 * big, "c": -1e-3 * big}) == []
+
+
+def test_plot_loads_draws_the_loads() -> None:
+    rows = {"fixed": inverse_dynamics(ARM, Platform(0.0, 0.0, (0.0, -9.81)), LAW, T, loads=True),
+            "spin": inverse_dynamics(ARM, Platform(1.0, 0.5), LAW, T, loads=True)}
+    fig = rp.plot_loads(rows, ("F", "M0"), symlog=("M0",), title="loads")
+    axes = data_axes(fig)
+    assert [ax.get_ylabel() for ax in axes] == ["|F| at O (N)", "$M_0$, drive about the axis (N m)"]
+    assert axes[1].get_yscale() == "symlog"
+    np.testing.assert_array_equal(axes[0].get_lines()[1].get_ydata(), rows["spin"].loads.F)
+    np.testing.assert_array_equal(axes[1].get_lines()[0].get_ydata(), rows["fixed"].loads.M0)
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["fixed", "spin"]
+    assert_laid_out(fig)
+    with pytest.raises(rrplane.ParameterError, match="loads=True"):
+        rp.plot_loads(inverse_dynamics(ARM, Platform.fixed(), LAW, T))
+    with pytest.raises(rrplane.ParameterError, match="quantity"):
+        rp.plot_loads(rows, ("P",))
 
 
 def test_plot_torques_errors() -> None:

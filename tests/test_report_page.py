@@ -25,6 +25,7 @@ matplotlib.use("Agg")
 
 from rrplane.paper import html as page  # noqa: E402
 from rrplane.paper import write_report  # noqa: E402
+from rrplane.paper.cases import OUTPUTS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 INSTALL = ("install them with `sh tools/install-browser` (Debian: apt-get install chromium "
@@ -98,13 +99,16 @@ def test_the_page_loads_with_every_image_and_table(report_dir: Path, browser) ->
         "return Array.from(document.querySelectorAll('table')).map(t => "
         "[t.closest('section').id, t.tBodies[0].rows.length, t.tHead.rows[0].cells.length])")
     expected: list[tuple[str, int, int]] = [("parameters", 6, 2)]
-    for name in ("peaks.csv", "equivalence.csv"):
-        with (report_dir / name).open(newline="") as f:
-            table = list(csv.reader(f))
-        expected.append((name.replace(".", "-"), len(table) - 1, len(table[0])))
-    for name in ("conclusions.md", "errata.md"):
-        text = (report_dir / name).read_text(encoding="utf-8")
-        expected += [(name.replace(".", "-"), n, -1) for n in md_table_rows(text)]
+    for name in OUTPUTS:  # the page shows the tables in the order the report wrote them
+        anchor = name.replace(".", "-")
+        if name.endswith(".csv"):
+            with (report_dir / name).open(newline="") as f:
+                table = list(csv.reader(f))
+            expected.append((anchor, len(table) - 1, len(table[0])))
+        elif name.endswith(".md"):
+            text = (report_dir / name).read_text(encoding="utf-8")
+            expected += [(anchor, n, -1) for n in md_table_rows(text)]
+    assert {"peaks-csv", "equivalence-csv", "conclusions-md"} <= {a for a, _, _ in expected}
     assert [(s, n) for s, n, _ in rows] == [(s, n) for s, n, _ in expected]
     for (s, _, cells), (_, _, want) in zip(rows, expected):
         if want >= 0:

@@ -34,6 +34,7 @@ from .forward import (
     simulate,
 )
 from .kinematics import Kinematics, PointKinematics, kinematics
+from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 from .sweep import SweepStoreError, open_sweep, sweep
 
@@ -44,6 +45,8 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "EARTH_RADIUS",
+    "LOAD_NAMES",
+    "LOAD_REDUCTIONS",
     "MU_EARTH",
     "TERM_NAMES",
     "Arm",
@@ -55,6 +58,8 @@ __all__ = [
     "InverseResult",
     "JointStates",
     "Kinematics",
+    "LoadTerm",
+    "Loads",
     "NonFiniteError",
     "ParameterError",
     "Platform",

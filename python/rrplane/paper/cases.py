@@ -53,6 +53,9 @@ OUTPUTS: tuple[str, ...] = (
     "fig10_amplitudes.png",
     "conclusions.md",
     "errata.md",
+    "fig11_loads.png",
+    "loads.csv",
+    "loads.md",
     "index.html",
 )
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
@@ -138,6 +141,15 @@ COLUMN_UNITS: dict[str, str] = {
     "inertial_vs_platform_rel": "1",
     "vs_rotating_same_omega_M1": "N m",
     "vs_rotating_same_omega_M2": "N m",
+    "F_peak": "N",
+    "Fx_peak": "N",
+    "Fy_peak": "N",
+    "Mz_peak": "N m",
+    "M0_peak": "N m",
+    "RFy_peak": "N m",
+    "angular_impulse": "N m s",
+    "F_dominant_share": "1",
+    "M0_dominant_share": "1",
 }
 
 

@@ -31,12 +31,14 @@ CAPTIONS: dict[str, str] = {
     "fig9_conclusions.png": "Fig. 9: the rate conclusion at the paper's amplitudes and rates.",
     "fig9b_conclusions_sweep.png": "Fig. 9b: the rate conclusion over the whole sweep.",
     "fig10_amplitudes.png": "Fig. 10: the amplitude conclusion.",
+    "fig11_loads.png": "Fig. 11: the loads the arm puts on its platform (force at O, M0).",
 }
 
 #: Headings of the CSV tables; a table not listed gets its file name.
 TABLES: dict[str, str] = {
     "peaks.csv": "Peak torques of the paper's cases",
     "equivalence.csv": "Inertial against platform-frame formulation",
+    "loads.csv": "Loads on the platform of the paper's cases",
 }
 
 _STYLE = """

@@ -34,6 +34,7 @@ from .cases import (
 )
 from .conclusions import conclusions_markdown
 from .errata import errata_evidence, errata_markdown
+from .loads import LOADS_HEADER, load_results, load_rows, loads_figure, loads_markdown
 
 # --------------------------------------------------------------------------------------------
 # the report
@@ -49,6 +50,7 @@ class Report:
     equivalence: list[dict]
     findings: Findings
     errata: dict[str, Any]
+    loads: list[dict]
 
 
 def write_report(
@@ -128,6 +130,14 @@ def write_report(
     wrote("conclusions.md")
     write_text(out / "errata.md", errata_markdown(ev, omega0, altitude))
     wrote("errata.md")
+
+    loaded = load_results(arm, cases, law, t)
+    figure(loads_figure(loaded, sub), "fig11_loads.png")
+    loads = load_rows(cases, loaded)
+    _write_csv(out / "loads.csv", LOADS_HEADER, loads)
+    wrote("loads.csv")
+    write_text(out / "loads.md", loads_markdown(cases, loads, loaded, sub))
+    wrote("loads.md")
     params = {
         "arm": (f"l1 = {arm.l1:g} m, l2 = {arm.l2:g} m, m1 = {arm.m1:g} kg, m2 = {arm.m2:g} kg "
                 "(homogeneous bars)"),
@@ -141,4 +151,4 @@ def write_report(
     html.write_index(out, list(files), params)
     wrote("index.html")
     return Report(out=out, files=files, peaks=peaks, equivalence=eq, findings=findings,
-                  errata=ev)
+                  errata=ev, loads=loads)

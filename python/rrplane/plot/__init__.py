@@ -26,6 +26,7 @@ arm in motion, positions from :func:`rrplane.kinematics`).
 """
 
 from .animation import animate, plot_arm
+from .loads import plot_loads
 from .motion import plot_motion, plot_simulation
 from .style import (
     BARS,
@@ -50,6 +51,7 @@ __all__ = [
     "TERM_LABELS",
     "animate",
     "plot_arm",
+    "plot_loads",
     "plot_motion",
     "plot_simulation",
     "plot_sweep",
