@@ -58,6 +58,7 @@ pub const PLATFORM: Schema = Schema {
         ("gravity_y", true),
         ("spin_duration", false),
         ("gradient_mu", false),
+        ("inertia", false),
     ],
 };
 
@@ -287,6 +288,7 @@ impl Held<'_> {
             gy: self.need("gravity_y")?,
             spin_duration: self.get("spin_duration")?,
             gradient_mu: self.get("gradient_mu")?,
+            inertia: self.get("inertia")?,
         })
     }
 

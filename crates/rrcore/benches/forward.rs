@@ -172,6 +172,7 @@ fn run_simulation(m2: &[f64], t: &[f64], method: Method, series: &mut [Vec<f64>;
             gy: &[p.gy],
             spin_duration: None,
             gradient_mu: None,
+            inertia: None,
         },
         torque: TorqueColumns::Zero,
         q0: [&Q0[..1], &Q0[1..]],

@@ -320,6 +320,8 @@ pub struct PlatformColumns<'a> {
     pub spin_duration: Option<&'a [f64]>,
     /// Gravitational parameter of a central field's body (default 0: uniform field).
     pub gradient_mu: Option<&'a [f64]>,
+    /// The platform's own moment of inertia about its axis (default 0).
+    pub inertia: Option<&'a [f64]>,
 }
 
 impl<'a> PlatformColumns<'a> {
@@ -333,6 +335,7 @@ impl<'a> PlatformColumns<'a> {
             gy,
             spin_duration: None,
             gradient_mu: None,
+            inertia: None,
         }
     }
 }
@@ -349,6 +352,7 @@ impl PlatformColumns<'_> {
             gy: at(self.gy, i),
             spin_duration: self.spin_duration.map_or(0.0, |c| at(c, i)),
             gradient_mu: self.gradient_mu.map_or(0.0, |c| at(c, i)),
+            inertia: self.inertia.map_or(0.0, |c| at(c, i)),
         }
     }
 
@@ -373,6 +377,7 @@ impl PlatformColumns<'_> {
         for (name, col) in [
             ("spin_duration", self.spin_duration),
             ("gradient_mu", self.gradient_mu),
+            ("inertia", self.inertia),
         ] {
             if let Some(col) = col {
                 check_len(name, col, n)?;
@@ -386,6 +391,7 @@ impl PlatformColumns<'_> {
             Some(self.gy),
             self.spin_duration,
             self.gradient_mu,
+            self.inertia,
         ];
         let m = distinct(&all, n);
         (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))

@@ -321,6 +321,7 @@ mod tests {
             gy: -9.81,
             spin_duration: 0.0,
             gradient_mu: 0.0,
+            inertia: 0.0,
         };
         for (i, x) in sample_states().iter().enumerate() {
             let p = plat.state_at(0.1 * i as f64);
@@ -410,6 +411,7 @@ mod tests {
             gy: -3.0,
             spin_duration: 0.0,
             gradient_mu: 0.0,
+            inertia: 0.0,
         }
         .state_at(0.5);
         for x in sample_states() {

@@ -6,10 +6,12 @@
 //! * [`energy`]: the Jacobi integral;
 //! * [`gradient`]: the central field's gravity-gradient forces and potential;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
+//! * [`free`]: the three-coordinate equations of a free platform (f64 only);
 //! * [`integrate`]: the RK4 and Dormand–Prince integrators.
 
 pub mod energy;
 pub mod forward;
+pub mod free;
 pub mod gradient;
 pub mod integrate;
 pub mod inverse;

@@ -143,5 +143,6 @@ pub(crate) fn design_params(a: &Arm, p: &Platform) -> Vec<(&'static str, f64)> {
         ("gravity_y", p.gy),
         ("spin_duration", p.spin_duration),
         ("gradient_mu", p.gradient_mu),
+        ("inertia", p.inertia),
     ]
 }

@@ -281,6 +281,7 @@ fn frames_agree_with_gradient_spin_up_and_payload() {
         gy: &[0.0],
         spin_duration: Some(&[0.6]),
         gradient_mu: Some(&mus),
+        inertia: None,
     };
     let (i1, i2) = run(&b, Frame::Inertial);
     let (p1, p2) = run(&b, Frame::Platform);

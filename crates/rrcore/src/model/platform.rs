@@ -31,6 +31,9 @@ pub struct Platform {
     /// Gravitational parameter of the central body for the gravity gradient (m^3/s^2); 0
     /// for a uniform field.
     pub gradient_mu: f64,
+    /// The platform's own moment of inertia about its axis (kg m^2), 0 by default. A free
+    /// platform (docs/theory.md §13) needs it positive.
+    pub inertia: f64,
 }
 
 /// Gravitational parameter of the Earth (m^3/s^2), the default of [`Platform::station`].
@@ -83,6 +86,7 @@ impl Platform {
         finite("gravity_y", self.gy)?;
         non_negative("spin_duration", self.spin_duration)?;
         non_negative("gradient_mu", self.gradient_mu)?;
+        non_negative("inertia", self.inertia)?;
         if self.gradient_mu > 0.0 && self.radius <= 0.0 {
             return Err(Error::parameter(
                 "radius",

@@ -33,6 +33,7 @@ fn accelerations_invert_the_inverse_dynamics() {
         gy: -9.81,
         spin_duration: 0.0,
         gradient_mu: 0.0,
+        inertia: 0.0,
     }
     .state_at(0.7);
     for i in 0..40 {
@@ -68,6 +69,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         gy: 1.0,
         spin_duration: 0.0,
         gradient_mu: 50.0,
+        inertia: 0.0,
     };
     let law = Cycloidal {
         a1: 1.0,
@@ -109,6 +111,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         // The lanes (uniform field: no gradient there).
         let uniform = Platform {
             gradient_mu: 0.0,
+            inertia: 0.0,
             ..p
         };
         let lanes = LaneSystem::<1> {
