@@ -137,3 +137,31 @@ pub fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {
         )),
     }
 }
+
+/// A 1-D, contiguous float64 array argument named `name`.
+pub fn array_arg<'py>(
+    py: Python<'py>,
+    name: &str,
+    v: &Bound<'py, PyAny>,
+) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    let a: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
+        param_err(
+            py,
+            name,
+            Some(v),
+            format!(
+                "{name}: expected a 1-D float64 numpy array, got {}",
+                type_name(v)
+            ),
+        )
+    })?;
+    if a.as_slice().is_err() {
+        return Err(param_err(
+            py,
+            name,
+            None,
+            format!("{name}: array is not contiguous"),
+        ));
+    }
+    Ok(a)
+}

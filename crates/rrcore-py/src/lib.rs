@@ -21,7 +21,9 @@ mod columns;
 mod errors;
 mod run;
 
-use args::{bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg};
+use args::{
+    array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
+};
 use run::{guarded, run, slices, writers, zeros};
 
 use classes::{
@@ -29,10 +31,14 @@ use classes::{
     TorqueColumns,
 };
 use errors::{param_err, rr_err, to_py, Class};
+use numpy::PyReadonlyArray1;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch, TERM_NAMES};
+use rrcore::batch::{
+    self, Batch, Frame, FreeColumns, FreeInverseOut, InverseOut, MotionBatch,
+    PlatformTorqueColumns, TERM_NAMES,
+};
 use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
 use rrcore::integrate::{Tolerances, MAX_STEPS};
 use rrcore::sweep;
@@ -226,7 +232,8 @@ fn validate<'py>(
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
-    cubic=None, feedforward=None, threads=None))]
+    cubic=None, feedforward=None, threads=None, free=None, model_free=None,
+    platform_torque=None, platform_torque_t=None, platform_torque_cubic=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -247,6 +254,11 @@ fn simulate<'py>(
     cubic: Option<&Bound<'py, PyAny>>,
     feedforward: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    free: Option<&Bound<'py, PyAny>>,
+    model_free: Option<&Bound<'py, PyAny>>,
+    platform_torque: Option<&Bound<'py, PyAny>>,
+    platform_torque_t: Option<&Bound<'py, PyAny>>,
+    platform_torque_cubic: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let defaults = Tolerances::default();
@@ -283,6 +295,10 @@ fn simulate<'py>(
         };
         let cubic = flag("cubic", cubic, false)?;
         let feedforward = flag("feedforward", feedforward, true)?;
+        let is_free = flag("free", free, false)?;
+        let model_free = flag("model_free", model_free, false)?;
+        let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
+        let drive_cubic = flag("platform_torque_cubic", platform_torque_cubic, false)?;
         let threads = threads_arg(py, threads)?;
         let torque_kind_name = str_arg(py, "torque_kind", torque_kind)?;
         let arm = group_arg::<ArmColumns>(py, arm)?.read(py)?;
@@ -356,6 +372,10 @@ fn simulate<'py>(
             }
         };
         let (q0, dq0) = initial.initial()?;
+        let free = is_free.then(|| FreeColumns {
+            torque: drive.columns(drive_cubic),
+            model_free,
+        });
         let batch = SimBatch {
             n,
             arm: arm.arm()?,
@@ -364,17 +384,29 @@ fn simulate<'py>(
             q0,
             dq0,
             t,
+            free,
         };
         // Every input is checked before anything is allocated.
         batch.validate(&method).map_err(|e| to_py(py, e))?;
         let len = n.saturating_mul(t.len());
-        let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
+        let k = if is_free { 8 } else { 6 };
+        let arrays = zeros::<f64>(py, k, len, "float64", "the simulated series")?;
         let counts = zeros::<u64>(py, 2, n, "uint64", "the step counts")?;
         let stats = {
             let mut w = writers(&arrays);
-            let series = six(py, slices(py, &mut w)?)?;
+            let mut bufs = slices(py, &mut w)?;
+            let platform = if is_free {
+                let extra = bufs.split_off(6);
+                let pair: [&mut [f64]; 2] = extra
+                    .try_into()
+                    .map_err(|_| rr_err(py, Class::Internal, "two platform buffers expected"))?;
+                Some(pair)
+            } else {
+                None
+            };
+            let series = six(py, bufs)?;
             run(py, threads, |stop| {
-                forward::simulate_until(&batch, method, SimOut { series }, stop)
+                forward::simulate_until(&batch, method, SimOut { series, platform }, stop)
             })?
         };
         for (a, pick) in counts.iter().zip([
@@ -390,7 +422,10 @@ fn simulate<'py>(
             }
         }
         let out = PyDict::new(py);
-        for (name, a) in forward::SERIES_NAMES.iter().zip(arrays) {
+        let names = forward::SERIES_NAMES
+            .iter()
+            .chain(forward::PLATFORM_SERIES_NAMES.iter());
+        for (name, a) in names.zip(arrays) {
             out.set_item(name, a)?;
         }
         let [accepted, rejected]: [Bound<'py, PyArray1<u64>>; 2] = counts
@@ -398,6 +433,109 @@ fn simulate<'py>(
             .map_err(|_| rr_err(py, Class::Internal, "two count arrays expected"))?;
         out.set_item("accepted", accepted)?;
         out.set_item("rejected", rejected)?;
+        Ok(out)
+    })
+}
+
+/// The arrays of a free platform's drive: a constant per design (`platform_torque` alone, 1
+/// or n values) or samples (`platform_torque` at the times `platform_torque_t`).
+struct DriveArrays<'py> {
+    m0: Option<PyReadonlyArray1<'py, f64>>,
+    t: Option<PyReadonlyArray1<'py, f64>>,
+}
+
+impl<'py> DriveArrays<'py> {
+    fn read(
+        py: Python<'py>,
+        m0: Option<&Bound<'py, PyAny>>,
+        t: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Self> {
+        let arr = |name: &str, v: Option<&Bound<'py, PyAny>>| {
+            v.filter(|v| !v.is_none())
+                .map(|v| array_arg(py, name, v))
+                .transpose()
+        };
+        let out = DriveArrays {
+            m0: arr("platform_torque", m0)?,
+            t: arr("platform_torque_t", t)?,
+        };
+        if out.t.is_some() && out.m0.is_none() {
+            return Err(param_err(
+                py,
+                "platform_torque",
+                None,
+                "platform_torque_t given without platform_torque",
+            ));
+        }
+        Ok(out)
+    }
+
+    fn columns(&self, cubic: bool) -> Option<PlatformTorqueColumns<'_>> {
+        let m0 = self.m0.as_ref()?.as_slice().ok()?;
+        Some(match self.t.as_ref().and_then(|t| t.as_slice().ok()) {
+            Some(t) => PlatformTorqueColumns::Sampled { t, m0, cubic },
+            None => PlatformTorqueColumns::Constant(m0),
+        })
+    }
+}
+
+/// Inverse dynamics on a free platform (docs/theory.md §13.4): a dict of flat arrays of
+/// `n * len(t)` values, `M1`, `M2`, `theta`, `omega`. `motion` must be LawColumns; the
+/// platform's drive as for [`simulate`].
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, *, platform_torque=None, platform_torque_t=None,
+    platform_torque_cubic=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+fn inverse_free<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    platform_torque: Option<&Bound<'py, PyAny>>,
+    platform_torque_t: Option<&Bound<'py, PyAny>>,
+    platform_torque_cubic: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let threads = threads_arg(py, threads)?;
+        let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
+        let cubic = platform_torque_cubic
+            .filter(|v| !v.is_none())
+            .map_or(Ok(false), |v| bool_arg(py, "platform_torque_cubic", v))?;
+        let free = FreeColumns {
+            torque: drive.columns(cubic),
+            model_free: false,
+        };
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            free.validate(&batch.platform, n)
+                .map_err(|e| to_py(py, e))?;
+            let len = batch.motion.samples();
+            let arrays = zeros::<f64>(py, 4, len, "float64", "the free platform's series")?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                let [m1, m2, theta, omega]: [&mut [f64]; 4] = bufs
+                    .try_into()
+                    .map_err(|_| rr_err(py, Class::Internal, "four buffers expected"))?;
+                run(py, threads, |stop| {
+                    let out = FreeInverseOut {
+                        m1,
+                        m2,
+                        theta,
+                        omega,
+                    };
+                    batch::inverse_free_until(batch, &free, out, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (name, a) in batch::free_inverse::FREE_INVERSE_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
         Ok(out)
     })
 }
@@ -476,6 +614,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
+    m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;

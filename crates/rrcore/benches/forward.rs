@@ -178,10 +178,12 @@ fn run_simulation(m2: &[f64], t: &[f64], method: Method, series: &mut [Vec<f64>;
         q0: [&Q0[..1], &Q0[1..]],
         dq0: [&[0.0], &[0.0]],
         t,
+        free: None,
     };
     let [a, b, c, d, e, f] = series;
     let out = SimOut {
         series: [a, b, c, d, e, f],
+        platform: None,
     };
     let stats = simulate(black_box(&batch), method, out).expect("a valid simulation");
     black_box(stats);

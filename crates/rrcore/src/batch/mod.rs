@@ -9,9 +9,11 @@
 //!
 //! * [`motion`]: the designs' motion over the times, and its cache shared by all designs;
 //! * [`inverse`]: inverse dynamics of a batch;
+//! * [`free_inverse`]: inverse dynamics on a free platform (with its angle and rate);
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
 
+pub mod free_inverse;
 pub mod inverse;
 pub mod motion;
 pub(crate) mod parallel;
@@ -24,9 +26,10 @@ use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::columns::{
-    check_times, ArmColumns, CycloidalColumns, MotionColumns, PlatformColumns, StateColumns,
-    TorqueColumns,
+    check_times, ArmColumns, CycloidalColumns, FreeColumns, MotionColumns, PlatformColumns,
+    PlatformTorqueColumns, StateColumns, TorqueColumns,
 };
+pub use free_inverse::{inverse_free, inverse_free_until, FreeInverseOut};
 pub use inverse::{inverse_dynamics, inverse_dynamics_until, Frame, InverseOut, TERM_NAMES};
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
 pub use parallel::CHUNK;

@@ -3,13 +3,15 @@
 //! torque runs designs together in lanes ([`lanes`]); dopri5, sampled torques and the
 //! gravity gradient run one design at a time ([`scalar`]).
 
+mod free;
 mod lanes;
 mod scalar;
 
 use crate::algorithm::integrate::{Failure, Stats, Tolerances, INTERRUPTED};
 use crate::batch::parallel::{design_params, extreme_hint, NonFiniteAt};
 use crate::columns::{
-    check_reach, check_times, finite_column, series_column, ArmColumns, PlatformColumns,
+    check_reach, check_times, finite_column, series_column, ArmColumns, FreeColumns,
+    PlatformColumns,
 };
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::scan::first_nonfinite;
@@ -21,13 +23,16 @@ use scalar::ScalarDesign;
 // Kept at this path for the binding and the benches.
 pub use crate::algorithm::energy::jacobi;
 pub use crate::algorithm::forward::accelerations;
-pub use crate::columns::TorqueColumns;
+pub use crate::columns::{PlatformTorqueColumns, TorqueColumns};
 
 /// One design's six output series (phi1, phi2, phi1', phi2', H, work), `T` values each.
 type Row<'c> = [&'c mut [f64]; 6];
 
 /// Names of the output series, in the order of [`SimOut::series`].
 pub const SERIES_NAMES: [&str; 6] = ["phi1", "phi2", "dphi1", "dphi2", "H", "work"];
+
+/// Names of a free platform's two extra series, in the order of [`SimOut::platform`].
+pub const PLATFORM_SERIES_NAMES: [&str; 2] = ["theta", "omega"];
 
 /// Which integrator, with its settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,13 +66,19 @@ pub struct SimBatch<'a> {
     pub dq0: [&'a [f64]; 2],
     /// Output times, strictly increasing.
     pub t: &'a [f64],
+    /// Some: the platforms are free (docs/theory.md §13), their rate a state started at
+    /// `platform.omega`; None: the platforms' rate follows their law.
+    pub free: Option<FreeColumns<'a>>,
 }
 
 /// Output buffers of [`simulate`], each `n * T` values (design-major).
 #[derive(Debug)]
 pub struct SimOut<'a> {
-    /// phi1, phi2, phi1', phi2', the Jacobi integral H and the cumulative motor work.
+    /// phi1, phi2, phi1', phi2', the Jacobi integral H and the cumulative motor work (on a
+    /// free platform: the total energy and the work of the motors and the platform's drive).
     pub series: [&'a mut [f64]; 6],
+    /// A free platform's angle (0 at `t[0]`) and rate; required when the batch is free.
+    pub platform: Option<[&'a mut [f64]; 2]>,
 }
 
 impl SimBatch<'_> {
@@ -86,6 +97,24 @@ impl SimBatch<'_> {
         self.arm.validate(n)?;
         self.platform.validate(n)?;
         check_reach(&self.arm, &self.platform, n)?;
+        if let Some(free) = &self.free {
+            free.validate(&self.platform, n)?;
+            if free.model_free {
+                match self.torque {
+                    TorqueColumns::Tracking { platform, .. } => {
+                        free.validate(&platform, n)?;
+                    }
+                    _ => {
+                        return Err(Error::parameter(
+                            "torque",
+                            f64::NAN,
+                            "only a tracking controller can model a free platform \
+                             (feedforward needs the rate it was planned for)",
+                        ));
+                    }
+                }
+            }
+        }
         for (name, col) in [("q0[0]", self.q0[0]), ("q0[1]", self.q0[1])] {
             finite_column(name, col, n)?;
         }
@@ -216,6 +245,9 @@ pub fn simulate_until(
     batch.validate(&method)?;
     let (n, nt) = (batch.n, batch.t.len());
     let len = checked_len(n, nt, "the simulation's series")?;
+    if let Some(free) = batch.free {
+        return free::simulate_free(batch, &free, method, out, stop);
+    }
     for buf in out.series.iter() {
         if buf.len() != len {
             return Err(Error::Shape {

@@ -155,6 +155,7 @@ fn free_batch<'a>(omega: &'a [f64], t: &'a [f64]) -> SimBatch<'a> {
         q0: [&[0.3], &[1.0]],
         dq0: [&[0.0], &[0.0]],
         t,
+        free: None,
     }
 }
 
@@ -163,7 +164,15 @@ fn sim(b: &SimBatch<'_>, method: Method, stop: &Stop) -> Result<Vec<Stats>> {
     let mut series: Vec<Vec<f64>> = (0..6).map(|_| vec![0.0; len]).collect();
     let mut it = series.iter_mut();
     let series = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());
-    simulate_until(b, method, SimOut { series }, stop)
+    simulate_until(
+        b,
+        method,
+        SimOut {
+            series,
+            platform: None,
+        },
+        stop,
+    )
 }
 
 #[test]
