@@ -36,7 +36,8 @@ ALIASES = {
 def _constructors() -> list[tuple[str, object]]:
     p = rrplane.Platform
     return [("Arm", rrplane.Arm), ("Platform", p), ("rotating", p.rotating),
-            ("spin_up", p.spin_up), ("station", p.station), ("Cycloidal", rrplane.Cycloidal),
+            ("spin_up", p.spin_up), ("station", p.station), ("free", p.free),
+            ("Cycloidal", rrplane.Cycloidal),
             ("Tracking", rrplane.Tracking)]
 
 
@@ -76,7 +77,7 @@ VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1":
          "payload": 0.8, "omega": 0.9, "omega_dot": 0.05, "radius": 2.0, "gravity_x": 1.5,
          "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
          "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
-         "kp": 50.0, "kd": 10.0}
+         "kp": 50.0, "kd": 10.0, "inertia": 2.5}
 
 
 def _platform_cases() -> list[tuple[str, str]]:
@@ -98,11 +99,15 @@ def _expected_platform(kind: str, values: dict[str, float]) -> rrplane.Platform:
                                                                rrplane.EARTH_RADIUS))
         return rrplane.Platform.station(v.get("altitude", 400e3), mu=v.get("mu", rrplane.MU_EARTH),
                                         earth_radius=v.get("earth_radius", rrplane.EARTH_RADIUS))
+    if kind == "free":
+        return rrplane.Platform.free(v["inertia"], v.get("omega", 0.0), v.get("radius", 0.0),
+                                     (v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)))
     return rrplane.Platform(v.get("omega", 0.0), v.get("radius", 0.0),
                             (v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)),
                             omega_dot=v.get("omega_dot", 0.0),
                             spin_duration=v.get("spin_duration", 0.0),
-                            gradient_mu=v.get("gradient_mu", 0.0))
+                            gradient_mu=v.get("gradient_mu", 0.0),
+                            inertia=v.get("inertia", 0.0))
 
 
 def _case_values(kind: str, name: str) -> dict[str, float]:
@@ -114,6 +119,8 @@ def _case_values(kind: str, name: str) -> dict[str, float]:
         values["radius"] = 7e6
     if kind == "station" and name == "radius":
         values["radius"] = 7e6
+    if kind == "free":
+        values.setdefault("inertia", VALUE["inertia"])
     return values
 
 
@@ -205,6 +212,7 @@ SWEEP_VALUES = {
     "omega_dot": [-0.2, 0.0, 0.3], "radius": [0.0, 1.0, 5.0], "gravity_x": [-9.81, 0.0, 2.0],
     "gravity_y": [-9.81, 0.0, 2.0], "spin_duration": [0.0, 0.5, 2.0],
     "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6],
+    "inertia": [0.0, 1.0, 5.0],
     "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
 }
 ARM = dict(l1=1.0, l2=1.0, m1=1.0, m2=1.0)
@@ -226,11 +234,12 @@ def _design(name: str, value: float) -> tuple[rrplane.Arm, rrplane.Platform, rrp
         if name in ("gravity_x", "gravity_y"):
             gx, gy = g["gravity"]  # type: ignore[misc]
             g["gravity"] = (value, gy) if name == "gravity_x" else (gx, value)
-        elif name in ("omega", "omega_dot", "radius", "spin_duration"):
+        elif name in ("omega", "omega_dot", "radius", "spin_duration", "inertia"):
             g[name] = value
         platform = rrplane.Platform(g["omega"], g["radius"], g["gravity"],  # type: ignore[arg-type]
                                     omega_dot=g["omega_dot"], spin_duration=g.get("spin_duration",
-                                                                                  0.0))
+                                                                                  0.0),
+                                    inertia=g.get("inertia", 0.0))
     a = dict(arm)
     return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a), platform,
             rrplane.Cycloidal(**law))
@@ -272,7 +281,8 @@ def test_a_forward_sweep_over_each_name_equals_a_loop_of_simulations(name: str) 
 
 def test_every_platform_kind_is_buildable_from_the_table() -> None:
     for kind in PLATFORM_KINDS:
-        values = {"omega": 1.0, "spin_duration": 2.0} if kind == "spin-up" else {}
+        values = ({"omega": 1.0, "spin_duration": 2.0} if kind == "spin-up" else
+                  {"inertia": 1.0} if kind == "free" else {})
         assert isinstance(parameters.make_platform(kind, values), rrplane.Platform)
 
 

@@ -28,6 +28,7 @@ from .errors import (
 )
 from .forward import (
     Feedforward,
+    PlatformTorque,
     SampledTorque,
     SimulationResult,
     Tracking,
@@ -56,6 +57,7 @@ __all__ = [
     "NonFiniteError",
     "ParameterError",
     "Platform",
+    "PlatformTorque",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",

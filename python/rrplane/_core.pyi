@@ -41,12 +41,12 @@ class ArmColumns:
 
 class PlatformColumns:
     """Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
-    spin_duration, gradient_mu."""
+    spin_duration, gradient_mu, inertia."""
 
     FIELDS: Final[list[str]]
     def __init__(self, *, omega: _Array, omega_dot: _Array, radius: _Array,
                  gravity_x: _Array, gravity_y: _Array, spin_duration: _Array | None = ...,
-                 gradient_mu: _Array | None = ...) -> None: ...
+                 gradient_mu: _Array | None = ..., inertia: _Array | None = ...) -> None: ...
     omega: _Array
     omega_dot: _Array
     radius: _Array
@@ -54,6 +54,7 @@ class PlatformColumns:
     gravity_y: _Array
     spin_duration: _Array | None
     gradient_mu: _Array | None
+    inertia: _Array | None
 
 class LawColumns:
     """A cycloidal motion law: A1, A2, omega0."""
@@ -110,7 +111,15 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              step: float | None = None, max_step: float | None = None,
              min_step: float | None = None, max_steps: int | None = None,
              cubic: bool | None = None, feedforward: bool | None = None,
-             threads: int | None = None) -> dict[str, NDArray[Any]]: ...
+             threads: int | None = None, free: bool | None = None,
+             model_free: bool | None = None, platform_torque: _Array | None = None,
+             platform_torque_t: _Array | None = None,
+             platform_torque_cubic: bool | None = None) -> dict[str, NDArray[Any]]: ...
+def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
+                 t: _Array, *, platform_torque: _Array | None = None,
+                 platform_torque_t: _Array | None = None,
+                 platform_torque_cubic: bool | None = None,
+                 threads: int | None = None) -> dict[str, _Array]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,

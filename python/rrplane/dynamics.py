@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, cast
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,6 +37,10 @@ class InverseResult:
     AB), both of shape ``S + t.shape``. With ``frame="platform"``, ``terms`` maps each term of
     the platform-frame formulation (relative, transport, coriolis, euler, origin, gravity) to its
     contribution; the contributions add up to ``M1`` and ``M2``.
+
+    On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
+    (rad/s) are the platform's angle and rate as it turns freely under the arm's motion, shape
+    ``S + t.shape``; otherwise None.
     """
 
     t: NDArray[np.float64]
@@ -44,6 +48,8 @@ class InverseResult:
     M2: NDArray[np.float64]
     frame: str
     terms: dict[str, TermTorques] | None = None
+    theta: NDArray[np.float64] | None = None
+    omega: NDArray[np.float64] | None = None
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -106,6 +112,7 @@ def inverse_dynamics(
     *,
     frame: Frame = "inertial",
     threads: int | None = None,
+    platform_torque: Any = None,
 ) -> InverseResult:
     """Motor torques M1, M2 that make the arm follow ``motion`` on ``platform``.
 
@@ -125,6 +132,15 @@ def inverse_dynamics(
     threads:
         Number of threads (default: all cores, or ``RAYON_NUM_THREADS``). Results do not depend
         on it.
+    platform_torque:
+        Free platforms only: the platform drive's torque about the axis (N m), a number or
+        array (constant) or a :class:`rrplane.PlatformTorque`, as for :func:`rrplane.simulate`.
+
+    On a free platform (:meth:`Platform.free`) the platform turns under the arm's reaction:
+    its state (angle, and the total angular momentum about the axis, from which the rate
+    follows at every instant) is integrated along the motion, which must then be a law
+    (:class:`Cycloidal`), and the result carries ``theta`` and ``omega`` (docs/theory.md
+    §13.4). Only ``frame="inertial"`` is available there.
 
     Returns
     -------
@@ -132,6 +148,11 @@ def inverse_dynamics(
         ``M1``, ``M2`` of shape ``S + t.shape`` (N m).
     """
     frame = _check_frame(frame)
+    if isinstance(platform, Platform) and platform.kind == "free":
+        return _inverse_free(arm, platform, motion, t, frame, threads, platform_torque)
+    if platform_torque is not None:
+        raise ParameterError("platform_torque: only a free platform (Platform.free) takes a "
+                             "platform torque")
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
     out = _core.inverse_dynamics(
         n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
@@ -146,6 +167,32 @@ def inverse_dynamics(
     if frame == "platform":
         terms = {k: TermTorques(get(f"{k}.M1"), get(f"{k}.M2")) for k in TERM_NAMES}
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms)
+
+
+def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,
+                  threads: int | None, platform_torque: Any) -> InverseResult:
+    """:func:`inverse_dynamics` on a free platform (see there)."""
+    from .forward import _drive, _drive_shape
+
+    if frame != "inertial":
+        raise ParameterError(f"frame = {frame!r}: a free platform's inverse dynamics is "
+                             "computed in the inertial frame only (frame='inertial')")
+    if not isinstance(motion, Cycloidal):
+        raise ParameterError(f"motion = {motion!r}: on a free platform the motion must be a law "
+                             "(rrplane.Cycloidal): the platform's rate is integrated between the "
+                             "output times")
+    if not isinstance(arm, Arm):
+        raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
+    t = as_times(t)
+    shape = broadcast_shape({**arm.params(), **platform.params(), **motion.params(),
+                             **_drive_shape(platform_torque)})  # type: ignore[arg-type]
+    out = _core.inverse_free(size(shape), arm.columns(shape), platform.columns(shape),
+                             motion.columns(shape), t, threads=as_threads(threads),
+                             **_drive(platform_torque, platform, shape))  # type: ignore[arg-type]
+    full = shape + t.shape
+    return InverseResult(t=t, M1=out["M1"].reshape(full), M2=out["M2"].reshape(full),
+                         frame="inertial", theta=out["theta"].reshape(full),
+                         omega=out["omega"].reshape(full))
 
 
 def equivalence(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike) -> Equivalence:

@@ -36,8 +36,8 @@ DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
 
 Method = Literal["dopri5", "rk4"]
-__all__ = ["METHODS", "Feedforward", "SampledTorque", "SimulationResult", "Tracking",
-           "TorqueSource", "simulate"]
+__all__ = ["METHODS", "Feedforward", "PlatformTorque", "SampledTorque", "SimulationResult",
+           "Tracking", "TorqueSource", "simulate"]
 #: Interpolation kinds of :class:`SampledTorque`.
 SAMPLED_KINDS: tuple[str, ...] = ("linear", "cubic")
 
@@ -157,12 +157,76 @@ TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 
 @dataclass(frozen=True, eq=False)
+class PlatformTorque:
+    """A torque about the axis applied to a free platform by its drive, sampled at increasing
+    times ``t`` (s): ``M0`` (N m) of shape ``t.shape`` or ``S + t.shape``, interpolated linearly
+    (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held constant outside the
+    samples. Evaluated inside the core at every stage. A constant torque is given to
+    :func:`simulate` as a number (or an array broadcast over the batch) instead."""
+
+    t: NDArray[np.float64]
+    M0: NDArray[np.float64]
+    kind: str = "linear"
+
+    def __init__(self, t: ArrayLike, M0: ArrayLike, kind: str = "linear") -> None:  # noqa: N803
+        ts = as_times(t, "platform_torque t", check=True)
+        m0 = np.atleast_1d(as_param("M0", M0))
+        if m0.shape[-1] != ts.size:
+            raise ParameterError(f"M0 has {m0.shape[-1]} samples on its last axis, t has "
+                                 f"{ts.size}")
+        bad = np.flatnonzero(~np.isfinite(m0.reshape(-1)))
+        if bad.size:
+            raise ParameterError(f"M0 = {m0.reshape(-1)[bad[0]]} (at flat index {bad[0]}): "
+                                 "platform torques must be finite")
+        for k, v in (("t", ts), ("M0", m0), ("kind", as_choice("kind", kind, SAMPLED_KINDS))):
+            object.__setattr__(self, k, v)
+
+
+def _drive(platform_torque: ArrayLike | PlatformTorque | None, platform: Platform,
+           shape: tuple[int, ...]) -> dict[str, object]:
+    """The binding's keywords of a free platform's drive, broadcast to the batch ``shape``."""
+    if platform_torque is None:
+        return {}
+    if platform.kind != "free":
+        raise ParameterError(f"platform_torque: only a free platform (Platform.free) takes a "
+                             f"platform torque; this platform is {platform.kind!r} (its rate is "
+                             "prescribed)")
+    if isinstance(platform_torque, PlatformTorque):
+        m0 = platform_torque.M0
+        flat = (np.ascontiguousarray(m0) if m0.ndim == 1 else np.ascontiguousarray(
+            np.broadcast_to(m0, shape + (platform_torque.t.size,))).reshape(-1))
+        return {"platform_torque": flat, "platform_torque_t": platform_torque.t,
+                "platform_torque_cubic": platform_torque.kind == "cubic"}
+    value = as_param("platform_torque", platform_torque)
+    bad = np.flatnonzero(~np.isfinite(np.asarray(value).reshape(-1)))
+    if bad.size:
+        raise ParameterError(f"platform_torque = {np.asarray(value).reshape(-1)[bad[0]]}: must "
+                             "be finite")
+    return {"platform_torque": columns({"platform_torque": value}, shape)["platform_torque"]}
+
+
+def _drive_shape(platform_torque: ArrayLike | PlatformTorque | None) -> dict[str, object]:
+    """The drive's leading axes, for broadcasting with the other parameters."""
+    if platform_torque is None:
+        return {}
+    if isinstance(platform_torque, PlatformTorque):
+        return {"platform_torque M0 (leading axes)": np.empty(platform_torque.M0.shape[:-1])}
+    return {"platform_torque": as_param("platform_torque", platform_torque)}
+
+
+@dataclass(frozen=True, eq=False)
 class SimulationResult(AngleSeries):
     """A simulated motion at the output times ``t``.
 
     ``phi1``, ``phi2`` (rad), ``dphi1``, ``dphi2`` (rad/s), the Jacobi integral ``H`` (J) and
     the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted`` and
     ``rejected`` (steps per trajectory) have shape ``S``.
+
+    On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
+    (rad/s) are the platform's angle and rate, shape ``S + t.shape``; ``H`` is then the total
+    energy of platform and arm (kinetic plus the inertial field's potential) and ``work`` the
+    work of the motors and the platform's drive, so ``H - H[..., :1] == work``. Otherwise
+    ``theta`` and ``omega`` are None.
     """
 
     t: NDArray[np.float64]
@@ -175,6 +239,8 @@ class SimulationResult(AngleSeries):
     accepted: NDArray[np.int64]
     rejected: NDArray[np.int64]
     method: str
+    theta: NDArray[np.float64] | None = None
+    omega: NDArray[np.float64] | None = None
 
 
 
@@ -268,6 +334,7 @@ def simulate(
     max_step: float | None = None,
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
+    platform_torque: ArrayLike | PlatformTorque | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 
@@ -292,6 +359,17 @@ def simulate(
         :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
     threads:
         Number of threads (default: all cores); results do not depend on it.
+    platform_torque:
+        Free platforms only: the torque of the platform's drive about its axis (N m), a
+        number or an array broadcast over the batch (constant in time) or a
+        :class:`PlatformTorque` (sampled). Default: none.
+
+    On a free platform (:meth:`Platform.free`) three coordinates are integrated (docs/theory.md
+    §13) and the result has ``theta`` and ``omega``. Every torque source works on it: a
+    :class:`Feedforward` needs the prescribed platform it was planned for (``platform=``, e.g.
+    ``Platform.rotating(omega)``; its rate on a free platform is not known in advance); a
+    :class:`Tracking` controller whose model platform is free (the default) uses the measured
+    platform angle and rate and the free platform's inverse dynamics.
 
     Raises
     ------
@@ -310,6 +388,7 @@ def simulate(
     threads = as_threads(threads)
     t = as_times(t)
     kind, plan, law = _torque_parts(torque, arm, platform)
+    model_free = _check_free_plan(torque, plan, platform)
     parts = {} if plan is None else plan.labelled()
     default = None
     if law is not None:
@@ -318,7 +397,8 @@ def simulate(
     p1, p2 = _initial("q0", q0, None if default is None else default[:2])
     d1, d2 = _initial("dq0", dq0, None if default is None else default[2:])
     initial = {"phi1": p1, "phi2": p2, "dphi1": d1, "dphi2": d2}
-    shape_parts: dict[str, object] = {**arm.params(), **platform.params(), **parts, **initial}
+    shape_parts: dict[str, object] = {**arm.params(), **platform.params(), **parts, **initial,
+                                      **_drive_shape(platform_torque)}
     if isinstance(torque, SampledTorque):
         shape_parts["torque M1 (leading axes)"] = np.empty(torque.M1.shape[:-1])
         shape_parts["torque M2 (leading axes)"] = np.empty(torque.M2.shape[:-1])
@@ -339,11 +419,36 @@ def simulate(
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
-        threads=threads,
+        threads=threads, free=platform.kind == "free", model_free=model_free,
+        **_drive(platform_torque, platform, shape),
     )
     full = shape + t.shape
-    series = {k: out[k].reshape(full) for k in ("phi1", "phi2", "dphi1", "dphi2", "H", "work")}
+    names = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
+    if platform.kind == "free":
+        names += ("theta", "omega")
+    series = {k: out[k].reshape(full) for k in names}
     return SimulationResult(
         t=t, **series, accepted=out["accepted"].astype(np.int64).reshape(shape),
         rejected=out["rejected"].astype(np.int64).reshape(shape), method=method,
     )
+
+
+def _check_free_plan(torque: TorqueSource, plan: _Plan | None, platform: Platform) -> bool:
+    """Whether a tracking controller models a free platform; refuses the combinations a free
+    platform cannot take (a feedforward planned for a free platform, a free model of a
+    prescribed one)."""
+    if plan is None:
+        return False
+    plan_free = plan.platform.kind == "free"
+    if plan_free and platform.kind != "free":
+        raise ParameterError("torque.platform is free (Platform.free) but the simulated "
+                             f"platform is {platform.kind!r}: a controller's free model needs a "
+                             "free platform")
+    if plan_free and isinstance(torque, Feedforward):
+        raise ParameterError(
+            "Feedforward on a free platform: give the prescribed platform the torques were "
+            "planned for (Feedforward(motion, platform=Platform.rotating(omega)), say); a free "
+            "platform's rate is not known in advance. For torques that make the arm follow the "
+            "law on the free platform use inverse_dynamics(arm, Platform.free(...), motion, t) "
+            "with SampledTorque, or Tracking")
+    return plan_free

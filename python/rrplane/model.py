@@ -44,7 +44,7 @@ MU_FLOOR = 1e9
 #: Amplitudes of the motion law beyond two turns (rad) are taken for degrees (UnitsWarning).
 AMPLITUDE_CEILING = 4 * math.pi
 #: The kinds of Platform (labels of the constructors).
-PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station")
+PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station", "free")
 #: Field models of a station: the paper's uniform field, or the central field with its gradient.
 STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
 
@@ -121,6 +121,10 @@ class Platform:
     :meth:`spin_up`), then hold it. ``gradient_mu > 0`` replaces the uniform field by the exact
     central field of a body with that gravitational parameter, at distance ``radius`` from O
     (``gravity`` is then its uniform part; see :meth:`station` with ``field="central"``).
+
+    ``inertia`` (kg m^2, default 0) is the platform's own moment of inertia about its axis.
+    A platform of kind ``"free"`` (:meth:`free`) has no rate law: its rate is a state, started
+    at ``omega`` and set by the arm's reaction (docs/theory.md §13).
     """
 
     omega: Param = 0.0
@@ -129,6 +133,7 @@ class Platform:
     omega_dot: Param = 0.0
     spin_duration: Param = 0.0
     gradient_mu: Param = 0.0
+    inertia: Param = 0.0
     kind: str = field(default="general", compare=False)
     #: How the platform was built: the preset's own arguments (a station's altitude or radius,
     #: mu, earth_radius and field; a spin-up's omega_final, duration, radius and gravity; a
@@ -144,6 +149,7 @@ class Platform:
         omega_dot: ArrayLike = 0.0,
         spin_duration: ArrayLike = 0.0,
         gradient_mu: ArrayLike = 0.0,
+        inertia: ArrayLike = 0.0,
         kind: str = "general",
     ) -> None:
         try:
@@ -156,10 +162,13 @@ class Platform:
         object.__setattr__(self, "omega_dot", as_param("omega_dot", omega_dot))
         object.__setattr__(self, "spin_duration", as_param("spin_duration", spin_duration))
         object.__setattr__(self, "gradient_mu", as_param("gradient_mu", gradient_mu))
+        object.__setattr__(self, "inertia", as_param("inertia", inertia))
         object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
         object.__setattr__(self, "recipe", MappingProxyType({}))
         shape = self.shape
         _core.validate(size(shape), platform=self.columns(shape))
+        if self.kind == "free":
+            _check_free(self)
 
     def _built(self, **recipe: Any) -> Platform:
         """This platform, remembering the preset's arguments (see :attr:`recipe`)."""
@@ -263,6 +272,36 @@ class Platform:
                  else {"radius": p.radius})
         return p._built(**orbit, mu=mu, earth_radius=earth_radius, field=field)
 
+    @classmethod
+    def free(
+        cls,
+        inertia: ArrayLike,
+        omega: ArrayLike = 0.0,
+        radius: ArrayLike = 0.0,
+        gravity: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+    ) -> Platform:
+        """A free platform (docs/theory.md §13): a body of moment of inertia ``inertia``
+        (kg m^2, positive) about its axis, whose rate is not prescribed but a state, started at
+        ``omega`` (rad/s) and driven only by the arm's reaction, the field and an optional
+        platform torque (``simulate(..., platform_torque=...)``). O is at ``radius`` (m) from
+        the axis. ``gravity = (gx, gy)`` (m/s^2) is a uniform field **fixed in inertial
+        space**, given in the platform's axes at the start (theta = 0): as the platform turns,
+        the field turns in its axes and exerts a torque about the axis (a wheel in a vertical
+        plane). The platform's own centre of mass is on the axis.
+
+        ``simulate`` then returns the platform's angle ``theta`` (0 at ``t[0]``) and rate
+        ``omega``; ``inverse_dynamics`` gives the motor torques of a prescribed arm motion with
+        the platform turning freely.
+
+        Raises
+        ------
+        ParameterError
+            ``inertia`` not positive and finite: with no inertia the platform's rate is
+            undetermined when the hinge is on the axis (the 3x3 mass matrix is singular).
+        """
+        p = cls(omega=omega, radius=radius, gravity=gravity, inertia=inertia, kind="free")
+        return p._built(inertia=p.inertia, omega=p.omega, radius=p.radius, gravity=p.gravity)
+
     def columns(self, shape: tuple[int, ...]) -> _core.PlatformColumns:
         """The core's columns of the platform broadcast to the batch shape ``shape``."""
         return _core.PlatformColumns(**columns(self.params(), shape))
@@ -277,6 +316,7 @@ class Platform:
             "gravity_y": self.gravity[1],
             "spin_duration": self.spin_duration,
             "gradient_mu": self.gradient_mu,
+            "inertia": self.inertia,
         }
 
     @property
@@ -439,6 +479,19 @@ class Cycloidal:
 
     def __repr__(self) -> str:
         return _repr(self, self.params())
+
+
+def _check_free(p: Platform) -> None:
+    """A free platform: a positive inertia, and nothing that fixes or presumes its rate."""
+    ip = np.asarray(p.inertia)
+    _check_all("inertia", ip, np.isfinite(ip) & (ip > 0),
+               "a free platform needs a positive, finite inertia (with none its rate is "
+               "undetermined when the hinge is on the axis)")
+    for name, why in (("omega_dot", "a rate law"), ("spin_duration", "a spin-up law"),
+                      ("gradient_mu", "a central field, which presumes the orbital rate")):
+        v = np.asarray(getattr(p, name))
+        _check_all(name, v, v == 0, f"a free platform's rate is a state: it cannot take {why} "
+                   "(use Platform(...) or the preset for a prescribed rate)")
 
 
 def _positive_scalar(name: str, value: float) -> float:

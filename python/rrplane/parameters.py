@@ -21,7 +21,7 @@ from typing import Any
 from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Platform
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
-PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general")
+PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")
 #: The rate of a ``rotating`` platform given no ``omega`` (rad/s).
 ROTATING_OMEGA = 1.0
 
@@ -74,23 +74,28 @@ PARAMETERS: tuple[Parameter, ...] = (
               default=0.0),
     # the platform
     Parameter("omega", "rad/s", "platform",
-              "platform rate (spin-up: the final rate; general: the rate at t = 0)",
-              kinds=("rotating", "spin-up", "general"), default=0.0),
+              "platform rate (spin-up: the final rate; general, free: the rate at t = 0)",
+              kinds=("rotating", "spin-up", "general", "free"), default=0.0),
     Parameter("omega_dot", "rad/s^2", "platform", "constant angular acceleration of the platform",
               kinds=_GENERAL, default=0.0),
     Parameter("radius", "m", "platform",
               "distance of O from the rotation axis (station: the orbit radius, instead of "
-              "altitude)", kinds=("spin-up", "station", "general"), default=0.0),
-    Parameter("gravity_x", "m/s^2", "platform", "uniform field along the platform's x axis",
-              kinds=("spin-up", "general"), default=0.0, vector="gravity", component=0),
-    Parameter("gravity_y", "m/s^2", "platform", "uniform field along the platform's y axis",
-              kinds=("spin-up", "general"), default=0.0, vector="gravity", component=1),
+              "altitude)", kinds=("spin-up", "station", "general", "free"), default=0.0),
+    Parameter("gravity_x", "m/s^2", "platform", "uniform field along the platform's x axis "
+              "(free: fixed in inertial space, given at t = 0)",
+              kinds=("spin-up", "general", "free"), default=0.0, vector="gravity", component=0),
+    Parameter("gravity_y", "m/s^2", "platform", "uniform field along the platform's y axis "
+              "(free: fixed in inertial space, given at t = 0)",
+              kinds=("spin-up", "general", "free"), default=0.0, vector="gravity", component=1),
     Parameter("spin_duration", "s", "platform",
               "spin-up from rest to omega over this time (cycloidal rate law; 0: constant rate)",
               kinds=("spin-up", "general"), default=0.0),
     Parameter("gradient_mu", "m^3/s^2", "platform",
               "gravitational parameter of a central field's body at radius from O (0: uniform "
               "field)", kinds=_GENERAL, default=0.0),
+    Parameter("inertia", "kg m^2", "platform",
+              "the platform's own moment of inertia about its axis (free: positive; its rate is "
+              "then a state)", kinds=("general", "free"), default=0.0),
     Parameter("altitude", "m", "platform", "station altitude above the Earth's surface",
               kinds=("station",), default=400e3),
     Parameter("mu", "m^3/s^2", "platform", "station: the Earth's gravitational parameter",
@@ -194,8 +199,13 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
                  else {"altitude": get("altitude")})
         return Platform.station(**orbit, mu=get("mu"), earth_radius=get("earth_radius"),
                                 field=field)
+    if kind == "free":
+        if "inertia" not in given:
+            raise PlatformSpecError("platform kind 'free' needs inertia (kg m^2, positive)")
+        return Platform.free(given["inertia"], get("omega"), get("radius"), gravity)
     return Platform(get("omega"), get("radius"), gravity, omega_dot=get("omega_dot"),
-                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"))
+                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"),
+                    inertia=get("inertia"))
 
 
 @dataclass(frozen=True)

@@ -44,7 +44,9 @@ __all__ = [
     "Equations",
     "contributions",
     "derive",
+    "derive_free",
     "evaluate",
+    "free_equations",
     "evaluate_contributions",
     "latex",
     "pretty",
@@ -446,3 +448,58 @@ def latex(eq: Equations) -> str:
     """LaTeX source (an ``aligned`` block) of the motor torques ``M1`` and ``M2``."""
     rows = [f"M_{name[1]} &= {sp.latex(_display(eq, name, 'latex'))}" for name in ("M1", "M2")]
     return "\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}"
+
+
+# ---- A free platform (docs/theory.md §13): the platform angle is a coordinate ----
+
+Ip, gx0, gy0 = sp.symbols("Ip gx0 gy0", **_REAL)
+#: The free platform's coordinates, rates and accelerations (theta, phi1, phi2).
+FREE_STATE: tuple[sp.Symbol, ...] = sp.symbols(
+    "theta phi1 phi2 W dphi1 dphi2 dW ddphi1 ddphi2", **_REAL)
+
+
+@functools.cache
+def derive_free() -> tuple[sp.Matrix, sp.Matrix]:
+    """Lagrange's equations of the arm on a free platform of inertia ``Ip``, in the
+    coordinates ``(theta, phi1, phi2)``, derived from scratch in the inertial frame: the
+    platform's kinetic energy ``Ip theta'^2 / 2`` plus the arm's, and a uniform field
+    ``(gx0, gy0)`` fixed in inertial space (the platform's axes at ``theta = 0``).
+
+    Returns ``(M, b)``: the 3x3 mass matrix and the remaining terms (velocity and field), so that
+    ``M q'' + b = (tau, M1 - M2, M2)`` with ``tau`` the platform's drive. Both are expressions
+    in :data:`FREE_STATE` (without the accelerations), ``R`` and the bar parameters.
+    """
+    th, q1, q2 = (sp.Function(n, **_REAL)(_t) for n in ("theta", "phi1", "phi2"))
+    u1, u2 = _unit(th + q1), _unit(th + q2)
+    r_o = R * _unit(th)
+    r_c1, r_a = r_o + c1 * u1, r_o + l1 * u1
+    r_c2, r_b = r_a + c2 * u2, r_a + l2 * u2
+
+    def speed2(r: sp.Matrix) -> sp.Expr:
+        v = r.diff(_t)
+        return v.dot(v)
+
+    kinetic = (Ip * th.diff(_t) ** 2 + m1 * speed2(r_c1) + J1 * (th + q1).diff(_t) ** 2
+               + m2 * speed2(r_c2) + J2 * (th + q2).diff(_t) ** 2 + mp * speed2(r_b)) / 2
+    g = sp.Matrix([gx0, gy0])
+    lagrangian = kinetic + g.dot(m1 * r_c1 + m2 * r_c2 + mp * r_b)
+    coords = (th, q1, q2)
+    thetas, p1, p2, w, d1, d2, dw, dd1, dd2 = FREE_STATE
+    subs2 = dict(zip((q.diff(_t, 2) for q in coords), (dw, dd1, dd2)))
+    subs1 = dict(zip((q.diff(_t) for q in coords), (w, d1, d2)))
+    subs0 = dict(zip(coords, (thetas, p1, p2)))
+    rows = [(sp.diff(sp.diff(lagrangian, q.diff(_t)), _t) - sp.diff(lagrangian, q))
+            .subs(subs2).subs(subs1).subs(subs0) for q in coords]
+    acc = (dw, dd1, dd2)
+    mass = sp.Matrix([[sp.expand(r).coeff(a) for a in acc] for r in rows])
+    rest = sp.Matrix([r.subs({a: 0 for a in acc}) for r in rows])
+    return mass, rest
+
+
+def free_equations() -> Callable[..., tuple[object, object]]:
+    """``f(theta, phi1, phi2, W, dphi1, dphi2, R, gx0, gy0, Ip, l1, l2, m1, m2, c1, c2, J1,
+    J2, mp) -> (M, b)`` as numpy arrays (see :func:`derive_free`), for numerical use."""
+    mass, rest = derive_free()
+    args = (*FREE_STATE[:6], R, gx0, gy0, Ip, *_PARAMETERS)
+    return cast(Callable[..., tuple[object, object]],
+                sp.lambdify(args, (mass, rest), modules="numpy"))

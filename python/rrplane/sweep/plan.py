@@ -247,6 +247,10 @@ def make_plan(
     t = as_times(t, check=True, min_len=2).copy()
     t.setflags(write=False)
     axes = _grid_axes(grid)
+    if platform.kind == "free":
+        raise ParameterError("platform: a free platform (Platform.free) cannot be swept yet; "
+                             "its rate is a state the sweep's reductions do not carry (pass "
+                             "array parameters to rrplane.simulate or inverse_dynamics instead)")
     is_station = platform.kind == "station"
     if "altitude" in axes and not is_station:
         raise ParameterError("grid['altitude']: only a station platform (Platform.station) "

@@ -207,3 +207,78 @@ fn drivers_budget_cancel_and_name_extreme_designs() {
         assert_eq!(e, Error::Cancelled);
     }
 }
+
+/// A free platform of inertia 1.5 at `radius` from O, starting at 0.8 rad/s, with a sampled
+/// motor torque (constant) and no field: the total momentum about the axis is constant and the
+/// energy changes by the motors' work.
+#[test]
+fn a_free_platform_conserves_momentum_and_balances_energy() {
+    use crate::algorithm::free::FreeModel;
+    let t: Vec<f64> = (0..=50).map(|i| 0.1 * i as f64).collect();
+    for radius in [0.0, 0.7] {
+        let mut b = free_batch(&[0.8], &t);
+        b.platform = PlatformColumns {
+            inertia: Some(&[1.5]),
+            ..PlatformColumns::uniform(&[0.8], &[radius], &[0.0], &[0.0])
+        };
+        b.torque = TorqueColumns::Sampled {
+            t: &[0.0, 10.0],
+            m1: &[0.4, 0.4],
+            m2: &[-0.1, -0.1],
+            cubic: false,
+        };
+        b.free = Some(FreeColumns::default());
+        let len = t.len();
+        let mut bufs: Vec<Vec<f64>> = (0..8).map(|_| vec![0.0; len]).collect();
+        let (series, platform) = bufs.split_at_mut(6);
+        let mut it = series.iter_mut();
+        let series = std::array::from_fn(|_| it.next().unwrap().as_mut_slice());
+        let [th, w] = platform else { unreachable!() };
+        let tol = Tolerances {
+            rtol: 1e-12,
+            atol: 1e-12,
+            ..Tolerances::default()
+        };
+        let out = SimOut {
+            series,
+            platform: Some([th.as_mut_slice(), w.as_mut_slice()]),
+        };
+        simulate(&b, Method::Dopri5(tol), out).unwrap();
+        let model = FreeModel::new(&b.arm.get(0), &b.platform.get(0));
+        let l: Vec<f64> = (0..len)
+            .map(|j| {
+                let tr = Trig::new(bufs[0][j], bufs[1][j]);
+                model.momentum(&tr, bufs[7][j], [bufs[2][j], bufs[3][j]])
+            })
+            .collect();
+        for (j, lj) in l.iter().enumerate() {
+            assert!((lj - l[0]).abs() < 1e-10 * l[0].abs(), "{j}: {lj} {}", l[0]);
+            // H - H0 = work, and the work of constant torques is their closed form.
+            let work = 0.4 * (bufs[0][j] - bufs[0][0])
+                - 0.1 * ((bufs[1][j] - bufs[1][0]) - (bufs[0][j] - bufs[0][0]));
+            assert!((bufs[4][j] - bufs[4][0] - work).abs() < 1e-10, "{j}");
+            assert!((bufs[5][j] - work).abs() < 1e-10, "{j}");
+        }
+        assert_eq!(bufs[6][0], 0.0);
+        assert_eq!(bufs[7][0], 0.8);
+    }
+}
+
+#[test]
+fn a_free_platform_refuses_a_rate_law_and_no_inertia() {
+    let t = [0.0, 1.0];
+    let mut b = free_batch(&[0.8], &t);
+    b.free = Some(FreeColumns::default());
+    let method = Method::Dopri5(Tolerances::default());
+    let e = b.validate(&method).unwrap_err().to_string();
+    assert!(e.starts_with("inertia = 0"), "{e}");
+    b.platform.inertia = Some(&[2.0]);
+    b.platform.omega_dot = &[0.1];
+    let e = b.validate(&method).unwrap_err().to_string();
+    assert!(e.starts_with("omega_dot = 0.1"), "{e}");
+    b.platform.omega_dot = &[0.0];
+    assert!(b.validate(&method).is_ok());
+    b.platform.spin_duration = Some(&[1.0]);
+    let e = b.validate(&method).unwrap_err().to_string();
+    assert!(e.starts_with("spin_duration = 1"), "{e}");
+}
