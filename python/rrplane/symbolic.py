@@ -490,12 +490,13 @@ def derive_free() -> tuple[sp.Matrix, sp.Matrix]:
     subs0 = dict(zip(coords, (thetas, p1, p2)))
     rows = [(sp.diff(sp.diff(lagrangian, q.diff(_t)), _t) - sp.diff(lagrangian, q))
             .subs(subs2).subs(subs1).subs(subs0) for q in coords]
-    acc = (dw, dd1, dd2)
-    mass = sp.Matrix([[sp.expand(r).coeff(a) for a in acc] for r in rows])
+    acc = (dw, dd1, dd2)  # the rows are linear in the accelerations
+    mass = sp.Matrix([[sp.diff(r, a) for a in acc] for r in rows])
     rest = sp.Matrix([r.subs({a: 0 for a in acc}) for r in rows])
     return mass, rest
 
 
+@functools.cache
 def free_equations() -> Callable[..., tuple[object, object]]:
     """``f(theta, phi1, phi2, W, dphi1, dphi2, R, gx0, gy0, Ip, l1, l2, m1, m2, c1, c2, J1,
     J2, mp) -> (M, b)`` as numpy arrays (see :func:`derive_free`), for numerical use."""

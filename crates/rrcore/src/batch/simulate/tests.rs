@@ -217,9 +217,10 @@ fn a_free_platform_conserves_momentum_and_balances_energy() {
     let t: Vec<f64> = (0..=50).map(|i| 0.1 * i as f64).collect();
     for radius in [0.0, 0.7] {
         let mut b = free_batch(&[0.8], &t);
+        let r = [radius];
         b.platform = PlatformColumns {
             inertia: Some(&[1.5]),
-            ..PlatformColumns::uniform(&[0.8], &[radius], &[0.0], &[0.0])
+            ..PlatformColumns::uniform(&[0.8], &r, &[0.0], &[0.0])
         };
         b.torque = TorqueColumns::Sampled {
             t: &[0.0, 10.0],
