@@ -618,7 +618,7 @@ impl FreeColumns<'_> {
         let m = distinct(&all, n);
         (0..m).try_for_each(|i| {
             let p = platform.get(i);
-            let e = if !(p.inertia > 0.0) {
+            let e = if p.inertia.is_nan() || p.inertia <= 0.0 {
                 Some(Error::parameter(
                     "inertia",
                     p.inertia,

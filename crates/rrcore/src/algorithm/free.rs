@@ -131,6 +131,7 @@ impl FreeModel {
     /// torque `tau` (N m about the axis, on the platform). The 3x3 system is solved through the
     /// Schur complement of the arm's 2x2 block, `s = J - b^T M^-1 b >= inertia > 0`.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub fn accelerations(
         &self,
         theta: f64,
