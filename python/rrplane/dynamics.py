@@ -185,10 +185,10 @@ def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, fr
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     t = as_times(t)
     shape = broadcast_shape({**arm.params(), **platform.params(), **motion.params(),
-                             **_drive_shape(platform_torque)})  # type: ignore[arg-type]
+                             **_drive_shape(platform_torque)})
     out = _core.inverse_free(size(shape), arm.columns(shape), platform.columns(shape),
                              motion.columns(shape), t, threads=as_threads(threads),
-                             **_drive(platform_torque, platform, shape))  # type: ignore[arg-type]
+                             **_drive(platform_torque, platform, shape))
     full = shape + t.shape
     return InverseResult(t=t, M1=out["M1"].reshape(full), M2=out["M2"].reshape(full),
                          frame="inertial", theta=out["theta"].reshape(full),

@@ -7,7 +7,7 @@ The torque sources are descriptions, evaluated inside the Rust core at every int
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -183,7 +183,7 @@ class PlatformTorque:
 
 
 def _drive(platform_torque: ArrayLike | PlatformTorque | None, platform: Platform,
-           shape: tuple[int, ...]) -> dict[str, object]:
+           shape: tuple[int, ...]) -> dict[str, Any]:
     """The binding's keywords of a free platform's drive, broadcast to the batch ``shape``."""
     if platform_torque is None:
         return {}
@@ -205,7 +205,7 @@ def _drive(platform_torque: ArrayLike | PlatformTorque | None, platform: Platfor
     return {"platform_torque": columns({"platform_torque": value}, shape)["platform_torque"]}
 
 
-def _drive_shape(platform_torque: ArrayLike | PlatformTorque | None) -> dict[str, object]:
+def _drive_shape(platform_torque: ArrayLike | PlatformTorque | None) -> dict[str, Any]:
     """The drive's leading axes, for broadcasting with the other parameters."""
     if platform_torque is None:
         return {}
@@ -423,7 +423,7 @@ def simulate(
         **_drive(platform_torque, platform, shape),
     )
     full = shape + t.shape
-    names = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
+    names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
     if platform.kind == "free":
         names += ("theta", "omega")
     series = {k: out[k].reshape(full) for k in names}
