@@ -331,3 +331,21 @@ def test_sampled_platform_torque_matches_constant() -> None:
     momentum = np.array([momentum_energy(fa, a.theta[j], (a.phi1[j], a.phi2[j]), a.omega[j],
                                          (a.dphi1[j], a.dphi2[j]))[0] for j in range(t.size)])
     assert np.max(np.abs(momentum - (momentum[0] + 0.8 * t))) < 1e-11
+
+
+def test_cli_writes_the_free_platform_series(tmp_path: object) -> None:
+    import csv
+    from pathlib import Path
+
+    from rrplane.cli import main
+
+    out = Path(str(tmp_path)) / "s.csv"
+    main(["simulate", "--platform", "free", "--inertia", "2", "--omega", "0.5", "--torque",
+          "tracking", "--out", str(out)])
+    rows = list(csv.DictReader(out.open()))
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
+    t = np.array([float(r["t"]) for r in rows])
+    ref = rrplane.simulate(rrplane.Arm(1, 1, 1, 1), rrplane.Platform.free(2.0, omega=0.5),
+                           rrplane.Tracking(law, kp=100.0, kd=20.0), t)
+    assert ref.omega is not None
+    assert np.allclose([float(r["omega"]) for r in rows], ref.omega, rtol=0, atol=1e-12)

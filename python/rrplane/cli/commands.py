@@ -88,6 +88,9 @@ def torques(args: argparse.Namespace) -> int:
     r = inverse_dynamics(arm, platform, law, t, frame=cast(Frame, frame))
     names = ["t", "M1", "M2"]
     cols = [r.t, r.M1, r.M2]
+    if r.theta is not None and r.omega is not None:  # a free platform's angle and rate
+        names += ["theta", "omega"]
+        cols += [r.theta, r.omega]
     if args.terms and r.terms is not None:
         for k in TERM_NAMES:
             names += [f"{k}_M1", f"{k}_M2"]

@@ -132,6 +132,9 @@ def simulate_command(args: argparse.Namespace) -> int:
     r = simulate(arm, platform, torque, t, q0=q0, dq0=dq0, method=args.method, **solver)
     names = ["t", "phi1", "phi2", "dphi1", "dphi2", "H", "work"]
     cols = [r.t, r.phi1, r.phi2, r.dphi1, r.dphi2, r.H, r.work]
+    if r.theta is not None and r.omega is not None:  # a free platform's angle and rate
+        names += ["theta", "omega"]
+        cols += [r.theta, r.omega]
     reference: JointStates | None = None
     errors: tuple[np.ndarray, np.ndarray] | None = None
     if torque is not None:  # a law: the reference motion, and how far the arm is from it
