@@ -135,6 +135,22 @@ def test_inverse_dynamics_satisfies_the_sympy_lagrangian(name: str) -> None:
         expected_l = ls[0] + tau * (t - t[0])
         worst_w = float(np.max(np.abs(np.array(ls) - expected_l))) / max(abs(ls[0]), 1.0)
         assert worst_w <= 1e-11, worst_w
+    else:
+        # With a field the platform's row is integrated (SciPy, the SymPy row) along the law.
+        from scipy.integrate import solve_ivp
+
+        def rhs(tt: float, y: np.ndarray) -> np.ndarray:
+            x = law.states(np.array([tt]))
+            mass, rest = _sympy_rows(a, y[0], y[1], (x.phi1[0], x.phi2[0]),
+                                     (x.dphi1[0], x.dphi2[0]))
+            acc = np.array([x.ddphi1[0], x.ddphi2[0]])
+            return np.array([y[1], (tau - rest[0] - mass[0, 1:] @ acc) / mass[0, 0]])
+
+        sol = solve_ivp(rhs, (t[0], t[-1]), [0.0, 0.5], method="DOP853", t_eval=t,
+                        rtol=1e-12, atol=1e-12)
+        worst_w = max(float(np.max(np.abs(res.theta - sol.y[0]))) / np.max(np.abs(sol.y[0])),
+                      float(np.max(np.abs(res.omega - sol.y[1]))) / np.max(np.abs(sol.y[1])))
+        assert worst_w <= 1e-9, worst_w
     MEASURED[f"sympy_inverse_{name}"] = max(worst_m, worst_w)
 
 
