@@ -119,6 +119,8 @@ def make_platform(spec: tuple[str, Mapping[str, Any]]) -> rrplane.Platform:
         return rrplane.Platform.station(**kw)
     if kind == "spin_up":
         return rrplane.Platform.spin_up(**kw)
+    if kind == "free":
+        return rrplane.Platform.free(**kw)
     raise AssertionError(kind)
 
 
@@ -156,7 +158,7 @@ def arm(spec: dict[str, Any]) -> rrplane.Arm:
     return a
 
 
-KINDS = ("fixed", "rotating", "station", "spin-up", "general")
+KINDS = ("fixed", "rotating", "station", "spin-up", "general", "free")
 
 
 def platform(spec: tuple[str, dict[str, Any]]) -> rrplane.Platform:

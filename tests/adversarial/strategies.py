@@ -157,7 +157,13 @@ def platform_spec() -> st.SearchStrategy[tuple]:
         st.fixed_dictionaries({"omega_final": st.floats(-3, 3), "duration": st.floats(0.1, 2)},
                               optional={"radius": st.floats(0, 2)}),
         st.sampled_from(("omega_final", "duration", "radius", "gravity")), hostile_array())
-    return st.one_of(general, rotating, station, spin, st.just(("fixed", {})))
+    free = st.builds(
+        lambda base, k, v: ("free", _mutate(base, k, v)),
+        st.fixed_dictionaries({"inertia": st.floats(0.1, 5)},
+                              optional={"omega": st.floats(-3, 3), "radius": st.floats(0, 2)}),
+        st.sampled_from(("inertia", "omega", "radius", "gravity")),
+        st.one_of(hostile_array(), st.sampled_from([0.0, -1.0])))
+    return st.one_of(general, rotating, station, spin, free, st.just(("fixed", {})))
 
 
 def valid_law() -> st.SearchStrategy[dict]:
