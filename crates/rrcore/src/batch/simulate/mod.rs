@@ -1,7 +1,8 @@
 //! Forward dynamics of a batch: every design integrated over the output times under its
 //! torque source, with the Jacobi integral and the motor work. RK4 with a law-based (or no)
 //! torque runs designs together in lanes ([`lanes`]); dopri5, sampled torques and the
-//! gravity gradient run one design at a time ([`scalar`]).
+//! gravity gradient run one design at a time ([`scalar`]); so do free platforms, with three
+//! coordinates ([`free`], docs/theory.md §13).
 
 mod free;
 mod lanes;
