@@ -28,6 +28,7 @@ from .errors import (
 )
 from .forward import (
     Feedforward,
+    PlatformTorque,
     SampledTorque,
     SimulationResult,
     Tracking,
@@ -63,6 +64,7 @@ __all__ = [
     "NonFiniteError",
     "ParameterError",
     "Platform",
+    "PlatformTorque",
     "PointKinematics",
     "RrplaneError",
     "SampledTorque",

@@ -114,7 +114,15 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              step: float | None = None, max_step: float | None = None,
              min_step: float | None = None, max_steps: int | None = None,
              cubic: bool | None = None, feedforward: bool | None = None,
-             threads: int | None = None) -> dict[str, NDArray[Any]]: ...
+             threads: int | None = None, free: bool | None = None,
+             model_free: bool | None = None, platform_torque: _Array | None = None,
+             platform_torque_t: _Array | None = None,
+             platform_torque_cubic: bool | None = None) -> dict[str, NDArray[Any]]: ...
+def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
+                 t: _Array, *, platform_torque: _Array | None = None,
+                 platform_torque_t: _Array | None = None,
+                 platform_torque_cubic: bool | None = None,
+                 threads: int | None = None) -> dict[str, _Array]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,

@@ -44,7 +44,7 @@ MU_FLOOR = 1e9
 #: Amplitudes of the motion law beyond two turns (rad) are taken for degrees (UnitsWarning).
 AMPLITUDE_CEILING = 4 * math.pi
 #: The kinds of Platform (labels of the constructors).
-PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station")
+PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station", "free")
 #: Field models of a station: the paper's uniform field, or the central field with its gradient.
 STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
 
@@ -123,7 +123,9 @@ class Platform:
     (``gravity`` is then its uniform part; see :meth:`station` with ``field="central"``).
     ``inertia`` (kg m^2, >= 0, default 0) is the platform's own moment of inertia about its
     axis: the drive's torque ``M0`` of the loads on the platform includes ``inertia W'``
-    (``inverse_dynamics(..., loads=True)``, docs/theory.md §12).
+    (``inverse_dynamics(..., loads=True)``, docs/theory.md §12). A platform of kind ``"free"``
+    (:meth:`free`) has no rate law: its rate is a state, started at ``omega`` and set by the
+    arm's reaction (docs/theory.md §13).
     """
 
     omega: Param = 0.0
@@ -166,6 +168,8 @@ class Platform:
         object.__setattr__(self, "recipe", MappingProxyType({}))
         shape = self.shape
         _core.validate(size(shape), platform=self.columns(shape))
+        if self.kind == "free":
+            _check_free(self)
 
     def _built(self, **recipe: Any) -> Platform:
         """This platform, remembering the preset's arguments (see :attr:`recipe`)."""
@@ -271,6 +275,36 @@ class Platform:
         orbit = ({"altitude": as_param("altitude", altitude)} if altitude is not None
                  else {"radius": p.radius})
         return p._built(**orbit, mu=mu, earth_radius=earth_radius, field=field)
+
+    @classmethod
+    def free(
+        cls,
+        inertia: ArrayLike,
+        omega: ArrayLike = 0.0,
+        radius: ArrayLike = 0.0,
+        gravity: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+    ) -> Platform:
+        """A free platform (docs/theory.md §13): a body of moment of inertia ``inertia``
+        (kg m^2, positive) about its axis, whose rate is not prescribed but a state, started at
+        ``omega`` (rad/s) and driven only by the arm's reaction, the field and an optional
+        platform torque (``simulate(..., platform_torque=...)``). O is at ``radius`` (m) from
+        the axis. ``gravity = (gx, gy)`` (m/s^2) is a uniform field **fixed in inertial
+        space**, given in the platform's axes at the start (theta = 0): as the platform turns,
+        the field turns in its axes and exerts a torque about the axis (a wheel in a vertical
+        plane). The platform's own centre of mass is on the axis.
+
+        ``simulate`` then returns the platform's angle ``theta`` (0 at ``t[0]``) and rate
+        ``omega``; ``inverse_dynamics`` gives the motor torques of a prescribed arm motion with
+        the platform turning freely.
+
+        Raises
+        ------
+        ParameterError
+            ``inertia`` not positive and finite: with no inertia the platform's rate is
+            undetermined when the hinge is on the axis (the 3x3 mass matrix is singular).
+        """
+        p = cls(omega=omega, radius=radius, gravity=gravity, inertia=inertia, kind="free")
+        return p._built(inertia=p.inertia, omega=p.omega, radius=p.radius, gravity=p.gravity)
 
     def columns(self, shape: tuple[int, ...]) -> _core.PlatformColumns:
         """The core's columns of the platform broadcast to the batch shape ``shape``."""
@@ -449,6 +483,19 @@ class Cycloidal:
 
     def __repr__(self) -> str:
         return _repr(self, self.params())
+
+
+def _check_free(p: Platform) -> None:
+    """A free platform: a positive inertia, and nothing that fixes or presumes its rate."""
+    ip = np.asarray(p.inertia)
+    _check_all("inertia", ip, np.isfinite(ip) & (ip > 0),
+               "a free platform needs a positive, finite inertia (with none its rate is "
+               "undetermined when the hinge is on the axis)")
+    for name, why in (("omega_dot", "a rate law"), ("spin_duration", "a spin-up law"),
+                      ("gradient_mu", "a central field, which presumes the orbital rate")):
+        v = np.asarray(getattr(p, name))
+        _check_all(name, v, v == 0, f"a free platform's rate is a state: it cannot take {why} "
+                   "(use Platform(...) or the preset for a prescribed rate)")
 
 
 def _positive_scalar(name: str, value: float) -> float:

@@ -209,6 +209,9 @@ pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usiz
 
 // ---- The column types ----
 
+mod free;
+pub use free::{FreeColumns, PlatformTorqueColumns};
+
 /// The arm's parameters over a batch. `None` for `c` or `J` means a homogeneous bar.
 #[derive(Debug, Clone, Copy)]
 pub struct ArmColumns<'a> {
@@ -320,7 +323,7 @@ pub struct PlatformColumns<'a> {
     pub spin_duration: Option<&'a [f64]>,
     /// Gravitational parameter of a central field's body (default 0: uniform field).
     pub gradient_mu: Option<&'a [f64]>,
-    /// The platform's moment of inertia about its axis (default 0).
+    /// The platform's own moment of inertia about its axis (default 0).
     pub inertia: Option<&'a [f64]>,
 }
 

@@ -32,7 +32,8 @@ pub struct Platform {
     /// for a uniform field.
     pub gradient_mu: f64,
     /// The platform's own moment of inertia about its rotation axis (kg m^2), default 0: the
-    /// drive's torque `M0` of the loads includes `inertia * W'` (docs/theory.md §12).
+    /// drive's torque `M0` of the loads includes `inertia * W'` (docs/theory.md §12), and a
+    /// free platform (docs/theory.md §13) needs it positive.
     pub inertia: f64,
 }
 
