@@ -97,6 +97,8 @@ const LAW: CycloidalColumns<'static> = CycloidalColumns {
     a1: &[1.0],
     a2: &[2.0],
     omega0: &[TAU],
+    phi10: None,
+    phi20: None,
 };
 
 /// `n` times spread over one period of the law.
@@ -176,6 +178,8 @@ fn bench_station_variants(c: &mut Criterion) {
         a1: 1.0,
         a2: 2.0,
         omega0: TAU,
+        phi10: 0.0,
+        phi20: 0.0,
     };
     let states: Vec<_> = t.iter().map(|&tj| law.state(tj)).collect();
     let col = |f: fn(&rrcore::State<f64>) -> f64| states.iter().map(f).collect::<Vec<f64>>();

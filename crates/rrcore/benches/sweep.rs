@@ -51,6 +51,8 @@ fn bench_reductions(c: &mut Criterion) {
                 a1: &[1.0],
                 a2: &[2.0],
                 omega0: &[TAU],
+                phi10: None,
+                phi20: None,
             }),
             t: &t,
         },

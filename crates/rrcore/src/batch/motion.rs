@@ -10,7 +10,7 @@ use crate::error::{checked_len, Error, Result, Stop, NEVER};
 use crate::lanes::io::load_lanes;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::{simd, W};
-use crate::model::State;
+use crate::model::{Law, PointToPoint, State};
 
 /// How `n` designs move at the shared times `t`.
 #[derive(Debug, Clone, Copy)]
@@ -37,6 +37,7 @@ impl MotionBatch<'_> {
         checked_len(self.n, self.t.len(), "the designs' time series")?;
         match &self.motion {
             MotionColumns::Cycloidal(law) => law.validate(self.n),
+            MotionColumns::PointToPoint(law) => law.validate(self.n),
             MotionColumns::States(states) => states.validate(self.n, self.t.len()),
         }
     }
@@ -50,10 +51,8 @@ impl MotionBatch<'_> {
     /// The design's motion parameters (the law's; explicit states have none per design).
     pub(crate) fn params(&self, b: usize) -> Vec<(&'static str, f64)> {
         match &self.motion {
-            MotionColumns::Cycloidal(law) => {
-                let l = law.get(b);
-                vec![("A1", l.a1), ("A2", l.a2), ("omega0", l.omega0)]
-            }
+            MotionColumns::Cycloidal(law) => Law::Cycloidal(law.get(b)).params(),
+            MotionColumns::PointToPoint(law) => Law::PointToPoint(law.get(b)).params(),
             MotionColumns::States(_) => Vec::new(),
         }
     }
@@ -62,7 +61,7 @@ impl MotionBatch<'_> {
     pub(crate) fn state_params(&self, b: usize, j: usize) -> Vec<(&'static str, f64)> {
         let nt = self.t.len();
         match &self.motion {
-            MotionColumns::Cycloidal(_) => Vec::new(),
+            MotionColumns::Cycloidal(_) | MotionColumns::PointToPoint(_) => Vec::new(),
             MotionColumns::States(s) => s
                 .columns()
                 .iter()
@@ -103,14 +102,18 @@ impl MotionBatch<'_> {
         b: usize,
         j0: usize,
         j1: usize,
-        clock: Option<(Lanes<W>, Lanes<W>)>,
+        pre: Pre<W>,
     ) -> (Lanes<W>, State<Lanes<W>>) {
         let nt = self.t.len();
         let t = load_lanes(self.t, 0, j0, j1);
         let x = match &self.motion {
-            MotionColumns::Cycloidal(law) => match clock {
-                Some(sc) => law.get(b).state_from(t, sc),
-                None => law.get(b).state(t),
+            MotionColumns::Cycloidal(law) => match pre {
+                Pre::Clock(sc) => law.get(b).state_from(t, sc),
+                _ => law.get(b).state(t),
+            },
+            MotionColumns::PointToPoint(law) => match pre {
+                Pre::Profile(p) => law.get(b).state_from(p),
+                _ => law.get(b).state(t),
             },
             MotionColumns::States(s) => {
                 let base = |c: &[f64]| if c.len() == nt { 0 } else { b * nt };
@@ -129,6 +132,17 @@ impl MotionBatch<'_> {
     }
 }
 
+/// What a block's law may take from the cache instead of computing it.
+#[derive(Clone, Copy)]
+pub(crate) enum Pre<const W: usize> {
+    /// Nothing: the law computes its state.
+    None,
+    /// The cycloidal law's clock `(sin omega0 t, cos omega0 t)`.
+    Clock((Lanes<W>, Lanes<W>)),
+    /// The point-to-point profile in time, `[s, ds/dt, d2s/dt2]`.
+    Profile([Lanes<W>; 3]),
+}
+
 /// What every design of a batch shares of its motion, computed once per call: a sweep over
 /// arms and platforms then pays only the dynamics' arithmetic per design, and a sweep over
 /// amplitudes skips the law's own `sin_cos`. Computed by the same lane code as the per-design
@@ -139,6 +153,14 @@ pub(crate) enum SharedMotion {
     Full(Box<FullMotion>),
     /// One `omega0` with amplitudes per design: the law's clock only.
     Clock(Clock),
+    /// One duration, profile and accelerating fraction with amplitudes or start angles per
+    /// design: the profile in time only.
+    Profile(ProfileColumns),
+}
+
+/// The point-to-point profile `s, ds/dt, d2s/dt2` at the shared times.
+pub(crate) struct ProfileColumns {
+    cols: [Vec<f64>; 3],
 }
 
 /// The whole shared motion: times, joint states and their trigonometry.
@@ -187,7 +209,7 @@ impl simd::Kernel for FullKernel<'_> {
         let nt = self.motion.t.len();
         let o = self.out;
         for jb in (0..nt).step_by(W) {
-            let (t, x) = self.motion.lanes::<W>(0, jb, nt, None);
+            let (t, x) = self.motion.lanes::<W>(0, jb, nt, Pre::None);
             let tr = Trig::new(x.phi1, x.phi2);
             let vals = [
                 t, x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2, tr.s1, tr.c1, tr.s2,
@@ -221,6 +243,29 @@ impl simd::Kernel for ClockKernel<'_> {
             o.cos[jb..jb + W].copy_from_slice(&c.0);
         }
         pad(nt, [&mut o.sin, &mut o.cos]);
+    }
+}
+
+/// Fills the profile in time of a law shared by every design's timing, [`W`] times at a time.
+struct ProfileKernel<'a> {
+    t: &'a [f64],
+    law: PointToPoint,
+    out: &'a mut ProfileColumns,
+}
+
+impl simd::Kernel for ProfileKernel<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let nt = self.t.len();
+        let o = self.out;
+        for jb in (0..nt).step_by(W) {
+            let t = load_lanes::<W>(self.t, 0, jb, nt);
+            for (col, v) in o.cols.iter_mut().zip(self.law.profile_at(t)) {
+                col[jb..jb + W].copy_from_slice(&v.0);
+            }
+        }
+        pad(nt, o.cols.iter_mut());
     }
 }
 
@@ -258,8 +303,20 @@ impl MotionBatch<'_> {
             SharedMotion::Full(Box::new(out))
         };
         match &self.motion {
+            MotionColumns::PointToPoint(l) if l.all_shared() => Some(full()),
+            MotionColumns::PointToPoint(l) if l.timing_shared() => {
+                let mut out = ProfileColumns {
+                    cols: [col(), col(), col()],
+                };
+                simd::dispatch(ProfileKernel {
+                    t: self.t,
+                    law: l.get(0),
+                    out: &mut out,
+                });
+                Some(SharedMotion::Profile(out))
+            }
             MotionColumns::Cycloidal(l) if l.omega0.len() == 1 => {
-                if l.a1.len() == 1 && l.a2.len() == 1 {
+                if l.pose_shared() {
                     Some(full())
                 } else {
                     let mut out = Clock {
@@ -316,6 +373,10 @@ pub(crate) struct FullCache<'a>(&'a FullMotion);
 #[derive(Clone, Copy)]
 pub(crate) struct ClockCache<'a>(&'a Clock);
 
+/// The point-to-point profile in time from the cache, the rest per design.
+#[derive(Clone, Copy)]
+pub(crate) struct ProfileCache<'a>(&'a ProfileColumns);
+
 impl StateSource for Computed {
     #[inline(always)]
     fn states(
@@ -325,7 +386,7 @@ impl StateSource for Computed {
         jb: usize,
         j1: usize,
     ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let (t, x) = m.lanes::<W>(b, jb, j1, None);
+        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::None);
         (t, x, Trig::new(x.phi1, x.phi2))
     }
 }
@@ -370,7 +431,22 @@ impl StateSource for ClockCache<'_> {
         j1: usize,
     ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
         let clock = (block(&self.0.sin, jb), block(&self.0.cos, jb));
-        let (t, x) = m.lanes::<W>(b, jb, j1, Some(clock));
+        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::Clock(clock));
+        (t, x, Trig::new(x.phi1, x.phi2))
+    }
+}
+
+impl StateSource for ProfileCache<'_> {
+    #[inline(always)]
+    fn states(
+        &self,
+        m: &MotionBatch<'_>,
+        b: usize,
+        jb: usize,
+        j1: usize,
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
+        let p = self.0.cols.each_ref().map(|c| block(c, jb));
+        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::Profile(p));
         (t, x, Trig::new(x.phi1, x.phi2))
     }
 }
@@ -413,6 +489,12 @@ pub(crate) fn with_variant<K: DesignWork>(
         (Some(SharedMotion::Clock(c)), true) => {
             simd::dispatch(Run::<K, ClockCache, true>(work, ClockCache(c)))
         }
+        (Some(SharedMotion::Profile(p)), false) => {
+            simd::dispatch(Run::<K, ProfileCache, false>(work, ProfileCache(p)))
+        }
+        (Some(SharedMotion::Profile(p)), true) => {
+            simd::dispatch(Run::<K, ProfileCache, true>(work, ProfileCache(p)))
+        }
     }
 }
 
@@ -431,7 +513,7 @@ impl simd::Kernel for StatesChunk<'_, '_, '_> {
         let len = self.bufs[0].len();
         for (b, j0, j1, k0) in self.motion.segments(self.start, len) {
             for jb in (j0..j1).step_by(W) {
-                let (_, x) = self.motion.lanes::<W>(b, jb, j1, None);
+                let (_, x) = self.motion.lanes::<W>(b, jb, j1, Pre::None);
                 let k = k0 + (jb - j0);
                 let m = W.min(j1 - jb);
                 let vals = [x.phi1, x.phi2, x.dphi1, x.dphi2, x.ddphi1, x.ddphi2];

@@ -42,6 +42,8 @@ fn batch(o: &Owned) -> Batch<'_> {
                 a1: &[1.0],
                 a2: &o.a2,
                 omega0: &[std::f64::consts::TAU],
+                phi10: None,
+                phi20: None,
             }),
             t: &o.t,
         },
@@ -181,6 +183,8 @@ fn shared_columns_are_validated_once_whatever_n() {
             a1: &[1.0],
             a2: &[1.0],
             omega0: &[1.0],
+            phi10: None,
+            phi20: None,
         }),
         t: &t,
     };

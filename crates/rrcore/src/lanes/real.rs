@@ -29,6 +29,9 @@ pub trait Real:
     fn min(self, o: Self) -> Self;
     /// Lane-wise maximum.
     fn max(self, o: Self) -> Self;
+    /// Lane-wise `if self < edge { below } else { above }`: the branch-free choice of a
+    /// piecewise formula's segment (a derivative type compares its value, not its rates).
+    fn select_lt(self, edge: f64, below: Self, above: Self) -> Self;
 }
 
 impl Real for f64 {
@@ -51,6 +54,14 @@ impl Real for f64 {
     #[inline(always)]
     fn max(self, o: Self) -> Self {
         f64::max(self, o)
+    }
+    #[inline(always)]
+    fn select_lt(self, edge: f64, below: Self, above: Self) -> Self {
+        if self < edge {
+            below
+        } else {
+            above
+        }
     }
 }
 
@@ -145,6 +156,16 @@ impl<const W: usize> Real for Lanes<W> {
     #[inline(always)]
     fn max(self, o: Self) -> Self {
         self.zip(o, f64::max)
+    }
+    #[inline(always)]
+    fn select_lt(self, edge: f64, below: Self, above: Self) -> Self {
+        let mut r = above.0;
+        for ((r, x), b) in r.iter_mut().zip(self.0).zip(below.0) {
+            if x < edge {
+                *r = b;
+            }
+        }
+        Lanes(r)
     }
 }
 

@@ -5,9 +5,10 @@
 pub mod arm;
 pub mod motion;
 pub mod platform;
+pub mod profile;
 
 pub use arm::{default_centre, default_inertia, Arm, Coeffs};
-pub use motion::{Cycloidal, State};
+pub use motion::{Cycloidal, Law, PointToPoint, Profile, State};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
 };

@@ -1,8 +1,10 @@
-//! Joint motion: the paper's cycloidal law, eqs. (1)-(2), and explicit joint states.
+//! Joint motion: the paper's cycloidal law, eqs. (1)-(2), the point-to-point laws of
+//! docs/theory.md §14 (normalized cam profiles, [`Profile`]), and explicit joint states.
 
 use crate::columns::{finite, positive};
 use crate::error::Result;
 use crate::lanes::real::Real;
+pub use crate::model::profile::{PointToPoint, Profile, DEFAULT_ACCEL_FRACTION};
 use std::f64::consts::PI;
 
 /// Angles, rates and accelerations of both bars at one instant (absolute angles, from the
@@ -23,8 +25,9 @@ pub struct State<R> {
     pub ddphi2: R,
 }
 
-/// `phi_i(t) = A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)`: each bar goes from 0 to `A_i` over
-/// `T = 2 pi / omega0`, at rest at both ends.
+/// `phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)`: each bar goes from its
+/// start angle `phi_i0` by `A_i` over `T = 2 pi / omega0`, at rest at both ends (and, as the
+/// paper's formula does, keeps going past one period).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cycloidal {
     /// Amplitude of OA (rad).
@@ -33,6 +36,10 @@ pub struct Cycloidal {
     pub a2: f64,
     /// Angular frequency omega0 (rad/s).
     pub omega0: f64,
+    /// Start angle of OA (rad).
+    pub phi10: f64,
+    /// Start angle of AB (rad).
+    pub phi20: f64,
 }
 
 impl Cycloidal {
@@ -41,6 +48,8 @@ impl Cycloidal {
         finite("A1", self.a1)?;
         finite("A2", self.a2)?;
         positive("omega0", self.omega0)?;
+        finite("phi10", self.phi10)?;
+        finite("phi20", self.phi20)?;
         Ok(())
     }
 
@@ -64,12 +73,60 @@ impl Cycloidal {
         let g1 = R::splat(self.a1 * self.omega0 / (2.0 * PI));
         let g2 = R::splat(self.a2 * self.omega0 / (2.0 * PI));
         State {
-            phi1: g1 * u,
-            phi2: g2 * u,
+            phi1: R::splat(self.phi10) + g1 * u,
+            phi2: R::splat(self.phi20) + g2 * u,
             dphi1: g1 * v,
             dphi2: g2 * v,
             ddphi1: g1 * omega0 * s,
             ddphi2: g2 * omega0 * s,
+        }
+    }
+}
+
+/// A motion law of one design: the paper's cycloidal law or a point-to-point move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// The paper's law (1)-(2), with a start pose.
+    Cycloidal(Cycloidal),
+    /// A point-to-point move along a normalized profile (docs/theory.md §14).
+    PointToPoint(PointToPoint),
+}
+
+impl Law {
+    /// Checks the law's parameters.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Law::Cycloidal(l) => l.validate(),
+            Law::PointToPoint(l) => l.validate(),
+        }
+    }
+
+    /// The state at time `t`.
+    #[inline(always)]
+    pub fn state<R: Real>(&self, t: R) -> State<R> {
+        match self {
+            Law::Cycloidal(l) => l.state(t),
+            Law::PointToPoint(l) => l.state(t),
+        }
+    }
+
+    /// The parameters by public name (for the hint of an error).
+    pub fn params(&self) -> Vec<(&'static str, f64)> {
+        match self {
+            Law::Cycloidal(l) => vec![
+                ("A1", l.a1),
+                ("A2", l.a2),
+                ("omega0", l.omega0),
+                ("phi10", l.phi10),
+                ("phi20", l.phi20),
+            ],
+            Law::PointToPoint(l) => vec![
+                ("A1", l.a1),
+                ("A2", l.a2),
+                ("duration", l.duration),
+                ("phi10", l.phi10),
+                ("phi20", l.phi20),
+            ],
         }
     }
 }
@@ -84,6 +141,8 @@ mod tests {
             a1: 1.0,
             a2: 2.0,
             omega0: 3.0,
+            phi10: 0.0,
+            phi20: 0.0,
         };
         let s0 = law.state(0.0);
         assert_eq!((s0.phi1, s0.dphi1, s0.ddphi2), (0.0, 0.0, 0.0));
@@ -99,6 +158,8 @@ mod tests {
             a1: 0.7,
             a2: -1.3,
             omega0: 2.5,
+            phi10: 0.4,
+            phi20: -2.0,
         };
         let h = 1e-5;
         for &t in &[0.1, 0.9, 1.7, 2.3] {

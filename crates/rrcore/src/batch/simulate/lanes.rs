@@ -7,11 +7,11 @@ use crate::algorithm::forward::accelerations_trig;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};
-use crate::columns::{at, ArmColumns, CycloidalColumns, PlatformColumns, TorqueColumns};
+use crate::columns::{at, ArmColumns, LawColumns, PlatformColumns, TorqueColumns};
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::simd;
-use crate::model::{platform_state, Coeffs, Cycloidal, Platform, PlatformState, Spin, State};
+use crate::model::{platform_state, Coeffs, Law, Platform, PlatformState, Spin, State};
 
 /// Designs integrated together by RK4, one per lane (the same steps for all). Lanes are
 /// element-wise, so each design's result does not depend on its neighbours.
@@ -80,7 +80,7 @@ pub(super) fn gather_platform<const W: usize>(
 }
 
 #[inline(always)]
-pub(super) fn gather_law<const W: usize>(laws: &[Cycloidal; W], t: f64) -> State<Lanes<W>> {
+pub(super) fn gather_law<const W: usize>(laws: &[Law; W], t: f64) -> State<Lanes<W>> {
     let s: [State<f64>; W] = std::array::from_fn(|l| laws[l].state(t));
     State {
         phi1: Lanes::from_fn(|l| s[l].phi1),
@@ -99,7 +99,7 @@ pub(super) enum LaneSource<const W: usize> {
     /// Law, planned coefficients and platforms (the controller's model, with Tracking); with
     /// Tracking, gains and the feedforward flag.
     Law {
-        laws: [Cycloidal; W],
+        laws: [Law; W],
         plan_k: Coeffs<Lanes<W>>,
         plan_p: PlatformLanes<W>,
         gains: Option<Gains<Lanes<W>>>,
@@ -201,15 +201,14 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
         let arms: [Coeffs<f64>; RK4_LANES] = std::array::from_fn(|l| batch.arm.get(b[l]).coeffs());
         let platforms: [Platform; RK4_LANES] = std::array::from_fn(|l| batch.platform.get(b[l]));
         // The planned law, arm and platform of the lanes (Feedforward and Tracking alike).
-        let law_source =
-            |law: &CycloidalColumns, arm: &ArmColumns, platform: &PlatformColumns, gains| {
-                LaneSource::Law {
-                    laws: std::array::from_fn(|l| law.get(b[l])),
-                    plan_k: gather_coeffs(&std::array::from_fn(|l| arm.get(b[l]).coeffs())),
-                    plan_p: PlatformLanes::gather(&std::array::from_fn(|l| platform.get(b[l]))),
-                    gains,
-                }
-            };
+        let law_source = |law: &LawColumns, arm: &ArmColumns, platform: &PlatformColumns, gains| {
+            LaneSource::Law {
+                laws: std::array::from_fn(|l| law.get(b[l])),
+                plan_k: gather_coeffs(&std::array::from_fn(|l| arm.get(b[l]).coeffs())),
+                plan_p: PlatformLanes::gather(&std::array::from_fn(|l| platform.get(b[l]))),
+                gains,
+            }
+        };
         let source = match &batch.torque {
             TorqueColumns::Feedforward { law, arm, platform } => {
                 law_source(law, arm, platform, None)

@@ -10,22 +10,37 @@ use crate::algorithm::torque::{feedforward, interpolate, tracking, Gains};
 use crate::columns::{at, TorqueColumns};
 use crate::error::Stop;
 use crate::lanes::real::fast_sin_cos;
+use crate::lanes::real::Lanes;
 use crate::lanes::simd;
-use crate::model::{Arm, Coeffs, Cycloidal, Platform, State};
+use crate::model::{Arm, Coeffs, Law, Platform, State};
 
 /// One design's torque source.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum Source<'a> {
     Zero,
-    Feedforward(Cycloidal, Arm, Platform),
+    Feedforward(Law, Arm, Platform),
     Sampled(&'a [f64], &'a [f64], &'a [f64], bool),
-    Tracking(Cycloidal, Arm, Platform, Gains<f64>),
+    Tracking(Law, Arm, Platform, Gains<f64>),
 }
 
-/// The law's state at `t` by the polynomial `sin_cos` (scalar kernels run dispatched).
+/// The law's state at `t` by the polynomial `sin_cos` (scalar kernels run dispatched); a
+/// point-to-point law runs its lane code on one lane, the same bits as in lanes.
 #[inline(always)]
-pub(super) fn law_state(law: &Cycloidal, t: f64) -> State<f64> {
-    law.state_from(t, fast_sin_cos(law.omega0 * t))
+pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
+    match law {
+        Law::Cycloidal(l) => l.state_from(t, fast_sin_cos(l.omega0 * t)),
+        Law::PointToPoint(l) => {
+            let x = l.state(Lanes::<1>([t]));
+            State {
+                phi1: x.phi1.0[0],
+                phi2: x.phi2.0[0],
+                dphi1: x.dphi1.0[0],
+                dphi2: x.dphi2.0[0],
+                ddphi1: x.ddphi1.0[0],
+                ddphi2: x.ddphi2.0[0],
+            }
+        }
+    }
 }
 
 /// The gravity gradient's generalized forces on `arm` (zero for a uniform field).

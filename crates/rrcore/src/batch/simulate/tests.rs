@@ -9,7 +9,7 @@ use crate::algorithm::integrate::Ode;
 use crate::algorithm::inverse::{inertial, Trig};
 use crate::algorithm::torque::{interpolate, Gains};
 use crate::lanes::real::{Lanes, Real};
-use crate::model::{Arm, Cycloidal, Platform, State};
+use crate::model::{Arm, Cycloidal, Law, Platform, State};
 
 #[test]
 fn accelerations_invert_the_inverse_dynamics() {
@@ -73,6 +73,8 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         a1: 1.0,
         a2: 2.0,
         omega0: std::f64::consts::TAU,
+        phi10: 0.0,
+        phi20: 0.0,
     };
     let (kp, kd) = (100.0, 7.0);
     for i in 0..20 {
@@ -92,7 +94,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         ];
         let tr = Trig::fast(y[0], y[1]);
         let m = Source::Tracking(
-            law,
+            Law::Cycloidal(law),
             arm,
             p,
             Gains {
@@ -115,7 +117,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
             k: k.splat(),
             platforms: PlatformLanes::gather(&[uniform]),
             source: LaneSource::Law {
-                laws: [law],
+                laws: [Law::Cycloidal(law)],
                 plan_k: k.splat(),
                 plan_p: PlatformLanes::gather(&[uniform]),
                 gains: Some(Gains {
