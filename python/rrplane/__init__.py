@@ -33,6 +33,7 @@ from .forward import (
     Tracking,
     simulate,
 )
+from .laws import PROFILES, PointToPoint
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 from .sweep import SweepStoreError, open_sweep, sweep
 
@@ -44,6 +45,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "EARTH_RADIUS",
     "MU_EARTH",
+    "PROFILES",
     "TERM_NAMES",
     "Arm",
     "Cycloidal",
@@ -56,6 +58,7 @@ __all__ = [
     "NonFiniteError",
     "ParameterError",
     "Platform",
+    "PointToPoint",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",

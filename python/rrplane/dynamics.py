@@ -11,10 +11,11 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._params import FRAMES, as_choice, as_threads, as_times, broadcast_shape, size
 from .errors import ParameterError
+from .laws import PointToPoint
 from .model import Arm, Cycloidal, JointStates, Platform
 
 Frame = Literal["inertial", "platform"]
-Motion = Cycloidal | JointStates
+Motion = Cycloidal | PointToPoint | JointStates
 __all__ = ["FRAMES", "TERM_NAMES", "Equivalence", "InverseResult", "TermTorques", "equivalence",
            "inverse_dynamics"]
 #: Names of the platform-frame contributions (docs/theory.md §7.4).
@@ -69,7 +70,8 @@ def _check_frame(frame: str) -> Frame:
 def _inputs(
     arm: Arm, platform: Platform, motion: Motion, t: ArrayLike
 ) -> tuple[int, tuple[int, ...], _core.ArmColumns, _core.PlatformColumns,
-           _core.LawColumns | _core.StateColumns, NDArray[np.float64]]:
+           _core.LawColumns | _core.PointToPointColumns | _core.StateColumns,
+           NDArray[np.float64]]:
     """Validated, flattened inputs of a batch call: (n, S, arm, platform, motion columns, t)."""
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
@@ -77,8 +79,8 @@ def _inputs(
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     t = as_times(t)
     parts = {**arm.params(), **platform.params()}
-    motion_cols: _core.LawColumns | _core.StateColumns
-    if isinstance(motion, Cycloidal):
+    motion_cols: _core.LawColumns | _core.PointToPointColumns | _core.StateColumns
+    if isinstance(motion, (Cycloidal, PointToPoint)):
         parts.update(motion.params())
         shape = broadcast_shape(parts)
         motion_cols = motion.columns(shape)
@@ -87,7 +89,8 @@ def _inputs(
         shape = broadcast_shape({**parts, "joint states (leading axes)": np.empty(lead)})
         motion_cols = motion.columns(shape, t.size)
     else:
-        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal or JointStates")
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
+                             "rrplane.PointToPoint or JointStates")
     return (
         size(shape),
         shape,
@@ -114,7 +117,7 @@ def inverse_dynamics(
     arm, platform:
         The design(s); array parameters broadcast to a batch shape S.
     motion:
-        A motion law (:class:`Cycloidal`) or explicit :class:`JointStates`.
+        A motion law (:class:`Cycloidal`, :class:`PointToPoint`) or explicit :class:`JointStates`.
     t:
         1-D array of times (s).
     frame:

@@ -28,7 +28,11 @@ from ._params import (
     size,
 )
 from .errors import ParameterError
+from .laws import PointToPoint
 from .model import AngleSeries, Arm, Cycloidal, Platform
+
+#: A motion law: the paper's cycloidal law or a point-to-point move.
+Law = Cycloidal | PointToPoint
 
 #: The solver's defaults, read from the core (``rrcore::integrate::Tolerances::default``).
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
@@ -44,8 +48,9 @@ SAMPLED_KINDS: tuple[str, ...] = ("linear", "cubic")
 
 def _check_plan(motion: object, arm: object, platform: object) -> None:
     """The law and the optional planning arm and platform of Feedforward and Tracking."""
-    if not isinstance(motion, Cycloidal):
-        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal")
+    if not isinstance(motion, (Cycloidal, PointToPoint)):
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal or "
+                             "rrplane.PointToPoint")
     if arm is not None and not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected None or an rrplane.Arm")
     if platform is not None and not isinstance(platform, Platform):
@@ -60,7 +65,7 @@ class Feedforward:
     say, torques planned for a fixed platform to an arm on a rotating one or on the station.
     """
 
-    motion: Cycloidal
+    motion: Law
     arm: Arm | None = None
     platform: Platform | None = None
 
@@ -122,7 +127,7 @@ class Tracking:
         The controller's model (default: the simulated arm and platform).
     """
 
-    motion: Cycloidal
+    motion: Law
     kp: Param
     kd: Param
     feedforward: bool = True
@@ -131,7 +136,7 @@ class Tracking:
 
     def __init__(
         self,
-        motion: Cycloidal,
+        motion: Law,
         kp: ArrayLike,
         kd: ArrayLike,
         feedforward: bool = True,
@@ -190,7 +195,7 @@ class _Plan:
     """The parameters of a feedforward or tracking source: its law, the arm and platform it
     plans for, and the tracking gains (empty for feedforward)."""
 
-    def __init__(self, law: Cycloidal, arm: Arm, platform: Platform,
+    def __init__(self, law: Law, arm: Arm, platform: Platform,
                  gains: dict[str, Param]) -> None:
         self.law, self.arm, self.platform, self.gains = law, arm, platform, gains
 
@@ -213,13 +218,14 @@ class _Plan:
 
 def _torque_parts(
     torque: TorqueSource, arm: Arm, platform: Platform
-) -> tuple[str, _Plan | None, Cycloidal | None]:
+) -> tuple[str, _Plan | None, Law | None]:
     """(kind, the plan of a feedforward or tracking source, the motion law if any)."""
     if torque is None:
         return "zero", None, None
     if isinstance(torque, (Feedforward, Tracking)):
-        if not isinstance(torque.motion, Cycloidal):
-            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal")
+        if not isinstance(torque.motion, (Cycloidal, PointToPoint)):
+            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal "
+                                 "or rrplane.PointToPoint")
         plan_arm, plan_platform = _plan(torque, arm, platform)
         if isinstance(torque, Tracking):
             gains = {"kp": torque.kp, "kd": torque.kd}

@@ -385,22 +385,29 @@ class JointStates(AngleSeries):
 
 @dataclass(frozen=True, eq=False)
 class Cycloidal:
-    """The paper's motion law, eqs. (1)-(2).
+    """The paper's motion law, eqs. (1)-(2), from a start pose.
 
-    ``phi_i(t) = A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from 0 to
-    ``A_i`` (rad) over one period ``2 pi / omega0`` (s), at rest at both ends. An amplitude
-    beyond two turns (``|A_i| > 4 pi``, e.g. ``A1=90``) warns that it looks like degrees
-    (:class:`rrplane.UnitsWarning`).
+    ``phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from
+    its start angle ``phi_i0`` (rad, default 0) by ``A_i`` (rad) over one period
+    ``2 pi / omega0`` (s), at rest at both ends, and keeps going past one period as the
+    paper's formula does (:class:`rrplane.PointToPoint` holds its end pose instead). An
+    amplitude beyond two turns (``|A_i| > 4 pi``, e.g. ``A1=90``) warns that it looks like
+    degrees (:class:`rrplane.UnitsWarning`).
     """
 
     A1: Param
     A2: Param
     omega0: Param
+    phi10: Param
+    phi20: Param
 
-    def __init__(self, A1: ArrayLike, A2: ArrayLike, omega0: ArrayLike) -> None:  # noqa: N803
+    def __init__(self, A1: ArrayLike, A2: ArrayLike, omega0: ArrayLike, *,  # noqa: N803
+                 phi10: ArrayLike = 0.0, phi20: ArrayLike = 0.0) -> None:
         object.__setattr__(self, "A1", as_param("A1", A1))
         object.__setattr__(self, "A2", as_param("A2", A2))
         object.__setattr__(self, "omega0", as_param("omega0", omega0))
+        object.__setattr__(self, "phi10", as_param("phi10", phi10))
+        object.__setattr__(self, "phi20", as_param("phi20", phi20))
         shape = self.shape
         _core.validate(size(shape), motion=self.columns(shape))
         for name in ("A1", "A2"):
@@ -414,7 +421,8 @@ class Cycloidal:
 
     def params(self) -> dict[str, Param]:
         """The parameters by name."""
-        return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0}
+        return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0, "phi10": self.phi10,
+                "phi20": self.phi20}
 
     def columns(self, shape: tuple[int, ...]) -> _core.LawColumns:
         """The core's columns of the law broadcast to the batch shape ``shape``."""

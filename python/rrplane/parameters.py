@@ -18,7 +18,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Platform
+from .laws import DEFAULT_ACCEL_FRACTION, PROFILES, PointToPoint
+from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Cycloidal, Platform
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general")
@@ -35,7 +36,8 @@ class Parameter:
     ``[motion]``, ``[forward]``). ``kinds`` lists the platform kinds a platform parameter applies
     to. ``vector`` names the TOML key / CLI option of a pair the parameter is a component of
     (``gravity = [gx, gy]``, ``--gravity GX GY``) and ``component`` its index there.
-    ``default`` is the value used when it is not given (None: derived, e.g. ``c1 = l1/2``).
+    ``default`` is the value used when it is not given (None: derived, e.g. ``c1 = l1/2``);
+    ``choices`` lists the values of a parameter that is a name, not a number (``profile``).
     """
 
     name: str
@@ -44,9 +46,10 @@ class Parameter:
     description: str
     sweepable: bool = True
     kinds: tuple[str, ...] = ()
-    default: float | None = None
+    default: float | str | None = None
     vector: str | None = None
     component: int = 0
+    choices: tuple[str, ...] = ()
 
     @property
     def option(self) -> str:
@@ -104,6 +107,18 @@ PARAMETERS: tuple[Parameter, ...] = (
               default=2.0),
     Parameter("omega0", "rad/s", "motion", "frequency of the law; the move lasts 2 pi/omega0",
               default=6.283185307179586),
+    Parameter("phi10", "rad", "motion", "start angle of OA (absolute, from the platform's x axis)",
+              default=0.0),
+    Parameter("phi20", "rad", "motion", "start angle of AB (absolute, from the platform's x axis)",
+              default=0.0),
+    Parameter("duration", "s", "motion",
+              "duration of a point-to-point move (given: the law is PointToPoint, section 14)",
+              default=1.0),
+    Parameter("profile", "-", "motion", "profile of a point-to-point move",
+              default="cycloidal", choices=PROFILES),
+    Parameter("accel_fraction", "1", "motion",
+              "point-to-point trapezoid: accelerating fraction of the move, in (0, 1/2]",
+              default=DEFAULT_ACCEL_FRACTION),
     # the tracking controller
     Parameter("kp", "1/s^2", "tracking", "proportional gain of the computed-torque controller",
               sweepable=False, default=100.0),
@@ -198,6 +213,33 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
                     spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"))
 
 
+#: The parameters that make a law a point-to-point move (any of them given).
+POINT_TO_POINT_ONLY: tuple[str, ...] = ("duration", "profile", "accel_fraction")
+
+
+def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
+    """The motion law of values by table name (None or absent: the default).
+
+    Any of ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
+    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`. A wrong
+    combination raises :class:`PlatformSpecError` (the CLI and the TOML reader report it in
+    their own words); values are checked by the constructors (ParameterError).
+    """
+    given = {k: v for k, v in values.items() if v is not None}
+
+    def get(name: str) -> Any:
+        return given.get(name, BY_NAME[name].default)
+
+    pose = {"phi10": get("phi10"), "phi20": get("phi20")}
+    if any(k in given for k in POINT_TO_POINT_ONLY):
+        if "omega0" in given:
+            raise PlatformSpecError("omega0 is the cycloidal law's; a point-to-point move "
+                                    "(duration, profile, accel_fraction) takes duration instead")
+        return PointToPoint(get("A1"), get("A2"), get("duration"), profile=get("profile"),
+                            accel_fraction=get("accel_fraction"), **pose)
+    return Cycloidal(get("A1"), get("A2"), get("omega0"), **pose)
+
+
 @dataclass(frozen=True)
 class Term:
     """One physical effect of the platform-frame formulation: its name in ``result.terms`` and
@@ -238,7 +280,10 @@ def markdown_table() -> str:
     section = {"arm": "[arm]", "platform": "[platform]", "motion": "[motion]",
                "tracking": "[forward]"}
     for p in PARAMETERS:
-        default = "derived" if p.default is None else f"{p.default:g}"
+        default = ("derived" if p.default is None else p.default if isinstance(p.default, str)
+                   else f"{p.default:g}")
+        if p.choices:
+            default += " (one of " + ", ".join(f"`{c}`" for c in p.choices) + ")"
         lines.append(
             f"| `{p.name}` | {p.unit} | {p.owner} | {'yes' if p.sweepable else 'no'} | "
             f"{', '.join(p.kinds) or '-'} | `{section[p.owner]} {p.key}` | `{p.option}` | "

@@ -4,7 +4,8 @@
 //! entry's argument (a class instance or a dict of its fields) into [`Columns`].
 
 use crate::columns::{
-    field_of, repr_of, type_name, Columns, Schema, ARM, INITIAL, LAW, PLATFORM, STATES, TORQUE,
+    field_of, repr_of, type_name, Columns, Schema, ARM, INITIAL, LAW, PLATFORM, POINT_TO_POINT,
+    STATES, TORQUE,
 };
 use crate::errors::param_err;
 use numpy::PyArray1;
@@ -39,8 +40,22 @@ pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Col
     ))
 }
 
-/// A motion argument: `LawColumns`, `StateColumns`, or a dict of either's fields (a law when
-/// it has `A1`).
+/// A law argument: `LawColumns`, `PointToPointColumns`, or a dict of either's fields (a
+/// point-to-point law when it has `duration`).
+pub fn law_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
+    if v.cast::<PointToPointColumns>().is_ok() {
+        return group_arg::<PointToPointColumns>(py, v);
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        if d.contains("duration")? {
+            return group_arg::<PointToPointColumns>(py, v);
+        }
+    }
+    group_arg::<LawColumns>(py, v)
+}
+
+/// A motion argument: `LawColumns`, `PointToPointColumns`, `StateColumns`, or a dict of
+/// their fields (a law when it has `A1`).
 pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
     if v.cast::<StateColumns>().is_ok() {
         return group_arg::<StateColumns>(py, v);
@@ -50,16 +65,19 @@ pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
             return group_arg::<StateColumns>(py, v);
         }
     }
-    if v.cast::<LawColumns>().is_ok() || v.cast::<PyDict>().is_ok() {
-        return group_arg::<LawColumns>(py, v);
+    if v.cast::<LawColumns>().is_ok()
+        || v.cast::<PointToPointColumns>().is_ok()
+        || v.cast::<PyDict>().is_ok()
+    {
+        return law_arg(py, v);
     }
     Err(param_err(
         py,
         "motion",
         Some(v),
         format!(
-            "motion: expected rrplane._core.LawColumns or StateColumns (or a dict of their \
-             fields), got {}",
+            "motion: expected rrplane._core.LawColumns, PointToPointColumns or StateColumns \
+             (or a dict of their fields), got {}",
             type_name(v)
         ),
     ))
@@ -117,9 +135,15 @@ group_class!(
     PLATFORM
 );
 group_class!(
-    /// A cycloidal motion law: A1, A2, omega0.
+    /// A cycloidal motion law: A1, A2, omega0 and the optional phi10, phi20.
     LawColumns,
     LAW
+);
+group_class!(
+    /// A point-to-point motion law: A1, A2, duration, profile (codes, indices in PROFILES)
+    /// and the optional accel_fraction, phi10, phi20.
+    PointToPointColumns,
+    POINT_TO_POINT
 );
 group_class!(
     /// Explicit joint states (one row of len(t) samples per design).
@@ -156,7 +180,7 @@ impl TorqueColumns {
                 let key: Option<String> = k.extract().ok();
                 match key.as_deref() {
                     _ if v.is_none() => {}
-                    Some("law") => law = Some(group_arg::<LawColumns>(py, &v)?),
+                    Some("law") => law = Some(law_arg(py, &v)?),
                     Some("arm") => arm = Some(group_arg::<ArmColumns>(py, &v)?),
                     Some("platform") => platform = Some(group_arg::<PlatformColumns>(py, &v)?),
                     _ => rest.set_item(k, v)?,

@@ -64,7 +64,29 @@ pub const PLATFORM: Schema = Schema {
 pub const LAW: Schema = Schema {
     what: "motion",
     class: "LawColumns",
-    fields: &[("A1", true), ("A2", true), ("omega0", true)],
+    fields: &[
+        ("A1", true),
+        ("A2", true),
+        ("omega0", true),
+        ("phi10", false),
+        ("phi20", false),
+    ],
+};
+
+/// A point-to-point law; `profile` holds the profiles' codes (their index in
+/// `_core.PROFILES`, as float64 like every other column).
+pub const POINT_TO_POINT: Schema = Schema {
+    what: "motion",
+    class: "PointToPointColumns",
+    fields: &[
+        ("A1", true),
+        ("A2", true),
+        ("duration", true),
+        ("profile", true),
+        ("accel_fraction", false),
+        ("phi10", false),
+        ("phi20", false),
+    ],
 };
 
 pub const STATES: Schema = Schema {
@@ -290,12 +312,28 @@ impl Held<'_> {
         })
     }
 
-    pub fn law(&self) -> PyResult<batch::CycloidalColumns<'_>> {
-        Ok(batch::CycloidalColumns {
+    /// A motion law: cycloidal or point-to-point, by the group's class.
+    pub fn law(&self) -> PyResult<batch::LawColumns<'_>> {
+        if self.schema.class == POINT_TO_POINT.class {
+            return Ok(batch::LawColumns::PointToPoint(
+                batch::PointToPointColumns {
+                    a1: self.need("A1")?,
+                    a2: self.need("A2")?,
+                    duration: self.need("duration")?,
+                    profile: self.need("profile")?,
+                    accel_fraction: self.get("accel_fraction")?,
+                    phi10: self.get("phi10")?,
+                    phi20: self.get("phi20")?,
+                },
+            ));
+        }
+        Ok(batch::LawColumns::Cycloidal(batch::CycloidalColumns {
             a1: self.need("A1")?,
             a2: self.need("A2")?,
             omega0: self.need("omega0")?,
-        })
+            phi10: self.get("phi10")?,
+            phi20: self.get("phi20")?,
+        }))
     }
 
     pub fn states(&self) -> PyResult<batch::StateColumns<'_>> {
@@ -311,8 +349,11 @@ impl Held<'_> {
 
     /// A motion: the law's columns if this is a law, else the joint states.
     pub fn motion(&self) -> PyResult<batch::MotionColumns<'_>> {
-        if self.schema.class == LAW.class {
-            Ok(batch::MotionColumns::Cycloidal(self.law()?))
+        if self.schema.class == LAW.class || self.schema.class == POINT_TO_POINT.class {
+            Ok(match self.law()? {
+                batch::LawColumns::Cycloidal(l) => batch::MotionColumns::Cycloidal(l),
+                batch::LawColumns::PointToPoint(l) => batch::MotionColumns::PointToPoint(l),
+            })
         } else {
             Ok(batch::MotionColumns::States(self.states()?))
         }

@@ -25,8 +25,8 @@ use args::{bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times
 use run::{guarded, run, slices, writers, zeros};
 
 use classes::{
-    group_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns, StateColumns,
-    TorqueColumns,
+    group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
+    PointToPointColumns, StateColumns, TorqueColumns,
 };
 use errors::{param_err, rr_err, to_py, Class};
 use numpy::{PyArray1, PyArrayMethods};
@@ -202,7 +202,7 @@ fn validate<'py>(
             .map(|v| group_arg::<PlatformColumns>(py, &v)?.read(py))
             .transpose()?;
         let motion = given(motion)
-            .map(|v| group_arg::<LawColumns>(py, &v)?.read(py))
+            .map(|v| law_arg(py, &v)?.read(py))
             .transpose()?;
         if let Some(arm) = &arm {
             check(arm.arm()?.validate(n))?;
@@ -480,6 +480,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;
+    m.add_class::<PointToPointColumns>()?;
+    // The point-to-point profiles' names, in the order of their codes.
+    m.add("PROFILES", rrcore::Profile::names())?;
     m.add_class::<StateColumns>()?;
     m.add_class::<InitialColumns>()?;
     m.add_class::<TorqueColumns>()?;

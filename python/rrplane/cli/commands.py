@@ -25,6 +25,7 @@ from .options import (
     add_time_options,
     arm_from_args,
     columns,
+    describe_law,
     law_from_args,
     nonnegative,
     platform_from_args,
@@ -100,8 +101,7 @@ def torques(args: argparse.Namespace) -> int:
         _use_agg()
         from .. import plot
 
-        title = (f"{_describe(platform)}; A1 = {args.A1:g} rad, A2 = {args.A2:g} rad, "
-                 f"ω0 = {args.omega0:.4g} rad/s")
+        title = f"{_describe(platform)}; {describe_law(law)}"
         plot.save(plot.plot_torques(r, terms=args.terms, title=title), args.plot)
         print(f"wrote {args.plot}")
     return 0

@@ -10,6 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
+from ..laws import PointToPoint
 from ..model import Arm, Cycloidal, Platform
 
 #: Platform kinds of ``--platform``.
@@ -71,7 +72,8 @@ steps = _integer(1, "fewer than 1 step")
 def _help(name: str) -> str:
     """The help text of a parameter's option, from the parameter table."""
     row = parameters.BY_NAME[name]
-    default = "" if row.default is None else f"; default {row.default:g}"
+    default = ("" if row.default is None else f"; default {row.default}"
+               if isinstance(row.default, str) else f"; default {row.default:g}")
     return f"{row.description} ({row.unit}{default})"
 
 
@@ -85,11 +87,21 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
-    """--A1 --A2 --omega0 (the law (1)-(2); default: the paper's)."""
-    g = p.add_argument_group("motion law (1)-(2)")
+    """--A1 --A2 --omega0 --phi10 --phi20 (the law (1)-(2); default: the paper's), or a
+    point-to-point move with --duration --profile --accel-fraction (docs/theory.md section 14).
+
+    Only the amplitudes get their default here: the others stay None when not given, so that
+    :func:`law_from_args` can tell which law was asked for.
+    """
+    g = p.add_argument_group("motion law: (1)-(2), or point-to-point with --duration")
     for name in parameters.names("motion"):
         row = parameters.BY_NAME[name]
-        g.add_argument(row.option, dest=name, type=finite, default=row.default,
+        default = row.default if name in ("A1", "A2") else None
+        if row.choices:
+            g.add_argument(row.option, dest=name, choices=row.choices, default=None,
+                           help=_help(name))
+            continue
+        g.add_argument(row.option, dest=name, type=finite, default=default,
                        metavar=row.unit.upper(), help=_help(name))
 
 
@@ -164,9 +176,22 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
     return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
 
 
-def law_from_args(args: argparse.Namespace) -> Cycloidal:
-    """The law of --A1 --A2 --omega0."""
-    return Cycloidal(args.A1, args.A2, args.omega0)
+def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
+    """The law of --A1 --A2 --omega0 --phi10 --phi20, or the point-to-point move of
+    --duration --profile --accel-fraction (with the amplitudes and start angles)."""
+    try:
+        return parameters.make_law({k: getattr(args, k) for k in parameters.names("motion")})
+    except parameters.PlatformSpecError as exc:
+        raise UsageError("--omega0 is the cycloidal law's: a point-to-point move (--duration, "
+                         "--profile, --accel-fraction) takes --duration instead") from exc
+
+
+def describe_law(law: Cycloidal | PointToPoint) -> str:
+    """A short text naming a scalar law, for figure titles."""
+    amp = f"A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad"
+    if isinstance(law, PointToPoint):
+        return f"{law.profile} move, {amp}, over {float(law.duration):.4g} s"
+    return f"{amp}, ω0 = {float(law.omega0):.4g} rad/s"
 
 
 def _describe(platform: Platform) -> str:

@@ -13,11 +13,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _core
-from .._core import ArmColumns, LawColumns, PlatformColumns, StateColumns
+from .._core import ArmColumns, LawColumns, PlatformColumns, PointToPointColumns, StateColumns
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
-from ..model import Arm, Cycloidal
-from .plan import _STATION_DERIVED, ARM_NAMES, MOTION_NAMES, PLATFORM_NAMES, SweepPlan, _platform
+from ..model import Arm
+from .plan import (
+    _STATION_DERIVED,
+    ARM_NAMES,
+    LAW_NAMES,
+    PLATFORM_NAMES,
+    SweepPlan,
+    _platform,
+    make_law,
+)
 
 
 def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
@@ -62,7 +70,7 @@ def chunk_columns(
     if plan.states is not None:
         motion = plan.states.columns((), plan.t.size)
     else:
-        motion = {k: c for k in MOTION_NAMES if (c := col(k)) is not None}
+        motion = {k: c for k in LAW_NAMES[plan.law_kind] if (c := col(k)) is not None}
     return arm, platform, motion
 
 
@@ -85,7 +93,13 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
+    law: StateColumns | LawColumns | PointToPointColumns
+    if isinstance(motion, StateColumns):
+        law = motion
+    elif plan.law_kind == "point_to_point":
+        law = PointToPointColumns(**motion)
+    else:
+        law = LawColumns(**motion)
     out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
                                plan.t, frame=plan.frame, threads=plan.threads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
@@ -104,7 +118,7 @@ def _forward_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[
     p = {k: _scalar_or_column(v) for k, v in plat_c.items()}
     platform = _platform(p, kind=plan.platform_kind)
     m = {k: _scalar_or_column(v) for k, v in mot_c.items()}
-    law = Cycloidal(m["A1"], m["A2"], m["omega0"])
+    law = make_law(m)
     torque = plan.torque
     if isinstance(torque, Feedforward):
         torque = Feedforward(law, arm=torque.arm, platform=torque.platform)

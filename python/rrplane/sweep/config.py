@@ -17,6 +17,7 @@ import numpy as np
 from .. import parameters
 from ..errors import ParameterError
 from ..forward import Feedforward, Tracking
+from ..laws import PointToPoint
 from ..model import Arm, Cycloidal, Platform
 from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS
 from .run import sweep
@@ -24,8 +25,9 @@ from .run import sweep
 #: Defaults of [arm] and [motion]: the paper's arm and law (the parameter table's defaults).
 DEFAULT_ARM: dict[str, float] = {k: parameters.BY_NAME[k].default  # type: ignore[misc]
                                  for k in ("l1", "l2", "m1", "m2")}
-DEFAULT_MOTION: dict[str, float] = {k: parameters.BY_NAME[k].default  # type: ignore[misc]
-                                    for k in parameters.names("motion")}
+DEFAULT_MOTION: dict[str, float | str] = {
+    k: parameters.BY_NAME[k].default  # type: ignore[misc]
+    for k in parameters.names("motion")}
 #: Default number of time samples.
 DEFAULT_COUNT = 1001
 
@@ -46,7 +48,7 @@ class SweepConfig:
 
     arm: Arm
     platform: Platform
-    motion: Cycloidal
+    motion: Cycloidal | PointToPoint
     t: np.ndarray
     grid: dict[str, np.ndarray]
     kind: str = "inverse"
@@ -186,8 +188,13 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True)
     platform = r.platform(r.table(doc, "platform", "[platform]", None), "[platform]")
     mt = r.table(doc, "motion", "[motion]", parameters.names("motion"))
-    mv = {**DEFAULT_MOTION, **{k: r.number(x, f"[motion] {k}") for k, x in mt.items()}}
-    motion = Cycloidal(mv["A1"], mv["A2"], mv["omega0"])
+    mv = {k: (r.choice(x, f"[motion] {k}", parameters.BY_NAME[k].choices)
+              if parameters.BY_NAME[k].choices else r.number(x, f"[motion] {k}"))
+          for k, x in mt.items()}
+    try:  # duration, profile or accel_fraction given: a point-to-point move
+        motion = parameters.make_law(mv)
+    except parameters.PlatformSpecError as exc:
+        raise r.fail("[motion]", str(exc)) from None
 
     tt = r.table(doc, "t", "[t]", ("start", "stop", "count"))
     start = r.number(tt.get("start", 0.0), "[t] start")

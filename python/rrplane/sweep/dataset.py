@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..forward import Feedforward, SampledTorque
+from ..laws import PROFILES
 from ..model import EARTH_RADIUS
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -64,7 +65,9 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
     attrs["platform_kind"] = plan.platform_kind
     for k, v in plan.base.items():
         if v is not None:
-            attrs[k] = v
+            attrs[k] = PROFILES[int(v)] if k == "profile" else v
+    if plan.states is None:
+        attrs["law"] = plan.law_kind
     if plan.platform_kind == "station" and "altitude" not in plan.names:
         radius = plan.base.get("radius")
         if radius is not None:
@@ -74,13 +77,20 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
     attrs.update(t_start=float(plan.t[0]), t_stop=float(plan.t[-1]), t_size=int(plan.t.size))
     if plan.kind == "forward":
         attrs["torque"] = _describe_torque(plan.torque)
-        attrs["reference"] = "the torque source's motion law (Cycloidal), swept A1 A2 omega0"
+        attrs["reference"] = "the torque source's motion law, with the swept law parameters"
         for k, v in plan.options.items():
             if v is not None:
                 attrs[f"simulate_{k}"] = _attr_value(v)
     attrs["chunk_size"] = chunk_size
     attrs["rrplane_version"] = __version__
     return attrs
+
+
+def _coordinate(name: str, values: NDArray[np.float64]) -> np.ndarray:
+    """A coordinate as shown: ``profile``'s codes (as held and stored) as the profiles' names."""
+    if name == "profile":
+        return np.array([PROFILES[int(c)] for c in np.asarray(values).reshape(-1)])
+    return np.asarray(values)
 
 
 def _dataset(names: Sequence[str], values: Sequence[NDArray[np.float64]],
@@ -90,7 +100,7 @@ def _dataset(names: Sequence[str], values: Sequence[NDArray[np.float64]],
     xr = _require("xarray")
     shape = tuple(v.size for v in values)
     data = {v: (tuple(names), flat[v].reshape(shape), _variable_attrs(v)) for v in variables}
-    coords = {n: (n, np.asarray(v), _coord_attrs(n)) for n, v in zip(names, values)}
+    coords = {n: (n, _coordinate(n, v), _coord_attrs(n)) for n, v in zip(names, values)}
     return xr.Dataset(data, coords=coords, attrs=dict(attrs))
 
 

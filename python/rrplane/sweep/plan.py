@@ -19,6 +19,7 @@ from .._params import as_threads, as_times
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
+from ..laws import PROFILES, PointToPoint, profile_codes
 from ..model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 
 #: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
@@ -29,6 +30,13 @@ PLATFORM_NAMES: tuple[str, ...] = tuple(
 )
 #: Motion-law parameters that can be swept.
 MOTION_NAMES: tuple[str, ...] = parameters.names("motion", sweepable=True)
+#: The parameters of each law kind (the core's columns), by the kind's name.
+LAW_NAMES: dict[str, tuple[str, ...]] = {
+    "cycloidal": ("A1", "A2", "omega0", "phi10", "phi20"),
+    "point_to_point": ("A1", "A2", "duration", "profile", "accel_fraction", "phi10", "phi20"),
+}
+#: A motion law.
+Law = Cycloidal | PointToPoint
 #: Every name a grid may use.
 GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
 #: The station's parameters that follow from its altitude.
@@ -95,6 +103,8 @@ class SweepPlan:
     options: dict[str, Any]
     variables: tuple[str, ...]
     threads: int | None
+    #: The law's kind: ``"cycloidal"`` or ``"point_to_point"`` (:data:`LAW_NAMES`).
+    law_kind: str = "cycloidal"
     #: A station's recipe (mu, earth_radius, field: :attr:`Platform.recipe` without the orbit),
     #: from which each swept altitude's station is built; empty for other platforms.
     station: dict[str, Any] = field(default_factory=dict)
@@ -123,6 +133,18 @@ def _grid_axes(grid: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
             raise ParameterError(
                 f"grid: unknown parameter {name!r}; known: {', '.join(GRID_NAMES)}"
             )
+        if name == "profile":
+            # A dimension of names: held as the core's codes (indices in PROFILES), shown as
+            # names in the Dataset (and kept with the store's coordinate).
+            names = np.array(values, dtype=object).reshape(-1) if not isinstance(values, str) \
+                else np.array([values], dtype=object)
+            if names.size == 0:
+                raise ParameterError(f"grid[{name!r}]: empty")
+            arr = np.asarray(profile_codes(names, f"grid[{name!r}]"), dtype=np.float64)
+            arr = arr.reshape(-1)
+            arr.setflags(write=False)
+            axes[name] = arr
+            continue
         try:
             arr = np.array(values, dtype=np.float64)
         except (TypeError, ValueError) as exc:
@@ -175,7 +197,30 @@ def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float |
         elif name in PLATFORM_NAMES:
             _platform(p)
         else:
-            Cycloidal(p["A1"], p["A2"], p["omega0"])
+            make_law(p)
+
+
+def make_law(p: Mapping[str, Any]) -> Law:
+    """The law of parameters by name (``profile`` as codes; absent ones the table's defaults):
+    a PointToPoint when ``duration`` is among them, else a Cycloidal."""
+    def get(name: str) -> Any:
+        value = p.get(name)
+        return parameters.BY_NAME[name].default if value is None else value
+
+    pose = {"phi10": get("phi10"), "phi20": get("phi20")}
+    if p.get("duration") is not None:
+        codes = np.asarray(get("profile"))
+        names = (get("profile") if codes.dtype.kind in "UO"
+                 else np.array(PROFILES, dtype=object)[codes.astype(int)])
+        names = names if np.ndim(names) else str(names)
+        return PointToPoint(get("A1"), get("A2"), get("duration"), profile=names,
+                            accel_fraction=get("accel_fraction"), **pose)
+    return Cycloidal(get("A1"), get("A2"), get("omega0"), **pose)
+
+
+def law_kind(motion: Law) -> str:
+    """The kind of a law (a key of :data:`LAW_NAMES`)."""
+    return "point_to_point" if isinstance(motion, PointToPoint) else "cycloidal"
 
 
 def _platform(p: dict[str, Any], kind: str = "general") -> Platform:
@@ -193,8 +238,9 @@ def _check_torque(torque: Any) -> None:
     if torque is None:
         return
     if isinstance(torque, (Feedforward, Tracking)):
-        if not isinstance(torque.motion, Cycloidal):
-            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal")
+        if not isinstance(torque.motion, (Cycloidal, PointToPoint)):
+            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal "
+                                 "or rrplane.PointToPoint")
         for what in ("arm", "platform"):
             obj = getattr(torque, what)
             if obj is not None:
@@ -214,15 +260,15 @@ def _check_torque(torque: Any) -> None:
     )
 
 
-def _same_law(a: Cycloidal, b: Cycloidal) -> bool:
-    return all(np.array_equal(np.asarray(x), np.asarray(y))
+def _same_law(a: Law, b: Law) -> bool:
+    return type(a) is type(b) and all(np.array_equal(np.asarray(x), np.asarray(y))
                for x, y in zip(a.params().values(), b.params().values()))
 
 
 def make_plan(
     arm: Arm,
     platform: Platform,
-    motion: Cycloidal | JointStates | None,
+    motion: Law | JointStates | None,
     t: ArrayLike,
     grid: Mapping[str, ArrayLike],
     *,
@@ -277,14 +323,15 @@ def make_plan(
         law = getattr(torque, "motion", None)
         if motion is None:
             motion = law
-        elif law is not None and (not isinstance(motion, Cycloidal) or not _same_law(law, motion)):
+        elif law is not None and (not isinstance(motion, (Cycloidal, PointToPoint))
+                                  or not _same_law(law, motion)):
             raise ParameterError(
                 "motion and torque.motion differ: with kind='forward' the reference of the "
-                "angle errors is the torque source's law; pass the same Cycloidal (or None)"
+                "angle errors is the torque source's law; pass the same law (or None)"
             )
-        if not isinstance(motion, Cycloidal):
-            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal "
-                                 "reference law (or a torque source that has one)")
+        if not isinstance(motion, (Cycloidal, PointToPoint)):
+            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal or "
+                                 "PointToPoint reference law (or a torque source that has one)")
         for key, value in dict(simulate_options or {}).items():
             if key not in SIMULATE_OPTIONS:
                 raise ParameterError(f"simulate_options: unknown option {key!r}; known: "
@@ -303,8 +350,17 @@ def make_plan(
         if clash:
             raise ParameterError(f"grid[{clash[0]!r}]: explicit joint states have no law to sweep")
         states = motion
-    elif not isinstance(motion, Cycloidal):
-        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal or JointStates")
+    elif not isinstance(motion, (Cycloidal, PointToPoint)):
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
+                             "rrplane.PointToPoint or JointStates")
+    kind_of_law = "cycloidal" if states is not None else law_kind(motion)
+    if states is None:
+        others = [k for k in MOTION_NAMES if k in axes and k not in LAW_NAMES[kind_of_law]]
+        if others:
+            other = "PointToPoint" if kind_of_law == "cycloidal" else "Cycloidal"
+            raise ParameterError(
+                f"grid[{others[0]!r}]: the motion is a {type(motion).__name__}, which has no "
+                f"{others[0]} (it is a parameter of rrplane.{other})")
 
     # the fixed parameters
     swept = set(axes)
@@ -315,7 +371,7 @@ def make_plan(
         base[k] = None if k in swept else _fixed_value("arm", k, v)
     for k, v in platform.params().items():
         base[k] = None if k in swept else _fixed_value("platform", k, v)
-    if isinstance(motion, Cycloidal):
+    if isinstance(motion, (Cycloidal, PointToPoint)):
         for k, v in motion.params().items():
             base[k] = None if k in swept else _fixed_value("motion", k, v)
     # A station remembers how it was built: each swept altitude's station is built the same way
@@ -346,7 +402,7 @@ def make_plan(
     return SweepPlan(
         kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
-        variables=variables, threads=threads, station=station,
+        variables=variables, threads=threads, station=station, law_kind=kind_of_law,
     )
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError, RrplaneError
+from ..laws import PROFILES
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
@@ -57,6 +58,8 @@ def _coord_attrs(name: str) -> dict[str, str]:
     attrs = {"long_name": f"swept parameter {name}"}
     if name in COORD_UNITS:
         attrs["units"] = COORD_UNITS[name]
+    if name == "profile":  # a dimension of names, held as codes (the Dataset shows the names)
+        attrs["codes"] = "indices in rrplane.PROFILES: " + " ".join(PROFILES)
     return attrs
 
 

@@ -24,8 +24,8 @@ use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::columns::{
-    check_times, ArmColumns, CycloidalColumns, MotionColumns, PlatformColumns, StateColumns,
-    TorqueColumns,
+    check_times, ArmColumns, CycloidalColumns, LawColumns, MotionColumns, PlatformColumns,
+    PointToPointColumns, StateColumns, TorqueColumns,
 };
 pub use inverse::{inverse_dynamics, inverse_dynamics_until, Frame, InverseOut, TERM_NAMES};
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
