@@ -1,4 +1,4 @@
-"""Point-to-point motion laws (docs/theory.md section 14) against independent references.
+"""Point-to-point motion laws (docs/theory.md §14) against independent references.
 
 * Each profile's s, s', s'' against its SymPy derivation from the textbook definition
   (tests/oracles/profiles.py): |core - oracle| <= 1e-12 on a dense grid (the values are O(1)

@@ -76,7 +76,8 @@ VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1":
          "payload": 0.8, "omega": 0.9, "omega_dot": 0.05, "radius": 2.0, "gravity_x": 1.5,
          "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
          "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
-         "kp": 50.0, "kd": 10.0}
+         "phi10": 0.4, "phi20": -0.3, "duration": 1.7, "profile": "poly345",
+         "accel_fraction": 0.25, "kp": 50.0, "kd": 10.0}
 
 
 def _platform_cases() -> list[tuple[str, str]]:
@@ -163,7 +164,15 @@ def test_toml_and_cli_reach_every_arm_and_law_parameter(name: str) -> None:
                                       "--out", "x.csv"])
     obj = arm_from_args(args) if owner == "arm" else law_from_args(args)
     for got in (getattr(cfg, owner), obj):
-        assert float(np.asarray(getattr(got, name))) == VALUE[name]
+        if isinstance(VALUE[name], str):  # a name (profile): the law is a point-to-point move
+            assert isinstance(got, rrplane.PointToPoint) and got.profile == VALUE[name]
+        else:
+            assert float(np.asarray(getattr(got, name))) == VALUE[name]
+        # duration, profile and accel_fraction make a point-to-point move, the rest keep the
+        # paper's law
+        want = (rrplane.PointToPoint if name in parameters.POINT_TO_POINT_ONLY
+                else rrplane.Cycloidal)
+        assert owner == "arm" or isinstance(got, want)
 
 
 def test_station_field_reaches_toml_and_cli() -> None:
@@ -206,13 +215,21 @@ SWEEP_VALUES = {
     "gravity_y": [-9.81, 0.0, 2.0], "spin_duration": [0.0, 0.5, 2.0],
     "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6],
     "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
+    "phi10": [-1.0, 0.0, 2.0], "phi20": [-2.5, 0.3, 1.0], "duration": [0.5, 1.0, 2.0],
+    "profile": ["modified_sine", "trapezoidal", "harmonic"], "accel_fraction": [0.1, 0.3, 0.5],
 }
 ARM = dict(l1=1.0, l2=1.0, m1=1.0, m2=1.0)
 LAW = dict(A1=1.0, A2=2.0, omega0=2 * np.pi)
+#: The point-to-point move of the sweeps over its own parameters.
+MOVE = dict(A1=1.0, A2=2.0, duration=0.8, profile="poly4567")
 
 
-def _design(name: str, value: float) -> tuple[rrplane.Arm, rrplane.Platform, rrplane.Cycloidal]:
-    arm, law = dict(ARM), dict(LAW)
+def _design(name: str, value: float | str
+            ) -> tuple[rrplane.Arm, rrplane.Platform, rrplane.Cycloidal | rrplane.PointToPoint]:
+    move = name in parameters.POINT_TO_POINT_ONLY
+    arm, law = dict(ARM), dict(MOVE if move else LAW)
+    if name in ("phi10", "phi20"):
+        law[name] = value
     if name in arm or name in parameters.names("arm"):
         arm[name] = value
     if name in law:
@@ -233,18 +250,20 @@ def _design(name: str, value: float) -> tuple[rrplane.Arm, rrplane.Platform, rrp
                                                                                   0.0))
     a = dict(arm)
     return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a), platform,
-            rrplane.Cycloidal(**law))
+            rrplane.PointToPoint(**law) if move else rrplane.Cycloidal(**law))  # type: ignore
 
 
 @pytest.mark.parametrize("name", sweeps.GRID_NAMES)
 def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None:
     values = np.array(SWEEP_VALUES[name])
-    arm, platform, law = _design(name, float(values[1]))
+    value = (lambda v: str(v)) if name == "profile" else float
+    arm, platform, law = _design(name, value(values[1]))
     t = np.linspace(0.0, 1.0, 257)
     ds = rrplane.sweep(arm, platform, law, t, {name: values})
     assert ds[name].attrs["units"] == BY_NAME[name].unit
+    assert list(ds[name].values) == list(values)  # a profile sweep shows the names
     for i, v in enumerate(values):
-        a, p, m = _design(name, float(v))
+        a, p, m = _design(name, value(v))
         r = rrplane.inverse_dynamics(a, p, m, t)
         s = m.states(t)
         want = reductions(r.M1, r.M2, s.dphi1, s.dphi2, t)

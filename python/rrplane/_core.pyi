@@ -14,6 +14,7 @@ _Array = NDArray[np.float64]
 REDUCTIONS: Final[list[str]]
 SIMD: Final[str]
 TERM_NAMES: Final[list[str]]
+PROFILES: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
 DEFAULT_METHOD: Final[str]
@@ -56,13 +57,32 @@ class PlatformColumns:
     gradient_mu: _Array | None
 
 class LawColumns:
-    """A cycloidal motion law: A1, A2, omega0."""
+    """A cycloidal motion law: A1, A2, omega0 and the optional phi10, phi20."""
 
     FIELDS: Final[list[str]]
-    def __init__(self, *, A1: _Array, A2: _Array, omega0: _Array) -> None: ...
+    def __init__(self, *, A1: _Array, A2: _Array, omega0: _Array, phi10: _Array | None = ...,
+                 phi20: _Array | None = ...) -> None: ...
     A1: _Array
     A2: _Array
     omega0: _Array
+    phi10: _Array | None
+    phi20: _Array | None
+
+class PointToPointColumns:
+    """A point-to-point motion law: A1, A2, duration, profile (codes, indices in PROFILES)
+    and the optional accel_fraction, phi10, phi20."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, A1: _Array, A2: _Array, duration: _Array, profile: _Array,
+                 accel_fraction: _Array | None = ..., phi10: _Array | None = ...,
+                 phi20: _Array | None = ...) -> None: ...
+    A1: _Array
+    A2: _Array
+    duration: _Array
+    profile: _Array
+    accel_fraction: _Array | None
+    phi10: _Array | None
+    phi20: _Array | None
 
 class StateColumns:
     """Explicit joint states (one row of len(t) samples per design)."""
@@ -92,18 +112,18 @@ class TorqueColumns:
     """The columns of a torque source (which are needed depends on the kind)."""
 
     FIELDS: Final[list[str]]
-    def __init__(self, *, law: LawColumns | None = ..., arm: ArmColumns | None = ...,
+    def __init__(self, *, law: LawColumns | PointToPointColumns | None = ..., arm: ArmColumns | None = ...,
                  platform: PlatformColumns | None = ..., t: _Array | None = ...,
                  M1: _Array | None = ..., M2: _Array | None = ..., kp: _Array | None = ...,
                  kd: _Array | None = ...) -> None: ...
 
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
-                     motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
+                     motion: LawColumns | PointToPointColumns | StateColumns, t: _Array, frame: str | None = None,
                      terms: bool | None = None,
                      threads: int | None = None) -> dict[str, _Array]: ...
-def joint_states(n: int, motion: LawColumns | StateColumns, t: _Array) -> list[_Array]: ...
+def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns, t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
-             motion: LawColumns | None = None) -> None: ...
+             motion: LawColumns | PointToPointColumns | None = None) -> None: ...
 def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
              torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
              method: str | None = None, rtol: float | None = None, atol: float | None = None,
@@ -113,5 +133,5 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              threads: int | None = None) -> dict[str, NDArray[Any]]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
-                   motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,
+                   motion: LawColumns | PointToPointColumns | StateColumns, t: _Array, frame: str | None = None,
                    threads: int | None = None) -> dict[str, _Array]: ...

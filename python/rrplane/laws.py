@@ -1,4 +1,4 @@
-"""Point-to-point motion laws: :class:`PointToPoint` (docs/theory.md section 14).
+"""Point-to-point motion laws: :class:`PointToPoint` (docs/theory.md §14).
 
 Each joint moves from its start angle ``phi_i0`` by its amplitude ``A_i`` over ``duration``
 along a normalized profile ``s(tau)``, ``tau = t / duration``: ``phi_i(t) = phi_i0 + A_i
@@ -49,7 +49,7 @@ def profile_codes(value: Any, name: str = "profile") -> Param:
 
 @dataclass(frozen=True, eq=False)
 class PointToPoint:
-    """A point-to-point move along a normalized profile (docs/theory.md section 14).
+    """A point-to-point move along a normalized profile (docs/theory.md §14).
 
     ``phi_i(t) = phi_i0 + A_i s(t / duration)`` on ``0 <= t <= duration``; before ``t = 0``
     the arm holds its start pose and after ``duration`` its end pose (rates and accelerations

@@ -112,7 +112,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter("phi20", "rad", "motion", "start angle of AB (absolute, from the platform's x axis)",
               default=0.0),
     Parameter("duration", "s", "motion",
-              "duration of a point-to-point move (given: the law is PointToPoint, section 14)",
+              "duration of a point-to-point move (given: the law is a PointToPoint, "
+              "docs/theory.md §14)",
               default=1.0),
     Parameter("profile", "-", "motion", "profile of a point-to-point move",
               default="cycloidal", choices=PROFILES),

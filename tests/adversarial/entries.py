@@ -206,6 +206,43 @@ def cycloidal(kw: dict[str, Any], t: Any = None) -> Any:
     return states
 
 
+def point_to_point(kw: dict[str, Any], t: Any = None) -> Any:
+    """PointToPoint: a value it accepts must give finite states of the broadcast shape, held
+    at the start pose before 0 and the end pose after the duration (checked by hand)."""
+    law = rrplane.PointToPoint(**kw)
+    no_coercion(**{k: v for k, v in kw.items() if k != "profile"})
+    prof = kw.get("profile", "cycloidal")
+    names = [prof] if isinstance(prof, (str, bytes)) else list(np.asarray(prof, dtype=object)
+                                                              .reshape(-1))
+    if not all(isinstance(n, str) and n in rrplane.PROFILES for n in names):
+        raise Wrong(f"PointToPoint accepted profile={prof!r}")
+    if t is None:
+        return law
+    states = law.states(t)
+    no_coercion(t=t)
+    tt = np.asarray(t, dtype=float)
+    shape = law.shape
+    ext = (..., None) if shape else ()
+    d = np.asarray(law.duration)[ext] if shape else float(law.duration)
+    before, after = tt < 0, tt > d
+    for amp, phi0, phi, dphi in (("A1", "phi10", states.phi1, states.dphi1),
+                                 ("A2", "phi20", states.phi2, states.dphi2)):
+        a = np.asarray(kw[amp], dtype=float)[ext] if shape else float(kw[amp])
+        p0 = np.asarray(kw.get(phi0, 0.0), dtype=float)
+        p0 = p0[ext] if shape and p0.ndim else p0
+        with np.errstate(all="ignore"):
+            hold0 = np.broadcast_to(p0 + 0 * tt, phi.shape)
+            hold1 = np.broadcast_to(p0 + a + 0 * tt, phi.shape)
+        b = np.broadcast_to(before, phi.shape)
+        e = np.broadcast_to(after, phi.shape)
+        if not (np.allclose(phi[b], hold0[b], rtol=1e-12, atol=0)
+                and np.allclose(phi[e], hold1[e], rtol=1e-12, atol=1e-12 * np.max(
+                    np.abs(hold1[e]), initial=1.0))
+                and np.all(np.broadcast_to(dphi, phi.shape)[b | e] == 0)):
+            raise Wrong(f"PointToPoint.states does not hold the pose outside the move ({amp})")
+    return states
+
+
 def joint_states(kw: dict[str, Any]) -> rrplane.JointStates:
     js = rrplane.JointStates(**kw)
     no_coercion(**kw)
@@ -729,6 +766,7 @@ def memory(what: str, n: int, nt: int) -> Any:
 
 ENTRIES: dict[str, Callable[..., Any]] = {
     "Arm": arm, "Platform": platform, "Cycloidal": cycloidal, "JointStates": joint_states,
+    "PointToPoint": point_to_point,
     "SampledTorque": sampled_torque, "Tracking": tracking,
     "inverse_dynamics": inverse_dynamics, "equivalence": equivalence, "simulate": simulate,
     "sweep": sweep, "sweep_forward": forward_sweep, "store_damage": damaged_store,

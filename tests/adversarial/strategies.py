@@ -170,6 +170,37 @@ def law_spec() -> st.SearchStrategy[dict]:
                                hostile_array()), valid_law())
 
 
+def valid_move() -> st.SearchStrategy[dict]:
+    """PointToPoint keyword arguments that are valid."""
+    return st.fixed_dictionaries(
+        {"A1": st.one_of(st.floats(-2, 2), VALID_ARRAYS), "A2": st.floats(-3, 3),
+         "duration": st.floats(0.05, 5.0)},
+        optional={"profile": st.sampled_from(["cycloidal", "harmonic", "poly345", "poly4567",
+                                              "modified_trapezoid", "modified_sine",
+                                              "trapezoidal"]),
+                  "phi10": st.floats(-3, 3), "phi20": st.floats(-3, 3),
+                  "accel_fraction": st.floats(0.01, 0.5)})
+
+
+#: Profile names a user might mistype, and things that are not names.
+BAD_PROFILES = st.one_of(st.sampled_from(["Cycloidal", "cubic", "", "poly 345", "trapezoid",
+                                          "modified-sine", "cycloidal ", b"harmonic"]),
+                         hostile_scalar(),
+                         st.just(np.array(["poly345", "nope"])), st.just(["harmonic", 3]))
+
+
+def move_spec() -> st.SearchStrategy[dict]:
+    """PointToPoint keyword arguments, one hostile value most of the time: the numbers of the
+    law, an accelerating fraction outside (0, 1/2], a bad profile."""
+    numbers = st.builds(_mutate, valid_move(),
+                        st.sampled_from(("A1", "A2", "duration", "phi10", "phi20",
+                                         "accel_fraction")), hostile_array())
+    fraction = st.builds(_mutate, valid_move(), st.just("accel_fraction"),
+                         st.sampled_from([0.0, -0.1, 0.5000001, 0.75, 1.0, np.inf, np.nan]))
+    profile = st.builds(_mutate, valid_move(), st.just("profile"), BAD_PROFILES)
+    return st.one_of(numbers, fraction, profile, valid_move())
+
+
 def states_spec(nt: int) -> st.SearchStrategy[dict]:
     """JointStates keyword arguments for ``nt`` times, one array hostile most of the time."""
     names = ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2")

@@ -1,5 +1,5 @@
-"""Fuzz of the model objects' constructors: Arm, Platform (every constructor), Cycloidal (and
-its states), JointStates, SampledTorque, Tracking."""
+"""Fuzz of the model objects' constructors: Arm, Platform (every constructor), Cycloidal and
+PointToPoint (and their states), JointStates, SampledTorque, Tracking."""
 
 from __future__ import annotations
 
@@ -26,6 +26,13 @@ def test_cycloidal_and_states() -> None:
     specs = draw(st.tuples(s.law_spec(), st.one_of(st.none(), s.hostile_times())), 250)
     cases = [Case("Cycloidal", {"kw": kw, "t": t}) for kw, t in specs]
     assert_no_failures(run_cases(cases), "Cycloidal")
+
+
+def test_point_to_point_and_states() -> None:
+    specs = draw(st.tuples(s.move_spec(), st.one_of(st.none(), s.hostile_times(),
+                                                    st.just(np.linspace(-1.0, 6.0, 29)))), 250)
+    cases = [Case("PointToPoint", {"kw": kw, "t": t}) for kw, t in specs]
+    assert_no_failures(run_cases(cases), "PointToPoint")
 
 
 def test_joint_states() -> None:

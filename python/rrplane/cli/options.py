@@ -88,7 +88,7 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
     """--A1 --A2 --omega0 --phi10 --phi20 (the law (1)-(2); default: the paper's), or a
-    point-to-point move with --duration --profile --accel-fraction (docs/theory.md section 14).
+    point-to-point move with --duration --profile --accel-fraction (docs/theory.md §14).
 
     Only the amplitudes get their default here: the others stay None when not given, so that
     :func:`law_from_args` can tell which law was asked for.
