@@ -112,16 +112,17 @@ class TorqueColumns:
     """The columns of a torque source (which are needed depends on the kind)."""
 
     FIELDS: Final[list[str]]
-    def __init__(self, *, law: LawColumns | PointToPointColumns | None = ..., arm: ArmColumns | None = ...,
-                 platform: PlatformColumns | None = ..., t: _Array | None = ...,
-                 M1: _Array | None = ..., M2: _Array | None = ..., kp: _Array | None = ...,
+    def __init__(self, *, law: LawColumns | PointToPointColumns | None = ...,
+                 arm: ArmColumns | None = ..., platform: PlatformColumns | None = ...,
+                 t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ..., kp: _Array | None = ...,
                  kd: _Array | None = ...) -> None: ...
 
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
-                     motion: LawColumns | PointToPointColumns | StateColumns, t: _Array, frame: str | None = None,
-                     terms: bool | None = None,
+                     motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                     frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None) -> dict[str, _Array]: ...
-def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns, t: _Array) -> list[_Array]: ...
+def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
+                 t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
              motion: LawColumns | PointToPointColumns | None = None) -> None: ...
 def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
@@ -133,5 +134,5 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              threads: int | None = None) -> dict[str, NDArray[Any]]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
-                   motion: LawColumns | PointToPointColumns | StateColumns, t: _Array, frame: str | None = None,
-                   threads: int | None = None) -> dict[str, _Array]: ...
+                   motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                   frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
