@@ -114,8 +114,8 @@ class TorqueColumns:
     FIELDS: Final[list[str]]
     def __init__(self, *, law: LawColumns | PointToPointColumns | None = ...,
                  arm: ArmColumns | None = ..., platform: PlatformColumns | None = ...,
-                 t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ..., kp: _Array | None = ...,
-                 kd: _Array | None = ...) -> None: ...
+                 t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ...,
+                 kp: _Array | None = ..., kd: _Array | None = ...) -> None: ...
 
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
