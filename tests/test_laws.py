@@ -67,7 +67,7 @@ def test_profile_matches_the_sympy_derivation(name: str) -> None:
 def measured(name: str) -> tuple[float, float, float, float]:
     """(Cv, Ca) the core gives, and the exact ones (floats of the symbolic values)."""
     p = profile(name)
-    xs = np.sort(np.concatenate([GRID, [float(p.x_cv), float(p.x_ca)]]))
+    xs = np.unique(np.concatenate([GRID, [float(p.x_cv), float(p.x_ca)]]))
     _, v, a = core_profile(name, xs)
     return float(np.max(np.abs(v))), float(np.max(np.abs(a))), float(p.cv), float(p.ca)
 
@@ -100,11 +100,12 @@ def test_continuity_at_the_joints(name: str) -> None:
     p = profile(name)
     h = 1e-9
     cv, ca = float(p.cv), float(p.ca)
-    for j in [0.5, *(float(j) for j in p.joints)]:
+    joints = [float(j) for j in p.joints]
+    for j in [0.5, *joints]:  # the middle, where the core mirrors the first half
         s, v, a = core_profile(name, np.array([j - h, j + h]))
         assert abs(s[1] - s[0]) <= 2 * h * cv + 1e-15
         assert abs(v[1] - v[0]) <= 2 * h * ca + 1e-14
-        if p.accel_continuous:
+        if p.accel_continuous or j not in joints:
             assert abs(a[1] - a[0]) <= 2 * h * 100 + 1e-12, (name, j, a)
         else:  # the trapezoid's acceleration jumps by Ca at each joint, as specified
             assert abs(abs(a[1] - a[0]) - ca) <= 1e-12, (name, j, a)
@@ -194,6 +195,8 @@ def check_inverse(kind: str, name: str, amp: tuple[float, float], phi0: tuple[fl
     law = PointToPoint(*amp, duration, profile=name, phi10=phi0[0], phi20=phi0[1])
     r = rrplane.inverse_dynamics(BARS.arm(), platform, law, t, frame=frame)
     m1, m2 = reference_torques(kind, raw, name, amp, phi0, duration, t)
+    if max(np.max(np.abs(m1)), np.max(np.abs(m2))) == 0.0:  # at rest on a fixed platform
+        return float(max(np.max(np.abs(r.M1)), np.max(np.abs(r.M2))))
     return max_rel_pairs([(r.M1, m1), (r.M2, m2)])
 
 

@@ -37,6 +37,7 @@ def _constructors() -> list[tuple[str, object]]:
     p = rrplane.Platform
     return [("Arm", rrplane.Arm), ("Platform", p), ("rotating", p.rotating),
             ("spin_up", p.spin_up), ("station", p.station), ("Cycloidal", rrplane.Cycloidal),
+            ("PointToPoint", rrplane.PointToPoint),
             ("Tracking", rrplane.Tracking)]
 
 

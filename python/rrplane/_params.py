@@ -336,4 +336,5 @@ def check_sweep_keywords(
         simulate_keywords(simulate_options)
     if isinstance(grid, Mapping):
         for name, values in grid.items():
-            as_array(f"grid[{name!r}]", values)
+            if name != "profile":  # a dimension of names, checked by the sweep's plan
+                as_array(f"grid[{name!r}]", values)

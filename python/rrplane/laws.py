@@ -40,6 +40,7 @@ def profile_codes(value: Any, name: str = "profile") -> Param:
                              f"{', '.join(PROFILES)})")
     codes = np.empty(arr.shape, dtype=np.float64)
     for i, v in np.ndenumerate(arr):
+        v = v.item() if isinstance(v, np.generic) else v  # 'cubic', not np.str_('cubic')
         if not isinstance(v, str) or v not in PROFILES:
             raise ParameterError(f"{name} = {v!r}: unknown profile; known: "
                                  f"{', '.join(PROFILES)}")

@@ -472,6 +472,10 @@ class _Store:
                                   f"({type(exc).__name__}: {exc}); delete the store and rerun "
                                   "the sweep") from None
         ds = ds[list(self.meta["variables"])]
+        if "profile" in ds.coords:  # stored as codes; shown as the profiles' names
+            codes = np.asarray(ds["profile"].values).reshape(-1)
+            ds = ds.assign_coords(profile=("profile", [PROFILES[int(c)] for c in codes],
+                                           dict(ds["profile"].attrs)))
         attrs = dict(self.meta["attrs"])
         if chunks_done:
             done = self.done(decode=False)
