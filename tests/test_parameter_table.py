@@ -161,8 +161,8 @@ def test_cli_reaches_every_platform_parameter(kind: str, name: str) -> None:
 def test_toml_and_cli_reach_every_arm_and_law_parameter(name: str) -> None:
     owner = BY_NAME[name].owner
     cfg = parse_config({owner: {name: VALUE[name]}}, "test")
-    args = build_parser().parse_args(["torques", BY_NAME[name].option, repr(VALUE[name]),
-                                      "--out", "x.csv"])
+    text = VALUE[name] if isinstance(VALUE[name], str) else repr(VALUE[name])
+    args = build_parser().parse_args(["torques", BY_NAME[name].option, text, "--out", "x.csv"])
     obj = arm_from_args(args) if owner == "arm" else law_from_args(args)
     for got in (getattr(cfg, owner), obj):
         if isinstance(VALUE[name], str):  # a name (profile): the law is a point-to-point move

@@ -353,7 +353,8 @@ def make_plan(
     elif not isinstance(motion, (Cycloidal, PointToPoint)):
         raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
                              "rrplane.PointToPoint or JointStates")
-    kind_of_law = "cycloidal" if states is not None else law_kind(motion)
+    kind_of_law = law_kind(motion) if isinstance(motion, (Cycloidal, PointToPoint)) \
+        else "cycloidal"
     if states is None:
         others = [k for k in MOTION_NAMES if k in axes and k not in LAW_NAMES[kind_of_law]]
         if others:

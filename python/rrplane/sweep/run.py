@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._params import check_sweep_keywords
 from ..errors import ParameterError
+from ..laws import PointToPoint
 from ..model import Arm, Cycloidal, JointStates, Platform
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -122,7 +123,7 @@ def _in_memory_result(n: int, variables: Sequence[str]) -> dict[str, NDArray[np.
 def sweep(
     arm: Arm,
     platform: Platform,
-    motion: Cycloidal | JointStates | None,
+    motion: Cycloidal | PointToPoint | JointStates | None,
     t: ArrayLike,
     grid: Mapping[str, ArrayLike],
     *,
@@ -143,9 +144,9 @@ def sweep(
     ----------
     arm, platform, motion:
         The values of everything not swept (single values). ``motion`` is a
-        :class:`Cycloidal` law, or (``kind="inverse"``) explicit :class:`JointStates` of shape
-        ``t.shape`` shared by every design; with ``kind="forward"`` it may be None (the torque
-        source's law).
+        :class:`Cycloidal` or :class:`PointToPoint` law, or (``kind="inverse"``) explicit
+        :class:`JointStates` of shape ``t.shape`` shared by every design; with
+        ``kind="forward"`` it may be None (the torque source's law).
     t:
         1-D array of times (s), shared by every design.
     grid:
@@ -153,7 +154,8 @@ def sweep(
         product, with one dimension per name in this order. Names: ``l1 l2 m1 m2 c1 c2 J1 J2``
         (arm), ``omega omega_dot radius gravity_x gravity_y`` (platform; on a station
         ``altitude`` instead, which re-derives omega, radius and the field as
-        :meth:`Platform.station` does), ``A1 A2 omega0`` (the law).
+        :meth:`Platform.station` does), ``A1 A2 phi10 phi20`` and ``omega0`` (Cycloidal) or
+        ``duration profile accel_fraction`` (PointToPoint; ``profile`` a list of names).
     frame:
         ``"inertial"`` or ``"platform"``: the formulation of the torques (``kind="inverse"``).
     kind:
