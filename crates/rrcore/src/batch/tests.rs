@@ -354,3 +354,84 @@ fn shared_case(a2: Vec<f64>) {
         }
     }
 }
+
+#[test]
+fn point_to_point_cache_gives_the_same_bits() {
+    // One timing (duration, profile, fraction) for all: with amplitudes and start angles per
+    // design only the profile in time is shared, with everything shared the whole motion.
+    // The times run past both ends of the move (the hold), odd sizes off the lane blocks.
+    use crate::batch::motion::SharedMotion;
+    use crate::columns::PointToPointColumns;
+    use crate::model::Profile;
+    let mut o = owned(11, 301);
+    o.t = (0..301).map(|j| -0.2 + 1.5 * j as f64 / 300.0).collect();
+    let a1: Vec<f64> = (0..11).map(|i| -1.0 + 0.3 * i as f64).collect();
+    let phi20: Vec<f64> = (0..11).map(|i| 0.1 * i as f64).collect();
+    for profile in Profile::ALL {
+        let code = [profile.code()];
+        for per_design in [false, true] {
+            let law = PointToPointColumns {
+                a1: if per_design { &a1 } else { &[0.7] },
+                a2: &[-1.2],
+                duration: &[0.9],
+                profile: &code,
+                accel_fraction: Some(&[0.3]),
+                phi10: Some(&[0.25]),
+                phi20: per_design.then_some(&phi20[..]),
+            };
+            let b = Batch {
+                motion: MotionBatch {
+                    motion: MotionColumns::PointToPoint(law),
+                    ..batch(&o).motion
+                },
+                ..batch(&o)
+            };
+            let shared = b.motion.shared();
+            assert!(match &shared {
+                Some(SharedMotion::Profile(_)) => per_design,
+                Some(SharedMotion::Full(_)) => !per_design,
+                _ => false,
+            });
+            let (m1, m2) = run(&b, Frame::Inertial);
+            for i in [0, 4, 10] {
+                let pick = |c: &'static [f64], v: &[f64]| {
+                    if v.len() > 1 {
+                        vec![v[i]]
+                    } else {
+                        c.to_vec()
+                    }
+                };
+                let (oa1, op2) = (
+                    pick(&[0.7], law.a1),
+                    pick(&[0.0], law.phi20.unwrap_or(&[0.0])),
+                );
+                let one_law = PointToPointColumns {
+                    a1: &oa1,
+                    phi20: Some(&op2),
+                    ..law
+                };
+                let one = Batch {
+                    arm: ArmColumns {
+                        l1: &o.l1[i..i + 1],
+                        m2: &o.m2[i..i + 1],
+                        ..b.arm
+                    },
+                    platform: PlatformColumns {
+                        omega: &o.omega[i..i + 1],
+                        ..b.platform
+                    },
+                    motion: MotionBatch {
+                        n: 1,
+                        motion: MotionColumns::PointToPoint(one_law),
+                        ..b.motion
+                    },
+                };
+                assert!(one.motion.shared().is_none());
+                let (s1, s2) = run(&one, Frame::Inertial);
+                let row = i * o.t.len()..(i + 1) * o.t.len();
+                assert_eq!(&m1[row.clone()], &s1[..], "{profile:?} {per_design}");
+                assert_eq!(&m2[row], &s2[..], "{profile:?} {per_design}");
+            }
+        }
+    }
+}
