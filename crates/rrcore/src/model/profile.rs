@@ -338,6 +338,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::approx_constant)] // the published values, as rounded in print
     fn published_coefficients() {
         // Norton, Cam Design and Manufacturing Handbook, table of peak coefficients.
         let published = [
