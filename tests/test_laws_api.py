@@ -184,3 +184,17 @@ def test_core_refuses_a_bad_profile_code() -> None:
     with pytest.raises(ParameterError, match=r"^profile = 7: must be the code of a known"):
         _core.validate(1, motion=_core.PointToPointColumns(A1=one, A2=one, duration=one,
                                                           profile=np.full(1, 7.0)))
+
+
+def test_a_toml_sweep_over_profiles() -> None:
+    cfg = parse_config({"motion": {"duration": 0.5},
+                        "grid": {"profile": ["harmonic", "poly4567"], "A2": [1.0, 3.0]},
+                        "t": {"count": 11}}, "test")
+    ds = cfg.run()
+    assert list(ds["profile"].values) == ["harmonic", "poly4567"]
+    m = PointToPoint(1.0, 3.0, 0.5, profile="poly4567")
+    r = rrplane.inverse_dynamics(cfg.arm, cfg.platform, m, cfg.t)
+    assert float(ds["M1_peak"].values[1, 1]) == pytest.approx(np.max(np.abs(r.M1)), rel=1e-12)
+    with pytest.raises(rrplane.sweep_cli.ConfigError, match="profile"):
+        parse_config({"motion": {"duration": 0.5}, "grid": {"profile": ["harmonic", "x"]}},
+                     "test")

@@ -13,7 +13,8 @@ NUMBERS = ["nan", "inf", "-inf", "1e400", "1e308", "1e200", "-1", "0", "-0", "1e
            "", "0x10", "1_000", "10**12", "9" * 30, "5e-324", "1e12"]
 SAMPLES = ["1", "0", "-5", "2.5", "1e3", "1000000000000", "9" * 20, "3", "2"]
 FLOAT_OPTIONS = ["--omega", "--omega-dot", "--altitude", "--radius", "--A1", "--A2", "--omega0",
-                 "--l1", "--l2", "--m1", "--m2", "--t-end"]
+                 "--l1", "--l2", "--m1", "--m2", "--t-end", "--phi10", "--phi20", "--duration",
+                 "--accel-fraction"]
 SIM_OPTIONS = ["--kp", "--kd", "--rtol", "--atol", "--max-step", "--step", "--planned-omega",
                "--planned-altitude"]
 PLATFORMS = ["fixed", "rotating", "station", "general"]
@@ -60,6 +61,16 @@ FIXED = [
     ["simulate", "--out", "{tmp}/a.csv", "--samples", "1000000000000"],
     ["simulate", "--out", "{tmp}/a.csv", "--q0", "nan", "0"],
     ["simulate", "--out", "{tmp}/a.csv", "--q0", "-1e-3", "0"],
+    # the point-to-point laws (docs/theory.md §14)
+    ["torques", "--out", "{tmp}/a.csv", "--duration", "0"],
+    ["torques", "--out", "{tmp}/a.csv", "--duration", "1e-300", "--profile", "harmonic"],
+    ["torques", "--out", "{tmp}/a.csv", "--profile", "cubic"],
+    ["torques", "--out", "{tmp}/a.csv", "--duration", "1", "--omega0", "3"],
+    ["torques", "--out", "{tmp}/a.csv", "--profile", "trapezoidal", "--accel-fraction", "0.75"],
+    ["torques", "--out", "{tmp}/a.csv", "--accel-fraction", "0"],
+    ["simulate", "--out", "{tmp}/a.csv", "--duration", "0.5", "--phi10", "nan"],
+    ["simulate", "--out", "{tmp}/a.csv", "--profile", "modified_sine", "--torque", "tracking",
+     "--kp", "10", "--kd", "2", "--t-end", "3"],
 ]
 
 BASE_TOML = """
@@ -89,6 +100,16 @@ TOMLS = [
     "chunk_size = 99999999999999999999\n" + BASE_TOML, "not toml [[[",
     BASE_TOML.replace("l1 = 1.0", "l1 = -1.0"), BASE_TOML.replace("l1 = 1.0", "l1 = true"),
     "kind = \"forward\"\n" + BASE_TOML + "[forward]\nmethod = \"rk4\"\nrtol = nan\n",
+    BASE_TOML + "[motion]\nprofile = \"cubic\"\n",
+    BASE_TOML + "[motion]\nduration = -1.0\n",
+    BASE_TOML + "[motion]\nduration = 1.0\naccel_fraction = 0.9\n",
+    BASE_TOML + "[motion]\nduration = 1.0\nomega0 = 2.0\n",
+    BASE_TOML + "[motion]\nprofile = 3\n",
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "profile = [\"poly345\", \"nope\"]")
+    + "[motion]\nduration = 1.0\n",
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "profile = [\"poly345\", \"harmonic\"]")
+    + "[motion]\nduration = 1.0\n",
+    BASE_TOML.replace("m2 = [0.5, 1.0]", "duration = [1.0, 2.0]"),
 ]
 
 

@@ -155,6 +155,12 @@ class _Reader:
         if name not in GRID_NAMES:
             raise self.fail("[grid]", f"unknown parameter {name!r} (known: "
                                       f"{', '.join(GRID_NAMES)})")
+        choices = parameters.BY_NAME[name].choices
+        if choices:  # a dimension of names (profile): a list of them
+            if not isinstance(value, list) or not value:
+                raise self.fail(where, f"expected a non-empty list of names (of "
+                                       f"{', '.join(choices)}), got {value!r}")
+            return np.array([self.choice(x, where, choices) for x in value])
         if isinstance(value, list):
             if not value:
                 raise self.fail(where, "empty list")
