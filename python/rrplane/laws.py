@@ -34,7 +34,10 @@ def profile_codes(value: Any, name: str = "profile") -> Param:
     ParameterError
         For anything but known names; the message lists the known ones.
     """
-    arr = np.asarray(value)
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError):  # a ragged list, an object numpy cannot read
+        arr = np.empty(0)
     if arr.dtype.kind not in "UO" or arr.size == 0:
         raise ParameterError(f"{name} = {value!r}: expected a profile name (one of "
                              f"{', '.join(PROFILES)})")
