@@ -248,3 +248,17 @@ def test_inverse_dynamics_against_the_sympy_lagrangian(name: str) -> None:
         pairs += [(np.array([r.M1[i]]), np.array([ref[0]])),
                   (np.array([r.M2[i]]), np.array([ref[1]]))]
     assert max_rel_pairs(pairs) <= TOL
+
+
+@pytest.mark.parametrize("kind", KIND_NAMES)
+def test_cycloidal_law_with_a_start_pose_against_the_closed_form(kind: str) -> None:
+    platform, raw = platform_of(kind)
+    t = np.linspace(0.0, 1.5, 37)
+    law = rrplane.Cycloidal(0.8, -1.1, 4.0, phi10=1.2, phi20=-0.7)
+    r = rrplane.inverse_dynamics(BARS.arm(), platform, law, t)
+    st_ = list(law_states(0.8, -1.1, 4.0, t))
+    st_[0], st_[1] = st_[0] + 1.2, st_[1] - 0.7
+    rate = Rate(raw.w, raw.spin, raw.wd)
+    m1, m2 = closed_form.torques(closed_form.inertial_forces(
+        BARS.coefficients(), rate.w(t), rate.wd(t), raw.r, raw.gx, raw.gy, tuple(st_)))
+    assert max_rel_pairs([(r.M1, m1), (r.M2, m2)]) <= TOL

@@ -198,3 +198,16 @@ def test_a_toml_sweep_over_profiles() -> None:
     with pytest.raises(rrplane.sweep_cli.ConfigError, match="profile"):
         parse_config({"motion": {"duration": 0.5}, "grid": {"profile": ["harmonic", "x"]}},
                      "test")
+
+
+def test_rk4_feedforward_follows_the_move() -> None:
+    # RK4 runs designs in vector lanes; its error falls as the step to the fourth power.
+    law = PointToPoint(np.array([0.6, -0.9]), 1.1, 1.0, profile="poly4567", phi20=0.5)
+    arm = rrplane.Arm(np.array([1.0, 0.8]), 1.0, 1.0, 1.0)
+    t = np.linspace(0.0, 1.2, 61)
+    errs = []
+    for step in (0.01, 0.005):
+        r = rrplane.simulate(arm, rrplane.Platform.rotating(0.6), rrplane.Feedforward(law), t,
+                             method="rk4", step=step)
+        errs.append(float(np.max(np.abs(r.phi1 - law.states(t).phi1))))
+    assert errs[0] < 1e-6 and 8 < errs[0] / errs[1] < 32, errs
