@@ -35,6 +35,7 @@ from .forward import (
     simulate,
 )
 from .kinematics import Kinematics, PointKinematics, kinematics
+from .laws import PROFILES, PointToPoint
 from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
 from .sweep import SweepStoreError, open_sweep, sweep
@@ -49,6 +50,7 @@ __all__ = [
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
     "MU_EARTH",
+    "PROFILES",
     "TERM_NAMES",
     "Arm",
     "Cycloidal",
@@ -66,6 +68,7 @@ __all__ = [
     "Platform",
     "PlatformTorque",
     "PointKinematics",
+    "PointToPoint",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",

@@ -14,18 +14,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _core
-from .._core import ArmColumns, LawColumns, PlatformColumns, StateColumns
+from .._core import ArmColumns, LawColumns, PlatformColumns, PointToPointColumns, StateColumns
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
-from ..model import Arm, Cycloidal
+from ..model import Arm
 from .plan import (
     _STATION_DERIVED,
     ARM_NAMES,
+    LAW_NAMES,
     LOAD_REDUCTIONS,
-    MOTION_NAMES,
     PLATFORM_NAMES,
     SweepPlan,
     _platform,
+    make_law,
 )
 
 
@@ -71,7 +72,7 @@ def chunk_columns(
     if plan.states is not None:
         motion = plan.states.columns((), plan.t.size)
     else:
-        motion = {k: c for k in MOTION_NAMES if (c := col(k)) is not None}
+        motion = {k: c for k in LAW_NAMES[plan.law_kind] if (c := col(k)) is not None}
     return arm, platform, motion
 
 
@@ -120,7 +121,13 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
                    threads: int | None) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    law = motion if isinstance(motion, StateColumns) else LawColumns(**motion)
+    law: StateColumns | LawColumns | PointToPointColumns
+    if isinstance(motion, StateColumns):
+        law = motion
+    elif plan.law_kind == "point_to_point":
+        law = PointToPointColumns(**motion)
+    else:
+        law = LawColumns(**motion)
     # The loads are computed only when one of their reductions is asked for.
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
     out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
@@ -142,7 +149,7 @@ def _forward_chunk(plan: SweepPlan, start: int, stop: int,
     p = {k: _scalar_or_column(v) for k, v in plat_c.items()}
     platform = _platform(p, kind=plan.platform_kind)
     m = {k: _scalar_or_column(v) for k, v in mot_c.items()}
-    law = Cycloidal(m["A1"], m["A2"], m["omega0"])
+    law = make_law(m)
     torque = plan.torque
     if isinstance(torque, Feedforward):
         torque = Feedforward(law, arm=torque.arm, platform=torque.platform)

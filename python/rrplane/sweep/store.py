@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError, RrplaneError
+from ..laws import PROFILES
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
@@ -57,6 +58,8 @@ def _coord_attrs(name: str) -> dict[str, str]:
     attrs = {"long_name": f"swept parameter {name}"}
     if name in COORD_UNITS:
         attrs["units"] = COORD_UNITS[name]
+    if name == "profile":  # a dimension of names, held as codes (the Dataset shows the names)
+        attrs["codes"] = "indices in rrplane.PROFILES: " + " ".join(PROFILES)
     return attrs
 
 
@@ -469,6 +472,10 @@ class _Store:
                                   f"({type(exc).__name__}: {exc}); delete the store and rerun "
                                   "the sweep") from None
         ds = ds[list(self.meta["variables"])]
+        if "profile" in ds.coords:  # stored as codes; shown as the profiles' names
+            codes = np.asarray(ds["profile"].values).reshape(-1)
+            ds = ds.assign_coords(profile=("profile", [PROFILES[int(c)] for c in codes],
+                                           dict(ds["profile"].attrs)))
         attrs = dict(self.meta["attrs"])
         if chunks_done:
             done = self.done(decode=False)

@@ -28,8 +28,8 @@ use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::columns::{
-    check_times, ArmColumns, CycloidalColumns, FreeColumns, MotionColumns, PlatformColumns,
-    PlatformTorqueColumns, StateColumns, TorqueColumns,
+    check_times, ArmColumns, CycloidalColumns, FreeColumns, LawColumns, MotionColumns,
+    PlatformColumns, PlatformTorqueColumns, PointToPointColumns, StateColumns, TorqueColumns,
 };
 pub use free_inverse::{inverse_free, inverse_free_until, FreeInverseOut};
 pub use inverse::{

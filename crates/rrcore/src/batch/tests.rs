@@ -43,6 +43,8 @@ fn batch(o: &Owned) -> Batch<'_> {
                 a1: &[1.0],
                 a2: &o.a2,
                 omega0: &[std::f64::consts::TAU],
+                phi10: None,
+                phi20: None,
             }),
             t: &o.t,
         },
@@ -182,6 +184,8 @@ fn shared_columns_are_validated_once_whatever_n() {
             a1: &[1.0],
             a2: &[1.0],
             omega0: &[1.0],
+            phi10: None,
+            phi20: None,
         }),
         t: &t,
     };
@@ -403,7 +407,10 @@ fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
     for i in (0..len).step_by(53) {
         let (d, j) = (i / nt, i % nt);
         let (arm, pl) = (b.arm.get(d), b.platform.get(d));
-        let x = b.motion.lanes::<1>(d, j, j + 1, None).1;
+        let x = b
+            .motion
+            .lanes::<1>(d, j, j + 1, crate::batch::motion::Pre::None)
+            .1;
         let x = State {
             phi1: x.phi1.0[0],
             phi2: x.phi2.0[0],
@@ -477,6 +484,87 @@ fn load_reductions_match_the_series() {
                 "{i} {d}: {} {w}",
                 lr[i][d]
             );
+        }
+    }
+}
+
+#[test]
+fn point_to_point_cache_gives_the_same_bits() {
+    // One timing (duration, profile, fraction) for all: with amplitudes and start angles per
+    // design only the profile in time is shared, with everything shared the whole motion.
+    // The times run past both ends of the move (the hold), odd sizes off the lane blocks.
+    use crate::batch::motion::SharedMotion;
+    use crate::columns::PointToPointColumns;
+    use crate::model::Profile;
+    let mut o = owned(11, 301);
+    o.t = (0..301).map(|j| -0.2 + 1.5 * j as f64 / 300.0).collect();
+    let a1: Vec<f64> = (0..11).map(|i| -1.0 + 0.3 * i as f64).collect();
+    let phi20: Vec<f64> = (0..11).map(|i| 0.1 * i as f64).collect();
+    for profile in Profile::ALL {
+        let code = [profile.code()];
+        for per_design in [false, true] {
+            let law = PointToPointColumns {
+                a1: if per_design { &a1 } else { &[0.7] },
+                a2: &[-1.2],
+                duration: &[0.9],
+                profile: &code,
+                accel_fraction: Some(&[0.3]),
+                phi10: Some(&[0.25]),
+                phi20: per_design.then_some(&phi20[..]),
+            };
+            let b = Batch {
+                motion: MotionBatch {
+                    motion: MotionColumns::PointToPoint(law),
+                    ..batch(&o).motion
+                },
+                ..batch(&o)
+            };
+            let shared = b.motion.shared();
+            assert!(match &shared {
+                Some(SharedMotion::Profile(_)) => per_design,
+                Some(SharedMotion::Full(_)) => !per_design,
+                _ => false,
+            });
+            let (m1, m2) = run(&b, Frame::Inertial);
+            for i in [0, 4, 10] {
+                let pick = |c: &'static [f64], v: &[f64]| {
+                    if v.len() > 1 {
+                        vec![v[i]]
+                    } else {
+                        c.to_vec()
+                    }
+                };
+                let (oa1, op2) = (
+                    pick(&[0.7], law.a1),
+                    pick(&[0.0], law.phi20.unwrap_or(&[0.0])),
+                );
+                let one_law = PointToPointColumns {
+                    a1: &oa1,
+                    phi20: Some(&op2),
+                    ..law
+                };
+                let one = Batch {
+                    arm: ArmColumns {
+                        l1: &o.l1[i..i + 1],
+                        m2: &o.m2[i..i + 1],
+                        ..b.arm
+                    },
+                    platform: PlatformColumns {
+                        omega: &o.omega[i..i + 1],
+                        ..b.platform
+                    },
+                    motion: MotionBatch {
+                        n: 1,
+                        motion: MotionColumns::PointToPoint(one_law),
+                        ..b.motion
+                    },
+                };
+                assert!(one.motion.shared().is_none());
+                let (s1, s2) = run(&one, Frame::Inertial);
+                let row = i * o.t.len()..(i + 1) * o.t.len();
+                assert_eq!(&m1[row.clone()], &s1[..], "{profile:?} {per_design}");
+                assert_eq!(&m2[row], &s2[..], "{profile:?} {per_design}");
+            }
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::columns::{at, FreeColumns};
 use crate::error::{try_vec, Error, Result, Stop};
 use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
-use crate::model::Cycloidal;
+use crate::model::motion::Law;
 use rayon::prelude::*;
 
 /// One design's eight output series: the six of [`SERIES_NAMES`] then theta and omega.
@@ -25,7 +25,7 @@ struct FreeSystem<'a> {
     model: FreeModel,
     source: Source<'a>,
     /// A tracking controller whose model platform is free: its law, model and gains.
-    free_tracking: Option<(Cycloidal, FreeModel, crate::algorithm::torque::Gains<f64>)>,
+    free_tracking: Option<(Law, FreeModel, crate::algorithm::torque::Gains<f64>)>,
     free: FreeColumns<'a>,
     b: usize,
 }
