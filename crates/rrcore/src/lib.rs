@@ -29,7 +29,7 @@ pub mod error;
 pub mod lanes;
 pub mod model;
 
-pub use algorithm::{gradient, integrate, inverse};
+pub use algorithm::{dop853, gradient, integrate, inverse};
 pub use batch::reduce as sweep;
 pub use batch::simulate as forward;
 pub use lanes::{real, simd};

@@ -1,4 +1,5 @@
-//! ODE integrators over fixed-size states: classic RK4 and Dormand–Prince 5(4).
+//! ODE integrators over fixed-size states: classic RK4 and Dormand–Prince 5(4) (DOP853, the
+//! eighth-order pair, is in [`super::dop853`] and shares the settings and helpers here).
 //!
 //! Written by hand rather than taken from an ODE crate: the batch runs one integration per
 //! design inside rayon's parallel loop, so the steppers must work on stack arrays with no
@@ -10,7 +11,7 @@ use crate::lanes::real::Real;
 
 /// Steps between two polls of the [`Stop`] flag (a poll is one relaxed load; this keeps even a
 /// single long integration responsive to Ctrl-C within milliseconds).
-const POLL_STEPS: u64 = 256;
+pub(crate) const POLL_STEPS: u64 = 256;
 
 /// The reason of a [`Failure`] caused by a raised [`Stop`] flag.
 pub const INTERRUPTED: &str = "interrupted";
@@ -29,6 +30,8 @@ pub struct Stats {
     pub accepted: u64,
     /// Rejected steps (always 0 for RK4).
     pub rejected: u64,
+    /// Right-hand side evaluations (SciPy's `nfev`), including the starting step's.
+    pub evaluations: u64,
 }
 
 /// Why an integration stopped early.
@@ -43,7 +46,11 @@ pub struct Failure {
 }
 
 #[inline(always)]
-fn axpy<const N: usize, S: Real>(y: &[S; N], h: f64, terms: &[(f64, &[S; N])]) -> [S; N] {
+pub(crate) fn axpy<const N: usize, S: Real>(
+    y: &[S; N],
+    h: f64,
+    terms: &[(f64, &[S; N])],
+) -> [S; N] {
     let mut out = *y;
     for (c, k) in terms {
         let hc = S::splat(h * c);
@@ -132,6 +139,7 @@ pub fn rk4<const N: usize, S: Real>(
             y = rk4_step(f, t[j - 1] + i as f64 * h, &y, h);
         }
         stats.accepted += m;
+        stats.evaluations += 4 * m;
         if let Some(lane) = y.iter().filter_map(|v| v.first_nonfinite()).min() {
             return Err(Failure {
                 t: t[j],
@@ -149,7 +157,7 @@ pub fn rk4<const N: usize, S: Real>(
 /// above it would let a call run for hours before it could fail.
 pub const MAX_STEPS: u64 = 1_000_000_000;
 
-/// Settings of [`dopri5`].
+/// Settings of the adaptive methods ([`dopri5`] and [`super::dop853::dop853`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     /// Relative tolerance.
@@ -162,6 +170,21 @@ pub struct Tolerances {
     pub min_step: f64,
     /// Most steps (accepted + rejected) allowed.
     pub max_steps: u64,
+}
+
+/// Below this `rtol` the default adaptive method is DOP853, at or above it dopri5.
+///
+/// The rule behind `simulate`'s default `method`: an eighth-order pair takes far fewer steps
+/// than a fifth-order one once the tolerance is tight (on the benches' 10 s trajectory at
+/// 1e-8, about 5x fewer steps for 2x the stages each), while at loose tolerances dopri5's
+/// six stages a step cost less. The default tolerances (`rtol` = 1e-10) are below it, so the
+/// default method is DOP853.
+pub const DOP853_BELOW_RTOL: f64 = 1e-8;
+
+/// Whether the adaptive method for `rtol` (when none is named) is DOP853 (see
+/// [`DOP853_BELOW_RTOL`]); dopri5 otherwise.
+pub fn default_is_dop853(rtol: f64) -> bool {
+    rtol < DOP853_BELOW_RTOL
 }
 
 impl Default for Tolerances {
@@ -230,14 +253,16 @@ fn error_norm<const N: usize>(
     (sum / N as f64).sqrt()
 }
 
-/// Hairer's starting step: an explicit Euler step's behaviour sets the scale.
-fn initial_step<const N: usize>(
+/// Hairer's starting step: an explicit Euler step's behaviour sets the scale; `exponent` is
+/// one over the error estimator's order plus one (1/5 for dopri5, 1/8 for DOP853).
+pub(crate) fn initial_step<const N: usize>(
     f: &impl Ode<N>,
     t0: f64,
     y0: &[f64; N],
     f0: &[f64; N],
     tol: &Tolerances,
     span: f64,
+    exponent: f64,
 ) -> f64 {
     let norm = |v: &[f64; N]| {
         let s: f64 = (0..N)
@@ -262,9 +287,32 @@ fn initial_step<const N: usize>(
     let h1 = if d1.max(d2) <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
     } else {
-        (0.01 / d1.max(d2)).powf(1.0 / 5.0)
+        (0.01 / d1.max(d2)).powf(exponent)
     };
     (100.0 * h0).min(h1).min(span).min(tol.max_step)
+}
+
+/// A step cap that needs more steps than the budget fails at once (as RK4's does), instead
+/// of running for years before `max_steps` is reached.
+pub(crate) fn within_budget(
+    method: &str,
+    t0: f64,
+    t_end: f64,
+    tol: &Tolerances,
+) -> Result<(), Failure> {
+    let needed = (t_end - t0) / tol.max_step;
+    if needed > tol.max_steps as f64 {
+        return Err(Failure {
+            t: t0,
+            reason: format!(
+                "{method} needs at least {needed:.3e} steps with max_step = {:e}, more than \
+                 max_steps = {} (raise max_step or max_steps)",
+                tol.max_step, tol.max_steps
+            ),
+            lane: 0,
+        });
+    }
+    Ok(())
 }
 
 /// Adaptive Dormand–Prince 5(4) with error control from `t[0]` to the last output time.
@@ -283,20 +331,7 @@ pub fn dopri5<const N: usize>(
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
     let (t0, t_end) = (t[0], t[t.len() - 1]);
-    // A step cap that needs more steps than the budget fails at once (as RK4's does), instead
-    // of running for years before max_steps is reached.
-    let needed = (t_end - t0) / tol.max_step;
-    if needed > tol.max_steps as f64 {
-        return Err(Failure {
-            t: t0,
-            reason: format!(
-                "dopri5 needs at least {needed:.3e} steps with max_step = {:e}, more than \
-                 max_steps = {} (raise max_step or max_steps)",
-                tol.max_step, tol.max_steps
-            ),
-            lane: 0,
-        });
-    }
+    within_budget("dopri5", t0, t_end, tol)?;
     let mut stats = Stats::default();
     let mut y = y0;
     out(0, &y);
@@ -307,7 +342,8 @@ pub fn dopri5<const N: usize>(
         return Ok(stats);
     }
     let mut k1 = f.rhs(t0, &y);
-    let mut h = initial_step(f, t0, &y, &k1, tol, t_end - t0);
+    let mut h = initial_step(f, t0, &y, &k1, tol, t_end - t0, 1.0 / 5.0);
+    stats.evaluations += 2;
     let mut tc = t0;
     let mut next = 1; // next output index
     let mut rejected_last = false;
@@ -361,6 +397,7 @@ pub fn dopri5<const N: usize>(
         );
         let t1 = if last { t_end } else { tc + h_try };
         let k7 = f.rhs(t1, &y1);
+        stats.evaluations += 6;
         let mut e = [0.0; N];
         for i in 0..N {
             e[i] = h_try

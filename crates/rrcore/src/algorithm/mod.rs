@@ -6,8 +6,10 @@
 //! * [`energy`]: the Jacobi integral;
 //! * [`gradient`]: the central field's gravity-gradient forces and potential;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
-//! * [`integrate`]: the RK4 and Dormand–Prince integrators.
+//! * [`integrate`]: the RK4 and Dormand–Prince 5(4) integrators;
+//! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output.
 
+pub mod dop853;
 pub mod energy;
 pub mod forward;
 pub mod gradient;

@@ -42,6 +42,29 @@ pub enum Method {
     },
     /// Adaptive Dormand–Prince 5(4) with dense output.
     Dopri5(Tolerances),
+    /// Adaptive DOP853 (Hairer's eighth-order pair) with its seventh-order dense output.
+    Dop853(Tolerances),
+}
+
+impl Method {
+    /// The adaptive method used when none is named: DOP853 below
+    /// [`crate::integrate::DOP853_BELOW_RTOL`], dopri5 otherwise.
+    pub fn adaptive(tol: Tolerances) -> Method {
+        if crate::integrate::default_is_dop853(tol.rtol) {
+            Method::Dop853(tol)
+        } else {
+            Method::Dopri5(tol)
+        }
+    }
+
+    /// The method's name, as `simulate(method=...)` takes it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Rk4 { .. } => "rk4",
+            Method::Dopri5(_) => "dopri5",
+            Method::Dop853(_) => "dop853",
+        }
+    }
 }
 
 /// A batch of `n` designs to simulate over the output times `t`.
@@ -129,7 +152,7 @@ impl SimBatch<'_> {
             Method::Rk4 { max_steps: 0, .. } => {
                 Err(Error::parameter("max_steps", 0.0, "must be at least 1"))
             }
-            Method::Dopri5(tol) => {
+            Method::Dopri5(tol) | Method::Dop853(tol) => {
                 let positive = |name: &str, v: f64| {
                     if v.is_finite() && v > 0.0 {
                         Ok(())

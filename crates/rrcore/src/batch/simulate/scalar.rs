@@ -1,6 +1,7 @@
-//! One design integrated by itself (dopri5, sampled torques, the gravity gradient), in `f64`.
+//! One design integrated by itself (dopri5, DOP853, sampled torques, the gravity gradient), in `f64`.
 
 use super::{Method, Row, SimBatch};
+use crate::algorithm::dop853::dop853;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::forward::accelerations_trig;
 use crate::algorithm::gradient::gradient;
@@ -130,6 +131,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
                 rk4(&sys, batch.t, y0, step, max_steps, self.stop, write)
             }
             Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, self.stop, write),
+            Method::Dop853(tol) => dop853(&sys, batch.t, y0, &tol, self.stop, write),
         }
     }
 }
