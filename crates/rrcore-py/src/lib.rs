@@ -221,12 +221,14 @@ fn validate<'py>(
 /// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,
 /// `M2`; `kp`, `kd`). `initial` (InitialColumns) holds `phi1`, `phi2`, `dphi1`, `dphi2`.
 /// Returns a dict of flat arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`,
-/// `rejected` (`n`). `max_steps` bounds the steps of either method (RK4 refuses a step needing
-/// more). Unset tolerances are the core's (`DEFAULT_*`).
+/// `rejected`, `evaluations` (`n`) and `method` (the method's name). `max_steps` bounds the
+/// steps of every method (RK4 refuses a step needing more). Unset tolerances are the core's
+/// (`DEFAULT_*`); an unset method is DOP853 for `rtol < DOP853_BELOW_RTOL`, else dopri5.
+/// `output_every = k` writes only `t[::k]` (RK4 still steps through every time of `t`).
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
-    cubic=None, feedforward=None, threads=None))]
+    cubic=None, feedforward=None, threads=None, output_every=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -247,6 +249,7 @@ fn simulate<'py>(
     cubic: Option<&Bound<'py, PyAny>>,
     feedforward: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    output_every: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let defaults = Tolerances::default();
@@ -258,9 +261,24 @@ fn simulate<'py>(
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
-        let method = given(method).map_or(Ok(DEFAULT_METHOD.to_string()), |m| {
-            str_arg(py, "method", &m)
-        })?;
+        let method = given(method)
+            .map(|m| str_arg(py, "method", &m))
+            .transpose()?;
+        let every = match given(output_every) {
+            None => 1,
+            Some(v) => {
+                let k = count_arg(py, "output_every", &v)?;
+                if k == 0 {
+                    return Err(param_err(
+                        py,
+                        "output_every",
+                        Some(&v),
+                        "output_every = 0: expected a positive integer".to_string(),
+                    ));
+                }
+                k
+            }
+        };
         let rtol = real("rtol", rtol)?.unwrap_or(defaults.rtol);
         let atol = real("atol", atol)?.unwrap_or(defaults.atol);
         let step = real("step", step)?;
@@ -337,21 +355,24 @@ fn simulate<'py>(
                 ));
             }
         };
-        let method = match method.as_str() {
-            "rk4" => Method::Rk4 { step, max_steps },
-            "dopri5" => Method::Dopri5(Tolerances {
-                rtol,
-                atol,
-                max_step: max_step.unwrap_or(defaults.max_step),
-                min_step,
-                max_steps,
-            }),
-            other => {
+        let tol = Tolerances {
+            rtol,
+            atol,
+            max_step: max_step.unwrap_or(defaults.max_step),
+            min_step,
+            max_steps,
+        };
+        let method = match method.as_deref() {
+            None => Method::adaptive(tol),
+            Some("rk4") => Method::Rk4 { step, max_steps },
+            Some("dopri5") => Method::Dopri5(tol),
+            Some("dop853") => Method::Dop853(tol),
+            Some(other) => {
                 return Err(param_err(
                     py,
                     "method",
                     None,
-                    format!("method = {other:?}: expected 'rk4' or 'dopri5'"),
+                    format!("method = {other:?}: expected 'rk4', 'dopri5' or 'dop853'"),
                 ));
             }
         };
@@ -367,19 +388,20 @@ fn simulate<'py>(
         };
         // Every input is checked before anything is allocated.
         batch.validate(&method).map_err(|e| to_py(py, e))?;
-        let len = n.saturating_mul(t.len());
+        let len = n.saturating_mul(forward::output_times(t, every).len());
         let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
-        let counts = zeros::<u64>(py, 2, n, "uint64", "the step counts")?;
+        let counts = zeros::<u64>(py, 3, n, "uint64", "the step counts")?;
         let stats = {
             let mut w = writers(&arrays);
             let series = six(py, slices(py, &mut w)?)?;
             run(py, threads, |stop| {
-                forward::simulate_until(&batch, method, SimOut { series }, stop)
+                forward::simulate_every(&batch, method, every, SimOut { series }, stop)
             })?
         };
         for (a, pick) in counts.iter().zip([
             (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
             |s| s.rejected,
+            |s| s.evaluations,
         ]) {
             let mut w = a.readwrite();
             let buf = w
@@ -393,11 +415,14 @@ fn simulate<'py>(
         for (name, a) in forward::SERIES_NAMES.iter().zip(arrays) {
             out.set_item(name, a)?;
         }
-        let [accepted, rejected]: [Bound<'py, PyArray1<u64>>; 2] = counts
-            .try_into()
-            .map_err(|_| rr_err(py, Class::Internal, "two count arrays expected"))?;
+        let [accepted, rejected, evaluations]: [Bound<'py, PyArray1<u64>>; 3] =
+            counts
+                .try_into()
+                .map_err(|_| rr_err(py, Class::Internal, "three count arrays expected"))?;
         out.set_item("accepted", accepted)?;
         out.set_item("rejected", rejected)?;
+        out.set_item("evaluations", evaluations)?;
+        out.set_item("method", method.name())?;
         Ok(out)
     })
 }
@@ -465,9 +490,6 @@ fn check_times<'py>(
     })
 }
 
-/// The integration method `simulate` uses when none is given.
-const DEFAULT_METHOD: &str = "dopri5";
-
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -485,12 +507,15 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<TorqueColumns>()?;
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
+    // Whether the polynomial sin_cos fuses multiply-add (false on a CPU without FMA).
+    m.add("FMA", rrcore::simd::fused())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
     m.add("MAX_STEPS", MAX_STEPS)?;
     // The solver's defaults, read from the core (Python's signatures and help use these).
     let tol = Tolerances::default();
-    m.add("DEFAULT_METHOD", DEFAULT_METHOD)?;
+    // simulate's method when none is named: DOP853 below this rtol, else dopri5.
+    m.add("DOP853_BELOW_RTOL", rrcore::integrate::DOP853_BELOW_RTOL)?;
     m.add("DEFAULT_RTOL", tol.rtol)?;
     m.add("DEFAULT_ATOL", tol.atol)?;
     m.add("DEFAULT_MIN_STEP", tol.min_step)?;

@@ -10,8 +10,10 @@
 //!   steps per iteration;
 //! * `forward/rk4_batch`: `forward::simulate` with RK4, 1000 trajectories (different masses)
 //!   x 1000 steps (the peer is numpy's batched RK4 in `benches/peers.py`);
-//! * `forward/dopri5`: `forward::simulate` with Dormand–Prince 5(4), one 10 s trajectory at
-//!   rtol = atol = 1e-8, 1001 output times (the peer is SciPy's `solve_ivp(method="DOP853")`).
+//! * `forward/dopri5`, `forward/dop853`: `forward::simulate` with Dormand–Prince 5(4) and with
+//!   DOP853, one 10 s trajectory at rtol = atol = 1e-8, 1001 output times (the peer is SciPy's
+//!   `solve_ivp(method="DOP853")`); each prints its right-hand side count once, so that the
+//!   time per right-hand side is the bench's time over it.
 //!
 //! The sweep reductions are benched in `sweep.rs`.
 
@@ -159,7 +161,12 @@ fn bench_rk4_step(c: &mut Criterion) {
 }
 
 /// Runs `forward::simulate` on `n` designs (masses of AB from 0.5 to 2 kg) over `t`.
-fn run_simulation(m2: &[f64], t: &[f64], method: Method, series: &mut [Vec<f64>; 6]) {
+fn run_simulation(
+    m2: &[f64],
+    t: &[f64],
+    method: Method,
+    series: &mut [Vec<f64>; 6],
+) -> Vec<rrcore::integrate::Stats> {
     let p = forward_platform();
     let batch = SimBatch {
         n: m2.len(),
@@ -182,8 +189,7 @@ fn run_simulation(m2: &[f64], t: &[f64], method: Method, series: &mut [Vec<f64>;
     let out = SimOut {
         series: [a, b, c, d, e, f],
     };
-    let stats = simulate(black_box(&batch), method, out).expect("a valid simulation");
-    black_box(stats);
+    black_box(simulate(black_box(&batch), method, out).expect("a valid simulation"))
 }
 
 /// `n` output times from 0 to 10 s.
@@ -227,9 +233,19 @@ fn bench_simulate(c: &mut Criterion) {
     };
     let mut one: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; t.len()]);
     group.throughput(Throughput::Elements(1));
-    group.bench_function("dopri5", |b| {
-        pool.install(|| b.iter(|| run_simulation(&[1.0], &t, Method::Dopri5(tol), &mut one)));
-    });
+    for (name, method) in [
+        ("dopri5", Method::Dopri5(tol)),
+        ("dop853", Method::Dop853(tol)),
+    ] {
+        let s = run_simulation(&[1.0], &t, method, &mut one)[0];
+        eprintln!(
+            "forward/{name}: {} accepted, {} rejected, {} right-hand sides per trajectory",
+            s.accepted, s.rejected, s.evaluations
+        );
+        group.bench_function(name, |b| {
+            pool.install(|| b.iter(|| run_simulation(&[1.0], &t, method, &mut one)));
+        });
+    }
     group.finish();
 }
 

@@ -5,8 +5,13 @@
 //! time sample or design, with a branch-free polynomial `sin_cos` that the compiler vectorizes).
 //!
 //! Lane arithmetic is plain IEEE arithmetic and [`poly_sin_cos`] uses correctly rounded fused
-//! multiply-adds, so every code path (baseline, AVX2, AVX-512) produces the same bits for the
-//! same lanes: the CPU only changes the speed.
+//! multiply-adds, so on a CPU with FMA every code path (baseline, AVX2, AVX-512) produces the
+//! same bits for the same lanes: the CPU only changes the speed. A CPU without FMA (an x86-64
+//! before Haswell) would have to emulate each fused multiply-add by a libm call, about 20x
+//! slower, so there the polynomial uses separate multiplies and adds instead
+//! ([`poly_sin_cos_unfused`], chosen by [`crate::lanes::simd::fused`] once per process): its
+//! results may differ from the FMA machines' in the last bits, but every thread of a process
+//! takes the same path, so results still do not depend on the thread count.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -124,8 +129,15 @@ impl<const W: usize> Real for Lanes<W> {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let (mut s, mut c) = ([0.0; W], [0.0; W]);
-        for ((x, s), c) in self.0.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-            (*s, *c) = poly_sin_cos(*x);
+        // One test per block of lanes, outside the loops, so that each loop vectorizes.
+        if crate::lanes::simd::fused() {
+            for ((x, s), c) in self.0.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+                (*s, *c) = poly_sin_cos(*x);
+            }
+        } else {
+            for ((x, s), c) in self.0.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+                (*s, *c) = poly_sin_cos_unfused(*x);
+            }
         }
         // Rare: arguments beyond the reduction's exact range take the libm path (a NaN gives
         // NaN either way).
@@ -168,11 +180,16 @@ impl<const W: usize> Lanes<W> {
     }
 }
 
-/// `(sin x, cos x)` by [`poly_sin_cos`] within its range, else libm.
+/// `(sin x, cos x)` by [`poly_sin_cos`] (without FMA: [`poly_sin_cos_unfused`]) within its
+/// range, else libm.
 #[inline(always)]
 pub fn fast_sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= POLY_LIMIT {
-        poly_sin_cos(x)
+        if crate::lanes::simd::fused() {
+            poly_sin_cos(x)
+        } else {
+            poly_sin_cos_unfused(x)
+        }
     } else {
         x.sin_cos()
     }
@@ -184,10 +201,35 @@ pub const POLY_LIMIT: f64 = 1.0e6;
 
 /// `(sin x, cos x)` without branches: quadrant reduction by pi/2 in three parts (Cody and
 /// Waite), then Cephes' minimax polynomials on [-pi/4, pi/4] (S. L. Moshier, Cephes Math
-/// Library, sin.c). Accurate to about one ulp for |x| <= [`POLY_LIMIT`].
+/// Library, sin.c). Accurate to about one ulp for |x| <= [`POLY_LIMIT`]. Fused multiply-adds
+/// (hardware FMA in the dispatched kernels); see [`poly_sin_cos_unfused`] for CPUs without.
+#[inline(always)]
+pub fn poly_sin_cos(x: f64) -> (f64, f64) {
+    poly_sin_cos_with::<true>(x)
+}
+
+/// [`poly_sin_cos`] with separate multiplies and adds (for CPUs without FMA, where a fused
+/// multiply-add is a libm call): the same reduction and polynomials, each product rounded.
+/// The reduction stays exact, as Cephes designed it for such machines (the parts of pi/2 have
+/// few enough bits that `q * P1` and `q * P2` are exact); about one ulp, like the fused form.
+#[inline(always)]
+pub fn poly_sin_cos_unfused(x: f64) -> (f64, f64) {
+    poly_sin_cos_with::<false>(x)
+}
+
+/// `a * b + c`, fused (one rounding) or not.
+#[inline(always)]
+fn madd<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
 #[inline(always)]
 #[allow(clippy::excessive_precision)] // the constants as Cephes publishes them
-pub fn poly_sin_cos(x: f64) -> (f64, f64) {
+fn poly_sin_cos_with<const FUSED: bool>(x: f64) -> (f64, f64) {
     // pi/2 split so that q * P1 and q * P2 are exact for the q in range.
     const P1: f64 = 1.570_796_251_296_997_070_31;
     const P2: f64 = 7.549_789_415_861_596_353_36e-8;
@@ -200,9 +242,9 @@ pub fn poly_sin_cos(x: f64) -> (f64, f64) {
     let q = qm - MAGIC;
     // Fused multiply-adds: one rounding each, and hardware FMA in the dispatched AVX2 and
     // AVX-512 kernels (the baseline build computes the same bits in software).
-    let r = (-q).mul_add(P3, (-q).mul_add(P2, (-q).mul_add(P1, x)));
+    let r = madd::<FUSED>(-q, P3, madd::<FUSED>(-q, P2, madd::<FUSED>(-q, P1, x)));
     let z = r * r;
-    let horner = |c: &[f64]| c.iter().fold(0.0f64, |acc, &ci| acc.mul_add(z, ci));
+    let horner = |c: &[f64]| c.iter().fold(0.0f64, |acc, &ci| madd::<FUSED>(acc, z, ci));
     const SIN: [f64; 6] = [
         1.589_623_015_765_465_680_60e-10,
         -2.505_074_776_285_780_728_66e-8,
@@ -219,8 +261,8 @@ pub fn poly_sin_cos(x: f64) -> (f64, f64) {
         -1.388_888_888_887_305_641_16e-3,
         4.166_666_666_666_659_292_18e-2,
     ];
-    let sin_r = (r * z).mul_add(horner(&SIN), r);
-    let cos_r = (z * z).mul_add(horner(&COS), (-0.5f64).mul_add(z, 1.0));
+    let sin_r = madd::<FUSED>(r * z, horner(&SIN), r);
+    let cos_r = madd::<FUSED>(z * z, horner(&COS), madd::<FUSED>(-0.5, z, 1.0));
     // Quadrant k = q mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
     let swap = quadrant & 1 == 1;
     let (s, c) = if swap { (cos_r, sin_r) } else { (sin_r, cos_r) };
@@ -253,12 +295,16 @@ mod tests {
             std::f64::consts::PI,
             1e-300,
         ]);
+        let mut unfused: f64 = 0.0;
         for a in args {
             let (s, c) = poly_sin_cos(a);
             let (s0, c0) = a.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            let (s, c) = poly_sin_cos_unfused(a);
+            unfused = unfused.max((s - s0).abs()).max((c - c0).abs());
         }
         assert!(worst < 4.0 * f64::EPSILON, "{worst:e}");
+        assert!(unfused < 4.0 * f64::EPSILON, "{unfused:e}");
     }
 
     #[test]

@@ -2,9 +2,15 @@
 //!
 //! The kernels are generic `#[inline(always)]` code over [`crate::lanes::real::Lanes`]; [`dispatch`]
 //! calls them from a function compiled for AVX-512 or AVX2 when the CPU supports it, so the
-//! same source is vectorized for each target. Because no kernel fuses multiply-add, the result
-//! bits do not depend on the path taken. `RRPLANE_SIMD=baseline|avx2|avx512` forces a path
+//! same source is vectorized for each target. No kernel fuses multiply-add except the
+//! polynomial `sin_cos`, whose fused operation is correctly rounded on every path, so the
+//! result bits do not depend on the path taken. `RRPLANE_SIMD=baseline|avx2|avx512` forces a path
 //! (for benchmarks and tests); an unsupported request falls back to what the CPU has.
+//!
+//! The one fused operation, the polynomial `sin_cos`'s multiply-add, is fused only where the
+//! CPU has FMA ([`fused`]): without it (an x86-64 before Haswell) the baseline uses separate
+//! multiplies and adds, not libm's software `fma`; its bits may then differ in the last place
+//! from an FMA machine's. `RRPLANE_SIMD=nofma` forces that path on any CPU (tests, benches).
 
 use std::sync::OnceLock;
 
@@ -54,7 +60,7 @@ pub fn isa() -> Isa {
             Isa::Avx512 => 2,
         };
         let wanted = match std::env::var("RRPLANE_SIMD").as_deref() {
-            Ok("baseline") => Isa::Baseline,
+            Ok("baseline" | "nofma") => Isa::Baseline,
             Ok("avx2") => Isa::Avx2,
             _ => best,
         };
@@ -62,6 +68,28 @@ pub fn isa() -> Isa {
             wanted
         } else {
             best
+        }
+    })
+}
+
+/// Whether the polynomial `sin_cos` fuses its multiply-adds (decided once per process, so
+/// every thread computes the same bits): where the CPU has hardware FMA (x86-64 with the
+/// `fma` feature; aarch64 and other targets, whose `mul_add` is an instruction or a correct
+/// libm), unless `RRPLANE_SIMD=nofma` asks for separate multiplies and adds.
+#[inline(always)]
+pub fn fused() -> bool {
+    static FUSED: OnceLock<bool> = OnceLock::new();
+    *FUSED.get_or_init(|| {
+        if std::env::var("RRPLANE_SIMD").as_deref() == Ok("nofma") {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            is_x86_feature_detected!("fma")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            true
         }
     })
 }

@@ -177,6 +177,11 @@ pub(super) const JACOBI_LANES: usize = 8;
 /// One group of lanes: RK4 over designs `first .. first + rows.len()`.
 pub(super) struct Rk4Group<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
+    /// The steps: the times of `batch.t` up to the last output time.
+    pub(super) grid: &'a [f64],
+    /// The output times (every `every`-th time of the grid).
+    pub(super) t_out: &'a [f64],
+    pub(super) every: usize,
     pub(super) first: usize,
     pub(super) step: Option<f64>,
     pub(super) max_steps: u64,
@@ -250,16 +255,21 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             Lanes::splat(0.0),
         ];
         let rows = self.rows;
+        let every = self.every;
         // The callback only scatters the lanes (closures are compiled apart from the
         // dispatched kernel); H is computed after, in time lanes, by the kernel itself.
         let result = rk4(
             &sys,
-            batch.t,
+            self.grid,
             y0,
             self.step,
             self.max_steps,
             self.stop,
             |j, y| {
+                if j % every != 0 {
+                    return;
+                }
+                let j = j / every;
                 for (l, row) in rows.iter_mut().enumerate() {
                     for i in 0..4 {
                         row[i][j] = y[i].0[l];
@@ -269,7 +279,7 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             },
         );
         for (row, (k, p)) in rows.iter_mut().zip(arms.iter().zip(platforms.iter())) {
-            jacobi_series(k, p, batch.t, &mut row[..]);
+            jacobi_series(k, p, self.t_out, &mut row[..]);
         }
         result.map_err(|f| (self.first + f.lane, f))
     }

@@ -236,8 +236,34 @@ pub fn simulate_until(
     out: SimOut<'_>,
     stop: &Stop,
 ) -> Result<Vec<Stats>> {
+    simulate_every(batch, method, 1, out, stop)
+}
+
+/// The output times of [`simulate_every`]: `t[0], t[every], t[2 every], ...` (the last at or
+/// before `t[T - 1]`).
+pub fn output_times(t: &[f64], every: usize) -> Vec<f64> {
+    t.iter().step_by(every.max(1)).copied().collect()
+}
+
+/// [`simulate_until`] writing only every `every`-th time of `batch.t` (see [`output_times`];
+/// `out` holds `n * output_times(t, every).len()` values per series). RK4 still steps
+/// through every time of `t` (refined by its `step`), up to the last output time, so its
+/// outputs equal those of the full run bitwise; the adaptive methods integrate to the last
+/// output time with the same steps as for the output times alone.
+pub fn simulate_every(
+    batch: &SimBatch<'_>,
+    method: Method,
+    every: usize,
+    out: SimOut<'_>,
+    stop: &Stop,
+) -> Result<Vec<Stats>> {
     batch.validate(&method)?;
-    let (n, nt) = (batch.n, batch.t.len());
+    if every == 0 {
+        return Err(Error::parameter("output_every", 0.0, "must be at least 1"));
+    }
+    let t_out = output_times(batch.t, every);
+    let grid = &batch.t[..(t_out.len() - 1) * every + 1];
+    let (n, nt) = (batch.n, t_out.len());
     let len = checked_len(n, nt, "the simulation's series")?;
     for buf in out.series.iter() {
         if buf.len() != len {
@@ -285,6 +311,9 @@ pub fn simulate_until(
                 }
                 let r = simd::dispatch(Rk4Group {
                     batch,
+                    grid,
+                    t_out: &t_out,
+                    every,
                     first,
                     step,
                     max_steps,
@@ -312,6 +341,9 @@ pub fn simulate_until(
                 }
                 let r = simd::dispatch(ScalarDesign {
                     batch,
+                    grid,
+                    t_out: &t_out,
+                    every,
                     method,
                     stop,
                     b,
@@ -353,7 +385,7 @@ pub fn simulate_until(
             value: at.value,
             design: b,
             sample: j,
-            t: batch.t[j],
+            t: t_out[j],
             hint: extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p)),
         });
     }

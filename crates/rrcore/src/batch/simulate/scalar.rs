@@ -1,5 +1,6 @@
 //! One design integrated by itself (dopri5, DOP853, sampled torques, the gravity gradient), in `f64`.
 
+use super::lanes::jacobi_series;
 use super::{Method, Row, SimBatch};
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::energy::jacobi;
@@ -90,6 +91,11 @@ impl Ode<5> for System<'_> {
 /// dispatched so its polynomial `sin_cos` uses hardware FMA.
 pub(super) struct ScalarDesign<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
+    /// RK4's steps: the times of `batch.t` up to the last output time.
+    pub(super) grid: &'a [f64],
+    /// The output times (every `every`-th time of the grid).
+    pub(super) t_out: &'a [f64],
+    pub(super) every: usize,
     pub(super) method: Method,
     pub(super) stop: &'a Stop,
     pub(super) b: usize,
@@ -115,24 +121,39 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             at(batch.dq0[1], b),
             0.0,
         ];
-        let write = |j: usize, y: &[f64; 5]| {
-            let p = sys.platform.state_at(batch.t[j]);
-            let mut h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]]);
-            if sys.platform.gradient_mu != 0.0 {
+        let t_out = self.t_out;
+        // H is computed per output only with the gravity gradient (its potential is a
+        // quadrature); otherwise after the integration, in time lanes (a libm sin_cos pair per
+        // output would cost as much as the integration's right-hand sides at tight tolerances).
+        let per_output = sys.platform.gradient_mu != 0.0;
+        let mut write = |j: usize, y: &[f64; 5]| {
+            let mut h = 0.0;
+            if per_output {
+                let p = sys.platform.state_at(t_out[j]);
                 let pl = &sys.platform;
-                h += gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+                h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
+                    + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
             }
             for (buf, v) in row.iter_mut().zip([y[0], y[1], y[2], y[3], h, y[4]]) {
                 buf[j] = v;
             }
         };
-        match self.method {
+        let result = match self.method {
             Method::Rk4 { step, max_steps } => {
-                rk4(&sys, batch.t, y0, step, max_steps, self.stop, write)
+                let every = self.every;
+                rk4(&sys, self.grid, y0, step, max_steps, self.stop, |j, y| {
+                    if j % every == 0 {
+                        write(j / every, y)
+                    }
+                })
             }
-            Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, self.stop, write),
-            Method::Dop853(tol) => dop853(&sys, batch.t, y0, &tol, self.stop, write),
+            Method::Dopri5(tol) => dopri5(&sys, t_out, y0, &tol, self.stop, write),
+            Method::Dop853(tol) => dop853(&sys, t_out, y0, &tol, self.stop, write),
+        };
+        if !per_output {
+            jacobi_series(&sys.k, &sys.platform, t_out, &mut row[..]);
         }
+        result
     }
 }
 

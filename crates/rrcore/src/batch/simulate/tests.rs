@@ -195,3 +195,43 @@ fn drivers_budget_cancel_and_name_extreme_designs() {
         assert_eq!(e, Error::Cancelled);
     }
 }
+
+#[test]
+fn the_default_adaptive_method_and_output_every() {
+    let tol = |rtol| Tolerances {
+        rtol,
+        ..Tolerances::default()
+    };
+    assert_eq!(Method::adaptive(Tolerances::default()).name(), "dop853");
+    assert_eq!(Method::adaptive(tol(1e-8)).name(), "dopri5");
+    assert_eq!(Method::adaptive(tol(9.9e-9)).name(), "dop853");
+    // Every 5th of 11 times: t = 0, 0.5, 1; the same values as the full run's, bitwise.
+    let t: Vec<f64> = (0..11).map(|j| j as f64 / 10.0).collect();
+    let b = free_batch(&[1.0, 2.0], &t);
+    let rk4 = Method::Rk4 {
+        step: Some(1e-3),
+        max_steps: 10_000,
+    };
+    let run = |every: usize| -> Result<(Vec<Vec<f64>>, Vec<Stats>)> {
+        let len = 2 * output_times(&t, every).len();
+        let mut series: Vec<Vec<f64>> = (0..6).map(|_| vec![0.0; len]).collect();
+        let mut it = series.iter_mut();
+        let out = SimOut {
+            series: std::array::from_fn(|_| it.next().unwrap().as_mut_slice()),
+        };
+        let stats = simulate_every(&b, rk4, every, out, &NEVER)?;
+        Ok((series, stats))
+    };
+    let (full, _) = run(1).unwrap();
+    let (part, stats) = run(5).unwrap();
+    assert!(stats.iter().all(|s| s.accepted == 1000), "{stats:?}");
+    for (f, p) in full.iter().zip(&part) {
+        for d in 0..2 {
+            for (k, j) in [0, 5, 10].iter().enumerate() {
+                assert_eq!(p[d * 3 + k].to_bits(), f[d * 11 + j].to_bits());
+            }
+        }
+    }
+    let e = run(0).unwrap_err();
+    assert!(e.to_string().contains("output_every"), "{e}");
+}
