@@ -189,9 +189,10 @@ def bench_rk4(args: argparse.Namespace, rep: Report) -> None:
 
 
 def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
-    """One adaptive trajectory against SciPy's solve_ivp at the same tolerance."""
+    """One adaptive trajectory (dopri5 and DOP853) against SciPy's DOP853 at the same
+    tolerance."""
     tol = args.tol
-    print(f"\ndopri5, one {FORWARD_SPAN:g} s trajectory, rtol = atol = {tol:g}")
+    print(f"\ndopri5 and dop853, one {FORWARD_SPAN:g} s trajectory, rtol = atol = {tol:g}")
     bench = f"one {FORWARD_SPAN:g} s trajectory, rtol=atol={tol:g}"
     k, p = coeffs(1.0, 1.0, 1.0, 1.0), FORWARD_PLAT
     t = np.linspace(0.0, FORWARD_SPAN, 1001)
@@ -210,28 +211,34 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
     # One trajectory is one task: the default call runs it on rayon's global pool, while
     # threads=1 builds a one-thread pool per call (its start-up is part of that row).
     items: list[Timed] = []
-    for key, threads in (("default", None), ("1", 1)):
-        row = Row(bench, "rrplane.simulate(method='dopri5')", key, unit="trajectory",
-                  note="1001 dense outputs; " + (
-                      "threads=None: the global pool" if threads is None
-                      else "threads=1: a one-thread pool (built once, then reused)"))
-        call = rr_simulate(np.array([1.0]), t, method="dopri5", threads=threads, tol=tol)
-        err = float(np.max(np.abs(rr_states(call())[:, :4, 0].T - tight.y[:4])))
-        ok, row.check = rep.agree(f"rrplane dopri5 (threads={threads}) vs DOP853 at 1e-13",
-                                  err, 1e3 * tol)
-        items.append(Timed(key, row, discard(call) if ok else None, 1))
+    for method in ("dopri5", "dop853"):
+        for threads in (None, 1):
+            key = f"{method} {'default' if threads is None else threads}"
+            call = rr_simulate(np.array([1.0]), t, method=method, threads=threads, tol=tol)
+            res = call()
+            row = Row(bench, f"rrplane.simulate(method='{method}')",
+                      "default" if threads is None else "1", unit="trajectory",
+                      note=f"1001 dense outputs; {int(res.evaluations)} rhs calls; " + (
+                          "threads=None: the global pool" if threads is None
+                          else "threads=1: a one-thread pool (built once, then reused)"))
+            err = float(np.max(np.abs(rr_states(res)[:, :4, 0].T - tight.y[:4])))
+            ok, row.check = rep.agree(f"rrplane {method} (threads={threads}) vs DOP853 at 1e-13",
+                                      err, 1e3 * tol)
+            items.append(Timed(key, row, discard(call) if ok else None, 1))
     items.append(Timed("scipy", Row(bench, "SciPy solve_ivp(method='DOP853')", "1",
                                     unit="trajectory", check=check_sp,
                                     note=f"{sol.nfev} rhs calls; t_eval = 1001 times; ratio to"
-                                    " rrplane's default call"),
-                       discard(scipy_run) if ok_sp else None, 1, "default"))
+                                    " rrplane's default dop853 call"),
+                       discard(scipy_run) if ok_sp else None, 1, "dop853 default"))
     rows = rep.timed(items, args.fast_repeat)
     rep.extend(items)
-    note = "rrplane's default call (one trajectory runs on one thread)"
-    with_one = speedup(rows["scipy"], rows["1"])
-    if with_one:
-        note += f"; with threads=1: {with_one:.3g}x"
-    rep.target("dopri5, one trajectory vs SciPy DOP853", rows["scipy"].ratio, 300.0, note)
+    for method, target in (("dopri5", 300.0), ("dop853", 150.0)):
+        note = "rrplane's default call (one trajectory runs on one thread)"
+        ratio = speedup(rows["scipy"], rows[f"{method} default"])
+        with_one = speedup(rows["scipy"], rows[f"{method} 1"])
+        if with_one:
+            note += f"; with threads=1: {with_one:.3g}x"
+        rep.target(f"{method}, one trajectory vs SciPy DOP853", ratio, target, note)
 
 
 def bench_sweep(args: argparse.Namespace, rep: Report) -> None:

@@ -16,7 +16,8 @@ SIMD: Final[str]
 TERM_NAMES: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
-DEFAULT_METHOD: Final[str]
+DOP853_BELOW_RTOL: Final[float]
+FMA: Final[bool]
 DEFAULT_RTOL: Final[float]
 DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
@@ -110,7 +111,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              step: float | None = None, max_step: float | None = None,
              min_step: float | None = None, max_steps: int | None = None,
              cubic: bool | None = None, feedforward: bool | None = None,
-             threads: int | None = None) -> dict[str, NDArray[Any]]: ...
+             threads: int | None = None,
+             output_every: int | None = None) -> dict[str, Any]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | StateColumns, t: _Array, frame: str | None = None,

@@ -280,7 +280,7 @@ def as_threads(threads: object) -> int | None:
 
 
 #: Integration methods of :func:`rrplane.simulate`.
-METHODS: tuple[str, ...] = ("dopri5", "rk4")
+METHODS: tuple[str, ...] = ("dopri5", "dop853", "rk4")
 #: Formulations of :func:`rrplane.inverse_dynamics` and :func:`rrplane.sweep`.
 FRAMES: tuple[str, ...] = ("inertial", "platform")
 #: Kinds of :func:`rrplane.sweep`.
@@ -299,7 +299,7 @@ def simulate_keywords(options: Mapping[str, Any]) -> dict[str, Any]:
             out[key] = as_real(key, out[key], positive=True, optional=True)
     if "max_steps" in out:
         out["max_steps"] = as_count("max_steps", out["max_steps"])
-    if "method" in out:
+    if out.get("method") is not None:  # None: the core's default for the tolerance
         out["method"] = as_choice("method", out["method"], METHODS)
     return out
 

@@ -18,6 +18,7 @@ from ._params import (
     Param,
     as_array,
     as_choice,
+    as_count,
     as_flag,
     as_param,
     as_threads,
@@ -34,8 +35,11 @@ from .model import AngleSeries, Arm, Cycloidal, Platform
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
+#: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5
+#: (the core's rule, ``rrcore::integrate::DOP853_BELOW_RTOL``).
+DOP853_BELOW_RTOL: float = _core.DOP853_BELOW_RTOL
 
-Method = Literal["dopri5", "rk4"]
+Method = Literal["dopri5", "dop853", "rk4"]
 __all__ = ["METHODS", "Feedforward", "SampledTorque", "SimulationResult", "Tracking",
            "TorqueSource", "simulate"]
 #: Interpolation kinds of :class:`SampledTorque`.
@@ -161,8 +165,9 @@ class SimulationResult(AngleSeries):
     """A simulated motion at the output times ``t``.
 
     ``phi1``, ``phi2`` (rad), ``dphi1``, ``dphi2`` (rad/s), the Jacobi integral ``H`` (J) and
-    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted`` and
-    ``rejected`` (steps per trajectory) have shape ``S``.
+    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted``,
+    ``rejected`` (steps per trajectory) and ``evaluations`` (right-hand side evaluations per
+    trajectory, SciPy's ``nfev``) have shape ``S``; ``method`` is the method that ran.
     """
 
     t: NDArray[np.float64]
@@ -174,6 +179,7 @@ class SimulationResult(AngleSeries):
     work: NDArray[np.float64]
     accepted: NDArray[np.int64]
     rejected: NDArray[np.int64]
+    evaluations: NDArray[np.int64]
     method: str
 
 
@@ -261,13 +267,14 @@ def simulate(
     *,
     q0: ArrayLike | None = None,
     dq0: ArrayLike | None = None,
-    method: Method = "dopri5",
+    method: Method | None = None,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     step: float | None = None,
     max_step: float | None = None,
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
+    output_every: int | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 
@@ -279,19 +286,29 @@ def simulate(
     torque:
         :class:`Feedforward`, :class:`SampledTorque`, :class:`Tracking`, or None (free motion).
     t:
-        Output times, strictly increasing (s). Integration starts at ``t[0]``.
+        Output times, strictly increasing (s). Integration starts at ``t[0]``. With
+        ``output_every``, the times RK4 steps through, of which every ``output_every``-th is
+        written.
     q0, dq0:
         Initial angles and rates ``(phi1, phi2)`` (each a number or an array). Default: the
         torque source's motion law at ``t[0]``, else rest at zero.
     method:
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
-        ``max_step``, ``max_steps``) and dense output at ``t``; ``"rk4"``: classic RK4 with
-        the spacing of ``t`` as its step, or ``step`` to refine it.
+        ``max_step``, ``max_steps``) and dense output at ``t``; ``"dop853"``: Hairer's
+        eighth-order pair with the same options and its seventh-order dense output;
+        ``"rk4"``: classic RK4 with the spacing of ``t`` as its step, or ``step`` to refine
+        it. Default: ``"dop853"`` for ``rtol`` below :data:`DOP853_BELOW_RTOL` (so with the
+        default tolerances), else ``"dopri5"``.
     rtol, atol, max_steps:
         Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
         :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
     threads:
         Number of threads (default: all cores); results do not depend on it.
+    output_every:
+        Write only ``t[::output_every]`` (the result's ``t``; the integration ends at its last
+        time). RK4 still steps through every time of ``t`` (refined by ``step``), so 1000
+        steps need not write 1000 rows and the rows written equal the full run's bitwise; the
+        adaptive methods simply take ``t[::output_every]`` as their output times.
 
     Raises
     ------
@@ -308,6 +325,7 @@ def simulate(
     solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)
+    every = as_count("output_every", output_every, least=1, optional=True) or 1
     t = as_times(t)
     kind, plan, law = _torque_parts(torque, arm, platform)
     parts = {} if plan is None else plan.labelled()
@@ -339,11 +357,13 @@ def simulate(
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
-        threads=threads,
+        threads=threads, output_every=every,
     )
+    t = t[::every]
     full = shape + t.shape
     series = {k: out[k].reshape(full) for k in ("phi1", "phi2", "dphi1", "dphi2", "H", "work")}
     return SimulationResult(
         t=t, **series, accepted=out["accepted"].astype(np.int64).reshape(shape),
-        rejected=out["rejected"].astype(np.int64).reshape(shape), method=method,
+        rejected=out["rejected"].astype(np.int64).reshape(shape),
+        evaluations=out["evaluations"].astype(np.int64).reshape(shape), method=out["method"],
     )

@@ -13,6 +13,7 @@ from ..forward import (
     DEFAULT_ATOL,
     DEFAULT_MAX_STEPS,
     DEFAULT_RTOL,
+    DOP853_BELOW_RTOL,
     METHODS,
     Feedforward,
     TorqueSource,
@@ -100,12 +101,13 @@ def _torque_from_args(
 
 def _solver_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """The keyword arguments of :func:`rrplane.simulate` given by --method and its options."""
-    only = {"rk4": ("step",), "dopri5": ("rtol", "atol", "max_step", "max_steps")}
-    for method, names in only.items():
-        for name in names:
-            if getattr(args, name) is not None and args.method != method:
-                raise UsageError(f"--{name.replace('_', '-')} applies to --method {method} only")
-    return {name: getattr(args, name) for name in only[args.method]
+    adaptive = ("rtol", "atol", "max_step", "max_steps")
+    rk4 = args.method == "rk4"
+    for name in ("step", *adaptive):
+        if getattr(args, name) is not None and rk4 != (name == "step"):
+            which = "rk4" if name == "step" else "dopri5 or dop853"
+            raise UsageError(f"--{name.replace('_', '-')} applies to --method {which} only")
+    return {name: getattr(args, name) for name in (("step",) if rk4 else adaptive)
             if getattr(args, name) is not None}
 
 
@@ -194,17 +196,19 @@ def _add_simulate(sub: Any) -> None:
     g.add_argument("--dq0", type=finite, nargs=2, metavar=("DPHI1", "DPHI2"),
                    help="initial rates (rad/s)")
     g = p.add_argument_group("integrator")
-    g.add_argument("--method", choices=METHODS, default="dopri5",
-                   help="dopri5 (default: adaptive Dormand-Prince 5(4)) or rk4 (fixed steps: "
-                        "the sample spacing, or --step)")
+    g.add_argument("--method", choices=METHODS, default=None,
+                   help="dopri5 (adaptive Dormand-Prince 5(4)), dop853 (adaptive, 8th order) "
+                        f"or rk4 (fixed steps: the sample spacing, or --step); default dop853 "
+                        f"for rtol < {DOP853_BELOW_RTOL:g}, else dopri5")
     g.add_argument("--rtol", type=positive,
-                   help=f"dopri5: relative tolerance (default {DEFAULT_RTOL:g})")
+                   help=f"dopri5, dop853: relative tolerance (default {DEFAULT_RTOL:g})")
     g.add_argument("--atol", type=positive,
-                   help=f"dopri5: absolute tolerance (default {DEFAULT_ATOL:g})")
+                   help=f"dopri5, dop853: absolute tolerance (default {DEFAULT_ATOL:g})")
     g.add_argument("--max-step", type=positive, metavar="S",
-                   help="dopri5: largest step (s; default none)")
+                   help="dopri5, dop853: largest step (s; default none)")
     g.add_argument("--max-steps", type=steps, metavar="N",
-                   help=f"dopri5: most steps before giving up (default {DEFAULT_MAX_STEPS})")
+                   help="dopri5, dop853: most steps before giving up (default "
+                        f"{DEFAULT_MAX_STEPS})")
     g.add_argument("--step", type=positive, metavar="S",
                    help="rk4: largest step (s; default the sample spacing)")
     g = p.add_argument_group("output")

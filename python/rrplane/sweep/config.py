@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import parameters
 from ..errors import ParameterError
-from ..forward import Feedforward, Tracking
+from ..forward import METHODS, Feedforward, Tracking
 from ..model import Arm, Cycloidal, Platform
 from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS
 from .run import sweep
@@ -244,7 +244,7 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
         for k in _SIMULATE_KEYS:
             if k in ft:
                 if k == "method":
-                    options[k] = r.choice(ft[k], "[forward] method", ("dopri5", "rk4"))
+                    options[k] = r.choice(ft[k], "[forward] method", METHODS)
                 elif k == "max_steps":
                     options[k] = r.integer(ft[k], "[forward] max_steps", 1)
                 else:
