@@ -309,7 +309,7 @@ def _choice_calls() -> list[Any]:
         ("sweep", "frame", ("inertial", "platform"),
          lambda v: sweep(ARM, FIXED, LAW, T, {}, frame=v)),
         ("sweep", "kind", ("inverse", "forward"), lambda v: sweep(ARM, FIXED, LAW, T, {}, kind=v)),
-        ("simulate", "method", ("dopri5", "rk4"),
+        ("simulate", "method", ("dopri5", "dop853", "rk4"),
          lambda v: simulate(ARM, FIXED, None, T, method=v)),
         ("SampledTorque", "kind", ("linear", "cubic"),
          lambda v: SampledTorque([0.0, 1.0], [0.0, 1.0], [0.0, 1.0], kind=v)),
@@ -318,8 +318,10 @@ def _choice_calls() -> list[Any]:
         ("Platform", "kind", ("general", "fixed", "rotating", "spin-up", "station"),
          lambda v: Platform(kind=v)),
     ]
+    # method=None is simulate's default (issue 15: the core picks dop853 or dopri5 by rtol).
     return [pytest.param(name, valid, call, value, id=f"{entry}.{name}-{label}")
-            for entry, name, valid, call in calls for label, value in BAD_CHOICES.items()]
+            for entry, name, valid, call in calls for label, value in BAD_CHOICES.items()
+            if not (name == "method" and value is None)]
 
 
 @pytest.mark.parametrize(("name", "valid", "call", "value"), _choice_calls())

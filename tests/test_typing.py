@@ -74,7 +74,7 @@ def test_stub_classes_list_the_fields_of_the_module(name: str) -> None:
 
 
 def test_stub_constants_have_their_runtime_types() -> None:
-    kinds = {"float": float, "int": int, "str": str, "list[str]": list}
+    kinds = {"float": float, "int": int, "str": str, "list[str]": list, "bool": bool}
     for node in _stub().body:
         if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
             if node.target.id.startswith("_"):

@@ -35,8 +35,9 @@ from .model import AngleSeries, Arm, Cycloidal, Platform
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
-#: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5
-#: (the core's rule, ``rrcore::integrate::DOP853_BELOW_RTOL``).
+#: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5,
+#: and dopri5 under a :class:`SampledTorque` (the core's rule,
+#: ``rrcore::integrate::DOP853_BELOW_RTOL``).
 DOP853_BELOW_RTOL: float = _core.DOP853_BELOW_RTOL
 
 Method = Literal["dopri5", "dop853", "rk4"]
@@ -298,7 +299,9 @@ def simulate(
         eighth-order pair with the same options and its seventh-order dense output;
         ``"rk4"``: classic RK4 with the spacing of ``t`` as its step, or ``step`` to refine
         it. Default: ``"dop853"`` for ``rtol`` below :data:`DOP853_BELOW_RTOL` (so with the
-        default tolerances), else ``"dopri5"``.
+        default tolerances), else ``"dopri5"``; ``"dopri5"`` under a :class:`SampledTorque`
+        (its interpolant is not smooth at the samples, where an eighth-order error estimate
+        misjudges the steps).
     rtol, atol, max_steps:
         Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
         :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).

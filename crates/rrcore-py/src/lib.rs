@@ -223,7 +223,8 @@ fn validate<'py>(
 /// Returns a dict of flat arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`,
 /// `rejected`, `evaluations` (`n`) and `method` (the method's name). `max_steps` bounds the
 /// steps of every method (RK4 refuses a step needing more). Unset tolerances are the core's
-/// (`DEFAULT_*`); an unset method is DOP853 for `rtol < DOP853_BELOW_RTOL`, else dopri5.
+/// (`DEFAULT_*`); an unset method is DOP853 for `rtol < DOP853_BELOW_RTOL` (dopri5 under
+/// sampled torques), else dopri5.
 /// `output_every = k` writes only `t[::k]` (RK4 still steps through every time of `t`).
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
@@ -363,7 +364,7 @@ fn simulate<'py>(
             max_steps,
         };
         let method = match method.as_deref() {
-            None => Method::adaptive(tol),
+            None => Method::adaptive(tol, &torque),
             Some("rk4") => Method::Rk4 { step, max_steps },
             Some("dopri5") => Method::Dopri5(tol),
             Some("dop853") => Method::Dop853(tol),

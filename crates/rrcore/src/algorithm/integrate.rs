@@ -178,13 +178,17 @@ pub struct Tolerances {
 /// than a fifth-order one once the tolerance is tight (on the benches' 10 s trajectory at
 /// 1e-8, about 5x fewer steps for 2x the stages each), while at loose tolerances dopri5's
 /// six stages a step cost less. The default tolerances (`rtol` = 1e-10) are below it, so the
-/// default method is DOP853.
+/// default method is DOP853 — except under sampled torques (see [`default_is_dop853`]).
 pub const DOP853_BELOW_RTOL: f64 = 1e-8;
 
-/// Whether the adaptive method for `rtol` (when none is named) is DOP853 (see
-/// [`DOP853_BELOW_RTOL`]); dopri5 otherwise.
-pub fn default_is_dop853(rtol: f64) -> bool {
-    rtol < DOP853_BELOW_RTOL
+/// Whether the adaptive method (when none is named) is DOP853: for `rtol` below
+/// [`DOP853_BELOW_RTOL`] with a smooth right-hand side; dopri5 otherwise. Sampled torques are
+/// not smooth (linear interpolation has kinks at the samples, cubic Hermite jumps in its
+/// second derivative): an eighth-order error estimate misjudges steps across them, so DOP853
+/// rejects more steps than it accepts there and still errs more than dopri5 (measured: 4e-9
+/// against 4e-10 at rtol = 1e-12 on 400 cubic samples, with 2.5x the right-hand sides).
+pub fn default_is_dop853(rtol: f64, smooth: bool) -> bool {
+    smooth && rtol < DOP853_BELOW_RTOL
 }
 
 impl Default for Tolerances {

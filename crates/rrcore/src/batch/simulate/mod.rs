@@ -47,10 +47,12 @@ pub enum Method {
 }
 
 impl Method {
-    /// The adaptive method used when none is named: DOP853 below
-    /// [`crate::integrate::DOP853_BELOW_RTOL`], dopri5 otherwise.
-    pub fn adaptive(tol: Tolerances) -> Method {
-        if crate::integrate::default_is_dop853(tol.rtol) {
+    /// The adaptive method used when none is named for `torque`: DOP853 below
+    /// [`crate::integrate::DOP853_BELOW_RTOL`] unless the torques are sampled, dopri5
+    /// otherwise (see [`crate::integrate::default_is_dop853`]).
+    pub fn adaptive(tol: Tolerances, torque: &TorqueColumns<'_>) -> Method {
+        let smooth = !matches!(torque, TorqueColumns::Sampled { .. });
+        if crate::integrate::default_is_dop853(tol.rtol, smooth) {
             Method::Dop853(tol)
         } else {
             Method::Dopri5(tol)

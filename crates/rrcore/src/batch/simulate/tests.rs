@@ -202,9 +202,20 @@ fn the_default_adaptive_method_and_output_every() {
         rtol,
         ..Tolerances::default()
     };
-    assert_eq!(Method::adaptive(Tolerances::default()).name(), "dop853");
-    assert_eq!(Method::adaptive(tol(1e-8)).name(), "dopri5");
-    assert_eq!(Method::adaptive(tol(9.9e-9)).name(), "dop853");
+    let zero = TorqueColumns::Zero;
+    assert_eq!(
+        Method::adaptive(Tolerances::default(), &zero).name(),
+        "dop853"
+    );
+    assert_eq!(Method::adaptive(tol(1e-8), &zero).name(), "dopri5");
+    assert_eq!(Method::adaptive(tol(9.9e-9), &zero).name(), "dop853");
+    let sampled = TorqueColumns::Sampled {
+        t: &[0.0, 1.0],
+        m1: &[0.0, 1.0],
+        m2: &[0.0, 1.0],
+        cubic: true,
+    };
+    assert_eq!(Method::adaptive(tol(1e-12), &sampled).name(), "dopri5");
     // Every 5th of 11 times: t = 0, 0.5, 1; the same values as the full run's, bitwise.
     let t: Vec<f64> = (0..11).map(|j| j as f64 / 10.0).collect();
     let b = free_batch(&[1.0, 2.0], &t);
