@@ -218,7 +218,7 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
             res = call()
             row = Row(bench, f"rrplane.simulate(method='{method}')",
                       "default" if threads is None else "1", unit="trajectory",
-                      note=f"1001 dense outputs; {int(res.evaluations)} rhs calls; " + (
+                      note=f"1001 dense outputs; {int(np.ravel(res.evaluations)[0])} rhs calls; " + (
                           "threads=None: the global pool" if threads is None
                           else "threads=1: a one-thread pool (built once, then reused)"))
             err = float(np.max(np.abs(rr_states(res)[:, :4, 0].T - tight.y[:4])))

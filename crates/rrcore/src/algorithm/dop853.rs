@@ -233,15 +233,24 @@ use tableau::{A, BHH, C, D, E5};
 /// output's).
 type Stages<const N: usize> = [[f64; N]; 16];
 
+/// `sum_j a_j k_j` over the sparse row `row`, stage by stage: the states' sums are independent
+/// chains (and vector lanes), where a sum per state would be one long chain after another.
+#[inline(always)]
+fn combine<const N: usize>(row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
+    let mut s = [0.0; N];
+    for &(j, a) in row {
+        for (si, kj) in s.iter_mut().zip(&k[j]) {
+            *si += a * kj;
+        }
+    }
+    s
+}
+
 /// `y + h * sum_j a_j k_j` over the sparse row `row` (the sum first, then one multiply by `h`).
 #[inline(always)]
 fn stage<const N: usize>(y: &[f64; N], h: f64, row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
     let mut out = *y;
-    for (o, i) in out.iter_mut().zip(0..N) {
-        let mut s = 0.0;
-        for &(j, a) in row {
-            s += a * k[j][i];
-        }
+    for (o, s) in out.iter_mut().zip(combine(row, k)) {
         *o += h * s;
     }
     out
@@ -260,16 +269,16 @@ fn error_norm<const N: usize>(
     tol: &Tolerances,
 ) -> f64 {
     let (mut s5, mut s3) = (0.0, 0.0);
+    let e5s = combine(&E5, k);
+    let mut e3s = *b;
+    for &(j, e) in &BHH {
+        for (e3, kj) in e3s.iter_mut().zip(&k[j]) {
+            *e3 -= e * kj;
+        }
+    }
     for i in 0..N {
         let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
-        let mut e5 = 0.0;
-        for &(j, e) in &E5 {
-            e5 += e * k[j][i];
-        }
-        let mut e3 = b[i];
-        for &(j, e) in &BHH {
-            e3 -= e * k[j][i];
-        }
+        let (e5, e3) = (e5s[i], e3s[i]);
         s5 += (e5 / sc) * (e5 / sc);
         s3 += (e3 / sc) * (e3 / sc);
     }
@@ -300,12 +309,10 @@ fn dense_coefficients<const N: usize>(
         c[0][i] = dy;
         c[1][i] = h * k[0][i] - dy;
         c[2][i] = 2.0 * dy - h * (k[12][i] + k[0][i]);
-        for (r, row) in D.iter().enumerate() {
-            let mut s = 0.0;
-            for &(j, d) in row {
-                s += d * k[j][i];
-            }
-            c[3 + r][i] = h * s;
+    }
+    for (r, row) in D.iter().enumerate() {
+        for (ci, s) in c[3 + r].iter_mut().zip(combine(row, k)) {
+            *ci = h * s;
         }
     }
     c
