@@ -324,10 +324,13 @@ fn dense_at<const N: usize>(c: &[[f64; N]; 7], y0: &[f64; N], theta: f64) -> [f6
     let th1 = 1.0 - theta;
     let mut out = [0.0; N];
     for i in 0..N {
-        let mut v = c[6][i];
-        for (r, cr) in c[..6].iter().enumerate().rev() {
-            v = cr[i] + if r % 2 == 1 { theta } else { th1 } * v;
-        }
+        // Written out: a loop over the factors kept its branch per term.
+        let v = c[5][i] + theta * c[6][i];
+        let v = c[4][i] + th1 * v;
+        let v = c[3][i] + theta * v;
+        let v = c[2][i] + th1 * v;
+        let v = c[1][i] + theta * v;
+        let v = c[0][i] + th1 * v;
         out[i] = y0[i] + theta * v;
     }
     out
@@ -450,14 +453,11 @@ pub fn dop853<const N: usize>(
                 let yo = if t[next] == t1 {
                     y1 // exact at the step's end
                 } else {
-                    let c = match dense {
-                        Some(c) => c,
-                        None => {
-                            stats.evaluations += 3;
-                            *dense.insert(dense_coefficients(f, tc, &y, &y1, h_try, &mut k))
-                        }
-                    };
-                    dense_at(&c, &y, (t[next] - tc) / h_try)
+                    let c = dense.get_or_insert_with(|| {
+                        stats.evaluations += 3;
+                        dense_coefficients(f, tc, &y, &y1, h_try, &mut k)
+                    });
+                    dense_at(c, &y, (t[next] - tc) / h_try)
                 };
                 out(next, &yo);
                 next += 1;
