@@ -233,14 +233,19 @@ use tableau::{A, BHH, C, D, E5};
 /// output's).
 type Stages<const N: usize> = [[f64; N]; 16];
 
+// The loops of this file index their arrays instead of zipping iterators: inside the
+// dispatched kernel (the whole integration inlined into one function) LLVM stops inlining
+// the iterator adapters (`Zip::new` showed up as calls in `perf`), so plain loops are faster.
+
 /// `sum_j a_j k_j` over the sparse row `row`, stage by stage: the states' sums are independent
 /// chains (and vector lanes), where a sum per state would be one long chain after another.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // see above
 fn combine<const N: usize>(row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
     let mut s = [0.0; N];
     for &(j, a) in row {
-        for (si, kj) in s.iter_mut().zip(&k[j]) {
-            *si += a * kj;
+        for i in 0..N {
+            s[i] += a * k[j][i];
         }
     }
     s
@@ -248,10 +253,12 @@ fn combine<const N: usize>(row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
 
 /// `y + h * sum_j a_j k_j` over the sparse row `row` (the sum first, then one multiply by `h`).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // see above
 fn stage<const N: usize>(y: &[f64; N], h: f64, row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
     let mut out = *y;
-    for (o, s) in out.iter_mut().zip(combine(row, k)) {
-        *o += h * s;
+    let s = combine(row, k);
+    for i in 0..N {
+        out[i] += h * s[i];
     }
     out
 }
@@ -272,8 +279,8 @@ fn error_norm<const N: usize>(
     let e5s = combine(&E5, k);
     let mut e3s = *b;
     for &(j, e) in &BHH {
-        for (e3, kj) in e3s.iter_mut().zip(&k[j]) {
-            *e3 -= e * kj;
+        for i in 0..N {
+            e3s[i] -= e * k[j][i];
         }
     }
     for i in 0..N {
@@ -310,9 +317,10 @@ fn dense_coefficients<const N: usize>(
         c[1][i] = h * k[0][i] - dy;
         c[2][i] = 2.0 * dy - h * (k[12][i] + k[0][i]);
     }
-    for (r, row) in D.iter().enumerate() {
-        for (ci, s) in c[3 + r].iter_mut().zip(combine(row, k)) {
-            *ci = h * s;
+    for r in 0..4 {
+        let s = combine(&D[r], k);
+        for i in 0..N {
+            c[3 + r][i] = h * s[i];
         }
     }
     c
@@ -349,10 +357,10 @@ fn stages<const N: usize>(
     for s in 1..12 {
         k[s] = f.rhs(t + C[s] * h, &stage(y, h, A[s], k));
     }
-    let b = stage(&[0.0; N], 1.0, A[12], k);
+    let b = combine(A[12], k);
     let mut y1 = *y;
-    for (v, bi) in y1.iter_mut().zip(b) {
-        *v += h * bi;
+    for i in 0..N {
+        y1[i] += h * b[i];
     }
     (b, y1)
 }
@@ -453,11 +461,18 @@ pub fn dop853<const N: usize>(
                 let yo = if t[next] == t1 {
                     y1 // exact at the step's end
                 } else {
-                    let c = dense.get_or_insert_with(|| {
-                        stats.evaluations += 3;
-                        dense_coefficients(f, tc, &y, &y1, h_try, &mut k)
-                    });
-                    dense_at(c, &y, (t[next] - tc) / h_try)
+                    // No closure here (`get_or_insert_with`): a closure is compiled apart from
+                    // the dispatched kernel, with the baseline's software FMA.
+                    let c = match dense {
+                        Some(c) => c,
+                        None => {
+                            stats.evaluations += 3;
+                            let c = dense_coefficients(f, tc, &y, &y1, h_try, &mut k);
+                            dense = Some(c);
+                            c
+                        }
+                    };
+                    dense_at(&c, &y, (t[next] - tc) / h_try)
                 };
                 out(next, &yo);
                 next += 1;

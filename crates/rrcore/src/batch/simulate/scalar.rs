@@ -134,8 +134,10 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
                 h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
                     + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
             }
-            for (buf, v) in row.iter_mut().zip([y[0], y[1], y[2], y[3], h, y[4]]) {
-                buf[j] = v;
+            // Plain stores (iterator adapters are left as calls inside the big kernel).
+            let v = [y[0], y[1], y[2], y[3], h, y[4]];
+            for i in 0..6 {
+                row[i][j] = v[i];
             }
         };
         let result = match self.method {
