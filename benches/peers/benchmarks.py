@@ -216,9 +216,10 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
             key = f"{method} {'default' if threads is None else threads}"
             call = rr_simulate(np.array([1.0]), t, method=method, threads=threads, tol=tol)
             res = call()
+            calls = int(np.ravel(res.evaluations)[0])
             row = Row(bench, f"rrplane.simulate(method='{method}')",
                       "default" if threads is None else "1", unit="trajectory",
-                      note=f"1001 dense outputs; {int(np.ravel(res.evaluations)[0])} rhs calls; " + (
+                      note=f"1001 dense outputs; {calls} rhs calls; " + (
                           "threads=None: the global pool" if threads is None
                           else "threads=1: a one-thread pool (built once, then reused)"))
             err = float(np.max(np.abs(rr_states(res)[:, :4, 0].T - tight.y[:4])))
