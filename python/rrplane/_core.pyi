@@ -19,7 +19,8 @@ LOAD_REDUCTIONS: Final[list[str]]
 PROFILES: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
-DEFAULT_METHOD: Final[str]
+DOP853_BELOW_RTOL: Final[float]
+FMA: Final[bool]
 DEFAULT_RTOL: Final[float]
 DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
@@ -139,7 +140,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              threads: int | None = None, free: bool | None = None,
              model_free: bool | None = None, platform_torque: _Array | None = None,
              platform_torque_t: _Array | None = None,
-             platform_torque_cubic: bool | None = None) -> dict[str, NDArray[Any]]: ...
+             platform_torque_cubic: bool | None = None,
+             output_every: int | None = None) -> dict[str, Any]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,

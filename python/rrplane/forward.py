@@ -18,6 +18,7 @@ from ._params import (
     Param,
     as_array,
     as_choice,
+    as_count,
     as_flag,
     as_param,
     as_threads,
@@ -38,8 +39,12 @@ Law = Cycloidal | PointToPoint
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
+#: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5,
+#: and dopri5 under a :class:`SampledTorque` (the core's rule,
+#: ``rrcore::integrate::DOP853_BELOW_RTOL``).
+DOP853_BELOW_RTOL: float = _core.DOP853_BELOW_RTOL
 
-Method = Literal["dopri5", "rk4"]
+Method = Literal["dopri5", "dop853", "rk4"]
 __all__ = ["METHODS", "Feedforward", "PlatformTorque", "SampledTorque", "SimulationResult",
            "Tracking", "TorqueSource", "simulate"]
 #: Interpolation kinds of :class:`SampledTorque`.
@@ -224,8 +229,9 @@ class SimulationResult(AngleSeries):
     """A simulated motion at the output times ``t``.
 
     ``phi1``, ``phi2`` (rad), ``dphi1``, ``dphi2`` (rad/s), the Jacobi integral ``H`` (J) and
-    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted`` and
-    ``rejected`` (steps per trajectory) have shape ``S``.
+    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted``,
+    ``rejected`` (steps per trajectory) and ``evaluations`` (right-hand side evaluations per
+    trajectory, SciPy's ``nfev``) have shape ``S``; ``method`` is the method that ran.
 
     On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
     (rad/s) are the platform's angle and rate, shape ``S + t.shape``; ``H`` is then the total
@@ -243,6 +249,7 @@ class SimulationResult(AngleSeries):
     work: NDArray[np.float64]
     accepted: NDArray[np.int64]
     rejected: NDArray[np.int64]
+    evaluations: NDArray[np.int64]
     method: str
     theta: NDArray[np.float64] | None = None
     omega: NDArray[np.float64] | None = None
@@ -333,7 +340,7 @@ def simulate(
     *,
     q0: ArrayLike | None = None,
     dq0: ArrayLike | None = None,
-    method: Method = "dopri5",
+    method: Method | None = None,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     step: float | None = None,
@@ -341,6 +348,7 @@ def simulate(
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
     platform_torque: ArrayLike | PlatformTorque | None = None,
+    output_every: int | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 
@@ -352,19 +360,31 @@ def simulate(
     torque:
         :class:`Feedforward`, :class:`SampledTorque`, :class:`Tracking`, or None (free motion).
     t:
-        Output times, strictly increasing (s). Integration starts at ``t[0]``.
+        Output times, strictly increasing (s). Integration starts at ``t[0]``. With
+        ``output_every``, the times RK4 steps through, of which every ``output_every``-th is
+        written.
     q0, dq0:
         Initial angles and rates ``(phi1, phi2)`` (each a number or an array). Default: the
         torque source's motion law at ``t[0]``, else rest at zero.
     method:
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
-        ``max_step``, ``max_steps``) and dense output at ``t``; ``"rk4"``: classic RK4 with
-        the spacing of ``t`` as its step, or ``step`` to refine it.
+        ``max_step``, ``max_steps``) and dense output at ``t``; ``"dop853"``: Hairer's
+        eighth-order pair with the same options and its seventh-order dense output;
+        ``"rk4"``: classic RK4 with the spacing of ``t`` as its step, or ``step`` to refine
+        it. Default: ``"dop853"`` for ``rtol`` below :data:`DOP853_BELOW_RTOL` (so with the
+        default tolerances), else ``"dopri5"``; ``"dopri5"`` under a :class:`SampledTorque`
+        (its interpolant is not smooth at the samples, where an eighth-order error estimate
+        misjudges the steps).
     rtol, atol, max_steps:
         Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
         :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
     threads:
         Number of threads (default: all cores); results do not depend on it.
+    output_every:
+        Write only ``t[::output_every]`` (the result's ``t``; the integration ends at its last
+        time). RK4 still steps through every time of ``t`` (refined by ``step``), so 1000
+        steps need not write 1000 rows and the rows written equal the full run's bitwise; the
+        adaptive methods simply take ``t[::output_every]`` as their output times.
     platform_torque:
         Free platforms only: the torque of the platform's drive about its axis (N m), a
         number or an array broadcast over the batch (constant in time) or a
@@ -392,6 +412,7 @@ def simulate(
     solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)
+    every = as_count("output_every", output_every, least=1, optional=True) or 1
     t = as_times(t)
     kind, plan, law = _torque_parts(torque, arm, platform)
     model_free = _check_free_plan(torque, plan, platform)
@@ -425,9 +446,10 @@ def simulate(
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
-        threads=threads, free=platform.kind == "free", model_free=model_free,
+        threads=threads, free=platform.kind == "free", model_free=model_free, output_every=every,
         **_drive(platform_torque, platform, shape),
     )
+    t = t[::every]
     full = shape + t.shape
     names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
     if platform.kind == "free":
@@ -435,7 +457,8 @@ def simulate(
     series = {k: out[k].reshape(full) for k in names}
     return SimulationResult(
         t=t, **series, accepted=out["accepted"].astype(np.int64).reshape(shape),
-        rejected=out["rejected"].astype(np.int64).reshape(shape), method=method,
+        rejected=out["rejected"].astype(np.int64).reshape(shape),
+        evaluations=out["evaluations"].astype(np.int64).reshape(shape), method=out["method"],
     )
 
 

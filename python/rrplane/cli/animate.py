@@ -15,6 +15,7 @@ from .options import (
     add_platform_options,
     add_time_options,
     arm_from_args,
+    describe_law,
     law_from_args,
     platform_from_args,
     positive,
@@ -38,8 +39,7 @@ def animate(args: argparse.Namespace) -> int:
     _use_agg()
     from .. import plot
 
-    title = (f"{_describe(platform)}; A1 = {args.A1:g} rad, A2 = {args.A2:g} rad, "
-             f"ω0 = {args.omega0:.4g} rad/s")
+    title = f"{_describe(platform)}; {describe_law(law)}"
     where = plot.animate(arm, platform, law, t, frame=args.frame, out=out, frames=args.frames,
                          fps=args.fps, dpi=args.dpi, title=title,
                          torques=not args.no_torques)

@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._io import atomic_path
 from .._params import FRAMES, as_choice, as_count, as_real
 from ..errors import ParameterError
+from ..laws import PointToPoint
 from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform
 from .style import STYLE, _styled, _suptitle
 
@@ -47,11 +48,12 @@ class _Track:
     theta: NDArray[np.float64]
 
 
-def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | Cycloidal,
+def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | Cycloidal
+                                                                 | PointToPoint,
                                                                  NDArray[np.float64],
                                                                  NDArray[np.float64] | None]:
     """The motion as something kinematics takes, its times, and a simulated platform angle."""
-    if isinstance(motion, Cycloidal):
+    if isinstance(motion, (Cycloidal, PointToPoint)):
         if t is None:
             raise ParameterError("t: give the times of the animation (s) for a motion law")
         return motion, t, None
@@ -66,7 +68,7 @@ def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | C
         theta = getattr(motion, "theta", None)  # a free platform's simulated angle
         return states, times, None if theta is None else np.asarray(theta, dtype=float)
     raise ParameterError(f"motion = {type(motion).__name__}: expected rrplane.Cycloidal, "
-                         "JointStates or a SimulationResult")
+                         "PointToPoint, JointStates or a SimulationResult")
 
 
 def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | None,
@@ -224,16 +226,17 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
     if reference is not None:
-        if not isinstance(reference, (Cycloidal, JointStates)):
+        if not isinstance(reference, (Cycloidal, PointToPoint, JointStates)):
             raise ParameterError(f"reference = {type(reference).__name__}: expected the "
-                                 "planned motion (rrplane.Cycloidal or JointStates)")
+                                 "planned motion (rrplane.Cycloidal, PointToPoint or "
+                                 "JointStates)")
         ghost, _ = _track(arm, platform, reference, times, frame)
     label = "motor torques"
     result: InverseResult | None = None
     if isinstance(torques, InverseResult):
         result = torques
     elif torques is True or torques is None:
-        law = motion if isinstance(motion, (Cycloidal, JointStates)) else reference
+        law = motion if isinstance(motion, (Cycloidal, PointToPoint, JointStates)) else reference
         if law is not None:
             result = inverse_dynamics(arm, platform, law, times)
             label = "motor torques" if law is motion else "planned motor torques"
@@ -252,7 +255,7 @@ def plot_arm(
     *,
     at: float | None = None,
     frame: Literal["platform", "inertial"] = "platform",
-    reference: Cycloidal | JointStates | None = None,
+    reference: Cycloidal | PointToPoint | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
@@ -264,7 +267,7 @@ def plot_arm(
     ----------
     arm, platform : Arm, Platform
         One design (no batch axes).
-    motion : Cycloidal, JointStates or SimulationResult
+    motion : Cycloidal, PointToPoint, JointStates or SimulationResult
         The motion: a law or joint states (with ``t``), or a simulation (its own ``t``).
     t : array_like, optional
         Times (s) of a law or of joint states.
@@ -273,7 +276,7 @@ def plot_arm(
     frame : {"platform", "inertial"}
         Seen from the platform (O at the origin, the platform's axes fixed) or from the
         inertial frame (the rotation axis at the origin, the platform turning).
-    reference : Cycloidal or JointStates, optional
+    reference : Cycloidal, PointToPoint or JointStates, optional
         A planned motion drawn as a grey arm behind (a tracking study).
     torques : InverseResult or bool, optional
         The torque traces beside the arm: default the inverse dynamics of the motion (or of
@@ -305,7 +308,7 @@ def animate(
     *,
     frame: Literal["platform", "inertial"] = "platform",
     out: str | os.PathLike[str] = "arm.gif",
-    reference: Cycloidal | JointStates | None = None,
+    reference: Cycloidal | PointToPoint | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,

@@ -5,6 +5,7 @@
 
 use super::scalar::Source;
 use super::{FirstProblem, Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
+use crate::algorithm::dop853::dop853;
 use crate::algorithm::free::FreeModel;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats, INTERRUPTED};
 use crate::algorithm::inverse::{Torques, Trig};
@@ -246,5 +247,6 @@ fn run_design(
     match method {
         Method::Rk4 { step, max_steps } => rk4(&sys, batch.t, y0, step, max_steps, stop, write),
         Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, stop, write),
+        Method::Dop853(tol) => dop853(&sys, batch.t, y0, &tol, stop, write),
     }
 }
