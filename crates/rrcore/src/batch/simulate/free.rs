@@ -247,6 +247,21 @@ fn run_design(
     match method {
         Method::Rk4 { step, max_steps } => rk4(&sys, batch.t, y0, step, max_steps, stop, write),
         Method::Dopri5(tol) => dopri5(&sys, batch.t, y0, &tol, stop, write),
-        Method::Dop853(tol) => dop853(&sys, batch.t, y0, &tol, stop, write),
+        Method::Dop853(tol) => free_dop853(&sys, batch.t, y0, &tol, stop, write),
     }
+}
+
+/// DOP853 on a free platform, in a frame of its own: without optimization (a debug build, as
+/// `cargo test` runs) the inlined stages of every integrator in one frame passed 2 MiB, the
+/// default stack of a test thread and of rayon's workers.
+#[inline(never)]
+fn free_dop853(
+    sys: &FreeSystem<'_>,
+    t: &[f64],
+    y0: [f64; 7],
+    tol: &crate::algorithm::integrate::Tolerances,
+    stop: &Stop,
+    write: impl FnMut(usize, &[f64; 7]),
+) -> std::result::Result<Stats, Failure> {
+    dop853(sys, t, y0, tol, stop, write)
 }
