@@ -153,6 +153,7 @@ class Tracking:
             object.__setattr__(self, k, v)
 
 
+#: What drives the arm in :func:`simulate`: a torque source, or None for free motion.
 TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 

@@ -60,6 +60,7 @@ class Parameter:
 
 
 _GENERAL = ("general",)
+#: The parameter table: one row per model parameter (docs/parameters.md is generated from it).
 PARAMETERS: tuple[Parameter, ...] = (
     # the arm
     Parameter("l1", "m", "arm", "length of bar OA", default=1.0),

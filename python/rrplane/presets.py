@@ -28,6 +28,7 @@ PAPER_RATES: tuple[float, ...] = (0.0, 0.5, 1.0, 2.0)
 STATION_ALTITUDE = 400e3
 #: The sidereal day (s) and the geostationary radius (m): the circular orbit of that period.
 SIDEREAL_DAY = 86164.0905
+#: The geostationary radius (m): the circular orbit whose period is the sidereal day.
 GEO_RADIUS = (MU_EARTH * (SIDEREAL_DAY / (2 * math.pi)) ** 2) ** (1 / 3)
 
 

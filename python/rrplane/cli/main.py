@@ -41,7 +41,7 @@ class _Parser(argparse.ArgumentParser):
 #: subparsers object it is given (its return value is ignored) and sets ``func``, called with
 #: the parsed arguments and returning the exit status. To add one, append its adder here, e.g.
 #: ``add_parser`` of :mod:`rrplane.sweep_cli`. They can reuse add_arm_options, add_law_options,
-#: add_platform_options, add_time_options and the *_from_args helpers.
+#: add_platform_options, add_time_options and the ``*_from_args`` helpers.
 COMMANDS: tuple[Callable[[Any], object], ...] = (
     _add_demo,
     _add_paper,

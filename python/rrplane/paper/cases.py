@@ -31,10 +31,15 @@ TERMS_OMEGA = 2.0
 #: The conclusions sweep: amplitudes (rad), platform rates (rad/s), omega0 as multiples of the
 #: paper's, time samples per period, and the relative drop that counts as a decrease.
 SWEEP_A1: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 13), dtype=np.float64)
+#: The conclusions sweep's amplitudes A2 (rad).
 SWEEP_A2: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 17), dtype=np.float64)
+#: The conclusions sweep's platform rates (rad/s).
 SWEEP_OMEGA: NDArray[np.float64] = np.asarray(0.125 * np.arange(-32, 33), dtype=np.float64)
+#: The conclusions sweep's law frequencies, as multiples of the paper's omega0.
 SWEEP_OMEGA0_FACTORS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0)
+#: Time samples per period in the conclusions sweep.
 SWEEP_SAMPLES = 801
+#: The relative drop of a peak torque that counts as a decrease in the conclusions.
 REL_TOL = 1e-4
 #: (A1, A2) pairs (rad) of fig9's columns.
 AMPLITUDE_PAIRS: tuple[tuple[float, float], ...] = ((0.5, 1.0), (1.0, 2.0), (2.0, 4.0), (2.0, 1.0))
@@ -54,7 +59,9 @@ OUTPUTS: tuple[str, ...] = (
     "conclusions.md",
     "errata.md",
 )
+#: Columns of peaks.csv (units in the written header).
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
+#: Columns of equivalence.csv (units in the written header).
 EQUIVALENCE_HEADER: tuple[str, ...] = (
     "case",
     "omega",

@@ -40,6 +40,7 @@ INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
 )
+#: What a sweep computes: ``"inverse"`` (torques of a motion) or ``"forward"`` (simulation).
 KINDS: tuple[str, ...] = ("inverse", "forward")
 #: Keyword arguments of :func:`rrplane.simulate` that ``simulate_options`` may set.
 SIMULATE_OPTIONS: tuple[str, ...] = (
