@@ -87,10 +87,13 @@ numpydoc_xref_param_type = False
 #: - SS05: "summary must start with an infinitive verb" is a heuristic (first word ending in
 #:   "s") that misreads the project's noun-phrase summaries of what a function returns,
 #:   e.g. "Peaks of ..." or "Degrees of freedom ...".
+#: - SS06: "summary should fit in a single line": with the 100-column limit, a precise summary
+#:   (with its units) often takes two source lines; it still renders as one sentence, which is
+#:   what the API tables show.
 #: - ES01: an extended summary is written where there is more to say, not everywhere.
 #: - SA01: "See Also" sections; cross-references are in the text where they help.
 #: - EX01: "Examples" sections; the examples are the gallery and the user guide.
-numpydoc_validation_checks = {"all", "GL01", "GL02", "SS05", "ES01", "SA01", "EX01"}
+numpydoc_validation_checks = {"all", "GL01", "GL02", "SS05", "SS06", "ES01", "SA01", "EX01"}
 #: Objects not validated: dunder methods (their meaning is Python's) and the members that
 #: Python generates for named tuples and enumerations.
 numpydoc_validation_exclude = [r"\.__\w+__$", r"\._(asdict|make|replace|fields)$",

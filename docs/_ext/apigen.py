@@ -175,9 +175,9 @@ def write_pages(outdir: Path) -> tuple[list[str], dict[int, str], list[str]]:
                 for name in names:
                     lines += constant_entry(ns, name, getattr(mod, name), missing)
                 continue
-            template = "class.rst" if directive == "class" else "base.rst"
-            lines += [_underline(kind, "-"), ".. autosummary::", "   :toctree: generated",
-                      f"   :template: {template}", "", *(f"   {n}" for n in names), ""]
+            # Pages from _templates/autosummary/{class,base}.rst (classes with their members).
+            lines += [_underline(kind, "-"), ".. autosummary::", "   :toctree: generated", "",
+                      *(f"   {n}" for n in names), ""]
         if links:
             lines += [_underline("Also here", "-"),
                       "Documented under another namespace, and importable from this one:", ""]

@@ -23,7 +23,13 @@ TERM_NAMES: tuple[str, ...] = tuple(_core.TERM_NAMES)
 
 @dataclass(frozen=True, eq=False)
 class TermTorques:
-    """One physical effect's contribution to the motor torques (N m), shape ``S + t.shape``."""
+    """One physical effect's contribution to the motor torques (N m), shape ``S + t.shape``.
+
+    Parameters
+    ----------
+    M1, M2 : numpy.ndarray
+        Contributions to the torques of the motors at O and at A (N m), shape ``S + t.shape``.
+    """
 
     M1: NDArray[np.float64]
     M2: NDArray[np.float64]
@@ -37,6 +43,18 @@ class InverseResult:
     AB), both of shape ``S + t.shape``. With ``frame="platform"``, ``terms`` maps each term of
     the platform-frame formulation (relative, transport, coriolis, euler, origin, gravity) to its
     contribution; the contributions add up to ``M1`` and ``M2``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The times (s), shape ``(nt,)``.
+    M1, M2 : numpy.ndarray
+        Torques of the motors at O and at A (N m), shape ``S + t.shape``.
+    frame : str
+        The formulation, ``"inertial"`` or ``"platform"``.
+    terms : dict of str to TermTorques, or None
+        With ``frame="platform"``, each term's contribution, keyed by :data:`TERM_NAMES`
+        (docs/theory.md §7.4); None otherwise.
     """
 
     t: NDArray[np.float64]
@@ -53,7 +71,19 @@ class InverseResult:
 
 @dataclass(frozen=True)
 class Equivalence:
-    """Largest difference between the inertial and platform-frame torques."""
+    """Largest difference between the inertial and platform-frame torques.
+
+    Parameters
+    ----------
+    M1_max_abs, M2_max_abs : float
+        Largest absolute difference of each motor's torque (N m).
+    max_abs : float
+        The larger of the two (N m).
+    max_rel : float
+        ``max_abs`` over ``torque_scale`` (dimensionless).
+    torque_scale : float
+        Largest absolute torque of the inertial formulation (N m).
+    """
 
     M1_max_abs: float
     M2_max_abs: float
@@ -111,18 +141,20 @@ def inverse_dynamics(
 
     Parameters
     ----------
-    arm, platform:
-        The design(s); array parameters broadcast to a batch shape S.
-    motion:
-        A motion law (:class:`Cycloidal`) or explicit :class:`JointStates`.
-    t:
-        1-D array of times (s).
-    frame:
+    arm : Arm
+        The arm; array parameters broadcast with the others to a batch shape S.
+    platform : Platform
+        The platform the arm stands on.
+    motion : Cycloidal or JointStates
+        A motion law or explicit joint states.
+    t : array_like
+        1-D array of times (s), finite and strictly increasing.
+    frame : {"inertial", "platform"}, optional
         ``"inertial"``: Lagrange's equations in the inertial frame (the paper's (6), (11),
         (28)); ``"platform"``: relative equations in the platform frame with generalized
         transport, Coriolis, Euler, origin and field forces ((20), (33)), whose contributions
         are returned in ``terms``.
-    threads:
+    threads : int or None, optional
         Number of threads (default: all cores, or ``RAYON_NUM_THREADS``). Results do not depend
         on it.
 
@@ -130,6 +162,14 @@ def inverse_dynamics(
     -------
     InverseResult
         ``M1``, ``M2`` of shape ``S + t.shape`` (N m).
+
+    Raises
+    ------
+    ParameterError
+        If an argument is of the wrong type, a parameter is outside its domain, or the times
+        are not increasing.
+    NonFiniteError
+        If a torque comes out infinite or NaN.
     """
     frame = _check_frame(frame)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
@@ -149,8 +189,27 @@ def inverse_dynamics(
 
 
 def equivalence(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike) -> Equivalence:
-    """How far apart the two formulations are: the paper's "the two methods lead to identical
-    results", measured. ``max_rel`` is ``max_abs`` over the largest |torque|."""
+    """How far apart the two formulations are.
+
+    The paper's "the two methods lead to identical results", measured: the torques of
+    :func:`inverse_dynamics` with ``frame="inertial"`` and ``frame="platform"`` compared.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    platform : Platform
+        The platform.
+    motion : Cycloidal or JointStates
+        The motion.
+    t : array_like
+        1-D array of times (s).
+
+    Returns
+    -------
+    Equivalence
+        The largest differences; ``max_rel`` is ``max_abs`` over the largest ``|torque|``.
+    """
     a = inverse_dynamics(arm, platform, motion, t, frame="inertial")
     b = inverse_dynamics(arm, platform, motion, t, frame="platform")
     d1 = float(np.max(np.abs(a.M1 - b.M1)))

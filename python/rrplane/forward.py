@@ -58,6 +58,20 @@ class Feedforward:
 
     Leave ``arm`` or ``platform`` as None to plan for the simulated ones; give another to apply,
     say, torques planned for a fixed platform to an arm on a rotating one or on the station.
+
+    Parameters
+    ----------
+    motion : Cycloidal
+        The planned motion law.
+    arm : Arm or None, optional
+        The arm the torques are planned for (default: the simulated one).
+    platform : Platform or None, optional
+        The platform the torques are planned for (default: the simulated one).
+
+    Raises
+    ------
+    ParameterError
+        If ``motion`` is not a :class:`Cycloidal`, or ``arm`` / ``platform`` of the wrong type.
     """
 
     motion: Cycloidal
@@ -71,8 +85,26 @@ class Feedforward:
 @dataclass(frozen=True, eq=False)
 class SampledTorque:
     """Motor torques sampled at increasing times ``t``: ``M1``, ``M2`` of shape ``t.shape`` or
-    ``S + t.shape``. Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom
-    slopes) and held constant outside the samples."""
+    ``S + t.shape``.
+
+    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
+    constant outside the samples.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s), 1-D, finite and strictly increasing.
+    M1, M2 : array_like
+        Torques of the motors at O and at A (N m), shape ``t.shape`` or ``S + t.shape``.
+    kind : {"linear", "cubic"}, optional
+        The interpolation between samples.
+
+    Raises
+    ------
+    ParameterError
+        If the times are not increasing, a torque is not finite, or the last axis of a torque
+        does not have ``t.size`` samples.
+    """
 
     t: NDArray[np.float64]
     M1: NDArray[np.float64]
@@ -112,14 +144,19 @@ class Tracking:
 
     Parameters
     ----------
-    motion:
+    motion : Cycloidal
         The reference law.
-    kp, kd:
+    kp, kd : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains; arrays broadcast over the batch.
-    feedforward:
+    feedforward : bool, optional
         Include ``phi_ref''`` in the commanded acceleration (default True).
-    arm, platform:
+    arm, platform : Arm or Platform or None, optional
         The controller's model (default: the simulated arm and platform).
+
+    Raises
+    ------
+    ParameterError
+        If a gain is not finite, or an argument is of the wrong type.
     """
 
     motion: Cycloidal
@@ -164,6 +201,23 @@ class SimulationResult(AngleSeries):
     ``phi1``, ``phi2`` (rad), ``dphi1``, ``dphi2`` (rad/s), the Jacobi integral ``H`` (J) and
     the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted`` and
     ``rejected`` (steps per trajectory) have shape ``S``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Output times (s), shape ``(nt,)``.
+    phi1, phi2 : numpy.ndarray
+        Absolute angles of OA and AB (rad), shape ``S + t.shape``.
+    dphi1, dphi2 : numpy.ndarray
+        Their rates (rad/s), shape ``S + t.shape``.
+    H : numpy.ndarray
+        The Jacobi integral (J), shape ``S + t.shape`` (docs/theory.md §9.3).
+    work : numpy.ndarray
+        The motor work done since ``t[0]`` (J), shape ``S + t.shape`` (docs/theory.md §9.4).
+    accepted, rejected : numpy.ndarray
+        Integer steps accepted and rejected per trajectory, shape ``S``.
+    method : str
+        The integrator, ``"dopri5"`` or ``"rk4"``.
     """
 
     t: NDArray[np.float64]
@@ -274,25 +328,38 @@ def simulate(
 
     Parameters
     ----------
-    arm, platform:
+    arm : Arm
         The simulated design(s); array parameters broadcast to a batch shape S together with
         the torque source's parameters and the initial state.
-    torque:
-        :class:`Feedforward`, :class:`SampledTorque`, :class:`Tracking`, or None (free motion).
-    t:
-        Output times, strictly increasing (s). Integration starts at ``t[0]``.
-    q0, dq0:
-        Initial angles and rates ``(phi1, phi2)`` (each a number or an array). Default: the
-        torque source's motion law at ``t[0]``, else rest at zero.
-    method:
+    platform : Platform
+        The platform the arm stands on.
+    torque : Feedforward or SampledTorque or Tracking or None
+        What drives the motors; None is free motion.
+    t : array_like
+        Output times, 1-D, strictly increasing (s). Integration starts at ``t[0]``.
+    q0, dq0 : array_like or None, optional
+        Initial angles (rad) and rates (rad/s) ``(phi1, phi2)``, each a number or an array.
+        Default: the torque source's motion law at ``t[0]``, else rest at zero.
+    method : {"dopri5", "rk4"}, optional
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
         ``max_step``, ``max_steps``) and dense output at ``t``; ``"rk4"``: classic RK4 with
         the spacing of ``t`` as its step, or ``step`` to refine it.
-    rtol, atol, max_steps:
-        Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
-        :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
-    threads:
+    rtol, atol : float, optional
+        Relative and absolute tolerances of dopri5 (default: the core's,
+        ``rrcore::integrate::Tolerances::default``).
+    step : float or None, optional
+        RK4's step (s), at most the spacing of ``t`` (default: that spacing).
+    max_step : float or None, optional
+        Largest dopri5 step (s) (default: unbounded).
+    max_steps : int, optional
+        Step budget per trajectory (default 10^6, at most ``rrplane._core.MAX_STEPS``).
+    threads : int or None, optional
         Number of threads (default: all cores); results do not depend on it.
+
+    Returns
+    -------
+    SimulationResult
+        The motion at ``t``: angles, rates, Jacobi integral and work of shape ``S + t.shape``.
 
     Raises
     ------

@@ -149,10 +149,19 @@ def _named(data: Any, what: str) -> list[tuple[str | None, Any]]:
 
 
 def save(fig: Figure, path: Any, dpi: float = 150) -> None:
-    """Write ``fig`` (PNG, PDF, SVG by suffix) at ``dpi`` and close it.
+    """Write a figure (PNG, PDF, SVG by suffix) and close it.
 
     A path is written atomically (a temporary file beside it, renamed into place once
     complete: a failure leaves no truncated figure); a file object is written as it is.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike or file object
+        Where to write it; a path's suffix chooses the format.
+    dpi : float, optional
+        Resolution (dots per inch).
     """
     import matplotlib.pyplot as plt
 
