@@ -8,7 +8,7 @@ errata of docs/theory.md §11 (errata.md), with the size of the gravity gradient
 on its station (errata.md, "Gravity gradient").
 
 All dynamics come from :func:`rrplane.inverse_dynamics` and :meth:`rrplane.Cycloidal.states`
-(the Rust core); this package only reduces (max |M|, differences of returned torques), formats
+(the Rust core); this package only reduces (``max |M|``, differences of returned torques), formats
 and plots. Matplotlib and xarray are imported only where they are needed.
 
 Modules: :mod:`~rrplane.paper.cases` (the cases, peaks.csv, equivalence.csv),
