@@ -1,6 +1,6 @@
 """Write the API reference pages from the packages' public names, so they cannot go stale.
 
-At ``builder-inited`` this extension writes ``api/<namespace>.rst`` for each documented
+When the configuration is read (``config-inited``) this extension writes ``api/<namespace>.rst`` for each documented
 namespace (:data:`NAMESPACES`): the namespace's docstring, then one ``autosummary`` table per
 kind (classes, exceptions, functions, constants) with a generated page per name. The names are
 the namespace's ``__all__`` or, for a module without one, the functions and classes defined in
@@ -225,5 +225,6 @@ def builder_inited(app: Any) -> None:
 
 
 def setup(app: Any) -> dict[str, Any]:
-    app.connect("builder-inited", builder_inited, priority=100)  # before autosummary
+    # config-inited: before Sphinx lists the source files (autosummary reads that list).
+    app.connect("config-inited", lambda app, config: builder_inited(app))
     return {"parallel_read_safe": True, "version": "1"}
