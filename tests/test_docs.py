@@ -14,6 +14,8 @@ Reference: Sphinx's and numpydoc's own checks, and rrplane's parser for the list
 
 from __future__ import annotations
 
+import os
+import re
 import shutil
 import subprocess
 import sys
@@ -53,10 +55,9 @@ def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
         [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
          "-d", str(work / "doctrees"), str(work / "docs"), str(html)],
         cwd=work, capture_output=True, text=True, timeout=600,
-        env={**__import__("os").environ, "MPLBACKEND": "Agg"},
+        env={**os.environ, "MPLBACKEND": "Agg"},
     )
     assert done.returncode == 0, f"sphinx-build failed:\n{done.stderr[-6000:]}"
-    assert not (ROOT / "docs" / "auto_examples").exists() or True  # the copy built, not docs/
     return html
 
 
@@ -93,9 +94,11 @@ def test_cli_reference_lists_every_command(site: Path) -> None:
     sub = next(a for a in parser._actions if a.dest == "command")
     commands = list(sub.choices)  # type: ignore[union-attr]
     assert {"demo", "paper", "torques", "simulate", "equations", "sweep"} <= set(commands)
-    text = (site / "guide" / "cli.html").read_text()
+    html = (site / "guide" / "cli.html").read_text()
+    text = re.sub(r"<[^>]+>", "", html)  # the usage lines are syntax-highlighted
     for command in commands:
-        assert f"rrplane {command}" in text, command
+        assert f"<h3>{command}" in html, command  # a section per command
+        assert f"rrplane {command}" in text, command  # with its usage line
     assert "--altitude" in text and "--scheduler" in text
 
 

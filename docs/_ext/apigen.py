@@ -1,11 +1,12 @@
 """Write the API reference pages from the packages' public names, so they cannot go stale.
 
-When the configuration is read (``config-inited``) this extension writes ``api/<namespace>.rst`` for each documented
-namespace (:data:`NAMESPACES`): the namespace's docstring, then one ``autosummary`` table per
-kind (classes, exceptions, functions, constants) with a generated page per name. The names are
-the namespace's ``__all__`` or, for a module without one, the functions and classes defined in
-it and the constants assigned at its top level. A function or class is documented once, under
-the first namespace that lists it; later namespaces link to it.
+When the configuration is read (``config-inited``) this extension writes
+``api/<namespace>.rst`` for each documented namespace (:data:`NAMESPACES`): the namespace's
+docstring, then one ``autosummary`` table per kind (classes, exceptions and warnings,
+functions) with a generated page per name, and the constants with their ``#:`` comments.
+The names are the namespace's ``__all__`` or, for a module without one, the functions and
+classes defined in it and the constants assigned at its top level. A function or class is
+documented once, under the first namespace that lists it; later namespaces link to it.
 
 It then checks that every name in the ``__all__`` of every public module of rrplane is
 documented somewhere (by identity), and emits a warning otherwise: under ``sphinx-build -W``
@@ -212,7 +213,8 @@ def undocumented(documented: dict[int, str]) -> list[str]:
     return found
 
 
-def builder_inited(app: Any) -> None:
+def write_api(app: Any) -> None:
+    """Write the pages into the source folder's api/ and warn about what is missing."""
     from sphinx.util import logging
 
     pages, documented, missing = write_pages(Path(app.srcdir) / "api")
@@ -226,5 +228,5 @@ def builder_inited(app: Any) -> None:
 
 def setup(app: Any) -> dict[str, Any]:
     # config-inited: before Sphinx lists the source files (autosummary reads that list).
-    app.connect("config-inited", lambda app, config: builder_inited(app))
+    app.connect("config-inited", lambda app, config: write_api(app))
     return {"parallel_read_safe": True, "version": "1"}

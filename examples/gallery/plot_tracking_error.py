@@ -28,13 +28,17 @@ platforms = {f"rotating {w:g} rad/s": Platform.rotating(w) for w in (0.5, 1.0, 2
 platforms["station 400 km"] = Platform.station(400e3)
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True, constrained_layout=True)
+torques: list[Feedforward | Tracking] = [Feedforward(law, platform=plan),
+                                         Tracking(law, kp, kd, platform=plan)]
+print(f"{'platform':>20}  peak error (rad): open loop, tracked")
 for name, platform in platforms.items():
-    for ax, torque in zip(axes, (Feedforward(law, platform=plan),
-                                 Tracking(law, kp, kd, platform=plan))):
+    peaks = []
+    for ax, torque in zip(axes, torques):
         m = rrplane.simulate(arm, platform, torque, t)
         error = np.maximum(np.abs(m.phi1 - ref.phi1), np.abs(m.phi2 - ref.phi2))
         ax.semilogy(t[1:], error[1:], label=name)
-    print(f"{name:>20}: peak error open loop {np.max(error):.3e} rad (tracked, last column)")
+        peaks.append(float(np.max(error)))
+    print(f"{name:>20}  {peaks[0]:.3e}, {peaks[1]:.3e}")
 axes[0].set_title("torques planned for a fixed platform")
 axes[1].set_title(f"with Tracking (kp = {kp:g} 1/s², kd = {kd:g} 1/s)")
 axes[0].set_ylabel("max(|e1|, |e2|) (rad)")
