@@ -94,11 +94,6 @@ numpydoc_xref_param_type = False
 #: - SA01: "See Also" sections; cross-references are in the text where they help.
 #: - EX01: "Examples" sections; the examples are the gallery and the user guide.
 numpydoc_validation_checks = {"all", "GL01", "GL02", "SS05", "SS06", "ES01", "SA01", "EX01"}
-#: Objects not validated: dunder methods (their meaning is Python's) and the members that
-#: Python generates for named tuples and enumerations.
-numpydoc_validation_exclude = {r"\.__\w+__$", r"\._(asdict|make|replace|fields)$",
-                               r"\.(count|index)$"}
-
 # No intersphinx: the build must work offline (CI reaches package registries only).
 
 # --- sphinx-gallery: the scripts of examples/gallery, run at build time -----------------------

@@ -14,6 +14,7 @@ Reference: Sphinx's and numpydoc's own checks, and rrplane's parser for the list
 
 from __future__ import annotations
 
+import ast
 import os
 import re
 import shutil
@@ -116,3 +117,84 @@ def test_gallery_examples_ran_and_drew(site: Path) -> None:
         assert (site / "auto_examples" / f"{script.stem}.html").is_file(), script.name
         drawn = list(images.glob(f"sphx_glr_{script.stem}_*.png"))
         assert drawn, f"{script.name} drew no figure"
+
+
+def _validation_checks() -> set[str]:
+    """``numpydoc_validation_checks`` as docs/conf.py sets it (read from its source)."""
+    tree = ast.parse((ROOT / "docs" / "conf.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == "numpydoc_validation_checks"
+                for t in node.targets):
+            return set(ast.literal_eval(node.value))
+    raise AssertionError("docs/conf.py sets no numpydoc_validation_checks")
+
+
+BAD = '''
+def no_parameters(x, y):
+    """Add two numbers."""
+    return x + y
+
+
+def documented(x):
+    """Double a number.
+
+    Parameters
+    ----------
+    x : float
+        The number (m).
+
+    Returns
+    -------
+    float
+        Twice ``x`` (m).
+    """
+    return 2 * x
+'''
+
+
+def test_a_malformed_docstring_fails_the_build(tmp_path: Path) -> None:
+    """The site's numpydoc checks, on a module with one good and one bad docstring: the bad
+    one (no Parameters, no Returns) fails ``-W``, naming the checks; the good one alone
+    passes."""
+    _require_sphinx()
+    checks = _validation_checks()
+    assert "all" in checks  # every check, less the documented exclusions
+    (tmp_path / "mod.py").write_text(BAD)
+    (tmp_path / "conf.py").write_text(
+        "extensions = ['sphinx.ext.autodoc', 'numpydoc']\n"
+        f"numpydoc_validation_checks = {checks!r}\n")  # a set, as numpydoc wants
+
+    def build(names: list[str]) -> subprocess.CompletedProcess[str]:
+        (tmp_path / "index.rst").write_text(
+            "Test\n====\n\n" + "".join(f".. autofunction:: mod.{n}\n\n" for n in names))
+        return subprocess.run(
+            [sys.executable, "-m", "sphinx", "-W", "-q", "-E", "-b", "html",
+             str(tmp_path), str(tmp_path / "html")],
+            cwd=tmp_path, capture_output=True, text=True, timeout=300,
+            env={**os.environ, "PYTHONPATH": str(tmp_path)})
+
+    bad = build(["no_parameters", "documented"])
+    assert bad.returncode != 0
+    assert "mod.no_parameters" in bad.stderr and "PR01" in bad.stderr and "RT01" in bad.stderr
+    assert "mod.documented" not in bad.stderr
+    good = build(["documented"])
+    assert good.returncode == 0, good.stderr
+
+
+def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
+    """docs/_ext/apigen.py: every name of a public module's ``__all__`` is on a page, and the
+    check does flag names when nothing is documented."""
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    try:
+        import apigen
+    finally:
+        sys.path.remove(str(ROOT / "docs" / "_ext"))
+    pages, documented, missing = apigen.write_pages(tmp_path)
+    assert not missing, missing  # every public constant has its #: comment
+    assert apigen.undocumented(documented) == []
+    flagged = apigen.undocumented({})
+    assert "rrplane.dynamics.inverse_dynamics" in flagged and "rrplane.plot.plot_sweep" in flagged
+    assert {"rrplane", "rrplane.plot", "rrplane.sweep", "rrplane.cli"} <= set(pages)
+    text = (tmp_path / "rrplane.rst").read_text()
+    assert "   inverse_dynamics" in text and ".. py:data:: MU_EARTH" in text
