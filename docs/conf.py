@@ -82,18 +82,12 @@ numpydoc_xref_param_type = False
 #: Every check of numpydoc's validator, less these (each a choice of style, not of content):
 #:
 #: - GL01, GL02: where the summary starts and the closing quotes sit in the source
-#:   (``\"\"\"Summary.`` on the first line is PEP 257's and the project's layout); invisible
+#:   (``"""Summary.`` on the first line is PEP 257's and the project's layout); invisible
 #:   in the rendered page.
-#: - SS05: "summary must start with an infinitive verb" is a heuristic (first word ending in
-#:   "s") that misreads the project's noun-phrase summaries of what a function returns,
-#:   e.g. "Peaks of ..." or "Degrees of freedom ...".
-#: - SS06: "summary should fit in a single line": with the 100-column limit, a precise summary
-#:   (with its units) often takes two source lines; it still renders as one sentence, which is
-#:   what the API tables show.
 #: - ES01: an extended summary is written where there is more to say, not everywhere.
 #: - SA01: "See Also" sections; cross-references are in the text where they help.
 #: - EX01: "Examples" sections; the examples are the gallery and the user guide.
-numpydoc_validation_checks = {"all", "GL01", "GL02", "SS05", "SS06", "ES01", "SA01", "EX01"}
+numpydoc_validation_checks = {"all", "GL01", "GL02", "ES01", "SA01", "EX01"}
 # No intersphinx: the build must work offline (CI reaches package registries only).
 
 # --- sphinx-gallery: the scripts of examples/gallery, run at build time -----------------------

@@ -147,5 +147,8 @@ class InternalError(RrplaneError, RuntimeError):
 
 
 class UnitsWarning(UserWarning):
-    """A value that looks like it was given in the wrong unit (kilometres for metres, degrees
-    for radians); the message says which unit is expected and what the value would be in it."""
+    """A value that looks like it was given in the wrong unit.
+
+    Kilometres for metres, degrees for radians: the message says which unit is expected and
+    what the value would be in it.
+    """

@@ -84,8 +84,9 @@ class Feedforward:
 
 @dataclass(frozen=True, eq=False)
 class SampledTorque:
-    """Motor torques sampled at increasing times ``t``: ``M1``, ``M2`` of shape ``t.shape`` or
-    ``S + t.shape``.
+    """Motor torques sampled at increasing times: ``M1``, ``M2`` of shape ``S + t.shape``.
+
+    ``S`` may be empty: torques of shape ``t.shape`` are shared by every design.
 
     Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
     constant outside the samples.

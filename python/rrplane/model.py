@@ -189,9 +189,10 @@ class Platform:
     spin_duration: Param = 0.0
     gradient_mu: Param = 0.0
     kind: str = field(default="general", compare=False)
-    #: How the platform was built: the preset's own arguments (a station's altitude or radius,
-    #: mu, earth_radius and field; a spin-up's omega_final, duration, radius and gravity; a
-    #: rotating platform's omega), empty for a general platform. Read-only.
+    #: How the platform was built: the preset's own arguments (read-only).
+    #:
+    #: A station's altitude or radius, mu, earth_radius and field; a spin-up's omega_final,
+    #: duration, radius and gravity; a rotating platform's omega; empty for a general platform.
     recipe: Mapping[str, Any] = field(default_factory=dict, compare=False)
 
     def __init__(

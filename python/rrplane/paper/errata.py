@@ -20,7 +20,7 @@ from .cases import _peak
 
 
 def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:
-    """Numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
+    """The numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
 
     * D2 of (27): the printed D2 = m2 g_h l2 doubles bar 2's field force, which only enters
       the phi2 equation, so it adds the field's contribution to M2 once more, to M1 and to

@@ -49,7 +49,7 @@ def _attr_value(v: Any) -> str | int | float | list[float]:
 
 
 def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
-    """Attributes of a sweep's result.
+    """The attributes of a sweep's result.
 
     Parameters
     ----------

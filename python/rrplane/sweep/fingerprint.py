@@ -61,7 +61,7 @@ def _digest(obj: Any) -> str:
 
 
 def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
-    """Digests of each group of a sweep's arguments.
+    """The digests of each group of a sweep's arguments.
 
     The store's fingerprint is the digest of them all.
 

@@ -126,8 +126,10 @@ class SweepPlan:
     options: dict[str, Any]
     variables: tuple[str, ...]
     threads: int | None
-    #: A station's recipe (mu, earth_radius, field: :attr:`Platform.recipe` without the orbit),
-    #: from which each swept altitude's station is built; empty for other platforms.
+    #: A station's recipe, from which each swept altitude's station is built.
+    #:
+    #: Its mu, earth_radius and field (:attr:`Platform.recipe` without the orbit); empty for
+    #: other platforms.
     station: dict[str, Any] = field(default_factory=dict)
 
     def orbit(self, altitude: Any) -> Platform:
@@ -430,7 +432,7 @@ def make_plan(
 
 
 def default_chunk_size(plan: SweepPlan) -> int:
-    """Designs per chunk when ``chunk_size`` is None.
+    """The designs per chunk when ``chunk_size`` is None.
 
     About 1/64 of the sweep, within 1024..65536 for ``kind="inverse"`` (no series are held) and
     at most about 2^21 / len(t) for ``kind="forward"`` (whose chunks hold the simulated
