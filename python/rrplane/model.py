@@ -560,7 +560,7 @@ class JointStates(AngleSeries):
 
 @dataclass(frozen=True, eq=False)
 class Cycloidal:
-    """The paper's motion law, eqs. (1)-(2).
+    """The paper's motion law, its equations (1)-(2).
 
     ``phi_i(t) = A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from 0 to
     ``A_i`` (rad) over one period ``2 pi / omega0`` (s), at rest at both ends. An amplitude
