@@ -69,6 +69,14 @@ def test_site_builds_with_its_pages(site: Path) -> None:
         assert (site / f"{page}.html").is_file(), page
 
 
+def test_getting_started_quotes_the_readme_commands() -> None:
+    """The getting-started page's two commands are the README's (install and run, test)."""
+    readme = re.findall(r"^```sh\n(.*?)\n```$", (ROOT / "README.md").read_text(), re.S | re.M)
+    page = re.findall(r"^\.\. code-block:: sh\n\n   (.*)$",
+                      (ROOT / "docs" / "getting-started.rst").read_text(), re.M)
+    assert page == readme[:2]
+
+
 def test_api_page_shows_numpydoc_sections(site: Path) -> None:
     text = (site / "api" / "generated" / "rrplane.inverse_dynamics.html").read_text()
     for needle in ("Parameters", "Returns", "Raises", "InverseResult", "frame"):

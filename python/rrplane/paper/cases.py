@@ -58,6 +58,7 @@ OUTPUTS: tuple[str, ...] = (
     "fig10_amplitudes.png",
     "conclusions.md",
     "errata.md",
+    "index.html",
 )
 #: Columns of peaks.csv (units in the written header).
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
