@@ -36,6 +36,7 @@ NAMESPACES: list[tuple[str, str]] = [
     ("rrplane.symbolic", "rrplane.symbolic: equations of motion by SymPy"),
     ("rrplane.dynamics", "rrplane.dynamics: inverse dynamics"),
     ("rrplane.forward", "rrplane.forward: forward dynamics"),
+    ("rrplane.kinematics", "rrplane.kinematics: positions, velocities, accelerations"),
 ]
 #: Modules kept only so that old imports work (they re-export names documented elsewhere).
 SHIMS = {"rrplane.sweeps", "rrplane.sweep_cli"}
