@@ -24,6 +24,9 @@ ds = rrplane.sweep(arm, rrplane.Platform.rotating(1.0), law, t,
 print(ds)
 
 peak = ds["M1_peak"]
+# At the paper's amplitudes the platform's rate moves the peak far less than the mass does.
+change = float((peak.max("omega") / peak.min("omega") - 1.0).max())
+print(f"largest change of the peak over the rates, at one mass: {100 * change:.2f} %")
 fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
 mesh = ax.pcolormesh(ds["omega"], ds["m2"], peak, shading="auto")
 fig.colorbar(mesh, ax=ax, label=f"{peak.attrs.get('long_name', 'M1_peak')} (N m)")
