@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._params import as_array
+from .errors import NonFiniteError, ParameterError, ShapeError
 
 __all__ = ["LOAD_NAMES", "LOAD_REDUCTIONS", "LoadTerm", "Loads"]
 
@@ -86,6 +87,30 @@ class Loads:
         numpy.ndarray
             ``Mz - x Fy + y Fx``: the moment about ``(x, y)`` of the force at O plus the torque
             about O, shape ``broadcast(S + t.shape, x, y)``.
+
+        Raises
+        ------
+        ParameterError
+            ``x`` or ``y`` not finite; ShapeError if they do not broadcast against the loads;
+            NonFiniteError if the moment overflows (a point too far away for float64).
         """
         xa, ya = as_array("x", x), as_array("y", y)
-        return self.Mz - xa * self.Fy + ya * self.Fx
+        for name, v in (("x", xa), ("y", ya)):
+            bad = np.flatnonzero(~np.isfinite(v.reshape(-1)))
+            if bad.size:
+                raise ParameterError(f"{name} = {v.reshape(-1)[bad[0]]} (at flat index "
+                                     f"{bad[0]}): the point must be finite", name=name,
+                                     value=float(v.reshape(-1)[bad[0]]))
+        try:
+            np.broadcast_shapes(self.Mz.shape, xa.shape, ya.shape)
+        except ValueError:
+            raise ShapeError(f"x {xa.shape}, y {ya.shape}: do not broadcast against the loads' "
+                             f"shape {self.Mz.shape} (S + t.shape, times last)") from None
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self.Mz - xa * self.Fy + ya * self.Fx
+        bad = np.flatnonzero(~np.isfinite(out.reshape(-1)))
+        if bad.size:
+            raise NonFiniteError(f"Loads.about: the moment about (x, y) overflows at flat "
+                                 f"index {bad[0]} (x, y too large for float64)", name="about",
+                                 value=float(out.reshape(-1)[bad[0]]), index=int(bad[0]))
+        return np.asarray(out, dtype=np.float64)

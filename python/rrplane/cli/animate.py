@@ -10,6 +10,7 @@ from typing import Any
 from .options import (
     UsageError,
     _describe,
+    describe_law,
     add_arm_options,
     add_law_options,
     add_platform_options,
@@ -38,8 +39,8 @@ def animate(args: argparse.Namespace) -> int:
     _use_agg()
     from .. import plot
 
-    title = (f"{_describe(platform)}; A1 = {args.A1:g} rad, A2 = {args.A2:g} rad, "
-             f"ω0 = {args.omega0:.4g} rad/s")
+    # the law's own description: --omega0 is None unless given (a point-to-point move has none)
+    title = f"{_describe(platform)}; {describe_law(law)}"
     where = plot.animate(arm, platform, law, t, frame=args.frame, out=out, frames=args.frames,
                          fps=args.fps, dpi=args.dpi, title=title,
                          torques=not args.no_torques)

@@ -19,8 +19,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._io import atomic_path
-from .._params import FRAMES, as_choice, as_count, as_real
+from .._params import FRAMES, as_choice, as_count, as_real, as_times
 from ..errors import ParameterError
+from ..laws import PointToPoint
 from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform
 from .style import STYLE, _styled, _suptitle
 
@@ -47,11 +48,10 @@ class _Track:
     theta: NDArray[np.float64]
 
 
-def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | Cycloidal,
-                                                                 NDArray[np.float64],
-                                                                 NDArray[np.float64] | None]:
+def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
+        JointStates | Cycloidal | PointToPoint, NDArray[np.float64], NDArray[np.float64] | None]:
     """The motion as something kinematics takes, its times, and a simulated platform angle."""
-    if isinstance(motion, Cycloidal):
+    if isinstance(motion, (Cycloidal, PointToPoint)):
         if t is None:
             raise ParameterError("t: give the times of the animation (s) for a motion law")
         return motion, t, None
@@ -66,7 +66,7 @@ def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | C
         theta = getattr(motion, "theta", None)  # a free platform's simulated angle
         return states, times, None if theta is None else np.asarray(theta, dtype=float)
     raise ParameterError(f"motion = {type(motion).__name__}: expected rrplane.Cycloidal, "
-                         "JointStates or a SimulationResult")
+                         "PointToPoint, JointStates or a SimulationResult")
 
 
 def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | None,
@@ -220,20 +220,21 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     frame = as_choice("frame", frame, FRAMES)
-    times = None if t is None else np.asarray(t, dtype=float)
+    times = None if t is None else as_times(t, "t")
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
     if reference is not None:
-        if not isinstance(reference, (Cycloidal, JointStates)):
+        if not isinstance(reference, (Cycloidal, PointToPoint, JointStates)):
             raise ParameterError(f"reference = {type(reference).__name__}: expected the "
-                                 "planned motion (rrplane.Cycloidal or JointStates)")
+                                 "planned motion (rrplane.Cycloidal, PointToPoint or "
+                                 "JointStates)")
         ghost, _ = _track(arm, platform, reference, times, frame)
     label = "motor torques"
     result: InverseResult | None = None
     if isinstance(torques, InverseResult):
         result = torques
     elif torques is True or torques is None:
-        law = motion if isinstance(motion, (Cycloidal, JointStates)) else reference
+        law = motion if isinstance(motion, (Cycloidal, PointToPoint, JointStates)) else reference
         if law is not None:
             result = inverse_dynamics(arm, platform, law, times)
             label = "motor torques" if law is motion else "planned motor torques"
@@ -348,6 +349,13 @@ def animate(
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame of
+    # under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
+    inches = drawing.fig.get_size_inches()
+    if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
+        plt.close(drawing.fig)
+        raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
+                             f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
     order = _frames(drawing.times.size, count)
     writer: Any
     if fmt == "gif":
