@@ -10,12 +10,12 @@ from typing import Any
 from .options import (
     UsageError,
     _describe,
-    describe_law,
     add_arm_options,
     add_law_options,
     add_platform_options,
     add_time_options,
     arm_from_args,
+    describe_law,
     law_from_args,
     platform_from_args,
     positive,
