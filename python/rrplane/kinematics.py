@@ -16,7 +16,8 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._params import FRAMES, as_choice, as_threads
 from .dynamics import Motion, _inputs
-from .model import Arm, Platform
+from .errors import ParameterError
+from .model import Arm, Cycloidal, Platform
 
 __all__ = ["POINTS", "Kinematics", "PointKinematics", "kinematics"]
 
@@ -103,6 +104,9 @@ def kinematics(
         A bad design, motion, time array or frame.
     """
     frame = cast(Literal["platform", "inertial"], as_choice("frame", frame, FRAMES))
+    free_theta = None
+    if isinstance(platform, Platform) and platform.kind == "free":
+        free_theta = _free_theta(arm, platform, motion, t, frame, threads)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
     out = _core.kinematics(n, arm_c, plat_c, motion_c, t, frame=frame,
                            threads=as_threads(threads))
@@ -112,5 +116,29 @@ def kinematics(
         return PointKinematics(*(out[f"{name}.{q}"].reshape(full)
                                  for q in ("x", "y", "vx", "vy", "ax", "ay")))
 
-    return Kinematics(t=t, frame=frame, theta=out["theta"].reshape(full),
+    theta = out["theta"].reshape(full) if free_theta is None else free_theta
+    return Kinematics(t=t, frame=frame, theta=theta,
                       A=point("A"), B=point("B"), C1=point("C1"), C2=point("C2"))
+
+
+def _free_theta(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,
+                threads: int | None) -> NDArray[np.float64]:
+    """A free platform's angle along ``motion``: the core's per-sample platform state is the
+    prescribed one (the initial rate held), which a free platform does not keep, so the angle
+    comes from the free inverse dynamics (the rate integrated under the arm's reaction)."""
+    from .dynamics import inverse_dynamics
+
+    if frame != "platform":
+        raise ParameterError(f"frame = {frame!r}: on a free platform the kinematics are given "
+                             "in the platform frame only (the inertial positions need the "
+                             "platform's rate, which the arm's motion changes: use "
+                             "simulate(...) or inverse_dynamics(...), whose theta and omega "
+                             "are the free platform's)")
+    if not isinstance(motion, Cycloidal):
+        raise ParameterError(f"motion = {motion!r}: on a free platform the kinematics need a "
+                             "law (rrplane.Cycloidal), whose platform angle is integrated; for "
+                             "other motions use a prescribed platform (the relative kinematics "
+                             "do not depend on it)")
+    res = inverse_dynamics(arm, platform, motion, t, threads=threads)
+    assert res.theta is not None  # a free platform's result always has it
+    return np.asarray(res.theta, dtype=np.float64)

@@ -74,7 +74,11 @@ def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | N
     from ..kinematics import kinematics
 
     states, times, theta_sim = _states(motion, t)
-    k = kinematics(arm, platform, states, times, frame="platform")
+    # a simulated free platform's angle is the simulation's; the relative kinematics do not
+    # depend on the platform, so they are taken on a fixed one (a free platform's kinematics
+    # accept a law only)
+    on = Platform.fixed() if platform.kind == "free" and theta_sim is not None else platform
+    k = kinematics(arm, on, states, times, frame="platform")
     if k.A.x.ndim != 1:
         raise ParameterError(f"animate: one design at a time; the arm, platform and motion "
                              f"broadcast to the batch shape {k.A.x.shape[:-1]}")
