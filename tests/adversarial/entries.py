@@ -844,3 +844,146 @@ def interrupt(what: str, after: float = 2.0, within: float = 3.0) -> int:
 
 
 ENTRIES["interrupt"] = interrupt
+
+
+# ---------------------------------------------------------------------------------------------
+# issue 12: the loads, the free platform, kinematics and animate across their combinations
+
+
+def _motion12(spec: tuple[str, Any], t: Any) -> Any:
+    kind, kw = spec
+    if kind == "p2p":
+        return rrplane.PointToPoint(**kw)
+    if kind == "states":
+        return rrplane.Cycloidal(**kw).states(t)
+    return rrplane.Cycloidal(**kw)
+
+
+def loads_about(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
+                motion: tuple[str, Any], t: Any, x: Any, y: Any) -> Any:
+    """The loads in both frames (they must agree: one wrench, two formulations) and their
+    moment about a point, checked against ``Mz - x Fy + y Fx`` computed here."""
+    a, p = make_arm(arm), make_platform(platform)
+    m = _motion12(motion, t)
+    li = rrplane.inverse_dynamics(a, p, m, t, frame="inertial", loads=True).loads
+    lp = rrplane.inverse_dynamics(a, p, m, t, frame="platform", loads=True).loads
+    for q in ("Fx", "Fy", "Mz", "M0"):
+        u, v = getattr(li, q), getattr(lp, q)
+        scale = 1.0 + float(np.max(np.abs(u)))
+        if not float(np.max(np.abs(u - v))) <= 1e-9 * scale:
+            raise Wrong(f"loads.{q}: the frames disagree by {np.max(np.abs(u - v)):.3g} "
+                        f"(scale {scale:.3g})")
+        total = sum(getattr(term, q) for term in (lp.terms or {}).values())
+        if not float(np.max(np.abs(total - v))) <= 1e-9 * (1.0 + float(np.max(np.abs(v)))):
+            raise Wrong(f"loads.{q}: the platform frame's terms do not add up to the total")
+    got = lp.about(x, y)
+    no_coercion(x=x, y=y)
+    xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    with np.errstate(all="ignore"):
+        ref = lp.Mz - xa * lp.Fy + ya * lp.Fx
+    _expect_shape("Loads.about", got.shape, np.broadcast_shapes(lp.Mz.shape, xa.shape, ya.shape))
+    if not np.allclose(got, ref, rtol=1e-12, atol=0.0):
+        raise Wrong("Loads.about differs from Mz - x Fy + y Fx")
+    return got
+
+
+def free_platform(arm: dict[str, Any], inertia: Any, omega: float, radius: float,
+                  law: dict[str, Any], drive: Any, method: str, t: Any) -> Any:
+    """A free platform under tracking torques (and a constant drive torque M0): the total
+    angular momentum about the axis, computed here from the relative kinematics, the simulated
+    rate and the bars' inertias, changes by exactly the drive's impulse M0 (t - t0)."""
+    a = make_arm(arm)
+    p = rrplane.Platform.free(inertia, omega=omega, radius=radius)
+    law_ = rrplane.Cycloidal(**law)
+    kw: dict[str, Any] = {"method": method, "max_steps": 2_000_000}
+    if method == "rk4":
+        kw["step"] = 1e-4
+    else:
+        kw.update(rtol=1e-10, atol=1e-12)
+    res = rrplane.simulate(a, p, rrplane.Tracking(law_, kp=30.0, kd=5.0), t,
+                           platform_torque=drive, **kw)
+    tt = np.asarray(t, dtype=float)
+    if res.theta is None or res.omega is None:
+        raise Wrong("a free platform's simulation has no theta/omega")
+    dd1, dd2 = (np.gradient(v, tt) for v in (res.dphi1, res.dphi2))
+    k = rrplane.kinematics(a, rrplane.Platform.fixed(),
+                           rrplane.JointStates(res.phi1, res.phi2, res.dphi1, res.dphi2, dd1, dd2),
+                           tt)
+    w = res.omega
+    total = float(inertia) * w
+    for m, length, c, j, dphi in ((arm["m1"], arm["l1"], k.C1, None, res.dphi1),
+                                  (arm["m2"], arm["l2"], k.C2, None, res.dphi2)):
+        j = m * length**2 / 12.0 if j is None else j  # homogeneous bars (the default)
+        X, Y = radius + c.x, c.y
+        total = total + m * (X * (c.vy + w * X) - Y * (c.vx - w * Y)) + j * (w + dphi)
+    want = total[0] + float(drive) * (tt - tt[0])
+    # the scale of the momenta exchanged (a total near zero must not make noise look large)
+    reach = radius + arm["l1"] + arm["l2"]
+    rates = float(np.max(np.abs(w))) + float(np.max(np.abs(res.dphi1) + np.abs(res.dphi2)))
+    scale = (float(np.max(np.abs(total))) + (arm["m1"] + arm["m2"]) * reach**2 * rates
+             + abs(float(drive)) * float(tt[-1] - tt[0]) + 1e-300)
+    tol = 1e-6 if method == "dopri5" else 1e-4
+    if not float(np.max(np.abs(total - want))) <= tol * scale:
+        raise Wrong(f"free platform ({method}, inertia {inertia}): angular momentum off by "
+                    f"{np.max(np.abs(total - want)) / scale:.3g} of its scale")
+    return res
+
+
+def kinematics12(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
+                 motion: tuple[str, Any], t: Any, frame: Any) -> Any:
+    """Kinematics on any platform kind and motion: positions, velocities and accelerations
+    agree with finite differences (the samples are dense enough for that, when t is good)."""
+    p = make_platform(platform)
+    m = _motion12(motion, t)
+    k = rrplane.kinematics(make_arm(arm), p, m, t, frame=frame)
+    tt = np.asarray(t, dtype=float)
+    if p.kind == "free":
+        theta = rrplane.inverse_dynamics(make_arm(arm), p, m, t).theta
+        if not np.allclose(k.theta, theta, rtol=1e-12, atol=1e-12):
+            raise Wrong("kinematics' theta on a free platform is not the free platform's")
+    # a point-to-point move's jerk jumps at its ends: the differences are only first order there
+    # (the trapezoidal profile's acceleration itself jumps: no derivative check there)
+    tol = 3e-2 if motion[0] == "p2p" else 1e-3
+    smooth = not (motion[0] == "p2p" and motion[1].get("profile") == "trapezoidal")
+    if smooth and tt.ndim == 1 and tt.size >= 200 and k.A.x.ndim == 1:
+        for name in ("A", "B", "C1", "C2"):
+            pt = k.point(name)
+            for a_, b_ in (("x", "vx"), ("y", "vy"), ("vx", "ax"), ("vy", "ay")):
+                fd = np.gradient(getattr(pt, a_), tt, edge_order=2)[3:-3]
+                ref = getattr(pt, b_)[3:-3]
+                if not float(np.max(np.abs(fd - ref))) <= tol * (1 + float(np.max(np.abs(ref)))):
+                    raise Wrong(f"kinematics {name}.{b_} ({frame}) is not d/dt of {a_}")
+    return k
+
+
+def animate12(platform: tuple[str, dict[str, Any]], motion: tuple[str, Any], t: Any,
+              frame: str, out: str, dpi: Any, simulated: bool) -> Any:
+    """rrplane.plot.animate with odd outputs, motions, platforms and simulated results."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rrplane import plot
+
+    a = rrplane.Arm(1.0, 0.8, 1.0, 1.0)
+    p = make_platform(platform)
+    m = _motion12(motion, t)
+    if simulated:
+        law = m if isinstance(m, rrplane.Cycloidal) else rrplane.Cycloidal(1.0, 2.0, 6.0)
+        m = rrplane.simulate(a, p, rrplane.Tracking(law, kp=20.0, kd=4.0), t)
+    d = tempfile.mkdtemp()
+    try:
+        path = plot.animate(a, p, m, None if simulated else t, frame=frame,
+                            out=out.format(tmp=d), frames=2, dpi=dpi)
+        if not os.path.getsize(path) > 0:
+            raise Wrong(f"animate wrote an empty {path}")
+        return str(path)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+ENTRIES.update({"loads_about": loads_about, "free_platform": free_platform,
+                "kinematics12": kinematics12, "animate12": animate12})
+INTERRUPTIBLE["simulate-free"] = (
+    "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform.free(2.0, omega=0.5), "
+    "None, np.array([0.0, 100.0]), method='rk4', step=1e-7, max_steps=rrplane._core.MAX_STEPS, "
+    "platform_torque=1.0)")
