@@ -987,3 +987,8 @@ INTERRUPTIBLE["simulate-free"] = (
     "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform.free(2.0, omega=0.5), "
     "None, np.array([0.0, 100.0]), method='rk4', step=1e-7, max_steps=rrplane._core.MAX_STEPS, "
     "platform_torque=1.0)")
+INTERRUPTIBLE["sweep-loads"] = (
+    "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(omega=1.0, omega_dot=0.2, "
+    "inertia=1.0), rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
+    "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)}, frame='platform', "
+    "reduce=['F_peak', 'M0_rms', 'angular_impulse'])")

@@ -96,6 +96,22 @@ def test_animate_odd_inputs() -> None:
     assert_no_failures(run_cases(cases, timeout=30.0), "animate")
 
 
-def test_ctrl_c_stops_a_free_platform() -> None:
-    cases = [Case("interrupt", {"what": "simulate-free"}, label="Ctrl-C[simulate-free]")]
+def test_ctrl_c_stops_a_free_platform_and_a_loads_sweep() -> None:
+    cases = [Case("interrupt", {"what": w}, label=f"Ctrl-C[{w}]")
+             for w in ("simulate-free", "sweep-loads")]
     assert_no_failures(run_cases(cases, timeout=40.0), "Ctrl-C free")
+
+
+def test_sweep_flags_overflowing_loads() -> None:
+    """A design whose drive torque overflows (inertia 1e308 times the spin-up's acceleration)
+    while its motor torques are finite is flagged nonfinite, not stored as a finite sweep."""
+    import rrplane
+
+    arm, law = rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Cycloidal(1.0, 2.0, 6.0)
+    plat = rrplane.Platform.spin_up(omega_final=1.0, duration=0.3)
+    t = np.linspace(0.0, 1.0, 21)
+    ds = rrplane.sweep(arm, plat, law, t, {"inertia": [0.0, 1e308]},
+                       reduce=["M0_peak", "nonfinite"])
+    assert ds["nonfinite"].values.tolist() == [0, 1]
+    ref = rrplane.inverse_dynamics(arm, plat, law, t, loads=True).loads.M0
+    assert np.isclose(float(ds["M0_peak"].values[0]), float(np.max(np.abs(ref))), rtol=1e-12)
