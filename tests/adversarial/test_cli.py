@@ -123,6 +123,16 @@ TOMLS = [
     BASE_TOML.replace("m2 = [0.5, 1.0]", "profile = [\"poly345\", \"harmonic\"]")
     + "[motion]\nduration = 1.0\n",
     BASE_TOML.replace("m2 = [0.5, 1.0]", "duration = [1.0, 2.0]"),
+    # issue 12: load reductions (an overflowing drive torque must not pass as a table), a free
+    # platform (refused), the platform's inertia swept
+    "reductions = [\"F_peak\", \"M0_peak\"]\n[platform]\nkind = \"spin-up\"\nomega = 1.0\n"
+    "spin_duration = 0.3\n[t]\ncount = 21\n[grid]\ninertia = [0.0, 1e308]\n",
+    "reductions = [\"M0_rms\", \"angular_impulse\", \"nonfinite\"]\nframe = \"platform\"\n"
+    "[platform]\nkind = \"general\"\ninertia = 1.0\nomega_dot = 0.5\n[t]\ncount = 21\n[grid]\n"
+    "omega_dot = [1.0, 1e308]\n",
+    "reductions = [\"F_peak\"]\n[platform]\nkind = \"free\"\ninertia = 2.0\n[t]\ncount = 21\n"
+    "[grid]\nl1 = [0.5, 1.0]\n",
+    "kind = \"forward\"\nreductions = [\"M0_peak\"]\n" + BASE_TOML,
 ]
 
 

@@ -72,12 +72,18 @@ def run(args: argparse.Namespace) -> int:
     print(_headline(cfg, ds))
     print(f"results in {args.out}" + ("" if client is None else f" (Dask: {args.scheduler})"))
     print(summary(ds))
-    if "nonfinite" in ds.data_vars:
-        bad = int(np.count_nonzero(np.asarray(ds["nonfinite"].values) == 1.0))
-        if bad:  # never a NaN table passed off as a result: the run failed for these designs
-            print(f"rrplane sweep: error: {bad} of {ds['nonfinite'].size} designs gave "
-                  "non-finite torques (nonfinite = 1 in the store; their peaks and integrals "
-                  "are NaN): some parameter of theirs is extreme enough to overflow",
+    # a design is bad when flagged or when any of its reductions is not finite (the flag is
+    # only there when asked for): never a NaN or infinite table passed off as a result
+    flags = [np.asarray(ds["nonfinite"].values) == 1.0] if "nonfinite" in ds.data_vars else []
+    flags += [~np.isfinite(np.asarray(v.values, dtype=float)) for v in ds.data_vars.values()]
+    if flags:
+        bad_designs = np.logical_or.reduce(flags)
+        bad = int(np.count_nonzero(bad_designs))
+        if bad:  # the run failed for these designs
+            print(f"rrplane sweep: error: {bad} of {bad_designs.size} designs gave "
+                  "non-finite torques or loads (their reductions in the store are not finite; "
+                  "the nonfinite reduction marks them): some parameter of theirs is extreme "
+                  "enough to overflow",
                   file=sys.stderr)
             return 1
     return 0

@@ -67,7 +67,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "P2_peak": {"units": "W", "long_name": "max over t of |P2|, P2 = M2 (dphi2 - dphi1)"},
     "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
     "net_work": {"units": "J", "long_name": "int (P1 + P2) dt (trapezoidal rule)"},
-    "nonfinite": {"units": "1", "long_name": "1 if any torque or power sample is not finite"},
+    "nonfinite": {"units": "1", "long_name": "1 if any torque, power or load sample is not "
+                                                "finite"},
     "F_peak": {"units": "N",
                "long_name": "max over t of |F|, the arm's force on the platform at O"},
     "Mz_peak": {"units": "N m",
