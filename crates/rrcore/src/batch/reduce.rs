@@ -10,7 +10,8 @@
 //! With the loads on the platform (docs/theory.md §12; [`reduce_inverse_with_loads`]) also
 //! `F_peak = max |F|` (the force at O), `Mz_peak = max |Mz|`, `M0_peak = max |M0|`,
 //! `M0_rms` and `angular_impulse = int M0 dt`, the angular momentum the platform's drive (a
-//! station's wheels) must supply over the motion; non-finite loads show in their peaks (NaN).
+//! station's wheels) must supply over the motion; non-finite loads show in their peaks (NaN or
+//! infinite) and set `nonfinite` too.
 //! The integrals are sums `sum_j w_j f_j` with the trapezoid weights of `t`. Each design is
 //! reduced by one task, in a fixed order (lane-wise over its times, then across the lanes), so
 //! the result does not depend on how the designs are spread over threads.
@@ -42,6 +43,9 @@ pub const REDUCTIONS: [&str; 9] = [
 /// `loads` outputs.
 pub const LOAD_REDUCTIONS: [&str; 5] =
     ["F_peak", "Mz_peak", "M0_peak", "M0_rms", "angular_impulse"];
+
+/// Index of `nonfinite` in [`REDUCTIONS`].
+const NONFINITE: usize = 8;
 
 /// Designs per parallel task.
 const DESIGNS_PER_TASK: usize = 16;
@@ -205,10 +209,14 @@ impl ReduceChunk<'_, '_, '_> {
             };
             let (acc, loads) = with_variant(self.shared, design.spins(), work);
             let loads = loads.map(|l| l.finish(span));
-            let values = acc
-                .finish(span)
-                .into_iter()
-                .chain(loads.into_iter().flatten());
+            let mut torques = acc.finish(span);
+            // A design whose loads overflow (a huge platform inertia times its acceleration,
+            // say) while its torques are finite is flagged too: `nonfinite` covers every
+            // reduction the sweep returns, never an infinite peak passed as a number.
+            if loads.iter().flatten().any(|v| !v.is_finite()) {
+                torques[NONFINITE] = 1.0;
+            }
+            let values = torques.into_iter().chain(loads.into_iter().flatten());
             for (buf, v) in self.out.iter_mut().zip(values) {
                 buf[k] = v;
             }
