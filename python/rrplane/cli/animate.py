@@ -39,6 +39,7 @@ def animate(args: argparse.Namespace) -> int:
     _use_agg()
     from .. import plot
 
+    # the law's own description: --omega0 is None unless given (a point-to-point move has none)
     title = f"{_describe(platform)}; {describe_law(law)}"
     where = plot.animate(arm, platform, law, t, frame=args.frame, out=out, frames=args.frames,
                          fps=args.fps, dpi=args.dpi, title=title,

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._io import atomic_path
-from .._params import FRAMES, as_choice, as_count, as_real
+from .._params import FRAMES, as_choice, as_count, as_real, as_times
 from ..errors import ParameterError
 from ..laws import PointToPoint
 from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform
@@ -48,10 +48,8 @@ class _Track:
     theta: NDArray[np.float64]
 
 
-def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | Cycloidal
-                                                                 | PointToPoint,
-                                                                 NDArray[np.float64],
-                                                                 NDArray[np.float64] | None]:
+def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
+        JointStates | Cycloidal | PointToPoint, NDArray[np.float64], NDArray[np.float64] | None]:
     """The motion as something kinematics takes, its times, and a simulated platform angle."""
     if isinstance(motion, (Cycloidal, PointToPoint)):
         if t is None:
@@ -76,7 +74,11 @@ def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | N
     from ..kinematics import kinematics
 
     states, times, theta_sim = _states(motion, t)
-    k = kinematics(arm, platform, states, times, frame="platform")
+    # a simulated free platform's angle is the simulation's; the relative kinematics do not
+    # depend on the platform, so they are taken on a fixed one (a free platform's kinematics
+    # accept a law only)
+    on = Platform.fixed() if platform.kind == "free" and theta_sim is not None else platform
+    k = kinematics(arm, on, states, times, frame="platform")
     if k.A.x.ndim != 1:
         raise ParameterError(f"animate: one design at a time; the arm, platform and motion "
                              f"broadcast to the batch shape {k.A.x.shape[:-1]}")
@@ -222,7 +224,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     frame = as_choice("frame", frame, FRAMES)
-    times = None if t is None else np.asarray(t, dtype=float)
+    times = None if t is None else as_times(t, "t")
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
     if reference is not None:
@@ -367,6 +369,13 @@ def animate(
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame of
+    # under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
+    inches = drawing.fig.get_size_inches()
+    if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
+        plt.close(drawing.fig)
+        raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
+                             f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
     order = _frames(drawing.times.size, count)
     writer: Any
     if fmt == "gif":
