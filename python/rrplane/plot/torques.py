@@ -85,19 +85,19 @@ def plot_torques(
 
     Parameters
     ----------
-    result : InverseResult or mapping of str to InverseResult
+    result:
         An :class:`rrplane.InverseResult` or a mapping ``{label: result}`` (one line per case;
         batch results draw one line per design).
-    terms : bool, optional
+    terms:
         Split each torque into the platform-frame contributions (relative, transport,
         Coriolis, Euler, origin, field, field gradient): one coloured line per term, the total
         as a black line; two terms that nearly cancel (see :func:`cancelling_pairs`) are
         named in a note on the panel. Needs results computed with ``frame="platform"``, each
         for a single design; one row per result. Terms that vanish in every result are left
         out.
-    title : str or None, optional
+    title:
         Figure title.
-    figsize : tuple of two float or None, optional
+    figsize:
         Inches; default 7 wide, 2.6 per row (plus the legend).
 
     Returns
