@@ -25,7 +25,13 @@ TERM_NAMES: tuple[str, ...] = tuple(_core.TERM_NAMES)
 
 @dataclass(frozen=True, eq=False)
 class TermTorques:
-    """One physical effect's contribution to the motor torques (N m), shape ``S + t.shape``."""
+    """One physical effect's contribution to the motor torques (N m), shape ``S + t.shape``.
+
+    Parameters
+    ----------
+    M1, M2 : numpy.ndarray
+        Contributions to the torques of the motors at O and at A (N m), shape ``S + t.shape``.
+    """
 
     M1: NDArray[np.float64]
     M2: NDArray[np.float64]
@@ -39,11 +45,25 @@ class InverseResult:
     AB), both of shape ``S + t.shape``. With ``frame="platform"``, ``terms`` maps each term of
     the platform-frame formulation (relative, transport, coriolis, euler, origin, gravity) to its
     contribution; the contributions add up to ``M1`` and ``M2``. With ``loads=True``,
-    :attr:`loads` holds the loads on the platform (:class:`rrplane.Loads`).
+    :attr:`loads` holds the loads on the platform (:class:`rrplane.Loads`). On a free platform
+    (:meth:`Platform.free`), ``theta`` and ``omega`` are the platform's angle and rate as it
+    turns freely under the arm's motion; otherwise None.
 
-    On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
-    (rad/s) are the platform's angle and rate as it turns freely under the arm's motion, shape
-    ``S + t.shape``; otherwise None.
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The times (s), shape ``(nt,)``.
+    M1, M2 : numpy.ndarray
+        Torques of the motors at O and at A (N m), shape ``S + t.shape``.
+    frame : str
+        The formulation, ``"inertial"`` or ``"platform"``.
+    terms : dict of str to TermTorques, or None
+        With ``frame="platform"``, each term's contribution, keyed by :data:`TERM_NAMES`
+        (docs/theory.md §7.4); None otherwise.
+    theta, omega : numpy.ndarray or None
+        A free platform's angle (rad, 0 at ``t[0]``) and rate (rad/s), shape ``S + t.shape``.
+    computed_loads : Loads or None
+        The loads when computed (read them as :attr:`loads`).
     """
 
     t: NDArray[np.float64]
@@ -77,7 +97,19 @@ class InverseResult:
 
 @dataclass(frozen=True)
 class Equivalence:
-    """Largest difference between the inertial and platform-frame torques."""
+    """Largest difference between the inertial and platform-frame torques.
+
+    Parameters
+    ----------
+    M1_max_abs, M2_max_abs : float
+        Largest absolute difference of each motor's torque (N m).
+    max_abs : float
+        The larger of the two (N m).
+    max_rel : float
+        ``max_abs`` over ``torque_scale`` (dimensionless).
+    torque_scale : float
+        Largest absolute torque of the inertial formulation (N m).
+    """
 
     M1_max_abs: float
     M2_max_abs: float
@@ -139,43 +171,51 @@ def inverse_dynamics(
 
     Parameters
     ----------
-    arm, platform:
-        The design(s); array parameters broadcast to a batch shape S.
-    motion:
-        A motion law (:class:`Cycloidal`, :class:`PointToPoint`) or explicit :class:`JointStates`.
-    t:
-        1-D array of times (s).
-    frame:
+    arm : Arm
+        The arm; array parameters broadcast with the others to a batch shape S.
+    platform : Platform
+        The platform the arm stands on.
+    motion : Cycloidal, PointToPoint or JointStates
+        A motion law or explicit joint states.
+    t : array_like
+        1-D array of times (s), finite and strictly increasing.
+    frame : {"inertial", "platform"}, optional
         ``"inertial"``: Lagrange's equations in the inertial frame (the paper's (6), (11),
         (28)); ``"platform"``: relative equations in the platform frame with generalized
         transport, Coriolis, Euler, origin and field forces ((20), (33)), whose contributions
         are returned in ``terms``.
-    threads:
+    threads : int or None, optional
         Number of threads (default: all cores, or ``RAYON_NUM_THREADS``). Results do not depend
         on it.
-    loads:
+    loads : bool, optional
         Also compute the loads on the platform (``result.loads``: the force and torque the arm
         exerts at O and the drive's torque M0, docs/theory.md §12), by the same frame; with
         ``frame="platform"`` split by term too.
-    platform_torque:
+    platform_torque : float, array_like or PlatformTorque, optional
         Free platforms only: the platform drive's torque about the axis (N m), a number or
         array (constant) or a :class:`rrplane.PlatformTorque`, as for :func:`rrplane.simulate`.
 
+    Returns
+    -------
+    InverseResult
+        ``M1``, ``M2`` of shape ``S + t.shape`` (N m); ``loads`` with ``loads=True``;
+        ``theta``, ``omega`` on a free platform.
+
+    Raises
+    ------
+    ParameterError
+        If an argument is of the wrong type, a parameter is outside its domain, the times
+        are not increasing, or a flag is not a bool (``loads`` must be True or False).
+    NonFiniteError
+        If a torque comes out infinite or NaN.
+
+    Notes
+    -----
     On a free platform (:meth:`Platform.free`) the platform turns under the arm's reaction:
     its state (angle, and the total angular momentum about the axis, from which the rate
     follows at every instant) is integrated along the motion, which must then be a law
     (:class:`Cycloidal`), and the result carries ``theta`` and ``omega`` (docs/theory.md
     §13.4). Only ``frame="inertial"`` is available there.
-
-    Returns
-    -------
-    InverseResult
-        ``M1``, ``M2`` of shape ``S + t.shape`` (N m); ``loads`` with ``loads=True``.
-
-    Raises
-    ------
-    ParameterError
-        A bad parameter, frame or flag (``loads`` must be True or False).
     """
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
@@ -240,8 +280,27 @@ def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, fr
 
 
 def equivalence(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike) -> Equivalence:
-    """How far apart the two formulations are: the paper's "the two methods lead to identical
-    results", measured. ``max_rel`` is ``max_abs`` over the largest |torque|."""
+    """How far apart the two formulations are.
+
+    The paper's "the two methods lead to identical results", measured: the torques of
+    :func:`inverse_dynamics` with ``frame="inertial"`` and ``frame="platform"`` compared.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    platform : Platform
+        The platform.
+    motion : Cycloidal or JointStates
+        The motion.
+    t : array_like
+        1-D array of times (s).
+
+    Returns
+    -------
+    Equivalence
+        The largest differences; ``max_rel`` is ``max_abs`` over the largest ``|torque|``.
+    """
     a = inverse_dynamics(arm, platform, motion, t, frame="inertial")
     b = inverse_dynamics(arm, platform, motion, t, frame="platform")
     d1 = float(np.max(np.abs(a.M1 - b.M1)))

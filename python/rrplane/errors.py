@@ -13,26 +13,34 @@ class RrplaneError(Exception):
     """Base class of every error rrplane raises on purpose."""
 
     def fields(self) -> dict[str, object]:
-        """The error's attributes (to re-raise it with a longer message: ``type(e)(msg,
-        **e.fields())``)."""
+        """The error's attributes, to re-raise it with a longer message.
+
+        Returns
+        -------
+        dict of str to object
+            The keywords it was built with: ``type(e)(msg, **e.fields())`` rebuilds it.
+        """
         return {k: v for k, v in vars(self).items() if not k.startswith("_")}
 
 
 class ParameterError(RrplaneError, ValueError):
     """A parameter is outside its physical domain, not finite, or of the wrong kind.
 
-    The message names the parameter and its offending value.
+    The message names the parameter and its offending value. Each keyword is kept as an
+    attribute of the same name.
 
-    Attributes
+    Parameters
     ----------
-    name:
+    message : str, optional
+        The message.
+    name : str or None, optional
         The parameter's name (e.g. ``"m1"``, ``"arm.l1"``, ``"threads"``), or None.
-    value:
+    value : object, optional
         The offending value (a float from the core, the object given for a wrong type), or
         None.
-    index:
+    index : int or None, optional
         Flattened batch index of the offending value when the parameter is an array, or None.
-    reason:
+    reason : str or None, optional
         What the value must satisfy (from the core), or None.
     """
 
@@ -48,7 +56,18 @@ class ParameterError(RrplaneError, ValueError):
 class ShapeError(ParameterError):
     """Input arrays whose shapes do not fit together (do not broadcast, wrong length).
 
-    ``got`` is the length found and ``expected`` what was expected, in words (from the core).
+    Each keyword is kept as an attribute of the same name.
+
+    Parameters
+    ----------
+    message : str, optional
+        The message.
+    name, value, index, reason : optional
+        As for :class:`ParameterError`.
+    got : int or None, optional
+        The length found.
+    expected : str or None, optional
+        What was expected, in words (from the core).
     """
 
     def __init__(self, message: str = "", *, name: str | None = None, value: object = None,
@@ -62,13 +81,17 @@ class ShapeError(ParameterError):
 class IntegrationError(RrplaneError, RuntimeError):
     """A numerical integration could not proceed (the message gives batch index and time).
 
-    Attributes
+    Each keyword is kept as an attribute of the same name.
+
+    Parameters
     ----------
-    index:
+    message : str, optional
+        The message.
+    index : int or None, optional
         Flattened batch index of the failing trajectory, or None.
-    t:
-        Time reached when it failed, or None.
-    reason:
+    t : float or None, optional
+        Time reached when it failed (s), or None.
+    reason : str or None, optional
         Why it failed, or None.
     """
 
@@ -87,9 +110,26 @@ class NonFiniteError(ParameterError):
     arm reaches the centre of a central field. The message names the design index, the time
     sample and the inputs of that design that are extreme.
 
-    ``name`` is the output (``"M1"``, ``"H"``, ...), ``value`` the value found, ``index`` the
-    design (flattened batch index), ``sample`` the time sample, ``t`` its time and ``hint``
-    which inputs are extreme.
+    Each keyword is kept as an attribute of the same name.
+
+    Parameters
+    ----------
+    message : str, optional
+        The message.
+    name : str or None, optional
+        The output (``"M1"``, ``"H"``, ...).
+    value : object, optional
+        The value found.
+    index : int or None, optional
+        The design (flattened batch index).
+    reason : str or None, optional
+        As for :class:`ParameterError`.
+    sample : int or None, optional
+        The time sample.
+    t : float or None, optional
+        Its time (s).
+    hint : str or None, optional
+        Which inputs are extreme.
     """
 
     def __init__(self, message: str = "", *, name: str | None = None, value: object = None,
@@ -107,5 +147,8 @@ class InternalError(RrplaneError, RuntimeError):
 
 
 class UnitsWarning(UserWarning):
-    """A value that looks like it was given in the wrong unit (kilometres for metres, degrees
-    for radians); the message says which unit is expected and what the value would be in it."""
+    """A value that looks like it was given in the wrong unit.
+
+    Kilometres for metres, degrees for radians: the message says which unit is expected and
+    what the value would be in it.
+    """

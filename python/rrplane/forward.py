@@ -68,6 +68,20 @@ class Feedforward:
 
     Leave ``arm`` or ``platform`` as None to plan for the simulated ones; give another to apply,
     say, torques planned for a fixed platform to an arm on a rotating one or on the station.
+
+    Parameters
+    ----------
+    motion : Cycloidal
+        The planned motion law.
+    arm : Arm or None, optional
+        The arm the torques are planned for (default: the simulated one).
+    platform : Platform or None, optional
+        The platform the torques are planned for (default: the simulated one).
+
+    Raises
+    ------
+    ParameterError
+        If ``motion`` is not a :class:`Cycloidal`, or ``arm`` / ``platform`` of the wrong type.
     """
 
     motion: Law
@@ -80,9 +94,28 @@ class Feedforward:
 
 @dataclass(frozen=True, eq=False)
 class SampledTorque:
-    """Motor torques sampled at increasing times ``t``: ``M1``, ``M2`` of shape ``t.shape`` or
-    ``S + t.shape``. Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom
-    slopes) and held constant outside the samples."""
+    """Motor torques sampled at increasing times: ``M1``, ``M2`` of shape ``S + t.shape``.
+
+    ``S`` may be empty: torques of shape ``t.shape`` are shared by every design.
+
+    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
+    constant outside the samples.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s), 1-D, finite and strictly increasing.
+    M1, M2 : array_like
+        Torques of the motors at O and at A (N m), shape ``t.shape`` or ``S + t.shape``.
+    kind : {"linear", "cubic"}, optional
+        The interpolation between samples.
+
+    Raises
+    ------
+    ParameterError
+        If the times are not increasing, a torque is not finite, or the last axis of a torque
+        does not have ``t.size`` samples.
+    """
 
     t: NDArray[np.float64]
     M1: NDArray[np.float64]
@@ -122,14 +155,19 @@ class Tracking:
 
     Parameters
     ----------
-    motion:
+    motion : Cycloidal
         The reference law.
-    kp, kd:
+    kp, kd : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains; arrays broadcast over the batch.
-    feedforward:
+    feedforward : bool, optional
         Include ``phi_ref''`` in the commanded acceleration (default True).
-    arm, platform:
+    arm, platform : Arm or Platform or None, optional
         The controller's model (default: the simulated arm and platform).
+
+    Raises
+    ------
+    ParameterError
+        If a gain is not finite, or an argument is of the wrong type.
     """
 
     motion: Law
@@ -163,6 +201,7 @@ class Tracking:
             object.__setattr__(self, k, v)
 
 
+#: What drives the arm in :func:`simulate`: a torque source, or None for free motion.
 TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 
@@ -233,11 +272,29 @@ class SimulationResult(AngleSeries):
     ``rejected`` (steps per trajectory) and ``evaluations`` (right-hand side evaluations per
     trajectory, SciPy's ``nfev``) have shape ``S``; ``method`` is the method that ran.
 
-    On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
-    (rad/s) are the platform's angle and rate, shape ``S + t.shape``; ``H`` is then the total
-    energy of platform and arm (kinetic plus the inertial field's potential) and ``work`` the
-    work of the motors and the platform's drive, so ``H - H[..., :1] == work``. Otherwise
-    ``theta`` and ``omega`` are None.
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Output times (s), shape ``(nt,)``.
+    phi1, phi2 : numpy.ndarray
+        Absolute angles of OA and AB (rad), shape ``S + t.shape``.
+    dphi1, dphi2 : numpy.ndarray
+        Their rates (rad/s), shape ``S + t.shape``.
+    H : numpy.ndarray
+        The Jacobi integral (J), shape ``S + t.shape`` (docs/theory.md §9.3); on a free
+        platform the total energy of platform and arm (kinetic plus the inertial field's
+        potential).
+    work : numpy.ndarray
+        The motor work done since ``t[0]`` (J), shape ``S + t.shape`` (docs/theory.md §9.4);
+        on a free platform with the platform drive's, so ``H - H[..., :1] == work``.
+    accepted, rejected, evaluations : numpy.ndarray
+        Integer steps accepted and rejected, and right-hand side evaluations, per trajectory,
+        shape ``S``.
+    method : str
+        The integrator that ran, ``"dopri5"``, ``"dop853"`` or ``"rk4"``.
+    theta, omega : numpy.ndarray or None
+        On a free platform (:meth:`Platform.free`), the platform's angle (rad, 0 at
+        ``t[0]``) and rate (rad/s), shape ``S + t.shape``; otherwise None.
     """
 
     t: NDArray[np.float64]
@@ -354,19 +411,21 @@ def simulate(
 
     Parameters
     ----------
-    arm, platform:
+    arm : Arm
         The simulated design(s); array parameters broadcast to a batch shape S together with
         the torque source's parameters and the initial state.
-    torque:
-        :class:`Feedforward`, :class:`SampledTorque`, :class:`Tracking`, or None (free motion).
-    t:
-        Output times, strictly increasing (s). Integration starts at ``t[0]``. With
+    platform : Platform
+        The platform the arm stands on.
+    torque : Feedforward or SampledTorque or Tracking or None
+        What drives the motors; None is free motion.
+    t : array_like
+        Output times, 1-D, strictly increasing (s). Integration starts at ``t[0]``. With
         ``output_every``, the times RK4 steps through, of which every ``output_every``-th is
         written.
-    q0, dq0:
-        Initial angles and rates ``(phi1, phi2)`` (each a number or an array). Default: the
-        torque source's motion law at ``t[0]``, else rest at zero.
-    method:
+    q0, dq0 : array_like or None, optional
+        Initial angles (rad) and rates (rad/s) ``(phi1, phi2)``, each a number or an array.
+        Default: the torque source's motion law at ``t[0]``, else rest at zero.
+    method : {"dopri5", "dop853", "rk4"}, optional
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
         ``max_step``, ``max_steps``) and dense output at ``t``; ``"dop853"``: Hairer's
         eighth-order pair with the same options and its seventh-order dense output;
@@ -375,27 +434,32 @@ def simulate(
         default tolerances), else ``"dopri5"``; ``"dopri5"`` under a :class:`SampledTorque`
         (its interpolant is not smooth at the samples, where an eighth-order error estimate
         misjudges the steps).
-    rtol, atol, max_steps:
-        Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
-        :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
-    threads:
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the adaptive methods (default: the core's,
+        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`, ``rrcore::integrate::Tolerances``).
+    step : float or None, optional
+        RK4's step (s), at most the spacing of ``t`` (default: that spacing).
+    max_step : float or None, optional
+        Largest adaptive step (s) (default: unbounded).
+    max_steps : int, optional
+        Step budget per trajectory (default :data:`DEFAULT_MAX_STEPS`, at most
+        ``rrplane._core.MAX_STEPS``).
+    threads : int or None, optional
         Number of threads (default: all cores); results do not depend on it.
-    output_every:
+    output_every : int or None, optional
         Write only ``t[::output_every]`` (the result's ``t``; the integration ends at its last
         time). RK4 still steps through every time of ``t`` (refined by ``step``), so 1000
         steps need not write 1000 rows and the rows written equal the full run's bitwise; the
         adaptive methods simply take ``t[::output_every]`` as their output times.
-    platform_torque:
+    platform_torque : float, array_like or PlatformTorque, optional
         Free platforms only: the torque of the platform's drive about its axis (N m), a
         number or an array broadcast over the batch (constant in time) or a
         :class:`PlatformTorque` (sampled). Default: none.
 
-    On a free platform (:meth:`Platform.free`) three coordinates are integrated (docs/theory.md
-    §13) and the result has ``theta`` and ``omega``. Every torque source works on it: a
-    :class:`Feedforward` needs the prescribed platform it was planned for (``platform=``, e.g.
-    ``Platform.rotating(omega)``; its rate on a free platform is not known in advance); a
-    :class:`Tracking` controller whose model platform is free (the default) uses the measured
-    platform angle and rate and the free platform's inverse dynamics.
+    Returns
+    -------
+    SimulationResult
+        The motion at ``t``: angles, rates, Jacobi integral and work of shape ``S + t.shape``.
 
     Raises
     ------
@@ -404,6 +468,15 @@ def simulate(
     IntegrationError
         Step size underflow, non-finite state or ``max_steps`` exceeded; names the batch index
         (flattened) and the time reached.
+
+    Notes
+    -----
+    On a free platform (:meth:`Platform.free`) three coordinates are integrated (docs/theory.md
+    §13) and the result has ``theta`` and ``omega``. Every torque source works on it: a
+    :class:`Feedforward` needs the prescribed platform it was planned for (``platform=``, e.g.
+    ``Platform.rotating(omega)``; its rate on a free platform is not known in advance); a
+    :class:`Tracking` controller whose model platform is free (the default) uses the measured
+    platform angle and rate and the free platform's inverse dynamics.
     """
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")

@@ -27,8 +27,17 @@ POINTS: tuple[str, ...] = ("A", "B", "C1", "C2")
 
 @dataclass(frozen=True, eq=False)
 class PointKinematics:
-    """One point's position (m), velocity (m/s) and acceleration (m/s^2), each component of
-    shape ``S + t.shape``."""
+    """One point's position (m), velocity (m/s) and acceleration (m/s^2) over time.
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        Coordinates (m), shape ``S + t.shape``.
+    vx, vy : numpy.ndarray
+        Velocity (m/s), shape ``S + t.shape``.
+    ax, ay : numpy.ndarray
+        Acceleration (m/s^2), shape ``S + t.shape``.
+    """
 
     x: NDArray[np.float64]
     y: NDArray[np.float64]
@@ -47,9 +56,18 @@ class PointKinematics:
 class Kinematics:
     """The arm's points over time (see :func:`kinematics`).
 
-    ``A``, ``B``, ``C1``, ``C2`` are :class:`PointKinematics`; ``theta`` is the platform's
-    angle (rad, 0 at t = 0, shape ``S + t.shape``); ``frame`` says which frame the points are
-    seen from.
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The times (s), shape ``(nt,)``.
+    frame : str
+        The frame the points are seen from, ``"platform"`` or ``"inertial"``.
+    theta : numpy.ndarray
+        The platform's angle (rad, 0 at t = 0), shape ``S + t.shape``.
+    A, B : PointKinematics
+        The hinge A and the tip B.
+    C1, C2 : PointKinematics
+        The centres of mass of OA and AB.
     """
 
     t: NDArray[np.float64]
@@ -61,7 +79,23 @@ class Kinematics:
     C2: PointKinematics
 
     def point(self, name: str) -> PointKinematics:
-        """The point called ``name`` (one of :data:`POINTS`)."""
+        """One point by its name.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`POINTS`.
+
+        Returns
+        -------
+        PointKinematics
+            The point.
+
+        Raises
+        ------
+        ParameterError
+            For a name not in :data:`POINTS`.
+        """
         return cast(PointKinematics, getattr(self, as_choice("point", name, POINTS)))
 
 

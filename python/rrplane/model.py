@@ -56,6 +56,26 @@ class Arm:
     ``c1``, ``c2`` are the distances of the centres of mass from the hinges O and A (default:
     homogeneous bar, ``l/2``); ``J1``, ``J2`` the inertias about the centres of mass (default
     ``m l^2 / 12``); ``payload`` is a point mass at B (kg, default 0), a load in the gripper.
+    Every parameter is a number or an array; they broadcast to the arm's batch shape.
+
+    Parameters
+    ----------
+    l1, l2 : float or array_like
+        Lengths of OA and AB (m), positive.
+    m1, m2 : float or array_like
+        Masses of OA and AB (kg), positive.
+    c1, c2 : float or array_like or None, optional
+        Distances of the centres of mass from O and from A (m), in ``(0, l]`` (default
+        ``l/2``).
+    J1, J2 : float or array_like or None, optional
+        Inertias about the centres of mass (kg m^2), non-negative (default ``m l^2 / 12``).
+    payload : float or array_like or None, optional
+        Point mass at B (kg), non-negative (default 0).
+
+    Raises
+    ------
+    ParameterError
+        If a value is outside its domain or not a number (docs/theory.md §3.1).
     """
 
     l1: Param
@@ -90,12 +110,29 @@ class Arm:
         _core.validate(size(shape), arm=self.columns(shape))
 
     def params(self) -> dict[str, Param | None]:
-        """The parameters by name (None: homogeneous default)."""
+        """The parameters by name.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray or None
+            ``l1 l2 m1 m2 c1 c2 J1 J2 payload``; None is the homogeneous default.
+        """
         names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
         return {k: getattr(self, k) for k in names}
 
     def columns(self, shape: tuple[int, ...]) -> _core.ArmColumns:
-        """The core's columns of the arm broadcast to the batch shape ``shape``."""
+        """The core's columns of the arm broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.ArmColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
         return _core.ArmColumns(**columns(self.params(), shape))
 
     @property
@@ -126,6 +163,30 @@ class Platform:
     (``inverse_dynamics(..., loads=True)``, docs/theory.md §12). A platform of kind ``"free"``
     (:meth:`free`) has no rate law: its rate is a state, started at ``omega`` and set by the
     arm's reaction (docs/theory.md §13).
+
+    Parameters
+    ----------
+    omega : float or array_like, optional
+        Rate at t = 0 (rad/s; spin-up: the final rate; free: the initial rate).
+    radius : float or array_like, optional
+        Distance of O from the rotation axis (m), non-negative.
+    gravity : tuple of two float or array_like, optional
+        Uniform field ``(gx, gy)`` in platform axes (m/s^2).
+    omega_dot : float or array_like, optional
+        Constant angular acceleration (rad/s^2).
+    spin_duration : float or array_like, optional
+        Duration D of a spin-up (s); 0 for none.
+    gradient_mu : float or array_like, optional
+        Gravitational parameter of a central field (m^3/s^2); 0 for a uniform field.
+    inertia : float or array_like, optional
+        The platform's own moment of inertia about its axis (kg m^2), non-negative.
+    kind : str, optional
+        The label of the constructor (one of ``PLATFORM_KINDS``).
+
+    Raises
+    ------
+    ParameterError
+        If a value is outside its domain (docs/theory.md §4).
     """
 
     omega: Param = 0.0
@@ -136,9 +197,10 @@ class Platform:
     gradient_mu: Param = 0.0
     inertia: Param = 0.0
     kind: str = field(default="general", compare=False)
-    #: How the platform was built: the preset's own arguments (a station's altitude or radius,
-    #: mu, earth_radius and field; a spin-up's omega_final, duration, radius and gravity; a
-    #: rotating platform's omega), empty for a general platform. Read-only.
+    #: How the platform was built: the preset's own arguments (read-only).
+    #:
+    #: A station's altitude or radius, mu, earth_radius and field; a spin-up's omega_final,
+    #: duration, radius and gravity; a rotating platform's omega; empty for a general platform.
     recipe: Mapping[str, Any] = field(default_factory=dict, compare=False)
 
     def __init__(
@@ -178,12 +240,29 @@ class Platform:
 
     @classmethod
     def fixed(cls) -> Platform:
-        """A platform at rest with no field (the arm moves in a horizontal plane), section 2.1."""
+        """A platform at rest with no field (the arm moves in a horizontal plane), section 2.1.
+
+        Returns
+        -------
+        Platform
+            Of kind ``"fixed"``.
+        """
         return cls(kind="fixed")
 
     @classmethod
     def rotating(cls, omega: ArrayLike) -> Platform:
-        """A platform turning at the constant rate ``omega`` about O, no field (section 2.2)."""
+        """A platform turning at a constant rate about O, no field (section 2.2).
+
+        Parameters
+        ----------
+        omega : float or array_like
+            The rate (rad/s).
+
+        Returns
+        -------
+        Platform
+            Of kind ``"rotating"``.
+        """
         p = cls(omega=omega, kind="rotating")
         return p._built(omega=p.omega)
 
@@ -197,11 +276,35 @@ class Platform:
         gravity: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
         inertia: ArrayLike = 0.0,
     ) -> Platform:
-        """A platform that spins up from rest at t = 0 to ``omega_final`` (rad/s) over
-        ``duration`` (s), smoothly (the cycloidal law applied to the rate: zero angular
-        acceleration at both ends), then turns at ``omega_final``. ``inertia`` is the
-        platform's own moment of inertia about its axis (kg m^2), which the drive's torque
-        ``M0`` of the loads includes."""
+        """A platform that spins up from rest at t = 0, then turns at a constant rate.
+
+        The rate follows the cycloidal law (zero angular acceleration at both ends,
+        docs/theory.md §4.2).
+
+        Parameters
+        ----------
+        omega_final : float or array_like
+            The final rate (rad/s).
+        duration : float or array_like
+            The spin-up's duration (s), positive.
+        radius : float or array_like, optional
+            Distance of O from the rotation axis (m).
+        gravity : tuple of two float or array_like, optional
+            Uniform field ``(gx, gy)`` in platform axes (m/s^2).
+        inertia : float or array_like, optional
+            The platform's own moment of inertia about its axis (kg m^2), which the drive's
+            torque ``M0`` of the loads includes.
+
+        Returns
+        -------
+        Platform
+            Of kind ``"spin-up"``.
+
+        Raises
+        ------
+        ParameterError
+            If ``duration`` is not positive and finite.
+        """
         omega_final = as_param("omega_final", omega_final)
         d = np.asarray(as_param("duration", duration))
         _check_all("duration", d, np.isfinite(d) & (d > 0), "must be positive and finite")
@@ -239,6 +342,32 @@ class Platform:
         between 0 and 100 km (``ORBIT_FLOOR``: no orbit lasts below the Karman line, so
         ``altitude=400`` is taken for 400 km), an ``earth_radius`` below 100 km or a ``mu``
         below 1e9 m^3/s^2 (Earth's is 3.986e14; in km^3/s^2 it reads 3.986e5).
+
+        Parameters
+        ----------
+        altitude : float or array_like or None, optional
+            Altitude above the Earth's surface (m).
+        radius : float or array_like or None, optional
+            Orbit radius (m), instead of ``altitude``.
+        mu : float, optional
+            Gravitational parameter (m^3/s^2).
+        earth_radius : float, optional
+            The Earth's radius (m).
+        field : {"uniform", "central"}, optional
+            The paper's uniform field, or the exact central field.
+        gravity : str or None, optional
+            Deprecated spelling of ``field``.
+
+        Returns
+        -------
+        Platform
+            Of kind ``"station"``.
+
+        Raises
+        ------
+        ParameterError
+            If both or neither of ``altitude`` and ``radius`` are given, or a value is out of
+            its domain (below the Earth's surface, not positive).
         """
         if gravity is not None:
             warnings.warn("Platform.station(gravity=...) is deprecated: write field=... (gravity "
@@ -307,11 +436,28 @@ class Platform:
         return p._built(inertia=p.inertia, omega=p.omega, radius=p.radius, gravity=p.gravity)
 
     def columns(self, shape: tuple[int, ...]) -> _core.PlatformColumns:
-        """The core's columns of the platform broadcast to the batch shape ``shape``."""
+        """The core's columns of the platform broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.PlatformColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
         return _core.PlatformColumns(**columns(self.params(), shape))
 
     def params(self) -> dict[str, Param]:
-        """The parameters by the core's names."""
+        """The parameters by the core's names.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray
+            ``omega omega_dot radius gravity_x gravity_y spin_duration gradient_mu``.
+        """
         return {
             "omega": self.omega,
             "omega_dot": self.omega_dot,
@@ -362,6 +508,20 @@ class JointStates(AngleSeries):
 
     Each array has the times as its last axis: shape ``t.shape`` (shared by every design) or
     ``S + t.shape``.
+
+    Parameters
+    ----------
+    phi1, phi2 : array_like
+        Absolute angles of OA and AB (rad).
+    dphi1, dphi2 : array_like
+        Their rates (rad/s).
+    ddphi1, ddphi2 : array_like
+        Their accelerations (rad/s^2).
+
+    Raises
+    ------
+    ParameterError
+        If a value is not finite or the arrays differ in shape.
     """
 
     phi1: NDArray[np.float64]
@@ -409,7 +569,25 @@ class JointStates(AngleSeries):
         return iter((self.angles, self.rates, self.accelerations))
 
     def columns(self, shape: tuple[int, ...], nt: int) -> _core.StateColumns:
-        """Flat columns for the core: length ``nt`` if shared, else ``prod(shape) * nt``."""
+        """Flat columns for the core.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+        nt : int
+            The number of time samples.
+
+        Returns
+        -------
+        rrplane._core.StateColumns
+            Columns of length ``nt`` if shared, else ``prod(S) * nt``.
+
+        Raises
+        ------
+        ParameterError
+            If the last axis does not have ``nt`` samples.
+        """
         if self.shape[-1] != nt:
             raise ParameterError(
                 f"joint states have {self.shape[-1]} samples on their last axis, t has {nt}"
@@ -429,7 +607,7 @@ class JointStates(AngleSeries):
 
 @dataclass(frozen=True, eq=False)
 class Cycloidal:
-    """The paper's motion law, eqs. (1)-(2), from a start pose.
+    """The paper's motion law, its equations (1)-(2), from a start pose.
 
     ``phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from
     its start angle ``phi_i0`` (rad, default 0) by ``A_i`` (rad) over one period
@@ -437,6 +615,20 @@ class Cycloidal:
     paper's formula does (:class:`rrplane.PointToPoint` holds its end pose instead). An
     amplitude beyond two turns (``|A_i| > 4 pi``, e.g. ``A1=90``) warns that it looks like
     degrees (:class:`rrplane.UnitsWarning`).
+
+    Parameters
+    ----------
+    A1, A2 : float or array_like
+        Amplitudes of OA and AB (rad).
+    omega0 : float or array_like
+        The law's frequency (rad/s), positive.
+    phi10, phi20 : float or array_like, optional
+        Start angles of OA and AB (rad).
+
+    Raises
+    ------
+    ParameterError
+        If a value is not finite or ``omega0`` is not positive.
     """
 
     A1: Param
@@ -464,12 +656,29 @@ class Cycloidal:
                                f"({v:g} degrees)?")
 
     def params(self) -> dict[str, Param]:
-        """The parameters by name."""
+        """The parameters by name.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray
+            ``A1 A2 omega0 phi10 phi20``.
+        """
         return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0, "phi10": self.phi10,
                 "phi20": self.phi20}
 
     def columns(self, shape: tuple[int, ...]) -> _core.LawColumns:
-        """The core's columns of the law broadcast to the batch shape ``shape``."""
+        """The core's columns of the law broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.LawColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
         return _core.LawColumns(**columns(self.params(), shape))
 
     @property
@@ -483,7 +692,18 @@ class Cycloidal:
         return 2.0 * math.pi / self.omega0
 
     def states(self, t: ArrayLike) -> JointStates:
-        """Angles, rates and accelerations at the times ``t``, each of shape ``S + t.shape``."""
+        """Angles, rates and accelerations at the given times.
+
+        Parameters
+        ----------
+        t : array_like
+            1-D array of times (s).
+
+        Returns
+        -------
+        JointStates
+            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
+        """
         t = as_times(t)
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)

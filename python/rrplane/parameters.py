@@ -38,6 +38,29 @@ class Parameter:
     (``gravity = [gx, gy]``, ``--gravity GX GY``) and ``component`` its index there.
     ``default`` is the value used when it is not given (None: derived, e.g. ``c1 = l1/2``);
     ``choices`` lists the values of a parameter that is a name, not a number (``profile``).
+
+    Parameters
+    ----------
+    name : str
+        The one spelling: Python keyword, grid name, TOML key (CLI option with ``-``).
+    unit : str
+        Its SI unit (e.g. ``"kg m^2"``).
+    owner : str
+        ``"arm"``, ``"platform"``, ``"motion"`` or ``"tracking"``.
+    description : str
+        What it is.
+    sweepable : bool, optional
+        Whether a sweep's grid can vary it.
+    kinds : tuple of str, optional
+        The platform kinds a platform parameter applies to.
+    default : float, str or None, optional
+        The value when not given (None: derived).
+    vector : str or None, optional
+        The pair it is a component of (``"gravity"``).
+    component : int, optional
+        Its index in that pair.
+    choices : tuple of str, optional
+        The names a name-valued parameter takes (``profile``); empty for numbers.
     """
 
     name: str
@@ -63,6 +86,7 @@ class Parameter:
 
 
 _GENERAL = ("general",)
+#: The parameter table: one row per model parameter (docs/parameters.md is generated from it).
 PARAMETERS: tuple[Parameter, ...] = (
     # the arm
     Parameter("l1", "m", "arm", "length of bar OA", default=1.0),
@@ -138,24 +162,69 @@ BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}
 
 
 def names(owner: str, *, sweepable: bool | None = None) -> tuple[str, ...]:
-    """The names of ``owner``'s parameters, in table order (optionally only the sweepable)."""
+    """The names of an owner's parameters, in table order.
+
+    Parameters
+    ----------
+    owner : str
+        ``"arm"``, ``"platform"``, ``"motion"`` or ``"tracking"``.
+    sweepable : bool or None, optional
+        Only the sweepable (True) or only the others (False); None for all.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     return tuple(p.name for p in PARAMETERS
                  if p.owner == owner and (sweepable is None or p.sweepable == sweepable))
 
 
 def unit(name: str) -> str:
-    """The unit of a parameter."""
+    """The unit of a parameter.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name.
+
+    Returns
+    -------
+    str
+        Its unit.
+    """
     return BY_NAME[name].unit
 
 
 def platform_names(kind: str) -> tuple[str, ...]:
-    """The platform parameters that apply to ``kind``, in table order."""
+    """The platform parameters that apply to a platform kind, in table order.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`PLATFORM_KINDS`.
+
+    Returns
+    -------
+    tuple of str
+        The parameters' names.
+    """
     return tuple(p.name for p in PARAMETERS if p.owner == "platform" and kind in p.kinds)
 
 
 def platform_keys(kind: str) -> tuple[str, ...]:
-    """The TOML keys (and CLI option stems) of ``kind``: components merged into their vector,
-    and ``field`` for a station."""
+    """The TOML keys (and CLI option stems) of a platform kind.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`PLATFORM_KINDS`.
+
+    Returns
+    -------
+    tuple of str
+        The keys: components merged into their vector, and ``field`` for a station.
+    """
     keys: list[str] = []
     for name in platform_names(kind):
         if BY_NAME[name].key not in keys:
@@ -176,6 +245,25 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
     and ``field`` (``"uniform"`` or ``"central"``) for a station. A key that does not apply to
     the kind raises :class:`PlatformSpecError` (the CLI and the TOML reader report it in their
     own words). Values are checked by the constructors (ParameterError).
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`PLATFORM_KINDS`.
+    values : mapping of str to object
+        The parameters by table name (None or absent: the default).
+
+    Returns
+    -------
+    Platform
+        The platform.
+
+    Raises
+    ------
+    PlatformSpecError
+        For an unknown kind, a key that does not apply to the kind, or a missing one.
+    ParameterError
+        For a value outside its domain.
     """
     if kind not in PLATFORM_KINDS:
         raise PlatformSpecError(f"platform kind {kind!r}: expected one of "
@@ -254,8 +342,17 @@ def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
 
 @dataclass(frozen=True)
 class Term:
-    """One physical effect of the platform-frame formulation: its name in ``result.terms`` and
-    in the CLI's CSV columns (``<name>_M1``), its label in figures and what it is."""
+    """One physical effect of the platform-frame formulation.
+
+    Parameters
+    ----------
+    name : str
+        Its key in ``result.terms`` and in the CLI's CSV columns (``<name>_M1``).
+    label : str
+        Its label in figures.
+    description : str
+        What it is.
+    """
 
     name: str
     label: str
@@ -276,7 +373,13 @@ TERMS: tuple[Term, ...] = (
 
 
 def markdown_table() -> str:
-    """The parameter reference (``docs/parameters.md``), generated from the table."""
+    """The parameter reference (``docs/parameters.md``), generated from the table.
+
+    Returns
+    -------
+    str
+        The markdown page.
+    """
     lines = [
         "# Parameters",
         "",

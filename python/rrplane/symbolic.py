@@ -84,16 +84,25 @@ _PLATFORM_SYMBOLS: dict[str, tuple[sp.Symbol, ...]] = {
 class Equations:
     """Equations of motion of the RR arm for one kind of platform.
 
-    Attributes:
-        platform: one of :data:`PLATFORMS`.
-        Q1: generalized force conjugate to ``phi1`` (equals ``M1 - M2``).
-        Q2: generalized force conjugate to ``phi2`` (equals ``M2``).
-        M1: motor torque of the platform on OA, at O.
-        M2: motor torque of OA on AB, at A.
-        state: ``(phi1, phi2, dphi1, dphi2, ddphi1, ddphi2)``.
-        platform_symbols: the platform's inputs: ``()`` (fixed), ``(W,)`` (rotating),
-            ``(W, R, g_h)`` (station), ``(W, dW, R, gx, gy)`` (general).
-        parameters: ``(l1, l2, m1, m2, c1, c2, J1, J2, mp)``.
+    Parameters
+    ----------
+    platform : str
+        One of :data:`PLATFORMS`.
+    Q1 : sympy.Expr
+        Generalized force conjugate to ``phi1`` (equals ``M1 - M2``), N m.
+    Q2 : sympy.Expr
+        Generalized force conjugate to ``phi2`` (equals ``M2``), N m.
+    M1 : sympy.Expr
+        Motor torque of the platform on OA, at O (N m).
+    M2 : sympy.Expr
+        Motor torque of OA on AB, at A (N m).
+    state : tuple of sympy.Symbol
+        ``(phi1, phi2, dphi1, dphi2, ddphi1, ddphi2)``.
+    platform_symbols : tuple of sympy.Symbol
+        The platform's inputs: ``()`` (fixed), ``(W,)`` (rotating), ``(W, R, g_h)``
+        (station), ``(W, dW, R, gx, gy)`` (general).
+    parameters : tuple of sympy.Symbol
+        ``(l1, l2, m1, m2, c1, c2, J1, J2, mp)``.
     """
 
     platform: str
@@ -250,18 +259,24 @@ def _tidy(expr: sp.Expr) -> sp.Expr:
 def derive(platform: str = "general") -> Equations:
     """Derive the motor torques of the RR arm from the inertial-frame Lagrangian.
 
-    Args:
-        platform: ``"fixed"`` (``W = 0``, ``R = 0``, no field), ``"rotating"`` (constant
-            ``W``, ``R = 0``, no field), ``"station"`` (constant ``W``, hinge at distance
-            ``R``, uniform field ``g = (-g_h, 0)`` toward the Earth, gradient neglected;
-            ``g_h = W**2 R`` gives weightlessness) or ``"general"`` (``W(t)`` with
-            ``W' = dW``, ``R``, field ``(gx, gy)`` fixed in the platform frame).
+    Parameters
+    ----------
+    platform : {"fixed", "rotating", "station", "general"}, optional
+        ``"fixed"`` (``W = 0``, ``R = 0``, no field), ``"rotating"`` (constant ``W``,
+        ``R = 0``, no field), ``"station"`` (constant ``W``, hinge at distance ``R``, uniform
+        field ``g = (-g_h, 0)`` toward the Earth, gradient neglected; ``g_h = W**2 R`` gives
+        weightlessness) or ``"general"`` (``W(t)`` with ``W' = dW``, ``R``, field
+        ``(gx, gy)`` fixed in the platform frame).
 
-    Returns:
-        The :class:`Equations` (cached: a second call costs nothing).
+    Returns
+    -------
+    Equations
+        The equations (cached: a second call costs nothing).
 
-    Raises:
-        ValueError: for an unknown ``platform``.
+    Raises
+    ------
+    ValueError
+        For an unknown ``platform``.
     """
     if platform not in PLATFORMS:
         raise ValueError(f"platform must be one of {PLATFORMS}, got {platform!r}")
@@ -318,7 +333,14 @@ def contributions(eq: Equations) -> dict[str, tuple[sp.Expr, sp.Expr]]:
     ``coriolis`` (``W phi_k'``), ``euler`` (``W'``), ``origin`` (``R``: the acceleration of O)
     and ``gravity`` (the field).  The six contributions sum to ``(M1, M2)``.
 
-    Returns:
+    Parameters
+    ----------
+    eq : Equations
+        Equations from :func:`derive`.
+
+    Returns
+    -------
+    dict of str to tuple of two sympy.Expr
         ``{name: (M1 part, M2 part)}`` for every name in :data:`CONTRIBUTIONS` (zero where a
         platform lacks the quantity).
     """
@@ -368,21 +390,30 @@ def _evaluate_all(eq: Equations, values: Mapping[str, float], dps: int) -> list[
 def evaluate(eq: Equations, values: Mapping[str, float], *, dps: int = 40) -> tuple[float, float]:
     """Evaluate the motor torques ``(M1, M2)`` at high precision.
 
-    Args:
-        eq: equations from :func:`derive`.
-        values: a value for every name in ``eq.symbols``: the state ``phi1 phi2 dphi1 dphi2
-            ddphi1 ddphi2``, the platform's symbols (e.g. ``W dW R gx gy`` for ``"general"``)
-            and the bar parameters ``l1 l2 m1 m2``.  Defaults: ``mp = 0`` (no payload);
-            ``c_i = l_i / 2`` and ``J_i = m_i l_i**2 / 12`` (homogeneous bar) when ``c_i``
-            or ``J_i`` is missing.  Each float is taken exactly (as an mpmath number).
-        dps: decimal digits of the mpmath working precision.
+    Parameters
+    ----------
+    eq : Equations
+        Equations from :func:`derive`.
+    values : mapping of str to float
+        A value for every name in ``eq.symbols`` (SI units): the state ``phi1 phi2 dphi1
+        dphi2 ddphi1 ddphi2``, the platform's symbols (e.g. ``W dW R gx gy`` for
+        ``"general"``) and the bar parameters ``l1 l2 m1 m2``.  Defaults: ``mp = 0`` (no
+        payload); ``c_i = l_i / 2`` and ``J_i = m_i l_i**2 / 12`` (homogeneous bar) when
+        ``c_i`` or ``J_i`` is missing.  Each float is taken exactly (as an mpmath number).
+    dps : int, optional
+        Decimal digits of the mpmath working precision.
 
-    Returns:
-        ``(M1, M2)``, each rounded once to a float.
+    Returns
+    -------
+    tuple of two float
+        ``(M1, M2)`` (N m), each rounded once to a float.
 
-    Raises:
-        KeyError: if a required value is missing.
-        ValueError: if ``values`` has a name that these equations do not use.
+    Raises
+    ------
+    KeyError
+        If a required value is missing.
+    ValueError
+        If ``values`` has a name that these equations do not use.
     """
     out = _evaluate_all(eq, values, dps)
     return out[0], out[1]
@@ -393,7 +424,26 @@ def evaluate_contributions(
 ) -> dict[str, tuple[float, float]]:
     """Evaluate the platform-frame contributions of :func:`contributions` at high precision.
 
-    Arguments and errors as for :func:`evaluate`; returns ``{name: (M1 part, M2 part)}``.
+    Parameters
+    ----------
+    eq : Equations
+        Equations from :func:`derive`.
+    values : mapping of str to float
+        As for :func:`evaluate`.
+    dps : int, optional
+        Decimal digits of the mpmath working precision.
+
+    Returns
+    -------
+    dict of str to tuple of two float
+        ``{name: (M1 part, M2 part)}`` (N m) for every name in :data:`CONTRIBUTIONS`.
+
+    Raises
+    ------
+    KeyError
+        If a required value is missing.
+    ValueError
+        If ``values`` has a name that these equations do not use.
     """
     out = _evaluate_all(eq, values, dps)[2:]
     return {name: (out[2 * k], out[2 * k + 1]) for k, name in enumerate(CONTRIBUTIONS)}
@@ -429,9 +479,17 @@ def _display(eq: Equations, name: str, kind: str) -> sp.Expr:
 def pretty(eq: Equations, *, num_columns: int | None = None) -> str:
     """Human-readable (Unicode) text of the motor torques ``M1`` and ``M2``.
 
-    Args:
-        eq: equations from :func:`derive`.
-        num_columns: line width for wrapping (SymPy's default, 80, when ``None``).
+    Parameters
+    ----------
+    eq : Equations
+        Equations from :func:`derive`.
+    num_columns : int or None, optional
+        Line width for wrapping (SymPy's default, 80, when ``None``).
+
+    Returns
+    -------
+    str
+        The two equations, with a heading line.
     """
     lines = [f"RR arm, {eq.platform} platform (angles absolute from the platform x axis)"]
     for name in ("M1", "M2"):
@@ -445,7 +503,18 @@ def pretty(eq: Equations, *, num_columns: int | None = None) -> str:
 
 
 def latex(eq: Equations) -> str:
-    """LaTeX source (an ``aligned`` block) of the motor torques ``M1`` and ``M2``."""
+    """LaTeX source (an ``aligned`` block) of the motor torques ``M1`` and ``M2``.
+
+    Parameters
+    ----------
+    eq : Equations
+        Equations from :func:`derive`.
+
+    Returns
+    -------
+    str
+        The LaTeX source.
+    """
     rows = [f"M_{name[1]} &= {sp.latex(_display(eq, name, 'latex'))}" for name in ("M1", "M2")]
     return "\\begin{aligned}\n" + " \\\\\n".join(rows) + "\n\\end{aligned}"
 

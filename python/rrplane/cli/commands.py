@@ -36,7 +36,7 @@ from .output import _check_outputs, _times, _use_agg, _write_csv
 
 
 def demo(args: argparse.Namespace) -> int:
-    """Peak |M1|, |M2| for the paper's arm on the fixed, rotating and station platforms."""
+    """Peak ``|M1|``, ``|M2|`` for the paper's arm on the fixed, rotating and station platforms."""
     arm, law = paper_arm(), paper_law(args.omega0)
     t = paper_times(law, args.samples)
     labels = {"fixed": "fixed", "station": f"station {STATION_ALTITUDE / 1e3:g} km"}

@@ -42,7 +42,7 @@ class _Parser(argparse.ArgumentParser):
 #: subparsers object it is given (its return value is ignored) and sets ``func``, called with
 #: the parsed arguments and returning the exit status. To add one, append its adder here, e.g.
 #: ``add_parser`` of :mod:`rrplane.sweep_cli`. They can reuse add_arm_options, add_law_options,
-#: add_platform_options, add_time_options and the *_from_args helpers.
+#: add_platform_options, add_time_options and the ``*_from_args`` helpers.
 COMMANDS: tuple[Callable[[Any], object], ...] = (
     _add_demo,
     _add_paper,
@@ -55,7 +55,13 @@ COMMANDS: tuple[Callable[[Any], object], ...] = (
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of every subcommand."""
+    """The argument parser of every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``rrplane`` parser, with one subparser per command of :data:`COMMANDS`.
+    """
     parser = _Parser(prog="rrplane",
                      description="Dynamics of a two-bar arm on a moving platform.")
     from .. import __version__
@@ -93,15 +99,40 @@ def _describe_error(exc: BaseException) -> str:
 
 
 def exit_status(exc: BaseException) -> int:
-    """The exit status of a command that raised ``exc``."""
+    """The exit status of a command that raised an exception.
+
+    Parameters
+    ----------
+    exc : BaseException
+        What the command raised.
+
+    Returns
+    -------
+    int
+        130 for KeyboardInterrupt, 2 for :data:`USAGE_ERRORS`, 1 otherwise.
+    """
     if isinstance(exc, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     return EXIT_USAGE if isinstance(exc, USAGE_ERRORS) else EXIT_FAILURE
 
 
 def run_command(command: str, call: Callable[[], int]) -> int:
-    """Run ``call`` and turn whatever it raises into one line on stderr and an exit status
-    (see :func:`exit_status`); warnings are printed as one line each."""
+    """Run a command, turning whatever it raises into one line on stderr and an exit status.
+
+    Warnings are printed as one line each.
+
+    Parameters
+    ----------
+    command : str
+        The command's name, for the messages.
+    call : callable
+        Runs the command; returns its exit status.
+
+    Returns
+    -------
+    int
+        The status ``call`` returned, or :func:`exit_status` of what it raised.
+    """
     def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
         print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
 
@@ -122,8 +153,19 @@ def run_command(command: str, call: Callable[[], int]) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status: 0, 2 for bad usage or input, 1 for a failure
-    while running (integration, I/O, memory), 130 for Ctrl-C."""
+    """Entry point of the ``rrplane`` command.
+
+    Parameters
+    ----------
+    argv : sequence of str or None, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, 2 for bad usage or input, 1 for a failure while running
+        (integration, I/O, memory), 130 for Ctrl-C.
+    """
     try:
         parser = build_parser()
         args = parser.parse_args(argv)

@@ -78,7 +78,15 @@ def _help(name: str) -> str:
 
 
 def add_arm_options(p: argparse.ArgumentParser) -> None:
-    """--l1 --l2 --m1 --m2 (default: the paper's) and --c1 --c2 --J1 --J2 --payload."""
+    """Add the arm's options to a parser.
+
+    ``--l1 --l2 --m1 --m2`` (default: the paper's) and ``--c1 --c2 --J1 --J2 --payload``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The (sub)command's parser.
+    """
     g = p.add_argument_group("arm")
     for name in parameters.names("arm"):
         row = parameters.BY_NAME[name]
@@ -87,11 +95,17 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
-    """--A1 --A2 --omega0 --phi10 --phi20 (the law (1)-(2); default: the paper's), or a
-    point-to-point move with --duration --profile --accel-fraction (docs/theory.md §14).
+    """Add the motion law's options to a parser.
 
+    ``--A1 --A2 --omega0 --phi10 --phi20`` (the law (1)-(2); default: the paper's), or a
+    point-to-point move with ``--duration --profile --accel-fraction`` (docs/theory.md §14).
     Only the amplitudes get their default here: the others stay None when not given, so that
     :func:`law_from_args` can tell which law was asked for.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The (sub)command's parser.
     """
     g = p.add_argument_group("motion law: (1)-(2), or point-to-point with --duration")
     for name in parameters.names("motion"):
@@ -131,7 +145,15 @@ def _add_platform_option(g: Any, key: str, prefix: str = "", what: str = "") -> 
 
 
 def add_platform_options(p: argparse.ArgumentParser) -> None:
-    """--platform and the options of each kind (checked by :func:`platform_from_args`)."""
+    """Add ``--platform`` and the options of each kind to a parser.
+
+    Which options apply to which kind is checked by :func:`platform_from_args`.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The (sub)command's parser.
+    """
     g = p.add_argument_group("platform")
     g.add_argument("--platform", choices=PLATFORMS, default="fixed",
                    help="fixed (default), rotating (rate --omega about O, default "
@@ -166,19 +188,63 @@ def _platform(kind: str, values: dict[str, Any], flags: str = "--",
 
 
 def platform_from_args(args: argparse.Namespace) -> Platform:
-    """The platform of --platform and its options; UsageError for options that do not apply."""
+    """The platform of ``--platform`` and its options.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    Platform
+        The platform.
+
+    Raises
+    ------
+    UsageError
+        For an option that does not apply to the kind, or a kind's missing option.
+    """
     return _platform(args.platform, {k: getattr(args, k) for k in _PLATFORM_OPTIONS})
 
 
 def arm_from_args(args: argparse.Namespace) -> Arm:
-    """The arm of --l1 --l2 --m1 --m2 and the optional --c1 --c2 --J1 --J2 --payload."""
+    """The arm of ``--l1 --l2 --m1 --m2`` and the optional ``--c1 --c2 --J1 --J2 --payload``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    Arm
+        The arm.
+    """
     v = {k: getattr(args, k) for k in parameters.names("arm")}
     return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
 
 
 def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
-    """The law of --A1 --A2 --omega0 --phi10 --phi20, or the point-to-point move of
-    --duration --profile --accel-fraction (with the amplitudes and start angles)."""
+    """The law of the command line's motion options.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``--A1 --A2 --omega0 --phi10 --phi20``, or the point-to-point
+        move of ``--duration --profile --accel-fraction`` (with the amplitudes and start
+        angles).
+
+    Returns
+    -------
+    Cycloidal or PointToPoint
+        The law.
+
+    Raises
+    ------
+    UsageError
+        If ``--omega0`` is given with a point-to-point move.
+    """
     try:
         return parameters.make_law({k: getattr(args, k) for k in parameters.names("motion")})
     except parameters.PlatformSpecError as exc:
@@ -187,7 +253,18 @@ def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
 
 
 def describe_law(law: Cycloidal | PointToPoint) -> str:
-    """A short text naming a scalar law, for figure titles."""
+    """A short text naming a scalar law, for figure titles.
+
+    Parameters
+    ----------
+    law : Cycloidal or PointToPoint
+        The law (scalar parameters).
+
+    Returns
+    -------
+    str
+        E.g. ``A1 = 1 rad, A2 = 2 rad, ω0 = 6.283 rad/s``.
+    """
     amp = f"A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad"
     if isinstance(law, PointToPoint):
         return f"{law.profile} move, {amp}, over {float(law.duration):.4g} s"
@@ -209,7 +286,13 @@ def _describe(platform: Platform) -> str:
 
 
 def add_time_options(g: Any) -> None:
-    """--t-end --samples (to a parser or an argument group; read by :func:`_times`)."""
+    """Add ``--t-end`` and ``--samples`` to a parser or an argument group.
+
+    Parameters
+    ----------
+    g : argparse.ArgumentParser or argparse._ArgumentGroup
+        Where to add them.
+    """
     g.add_argument("--t-end", type=positive, metavar="S",
                    help="end of the time span (s; default one period of the law)")
     g.add_argument("--samples", type=samples, default=1001,

@@ -40,15 +40,37 @@ def _check_dir(path: Path, option: str) -> None:
 
 
 def plot_formats() -> dict[str, str]:
-    """The figure formats matplotlib can write, by suffix (without the dot)."""
+    """The figure formats matplotlib can write.
+
+    Returns
+    -------
+    dict of str to str
+        A description of each format, by suffix (without the dot).
+    """
     from matplotlib.backend_bases import FigureCanvasBase
 
     return dict(FigureCanvasBase.get_supported_filetypes())
 
 
 def plot_path(text: str) -> Path:
-    """The file ``--plot`` writes: ``text``, with ``.png`` added when it has no suffix;
-    UsageError for a suffix matplotlib cannot write (checked before any work starts)."""
+    """The file ``--plot`` writes: ``text``, with ``.png`` added when it has no suffix.
+
+    Parameters
+    ----------
+    text : str
+        The value of ``--plot``.
+
+    Returns
+    -------
+    pathlib.Path
+        The file to write.
+
+    Raises
+    ------
+    UsageError
+        For a suffix matplotlib cannot write (checked before any work starts), a name that is
+        not a file's, or a missing matplotlib.
+    """
     import importlib.util
 
     if importlib.util.find_spec("matplotlib") is None:

@@ -55,6 +55,23 @@ def planned_platform_from_args(args: argparse.Namespace, platform: Platform) -> 
     Options left out default to the simulated platform's when both have the same kind; a
     rotating or general planned platform otherwise takes the simulated platform's rate (a
     rotating one 1 rad/s when the simulated platform is fixed).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    platform : Platform
+        The simulated platform.
+
+    Returns
+    -------
+    Platform or None
+        The platform the torques are planned for, None for the simulated one.
+
+    Raises
+    ------
+    UsageError
+        For a ``--planned-*`` option without ``--planned-on``, or one that does not apply.
     """
     given = {k: getattr(args, f"planned_{k}") for k in _PLATFORM_OPTIONS}
     kind = args.planned_on

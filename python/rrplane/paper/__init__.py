@@ -9,7 +9,7 @@ on its station (errata.md, "Gravity gradient"), and the loads the arm puts on ea
 (fig10, loads.csv, loads.md; docs/theory.md §12).
 
 All dynamics come from :func:`rrplane.inverse_dynamics` and :meth:`rrplane.Cycloidal.states`
-(the Rust core); this package only reduces (max |M|, differences of returned torques), formats
+(the Rust core); this package only reduces (``max |M|``, differences of returned torques), formats
 and plots. Matplotlib and xarray are imported only where they are needed.
 
 Modules: :mod:`~rrplane.paper.cases` (the cases, peaks.csv, equivalence.csv),

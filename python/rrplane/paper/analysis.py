@@ -50,11 +50,24 @@ def sweep(
     omega0: Sequence[float] = _SWEEP_OMEGA0,
     samples: int = SWEEP_SAMPLES,
 ) -> xr.Dataset:
-    """Peak |M1|, |M2| of the law (1)-(2) on a rotating platform over a parameter grid.
+    """Peak ``|M1|``, ``|M2|`` of the law (1)-(2) on a rotating platform over a parameter grid.
 
     One :func:`rrplane.inverse_dynamics` call per ``omega0`` (the law's period depends on it,
     and the times are shared by a batch): inside it A1, A2 and the platform rate broadcast to
     the batch shape ``(A1, A2, omega)``, sampled at ``samples`` instants over one period.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm (a single design).
+    A1, A2 : numpy.ndarray, optional
+        The amplitudes (rad), 1-D.
+    omega : numpy.ndarray, optional
+        The platform rates (rad/s), 1-D.
+    omega0 : sequence of float, optional
+        The law's frequencies (rad/s).
+    samples : int, optional
+        Time samples per period.
 
     Returns
     -------
@@ -94,7 +107,18 @@ def sweep(
 
 
 def relative_to_fixed(ds: xr.Dataset) -> xr.Dataset:
-    """Change of the peaks from their value on the fixed platform (omega = 0), in percent."""
+    """Change of the peaks from their value on the fixed platform (omega = 0), in percent.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A :func:`sweep` dataset (with ``omega = 0`` among its rates).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``M1_peak``, ``M2_peak`` as changes (%), on the same dims.
+    """
     out = 100.0 * (ds / ds.sel(omega=0.0) - 1.0)
     for k in ("M1", "M2"):
         out[f"{k}_peak"].attrs = {"long_name": rf"peak $|M_{k[1]}|$ change", "units": "%"}
@@ -115,8 +139,31 @@ def _drops(p: NDArray, axis: int) -> tuple[NDArray[np.bool_], NDArray[np.float64
 
 @dataclass
 class AmplitudeStat:
-    """Decreases of one peak torque as one amplitude grows by a grid step, in one regime
-    (``fixed``: omega = 0; ``co``: omega > 0; ``counter``: omega < 0)."""
+    """Decreases of one peak torque as one amplitude grows by a grid step, in one regime.
+
+    Parameters
+    ----------
+    torque : str
+        ``"M1"`` or ``"M2"``.
+    along : str
+        The amplitude that grows, ``"A1"`` or ``"A2"``.
+    regime : str
+        ``"fixed"`` (omega = 0), ``"co"`` (omega > 0) or ``"counter"`` (omega < 0).
+    steps : int
+        Grid steps counted.
+    drops : int
+        Steps whose peak decreases.
+    closer : int
+        Drops whose step brings A1 and A2 closer together.
+    worst : float
+        Most negative relative change of a step.
+    A1_range, A2_range : tuple of two float or None
+        Ranges (rad) of the amplitudes where drops happen (None: no drop).
+    min_ratio : float or None
+        Smallest ``|omega|/omega0`` with a drop.
+    new_min_ratio : float or None
+        The same, for steps that do not drop on the fixed platform.
+    """
 
     torque: str
     along: str
@@ -138,8 +185,38 @@ class AmplitudeStat:
 
 @dataclass
 class RateStat:
-    """How one peak torque changes as |omega| grows from 0, for one sense of rotation, over the
-    (omega0, A1, A2) combinations off the diagonal A1 = A2 (where the platform has no effect)."""
+    """How one peak torque changes as ``|omega|`` grows from 0, for one sense of rotation.
+
+    Over the (omega0, A1, A2) combinations off the diagonal A1 = A2 (where the platform has no
+    effect).
+
+    Parameters
+    ----------
+    torque : str
+        ``"M1"`` or ``"M2"``.
+    sense : str
+        ``"co"`` (omega > 0) or ``"counter"`` (omega < 0).
+    combos : int
+        Combinations counted.
+    monotone : int
+        Combinations that never decrease as ``|omega|`` grows.
+    dipping : int
+        Combinations that fall below the fixed-platform value somewhere.
+    worst : float
+        Most negative ``peak/peak(0) - 1``.
+    worst_at : dict of str to float
+        The grid point of ``worst``.
+    recover : tuple of three float or None
+        Min, median, max ``|omega|/omega0`` ending the dips.
+    unrecovered : int
+        Dipping combinations still below the fixed value at the grid's largest ``|omega|``.
+    dip_ratio : tuple of two float or None
+        Range of A2/A1 of the dipping combinations.
+    calm_ratio : tuple of two float or None
+        Range of A2/A1 of the others.
+    end_change : dict of float to tuple of two float
+        For each omega0, the range of the change at the largest ``|omega|``.
+    """
 
     torque: str
     sense: str  # "co" (omega > 0) or "counter" (omega < 0)
@@ -157,8 +234,25 @@ class RateStat:
 
 @dataclass
 class Threshold:
-    """At the paper's amplitudes, on a fine grid of rates: where a peak torque sits below its
-    fixed-platform value."""
+    """Where a peak torque sits below its fixed-platform value, at the paper's amplitudes.
+
+    On a fine grid of rates (:func:`paper_thresholds`).
+
+    Parameters
+    ----------
+    torque : str
+        ``"M1"`` or ``"M2"``.
+    sense : str
+        ``"co"`` or ``"counter"``.
+    worst : float
+        Most negative relative change (0 if none).
+    worst_omega : float
+        Its rate (rad/s).
+    end_omega : float or None
+        ``|omega|`` (rad/s) beyond which the peak stays above the fixed value.
+    step : float, optional
+        The step of the grid of rates (rad/s).
+    """
 
     torque: str
     sense: str
@@ -170,7 +264,40 @@ class Threshold:
 
 @dataclass
 class Findings:
-    """Numbers of conclusions.md."""
+    """Numbers of conclusions.md.
+
+    Parameters
+    ----------
+    grid : dict of str to numpy.ndarray
+        The sweep's coordinates (omega0, A1, A2, omega).
+    samples : int
+        Time samples per period.
+    designs : int
+        Designs of the sweep.
+    scaling_error : float
+        Largest departure from the omega0-scaling of the peaks.
+    amplitude : list of AmplitudeStat, optional
+        The amplitude conclusion's statistics.
+    ratio_path : dict of str to tuple, optional
+        Steps, drops and worst change along the paper's amplitude ratio, per torque.
+    paper_steps : dict of str to list of tuple, optional
+        The changes at the paper's amplitude steps, per torque.
+    rate : list of RateStat, optional
+        The rate conclusion's statistics.
+    paper_table : list of dict of str to float, optional
+        The peaks at the paper's rates.
+    thresholds : list of Threshold, optional
+        From :func:`paper_thresholds`.
+    small_rate : dict of str to tuple of three float, optional
+        ``|change|`` of the peaks for ``|omega|/omega0 <= SMALL_RATE``: median, 90th
+        percentile, max.
+    small_rate_ratio : dict of str to float, optional
+        A2/A1 of the design with the largest of those changes.
+    diagonal_change : float or None, optional
+        Largest ``|peak / peak(omega = 0) - 1|`` on the diagonal A1 = A2 (None: no diagonal).
+    sampling_error : float or None, optional
+        From :func:`sampling_error` (None: not computed).
+    """
 
     grid: dict[str, NDArray[np.float64]]
     samples: int
@@ -193,7 +320,7 @@ class Findings:
     sampling_error: float | None = None
 
 
-#: |omega|/omega0 below which conclusions.md reports the largest change of the peaks.
+#: ``|omega|/omega0`` below which conclusions.md reports the largest change of the peaks.
 SMALL_RATE = 0.1
 #: How many times finer :func:`sampling_error` samples a period.
 SAMPLING_FACTOR = 8
@@ -211,6 +338,20 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
     above it) and rates (PAPER_RATES), as the default grid does. Only reductions of the peaks
     happen here (differences, ratios, counts, extrema). ``thresholds`` (from
     :func:`paper_thresholds`) and ``sampling`` (from :func:`sampling_error`) are stored as given.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A :func:`sweep` dataset.
+    thresholds : sequence of Threshold, optional
+        From :func:`paper_thresholds`.
+    sampling : float or None, optional
+        From :func:`sampling_error`.
+
+    Returns
+    -------
+    Findings
+        The numbers of conclusions.md.
     """
     ds = ds.transpose("omega0", "A1", "A2", "omega")
     w0 = ds["omega0"].values
@@ -319,8 +460,24 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
 
 
 def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Threshold]:
-    """Where the peaks of the paper's motion sit below their fixed-platform values, on a fine
-    grid |omega| <= omega0 (one inverse_dynamics call over all the rates)."""
+    """Where the peaks of the paper's motion sit below their fixed-platform values.
+
+    On a fine grid ``|omega| <= omega0`` (one inverse_dynamics call over all the rates).
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    omega0 : float
+        The law's frequency (rad/s).
+    points : int, optional
+        Rates per sense of rotation, 0 included.
+
+    Returns
+    -------
+    list of Threshold
+        One per torque and sense.
+    """
     w = np.linspace(-omega0, omega0, 2 * points - 1)
     w[points - 1] = 0.0
     law = paper_law(omega0)
@@ -345,9 +502,28 @@ def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Thresho
 
 def sampling_error(arm: Arm, omega0: float, samples: int = SWEEP_SAMPLES,
                    factor: int = SAMPLING_FACTOR) -> float:
-    """How well ``samples`` instants per period resolve a peak: the largest relative change of
-    peak |M1|, |M2| of the paper's motion on the platforms rotating at ±PAPER_RATES when the
-    period is sampled ``factor`` times finer (the fine instants include the coarse ones)."""
+    """How well a number of instants per period resolves a peak.
+
+    The largest relative change of peak ``|M1|``, ``|M2|`` of the paper's motion on the
+    platforms rotating at ±PAPER_RATES when the period is sampled ``factor`` times finer (the
+    fine instants include the coarse ones).
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    omega0 : float
+        The law's frequency (rad/s).
+    samples : int, optional
+        Instants per period.
+    factor : int, optional
+        How many times finer the reference samples.
+
+    Returns
+    -------
+    float
+        The largest relative change (dimensionless).
+    """
     w = np.array(sorted({*PAPER_RATES, *(-x for x in PAPER_RATES)}))
     law = paper_law(omega0)
     coarse = inverse_dynamics(arm, Platform.rotating(w), law,

@@ -31,10 +31,15 @@ TERMS_OMEGA = 2.0
 #: The conclusions sweep: amplitudes (rad), platform rates (rad/s), omega0 as multiples of the
 #: paper's, time samples per period, and the relative drop that counts as a decrease.
 SWEEP_A1: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 13), dtype=np.float64)
+#: The conclusions sweep's amplitudes A2 (rad).
 SWEEP_A2: NDArray[np.float64] = np.asarray(0.25 * np.arange(1, 17), dtype=np.float64)
+#: The conclusions sweep's platform rates (rad/s).
 SWEEP_OMEGA: NDArray[np.float64] = np.asarray(0.125 * np.arange(-32, 33), dtype=np.float64)
+#: The conclusions sweep's law frequencies, as multiples of the paper's omega0.
 SWEEP_OMEGA0_FACTORS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0)
+#: Time samples per period in the conclusions sweep.
 SWEEP_SAMPLES = 801
+#: The relative drop of a peak torque that counts as a decrease in the conclusions.
 REL_TOL = 1e-4
 #: (A1, A2) pairs (rad) of fig9's columns.
 AMPLITUDE_PAIRS: tuple[tuple[float, float], ...] = ((0.5, 1.0), (1.0, 2.0), (2.0, 4.0), (2.0, 1.0))
@@ -58,7 +63,9 @@ OUTPUTS: tuple[str, ...] = (
     "loads.md",
     "index.html",
 )
+#: Columns of peaks.csv (units in the written header).
 PEAKS_HEADER: tuple[str, ...] = ("case", "omega", "M1_peak", "M2_peak")
+#: Columns of equivalence.csv (units in the written header).
 EQUIVALENCE_HEADER: tuple[str, ...] = (
     "case",
     "omega",
@@ -72,7 +79,17 @@ EQUIVALENCE_HEADER: tuple[str, ...] = (
 
 @dataclass(frozen=True)
 class Case:
-    """One platform case of the paper: ``key`` is fixed, rotating or station."""
+    """One platform case of the paper.
+
+    Parameters
+    ----------
+    key : str
+        ``"fixed"``, ``"rotating"`` or ``"station"``.
+    label : str
+        Its label in figures.
+    platform : Platform
+        The platform.
+    """
 
     key: str
     label: str
@@ -87,7 +104,20 @@ class Case:
 def paper_cases(
     altitude: float = STATION_ALTITUDE, rates: Sequence[float] = PAPER_RATES
 ) -> list[Case]:
-    """Fixed platform (rate 0), rotating platforms at the other ``rates``, the station."""
+    """The paper's cases: the fixed platform, rotating platforms at the other rates, the station.
+
+    Parameters
+    ----------
+    altitude : float, optional
+        The station's altitude (m).
+    rates : sequence of float, optional
+        The platform rates (rad/s).
+
+    Returns
+    -------
+    list of Case
+        The cases, in order.
+    """
     labels = {"fixed": lambda p: "fixed (ω = 0)",
               "rotating": lambda p: f"rotating, ω = {float(p.omega):g} rad/s",
               "station": lambda p: (f"station {altitude / 1e3:g} km "
@@ -100,7 +130,24 @@ def _peak(m: NDArray[np.float64], axis: int = -1) -> Any:
 
 
 def peak_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
-    """peaks.csv: ``case, omega, M1_peak, M2_peak`` (max over t of |M|, N m) per case."""
+    """The rows of peaks.csv: ``case, omega, M1_peak, M2_peak`` per case.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    cases : sequence of Case
+        The cases.
+    law : Cycloidal
+        The law.
+    t : numpy.ndarray
+        The times (s), 1-D.
+
+    Returns
+    -------
+    list of dict
+        One row per case; the peaks are ``max over t of |M|`` (N m), omega in rad/s.
+    """
     rows = []
     for c in cases:
         r = inverse_dynamics(arm, c.platform, law, t)
@@ -110,10 +157,29 @@ def peak_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> li
 
 
 def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
-    """equivalence.csv, per case: the largest |inertial - platform-frame| torque differences
-    (N m, and relative to the largest torque), and the largest |case - Platform.rotating(omega)|
-    at the case's own rate (N m; for the station this is the weightlessness check, for the fixed
-    platform a check against rotating(0); a rotating case is its own reference, so 0)."""
+    """The rows of equivalence.csv, one per case.
+
+    The largest ``|inertial - platform-frame|`` torque differences (N m, and relative to the
+    largest torque), and the largest ``|case - Platform.rotating(omega)|`` at the case's own
+    rate (N m; for the station this is the weightlessness check, for the fixed platform a
+    check against rotating(0); a rotating case is its own reference, so 0).
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    cases : sequence of Case
+        The cases.
+    law : Cycloidal
+        The law.
+    t : numpy.ndarray
+        The times (s), 1-D.
+
+    Returns
+    -------
+    list of dict
+        One row per case, keyed by :data:`EQUIVALENCE_HEADER`.
+    """
     rows = []
     for c in cases:
         e = equivalence(arm, c.platform, law, t)
@@ -167,7 +233,18 @@ def _write_csv(path: Path, header: Sequence[str], rows: Sequence[dict]) -> None:
 
 
 def format_peaks(rows: Sequence[dict]) -> str:
-    """The peak table as printed by ``rrplane paper``."""
+    """The peak table as printed by ``rrplane paper``.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        From :func:`peak_rows`.
+
+    Returns
+    -------
+    str
+        The table, one case a line.
+    """
     lines = [f"{'case':<10}{'omega (rad/s)':>16}{'M1_peak (N m)':>17}{'M2_peak (N m)':>17}"]
     for r in rows:
         lines.append(f"{r['case']:<10}{r['omega']:>16.6g}{r['M1_peak']:>17.6f}"

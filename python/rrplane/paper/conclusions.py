@@ -66,7 +66,22 @@ _REGIME = {
 
 
 def conclusions_markdown(f: Findings, omega0: float, station: dict[str, float]) -> str:
-    """conclusions.md from :func:`analyse`'s findings (every number is computed)."""
+    """The text of conclusions.md from :func:`analyse`'s findings (every number is computed).
+
+    Parameters
+    ----------
+    f : Findings
+        From :func:`analyse`.
+    omega0 : float
+        The paper's law frequency (rad/s).
+    station : dict of str to float
+        The station's rate and peaks, by name.
+
+    Returns
+    -------
+    str
+        The markdown page.
+    """
     g = f.grid
     wmax = float(np.abs(g["omega"]).max())
     w0s = ", ".join(f"{x:.4g}" for x in g["omega0"])

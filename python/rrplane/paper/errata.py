@@ -20,7 +20,7 @@ from .cases import _peak
 
 
 def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:
-    """Numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
+    """The numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
 
     * D2 of (27): the printed D2 = m2 g_h l2 doubles bar 2's field force, which only enters
       the phi2 equation, so it adds the field's contribution to M2 once more, to M1 and to
@@ -33,6 +33,22 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
       0, phi1'' = 0, phi2'' = the law's phi1''), where M2 = Q2 = A22 phi2''.
     * B2 of (30): with B2 = K2 R the origin and field terms cancel on the station.
     * Angles/motors: the generalized force of phi1 is Q1 = M1 - M2, not M1.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    law : Cycloidal
+        The law.
+    t : numpy.ndarray
+        The times (s), 1-D.
+    altitude : float
+        The station's altitude (m).
+
+    Returns
+    -------
+    dict of str to object
+        The evidence by name: torque differences (N m), ratios, and the gradient's rows.
     """
     station = presets.station(altitude)
     r = inverse_dynamics(arm, station, law, t, frame="platform")
@@ -85,10 +101,30 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
 
 
 def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list[dict]:
-    """The gravity gradient the paper neglects (section 2.3), at ``altitude`` and on the
-    geostationary orbit: per orbit its peak contribution to M1 and M2 (``terms['gradient']`` of
-    the station with the exact central field, platform frame), the peak |M1|, |M2| of that
-    station, and the ratios of the two (``M1_ratio = M1_gradient / M1_peak``)."""
+    """The gravity gradient the paper neglects (section 2.3), at an altitude and on GEO.
+
+    Per orbit (the given altitude and the geostationary orbit): its peak contribution to M1
+    and M2 (``terms['gradient']`` of the station with the exact central field, platform
+    frame), the peak ``|M1|``, ``|M2|`` of that station, and the ratios of the two
+    (``M1_ratio = M1_gradient / M1_peak``).
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    law : Cycloidal
+        The law.
+    t : numpy.ndarray
+        The times (s), 1-D.
+    altitude : float
+        The station's altitude (m).
+
+    Returns
+    -------
+    list of dict
+        One row per orbit: ``orbit``, ``radius`` (m), ``omega`` (rad/s), the peaks (N m) and
+        the ratios.
+    """
     rows = []
     for label, where in ((f"{altitude / 1e3:g} km", dict(altitude=altitude)),
                          ("geostationary", dict(radius=GEO_RADIUS))):
@@ -107,7 +143,22 @@ def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list
 
 
 def errata_markdown(ev: dict[str, Any], omega0: float, altitude: float) -> str:
-    """errata.md from :func:`errata_evidence`."""
+    """The text of errata.md from :func:`errata_evidence`.
+
+    Parameters
+    ----------
+    ev : dict of str to object
+        From :func:`errata_evidence`.
+    omega0 : float
+        The law's frequency (rad/s).
+    altitude : float
+        The station's altitude (m).
+
+    Returns
+    -------
+    str
+        The markdown page.
+    """
     p = ev
     return "\n".join([
         "# Errata of the paper, with numerical evidence",

@@ -42,7 +42,23 @@ from .loads import LOADS_HEADER, load_results, load_rows, loads_figure, loads_ma
 
 @dataclass
 class Report:
-    """What :func:`write_report` wrote: paths and the key numbers."""
+    """What :func:`write_report` wrote: paths and the key numbers.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output directory.
+    files : list of pathlib.Path
+        The files written, in order.
+    peaks : list of dict
+        The rows of peaks.csv.
+    equivalence : list of dict
+        The rows of equivalence.csv.
+    findings : Findings
+        The numbers of conclusions.md.
+    errata : dict of str to object
+        The numbers of errata.md.
+    """
 
     out: Path
     files: list[Path]
@@ -67,6 +83,28 @@ def write_report(
 
     Prints (through ``echo``) one progress line per file and the peak table. Needs
     matplotlib (with a backend chosen by the caller) and xarray.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The output directory.
+    omega0 : float, optional
+        The law's frequency (rad/s).
+    altitude : float, optional
+        The station's altitude (m).
+    samples : int, optional
+        Time samples per period for the figures and tables.
+    dpi : float, optional
+        Figure resolution.
+    terms_omega : float, optional
+        Rate of the rotating platform whose terms fig8 shows (rad/s).
+    echo : callable, optional
+        Receives each progress line.
+
+    Returns
+    -------
+    Report
+        The paths written and the key numbers.
     """
     from .. import plot
 

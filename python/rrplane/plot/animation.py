@@ -262,8 +262,9 @@ def plot_arm(
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
 ) -> Figure:
-    """The arm drawn at one instant: the frame :func:`animate` shows at the sample nearest
-    ``at``.
+    """The arm drawn at one instant, as :func:`animate` shows it.
+
+    The frame is the one at the sample nearest ``at``.
 
     Parameters
     ----------
@@ -291,6 +292,7 @@ def plot_arm(
     Returns
     -------
     matplotlib.figure.Figure
+        The arm on its platform, with the torque traces beside it.
     """
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
     j = 0
@@ -322,17 +324,31 @@ def animate(
 
     Parameters
     ----------
-    arm, platform, motion, t, frame, reference, torques, title, figsize
-        As for :func:`plot_arm`.
+    arm, platform : Arm, Platform
+        One design (no batch axes), as for :func:`plot_arm`.
+    motion : Cycloidal, JointStates or SimulationResult
+        The motion, as for :func:`plot_arm`.
+    t : array_like, optional
+        Times (s) of a law or of joint states.
+    frame : {"platform", "inertial"}
+        The view, as for :func:`plot_arm`.
     out : str or path-like
         The file written; its suffix chooses the format: ``.gif`` (always available) or
         ``.mp4`` (needs ffmpeg: on the PATH, or from the ``imageio-ffmpeg`` package).
+    reference : Cycloidal or JointStates, optional
+        A planned motion drawn as a grey arm behind.
+    torques : InverseResult or bool, optional
+        The torque traces beside the arm, as for :func:`plot_arm`.
     frames : int, optional
         Number of frames, spread evenly over the samples (default 100; None: every sample).
     fps : int
         Frames per second of the file.
     dpi : float
         Pixels per inch: the frame is ``figsize * dpi`` pixels.
+    title : str, optional
+        Figure title.
+    figsize : (float, float), optional
+        Inches.
 
     Returns
     -------

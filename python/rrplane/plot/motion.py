@@ -78,21 +78,21 @@ def plot_motion(
 
     Parameters
     ----------
-    data:
+    data : JointStates or SimulationResult or mapping
         A :class:`rrplane.JointStates` (with ``t``), a :class:`rrplane.SimulationResult`
         (angles and rates, at its own ``t``), an object with ``.states`` and ``.t``, or a
         mapping ``{label: any of these}`` for one line per case. States with batch axes draw
         one line per design. Series that are identical in every plotted quantity are drawn
         once, with one legend entry naming them (``all 5 cases (identical)``).
-    t:
+    t : array_like or None, optional
         Times of the samples (s), for JointStates.
-    quantities:
+    quantities : str or sequence of str or None, optional
         ``"angles"``, ``"rates"``, ``"accelerations"`` or a sequence of them: one row each.
         Default: all three, or angles and rates when a series has no accelerations (a
         simulation result).
-    title:
+    title : str or None, optional
         Figure title.
-    figsize:
+    figsize : tuple of two float or None, optional
         Inches; default 7 wide, 2.4 per row (plus the legend).
 
     Returns
@@ -168,8 +168,24 @@ def plot_simulation(
     errors: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     title: str | None = None,
 ) -> Figure:
-    """The simulated angles of ``result`` (with the ``reference`` law's when given, dashed) and,
-    below them, the tracking ``errors`` when given: one column per bar."""
+    """The simulated angles, with the reference law's and the tracking errors when given.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The simulation (a single design).
+    reference : JointStates or None, optional
+        The reference motion at ``result.t``, drawn dashed.
+    errors : tuple of two numpy.ndarray or None, optional
+        Tracking errors ``(e1, e2)`` (rad) at ``result.t``, drawn in a second row.
+    title : str or None, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One column per bar; one row of angles, and one of errors when given.
+    """
     nrows = 1 if errors is None else 2
     height = 2.4 * nrows + (0.5 if reference is not None else 0.0) + 0.3
     fig, axes = _figure(nrows, 2, (7.0, height), sharex="col")

@@ -22,6 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 
 
+#: The matplotlib rc parameters of every figure (applied by each plotting function).
 STYLE: dict[str, Any] = {
     "font.family": "serif",
     "font.size": 10.0,
@@ -56,11 +57,14 @@ TERM_LABELS: dict[str, str] = {term.name: term.label for term in parameters.TERM
 #: Fixed colour of each term, the same in every figure (a colour per term of the table).
 _PALETTE = ("#4c72b0", "#dd8452", "#55a868", "#8172b3", "#c44e52", "#937860", "#da8bc3",
             "#8c8c8c", "#ccb974", "#64b5cd")
+#: Colour of each platform-frame term (keys: :data:`rrplane.TERM_NAMES`).
 TERM_COLORS: dict[str, str] = {
     term.name: _PALETTE[i % len(_PALETTE)] for i, term in enumerate(parameters.TERMS)
 }
 
+#: Labels of the two bars.
 BARS: tuple[str, str] = ("bar 1 (OA)", "bar 2 (AB)")
+#: Labels of the two motors.
 MOTORS: tuple[str, str] = ("motor at O (platform on OA)", "motor at A (OA on AB)")
 
 
@@ -145,10 +149,19 @@ def _named(data: Any, what: str) -> list[tuple[str | None, Any]]:
 
 
 def save(fig: Figure, path: Any, dpi: float = 150) -> None:
-    """Write ``fig`` (PNG, PDF, SVG by suffix) at ``dpi`` and close it.
+    """Write a figure (PNG, PDF, SVG by suffix) and close it.
 
     A path is written atomically (a temporary file beside it, renamed into place once
     complete: a failure leaves no truncated figure); a file object is written as it is.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike or file object
+        Where to write it; a path's suffix chooses the format.
+    dpi : float, optional
+        Resolution (dots per inch).
     """
     import matplotlib.pyplot as plt
 

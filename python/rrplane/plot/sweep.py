@@ -64,37 +64,46 @@ def plot_sweep(
 
     Parameters
     ----------
-    dataset:
+    dataset : xarray.Dataset
         An :class:`xarray.Dataset` (e.g. peak torques on a grid of parameters). Axis labels
         come from the ``long_name`` and ``units`` attributes of variables and coordinates.
-    x:
+    x : str
         Dimension along the horizontal axis.
-    y:
+    y : str or sequence of str
         Data variable, or several: one row of panels each.
-    hue:
+    hue : str or None, optional
         Dimension drawn as one line per value (with a legend).
-    col:
+    col : str or None, optional
         Dimension drawn as one column of panels per value; the panel titles list every
         coordinate along it.
-    sel:
+    sel : mapping or None, optional
         Values of the other dimensions, ``{dim: value}`` (nearest match). Dimensions of
         length 1 are dropped; any other dimension left over is an error.
-    hline, vline:
+    hline, vline : float or None, optional
         Horizontal / vertical reference lines (e.g. 1 for ratios, 0 for a signed rate).
-    yscale, linthresh:
+    yscale, linthresh : str and float, optional
         ``"linear"``, ``"log"`` or ``"symlog"`` (linear within ``linthresh`` of 0,
         logarithmic beyond: small and large changes both visible).
-    mark:
+    mark : sequence of float or None, optional
         Values of ``x`` to mark on every line with a dot and the line's value there (e.g. the
         rates a paper reports); each must be a value of the ``x`` coordinate.
-    title:
+    title : str or None, optional
         Figure title.
-    figsize:
+    figsize : tuple of two float or None, optional
         Inches; default 2.6 wide per column (at least 7) and 2.5 per row.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One row of panels per variable of ``y``, one column per value of ``col``.
+
+    Raises
+    ------
+    TypeError
+        If ``dataset`` is not an :class:`xarray.Dataset`.
+    ValueError
+        For a variable or dimension the dataset does not have, a dimension left undrawn, an
+        unknown ``yscale``, or a ``mark`` that is not a value of ``x``.
     """
     import xarray as xr
 

@@ -85,19 +85,19 @@ def plot_torques(
 
     Parameters
     ----------
-    result:
+    result : InverseResult or mapping of str to InverseResult
         An :class:`rrplane.InverseResult` or a mapping ``{label: result}`` (one line per case;
         batch results draw one line per design).
-    terms:
+    terms : bool, optional
         Split each torque into the platform-frame contributions (relative, transport,
         Coriolis, Euler, origin, field, field gradient): one coloured line per term, the total
         as a black line; two terms that nearly cancel (see :func:`cancelling_pairs`) are
         named in a note on the panel. Needs results computed with ``frame="platform"``, each
         for a single design; one row per result. Terms that vanish in every result are left
         out.
-    title:
+    title : str or None, optional
         Figure title.
-    figsize:
+    figsize : tuple of two float or None, optional
         Inches; default 7 wide, 2.6 per row (plus the legend).
 
     Returns

@@ -47,6 +47,19 @@ def chunk_columns(
     Swept parameters are columns of length ``stop - start``, the others of length 1. On a station
     whose altitude is swept, omega, radius and the field are derived from it as
     :meth:`Platform.station` does.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    start, stop : int
+        The chunk's first and past-the-last design (flat C-order indices of the grid).
+
+    Returns
+    -------
+    tuple
+        The arm's and the platform's columns (dicts of float arrays by the core's names) and
+        the motion's (a dict, or the shared ``StateColumns`` of explicit joint states).
     """
     swept = _design_values(plan, start, stop)
 
@@ -105,6 +118,23 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     A module-level function of picklable arguments, so it runs as a Dask task; the core releases
     the GIL, and on a worker it computes on the worker's threads (:func:`task_threads`). Errors
     name the designs of the chunk.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    start, stop : int
+        The chunk's first and past-the-last design (flat C-order indices of the grid).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One array of length ``stop - start`` per variable of the plan.
+
+    Raises
+    ------
+    RrplaneError
+        The core's error (same class and attributes), with the chunk's designs named.
     """
     threads = task_threads(plan.threads)
     try:
@@ -188,6 +218,15 @@ class Chunking:
     ``chunks[axis]`` values of ``axis`` (shorter at its end) and every value of the axes after
     it. In the C-order flattening of the grid a chunk is a contiguous range of designs, and the
     chunks follow each other in order, so :func:`run_chunk` still gets ``start..stop``.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The grid's shape.
+    chunks : tuple of int
+        The chunk's shape (the zarr chunk shape).
+    axis : int
+        The axis split into ranges (-1 for a grid of no axes).
     """
 
     shape: tuple[int, ...]
@@ -211,7 +250,18 @@ class Chunking:
         return lead, q * c, min((q + 1) * c, self.shape[self.axis])
 
     def bounds(self, i: int) -> tuple[int, int]:
-        """Flat design indices ``start, stop`` of chunk ``i``."""
+        """Flat design indices of a chunk.
+
+        Parameters
+        ----------
+        i : int
+            The chunk's number, ``0 <= i < n_chunks``.
+
+        Returns
+        -------
+        tuple of int
+            ``(start, stop)``.
+        """
         if not self.shape:
             return 0, 1
         lead, lo, hi = self._split(i)
@@ -220,7 +270,18 @@ class Chunking:
         return base + lo * trailing, base + hi * trailing
 
     def block(self, i: int) -> tuple[slice, ...]:
-        """Chunk ``i`` as slices of the N-d arrays."""
+        """A chunk as slices of the N-d arrays.
+
+        Parameters
+        ----------
+        i : int
+            The chunk's number, ``0 <= i < n_chunks``.
+
+        Returns
+        -------
+        tuple of slice
+            One slice per axis of the grid.
+        """
         if not self.shape:
             return ()
         lead, lo, hi = self._split(i)
@@ -229,7 +290,18 @@ class Chunking:
                 + tuple(slice(0, s) for s in self.shape[self.axis + 1:]))
 
     def key(self, i: int) -> str:
-        """Chunk ``i``'s key in a zarr v3 array (default chunk key encoding)."""
+        """A chunk's key in a zarr v3 array (default chunk key encoding).
+
+        Parameters
+        ----------
+        i : int
+            The chunk's number, ``0 <= i < n_chunks``.
+
+        Returns
+        -------
+        str
+            E.g. ``"c/0/3"``.
+        """
         if not self.shape:
             return "c"
         lead, q = divmod(i, self.per_axis)
@@ -247,6 +319,18 @@ def grid_chunking(shape: tuple[int, ...], chunk_size: int) -> Chunking:
 
     The first axis whose trailing rows (the product of the later axes' sizes) fit in
     ``chunk_size`` is split into equal pieces of at most ``chunk_size // rows`` values.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The grid's shape.
+    chunk_size : int
+        The most designs per chunk, positive.
+
+    Returns
+    -------
+    Chunking
+        The chunking.
     """
     if not shape:
         return Chunking((), (), -1)

@@ -39,12 +39,48 @@ _TORQUES = ("feedforward", "tracking", "none")
 
 
 class ConfigError(ParameterError):
-    """A sweep configuration file that cannot be used (the message names file, table and key)."""
+    """A sweep configuration file that cannot be used (the message names file, table and key).
+
+    Parameters
+    ----------
+    message : str, optional
+        The message.
+    name, value, index, reason : optional
+        As for :class:`rrplane.ParameterError`.
+    """
 
 
 @dataclass
 class SweepConfig:
-    """A parsed configuration: the arguments of :func:`rrplane.sweep`."""
+    """A parsed configuration: the arguments of :func:`rrplane.sweep`.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm's fixed parameters.
+    platform : Platform
+        The platform's fixed parameters.
+    motion : Cycloidal
+        The law's fixed parameters.
+    t : numpy.ndarray
+        The times (s), 1-D.
+    grid : dict of str to numpy.ndarray
+        The swept parameters' values, in order.
+    kind : {"inverse", "forward"}, optional
+        What the sweep computes.
+    frame : {"inertial", "platform"}, optional
+        The formulation of an inverse sweep.
+    reduce : list of str or None, optional
+        The variables to keep (None: all of the kind's).
+    chunk_size : int or None, optional
+        Designs per chunk (None: the default).
+    threads : int or None, optional
+        Threads per chunk (None: all cores).
+    torque : object, optional
+        The torque source of a forward sweep.
+    simulate_options : dict of str to object, optional
+        The integrator's options of a forward sweep.
+    """
 
     arm: Arm
     platform: Platform
@@ -60,7 +96,18 @@ class SweepConfig:
     simulate_options: dict[str, Any] = field(default_factory=dict)
 
     def run(self, **kwargs: Any) -> Any:
-        """``rrplane.sweep`` with these arguments (plus ``store``, ``client``, ``progress``)."""
+        """Run :func:`rrplane.sweep` with these arguments.
+
+        Parameters
+        ----------
+        **kwargs
+            More keywords of :func:`rrplane.sweep`: ``store``, ``client``, ``progress``.
+
+        Returns
+        -------
+        xarray.Dataset
+            The sweep's result.
+        """
         extra: dict[str, Any] = {}
         if self.kind == "forward":
             extra = {"torque": self.torque, "simulate_options": self.simulate_options}
@@ -186,7 +233,25 @@ class _Reader:
 
 
 def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
-    """A :class:`SweepConfig` from a parsed TOML document (see docs/sweep.md)."""
+    """A sweep's configuration from a parsed TOML document (see docs/sweep.md).
+
+    Parameters
+    ----------
+    doc : mapping of str to object
+        The document, as :func:`tomllib.load` returns it.
+    source : str, optional
+        Its name in messages (the file's path).
+
+    Returns
+    -------
+    SweepConfig
+        The configuration.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown table or key, a value of the wrong type, or a missing required key.
+    """
     r = _Reader(source)
     r.keys(doc, _TOP_KEYS, "top level")
     kind = r.choice(doc.get("kind", "inverse"), "kind", ("inverse", "forward"))
@@ -269,7 +334,25 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
 
 
 def load_config(path: str | Path) -> SweepConfig:
-    """Read and parse a sweep configuration file."""
+    """Read and parse a sweep configuration file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML file.
+
+    Returns
+    -------
+    SweepConfig
+        The configuration.
+
+    Raises
+    ------
+    ConfigError
+        For a file that is not valid TOML or not a valid configuration.
+    OSError
+        For a file that cannot be read.
+    """
     import tomllib
 
     path = Path(path)

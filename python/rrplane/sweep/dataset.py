@@ -50,7 +50,20 @@ def _attr_value(v: Any) -> str | int | float | list[float]:
 
 
 def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
-    """Attributes of the result: the fixed parameters, t's range and size, frame, version."""
+    """The attributes of a sweep's result.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    chunk_size : int
+        Its designs per chunk.
+
+    Returns
+    -------
+    dict of str to object
+        The fixed parameters, t's range and size, kind, frame, torque, version.
+    """
     from .. import __version__
 
     attrs: dict[str, Any] = {
@@ -113,12 +126,17 @@ def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
 
     Parameters
     ----------
-    store:
+    store : str or os.PathLike or zarr store
         The store's directory, or a zarr store object.
-    verify:
+    verify : bool, optional
         Also read every done chunk once (one at a time) to verify its checksum, so that a
         corrupt chunk is reported here rather than when the lazy arrays are read. The metadata
         of every array is always checked against what :func:`sweep` writes.
+
+    Returns
+    -------
+    xarray.Dataset
+        The sweep's variables as dask arrays, with its coordinates and attributes.
 
     Raises
     ------

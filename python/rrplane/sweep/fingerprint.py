@@ -61,7 +61,23 @@ def _digest(obj: Any) -> str:
 
 
 def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
-    """Digests of each group of arguments; the store's fingerprint is the digest of them all."""
+    """The digests of each group of a sweep's arguments.
+
+    The store's fingerprint is the digest of them all.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    chunk_size : int
+        Its designs per chunk.
+
+    Returns
+    -------
+    dict of str to str
+        A digest (or the value itself, when short) per group: format, version, kind, frame,
+        grid, fixed parameters, t, torque, simulate_options, reduce, chunk_size.
+    """
     from .. import __version__
 
     return {

@@ -51,6 +51,7 @@ LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
 )
+#: What a sweep computes: ``"inverse"`` (torques of a motion) or ``"forward"`` (simulation).
 KINDS: tuple[str, ...] = ("inverse", "forward")
 #: Keyword arguments of :func:`rrplane.simulate` that ``simulate_options`` may set.
 SIMULATE_OPTIONS: tuple[str, ...] = (
@@ -102,7 +103,37 @@ _MISSING: Any = _Missing()
 class SweepPlan:
     """The inputs of every chunk of one sweep: plain numbers, numpy arrays and model objects.
 
-    Built by :func:`sweep`; passed to :func:`run_chunk` (in-process or as a Dask task).
+    Built by :func:`sweep` (through :func:`make_plan`); passed to :func:`run_chunk`
+    (in-process or as a Dask task).
+
+    Parameters
+    ----------
+    kind : {"inverse", "forward"}
+        What the sweep computes.
+    frame : {"inertial", "platform"}
+        The formulation of an inverse sweep.
+    names : tuple of str
+        The swept names, one axis of the grid each.
+    values : tuple of numpy.ndarray
+        Their values, 1-D each.
+    base : dict of str to float or None
+        The fixed parameters by grid name (None: the homogeneous-bar default).
+    platform_kind : str
+        The kind of the base platform.
+    t : numpy.ndarray
+        The times (s), 1-D, read-only.
+    states : JointStates or None
+        Explicit joint states shared by every design, or None for the law.
+    torque : object
+        The torque source of a forward sweep (None otherwise, or for free motion).
+    options : dict of str to object
+        The integrator's options of a forward sweep.
+    variables : tuple of str
+        The reductions kept.
+    threads : int or None
+        Threads per chunk (None: all cores).
+    station : dict of str to object, optional
+        A station's recipe without the orbit (see :meth:`orbit`).
     """
 
     kind: str
@@ -119,12 +150,25 @@ class SweepPlan:
     threads: int | None
     #: The law's kind: ``"cycloidal"`` or ``"point_to_point"`` (:data:`LAW_NAMES`).
     law_kind: str = "cycloidal"
-    #: A station's recipe (mu, earth_radius, field: :attr:`Platform.recipe` without the orbit),
-    #: from which each swept altitude's station is built; empty for other platforms.
+    #: A station's recipe, from which each swept altitude's station is built.
+    #:
+    #: Its mu, earth_radius and field (:attr:`Platform.recipe` without the orbit); empty for
+    #: other platforms.
     station: dict[str, Any] = field(default_factory=dict)
 
     def orbit(self, altitude: Any) -> Platform:
-        """The station at ``altitude`` (m) built as the sweep's base station was."""
+        """The station at an altitude, built as the sweep's base station was.
+
+        Parameters
+        ----------
+        altitude : float or array_like
+            The altitude (m).
+
+        Returns
+        -------
+        Platform
+            The station.
+        """
         return Platform.station(altitude=altitude, **self.station)
 
     @property
@@ -293,7 +337,44 @@ def make_plan(
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
 ) -> SweepPlan:
-    """Validate the arguments of :func:`sweep` and gather them into a :class:`SweepPlan`."""
+    """Validate the arguments of :func:`sweep` and gather them into a plan.
+
+    Parameters
+    ----------
+    arm : Arm
+        The fixed arm.
+    platform : Platform
+        The fixed platform.
+    motion : Cycloidal or JointStates or None
+        The fixed motion (None: a forward sweep's torque source's law).
+    t : array_like
+        The times (s), 1-D, at least two.
+    grid : mapping of str to array_like
+        The swept names and their values.
+    frame : {"inertial", "platform"}, optional
+        The formulation of an inverse sweep.
+    kind : {"inverse", "forward"}, optional
+        What the sweep computes.
+    reduce : sequence of str or None, optional
+        The variables to keep (None: all of the kind's).
+    torque : object, optional
+        The torque source (required for, and only for, ``kind="forward"``).
+    simulate_options : mapping of str to object or None, optional
+        Keywords of :func:`rrplane.simulate` for a forward sweep.
+    threads : int or None, optional
+        Threads per chunk.
+
+    Returns
+    -------
+    SweepPlan
+        The plan.
+
+    Raises
+    ------
+    ParameterError
+        For any argument that does not fit: an unknown name or reduction, an empty or
+        non-finite grid, a value outside its domain, a wrong type.
+    """
     if kind not in KINDS:
         raise ParameterError(f"kind = {kind!r}: expected one of {', '.join(KINDS)}")
     if frame not in FRAMES:
@@ -430,9 +511,22 @@ def make_plan(
 
 
 def default_chunk_size(plan: SweepPlan) -> int:
-    """Designs per chunk when ``chunk_size`` is None: about 1/64 of the sweep, within
-    1024..65536 for ``kind="inverse"`` (no series are held) and at most about 2^21 / len(t)
-    for ``kind="forward"`` (whose chunks hold the simulated series)."""
+    """The designs per chunk when ``chunk_size`` is None.
+
+    About 1/64 of the sweep, within 1024..65536 for ``kind="inverse"`` (no series are held) and
+    at most about 2^21 / len(t) for ``kind="forward"`` (whose chunks hold the simulated
+    series).
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+
+    Returns
+    -------
+    int
+        The chunk size.
+    """
     n = plan.size
     if plan.kind == "inverse":
         size = min(65536, max(1024, math.ceil(n / 64)))

@@ -142,62 +142,62 @@ def sweep(
 
     Parameters
     ----------
-    arm, platform, motion:
+    arm, platform, motion : Arm, Platform, Cycloidal or JointStates or None
         The values of everything not swept (single values). ``motion`` is a
         :class:`Cycloidal` or :class:`PointToPoint` law, or (``kind="inverse"``) explicit
         :class:`JointStates` of shape ``t.shape`` shared by every design; with
         ``kind="forward"`` it may be None (the torque source's law).
-    t:
+    t : array_like
         1-D array of times (s), shared by every design.
-    grid:
+    grid : mapping of str to array_like
         Parameter names mapped to 1-D arrays of finite values; the sweep is their outer
         product, with one dimension per name in this order. Names: ``l1 l2 m1 m2 c1 c2 J1 J2``
         (arm), ``omega omega_dot radius gravity_x gravity_y`` (platform; on a station
         ``altitude`` instead, which re-derives omega, radius and the field as
         :meth:`Platform.station` does), ``A1 A2 phi10 phi20`` and ``omega0`` (Cycloidal) or
         ``duration profile accel_fraction`` (PointToPoint; ``profile`` a list of names).
-    frame:
+    frame : {"inertial", "platform"}, optional
         ``"inertial"`` or ``"platform"``: the formulation of the torques (``kind="inverse"``).
-    kind:
+    kind : {"inverse", "forward"}, optional
         ``"inverse"``: the motor torques of ``motion``, reduced in the Rust core to
-        ``M1_peak M2_peak`` (max |M|), ``M1_rms M2_rms`` (sqrt(int M^2 dt / (t[-1] - t[0]))),
-        ``P1_peak P2_peak`` (max |P|, with the motor powers P1 = M1 dphi1 and
-        P2 = M2 (dphi2 - dphi1)), ``work`` (int (|P1| + |P2|) dt) and ``net_work``
+        ``M1_peak M2_peak`` (``max |M|``), ``M1_rms M2_rms`` (sqrt(int M^2 dt / (t[-1] - t[0]))),
+        ``P1_peak P2_peak`` (``max |P|``, with the motor powers P1 = M1 dphi1 and
+        P2 = M2 (dphi2 - dphi1)), ``work`` (``int (|P1| + |P2|) dt``) and ``net_work``
         (int (P1 + P2) dt), integrals by the trapezoidal rule over ``t``; on request (by name
         in ``reduce``) also the loads on the platform, ``F_peak`` (N), ``Mz_peak``,
         ``M0_peak``, ``M0_rms`` (N m) and ``angular_impulse`` (int M0 dt, N m s).
         ``"forward"``: :func:`rrplane.simulate` under ``torque`` from the reference law's state
         at ``t[0]``, reduced per chunk to ``phi1_err_peak phi2_err_peak``
-        (max over t of |phi_i - phi_i_ref|, the reference being the torque source's law with
+        (``max over t of |phi_i - phi_i_ref|``, the reference being the torque source's law with
         the swept A1 A2 omega0) and the final state ``phi1_final phi2_final dphi1_final
         dphi2_final`` at ``t[-1]``.
-    reduce:
+    reduce : sequence of str or None, optional
         The variables to keep (default: all of the kind's torque or state variables; the
         loads' reductions only when named).
-    chunk_size:
+    chunk_size : int or None, optional
         At most this many designs per chunk (default: :func:`default_chunk_size`); memory is
         O(chunk_size). A chunk is a block of whole trailing rows of the grid (see
         :func:`grid_chunking`), which is also one zarr chunk of the store's arrays.
-    store:
+    store : str or os.PathLike or zarr store or None, optional
         A Zarr store (a directory path, or a zarr store object): chunks are written as they
         finish and nothing of the grid's size is held in memory; rerunning with the same
         arguments resumes, computing only the chunks that are missing (after checking the
         metadata and the checksum of every chunk it keeps).
-    client:
+    client : dask.distributed.Client or None, optional
         A ``dask.distributed.Client`` (anything with ``submit``): chunks run as tasks on
         its workers. Default: in-process
         on all cores.
-    progress:
+    progress : bool, optional
         Show a tqdm progress bar over chunks.
-    torque:
+    torque : Feedforward or Tracking or SampledTorque or None
         ``kind="forward"`` only (required there): :class:`Feedforward`, :class:`Tracking`,
         :class:`SampledTorque` (shared by every design) or None (free motion). A Feedforward
         or Tracking source's law is replaced by the swept law; its ``arm`` and ``platform``
         (if given) stay fixed, e.g. torques planned for a fixed platform applied across omega.
-    simulate_options:
+    simulate_options : mapping of str to object or None, optional
         ``kind="forward"`` only: keyword arguments of :func:`rrplane.simulate` (method, rtol,
         atol, step, max_step, max_steps, q0, dq0).
-    threads:
+    threads : int or None, optional
         Threads per chunk in the core (default: all cores in-process; on a Dask worker, the
         worker's thread count, so a cluster never runs more compute threads than it has
         worker threads); results do not depend on it.

@@ -1,0 +1,208 @@
+"""The documentation site builds with warnings as errors (the README's documentation command).
+
+The build runs in a temporary copy of ``docs/`` and ``examples/gallery/`` (so the generated API
+pages and gallery outputs never land in the checkout) with ``sphinx-build -W --keep-going``: a
+public function or class whose docstring is missing or fails numpydoc's validation, a page that
+does not parse, a gallery example that raises, or a public name the API reference forgets
+(``docs/_ext/apigen.py``) fails the test. The site's own pages are then checked for the things a
+reader needs: the API page of a function with its parameters, the command-line reference with
+every command of the parser, the theory page with its equations, and the gallery with each
+example's figure.
+
+Reference: Sphinx's and numpydoc's own checks, and rrplane's parser for the list of commands.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+INSTALL = 'pip install -e ".[docs]"  (or the README\'s test command, which installs it)'
+
+
+def _require_sphinx() -> None:
+    """Fail, not skip, when the docs extra is missing: CI must build the site."""
+    missing = []
+    for module in ("sphinx", "numpydoc", "myst_parser", "sphinx_gallery", "sphinxarg",
+                   "pydata_sphinx_theme"):
+        try:
+            __import__(module)
+        except ImportError:
+            missing.append(module)
+    if missing:
+        pytest.fail(f"the documentation build needs {', '.join(missing)}: {INSTALL}")
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Build the site once for this module; the HTML directory."""
+    _require_sphinx()
+    work = tmp_path_factory.mktemp("site")
+    ignore = shutil.ignore_patterns("_build", "auto_examples", "generated", "rrplane*.rst",
+                                    "__pycache__")
+    shutil.copytree(ROOT / "docs", work / "docs", ignore=ignore)
+    shutil.copytree(ROOT / "examples" / "gallery", work / "examples" / "gallery",
+                    ignore=ignore)
+    html = work / "html"
+    done = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
+         "-d", str(work / "doctrees"), str(work / "docs"), str(html)],
+        cwd=work, capture_output=True, text=True, timeout=600,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
+    assert done.returncode == 0, f"sphinx-build failed:\n{done.stderr[-6000:]}"
+    return html
+
+
+def test_site_builds_with_its_pages(site: Path) -> None:
+    for page in ("index", "getting-started", "guide/platforms", "guide/motions",
+                 "guide/forward", "guide/sweeps", "guide/cli", "theory", "sweep", "parameters",
+                 "api/index", "api/rrplane", "auto_examples/index"):
+        assert (site / f"{page}.html").is_file(), page
+
+
+def test_getting_started_quotes_the_readme_commands() -> None:
+    """The getting-started page's two commands are the README's (install and run, test)."""
+    readme = re.findall(r"^```sh\n(.*?)\n```$", (ROOT / "README.md").read_text(), re.S | re.M)
+    page = re.findall(r"^\.\. code-block:: sh\n\n   (.*)$",
+                      (ROOT / "docs" / "getting-started.rst").read_text(), re.M)
+    assert page == readme[:2]
+
+
+def test_api_page_shows_numpydoc_sections(site: Path) -> None:
+    text = (site / "api" / "generated" / "rrplane.inverse_dynamics.html").read_text()
+    for needle in ("Parameters", "Returns", "Raises", "InverseResult", "frame"):
+        assert needle in text, needle
+
+
+def test_every_public_name_of_rrplane_has_a_page(site: Path) -> None:
+    import rrplane
+
+    pages = {p.stem for p in (site / "api" / "generated").glob("rrplane.*.html")}
+    classes_and_functions = [n for n in rrplane.__all__
+                             if n != "__version__" and callable(getattr(rrplane, n))]
+    missing = [n for n in classes_and_functions if f"rrplane.{n}" not in pages]
+    assert not missing, missing
+    constants = (site / "api" / "rrplane.html").read_text()
+    for n in ("EARTH_RADIUS", "MU_EARTH", "TERM_NAMES"):
+        assert n in constants, n
+
+
+def test_cli_reference_lists_every_command(site: Path) -> None:
+    from rrplane.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    commands = list(sub.choices)  # type: ignore[union-attr]
+    assert {"demo", "paper", "torques", "simulate", "equations", "sweep"} <= set(commands)
+    html = (site / "guide" / "cli.html").read_text()
+    text = re.sub(r"<[^>]+>", "", html)  # the usage lines are syntax-highlighted
+    for command in commands:
+        assert f"<h3>{command}" in html, command  # a section per command
+        assert f"rrplane {command}" in text, command  # with its usage line
+    assert "--altitude" in text and "--scheduler" in text
+
+
+def test_theory_page_renders_its_equations(site: Path) -> None:
+    text = (site / "theory.html").read_text()
+    assert "6.3 The closed form" in text
+    assert 'class="math' in text  # dollarmath: $...$ and $$...$$ became math nodes
+
+
+def test_gallery_examples_ran_and_drew(site: Path) -> None:
+    scripts = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
+    assert len(scripts) >= 4
+    images = site / "_images"
+    for script in scripts:
+        assert (site / "auto_examples" / f"{script.stem}.html").is_file(), script.name
+        drawn = list(images.glob(f"sphx_glr_{script.stem}_*.png"))
+        assert drawn, f"{script.name} drew no figure"
+
+
+def _validation_checks() -> set[str]:
+    """``numpydoc_validation_checks`` as docs/conf.py sets it (read from its source)."""
+    tree = ast.parse((ROOT / "docs" / "conf.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == "numpydoc_validation_checks"
+                for t in node.targets):
+            return set(ast.literal_eval(node.value))
+    raise AssertionError("docs/conf.py sets no numpydoc_validation_checks")
+
+
+BAD = '''
+def no_parameters(x, y):
+    """Add two numbers."""
+    return x + y
+
+
+def documented(x):
+    """Double a number.
+
+    Parameters
+    ----------
+    x : float
+        The number (m).
+
+    Returns
+    -------
+    float
+        Twice ``x`` (m).
+    """
+    return 2 * x
+'''
+
+
+def test_a_malformed_docstring_fails_the_build(tmp_path: Path) -> None:
+    """The site's numpydoc checks, on a module with one good and one bad docstring: the bad
+    one (no Parameters, no Returns) fails ``-W``, naming the checks; the good one alone
+    passes."""
+    _require_sphinx()
+    checks = _validation_checks()
+    assert "all" in checks  # every check, less the documented exclusions
+    (tmp_path / "mod.py").write_text(BAD)
+    (tmp_path / "conf.py").write_text(
+        "extensions = ['sphinx.ext.autodoc', 'numpydoc']\n"
+        f"numpydoc_validation_checks = {checks!r}\n")  # a set, as numpydoc wants
+
+    def build(names: list[str]) -> subprocess.CompletedProcess[str]:
+        (tmp_path / "index.rst").write_text(
+            "Test\n====\n\n" + "".join(f".. autofunction:: mod.{n}\n\n" for n in names))
+        return subprocess.run(
+            [sys.executable, "-m", "sphinx", "-W", "-q", "-E", "-b", "html",
+             str(tmp_path), str(tmp_path / "html")],
+            cwd=tmp_path, capture_output=True, text=True, timeout=300,
+            env={**os.environ, "PYTHONPATH": str(tmp_path)})
+
+    bad = build(["no_parameters", "documented"])
+    assert bad.returncode != 0
+    assert "mod.no_parameters" in bad.stderr and "PR01" in bad.stderr and "RT01" in bad.stderr
+    assert "mod.documented" not in bad.stderr
+    good = build(["documented"])
+    assert good.returncode == 0, good.stderr
+
+
+def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
+    """docs/_ext/apigen.py: every name of a public module's ``__all__`` is on a page, and the
+    check does flag names when nothing is documented."""
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    try:
+        import apigen
+    finally:
+        sys.path.remove(str(ROOT / "docs" / "_ext"))
+    pages, documented, missing = apigen.write_pages(tmp_path)
+    assert not missing, missing  # every public constant has its #: comment
+    assert apigen.undocumented(documented) == []
+    flagged = apigen.undocumented({})
+    assert "rrplane.dynamics.inverse_dynamics" in flagged and "rrplane.plot.plot_sweep" in flagged
+    assert {"rrplane", "rrplane.plot", "rrplane.sweep", "rrplane.cli"} <= set(pages)
+    text = (tmp_path / "rrplane.rst").read_text()
+    assert "   inverse_dynamics" in text and ".. py:data:: MU_EARTH" in text
