@@ -1,11 +1,13 @@
 //! The accessors users of rigid-body libraries expect, beside inverse and forward dynamics:
-//! the arm's kinematics (positions, velocities, accelerations of its points).
+//! the arm's kinematics (positions, velocities, accelerations of its points), the mass matrix,
+//! the bias forces and the energies.
 
 use crate::args::{count_arg, frame_of, threads_arg};
 use crate::run::{guarded, run, slices, writers, zeros};
 use crate::with_batch;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rrcore::batch::accessors::{accessors_until, ACCESSOR_NAMES};
 use rrcore::batch::kinematics::{kinematics_until, KINEMATICS_NAMES, OUTPUTS};
 use rrcore::batch::Frame;
 
@@ -54,9 +56,50 @@ pub fn kinematics<'py>(
     })
 }
 
+/// Mass matrix, bias forces and energies of a batch along its motion: a dict of flat arrays
+/// of `n * len(t)` values keyed by `ACCESSOR_NAMES` (`M11 M12 M22 h1 h2 T V H`).
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, threads=None))]
+pub fn dynamics_accessors<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let threads = threads_arg(py, threads)?;
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            let arrays = zeros::<f64>(
+                py,
+                ACCESSOR_NAMES.len(),
+                batch.motion.samples(),
+                "float64",
+                "the accessors",
+            )?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                run(py, threads, |stop| accessors_until(batch, bufs, stop))?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (name, a) in ACCESSOR_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
+        Ok(out)
+    })
+}
+
 /// Registers the accessors and their constants.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(kinematics, m)?)?;
     m.add("KINEMATICS_NAMES", KINEMATICS_NAMES.to_vec())?;
+    m.add_function(wrap_pyfunction!(dynamics_accessors, m)?)?;
+    m.add("ACCESSOR_NAMES", ACCESSOR_NAMES.to_vec())?;
     Ok(())
 }

@@ -20,6 +20,7 @@ mod accessors;
 mod args;
 mod classes;
 mod columns;
+mod derivatives;
 mod errors;
 mod run;
 
@@ -671,6 +672,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     accessors::register(m)?;
+    derivatives::register(m)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;

@@ -11,9 +11,13 @@
 //! * [`inverse`]: inverse dynamics of a batch;
 //! * [`free_inverse`]: inverse dynamics on a free platform (with its angle and rate);
 //! * [`kinematics`]: positions, velocities and accelerations of the arm's points;
+//! * [`accessors`]: mass matrix, bias forces and energies;
+//! * [`derivatives`]: exact derivatives of the torques and loads by dual numbers;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
 
+pub mod accessors;
+pub mod derivatives;
 pub mod free_inverse;
 pub mod inverse;
 pub mod kinematics;

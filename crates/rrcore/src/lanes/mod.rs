@@ -1,7 +1,8 @@
 //! Lanes: the scalar type the algorithms are generic over ([`real`]: `f64` or [`real::Lanes`]
-//! of several samples), the run-time choice of instruction set ([`simd`]), loading and storing
+//! of several samples; [`dual`]: forward-mode derivatives), the run-time choice of instruction set ([`simd`]), loading and storing
 //! blocks of lanes ([`io`]) and vectorized scans of whole slices ([`scan`]).
 
+pub mod dual;
 pub mod io;
 pub mod real;
 pub(crate) mod scan;

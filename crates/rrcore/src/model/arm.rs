@@ -64,18 +64,26 @@ impl Arm {
         Ok(())
     }
 
-    /// The inertia coefficients of the equations of motion (the payload is a point mass at
-    /// distance `l2` from A: it adds `mp l1^2`, `mp l2^2`, `mp l1 l2`, `mp l1`, `mp l2`).
+    /// The inertia coefficients of the equations of motion (see [`ArmParams::coeffs`]).
     #[inline(always)]
     pub fn coeffs(&self) -> Coeffs<f64> {
-        let (mp, l1, l2) = (self.payload, self.l1, self.l2);
-        let m2l1 = self.m2 * l1;
-        Coeffs {
-            a11: self.m1 * self.c1 * self.c1 + self.j1 + m2l1 * l1 + mp * l1 * l1,
-            a22: self.m2 * self.c2 * self.c2 + self.j2 + mp * l2 * l2,
-            a12: m2l1 * self.c2 + mp * l1 * l2,
-            k1: self.m1 * self.c1 + m2l1 + mp * l1,
-            k2: self.m2 * self.c2 + mp * l2,
+        self.params().coeffs()
+    }
+
+    /// The parameters in a scalar type (`f64` here; a derivative pass seeds some of them as
+    /// dual numbers, see [`crate::lanes::dual`]).
+    #[inline(always)]
+    pub fn params(&self) -> ArmParams<f64> {
+        ArmParams {
+            l1: self.l1,
+            l2: self.l2,
+            m1: self.m1,
+            m2: self.m2,
+            c1: self.c1,
+            c2: self.c2,
+            j1: self.j1,
+            j2: self.j2,
+            payload: self.payload,
         }
     }
 
@@ -87,6 +95,53 @@ impl Arm {
             (3.0 * self.j1 / self.m1).sqrt(),
             (3.0 * self.j2 / self.m2).sqrt(),
         ]
+    }
+}
+
+/// The arm's nine parameters in a scalar type `R` (fields as in [`Arm`]): the one place the
+/// inertia coefficients are formed, for values (`f64`) and for derivatives (dual numbers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmParams<R> {
+    /// Length of OA (m).
+    pub l1: R,
+    /// Length of AB (m).
+    pub l2: R,
+    /// Mass of OA (kg).
+    pub m1: R,
+    /// Mass of AB (kg).
+    pub m2: R,
+    /// Centre of OA from O (m).
+    pub c1: R,
+    /// Centre of AB from A (m).
+    pub c2: R,
+    /// Central inertia of OA (kg m^2).
+    pub j1: R,
+    /// Central inertia of AB (kg m^2).
+    pub j2: R,
+    /// Point mass at B (kg).
+    pub payload: R,
+}
+
+impl<R: Real> ArmParams<R> {
+    /// The inertia coefficients of the equations of motion (the payload is a point mass at
+    /// distance `l2` from A: it adds `mp l1^2`, `mp l2^2`, `mp l1 l2`, `mp l1`, `mp l2`).
+    #[inline(always)]
+    pub fn coeffs(&self) -> Coeffs<R> {
+        let (mp, l1, l2) = (self.payload, self.l1, self.l2);
+        let m2l1 = self.m2 * l1;
+        Coeffs {
+            a11: self.m1 * self.c1 * self.c1 + self.j1 + m2l1 * l1 + mp * l1 * l1,
+            a22: self.m2 * self.c2 * self.c2 + self.j2 + mp * l2 * l2,
+            a12: m2l1 * self.c2 + mp * l1 * l2,
+            k1: self.m1 * self.c1 + m2l1 + mp * l1,
+            k2: self.m2 * self.c2 + mp * l2,
+        }
+    }
+
+    /// The whole mass, bars and payload (kg).
+    #[inline(always)]
+    pub fn mass(&self) -> R {
+        self.m1 + self.m2 + self.payload
     }
 }
 

@@ -7,8 +7,8 @@ pub mod motion;
 pub mod platform;
 pub mod profile;
 
-pub use arm::{default_centre, default_inertia, Arm, Coeffs};
-pub use motion::{Cycloidal, Law, PointToPoint, Profile, State};
+pub use arm::{default_centre, default_inertia, Arm, ArmParams, Coeffs};
+pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, State};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
 };

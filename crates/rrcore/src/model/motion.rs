@@ -66,20 +66,89 @@ impl Cycloidal {
 
     /// [`Cycloidal::state`] with `(sin omega0 t, cos omega0 t)` given (shared by laws of one `omega0`).
     #[inline(always)]
-    pub fn state_from<R: Real>(&self, t: R, (s, c): (R, R)) -> State<R> {
-        let omega0 = R::splat(self.omega0);
-        let u = t - s * R::splat(1.0 / self.omega0); // phi_i = A_i omega0/(2 pi) u
-        let v = R::splat(1.0) - c; // phi_i' = A_i omega0/(2 pi) v
-        let g1 = R::splat(self.a1 * self.omega0 / (2.0 * PI));
-        let g2 = R::splat(self.a2 * self.omega0 / (2.0 * PI));
-        State {
-            phi1: R::splat(self.phi10) + g1 * u,
-            phi2: R::splat(self.phi20) + g2 * u,
-            dphi1: g1 * v,
-            dphi2: g2 * v,
-            ddphi1: g1 * omega0 * s,
-            ddphi2: g2 * omega0 * s,
+    pub fn state_from<R: Real>(&self, t: R, sc: (R, R)) -> State<R> {
+        let c = R::splat;
+        cycloidal_state(
+            [c(self.phi10), c(self.phi20)],
+            [
+                c(self.a1 * self.omega0 / (2.0 * PI)),
+                c(self.a2 * self.omega0 / (2.0 * PI)),
+            ],
+            c(self.omega0),
+            c(1.0 / self.omega0),
+            t,
+            sc,
+        )
+    }
+
+    /// The law's parameters in a scalar type (for a derivative pass).
+    pub fn params<R: Real>(&self) -> CycloidalParams<R> {
+        let c = R::splat;
+        CycloidalParams {
+            a1: c(self.a1),
+            a2: c(self.a2),
+            omega0: c(self.omega0),
+            phi10: c(self.phi10),
+            phi20: c(self.phi20),
         }
+    }
+}
+
+/// The cycloidal law's parameters in a scalar type `R` (a derivative pass seeds them as dual
+/// numbers); fields as in [`Cycloidal`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycloidalParams<R> {
+    /// Amplitude of OA (rad).
+    pub a1: R,
+    /// Amplitude of AB (rad).
+    pub a2: R,
+    /// Angular frequency omega0 (rad/s).
+    pub omega0: R,
+    /// Start angle of OA (rad).
+    pub phi10: R,
+    /// Start angle of AB (rad).
+    pub phi20: R,
+}
+
+impl<R: Real> CycloidalParams<R> {
+    /// The state at time `t`, by the same arithmetic as [`Cycloidal::state`].
+    #[inline(always)]
+    pub fn state(&self, t: R) -> State<R> {
+        let two_pi = R::splat(2.0 * PI);
+        cycloidal_state(
+            [self.phi10, self.phi20],
+            [
+                self.a1 * self.omega0 / two_pi,
+                self.a2 * self.omega0 / two_pi,
+            ],
+            self.omega0,
+            R::splat(1.0) / self.omega0,
+            t,
+            (self.omega0 * t).sin_cos(),
+        )
+    }
+}
+
+/// The cycloidal law from `phi_i0`, `g_i = A_i omega0/(2 pi)`, `omega0` and `1/omega0`, with
+/// `(sin omega0 t, cos omega0 t)` given: the one body of the law's arithmetic.
+#[inline(always)]
+fn cycloidal_state<R: Real>(
+    phi0: [R; 2],
+    [g1, g2]: [R; 2],
+    omega0: R,
+    inv_omega0: R,
+    t: R,
+    (s, c): (R, R),
+) -> State<R> {
+    let u = t - s * inv_omega0; // phi_i = A_i omega0/(2 pi) u
+    let v = R::splat(1.0) - c; // phi_i' = A_i omega0/(2 pi) v
+    State {
+        phi1: phi0[0] + g1 * u,
+        phi2: phi0[1] + g2 * u,
+        dphi1: g1 * v,
+        dphi2: g2 * v,
+        ddphi1: g1 * omega0 * s,
+        ddphi2: g2 * omega0 * s,
     }
 }
 

@@ -270,12 +270,20 @@ impl PointToPoint {
     pub fn profile_at<R: Real>(&self, t: R) -> [R; 3] {
         let c = R::splat;
         let d = self.duration;
+        self.profile_with(t, [c(d), c(1.0 / d), c(1.0 / (d * d))])
+    }
+
+    /// [`PointToPoint::profile_at`] with the duration `d` given as `[d, 1/d, 1/d^2]` in the
+    /// scalar type (a derivative pass seeds it; the hold's edges compare values only).
+    #[inline(always)]
+    pub fn profile_with<R: Real>(&self, t: R, [d, inv_d, inv_d2]: [R; 3]) -> [R; 3] {
+        let c = R::splat;
         // Division (not a product with 1/d) so that t = d gives exactly tau = 1.
-        let x = (t / c(d)).max(c(0.0)).min(c(1.0));
+        let x = (t / d).max(c(0.0)).min(c(1.0));
         let [s, v, a] = self.profile.eval(x, self.accel_fraction);
         // 1 on [0, d], 0 outside: the hold.
-        let on = t.select_lt(0.0, c(0.0), (-t).select_lt(-d, c(0.0), c(1.0)));
-        [s, v * on * c(1.0 / d), a * on * c(1.0 / (d * d))]
+        let on = t.select_lt(0.0, c(0.0), (-t).select_lt(-self.duration, c(0.0), c(1.0)));
+        [s, v * on * inv_d, a * on * inv_d2]
     }
 
     /// The state at time `t`.
@@ -287,17 +295,36 @@ impl PointToPoint {
     /// [`PointToPoint::state`] from [`PointToPoint::profile_at`] (shared by laws of one
     /// duration and profile).
     #[inline(always)]
-    pub fn state_from<R: Real>(&self, [s, v, a]: [R; 3]) -> State<R> {
+    pub fn state_from<R: Real>(&self, sva: [R; 3]) -> State<R> {
         let c = R::splat;
-        let (a1, a2) = (c(self.a1), c(self.a2));
-        State {
-            phi1: c(self.phi10) + a1 * s,
-            phi2: c(self.phi20) + a2 * s,
-            dphi1: a1 * v,
-            dphi2: a2 * v,
-            ddphi1: a1 * a,
-            ddphi2: a2 * a,
-        }
+        ptp_state(
+            [c(self.a1), c(self.a2)],
+            [c(self.phi10), c(self.phi20)],
+            sva,
+        )
+    }
+
+    /// The state at time `t` with the amplitudes, start angles and duration given in the
+    /// scalar type (a derivative pass seeds them), by the same arithmetic as
+    /// [`PointToPoint::state`].
+    #[inline(always)]
+    pub fn state_of<R: Real>(&self, amp: [R; 2], phi0: [R; 2], duration: R, t: R) -> State<R> {
+        let one = R::splat(1.0);
+        let p = self.profile_with(t, [duration, one / duration, one / (duration * duration)]);
+        ptp_state(amp, phi0, p)
+    }
+}
+
+/// The joints' state from the amplitudes, start angles and the profile in time `[s, s', s'']`.
+#[inline(always)]
+fn ptp_state<R: Real>([a1, a2]: [R; 2], [p10, p20]: [R; 2], [s, v, a]: [R; 3]) -> State<R> {
+    State {
+        phi1: p10 + a1 * s,
+        phi2: p20 + a2 * s,
+        dphi1: a1 * v,
+        dphi2: a2 * v,
+        ddphi1: a1 * a,
+        ddphi2: a2 * a,
     }
 }
 

@@ -1,0 +1,104 @@
+//! Exact derivatives of the motor torques and the loads with respect to named parameters
+//! (the core's dual-number pass, `rrcore::batch::derivatives`).
+
+use crate::args::{bool_arg, count_arg, frame_of, str_arg, threads_arg};
+use crate::errors::param_err;
+use crate::run::{guarded, run, slices, writers, zeros};
+use crate::with_batch;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rrcore::batch::derivatives::{
+    inverse_derivatives_until, outputs_per_direction, Param, DERIVATIVE_NAMES, PARAM_NAMES,
+};
+use rrcore::batch::Frame;
+
+/// Derivatives of a batch's torques (and with `loads` its loads): a dict of flat arrays of
+/// `n * len(t)` values keyed `"<name>/<output>"` (`M1 M2`, then `Fx Fy Mz M0`) for every
+/// parameter name of `wrt`, a list of names from `DERIVATIVE_PARAMS`.
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_derivatives<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    wrt: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let threads = threads_arg(py, threads)?;
+        let list = wrt.cast::<PyList>().map_err(|_| {
+            param_err(
+                py,
+                "wrt",
+                Some(wrt),
+                format!("wrt = {wrt}: expected a list of parameter names"),
+            )
+        })?;
+        let mut params: Vec<Param> = Vec::new();
+        let mut names: Vec<String> = Vec::new();
+        for item in list.iter() {
+            let name = str_arg(py, "wrt", &item)?;
+            let p = Param::from_name(&name).ok_or_else(|| {
+                param_err(
+                    py,
+                    "wrt",
+                    Some(&item),
+                    format!(
+                        "wrt = {name:?}: not a parameter with a derivative; the known ones are {}",
+                        PARAM_NAMES.join(", ")
+                    ),
+                )
+            })?;
+            if params.contains(&p) {
+                return Err(param_err(
+                    py,
+                    "wrt",
+                    Some(&item),
+                    format!("wrt = {name:?}: named twice"),
+                ));
+            }
+            params.push(p);
+            names.push(name);
+        }
+        let per = outputs_per_direction(with_loads);
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            let arrays = zeros::<f64>(
+                py,
+                per * params.len(),
+                batch.motion.samples(),
+                "float64",
+                "the derivatives",
+            )?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                run(py, threads, |stop| {
+                    inverse_derivatives_until(batch, frame, &params, with_loads, bufs, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (k, a) in arrays.into_iter().enumerate() {
+            let key = format!("{}/{}", names[k / per], DERIVATIVE_NAMES[k % per]);
+            out.set_item(key, a)?;
+        }
+        Ok(out)
+    })
+}
+
+/// Registers the derivative pass and its parameter names.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(inverse_derivatives, m)?)?;
+    m.add("DERIVATIVE_PARAMS", PARAM_NAMES.to_vec())?;
+    Ok(())
+}

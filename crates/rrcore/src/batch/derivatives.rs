@@ -1,0 +1,579 @@
+//! Exact derivatives of the motor torques (and the loads) with respect to the parameters of
+//! the arm, the platform and the motion law, by forward-mode dual numbers
+//! ([`crate::lanes::dual`], docs/theory.md §16.1-16.3).
+//!
+//! The generic kernels of [`crate::algorithm`] run once per sample with the scalar type
+//! `Dual<K>`: each parameter asked for is an input seeded along its own direction, up to
+//! [`MAX_DIRECTIONS`] directions per pass (more names take several passes). The arithmetic is
+//! the kernels' own, so the derivatives are exact to rounding; nothing is differenced.
+
+use super::accessors::state_columns;
+use super::inverse::{check_out, Frame};
+use super::parallel::for_each_chunk;
+use super::Batch;
+use crate::algorithm::inverse::{inertial, platform_terms, Trig};
+use crate::algorithm::loads::{self, Bodies};
+use crate::columns::MotionColumns;
+use crate::error::{Error, Result, Stop, NEVER};
+use crate::lanes::dual::Dual;
+use crate::lanes::real::Real;
+use crate::model::{default_centre, platform_state, ArmParams, CycloidalParams, Spin, State};
+
+/// A parameter a derivative can be taken with respect to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// Length of OA.
+    L1,
+    /// Length of AB.
+    L2,
+    /// Mass of OA.
+    M1,
+    /// Mass of AB.
+    M2,
+    /// Centre of OA.
+    C1,
+    /// Centre of AB.
+    C2,
+    /// Central inertia of OA.
+    J1,
+    /// Central inertia of AB.
+    J2,
+    /// Point mass at B.
+    Payload,
+    /// Platform rate at t = 0.
+    Omega,
+    /// Platform angular acceleration.
+    OmegaDot,
+    /// Distance of O from the axis.
+    Radius,
+    /// Field along the platform's x axis.
+    GravityX,
+    /// Field along the platform's y axis.
+    GravityY,
+    /// Spin-up duration.
+    SpinDuration,
+    /// The platform's own inertia.
+    Inertia,
+    /// A station's altitude: moves the radius, the orbital rate and the field together.
+    Altitude,
+    /// Amplitude of OA.
+    A1,
+    /// Amplitude of AB.
+    A2,
+    /// The cycloidal law's angular frequency.
+    Omega0,
+    /// A point-to-point move's duration.
+    Duration,
+    /// Start angle of OA.
+    Phi10,
+    /// Start angle of AB.
+    Phi20,
+}
+
+/// Every parameter, in the order of [`PARAM_NAMES`].
+pub const PARAMS: [Param; 23] = [
+    Param::L1,
+    Param::L2,
+    Param::M1,
+    Param::M2,
+    Param::C1,
+    Param::C2,
+    Param::J1,
+    Param::J2,
+    Param::Payload,
+    Param::Omega,
+    Param::OmegaDot,
+    Param::Radius,
+    Param::GravityX,
+    Param::GravityY,
+    Param::SpinDuration,
+    Param::Inertia,
+    Param::Altitude,
+    Param::A1,
+    Param::A2,
+    Param::Omega0,
+    Param::Duration,
+    Param::Phi10,
+    Param::Phi20,
+];
+
+/// The parameters' public names (those of the Python API and the parameter table).
+pub const PARAM_NAMES: [&str; 23] = [
+    "l1",
+    "l2",
+    "m1",
+    "m2",
+    "c1",
+    "c2",
+    "J1",
+    "J2",
+    "payload",
+    "omega",
+    "omega_dot",
+    "radius",
+    "gravity_x",
+    "gravity_y",
+    "spin_duration",
+    "inertia",
+    "altitude",
+    "A1",
+    "A2",
+    "omega0",
+    "duration",
+    "phi10",
+    "phi20",
+];
+
+impl Param {
+    /// The parameter of a public name (None for an unknown one: the caller lists
+    /// [`PARAM_NAMES`]).
+    pub fn from_name(name: &str) -> Option<Param> {
+        PARAM_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| PARAMS[i])
+    }
+
+    /// The public name.
+    pub fn name(self) -> &'static str {
+        PARAM_NAMES[PARAMS.iter().position(|p| *p == self).unwrap_or(0)]
+    }
+}
+
+/// Directions per pass: the largest dual width (more parameters take several passes).
+pub const MAX_DIRECTIONS: usize = 8;
+
+/// Names of the derivative outputs per direction: the torques, then the loads when asked.
+pub const DERIVATIVE_NAMES: [&str; 6] = ["M1", "M2", "Fx", "Fy", "Mz", "M0"];
+
+/// [`inverse_derivatives_until`] that is never cancelled.
+pub fn inverse_derivatives(
+    batch: &Batch<'_>,
+    frame: Frame,
+    wrt: &[Param],
+    with_loads: bool,
+    out: Vec<&mut [f64]>,
+) -> Result<()> {
+    inverse_derivatives_until(batch, frame, wrt, with_loads, out, &NEVER)
+}
+
+/// Number of output buffers per direction.
+pub fn outputs_per_direction(with_loads: bool) -> usize {
+    if with_loads {
+        6
+    } else {
+        2
+    }
+}
+
+/// Writes the derivatives of the motor torques (and with `with_loads` of the loads `Fx Fy Mz
+/// M0`) with respect to each parameter of `wrt`, in the formulation `frame`: buffer
+/// `d * q + i` (q = [`outputs_per_direction`]) holds output `i` of [`DERIVATIVE_NAMES`]
+/// differentiated along `wrt[d]`, `n * T` values design-major. A homogeneous bar's default
+/// centre and inertia follow its length and mass (`c = l/2`, `J = m l^2/12`), as they do in a
+/// sweep. Refused: a parameter the motion does not have (a law's on explicit joint states,
+/// `omega0` of a point-to-point move, `duration` of the cycloidal law), `altitude` on a
+/// platform that is not a uniform-field station, and a central field's gradient.
+#[allow(clippy::needless_range_loop)] // `q` addresses every buffer at once
+pub fn inverse_derivatives_until(
+    batch: &Batch<'_>,
+    frame: Frame,
+    wrt: &[Param],
+    with_loads: bool,
+    out: Vec<&mut [f64]>,
+    stop: &Stop,
+) -> Result<()> {
+    batch.validate()?;
+    check_params(batch, wrt)?;
+    let len = batch.motion.samples();
+    let per = outputs_per_direction(with_loads);
+    if out.len() != per * wrt.len() {
+        return Err(Error::Shape {
+            name: "derivative outputs".into(),
+            got: out.len(),
+            expected: (per * wrt.len()).to_string(),
+        });
+    }
+    for buf in &out {
+        check_out("derivatives", buf, len)?;
+    }
+    // Explicit joint states are read once (a law is evaluated in duals, per sample).
+    let states = match batch.motion.motion {
+        MotionColumns::States(_) => Some(state_columns(batch, len, stop)?),
+        _ => None,
+    };
+    let scan = out.len();
+    let job = Job {
+        batch,
+        frame,
+        with_loads,
+        states: states.as_deref(),
+    };
+    let bad = for_each_chunk(out, scan, stop, |start, bufs| {
+        for (g, group) in wrt.chunks(MAX_DIRECTIONS).enumerate() {
+            let first = g * MAX_DIRECTIONS * per;
+            let bufs = &mut bufs[first..first + group.len() * per];
+            match group.len() {
+                1 => job.fill::<1>(group, start, bufs),
+                2 => job.fill::<2>(group, start, bufs),
+                3 | 4 => job.fill::<4>(group, start, bufs),
+                _ => job.fill::<MAX_DIRECTIONS>(group, start, bufs),
+            }
+        }
+    })?;
+    match bad {
+        Some(at) => Err(batch.nonfinite(DERIVATIVE_NAMES[at.buf % per], at)),
+        None => Ok(()),
+    }
+}
+
+/// Refuses the parameters this batch has no derivative for.
+fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
+    if batch.platform.has_gradient() {
+        let mu = batch.platform.gradient_mu.map_or(0.0, |c| c[0]);
+        return Err(Error::parameter(
+            "gradient_mu",
+            mu,
+            "derivatives through the central field's gravity gradient are not available (use \
+             the station's uniform field, field='uniform')",
+        ));
+    }
+    for &p in wrt {
+        let why = match (p, &batch.motion.motion) {
+            (
+                Param::A1
+                | Param::A2
+                | Param::Phi10
+                | Param::Phi20
+                | Param::Omega0
+                | Param::Duration,
+                MotionColumns::States(_),
+            ) => Some("is a motion law's parameter: explicit joint states have none"),
+            (Param::Omega0, MotionColumns::PointToPoint(_)) => {
+                Some("is the cycloidal law's: a point-to-point move has a duration instead")
+            }
+            (Param::Duration, MotionColumns::Cycloidal(_)) => {
+                Some("is a point-to-point move's: the cycloidal law has omega0 instead")
+            }
+            _ => None,
+        };
+        if let Some(why) = why {
+            return Err(Error::parameter(p.name(), f64::NAN, why));
+        }
+        if p == Param::Altitude {
+            for b in 0..batch.motion.n {
+                let pl = batch.platform.get(b);
+                // A uniform-field station: g_h = W^2 R toward the centre, constant rate.
+                let ok = pl.radius > 0.0
+                    && pl.gy == 0.0
+                    && pl.omega_dot == 0.0
+                    && pl.spin_duration == 0.0
+                    && (pl.gx + pl.omega * pl.omega * pl.radius).abs() <= 1e-9 * pl.gx.abs();
+                if !ok {
+                    return Err(Error::parameter(
+                        "altitude",
+                        f64::NAN,
+                        "is a station's parameter: the platform is not a station \
+                         (Platform.station)",
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// What every chunk needs.
+struct Job<'a, 'b> {
+    batch: &'a Batch<'b>,
+    frame: Frame,
+    with_loads: bool,
+    states: Option<&'a [Vec<f64>]>,
+}
+
+impl Job<'_, '_> {
+    /// Fills the buffers of one group of directions for the samples `start ..`.
+    fn fill<const K: usize>(&self, group: &[Param], start: usize, bufs: &mut [&mut [f64]]) {
+        let nt = self.batch.motion.t.len();
+        let per = outputs_per_direction(self.with_loads);
+        let count = bufs[0].len();
+        for q in 0..count {
+            let i = start + q;
+            let (b, j) = (i / nt, i % nt);
+            let vals = self.sample::<K>(group, b, j, i);
+            for (d, _) in group.iter().enumerate() {
+                for (o, v) in vals.iter().take(per).enumerate() {
+                    bufs[d * per + o][q] = v.d[d];
+                }
+            }
+        }
+    }
+
+    /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`.
+    #[inline(always)]
+    fn sample<const K: usize>(
+        &self,
+        group: &[Param],
+        b: usize,
+        j: usize,
+        i: usize,
+    ) -> [Dual<K>; 6] {
+        let batch = self.batch;
+        let t = batch.motion.t[j];
+        let arm = batch.arm.get(b);
+        let pl = batch.platform.get(b);
+        // Each input: its value plus its seed along every direction that moves it.
+        let seed = |v: f64, p: Param| {
+            let mut x = Dual::<K>::constant(v);
+            for (k, q) in group.iter().enumerate() {
+                x.d[k] = if *q == p {
+                    1.0
+                } else if *q == Param::Altitude {
+                    // r = R_E + h, W = sqrt(mu/r^3), g_x = -mu/r^2 (docs/theory.md §16.2).
+                    match p {
+                        Param::Radius => 1.0,
+                        Param::Omega => -1.5 * pl.omega / pl.radius,
+                        Param::GravityX => -2.0 * pl.gx / pl.radius,
+                        _ => 0.0,
+                    }
+                } else {
+                    0.0
+                };
+            }
+            x
+        };
+        let cols = &batch.arm;
+        let (l1, l2) = (seed(arm.l1, Param::L1), seed(arm.l2, Param::L2));
+        let (m1, m2) = (seed(arm.m1, Param::M1), seed(arm.m2, Param::M2));
+        let c = Dual::<K>::splat;
+        // A default centre or inertia follows the length and mass it is made of.
+        let centre = |given: Option<&[f64]>, v, p, l: Dual<K>| match given {
+            Some(_) => seed(v, p),
+            None => l * c(default_centre(1.0)),
+        };
+        let inertia = |given: Option<&[f64]>, v, p, m: Dual<K>, l: Dual<K>| match given {
+            Some(_) => seed(v, p),
+            None => m * l * l / c(12.0),
+        };
+        let ap = ArmParams {
+            l1,
+            l2,
+            m1,
+            m2,
+            c1: centre(cols.c1, arm.c1, Param::C1, l1),
+            c2: centre(cols.c2, arm.c2, Param::C2, l2),
+            j1: inertia(cols.j1, arm.j1, Param::J1, m1, l1),
+            j2: inertia(cols.j2, arm.j2, Param::J2, m2, l2),
+            payload: seed(arm.payload, Param::Payload),
+        };
+        let td = c(t);
+        let spin = (pl.spin_duration > 0.0).then(|| Spin {
+            duration: seed(pl.spin_duration, Param::SpinDuration),
+            on: c(1.0),
+        });
+        let p = platform_state(
+            seed(pl.omega, Param::Omega),
+            seed(pl.omega_dot, Param::OmegaDot),
+            seed(pl.radius, Param::Radius),
+            seed(pl.gx, Param::GravityX),
+            seed(pl.gy, Param::GravityY),
+            spin,
+            td,
+        );
+        let x: State<Dual<K>> = match &batch.motion.motion {
+            MotionColumns::Cycloidal(law) => {
+                let l = law.get(b);
+                CycloidalParams {
+                    a1: seed(l.a1, Param::A1),
+                    a2: seed(l.a2, Param::A2),
+                    omega0: seed(l.omega0, Param::Omega0),
+                    phi10: seed(l.phi10, Param::Phi10),
+                    phi20: seed(l.phi20, Param::Phi20),
+                }
+                .state(td)
+            }
+            MotionColumns::PointToPoint(law) => {
+                let l = law.get(b);
+                l.state_of(
+                    [seed(l.a1, Param::A1), seed(l.a2, Param::A2)],
+                    [seed(l.phi10, Param::Phi10), seed(l.phi20, Param::Phi20)],
+                    seed(l.duration, Param::Duration),
+                    td,
+                )
+            }
+            MotionColumns::States(_) => {
+                let s = self.states.unwrap_or(&[]);
+                let at = |k: usize| c(s.get(k).map_or(f64::NAN, |v| v[i]));
+                State {
+                    phi1: at(0),
+                    phi2: at(1),
+                    dphi1: at(2),
+                    dphi2: at(3),
+                    ddphi1: at(4),
+                    ddphi2: at(5),
+                }
+            }
+        };
+        let k = ap.coeffs();
+        let tr = Trig::new(x.phi1, x.phi2);
+        let m = match self.frame {
+            Frame::Inertial => inertial(&k, &p, &x, &tr),
+            Frame::Platform => platform_terms(&k, &p, &x, &tr).total(),
+        };
+        let zero = c(0.0);
+        let mut vals = [m.m1, m.m2, zero, zero, zero, zero];
+        if self.with_loads {
+            let ip = seed(pl.inertia, Param::Inertia);
+            let l = match self.frame {
+                Frame::Inertial => {
+                    let bodies = Bodies {
+                        m: [ap.m1, ap.m2, ap.payload],
+                        l: [ap.l1, ap.l2],
+                        c: [ap.c1, ap.c2],
+                        j: [ap.j1, ap.j2],
+                    };
+                    loads::inertial(&bodies, &p, ip, &x, &tr, [zero; 3])
+                }
+                Frame::Platform => {
+                    loads::platform_terms(&k, ap.mass(), &p, ip, &x, &tr, [zero; 3]).total()
+                }
+            };
+            vals[2..].copy_from_slice(&[l.fx, l.fy, l.mz, l.m0]);
+        }
+        vals
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::{
+        inverse_dynamics, ArmColumns, CycloidalColumns, InverseOut, MotionBatch, PlatformColumns,
+    };
+
+    /// One design's inputs by [`PARAM_NAMES`] (altitude and duration unused here).
+    fn values() -> Vec<f64> {
+        vec![
+            1.1, 0.8, 2.0, 0.9, 0.45, 0.35, 0.25, 0.06, 0.3, 0.7, -0.2, 1.3, 0.4, -9.81, 0.9, 5.0,
+            0.0, 0.8, -1.4, 2.2, 0.0, 0.3, -0.5,
+        ]
+    }
+
+    fn run(v: &[f64], t: &[f64], frame: Frame, wrt: &[Param]) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let one = |i: usize| std::slice::from_ref(&v[i]);
+        let batch = Batch {
+            arm: ArmColumns {
+                c1: Some(one(4)),
+                c2: Some(one(5)),
+                j1: Some(one(6)),
+                j2: Some(one(7)),
+                payload: Some(one(8)),
+                ..ArmColumns::homogeneous(one(0), one(1), one(2), one(3))
+            },
+            platform: PlatformColumns {
+                omega_dot: one(10),
+                spin_duration: Some(one(14)),
+                inertia: Some(one(15)),
+                ..PlatformColumns::uniform(one(9), one(11), one(12), one(13))
+            },
+            motion: MotionBatch {
+                n: 1,
+                motion: MotionColumns::Cycloidal(CycloidalColumns {
+                    phi10: Some(one(21)),
+                    phi20: Some(one(22)),
+                    ..CycloidalColumns::from_zero(one(17), one(18), one(19))
+                }),
+                t,
+            },
+        };
+        let (mut m1, mut m2) = (vec![0.0; t.len()], vec![0.0; t.len()]);
+        inverse_dynamics(
+            &batch,
+            frame,
+            InverseOut {
+                m1: &mut m1,
+                m2: &mut m2,
+                terms: None,
+            },
+        )
+        .unwrap();
+        let mut d = vec![vec![0.0; t.len()]; 2 * wrt.len()];
+        inverse_derivatives(
+            &batch,
+            frame,
+            wrt,
+            false,
+            d.iter_mut().map(|b| &mut b[..]).collect(),
+        )
+        .unwrap();
+        m1.extend(m2);
+        (m1, d)
+    }
+
+    /// Every parameter of a cycloidal design against a central difference of the values (the
+    /// production lane path); the Python suite checks against SymPy to 1e-11.
+    #[test]
+    fn derivatives_match_central_differences() {
+        let t: Vec<f64> = (0..23).map(|j| 0.13 * j as f64).collect();
+        let wrt: Vec<Param> = PARAMS
+            .into_iter()
+            .filter(|p| !matches!(p, Param::Altitude | Param::Duration))
+            .collect();
+        for frame in [Frame::Inertial, Frame::Platform] {
+            let (_, d) = run(&values(), &t, frame, &wrt);
+            for (k, p) in wrt.iter().enumerate() {
+                let i = PARAMS.iter().position(|q| q == p).unwrap();
+                let h = 1e-6 * values()[i].abs().max(1.0);
+                let at = |s: f64| {
+                    let mut v = values();
+                    v[i] += s * h;
+                    run(&v, &t, frame, &[]).0
+                };
+                let (up, down) = (at(1.0), at(-1.0));
+                for j in 0..t.len() {
+                    for o in 0..2 {
+                        let fd = (up[o * t.len() + j] - down[o * t.len() + j]) / (2.0 * h);
+                        let exact = d[2 * k + o][j];
+                        assert!(
+                            (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
+                            "{} {frame:?} t={} out {o}: {fd} vs {exact}",
+                            p.name(),
+                            t[j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn explicit_states_have_no_law_parameters() {
+        let (z, s, t) = ([0.0], [0.0, 0.0], [0.0, 1.0]);
+        let batch = Batch {
+            arm: ArmColumns::homogeneous(&[1.0], &[1.0], &[1.0], &[1.0]),
+            platform: PlatformColumns::uniform(&z, &z, &z, &z),
+            motion: MotionBatch {
+                n: 1,
+                motion: MotionColumns::States(crate::batch::StateColumns {
+                    phi1: &s,
+                    phi2: &s,
+                    dphi1: &s,
+                    dphi2: &s,
+                    ddphi1: &s,
+                    ddphi2: &s,
+                }),
+                t: &t,
+            },
+        };
+        let mut b = [vec![0.0; 2], vec![0.0; 2]];
+        let e = inverse_derivatives(
+            &batch,
+            Frame::Inertial,
+            &[Param::A1],
+            false,
+            b.iter_mut().map(|b| &mut b[..]).collect(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().starts_with("A1 = NaN"), "{e}");
+    }
+}
