@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .accessors import Energy, bias_forces, energy, mass_matrix
+from .derivatives import DERIVATIVE_PARAMS, Gradient
 from .dynamics import (
     TERM_NAMES,
     Equivalence,
@@ -46,6 +48,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
+    "DERIVATIVE_PARAMS",
     "EARTH_RADIUS",
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
@@ -54,8 +57,10 @@ __all__ = [
     "TERM_NAMES",
     "Arm",
     "Cycloidal",
+    "Energy",
     "Equivalence",
     "Feedforward",
+    "Gradient",
     "IntegrationError",
     "InternalError",
     "InverseResult",
@@ -78,9 +83,12 @@ __all__ = [
     "Tracking",
     "UnitsWarning",
     "__version__",
+    "bias_forces",
+    "energy",
     "equivalence",
     "inverse_dynamics",
     "kinematics",
+    "mass_matrix",
     "open_sweep",
     "simulate",
     "sweep",

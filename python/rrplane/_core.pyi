@@ -26,6 +26,8 @@ DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
 DEFAULT_MAX_STEPS: Final[int]
 KINEMATICS_NAMES: Final[list[str]]
+ACCESSOR_NAMES: Final[list[str]]
+DERIVATIVE_PARAMS: Final[list[str]]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -155,3 +157,10 @@ def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
 def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
                motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
+def dynamics_accessors(n: int, arm: ArmColumns, platform: PlatformColumns,
+                       motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                       threads: int | None = None) -> dict[str, _Array]: ...
+def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
+                        motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                        wrt: list[str], frame: str | None = None, loads: bool | None = None,
+                        threads: int | None = None) -> dict[str, _Array]: ...

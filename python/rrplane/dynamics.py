@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
+from .derivatives import Gradient, as_wrt, check_applicable, gradients
 from .errors import ParameterError
 from .laws import PointToPoint
 from .loads import LOAD_NAMES, Loads, LoadTerm
@@ -64,6 +65,9 @@ class InverseResult:
         A free platform's angle (rad, 0 at ``t[0]``) and rate (rad/s), shape ``S + t.shape``.
     computed_loads : Loads or None
         The loads when computed (read them as :attr:`loads`).
+    grad : dict of str to Gradient or None
+        With ``wrt``: the derivatives of ``M1``, ``M2`` (and of the loads) with respect to each
+        named parameter (docs/theory.md §16); None otherwise.
     """
 
     t: NDArray[np.float64]
@@ -74,6 +78,7 @@ class InverseResult:
     theta: NDArray[np.float64] | None = None
     omega: NDArray[np.float64] | None = None
     computed_loads: Loads | None = None
+    grad: dict[str, Gradient] | None = None
 
     @property
     def loads(self) -> Loads:
@@ -166,6 +171,7 @@ def inverse_dynamics(
     threads: int | None = None,
     loads: bool = False,
     platform_torque: Any = None,
+    wrt: Any = None,
 ) -> InverseResult:
     """Motor torques M1, M2 that make the arm follow ``motion`` on ``platform``.
 
@@ -194,12 +200,18 @@ def inverse_dynamics(
     platform_torque : float, array_like or PlatformTorque, optional
         Free platforms only: the platform drive's torque about the axis (N m), a number or
         array (constant) or a :class:`rrplane.PlatformTorque`, as for :func:`rrplane.simulate`.
+    wrt : str or sequence of str, optional
+        Parameters to differentiate with respect to, from
+        :data:`rrplane.DERIVATIVE_PARAMS` (e.g. ``("m2", "omega", "A1")``): ``result.grad[name]``
+        then holds the exact derivatives of ``M1``, ``M2`` (and with ``loads=True`` of the
+        loads), same shapes as the values, computed in the core by dual numbers (docs/theory.md
+        §16). A homogeneous bar's default centre and inertia follow its length and mass.
 
     Returns
     -------
     InverseResult
         ``M1``, ``M2`` of shape ``S + t.shape`` (N m); ``loads`` with ``loads=True``;
-        ``theta``, ``omega`` on a free platform.
+        ``theta``, ``omega`` on a free platform; ``grad`` with ``wrt``.
 
     Raises
     ------
@@ -219,6 +231,9 @@ def inverse_dynamics(
     """
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
+    names = as_wrt(wrt) if wrt is not None else ()
+    if names and isinstance(platform, Platform):
+        check_applicable(names, platform, motion)
     if isinstance(platform, Platform) and platform.kind == "free":
         if with_loads:
             raise ParameterError("loads = True: the loads are not computed on a free platform "
@@ -249,8 +264,10 @@ def inverse_dynamics(
                           for k in TERM_NAMES}
         fx, fy, mz, m0 = (get(q) for q in LOAD_NAMES)
         computed = Loads(fx, fy, mz, m0, terms=load_terms)
+    grad = (gradients(n, shape, (arm_c, plat_c, motion_c), t, names, frame, with_loads, threads)
+            if names else None)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
-                         computed_loads=computed)
+                         computed_loads=computed, grad=grad)
 
 
 def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,
