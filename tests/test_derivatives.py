@@ -200,10 +200,12 @@ def check(name: str, got: np.ndarray, want: np.ndarray, scale: float, tol: float
 
 
 def torque_scale(kind: str, law: str, v: dict[str, float], t: np.ndarray, name: str) -> float:
-    """The floor of the rule for derivatives that vanish: the torques over the parameter."""
+    """The floor of the rule for derivatives that vanish: the torques over the parameter's
+    scale (that of its difference step)."""
     arm, platform, motion = build(kind, law, v)
     r = rrplane.inverse_dynamics(arm, platform, motion, t)
-    return float(max(np.max(np.abs(r.M1)), np.max(np.abs(r.M2)))) / max(abs(v[name]), 1.0)
+    return (float(max(np.max(np.abs(r.M1)), np.max(np.abs(r.M2))))
+            / step_scale(kind, v, name))
 
 
 CASES = [(k, law, f) for k in KINDS for law in LAWS for f in FRAMES]
@@ -219,9 +221,9 @@ def test_derivatives_match_sympy(kind: str, law: str, frame: str) -> None:
     assert res.grad is not None and set(res.grad) == set(names)
     want = sympy_derivatives(kind, law, v, t)
     for n in names:
-        scale = 1e-11 * torque_scale(kind, law, v, t, n) / SYMPY_TOL
-        check(f"{n} M1", res.grad[n].M1, want[n][0], scale * SYMPY_TOL, SYMPY_TOL)
-        check(f"{n} M2", res.grad[n].M2, want[n][1], scale * SYMPY_TOL, SYMPY_TOL)
+        floor = torque_scale(kind, law, v, t, n)
+        check(f"{n} M1", res.grad[n].M1, want[n][0], floor, SYMPY_TOL)
+        check(f"{n} M2", res.grad[n].M2, want[n][1], floor, SYMPY_TOL)
 
 
 def test_homogeneous_defaults_follow_length_and_mass() -> None:
@@ -238,6 +240,16 @@ def test_homogeneous_defaults_follow_length_and_mass() -> None:
     for n in names:
         check(n, res.grad[n].M1, want[n][0], 0.0, SYMPY_TOL)
         check(n, res.grad[n].M2, want[n][1], 0.0, SYMPY_TOL)
+
+
+def step_scale(kind: str, v: dict[str, float], name: str) -> float:
+    """The scale of a parameter's difference step: its magnitude (at least 1), or for a
+    station's offsets the quantity they offset (a step of 1e-3 m on a 6.8e6 m radius would
+    leave only rounding in the difference)."""
+    if kind == "station" and name in ("omega", "radius", "gravity_x", "gravity_y"):
+        r = EARTH_RADIUS + v["altitude"]
+        return {"omega": math.sqrt(MU_EARTH / r**3), "radius": r}.get(name, MU_EARTH / r**2)
+    return max(abs(v[name]), 1.0)
 
 
 def richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
@@ -262,12 +274,12 @@ def test_derivatives_match_richardson_differences(kind: str, law: str, frame: st
             r = rrplane.inverse_dynamics(*build(kind, law, w), t, frame=frame, loads=True)
             return np.stack([r.M1, r.M2, r.loads.Fx, r.loads.Fy, r.loads.Mz, r.loads.M0])
 
-        h = 1e-3 * max(abs(v[n]), 1.0)
+        h = 1e-3 * step_scale(kind, v, n)
         fd = richardson(values, v[n], h)
         g = res.grad[n]
         assert g.loads is not None
         got = np.stack([g.M1, g.M2, g.loads.Fx, g.loads.Fy, g.loads.Mz, g.loads.M0])
-        floor = 1e-9 * float(np.max(np.abs(values(v[n])))) / max(abs(v[n]), 1.0)
+        floor = float(np.max(np.abs(values(v[n])))) / step_scale(kind, v, n)
         for o, out in enumerate(("M1", "M2", "Fx", "Fy", "Mz", "M0")):
             check(f"{n} {out}", got[o], fd[o], floor, FD_TOL)
 

@@ -22,7 +22,7 @@ from .laws import PointToPoint
 from .loads import Loads
 from .model import Cycloidal, JointStates, Platform
 
-__all__ = ["DERIVATIVE_PARAMS", "Gradient", "as_wrt"]
+__all__ = ["DERIVATIVE_PARAMS", "Gradient"]
 
 #: The parameters ``wrt`` may name: the arm's (``l1 l2 m1 m2 c1 c2 J1 J2 payload``), the
 #: platform's (``omega omega_dot radius gravity_x gravity_y spin_duration inertia``, and a

@@ -174,7 +174,6 @@ pub fn outputs_per_direction(with_loads: bool) -> usize {
 /// sweep. Refused: a parameter the motion does not have (a law's on explicit joint states,
 /// `omega0` of a point-to-point move, `duration` of the cycloidal law), `altitude` on a
 /// platform that is not a uniform-field station, and a central field's gradient.
-#[allow(clippy::needless_range_loop)] // `q` addresses every buffer at once
 pub fn inverse_derivatives_until(
     batch: &Batch<'_>,
     frame: Frame,
@@ -293,6 +292,7 @@ struct Job<'a, 'b> {
 
 impl Job<'_, '_> {
     /// Fills the buffers of one group of directions for the samples `start ..`.
+    #[allow(clippy::needless_range_loop)] // `q` addresses every buffer of the group
     fn fill<const K: usize>(&self, group: &[Param], start: usize, bufs: &mut [&mut [f64]]) {
         let nt = self.batch.motion.t.len();
         let per = outputs_per_direction(self.with_loads);
