@@ -29,7 +29,8 @@ from oracles.energy import inertial_energy
 from oracles.pinocchio_chain import _rz, build_model, station_allowance
 
 BARS = Bars(1.1, 0.8, 2.0, 0.9, 0.45, 0.35, 0.25, 0.06, 0.3)
-ARM = rrplane.Arm(*BARS.full())
+ARM = rrplane.Arm(**dict(zip(("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload"),
+                                BARS.full(), strict=True)))
 T = np.array([0.0, 0.4, 0.9, 1.3, 2.0, 2.7])
 LAW = rrplane.Cycloidal(0.9, -1.7, 2.1, phi10=0.4, phi20=-0.8)
 R_STATION = EARTH_RADIUS + 400e3

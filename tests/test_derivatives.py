@@ -146,7 +146,7 @@ def inner_expressions(kind: str, law: str, after_spin: bool, homogeneous: bool
     radius, gx = p["radius"], p["gravity_x"]
     if kind == "station":
         r = EARTH_RADIUS + p["altitude"]
-        w = sp.sqrt(MU_EARTH / r**3) + p["omega"]
+        w = sp.sqrt(MU_EARTH / r**3) + p["omega"] + p["omega_dot"] * t
         radius, gx = r + p["radius"], -MU_EARTH / r**2 + p["gravity_x"]
     arm: dict[sp.Symbol, sp.Expr] = {S.l1: p["l1"], S.l2: p["l2"], S.m1: p["m1"],
                                      S.m2: p["m2"], S.mp: p["payload"]}
@@ -191,12 +191,19 @@ def sympy_derivatives(kind: str, law: str, v: dict[str, float], t: np.ndarray,
     return out
 
 
+@functools.cache
+def reference(kind: str, law: str) -> dict[str, np.ndarray]:
+    """The SymPy derivatives of a case (shared by both frames)."""
+    v = values_of(kind, law)
+    return sympy_derivatives(kind, law, v, times(law, v))
+
+
 def check(name: str, got: np.ndarray, want: np.ndarray, scale: float, tol: float) -> float:
     """The normwise error of one derivative series; asserts the rule of the module."""
     bound = np.max(np.abs(want)) + scale
     err = float(np.max(np.abs(got - want)))
     assert err <= tol * bound, f"{name}: {got} vs {want} (error {err:e}, bound {tol * bound:e})"
-    return err / bound
+    return err / bound if bound > 0 else 0.0
 
 
 def torque_scale(kind: str, law: str, v: dict[str, float], t: np.ndarray, name: str) -> float:
@@ -219,7 +226,7 @@ def test_derivatives_match_sympy(kind: str, law: str, frame: str) -> None:
     arm, platform, motion = build(kind, law, v)
     res = rrplane.inverse_dynamics(arm, platform, motion, t, frame=frame, wrt=names)
     assert res.grad is not None and set(res.grad) == set(names)
-    want = sympy_derivatives(kind, law, v, t)
+    want = reference(kind, law)
     for n in names:
         floor = torque_scale(kind, law, v, t, n)
         check(f"{n} M1", res.grad[n].M1, want[n][0], floor, SYMPY_TOL)
@@ -259,6 +266,19 @@ def richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarr
     return (4 * central(h / 2) - central(h)) / 3
 
 
+def forward_richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
+    """For a parameter on the edge of its domain (a radius or a spin-up duration of 0): one-
+    sided differences extrapolated twice, error O(h^3)."""
+    f0 = f(x)
+
+    def forward(step: float) -> np.ndarray:
+        return (f(x + step) - f0) / step
+
+    d = [forward(h), forward(h / 2), forward(h / 4)]
+    r1, r2 = 2 * d[1] - d[0], 2 * d[2] - d[1]
+    return (4 * r2 - r1) / 3
+
+
 @pytest.mark.parametrize(("kind", "law", "frame"), CASES)
 def test_derivatives_match_richardson_differences(kind: str, law: str, frame: str) -> None:
     v = values_of(kind, law)
@@ -275,7 +295,8 @@ def test_derivatives_match_richardson_differences(kind: str, law: str, frame: st
             return np.stack([r.M1, r.M2, r.loads.Fx, r.loads.Fy, r.loads.Mz, r.loads.M0])
 
         h = 1e-3 * step_scale(kind, v, n)
-        fd = richardson(values, v[n], h)
+        edge = v[n] == 0 and (n == "spin_duration" or (n == "radius" and kind != "station"))
+        fd = (forward_richardson if edge else richardson)(values, v[n], h)
         g = res.grad[n]
         assert g.loads is not None
         got = np.stack([g.M1, g.M2, g.loads.Fx, g.loads.Fy, g.loads.Mz, g.loads.M0])

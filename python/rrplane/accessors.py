@@ -119,6 +119,9 @@ def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, 
     except ValueError:
         raise ShapeError(f"phi1, phi2: shapes {a1.shape} and {a2.shape} do not broadcast",
                          name="phi2", value=a2.shape) from None
+    if a1.size == 0:
+        raise ShapeError("phi1, phi2: no angles given (empty arrays)", name="phi1",
+                         value=a1.shape)
     scalar = a1.ndim == 0
     a1, a2 = np.atleast_1d(a1), np.atleast_1d(a2)
     z = np.zeros(a1.shape)
