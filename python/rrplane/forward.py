@@ -207,11 +207,27 @@ TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 @dataclass(frozen=True, eq=False)
 class PlatformTorque:
-    """A torque about the axis applied to a free platform by its drive, sampled at increasing
-    times ``t`` (s): ``M0`` (N m) of shape ``t.shape`` or ``S + t.shape``, interpolated linearly
-    (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held constant outside the
-    samples. Evaluated inside the core at every stage. A constant torque is given to
-    :func:`simulate` as a number (or an array broadcast over the batch) instead."""
+    """A torque about the axis applied to a free platform by its drive, sampled in time.
+
+    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
+    constant outside the samples; evaluated inside the core at every stage. A constant torque
+    is given to :func:`simulate` as a number (or an array broadcast over the batch) instead.
+
+    Parameters
+    ----------
+    t : array_like
+        Strictly increasing sample times (s), 1-D.
+    M0 : array_like
+        The torque about the platform's axis (N m), shape ``t.shape`` or ``S + t.shape``.
+    kind : {"linear", "cubic"}, optional
+        The interpolation between samples.
+
+    Raises
+    ------
+    ParameterError
+        If ``t`` is not strictly increasing and finite, ``M0`` is not finite or its last axis
+        does not match ``t``, or ``kind`` is unknown.
+    """
 
     t: NDArray[np.float64]
     M0: NDArray[np.float64]
@@ -404,8 +420,8 @@ def simulate(
     max_step: float | None = None,
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
-    platform_torque: ArrayLike | PlatformTorque | None = None,
     output_every: int | None = None,
+    platform_torque: ArrayLike | PlatformTorque | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 

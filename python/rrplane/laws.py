@@ -64,17 +64,25 @@ class PointToPoint:
 
     Parameters
     ----------
-    A1, A2:
+    A1, A2 : float or array_like
         Amplitudes (rad): the turn of OA and AB over the move.
-    duration:
+    duration : float or array_like
         Duration of the move (s), positive.
-    profile:
+    profile : str or array_like of str, optional
         A profile name, or an array of names (broadcast with the other parameters).
-    phi10, phi20:
+    phi10, phi20 : float or array_like, optional
         Start angles (rad, absolute from the platform's x axis).
-    accel_fraction:
+    accel_fraction : float or array_like, optional
         The trapezoid's accelerating fraction, in (0, 1/2] (checked for every profile).
 
+    Raises
+    ------
+    ParameterError
+        If a value is not finite, ``duration`` is not positive, ``accel_fraction`` is outside
+        (0, 1/2] or a profile name is unknown (the message lists the known ones).
+
+    Notes
+    -----
     Every numeric parameter is a float or an array; all broadcast to the batch shape S.
     """
 
@@ -111,13 +119,31 @@ class PointToPoint:
                                f"({v:g} degrees)?")
 
     def params(self) -> dict[str, Param]:
-        """The parameters by name (``profile`` as the core's codes, see :func:`profile_codes`)."""
+        """The parameters by name.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray
+            ``A1 A2 duration profile accel_fraction phi10 phi20``, ``profile`` as the core's
+            integer codes (see :func:`profile_codes`).
+        """
         return {"A1": self.A1, "A2": self.A2, "duration": self.duration,
                 "profile": profile_codes(self.profile), "accel_fraction": self.accel_fraction,
                 "phi10": self.phi10, "phi20": self.phi20}
 
     def columns(self, shape: tuple[int, ...]) -> _core.PointToPointColumns:
-        """The core's columns of the law broadcast to the batch shape ``shape``."""
+        """The core's columns of the law broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.PointToPointColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
         return _core.PointToPointColumns(**columns(self.params(), shape))
 
     @property
@@ -131,7 +157,18 @@ class PointToPoint:
         return self.duration
 
     def states(self, t: ArrayLike) -> JointStates:
-        """Angles, rates and accelerations at the times ``t``, each of shape ``S + t.shape``."""
+        """Angles, rates and accelerations at the given times.
+
+        Parameters
+        ----------
+        t : array_like
+            1-D array of times (s).
+
+        Returns
+        -------
+        JointStates
+            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
+        """
         t = as_times(t)
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)

@@ -26,8 +26,16 @@ LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
 
 @dataclass(frozen=True, eq=False)
 class LoadTerm:
-    """One physical effect's share of the loads, arrays of shape ``S + t.shape``: ``Fx``, ``Fy``
-    (N), ``Mz`` and ``M0`` (N m), as in :class:`Loads`."""
+    """One physical effect's share of the loads, arrays of shape ``S + t.shape``.
+
+    Parameters
+    ----------
+    Fx, Fy : numpy.ndarray
+        The effect's share of the force at O along the platform's x and y axes (N).
+    Mz, M0 : numpy.ndarray
+        Its share of the torque about O and of the platform drive's torque (N m), as in
+        :class:`Loads`.
+    """
 
     Fx: NDArray[np.float64]
     Fy: NDArray[np.float64]
@@ -39,23 +47,23 @@ class LoadTerm:
 class Loads:
     """The loads the arm puts on its platform, arrays of shape ``S + t.shape``.
 
-    Attributes
+    Parameters
     ----------
-    Fx, Fy:
+    Fx, Fy : numpy.ndarray
         Force the arm exerts on the platform at the hinge O, along the platform's x and y axes
         (x is the axis the angles are measured from, pointing away from the rotation axis), N.
-    Mz:
+    Mz : numpy.ndarray
         Torque the arm exerts on the platform about O, N m. It is computed from the bars'
         momentum balance; for the ideal hinge with motor 1's stator on the platform it equals
         ``-M1``.
-    M0:
+    M0 : numpy.ndarray
         Torque about the platform's rotation axis that the platform's drive must supply to keep
         the prescribed rate law with the arm on it, N m: the arm's share ``-(Mz + R Fy)`` plus
         the platform's own ``inertia * W'``. On a station the axis is the orbit's, through the
         Earth's centre: ``M0`` is then dominated by ``R Fy``, the tangential force times the
         orbit radius, the torque that would keep the orbital rate; the station's attitude
         disturbance is :meth:`about` its centre of mass.
-    terms:
+    terms : dict of str to LoadTerm or None
         ``frame="platform"`` only: each effect's share (relative, transport, coriolis, euler,
         origin, gravity, gradient; ``rrplane.TERM_NAMES``), adding up to the totals. The
         platform's ``inertia * W'`` is in ``terms["euler"].M0``.
@@ -77,7 +85,7 @@ class Loads:
 
         Parameters
         ----------
-        x, y:
+        x, y : float or array_like
             The point in platform coordinates relative to O (m): e.g. a mount point, or a
             station's centre of mass. They broadcast against the loads' shape ``S + t.shape``
             (a scalar, or an array with the times last).

@@ -413,18 +413,33 @@ class Platform:
         radius: ArrayLike = 0.0,
         gravity: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
     ) -> Platform:
-        """A free platform (docs/theory.md §13): a body of moment of inertia ``inertia``
-        (kg m^2, positive) about its axis, whose rate is not prescribed but a state, started at
-        ``omega`` (rad/s) and driven only by the arm's reaction, the field and an optional
-        platform torque (``simulate(..., platform_torque=...)``). O is at ``radius`` (m) from
-        the axis. ``gravity = (gx, gy)`` (m/s^2) is a uniform field **fixed in inertial
-        space**, given in the platform's axes at the start (theta = 0): as the platform turns,
-        the field turns in its axes and exerts a torque about the axis (a wheel in a vertical
-        plane). The platform's own centre of mass is on the axis.
+        """A free platform (docs/theory.md §13): its rate is a state, not prescribed.
 
+        The platform is a body of moment of inertia ``inertia`` about its axis, whose rate is
+        started at ``omega`` and then driven only by the arm's reaction, the field and an
+        optional platform torque (``simulate(..., platform_torque=...)``). The field is
+        **fixed in inertial space**, given in the platform's axes at the start (theta = 0): as
+        the platform turns, the field turns in its axes and exerts a torque about the axis (a
+        wheel in a vertical plane). The platform's own centre of mass is on the axis.
         ``simulate`` then returns the platform's angle ``theta`` (0 at ``t[0]``) and rate
         ``omega``; ``inverse_dynamics`` gives the motor torques of a prescribed arm motion with
         the platform turning freely.
+
+        Parameters
+        ----------
+        inertia : float or array_like
+            The platform's moment of inertia about its axis (kg m^2), positive.
+        omega : float or array_like, optional
+            The platform's rate at ``t[0]`` (rad/s).
+        radius : float or array_like, optional
+            Distance of O from the axis (m).
+        gravity : tuple of two float or array_like, optional
+            ``(gx, gy)``: the uniform field at the start, in the platform's axes (m/s^2).
+
+        Returns
+        -------
+        Platform
+            A platform of kind ``"free"``.
 
         Raises
         ------

@@ -321,9 +321,25 @@ def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
     """The motion law of values by table name (None or absent: the default).
 
     Any of ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
-    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`. A wrong
-    combination raises :class:`PlatformSpecError` (the CLI and the TOML reader report it in
-    their own words); values are checked by the constructors (ParameterError).
+    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`.
+
+    Parameters
+    ----------
+    values : mapping of str to object
+        The motion's values by table name (``A1``, ``A2``, ``omega0``, ``duration``,
+        ``profile``, ``accel_fraction``, ``phi10``, ``phi20``).
+
+    Returns
+    -------
+    Cycloidal or PointToPoint
+        The law.
+
+    Raises
+    ------
+    PlatformSpecError
+        A wrong combination (the CLI and the TOML reader report it in their own words).
+    ParameterError
+        A bad value (checked by the constructors).
     """
     given = {k: v for k, v in values.items() if v is not None}
 

@@ -529,14 +529,20 @@ FREE_STATE: tuple[sp.Symbol, ...] = sp.symbols(
 
 @functools.cache
 def derive_free() -> tuple[sp.Matrix, sp.Matrix]:
-    """Lagrange's equations of the arm on a free platform of inertia ``Ip``, in the
-    coordinates ``(theta, phi1, phi2)``, derived from scratch in the inertial frame: the
-    platform's kinetic energy ``Ip theta'^2 / 2`` plus the arm's, and a uniform field
-    ``(gx0, gy0)`` fixed in inertial space (the platform's axes at ``theta = 0``).
+    """Lagrange's equations of the arm on a free platform, in the coordinates (theta, phi1, phi2).
 
-    Returns ``(M, b)``: the 3x3 mass matrix and the remaining terms (velocity and field), so that
-    ``M q'' + b = (tau, M1 - M2, M2)`` with ``tau`` the platform's drive. Both are expressions
-    in :data:`FREE_STATE` (without the accelerations), ``R`` and the bar parameters.
+    Derived from scratch in the inertial frame: the platform's kinetic energy
+    ``Ip theta'^2 / 2`` plus the arm's, and a uniform field ``(gx0, gy0)`` fixed in inertial
+    space (the platform's axes at ``theta = 0``).
+
+    Returns
+    -------
+    M : sympy.Matrix
+        The 3x3 mass matrix.
+    b : sympy.Matrix
+        The remaining terms (velocity and field), so that ``M q'' + b = (tau, M1 - M2, M2)``
+        with ``tau`` the platform's drive. Both are expressions in :data:`FREE_STATE`
+        (without the accelerations), ``R`` and the bar parameters.
     """
     th, q1, q2 = (sp.Function(n, **_REAL)(_t) for n in ("theta", "phi1", "phi2"))
     u1, u2 = _unit(th + q1), _unit(th + q2)
@@ -567,8 +573,14 @@ def derive_free() -> tuple[sp.Matrix, sp.Matrix]:
 
 @functools.cache
 def free_equations() -> Callable[..., tuple[object, object]]:
-    """``f(theta, phi1, phi2, W, dphi1, dphi2, R, gx0, gy0, Ip, l1, l2, m1, m2, c1, c2, J1,
-    J2, mp) -> (M, b)`` as numpy arrays (see :func:`derive_free`), for numerical use."""
+    """The free platform's equations as a numerical function (see :func:`derive_free`).
+
+    Returns
+    -------
+    callable
+        ``f(theta, phi1, phi2, W, dphi1, dphi2, R, gx0, gy0, Ip, l1, l2, m1, m2, c1, c2, J1,
+        J2, mp) -> (M, b)`` with numpy arrays.
+    """
     mass, rest = derive_free()
     args = (*FREE_STATE[:6], R, gx0, gy0, Ip, *_PARAMETERS)
     return cast(Callable[..., tuple[object, object]],

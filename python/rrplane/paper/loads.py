@@ -61,15 +61,48 @@ def _dominant(parts: Mapping[str, NDArray[np.float64]],
 
 def load_results(arm: Arm, cases: Sequence[Case], law: Cycloidal,
                  t: NDArray[np.float64]) -> dict[str, InverseResult]:
-    """The platform-frame results with loads of every case, by case label."""
+    """The platform-frame results with loads of every case.
+
+    Parameters
+    ----------
+    arm : Arm
+        The paper's arm.
+    cases : sequence of Case
+        The platforms (:func:`paper_cases`).
+    law : Cycloidal
+        The paper's law.
+    t : numpy.ndarray
+        The sample times (s).
+
+    Returns
+    -------
+    dict of str to InverseResult
+        By case label, each with ``loads`` and its terms.
+    """
     return {c.label: inverse_dynamics(arm, c.platform, law, t, frame="platform", loads=True)
             for c in cases}
 
 
 def load_rows(cases: Sequence[Case], results: Mapping[str, InverseResult]) -> list[dict]:
-    """loads.csv: per case the peaks of |F| (N), |Fx|, |Fy|, |Mz|, |M0| (N m), the angular
-    impulse int M0 dt (N m s, trapezoid), the peak |R Fy| (the lever arm of the axis, N m) and
-    the dominant term of the force and of M0 with its peak over the total's."""
+    """The rows of loads.csv, one per case.
+
+    Each row holds the peaks of the force's magnitude F (N), of ``abs(Fx)``, ``abs(Fy)``,
+    ``abs(Mz)`` and ``abs(M0)`` (N m), the angular impulse int M0 dt (N m s, trapezoid), the
+    peak of ``abs(R Fy)`` (the lever arm of the axis, N m) and the dominant term of the force
+    and of M0 with its peak over the total's.
+
+    Parameters
+    ----------
+    cases : sequence of Case
+        The platforms.
+    results : mapping of str to InverseResult
+        :func:`load_results` of the cases, by case label.
+
+    Returns
+    -------
+    list of dict
+        One row per case, keyed by the CSV's column names.
+    """
     rows = []
     for c in cases:
         lo = results[c.label].loads
@@ -123,7 +156,24 @@ def _statement(c: Case, row: dict, result: InverseResult) -> str:
 
 def loads_markdown(cases: Sequence[Case], rows: Sequence[dict],
                    results: Mapping[str, InverseResult], subtitle: str) -> str:
-    """loads.md: the table of loads.csv and one computed statement per case."""
+    """The page loads.md: the table of loads.csv and one computed statement per case.
+
+    Parameters
+    ----------
+    cases : sequence of Case
+        The platforms.
+    rows : sequence of dict
+        :func:`load_rows` of the cases.
+    results : mapping of str to InverseResult
+        :func:`load_results` of the cases, by case label.
+    subtitle : str
+        The arm and law's description in the page's first sentence.
+
+    Returns
+    -------
+    str
+        The Markdown page.
+    """
     out = [
         "# Loads on the platform",
         "",

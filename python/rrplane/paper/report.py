@@ -58,6 +58,8 @@ class Report:
         The numbers of conclusions.md.
     errata : dict of str to object
         The numbers of errata.md.
+    loads : list of dict
+        The rows of loads.csv.
     """
 
     out: Path

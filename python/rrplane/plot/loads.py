@@ -53,6 +53,7 @@ def plot_loads(
     Returns
     -------
     matplotlib.figure.Figure
+        One row per quantity, the cases' curves against time.
     """
     series = _named(result, "plot_loads")
     for q in (*quantities, *symlog):
