@@ -35,9 +35,17 @@ from .forward import (
     simulate,
 )
 from .kinematics import Kinematics, PointKinematics, kinematics
-from .laws import PROFILES, PointToPoint
 from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
-from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
+from .model import (
+    EARTH_RADIUS,
+    MU_EARTH,
+    PROFILES,
+    Arm,
+    Cycloidal,
+    JointStates,
+    Platform,
+    PointToPoint,
+)
 from .sweep import SweepStoreError, open_sweep, sweep
 
 try:

@@ -11,9 +11,8 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
 from .errors import ParameterError
-from .laws import PointToPoint
 from .loads import LOAD_NAMES, Loads, LoadTerm
-from .model import Arm, Cycloidal, JointStates, Platform
+from .model import Arm, Cycloidal, JointStates, Platform, PointToPoint
 
 Frame = Literal["inertial", "platform"]
 Motion = Cycloidal | PointToPoint | JointStates

@@ -29,8 +29,7 @@ from ._params import (
     size,
 )
 from .errors import ParameterError
-from .laws import PointToPoint
-from .model import AngleSeries, Arm, Cycloidal, Platform
+from .model import AngleSeries, Arm, Cycloidal, Platform, PointToPoint
 
 #: A motion law: the paper's cycloidal law or a point-to-point move.
 Law = Cycloidal | PointToPoint

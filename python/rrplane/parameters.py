@@ -18,8 +18,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .laws import DEFAULT_ACCEL_FRACTION, PROFILES, PointToPoint
-from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Cycloidal, Platform
+from .model import (
+    DEFAULT_ACCEL_FRACTION,
+    EARTH_RADIUS,
+    MU_EARTH,
+    PROFILES,
+    STATION_FIELDS,
+    Cycloidal,
+    Platform,
+    PointToPoint,
+)
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")

@@ -10,8 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from ..laws import PointToPoint
-from ..model import Arm, Cycloidal, Platform
+from ..model import Arm, Cycloidal, Platform, PointToPoint
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS

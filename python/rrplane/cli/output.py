@@ -15,8 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_open, probe_writable
-from ..laws import PointToPoint
-from ..model import Cycloidal
+from ..model import Cycloidal, PointToPoint
 from .options import UsageError
 
 

@@ -20,8 +20,7 @@ from ..forward import (
     Tracking,
     simulate,
 )
-from ..laws import PointToPoint
-from ..model import Cycloidal, JointStates, Platform
+from ..model import Cycloidal, JointStates, Platform, PointToPoint
 from .options import (
     _PLATFORM_OPTIONS,
     PLATFORMS,

@@ -21,8 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._io import atomic_path
 from .._params import FRAMES, as_choice, as_count, as_real, as_times
 from ..errors import ParameterError
-from ..laws import PointToPoint
-from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform
+from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform, PointToPoint
 from .style import STYLE, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only

@@ -17,8 +17,7 @@ import numpy as np
 from .. import parameters
 from ..errors import ParameterError
 from ..forward import METHODS, Feedforward, Tracking
-from ..laws import PointToPoint
-from ..model import Arm, Cycloidal, Platform
+from ..model import Arm, Cycloidal, Platform, PointToPoint
 from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS, LOAD_REDUCTIONS
 from .run import sweep
 

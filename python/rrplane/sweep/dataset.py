@@ -9,8 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..forward import Feedforward, SampledTorque
-from ..laws import PROFILES
-from ..model import EARTH_RADIUS
+from ..model import EARTH_RADIUS, PROFILES
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr

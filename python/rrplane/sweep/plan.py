@@ -19,8 +19,17 @@ from .._params import as_threads, as_times
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
-from ..laws import PROFILES, PointToPoint, profile_codes
-from ..model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
+from ..model import (
+    EARTH_RADIUS,
+    MU_EARTH,
+    PROFILES,
+    Arm,
+    Cycloidal,
+    JointStates,
+    Platform,
+    PointToPoint,
+    profile_codes,
+)
 
 #: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
 ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)

@@ -12,8 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._params import check_sweep_keywords
 from ..errors import ParameterError
-from ..laws import PointToPoint
-from ..model import Arm, Cycloidal, JointStates, Platform
+from ..model import Arm, Cycloidal, JointStates, Platform, PointToPoint
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError, RrplaneError
-from ..laws import PROFILES
+from ..model import PROFILES
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr

@@ -1,9 +1,12 @@
-"""Point-to-point motion laws: :class:`PointToPoint` (docs/theory.md §14).
+"""The joints' motion laws (docs/theory.md §5 and §14): the paper's :class:`Cycloidal` and the
+point-to-point moves of :class:`PointToPoint`.
 
-Each joint moves from its start angle ``phi_i0`` by its amplitude ``A_i`` over ``duration``
-along a normalized profile ``s(tau)``, ``tau = t / duration``: ``phi_i(t) = phi_i0 + A_i
-s(tau)``. The profiles (their formulas, rates and accelerations) are evaluated in the core;
-this module only names them, checks the parameters and hands them over.
+:class:`Cycloidal` is the paper's law (1)-(2) from a start pose, continuing past one period as
+the paper's formula does. :class:`PointToPoint` moves each joint from its start angle
+``phi_i0`` by its amplitude ``A_i`` over ``duration`` along a normalized profile ``s(tau)``,
+``tau = t / duration``: ``phi_i(t) = phi_i0 + A_i s(tau)``, and holds its end pose after. The
+laws (their formulas, rates and accelerations) are evaluated in the core; this module only
+names them, checks the parameters and hands them over.
 """
 
 from __future__ import annotations
@@ -15,15 +18,136 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
-from ._params import Param, as_param, as_times, broadcast_shape, columns, size
-from .errors import ParameterError
-from .model import AMPLITUDE_CEILING, JointStates, _repr, _units_warning
+from .. import _core
+from .._params import Param, as_param, as_times, broadcast_shape, columns, size
+from ..errors import ParameterError
+from ._checks import model_repr, units_warning
+from .states import JointStates
 
 #: The profiles' names, in the order of the core's codes (``_core.PROFILES``).
 PROFILES: tuple[str, ...] = tuple(_core.PROFILES)
 #: The trapezoid's default accelerating fraction.
 DEFAULT_ACCEL_FRACTION = 1.0 / 3.0
+#: Amplitudes of a motion law beyond two turns (rad) are taken for degrees (UnitsWarning).
+AMPLITUDE_CEILING = 4 * math.pi
+
+
+def warn_if_degrees(law: Any) -> None:
+    """Warn (:class:`rrplane.UnitsWarning`) when an amplitude looks like degrees.
+
+    An amplitude beyond :data:`AMPLITUDE_CEILING` (two turns) is most likely an angle in
+    degrees; the warning points at the caller of the law's constructor.
+    """
+    for name in ("A1", "A2"):
+        a = np.asarray(getattr(law, name)).reshape(-1)
+        big = np.flatnonzero(np.abs(a) > AMPLITUDE_CEILING)
+        if big.size:
+            v = float(a[big[0]])
+            # depth 4: this helper, units_warning's own frame, the constructor, its caller
+            units_warning(f"{name} = {v:g} rad ({v / (2 * math.pi):.3g} turns): angles are in "
+                          f"radians: did you mean {math.radians(v):.6g} rad ({v:g} degrees)?",
+                          stacklevel=4)
+
+
+@dataclass(frozen=True, eq=False)
+class Cycloidal:
+    """The paper's motion law, its equations (1)-(2), from a start pose.
+
+    ``phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from
+    its start angle ``phi_i0`` (rad, default 0) by ``A_i`` (rad) over one period
+    ``2 pi / omega0`` (s), at rest at both ends, and keeps going past one period as the
+    paper's formula does (:class:`rrplane.PointToPoint` holds its end pose instead). An
+    amplitude beyond two turns (``|A_i| > 4 pi``, e.g. ``A1=90``) warns that it looks like
+    degrees (:class:`rrplane.UnitsWarning`).
+
+    Parameters
+    ----------
+    A1, A2 : float or array_like
+        Amplitudes of OA and AB (rad).
+    omega0 : float or array_like
+        The law's frequency (rad/s), positive.
+    phi10, phi20 : float or array_like, optional
+        Start angles of OA and AB (rad).
+
+    Raises
+    ------
+    ParameterError
+        If a value is not finite or ``omega0`` is not positive.
+    """
+
+    A1: Param
+    A2: Param
+    omega0: Param
+    phi10: Param
+    phi20: Param
+
+    def __init__(self, A1: ArrayLike, A2: ArrayLike, omega0: ArrayLike, *,  # noqa: N803
+                 phi10: ArrayLike = 0.0, phi20: ArrayLike = 0.0) -> None:
+        object.__setattr__(self, "A1", as_param("A1", A1))
+        object.__setattr__(self, "A2", as_param("A2", A2))
+        object.__setattr__(self, "omega0", as_param("omega0", omega0))
+        object.__setattr__(self, "phi10", as_param("phi10", phi10))
+        object.__setattr__(self, "phi20", as_param("phi20", phi20))
+        shape = self.shape
+        _core.validate(size(shape), motion=self.columns(shape))
+        warn_if_degrees(self)
+
+    def params(self) -> dict[str, Param]:
+        """The parameters by name.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray
+            ``A1 A2 omega0 phi10 phi20``.
+        """
+        return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0, "phi10": self.phi10,
+                "phi20": self.phi20}
+
+    def columns(self, shape: tuple[int, ...]) -> _core.LawColumns:
+        """The core's columns of the law broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.LawColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
+        return _core.LawColumns(**columns(self.params(), shape))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Batch shape of the law's parameters."""
+        return broadcast_shape(self.params())
+
+    @property
+    def period(self) -> Param:
+        """Duration of the motion, ``2 pi / omega0`` (s)."""
+        return 2.0 * math.pi / self.omega0
+
+    def states(self, t: ArrayLike) -> JointStates:
+        """Angles, rates and accelerations at the given times.
+
+        Parameters
+        ----------
+        t : array_like
+            1-D array of times (s).
+
+        Returns
+        -------
+        JointStates
+            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
+        """
+        t = as_times(t)
+        shape = self.shape
+        flat = _core.joint_states(size(shape), self.columns(shape), t)
+        return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+    def __repr__(self) -> str:
+        return model_repr(self, self.params())
 
 
 def profile_codes(value: Any, name: str = "profile") -> Param:
@@ -109,14 +233,7 @@ class PointToPoint:
         object.__setattr__(self, "accel_fraction", as_param("accel_fraction", accel_fraction))
         shape = self.shape
         _core.validate(size(shape), motion=self.columns(shape))
-        for name in ("A1", "A2"):
-            a = np.asarray(getattr(self, name)).reshape(-1)
-            big = np.flatnonzero(np.abs(a) > AMPLITUDE_CEILING)
-            if big.size:
-                v = float(a[big[0]])
-                _units_warning(f"{name} = {v:g} rad ({v / (2 * math.pi):.3g} turns): angles are "
-                               f"in radians: did you mean {math.radians(v):.6g} rad "
-                               f"({v:g} degrees)?")
+        warn_if_degrees(self)
 
     def params(self) -> dict[str, Param]:
         """The parameters by name.
@@ -175,4 +292,4 @@ class PointToPoint:
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
 
     def __repr__(self) -> str:
-        return _repr(self, {**self.params(), "profile": self.profile})
+        return model_repr(self, {**self.params(), "profile": self.profile})

@@ -1,0 +1,107 @@
+"""The arm: two bars OA and AB with their lengths, masses, centres, inertias and payload."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import cast
+
+from numpy.typing import ArrayLike
+
+from .. import _core
+from .._params import Param, as_param, broadcast_shape, columns, size
+from ._checks import model_repr
+
+
+@dataclass(frozen=True, eq=False)
+class Arm:
+    """Two bars OA (1) and AB (2): lengths (m), masses (kg), centres and inertias.
+
+    ``c1``, ``c2`` are the distances of the centres of mass from the hinges O and A (default:
+    homogeneous bar, ``l/2``); ``J1``, ``J2`` the inertias about the centres of mass (default
+    ``m l^2 / 12``); ``payload`` is a point mass at B (kg, default 0), a load in the gripper.
+    Every parameter is a number or an array; they broadcast to the arm's batch shape.
+
+    Parameters
+    ----------
+    l1, l2 : float or array_like
+        Lengths of OA and AB (m), positive.
+    m1, m2 : float or array_like
+        Masses of OA and AB (kg), positive.
+    c1, c2 : float or array_like or None, optional
+        Distances of the centres of mass from O and from A (m), in ``(0, l]`` (default
+        ``l/2``).
+    J1, J2 : float or array_like or None, optional
+        Inertias about the centres of mass (kg m^2), non-negative (default ``m l^2 / 12``).
+    payload : float or array_like or None, optional
+        Point mass at B (kg), non-negative (default 0).
+
+    Raises
+    ------
+    ParameterError
+        If a value is outside its domain or not a number (docs/theory.md §3.1).
+    """
+
+    l1: Param
+    l2: Param
+    m1: Param
+    m2: Param
+    c1: Param | None = None
+    c2: Param | None = None
+    J1: Param | None = None
+    J2: Param | None = None
+    payload: Param | None = None
+
+    def __init__(
+        self,
+        l1: ArrayLike,
+        l2: ArrayLike,
+        m1: ArrayLike,
+        m2: ArrayLike,
+        *,
+        c1: ArrayLike | None = None,
+        c2: ArrayLike | None = None,
+        J1: ArrayLike | None = None,  # noqa: N803 (the paper's symbol)
+        J2: ArrayLike | None = None,  # noqa: N803
+        payload: ArrayLike | None = None,
+    ) -> None:
+        given = dict(l1=l1, l2=l2, m1=m1, m2=m2, c1=c1, c2=c2, J1=J1, J2=J2, payload=payload)
+        for name, value in given.items():
+            optional = name not in ("l1", "l2", "m1", "m2")  # None: the homogeneous default
+            object.__setattr__(self, name, None if value is None and optional
+                               else as_param(name, cast(ArrayLike, value)))
+        shape = self.shape
+        _core.validate(size(shape), arm=self.columns(shape))
+
+    def params(self) -> dict[str, Param | None]:
+        """The parameters by name.
+
+        Returns
+        -------
+        dict of str to float or numpy.ndarray or None
+            ``l1 l2 m1 m2 c1 c2 J1 J2 payload``; None is the homogeneous default.
+        """
+        names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
+        return {k: getattr(self, k) for k in names}
+
+    def columns(self, shape: tuple[int, ...]) -> _core.ArmColumns:
+        """The core's columns of the arm broadcast to a batch shape.
+
+        Parameters
+        ----------
+        shape : tuple of int
+            The batch shape S of the call.
+
+        Returns
+        -------
+        rrplane._core.ArmColumns
+            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
+        """
+        return _core.ArmColumns(**columns(self.params(), shape))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Batch shape of the arm's parameters."""
+        return broadcast_shape(self.params())
+
+    def __repr__(self) -> str:
+        return model_repr(self, self.params())
