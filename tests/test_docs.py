@@ -119,12 +119,18 @@ def test_theory_page_renders_its_equations(site: Path) -> None:
 
 def test_gallery_examples_ran_and_drew(site: Path) -> None:
     scripts = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
-    assert len(scripts) >= 4
+    assert len(scripts) >= 7
     images = site / "_images"
     for script in scripts:
-        assert (site / "auto_examples" / f"{script.stem}.html").is_file(), script.name
+        page = site / "auto_examples" / f"{script.stem}.html"
+        assert page.is_file(), script.name
         drawn = list(images.glob(f"sphx_glr_{script.stem}_*.png"))
-        assert drawn, f"{script.name} drew no figure"
+        # an animation is embedded in the page (matplotlib's jshtml player), not as a PNG
+        animations = page.read_text(encoding="utf-8").count('class="animation"')
+        assert drawn or animations, f"{script.name} drew no figure"
+    # the animation example shows the arm in each frame (platform and inertial)
+    page = (site / "auto_examples" / "plot_animation.html").read_text(encoding="utf-8")
+    assert page.count('class="animation"') == 2
 
 
 def _validation_checks() -> set[str]:

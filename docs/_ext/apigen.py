@@ -27,6 +27,7 @@ from typing import Any
 #: first that lists it), with a one-line title each.
 NAMESPACES: list[tuple[str, str]] = [
     ("rrplane", "rrplane: models, dynamics, simulation, sweeps, errors"),
+    ("rrplane.model", "rrplane.model: the model objects (arm, platform, laws, states)"),
     ("rrplane.plot", "rrplane.plot: figures"),
     ("rrplane.sweep", "rrplane.sweep: sweeps, stores, configurations"),
     ("rrplane.parameters", "rrplane.parameters: the parameter table"),

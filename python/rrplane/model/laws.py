@@ -153,6 +153,18 @@ class Cycloidal:
 def profile_codes(value: Any, name: str = "profile") -> Param:
     """The core's codes (indices in :data:`PROFILES`) of a profile name or an array of names.
 
+    Parameters
+    ----------
+    value : str or array_like of str
+        A profile name or an array of names.
+    name : str, optional
+        The parameter's name in error messages.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The codes, of the shape of ``value``.
+
     Raises
     ------
     ParameterError

@@ -24,9 +24,11 @@ EARTH_RADIUS = 6371e3
 #: Below this altitude (m) no orbit lasts (the Karman line, 100 km): a station altitude in
 #: (0, ORBIT_FLOOR) is taken for kilometres given as metres and warned about (UnitsWarning).
 ORBIT_FLOOR = 100e3
-#: A body smaller than this radius (m), or with a gravitational parameter below MU_FLOOR
-#: (m^3/s^2), is taken for kilometres given as metres and warned about (UnitsWarning).
+#: A body smaller than this radius (m) is taken for kilometres given as metres and warned
+#: about (UnitsWarning).
 RADIUS_FLOOR = 100e3
+#: A body with a gravitational parameter below this (m^3/s^2) is taken for one given in
+#: km^3/s^2 and warned about (UnitsWarning).
 MU_FLOOR = 1e9
 #: The kinds of Platform (labels of the constructors).
 PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station", "free")

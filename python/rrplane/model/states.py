@@ -14,7 +14,11 @@ from ..errors import ParameterError
 
 
 class AngleSeries:
-    """Shared views of objects holding ``phi1``, ``phi2``, ``dphi1``, ``dphi2`` arrays."""
+    """Shared views of objects holding ``phi1``, ``phi2``, ``dphi1``, ``dphi2`` arrays.
+
+    The base of :class:`JointStates` and of the simulation's result: ``angles`` and ``rates``
+    stack the two bars on a leading axis of 2.
+    """
 
     phi1: NDArray[np.float64]
     phi2: NDArray[np.float64]

@@ -21,11 +21,11 @@ draws them.
 Modules: :mod:`~rrplane.plot.style` (the shared style, :func:`save`),
 :mod:`~rrplane.plot.motion` (:func:`plot_motion`, :func:`plot_simulation`),
 :mod:`~rrplane.plot.torques` (:func:`plot_torques`), :mod:`~rrplane.plot.sweep`
-(:func:`plot_sweep`), :mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`: the
-arm in motion, positions from :func:`rrplane.kinematics`).
+(:func:`plot_sweep`), :mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`,
+:func:`arm_animation`: the arm in motion, positions from :func:`rrplane.kinematics`).
 """
 
-from .animation import animate, plot_arm
+from .animation import animate, arm_animation, plot_arm
 from .loads import plot_loads
 from .motion import plot_motion, plot_simulation
 from .style import (
@@ -50,6 +50,7 @@ __all__ = [
     "TERM_COLORS",
     "TERM_LABELS",
     "animate",
+    "arm_animation",
     "plot_arm",
     "plot_loads",
     "plot_motion",

@@ -25,11 +25,12 @@ from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform, PointToP
 from .style import STYLE, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
+    from matplotlib.animation import FuncAnimation
     from matplotlib.figure import Figure
 
     from ..dynamics import InverseResult
 
-__all__ = ["animate", "plot_arm"]
+__all__ = ["animate", "arm_animation", "plot_arm"]
 
 #: Colours of the drawing: bars, hinges, the tip B, the planned (ghost) arm, platform axes.
 COLORS: dict[str, str] = {"bar1": "#4c72b0", "bar2": "#dd8452", "hinge": "black",
@@ -360,36 +361,104 @@ def animate(
         A bad design, motion, frame, format or count.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    from matplotlib.animation import FFMpegWriter, PillowWriter
 
     path = Path(out)
     fmt = as_choice("out's suffix", path.suffix.lower().lstrip("."), WRITERS)
-    count = None if frames is None else as_count("frames", frames, least=1)
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
-    drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    anim, fig = _animation(arm, platform, motion, t, frame, reference, torques, frames, fps,
+                           title, figsize)
     # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame of
     # under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
-    inches = drawing.fig.get_size_inches()
+    inches = fig.get_size_inches()
     if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
-        plt.close(drawing.fig)
+        plt.close(fig)
         raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
                              f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
-    order = _frames(drawing.times.size, count)
     writer: Any
     if fmt == "gif":
         writer = PillowWriter(fps=fps)
     else:
         _ffmpeg()
         writer = FFMpegWriter(fps=fps)
-    anim = FuncAnimation(drawing.fig, lambda k: drawing.draw(int(order[k])),
-                         frames=len(order), blit=False, repeat=False)
     try:
         with atomic_path(path) as tmp:
             anim.save(str(tmp), writer=writer, dpi=dpi)
     finally:
-        plt.close(drawing.fig)
+        plt.close(fig)
     return path
+
+
+def arm_animation(
+    arm: Arm,
+    platform: Platform,
+    motion: Any,
+    t: ArrayLike | None = None,
+    *,
+    frame: Literal["platform", "inertial"] = "platform",
+    reference: Cycloidal | PointToPoint | JointStates | None = None,
+    torques: InverseResult | bool | None = None,
+    frames: int | None = 100,
+    fps: int = 20,
+    title: str | None = None,
+    figsize: tuple[float, float] | None = None,
+) -> FuncAnimation:
+    """The arm's motion as a matplotlib animation, for a notebook or a gallery page.
+
+    :func:`animate` writes the same animation to a file; this returns it unsaved, so that
+    Jupyter (``anim.to_jshtml()``) or sphinx-gallery can embed it.
+
+    Parameters
+    ----------
+    arm, platform : Arm, Platform
+        One design (no batch axes), as for :func:`plot_arm`.
+    motion : Cycloidal, PointToPoint, JointStates or SimulationResult
+        The motion, as for :func:`plot_arm`.
+    t : array_like, optional
+        Times (s) of a law or of joint states.
+    frame : {"platform", "inertial"}
+        The view, as for :func:`plot_arm`.
+    reference : Cycloidal, PointToPoint or JointStates, optional
+        A planned motion drawn as a grey arm behind.
+    torques : InverseResult or bool, optional
+        The torque traces beside the arm, as for :func:`plot_arm`.
+    frames : int, optional
+        Number of frames, spread evenly over the samples (default 100; None: every sample).
+    fps : int
+        Frames per second when played.
+    title : str, optional
+        Figure title.
+    figsize : (float, float), optional
+        Inches.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        The animation; its figure stays open until the caller closes it.
+
+    Raises
+    ------
+    ParameterError
+        A bad design, motion, frame or count.
+    """
+    return _animation(arm, platform, motion, t, frame, reference, torques, frames, fps, title,
+                      figsize)[0]
+
+
+def _animation(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
+               reference: Any, torques: Any, frames: int | None, fps: int, title: str | None,
+               figsize: tuple[float, float] | None) -> tuple[FuncAnimation, Figure]:
+    """The animation and the figure it draws on (checked arguments, frames chosen)."""
+    from matplotlib.animation import FuncAnimation
+
+    count = None if frames is None else as_count("frames", frames, least=1)
+    fps = int(as_count("fps", fps, least=1) or 1)
+    drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    order = _frames(drawing.times.size, count)
+    anim = FuncAnimation(drawing.fig, lambda k: drawing.draw(int(order[k])),
+                         frames=len(order), interval=1000.0 / fps, blit=False, repeat=False)
+    return anim, drawing.fig
 
 
 def _ffmpeg() -> None:
