@@ -18,9 +18,8 @@ from numpy.typing import NDArray
 from . import _core
 from ._params import as_threads
 from .errors import ParameterError
-from .laws import PointToPoint
 from .loads import Loads
-from .model import Cycloidal, JointStates, Platform
+from .model import Cycloidal, JointStates, Platform, PointToPoint
 
 __all__ = ["DERIVATIVE_PARAMS", "Gradient"]
 
