@@ -162,6 +162,7 @@ def gradients(n: int, shape: tuple[int, ...], columns: tuple[Any, Any, Any],
 
     result = {}
     for name in names:
-        ld = Loads(*(get(name, q) for q in ("Fx", "Fy", "Mz", "M0"))) if loads else None
+        ld = (Loads(get(name, "Fx"), get(name, "Fy"), get(name, "Mz"), get(name, "M0"))
+              if loads else None)
         result[name] = Gradient(M1=get(name, "M1"), M2=get(name, "M2"), loads=ld)
     return result
