@@ -8,9 +8,7 @@
 //! size control is SciPy's `DOP853` (safety 0.9, factors 0.2 to 10, exponent 1/8) on Hairer's
 //! error norm, so step counts are comparable with `solve_ivp(method="DOP853")`.
 
-use super::integrate::{
-    initial_step, within_budget, Failure, Ode, Stats, Tolerances, INTERRUPTED, POLL_STEPS,
-};
+use super::integrate::{initial_step, step_guard, within_budget, Failure, Ode, Stats, Tolerances};
 use crate::error::Stop;
 
 #[allow(clippy::excessive_precision)] // the constants as Hairer publishes them
@@ -417,28 +415,7 @@ pub fn dop853<const N: usize>(
     let mut next = 1; // next output index
     let mut rejected_last = false;
     while next < t.len() {
-        let steps = stats.accepted + stats.rejected;
-        if steps % POLL_STEPS == 0 && stop.raised() {
-            return Err(Failure {
-                t: tc,
-                reason: INTERRUPTED.into(),
-                lane: 0,
-            });
-        }
-        if steps >= tol.max_steps {
-            return Err(Failure {
-                t: tc,
-                reason: format!("max_steps = {} exceeded", tol.max_steps),
-                lane: 0,
-            });
-        }
-        if h < tol.min_step || tc + h == tc {
-            return Err(Failure {
-                t: tc,
-                reason: format!("step size {h:e} underflow"),
-                lane: 0,
-            });
-        }
+        step_guard(&stats, tc, h, tol, stop)?;
         let last = tc + h >= t_end;
         let h_try = if last { t_end - tc } else { h };
         let (b, y1) = stages(f, tc, &y, h_try, &mut k);

@@ -3,7 +3,7 @@
 //! Stop and blow-up failures.
 
 use super::*;
-use crate::algorithm::integrate::dopri5;
+use crate::algorithm::integrate::{dopri5, INTERRUPTED};
 use crate::error::NEVER;
 
 /// `y' = -2 t y^2`, `y(0) = 1`: `y = 1 / (1 + t^2)` (nonlinear and time-dependent, so every

@@ -319,6 +319,36 @@ pub(crate) fn within_budget(
     Ok(())
 }
 
+/// The checks before every adaptive step, shared by dopri5 and DOP853: Ctrl-C (polled every
+/// [`POLL_STEPS`] steps), the step budget (accepted + rejected) and the step's underflow.
+#[inline(always)]
+pub(crate) fn step_guard(
+    stats: &Stats,
+    tc: f64,
+    h: f64,
+    tol: &Tolerances,
+    stop: &Stop,
+) -> Result<(), Failure> {
+    let steps = stats.accepted + stats.rejected;
+    let fail = |reason: String| {
+        Err(Failure {
+            t: tc,
+            reason,
+            lane: 0,
+        })
+    };
+    if steps.is_multiple_of(POLL_STEPS) && stop.raised() {
+        return fail(INTERRUPTED.into());
+    }
+    if steps >= tol.max_steps {
+        return fail(format!("max_steps = {} exceeded", tol.max_steps));
+    }
+    if h < tol.min_step || tc + h == tc {
+        return fail(format!("step size {h:e} underflow"));
+    }
+    Ok(())
+}
+
 /// Adaptive Dormand–Prince 5(4) with error control from `t[0]` to the last output time.
 ///
 /// Steps are chosen by the error estimate alone (no shortening to hit output times, except the
@@ -352,28 +382,7 @@ pub fn dopri5<const N: usize>(
     let mut next = 1; // next output index
     let mut rejected_last = false;
     while next < t.len() {
-        let steps = stats.accepted + stats.rejected;
-        if steps % POLL_STEPS == 0 && stop.raised() {
-            return Err(Failure {
-                t: tc,
-                reason: INTERRUPTED.into(),
-                lane: 0,
-            });
-        }
-        if steps >= tol.max_steps {
-            return Err(Failure {
-                t: tc,
-                reason: format!("max_steps = {} exceeded", tol.max_steps),
-                lane: 0,
-            });
-        }
-        if h < tol.min_step || tc + h == tc {
-            return Err(Failure {
-                t: tc,
-                reason: format!("step size {h:e} underflow"),
-                lane: 0,
-            });
-        }
+        step_guard(&stats, tc, h, tol, stop)?;
         let last = tc + h >= t_end;
         let h_try = if last { t_end - tc } else { h };
         let k2 = f.rhs(tc + C2 * h_try, &axpy(&y, h_try, &[(A21, &k1)]));
