@@ -13,7 +13,8 @@ All dynamics come from :func:`rrplane.inverse_dynamics` and :meth:`rrplane.Cyclo
 and plots. Matplotlib and xarray are imported only where they are needed.
 
 Modules: :mod:`~rrplane.paper.cases` (the cases, peaks.csv, equivalence.csv),
-:mod:`~rrplane.paper.analysis` (the conclusions sweep, :class:`Findings`),
+:mod:`~rrplane.paper.analysis` (the conclusions sweep and its analysis),
+:mod:`~rrplane.paper.findings` (what it found, :class:`Findings`),
 :mod:`~rrplane.paper.conclusions` (conclusions.md), :mod:`~rrplane.paper.errata` (errata.md and
 its evidence), :mod:`~rrplane.paper.figures` (the figures, drawn by :mod:`rrplane.plot`),
 :mod:`~rrplane.paper.loads` (the loads on the platform), :mod:`~rrplane.paper.report`
