@@ -367,21 +367,14 @@ def animate(
     fmt = as_choice("out's suffix", path.suffix.lower().lstrip("."), WRITERS)
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
-    anim, fig = _animation(arm, platform, motion, t, frame, reference, torques, frames, fps,
-                           title, figsize)
-    # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame of
-    # under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
-    inches = fig.get_size_inches()
-    if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
-        plt.close(fig)
-        raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
-                             f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
-    writer: Any
+    writer: Any  # chosen first: a missing ffmpeg fails before any figure exists
     if fmt == "gif":
         writer = PillowWriter(fps=fps)
     else:
         _ffmpeg()
         writer = FFMpegWriter(fps=fps)
+    anim, fig = _animation(arm, platform, motion, t, frame, reference, torques, frames, fps,
+                           title, figsize, dpi)
     try:
         with atomic_path(path) as tmp:
             anim.save(str(tmp), writer=writer, dpi=dpi)
@@ -448,13 +441,27 @@ def arm_animation(
 
 def _animation(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
                reference: Any, torques: Any, frames: int | None, fps: int, title: str | None,
-               figsize: tuple[float, float] | None) -> tuple[FuncAnimation, Figure]:
-    """The animation and the figure it draws on (checked arguments, frames chosen)."""
+               figsize: tuple[float, float] | None,
+               dpi: float | None = None) -> tuple[FuncAnimation, Figure]:
+    """The animation and the figure it draws on (checked arguments, frames chosen).
+
+    With ``dpi`` the frame's pixel size is checked before the animation exists (an animation
+    dropped unrendered makes matplotlib warn).
+    """
+    import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
 
     count = None if frames is None else as_count("frames", frames, least=1)
     fps = int(as_count("fps", fps, least=1) or 1)
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    if dpi is not None:
+        # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame
+        # of under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
+        inches = drawing.fig.get_size_inches()
+        if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
+            plt.close(drawing.fig)
+            raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
+                                 f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
     order = _frames(drawing.times.size, count)
     anim = FuncAnimation(drawing.fig, lambda k: drawing.draw(int(order[k])),
                          frames=len(order), interval=1000.0 / fps, blit=False, repeat=False)
