@@ -114,6 +114,31 @@ pub const INITIAL: Schema = Schema {
     ],
 };
 
+/// The drive trains: every field optional (default: an ideal direct drive), named by the
+/// parameter and the joint (`gear1`, ..., `torque_rms_max2`).
+pub const DRIVES: Schema = Schema {
+    what: "drives",
+    class: "DriveColumns",
+    fields: &[
+        ("gear1", false),
+        ("rotor_inertia1", false),
+        ("viscous1", false),
+        ("coulomb1", false),
+        ("efficiency1", false),
+        ("torque_max1", false),
+        ("speed_max1", false),
+        ("torque_rms_max1", false),
+        ("gear2", false),
+        ("rotor_inertia2", false),
+        ("viscous2", false),
+        ("coulomb2", false),
+        ("efficiency2", false),
+        ("torque_max2", false),
+        ("speed_max2", false),
+        ("torque_rms_max2", false),
+    ],
+};
+
 /// The array fields of a torque source (its law, arm and platform are groups of their own).
 pub const TORQUE: Schema = Schema {
     what: "torque",
@@ -299,6 +324,17 @@ impl Held<'_> {
             j2: self.get("J2")?,
             payload: self.get("payload")?,
         })
+    }
+
+    /// The drive trains' columns (every field optional).
+    pub fn drives(&self) -> PyResult<batch::DriveColumns<'_>> {
+        let mut fields: [[Option<&[f64]>; 8]; 2] = [[None; 8]; 2];
+        for (j, joint) in fields.iter_mut().enumerate() {
+            for (k, f) in joint.iter_mut().enumerate() {
+                *f = self.get(self.schema.fields[8 * j + k].0)?;
+            }
+        }
+        Ok(batch::DriveColumns { fields })
     }
 
     pub fn platform(&self) -> PyResult<batch::PlatformColumns<'_>> {

@@ -32,6 +32,7 @@ use classes::{
     group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
     PointToPointColumns, StateColumns, TorqueColumns,
 };
+use columns::Columns;
 use errors::{param_err, rr_err, to_py, Class};
 use numpy::PyReadonlyArray1;
 use numpy::{PyArray1, PyArrayMethods};
@@ -81,6 +82,89 @@ fn with_batch<'py, T>(
     f(&batch)
 }
 
+/// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
+fn drives_arg(py: Python<'_>, drives: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Columns>> {
+    match drives.filter(|d| !d.is_none()) {
+        Some(d) => {
+            let dict = d.cast::<PyDict>().map_err(|_| {
+                param_err(
+                    py,
+                    "drives",
+                    Some(d),
+                    "drives: expected a dict of DriveColumns fields".to_string(),
+                )
+            })?;
+            Ok(Some(Columns::from_dict(py, &columns::DRIVES, Some(dict))?))
+        }
+        None => Ok(None),
+    }
+}
+
+/// The drives' reductions (DRIVE_REDUCTIONS) of the series `tau1, tau2, w1, w2` (each
+/// `n * len(t)` values) over `t`: a dict of arrays of `n` values.
+#[pyfunction]
+fn reduce_drives<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    drives: &Bound<'py, PyAny>,
+    tau1: &Bound<'py, PyAny>,
+    tau2: &Bound<'py, PyAny>,
+    w1: &Bound<'py, PyAny>,
+    w2: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let cols = drives_arg(py, Some(drives))?
+            .ok_or_else(|| param_err(py, "drives", None, "drives: a dict is required"))?;
+        let held = cols.read(py)?;
+        let dc = held.drives()?;
+        let arrs = [
+            array_arg(py, "tau1", tau1)?,
+            array_arg(py, "tau2", tau2)?,
+            array_arg(py, "w1", w1)?,
+            array_arg(py, "w2", w2)?,
+        ];
+        let mut series: Vec<&[f64]> = Vec::new();
+        for a in &arrs {
+            series.push(
+                a.as_slice()
+                    .map_err(|_| param_err(py, "drives", None, "series not contiguous"))?,
+            );
+        }
+        let n = if t.is_empty() {
+            0
+        } else {
+            series[0].len() / t.len()
+        };
+        let arrays = zeros::<f64>(
+            py,
+            batch::DRIVE_REDUCTIONS.len(),
+            n,
+            "float64",
+            "reductions",
+        )?;
+        {
+            let mut w = writers(&arrays);
+            let bufs = slices(py, &mut w)?;
+            let Ok(out) = <[&mut [f64]; 7]>::try_from(bufs) else {
+                return Err(rr_err(
+                    py,
+                    Class::Internal,
+                    "seven reduction buffers expected",
+                ));
+            };
+            batch::reduce_drives(t, &dc, [series[0], series[1], series[2], series[3]], out)
+                .map_err(|e| to_py(py, e))?;
+        }
+        let out = PyDict::new(py);
+        for (key, a) in batch::DRIVE_REDUCTIONS.iter().zip(arrays) {
+            out.set_item(key, a)?;
+        }
+        Ok(out)
+    })
+}
+
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term. With
 /// `loads`, also the loads on the platform `Fx`, `Fy`, `Mz`, `M0` (LOAD_NAMES) and, with
@@ -88,7 +172,7 @@ fn with_batch<'py, T>(
 /// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
-    loads=None))]
+    loads=None, drives=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
@@ -101,10 +185,14 @@ fn inverse_dynamics<'py>(
     terms: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let drive_cols = drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
         let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
@@ -124,12 +212,20 @@ fn inverse_dynamics<'py>(
                 }
             }
         }
+        if drive_cols.is_some() {
+            names.extend(batch::DRIVE_OUTPUTS.iter().map(|s| s.to_string()));
+        }
         with_batch(py, n, arm, platform, motion, t, |batch| {
             let len = batch.motion.samples();
             let arrays = zeros::<f64>(py, names.len(), len, "float64", "the torques")?;
             {
                 let mut w = writers(&arrays);
                 let mut bufs = slices(py, &mut w)?;
+                let drive_bufs = if drive_cols.is_some() {
+                    bufs.split_off(bufs.len() - batch::DRIVE_OUTPUTS.len())
+                } else {
+                    Vec::new()
+                };
                 let nt = if terms { 2 * TERM_NAMES.len() } else { 0 };
                 let mut rest = bufs.split_off(2);
                 let mut load_bufs = rest.split_off(nt);
@@ -147,7 +243,16 @@ fn inverse_dynamics<'py>(
                         loads: load_bufs,
                         terms: terms.then_some(load_terms),
                     });
-                    batch::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop)
+                    let drives =
+                        match (drive_cols.as_ref(), <[&mut [f64]; 4]>::try_from(drive_bufs)) {
+                            (Some(c), Ok([tau1, tau2, w1, w2])) => {
+                                Some((c, batch::DriveOut { tau1, tau2, w1, w2 }))
+                            }
+                            _ => None,
+                        };
+                    batch::inverse_dynamics_with_drives_until(
+                        batch, frame, out, loads, drives, stop,
+                    )
                 })?;
             }
             Ok(arrays)
@@ -640,6 +745,7 @@ const DEFAULT_METHOD: &str = "dopri5";
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inverse_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce_drives, m)?)?;
     m.add_function(wrap_pyfunction!(joint_states, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
@@ -659,6 +765,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
     m.add("SIMD", rrcore::simd::isa().name())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
+    m.add("DRIVE_REDUCTIONS", batch::DRIVE_REDUCTIONS.to_vec())?;
+    m.add("DRIVE_FIELDS", columns::DRIVES.names())?;
     m.add("LOAD_NAMES", LOAD_NAMES.to_vec())?;
     m.add("LOAD_REDUCTIONS", sweep::LOAD_REDUCTIONS.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;

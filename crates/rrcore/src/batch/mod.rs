@@ -9,11 +9,13 @@
 //!
 //! * [`motion`]: the designs' motion over the times, and its cache shared by all designs;
 //! * [`inverse`]: inverse dynamics of a batch;
+//! * [`drives`]: the drive trains' rotors, motor-side torques and rotor speeds;
 //! * [`free_inverse`]: inverse dynamics on a free platform (with its angle and rate);
 //! * [`kinematics`]: positions, velocities and accelerations of the arm's points;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
 
+pub mod drives;
 pub mod free_inverse;
 pub mod inverse;
 pub mod kinematics;
@@ -28,8 +30,13 @@ use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::columns::{
-    check_times, ArmColumns, CycloidalColumns, FreeColumns, LawColumns, MotionColumns,
-    PlatformColumns, PlatformTorqueColumns, PointToPointColumns, StateColumns, TorqueColumns,
+    check_times, ArmColumns, CycloidalColumns, DriveColumns, FreeColumns, LawColumns,
+    MotionColumns, PlatformColumns, PlatformTorqueColumns, PointToPointColumns, StateColumns,
+    TorqueColumns,
+};
+pub use drives::{
+    apply_drives, inverse_dynamics_with_drives_until, reduce_drives, DriveOut, DRIVE_OUTPUTS,
+    DRIVE_REDUCTIONS,
 };
 pub use free_inverse::{inverse_free, inverse_free_until, FreeInverseOut};
 pub use inverse::{

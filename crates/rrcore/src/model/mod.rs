@@ -3,11 +3,13 @@
 //! no batching, no algorithms.
 
 pub mod arm;
+pub mod drive;
 pub mod motion;
 pub mod platform;
 pub mod profile;
 
 pub use arm::{default_centre, default_inertia, Arm, Coeffs};
+pub use drive::{Drive, Drives, RotorForces, DRIVE_FIELDS};
 pub use motion::{Cycloidal, Law, PointToPoint, Profile, State};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
