@@ -17,6 +17,7 @@ from .dynamics import (
     equivalence,
     inverse_dynamics,
 )
+from .drives import DRIVE_REDUCTIONS, Drive, drive_reductions
 from .errors import (
     IntegrationError,
     InternalError,
@@ -46,6 +47,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
+    "DRIVE_REDUCTIONS",
     "EARTH_RADIUS",
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
@@ -54,6 +56,7 @@ __all__ = [
     "TERM_NAMES",
     "Arm",
     "Cycloidal",
+    "Drive",
     "Equivalence",
     "Feedforward",
     "IntegrationError",
@@ -78,6 +81,7 @@ __all__ = [
     "Tracking",
     "UnitsWarning",
     "__version__",
+    "drive_reductions",
     "equivalence",
     "inverse_dynamics",
     "kinematics",

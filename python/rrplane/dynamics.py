@@ -44,6 +44,11 @@ class InverseResult:
     On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
     (rad/s) are the platform's angle and rate as it turns freely under the arm's motion, shape
     ``S + t.shape``; otherwise None.
+
+    With drive trains (``Arm(..., drives=(d1, d2))``, docs/theory.md §15) ``M1``, ``M2``
+    include the rotors' inertia (in the platform frame within the ``relative`` and ``euler``
+    terms), ``tau1``, ``tau2`` are the motor-side torques (N m) and ``w1``, ``w2`` the rotors'
+    speeds relative to their stators (rad/s), shape ``S + t.shape``; otherwise None.
     """
 
     t: NDArray[np.float64]
@@ -54,6 +59,10 @@ class InverseResult:
     theta: NDArray[np.float64] | None = None
     omega: NDArray[np.float64] | None = None
     computed_loads: Loads | None = None
+    tau1: NDArray[np.float64] | None = None
+    tau2: NDArray[np.float64] | None = None
+    w1: NDArray[np.float64] | None = None
+    w2: NDArray[np.float64] | None = None
 
     @property
     def loads(self) -> Loads:
@@ -102,6 +111,10 @@ def _inputs(
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     t = as_times(t)
     parts = {**arm.params(), **platform.params()}
+    if arm.drives is not None:
+        from .drives import drive_params
+
+        parts.update(drive_params(arm.drives))
     motion_cols: _core.LawColumns | _core.PointToPointColumns | _core.StateColumns
     if isinstance(motion, (Cycloidal, PointToPoint)):
         parts.update(motion.params())
@@ -175,10 +188,21 @@ def inverse_dynamics(
     Raises
     ------
     ParameterError
-        A bad parameter, frame or flag (``loads`` must be True or False).
+        A bad parameter, frame or flag (``loads`` must be True or False); drives with
+        ``loads=True`` or on a free platform.
     """
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
+    drives = arm.drives if isinstance(arm, Arm) else None
+    if drives is not None and with_loads:
+        raise ParameterError("loads = True: the loads on the platform are computed without "
+                             "drive trains (the rotors' reactions on their stators are not "
+                             "modelled); drop the arm's drives or the loads", name="loads",
+                             value=True)
+    if drives is not None and isinstance(platform, Platform) and platform.kind == "free":
+        raise ParameterError("drives: drive trains are not modelled on a free platform "
+                             "(Platform.free) yet; use a prescribed platform", name="drives",
+                             value=drives)
     if isinstance(platform, Platform) and platform.kind == "free":
         if with_loads:
             raise ParameterError("loads = True: the loads are not computed on a free platform "
@@ -189,9 +213,14 @@ def inverse_dynamics(
         raise ParameterError("platform_torque: only a free platform (Platform.free) takes a "
                              "platform torque")
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
+    drive_c = None
+    if drives is not None:
+        from .drives import drive_columns
+
+        drive_c = drive_columns(drives, shape)
     out = _core.inverse_dynamics(
         n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
-        threads=as_threads(threads), loads=with_loads,
+        threads=as_threads(threads), loads=with_loads, drives=drive_c,
     )
     full = shape + t.shape
 
@@ -209,8 +238,11 @@ def inverse_dynamics(
                           for k in TERM_NAMES}
         fx, fy, mz, m0 = (get(q) for q in LOAD_NAMES)
         computed = Loads(fx, fy, mz, m0, terms=load_terms)
+    extra = {}
+    if drives is not None:
+        extra = {k: get(k) for k in ("tau1", "tau2", "w1", "w2")}
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
-                         computed_loads=computed)
+                         computed_loads=computed, **extra)
 
 
 def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,

@@ -56,6 +56,9 @@ class Arm:
     ``c1``, ``c2`` are the distances of the centres of mass from the hinges O and A (default:
     homogeneous bar, ``l/2``); ``J1``, ``J2`` the inertias about the centres of mass (default
     ``m l^2 / 12``); ``payload`` is a point mass at B (kg, default 0), a load in the gripper.
+    ``drives = (d1, d2)`` (:class:`rrplane.Drive`, default None: ideal direct drives without
+    rotors) are the drive trains at O and A (docs/theory.md §15): the rotors' inertias join the
+    dynamics and inverse dynamics returns the motor-side torques and rotor speeds.
     """
 
     l1: Param
@@ -67,6 +70,7 @@ class Arm:
     J1: Param | None = None
     J2: Param | None = None
     payload: Param | None = None
+    drives: Any = None
 
     def __init__(
         self,
@@ -80,7 +84,11 @@ class Arm:
         J1: ArrayLike | None = None,  # noqa: N803 (the paper's symbol)
         J2: ArrayLike | None = None,  # noqa: N803
         payload: ArrayLike | None = None,
+        drives: Any = None,
     ) -> None:
+        from .drives import as_drives, drive_params
+
+        object.__setattr__(self, "drives", as_drives(drives))
         given = dict(l1=l1, l2=l2, m1=m1, m2=m2, c1=c1, c2=c2, J1=J1, J2=J2, payload=payload)
         for name, value in given.items():
             optional = name not in ("l1", "l2", "m1", "m2")  # None: the homogeneous default
@@ -88,6 +96,8 @@ class Arm:
                                else as_param(name, cast(ArrayLike, value)))
         shape = self.shape
         _core.validate(size(shape), arm=self.columns(shape))
+        if self.drives is not None:
+            broadcast_shape({**self.params(), **drive_params(self.drives)})
 
     def params(self) -> dict[str, Param | None]:
         """The parameters by name (None: homogeneous default)."""

@@ -44,12 +44,14 @@ __all__ = [
     "Equations",
     "contributions",
     "derive",
+    "derive_drives",
     "derive_free",
     "evaluate",
     "free_equations",
     "evaluate_contributions",
     "latex",
     "pretty",
+    "rotor_energy",
 ]
 
 #: Platform kinds accepted by :func:`derive`.
@@ -504,3 +506,68 @@ def free_equations() -> Callable[..., tuple[object, object]]:
     args = (*FREE_STATE[:6], R, gx0, gy0, Ip, *_PARAMETERS)
     return cast(Callable[..., tuple[object, object]],
                 sp.lambdify(args, (mass, rest), modules="numpy"))
+
+
+# Drive trains (docs/theory.md §15): gear ratios and rotor spin inertias.
+n1, n2, Jr1, Jr2 = sp.symbols("n1 n2 Jr1 Jr2", **_REAL)
+
+
+@functools.cache
+def derive_drives(platform: str = "general") -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
+    """The drive trains' rotors' share of the equations, from their own Lagrangian.
+
+    Rotor 1 turns on the platform at ``n1 phi1'`` relative to its stator, rotor 2 on OA at
+    ``n2 (phi2' - phi1')``; their kinetic energy is taken with their *absolute* rates,
+    ``T = Jr1 (theta' + n1 phi1')^2 / 2 + Jr2 (theta' + phi1' + n2 (phi2' - phi1'))^2 / 2``
+    (their masses belong to the bars). Lagrange's equations of ``T`` alone give the rotors'
+    generalized forces, which add to the arm's (:func:`derive`).
+
+    Parameters
+    ----------
+    platform : str
+        One of :data:`PLATFORMS` (as :func:`derive`; only the platform's rate matters).
+
+    Returns
+    -------
+    tuple
+        ``(Q1, Q2, M1, M2)`` of the rotors, in ``ddphi1, ddphi2, dW`` and ``n1, n2, Jr1, Jr2``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``platform``.
+    """
+    if platform not in PLATFORMS:
+        raise ValueError(f"platform must be one of {PLATFORMS}, got {platform!r}")
+    q1 = sp.Function("phi1", **_REAL)(_t)
+    q2 = sp.Function("phi2", **_REAL)(_t)
+    theta: sp.Expr
+    if platform == "fixed":
+        theta = sp.S.Zero
+    elif platform in ("rotating", "station"):
+        theta = W * _t
+    else:
+        theta = sp.Function("theta", **_REAL)(_t)
+    rate = theta.diff(_t)
+    r1 = rate + n1 * q1.diff(_t)
+    r2 = rate + q1.diff(_t) + n2 * (q2.diff(_t) - q1.diff(_t))
+    kinetic = (Jr1 * r1**2 + Jr2 * r2**2) / 2
+    forces = [sp.diff(sp.diff(kinetic, q.diff(_t)), _t) - sp.diff(kinetic, q) for q in (q1, q2)]
+    second: dict[sp.Expr, sp.Expr] = {q1.diff(_t, 2): ddphi1, q2.diff(_t, 2): ddphi2}
+    first: dict[sp.Expr, sp.Expr] = {q1.diff(_t): dphi1, q2.diff(_t): dphi2}
+    if platform == "general":
+        second[theta.diff(_t, 2)] = dW
+        first[theta.diff(_t)] = W
+    out = [sp.expand(f.subs(second).subs(first).subs({q1: phi1, q2: phi2})) for f in forces]
+    return out[0], out[1], sp.expand(out[0] + out[1]), out[1]
+
+
+def rotor_energy() -> sp.Expr:
+    """The rotors' kinetic energy with their absolute rates, in ``W``, ``dphi1``, ``dphi2``.
+
+    Returns
+    -------
+    sympy.Expr
+        ``Jr1 (W + n1 dphi1)^2 / 2 + Jr2 (W + dphi1 + n2 (dphi2 - dphi1))^2 / 2``.
+    """
+    return (Jr1 * (W + n1 * dphi1) ** 2 + Jr2 * (W + dphi1 + n2 * (dphi2 - dphi1)) ** 2) / 2

@@ -307,16 +307,17 @@ fn joint_states<'py>(
 }
 
 /// Validates arm, platform and/or motion-law parameters (ArmColumns, PlatformColumns,
-/// LawColumns; each array of length 1 or `n`), raising the core's ParameterError for the first
+/// LawColumns, a dict of DriveColumns fields; each array of length 1 or `n`), raising the core's ParameterError for the first
 /// bad value. Lets the Python model objects fail at construction with the core's own rules.
 #[pyfunction]
-#[pyo3(signature = (n, arm=None, platform=None, motion=None))]
+#[pyo3(signature = (n, arm=None, platform=None, motion=None, drives=None))]
 fn validate<'py>(
     py: Python<'py>,
     n: &Bound<'py, PyAny>,
     arm: Option<&Bound<'py, PyAny>>,
     platform: Option<&Bound<'py, PyAny>>,
     motion: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<()> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
@@ -340,6 +341,9 @@ fn validate<'py>(
         if let Some(motion) = &motion {
             check(motion.law()?.validate(n))?;
         }
+        if let Some(d) = drives_arg(py, drives)? {
+            check(d.read(py)?.drives()?.validate(n))?;
+        }
         Ok(())
     })
 }
@@ -354,7 +358,7 @@ fn validate<'py>(
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
     cubic=None, feedforward=None, threads=None, free=None, model_free=None,
-    platform_torque=None, platform_torque_t=None, platform_torque_cubic=None))]
+    platform_torque=None, platform_torque_t=None, platform_torque_cubic=None, drives=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -380,8 +384,12 @@ fn simulate<'py>(
     platform_torque: Option<&Bound<'py, PyAny>>,
     platform_torque_t: Option<&Bound<'py, PyAny>>,
     platform_torque_cubic: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
+        let drive_cols = drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let defaults = Tolerances::default();
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
         let real = |name: &str, v: Option<&Bound<'py, PyAny>>| {
@@ -506,6 +514,7 @@ fn simulate<'py>(
             dq0,
             t,
             free,
+            drives: drive_cols,
         };
         // Every input is checked before anything is allocated.
         batch.validate(&method).map_err(|e| to_py(py, e))?;

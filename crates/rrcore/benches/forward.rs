@@ -179,6 +179,7 @@ fn run_simulation(m2: &[f64], t: &[f64], method: Method, series: &mut [Vec<f64>;
         dq0: [&[0.0], &[0.0]],
         t,
         free: None,
+        drives: None,
     };
     let [a, b, c, d, e, f] = series;
     let out = SimOut {

@@ -4,7 +4,7 @@
 
 use crate::algorithm::inverse::{platform_terms_with_gradient, Torques, Trig};
 use crate::lanes::real::Real;
-use crate::model::{Coeffs, PlatformState, State};
+use crate::model::{Coeffs, Drives, PlatformState, State};
 
 /// Joint accelerations `(phi1'', phi2'')` of the arm at angles `phi`, rates `dphi`, under the
 /// motor torques `m`: `M(phi) phi'' = Q - h`, with `Q1 = M1 - M2`, `Q2 = M2` and `h` the
@@ -51,4 +51,38 @@ pub(crate) fn accelerations_trig<R: Real>(
         (k.a22 * r1 - a12c * r2) / det,
         (k.a11 * r2 - a12c * r1) / det,
     ]
+}
+
+/// [`accelerations_trig`] with drive trains (docs/theory.md §15.2): the rotors' constant mass
+/// matrix joins the arm's and their `W'` terms join the bias, so
+/// `(M(phi) + Mr) phi'' = Q - h - W' er`. Friction and efficiency act on the motor side only
+/// and do not enter here.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn accelerations_with_drives(
+    k: &Coeffs<f64>,
+    p: &PlatformState<f64>,
+    tr: &Trig<f64>,
+    phi: [f64; 2],
+    dphi: [f64; 2],
+    m: Torques<f64>,
+    grad: [f64; 2],
+    d: &Drives,
+) -> [f64; 2] {
+    let x = State {
+        phi1: phi[0],
+        phi2: phi[1],
+        dphi1: dphi[0],
+        dphi2: dphi[1],
+        ddphi1: 0.0,
+        ddphi2: 0.0,
+    };
+    let h = platform_terms_with_gradient(k, p, &x, tr, grad).total();
+    let e = d.euler_coefficients();
+    let r1 = (m.m1 - h.m1) - (m.m2 - h.m2) - e[0] * p.wd;
+    let r2 = (m.m2 - h.m2) - e[1] * p.wd;
+    let mr = d.mass_matrix();
+    let (a11, a22) = (k.a11 + mr[(0, 0)], k.a22 + mr[(1, 1)]);
+    let a12 = k.a12 * tr.c + mr[(0, 1)];
+    let det = a11 * a22 - a12 * a12;
+    [(a22 * r1 - a12 * r2) / det, (a11 * r2 - a12 * r1) / det]
 }

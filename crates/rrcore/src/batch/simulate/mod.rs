@@ -11,7 +11,7 @@ mod scalar;
 use crate::algorithm::integrate::{Failure, Stats, Tolerances, INTERRUPTED};
 use crate::batch::parallel::{design_params, extreme_hint, NonFiniteAt};
 use crate::columns::{
-    check_reach, check_times, finite_column, series_column, ArmColumns, FreeColumns,
+    check_reach, check_times, finite_column, series_column, ArmColumns, DriveColumns, FreeColumns,
     PlatformColumns,
 };
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
@@ -70,6 +70,9 @@ pub struct SimBatch<'a> {
     /// Some: the platforms are free (docs/theory.md §13), their rate a state started at
     /// `platform.omega`; None: the platforms' rate follows their law.
     pub free: Option<FreeColumns<'a>>,
+    /// Some: drive trains (docs/theory.md §15), their rotors' inertia integrated with the arm
+    /// (one design at a time); `H` then includes the rotors' share (§15.5).
+    pub drives: Option<DriveColumns<'a>>,
 }
 
 /// Output buffers of [`simulate`], each `n * T` values (design-major).
@@ -98,6 +101,16 @@ impl SimBatch<'_> {
         self.arm.validate(n)?;
         self.platform.validate(n)?;
         check_reach(&self.arm, &self.platform, n)?;
+        if let Some(d) = &self.drives {
+            d.validate(n)?;
+            if self.free.is_some() {
+                return Err(Error::parameter(
+                    "drives",
+                    f64::NAN,
+                    "drive trains are not modelled on a free platform",
+                ));
+            }
+        }
         if let Some(free) = &self.free {
             free.validate(&self.platform, n)?;
             if free.model_free {
@@ -282,7 +295,8 @@ pub fn simulate_until(
     let lanes = matches!(method, Method::Rk4 { .. })
         && !matches!(batch.torque, TorqueColumns::Sampled { .. })
         && !batch.platform.has_gradient()
-        && !plan_gradient;
+        && !plan_gradient
+        && batch.drives.is_none();
     if let (true, Method::Rk4 { step, max_steps }) = (lanes, method) {
         // RK4 with a law-based (or no) torque: groups of designs in vector lanes.
         rows.par_chunks_mut(RK4_LANES)

@@ -2,7 +2,7 @@
 
 use super::{Method, Row, SimBatch};
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::forward::accelerations_trig;
+use crate::algorithm::forward::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::gradient::gradient;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
@@ -12,7 +12,7 @@ use crate::error::Stop;
 use crate::lanes::real::fast_sin_cos;
 use crate::lanes::real::Lanes;
 use crate::lanes::simd;
-use crate::model::{Arm, Coeffs, Law, Platform, State};
+use crate::model::{Arm, Coeffs, Drives, Law, Platform, State};
 
 /// One design's torque source.
 #[derive(Debug, Clone, Copy)]
@@ -86,6 +86,7 @@ pub(super) struct System<'a> {
     k: Coeffs<f64>,
     platform: Platform,
     source: Source<'a>,
+    drives: Option<Drives>,
 }
 
 impl Ode<5> for System<'_> {
@@ -95,7 +96,11 @@ impl Ode<5> for System<'_> {
         let m = self.source.torque(t, y, &tr);
         let p = self.platform.state_at(t);
         let grad = gradient_forces(&self.arm, &self.platform, y[0], y[1]);
-        let [a1, a2] = accelerations_trig(&self.k, &p, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
+        let (q, dq) = ([y[0], y[1]], [y[2], y[3]]);
+        let [a1, a2] = match &self.drives {
+            None => accelerations_trig(&self.k, &p, &tr, q, dq, m, grad),
+            Some(d) => accelerations_with_drives(&self.k, &p, &tr, q, dq, m, grad, d),
+        };
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
 }
@@ -121,6 +126,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             k: arm.coeffs(),
             platform: batch.platform.get(b),
             source: batch.source(b),
+            drives: batch.drives.map(|d| d.get(b)),
         };
         let y0 = [
             at(batch.q0[0], b),
@@ -132,6 +138,9 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         let write = |j: usize, y: &[f64; 5]| {
             let p = sys.platform.state_at(batch.t[j]);
             let mut h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]]);
+            if let Some(d) = &sys.drives {
+                h += d.jacobi(p.w, y[2], y[3]);
+            }
             if sys.platform.gradient_mu != 0.0 {
                 let pl = &sys.platform;
                 h += gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;

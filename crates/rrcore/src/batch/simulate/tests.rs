@@ -158,6 +158,7 @@ fn free_batch<'a>(omega: &'a [f64], t: &'a [f64]) -> SimBatch<'a> {
         dq0: [&[0.0], &[0.0]],
         t,
         free: None,
+        drives: None,
     }
 }
 
