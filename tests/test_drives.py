@@ -1,8 +1,10 @@
 """Drive trains (docs/theory.md §15) against oracles independent of the core.
 
-* the rotors' Lagrangian with their absolute rates, derived in SymPy (rrplane.symbolic.derive_drives)
-  and added to the arm's (rrplane.symbolic.derive), for every platform kind: 1e-12 of the case's
-  largest torque (the rule of tests/test_symbolic_oracle.py);
+* the rotors' Lagrangian with their absolute rates, derived in SymPy
+  (rrplane.symbolic.derive_drives) and added to the arm's (rrplane.symbolic.derive), for every
+  platform kind: 1e-12 of the case's largest torque (the rule of tests/test_symbolic_oracle.py);
+* forward dynamics with rotors: the motors' work against the change of H (1e-10 J), and the
+  trajectory against SciPy integrating the SymPy equations;
 * on a fixed platform, the reflected-inertia special case against Pinocchio's armature for motor 1
   (rotor 2 without inertia): 1e-12; with rotor 2, the difference from armature is asserted against
   its closed form dM1 = Jr2 (q1'' + n2 q2''), dM2 = Jr2 n2 q1'' (q the joint coordinates);
@@ -36,7 +38,7 @@ def _random_states(rng: np.random.Generator, k: int) -> dict[str, np.ndarray]:
 
 
 ARM = dict(l1=0.9, l2=0.6, m1=3.0, m2=1.5, c1=0.4, c2=0.35, J1=0.2, J2=0.05, payload=0.4)
-DRIVES = (Drive(gear=50.0, rotor_inertia=3e-4), Drive(gear=-0.0 + 30.0, rotor_inertia=1.2e-4))
+DRIVES = (Drive(gear=50.0, rotor_inertia=3e-4), Drive(gear=30.0, rotor_inertia=1.2e-4))
 
 
 def _platforms() -> dict[str, tuple[Platform, str, dict[str, float]]]:
@@ -62,8 +64,8 @@ def test_drives_against_the_sympy_lagrangian(kind: str, frame: str) -> None:
     x = _random_states(rng, k)
     arm = Arm(**ARM, drives=DRIVES)
     t = np.array([0.0])
-    res = rrplane.inverse_dynamics(arm, platform, JointStates(**{n: v[:, None] for n, v in x.items()}),
-                                   t, frame=frame)
+    states = JointStates(**{n: v[:, None] for n, v in x.items()})
+    res = rrplane.inverse_dynamics(arm, platform, states, t, frame=frame)
     eq = symbolic.derive(sym_kind)
     rot = symbolic.derive_drives(sym_kind)
     dv = {"n1": 50.0, "n2": 30.0, "Jr1": 3e-4, "Jr2": 1.2e-4}
@@ -116,7 +118,6 @@ def test_platform_frame_puts_the_rotors_in_relative_and_euler() -> None:
     t = np.linspace(0, 1, 21)
     a = rrplane.inverse_dynamics(Arm(**ARM, drives=DRIVES), platform, law, t, frame="platform")
     b = rrplane.inverse_dynamics(Arm(**ARM), platform, law, t, frame="platform")
-    st = JointStates.from_law(law, t) if hasattr(JointStates, "from_law") else None
     assert a.terms is not None and b.terms is not None
     for name in ("transport", "coriolis", "origin", "gravity"):
         np.testing.assert_array_equal(a.terms[name].M1, b.terms[name].M1)
@@ -128,7 +129,6 @@ def test_platform_frame_puts_the_rotors_in_relative_and_euler() -> None:
     inertial = rrplane.inverse_dynamics(Arm(**ARM, drives=DRIVES), platform, law, t)
     scale = np.max(np.abs(inertial.M1))
     assert np.max(np.abs(inertial.M1 - a.M1)) <= 1e-13 * scale
-    del st
 
 
 def _pinocchio_torques(arm: dict[str, float], armature: tuple[float, float],
@@ -197,7 +197,6 @@ def test_motor_side_torques_and_speeds() -> None:
     plain = rrplane.inverse_dynamics(Arm(**ARM), platform, law, t)
     # No rotor inertia: the joint torques are the arm's.
     np.testing.assert_array_equal(res.M1, plain.M1)
-    s = rrplane.kinematics  # noqa: F841 (kinematics not needed: the law's rates by hand)
     om = 2 * math.pi
     dphi1 = 1.0 * om / (2 * math.pi) * (1 - np.cos(om * t))
     dphi2 = 2.0 * om / (2 * math.pi) * (1 - np.cos(om * t))
@@ -297,3 +296,74 @@ def test_broadcast_drive_parameters() -> None:
             Arm(**ARM, drives=(Drive(gear=float(n), rotor_inertia=1e-4), Drive(gear=5.0))),
             Platform.fixed(), law, t)
         np.testing.assert_array_equal(res.tau1[i], one.tau1[0] if one.tau1.ndim > 1 else one.tau1)
+
+
+@pytest.mark.parametrize("platform", [Platform.fixed(), Platform.rotating(1.1),
+                                      Platform(0.6, 0.8, (0.0, -9.81))],
+                         ids=["fixed", "rotating", "rotating-offset-field"])
+def test_motor_work_equals_the_change_of_h_with_rotors(platform: Platform) -> None:
+    # No friction, efficiency 1, constant rate: H (with the rotors' share, §15.5) changes by the
+    # motors' work; a core H without the rotors, or accelerations without them, would not.
+    drives = (Drive(gear=30.0, rotor_inertia=4e-4), Drive(gear=20.0, rotor_inertia=2e-4))
+    arm = Arm(**ARM, drives=drives)
+    ts = np.linspace(0.0, 2.0, 9)
+    torque = rrplane.SampledTorque(ts, 3.0 * np.sin(3 * ts), -1.5 * np.cos(2 * ts), kind="cubic")
+    t = np.linspace(0.0, 2.0, 41)
+    r = rrplane.simulate(arm, platform, torque, t, q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-12,
+                         atol=1e-12)
+    assert np.max(np.abs(r.work)) > 1.0
+    np.testing.assert_allclose(r.work, r.H - r.H[0], rtol=0, atol=1e-10)
+    # The rotors matter: the same torques move the arm without them differently.
+    plain = rrplane.simulate(Arm(**ARM), platform, torque, t, q0=(0.2, -0.4), dq0=(0.5, -1.0),
+                             rtol=1e-12, atol=1e-12)
+    assert np.max(np.abs(plain.phi1 - r.phi1)) > 1e-3
+
+
+def test_simulate_with_rotors_against_scipy_on_the_sympy_equations() -> None:
+    # Independent integration: SciPy's DOP853 on (M_arm + M_rotors) phi'' = Q - h, with M and h
+    # from the SymPy Lagrangians (rrplane.symbolic.derive, derive_drives), general platform.
+    scipy_integrate = pytest.importorskip("scipy.integrate")
+    sp = symbolic.sp
+    plat = Platform(0.7, 1.5, (0.3, -9.81), omega_dot=-0.2)
+    eq = symbolic.derive("general")
+    rot = symbolic.derive_drives("general")
+    dv = {"n1": 30.0, "n2": 20.0, "Jr1": 4e-4, "Jr2": 2e-4}
+    arm_v = {"l1": ARM["l1"], "l2": ARM["l2"], "m1": ARM["m1"], "m2": ARM["m2"], "c1": ARM["c1"],
+             "c2": ARM["c2"], "J1": ARM["J1"], "J2": ARM["J2"], "mp": ARM["payload"]}
+    q1 = sp.expand(eq.Q1 + rot[0])
+    q2 = sp.expand(eq.Q2 + rot[1])
+    S = {n: sp.Symbol(n, real=True) for n in
+         ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2", "W", "dW")}
+    fixed = {sp.Symbol(k, real=True): v for k, v in {**arm_v, **dv, "dW": -0.2, "R": 1.5,
+                                                       "gx": 0.3, "gy": -9.81}.items()}
+    q1, q2 = q1.subs(fixed), q2.subs(fixed)
+    acc = (S["ddphi1"], S["ddphi2"])
+    mass = [[sp.diff(q, a) for a in acc] for q in (q1, q2)]
+    bias = [q.subs({a: 0 for a in acc}) for q in (q1, q2)]
+    args = (S["phi1"], S["phi2"], S["dphi1"], S["dphi2"], S["W"])
+    fm = sp.lambdify(args, mass)
+    fb = sp.lambdify(args, bias)
+
+    def torques(t: float) -> tuple[float, float]:
+        return 2.0 * math.sin(3 * t), -1.0 * math.cos(2 * t)
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        w = 0.7 - 0.2 * t
+        m1, m2 = torques(t)
+        qv = np.array([m1 - m2, m2])  # Q1 = M1 - M2, Q2 = M2
+        a = np.linalg.solve(np.array(fm(*y, w), dtype=float), qv - np.array(fb(*y, w), dtype=float))
+        return [y[2], y[3], a[0], a[1]]
+
+    t = np.linspace(0.0, 1.5, 16)
+    ref = scipy_integrate.solve_ivp(rhs, (0, 1.5), [0.2, -0.4, 0.5, -1.0], method="DOP853",
+                                    t_eval=t, rtol=1e-12, atol=1e-12)
+    ts = np.linspace(0.0, 1.5, 3001)
+    m1s, m2s = 2.0 * np.sin(3 * ts), -1.0 * np.cos(2 * ts)
+    arm = Arm(**ARM, drives=(Drive(gear=30.0, rotor_inertia=4e-4),
+                             Drive(gear=20.0, rotor_inertia=2e-4)))
+    r = rrplane.simulate(arm, plat, rrplane.SampledTorque(ts, m1s, m2s, kind="cubic"), t,
+                         q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-12, atol=1e-12)
+    # The sampled torque's cubic interpolation (3001 samples) differs from the exact sines by
+    # ~1e-11 N m; the trajectories agree far below the rotors' effect (checked > 1e-3 above).
+    assert np.max(np.abs(r.phi1 - ref.y[0])) < 1e-8
+    assert np.max(np.abs(r.phi2 - ref.y[1])) < 1e-8

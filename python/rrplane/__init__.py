@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .drives import DRIVE_REDUCTIONS, Drive, drive_reductions
 from .dynamics import (
     TERM_NAMES,
     Equivalence,
@@ -17,7 +18,6 @@ from .dynamics import (
     equivalence,
     inverse_dynamics,
 )
-from .drives import DRIVE_REDUCTIONS, Drive, drive_reductions
 from .errors import (
     IntegrationError,
     InternalError,

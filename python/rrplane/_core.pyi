@@ -17,6 +17,8 @@ TERM_NAMES: Final[list[str]]
 LOAD_NAMES: Final[list[str]]
 LOAD_REDUCTIONS: Final[list[str]]
 PROFILES: Final[list[str]]
+DRIVE_REDUCTIONS: Final[list[str]]
+DRIVE_FIELDS: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
 DEFAULT_METHOD: Final[str]
@@ -125,11 +127,15 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
-                     loads: bool | None = None) -> dict[str, _Array]: ...
+                     loads: bool | None = None,
+                     drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
+def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Array,
+                  w1: _Array, w2: _Array) -> dict[str, _Array]: ...
 def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
                  t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
-             motion: LawColumns | PointToPointColumns | None = None) -> None: ...
+             motion: LawColumns | PointToPointColumns | None = None,
+             drives: dict[str, _Array] | None = None) -> None: ...
 def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
              torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
              method: str | None = None, rtol: float | None = None, atol: float | None = None,
@@ -139,7 +145,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              threads: int | None = None, free: bool | None = None,
              model_free: bool | None = None, platform_torque: _Array | None = None,
              platform_torque_t: _Array | None = None,
-             platform_torque_cubic: bool | None = None) -> dict[str, NDArray[Any]]: ...
+             platform_torque_cubic: bool | None = None,
+             drives: dict[str, _Array] | None = None) -> dict[str, NDArray[Any]]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,

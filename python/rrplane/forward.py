@@ -249,6 +249,12 @@ class SimulationResult(AngleSeries):
 
 
 
+def _drive_columns(drives: Any, shape: tuple[int, ...]) -> dict[str, Any]:
+    from .drives import drive_columns
+
+    return drive_columns(drives, shape)
+
+
 def _plan(torque: Feedforward | Tracking, arm: Arm, platform: Platform) -> tuple[Arm, Platform]:
     plan_arm = torque.arm if torque.arm is not None else arm
     plan_platform = torque.platform if torque.platform is not None else platform
@@ -370,6 +376,11 @@ def simulate(
         number or an array broadcast over the batch (constant in time) or a
         :class:`PlatformTorque` (sampled). Default: none.
 
+    With drive trains (``Arm(..., drives=...)``, docs/theory.md §15) the rotors' inertia is
+    integrated with the arm (their mass matrix and their terms in ``W'``) and ``H`` includes
+    their share; friction and efficiency act on the motor side only and are not part of the
+    equations of motion (``torque`` is then joint-side: a :class:`SampledTorque` or None).
+
     On a free platform (:meth:`Platform.free`) three coordinates are integrated (docs/theory.md
     §13) and the result has ``theta`` and ``omega``. Every torque source works on it: a
     :class:`Feedforward` needs the prescribed platform it was planned for (``platform=``, e.g.
@@ -393,6 +404,13 @@ def simulate(
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)
     t = as_times(t)
+    if arm.drives is not None and isinstance(torque, (Feedforward, Tracking)):
+        raise ParameterError(f"torque = {type(torque).__name__}: with drive trains simulate takes "
+                             "a SampledTorque or None (the planned torques do not include the "
+                             "rotors yet)", name="torque", value=torque)
+    if arm.drives is not None and platform.kind == "free":
+        raise ParameterError("drives: drive trains are not modelled on a free platform "
+                             "(Platform.free) yet", name="drives", value=arm.drives)
     kind, plan, law = _torque_parts(torque, arm, platform)
     model_free = _check_free_plan(torque, plan, platform)
     parts = {} if plan is None else plan.labelled()
@@ -405,6 +423,10 @@ def simulate(
     initial = {"phi1": p1, "phi2": p2, "dphi1": d1, "dphi2": d2}
     shape_parts: dict[str, object] = {**arm.params(), **platform.params(), **parts, **initial,
                                       **_drive_shape(platform_torque)}
+    if arm.drives is not None:
+        from .drives import drive_params
+
+        shape_parts.update(drive_params(arm.drives))
     if isinstance(torque, SampledTorque):
         shape_parts["torque M1 (leading axes)"] = np.empty(torque.M1.shape[:-1])
         shape_parts["torque M2 (leading axes)"] = np.empty(torque.M2.shape[:-1])
@@ -427,6 +449,7 @@ def simulate(
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
         threads=threads, free=platform.kind == "free", model_free=model_free,
         **_drive(platform_torque, platform, shape),
+        **({} if arm.drives is None else {"drives": _drive_columns(arm.drives, shape)}),
     )
     full = shape + t.shape
     names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")

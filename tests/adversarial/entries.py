@@ -158,6 +158,30 @@ def arm(spec: dict[str, Any]) -> rrplane.Arm:
     return a
 
 
+def drive(kw: dict[str, Any]) -> Any:
+    """A Drive from hostile keywords, then an arm with it through inverse dynamics: a bad value
+    must be a ParameterError naming the parameter; an accepted one must give finite results."""
+    import math
+
+    try:
+        d = rrplane.Drive(**kw)
+    except rrplane.ParameterError as e:
+        named = [k for k in kw if str(e).startswith(f"{k} ") or str(e).startswith(f"{k}:")]
+        if not named:
+            raise Wrong(f"Drive({kw!r}) refused without naming a parameter: {e}") from None
+        raise
+    for k, v in kw.items():
+        a = np.asarray(v, dtype=float) if not isinstance(v, str) else None
+        if a is not None and a.size and k == "gear" and not np.all(np.isfinite(a) & (a > 0)):
+            raise Wrong(f"Drive accepted gear = {v!r}")
+        if a is not None and a.size and k == "efficiency" and not np.all((a > 0) & (a <= 1)):
+            raise Wrong(f"Drive accepted efficiency = {v!r}")
+    arm = rrplane.Arm(1.0, 0.8, 1.0, 0.5, drives=(d, rrplane.Drive(gear=3.0)))
+    r = rrplane.inverse_dynamics(arm, rrplane.Platform.rotating(0.5),
+                                 rrplane.Cycloidal(1.0, 2.0, 2 * math.pi), np.linspace(0, 1, 5))
+    return r.tau1, r.tau2, r.w1, r.w2
+
+
 KINDS = ("fixed", "rotating", "station", "spin-up", "general", "free")
 
 
@@ -787,7 +811,8 @@ def memory(what: str, n: int, nt: int) -> Any:
 
 
 ENTRIES: dict[str, Callable[..., Any]] = {
-    "Arm": arm, "Platform": platform, "Cycloidal": cycloidal, "JointStates": joint_states,
+    "Arm": arm, "Drive": drive, "Platform": platform, "Cycloidal": cycloidal,
+    "JointStates": joint_states,
     "PointToPoint": point_to_point,
     "SampledTorque": sampled_torque, "Tracking": tracking,
     "inverse_dynamics": inverse_dynamics, "equivalence": equivalence, "simulate": simulate,

@@ -16,6 +16,20 @@ def test_arm() -> None:
     assert_no_failures(run_cases(cases), "Arm")
 
 
+DRIVE_FIELDS = ("gear", "rotor_inertia", "viscous", "coulomb", "efficiency", "torque_max",
+                "speed_max", "torque_rms_max")
+
+
+def test_drive() -> None:
+    # One hostile drive parameter (or a handful of edge values) per case; the rest valid.
+    edge = st.sampled_from([0.0, -0.0, -1.0, 1.0, 1.5, 1e-300, 1e300, float("inf"),
+                            float("-inf"), float("nan")])
+    spec = st.builds(lambda k, v: {k: v}, st.sampled_from(DRIVE_FIELDS),
+                     st.one_of(s.hostile_array(), edge))
+    cases = [Case("Drive", {"kw": kw}) for kw in draw(spec, 200)]
+    assert_no_failures(run_cases(cases), "Drive")
+
+
 def test_platform_constructors() -> None:
     cases = [Case("Platform", {"spec": spec}, label=f"Platform.{spec[0]}")
              for spec in draw(s.platform_spec(), 400)]
