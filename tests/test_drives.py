@@ -138,8 +138,8 @@ def _pinocchio_torques(arm: dict[str, float], armature: tuple[float, float],
 
     model = build_model(arm["l1"], arm["l2"], arm["m1"], arm["m2"], arm["c1"], arm["c2"],
                         arm["J1"], arm["J2"], 0.0, payload=arm["payload"])
-    model.gravity.linear[:] = 0.0
-    model.armature[:] = np.array([0.0, armature[0], armature[1]])
+    model.gravity = pin.Motion.Zero()
+    model.armature = np.array([0.0, armature[0], armature[1]])
     data = model.createData()
     qq, vv, aa = (np.r_[0.0, z] for z in (q, v, a))
     # tau = M(q) a + nle(q, v), M by CRBA (which adds the armature to the diagonal).
@@ -190,7 +190,7 @@ def test_rotor_2_differs_from_armature_by_its_cross_terms() -> None:
 def test_motor_side_torques_and_speeds() -> None:
     d1 = Drive(gear=20.0, viscous=0.002, coulomb=0.03, efficiency=0.85)
     d2 = Drive(gear=12.0, viscous=0.001, coulomb=0.01, efficiency=0.7)
-    platform = Platform.fixed((0.0, -9.81))
+    platform = Platform(gravity=(0.0, -9.81))
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     t = np.linspace(0, 1, 41)
     res = rrplane.inverse_dynamics(Arm(**ARM, drives=(d1, d2)), platform, law, t)
@@ -228,7 +228,8 @@ def test_default_drives_are_bit_identical_and_ideal() -> None:
         np.testing.assert_array_equal(a.M2, b.M2)
         np.testing.assert_array_equal(b.tau1, a.M1)
         np.testing.assert_array_equal(b.tau2, a.M2)
-    # An ideal geared drive: tau = M / n exactly.
+    # An ideal geared drive: tau = M / n exactly (same frame as the drive-less result).
+    a = rrplane.inverse_dynamics(Arm(**ARM), platform, law, t)
     c = rrplane.inverse_dynamics(Arm(**ARM, drives=(Drive(gear=7.0), Drive(gear=3.0))), platform,
                                  law, t)
     np.testing.assert_array_equal(c.tau1, a.M1 / 7.0)
@@ -238,7 +239,7 @@ def test_default_drives_are_bit_identical_and_ideal() -> None:
 def test_reductions_and_margin() -> None:
     d1 = Drive(gear=20.0, torque_max=2.0, speed_max=200.0, torque_rms_max=1.0)
     d2 = Drive(gear=12.0, torque_max=1.0, speed_max=150.0)
-    platform = Platform.fixed((0.0, -9.81))
+    platform = Platform(gravity=(0.0, -9.81))
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     t = np.linspace(0, 1, 201)
     res = rrplane.inverse_dynamics(Arm(**ARM, drives=(d1, d2)), platform, law, t)
@@ -281,7 +282,7 @@ def test_drives_argument_and_unsupported_combinations() -> None:
     with pytest.raises(ParameterError, match="loads"):
         rrplane.inverse_dynamics(arm, Platform.fixed(), law, [0.0, 0.5], loads=True)
     with pytest.raises(ParameterError, match="free"):
-        rrplane.inverse_dynamics(arm, Platform.free(1.0, inertia=10.0), law, [0.0, 0.5])
+        rrplane.inverse_dynamics(arm, Platform.free(10.0, omega=1.0), law, [0.0, 0.5])
 
 
 def test_broadcast_drive_parameters() -> None:
@@ -309,8 +310,8 @@ def test_motor_work_equals_the_change_of_h_with_rotors(platform: Platform) -> No
     ts = np.linspace(0.0, 2.0, 9)
     torque = rrplane.SampledTorque(ts, 3.0 * np.sin(3 * ts), -1.5 * np.cos(2 * ts), kind="cubic")
     t = np.linspace(0.0, 2.0, 41)
-    r = rrplane.simulate(arm, platform, torque, t, q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-12,
-                         atol=1e-12)
+    r = rrplane.simulate(arm, platform, torque, t, q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-13,
+                         atol=1e-13)
     assert np.max(np.abs(r.work)) > 1.0
     np.testing.assert_allclose(r.work, r.H - r.H[0], rtol=0, atol=1e-10)
     # The rotors matter: the same torques move the arm without them differently.
@@ -367,3 +368,10 @@ def test_simulate_with_rotors_against_scipy_on_the_sympy_equations() -> None:
     # ~1e-11 N m; the trajectories agree far below the rotors' effect (checked > 1e-3 above).
     assert np.max(np.abs(r.phi1 - ref.y[0])) < 1e-8
     assert np.max(np.abs(r.phi2 - ref.y[1])) < 1e-8
+
+
+def test_simulate_refuses_planned_torques_with_drives() -> None:
+    arm = Arm(1.0, 1.0, 1.0, 1.0, drives=(Drive(gear=2.0, rotor_inertia=1e-3), Drive()))
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
+    with pytest.raises(ParameterError, match="Feedforward"):
+        rrplane.simulate(arm, Platform.fixed(), rrplane.Feedforward(law), [0.0, 0.5])

@@ -11,7 +11,8 @@ torques ``M1``, ``M2`` (which include the rotors).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -131,13 +132,17 @@ def as_drives(drives: object) -> tuple[Drive, Drive] | None:
     """
     if drives is None:
         return None
-    try:
-        d1, d2 = drives  # type: ignore[misc]
-    except (TypeError, ValueError):
-        raise ParameterError(f"drives = {drives!r}: expected a pair (Drive, Drive)") from None
-    for i, d in enumerate((d1, d2), 1):
+    pair: tuple[Any, ...] = ()
+    if isinstance(drives, Iterable) and not isinstance(drives, (str, bytes)):
+        pair = tuple(drives)
+    if len(pair) != 2:
+        raise ParameterError(f"drives = {drives!r}: expected a pair (Drive, Drive)",
+                             name="drives", value=drives)
+    d1, d2 = pair
+    for i, d in enumerate((d1, d2)):
         if not isinstance(d, Drive):
-            raise ParameterError(f"drives[{i - 1}] = {d!r}: expected an rrplane.Drive")
+            raise ParameterError(f"drives[{i}] = {d!r}: expected an rrplane.Drive",
+                                 name="drives", value=d)
     return d1, d2
 
 

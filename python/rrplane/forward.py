@@ -449,7 +449,7 @@ def simulate(
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
         threads=threads, free=platform.kind == "free", model_free=model_free,
         **_drive(platform_torque, platform, shape),
-        **({} if arm.drives is None else {"drives": _drive_columns(arm.drives, shape)}),
+        drives=None if arm.drives is None else _drive_columns(arm.drives, shape),
     )
     full = shape + t.shape
     names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
