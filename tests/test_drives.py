@@ -375,3 +375,13 @@ def test_simulate_refuses_planned_torques_with_drives() -> None:
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     with pytest.raises(ParameterError, match="Feedforward"):
         rrplane.simulate(arm, Platform.fixed(), rrplane.Feedforward(law), [0.0, 0.5])
+
+
+def test_overflowing_gear_is_a_nonfinite_error() -> None:
+    # A valid but extreme gear overflows the rotor's speed: a NonFiniteError naming the output
+    # (found by the adversarial fuzz: it was a NaN motor torque).
+    arm = Arm(1.0, 0.8, 1.0, 0.5, drives=(Drive(gear=1.7976931348623157e308, viscous=1.0),
+                                          Drive()))
+    law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
+    with pytest.raises(rrplane.NonFiniteError, match="w1"):
+        rrplane.inverse_dynamics(arm, Platform.rotating(0.5), law, np.linspace(0, 1, 5))

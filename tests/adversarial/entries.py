@@ -166,7 +166,7 @@ def drive(kw: dict[str, Any]) -> Any:
     try:
         d = rrplane.Drive(**kw)
     except rrplane.ParameterError as e:
-        named = [k for k in kw if str(e).startswith(f"{k} ") or str(e).startswith(f"{k}:")]
+        named = [k for k in kw if any(str(e).startswith(k + c) for c in (" ", ":", "["))]
         if not named:
             raise Wrong(f"Drive({kw!r}) refused without naming a parameter: {e}") from None
         raise

@@ -100,6 +100,18 @@ pub fn apply_drives(
             out.tau2[k] = tau[1];
             out.w1[k] = w[0];
             out.w2[k] = w[1];
+            // Extreme but valid values (a gear of 1e308) can overflow: report the first
+            // non-finite output as the arm's kernel does, naming the design and the sample.
+            let vals = [m1[k], m2[k], tau[0], tau[1], w[0], w[1]];
+            if let Some(buf) = vals.iter().position(|v| !v.is_finite()) {
+                const NAMES: [&str; 6] = ["M1", "M2", "tau1", "tau2", "w1", "w2"];
+                let at = super::parallel::NonFiniteAt {
+                    index: k,
+                    buf,
+                    value: vals[buf],
+                };
+                return Err(batch.nonfinite(NAMES[buf], at));
+            }
         }
     }
     Ok(())
