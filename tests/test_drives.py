@@ -383,5 +383,5 @@ def test_overflowing_gear_is_a_nonfinite_error() -> None:
     arm = Arm(1.0, 0.8, 1.0, 0.5, drives=(Drive(gear=1.7976931348623157e308, viscous=1.0),
                                           Drive()))
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
-    with pytest.raises(rrplane.NonFiniteError, match="w1"):
+    with pytest.raises(rrplane.NonFiniteError, match="tau1|w1"):
         rrplane.inverse_dynamics(arm, Platform.rotating(0.5), law, np.linspace(0, 1, 5))

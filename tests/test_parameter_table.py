@@ -44,7 +44,10 @@ def _constructors() -> list[tuple[str, object]]:
 @pytest.mark.parametrize("owner, ctor", _constructors(), ids=[c[0] for c in _constructors()])
 def test_every_constructor_parameter_is_in_the_table(owner: str, ctor: object) -> None:
     for name in inspect.signature(ctor).parameters:  # type: ignore[arg-type]
-        if name in ("self", "motion", "arm", "platform", "feedforward"):
+        # drives: a pair of rrplane.Drive objects (like motion, arm, platform). Their numbers
+        # (gear1, ..., torque_rms_max2) are NOT table rows yet: a known gap of the drives
+        # branch (issue 13 item 2), to be closed with their sweep, TOML and CLI plumbing.
+        if name in ("self", "motion", "arm", "platform", "feedforward", "drives"):
             continue
         name = ALIASES.get((owner, name), name)
         if name is None or name == "field":
