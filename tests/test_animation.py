@@ -144,5 +144,8 @@ def test_the_animate_command(tmp_path: Path, capsys) -> None:
     assert f"wrote {out} (7 frames, inertial frame)" in capsys.readouterr().out
     with Image.open(out) as im:
         assert im.n_frames == 7
+    # a point-to-point move too (its title names the profile and the duration)
+    assert main(["animate", "--duration", "0.5", "--profile", "poly345", "--out",
+                 str(tmp_path / "p2p.gif"), "--frames", "3", "--samples", "11", "--dpi", "30"]) == 0
     assert main(["animate", "--out", str(tmp_path / "arm.avi")]) == 2
     assert "the suffix chooses the format" in capsys.readouterr().err

@@ -21,7 +21,8 @@ DRIVE_REDUCTIONS: Final[list[str]]
 DRIVE_FIELDS: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
-DEFAULT_METHOD: Final[str]
+DOP853_BELOW_RTOL: Final[float]
+FMA: Final[bool]
 DEFAULT_RTOL: Final[float]
 DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
@@ -146,7 +147,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              model_free: bool | None = None, platform_torque: _Array | None = None,
              platform_torque_t: _Array | None = None,
              platform_torque_cubic: bool | None = None,
-             drives: dict[str, _Array] | None = None) -> dict[str, NDArray[Any]]: ...
+             output_every: int | None = None,
+             drives: dict[str, _Array] | None = None) -> dict[str, Any]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,

@@ -18,6 +18,7 @@ from ._params import (
     Param,
     as_array,
     as_choice,
+    as_count,
     as_flag,
     as_param,
     as_threads,
@@ -38,8 +39,12 @@ Law = Cycloidal | PointToPoint
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
+#: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5,
+#: and dopri5 under a :class:`SampledTorque` (the core's rule,
+#: ``rrcore::integrate::DOP853_BELOW_RTOL``).
+DOP853_BELOW_RTOL: float = _core.DOP853_BELOW_RTOL
 
-Method = Literal["dopri5", "rk4"]
+Method = Literal["dopri5", "dop853", "rk4"]
 __all__ = ["METHODS", "Feedforward", "PlatformTorque", "SampledTorque", "SimulationResult",
            "Tracking", "TorqueSource", "simulate"]
 #: Interpolation kinds of :class:`SampledTorque`.
@@ -63,6 +68,20 @@ class Feedforward:
 
     Leave ``arm`` or ``platform`` as None to plan for the simulated ones; give another to apply,
     say, torques planned for a fixed platform to an arm on a rotating one or on the station.
+
+    Parameters
+    ----------
+    motion : Cycloidal
+        The planned motion law.
+    arm : Arm or None, optional
+        The arm the torques are planned for (default: the simulated one).
+    platform : Platform or None, optional
+        The platform the torques are planned for (default: the simulated one).
+
+    Raises
+    ------
+    ParameterError
+        If ``motion`` is not a :class:`Cycloidal`, or ``arm`` / ``platform`` of the wrong type.
     """
 
     motion: Law
@@ -75,9 +94,28 @@ class Feedforward:
 
 @dataclass(frozen=True, eq=False)
 class SampledTorque:
-    """Motor torques sampled at increasing times ``t``: ``M1``, ``M2`` of shape ``t.shape`` or
-    ``S + t.shape``. Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom
-    slopes) and held constant outside the samples."""
+    """Motor torques sampled at increasing times: ``M1``, ``M2`` of shape ``S + t.shape``.
+
+    ``S`` may be empty: torques of shape ``t.shape`` are shared by every design.
+
+    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
+    constant outside the samples.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s), 1-D, finite and strictly increasing.
+    M1, M2 : array_like
+        Torques of the motors at O and at A (N m), shape ``t.shape`` or ``S + t.shape``.
+    kind : {"linear", "cubic"}, optional
+        The interpolation between samples.
+
+    Raises
+    ------
+    ParameterError
+        If the times are not increasing, a torque is not finite, or the last axis of a torque
+        does not have ``t.size`` samples.
+    """
 
     t: NDArray[np.float64]
     M1: NDArray[np.float64]
@@ -117,14 +155,19 @@ class Tracking:
 
     Parameters
     ----------
-    motion:
+    motion : Cycloidal
         The reference law.
-    kp, kd:
+    kp, kd : float or array_like
         Proportional (1/s^2) and derivative (1/s) gains; arrays broadcast over the batch.
-    feedforward:
+    feedforward : bool, optional
         Include ``phi_ref''`` in the commanded acceleration (default True).
-    arm, platform:
+    arm, platform : Arm or Platform or None, optional
         The controller's model (default: the simulated arm and platform).
+
+    Raises
+    ------
+    ParameterError
+        If a gain is not finite, or an argument is of the wrong type.
     """
 
     motion: Law
@@ -158,6 +201,7 @@ class Tracking:
             object.__setattr__(self, k, v)
 
 
+#: What drives the arm in :func:`simulate`: a torque source, or None for free motion.
 TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 
@@ -224,14 +268,33 @@ class SimulationResult(AngleSeries):
     """A simulated motion at the output times ``t``.
 
     ``phi1``, ``phi2`` (rad), ``dphi1``, ``dphi2`` (rad/s), the Jacobi integral ``H`` (J) and
-    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted`` and
-    ``rejected`` (steps per trajectory) have shape ``S``.
+    the cumulative motor work ``work`` (J) have shape ``S + t.shape``; ``accepted``,
+    ``rejected`` (steps per trajectory) and ``evaluations`` (right-hand side evaluations per
+    trajectory, SciPy's ``nfev``) have shape ``S``; ``method`` is the method that ran.
 
-    On a free platform (:meth:`Platform.free`), ``theta`` (rad, 0 at ``t[0]``) and ``omega``
-    (rad/s) are the platform's angle and rate, shape ``S + t.shape``; ``H`` is then the total
-    energy of platform and arm (kinetic plus the inertial field's potential) and ``work`` the
-    work of the motors and the platform's drive, so ``H - H[..., :1] == work``. Otherwise
-    ``theta`` and ``omega`` are None.
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Output times (s), shape ``(nt,)``.
+    phi1, phi2 : numpy.ndarray
+        Absolute angles of OA and AB (rad), shape ``S + t.shape``.
+    dphi1, dphi2 : numpy.ndarray
+        Their rates (rad/s), shape ``S + t.shape``.
+    H : numpy.ndarray
+        The Jacobi integral (J), shape ``S + t.shape`` (docs/theory.md §9.3); on a free
+        platform the total energy of platform and arm (kinetic plus the inertial field's
+        potential).
+    work : numpy.ndarray
+        The motor work done since ``t[0]`` (J), shape ``S + t.shape`` (docs/theory.md §9.4);
+        on a free platform with the platform drive's, so ``H - H[..., :1] == work``.
+    accepted, rejected, evaluations : numpy.ndarray
+        Integer steps accepted and rejected, and right-hand side evaluations, per trajectory,
+        shape ``S``.
+    method : str
+        The integrator that ran, ``"dopri5"``, ``"dop853"`` or ``"rk4"``.
+    theta, omega : numpy.ndarray or None
+        On a free platform (:meth:`Platform.free`), the platform's angle (rad, 0 at
+        ``t[0]``) and rate (rad/s), shape ``S + t.shape``; otherwise None.
     """
 
     t: NDArray[np.float64]
@@ -243,6 +306,7 @@ class SimulationResult(AngleSeries):
     work: NDArray[np.float64]
     accepted: NDArray[np.int64]
     rejected: NDArray[np.int64]
+    evaluations: NDArray[np.int64]
     method: str
     theta: NDArray[np.float64] | None = None
     omega: NDArray[np.float64] | None = None
@@ -339,7 +403,7 @@ def simulate(
     *,
     q0: ArrayLike | None = None,
     dq0: ArrayLike | None = None,
-    method: Method = "dopri5",
+    method: Method | None = None,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     step: float | None = None,
@@ -347,35 +411,72 @@ def simulate(
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
     platform_torque: ArrayLike | PlatformTorque | None = None,
+    output_every: int | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 
     Parameters
     ----------
-    arm, platform:
+    arm : Arm
         The simulated design(s); array parameters broadcast to a batch shape S together with
         the torque source's parameters and the initial state.
-    torque:
-        :class:`Feedforward`, :class:`SampledTorque`, :class:`Tracking`, or None (free motion).
-    t:
-        Output times, strictly increasing (s). Integration starts at ``t[0]``.
-    q0, dq0:
-        Initial angles and rates ``(phi1, phi2)`` (each a number or an array). Default: the
-        torque source's motion law at ``t[0]``, else rest at zero.
-    method:
+    platform : Platform
+        The platform the arm stands on.
+    torque : Feedforward or SampledTorque or Tracking or None
+        What drives the motors; None is free motion.
+    t : array_like
+        Output times, 1-D, strictly increasing (s). Integration starts at ``t[0]``. With
+        ``output_every``, the times RK4 steps through, of which every ``output_every``-th is
+        written.
+    q0, dq0 : array_like or None, optional
+        Initial angles (rad) and rates (rad/s) ``(phi1, phi2)``, each a number or an array.
+        Default: the torque source's motion law at ``t[0]``, else rest at zero.
+    method : {"dopri5", "dop853", "rk4"}, optional
         ``"dopri5"``: adaptive Dormand–Prince 5(4) with error control (``rtol``, ``atol``,
-        ``max_step``, ``max_steps``) and dense output at ``t``; ``"rk4"``: classic RK4 with
-        the spacing of ``t`` as its step, or ``step`` to refine it.
-    rtol, atol, max_steps:
-        Default: the core's, :data:`DEFAULT_RTOL`, :data:`DEFAULT_ATOL` and
-        :data:`DEFAULT_MAX_STEPS` (``rrcore::integrate::Tolerances::default``).
-    threads:
+        ``max_step``, ``max_steps``) and dense output at ``t``; ``"dop853"``: Hairer's
+        eighth-order pair with the same options and its seventh-order dense output;
+        ``"rk4"``: classic RK4 with the spacing of ``t`` as its step, or ``step`` to refine
+        it. Default: ``"dop853"`` for ``rtol`` below :data:`DOP853_BELOW_RTOL` (so with the
+        default tolerances), else ``"dopri5"``; ``"dopri5"`` under a :class:`SampledTorque`
+        (its interpolant is not smooth at the samples, where an eighth-order error estimate
+        misjudges the steps).
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the adaptive methods (default: the core's,
+        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`, ``rrcore::integrate::Tolerances``).
+    step : float or None, optional
+        RK4's step (s), at most the spacing of ``t`` (default: that spacing).
+    max_step : float or None, optional
+        Largest adaptive step (s) (default: unbounded).
+    max_steps : int, optional
+        Step budget per trajectory (default :data:`DEFAULT_MAX_STEPS`, at most
+        ``rrplane._core.MAX_STEPS``).
+    threads : int or None, optional
         Number of threads (default: all cores); results do not depend on it.
-    platform_torque:
+    output_every : int or None, optional
+        Write only ``t[::output_every]`` (the result's ``t``; the integration ends at its last
+        time). RK4 still steps through every time of ``t`` (refined by ``step``), so 1000
+        steps need not write 1000 rows and the rows written equal the full run's bitwise; the
+        adaptive methods simply take ``t[::output_every]`` as their output times.
+    platform_torque : float, array_like or PlatformTorque, optional
         Free platforms only: the torque of the platform's drive about its axis (N m), a
         number or an array broadcast over the batch (constant in time) or a
         :class:`PlatformTorque` (sampled). Default: none.
 
+    Returns
+    -------
+    SimulationResult
+        The motion at ``t``: angles, rates, Jacobi integral and work of shape ``S + t.shape``.
+
+    Raises
+    ------
+    ParameterError
+        Bad arguments (non-finite q0, non-increasing t, rtol <= 0, ...).
+    IntegrationError
+        Step size underflow, non-finite state or ``max_steps`` exceeded; names the batch index
+        (flattened) and the time reached.
+
+    Notes
+    -----
     With drive trains (``Arm(..., drives=...)``, docs/theory.md §15) the rotors' inertia is
     integrated with the arm (their mass matrix and their terms in ``W'``) and ``H`` includes
     their share; friction and efficiency act on the motor side only and are not part of the
@@ -387,14 +488,6 @@ def simulate(
     ``Platform.rotating(omega)``; its rate on a free platform is not known in advance); a
     :class:`Tracking` controller whose model platform is free (the default) uses the measured
     platform angle and rate and the free platform's inverse dynamics.
-
-    Raises
-    ------
-    ParameterError
-        Bad arguments (non-finite q0, non-increasing t, rtol <= 0, ...).
-    IntegrationError
-        Step size underflow, non-finite state or ``max_steps`` exceeded; names the batch index
-        (flattened) and the time reached.
     """
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
@@ -403,6 +496,7 @@ def simulate(
     solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)
+    every = as_count("output_every", output_every, least=1, optional=True) or 1
     t = as_times(t)
     if arm.drives is not None and isinstance(torque, (Feedforward, Tracking)):
         raise ParameterError(f"torque = {type(torque).__name__}: with drive trains simulate takes "
@@ -447,10 +541,11 @@ def simulate(
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
-        threads=threads, free=platform.kind == "free", model_free=model_free,
+        threads=threads, free=platform.kind == "free", model_free=model_free, output_every=every,
         **_drive(platform_torque, platform, shape),
         drives=None if arm.drives is None else _drive_columns(arm.drives, shape),
     )
+    t = t[::every]
     full = shape + t.shape
     names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
     if platform.kind == "free":
@@ -458,7 +553,8 @@ def simulate(
     series = {k: out[k].reshape(full) for k in names}
     return SimulationResult(
         t=t, **series, accepted=out["accepted"].astype(np.int64).reshape(shape),
-        rejected=out["rejected"].astype(np.int64).reshape(shape), method=method,
+        rejected=out["rejected"].astype(np.int64).reshape(shape),
+        evaluations=out["evaluations"].astype(np.int64).reshape(shape), method=out["method"],
     )
 
 

@@ -16,7 +16,8 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._params import FRAMES, as_choice, as_threads
 from .dynamics import Motion, _inputs
-from .model import Arm, Platform
+from .errors import ParameterError
+from .model import Arm, Cycloidal, Platform
 
 __all__ = ["POINTS", "Kinematics", "PointKinematics", "kinematics"]
 
@@ -26,8 +27,17 @@ POINTS: tuple[str, ...] = ("A", "B", "C1", "C2")
 
 @dataclass(frozen=True, eq=False)
 class PointKinematics:
-    """One point's position (m), velocity (m/s) and acceleration (m/s^2), each component of
-    shape ``S + t.shape``."""
+    """One point's position (m), velocity (m/s) and acceleration (m/s^2) over time.
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray
+        Coordinates (m), shape ``S + t.shape``.
+    vx, vy : numpy.ndarray
+        Velocity (m/s), shape ``S + t.shape``.
+    ax, ay : numpy.ndarray
+        Acceleration (m/s^2), shape ``S + t.shape``.
+    """
 
     x: NDArray[np.float64]
     y: NDArray[np.float64]
@@ -46,9 +56,18 @@ class PointKinematics:
 class Kinematics:
     """The arm's points over time (see :func:`kinematics`).
 
-    ``A``, ``B``, ``C1``, ``C2`` are :class:`PointKinematics`; ``theta`` is the platform's
-    angle (rad, 0 at t = 0, shape ``S + t.shape``); ``frame`` says which frame the points are
-    seen from.
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The times (s), shape ``(nt,)``.
+    frame : str
+        The frame the points are seen from, ``"platform"`` or ``"inertial"``.
+    theta : numpy.ndarray
+        The platform's angle (rad, 0 at t = 0), shape ``S + t.shape``.
+    A, B : PointKinematics
+        The hinge A and the tip B.
+    C1, C2 : PointKinematics
+        The centres of mass of OA and AB.
     """
 
     t: NDArray[np.float64]
@@ -60,7 +79,23 @@ class Kinematics:
     C2: PointKinematics
 
     def point(self, name: str) -> PointKinematics:
-        """The point called ``name`` (one of :data:`POINTS`)."""
+        """One point by its name.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`POINTS`.
+
+        Returns
+        -------
+        PointKinematics
+            The point.
+
+        Raises
+        ------
+        ParameterError
+            For a name not in :data:`POINTS`.
+        """
         return cast(PointKinematics, getattr(self, as_choice("point", name, POINTS)))
 
 
@@ -103,6 +138,9 @@ def kinematics(
         A bad design, motion, time array or frame.
     """
     frame = cast(Literal["platform", "inertial"], as_choice("frame", frame, FRAMES))
+    free_theta = None
+    if isinstance(platform, Platform) and platform.kind == "free":
+        free_theta = _free_theta(arm, platform, motion, t, frame, threads)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
     out = _core.kinematics(n, arm_c, plat_c, motion_c, t, frame=frame,
                            threads=as_threads(threads))
@@ -112,5 +150,29 @@ def kinematics(
         return PointKinematics(*(out[f"{name}.{q}"].reshape(full)
                                  for q in ("x", "y", "vx", "vy", "ax", "ay")))
 
-    return Kinematics(t=t, frame=frame, theta=out["theta"].reshape(full),
+    theta = out["theta"].reshape(full) if free_theta is None else free_theta
+    return Kinematics(t=t, frame=frame, theta=theta,
                       A=point("A"), B=point("B"), C1=point("C1"), C2=point("C2"))
+
+
+def _free_theta(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,
+                threads: int | None) -> NDArray[np.float64]:
+    """A free platform's angle along ``motion``: the core's per-sample platform state is the
+    prescribed one (the initial rate held), which a free platform does not keep, so the angle
+    comes from the free inverse dynamics (the rate integrated under the arm's reaction)."""
+    from .dynamics import inverse_dynamics
+
+    if frame != "platform":
+        raise ParameterError(f"frame = {frame!r}: on a free platform the kinematics are given "
+                             "in the platform frame only (the inertial positions need the "
+                             "platform's rate, which the arm's motion changes: use "
+                             "simulate(...) or inverse_dynamics(...), whose theta and omega "
+                             "are the free platform's)")
+    if not isinstance(motion, Cycloidal):
+        raise ParameterError(f"motion = {motion!r}: on a free platform the kinematics need a "
+                             "law (rrplane.Cycloidal), whose platform angle is integrated; for "
+                             "other motions use a prescribed platform (the relative kinematics "
+                             "do not depend on it)")
+    res = inverse_dynamics(arm, platform, motion, t, threads=threads)
+    assert res.theta is not None  # a free platform's result always has it
+    return np.asarray(res.theta, dtype=np.float64)

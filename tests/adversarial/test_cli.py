@@ -51,6 +51,19 @@ FIXED = [
     ["demo", "--omega0", "1e300"], ["demo", "--samples", "3"],
     ["equations", "--width", "5"], ["equations", "--platform", "nope"],
     ["paper", "--samples", "1", "--out", "{tmp}/p"], ["nope"], [], ["--version"],
+    # issue 12: animate on every platform kind, a point-to-point move, odd dpi and outputs
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--duration", "0.5",
+     "--profile", "trapezoidal"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--platform", "free",
+     "--inertia", "1e-12", "--frame", "inertial"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--platform", "free",
+     "--inertia", "1e12", "--omega", "1e300"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--dpi", "4"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--dpi", "1e300"],
+    ["animate", "--out", "{tmp}/nodir/a.gif"], ["animate", "--out", "{tmp}/a.mp4", "--frames",
+                                                "2", "--samples", "3"],
+    ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--t-end", "1e300"],
     ["torques", "--out", "{tmp}/a.csv", "--plot", "{tmp}/x.txt"],
     ["torques", "--out", "{tmp}/a.csv", "--plot", "{tmp}/noext"],
     ["torques", "--out", "{tmp}/a.csv", "--platform", "rotating", "--omega", "1e200"],
@@ -110,6 +123,16 @@ TOMLS = [
     BASE_TOML.replace("m2 = [0.5, 1.0]", "profile = [\"poly345\", \"harmonic\"]")
     + "[motion]\nduration = 1.0\n",
     BASE_TOML.replace("m2 = [0.5, 1.0]", "duration = [1.0, 2.0]"),
+    # issue 12: load reductions (an overflowing drive torque must not pass as a table), a free
+    # platform (refused), the platform's inertia swept
+    "reductions = [\"F_peak\", \"M0_peak\"]\n[platform]\nkind = \"spin-up\"\nomega = 1.0\n"
+    "spin_duration = 0.3\n[t]\ncount = 21\n[grid]\ninertia = [0.0, 1e308]\n",
+    "reductions = [\"M0_rms\", \"angular_impulse\", \"nonfinite\"]\nframe = \"platform\"\n"
+    "[platform]\nkind = \"general\"\ninertia = 1.0\nomega_dot = 0.5\n[t]\ncount = 21\n[grid]\n"
+    "omega_dot = [1.0, 1e308]\n",
+    "reductions = [\"F_peak\"]\n[platform]\nkind = \"free\"\ninertia = 2.0\n[t]\ncount = 21\n"
+    "[grid]\nl1 = [0.5, 1.0]\n",
+    "kind = \"forward\"\nreductions = [\"M0_peak\"]\n" + BASE_TOML,
 ]
 
 

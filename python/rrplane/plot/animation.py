@@ -19,8 +19,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._io import atomic_path
-from .._params import FRAMES, as_choice, as_count, as_real
+from .._params import FRAMES, as_choice, as_count, as_real, as_times
 from ..errors import ParameterError
+from ..laws import PointToPoint
 from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform
 from .style import STYLE, _styled, _suptitle
 
@@ -47,11 +48,10 @@ class _Track:
     theta: NDArray[np.float64]
 
 
-def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | Cycloidal,
-                                                                 NDArray[np.float64],
-                                                                 NDArray[np.float64] | None]:
+def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
+        JointStates | Cycloidal | PointToPoint, NDArray[np.float64], NDArray[np.float64] | None]:
     """The motion as something kinematics takes, its times, and a simulated platform angle."""
-    if isinstance(motion, Cycloidal):
+    if isinstance(motion, (Cycloidal, PointToPoint)):
         if t is None:
             raise ParameterError("t: give the times of the animation (s) for a motion law")
         return motion, t, None
@@ -66,7 +66,7 @@ def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[JointStates | C
         theta = getattr(motion, "theta", None)  # a free platform's simulated angle
         return states, times, None if theta is None else np.asarray(theta, dtype=float)
     raise ParameterError(f"motion = {type(motion).__name__}: expected rrplane.Cycloidal, "
-                         "JointStates or a SimulationResult")
+                         "PointToPoint, JointStates or a SimulationResult")
 
 
 def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | None,
@@ -74,7 +74,11 @@ def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | N
     from ..kinematics import kinematics
 
     states, times, theta_sim = _states(motion, t)
-    k = kinematics(arm, platform, states, times, frame="platform")
+    # a simulated free platform's angle is the simulation's; the relative kinematics do not
+    # depend on the platform, so they are taken on a fixed one (a free platform's kinematics
+    # accept a law only)
+    on = Platform.fixed() if platform.kind == "free" and theta_sim is not None else platform
+    k = kinematics(arm, on, states, times, frame="platform")
     if k.A.x.ndim != 1:
         raise ParameterError(f"animate: one design at a time; the arm, platform and motion "
                              f"broadcast to the batch shape {k.A.x.shape[:-1]}")
@@ -220,20 +224,21 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     frame = as_choice("frame", frame, FRAMES)
-    times = None if t is None else np.asarray(t, dtype=float)
+    times = None if t is None else as_times(t, "t")
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
     if reference is not None:
-        if not isinstance(reference, (Cycloidal, JointStates)):
+        if not isinstance(reference, (Cycloidal, PointToPoint, JointStates)):
             raise ParameterError(f"reference = {type(reference).__name__}: expected the "
-                                 "planned motion (rrplane.Cycloidal or JointStates)")
+                                 "planned motion (rrplane.Cycloidal, PointToPoint or "
+                                 "JointStates)")
         ghost, _ = _track(arm, platform, reference, times, frame)
     label = "motor torques"
     result: InverseResult | None = None
     if isinstance(torques, InverseResult):
         result = torques
     elif torques is True or torques is None:
-        law = motion if isinstance(motion, (Cycloidal, JointStates)) else reference
+        law = motion if isinstance(motion, (Cycloidal, PointToPoint, JointStates)) else reference
         if law is not None:
             result = inverse_dynamics(arm, platform, law, times)
             label = "motor torques" if law is motion else "planned motor torques"
@@ -252,19 +257,20 @@ def plot_arm(
     *,
     at: float | None = None,
     frame: Literal["platform", "inertial"] = "platform",
-    reference: Cycloidal | JointStates | None = None,
+    reference: Cycloidal | PointToPoint | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
 ) -> Figure:
-    """The arm drawn at one instant: the frame :func:`animate` shows at the sample nearest
-    ``at``.
+    """The arm drawn at one instant, as :func:`animate` shows it.
+
+    The frame is the one at the sample nearest ``at``.
 
     Parameters
     ----------
     arm, platform : Arm, Platform
         One design (no batch axes).
-    motion : Cycloidal, JointStates or SimulationResult
+    motion : Cycloidal, PointToPoint, JointStates or SimulationResult
         The motion: a law or joint states (with ``t``), or a simulation (its own ``t``).
     t : array_like, optional
         Times (s) of a law or of joint states.
@@ -273,7 +279,7 @@ def plot_arm(
     frame : {"platform", "inertial"}
         Seen from the platform (O at the origin, the platform's axes fixed) or from the
         inertial frame (the rotation axis at the origin, the platform turning).
-    reference : Cycloidal or JointStates, optional
+    reference : Cycloidal, PointToPoint or JointStates, optional
         A planned motion drawn as a grey arm behind (a tracking study).
     torques : InverseResult or bool, optional
         The torque traces beside the arm: default the inverse dynamics of the motion (or of
@@ -286,6 +292,7 @@ def plot_arm(
     Returns
     -------
     matplotlib.figure.Figure
+        The arm on its platform, with the torque traces beside it.
     """
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
     j = 0
@@ -305,7 +312,7 @@ def animate(
     *,
     frame: Literal["platform", "inertial"] = "platform",
     out: str | os.PathLike[str] = "arm.gif",
-    reference: Cycloidal | JointStates | None = None,
+    reference: Cycloidal | PointToPoint | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,
@@ -317,17 +324,31 @@ def animate(
 
     Parameters
     ----------
-    arm, platform, motion, t, frame, reference, torques, title, figsize
-        As for :func:`plot_arm`.
+    arm, platform : Arm, Platform
+        One design (no batch axes), as for :func:`plot_arm`.
+    motion : Cycloidal, JointStates or SimulationResult
+        The motion, as for :func:`plot_arm`.
+    t : array_like, optional
+        Times (s) of a law or of joint states.
+    frame : {"platform", "inertial"}
+        The view, as for :func:`plot_arm`.
     out : str or path-like
         The file written; its suffix chooses the format: ``.gif`` (always available) or
         ``.mp4`` (needs ffmpeg: on the PATH, or from the ``imageio-ffmpeg`` package).
+    reference : Cycloidal or JointStates, optional
+        A planned motion drawn as a grey arm behind.
+    torques : InverseResult or bool, optional
+        The torque traces beside the arm, as for :func:`plot_arm`.
     frames : int, optional
         Number of frames, spread evenly over the samples (default 100; None: every sample).
     fps : int
         Frames per second of the file.
     dpi : float
         Pixels per inch: the frame is ``figsize * dpi`` pixels.
+    title : str, optional
+        Figure title.
+    figsize : (float, float), optional
+        Inches.
 
     Returns
     -------
@@ -348,6 +369,13 @@ def animate(
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame of
+    # under a pixel or of more than Agg's 2**16 pixels a side: refuse such a dpi here
+    inches = drawing.fig.get_size_inches()
+    if not (float(np.min(inches)) * dpi >= 32 and float(np.max(inches)) * dpi <= 2**15):
+        plt.close(drawing.fig)
+        raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
+                             f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
     order = _frames(drawing.times.size, count)
     writer: Any
     if fmt == "gif":

@@ -1,4 +1,5 @@
-//! ODE integrators over fixed-size states: classic RK4 and Dormand–Prince 5(4).
+//! ODE integrators over fixed-size states: classic RK4 and Dormand–Prince 5(4) (DOP853, the
+//! eighth-order pair, is in [`super::dop853`] and shares the settings and helpers here).
 //!
 //! Written by hand rather than taken from an ODE crate: the batch runs one integration per
 //! design inside rayon's parallel loop, so the steppers must work on stack arrays with no
@@ -10,7 +11,7 @@ use crate::lanes::real::Real;
 
 /// Steps between two polls of the [`Stop`] flag (a poll is one relaxed load; this keeps even a
 /// single long integration responsive to Ctrl-C within milliseconds).
-const POLL_STEPS: u64 = 256;
+pub(crate) const POLL_STEPS: u64 = 256;
 
 /// The reason of a [`Failure`] caused by a raised [`Stop`] flag.
 pub const INTERRUPTED: &str = "interrupted";
@@ -29,6 +30,8 @@ pub struct Stats {
     pub accepted: u64,
     /// Rejected steps (always 0 for RK4).
     pub rejected: u64,
+    /// Right-hand side evaluations (SciPy's `nfev`), including the starting step's.
+    pub evaluations: u64,
 }
 
 /// Why an integration stopped early.
@@ -43,7 +46,11 @@ pub struct Failure {
 }
 
 #[inline(always)]
-fn axpy<const N: usize, S: Real>(y: &[S; N], h: f64, terms: &[(f64, &[S; N])]) -> [S; N] {
+pub(crate) fn axpy<const N: usize, S: Real>(
+    y: &[S; N],
+    h: f64,
+    terms: &[(f64, &[S; N])],
+) -> [S; N] {
     let mut out = *y;
     for (c, k) in terms {
         let hc = S::splat(h * c);
@@ -132,6 +139,7 @@ pub fn rk4<const N: usize, S: Real>(
             y = rk4_step(f, t[j - 1] + i as f64 * h, &y, h);
         }
         stats.accepted += m;
+        stats.evaluations += 4 * m;
         if let Some(lane) = y.iter().filter_map(|v| v.first_nonfinite()).min() {
             return Err(Failure {
                 t: t[j],
@@ -149,7 +157,7 @@ pub fn rk4<const N: usize, S: Real>(
 /// above it would let a call run for hours before it could fail.
 pub const MAX_STEPS: u64 = 1_000_000_000;
 
-/// Settings of [`dopri5`].
+/// Settings of the adaptive methods ([`dopri5`] and [`super::dop853::dop853`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     /// Relative tolerance.
@@ -162,6 +170,25 @@ pub struct Tolerances {
     pub min_step: f64,
     /// Most steps (accepted + rejected) allowed.
     pub max_steps: u64,
+}
+
+/// Below this `rtol` the default adaptive method is DOP853, at or above it dopri5.
+///
+/// The rule behind `simulate`'s default `method`: an eighth-order pair takes far fewer steps
+/// than a fifth-order one once the tolerance is tight (on the benches' 10 s trajectory at
+/// 1e-8, about 5x fewer steps for 2x the stages each), while at loose tolerances dopri5's
+/// six stages a step cost less. The default tolerances (`rtol` = 1e-10) are below it, so the
+/// default method is DOP853 — except under sampled torques (see [`default_is_dop853`]).
+pub const DOP853_BELOW_RTOL: f64 = 1e-8;
+
+/// Whether the adaptive method (when none is named) is DOP853: for `rtol` below
+/// [`DOP853_BELOW_RTOL`] with a smooth right-hand side; dopri5 otherwise. Sampled torques are
+/// not smooth (linear interpolation has kinks at the samples, cubic Hermite jumps in its
+/// second derivative): an eighth-order error estimate misjudges steps across them, so DOP853
+/// rejects more steps than it accepts there and still errs more than dopri5 (measured: 4e-9
+/// against 4e-10 at rtol = 1e-12 on 400 cubic samples, with 2.5x the right-hand sides).
+pub fn default_is_dop853(rtol: f64, smooth: bool) -> bool {
+    smooth && rtol < DOP853_BELOW_RTOL
 }
 
 impl Default for Tolerances {
@@ -230,14 +257,16 @@ fn error_norm<const N: usize>(
     (sum / N as f64).sqrt()
 }
 
-/// Hairer's starting step: an explicit Euler step's behaviour sets the scale.
-fn initial_step<const N: usize>(
+/// Hairer's starting step: an explicit Euler step's behaviour sets the scale; `exponent` is
+/// one over the error estimator's order plus one (1/5 for dopri5, 1/8 for DOP853).
+pub(crate) fn initial_step<const N: usize>(
     f: &impl Ode<N>,
     t0: f64,
     y0: &[f64; N],
     f0: &[f64; N],
     tol: &Tolerances,
     span: f64,
+    exponent: f64,
 ) -> f64 {
     let norm = |v: &[f64; N]| {
         let s: f64 = (0..N)
@@ -262,9 +291,32 @@ fn initial_step<const N: usize>(
     let h1 = if d1.max(d2) <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
     } else {
-        (0.01 / d1.max(d2)).powf(1.0 / 5.0)
+        (0.01 / d1.max(d2)).powf(exponent)
     };
     (100.0 * h0).min(h1).min(span).min(tol.max_step)
+}
+
+/// A step cap that needs more steps than the budget fails at once (as RK4's does), instead
+/// of running for years before `max_steps` is reached.
+pub(crate) fn within_budget(
+    method: &str,
+    t0: f64,
+    t_end: f64,
+    tol: &Tolerances,
+) -> Result<(), Failure> {
+    let needed = (t_end - t0) / tol.max_step;
+    if needed > tol.max_steps as f64 {
+        return Err(Failure {
+            t: t0,
+            reason: format!(
+                "{method} needs at least {needed:.3e} steps with max_step = {:e}, more than \
+                 max_steps = {} (raise max_step or max_steps)",
+                tol.max_step, tol.max_steps
+            ),
+            lane: 0,
+        });
+    }
+    Ok(())
 }
 
 /// Adaptive Dormand–Prince 5(4) with error control from `t[0]` to the last output time.
@@ -283,20 +335,7 @@ pub fn dopri5<const N: usize>(
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
     let (t0, t_end) = (t[0], t[t.len() - 1]);
-    // A step cap that needs more steps than the budget fails at once (as RK4's does), instead
-    // of running for years before max_steps is reached.
-    let needed = (t_end - t0) / tol.max_step;
-    if needed > tol.max_steps as f64 {
-        return Err(Failure {
-            t: t0,
-            reason: format!(
-                "dopri5 needs at least {needed:.3e} steps with max_step = {:e}, more than \
-                 max_steps = {} (raise max_step or max_steps)",
-                tol.max_step, tol.max_steps
-            ),
-            lane: 0,
-        });
-    }
+    within_budget("dopri5", t0, t_end, tol)?;
     let mut stats = Stats::default();
     let mut y = y0;
     out(0, &y);
@@ -307,7 +346,8 @@ pub fn dopri5<const N: usize>(
         return Ok(stats);
     }
     let mut k1 = f.rhs(t0, &y);
-    let mut h = initial_step(f, t0, &y, &k1, tol, t_end - t0);
+    let mut h = initial_step(f, t0, &y, &k1, tol, t_end - t0, 1.0 / 5.0);
+    stats.evaluations += 2;
     let mut tc = t0;
     let mut next = 1; // next output index
     let mut rejected_last = false;
@@ -361,6 +401,7 @@ pub fn dopri5<const N: usize>(
         );
         let t1 = if last { t_end } else { tc + h_try };
         let k7 = f.rhs(t1, &y1);
+        stats.evaluations += 6;
         let mut e = [0.0; N];
         for i in 0..N {
             e[i] = h_try
@@ -418,141 +459,5 @@ pub fn dopri5<const N: usize>(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::error::NEVER;
-
-    /// Harmonic oscillator y'' = -y: exact solution cos t.
-    struct Osc;
-    impl Ode<2> for Osc {
-        fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-            [y[1], -y[0]]
-        }
-    }
-
-    fn times(n: usize, end: f64) -> Vec<f64> {
-        (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
-    }
-
-    #[test]
-    fn rk4_error_falls_as_h_to_the_fourth() {
-        let err = |n: usize| {
-            let t = times(n, 10.0);
-            let mut last = [0.0; 2];
-            rk4(&Osc, &t, [1.0, 0.0], None, 1000, &NEVER, |j, y| {
-                if j == n - 1 {
-                    last = *y
-                }
-            })
-            .unwrap();
-            (last[0] - 10f64.cos()).abs()
-        };
-        let slope = (err(101) / err(201)).log2();
-        assert!((3.8..4.2).contains(&slope), "{slope}");
-    }
-
-    #[test]
-    fn dopri5_meets_its_tolerance_and_dense_output_is_accurate() {
-        for rtol in [1e-6, 1e-9, 1e-12] {
-            let tol = Tolerances {
-                rtol,
-                atol: rtol * 1e-2,
-                ..Tolerances::default()
-            };
-            let t = times(37, 20.0);
-            let mut worst: f64 = 0.0;
-            let stats = dopri5(&Osc, &t, [1.0, 0.0], &tol, &NEVER, |j, y| {
-                worst = worst.max((y[0] - t[j].cos()).abs());
-            })
-            .unwrap();
-            // Global error over 20 s may exceed the local tolerance by a modest factor.
-            assert!(worst < 200.0 * rtol, "rtol {rtol}: {worst}");
-            assert!(stats.accepted > 0);
-        }
-    }
-
-    #[test]
-    fn max_steps_is_an_error() {
-        let tol = Tolerances {
-            max_steps: 3,
-            ..Tolerances::default()
-        };
-        let e = dopri5(&Osc, &times(5, 100.0), [1.0, 0.0], &tol, &NEVER, |_, _| {}).unwrap_err();
-        assert!(e.reason.contains("max_steps"), "{e:?}");
-    }
-
-    #[test]
-    fn dopri5_refuses_a_max_step_beyond_its_budget_before_stepping() {
-        // Over 100 s, max_step = 1e-3 needs at least 1e5 steps: refused with max_steps 1e4
-        // before the right-hand side is called once; accepted (and run) with 2e5.
-        let calls = std::cell::Cell::new(0u64);
-        let counted = |t: f64, y: &[f64; 2]| {
-            calls.set(calls.get() + 1);
-            Osc.rhs(t, y)
-        };
-        struct F<G>(G);
-        impl<G: Fn(f64, &[f64; 2]) -> [f64; 2]> Ode<2> for F<G> {
-            fn rhs(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
-                (self.0)(t, y)
-            }
-        }
-        let tol = |max_steps| Tolerances {
-            max_step: 1e-3,
-            max_steps,
-            ..Tolerances::default()
-        };
-        let t = times(3, 100.0);
-        let e = dopri5(&F(counted), &t, [1.0, 0.0], &tol(10_000), &NEVER, |_, _| {}).unwrap_err();
-        assert!(e.reason.contains("needs at least 1.000e5 steps"), "{e:?}");
-        assert_eq!(calls.get(), 0);
-        assert!(dopri5(
-            &F(counted),
-            &t,
-            [1.0, 0.0],
-            &tol(200_000),
-            &NEVER,
-            |_, _| {}
-        )
-        .is_ok());
-    }
-
-    #[test]
-    fn rk4_refuses_a_step_count_beyond_its_budget_before_stepping() {
-        let t = times(11, 1.0);
-        // 10 intervals of 0.1 with step 1e-3: exactly 1000 steps.
-        assert_eq!(rk4_step_count(&t, Some(1e-3)), 1000.0);
-        let mut calls = 0;
-        let ok = rk4(&Osc, &t, [1.0, 0.0], Some(1e-3), 1000, &NEVER, |_, _| {
-            calls += 1
-        });
-        assert_eq!(ok.unwrap().accepted, 1000);
-        for step in [1e-4, 1e-300, f64::MIN_POSITIVE] {
-            let mut calls = 0;
-            let e = rk4(&Osc, &t, [1.0, 0.0], Some(step), 1000, &NEVER, |_, _| {
-                calls += 1
-            })
-            .unwrap_err();
-            assert!(e.reason.contains("max_steps = 1000"), "{e:?}");
-            assert_eq!(calls, 0, "no output before the budget check");
-        }
-    }
-
-    #[test]
-    fn a_raised_stop_flag_interrupts_both_integrators() {
-        let stop = Stop::new();
-        stop.raise();
-        let t = times(3, 1.0);
-        let e = rk4(&Osc, &t, [1.0, 0.0], Some(1e-6), u64::MAX, &stop, |_, _| {}).unwrap_err();
-        assert_eq!(e.reason, INTERRUPTED);
-        let e = dopri5(
-            &Osc,
-            &t,
-            [1.0, 0.0],
-            &Tolerances::default(),
-            &stop,
-            |_, _| {},
-        )
-        .unwrap_err();
-        assert_eq!(e.reason, INTERRUPTED);
-    }
-}
+#[path = "integrate_tests.rs"]
+mod tests;

@@ -10,8 +10,10 @@
 //! * [`kinematics`]: positions, velocities, accelerations of A, B and the centres;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
 //! * [`free`]: the three-coordinate equations of a free platform (f64 only);
-//! * [`integrate`]: the RK4 and Dormand–Prince integrators.
+//! * [`integrate`]: the RK4 and Dormand–Prince 5(4) integrators;
+//! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output.
 
+pub mod dop853;
 pub mod energy;
 pub mod forward;
 pub mod free;

@@ -48,6 +48,31 @@ pub enum Method {
     },
     /// Adaptive Dormand–Prince 5(4) with dense output.
     Dopri5(Tolerances),
+    /// Adaptive DOP853 (Hairer's eighth-order pair) with its seventh-order dense output.
+    Dop853(Tolerances),
+}
+
+impl Method {
+    /// The adaptive method used when none is named for `torque`: DOP853 below
+    /// [`crate::integrate::DOP853_BELOW_RTOL`] unless the torques are sampled, dopri5
+    /// otherwise (see [`crate::integrate::default_is_dop853`]).
+    pub fn adaptive(tol: Tolerances, torque: &TorqueColumns<'_>) -> Method {
+        let smooth = !matches!(torque, TorqueColumns::Sampled { .. });
+        if crate::integrate::default_is_dop853(tol.rtol, smooth) {
+            Method::Dop853(tol)
+        } else {
+            Method::Dopri5(tol)
+        }
+    }
+
+    /// The method's name, as `simulate(method=...)` takes it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Rk4 { .. } => "rk4",
+            Method::Dopri5(_) => "dopri5",
+            Method::Dop853(_) => "dop853",
+        }
+    }
 }
 
 /// A batch of `n` designs to simulate over the output times `t`.
@@ -172,7 +197,7 @@ impl SimBatch<'_> {
             Method::Rk4 { max_steps: 0, .. } => {
                 Err(Error::parameter("max_steps", 0.0, "must be at least 1"))
             }
-            Method::Dopri5(tol) => {
+            Method::Dopri5(tol) | Method::Dop853(tol) => {
                 let positive = |name: &str, v: f64| {
                     if v.is_finite() && v > 0.0 {
                         Ok(())
@@ -256,10 +281,44 @@ pub fn simulate_until(
     out: SimOut<'_>,
     stop: &Stop,
 ) -> Result<Vec<Stats>> {
+    simulate_every(batch, method, 1, out, stop)
+}
+
+/// The output times of [`simulate_every`]: `t[0], t[every], t[2 every], ...` (the last at or
+/// before `t[T - 1]`).
+pub fn output_times(t: &[f64], every: usize) -> Vec<f64> {
+    t.iter().step_by(every.max(1)).copied().collect()
+}
+
+/// [`simulate_until`] writing only every `every`-th time of `batch.t` (see [`output_times`];
+/// `out` holds `n * output_times(t, every).len()` values per series). RK4 still steps
+/// through every time of `t` (refined by its `step`), up to the last output time, so its
+/// outputs equal those of the full run bitwise; the adaptive methods integrate to the last
+/// output time with the same steps as for the output times alone.
+pub fn simulate_every(
+    batch: &SimBatch<'_>,
+    method: Method,
+    every: usize,
+    out: SimOut<'_>,
+    stop: &Stop,
+) -> Result<Vec<Stats>> {
     batch.validate(&method)?;
-    let (n, nt) = (batch.n, batch.t.len());
+    if every == 0 {
+        return Err(Error::parameter("output_every", 0.0, "must be at least 1"));
+    }
+    let t_out = output_times(batch.t, every);
+    let grid = &batch.t[..(t_out.len() - 1) * every + 1];
+    let (n, nt) = (batch.n, t_out.len());
     let len = checked_len(n, nt, "the simulation's series")?;
     if let Some(free) = batch.free {
+        if every != 1 {
+            // The free path writes every time of `t`; thinning it is not built yet.
+            return Err(Error::parameter(
+                "output_every",
+                every as f64,
+                "is not available on a free platform: give the output times as t itself",
+            ));
+        }
         return free::simulate_free(batch, &free, method, out, stop);
     }
     for buf in out.series.iter() {
@@ -309,6 +368,9 @@ pub fn simulate_until(
                 }
                 let r = simd::dispatch(Rk4Group {
                     batch,
+                    grid,
+                    t_out: &t_out,
+                    every,
                     first,
                     step,
                     max_steps,
@@ -336,6 +398,9 @@ pub fn simulate_until(
                 }
                 let r = simd::dispatch(ScalarDesign {
                     batch,
+                    grid,
+                    t_out: &t_out,
+                    every,
                     method,
                     stop,
                     b,
@@ -377,7 +442,7 @@ pub fn simulate_until(
             value: at.value,
             design: b,
             sample: j,
-            t: batch.t[j],
+            t: t_out[j],
             hint: extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p)),
         });
     }
