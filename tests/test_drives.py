@@ -279,8 +279,8 @@ def test_drives_argument_and_unsupported_combinations() -> None:
         Arm(1.0, 1.0, 1.0, 1.0, drives=(Drive(), 3.0))
     arm = Arm(1.0, 1.0, 1.0, 1.0, drives=(Drive(gear=2.0), Drive()))
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
-    with pytest.raises(ParameterError, match="loads"):
-        rrplane.inverse_dynamics(arm, Platform.fixed(), law, [0.0, 0.5], loads=True)
+    # loads with drives are computed since docs/theory.md §15.8 (was refused; see the
+    # angular-momentum test below)
     with pytest.raises(ParameterError, match="free"):
         rrplane.inverse_dynamics(arm, Platform.free(10.0, omega=1.0), law, [0.0, 0.5])
 
@@ -385,3 +385,42 @@ def test_overflowing_gear_is_a_nonfinite_error() -> None:
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     with pytest.raises(rrplane.NonFiniteError, match="tau1|w1"):
         rrplane.inverse_dynamics(arm, Platform.rotating(0.5), law, np.linspace(0, 1, 5))
+
+
+@pytest.mark.parametrize("frame", ["inertial", "platform"])
+def test_loads_with_rotors_balance_the_angular_momentum_about_the_axis(frame: str) -> None:
+    """docs/theory.md §15.8: with I_p = 0 and no field, int M0 dt over the motion equals the
+    change of the angular momentum about the platform's axis of the bars (from
+    rrplane.kinematics: m (x vy - y vx) of each centre and J theta' of each bar), the payload
+    and the rotors' spins J_r Omega (Simpson's rule on a fine grid)."""
+    from scipy.integrate import simpson
+
+    d1 = Drive(gear=50.0, rotor_inertia=3e-4)
+    d2 = Drive(gear=30.0, rotor_inertia=2e-4)
+    arm = Arm(0.9, 0.7, 1.5, 0.8, payload=0.3, drives=(d1, d2))
+    platform = Platform(1.3, 2.0)
+    law = rrplane.PointToPoint(1.0, -1.5, 1.2, profile="poly4567", phi10=0.2, phi20=0.5)
+    t = np.linspace(0.0, 1.2, 4001)
+    r = rrplane.inverse_dynamics(arm, platform, law, t, frame=frame, loads=True)
+    k = rrplane.kinematics(arm, platform, law, t, frame="inertial")
+    s = law.states(t)
+    w = 1.3
+
+    def moment(name: str, m: float) -> np.ndarray:
+        p = k.point(name)
+        return m * (p.x * p.vy - p.y * p.vx)
+
+    j1, j2 = 1.5 * 0.9**2 / 12, 0.8 * 0.7**2 / 12
+    spin1 = 3e-4 * (w + 50.0 * s.dphi1)
+    spin2 = 2e-4 * (w + s.dphi1 + 30.0 * (s.dphi2 - s.dphi1))
+    L = (moment("C1", 1.5) + moment("C2", 0.8) + moment("B", 0.3) + j1 * (s.dphi1 + w)
+         + j2 * (s.dphi2 + w) + spin1 + spin2)
+    impulse = simpson(r.loads.M0, x=t)
+    assert impulse == pytest.approx(L[-1] - L[0], rel=1e-9, abs=1e-12 * np.max(np.abs(L)))
+    # and the rotors' share is there: without them the balance misses their spin change
+    bare = rrplane.inverse_dynamics(Arm(0.9, 0.7, 1.5, 0.8, payload=0.3), platform, law, t,
+                                    loads=True)
+    rotors = (spin1[-1] - spin1[0]) + (spin2[-1] - spin2[0])
+    assert simpson(bare.loads.M0, x=t) == pytest.approx(L[-1] - L[0] - rotors, rel=1e-9)
+    assert abs(rotors) > 1e-3 * abs(L[-1] - L[0])
+    np.testing.assert_array_equal(r.loads.Fx, bare.loads.Fx)  # the force is the bars'

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import rrplane
-from oracles.reductions import reductions
+from oracles.reductions import reductions, trapezoid
 from rrplane import parameters, sweeps
 from rrplane.cli import arm_from_args, build_parser, law_from_args, platform_from_args
 from rrplane.parameters import BY_NAME, PARAMETERS, PLATFORM_KINDS
@@ -33,21 +33,32 @@ ALIASES = {
 }
 
 
+#: Keywords that take objects of a class whose own constructor is checked here (every number of
+#: theirs is a table row): the Arm's drives are a pair of rrplane.Drive.
+OBJECTS = {("Arm", "drives"): "Drive"}
+
+
 def _constructors() -> list[tuple[str, object]]:
     p = rrplane.Platform
     return [("Arm", rrplane.Arm), ("Platform", p), ("rotating", p.rotating),
             ("spin_up", p.spin_up), ("station", p.station), ("free", p.free),
             ("Cycloidal", rrplane.Cycloidal), ("PointToPoint", rrplane.PointToPoint),
-            ("Tracking", rrplane.Tracking)]
+            ("Tracking", rrplane.Tracking), ("Drive", rrplane.Drive)]
 
 
 @pytest.mark.parametrize("owner, ctor", _constructors(), ids=[c[0] for c in _constructors()])
 def test_every_constructor_parameter_is_in_the_table(owner: str, ctor: object) -> None:
     for name in inspect.signature(ctor).parameters:  # type: ignore[arg-type]
-        # drives: a pair of rrplane.Drive objects (like motion, arm, platform). Their numbers
-        # (gear1, ..., torque_rms_max2) are NOT table rows yet: a known gap of the drives
-        # branch (issue 13 item 2), to be closed with their sweep, TOML and CLI plumbing.
-        if name in ("self", "motion", "arm", "platform", "feedforward", "drives"):
+        if name in ("self", "motion", "arm", "platform", "feedforward"):
+            continue
+        if (owner, name) in OBJECTS:  # checked through that class's constructor
+            assert OBJECTS[owner, name] in [c[0] for c in _constructors()]
+            continue
+        if owner == "Drive":  # a drive's keyword is the rows of both joints, gear1 and gear2
+            for joint in (1, 2):
+                row = BY_NAME.get(f"{name}{joint}")
+                assert row is not None and row.owner == "drive", (
+                    f"Drive({name}=...) has no row {name}{joint} in the parameter table")
             continue
         name = ALIASES.get((owner, name), name)
         if name is None or name == "field":
@@ -81,7 +92,12 @@ VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1":
          "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
          "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
          "phi10": 0.4, "phi20": -0.3, "duration": 1.7, "profile": "poly345",
-         "accel_fraction": 0.25, "kp": 50.0, "kd": 10.0, "inertia": 4.5}
+         "accel_fraction": 0.25, "kp": 50.0, "kd": 10.0, "inertia": 4.5,
+         "gear1": 80.0, "gear2": 50.0, "rotor_inertia1": 2e-4, "rotor_inertia2": 1e-4,
+         "viscous1": 1e-3, "viscous2": 2e-3, "coulomb1": 0.01, "coulomb2": 0.02,
+         "efficiency1": 0.9, "efficiency2": 0.85, "torque_max1": 3.0, "torque_max2": 1.5,
+         "speed_max1": 400.0, "speed_max2": 500.0, "torque_rms_max1": 1.2,
+         "torque_rms_max2": 0.7}
 
 
 def _platform_cases() -> list[tuple[str, str]]:
@@ -186,6 +202,25 @@ def test_toml_and_cli_reach_every_arm_and_law_parameter(name: str) -> None:
         assert owner == "arm" or isinstance(got, want)
 
 
+@pytest.mark.parametrize("name", parameters.names("drive"))
+def test_toml_and_cli_reach_every_drive_parameter(name: str) -> None:
+    cfg = parse_config({"drives": {name: VALUE[name]}}, "test")
+    args = build_parser().parse_args(["torques", BY_NAME[name].option, repr(VALUE[name]),
+                                      "--out", "x.csv"])
+    field, joint = name[:-1], int(name[-1])
+    for arm in (cfg.arm, arm_from_args(args)):
+        assert arm.drives is not None
+        d = arm.drives[joint - 1]
+        assert float(np.asarray(getattr(d, field))) == VALUE[name]
+        # every other number of both drives is the table's default
+        for other in parameters.names("drive"):
+            if other != name:
+                got = float(np.asarray(getattr(arm.drives[int(other[-1]) - 1], other[:-1])))
+                assert got == BY_NAME[other].default, other
+    # no drive option: no drive trains
+    assert arm_from_args(build_parser().parse_args(["torques", "--out", "x.csv"])).drives is None
+
+
 def test_station_field_reaches_toml_and_cli() -> None:
     cfg = parse_config({"platform": {"kind": "station", "field": "central"}}, "test")
     args = build_parser().parse_args(["torques", "--platform", "station", "--field", "central",
@@ -228,7 +263,20 @@ SWEEP_VALUES = {
     "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
     "phi10": [-1.0, 0.0, 2.0], "phi20": [-2.5, 0.3, 1.0], "duration": [0.5, 1.0, 2.0],
     "profile": ["modified_sine", "trapezoidal", "harmonic"], "accel_fraction": [0.1, 0.3, 0.5],
+    "gear1": [10.0, 30.0, 100.0], "gear2": [5.0, 20.0, 60.0],
+    "rotor_inertia1": [0.0, 1e-4, 1e-3], "rotor_inertia2": [0.0, 5e-5, 5e-4],
+    "viscous1": [0.0, 1e-3, 1e-2], "viscous2": [0.0, 2e-3, 2e-2],
+    "coulomb1": [0.0, 0.01, 0.05], "coulomb2": [0.0, 0.02, 0.04],
+    "efficiency1": [0.5, 0.8, 1.0], "efficiency2": [0.6, 0.9, 1.0],
+    "torque_max1": [0.5, 1.0, np.inf], "torque_max2": [0.2, 0.5, 2.0],
+    "speed_max1": [50.0, 100.0, 300.0], "speed_max2": [60.0, 200.0, np.inf],
+    "torque_rms_max1": [0.2, 0.6, 1.0], "torque_rms_max2": [0.1, 0.3, np.inf],
 }
+#: The drives of the sweeps over a drive parameter (the swept one replaced).
+DRIVES = dict(gear1=40.0, gear2=25.0, rotor_inertia1=2e-4, rotor_inertia2=1e-4, viscous1=1e-3,
+              viscous2=2e-3, coulomb1=0.01, coulomb2=0.02, efficiency1=0.9, efficiency2=0.85,
+              torque_max1=1.0, torque_max2=0.5, speed_max1=200.0, speed_max2=250.0,
+              torque_rms_max1=0.5, torque_rms_max2=0.3)
 ARM = dict(l1=1.0, l2=1.0, m1=1.0, m2=1.0)
 LAW = dict(A1=1.0, A2=2.0, omega0=2 * np.pi)
 #: The point-to-point move of the sweeps over its own parameters.
@@ -261,7 +309,11 @@ def _design(name: str, value: float | str
                                                                                   0.0),
                                     inertia=g.get("inertia", 0.0))
     a = dict(arm)
-    return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a), platform,
+    drives = None
+    if name in parameters.names("drive"):
+        drives = parameters.make_drives({**DRIVES, name: value})
+    return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a,
+                        drives=drives), platform,
             rrplane.PointToPoint(**law) if move else rrplane.Cycloidal(**law))  # type: ignore
 
 
@@ -279,9 +331,29 @@ def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None
         r = rrplane.inverse_dynamics(a, p, m, t)
         s = m.states(t)
         want = reductions(r.M1, r.M2, s.dphi1, s.dphi2, t)
+        if a.drives is not None:  # the drives' reductions too, recomputed in numpy
+            want.update(_drive_reductions(r, a.drives, t))
         for k, w in want.items():
             got = float(ds[k].values[i])
             assert got == pytest.approx(w, rel=1e-11, abs=1e-11 * want["M1_peak"]), (name, v, k)
+
+
+def _drive_reductions(r: rrplane.InverseResult, drives: tuple[rrplane.Drive, rrplane.Drive],
+                      t: np.ndarray) -> dict[str, float]:
+    """Peaks, RMS (trapezoid rule) and margin of the drives' series, in numpy."""
+    def rms(x: np.ndarray) -> float:
+        return float(np.sqrt(trapezoid(x * x, t) / (t[-1] - t[0])))
+
+    out = {"tau1_peak": float(np.max(np.abs(r.tau1))), "tau2_peak": float(np.max(np.abs(r.tau2))),
+           "tau1_rms": rms(r.tau1), "tau2_rms": rms(r.tau2),  # type: ignore[arg-type]
+           "w1_peak": float(np.max(np.abs(r.w1))), "w2_peak": float(np.max(np.abs(r.w2)))}
+    d1, d2 = drives
+    ratios = [float(d1.torque_max) / out["tau1_peak"], float(d2.torque_max) / out["tau2_peak"],
+              float(d1.torque_rms_max) / out["tau1_rms"],
+              float(d2.torque_rms_max) / out["tau2_rms"],
+              float(d1.speed_max) / out["w1_peak"], float(d2.speed_max) / out["w2_peak"]]
+    out["margin"] = min(ratios)
+    return out
 
 
 @pytest.mark.parametrize("name", ["payload", "spin_duration", "gradient_mu", "J2", "altitude"])

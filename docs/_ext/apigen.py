@@ -37,6 +37,8 @@ NAMESPACES: list[tuple[str, str]] = [
     ("rrplane.dynamics", "rrplane.dynamics: inverse dynamics"),
     ("rrplane.forward", "rrplane.forward: forward dynamics"),
     ("rrplane.kinematics", "rrplane.kinematics: positions, velocities, accelerations"),
+    ("rrplane.drives", "rrplane.drives: drive trains"),
+    ("rrplane.sizing", "rrplane.sizing: the shortest move the drives allow"),
 ]
 #: Modules kept only so that old imports work (they re-export names documented elsewhere).
 SHIMS = {"rrplane.sweeps", "rrplane.sweep_cli"}

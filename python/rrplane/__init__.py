@@ -39,6 +39,7 @@ from .kinematics import Kinematics, PointKinematics, kinematics
 from .laws import PROFILES, PointToPoint
 from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
 from .model import EARTH_RADIUS, MU_EARTH, Arm, Cycloidal, JointStates, Platform
+from .sizing import LIMIT_NAMES, Sizing, min_duration
 from .sweep import SweepStoreError, open_sweep, sweep
 
 try:
@@ -49,6 +50,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "DRIVE_REDUCTIONS",
     "EARTH_RADIUS",
+    "LIMIT_NAMES",
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
     "MU_EARTH",
@@ -77,6 +79,7 @@ __all__ = [
     "ShapeError",
     "SweepStoreError",
     "SimulationResult",
+    "Sizing",
     "TermTorques",
     "Tracking",
     "UnitsWarning",
@@ -85,6 +88,7 @@ __all__ = [
     "equivalence",
     "inverse_dynamics",
     "kinematics",
+    "min_duration",
     "open_sweep",
     "simulate",
     "sweep",

@@ -28,6 +28,9 @@ DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
 DEFAULT_MAX_STEPS: Final[int]
 KINEMATICS_NAMES: Final[list[str]]
+LIMIT_NAMES: Final[list[str]]
+NO_BINDING: Final[float]
+SIZING_FLOOR: Final[float]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -132,6 +135,12 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
 def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Array,
                   w1: _Array, w2: _Array) -> dict[str, _Array]: ...
+def reduce_series(t: _Array, m1: _Array, m2: _Array, dphi1: _Array, dphi2: _Array, *,
+                  threads: int | None = None) -> dict[str, _Array]: ...
+def min_duration(n: int, arm: ArmColumns, platform: PlatformColumns,
+                 law: LawColumns | PointToPointColumns, drives: dict[str, _Array], *,
+                 samples: int | None = None, max_iter: int | None = None,
+                 rtol: float | None = None, threads: int | None = None) -> dict[str, _Array]: ...
 def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
                  t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,

@@ -235,11 +235,6 @@ def inverse_dynamics(
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
     drives = arm.drives if isinstance(arm, Arm) else None
-    if drives is not None and with_loads:
-        raise ParameterError("loads = True: the loads on the platform are computed without "
-                             "drive trains (the rotors' reactions on their stators are not "
-                             "modelled); drop the arm's drives or the loads", name="loads",
-                             value=True)
     if drives is not None and isinstance(platform, Platform) and platform.kind == "free":
         raise ParameterError("drives: drive trains are not modelled on a free platform "
                              "(Platform.free) yet; use a prescribed platform", name="drives",

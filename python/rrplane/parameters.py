@@ -14,10 +14,12 @@ the TOML and CLI spelling onto the :class:`~rrplane.Platform` constructors.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .drives import Drive
 from .laws import DEFAULT_ACCEL_FRACTION, PROFILES, PointToPoint
 from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Cycloidal, Platform
 
@@ -31,11 +33,14 @@ ROTATING_OMEGA = 1.0
 class Parameter:
     """One row of the table.
 
-    ``owner`` is ``"arm"``, ``"platform"``, ``"motion"`` or ``"tracking"``: the object that
-    takes the parameter and the TOML table it is written in (``[arm]``, ``[platform]``,
-    ``[motion]``, ``[forward]``). ``kinds`` lists the platform kinds a platform parameter applies
-    to. ``vector`` names the TOML key / CLI option of a pair the parameter is a component of
-    (``gravity = [gx, gy]``, ``--gravity GX GY``) and ``component`` its index there.
+    ``owner`` is ``"arm"``, ``"platform"``, ``"motion"``, ``"drive"`` or ``"tracking"``: the
+    object that takes the parameter and the TOML table it is written in (``[arm]``,
+    ``[platform]``, ``[motion]``, ``[drives]``, ``[forward]``); a drive's rows are
+    ``<keyword>1`` and ``<keyword>2`` for the keywords of :class:`rrplane.Drive` (the drive at O
+    and the one at A, ``Arm(..., drives=(d1, d2))``). ``kinds`` lists the platform kinds a
+    platform parameter applies to. ``vector`` names the TOML key / CLI option of a pair the
+    parameter is a component of (``gravity = [gx, gy]``, ``--gravity GX GY``) and
+    ``component`` its index there.
     ``default`` is the value used when it is not given (None: derived, e.g. ``c1 = l1/2``);
     ``choices`` lists the values of a parameter that is a name, not a number (``profile``).
 
@@ -46,7 +51,7 @@ class Parameter:
     unit : str
         Its SI unit (e.g. ``"kg m^2"``).
     owner : str
-        ``"arm"``, ``"platform"``, ``"motion"`` or ``"tracking"``.
+        ``"arm"``, ``"platform"``, ``"motion"``, ``"drive"`` or ``"tracking"``.
     description : str
         What it is.
     sweepable : bool, optional
@@ -86,6 +91,28 @@ class Parameter:
 
 
 _GENERAL = ("general",)
+
+#: One drive's parameters: (field, unit, description, default), in the order of
+#: ``rrplane.Drive``'s keywords; the table's rows are ``<field>1`` (the drive at O, on the
+#: platform) and ``<field>2`` (the drive at A, on OA).
+DRIVE_ROWS: tuple[tuple[str, str, str, float], ...] = (
+    ("gear", "1", "gear ratio: motor turns per joint turn (> 0)", 1.0),
+    ("rotor_inertia", "kg m^2", "the rotor's spin inertia about its axis (motor side)", 0.0),
+    ("viscous", "N m s/rad", "viscous friction at the motor, times the rotor's speed", 0.0),
+    ("coulomb", "N m", "Coulomb friction at the motor, times the sign of the rotor's speed",
+     0.0),
+    ("efficiency", "1", "the gearbox's efficiency, in (0, 1]", 1.0),
+    ("torque_max", "N m", "peak motor torque (inf: no limit)", math.inf),
+    ("speed_max", "rad/s", "peak rotor speed relative to its stator (inf: no limit)", math.inf),
+    ("torque_rms_max", "N m", "RMS motor torque over the move (inf: no limit)", math.inf),
+)
+
+
+def _drive_rows() -> tuple[Parameter, ...]:
+    where = {1: "drive 1 (at O)", 2: "drive 2 (at A)"}
+    return tuple(Parameter(f"{f}{i}", u, "drive", f"{where[i]}: {d}", default=v)
+                 for i in (1, 2) for f, u, d, v in DRIVE_ROWS)
+
 #: The parameter table: one row per model parameter (docs/parameters.md is generated from it).
 PARAMETERS: tuple[Parameter, ...] = (
     # the arm
@@ -150,6 +177,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter("accel_fraction", "1", "motion",
               "point-to-point trapezoid: accelerating fraction of the move, in (0, 1/2]",
               default=DEFAULT_ACCEL_FRACTION),
+    # the drive trains (docs/theory.md §15): joint 1's at O, joint 2's at A
+    *_drive_rows(),
     # the tracking controller
     Parameter("kp", "1/s^2", "tracking", "proportional gain of the computed-torque controller",
               sweepable=False, default=100.0),
@@ -340,6 +369,37 @@ def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
     return Cycloidal(get("A1"), get("A2"), get("omega0"), **pose)
 
 
+def make_drives(values: Mapping[str, Any]) -> tuple[Drive, Drive] | None:
+    """The arm's two drives of values by table name (``gear1``, ..., ``torque_rms_max2``).
+
+    Absent or None values take the table's defaults; no value at all gives None (no drive
+    trains: ideal direct drives without rotors).
+
+    Parameters
+    ----------
+    values : mapping of str to object
+        Drive parameters by table name (other names are ignored).
+
+    Returns
+    -------
+    tuple of Drive or None
+        ``(d1, d2)`` for ``Arm(..., drives=...)``, or None.
+
+    Raises
+    ------
+    ParameterError
+        For a value outside its domain (named without the joint's number, as by
+        :class:`rrplane.Drive`).
+    """
+    rows = names("drive")
+    given = {k: v for k, v in values.items() if k in rows and v is not None}
+    if not given:
+        return None
+    d1, d2 = (Drive(**{f: given.get(f"{f}{i}", BY_NAME[f"{f}{i}"].default)
+                       for f, _, _, _ in DRIVE_ROWS}) for i in (1, 2))
+    return d1, d2
+
+
 @dataclass(frozen=True)
 class Term:
     """One physical effect of the platform-frame formulation.
@@ -387,13 +447,16 @@ def markdown_table() -> str:
         "(do not edit by hand; a test checks it is current). Each name is the Python keyword, "
         "the sweep grid's name and the TOML key; the CLI option is the name with `-` for `_`. "
         "The field's components are written `gravity = [gx, gy]` in TOML and "
-        "`--gravity GX GY` on the command line.",
+        "`--gravity GX GY` on the command line. A drive's rows are `<keyword>1` (the drive at O) "
+        "and `<keyword>2` (the drive at A) for the keywords of `rrplane.Drive`; giving any of "
+        "them gives the arm both drives (`Arm(..., drives=(Drive(...), Drive(...)))`), the "
+        "others at their defaults.",
         "",
         "| name | unit | owner | sweepable | platform kinds | TOML | CLI | default | description |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     section = {"arm": "[arm]", "platform": "[platform]", "motion": "[motion]",
-               "tracking": "[forward]"}
+               "drive": "[drives]", "tracking": "[forward]"}
     for p in PARAMETERS:
         default = ("derived" if p.default is None else p.default if isinstance(p.default, str)
                    else f"{p.default:g}")

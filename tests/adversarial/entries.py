@@ -24,6 +24,7 @@ from cli_runner import interruptible
 import rrplane
 from rrplane import _core
 
+from .drives_cross import drives_cross
 from .harness import Wrong, check_finite
 
 ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
@@ -819,6 +820,7 @@ ENTRIES: dict[str, Callable[..., Any]] = {
     "sweep": sweep, "sweep_forward": forward_sweep, "store_damage": damaged_store,
     "open_sweep": open_sweep, "_core": core, "threads": threads_agree,
     "thread_pools": thread_pools, "cli": cli, "memory": memory,
+    "drives_cross": drives_cross,
 }
 
 

@@ -14,14 +14,16 @@
 //! `classes.rs`: their Python classes (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the
 //! exceptions of `rrplane.errors`; `args.rs`: scalar arguments; `run.rs`: pools, the GIL
 //! released with Ctrl-C polled, and output allocation; `accessors.rs`: kinematics (and the
-//! other accessors of one design's dynamics).
+//! other accessors of one design's dynamics); `sizing.rs`: the shortest move the drives allow.
 
 mod accessors;
 mod args;
 mod classes;
 mod columns;
 mod errors;
+mod reductions;
 mod run;
+mod sizing;
 
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
@@ -786,6 +788,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     accessors::register(m)?;
+    sizing::register(m)?;
+    reductions::register(m)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;

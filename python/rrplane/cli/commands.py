@@ -92,6 +92,9 @@ def torques(args: argparse.Namespace) -> int:
     if r.theta is not None and r.omega is not None:  # a free platform's angle and rate
         names += ["theta", "omega"]
         cols += [r.theta, r.omega]
+    if r.tau1 is not None:  # drive trains: motor-side torques and rotor speeds
+        names += ["tau1", "tau2", "w1", "w2"]
+        cols += [r.tau1, r.tau2, r.w1, r.w2]
     if args.terms and r.terms is not None:
         for k in TERM_NAMES:
             names += [f"{k}_M1", f"{k}_M2"]

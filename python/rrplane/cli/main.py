@@ -22,6 +22,7 @@ from .animate import _add_animate
 from .commands import _add_demo, _add_equations, _add_paper, _add_torques
 from .options import UsageError, _one_line
 from .simulate import _add_simulate
+from .size import _add_size
 from .sweep import add_parser as _add_sweep
 
 
@@ -51,6 +52,7 @@ COMMANDS: tuple[Callable[[Any], object], ...] = (
     _add_animate,
     _add_equations,
     _add_sweep,
+    _add_size,
 )
 
 

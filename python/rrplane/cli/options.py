@@ -43,6 +43,18 @@ def _number(kind: str, test: Callable[[float], bool]) -> Callable[[str], float]:
 
 
 finite = _number("a finite number", lambda v: True)
+
+
+def _not_nan(text: str) -> float:
+    """A number that may be inf (a drive's limit), never NaN."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if math.isnan(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number")
+    return value
+
 positive = _number("a positive number", lambda v: v > 0)
 nonnegative = _number("a number >= 0", lambda v: v >= 0)
 
@@ -91,6 +103,12 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
     for name in parameters.names("arm"):
         row = parameters.BY_NAME[name]
         g.add_argument(row.option, dest=name, type=finite, default=row.default,
+                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
+    d = p.add_argument_group("drive trains (docs/theory.md §15; any of them gives the arm both "
+                             "drives, the others at their defaults)")
+    for name in parameters.names("drive"):
+        row = parameters.BY_NAME[name]
+        d.add_argument(row.option, dest=name, type=_not_nan, default=None,
                        metavar=row.unit.upper().replace(" ", ""), help=_help(name))
 
 
@@ -211,6 +229,8 @@ def platform_from_args(args: argparse.Namespace) -> Platform:
 def arm_from_args(args: argparse.Namespace) -> Arm:
     """The arm of ``--l1 --l2 --m1 --m2`` and the optional ``--c1 --c2 --J1 --J2 --payload``.
 
+    Any drive option (``--gear1`` ... ``--torque-rms-max2``) gives the arm both drives.
+
     Parameters
     ----------
     args : argparse.Namespace
@@ -222,7 +242,9 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
         The arm.
     """
     v = {k: getattr(args, k) for k in parameters.names("arm")}
-    return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v)
+    drives = parameters.make_drives({k: getattr(args, k, None)
+                                     for k in parameters.names("drive")})
+    return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v, drives=drives)
 
 
 def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:

@@ -75,7 +75,11 @@ def run(args: argparse.Namespace) -> int:
     # a design is bad when flagged or when any of its reductions is not finite (the flag is
     # only there when asked for): never a NaN or infinite table passed off as a result
     flags = [np.asarray(ds["nonfinite"].values) == 1.0] if "nonfinite" in ds.data_vars else []
-    flags += [~np.isfinite(np.asarray(v.values, dtype=float)) for v in ds.data_vars.values()]
+    # margin and T_min are infinite by meaning (no finite limit; no duration meets the
+    # limits): only their NaN is a failure
+    flags += [np.isnan(x) if k in _INFINITE_OK else ~np.isfinite(x)
+              for k, x in ((k, np.asarray(v.values, dtype=float))
+                           for k, v in ds.data_vars.items())]
     if flags:
         bad_designs = np.logical_or.reduce(flags)
         bad = int(np.count_nonzero(bad_designs))
@@ -87,6 +91,10 @@ def run(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 1
     return 0
+
+
+#: Reductions whose infinite value is a result, not an overflow.
+_INFINITE_OK: tuple[str, ...] = ("margin", "T_min")
 
 
 def add_parser(subparsers: Any) -> None:

@@ -21,11 +21,13 @@ draws them.
 Modules: :mod:`~rrplane.plot.style` (the shared style, :func:`save`),
 :mod:`~rrplane.plot.motion` (:func:`plot_motion`, :func:`plot_simulation`),
 :mod:`~rrplane.plot.torques` (:func:`plot_torques`), :mod:`~rrplane.plot.sweep`
-(:func:`plot_sweep`), :mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`: the
+(:func:`plot_sweep`), :mod:`~rrplane.plot.drives` (:func:`plot_operating_points`),
+:mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`: the
 arm in motion, positions from :func:`rrplane.kinematics`).
 """
 
 from .animation import animate, plot_arm
+from .drives import plot_operating_points
 from .loads import plot_loads
 from .motion import plot_motion, plot_simulation
 from .style import (
@@ -53,6 +55,7 @@ __all__ = [
     "plot_arm",
     "plot_loads",
     "plot_motion",
+    "plot_operating_points",
     "plot_simulation",
     "plot_sweep",
     "plot_torques",

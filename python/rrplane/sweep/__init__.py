@@ -45,6 +45,8 @@ from .fingerprint import STORE_FORMAT, fingerprint_components
 from .plan import (
     ARM_NAMES,
     COORD_UNITS,
+    DRIVE_NAMES,
+    DRIVE_REDUCTIONS,
     FORWARD_REDUCTIONS,
     GRID_NAMES,
     INVERSE_REDUCTIONS,
@@ -53,6 +55,7 @@ from .plan import (
     MOTION_NAMES,
     PLATFORM_NAMES,
     SIMULATE_OPTIONS,
+    SIZING_REDUCTIONS,
     VARIABLES,
     SweepPlan,
     default_chunk_size,
@@ -62,9 +65,11 @@ from .run import sweep
 from .store import REFERENCES
 
 __all__ = [
-    "ARM_NAMES", "COORD_UNITS", "FORWARD_REDUCTIONS", "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS",
+    "ARM_NAMES", "COORD_UNITS", "DRIVE_NAMES", "DRIVE_REDUCTIONS", "FORWARD_REDUCTIONS",
+    "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS",
     "LOAD_REDUCTIONS",
-    "MOTION_NAMES", "PLATFORM_NAMES", "REFERENCES", "SIMULATE_OPTIONS", "STORE_FORMAT",
+    "MOTION_NAMES", "PLATFORM_NAMES", "REFERENCES", "SIMULATE_OPTIONS", "SIZING_REDUCTIONS",
+    "STORE_FORMAT",
     "VARIABLES", "Chunking", "ConfigError", "MissingDependencyError", "SweepConfig", "SweepPlan",
     "SweepStoreError", "chunk_columns", "dataset_attrs", "default_chunk_size",
     "fingerprint_components", "grid_chunking", "load_config", "make_plan", "open_sweep",

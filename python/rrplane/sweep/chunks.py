@@ -21,9 +21,11 @@ from ..model import Arm
 from .plan import (
     _STATION_DERIVED,
     ARM_NAMES,
+    DRIVE_NAMES,
     LAW_NAMES,
     LOAD_REDUCTIONS,
     PLATFORM_NAMES,
+    SIZING_REDUCTIONS,
     SweepPlan,
     _platform,
     make_law,
@@ -158,11 +160,60 @@ def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
         law = PointToPointColumns(**motion)
     else:
         law = LawColumns(**motion)
+    n = stop - start
+    arm_c, platform_c = ArmColumns(**arm), PlatformColumns(**platform)
+    if plan.drives:
+        return _drives_chunk(plan, n, arm_c, platform_c, law, drive_chunk_columns(plan, start,
+                                                                                   stop), threads)
     # The loads are computed only when one of their reductions is asked for.
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
-    out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
-                               plan.t, frame=plan.frame, threads=threads, loads=loads)
+    out = _core.reduce_inverse(n, arm_c, platform_c, law, plan.t, frame=plan.frame,
+                               threads=threads, loads=loads)
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
+
+
+def drive_chunk_columns(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    """The drive columns (``gear1`` ...) of the designs ``start..stop``.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep (with drives).
+    start, stop : int
+        The chunk's first and past-the-last design.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Swept names as columns of ``stop - start`` values, the others of one.
+    """
+    swept = _design_values(plan, start, stop)
+    return {k: swept[k] if k in swept else np.array([plan.base[k]], dtype=np.float64)
+            for k in DRIVE_NAMES}
+
+
+def _drives_chunk(plan: SweepPlan, n: int, arm: ArmColumns, platform: PlatformColumns,
+                  law: StateColumns | LawColumns | PointToPointColumns,
+                  drives: dict[str, NDArray[np.float64]],
+                  threads: int | None) -> dict[str, NDArray[np.float64]]:
+    """A chunk with drive trains: the joint torques with the rotors and the drives' series by
+    the core's inverse dynamics, reduced by the core (the arm's reductions of the torques that
+    include the rotors, the drives' reductions), and the shortest duration when asked for."""
+    out: dict[str, NDArray[np.float64]] = {}
+    series_needed = any(v not in SIZING_REDUCTIONS for v in plan.variables)
+    if series_needed:
+        r = _core.inverse_dynamics(n, arm, platform, law, plan.t, frame=plan.frame,
+                                   threads=threads, drives=drives)
+        d1, d2 = _core.joint_states(n, law, plan.t)[2:4]
+        if d1.size != r["M1"].size:  # joint states shared by every design
+            d1, d2 = (np.ascontiguousarray(np.broadcast_to(x, (n, plan.t.size)).ravel())
+                      for x in (d1, d2))
+        out.update(_core.reduce_series(plan.t, r["M1"], r["M2"], d1, d2, threads=threads))
+        out.update(_core.reduce_drives(plan.t, drives, r["tau1"], r["tau2"], r["w1"], r["w2"]))
+    if "T_min" in plan.variables:
+        s = _core.min_duration(n, arm, platform, law, drives, threads=threads)
+        out["T_min"] = np.asarray(s["duration"], dtype=np.float64)
+    return {v: np.ascontiguousarray(out[v], dtype=np.float64) for v in plan.variables}
 
 
 def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:

@@ -19,7 +19,14 @@ from ..errors import ParameterError
 from ..forward import METHODS, Feedforward, Tracking
 from ..laws import PointToPoint
 from ..model import Arm, Cycloidal, Platform
-from .plan import FORWARD_REDUCTIONS, GRID_NAMES, INVERSE_REDUCTIONS, LOAD_REDUCTIONS
+from .plan import (
+    DRIVE_REDUCTIONS,
+    FORWARD_REDUCTIONS,
+    GRID_NAMES,
+    INVERSE_REDUCTIONS,
+    LOAD_REDUCTIONS,
+    SIZING_REDUCTIONS,
+)
 from .run import sweep
 
 #: Defaults of [arm] and [motion]: the paper's arm and law (the parameter table's defaults).
@@ -32,7 +39,7 @@ DEFAULT_MOTION: dict[str, float | str] = {
 DEFAULT_COUNT = 1001
 
 _TOP_KEYS = ("kind", "frame", "reductions", "chunk_size", "threads", "arm", "platform", "motion",
-             "t", "grid", "forward")
+             "drives", "t", "grid", "forward")
 _SIMULATE_KEYS = ("method", "rtol", "atol", "step", "max_step", "max_steps")
 _FORWARD_KEYS = ("torque", "kp", "kd", "feedforward", "plan_arm", "plan_platform") + _SIMULATE_KEYS
 _TORQUES = ("feedforward", "tracking", "none")
@@ -164,7 +171,8 @@ class _Reader:
             raise self.fail(where, f"{value!r}: expected one of {', '.join(choices)}")
         return str(value)
 
-    def arm(self, table: Mapping[str, Any], where: str, defaults: bool) -> Arm:
+    def arm(self, table: Mapping[str, Any], where: str, defaults: bool,
+            drives: Mapping[str, Any] | None = None) -> Arm:
         self.keys(table, parameters.names("arm"), where)
         v = {**(DEFAULT_ARM if defaults else {}),
              **{k: self.number(x, f"{where} {k}") for k, x in table.items()}}
@@ -172,7 +180,18 @@ class _Reader:
             if k not in v:
                 raise self.fail(where, f"missing {k}")
         extra = {k: v[k] for k in parameters.names("arm")[4:] if k in v}
-        return Arm(v["l1"], v["l2"], v["m1"], v["m2"], **extra)
+        return Arm(v["l1"], v["l2"], v["m1"], v["m2"], **extra,
+                   drives=self.drives(drives or {}, "[drives]"))
+
+    def drives(self, table: Mapping[str, Any], where: str) -> Any:
+        """The arm's drives of a ``[drives]`` table (None when empty); limits may be inf."""
+        self.keys(table, parameters.names("drive"), where)
+        values: dict[str, float] = {}
+        for k, x in table.items():
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or math.isnan(x):
+                raise self.fail(f"{where} {k}", f"expected a number, got {x!r}")
+            values[k] = float(x)
+        return parameters.make_drives(values)
 
     def platform(self, table: Mapping[str, Any], where: str) -> Platform:
         kind = self.choice(table.get("kind", "fixed"), f"{where} kind", parameters.PLATFORM_KINDS)
@@ -256,7 +275,8 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     r.keys(doc, _TOP_KEYS, "top level")
     kind = r.choice(doc.get("kind", "inverse"), "kind", ("inverse", "forward"))
     frame = r.choice(doc.get("frame", "inertial"), "frame", ("inertial", "platform"))
-    arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True)
+    arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True,
+                drives=r.table(doc, "drives", "[drives]", None))
     platform = r.platform(r.table(doc, "platform", "[platform]", None), "[platform]")
     mt = r.table(doc, "motion", "[motion]", parameters.names("motion"))
     mv = {k: (r.choice(x, f"[motion] {k}", parameters.BY_NAME[k].choices)
@@ -280,7 +300,8 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
 
     reduce = None
     if "reductions" in doc:
-        names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS if kind == "inverse"
+        names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
+                 if kind == "inverse"
                  else FORWARD_REDUCTIONS)
         red = doc["reductions"]
         if not isinstance(red, list) or not red:

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _core, parameters
 from .._params import as_threads, as_times
+from ..drives import drive_params
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
@@ -30,6 +31,9 @@ PLATFORM_NAMES: tuple[str, ...] = tuple(
 )
 #: Motion-law parameters that can be swept.
 MOTION_NAMES: tuple[str, ...] = parameters.names("motion", sweepable=True)
+#: Drive-train parameters that can be swept (``gear1`` ... ``torque_rms_max2``): sweeping any
+#: gives every design both drives (the arm's, or the table's defaults).
+DRIVE_NAMES: tuple[str, ...] = parameters.names("drive", sweepable=True)
 #: The parameters of each law kind (the core's columns), by the kind's name.
 LAW_NAMES: dict[str, tuple[str, ...]] = {
     "cycloidal": ("A1", "A2", "omega0", "phi10", "phi20"),
@@ -38,7 +42,8 @@ LAW_NAMES: dict[str, tuple[str, ...]] = {
 #: A motion law.
 Law = Cycloidal | PointToPoint
 #: Every name a grid may use.
-GRID_NAMES: tuple[str, ...] = ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
+GRID_NAMES: tuple[str, ...] = (ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
+                               + DRIVE_NAMES)
 #: The station's parameters that follow from its altitude.
 _STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
 
@@ -47,6 +52,12 @@ INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
 #: Reductions of the loads on the platform (computed in the Rust core, in the same pass, when
 #: one is asked for by name: ``reduce=["M0_peak", ...]``; not in the default set).
 LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
+#: Reductions of the drive trains (computed in the Rust core; in the default set of a sweep
+#: with drives).
+DRIVE_REDUCTIONS: tuple[str, ...] = tuple(_core.DRIVE_REDUCTIONS)
+#: The shortest duration the drives allow (:func:`rrplane.min_duration`, computed in the
+#: Rust core, on request: ``reduce=["T_min"]``).
+SIZING_REDUCTIONS: tuple[str, ...] = ("T_min",)
 #: Reductions of ``kind="forward"`` (computed with numpy per chunk).
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
@@ -80,6 +91,16 @@ VARIABLES: dict[str, dict[str, str]] = {
     "angular_impulse": {"units": "N m s",
                         "long_name": "int M0 dt (trapezoidal rule), the angular momentum the "
                                      "platform's drive supplies over the motion"},
+    "tau1_peak": {"units": "N m", "long_name": "max over t of |tau1|, drive 1's motor torque"},
+    "tau2_peak": {"units": "N m", "long_name": "max over t of |tau2|, drive 2's motor torque"},
+    "tau1_rms": {"units": "N m", "long_name": "sqrt(int tau1^2 dt / (t[-1] - t[0]))"},
+    "tau2_rms": {"units": "N m", "long_name": "sqrt(int tau2^2 dt / (t[-1] - t[0]))"},
+    "w1_peak": {"units": "rad/s", "long_name": "max over t of |w1|, rotor 1's speed"},
+    "w2_peak": {"units": "rad/s", "long_name": "max over t of |w2|, rotor 2's speed"},
+    "margin": {"units": "1", "long_name": "smallest ratio of a drive limit to its use "
+                                           "(below 1: infeasible)"},
+    "T_min": {"units": "s", "long_name": "shortest duration of the move the drives allow "
+                                         "(rrplane.min_duration; inf: none)"},
     "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
     "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
     "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},
@@ -155,6 +176,8 @@ class SweepPlan:
     #: Its mu, earth_radius and field (:attr:`Platform.recipe` without the orbit); empty for
     #: other platforms.
     station: dict[str, Any] = field(default_factory=dict)
+    #: Whether the designs have drive trains (the arm's, or a swept drive parameter).
+    drives: bool = False
 
     def orbit(self, altitude: Any) -> Platform:
         """The station at an altitude, built as the sweep's base station was.
@@ -254,6 +277,8 @@ def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float |
             Platform.station(altitude=values, **station)
         elif name in PLATFORM_NAMES:
             _platform(p)
+        elif name in DRIVE_NAMES:
+            parameters.make_drives({k: p.get(k) for k in DRIVE_NAMES} | {name: values})
         else:
             make_law(p)
 
@@ -474,6 +499,16 @@ def make_plan(
     if isinstance(motion, (Cycloidal, PointToPoint)):
         for k, v in motion.params().items():
             base[k] = None if k in swept else _fixed_value("motion", k, v)
+    has_drives = arm.drives is not None or any(k in axes for k in DRIVE_NAMES)
+    if has_drives:
+        given = drive_params(arm.drives) if arm.drives is not None else {}
+        for k in DRIVE_NAMES:
+            v = given.get(k, parameters.BY_NAME[k].default)
+            base[k] = None if k in swept else _fixed_value("drives", k, v)
+        if kind == "forward":
+            raise ParameterError("drives: a forward sweep with drive trains is not available "
+                                 "(simulate integrates the rotors under sampled joint torques "
+                                 "only); sweep kind='inverse'")
     # A station remembers how it was built: each swept altitude's station is built the same way
     # (its mu, earth_radius and field), nothing is reverse-engineered from omega and radius.
     station: dict[str, Any] = {}
@@ -485,9 +520,12 @@ def make_plan(
                        platform.gradient_mu)) > 0 else "uniform")}
     _validate_axes(axes, base, station)
 
-    names = INVERSE_REDUCTIONS + LOAD_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
+    names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
+             if kind == "inverse" else FORWARD_REDUCTIONS)
     if reduce is None:
         variables = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
+        if has_drives and kind == "inverse":
+            variables = variables + DRIVE_REDUCTIONS
     else:
         if isinstance(reduce, str):
             reduce = [reduce]
@@ -500,6 +538,24 @@ def make_plan(
             if var not in names:
                 raise ParameterError(f"reduce: unknown reduction {var!r} for kind={kind!r}; "
                                      f"known: {', '.join(names)}")
+            if var in DRIVE_REDUCTIONS + SIZING_REDUCTIONS and not has_drives:
+                raise ParameterError(f"reduce: {var!r} is a reduction of the drive trains; "
+                                     "give the arm drives (Arm(..., drives=...)) or sweep a "
+                                     "drive parameter")
+            if var in LOAD_REDUCTIONS and has_drives:
+                raise ParameterError(f"reduce: {var!r}: a sweep with drive trains does not "
+                                     "reduce the loads on the platform yet; compute them with "
+                                     "rrplane.inverse_dynamics(..., loads=True), which "
+                                     "includes the rotors (docs/theory.md §15.8)")
+            if var in SIZING_REDUCTIONS:
+                if states is not None:
+                    raise ParameterError("reduce: 'T_min' needs a motion law (Cycloidal or "
+                                         "PointToPoint), not explicit joint states")
+                for k in ("omega_dot", "spin_duration"):
+                    if k in axes or base.get(k):
+                        raise ParameterError(f"reduce: 'T_min' needs a platform of constant "
+                                             f"rate; {k} is given (the shortest move would "
+                                             "depend on when it starts)")
         if not variables or len(set(variables)) != len(variables):
             raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")
     threads = as_threads(threads)
@@ -507,6 +563,7 @@ def make_plan(
         kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
+        drives=has_drives,
     )
 
 
@@ -528,7 +585,10 @@ def default_chunk_size(plan: SweepPlan) -> int:
         The chunk size.
     """
     n = plan.size
-    if plan.kind == "inverse":
+    if plan.kind == "inverse" and plan.drives:
+        # The drives' pass holds the chunk's series (about ten of n * len(t) values).
+        size = max(1, min(4096, 2**20 // plan.t.size, math.ceil(n / 64)))
+    elif plan.kind == "inverse":
         size = min(65536, max(1024, math.ceil(n / 64)))
     else:
         size = max(1, min(1024, 2**21 // plan.t.size, math.ceil(n / 64)))

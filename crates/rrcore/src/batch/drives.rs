@@ -24,12 +24,22 @@ pub struct DriveOut<'a> {
     pub w2: &'a mut [f64],
 }
 
+/// The loads' buffers the rotors add to: `Fx, Fy, Mz, M0` and, in the platform frame, the 28
+/// term buffers.
+pub type RotorLoads<'a, 'b> = (&'a mut [&'b mut [f64]], Option<&'a mut [&'b mut [f64]]>);
+
 /// Names of the drive outputs, in the order of [`DriveOut`].
 pub const DRIVE_OUTPUTS: [&str; 4] = ["tau1", "tau2", "w1", "w2"];
 
 /// Adds the rotors' joint torques to the arm's torques `m` (M1, M2, already computed by
 /// `frame`) and, in the platform frame, to the `terms` (the mass-matrix part to `relative`,
 /// the part in `W'` to `euler`); then fills the motor-side torques and rotor speeds.
+///
+/// With `loads` (the arm's `Fx, Fy, Mz, M0` and, in the platform frame, their 28 term
+/// buffers, already computed), the rotors' share of the loads is added (docs/theory.md
+/// §15.8): the force is unchanged (the rotors' masses are the bars'), `Mz` loses and `M0`
+/// gains the rate of the rotors' spin angular momentum `J1 Omega1' + J2 Omega2'` (the part in
+/// the bars' accelerations to `relative`, the part in `W'` to `euler`).
 pub fn apply_drives(
     batch: &Batch<'_>,
     drives: &DriveColumns<'_>,
@@ -37,6 +47,7 @@ pub fn apply_drives(
     m: [&mut [f64]; 2],
     terms: Option<&mut [&mut [f64]]>,
     out: DriveOut<'_>,
+    loads: Option<RotorLoads<'_, '_>>,
 ) -> Result<()> {
     let n = batch.motion.n;
     drives.validate(n)?;
@@ -75,6 +86,33 @@ pub fn apply_drives(
         }
         _ => None,
     };
+    let (mut load_bufs, mut load_terms) = match loads {
+        Some((l, t)) => {
+            for (name, b) in super::LOAD_NAMES.iter().zip(l.iter()) {
+                check_out(name, b, len)?;
+            }
+            if l.len() != 4 {
+                return Err(Error::Shape {
+                    name: "loads".into(),
+                    got: l.len(),
+                    expected: "4".into(),
+                });
+            }
+            let t = match (frame, t) {
+                (Frame::Platform, Some(t)) if t.len() == 4 * TERM_NAMES.len() => Some(t),
+                (Frame::Platform, Some(t)) => {
+                    return Err(Error::Shape {
+                        name: "load terms".into(),
+                        got: t.len(),
+                        expected: (4 * TERM_NAMES.len()).to_string(),
+                    })
+                }
+                _ => None,
+            };
+            (Some(l), t)
+        }
+        None => (None, None),
+    };
     let nt = batch.motion.t.len();
     for b in 0..n {
         let d = drives.get(b);
@@ -93,6 +131,19 @@ pub fn apply_drives(
                 t[2 * rel + 1][k] += rm[1];
                 t[2 * eul][k] += em[0];
                 t[2 * eul + 1][k] += em[1];
+            }
+            if let Some(l) = load_bufs.as_mut() {
+                // The rotors' spin angular momentum changes at J1 Omega1' + J2 Omega2'
+                // (docs/theory.md §15.8): Mz = index 2, M0 = index 3 of LOAD_NAMES.
+                let [rel_l, eul_l] = d.spin_rates(x[4][k], x[5][k], p.wd);
+                l[2][k] -= rel_l + eul_l;
+                l[3][k] += rel_l + eul_l;
+                if let Some(t) = load_terms.as_mut() {
+                    t[4 * rel + 2][k] -= rel_l;
+                    t[4 * rel + 3][k] += rel_l;
+                    t[4 * eul + 2][k] -= eul_l;
+                    t[4 * eul + 3][k] += eul_l;
+                }
             }
             let w = d.rotor_speeds(x[2][k], x[3][k]);
             let tau = d.motor_torques(m1[k], m2[k], w);
@@ -119,8 +170,7 @@ pub fn apply_drives(
 
 /// [`super::inverse_dynamics_with_loads_until`] with drive trains: the arm's torques by
 /// `frame`, then [`apply_drives`]. Without drives it is exactly the arm's inverse dynamics.
-/// The loads on the platform do not include the rotors' reactions, so drives with loads are
-/// refused.
+/// With `loads` the rotors' share of the loads is added (docs/theory.md §15.8).
 pub fn inverse_dynamics_with_drives_until(
     batch: &Batch<'_>,
     frame: Frame,
@@ -132,14 +182,6 @@ pub fn inverse_dynamics_with_drives_until(
     let Some((cols, dout)) = drives else {
         return super::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop);
     };
-    if loads.is_some() {
-        return Err(Error::parameter(
-            "loads",
-            1.0,
-            "the loads on the platform are computed without drive trains (the rotors' \
-             reactions on the stators are not modelled): drop the drives or the loads",
-        ));
-    }
     cols.validate(batch.motion.n)?;
     let super::InverseOut { m1, m2, mut terms } = out;
     let arm = super::InverseOut {
@@ -149,8 +191,27 @@ pub fn inverse_dynamics_with_drives_until(
             .as_mut()
             .map(|t| t.iter_mut().map(|b| &mut **b).collect()),
     };
-    super::inverse_dynamics_with_loads_until(batch, frame, arm, None, stop)?;
-    apply_drives(batch, cols, frame, [m1, m2], terms.as_deref_mut(), dout)
+    let (mut lbufs, mut lterms) = match loads {
+        Some(super::LoadsOut { loads, terms }) => (Some(loads), terms),
+        None => (None, None),
+    };
+    let arm_loads = lbufs.as_mut().map(|l| super::LoadsOut {
+        loads: l.iter_mut().map(|b| &mut **b).collect(),
+        terms: lterms
+            .as_mut()
+            .map(|t| t.iter_mut().map(|b| &mut **b).collect()),
+    });
+    super::inverse_dynamics_with_loads_until(batch, frame, arm, arm_loads, stop)?;
+    let rotor_loads = lbufs.as_deref_mut().map(|l| (l, lterms.as_deref_mut()));
+    apply_drives(
+        batch,
+        cols,
+        frame,
+        [m1, m2],
+        terms.as_deref_mut(),
+        dout,
+        rotor_loads,
+    )
 }
 
 /// Names of [`reduce_drives`]' outputs, in order.

@@ -13,7 +13,8 @@
 //! * [`free_inverse`]: inverse dynamics on a free platform (with its angle and rate);
 //! * [`kinematics`]: positions, velocities and accelerations of the arm's points;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
-//! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
+//! * [`reduce`]: reductions of inverse dynamics over time, without storing the series;
+//! * [`sizing`]: the shortest duration of a move the drives allow.
 
 pub mod drives;
 pub mod free_inverse;
@@ -23,6 +24,7 @@ pub mod motion;
 pub(crate) mod parallel;
 pub mod reduce;
 pub mod simulate;
+pub mod sizing;
 
 use crate::columns::check_reach;
 use crate::error::{Error, Result};

@@ -270,6 +270,44 @@ impl ReduceDesign<'_> {
     }
 }
 
+/// The reductions of [`REDUCTIONS`] of given series (each `n * T` values, design-major, over
+/// the times `t`): `m1`, `m2` the torques, `dphi1`, `dphi2` the rates. The same arithmetic as
+/// [`reduce_inverse`] (one design per task, lanes over its times), for torques computed by
+/// another pass (the drive trains' rotors added to the arm's, docs/theory.md §15).
+pub fn reduce_series(
+    t: &[f64],
+    series: [&[f64]; 4],
+    out: [&mut [f64]; 9],
+    stop: &Stop,
+) -> Result<()> {
+    check_times("t", t, 2)?;
+    let nt = t.len();
+    let n = series[0].len() / nt;
+    for (name, s) in ["M1", "M2", "dphi1", "dphi2"].iter().zip(series) {
+        crate::batch::inverse::check_out(name, s, n * nt)?;
+    }
+    for (name, o) in REDUCTIONS.iter().zip(&out) {
+        crate::batch::inverse::check_out(name, o, n)?;
+    }
+    let w = trapezoid_weights(t)?;
+    let span = t[nt - 1] - t[0];
+    let bufs: Vec<&mut [f64]> = out.into_iter().collect();
+    for_each_chunk_of(1, bufs, 0, stop, |b, c| {
+        let mut acc = Acc::new();
+        for jb in (0..nt).step_by(W) {
+            // Tail lanes repeat the last sample; their weight is zero.
+            let lane = |x: &[f64]| Lanes::<W>::from_fn(|l| x[b * nt + (jb + l).min(nt - 1)]);
+            let wl = Lanes::<W>::from_fn(|l| w[jb + l]);
+            let [m1, m2, d1, d2] = series;
+            acc.push(wl, lane(m1), lane(m2), lane(d1), lane(d2));
+        }
+        for (o, v) in c.iter_mut().zip(acc.finish(span)) {
+            o[0] = v;
+        }
+    })?;
+    Ok(())
+}
+
 /// Reduces the torques of every design of the batch over its times into nine buffers of `n`
 /// values (see [`REDUCTIONS`] and the module docs). The times need at least two samples.
 pub fn reduce_inverse(batch: &Batch<'_>, frame: Frame, out: [&mut [f64]; 9]) -> Result<()> {

@@ -118,6 +118,31 @@ impl Drive {
     }
 }
 
+impl Drive {
+    /// [`Drive::motor_torque`] in the limit of an infinitely slow move whose rotor turns in
+    /// the direction of `w` (docs/theory.md §15.7): the viscous term vanishes, Coulomb
+    /// friction and the efficiency's branch keep the direction's sign (at `w = 0`, a rotor at
+    /// rest, they are those of [`Drive::motor_torque`]).
+    #[inline]
+    pub fn motor_torque_at_rest(&self, x: f64, w: f64) -> f64 {
+        let dir = if w > 0.0 {
+            1.0
+        } else if w < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let g = if self.efficiency == 1.0 {
+            x
+        } else if x * dir > 0.0 {
+            x / self.efficiency
+        } else {
+            x * self.efficiency
+        };
+        g + self.coulomb * dir
+    }
+}
+
 /// The two drives of an arm.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Drives {
@@ -180,6 +205,17 @@ impl Drives {
             ],
             euler: [e[0] * wd, e[1] * wd],
         }
+    }
+
+    /// The rate of the rotors' spin angular momentum, `J1 Omega1' + J2 Omega2'`, split as
+    /// `[part in the bars' accelerations, part in W']` (docs/theory.md §15.8).
+    pub fn spin_rates(&self, ddphi1: f64, ddphi2: f64, wd: f64) -> [f64; 2] {
+        let (j1, n1) = (self.d1.rotor_inertia, self.d1.gear);
+        let (j2, n2) = (self.d2.rotor_inertia, self.d2.gear);
+        [
+            j1 * n1 * ddphi1 + j2 * (self.b() * ddphi1 + n2 * ddphi2),
+            (j1 + j2) * wd,
+        ]
     }
 
     /// The rotors' speeds relative to their stators, `(n1 phi1', n2 (phi2' - phi1'))`.

@@ -1,0 +1,81 @@
+"""The ``size`` command: the shortest move the drives allow (:func:`rrplane.min_duration`)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from ..dynamics import inverse_dynamics
+from ..sizing import LIMIT_NAMES, LIMIT_UNITS, min_duration
+from .options import (
+    UsageError,
+    _describe,
+    add_arm_options,
+    add_law_options,
+    add_platform_options,
+    arm_from_args,
+    describe_law,
+    law_from_args,
+    platform_from_args,
+    samples,
+)
+from .output import _use_agg
+
+
+def size(args: argparse.Namespace) -> int:
+    """Print the shortest duration, the binding limit and the margins (and plot, on request)."""
+    if args.config is not None:
+        from ..sweep.config import load_config
+
+        cfg = load_config(args.config)
+        arm, platform, law = cfg.arm, cfg.platform, cfg.motion
+    else:
+        arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
+    if arm.drives is None:
+        raise UsageError("no drives: give --gear1 ... --torque-rms-max2 (or a [drives] table "
+                         "with --config)")
+    s = min_duration(arm, platform, law, samples=args.samples)
+    duration = float(s.duration)
+    print(f"{_describe(platform)}; {describe_law(law)}")
+    what = "period 2 pi/omega0" if law.__class__.__name__ == "Cycloidal" else "duration"
+    print(f"shortest {what}: {duration:.10g} s (binding: {s.binding.item()})")
+    print(f"{'limit':<18}{'margin (limit / use)':>22}")
+    for name in LIMIT_NAMES:
+        m = float(s.margins[name])
+        print(f"{name:<18}{m:>22.6g}")
+    if args.plot is not None:
+        _use_agg()
+        from .. import plot
+
+        t = np.linspace(0.0, duration, args.samples)
+        r = inverse_dynamics(arm, platform, s.law, t)
+        title = (f"{_describe(platform)}; shortest {what} {duration:.4g} s "
+                 f"(binding {s.binding.item()})")
+        plot.save(plot.plot_operating_points(r, arm.drives, title=title), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _add_size(sub: Any) -> None:
+    p = sub.add_parser(
+        "size", help="shortest move the drive trains allow (torque, speed and RMS limits)",
+        description="The shortest duration (a point-to-point move's --duration, the cycloidal "
+                    "law's period 2 pi/omega0) for which both motors stay within torque_max, "
+                    "speed_max and torque_rms_max on the platform (docs/theory.md §15.7); "
+                    "prints it, the binding limit and each limit's margin (limit / use). "
+                    f"Units: {', '.join(f'{k} {v}' for k, v in LIMIT_UNITS.items())}.")
+    add_platform_options(p)
+    add_law_options(p)
+    add_arm_options(p)
+    g = p.add_argument_group("sizing")
+    g.add_argument("--config", metavar="TOML",
+                   help="read [arm], [platform], [motion] and [drives] from a TOML file "
+                        "(docs/sweep.md) instead of the options")
+    g.add_argument("--samples", type=samples, default=1001,
+                   help="samples of the move (default 1001)")
+    g.add_argument("--plot", metavar="PNG",
+                   help="also draw each motor's torque-speed points at the shortest duration "
+                        "against its limits")
+    p.set_defaults(func=size)
