@@ -415,12 +415,17 @@ def test_loads_with_rotors_balance_the_angular_momentum_about_the_axis(frame: st
     spin2 = 2e-4 * (w + s.dphi1 + 30.0 * (s.dphi2 - s.dphi1))
     L = (moment("C1", 1.5) + moment("C2", 0.8) + moment("B", 0.3) + j1 * (s.dphi1 + w)
          + j2 * (s.dphi2 + w) + spin1 + spin2)
-    impulse = simpson(r.loads.M0, x=t)
-    assert impulse == pytest.approx(L[-1] - L[0], rel=1e-9, abs=1e-12 * np.max(np.abs(L)))
-    # and the rotors' share is there: without them the balance misses their spin change
     bare = rrplane.inverse_dynamics(Arm(0.9, 0.7, 1.5, 0.8, payload=0.3), platform, law, t,
                                     loads=True)
-    rotors = (spin1[-1] - spin1[0]) + (spin2[-1] - spin2[0])
-    assert simpson(bare.loads.M0, x=t) == pytest.approx(L[-1] - L[0] - rotors, rel=1e-9)
-    assert abs(rotors) > 1e-3 * abs(L[-1] - L[0])
+    # up to a few instants within the move (the rotors spin fastest there; a rest-to-rest move
+    # ends with their spin where it started)
+    for k in (1000, 2000, 3000, 4000):
+        impulse = simpson(r.loads.M0[: k + 1], x=t[: k + 1])
+        assert impulse == pytest.approx(L[k] - L[0], rel=1e-9, abs=1e-12 * np.max(np.abs(L)))
+        # without the rotors' share the balance misses their spin change
+        rotors = (spin1[k] - spin1[0]) + (spin2[k] - spin2[0])
+        assert simpson(bare.loads.M0[: k + 1], x=t[: k + 1]) == pytest.approx(
+            L[k] - L[0] - rotors, rel=1e-9, abs=1e-12 * np.max(np.abs(L)))
+        if k < 4000:  # a share a thousand times the tolerance: the check sees it
+            assert abs(rotors) > 1e-6 * np.max(np.abs(L))
     np.testing.assert_array_equal(r.loads.Fx, bare.loads.Fx)  # the force is the bars'

@@ -143,7 +143,8 @@ def test_gravity_alone_exceeding_the_torque_limit_is_refused() -> None:
 
 
 def test_friction_alone_exceeding_the_torque_limit_is_refused() -> None:
-    arm = Arm(1.0, 1.0, 1.0, 1.0, drives=_drives(coulomb2=0.7))  # torque_max2 = 0.64
+    # torque_max2 = 0.64 < coulomb2 (the RMS limit left out: it would bind first)
+    arm = Arm(1.0, 1.0, 1.0, 1.0, drives=_drives(coulomb2=0.7, torque_rms_max2=math.inf))
     with pytest.raises(rrplane.ParameterError, match=r"torque_max2 = 0\.64 N m.*tends to 0\.7"):
         rrplane.min_duration(arm, Platform.fixed(), PointToPoint(1.0, 2.0, 1.0))
 

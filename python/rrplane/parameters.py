@@ -395,8 +395,9 @@ def make_drives(values: Mapping[str, Any]) -> tuple[Drive, Drive] | None:
     given = {k: v for k, v in values.items() if k in rows and v is not None}
     if not given:
         return None
-    d1, d2 = (Drive(**{f: given.get(f"{f}{i}", BY_NAME[f"{f}{i}"].default)
-                       for f, _, _, _ in DRIVE_ROWS}) for i in (1, 2))
+    kw: list[dict[str, Any]] = [{f: given.get(f"{f}{i}", BY_NAME[f"{f}{i}"].default)
+                                 for f, _, _, _ in DRIVE_ROWS} for i in (1, 2)]
+    d1, d2 = Drive(**kw[0]), Drive(**kw[1])
     return d1, d2
 
 

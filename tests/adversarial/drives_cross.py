@@ -96,3 +96,11 @@ def drives_cross(d1: dict[str, float], d2: dict[str, float], kind: str, law: str
     if abs(float(s.margins[s.binding.item()]) - float(red["margin"])) > 1e-6 * red["margin"]:
         raise Wrong("the binding limit's ratio is not the margin")
     return out + [s.duration]
+
+
+#: A sizing of a million designs at 10001 samples (hours of work): Ctrl-C must stop it.
+SIZING_INTERRUPT = (
+    "rrplane.min_duration(rrplane.Arm(1.0, 1.0, 1.0, 1.0, drives=(rrplane.Drive("
+    "gear=np.linspace(10, 200, 1000000), rotor_inertia=1e-4, torque_max=1.0, speed_max=300.0), "
+    "rrplane.Drive(gear=50.0, torque_max=0.5))), rrplane.Platform.rotating(1.0), "
+    "rrplane.PointToPoint(1.0, 2.0, 1.0), samples=10001)")

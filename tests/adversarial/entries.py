@@ -24,7 +24,7 @@ from cli_runner import interruptible
 import rrplane
 from rrplane import _core
 
-from .drives_cross import drives_cross
+from .drives_cross import SIZING_INTERRUPT, drives_cross
 from .harness import Wrong, check_finite
 
 ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
@@ -1014,6 +1014,7 @@ INTERRUPTIBLE["simulate-free"] = (
     "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform.free(2.0, omega=0.5), "
     "None, np.array([0.0, 100.0]), method='rk4', step=1e-7, max_steps=rrplane._core.MAX_STEPS, "
     "platform_torque=1.0)")
+INTERRUPTIBLE["min_duration"] = SIZING_INTERRUPT
 INTERRUPTIBLE["sweep-loads"] = (
     "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(omega=1.0, omega_dot=0.2, "
     "inertia=1.0), rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "

@@ -33,3 +33,8 @@ def test_drives_cross_product() -> None:
         "loads": st.booleans(), "duration": st.floats(0.05, 20.0)})
     cases = [Case("drives_cross", kw) for kw in draw(spec, 60)]
     assert_no_failures(run_cases(cases), "drives_cross")
+
+
+def test_ctrl_c_stops_a_sizing() -> None:
+    cases = [Case("interrupt", {"what": "min_duration"}, label="Ctrl-C[min_duration]")]
+    assert_no_failures(run_cases(cases, timeout=40.0), "Ctrl-C sizing")

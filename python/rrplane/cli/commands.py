@@ -92,8 +92,8 @@ def torques(args: argparse.Namespace) -> int:
     if r.theta is not None and r.omega is not None:  # a free platform's angle and rate
         names += ["theta", "omega"]
         cols += [r.theta, r.omega]
-    if r.tau1 is not None:  # drive trains: motor-side torques and rotor speeds
-        names += ["tau1", "tau2", "w1", "w2"]
+    if r.tau1 is not None and r.tau2 is not None and r.w1 is not None and r.w2 is not None:
+        names += ["tau1", "tau2", "w1", "w2"]  # drive trains: motor torques, rotor speeds
         cols += [r.tau1, r.tau2, r.w1, r.w2]
     if args.terms and r.terms is not None:
         for k in TERM_NAMES:

@@ -211,6 +211,7 @@ def _drives_chunk(plan: SweepPlan, n: int, arm: ArmColumns, platform: PlatformCo
         out.update(_core.reduce_series(plan.t, r["M1"], r["M2"], d1, d2, threads=threads))
         out.update(_core.reduce_drives(plan.t, drives, r["tau1"], r["tau2"], r["w1"], r["w2"]))
     if "T_min" in plan.variables:
+        assert not isinstance(law, StateColumns)  # the plan refuses T_min of joint states
         s = _core.min_duration(n, arm, platform, law, drives, threads=threads)
         out["T_min"] = np.asarray(s["duration"], dtype=np.float64)
     return {v: np.ascontiguousarray(out[v], dtype=np.float64) for v in plan.variables}

@@ -44,6 +44,8 @@ Law = Cycloidal | PointToPoint
 #: Every name a grid may use.
 GRID_NAMES: tuple[str, ...] = (ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
                                + DRIVE_NAMES)
+#: The drive limits, which a grid may set to inf (no limit).
+_LIMITS: frozenset[str] = frozenset(n for n in DRIVE_NAMES if "_max" in n)
 #: The station's parameters that follow from its altitude.
 _STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
 
@@ -236,10 +238,13 @@ def _grid_axes(grid: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
             raise ParameterError(f"grid[{name!r}]: expected a 1-D array, got shape {arr.shape}")
         if arr.size == 0:
             raise ParameterError(f"grid[{name!r}]: empty")
-        bad = np.flatnonzero(~np.isfinite(arr))
+        # A drive's limits may be inf (no limit); everything else is finite.
+        ok = (np.isfinite(arr) | (arr == np.inf)) if name in _LIMITS else np.isfinite(arr)
+        bad = np.flatnonzero(~ok)
         if bad.size:
             raise ParameterError(
                 f"grid[{name!r}] = {arr[bad[0]]} (at index {bad[0]}): values must be finite"
+                + (" or inf" if name in _LIMITS else "")
             )
         arr.setflags(write=False)
         axes[name] = arr
@@ -501,7 +506,7 @@ def make_plan(
             base[k] = None if k in swept else _fixed_value("motion", k, v)
     has_drives = arm.drives is not None or any(k in axes for k in DRIVE_NAMES)
     if has_drives:
-        given = drive_params(arm.drives) if arm.drives is not None else {}
+        given: dict[str, Any] = drive_params(arm.drives) if arm.drives is not None else {}
         for k in DRIVE_NAMES:
             v = given.get(k, parameters.BY_NAME[k].default)
             base[k] = None if k in swept else _fixed_value("drives", k, v)
