@@ -416,7 +416,7 @@ def test_loads_with_rotors_balance_the_angular_momentum_about_the_axis(frame: st
     L = (moment("C1", 1.5) + moment("C2", 0.8) + moment("B", 0.3) + j1 * (s.dphi1 + w)
          + j2 * (s.dphi2 + w) + spin1 + spin2)
     bare = rrplane.inverse_dynamics(Arm(0.9, 0.7, 1.5, 0.8, payload=0.3), platform, law, t,
-                                    loads=True)
+                                    frame=frame, loads=True)
     # up to a few instants within the move (the rotors spin fastest there; a rest-to-rest move
     # ends with their spin where it started)
     for k in (1000, 2000, 3000, 4000):
