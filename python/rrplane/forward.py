@@ -410,8 +410,8 @@ def simulate(
     max_step: float | None = None,
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,
-    platform_torque: ArrayLike | PlatformTorque | None = None,
     output_every: int | None = None,
+    platform_torque: ArrayLike | PlatformTorque | None = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 

@@ -155,8 +155,12 @@ class SweepPlan:
         The reductions kept.
     threads : int or None
         Threads per chunk (None: all cores).
+    law_kind : {"cycloidal", "point_to_point"}, optional
+        The law's kind (:data:`LAW_NAMES`).
     station : dict of str to object, optional
         A station's recipe without the orbit (see :meth:`orbit`).
+    drives : bool, optional
+        Whether the designs have drive trains (the arm's, or a swept drive parameter).
     """
 
     kind: str
