@@ -221,3 +221,23 @@ def test_cli_size_prints_the_duration_and_plots(tmp_path: object) -> None:
     bad = subprocess.run([sys.executable, "-m", "rrplane", "size", "--duration", "1"],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "no drives" in bad.stderr
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--profile", "sinus"], "sinus"),
+    (["--profile", "trapezoidal", "--accel-fraction", "0.7"], "accel_fraction"),
+    (["--gear1", "0"], "gear"),
+    (["--rotor-inertia2", "-1e-4"], "rotor_inertia"),
+    (["--efficiency1", "1.5"], "efficiency"),
+    (["--coulomb2", "-0.1"], "coulomb"),
+    (["--torque-max1", "nan"], "torque-max1"),
+    (["--platform", "spin-up", "--omega", "1", "--spin-duration", "2"], "spin_duration"),
+    (["--platform", "general", "--gravity", "0", "-9.81", "--torque-max1", "0.01"],
+     "torque_max1 = 0.01 N m"),
+])
+def test_cli_size_bad_input_is_one_line_status_2(extra: list[str], message: str) -> None:
+    argv = [sys.executable, "-m", "rrplane", "size", "--duration", "1", "--gear1", "100",
+            "--gear2", "50", "--torque-max1", "1.3", "--torque-max2", "0.6", *extra]
+    r = subprocess.run(argv, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
