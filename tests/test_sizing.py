@@ -95,11 +95,14 @@ CASES = {
 @pytest.mark.parametrize("case", list(CASES))
 def test_against_a_dense_grid_of_durations(case: str) -> None:
     platform, extra = CASES[case]
-    arm = Arm(0.6, 0.5, 1.5, 0.8, drives=_drives(**extra))
+    # no speed limits: a torque limit binds, whose use depends on the platform and the field
+    arm = Arm(0.6, 0.5, 1.5, 0.8, drives=_drives(speed_max1=math.inf, speed_max2=math.inf,
+                                                 **extra))
     law = PointToPoint(1.2, -0.8, 1.0, profile="poly345", phi10=0.4, phi20=1.0)
     s = rrplane.min_duration(arm, platform, law, samples=NS)
     T = float(s.duration)
     assert 0 < T < math.inf
+    assert s.binding.item().startswith("torque")
     grid = T * np.geomspace(0.5, 2.0, 41)
     margins = np.array([min(_ratios(arm, platform, law, x).values()) for x in grid])
     assert np.all(margins[grid > T * (1 + 1e-9)] >= 1.0)  # every longer duration is feasible
