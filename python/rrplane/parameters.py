@@ -20,8 +20,16 @@ from dataclasses import dataclass
 from typing import Any
 
 from .drives import Drive
-from .laws import DEFAULT_ACCEL_FRACTION, PROFILES, PointToPoint
-from .model import EARTH_RADIUS, MU_EARTH, STATION_FIELDS, Cycloidal, Platform
+from .model import (
+    DEFAULT_ACCEL_FRACTION,
+    EARTH_RADIUS,
+    MU_EARTH,
+    PROFILES,
+    STATION_FIELDS,
+    Cycloidal,
+    Platform,
+    PointToPoint,
+)
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")
@@ -350,9 +358,25 @@ def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
     """The motion law of values by table name (None or absent: the default).
 
     Any of ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
-    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`. A wrong
-    combination raises :class:`PlatformSpecError` (the CLI and the TOML reader report it in
-    their own words); values are checked by the constructors (ParameterError).
+    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`.
+
+    Parameters
+    ----------
+    values : mapping of str to object
+        The motion's values by table name (``A1``, ``A2``, ``omega0``, ``duration``,
+        ``profile``, ``accel_fraction``, ``phi10``, ``phi20``).
+
+    Returns
+    -------
+    Cycloidal or PointToPoint
+        The law.
+
+    Raises
+    ------
+    PlatformSpecError
+        A wrong combination (the CLI and the TOML reader report it in their own words).
+    ParameterError
+        A bad value (checked by the constructors).
     """
     given = {k: v for k, v in values.items() if v is not None}
 

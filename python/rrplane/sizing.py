@@ -20,8 +20,7 @@ from . import _core
 from ._params import as_threads, broadcast_shape, size
 from .drives import Drive, as_drives, drive_columns, drive_params
 from .errors import NonFiniteError, ParameterError
-from .laws import PointToPoint
-from .model import Arm, Cycloidal, Platform
+from .model import Arm, Cycloidal, Platform, PointToPoint
 
 __all__ = ["LIMIT_NAMES", "LIMIT_UNITS", "Sizing", "min_duration", "with_duration"]
 

@@ -17,8 +17,7 @@ import numpy as np
 from .. import parameters
 from ..errors import ParameterError
 from ..forward import METHODS, Feedforward, Tracking
-from ..laws import PointToPoint
-from ..model import Arm, Cycloidal, Platform
+from ..model import Arm, Cycloidal, Platform, PointToPoint
 from .plan import (
     DRIVE_REDUCTIONS,
     FORWARD_REDUCTIONS,
