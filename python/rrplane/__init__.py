@@ -11,6 +11,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from .accessors import Energy, bias_forces, energy, mass_matrix
 from .derivatives import DERIVATIVE_PARAMS, Gradient
+from .drives import DRIVE_REDUCTIONS, Drive, drive_reductions
 from .dynamics import (
     TERM_NAMES,
     Equivalence,
@@ -48,6 +49,7 @@ from .model import (
     Platform,
     PointToPoint,
 )
+from .sizing import LIMIT_NAMES, Sizing, min_duration
 from .sweep import SweepStoreError, open_sweep, sweep
 
 try:
@@ -57,7 +59,9 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "DERIVATIVE_PARAMS",
+    "DRIVE_REDUCTIONS",
     "EARTH_RADIUS",
+    "LIMIT_NAMES",
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
     "MU_EARTH",
@@ -65,6 +69,7 @@ __all__ = [
     "TERM_NAMES",
     "Arm",
     "Cycloidal",
+    "Drive",
     "Energy",
     "Equivalence",
     "Feedforward",
@@ -87,16 +92,19 @@ __all__ = [
     "ShapeError",
     "SweepStoreError",
     "SimulationResult",
+    "Sizing",
     "TermTorques",
     "Tracking",
     "UnitsWarning",
     "__version__",
     "bias_forces",
+    "drive_reductions",
     "energy",
     "equivalence",
     "inverse_dynamics",
     "kinematics",
     "mass_matrix",
+    "min_duration",
     "open_sweep",
     "simulate",
     "sweep",

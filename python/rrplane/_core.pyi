@@ -17,6 +17,8 @@ TERM_NAMES: Final[list[str]]
 LOAD_NAMES: Final[list[str]]
 LOAD_REDUCTIONS: Final[list[str]]
 PROFILES: Final[list[str]]
+DRIVE_REDUCTIONS: Final[list[str]]
+DRIVE_FIELDS: Final[list[str]]
 MAX_THREADS: Final[int]
 MAX_STEPS: Final[int]
 DOP853_BELOW_RTOL: Final[float]
@@ -28,6 +30,9 @@ DEFAULT_MAX_STEPS: Final[int]
 KINEMATICS_NAMES: Final[list[str]]
 ACCESSOR_NAMES: Final[list[str]]
 DERIVATIVE_PARAMS: Final[list[str]]
+LIMIT_NAMES: Final[list[str]]
+NO_BINDING: Final[float]
+SIZING_FLOOR: Final[float]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -128,11 +133,21 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
-                     loads: bool | None = None) -> dict[str, _Array]: ...
+                     loads: bool | None = None,
+                     drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
+def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Array,
+                  w1: _Array, w2: _Array) -> dict[str, _Array]: ...
+def reduce_series(t: _Array, m1: _Array, m2: _Array, dphi1: _Array, dphi2: _Array, *,
+                  threads: int | None = None) -> dict[str, _Array]: ...
+def min_duration(n: int, arm: ArmColumns, platform: PlatformColumns,
+                 law: LawColumns | PointToPointColumns, drives: dict[str, _Array], *,
+                 samples: int | None = None, max_iter: int | None = None,
+                 rtol: float | None = None, threads: int | None = None) -> dict[str, _Array]: ...
 def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
                  t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
-             motion: LawColumns | PointToPointColumns | None = None) -> None: ...
+             motion: LawColumns | PointToPointColumns | None = None,
+             drives: dict[str, _Array] | None = None) -> None: ...
 def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
              torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
              method: str | None = None, rtol: float | None = None, atol: float | None = None,
@@ -143,7 +158,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              model_free: bool | None = None, platform_torque: _Array | None = None,
              platform_torque_t: _Array | None = None,
              platform_torque_cubic: bool | None = None,
-             output_every: int | None = None) -> dict[str, Any]: ...
+             output_every: int | None = None,
+             drives: dict[str, _Array] | None = None) -> dict[str, Any]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,

@@ -74,6 +74,12 @@ def _run(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike,
          threads: int | None) -> tuple[dict[str, NDArray[np.float64]], tuple[int, ...],
                                        NDArray[np.float64]]:
     _platform(platform)
+    if isinstance(arm, Arm) and getattr(arm, "drives", None) is not None:
+        # the rotors' inertia and their share of h and of the energy are not in these yet:
+        # refused rather than returned without them
+        raise ParameterError("arm: the accessors do not include drive trains yet (docs/theory.md "
+                             "§16.4); give the arm without drives=", name="drives",
+                             value=arm.drives)
     n, shape, arm_c, plat_c, motion_c, tt = _inputs(arm, platform, motion, t)
     out = _core.dynamics_accessors(n, arm_c, plat_c, motion_c, tt, threads=as_threads(threads))
     full = shape + tt.shape

@@ -67,6 +67,13 @@ class InverseResult:
     grad : dict of str to Gradient or None
         With ``wrt``: the derivatives of ``M1``, ``M2`` (and of the loads) with respect to each
         named parameter (docs/theory.md §16); None otherwise.
+    tau1, tau2 : numpy.ndarray or None
+        With drive trains (``Arm(..., drives=(d1, d2))``, docs/theory.md §15), the motor-side
+        torques (N m), shape ``S + t.shape``; ``M1``, ``M2`` then include the rotors' inertia
+        (in the platform frame within the ``relative`` and ``euler`` terms). None otherwise.
+    w1, w2 : numpy.ndarray or None
+        With drive trains, the rotors' speeds relative to their stators (rad/s), shape
+        ``S + t.shape``; None otherwise.
     """
 
     t: NDArray[np.float64]
@@ -78,6 +85,10 @@ class InverseResult:
     omega: NDArray[np.float64] | None = None
     computed_loads: Loads | None = None
     grad: dict[str, Gradient] | None = None
+    tau1: NDArray[np.float64] | None = None
+    tau2: NDArray[np.float64] | None = None
+    w1: NDArray[np.float64] | None = None
+    w2: NDArray[np.float64] | None = None
 
     @property
     def loads(self) -> Loads:
@@ -138,6 +149,10 @@ def _inputs(
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     t = as_times(t)
     parts = {**arm.params(), **platform.params()}
+    if arm.drives is not None:
+        from .drives import drive_params
+
+        parts.update(drive_params(arm.drives))
     motion_cols: _core.LawColumns | _core.PointToPointColumns | _core.StateColumns
     if isinstance(motion, (Cycloidal, PointToPoint)):
         parts.update(motion.params())
@@ -233,6 +248,15 @@ def inverse_dynamics(
     names = as_wrt(wrt) if wrt is not None else ()
     if names and isinstance(platform, Platform):
         check_applicable(names, platform, motion)
+    drives = arm.drives if isinstance(arm, Arm) else None
+    if names and drives is not None:
+        raise ParameterError(f"wrt = {names!r}: the derivatives do not include drive trains "
+                             "yet (docs/theory.md §16.2); differentiate the arm without "
+                             "drives=", name="wrt", value=names[0])
+    if drives is not None and isinstance(platform, Platform) and platform.kind == "free":
+        raise ParameterError("drives: drive trains are not modelled on a free platform "
+                             "(Platform.free) yet; use a prescribed platform", name="drives",
+                             value=drives)
     if isinstance(platform, Platform) and platform.kind == "free":
         if with_loads:
             raise ParameterError("loads = True: the loads are not computed on a free platform "
@@ -243,9 +267,14 @@ def inverse_dynamics(
         raise ParameterError("platform_torque: only a free platform (Platform.free) takes a "
                              "platform torque")
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
+    drive_c = None
+    if drives is not None:
+        from .drives import drive_columns
+
+        drive_c = drive_columns(drives, shape)
     out = _core.inverse_dynamics(
         n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
-        threads=as_threads(threads), loads=with_loads,
+        threads=as_threads(threads), loads=with_loads, drives=drive_c,
     )
     full = shape + t.shape
 
@@ -263,10 +292,13 @@ def inverse_dynamics(
                           for k in TERM_NAMES}
         fx, fy, mz, m0 = (get(q) for q in LOAD_NAMES)
         computed = Loads(fx, fy, mz, m0, terms=load_terms)
+    extra = {}
+    if drives is not None:
+        extra = {k: get(k) for k in ("tau1", "tau2", "w1", "w2")}
     grad = (gradients(n, shape, (arm_c, plat_c, motion_c), t, names, frame, with_loads, threads)
             if names else None)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
-                         computed_loads=computed, grad=grad)
+                         computed_loads=computed, grad=grad, **extra)
 
 
 def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,

@@ -24,6 +24,7 @@ from cli_runner import interruptible
 import rrplane
 from rrplane import _core
 
+from .drives_cross import SIZING_INTERRUPT, drives_cross
 from .harness import Wrong, check_finite
 
 ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
@@ -156,6 +157,30 @@ def arm(spec: dict[str, Any]) -> rrplane.Arm:
     no_coercion(**spec)
     _expect_shape("Arm.shape", a.shape, arm_shape(spec))
     return a
+
+
+def drive(kw: dict[str, Any]) -> Any:
+    """A Drive from hostile keywords, then an arm with it through inverse dynamics: a bad value
+    must be a ParameterError naming the parameter; an accepted one must give finite results."""
+    import math
+
+    try:
+        d = rrplane.Drive(**kw)
+    except rrplane.ParameterError as e:
+        named = [k for k in kw if any(str(e).startswith(k + c) for c in (" ", ":", "["))]
+        if not named:
+            raise Wrong(f"Drive({kw!r}) refused without naming a parameter: {e}") from None
+        raise
+    for k, v in kw.items():
+        a = np.asarray(v, dtype=float) if not isinstance(v, str) else None
+        if a is not None and a.size and k == "gear" and not np.all(np.isfinite(a) & (a > 0)):
+            raise Wrong(f"Drive accepted gear = {v!r}")
+        if a is not None and a.size and k == "efficiency" and not np.all((a > 0) & (a <= 1)):
+            raise Wrong(f"Drive accepted efficiency = {v!r}")
+    arm = rrplane.Arm(1.0, 0.8, 1.0, 0.5, drives=(d, rrplane.Drive(gear=3.0)))
+    r = rrplane.inverse_dynamics(arm, rrplane.Platform.rotating(0.5),
+                                 rrplane.Cycloidal(1.0, 2.0, 2 * math.pi), np.linspace(0, 1, 5))
+    return r.tau1, r.tau2, r.w1, r.w2
 
 
 KINDS = ("fixed", "rotating", "station", "spin-up", "general", "free")
@@ -787,13 +812,15 @@ def memory(what: str, n: int, nt: int) -> Any:
 
 
 ENTRIES: dict[str, Callable[..., Any]] = {
-    "Arm": arm, "Platform": platform, "Cycloidal": cycloidal, "JointStates": joint_states,
+    "Arm": arm, "Drive": drive, "Platform": platform, "Cycloidal": cycloidal,
+    "JointStates": joint_states,
     "PointToPoint": point_to_point,
     "SampledTorque": sampled_torque, "Tracking": tracking,
     "inverse_dynamics": inverse_dynamics, "equivalence": equivalence, "simulate": simulate,
     "sweep": sweep, "sweep_forward": forward_sweep, "store_damage": damaged_store,
     "open_sweep": open_sweep, "_core": core, "threads": threads_agree,
     "thread_pools": thread_pools, "cli": cli, "memory": memory,
+    "drives_cross": drives_cross,
 }
 
 
@@ -987,6 +1014,7 @@ INTERRUPTIBLE["simulate-free"] = (
     "rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform.free(2.0, omega=0.5), "
     "None, np.array([0.0, 100.0]), method='rk4', step=1e-7, max_steps=rrplane._core.MAX_STEPS, "
     "platform_torque=1.0)")
+INTERRUPTIBLE["min_duration"] = SIZING_INTERRUPT
 INTERRUPTIBLE["sweep-loads"] = (
     "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(omega=1.0, omega_dot=0.2, "
     "inertia=1.0), rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "

@@ -14,7 +14,7 @@
 //! `classes.rs`: their Python classes (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the
 //! exceptions of `rrplane.errors`; `args.rs`: scalar arguments; `run.rs`: pools, the GIL
 //! released with Ctrl-C polled, and output allocation; `accessors.rs`: kinematics (and the
-//! other accessors of one design's dynamics).
+//! other accessors of one design's dynamics); `sizing.rs`: the shortest move the drives allow.
 
 mod accessors;
 mod args;
@@ -22,7 +22,9 @@ mod classes;
 mod columns;
 mod derivatives;
 mod errors;
+mod reductions;
 mod run;
+mod sizing;
 
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
@@ -33,6 +35,7 @@ use classes::{
     group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
     PointToPointColumns, StateColumns, TorqueColumns,
 };
+use columns::Columns;
 use errors::{param_err, rr_err, to_py, Class};
 use numpy::PyReadonlyArray1;
 use numpy::{PyArray1, PyArrayMethods};
@@ -82,6 +85,89 @@ fn with_batch<'py, T>(
     f(&batch)
 }
 
+/// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
+fn drives_arg(py: Python<'_>, drives: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Columns>> {
+    match drives.filter(|d| !d.is_none()) {
+        Some(d) => {
+            let dict = d.cast::<PyDict>().map_err(|_| {
+                param_err(
+                    py,
+                    "drives",
+                    Some(d),
+                    "drives: expected a dict of DriveColumns fields".to_string(),
+                )
+            })?;
+            Ok(Some(Columns::from_dict(py, &columns::DRIVES, Some(dict))?))
+        }
+        None => Ok(None),
+    }
+}
+
+/// The drives' reductions (DRIVE_REDUCTIONS) of the series `tau1, tau2, w1, w2` (each
+/// `n * len(t)` values) over `t`: a dict of arrays of `n` values.
+#[pyfunction]
+fn reduce_drives<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    drives: &Bound<'py, PyAny>,
+    tau1: &Bound<'py, PyAny>,
+    tau2: &Bound<'py, PyAny>,
+    w1: &Bound<'py, PyAny>,
+    w2: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let cols = drives_arg(py, Some(drives))?
+            .ok_or_else(|| param_err(py, "drives", None, "drives: a dict is required"))?;
+        let held = cols.read(py)?;
+        let dc = held.drives()?;
+        let arrs = [
+            array_arg(py, "tau1", tau1)?,
+            array_arg(py, "tau2", tau2)?,
+            array_arg(py, "w1", w1)?,
+            array_arg(py, "w2", w2)?,
+        ];
+        let mut series: Vec<&[f64]> = Vec::new();
+        for a in &arrs {
+            series.push(
+                a.as_slice()
+                    .map_err(|_| param_err(py, "drives", None, "series not contiguous"))?,
+            );
+        }
+        let n = if t.is_empty() {
+            0
+        } else {
+            series[0].len() / t.len()
+        };
+        let arrays = zeros::<f64>(
+            py,
+            batch::DRIVE_REDUCTIONS.len(),
+            n,
+            "float64",
+            "reductions",
+        )?;
+        {
+            let mut w = writers(&arrays);
+            let bufs = slices(py, &mut w)?;
+            let Ok(out) = <[&mut [f64]; 7]>::try_from(bufs) else {
+                return Err(rr_err(
+                    py,
+                    Class::Internal,
+                    "seven reduction buffers expected",
+                ));
+            };
+            batch::reduce_drives(t, &dc, [series[0], series[1], series[2], series[3]], out)
+                .map_err(|e| to_py(py, e))?;
+        }
+        let out = PyDict::new(py);
+        for (key, a) in batch::DRIVE_REDUCTIONS.iter().zip(arrays) {
+            out.set_item(key, a)?;
+        }
+        Ok(out)
+    })
+}
+
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
 /// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term. With
 /// `loads`, also the loads on the platform `Fx`, `Fy`, `Mz`, `M0` (LOAD_NAMES) and, with
@@ -89,7 +175,7 @@ fn with_batch<'py, T>(
 /// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
-    loads=None))]
+    loads=None, drives=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
@@ -102,10 +188,14 @@ fn inverse_dynamics<'py>(
     terms: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let drive_cols = drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
         let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
@@ -125,12 +215,20 @@ fn inverse_dynamics<'py>(
                 }
             }
         }
+        if drive_cols.is_some() {
+            names.extend(batch::DRIVE_OUTPUTS.iter().map(|s| s.to_string()));
+        }
         with_batch(py, n, arm, platform, motion, t, |batch| {
             let len = batch.motion.samples();
             let arrays = zeros::<f64>(py, names.len(), len, "float64", "the torques")?;
             {
                 let mut w = writers(&arrays);
                 let mut bufs = slices(py, &mut w)?;
+                let drive_bufs = if drive_cols.is_some() {
+                    bufs.split_off(bufs.len() - batch::DRIVE_OUTPUTS.len())
+                } else {
+                    Vec::new()
+                };
                 let nt = if terms { 2 * TERM_NAMES.len() } else { 0 };
                 let mut rest = bufs.split_off(2);
                 let mut load_bufs = rest.split_off(nt);
@@ -148,7 +246,16 @@ fn inverse_dynamics<'py>(
                         loads: load_bufs,
                         terms: terms.then_some(load_terms),
                     });
-                    batch::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop)
+                    let drives =
+                        match (drive_cols.as_ref(), <[&mut [f64]; 4]>::try_from(drive_bufs)) {
+                            (Some(c), Ok([tau1, tau2, w1, w2])) => {
+                                Some((c, batch::DriveOut { tau1, tau2, w1, w2 }))
+                            }
+                            _ => None,
+                        };
+                    batch::inverse_dynamics_with_drives_until(
+                        batch, frame, out, loads, drives, stop,
+                    )
                 })?;
             }
             Ok(arrays)
@@ -203,16 +310,17 @@ fn joint_states<'py>(
 }
 
 /// Validates arm, platform and/or motion-law parameters (ArmColumns, PlatformColumns,
-/// LawColumns; each array of length 1 or `n`), raising the core's ParameterError for the first
+/// LawColumns, a dict of DriveColumns fields; each array of length 1 or `n`), raising the core's ParameterError for the first
 /// bad value. Lets the Python model objects fail at construction with the core's own rules.
 #[pyfunction]
-#[pyo3(signature = (n, arm=None, platform=None, motion=None))]
+#[pyo3(signature = (n, arm=None, platform=None, motion=None, drives=None))]
 fn validate<'py>(
     py: Python<'py>,
     n: &Bound<'py, PyAny>,
     arm: Option<&Bound<'py, PyAny>>,
     platform: Option<&Bound<'py, PyAny>>,
     motion: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<()> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
@@ -236,6 +344,9 @@ fn validate<'py>(
         if let Some(motion) = &motion {
             check(motion.law()?.validate(n))?;
         }
+        if let Some(d) = drives_arg(py, drives)? {
+            check(d.read(py)?.drives()?.validate(n))?;
+        }
         Ok(())
     })
 }
@@ -254,7 +365,7 @@ fn validate<'py>(
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
     cubic=None, feedforward=None, threads=None, free=None, model_free=None,
     platform_torque=None, platform_torque_t=None, platform_torque_cubic=None,
-    output_every=None))]
+    output_every=None, drives=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -281,8 +392,12 @@ fn simulate<'py>(
     platform_torque_t: Option<&Bound<'py, PyAny>>,
     platform_torque_cubic: Option<&Bound<'py, PyAny>>,
     output_every: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
+        let drive_cols = drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let defaults = Tolerances::default();
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
         let real = |name: &str, v: Option<&Bound<'py, PyAny>>| {
@@ -425,6 +540,7 @@ fn simulate<'py>(
             dq0,
             t,
             free,
+            drives: drive_cols,
         };
         // Every input is checked before anything is allocated.
         batch.validate(&method).map_err(|e| to_py(py, e))?;
@@ -665,6 +781,7 @@ fn check_times<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inverse_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce_drives, m)?)?;
     m.add_function(wrap_pyfunction!(joint_states, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
@@ -673,6 +790,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     accessors::register(m)?;
     derivatives::register(m)?;
+    sizing::register(m)?;
+    reductions::register(m)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;
@@ -687,6 +806,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // Whether the polynomial sin_cos fuses multiply-add (false on a CPU without FMA).
     m.add("FMA", rrcore::simd::fused())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
+    m.add("DRIVE_REDUCTIONS", batch::DRIVE_REDUCTIONS.to_vec())?;
+    m.add("DRIVE_FIELDS", columns::DRIVES.names())?;
     m.add("LOAD_NAMES", LOAD_NAMES.to_vec())?;
     m.add("LOAD_REDUCTIONS", sweep::LOAD_REDUCTIONS.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;

@@ -186,6 +186,7 @@ fn run_simulation(
         dq0: [&[0.0], &[0.0]],
         t,
         free: None,
+        drives: None,
     };
     let [a, b, c, d, e, f] = series;
     let out = SimOut {

@@ -213,10 +213,12 @@ pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usiz
 // ---- The column types, one file per group ----
 
 mod bodies;
+mod drives;
 mod free;
 mod laws;
 mod series;
 pub use bodies::{ArmColumns, PlatformColumns};
+pub use drives::DriveColumns;
 pub use free::{FreeColumns, PlatformTorqueColumns};
 pub use laws::{CycloidalColumns, LawColumns, PointToPointColumns};
 pub use series::{MotionColumns, StateColumns, TorqueColumns};

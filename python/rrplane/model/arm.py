@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import cast
+from typing import Any, cast
 
 from numpy.typing import ArrayLike
 
@@ -34,6 +34,10 @@ class Arm:
         Inertias about the centres of mass (kg m^2), non-negative (default ``m l^2 / 12``).
     payload : float or array_like or None, optional
         Point mass at B (kg), non-negative (default 0).
+    drives : tuple of two Drive, optional
+        The drive trains at O and A (:class:`rrplane.Drive`, docs/theory.md §15; default None:
+        ideal direct drives without rotors): the rotors' inertias join the dynamics and
+        inverse dynamics returns the motor-side torques and rotor speeds.
 
     Raises
     ------
@@ -50,6 +54,7 @@ class Arm:
     J1: Param | None = None
     J2: Param | None = None
     payload: Param | None = None
+    drives: Any = None
 
     def __init__(
         self,
@@ -63,7 +68,11 @@ class Arm:
         J1: ArrayLike | None = None,  # noqa: N803 (the paper's symbol)
         J2: ArrayLike | None = None,  # noqa: N803
         payload: ArrayLike | None = None,
+        drives: Any = None,
     ) -> None:
+        from ..drives import as_drives, drive_params
+
+        object.__setattr__(self, "drives", as_drives(drives))
         given = dict(l1=l1, l2=l2, m1=m1, m2=m2, c1=c1, c2=c2, J1=J1, J2=J2, payload=payload)
         for name, value in given.items():
             optional = name not in ("l1", "l2", "m1", "m2")  # None: the homogeneous default
@@ -71,6 +80,8 @@ class Arm:
                                else as_param(name, cast(ArrayLike, value)))
         shape = self.shape
         _core.validate(size(shape), arm=self.columns(shape))
+        if self.drives is not None:
+            broadcast_shape({**self.params(), **drive_params(self.drives)})
 
     def params(self) -> dict[str, Param | None]:
         """The parameters by name.

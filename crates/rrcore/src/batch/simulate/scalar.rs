@@ -4,7 +4,7 @@ use super::lanes::jacobi_series;
 use super::{Method, Row, SimBatch};
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::forward::accelerations_trig;
+use crate::algorithm::forward::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::gradient::gradient;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
@@ -14,7 +14,7 @@ use crate::error::Stop;
 use crate::lanes::real::fast_sin_cos;
 use crate::lanes::real::Lanes;
 use crate::lanes::simd;
-use crate::model::{Arm, Coeffs, Law, Platform, State};
+use crate::model::{Arm, Coeffs, Drives, Law, Platform, State};
 
 /// One design's torque source.
 #[derive(Debug, Clone, Copy)]
@@ -88,6 +88,7 @@ pub(super) struct System<'a> {
     k: Coeffs<f64>,
     platform: Platform,
     source: Source<'a>,
+    drives: Option<Drives>,
 }
 
 impl Ode<5> for System<'_> {
@@ -97,7 +98,11 @@ impl Ode<5> for System<'_> {
         let m = self.source.torque(t, y, &tr);
         let p = self.platform.state_at(t);
         let grad = gradient_forces(&self.arm, &self.platform, y[0], y[1]);
-        let [a1, a2] = accelerations_trig(&self.k, &p, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
+        let (q, dq) = ([y[0], y[1]], [y[2], y[3]]);
+        let [a1, a2] = match &self.drives {
+            None => accelerations_trig(&self.k, &p, &tr, q, dq, m, grad),
+            Some(d) => accelerations_with_drives(&self.k, &p, &tr, q, dq, m, grad, d),
+        };
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
 }
@@ -128,6 +133,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             k: arm.coeffs(),
             platform: batch.platform.get(b),
             source: batch.source(b),
+            drives: batch.drives.map(|d| d.get(b)),
         };
         let y0 = [
             at(batch.q0[0], b),
@@ -148,6 +154,9 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
                 let pl = &sys.platform;
                 h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
                     + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+                if let Some(d) = &sys.drives {
+                    h += d.jacobi(p.w, y[2], y[3]);
+                }
             }
             // Plain stores (iterator adapters are left as calls inside the big kernel).
             let v = [y[0], y[1], y[2], y[3], h, y[4]];
@@ -169,6 +178,13 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         };
         if !per_output {
             jacobi_series(&sys.k, &sys.platform, t_out, &mut row[..]);
+            // The rotors' share of H (docs/theory.md §15.5), per output after the series.
+            if let Some(d) = &sys.drives {
+                for (j, &t) in t_out.iter().enumerate() {
+                    let w = sys.platform.state_at(t).w;
+                    row[4][j] += d.jacobi(w, row[2][j], row[3][j]);
+                }
+            }
         }
         result
     }
