@@ -29,6 +29,7 @@ from peers.report import (
     versions,
     write_markdown,
 )
+from peers.round2 import bench_identify, bench_linsweep, bench_out, bench_small
 
 #: The entry point, re-executed as it was started.
 SCRIPT = BENCHES / "peers.py"
@@ -47,7 +48,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--cc", default=os.environ.get("CC", "cc"), help="C compiler")
     ap.add_argument("--cflags", default="-O2", help="C compiler flags for closed_form.c")
     ap.add_argument("--tol", type=float, default=1e-8, help="rtol = atol of dopri5 / DOP853")
-    ap.add_argument("--only", default="inverse,rk4,dopri5,sweep",
+    ap.add_argument("--only", default="inverse,rk4,dopri5,sweep,small,out,identify,linsweep",
                     help="comma-separated benchmarks to run")
     for name, full, quick, what in (
         ("inverse-samples", 10**7, 10**6, "inverse samples"),
@@ -58,6 +59,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         ("sweep-points", 10**6, 10**5, "sweep designs (a multiple of 10^4)"),
         ("sweep-samples", 1000, 1000, "sweep samples per design"),
         ("sweep-numpy-points", 20_000, 2_000, "sweep designs timed with numpy"),
+        ("small-calls", 20_000, 2_000, "calls per round of the small-call benchmark"),
+        ("out-samples", 10**7, 10**6, "samples of the out= benchmark"),
+        ("identify-samples", 10**5, 10**4, "samples of the identification benchmark"),
+        ("linsweep-side", 32, 12, "values per axis of the m1 x m2 x payload x J2 sweep"),
     ):
         ap.add_argument(f"--{name}", type=int, default=None,
                         help=f"{what} (default {full:g}, --quick {quick:g})")
@@ -128,6 +133,14 @@ def main(argv: list[str] | None = None) -> int:
             bench_dopri5(args, rep)
         if "sweep" in only:
             bench_sweep(args, rep)
+        if "small" in only:
+            bench_small(args, rep)
+        if "out" in only:
+            bench_out(args, rep)
+        if "identify" in only:
+            bench_identify(args, rep)
+        if "linsweep" in only:
+            bench_linsweep(args, rep)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
     env["run time"] = f"{time.perf_counter() - started:.0f} s"

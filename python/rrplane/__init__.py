@@ -34,6 +34,14 @@ from .forward import (
     Tracking,
     simulate,
 )
+from .identify import (
+    BASE_NAMES,
+    Identification,
+    Regressor,
+    base_parameters,
+    identify,
+    regressor,
+)
 from .kinematics import Kinematics, PointKinematics, kinematics
 from .laws import PROFILES, PointToPoint
 from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
@@ -46,6 +54,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
+    "BASE_NAMES",
     "EARTH_RADIUS",
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
@@ -56,6 +65,7 @@ __all__ = [
     "Cycloidal",
     "Equivalence",
     "Feedforward",
+    "Identification",
     "IntegrationError",
     "InternalError",
     "InverseResult",
@@ -69,6 +79,7 @@ __all__ = [
     "PlatformTorque",
     "PointKinematics",
     "PointToPoint",
+    "Regressor",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",
@@ -78,10 +89,13 @@ __all__ = [
     "Tracking",
     "UnitsWarning",
     "__version__",
+    "base_parameters",
     "equivalence",
+    "identify",
     "inverse_dynamics",
     "kinematics",
     "open_sweep",
+    "regressor",
     "simulate",
     "sweep",
 ]

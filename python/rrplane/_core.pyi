@@ -26,6 +26,8 @@ DEFAULT_ATOL: Final[float]
 DEFAULT_MIN_STEP: Final[float]
 DEFAULT_MAX_STEPS: Final[int]
 KINEMATICS_NAMES: Final[list[str]]
+REGRESSOR_NAMES: Final[list[str]]
+BASE_NAMES: Final[list[str]]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -126,7 +128,8 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
-                     loads: bool | None = None) -> dict[str, _Array]: ...
+                     loads: bool | None = None,
+                     out: tuple[_Array, _Array] | None = None) -> dict[str, _Array]: ...
 def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
                  t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
@@ -141,7 +144,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              model_free: bool | None = None, platform_torque: _Array | None = None,
              platform_torque_t: _Array | None = None,
              platform_torque_cubic: bool | None = None,
-             output_every: int | None = None) -> dict[str, Any]: ...
+             output_every: int | None = None,
+             out: list[_Array] | None = None) -> dict[str, Any]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,
@@ -151,7 +155,19 @@ def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                    frame: str | None = None, threads: int | None = None,
-                   loads: bool | None = None) -> dict[str, _Array]: ...
+                   loads: bool | None = None,
+                   linear: bool | None = None) -> dict[str, _Array]: ...
 def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
                motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
+
+class OneDesign:
+    """One design's column group held as plain numbers (the small-call fast path)."""
+
+def one_design(group: ArmColumns | PlatformColumns | LawColumns | PointToPointColumns
+               ) -> OneDesign | None: ...
+def inverse_one(arm: OneDesign, platform: OneDesign, motion: OneDesign, t: _Array,
+                out: tuple[_Array, _Array] | None = None) -> tuple[_Array, _Array] | None: ...
+def regressor(n: int, arm: ArmColumns, platform: PlatformColumns,
+              motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+              threads: int | None = None) -> dict[str, _Array]: ...

@@ -9,7 +9,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from ._out import out_arrays
 from ._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
+from ._small import inverse_one
 from .errors import ParameterError
 from .laws import PointToPoint
 from .loads import LOAD_NAMES, Loads, LoadTerm
@@ -166,6 +168,7 @@ def inverse_dynamics(
     threads: int | None = None,
     loads: bool = False,
     platform_torque: Any = None,
+    out: Any = None,
 ) -> InverseResult:
     """Motor torques M1, M2 that make the arm follow ``motion`` on ``platform``.
 
@@ -194,6 +197,12 @@ def inverse_dynamics(
     platform_torque : float, array_like or PlatformTorque, optional
         Free platforms only: the platform drive's torque about the axis (N m), a number or
         array (constant) or a :class:`rrplane.PlatformTorque`, as for :func:`rrplane.simulate`.
+    out : InverseResult or tuple of two numpy.ndarray, optional
+        Arrays to write ``M1`` and ``M2`` into instead of new ones: a previous result of the
+        same shape (its ``M1``, ``M2`` are overwritten) or a pair ``(M1, M2)``, each float64,
+        C-contiguous, writeable, of shape ``S + t.shape``, distinct. A loop of calls then
+        reuses its outputs (no fresh pages to fault in). The result returned holds these
+        arrays. Not with a free platform.
 
     Returns
     -------
@@ -205,7 +214,11 @@ def inverse_dynamics(
     ------
     ParameterError
         If an argument is of the wrong type, a parameter is outside its domain, the times
-        are not increasing, or a flag is not a bool (``loads`` must be True or False).
+        are not increasing, a flag is not a bool (``loads`` must be True or False), or an
+        ``out`` array is not a writeable C-contiguous float64 array.
+    ShapeError
+        If the parameters do not broadcast, or an ``out`` array's shape is not
+        ``S + t.shape``.
     NonFiniteError
         If a torque comes out infinite or NaN.
 
@@ -217,6 +230,15 @@ def inverse_dynamics(
     (:class:`Cycloidal`), and the result carries ``theta`` and ``omega`` (docs/theory.md
     §13.4). Only ``frame="inertial"`` is available there.
     """
+    # The fast path of one design (rrplane._small): exactly the plain call, every option at its
+    # default; anything else (a new option too: add it to this test) takes the general path.
+    if (loads is False and platform_torque is None and threads is None
+            and type(frame) is str and frame == "inertial" and type(t) is np.ndarray
+            and type(arm) is Arm and type(platform) is Platform
+            and type(motion) in _FAST_MOTIONS and platform.kind != "free"):
+        fast = inverse_one(arm, platform, motion, t, out, _out_pair)
+        if fast is not None:
+            return _result(t, fast[0], fast[1])
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
     if isinstance(platform, Platform) and platform.kind == "free":
@@ -224,19 +246,25 @@ def inverse_dynamics(
             raise ParameterError("loads = True: the loads are not computed on a free platform "
                                  "(Platform.free); use a prescribed platform of the same "
                                  "rate law")
+        if out is not None:
+            raise ParameterError("out: not available on a free platform (Platform.free)")
         return _inverse_free(arm, platform, motion, t, frame, threads, platform_torque)
     if platform_torque is not None:
         raise ParameterError("platform_torque: only a free platform (Platform.free) takes a "
                              "platform torque")
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
-    out = _core.inverse_dynamics(
-        n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
-        threads=as_threads(threads), loads=with_loads,
-    )
     full = shape + t.shape
+    given = None if out is None else _out_pair(out, full)
+    flat = None if given is None else (given[0].reshape(-1), given[1].reshape(-1))
+    res = _core.inverse_dynamics(
+        n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
+        threads=as_threads(threads), loads=with_loads, out=flat,
+    )
 
     def get(key: str) -> NDArray[np.float64]:
-        return out[key].reshape(full)
+        if given is not None and key in ("M1", "M2"):
+            return given[0] if key == "M1" else given[1]
+        return res[key].reshape(full)
 
     terms = None
     if frame == "platform":
@@ -251,6 +279,27 @@ def inverse_dynamics(
         computed = Loads(fx, fy, mz, m0, terms=load_terms)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
                          computed_loads=computed)
+
+
+def _out_pair(out: Any, shape: tuple[int, ...]) -> tuple[NDArray[np.float64],
+                                                         NDArray[np.float64]]:
+    """The ``(M1, M2)`` arrays of ``out=``, checked (rrplane._out)."""
+    m1, m2 = out_arrays(out, ("M1", "M2"), shape, InverseResult)
+    return m1, m2
+
+
+#: The motions of the fast path.
+_FAST_MOTIONS = (Cycloidal, PointToPoint)
+
+
+def _result(t: NDArray[np.float64], m1: NDArray[np.float64],
+            m2: NDArray[np.float64]) -> InverseResult:
+    """An inertial-frame :class:`InverseResult` without terms or loads, made without the
+    dataclass's ``__init__`` (eight ``object.__setattr__`` calls: a third of a small call)."""
+    r = object.__new__(InverseResult)
+    r.__dict__.update(t=t, M1=m1, M2=m2, frame="inertial", terms=None, theta=None,
+                      omega=None, computed_loads=None)
+    return r
 
 
 def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
+from ._out import out_arrays
 from ._params import (
     METHODS,
     Param,
@@ -406,6 +407,7 @@ def simulate(
     threads: int | None = None,
     platform_torque: ArrayLike | PlatformTorque | None = None,
     output_every: int | None = None,
+    out: Any = None,
 ) -> SimulationResult:
     """Integrate the arm's motion under the motor torques of ``torque``.
 
@@ -455,6 +457,12 @@ def simulate(
         Free platforms only: the torque of the platform's drive about its axis (N m), a
         number or an array broadcast over the batch (constant in time) or a
         :class:`PlatformTorque` (sampled). Default: none.
+    out : SimulationResult, mapping or sequence of numpy.ndarray, optional
+        Arrays to write the series into instead of new ones: a previous result of the same
+        shape (its ``phi1 phi2 dphi1 dphi2 H work``, and ``theta omega`` on a free platform,
+        are overwritten), a mapping of those names, or the arrays in that order; each float64,
+        C-contiguous, writeable, of shape ``S + t[::output_every].shape``, distinct. A loop of
+        calls then reuses its outputs. The result returned holds these arrays.
 
     Returns
     -------
@@ -464,7 +472,10 @@ def simulate(
     Raises
     ------
     ParameterError
-        Bad arguments (non-finite q0, non-increasing t, rtol <= 0, ...).
+        Bad arguments (non-finite q0, non-increasing t, rtol <= 0, an ``out`` array that is
+        not a writeable C-contiguous float64 array, ...).
+    ShapeError
+        Parameters that do not broadcast, or an ``out`` array not of the result's shape.
     IntegrationError
         Step size underflow, non-finite state or ``max_steps`` exceeded; names the batch index
         (flattened) and the time reached.
@@ -514,24 +525,27 @@ def simulate(
         torque_cols = _core.TorqueColumns(t=torque.t, M1=samples["M1"], M2=samples["M2"])
     else:
         torque_cols = _core.TorqueColumns() if plan is None else plan.columns(shape)
-    out = _core.simulate(
+    names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
+    if platform.kind == "free":
+        names += ("theta", "omega")
+    full = shape + t[::every].shape
+    given = None if out is None else out_arrays(out, names, full, SimulationResult)
+    res = _core.simulate(
         n, arm.columns(shape), platform.columns(shape), kind, torque_cols,
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
         cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
         threads=threads, free=platform.kind == "free", model_free=model_free, output_every=every,
         **_drive(platform_torque, platform, shape),
+        out=None if given is None else [a.reshape(-1) for a in given],
     )
     t = t[::every]
-    full = shape + t.shape
-    names: tuple[str, ...] = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
-    if platform.kind == "free":
-        names += ("theta", "omega")
-    series = {k: out[k].reshape(full) for k in names}
+    series = ({k: res[k].reshape(full) for k in names} if given is None else
+              dict(zip(names, given)))
     return SimulationResult(
-        t=t, **series, accepted=out["accepted"].astype(np.int64).reshape(shape),
-        rejected=out["rejected"].astype(np.int64).reshape(shape),
-        evaluations=out["evaluations"].astype(np.int64).reshape(shape), method=out["method"],
+        t=t, **series, accepted=res["accepted"].astype(np.int64).reshape(shape),
+        rejected=res["rejected"].astype(np.int64).reshape(shape),
+        evaluations=res["evaluations"].astype(np.int64).reshape(shape), method=res["method"],
     )
 
 

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._params import Param, as_param, as_times, broadcast_shape, columns, size
+from ._small import columns_of_one, without_cache
 from .errors import ParameterError
 from .model import AMPLITUDE_CEILING, JointStates, _repr, _units_warning
 
@@ -118,6 +119,9 @@ class PointToPoint:
 
     def columns(self, shape: tuple[int, ...]) -> _core.PointToPointColumns:
         """The core's columns of the law broadcast to the batch shape ``shape``."""
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(
+                self, lambda: _core.PointToPointColumns(**columns(self.params(), ())))
         return _core.PointToPointColumns(**columns(self.params(), shape))
 
     @property
@@ -136,6 +140,10 @@ class PointToPoint:
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's cached columns (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return _repr(self, {**self.params(), "profile": self.profile})

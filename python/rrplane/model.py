@@ -28,6 +28,7 @@ from ._params import (
     columns,
     size,
 )
+from ._small import columns_of_one, without_cache
 from .errors import ParameterError, UnitsWarning
 
 #: Earth's gravitational parameter, eq. (22) of the paper (m^3/s^2).
@@ -133,12 +134,18 @@ class Arm:
         rrplane._core.ArmColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(self, lambda: _core.ArmColumns(**columns(self.params(), ())))
         return _core.ArmColumns(**columns(self.params(), shape))
 
     @property
     def shape(self) -> tuple[int, ...]:
         """Batch shape of the arm's parameters."""
         return broadcast_shape(self.params())
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's cached columns (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return _repr(self, self.params())
@@ -448,6 +455,8 @@ class Platform:
         rrplane._core.PlatformColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(self, lambda: _core.PlatformColumns(**columns(self.params(), ())))
         return _core.PlatformColumns(**columns(self.params(), shape))
 
     def params(self) -> dict[str, Param]:
@@ -473,6 +482,19 @@ class Platform:
     def shape(self) -> tuple[int, ...]:
         """Batch shape of the platform's parameters."""
         return broadcast_shape(self.params())
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's cached columns (rrplane._small), and
+        # with the recipe as a plain dict (a mappingproxy does not pickle).
+        state = without_cache(self.__dict__)
+        if isinstance(state.get("recipe"), MappingProxyType):
+            state["recipe"] = dict(state["recipe"])
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        if isinstance(state.get("recipe"), dict):
+            state = {**state, "recipe": MappingProxyType(state["recipe"])}
+        self.__dict__.update(state)
 
     def __repr__(self) -> str:
         return _repr(self, {"kind": self.kind, **self.params()})
@@ -679,6 +701,8 @@ class Cycloidal:
         rrplane._core.LawColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(self, lambda: _core.LawColumns(**columns(self.params(), ())))
         return _core.LawColumns(**columns(self.params(), shape))
 
     @property
@@ -708,6 +732,10 @@ class Cycloidal:
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's cached columns (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return _repr(self, self.params())

@@ -208,6 +208,11 @@ impl Columns {
         Ok(Columns { schema, arrays })
     }
 
+    /// The group's schema.
+    pub fn schema(&self) -> &'static Schema {
+        self.schema
+    }
+
     pub fn clone_ref(&self, py: Python<'_>) -> Self {
         Columns {
             schema: self.schema,
@@ -256,7 +261,7 @@ pub struct Held<'py> {
 
 impl Held<'_> {
     /// The field `name` of the schema, if given.
-    fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
+    pub fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
         let what = self.schema.what;
         let Some(i) = self.schema.fields.iter().position(|(f, _)| *f == name) else {
             return Err(rr_err(

@@ -21,12 +21,14 @@ mod args;
 mod classes;
 mod columns;
 mod errors;
+mod regressor;
 mod run;
+mod small;
 
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
 };
-use run::{guarded, run, slices, writers, zeros};
+use run::{guarded, run, run_sized, slices, writers, zeros};
 
 use classes::{
     group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
@@ -87,8 +89,10 @@ fn with_batch<'py, T>(
 /// `terms` in the platform frame, `<term>.Fx` ... `<term>.M0`.
 /// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
 #[pyfunction]
+/// `out=(M1, M2)`: two 1-D, C-contiguous, writeable float64 arrays of `n * len(t)` values to
+/// fill instead of fresh ones (returned under `M1`, `M2`).
 #[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
-    loads=None))]
+    loads=None, out=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
@@ -101,6 +105,7 @@ fn inverse_dynamics<'py>(
     terms: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
+    out: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
@@ -126,9 +131,22 @@ fn inverse_dynamics<'py>(
         }
         with_batch(py, n, arm, platform, motion, t, |batch| {
             let len = batch.motion.samples();
-            let arrays = zeros::<f64>(py, names.len(), len, "float64", "the torques")?;
+            let arrays = match &out {
+                None => zeros::<f64>(py, names.len(), len, "float64", "the torques")?,
+                Some(pair) => {
+                    let mut given = small::out_pair(py, pair, len)?;
+                    given.extend(zeros::<f64>(
+                        py,
+                        names.len() - 2,
+                        len,
+                        "float64",
+                        "the torques",
+                    )?);
+                    given
+                }
+            };
             {
-                let mut w = writers(&arrays);
+                let mut w = small::try_writers(py, &arrays)?;
                 let mut bufs = slices(py, &mut w)?;
                 let nt = if terms { 2 * TERM_NAMES.len() } else { 0 };
                 let mut rest = bufs.split_off(2);
@@ -137,7 +155,7 @@ fn inverse_dynamics<'py>(
                 let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
                     return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
                 };
-                run(py, threads, |stop| {
+                run_sized(py, len, threads, |stop| {
                     let out = InverseOut {
                         m1,
                         m2,
@@ -248,12 +266,14 @@ fn validate<'py>(
 /// (`DEFAULT_*`); an unset method is DOP853 for `rtol < DOP853_BELOW_RTOL` (dopri5 under
 /// sampled torques), else dopri5.
 /// `output_every = k` writes only `t[::k]` (RK4 still steps through every time of `t`).
+/// `out`: the series' arrays to fill instead of fresh ones (six, eight on a free platform, in
+/// the order of the names above; each 1-D, C-contiguous, writeable float64 of `n * len(t)`).
 #[pyfunction]
 #[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
     rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
     cubic=None, feedforward=None, threads=None, free=None, model_free=None,
     platform_torque=None, platform_torque_t=None, platform_torque_cubic=None,
-    output_every=None))]
+    output_every=None, out=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -280,6 +300,7 @@ fn simulate<'py>(
     platform_torque_t: Option<&Bound<'py, PyAny>>,
     platform_torque_cubic: Option<&Bound<'py, PyAny>>,
     output_every: Option<&Bound<'py, PyAny>>,
+    out: Option<Vec<Bound<'py, PyAny>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let defaults = Tolerances::default();
@@ -429,10 +450,13 @@ fn simulate<'py>(
         batch.validate(&method).map_err(|e| to_py(py, e))?;
         let len = n.saturating_mul(forward::output_times(t, every).len());
         let k = if is_free { 8 } else { 6 };
-        let arrays = zeros::<f64>(py, k, len, "float64", "the simulated series")?;
+        let arrays = match &out {
+            None => zeros::<f64>(py, k, len, "float64", "the simulated series")?,
+            Some(given) => small::out_series(py, given, k, len)?,
+        };
         let counts = zeros::<u64>(py, 3, n, "uint64", "the step counts")?;
         let stats = {
-            let mut w = writers(&arrays);
+            let mut w = small::try_writers(py, &arrays)?;
             let mut bufs = slices(py, &mut w)?;
             let platform = if is_free {
                 let extra = bufs.split_off(6);
@@ -444,9 +468,28 @@ fn simulate<'py>(
                 None
             };
             let series = six(py, bufs)?;
-            run(py, threads, |stop| {
-                forward::simulate_every(&batch, method, every, SimOut { series, platform }, stop)
-            })?
+            // Inline only when the steps are bounded small up front (RK4 on the output times,
+            // or a small max_steps): an adaptive run may take many more steps than outputs,
+            // and must then stay interruptible.
+            let steps = match &method {
+                Method::Rk4 { step: None, .. } => t.len() as u64,
+                _ => max_steps,
+            };
+            let work = (n as u64).saturating_mul(steps.min(max_steps));
+            run_sized(
+                py,
+                usize::try_from(work).unwrap_or(usize::MAX),
+                threads,
+                |stop| {
+                    forward::simulate_every(
+                        &batch,
+                        method,
+                        every,
+                        SimOut { series, platform },
+                        stop,
+                    )
+                },
+            )?
         };
         for (a, pick) in counts.iter().zip([
             (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
@@ -587,8 +630,11 @@ fn inverse_free<'py>(
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
 /// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
 /// Arguments as for [`inverse_dynamics`].
+/// `linear=False` forces the direct path (default: the regressor's fast path when the designs
+/// share their kinematics and differ only in inertial parameters, see rrcore's batch::linear).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None, loads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None, loads=None,
+    linear=None))]
 #[allow(clippy::too_many_arguments)]
 fn reduce_inverse<'py>(
     py: Python<'py>,
@@ -600,12 +646,14 @@ fn reduce_inverse<'py>(
     frame: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
+    linear: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
         let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let linear = linear.map_or(Ok(true), |v| bool_arg(py, "linear", v))?;
         let mut names: Vec<&str> = sweep::REDUCTIONS.to_vec();
         if loads {
             names.extend(sweep::LOAD_REDUCTIONS);
@@ -628,7 +676,7 @@ fn reduce_inverse<'py>(
                     None
                 };
                 run(py, threads, |stop| {
-                    sweep::reduce_inverse_with_loads_until(batch, frame, out, load_out, stop)
+                    sweep::reduce_inverse_paths_until(batch, frame, out, load_out, linear, stop)
                 })?;
             }
             Ok(arrays)
@@ -670,6 +718,18 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
+    m.add_function(wrap_pyfunction!(small::one_design, m)?)?;
+    m.add_function(wrap_pyfunction!(regressor::regressor, m)?)?;
+    m.add(
+        "REGRESSOR_NAMES",
+        rrcore::batch::regressor::REGRESSOR_NAMES.to_vec(),
+    )?;
+    m.add(
+        "BASE_NAMES",
+        rrcore::algorithm::regressor::BASE_NAMES.to_vec(),
+    )?;
+    m.add_function(wrap_pyfunction!(small::inverse_one, m)?)?;
+    m.add_class::<small::OneDesign>()?;
     accessors::register(m)?;
     m.add_class::<ArmColumns>()?;
     m.add_class::<PlatformColumns>()?;

@@ -125,6 +125,31 @@ pub fn run<T: Send>(
     }
 }
 
+/// Work (samples, or steps times trajectories) at or below which [`run_sized`] runs on the
+/// calling thread with the GIL held: one chunk of the core's batches
+/// (`rrcore::batch::CHUNK` samples), which the pool would run on one thread anyway. Measured:
+/// handing such a job to the pool and waiting for it costs 10-30 us (far more on a busy
+/// machine), the job itself 5-60 us; it finishes well before a Ctrl-C poll would fire.
+pub const INLINE_WORK: usize = rrcore::batch::CHUNK;
+
+/// [`run`] for a job of `work` units: at or below [`INLINE_WORK`] it runs inline on this thread
+/// (no pool, no hand-off, GIL held; the core splits it the same way, so the results are the
+/// same bits as on any number of threads); above, exactly [`run`].
+pub fn run_sized<T: Send>(
+    py: Python<'_>,
+    work: usize,
+    threads: Option<usize>,
+    f: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
+) -> PyResult<T> {
+    if work > INLINE_WORK {
+        return run(py, threads, f);
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(&rrcore::error::NEVER))) {
+        Ok(r) => r.map_err(|e| to_py(py, e)),
+        Err(p) => Err(internal(py, &*p)),
+    }
+}
+
 /// What a task of [`run`] returned (or its panic); `None` if it ended without a result.
 type Outcome<T> = Option<std::thread::Result<rrcore::Result<T>>>;
 
@@ -161,6 +186,9 @@ where
     }
 }
 
+/// Outputs of at most this many bytes in all are allocated directly (see [`zeros`]).
+const SMALL_OUTPUT: usize = 1 << 16;
+
 /// `k` output arrays of `len` zeros, allocated by numpy (`numpy.zeros`: its allocator asks the
 /// kernel for huge pages on large arrays, so the core's first writes fault ~500 times less
 /// than into a fresh `Vec`). The size is checked first; a failed allocation is a MemoryError
@@ -184,10 +212,17 @@ pub fn zeros<'py, T: numpy::Element>(
             "{k} x {len} x {size} bytes (more than the address space)"
         ))));
     };
-    let numpy_zeros = py.import("numpy")?.getattr("zeros")?;
     let mut out = Vec::new();
     out.try_reserve_exact(k)
         .map_err(|_| PyMemoryError::new_err(describe(format!("{bytes} bytes"))))?;
+    if bytes <= SMALL_OUTPUT {
+        // Small: no huge pages to gain, and importing numpy.zeros costs more than the call.
+        for _ in 0..k {
+            out.push(PyArray1::<T>::zeros(py, len, false));
+        }
+        return Ok(out);
+    }
+    let numpy_zeros = py.import("numpy")?.getattr("zeros")?;
     for _ in 0..k {
         let a = numpy_zeros.call1((len, dtype)).map_err(|e| {
             if e.is_instance_of::<PyMemoryError>(py) {

@@ -7,6 +7,7 @@
 //!   and platform frame (with its terms);
 //! * [`energy`]: the Jacobi integral;
 //! * [`gradient`]: the central field's gravity-gradient forces and potential;
+//! * [`regressor`]: the torques as a linear function of the base inertial parameters;
 //! * [`kinematics`]: positions, velocities, accelerations of A, B and the centres;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
 //! * [`free`]: the three-coordinate equations of a free platform (f64 only);
@@ -22,4 +23,5 @@ pub mod integrate;
 pub mod inverse;
 pub mod kinematics;
 pub mod loads;
+pub mod regressor;
 pub mod torque;

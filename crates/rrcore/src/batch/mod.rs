@@ -12,14 +12,17 @@
 //! * [`free_inverse`]: inverse dynamics on a free platform (with its angle and rate);
 //! * [`kinematics`]: positions, velocities and accelerations of the arm's points;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
+//! * [`regressor`]: the regressor of the torques in the base inertial parameters;
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series.
 
 pub mod free_inverse;
 pub mod inverse;
 pub mod kinematics;
+pub(crate) mod linear;
 pub mod motion;
 pub(crate) mod parallel;
 pub mod reduce;
+pub mod regressor;
 pub mod simulate;
 
 use crate::columns::check_reach;

@@ -58,7 +58,7 @@ where
         }
     }
     let first = std::sync::Mutex::new(None::<NonFiniteAt>);
-    chunks.into_par_iter().enumerate().for_each(|(k, mut c)| {
+    let each = |(k, mut c): (usize, Vec<&mut [f64]>)| {
         if stop.raised() {
             return;
         }
@@ -77,7 +77,15 @@ where
                 }
             }
         }
-    });
+    };
+    // One chunk runs on the calling thread: handing it to the pool and waiting for it costs
+    // 10-30 us, more than a small call's work. The chunks are the same either way, so the
+    // results do not depend on it (nor on the number of threads).
+    if chunks.len() <= 1 {
+        chunks.into_iter().enumerate().for_each(each);
+    } else {
+        chunks.into_par_iter().enumerate().for_each(each);
+    }
     stop.check()?;
     Ok(first.into_inner().unwrap_or_else(|e| e.into_inner()))
 }

@@ -18,12 +18,14 @@
 
 use crate::algorithm::loads::Loads;
 use crate::batch::inverse::{Design, Frame};
+use crate::batch::linear::Linear;
 use crate::batch::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use crate::batch::parallel::for_each_chunk_of;
 use crate::batch::Batch;
 use crate::columns::check_times;
 use crate::error::{try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::real::{Lanes, Real};
+use crate::lanes::simd;
 use crate::lanes::W;
 
 /// Names of the reductions, in the order of [`reduce_inverse`]'s outputs.
@@ -188,6 +190,8 @@ struct ReduceChunk<'a, 'b, 'c> {
     batch: &'a Batch<'a>,
     frame: Frame,
     loads: bool,
+    /// The shared regressor, when the designs differ only in inertial parameters.
+    linear: Option<&'a Linear>,
     shared: Option<&'a SharedMotion>,
     weights: &'a [f64],
     start: usize,
@@ -198,7 +202,23 @@ impl ReduceChunk<'_, '_, '_> {
     fn run(self) {
         let t = self.batch.motion.t;
         let span = t[t.len() - 1] - t[0];
+        let fast = self.linear.map(|lin| {
+            simd::dispatch(LinearChunk {
+                lin,
+                batch: self.batch,
+                weights: self.weights,
+                span,
+                start: self.start,
+                count: self.out[0].len(),
+            })
+        });
         for k in 0..self.out[0].len() {
+            if let Some(Some(values)) = fast.as_ref().map(|f| f[k]) {
+                for (buf, v) in self.out.iter_mut().zip(values) {
+                    buf[k] = v;
+                }
+                continue;
+            }
             let design = self.batch.design(self.start + k);
             let work = ReduceDesign {
                 batch: self.batch,
@@ -221,6 +241,28 @@ impl ReduceChunk<'_, '_, '_> {
                 buf[k] = v;
             }
         }
+    }
+}
+
+/// The fast path's reductions of `count` designs from `start` (None for a design whose
+/// reductions are not all finite: the direct path redoes it), compiled for the best
+/// instruction set.
+struct LinearChunk<'a> {
+    lin: &'a Linear,
+    batch: &'a Batch<'a>,
+    weights: &'a [f64],
+    span: f64,
+    start: usize,
+    count: usize,
+}
+
+impl simd::Kernel for LinearChunk<'_> {
+    type Output = Vec<Option<[f64; 9]>>;
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        (self.start..self.start + self.count)
+            .map(|b| self.lin.reduce(self.batch, b, self.weights, self.span))
+            .collect()
     }
 }
 
@@ -306,6 +348,21 @@ pub fn reduce_inverse_with_loads_until(
     loads: Option<[&mut [f64]; 5]>,
     stop: &Stop,
 ) -> Result<()> {
+    reduce_inverse_paths_until(batch, frame, out, loads, true, stop)
+}
+
+/// [`reduce_inverse_with_loads_until`] with the choice of path: `linear` lets a batch whose
+/// designs share their kinematics and differ only in inertial parameters take the regressor's
+/// fast path ([`crate::batch::linear`]; equal to the direct path up to rounding); `false`
+/// always takes the direct path.
+pub fn reduce_inverse_paths_until(
+    batch: &Batch<'_>,
+    frame: Frame,
+    out: [&mut [f64]; 9],
+    loads: Option<[&mut [f64]; 5]>,
+    linear: bool,
+    stop: &Stop,
+) -> Result<()> {
     batch.validate()?;
     check_times("t", batch.motion.t, 2)?;
     let n = batch.motion.n;
@@ -321,12 +378,18 @@ pub fn reduce_inverse_with_loads_until(
     }
     let shared = batch.motion.shared();
     let weights = trapezoid_weights(batch.motion.t)?;
+    // The torques are the same in both frames; the loads have no regressor here.
+    let linear = match (frame, with_loads, linear) {
+        (Frame::Inertial, false, true) => Linear::new(batch, stop)?,
+        _ => None,
+    };
     // Non-finite reductions are reported per design (`nonfinite`), not as an error.
     for_each_chunk_of(DESIGNS_PER_TASK, out, 0, stop, |start, out| {
         ReduceChunk {
             batch,
             frame,
             loads: with_loads,
+            linear: linear.as_ref(),
             shared: shared.as_ref(),
             weights: &weights,
             start,

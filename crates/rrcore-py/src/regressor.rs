@@ -1,0 +1,44 @@
+//! The regressor entry (`_core.regressor`): `M = Y pi` in the base inertial parameters
+//! (rrcore::regressor, docs/theory.md §17).
+
+use crate::args::count_arg;
+use crate::run::{guarded, run_sized, slices, writers, zeros};
+use crate::with_batch;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrcore::batch::regressor::{regressor_until, REGRESSOR_NAMES};
+
+/// The regressor of a batch: a dict of eight flat arrays of `n * len(t)` values named by
+/// `REGRESSOR_NAMES` (`M1.A11` ... `M2.K2`). Arguments as for `inverse_dynamics`; the motion
+/// is a law or joint states. A central field is a ParameterError.
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, threads=None))]
+pub fn regressor<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let threads = crate::args::threads_arg(py, threads)?;
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            let len = batch.motion.samples();
+            let arrays = zeros::<f64>(py, REGRESSOR_NAMES.len(), len, "float64", "the regressor")?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                run_sized(py, len, threads, |stop| regressor_until(batch, bufs, stop))?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (name, a) in REGRESSOR_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
+        Ok(out)
+    })
+}

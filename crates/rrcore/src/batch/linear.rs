@@ -1,0 +1,228 @@
+//! The sweep's fast path for grids over inertial parameters only: the torques are linear in
+//! the base parameters, `M = Y pi` (docs/theory.md §17), so when every design shares the
+//! kinematics (one motion, one platform, one `l1`) the regressor is computed once, and each
+//! design's torques are four multiply-adds per sample instead of the closed form.
+//!
+//! The reductions are those of [`crate::batch::reduce`], summed per design in the same lane
+//! order; they differ from the direct path's only by rounding (`Y pi` against the closed form,
+//! a few ulps). A design with any non-finite reduction is recomputed by the direct path, so the
+//! NaN rules and the `nonfinite` flag are the direct path's exactly.
+
+use super::motion::{joint_states_until, MotionBatch};
+use super::Batch;
+use crate::algorithm::inverse::Trig;
+use crate::algorithm::regressor::{base_params, rows, BASE};
+use crate::columns::MotionColumns;
+use crate::error::{try_vec, Result, Stop};
+use crate::lanes::real::{Lanes, Real};
+use crate::lanes::W;
+use crate::model::motion::State;
+
+/// Largest time count of the fast path (its columns stay in cache).
+const MAX_TIMES: usize = 1 << 16;
+
+/// The shared regressor of a batch, padded to whole lane blocks (zero rows, zero weights).
+pub(crate) struct Linear {
+    /// Rows of M1 and of M2, one column per base parameter.
+    y: [Vec<f64>; 2 * BASE],
+    /// `phi1'` and `phi2' - phi1'`: the powers are `P1 = M1 phi1'`, `P2 = M2 (phi2' - phi1')`.
+    rate: [Vec<f64>; 2],
+}
+
+/// True when every design of `batch` moves alike on one platform with one `l1`, in a uniform
+/// field: the regressor is then shared.
+fn shared_kinematics(batch: &Batch<'_>) -> bool {
+    let nt = batch.motion.t.len();
+    let one = |c: &[f64]| c.len() == 1;
+    let opt = |c: Option<&[f64]>| c.is_none_or(one);
+    let p = &batch.platform;
+    let platform = one(p.omega)
+        && one(p.omega_dot)
+        && one(p.radius)
+        && one(p.gx)
+        && one(p.gy)
+        && opt(p.spin_duration)
+        && opt(p.inertia)
+        && p.gradient_mu.is_none_or(|c| c.iter().all(|&v| v == 0.0));
+    let motion = match &batch.motion.motion {
+        MotionColumns::Cycloidal(l) => l.omega0.len() == 1 && l.pose_shared(),
+        MotionColumns::PointToPoint(l) => l.all_shared(),
+        MotionColumns::States(s) => s.columns().iter().all(|(_, c)| c.len() == nt),
+    };
+    batch.motion.n >= 2 && nt <= MAX_TIMES && one(batch.arm.l1) && platform && motion
+}
+
+impl Linear {
+    /// The shared regressor of `batch`, or None when the designs do not share their
+    /// kinematics (see [`shared_kinematics`]).
+    pub(crate) fn new(batch: &Batch<'_>, stop: &Stop) -> Result<Option<Linear>> {
+        if !shared_kinematics(batch) {
+            return Ok(None);
+        }
+        let t = batch.motion.t;
+        let nt = t.len();
+        let one = MotionBatch {
+            n: 1,
+            motion: batch.motion.motion,
+            t,
+        };
+        let mut x: [Vec<f64>; 6] = Default::default();
+        for c in x.iter_mut() {
+            *c = try_vec(nt, "the shared joint states")?;
+            c.resize(nt, 0.0);
+        }
+        {
+            let [a, b, c, d, e, f] = &mut x;
+            joint_states_until(&one, [a, b, c, d, e, f], stop)?;
+        }
+        let padded = nt.div_ceil(W) * W;
+        let col = || -> Result<Vec<f64>> {
+            let mut v = try_vec(padded, "the shared regressor")?;
+            v.resize(padded, 0.0);
+            Ok(v)
+        };
+        let mut lin = Linear {
+            y: [
+                col()?,
+                col()?,
+                col()?,
+                col()?,
+                col()?,
+                col()?,
+                col()?,
+                col()?,
+            ],
+            rate: [col()?, col()?],
+        };
+        let (l1, platform) = (batch.arm.l1[0], batch.platform.get(0));
+        for j in 0..nt {
+            let s = State {
+                phi1: x[0][j],
+                phi2: x[1][j],
+                dphi1: x[2][j],
+                dphi2: x[3][j],
+                ddphi1: x[4][j],
+                ddphi2: x[5][j],
+            };
+            let r = rows(l1, &platform.state_at(t[j]), &s, &Trig::new(s.phi1, s.phi2));
+            for q in 0..BASE {
+                lin.y[q][j] = r.m1[q];
+                lin.y[BASE + q][j] = r.m2[q];
+            }
+            lin.rate[0][j] = s.dphi1;
+            lin.rate[1][j] = s.dphi2 - s.dphi1;
+        }
+        Ok(Some(lin))
+    }
+
+    /// The nine reductions of design `b` (the last, `nonfinite`, 0), or None when one is not
+    /// finite (the caller then takes the direct path for this design).
+    #[inline(always)]
+    pub(crate) fn reduce(
+        &self,
+        batch: &Batch<'_>,
+        b: usize,
+        weights: &[f64],
+        span: f64,
+    ) -> Option<[f64; 9]> {
+        let pi = base_params(&batch.arm.get(b)).map(Lanes::<W>::splat);
+        let block = |c: &[f64], jb: usize| {
+            let mut a = [0.0; W];
+            a.copy_from_slice(&c[jb..jb + W]);
+            Lanes(a)
+        };
+        let z = Lanes::<W>::splat(0.0);
+        let abs = |x: Lanes<W>| x.max(-x);
+        let (mut peak, mut sum) = ([z; 4], [z; 4]);
+        for jb in (0..self.rate[0].len()).step_by(W) {
+            let (mut m1, mut m2) = (z, z);
+            for (q, &p) in pi.iter().enumerate() {
+                m1 = m1 + block(&self.y[q], jb) * p;
+                m2 = m2 + block(&self.y[BASE + q], jb) * p;
+            }
+            let w = block(weights, jb);
+            let p1 = m1 * block(&self.rate[0], jb);
+            let p2 = m2 * block(&self.rate[1], jb);
+            let v = [abs(m1), abs(m2), abs(p1), abs(p2)];
+            for (pk, x) in peak.iter_mut().zip(v) {
+                *pk = pk.max(x);
+            }
+            sum[0] = sum[0] + w * m1 * m1;
+            sum[1] = sum[1] + w * m2 * m2;
+            sum[2] = sum[2] + w * (v[2] + v[3]);
+            sum[3] = sum[3] + w * (p1 + p2);
+        }
+        let max = |x: &Lanes<W>| x.0.iter().fold(0.0f64, |a, &v| a.max(v));
+        let total = |x: &Lanes<W>| x.0.iter().sum::<f64>();
+        let rms = |s: f64| if span > 0.0 { (s / span).sqrt() } else { 0.0 };
+        let out = [
+            max(&peak[0]),
+            max(&peak[1]),
+            rms(total(&sum[0])),
+            rms(total(&sum[1])),
+            max(&peak[2]),
+            max(&peak[3]),
+            total(&sum[2]),
+            total(&sum[3]),
+            0.0,
+        ];
+        out.iter().all(|v| v.is_finite()).then_some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::batch::reduce::reduce_inverse_paths_until;
+    use crate::batch::{
+        ArmColumns, Batch, CycloidalColumns, Frame, MotionBatch, MotionColumns, PlatformColumns,
+    };
+    use crate::error::NEVER;
+
+    /// The fast path's reductions against the direct path's, over masses, payloads and
+    /// inertias (every other parameter shared), on a rotating platform with a field.
+    #[test]
+    fn fast_path_is_the_direct_path() {
+        let m1: Vec<f64> = (0..24).map(|i| 0.5 + 0.1 * i as f64).collect();
+        let m2: Vec<f64> = (0..24).map(|i| 2.0 - 0.05 * i as f64).collect();
+        let mp: Vec<f64> = (0..24).map(|i| 0.03 * (i % 5) as f64).collect();
+        let j2: Vec<f64> = (0..24).map(|i| 0.01 + 0.002 * (i % 7) as f64).collect();
+        let t: Vec<f64> = (0..157).map(|j| (j as f64 / 156.0).powf(1.2)).collect();
+        let mut arm = ArmColumns::homogeneous(&[1.0], &[0.8], &m1, &m2);
+        arm.payload = Some(&mp);
+        arm.j2 = Some(&j2);
+        let batch = Batch {
+            arm,
+            platform: PlatformColumns::uniform(&[1.2], &[0.5], &[0.3], &[-9.81]),
+            motion: MotionBatch {
+                n: m1.len(),
+                motion: MotionColumns::Cycloidal(CycloidalColumns {
+                    a1: &[1.0],
+                    a2: &[2.0],
+                    omega0: &[std::f64::consts::TAU],
+                    phi10: Some(&[0.2]),
+                    phi20: None,
+                }),
+                t: &t,
+            },
+        };
+        let n = m1.len();
+        let run = |linear: bool| {
+            let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
+            {
+                let [a, b, c, d, e, f, g, h, k] = &mut red;
+                let out = [a, b, c, d, e, f, g, h, k].map(|v| v.as_mut_slice());
+                reduce_inverse_paths_until(&batch, Frame::Inertial, out, None, linear, &NEVER)
+                    .unwrap();
+            }
+            red
+        };
+        let (fast, direct) = (run(true), run(false));
+        assert!(super::Linear::new(&batch, &NEVER).unwrap().is_some());
+        for (f, d) in fast.iter().zip(&direct) {
+            let scale = d.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1e-300);
+            for (x, y) in f.iter().zip(d) {
+                assert!((x - y).abs() <= 1e-12 * scale, "{x} vs {y}");
+            }
+        }
+    }
+}
