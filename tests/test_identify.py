@@ -120,7 +120,7 @@ def test_identify_recovers_a_simulated_arm_to_the_expected_accuracy() -> None:
 
 
 def test_identify_errors() -> None:
-    p, m = PLATFORMS["fixed"], MOTIONS["cycloidal"]
+    p, m = PLATFORMS["general"], MOTIONS["cycloidal"]
     clean = rrplane.inverse_dynamics(ARM, p, m, T)
     with pytest.raises(rrplane.ShapeError, match="M2: expected shape"):
         rrplane.identify(ARM, p, m, T, clean.M1, clean.M2[:-1])
@@ -128,11 +128,13 @@ def test_identify_errors() -> None:
         rrplane.identify(ARM, p, m, T, np.full(T.size, np.nan), clean.M2)
     with pytest.raises(rrplane.ParameterError, match="sigma"):
         rrplane.identify(ARM, p, m, T, clean.M1, clean.M2, sigma=-1.0)
-    # At rest on a fixed platform without field nothing is excited: rank 0.
-    still = rrplane.Cycloidal(0.0, 0.0, 1.0)
+    # At rest on a fixed platform without field nothing is excited: rank 0; moving on it,
+    # the first moments are not excited either (no field, no platform motion): rank 3.
     zero = np.zeros(T.size)
-    with pytest.raises(rrplane.ParameterError, match="rank"):
-        rrplane.identify(ARM, p, still, T, zero, zero)
+    fixed = PLATFORMS["fixed"]
+    for law in (rrplane.Cycloidal(0.0, 0.0, 1.0), m):
+        with pytest.raises(rrplane.ParameterError, match="rank"):
+            rrplane.identify(ARM, fixed, law, T, zero, zero)
 
 
 def _reduce(arm: rrplane.Arm, p: rrplane.Platform, m: object, t: np.ndarray,
@@ -155,7 +157,9 @@ def test_sweep_fast_path_is_the_direct_path(plat: str) -> None:
         fast = _reduce(arms, p, m, t, linear=True)
         direct = _reduce(arms, p, m, t, linear=False)
         for name in _core.REDUCTIONS:
-            scale = max(np.abs(direct[name]).max(), 1e-300)
+            # net_work nearly cancels (rest to rest): measured on the scale of the work.
+            ref = direct["work" if name == "net_work" else name]
+            scale = max(np.abs(ref).max(), 1e-300)
             assert np.abs(fast[name] - direct[name]).max() <= 1e-12 * scale, name
     # The public sweep takes the same path: its result against the direct path too.
     ds = rrplane.sweep(rrplane.Arm(0.9, 0.7, 1.0, 1.0), p, MOTIONS["cycloidal"], t,
@@ -169,11 +173,13 @@ def test_sweep_fast_path_is_the_direct_path(plat: str) -> None:
 
 def test_sweep_fast_path_keeps_the_nonfinite_rules() -> None:
     """A design whose torques overflow is redone by the direct path: same NaN/inf and flag."""
-    arms = rrplane.Arm(0.9, 0.7, np.array([1.0, 1e300]), 0.6)
+    arms = rrplane.Arm(0.9, 0.7, np.array([1.0, 1e300, 1e308]), 0.6)
     p, m = PLATFORMS["general"], MOTIONS["cycloidal"]
     fast = _reduce(arms, p, m, T, linear=True)
     direct = _reduce(arms, p, m, T, linear=False)
-    assert fast["nonfinite"].tolist() == direct["nonfinite"].tolist() == [0.0, 1.0]
+    # 1e300: finite torques whose squares overflow (M1_rms infinite, not flagged); 1e308:
+    # infinite torques (flagged).
+    assert fast["nonfinite"].tolist() == direct["nonfinite"].tolist() == [0.0, 0.0, 1.0]
     for name in _core.REDUCTIONS:
-        np.testing.assert_array_equal(np.isfinite(fast[name]), np.isfinite(direct[name]))
+        np.testing.assert_array_equal(fast[name][1:], direct[name][1:])
         np.testing.assert_allclose(fast[name][0], direct[name][0], rtol=1e-12)

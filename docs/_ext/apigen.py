@@ -38,7 +38,7 @@ NAMESPACES: list[tuple[str, str]] = [
     ("rrplane.dynamics", "rrplane.dynamics: inverse dynamics"),
     ("rrplane.forward", "rrplane.forward: forward dynamics"),
     ("rrplane.kinematics", "rrplane.kinematics: positions, velocities, accelerations"),
-    ("rrplane.identify", "rrplane.identify: the regressor and identification"),
+    ("rrplane.identification", "rrplane.identification: the regressor and identification"),
 ]
 #: Modules kept only so that old imports work (they re-export names documented elsewhere).
 SHIMS = {"rrplane.sweeps", "rrplane.sweep_cli"}

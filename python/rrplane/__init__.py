@@ -34,7 +34,7 @@ from .forward import (
     Tracking,
     simulate,
 )
-from .identify import (
+from .identification import (
     BASE_NAMES,
     Identification,
     Regressor,

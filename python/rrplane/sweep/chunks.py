@@ -161,8 +161,32 @@ def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
     # The loads are computed only when one of their reductions is asked for.
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
     out = _core.reduce_inverse(stop - start, ArmColumns(**arm), PlatformColumns(**platform), law,
-                               plan.t, frame=plan.frame, threads=threads, loads=loads)
+                               plan.t, frame=plan.frame, threads=threads, loads=loads,
+                               linear=linear_grid(plan.names))
     return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
+
+
+#: Grid names that enter the torques only through the base inertial parameters
+#: (docs/theory.md §17): a grid of these alone shares its kinematics across designs.
+LINEAR_NAMES = frozenset({"m1", "m2", "c1", "c2", "J1", "J2", "payload", "l2"})
+
+
+def linear_grid(names: tuple[str, ...]) -> bool:
+    """Whether a sweep over ``names`` takes the core's linear fast path (the regressor once,
+    each design a dot product): decided by the grid, not per chunk, so that every chunk takes
+    the same path and the results do not depend on the chunk size.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The grid's names.
+
+    Returns
+    -------
+    bool
+        True when every name is in :data:`LINEAR_NAMES`.
+    """
+    return bool(names) and all(n in LINEAR_NAMES for n in names)
 
 
 def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:

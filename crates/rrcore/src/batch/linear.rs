@@ -49,7 +49,9 @@ fn shared_kinematics(batch: &Batch<'_>) -> bool {
         MotionColumns::PointToPoint(l) => l.all_shared(),
         MotionColumns::States(s) => s.columns().iter().all(|(_, c)| c.len() == nt),
     };
-    batch.motion.n >= 2 && nt <= MAX_TIMES && one(batch.arm.l1) && platform && motion
+    // Not the design count: a sweep's chunks of one design must take the same path as the
+    // others (the results are then the same bits whatever the chunk size).
+    nt <= MAX_TIMES && one(batch.arm.l1) && platform && motion
 }
 
 impl Linear {

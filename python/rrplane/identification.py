@@ -64,7 +64,7 @@ class Regressor:
         if p.shape[-1:] != (len(BASE_NAMES),):
             raise ShapeError(f"pi: expected a last axis of {len(BASE_NAMES)} base parameters "
                              f"({', '.join(BASE_NAMES)}), got shape {p.shape}")
-        m = np.einsum("...tij,...j->...ti", self.Y, p[..., None, :])
+        m = np.matmul(self.Y, p[..., None, :, None])[..., 0]  # S + (nt, 2)
         return m[..., 0], m[..., 1]
 
 
