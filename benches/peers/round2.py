@@ -14,6 +14,8 @@ fast path), each checked against its peer and timed round-robin like the others:
 from __future__ import annotations
 
 import argparse
+import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -26,6 +28,20 @@ from peers.numpy_peer import numpy_law
 from peers.pinocchio_peer import pinocchio_inputs, pinocchio_model
 from rrplane import _core
 from rrplane.dynamics import _inputs
+
+
+def cpu_timed(fn: Callable[[], Any]) -> Callable[[], float]:
+    """``fn`` as a timing target that reports the process's CPU time (seconds) instead of the
+    wall time: on a shared, loaded machine a loop of microsecond calls is descheduled often,
+    and by chance more often the longer its loop runs; its CPU time is not. The calls timed
+    this way run on the calling thread only (one design below the inline size, rnea)."""
+
+    def run() -> float:
+        t0 = time.process_time()
+        fn()
+        return time.process_time() - t0
+
+    return run
 
 
 def bench_small(args: argparse.Namespace, rep: Report) -> None:
@@ -50,8 +66,8 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
 
     bench = "small calls, one design"
     items = [Timed("pin", Row(bench, "Pinocchio rnea, one call from Python (1 sample)", "1",
-                              unit="call", check=check), discard(pin_calls) if ok else None,
-                   calls)]
+                              unit="call", check=check, note="CPU time"),
+                   cpu_timed(pin_calls) if ok else None, calls)]
     for nt in (1, 10, 100):
         t = np.linspace(0.0, 1.0, nt) if nt > 1 else t1
 
@@ -61,8 +77,8 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
 
         items.append(Timed(f"rr{nt}", Row(bench, f"rrplane.inverse_dynamics, {nt} sample(s)",
                                           "1", unit="call",
-                                          note="ratio: this call's time over one rnea call"),
-                           rr_calls, calls, "pin"))
+                                          note="CPU time; ratio: this call's over one rnea call"),
+                           cpu_timed(rr_calls), calls, "pin"))
     t_sim = np.linspace(0.0, 0.1, 11)
     plat = rrplane.Platform.rotating(0.5)
 
@@ -86,13 +102,13 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
 
     for method in ("rk4", "dopri5"):
         items.append(Timed(f"sim {method}", Row(
-            bench, f"rrplane.simulate, {method}, 11 output times (0.1 s)", "1", unit="call"),
-            sim_calls(method), calls // 10))
+            bench, f"rrplane.simulate, {method}, 11 output times (0.1 s)", "1", unit="call",
+            note="CPU time"), cpu_timed(sim_calls(method)), calls // 10))
         items.append(Timed(f"core {method}", Row(
             bench, f"  the same integration, _core.simulate alone ({method})", "1", unit="call",
-            note="prepared columns: the integration and the binding"),
-            core_sim(method), calls // 10))
-    rows = rep.timed(items, args.repeat)
+            note="CPU time; prepared columns: the integration and the binding"),
+            cpu_timed(core_sim(method)), calls // 10))
+    rows = rep.timed(items, args.fast_repeat)
     rep.extend(items)
     pin_t = rows["pin"].seconds
     for nt in (1, 100):
@@ -188,7 +204,7 @@ def bench_identify(args: argparse.Namespace, rep: Report) -> None:
              Timed("np", Row(bench, "numpy-built regressor + numpy.linalg.lstsq", "1",
                              unit="fit", check=check), discard(numpy_fit) if ok else None, 1,
                    "rr")]
-    rep.timed(items, args.repeat)
+    rep.timed(items, args.fast_repeat)
     rep.extend(items)
 
 
@@ -209,7 +225,10 @@ def bench_linsweep(args: argparse.Namespace, rep: Report) -> None:
         return lambda: _core.reduce_inverse(n, a, pc, mc, tt, threads=threads, linear=linear)
 
     fast, direct = call(True, 1)(), call(False, 1)()
-    err = max(rel_error(fast[r], direct[r]) for r in _core.REDUCTIONS if r != "nonfinite")
+    # net_work nearly cancels (rest to rest): measured on the scale of the work.
+    err = max(float(np.max(np.abs(fast[r] - direct[r])))
+              / float(np.max(np.abs(direct["work" if r == "net_work" else r])))
+              for r in _core.REDUCTIONS if r != "nonfinite")
     ok, check = rep.agree("linear sweep vs direct", err, 1e-12)
     unit = "design-sample"
     items = []

@@ -3,9 +3,9 @@
 //! kinematics (one motion, one platform, one `l1`) the regressor is computed once, and each
 //! design's torques are four multiply-adds per sample instead of the closed form.
 //!
-//! The reductions are those of [`crate::batch::reduce`], summed per design in the same lane
-//! order; they differ from the direct path's only by rounding (`Y pi` against the closed form,
-//! a few ulps). A design with any non-finite reduction is recomputed by the direct path, so the
+//! The reductions are those of [`crate::batch::reduce`], with the designs in the lanes and the
+//! samples summed in time order; they differ from the direct path's only by rounding (`Y pi`
+//! against the closed form, and the order of the sums). A design with any non-finite reduction is recomputed by the direct path, so the
 //! NaN rules and the `nonfinite` flag are the direct path's exactly.
 
 use super::motion::{joint_states_until, MotionBatch};
@@ -117,35 +117,41 @@ impl Linear {
         Ok(Some(lin))
     }
 
-    /// The nine reductions of design `b` (the last, `nonfinite`, 0), or None when one is not
-    /// finite (the caller then takes the direct path for this design).
+    /// The nine reductions of designs `b0 .. b0 + m` (`m <= W`; the last, `nonfinite`, 0),
+    /// each None when one of its reductions is not finite (the caller then takes the direct
+    /// path for that design). The designs sit in the lanes and the samples are a loop, so
+    /// each sample's regressor rows are read once for `W` designs; each lane's arithmetic is
+    /// its own design's alone, so the result does not depend on which designs share a call.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // the sample index addresses every column at once
     pub(crate) fn reduce(
         &self,
         batch: &Batch<'_>,
-        b: usize,
+        b0: usize,
+        m: usize,
         weights: &[f64],
         span: f64,
-    ) -> Option<[f64; 9]> {
-        let pi = base_params(&batch.arm.get(b)).map(Lanes::<W>::splat);
-        let block = |c: &[f64], jb: usize| {
-            let mut a = [0.0; W];
-            a.copy_from_slice(&c[jb..jb + W]);
-            Lanes(a)
-        };
+    ) -> [Option<[f64; 9]>; W] {
+        let pis: [[f64; BASE]; W] =
+            std::array::from_fn(|i| base_params(&batch.arm.get(b0 + i.min(m - 1))));
+        let pi: [Lanes<W>; BASE] =
+            std::array::from_fn(|q| Lanes(std::array::from_fn(|i| pis[i][q])));
         let z = Lanes::<W>::splat(0.0);
-        let abs = |x: Lanes<W>| x.max(-x);
         let (mut peak, mut sum) = ([z; 4], [z; 4]);
-        for jb in (0..self.rate[0].len()).step_by(W) {
-            let (mut m1, mut m2) = (z, z);
-            for (q, &p) in pi.iter().enumerate() {
-                m1 = m1 + block(&self.y[q], jb) * p;
-                m2 = m2 + block(&self.y[BASE + q], jb) * p;
-            }
-            let w = block(weights, jb);
-            let p1 = m1 * block(&self.rate[0], jb);
-            let p2 = m2 * block(&self.rate[1], jb);
-            let v = [abs(m1), abs(m2), abs(p1), abs(p2)];
+        let len = self.rate[0].len().min(weights.len());
+        let [y0, y1, y2, y3, y4, y5, y6, y7] = &self.y;
+        let (r0, r1) = (&self.rate[0][..len], &self.rate[1][..len]);
+        let (y0, y1, y2, y3) = (&y0[..len], &y1[..len], &y2[..len], &y3[..len]);
+        let (y4, y5, y6, y7) = (&y4[..len], &y5[..len], &y6[..len], &y7[..len]);
+        let weights = &weights[..len];
+        for j in 0..len {
+            let sp = Lanes::<W>::splat;
+            let m1 = pi[0] * sp(y0[j]) + pi[1] * sp(y1[j]) + pi[2] * sp(y2[j]) + pi[3] * sp(y3[j]);
+            let m2 = pi[0] * sp(y4[j]) + pi[1] * sp(y5[j]) + pi[2] * sp(y6[j]) + pi[3] * sp(y7[j]);
+            let w = sp(weights[j]);
+            let p1 = m1 * sp(r0[j]);
+            let p2 = m2 * sp(r1[j]);
+            let v = [m1.max(-m1), m2.max(-m2), p1.max(-p1), p2.max(-p2)];
             for (pk, x) in peak.iter_mut().zip(v) {
                 *pk = pk.max(x);
             }
@@ -154,21 +160,21 @@ impl Linear {
             sum[2] = sum[2] + w * (v[2] + v[3]);
             sum[3] = sum[3] + w * (p1 + p2);
         }
-        let max = |x: &Lanes<W>| x.0.iter().fold(0.0f64, |a, &v| a.max(v));
-        let total = |x: &Lanes<W>| x.0.iter().sum::<f64>();
         let rms = |s: f64| if span > 0.0 { (s / span).sqrt() } else { 0.0 };
-        let out = [
-            max(&peak[0]),
-            max(&peak[1]),
-            rms(total(&sum[0])),
-            rms(total(&sum[1])),
-            max(&peak[2]),
-            max(&peak[3]),
-            total(&sum[2]),
-            total(&sum[3]),
-            0.0,
-        ];
-        out.iter().all(|v| v.is_finite()).then_some(out)
+        std::array::from_fn(|i| {
+            let out = [
+                peak[0].0[i],
+                peak[1].0[i],
+                rms(sum[0].0[i]),
+                rms(sum[1].0[i]),
+                peak[2].0[i],
+                peak[3].0[i],
+                sum[2].0[i],
+                sum[3].0[i],
+                0.0,
+            ];
+            (i < m && out.iter().all(|v| v.is_finite())).then_some(out)
+        })
     }
 }
 

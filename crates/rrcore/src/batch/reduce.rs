@@ -260,9 +260,17 @@ impl simd::Kernel for LinearChunk<'_> {
     type Output = Vec<Option<[f64; 9]>>;
     #[inline(always)]
     fn run(self) -> Self::Output {
-        (self.start..self.start + self.count)
-            .map(|b| self.lin.reduce(self.batch, b, self.weights, self.span))
-            .collect()
+        let mut out = Vec::with_capacity(self.count);
+        let mut k = 0;
+        while k < self.count {
+            let m = W.min(self.count - k);
+            let group = self
+                .lin
+                .reduce(self.batch, self.start + k, m, self.weights, self.span);
+            out.extend_from_slice(&group[..m]);
+            k += m;
+        }
+        out
     }
 }
 
