@@ -29,8 +29,10 @@ BASE_NAMES: tuple[str, ...] = tuple(_core.BASE_NAMES)
 
 @dataclass(frozen=True, eq=False)
 class Regressor:
-    """The regressor of the motor torques: ``M1 = Y[..., 0, :] @ pi``,
-    ``M2 = Y[..., 1, :] @ pi``.
+    """The regressor of the motor torques in the base inertial parameters.
+
+    ``M1 = Y[..., 0, :] @ pi`` and ``M2 = Y[..., 1, :] @ pi`` for the base parameters ``pi``
+    of :data:`BASE_NAMES` (docs/theory.md §17).
 
     Parameters
     ----------
