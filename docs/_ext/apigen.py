@@ -40,6 +40,7 @@ NAMESPACES: list[tuple[str, str]] = [
     ("rrplane.kinematics", "rrplane.kinematics: positions, velocities, accelerations"),
     ("rrplane.drives", "rrplane.drives: drive trains"),
     ("rrplane.sizing", "rrplane.sizing: the shortest move the drives allow"),
+    ("rrplane.identification", "rrplane.identification: the regressor and identification"),
 ]
 #: Modules kept only so that old imports work (they re-export names documented elsewhere).
 SHIMS = {"rrplane.sweeps", "rrplane.sweep_cli"}

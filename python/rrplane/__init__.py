@@ -37,6 +37,14 @@ from .forward import (
     Tracking,
     simulate,
 )
+from .identification import (
+    BASE_NAMES,
+    Identification,
+    Regressor,
+    base_parameters,
+    identify,
+    regressor,
+)
 from .kinematics import Kinematics, PointKinematics, kinematics
 from .loads import LOAD_NAMES, LOAD_REDUCTIONS, Loads, LoadTerm
 from .model import (
@@ -58,6 +66,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
+    "BASE_NAMES",
     "DERIVATIVE_PARAMS",
     "DRIVE_REDUCTIONS",
     "EARTH_RADIUS",
@@ -74,6 +83,7 @@ __all__ = [
     "Equivalence",
     "Feedforward",
     "Gradient",
+    "Identification",
     "IntegrationError",
     "InternalError",
     "InverseResult",
@@ -87,6 +97,7 @@ __all__ = [
     "PlatformTorque",
     "PointKinematics",
     "PointToPoint",
+    "Regressor",
     "RrplaneError",
     "SampledTorque",
     "ShapeError",
@@ -97,15 +108,18 @@ __all__ = [
     "Tracking",
     "UnitsWarning",
     "__version__",
+    "base_parameters",
     "bias_forces",
     "drive_reductions",
     "energy",
     "equivalence",
+    "identify",
     "inverse_dynamics",
     "kinematics",
     "mass_matrix",
     "min_duration",
     "open_sweep",
+    "regressor",
     "simulate",
     "sweep",
 ]

@@ -33,6 +33,8 @@ DERIVATIVE_PARAMS: Final[list[str]]
 LIMIT_NAMES: Final[list[str]]
 NO_BINDING: Final[float]
 SIZING_FLOOR: Final[float]
+REGRESSOR_NAMES: Final[list[str]]
+BASE_NAMES: Final[list[str]]
 
 class ArmColumns:
     """Arm parameters: l1, l2, m1, m2 and the optional c1, c2, J1, J2, payload."""
@@ -134,7 +136,8 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
                      loads: bool | None = None,
-                     drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
+                     drives: dict[str, _Array] | None = None,
+                     out: tuple[_Array, _Array] | None = None) -> dict[str, _Array]: ...
 def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Array,
                   w1: _Array, w2: _Array) -> dict[str, _Array]: ...
 def reduce_series(t: _Array, m1: _Array, m2: _Array, dphi1: _Array, dphi2: _Array, *,
@@ -159,7 +162,8 @@ def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: st
              platform_torque_t: _Array | None = None,
              platform_torque_cubic: bool | None = None,
              output_every: int | None = None,
-             drives: dict[str, _Array] | None = None) -> dict[str, Any]: ...
+             drives: dict[str, _Array] | None = None,
+             out: list[_Array] | None = None) -> dict[str, Any]: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,
@@ -169,7 +173,8 @@ def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
                    motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                    frame: str | None = None, threads: int | None = None,
-                   loads: bool | None = None) -> dict[str, _Array]: ...
+                   loads: bool | None = None,
+                   linear: bool | None = None) -> dict[str, _Array]: ...
 def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
                motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
@@ -180,3 +185,14 @@ def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
                         motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                         wrt: list[str], frame: str | None = None, loads: bool | None = None,
                         threads: int | None = None) -> dict[str, _Array]: ...
+
+class OneDesign:
+    """One design's column group held as plain numbers (the small-call fast path)."""
+
+def one_design(group: ArmColumns | PlatformColumns | LawColumns | PointToPointColumns
+               ) -> OneDesign | None: ...
+def inverse_one(arm: OneDesign, platform: OneDesign, motion: OneDesign, t: _Array,
+                out: tuple[_Array, _Array] | None = None) -> tuple[_Array, _Array] | None: ...
+def regressor(n: int, arm: ArmColumns, platform: PlatformColumns,
+              motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+              threads: int | None = None) -> dict[str, _Array]: ...

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core
 from .._params import Param, as_param, broadcast_shape, columns, size
+from .._small import columns_of_one, without_cache
 from ._checks import model_repr
 
 
@@ -107,12 +108,19 @@ class Arm:
         rrplane._core.ArmColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(
+                self, lambda: _core.ArmColumns(**columns(self.params(), ())))
         return _core.ArmColumns(**columns(self.params(), shape))
 
     @property
     def shape(self) -> tuple[int, ...]:
         """Batch shape of the arm's parameters."""
         return broadcast_shape(self.params())
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's caches (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return model_repr(self, self.params())

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 from .._params import Param, as_param, as_times, broadcast_shape, columns, size
+from .._small import columns_of_one, without_cache
 from ..errors import ParameterError
 from ._checks import model_repr, units_warning
 from .states import JointStates
@@ -116,6 +117,9 @@ class Cycloidal:
         rrplane._core.LawColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(
+                self, lambda: _core.LawColumns(**columns(self.params(), ())))
         return _core.LawColumns(**columns(self.params(), shape))
 
     @property
@@ -145,6 +149,10 @@ class Cycloidal:
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's caches (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return model_repr(self, self.params())
@@ -273,6 +281,9 @@ class PointToPoint:
         rrplane._core.PointToPointColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(
+                self, lambda: _core.PointToPointColumns(**columns(self.params(), ())))
         return _core.PointToPointColumns(**columns(self.params(), shape))
 
     @property
@@ -302,6 +313,10 @@ class PointToPoint:
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's caches (rrplane._small).
+        return without_cache(self.__dict__)
 
     def __repr__(self) -> str:
         return model_repr(self, {**self.params(), "profile": self.profile})

@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core
 from .._params import Param, as_choice, as_param, broadcast_shape, columns, size
+from .._small import columns_of_one, without_cache
 from ..errors import ParameterError
 from ._checks import check_all, model_repr, positive_scalar, units_warning
 
@@ -355,6 +356,9 @@ class Platform:
         rrplane._core.PlatformColumns
             Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
         """
+        if shape == ():  # one design: made once (the object is frozen)
+            return columns_of_one(
+                self, lambda: _core.PlatformColumns(**columns(self.params(), ())))
         return _core.PlatformColumns(**columns(self.params(), shape))
 
     def params(self) -> dict[str, Param]:
@@ -380,6 +384,19 @@ class Platform:
     def shape(self) -> tuple[int, ...]:
         """Batch shape of the platform's parameters."""
         return broadcast_shape(self.params())
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Pickled and copied without the fast path's caches (rrplane._small), and with the
+        # recipe as a plain dict (a mappingproxy does not pickle).
+        state = without_cache(self.__dict__)
+        if isinstance(state.get("recipe"), MappingProxyType):
+            state["recipe"] = dict(state["recipe"])
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        if isinstance(state.get("recipe"), dict):
+            state = {**state, "recipe": MappingProxyType(state["recipe"])}
+        self.__dict__.update(state)
 
     def __repr__(self) -> str:
         return model_repr(self, {"kind": self.kind, **self.params()})

@@ -15,6 +15,7 @@
 //! * [`accessors`]: mass matrix, bias forces and energies;
 //! * [`derivatives`]: exact derivatives of the torques and loads by dual numbers;
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
+//! * [`regressor`]: the regressor of the torques in the base inertial parameters;
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series;
 //! * [`sizing`]: the shortest duration of a move the drives allow.
 
@@ -24,9 +25,11 @@ pub mod drives;
 pub mod free_inverse;
 pub mod inverse;
 pub mod kinematics;
+pub(crate) mod linear;
 pub mod motion;
 pub(crate) mod parallel;
 pub mod reduce;
+pub mod regressor;
 pub mod simulate;
 pub mod sizing;
 
