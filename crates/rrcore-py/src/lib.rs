@@ -10,11 +10,17 @@
 //! answers Ctrl-C within ~50 ms (KeyboardInterrupt), and a panic, should one remain, becomes
 //! `rrplane.errors.InternalError`.
 //!
-//! Here: the entries and the module. `columns.rs`: the column groups' schemas and read views;
-//! `classes.rs`: their Python classes (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the
-//! exceptions of `rrplane.errors`; `args.rs`: scalar arguments; `run.rs`: pools, the GIL
-//! released with Ctrl-C polled, and output allocation; `accessors.rs`: kinematics (and the
-//! other accessors of one design's dynamics); `sizing.rs`: the shortest move the drives allow.
+//! Here: inverse dynamics, joint states, validation, the sweep's reductions and the module.
+//! Beside it, one file per concern:
+//! - `simulate.rs`: forward dynamics; `free.rs`: the free platform's drive and inverse dynamics;
+//! - `accessors.rs`: kinematics, mass matrix, bias forces, energies; `derivatives.rs`: the
+//!   derivatives by dual numbers; `regressor.rs`: the regressor; `sizing.rs`: the shortest move
+//!   the drives allow; `reductions.rs`: reductions of given series and of the drives;
+//! - `small.rs`: the one-design fast path and `out=` arrays;
+//! - `columns.rs`: the column groups' schemas and read views; `classes.rs`: their Python classes
+//!   (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the exceptions of `rrplane.errors`;
+//!   `args.rs`: scalar arguments; `run.rs`: pools, the GIL released with Ctrl-C polled, and
+//!   output allocation.
 
 mod accessors;
 mod args;
@@ -22,9 +28,11 @@ mod classes;
 mod columns;
 mod derivatives;
 mod errors;
+mod free;
 mod reductions;
 mod regressor;
 mod run;
+mod simulate;
 mod sizing;
 mod small;
 
@@ -103,71 +111,6 @@ fn drives_arg(py: Python<'_>, drives: Option<&Bound<'_, PyAny>>) -> PyResult<Opt
         }
         None => Ok(None),
     }
-}
-
-/// The drives' reductions (DRIVE_REDUCTIONS) of the series `tau1, tau2, w1, w2` (each
-/// `n * len(t)` values) over `t`: a dict of arrays of `n` values.
-#[pyfunction]
-fn reduce_drives<'py>(
-    py: Python<'py>,
-    t: &Bound<'py, PyAny>,
-    drives: &Bound<'py, PyAny>,
-    tau1: &Bound<'py, PyAny>,
-    tau2: &Bound<'py, PyAny>,
-    w1: &Bound<'py, PyAny>,
-    w2: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyDict>> {
-    guarded(py, || {
-        let t = times_arg(py, t)?;
-        let t = times(py, &t)?;
-        let cols = drives_arg(py, Some(drives))?
-            .ok_or_else(|| param_err(py, "drives", None, "drives: a dict is required"))?;
-        let held = cols.read(py)?;
-        let dc = held.drives()?;
-        let arrs = [
-            array_arg(py, "tau1", tau1)?,
-            array_arg(py, "tau2", tau2)?,
-            array_arg(py, "w1", w1)?,
-            array_arg(py, "w2", w2)?,
-        ];
-        let mut series: Vec<&[f64]> = Vec::new();
-        for a in &arrs {
-            series.push(
-                a.as_slice()
-                    .map_err(|_| param_err(py, "drives", None, "series not contiguous"))?,
-            );
-        }
-        let n = if t.is_empty() {
-            0
-        } else {
-            series[0].len() / t.len()
-        };
-        let arrays = zeros::<f64>(
-            py,
-            batch::DRIVE_REDUCTIONS.len(),
-            n,
-            "float64",
-            "reductions",
-        )?;
-        {
-            let mut w = writers(&arrays);
-            let bufs = slices(py, &mut w)?;
-            let Ok(out) = <[&mut [f64]; 7]>::try_from(bufs) else {
-                return Err(rr_err(
-                    py,
-                    Class::Internal,
-                    "seven reduction buffers expected",
-                ));
-            };
-            batch::reduce_drives(t, &dc, [series[0], series[1], series[2], series[3]], out)
-                .map_err(|e| to_py(py, e))?;
-        }
-        let out = PyDict::new(py);
-        for (key, a) in batch::DRIVE_REDUCTIONS.iter().zip(arrays) {
-            out.set_item(key, a)?;
-        }
-        Ok(out)
-    })
 }
 
 /// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
@@ -369,380 +312,6 @@ fn validate<'py>(
     })
 }
 
-/// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
-/// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,
-/// `M2`; `kp`, `kd`). `initial` (InitialColumns) holds `phi1`, `phi2`, `dphi1`, `dphi2`.
-/// Returns a dict of flat arrays `phi1 phi2 dphi1 dphi2 H work` (`n * len(t)`) and `accepted`,
-/// `rejected`, `evaluations` (`n`) and `method` (the method's name). `max_steps` bounds the
-/// steps of every method (RK4 refuses a step needing more). Unset tolerances are the core's
-/// (`DEFAULT_*`); an unset method is DOP853 for `rtol < DOP853_BELOW_RTOL` (dopri5 under
-/// sampled torques), else dopri5.
-/// `output_every = k` writes only `t[::k]` (RK4 still steps through every time of `t`).
-/// `out`: the series' arrays to fill instead of fresh ones (six, eight on a free platform, in
-/// the order of the names above; each 1-D, C-contiguous, writeable float64 of `n * len(t)`).
-#[pyfunction]
-#[pyo3(signature = (n, arm, platform, torque_kind, torque, initial, t, *, method=None,
-    rtol=None, atol=None, step=None, max_step=None, min_step=None, max_steps=None,
-    cubic=None, feedforward=None, threads=None, free=None, model_free=None,
-    platform_torque=None, platform_torque_t=None, platform_torque_cubic=None,
-    output_every=None, drives=None, out=None))]
-#[allow(clippy::too_many_arguments)]
-fn simulate<'py>(
-    py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    torque_kind: &Bound<'py, PyAny>,
-    torque: &Bound<'py, PyAny>,
-    initial: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
-    method: Option<&Bound<'py, PyAny>>,
-    rtol: Option<&Bound<'py, PyAny>>,
-    atol: Option<&Bound<'py, PyAny>>,
-    step: Option<&Bound<'py, PyAny>>,
-    max_step: Option<&Bound<'py, PyAny>>,
-    min_step: Option<&Bound<'py, PyAny>>,
-    max_steps: Option<&Bound<'py, PyAny>>,
-    cubic: Option<&Bound<'py, PyAny>>,
-    feedforward: Option<&Bound<'py, PyAny>>,
-    threads: Option<&Bound<'py, PyAny>>,
-    free: Option<&Bound<'py, PyAny>>,
-    model_free: Option<&Bound<'py, PyAny>>,
-    platform_torque: Option<&Bound<'py, PyAny>>,
-    platform_torque_t: Option<&Bound<'py, PyAny>>,
-    platform_torque_cubic: Option<&Bound<'py, PyAny>>,
-    output_every: Option<&Bound<'py, PyAny>>,
-    drives: Option<&Bound<'py, PyAny>>,
-    out: Option<Vec<Bound<'py, PyAny>>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    guarded(py, || {
-        let drive_cols = drives_arg(py, drives)?;
-        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
-        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
-        let defaults = Tolerances::default();
-        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
-        let real = |name: &str, v: Option<&Bound<'py, PyAny>>| {
-            given(v).map(|v| float_arg(py, name, &v)).transpose()
-        };
-        let flag = |name: &str, v: Option<&Bound<'py, PyAny>>, default: bool| {
-            given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
-        };
-        let n = count_arg(py, "n", n)?;
-        let method = given(method)
-            .map(|m| str_arg(py, "method", &m))
-            .transpose()?;
-        let every = match given(output_every) {
-            None => 1,
-            Some(v) => {
-                let k = count_arg(py, "output_every", &v)?;
-                if k == 0 {
-                    return Err(param_err(
-                        py,
-                        "output_every",
-                        Some(&v),
-                        "output_every = 0: expected a positive integer".to_string(),
-                    ));
-                }
-                k
-            }
-        };
-        let rtol = real("rtol", rtol)?.unwrap_or(defaults.rtol);
-        let atol = real("atol", atol)?.unwrap_or(defaults.atol);
-        let step = real("step", step)?;
-        let max_step = real("max_step", max_step)?;
-        let min_step = real("min_step", min_step)?.unwrap_or(defaults.min_step);
-        let max_steps = match given(max_steps) {
-            None => defaults.max_steps,
-            Some(v) => {
-                let k = count_arg(py, "max_steps", &v)?;
-                if k == 0 || k as u64 > MAX_STEPS {
-                    return Err(param_err(
-                        py,
-                        "max_steps",
-                        Some(&v),
-                        format!("max_steps = {k}: expected an integer from 1 to {MAX_STEPS}"),
-                    ));
-                }
-                k as u64
-            }
-        };
-        let cubic = flag("cubic", cubic, false)?;
-        let feedforward = flag("feedforward", feedforward, true)?;
-        let is_free = flag("free", free, false)?;
-        let model_free = flag("model_free", model_free, false)?;
-        let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
-        let drive_cubic = flag("platform_torque_cubic", platform_torque_cubic, false)?;
-        let threads = threads_arg(py, threads)?;
-        let torque_kind_name = str_arg(py, "torque_kind", torque_kind)?;
-        let arm = group_arg::<ArmColumns>(py, arm)?.read(py)?;
-        let platform = group_arg::<PlatformColumns>(py, platform)?.read(py)?;
-        let torque = TorqueColumns::arg(py, torque)?;
-        let torque = torque.get();
-        let initial = group_arg::<InitialColumns>(py, initial)?.read(py)?;
-        let t = times_arg(py, t)?;
-        let t = times(py, &t)?;
-        let source = torque.arrays().read(py)?;
-        // The plan's groups, read only for the kinds that use them.
-        let planned = matches!(torque_kind_name.as_str(), "feedforward" | "tracking");
-        let plan = if planned {
-            Some((
-                torque.group(py, "law")?.read(py)?,
-                torque.group(py, "arm")?.read(py)?,
-                torque.group(py, "platform")?.read(py)?,
-            ))
-        } else {
-            None
-        };
-        let torque = match (torque_kind_name.as_str(), &plan) {
-            ("zero", _) => TorqueSource::Zero,
-            ("feedforward", Some((law, plan_arm, plan_platform))) => TorqueSource::Feedforward {
-                law: law.law()?,
-                arm: plan_arm.arm()?,
-                platform: plan_platform.platform()?,
-            },
-            ("sampled", _) => TorqueSource::Sampled {
-                t: source.required("t")?,
-                m1: source.required("M1")?,
-                m2: source.required("M2")?,
-                cubic,
-            },
-            ("tracking", Some((law, plan_arm, plan_platform))) => TorqueSource::Tracking {
-                law: law.law()?,
-                arm: plan_arm.arm()?,
-                platform: plan_platform.platform()?,
-                kp: source.required("kp")?,
-                kd: source.required("kd")?,
-                feedforward,
-            },
-            (other, _) => {
-                return Err(param_err(
-                    py,
-                    "torque_kind",
-                    Some(torque_kind),
-                    format!(
-                        "torque_kind = {other:?}: expected 'zero', 'feedforward', 'sampled' or \
-                         'tracking'"
-                    ),
-                ));
-            }
-        };
-        let tol = Tolerances {
-            rtol,
-            atol,
-            max_step: max_step.unwrap_or(defaults.max_step),
-            min_step,
-            max_steps,
-        };
-        let method = match method.as_deref() {
-            None => Method::adaptive(tol, &torque),
-            Some("rk4") => Method::Rk4 { step, max_steps },
-            Some("dopri5") => Method::Dopri5(tol),
-            Some("dop853") => Method::Dop853(tol),
-            Some(other) => {
-                return Err(param_err(
-                    py,
-                    "method",
-                    None,
-                    format!("method = {other:?}: expected 'rk4', 'dopri5' or 'dop853'"),
-                ));
-            }
-        };
-        let (q0, dq0) = initial.initial()?;
-        let free = is_free.then(|| FreeColumns {
-            torque: drive.columns(drive_cubic),
-            model_free,
-        });
-        let batch = SimBatch {
-            n,
-            arm: arm.arm()?,
-            platform: platform.platform()?,
-            torque,
-            q0,
-            dq0,
-            t,
-            free,
-            drives: drive_cols,
-        };
-        // Every input is checked before anything is allocated.
-        batch.validate(&method).map_err(|e| to_py(py, e))?;
-        let len = n.saturating_mul(forward::output_times(t, every).len());
-        let k = if is_free { 8 } else { 6 };
-        let arrays = match &out {
-            None => zeros::<f64>(py, k, len, "float64", "the simulated series")?,
-            Some(given) => small::out_series(py, given, k, len)?,
-        };
-        let counts = zeros::<u64>(py, 3, n, "uint64", "the step counts")?;
-        let stats = {
-            let mut w = small::try_writers(py, &arrays)?;
-            let mut bufs = slices(py, &mut w)?;
-            let platform = if is_free {
-                let extra = bufs.split_off(6);
-                let pair: [&mut [f64]; 2] = extra
-                    .try_into()
-                    .map_err(|_| rr_err(py, Class::Internal, "two platform buffers expected"))?;
-                Some(pair)
-            } else {
-                None
-            };
-            let series = six(py, bufs)?;
-            // Inline only when the steps are bounded small up front (RK4 on the output times,
-            // or a small max_steps): an adaptive run may take many more steps than outputs,
-            // and must then stay interruptible.
-            let steps = match &method {
-                Method::Rk4 { step: None, .. } => t.len() as u64,
-                _ => max_steps,
-            };
-            let work = (n as u64).saturating_mul(steps.min(max_steps));
-            run_sized(
-                py,
-                usize::try_from(work).unwrap_or(usize::MAX),
-                threads,
-                |stop| {
-                    forward::simulate_every(
-                        &batch,
-                        method,
-                        every,
-                        SimOut { series, platform },
-                        stop,
-                    )
-                },
-            )?
-        };
-        for (a, pick) in counts.iter().zip([
-            (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
-            |s| s.rejected,
-            |s| s.evaluations,
-        ]) {
-            let mut w = a.readwrite();
-            let buf = w
-                .as_slice_mut()
-                .map_err(|_| rr_err(py, Class::Internal, "output array is not contiguous"))?;
-            for (x, s) in buf.iter_mut().zip(&stats) {
-                *x = pick(s);
-            }
-        }
-        let out = PyDict::new(py);
-        let names = forward::SERIES_NAMES
-            .iter()
-            .chain(forward::PLATFORM_SERIES_NAMES.iter());
-        for (name, a) in names.zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        let [accepted, rejected, evaluations]: [Bound<'py, PyArray1<u64>>; 3] =
-            counts
-                .try_into()
-                .map_err(|_| rr_err(py, Class::Internal, "three count arrays expected"))?;
-        out.set_item("accepted", accepted)?;
-        out.set_item("rejected", rejected)?;
-        out.set_item("evaluations", evaluations)?;
-        out.set_item("method", method.name())?;
-        Ok(out)
-    })
-}
-
-/// The arrays of a free platform's drive: a constant per design (`platform_torque` alone, 1
-/// or n values) or samples (`platform_torque` at the times `platform_torque_t`).
-struct DriveArrays<'py> {
-    m0: Option<PyReadonlyArray1<'py, f64>>,
-    t: Option<PyReadonlyArray1<'py, f64>>,
-}
-
-impl<'py> DriveArrays<'py> {
-    fn read(
-        py: Python<'py>,
-        m0: Option<&Bound<'py, PyAny>>,
-        t: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Self> {
-        let arr = |name: &str, v: Option<&Bound<'py, PyAny>>| {
-            v.filter(|v| !v.is_none())
-                .map(|v| array_arg(py, name, v))
-                .transpose()
-        };
-        let out = DriveArrays {
-            m0: arr("platform_torque", m0)?,
-            t: arr("platform_torque_t", t)?,
-        };
-        if out.t.is_some() && out.m0.is_none() {
-            return Err(param_err(
-                py,
-                "platform_torque",
-                None,
-                "platform_torque_t given without platform_torque",
-            ));
-        }
-        Ok(out)
-    }
-
-    fn columns(&self, cubic: bool) -> Option<PlatformTorqueColumns<'_>> {
-        let m0 = self.m0.as_ref()?.as_slice().ok()?;
-        Some(match self.t.as_ref().and_then(|t| t.as_slice().ok()) {
-            Some(t) => PlatformTorqueColumns::Sampled { t, m0, cubic },
-            None => PlatformTorqueColumns::Constant(m0),
-        })
-    }
-}
-
-/// Inverse dynamics on a free platform (docs/theory.md §13.4): a dict of flat arrays of
-/// `n * len(t)` values, `M1`, `M2`, `theta`, `omega`. `motion` must be LawColumns; the
-/// platform's drive as for [`simulate`].
-#[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, *, platform_torque=None, platform_torque_t=None,
-    platform_torque_cubic=None, threads=None))]
-#[allow(clippy::too_many_arguments)]
-fn inverse_free<'py>(
-    py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
-    platform_torque: Option<&Bound<'py, PyAny>>,
-    platform_torque_t: Option<&Bound<'py, PyAny>>,
-    platform_torque_cubic: Option<&Bound<'py, PyAny>>,
-    threads: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    guarded(py, || {
-        let n = count_arg(py, "n", n)?;
-        let threads = threads_arg(py, threads)?;
-        let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
-        let cubic = platform_torque_cubic
-            .filter(|v| !v.is_none())
-            .map_or(Ok(false), |v| bool_arg(py, "platform_torque_cubic", v))?;
-        let free = FreeColumns {
-            torque: drive.columns(cubic),
-            model_free: false,
-        };
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            free.validate(&batch.platform, n)
-                .map_err(|e| to_py(py, e))?;
-            let len = batch.motion.samples();
-            let arrays = zeros::<f64>(py, 4, len, "float64", "the free platform's series")?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                let [m1, m2, theta, omega]: [&mut [f64]; 4] = bufs
-                    .try_into()
-                    .map_err(|_| rr_err(py, Class::Internal, "four buffers expected"))?;
-                run(py, threads, |stop| {
-                    let out = FreeInverseOut {
-                        m1,
-                        m2,
-                        theta,
-                        omega,
-                    };
-                    batch::inverse_free_until(batch, &free, out, stop)
-                })?;
-            }
-            Ok(arrays)
-        })?;
-        let out = PyDict::new(py);
-        for (name, a) in batch::free_inverse::FREE_INVERSE_NAMES.iter().zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        Ok(out)
-    })
-}
-
 /// Sweep reductions of a batch (see rrcore::sweep): a dict of the arrays of `n` values named
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
 /// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
@@ -829,12 +398,12 @@ fn check_times<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inverse_dynamics, m)?)?;
-    m.add_function(wrap_pyfunction!(reduce_drives, m)?)?;
+    m.add_function(wrap_pyfunction!(reductions::reduce_drives, m)?)?;
     m.add_function(wrap_pyfunction!(joint_states, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
-    m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
+    m.add_function(wrap_pyfunction!(free::inverse_free, m)?)?;
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     m.add_function(wrap_pyfunction!(small::one_design, m)?)?;
     m.add_function(wrap_pyfunction!(regressor::regressor, m)?)?;

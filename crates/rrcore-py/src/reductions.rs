@@ -1,6 +1,7 @@
 //! Reductions of series computed by another pass (`rrcore::sweep::reduce_series`): a sweep
 //! with drive trains reduces the joint torques that include the rotors.
 
+use super::*;
 use crate::args::{array_arg, threads_arg, times, times_arg};
 use crate::errors::{param_err, rr_err, Class};
 use crate::run::{guarded, run, slices, writers, zeros};
@@ -69,4 +70,69 @@ pub fn reduce_series<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reduce_series, m)?)?;
     Ok(())
+}
+
+/// The drives' reductions (DRIVE_REDUCTIONS) of the series `tau1, tau2, w1, w2` (each
+/// `n * len(t)` values) over `t`: a dict of arrays of `n` values.
+#[pyfunction]
+pub(crate) fn reduce_drives<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    drives: &Bound<'py, PyAny>,
+    tau1: &Bound<'py, PyAny>,
+    tau2: &Bound<'py, PyAny>,
+    w1: &Bound<'py, PyAny>,
+    w2: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let t = times_arg(py, t)?;
+        let t = times(py, &t)?;
+        let cols = drives_arg(py, Some(drives))?
+            .ok_or_else(|| param_err(py, "drives", None, "drives: a dict is required"))?;
+        let held = cols.read(py)?;
+        let dc = held.drives()?;
+        let arrs = [
+            array_arg(py, "tau1", tau1)?,
+            array_arg(py, "tau2", tau2)?,
+            array_arg(py, "w1", w1)?,
+            array_arg(py, "w2", w2)?,
+        ];
+        let mut series: Vec<&[f64]> = Vec::new();
+        for a in &arrs {
+            series.push(
+                a.as_slice()
+                    .map_err(|_| param_err(py, "drives", None, "series not contiguous"))?,
+            );
+        }
+        let n = if t.is_empty() {
+            0
+        } else {
+            series[0].len() / t.len()
+        };
+        let arrays = zeros::<f64>(
+            py,
+            batch::DRIVE_REDUCTIONS.len(),
+            n,
+            "float64",
+            "reductions",
+        )?;
+        {
+            let mut w = writers(&arrays);
+            let bufs = slices(py, &mut w)?;
+            let Ok(out) = <[&mut [f64]; 7]>::try_from(bufs) else {
+                return Err(rr_err(
+                    py,
+                    Class::Internal,
+                    "seven reduction buffers expected",
+                ));
+            };
+            batch::reduce_drives(t, &dc, [series[0], series[1], series[2], series[3]], out)
+                .map_err(|e| to_py(py, e))?;
+        }
+        let out = PyDict::new(py);
+        for (key, a) in batch::DRIVE_REDUCTIONS.iter().zip(arrays) {
+            out.set_item(key, a)?;
+        }
+        Ok(out)
+    })
 }

@@ -1,0 +1,107 @@
+//! The free platform's entries (docs/theory.md §13): the platform drive's arrays and inverse
+//! dynamics with the platform turning freely.
+
+use super::*;
+
+/// The arrays of a free platform's drive: a constant per design (`platform_torque` alone, 1
+/// or n values) or samples (`platform_torque` at the times `platform_torque_t`).
+pub(crate) struct DriveArrays<'py> {
+    m0: Option<PyReadonlyArray1<'py, f64>>,
+    t: Option<PyReadonlyArray1<'py, f64>>,
+}
+
+impl<'py> DriveArrays<'py> {
+    pub(crate) fn read(
+        py: Python<'py>,
+        m0: Option<&Bound<'py, PyAny>>,
+        t: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Self> {
+        let arr = |name: &str, v: Option<&Bound<'py, PyAny>>| {
+            v.filter(|v| !v.is_none())
+                .map(|v| array_arg(py, name, v))
+                .transpose()
+        };
+        let out = DriveArrays {
+            m0: arr("platform_torque", m0)?,
+            t: arr("platform_torque_t", t)?,
+        };
+        if out.t.is_some() && out.m0.is_none() {
+            return Err(param_err(
+                py,
+                "platform_torque",
+                None,
+                "platform_torque_t given without platform_torque",
+            ));
+        }
+        Ok(out)
+    }
+
+    pub(crate) fn columns(&self, cubic: bool) -> Option<PlatformTorqueColumns<'_>> {
+        let m0 = self.m0.as_ref()?.as_slice().ok()?;
+        Some(match self.t.as_ref().and_then(|t| t.as_slice().ok()) {
+            Some(t) => PlatformTorqueColumns::Sampled { t, m0, cubic },
+            None => PlatformTorqueColumns::Constant(m0),
+        })
+    }
+}
+
+/// Inverse dynamics on a free platform (docs/theory.md §13.4): a dict of flat arrays of
+/// `n * len(t)` values, `M1`, `M2`, `theta`, `omega`. `motion` must be LawColumns; the
+/// platform's drive as for [`simulate`].
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, *, platform_torque=None, platform_torque_t=None,
+    platform_torque_cubic=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inverse_free<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    platform_torque: Option<&Bound<'py, PyAny>>,
+    platform_torque_t: Option<&Bound<'py, PyAny>>,
+    platform_torque_cubic: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let threads = threads_arg(py, threads)?;
+        let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
+        let cubic = platform_torque_cubic
+            .filter(|v| !v.is_none())
+            .map_or(Ok(false), |v| bool_arg(py, "platform_torque_cubic", v))?;
+        let free = FreeColumns {
+            torque: drive.columns(cubic),
+            model_free: false,
+        };
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            free.validate(&batch.platform, n)
+                .map_err(|e| to_py(py, e))?;
+            let len = batch.motion.samples();
+            let arrays = zeros::<f64>(py, 4, len, "float64", "the free platform's series")?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                let [m1, m2, theta, omega]: [&mut [f64]; 4] = bufs
+                    .try_into()
+                    .map_err(|_| rr_err(py, Class::Internal, "four buffers expected"))?;
+                run(py, threads, |stop| {
+                    let out = FreeInverseOut {
+                        m1,
+                        m2,
+                        theta,
+                        omega,
+                    };
+                    batch::inverse_free_until(batch, &free, out, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
+        let out = PyDict::new(py);
+        for (name, a) in batch::free_inverse::FREE_INVERSE_NAMES.iter().zip(arrays) {
+            out.set_item(name, a)?;
+        }
+        Ok(out)
+    })
+}
