@@ -119,7 +119,7 @@ def test_theory_page_renders_its_equations(site: Path) -> None:
 
 def test_gallery_examples_ran_and_drew(site: Path) -> None:
     scripts = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
-    assert len(scripts) >= 7
+    assert len(scripts) >= 9
     images = site / "_images"
     for script in scripts:
         page = site / "auto_examples" / f"{script.stem}.html"

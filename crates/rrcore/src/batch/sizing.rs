@@ -561,6 +561,6 @@ mod tests {
             want
         );
         let (m, _) = min_of(&f.ratios);
-        assert!(m >= 1.0 && m < 1.0 + 1e-12, "{m}");
+        assert!((1.0..1.0 + 1e-12).contains(&m), "{m}");
     }
 }
