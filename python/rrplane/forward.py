@@ -58,6 +58,14 @@ def _check_plan(motion: object, arm: object, platform: object) -> None:
                              "rrplane.PointToPoint")
     if arm is not None and not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected None or an rrplane.Arm")
+    if arm is not None and arm.drives is not None:
+        # The plan's torques are the bars' (the core's feedforward and computed-torque model
+        # have no rotors): planned for an arm with drives they would silently leave the
+        # rotors' inertia out, so refused like a simulated arm with drives.
+        raise ParameterError("arm: the planned torques do not include drive trains yet; give "
+                             "the planning arm without drives= (or simulate the arm with "
+                             "drives under a SampledTorque of inverse_dynamics' M1, M2)",
+                             name="arm", value=arm.drives)
     if platform is not None and not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected None or an rrplane.Platform")
 

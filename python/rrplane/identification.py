@@ -66,6 +66,11 @@ class Regressor:
         if p.shape[-1:] != (len(BASE_NAMES),):
             raise ShapeError(f"pi: expected a last axis of {len(BASE_NAMES)} base parameters "
                              f"({', '.join(BASE_NAMES)}), got shape {p.shape}")
+        bad = np.flatnonzero(~np.isfinite(p))
+        if bad.size:
+            raise ParameterError(f"pi = {p.reshape(-1)[bad[0]]} (at flat index {bad[0]}): the "
+                                 "base parameters must be finite", name="pi",
+                                 value=float(p.reshape(-1)[bad[0]]), index=int(bad[0]))
         m = np.matmul(self.Y, p[..., None, :, None])[..., 0]  # S + (nt, 2)
         return m[..., 0], m[..., 1]
 
