@@ -18,8 +18,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._params import Param, as_param, broadcast_shape, column, size
-from .errors import ParameterError
+from ._params import Param, as_array, as_param, as_times, broadcast_shape, column, size
+from .errors import ParameterError, ShapeError
 
 __all__ = ["DRIVE_FIELDS", "DRIVE_REDUCTIONS", "Drive", "drive_reductions"]
 
@@ -175,10 +175,33 @@ def drive_reductions(t: ArrayLike, drives: tuple[Drive, Drive],
         ``tau1_peak``, ``tau2_peak``, ``tau1_rms``, ``tau2_rms``, ``w1_peak``, ``w2_peak`` and
         ``margin`` (the smallest ratio of a limit to its use; below 1: infeasible), shape S.
     """
-    tt = np.ascontiguousarray(t, dtype=np.float64)
-    lead = np.shape(series["tau1"])[:-1]
-    flat = {k: np.ascontiguousarray(series[k], dtype=np.float64).ravel()
-            for k in ("tau1", "tau2", "w1", "w2")}
+    pair = as_drives(drives)
+    if pair is None:
+        raise ParameterError("drives = None: expected a pair (Drive, Drive)", name="drives",
+                             value=None)
+    tt = as_times(t)
+    if not isinstance(series, Mapping):
+        raise ParameterError(f"series = {type(series).__name__}: expected a mapping of tau1, "
+                             "tau2, w1, w2 (an InverseResult's arrays)", name="series",
+                             value=series)
+    missing = [k for k in ("tau1", "tau2", "w1", "w2") if k not in series]
+    if missing:
+        raise ParameterError(f"series: missing {', '.join(missing)} (expected tau1, tau2, w1, "
+                             "w2 of an inverse-dynamics result with drives)", name="series",
+                             value=missing[0])
+    arrays = {k: as_array(k, series[k]) for k in ("tau1", "tau2", "w1", "w2")}
+    lead = arrays["tau1"].shape[:-1]
+    for k, a in arrays.items():
+        if a.shape != lead + tt.shape:
+            raise ShapeError(f"{k}: expected shape {lead + tt.shape} (S + t.shape, the shape "
+                             f"of tau1 with the times last), got {a.shape}", name=k,
+                             value=a.shape)
+    joint = broadcast_shape({**drive_params(pair), "tau1 (leading axes)": np.empty(lead)})
+    if joint != lead:
+        raise ShapeError(f"drives: their parameters of batch shape {joint} do not fit the "
+                         f"series' batch shape {lead}", name="drives", value=joint)
+    drives = pair
+    flat = {k: np.ascontiguousarray(a).ravel() for k, a in arrays.items()}
     out = _core.reduce_drives(tt, drive_columns(drives, lead), flat["tau1"], flat["tau2"],
                               flat["w1"], flat["w2"])
     return {k: np.asarray(out[k]).reshape(lead) for k in DRIVE_REDUCTIONS}

@@ -488,3 +488,51 @@ def test_derivatives_with_loads_out_and_frames_are_central_differences(name: str
                       (g.loads.Fx, hi.loads.Fx, lo.loads.Fx)):
         fd = (a - b) / (2 * h)
         np.testing.assert_allclose(got, fd, rtol=1e-5, atol=1e-6 * max(1.0, np.max(abs(fd))))
+
+
+# -------------------------------------------------------------------------------------------
+# drive_reductions given what a user has at hand
+
+
+def test_drive_reductions_refuses_what_is_not_a_result_with_drives() -> None:
+    """Found here: a mapping without tau1 was a KeyError, drives=(1, 2) an AttributeError, a
+    series of another length a core message about 'length 0'."""
+    series = {k: np.zeros(11) for k in ("tau1", "tau2", "w1", "w2")}
+    d = ARMD.drives
+    with pytest.raises(rrplane.ParameterError, match="missing tau1"):
+        rrplane.drive_reductions(T, d, {})
+    with pytest.raises(rrplane.ParameterError, match=r"drives\[0\] = 1"):
+        rrplane.drive_reductions(T, (1, 2), series)  # type: ignore[arg-type]
+    with pytest.raises(rrplane.ShapeError, match=r"tau2: expected shape \(11,\)"):
+        rrplane.drive_reductions(T, d, {**series, "tau2": np.zeros(5)})
+    with pytest.raises(rrplane.ShapeError, match="drives"):
+        rrplane.drive_reductions(T, (rrplane.Drive(gear=[1.0, 2.0]), rrplane.Drive()), series)
+    with pytest.raises(rrplane.ParameterError, match="text"):
+        rrplane.drive_reductions(T, d, {**series, "w1": "fast"})
+    r = rrplane.inverse_dynamics(ARMD, ROT, P2P, T)
+    red = rrplane.drive_reductions(T, d, {k: getattr(r, k) for k in ("tau1", "tau2", "w1", "w2")})
+    assert float(red["tau1_peak"]) == float(np.max(np.abs(r.tau1)))
+    assert float(red["margin"]) == pytest.approx(min(2.0 / np.max(np.abs(r.tau1)),
+                                                     1.0 / np.max(np.abs(r.tau2))), rel=1e-14)
+
+
+@pytest.mark.parametrize("plat", ["ground", "rotating", "general"])
+def test_simulate_with_drives_follows_the_inverse_dynamics_torques(plat: str) -> None:
+    """The two kernels with rotors agree: the torques inverse_dynamics gives with drives,
+    applied by simulate to the same arm with drives, reproduce the law (and without the rotors'
+    share they do not)."""
+    p = PLATFORMS[plat]
+    t = np.linspace(0.0, 2.0, 1001)
+    drives = (rrplane.Drive(gear=50.0, rotor_inertia=1e-3), rrplane.Drive(gear=30.0,
+                                                                         rotor_inertia=1e-3))
+    arm = rrplane.Arm(0.8, 0.6, 1.2, 0.7, drives=drives)
+    r = rrplane.inverse_dynamics(arm, p, P2P, t)
+    s0 = P2P.states(t)
+    kw = dict(q0=(0.3, 0.2), dq0=(0.0, 0.0), rtol=1e-11, atol=1e-12)
+    sim = rrplane.simulate(arm, p, rrplane.SampledTorque(t, r.M1, r.M2, kind="cubic"), t, **kw)
+    assert np.max(np.abs(sim.phi1 - s0.phi1)) < 1e-6
+    assert np.max(np.abs(sim.phi2 - s0.phi2)) < 1e-6
+    bars = rrplane.inverse_dynamics(rrplane.Arm(0.8, 0.6, 1.2, 0.7), p, P2P, t)
+    off = rrplane.simulate(arm, p, rrplane.SampledTorque(t, bars.M1, bars.M2, kind="cubic"), t,
+                           **kw)
+    assert np.max(np.abs(off.phi1 - s0.phi1)) > 1e-3
