@@ -197,8 +197,18 @@ def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
         i = int(bad[0])
         name = LIMIT_NAMES[int(code[i])]
         limit = float(np.broadcast_to(params[name], shape).reshape(-1)[i])
-        use = limit / float(margins[name].reshape(-1)[i])
+        margin = float(margins[name].reshape(-1)[i])
+        use = limit / margin
         where = f" (design {i})" if n > 1 else ""
+        if int(np.asarray(out["evaluations"]).reshape(-1)[i]) > 1 and margin < 1.0:
+            # The core's search doubled the duration until the use vanished in rounding
+            # (docs/theory.md §15.7): the margins are those of the last duration resolved.
+            raise ParameterError(
+                f"{name} = {limit:g} {LIMIT_UNITS[name]}{where}: no duration the arithmetic "
+                f"resolves can meet it; the {_USES[name[:-1]]} of drive {name[-1]} falls "
+                f"towards 0 as the move slows but is still {use:.6g} {LIMIT_UNITS[name]} at the "
+                "slowest duration resolved (the limit is too small for the move)", name=name,
+                value=limit, index=i if n > 1 else None)
         raise ParameterError(
             f"{name} = {limit:g} {LIMIT_UNITS[name]}{where}: no duration can meet it; as the "
             f"move becomes infinitely slow the {_USES[name[:-1]]} of drive {name[-1]} tends to "

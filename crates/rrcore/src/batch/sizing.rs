@@ -274,8 +274,23 @@ fn search(design: &Design, start: f64, opts: &SizingOptions, stop: &Stop) -> Opt
                 ratios: at_rest,
             });
         }
+        let before = r;
         t *= 2.0;
         r = eval(t);
+        if feasible(&r) && min_of(&r).0.is_infinite() {
+            // Nothing limited is used any more at this duration although something was at
+            // half of it: the use (tending to 0 as T -> inf, finite at rest: m0 is inf) has
+            // vanished in rounding (a rate added to the platform's, say), so the duration the
+            // limit needs is beyond what the arithmetic resolves. Reported as unmeetable, with
+            // the ratios at the last duration that resolved the use.
+            let (_, i) = min_of(&before);
+            return Some(Found {
+                duration: f64::INFINITY,
+                binding: i as f64,
+                evaluations: count.get(),
+                ratios: before,
+            });
+        }
     }
     // Down the grid: the shortest feasible grid duration whose next is infeasible, looking
     // on LOOK_ON steps past each infeasible one.
@@ -417,14 +432,20 @@ pub fn min_duration(
     let [r0, r1, r2, r3, r4, r5] = margins;
     let bufs = vec![duration, binding, evaluations, r0, r1, r2, r3, r4, r5];
     let ns = opts.samples;
-    let weight: Vec<f64> = (0..ns)
-        .map(|j| if j == 0 || j + 1 == ns { 0.5 } else { 1.0 } / (ns - 1) as f64)
-        .collect();
+    // Fallible: `samples` is the caller's, and a huge one must be a MemoryError, not an abort.
+    let mut weight: Vec<f64> = try_vec(ns, "the sizing's samples")?;
+    weight.extend((0..ns).map(|j| if j == 0 || j + 1 == ns { 0.5 } else { 1.0 } / (ns - 1) as f64));
+    let no_memory = std::sync::atomic::AtomicBool::new(false);
     for_each_chunk_of(1, bufs, 0, stop, |b, c| {
-        let found = design(b, arm, platform, law, drives, &weight)
-            .and_then(|(d, start)| search(&d, start, opts, stop));
-        let Some(f) = found else {
-            // Stopped (the caller returns Cancelled) or the samples could not be allocated.
+        let Some((d, start)) = design(b, arm, platform, law, drives, &weight) else {
+            // A design's samples could not be allocated: reported after the loop.
+            no_memory.store(true, std::sync::atomic::Ordering::Relaxed);
+            c[0][0] = f64::NAN;
+            c[1][0] = NO_BINDING;
+            return;
+        };
+        let Some(f) = search(&d, start, opts, stop) else {
+            // Stopped (the caller returns Cancelled).
             c[0][0] = f64::NAN;
             c[1][0] = NO_BINDING;
             return;
@@ -436,6 +457,17 @@ pub fn min_duration(
             c[3 + i][0] = *v;
         }
     })?;
+    if no_memory.into_inner() {
+        // x, tr, grad and weight of one design: the State, Trig and [f64; 2] per sample, and
+        // the weight.
+        let per = std::mem::size_of::<State<f64>>()
+            + std::mem::size_of::<Trig<f64>>()
+            + 3 * std::mem::size_of::<f64>();
+        return Err(Error::Memory {
+            bytes: ns.saturating_mul(per),
+            what: "the sizing's samples of one design".to_string(),
+        });
+    }
     Ok(())
 }
 
@@ -475,7 +507,11 @@ fn design(
             x,
             tr,
             grad,
-            weight: weight.to_vec(),
+            weight: {
+                let mut w = try_vec(ns, "the sizing's samples").ok()?;
+                w.extend_from_slice(weight);
+                w
+            },
         },
         start,
     ))
