@@ -204,8 +204,8 @@ def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
             # The core's search doubled the duration until the use vanished in rounding
             # (docs/theory.md §15.7): the margins are those of the last duration resolved.
             raise ParameterError(
-                f"{name} = {limit:g} {LIMIT_UNITS[name]}{where}: no duration the arithmetic "
-                f"resolves can meet it; the {_USES[name[:-1]]} of drive {name[-1]} falls "
+                f"{name} = {limit:g} {LIMIT_UNITS[name]}{where}: no duration can meet it "
+                f"that the arithmetic resolves; the {_USES[name[:-1]]} of drive {name[-1]} falls "
                 f"towards 0 as the move slows but is still {use:.6g} {LIMIT_UNITS[name]} at the "
                 "slowest duration resolved (the limit is too small for the move)", name=name,
                 value=limit, index=i if n > 1 else None)
