@@ -244,3 +244,15 @@ def test_cli_size_bad_input_is_one_line_status_2(extra: list[str], message: str)
     r = subprocess.run(argv, capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
     assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+@pytest.mark.parametrize("rtol", [0.0, -1e-9, 0.5, 1.0, float("nan"), float("inf"), True, "1e-9"])
+def test_min_duration_refuses_a_tolerance_outside_its_range(rtol: object) -> None:
+    """rtol is the duration's relative tolerance: 1 or more would accept any bracketing point
+    (the adversarial pass found a duration 16 % long returned with rtol = 1)."""
+    d = rrplane.Drive(gear=50.0, torque_max=2.0)
+    arm = rrplane.Arm(1.0, 1.0, 1.0, 1.0, drives=(d, d))
+    law = rrplane.PointToPoint(1.0, 2.0, 1.0)
+    with pytest.raises(rrplane.ParameterError, match="rtol") as info:
+        rrplane.min_duration(arm, rrplane.Platform.rotating(1.0), law, rtol=rtol)  # type: ignore[arg-type]
+    assert info.value.name == "rtol"

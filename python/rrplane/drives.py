@@ -202,6 +202,11 @@ def drive_reductions(t: ArrayLike, drives: tuple[Drive, Drive],
                          f"series' batch shape {lead}", name="drives", value=joint)
     drives = pair
     flat = {k: np.ascontiguousarray(a).ravel() for k, a in arrays.items()}
+    for k, a in flat.items():
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:  # a NaN or inf series would reduce to NaN margins presented as results
+            raise ParameterError(f"{k} = {a[bad[0]]} (at flat index {bad[0]}): the series must "
+                                 "be finite", name=k, value=float(a[bad[0]]))
     out = _core.reduce_drives(tt, drive_columns(drives, lead), flat["tau1"], flat["tau2"],
                               flat["w1"], flat["w2"])
     return {k: np.asarray(out[k]).reshape(lead) for k in DRIVE_REDUCTIONS}

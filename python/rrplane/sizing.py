@@ -130,7 +130,7 @@ def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
     max_iter : int, optional
         Iterations of the root finder (default 100).
     rtol : float, optional
-        Relative tolerance in duration (default 1e-13).
+        Relative tolerance in duration, in (0, 0.1] (default 1e-13).
     threads : int or None, optional
         Number of threads (default: all cores); results do not depend on it.
 
@@ -171,6 +171,12 @@ def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
         v = locals()[name]
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
             raise ParameterError(f"{name} = {v!r}: expected an integer", name=name, value=v)
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float, np.floating, np.integer)) \
+            or not 0.0 < float(rtol) <= 0.1:
+        # the root finder stops within rtol of the shortest duration: 1 or more would accept
+        # any bracketing point (a duration 16 % long passed with rtol = 1)
+        raise ParameterError(f"rtol = {rtol!r}: the duration's relative tolerance must be in "
+                             "(0, 0.1]", name="rtol", value=rtol)
     params = drive_params(pair)
     if all(np.all(np.isinf(np.asarray(params[k], dtype=float))) for k in LIMIT_NAMES):
         raise ParameterError("drives: every limit (torque_max, speed_max, torque_rms_max of "

@@ -536,3 +536,17 @@ def test_simulate_with_drives_follows_the_inverse_dynamics_torques(plat: str) ->
     off = rrplane.simulate(arm, p, rrplane.SampledTorque(t, bars.M1, bars.M2, kind="cubic"), t,
                            **kw)
     assert np.max(np.abs(off.phi1 - s0.phi1)) > 1e-3
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+@pytest.mark.parametrize("key", ["tau1", "tau2", "w1", "w2"])
+def test_drive_reductions_refuse_a_non_finite_series(key: str, bad: float) -> None:
+    """A NaN or inf in a series would reduce to NaN peaks and margins: refused, named."""
+    d = rrplane.Drive(gear=10.0, torque_max=1.0)
+    t = np.linspace(0.0, 1.0, 11)
+    series = {k: np.sin(t + i) for i, k in enumerate(("tau1", "tau2", "w1", "w2"))}
+    series[key] = series[key].copy()
+    series[key][3] = bad
+    with pytest.raises(rrplane.ParameterError, match=key) as info:
+        rrplane.drive_reductions(t, (d, d), series)
+    assert info.value.name == key
