@@ -184,7 +184,8 @@ def dynamics_accessors(n: int, arm: ArmColumns, platform: PlatformColumns,
 def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
                         motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                         wrt: list[str], frame: str | None = None, loads: bool | None = None,
-                        threads: int | None = None) -> dict[str, _Array]: ...
+                        threads: int | None = None,
+                        drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
 
 class OneDesign:
     """One design's column group held as plain numbers (the small-call fast path)."""

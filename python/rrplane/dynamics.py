@@ -222,7 +222,10 @@ def inverse_dynamics(
         :data:`rrplane.DERIVATIVE_PARAMS` (e.g. ``("m2", "omega", "A1")``): ``result.grad[name]``
         then holds the exact derivatives of ``M1``, ``M2`` (and with ``loads=True`` of the
         loads), same shapes as the values, computed in the core by dual numbers (docs/theory.md
-        §16). A homogeneous bar's default centre and inertia follow its length and mass.
+        §16). A homogeneous bar's default centre and inertia follow its length and mass. On
+        explicit joint states the names ``phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`` give at every
+        sample the derivatives with respect to that sample's own state entry (rad, rad/s,
+        rad/s^2; docs/theory.md §18); they are refused on a motion law.
     out : InverseResult or tuple of two numpy.ndarray, optional
         Arrays to write ``M1`` and ``M2`` into instead of new ones: a previous result of the
         same shape (its ``M1``, ``M2`` are overwritten) or a pair ``(M1, M2)``, each float64,
@@ -268,13 +271,9 @@ def inverse_dynamics(
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
     names = as_wrt(wrt) if wrt is not None else ()
-    if names and isinstance(platform, Platform):
-        check_applicable(names, platform, motion)
     drives = arm.drives if isinstance(arm, Arm) else None
-    if names and drives is not None:
-        raise ParameterError(f"wrt = {names!r}: the derivatives do not include drive trains "
-                             "yet (docs/theory.md §16.2); differentiate the arm without "
-                             "drives=", name="wrt", value=names[0])
+    if names and isinstance(platform, Platform):
+        check_applicable(names, platform, motion, drives)
     if drives is not None and isinstance(platform, Platform) and platform.kind == "free":
         raise ParameterError("drives: drive trains are not modelled on a free platform "
                              "(Platform.free) yet; use a prescribed platform", name="drives",
@@ -323,8 +322,8 @@ def inverse_dynamics(
     extra = {}
     if drives is not None:
         extra = {k: get(k) for k in ("tau1", "tau2", "w1", "w2")}
-    grad = (gradients(n, shape, (arm_c, plat_c, motion_c), t, names, frame, with_loads, threads)
-            if names else None)
+    grad = (gradients(n, shape, (arm_c, plat_c, motion_c), t, names, frame, with_loads, threads,
+                      drive_c) if names else None)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,
                          computed_loads=computed, grad=grad, **extra)
 

@@ -214,9 +214,10 @@ ROT = PLATFORMS["rotating"]
 FREE = rrplane.Platform.free(5.0, 0.3)
 
 REFUSED = {
-    "wrt": (lambda: rrplane.inverse_dynamics(ARMD, ROT, P2P, T, wrt="m1"), "wrt"),
-    "wrt platform frame": (lambda: rrplane.inverse_dynamics(ARMD, ROT, P2P, T, wrt=("m1",),
-                                                            frame="platform", loads=True), "wrt"),
+    # (derivatives with drives, refused here before, are computed since docs/theory.md §18.2;
+    # tests/test_drive_derivatives.py; a drive's limit is refused by name there)
+    "wrt drive limit": (lambda: rrplane.inverse_dynamics(ARMD, ROT, P2P, T, wrt="torque_max1"),
+                        "wrt"),
     "free inverse": (lambda: rrplane.inverse_dynamics(ARMD, FREE, CYC, T), "drives"),
     "free simulate": (lambda: rrplane.simulate(ARMD, FREE, None, T), "drives"),
     "mass_matrix": (lambda: rrplane.mass_matrix(ARMD, ROT, 0.1, 0.2), "drives"),
@@ -274,8 +275,6 @@ def test_a_plan_for_the_bars_still_drives_an_arm_without_drives() -> None:
                                   {"wrt": "m1"}])
 def test_out_refusals_are_the_same_on_every_path(arm: str, opts: dict[str, object]) -> None:
     a = BARE if arm == "bare" else ARMD
-    if arm == "drives" and "wrt" in opts:
-        pytest.skip("refused before out= is looked at (test_combinations_refused_clearly)")
     good = np.empty(11)
     ro = np.empty(11)
     ro.setflags(write=False)

@@ -8,15 +8,18 @@ use crate::with_batch;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rrcore::batch::derivatives::{
-    inverse_derivatives_until, outputs_per_direction, Param, DERIVATIVE_NAMES, PARAM_NAMES,
+    inverse_derivatives_with_drives_until, output_names, Param, PARAM_NAMES,
 };
 use rrcore::batch::Frame;
 
 /// Derivatives of a batch's torques (and with `loads` its loads): a dict of flat arrays of
 /// `n * len(t)` values keyed `"<name>/<output>"` (`M1 M2`, then `Fx Fy Mz M0`) for every
-/// parameter name of `wrt`, a list of names from `DERIVATIVE_PARAMS`.
+/// parameter name of `wrt`, a list of names from `DERIVATIVE_PARAMS`. With `drives` (a dict
+/// of `DriveColumns` fields) the torques include the rotors and each name also has `tau1`,
+/// `tau2` (the motor-side torques' derivatives, after the loads).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None))]
+#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None,
+    drives=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn inverse_derivatives<'py>(
     py: Python<'py>,
@@ -29,12 +32,16 @@ pub fn inverse_derivatives<'py>(
     frame: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
+        let drive_cols = crate::drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let list = wrt.cast::<PyList>().map_err(|_| {
             param_err(
                 py,
@@ -69,7 +76,8 @@ pub fn inverse_derivatives<'py>(
             params.push(p);
             names.push(name);
         }
-        let per = outputs_per_direction(with_loads);
+        let outputs = output_names(with_loads, drive_cols.is_some());
+        let per = outputs.len();
         let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
             let arrays = zeros::<f64>(
                 py,
@@ -82,14 +90,22 @@ pub fn inverse_derivatives<'py>(
                 let mut w = writers(&arrays);
                 let bufs = slices(py, &mut w)?;
                 run(py, threads, |stop| {
-                    inverse_derivatives_until(batch, frame, &params, with_loads, bufs, stop)
+                    inverse_derivatives_with_drives_until(
+                        batch,
+                        drive_cols.as_ref(),
+                        frame,
+                        &params,
+                        with_loads,
+                        bufs,
+                        stop,
+                    )
                 })?;
             }
             Ok(arrays)
         })?;
         let out = PyDict::new(py);
         for (k, a) in arrays.into_iter().enumerate() {
-            let key = format!("{}/{}", names[k / per], DERIVATIVE_NAMES[k % per]);
+            let key = format!("{}/{}", names[k / per], outputs[k % per]);
             out.set_item(key, a)?;
         }
         Ok(out)

@@ -96,7 +96,10 @@ fn with_batch<'py, T>(
 }
 
 /// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
-fn drives_arg(py: Python<'_>, drives: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Columns>> {
+pub(crate) fn drives_arg(
+    py: Python<'_>,
+    drives: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Columns>> {
     match drives.filter(|d| !d.is_none()) {
         Some(d) => {
             let dict = d.cast::<PyDict>().map_err(|_| {

@@ -6,14 +6,18 @@
 //! `Dual<K>`: each parameter asked for is an input seeded along its own direction, up to
 //! [`MAX_DIRECTIONS`] directions per pass (more names take several passes). The arithmetic is
 //! the kernels' own, so the derivatives are exact to rounding; nothing is differenced.
+//! Explicit joint states are seeded the same way, each sample's entries along their own
+//! directions (docs/theory.md §18).
 
 use super::accessors::state_columns;
+pub use super::drive_derivatives::output_names;
+use super::drive_derivatives::{add_drives, check_drive_params, output_slots, seeded, ALL_OUTPUTS};
 use super::inverse::{check_out, Frame};
 use super::parallel::for_each_chunk;
 use super::Batch;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};
 use crate::algorithm::loads::{self, Bodies};
-use crate::columns::MotionColumns;
+use crate::columns::{DriveColumns, MotionColumns};
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;
 use crate::lanes::real::Real;
@@ -68,10 +72,42 @@ pub enum Param {
     Phi10,
     /// Start angle of AB.
     Phi20,
+    /// Explicit joint states' absolute angle of OA at each sample (docs/theory.md §18).
+    Phi1,
+    /// Explicit joint states' absolute angle of AB at each sample.
+    Phi2,
+    /// Explicit joint states' rate of OA at each sample.
+    Dphi1,
+    /// Explicit joint states' rate of AB at each sample.
+    Dphi2,
+    /// Explicit joint states' acceleration of OA at each sample.
+    Ddphi1,
+    /// Explicit joint states' acceleration of AB at each sample.
+    Ddphi2,
+    /// Drive 1's gear ratio (docs/theory.md §18.2).
+    Gear1,
+    /// Drive 2's gear ratio.
+    Gear2,
+    /// Rotor 1's spin inertia.
+    RotorInertia1,
+    /// Rotor 2's spin inertia.
+    RotorInertia2,
+    /// Drive 1's viscous friction.
+    Viscous1,
+    /// Drive 2's viscous friction.
+    Viscous2,
+    /// Drive 1's Coulomb friction.
+    Coulomb1,
+    /// Drive 2's Coulomb friction.
+    Coulomb2,
+    /// Drive 1's gearbox efficiency.
+    Efficiency1,
+    /// Drive 2's gearbox efficiency.
+    Efficiency2,
 }
 
 /// Every parameter, in the order of [`PARAM_NAMES`].
-pub const PARAMS: [Param; 23] = [
+pub const PARAMS: [Param; 39] = [
     Param::L1,
     Param::L2,
     Param::M1,
@@ -95,10 +131,37 @@ pub const PARAMS: [Param; 23] = [
     Param::Duration,
     Param::Phi10,
     Param::Phi20,
+    Param::Phi1,
+    Param::Phi2,
+    Param::Dphi1,
+    Param::Dphi2,
+    Param::Ddphi1,
+    Param::Ddphi2,
+    Param::Gear1,
+    Param::Gear2,
+    Param::RotorInertia1,
+    Param::RotorInertia2,
+    Param::Viscous1,
+    Param::Viscous2,
+    Param::Coulomb1,
+    Param::Coulomb2,
+    Param::Efficiency1,
+    Param::Efficiency2,
+];
+
+/// The explicit joint states' entries, in the order of the state columns
+/// (`phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`).
+pub const STATE_PARAMS: [Param; 6] = [
+    Param::Phi1,
+    Param::Phi2,
+    Param::Dphi1,
+    Param::Dphi2,
+    Param::Ddphi1,
+    Param::Ddphi2,
 ];
 
 /// The parameters' public names (those of the Python API and the parameter table).
-pub const PARAM_NAMES: [&str; 23] = [
+pub const PARAM_NAMES: [&str; 39] = [
     "l1",
     "l2",
     "m1",
@@ -122,6 +185,22 @@ pub const PARAM_NAMES: [&str; 23] = [
     "duration",
     "phi10",
     "phi20",
+    "phi1",
+    "phi2",
+    "dphi1",
+    "dphi2",
+    "ddphi1",
+    "ddphi2",
+    "gear1",
+    "gear2",
+    "rotor_inertia1",
+    "rotor_inertia2",
+    "viscous1",
+    "viscous2",
+    "coulomb1",
+    "coulomb2",
+    "efficiency1",
+    "efficiency2",
 ];
 
 impl Param {
@@ -171,7 +250,9 @@ pub fn outputs_per_direction(with_loads: bool) -> usize {
 /// `d * q + i` (q = [`outputs_per_direction`]) holds output `i` of [`DERIVATIVE_NAMES`]
 /// differentiated along `wrt[d]`, `n * T` values design-major. A homogeneous bar's default
 /// centre and inertia follow its length and mass (`c = l/2`, `J = m l^2/12`), as they do in a
-/// sweep. Refused: a parameter the motion does not have (a law's on explicit joint states,
+/// sweep. The explicit joint states' names ([`STATE_PARAMS`]) give at every sample the
+/// derivative with respect to that sample's own entry (docs/theory.md §18). Refused: a
+/// parameter the motion does not have (a law's on explicit joint states, a state's on a law,
 /// `omega0` of a point-to-point move, `duration` of the cycloidal law), `altitude` on a
 /// platform that is not a uniform-field station, and a central field's gradient.
 pub fn inverse_derivatives_until(
@@ -182,10 +263,34 @@ pub fn inverse_derivatives_until(
     out: Vec<&mut [f64]>,
     stop: &Stop,
 ) -> Result<()> {
+    inverse_derivatives_with_drives_until(batch, None, frame, wrt, with_loads, out, stop)
+}
+
+/// [`inverse_derivatives_until`] with the arm's drive trains (docs/theory.md §18.2): the joint
+/// torques (and loads) include the rotors, and each direction also has the motor-side
+/// torques `tau1 tau2`; buffer `d * q + i` (q = `output_slots(with_loads, true).len()`)
+/// holds output [`output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`. The drive
+/// parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
+/// differentiated then; the efficiency's branch and Coulomb friction's sign are those of the
+/// sample's values (their switching surfaces are the derivative's exceptions, §16.1).
+pub fn inverse_derivatives_with_drives_until(
+    batch: &Batch<'_>,
+    drives: Option<&DriveColumns<'_>>,
+    frame: Frame,
+    wrt: &[Param],
+    with_loads: bool,
+    out: Vec<&mut [f64]>,
+    stop: &Stop,
+) -> Result<()> {
     batch.validate()?;
+    if let Some(d) = drives {
+        d.validate(batch.motion.n)?;
+    }
     check_params(batch, wrt)?;
+    check_drive_params(wrt, drives)?;
     let len = batch.motion.samples();
-    let per = outputs_per_direction(with_loads);
+    let slots = output_slots(with_loads, drives.is_some());
+    let per = slots.len();
     if out.len() != per * wrt.len() {
         return Err(Error::Shape {
             name: "derivative outputs".into(),
@@ -207,6 +312,8 @@ pub fn inverse_derivatives_until(
         frame,
         with_loads,
         states: states.as_deref(),
+        drives,
+        slots,
     };
     let bad = for_each_chunk(out, scan, stop, |start, bufs| {
         for (g, group) in wrt.chunks(MAX_DIRECTIONS).enumerate() {
@@ -221,7 +328,7 @@ pub fn inverse_derivatives_until(
         }
     })?;
     match bad {
-        Some(at) => Err(batch.nonfinite(DERIVATIVE_NAMES[at.buf % per], at)),
+        Some(at) => Err(batch.nonfinite(ALL_OUTPUTS[slots[at.buf % per]], at)),
         None => Ok(()),
     }
 }
@@ -248,6 +355,18 @@ fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
                 | Param::Duration,
                 MotionColumns::States(_),
             ) => Some("is a motion law's parameter: explicit joint states have none"),
+            (
+                Param::Phi1
+                | Param::Phi2
+                | Param::Dphi1
+                | Param::Dphi2
+                | Param::Ddphi1
+                | Param::Ddphi2,
+                MotionColumns::Cycloidal(_) | MotionColumns::PointToPoint(_),
+            ) => Some(
+                "is an explicit joint state's entry: a motion law's states are functions of \
+                 its parameters (differentiate with respect to those)",
+            ),
             (Param::Omega0, MotionColumns::PointToPoint(_)) => {
                 Some("is the cycloidal law's: a point-to-point move has a duration instead")
             }
@@ -288,6 +407,8 @@ struct Job<'a, 'b> {
     frame: Frame,
     with_loads: bool,
     states: Option<&'a [Vec<f64>]>,
+    drives: Option<&'a DriveColumns<'b>>,
+    slots: &'static [usize],
 }
 
 impl Job<'_, '_> {
@@ -295,15 +416,15 @@ impl Job<'_, '_> {
     #[allow(clippy::needless_range_loop)] // `q` addresses every buffer of the group
     fn fill<const K: usize>(&self, group: &[Param], start: usize, bufs: &mut [&mut [f64]]) {
         let nt = self.batch.motion.t.len();
-        let per = outputs_per_direction(self.with_loads);
+        let per = self.slots.len();
         let count = bufs[0].len();
         for q in 0..count {
             let i = start + q;
             let (b, j) = (i / nt, i % nt);
             let vals = self.sample::<K>(group, b, j, i);
             for (d, _) in group.iter().enumerate() {
-                for (o, v) in vals.iter().take(per).enumerate() {
-                    bufs[d * per + o][q] = v.d[d];
+                for (o, &slot) in self.slots.iter().enumerate() {
+                    bufs[d * per + o][q] = vals[slot].d[d];
                 }
             }
         }
@@ -317,7 +438,7 @@ impl Job<'_, '_> {
         b: usize,
         j: usize,
         i: usize,
-    ) -> [Dual<K>; 6] {
+    ) -> [Dual<K>; 8] {
         let batch = self.batch;
         let t = batch.motion.t[j];
         let arm = batch.arm.get(b);
@@ -403,7 +524,8 @@ impl Job<'_, '_> {
             }
             MotionColumns::States(_) => {
                 let s = self.states.unwrap_or(&[]);
-                let at = |k: usize| c(s.get(k).map_or(f64::NAN, |v| v[i]));
+                // Each sample's own entries are seeded (the Jacobian's diagonal, §18.1).
+                let at = |k: usize| seed(s.get(k).map_or(f64::NAN, |v| v[i]), STATE_PARAMS[k]);
                 State {
                     phi1: at(0),
                     phi2: at(1),
@@ -421,7 +543,7 @@ impl Job<'_, '_> {
             Frame::Platform => platform_terms(&k, &p, &x, &tr).total(),
         };
         let zero = c(0.0);
-        let mut vals = [m.m1, m.m2, zero, zero, zero, zero];
+        let mut vals = [m.m1, m.m2, zero, zero, zero, zero, zero, zero];
         if self.with_loads {
             let ip = seed(pl.inertia, Param::Inertia);
             let l = match self.frame {
@@ -438,7 +560,16 @@ impl Job<'_, '_> {
                     loads::platform_terms(&k, ap.mass(), &p, ip, &x, &tr, [zero; 3]).total()
                 }
             };
-            vals[2..].copy_from_slice(&[l.fx, l.fy, l.mz, l.m0]);
+            vals[2..6].copy_from_slice(&[l.fx, l.fy, l.mz, l.m0]);
+        }
+        if let Some(d) = self.drives {
+            add_drives(
+                &seeded(&d.get(b), &seed),
+                &x,
+                p.wd,
+                self.with_loads,
+                &mut vals,
+            );
         }
         vals
     }
@@ -515,8 +646,10 @@ mod tests {
     #[test]
     fn derivatives_match_central_differences() {
         let t: Vec<f64> = (0..23).map(|j| 0.13 * j as f64).collect();
-        let wrt: Vec<Param> = PARAMS
-            .into_iter()
+        // The parameters of `values()` (the first 23: no states, no drives).
+        let wrt: Vec<Param> = PARAMS[..23]
+            .iter()
+            .copied()
             .filter(|p| !matches!(p, Param::Altitude | Param::Duration))
             .collect();
         for frame in [Frame::Inertial, Frame::Platform] {

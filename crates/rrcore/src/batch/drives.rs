@@ -120,10 +120,9 @@ pub fn apply_drives(
         for j in 0..nt {
             let k = b * nt + j;
             let p = platform.state_at(batch.motion.t[j]);
-            let f = d.forces(x[4][k], x[5][k], p.wd);
             // From generalized forces to joint torques: M1 = Q1 + Q2, M2 = Q2.
-            let rm = [f.relative[0] + f.relative[1], f.relative[1]];
-            let em = [f.euler[0] + f.euler[1], f.euler[1]];
+            let f = d.forces(x[4][k], x[5][k], p.wd).joint_torques();
+            let (rm, em) = (f.relative, f.euler);
             m1[k] += rm[0] + em[0];
             m2[k] += rm[1] + em[1];
             if let Some(t) = terms.as_mut() {

@@ -21,6 +21,7 @@
 
 pub mod accessors;
 pub mod derivatives;
+mod drive_derivatives;
 pub mod drives;
 pub mod free_inverse;
 pub mod inverse;
@@ -96,5 +97,7 @@ impl Batch<'_> {
     }
 }
 
+#[cfg(test)]
+mod state_derivative_tests;
 #[cfg(test)]
 mod tests;

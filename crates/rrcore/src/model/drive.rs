@@ -10,6 +10,8 @@ use crate::columns::{non_negative, positive};
 use crate::error::{Error, Result};
 use nalgebra::Matrix2;
 
+use super::drive_terms::{DriveTerms, DrivesTerms, RotorForces};
+
 /// One joint's drive: gear ratio, rotor inertia, friction, efficiency and the motor's limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Drive {
@@ -97,24 +99,23 @@ impl Drive {
 
     /// The motor-side torque for the ideal motor torque `x = M / n` at rotor speed `w`:
     /// `g(x) + viscous w + coulomb sign(w)`, `g(x) = x / efficiency` when the motor delivers
-    /// power (`x w > 0`), `x efficiency` otherwise (docs/theory.md §15.4).
+    /// power (`x w > 0`), `x efficiency` otherwise (docs/theory.md §15.4; the arithmetic is
+    /// [`DriveTerms::motor_torque`]'s).
     #[inline]
     pub fn motor_torque(&self, x: f64, w: f64) -> f64 {
-        let g = if self.efficiency == 1.0 {
-            x
-        } else if x * w > 0.0 {
-            x / self.efficiency
-        } else {
-            x * self.efficiency
-        };
-        let sign = if w > 0.0 {
-            1.0
-        } else if w < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        g + self.viscous * w + self.coulomb * sign
+        self.terms().motor_torque(x, w)
+    }
+
+    /// The parameters that enter the torques, for the generic arithmetic.
+    #[inline]
+    pub fn terms(&self) -> DriveTerms<f64> {
+        DriveTerms {
+            gear: self.gear,
+            rotor_inertia: self.rotor_inertia,
+            viscous: self.viscous,
+            coulomb: self.coulomb,
+            efficiency: self.efficiency,
+        }
     }
 }
 
@@ -152,16 +153,6 @@ pub struct Drives {
     pub d2: Drive,
 }
 
-/// The rotors' generalized forces split as the platform frame's terms: `relative` is the
-/// mass-matrix part (in the bars' accelerations), `euler` the part in `W'`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RotorForces {
-    /// `Mr phi''` (Q1, Q2), N m.
-    pub relative: [f64; 2],
-    /// `W' br` (Q1, Q2), N m.
-    pub euler: [f64; 2],
-}
-
 impl Drives {
     /// Checks both drives.
     pub fn validate(&self) -> Result<()> {
@@ -169,67 +160,50 @@ impl Drives {
         self.d2.validate(2)
     }
 
-    /// `b = 1 - n2`: the share of OA's rate in rotor 2's absolute rate beyond `W`.
+    /// Both drives' parameters that enter the torques, for the generic arithmetic
+    /// ([`DrivesTerms`], written once for `f64` and the derivatives' dual numbers).
     #[inline]
-    fn b(&self) -> f64 {
-        1.0 - self.d2.gear
+    pub fn terms(&self) -> DrivesTerms<f64> {
+        DrivesTerms {
+            d1: self.d1.terms(),
+            d2: self.d2.terms(),
+        }
     }
 
     /// The rotors' mass matrix in the absolute angles (docs/theory.md §15.2):
     /// `[[J1 n1^2 + J2 (1 - n2)^2, J2 n2 (1 - n2)], [J2 n2 (1 - n2), J2 n2^2]]`.
     pub fn mass_matrix(&self) -> Matrix2<f64> {
-        let (j1, n1) = (self.d1.rotor_inertia, self.d1.gear);
-        let (j2, n2) = (self.d2.rotor_inertia, self.d2.gear);
-        let b = self.b();
-        let off = j2 * n2 * b;
-        Matrix2::new(j1 * n1 * n1 + j2 * b * b, off, off, j2 * n2 * n2)
+        let [m11, m12, m22] = self.terms().mass_matrix();
+        Matrix2::new(m11, m12, m12, m22)
     }
 
     /// The coefficients of `W'` in the rotors' generalized forces:
     /// `(J1 n1 + J2 (1 - n2), J2 n2)`.
     pub fn euler_coefficients(&self) -> [f64; 2] {
-        let (j1, n1) = (self.d1.rotor_inertia, self.d1.gear);
-        let (j2, n2) = (self.d2.rotor_inertia, self.d2.gear);
-        [j1 * n1 + j2 * self.b(), j2 * n2]
+        self.terms().euler_coefficients()
     }
 
     /// The rotors' generalized forces at accelerations `(ddphi1, ddphi2)` and platform
     /// acceleration `wd` (they do not depend on the angles, the rates or `W`).
     pub fn forces(&self, ddphi1: f64, ddphi2: f64, wd: f64) -> RotorForces {
-        let m = self.mass_matrix();
-        let e = self.euler_coefficients();
-        RotorForces {
-            relative: [
-                m[(0, 0)] * ddphi1 + m[(0, 1)] * ddphi2,
-                m[(1, 0)] * ddphi1 + m[(1, 1)] * ddphi2,
-            ],
-            euler: [e[0] * wd, e[1] * wd],
-        }
+        self.terms().forces(ddphi1, ddphi2, wd)
     }
 
     /// The rate of the rotors' spin angular momentum, `J1 Omega1' + J2 Omega2'`, split as
     /// `[part in the bars' accelerations, part in W']` (docs/theory.md §15.8).
     pub fn spin_rates(&self, ddphi1: f64, ddphi2: f64, wd: f64) -> [f64; 2] {
-        let (j1, n1) = (self.d1.rotor_inertia, self.d1.gear);
-        let (j2, n2) = (self.d2.rotor_inertia, self.d2.gear);
-        [
-            j1 * n1 * ddphi1 + j2 * (self.b() * ddphi1 + n2 * ddphi2),
-            (j1 + j2) * wd,
-        ]
+        self.terms().spin_rates(ddphi1, ddphi2, wd)
     }
 
     /// The rotors' speeds relative to their stators, `(n1 phi1', n2 (phi2' - phi1'))`.
     #[inline]
     pub fn rotor_speeds(&self, dphi1: f64, dphi2: f64) -> [f64; 2] {
-        [self.d1.gear * dphi1, self.d2.gear * (dphi2 - dphi1)]
+        self.terms().rotor_speeds(dphi1, dphi2)
     }
 
     /// The motor-side torques `(tau1, tau2)` for joint torques `(m1, m2)` at rotor speeds `w`.
     pub fn motor_torques(&self, m1: f64, m2: f64, w: [f64; 2]) -> [f64; 2] {
-        [
-            self.d1.motor_torque(m1 / self.d1.gear, w[0]),
-            self.d2.motor_torque(m2 / self.d2.gear, w[1]),
-        ]
+        self.terms().motor_torques(m1, m2, w)
     }
 
     /// The rotors' kinetic energy with their absolute rates (docs/theory.md §15.5).

@@ -4,12 +4,14 @@
 
 pub mod arm;
 pub mod drive;
+pub mod drive_terms;
 pub mod motion;
 pub mod platform;
 pub mod profile;
 
 pub use arm::{default_centre, default_inertia, Arm, ArmParams, Coeffs};
-pub use drive::{Drive, Drives, RotorForces, DRIVE_FIELDS};
+pub use drive::{Drive, Drives, DRIVE_FIELDS};
+pub use drive_terms::{DriveTerms, DrivesTerms, RotorForces};
 pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, State};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
