@@ -56,6 +56,7 @@ from .model import (
     JointStates,
     Platform,
     PointToPoint,
+    SplineLaw,
 )
 from .sizing import LIMIT_NAMES, Sizing, min_duration
 from .sweep import SweepStoreError, open_sweep, sweep
@@ -97,6 +98,7 @@ __all__ = [
     "PlatformTorque",
     "PointKinematics",
     "PointToPoint",
+    "SplineLaw",
     "Regressor",
     "RrplaneError",
     "SampledTorque",

@@ -19,7 +19,7 @@ from . import _core
 from ._params import as_threads
 from .errors import ParameterError
 from .loads import Loads
-from .model import Cycloidal, JointStates, Platform, PointToPoint
+from .model import Cycloidal, JointStates, Platform, PointToPoint, SplineLaw
 
 __all__ = ["DERIVATIVE_PARAMS", "Gradient"]
 
@@ -94,7 +94,7 @@ def check_applicable(names: tuple[str, ...], platform: Platform, motion: Any) ->
         Checked names (:func:`as_wrt`).
     platform : Platform
         The platform.
-    motion : Cycloidal, PointToPoint or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         The motion.
 
     Raises
@@ -108,8 +108,9 @@ def check_applicable(names: tuple[str, ...], platform: Platform, motion: Any) ->
             why = "is a motion law's parameter; explicit joint states have none"
         elif n == "duration" and isinstance(motion, Cycloidal):
             why = "is a point-to-point move's; the cycloidal law has omega0 instead"
-        elif n == "omega0" and isinstance(motion, PointToPoint):
-            why = "is the cycloidal law's; a point-to-point move has a duration instead"
+        elif n == "omega0" and isinstance(motion, (PointToPoint, SplineLaw)):
+            why = ("is the cycloidal law's; a point-to-point or spline move has a duration "
+                   "instead")
         elif n == "altitude" and platform.kind != "station":
             why = f"is a station's parameter; this platform is of kind {platform.kind!r}"
         if why:

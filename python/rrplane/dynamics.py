@@ -15,10 +15,10 @@ from ._small import inverse_one
 from .derivatives import Gradient, as_wrt, check_applicable, gradients
 from .errors import ParameterError
 from .loads import LOAD_NAMES, Loads, LoadTerm
-from .model import Arm, Cycloidal, JointStates, Platform, PointToPoint
+from .model import LAWS, Arm, Cycloidal, JointStates, Law, Platform, PointToPoint
 
 Frame = Literal["inertial", "platform"]
-Motion = Cycloidal | PointToPoint | JointStates
+Motion = Law | JointStates
 __all__ = ["FRAMES", "TERM_NAMES", "Equivalence", "InverseResult", "TermTorques", "equivalence",
            "inverse_dynamics"]
 #: Names of the platform-frame contributions (docs/theory.md §7.4).
@@ -156,7 +156,7 @@ def _inputs(
 
         parts.update(drive_params(arm.drives))
     motion_cols: _core.LawColumns | _core.PointToPointColumns | _core.StateColumns
-    if isinstance(motion, (Cycloidal, PointToPoint)):
+    if isinstance(motion, LAWS):
         parts.update(motion.params())
         shape = broadcast_shape(parts)
         motion_cols = motion.columns(shape)
@@ -166,7 +166,7 @@ def _inputs(
         motion_cols = motion.columns(shape, t.size)
     else:
         raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
-                             "rrplane.PointToPoint or JointStates")
+                             "rrplane.PointToPoint, rrplane.SplineLaw or JointStates")
     return (
         size(shape),
         shape,
@@ -198,7 +198,7 @@ def inverse_dynamics(
         The arm; array parameters broadcast with the others to a batch shape S.
     platform : Platform
         The platform the arm stands on.
-    motion : Cycloidal, PointToPoint or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         A motion law or explicit joint states.
     t : array_like
         1-D array of times (s), finite and strictly increasing.
@@ -337,7 +337,7 @@ def _out_pair(out: Any, shape: tuple[int, ...]) -> tuple[NDArray[np.float64],
 
 
 #: The motions of the fast path.
-_FAST_MOTIONS = (Cycloidal, PointToPoint)
+_FAST_MOTIONS = (Cycloidal, PointToPoint)  # not SplineLaw: no one-design cache
 
 
 def _result(t: NDArray[np.float64], m1: NDArray[np.float64],

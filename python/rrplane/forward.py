@@ -30,10 +30,9 @@ from ._params import (
     size,
 )
 from .errors import ParameterError
-from .model import AngleSeries, Arm, Cycloidal, Platform, PointToPoint
+from .model import LAWS, AngleSeries, Arm, Law, Platform
 
 #: A motion law: the paper's cycloidal law or a point-to-point move.
-Law = Cycloidal | PointToPoint
 
 #: The solver's defaults, read from the core (``rrcore::integrate::Tolerances::default``).
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
@@ -53,9 +52,9 @@ SAMPLED_KINDS: tuple[str, ...] = ("linear", "cubic")
 
 def _check_plan(motion: object, arm: object, platform: object) -> None:
     """The law and the optional planning arm and platform of Feedforward and Tracking."""
-    if not isinstance(motion, (Cycloidal, PointToPoint)):
-        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal or "
-                             "rrplane.PointToPoint")
+    if not isinstance(motion, LAWS):
+        raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
+                             "rrplane.PointToPoint or rrplane.SplineLaw")
     if arm is not None and not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected None or an rrplane.Arm")
     if arm is not None and arm.drives is not None:
@@ -383,9 +382,9 @@ def _torque_parts(
     if torque is None:
         return "zero", None, None
     if isinstance(torque, (Feedforward, Tracking)):
-        if not isinstance(torque.motion, (Cycloidal, PointToPoint)):
-            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal "
-                                 "or rrplane.PointToPoint")
+        if not isinstance(torque.motion, LAWS):
+            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal, "
+                                 "rrplane.PointToPoint or rrplane.SplineLaw")
         plan_arm, plan_platform = _plan(torque, arm, platform)
         if isinstance(torque, Tracking):
             gains = {"kp": torque.kp, "kd": torque.kd}

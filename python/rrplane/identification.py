@@ -129,7 +129,7 @@ def regressor(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, *,
         every parameter must be valid.
     platform : Platform
         The platform, in a uniform field (a central field's gradient is not linear in ``pi``).
-    motion : Cycloidal, PointToPoint or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         The motion.
     t : array_like
         1-D array of times (s), finite and strictly increasing.
@@ -219,7 +219,7 @@ def identify(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, M1: Arr
         An arm of the measured one's lengths (its inertial parameters are not used).
     platform : Platform
         The platform, in a uniform field.
-    motion : Cycloidal, PointToPoint or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         The motion the torques were measured along (one design).
     t : array_like
         1-D array of the measurement times (s).

@@ -20,7 +20,7 @@ from . import _core
 from ._params import as_threads, broadcast_shape, size
 from .drives import Drive, as_drives, drive_columns, drive_params
 from .errors import NonFiniteError, ParameterError
-from .model import Arm, Cycloidal, Platform, PointToPoint
+from .model import LAWS, Arm, Cycloidal, Law, Platform, PointToPoint, SplineLaw
 
 __all__ = ["LIMIT_NAMES", "LIMIT_UNITS", "Sizing", "min_duration", "with_duration"]
 
@@ -62,23 +62,23 @@ class Sizing:
     binding: NDArray[Any]
     margins: dict[str, NDArray[np.float64]]
     evaluations: NDArray[np.float64]
-    law: Cycloidal | PointToPoint
+    law: Law
 
 
-def with_duration(law: Cycloidal | PointToPoint, duration: Any) -> Cycloidal | PointToPoint:
+def with_duration(law: Law, duration: Any) -> Law:
     """The law with another duration (its amplitudes, profile and start pose kept).
 
     Parameters
     ----------
-    law : Cycloidal or PointToPoint
+    law : Cycloidal, PointToPoint or SplineLaw
         The law.
     duration : float or array_like
-        The new duration (s), positive: a PointToPoint's ``duration``, a Cycloidal's period
-        (``omega0 = 2 pi / duration``).
+        The new duration (s), positive: a PointToPoint's or SplineLaw's ``duration``, a
+        Cycloidal's period (``omega0 = 2 pi / duration``).
 
     Returns
     -------
-    Cycloidal or PointToPoint
+    Cycloidal, PointToPoint or SplineLaw
         The law.
 
     Raises
@@ -89,15 +89,17 @@ def with_duration(law: Cycloidal | PointToPoint, duration: Any) -> Cycloidal | P
     if isinstance(law, PointToPoint):
         return PointToPoint(law.A1, law.A2, duration, profile=law.profile,
                             accel_fraction=law.accel_fraction, phi10=law.phi10, phi20=law.phi20)
+    if isinstance(law, SplineLaw):
+        return law.with_params(duration=duration)
     if isinstance(law, Cycloidal):
         d = np.asarray(duration, dtype=np.float64)
         omega0 = 2 * math.pi / d if d.ndim else 2 * math.pi / float(d)
         return Cycloidal(law.A1, law.A2, omega0, phi10=law.phi10, phi20=law.phi20)
-    raise ParameterError(f"law = {law!r}: expected rrplane.Cycloidal or rrplane.PointToPoint",
-                         name="law", value=law)
+    raise ParameterError(f"law = {law!r}: expected rrplane.Cycloidal, rrplane.PointToPoint or "
+                         "rrplane.SplineLaw", name="law", value=law)
 
 
-def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
+def min_duration(arm: Arm, platform: Platform, law: Law, *,
                  drives: tuple[Drive, Drive] | None = None, samples: int = DEFAULT_SAMPLES,
                  max_iter: int = 100, rtol: float = 1e-13,
                  threads: int | None = None) -> Sizing:
@@ -155,7 +157,7 @@ def min_duration(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, *,
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
                              name="platform", value=platform)
-    if not isinstance(law, (Cycloidal, PointToPoint)):
+    if not isinstance(law, LAWS):
         raise ParameterError(f"law = {law!r}: min_duration sizes a rrplane.PointToPoint or "
                              "rrplane.Cycloidal law", name="law", value=law)
     pair = as_drives(drives) if drives is not None else arm.drives

@@ -5,7 +5,7 @@
 
 use crate::columns::{
     field_of, repr_of, type_name, Columns, Schema, ARM, INITIAL, LAW, PLATFORM, POINT_TO_POINT,
-    STATES, TORQUE,
+    SPLINE, STATES, TORQUE,
 };
 use crate::errors::param_err;
 use numpy::PyArray1;
@@ -40,9 +40,17 @@ pub fn group_arg<G: Group>(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Col
     ))
 }
 
-/// A law argument: `LawColumns`, `PointToPointColumns`, or a dict of either's fields (a
-/// point-to-point law when it has `duration`).
+/// A law argument: `LawColumns`, `PointToPointColumns`, `SplineColumns`, or a dict of their
+/// fields (a spline when it has `coef1`, else a point-to-point law when it has `duration`).
 pub fn law_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
+    if v.cast::<SplineColumns>().is_ok() {
+        return group_arg::<SplineColumns>(py, v);
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        if d.contains("coef1")? {
+            return group_arg::<SplineColumns>(py, v);
+        }
+    }
     if v.cast::<PointToPointColumns>().is_ok() {
         return group_arg::<PointToPointColumns>(py, v);
     }
@@ -67,6 +75,7 @@ pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
     }
     if v.cast::<LawColumns>().is_ok()
         || v.cast::<PointToPointColumns>().is_ok()
+        || v.cast::<SplineColumns>().is_ok()
         || v.cast::<PyDict>().is_ok()
     {
         return law_arg(py, v);
@@ -76,7 +85,8 @@ pub fn motion_arg(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Columns> {
         "motion",
         Some(v),
         format!(
-            "motion: expected rrplane._core.LawColumns, PointToPointColumns or StateColumns \
+            "motion: expected rrplane._core.LawColumns, PointToPointColumns, SplineColumns or \
+             StateColumns \
              (or a dict of their fields), got {}",
             type_name(v)
         ),
@@ -144,6 +154,12 @@ group_class!(
     /// and the optional accel_fraction, phi10, phi20.
     PointToPointColumns,
     POINT_TO_POINT
+);
+group_class!(
+    /// A spline move: A1, A2, duration, coef1, coef2 (the joints' B-spline coefficients,
+    /// shared by every design) and the optional phi10, phi20.
+    SplineColumns,
+    SPLINE
 );
 group_class!(
     /// Explicit joint states (one row of len(t) samples per design).

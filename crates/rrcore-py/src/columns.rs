@@ -90,6 +90,22 @@ pub const POINT_TO_POINT: Schema = Schema {
     ],
 };
 
+/// A spline move (docs/theory.md §20): `coef1`, `coef2` are the joints' B-spline coefficients
+/// (`K + 3` each, shared by every design; the core checks their counts and end conditions).
+pub const SPLINE: Schema = Schema {
+    what: "motion",
+    class: "SplineColumns",
+    fields: &[
+        ("A1", true),
+        ("A2", true),
+        ("duration", true),
+        ("coef1", true),
+        ("coef2", true),
+        ("phi10", false),
+        ("phi20", false),
+    ],
+};
+
 pub const STATES: Schema = Schema {
     what: "motion",
     class: "StateColumns",
@@ -355,8 +371,19 @@ impl Held<'_> {
         })
     }
 
-    /// A motion law: cycloidal or point-to-point, by the group's class.
+    /// A motion law: cycloidal, point-to-point or spline, by the group's class.
     pub fn law(&self) -> PyResult<batch::LawColumns<'_>> {
+        if self.schema.class == SPLINE.class {
+            return Ok(batch::LawColumns::Spline(batch::SplineColumns {
+                a1: self.need("A1")?,
+                a2: self.need("A2")?,
+                duration: self.need("duration")?,
+                phi10: self.get("phi10")?,
+                phi20: self.get("phi20")?,
+                coef1: self.need("coef1")?,
+                coef2: self.need("coef2")?,
+            }));
+        }
         if self.schema.class == POINT_TO_POINT.class {
             return Ok(batch::LawColumns::PointToPoint(
                 batch::PointToPointColumns {
@@ -392,10 +419,11 @@ impl Held<'_> {
 
     /// A motion: the law's columns if this is a law, else the joint states.
     pub fn motion(&self) -> PyResult<batch::MotionColumns<'_>> {
-        if self.schema.class == LAW.class || self.schema.class == POINT_TO_POINT.class {
+        if [LAW.class, POINT_TO_POINT.class, SPLINE.class].contains(&self.schema.class) {
             Ok(match self.law()? {
                 batch::LawColumns::Cycloidal(l) => batch::MotionColumns::Cycloidal(l),
                 batch::LawColumns::PointToPoint(l) => batch::MotionColumns::PointToPoint(l),
+                batch::LawColumns::Spline(l) => batch::MotionColumns::Spline(l),
             })
         } else {
             Ok(batch::MotionColumns::States(self.states()?))

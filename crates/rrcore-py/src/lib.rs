@@ -35,6 +35,7 @@ mod run;
 mod simulate;
 mod sizing;
 mod small;
+mod spline;
 
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
@@ -43,7 +44,7 @@ use run::{guarded, run, run_sized, slices, writers, zeros};
 
 use classes::{
     group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
-    PointToPointColumns, StateColumns, TorqueColumns,
+    PointToPointColumns, SplineColumns, StateColumns, TorqueColumns,
 };
 use columns::Columns;
 use errors::{param_err, rr_err, to_py, Class};
@@ -407,6 +408,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_times, m)?)?;
     m.add_function(wrap_pyfunction!(small::one_design, m)?)?;
     m.add_function(wrap_pyfunction!(regressor::regressor, m)?)?;
+    m.add_function(wrap_pyfunction!(spline::spline_basis, m)?)?;
     m.add(
         "REGRESSOR_NAMES",
         rrcore::batch::regressor::REGRESSOR_NAMES.to_vec(),
@@ -425,6 +427,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PlatformColumns>()?;
     m.add_class::<LawColumns>()?;
     m.add_class::<PointToPointColumns>()?;
+    m.add_class::<SplineColumns>()?;
     // The point-to-point profiles' names, in the order of their codes.
     m.add("PROFILES", rrcore::Profile::names())?;
     m.add_class::<StateColumns>()?;

@@ -220,5 +220,5 @@ mod series;
 pub use bodies::{ArmColumns, PlatformColumns};
 pub use drives::DriveColumns;
 pub use free::{FreeColumns, PlatformTorqueColumns};
-pub use laws::{CycloidalColumns, LawColumns, PointToPointColumns};
+pub use laws::{CycloidalColumns, LawColumns, PointToPointColumns, SplineColumns};
 pub use series::{MotionColumns, StateColumns, TorqueColumns};

@@ -37,5 +37,5 @@ pub use model::motion;
 
 pub use error::{Error, Result};
 pub use model::{Arm, Coeffs, Platform, PlatformState};
-pub use motion::{Cycloidal, Law, PointToPoint, Profile, State};
+pub use motion::{Cycloidal, Law, PointToPoint, Profile, Spline, State};
 pub use real::Real;

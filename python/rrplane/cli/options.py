@@ -10,7 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from ..model import Arm, Cycloidal, Platform, PointToPoint
+from ..model import Arm, Law, Platform, PointToPoint
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
@@ -246,7 +246,7 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
     return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v, drives=drives)
 
 
-def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
+def law_from_args(args: argparse.Namespace) -> Law:
     """The law of the command line's motion options.
 
     Parameters
@@ -273,7 +273,7 @@ def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
                          "--profile, --accel-fraction) takes --duration instead") from exc
 
 
-def describe_law(law: Cycloidal | PointToPoint) -> str:
+def describe_law(law: Law) -> str:
     """A short text naming a scalar law, for figure titles.
 
     Parameters

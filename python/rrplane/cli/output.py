@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_open, probe_writable
-from ..model import Cycloidal, PointToPoint
+from ..model import Law
 from .options import UsageError
 
 
@@ -101,7 +101,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
             raise UsageError(f"--out and --plot are the same file: {args.out}")
 
 
-def _times(args: argparse.Namespace, law: Cycloidal | PointToPoint) -> np.ndarray:
+def _times(args: argparse.Namespace, law: Law) -> np.ndarray:
     """--samples times from 0 to --t-end (default: one period of the law)."""
     t_end = float(law.period) if args.t_end is None else args.t_end
     return np.linspace(0.0, t_end, args.samples)

@@ -20,7 +20,7 @@ from ..forward import (
     Tracking,
     simulate,
 )
-from ..model import Cycloidal, JointStates, Platform, PointToPoint
+from ..model import JointStates, Law, Platform
 from .options import (
     _PLATFORM_OPTIONS,
     PLATFORMS,
@@ -94,7 +94,7 @@ def planned_platform_from_args(args: argparse.Namespace, platform: Platform) -> 
 
 
 def _torque_from_args(
-    args: argparse.Namespace, law: Cycloidal | PointToPoint, platform: Platform
+    args: argparse.Namespace, law: Law, platform: Platform
 ) -> tuple[TorqueSource, str]:
     """The torque source of --torque, --planned-on, --kp, --kd and a text describing it."""
     if args.torque != "tracking":
@@ -129,7 +129,7 @@ def _solver_from_args(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _initial_from_args(
-    args: argparse.Namespace, law: Cycloidal | PointToPoint, t: np.ndarray
+    args: argparse.Namespace, law: Law, t: np.ndarray
 ) -> tuple[tuple[float, float], tuple[float, float]]:
     """(q0, dq0): --q0 and --dq0, each by default the law's state at the first time."""
     start = law.states(t[:1])

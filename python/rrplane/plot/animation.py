@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._io import atomic_path
 from .._params import FRAMES, as_choice, as_count, as_real, as_times
 from ..errors import ParameterError
-from ..model import AngleSeries, Arm, Cycloidal, JointStates, Platform, PointToPoint
+from ..model import LAWS, AngleSeries, Arm, JointStates, Law, Platform
 from .style import STYLE, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -49,9 +49,9 @@ class _Track:
 
 
 def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
-        JointStates | Cycloidal | PointToPoint, NDArray[np.float64], NDArray[np.float64] | None]:
+        JointStates | Law, NDArray[np.float64], NDArray[np.float64] | None]:
     """The motion as something kinematics takes, its times, and a simulated platform angle."""
-    if isinstance(motion, (Cycloidal, PointToPoint)):
+    if isinstance(motion, LAWS):
         if t is None:
             raise ParameterError("t: give the times of the animation (s) for a motion law")
         return motion, t, None
@@ -66,7 +66,7 @@ def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
         theta = getattr(motion, "theta", None)  # a free platform's simulated angle
         return states, times, None if theta is None else np.asarray(theta, dtype=float)
     raise ParameterError(f"motion = {type(motion).__name__}: expected rrplane.Cycloidal, "
-                         "PointToPoint, JointStates or a SimulationResult")
+                         "PointToPoint, SplineLaw, JointStates or a SimulationResult")
 
 
 def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | None,
@@ -228,7 +228,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
     if reference is not None:
-        if not isinstance(reference, (Cycloidal, PointToPoint, JointStates)):
+        if not isinstance(reference, (*LAWS, JointStates)):
             raise ParameterError(f"reference = {type(reference).__name__}: expected the "
                                  "planned motion (rrplane.Cycloidal, PointToPoint or "
                                  "JointStates)")
@@ -238,7 +238,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     if isinstance(torques, InverseResult):
         result = torques
     elif torques is True or torques is None:
-        law = motion if isinstance(motion, (Cycloidal, PointToPoint, JointStates)) else reference
+        law = motion if isinstance(motion, (*LAWS, JointStates)) else reference
         if law is not None:
             result = inverse_dynamics(arm, platform, law, times)
             label = "motor torques" if law is motion else "planned motor torques"
@@ -257,7 +257,7 @@ def plot_arm(
     *,
     at: float | None = None,
     frame: Literal["platform", "inertial"] = "platform",
-    reference: Cycloidal | PointToPoint | JointStates | None = None,
+    reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
@@ -312,7 +312,7 @@ def animate(
     *,
     frame: Literal["platform", "inertial"] = "platform",
     out: str | os.PathLike[str] = "arm.gif",
-    reference: Cycloidal | PointToPoint | JointStates | None = None,
+    reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,
@@ -390,7 +390,7 @@ def arm_animation(
     t: ArrayLike | None = None,
     *,
     frame: Literal["platform", "inertial"] = "platform",
-    reference: Cycloidal | PointToPoint | JointStates | None = None,
+    reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,

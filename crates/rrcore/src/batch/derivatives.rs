@@ -248,7 +248,7 @@ fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
                 | Param::Duration,
                 MotionColumns::States(_),
             ) => Some("is a motion law's parameter: explicit joint states have none"),
-            (Param::Omega0, MotionColumns::PointToPoint(_)) => {
+            (Param::Omega0, MotionColumns::PointToPoint(_) | MotionColumns::Spline(_)) => {
                 Some("is the cycloidal law's: a point-to-point move has a duration instead")
             }
             (Param::Duration, MotionColumns::Cycloidal(_)) => {
@@ -393,6 +393,15 @@ impl Job<'_, '_> {
                 .state(td)
             }
             MotionColumns::PointToPoint(law) => {
+                let l = law.get(b);
+                l.state_of(
+                    [seed(l.a1, Param::A1), seed(l.a2, Param::A2)],
+                    [seed(l.phi10, Param::Phi10), seed(l.phi20, Param::Phi20)],
+                    seed(l.duration, Param::Duration),
+                    td,
+                )
+            }
+            MotionColumns::Spline(law) => {
                 let l = law.get(b);
                 l.state_of(
                     [seed(l.a1, Param::A1), seed(l.a2, Param::A2)],

@@ -47,6 +47,7 @@ fn shared_kinematics(batch: &Batch<'_>) -> bool {
     let motion = match &batch.motion.motion {
         MotionColumns::Cycloidal(l) => l.omega0.len() == 1 && l.pose_shared(),
         MotionColumns::PointToPoint(l) => l.all_shared(),
+        MotionColumns::Spline(l) => l.all_shared(),
         MotionColumns::States(s) => s.columns().iter().all(|(_, c)| c.len() == nt),
     };
     // Not the design count: a sweep's chunks of one design must take the same path as the

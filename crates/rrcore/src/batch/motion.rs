@@ -43,6 +43,7 @@ impl MotionBatch<'_> {
         match &self.motion {
             MotionColumns::Cycloidal(law) => law.validate(self.n),
             MotionColumns::PointToPoint(law) => law.validate(self.n),
+            MotionColumns::Spline(law) => law.validate(self.n),
             MotionColumns::States(states) => states.validate(self.n, self.t.len()),
         }
     }
@@ -58,6 +59,7 @@ impl MotionBatch<'_> {
         match &self.motion {
             MotionColumns::Cycloidal(law) => Law::Cycloidal(law.get(b)).params(),
             MotionColumns::PointToPoint(law) => Law::PointToPoint(law.get(b)).params(),
+            MotionColumns::Spline(law) => Law::Spline(law.get(b)).params(),
             MotionColumns::States(_) => Vec::new(),
         }
     }
@@ -66,7 +68,9 @@ impl MotionBatch<'_> {
     pub(crate) fn state_params(&self, b: usize, j: usize) -> Vec<(&'static str, f64)> {
         let nt = self.t.len();
         match &self.motion {
-            MotionColumns::Cycloidal(_) | MotionColumns::PointToPoint(_) => Vec::new(),
+            MotionColumns::Cycloidal(_)
+            | MotionColumns::PointToPoint(_)
+            | MotionColumns::Spline(_) => Vec::new(),
             MotionColumns::States(s) => s
                 .columns()
                 .iter()
@@ -120,6 +124,7 @@ impl MotionBatch<'_> {
                 Pre::Profile(p) => law.get(b).state_from(p),
                 _ => law.get(b).state(t),
             },
+            MotionColumns::Spline(law) => law.get(b).state(t),
             MotionColumns::States(s) => {
                 let base = |c: &[f64]| if c.len() == nt { 0 } else { b * nt };
                 let pick = |c: &[f64]| load_lanes(c, base(c), j0, j1);

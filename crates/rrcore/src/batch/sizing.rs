@@ -225,6 +225,10 @@ fn unit_law(law: Law) -> (Law, f64) {
             Law::PointToPoint(crate::model::PointToPoint { duration: 1.0, ..l }),
             l.duration,
         ),
+        Law::Spline(l) => (
+            Law::Spline(crate::model::Spline { duration: 1.0, ..l }),
+            l.duration,
+        ),
     }
 }
 

@@ -1,9 +1,11 @@
 //! The columns of the motion laws: the paper's cycloidal law ([`CycloidalColumns`]), the
-//! point-to-point moves ([`PointToPointColumns`]), and [`LawColumns`], either of them.
+//! point-to-point moves ([`PointToPointColumns`]), the spline moves ([`SplineColumns`]), and
+//! [`LawColumns`], any of them.
 
 use super::{at, check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::profile::DEFAULT_ACCEL_FRACTION;
+use crate::model::spline::{check_coefficients, Spline, MAX_SPLINE_COEFFS};
 use crate::model::{Cycloidal, Law, PointToPoint, Profile};
 
 /// The cycloidal law's parameters over a batch.
@@ -158,13 +160,86 @@ impl PointToPointColumns<'_> {
     }
 }
 
-/// A motion law over a batch: the cycloidal law or a point-to-point move.
+/// A spline move's parameters over a batch (docs/theory.md §20): amplitudes, duration and
+/// start angles per design, and the two joints' B-spline coefficients shared by all designs
+/// (`K + 3` each for `K` uniform intervals).
+#[derive(Debug, Clone, Copy)]
+pub struct SplineColumns<'a> {
+    /// Amplitude of OA.
+    pub a1: &'a [f64],
+    /// Amplitude of AB.
+    pub a2: &'a [f64],
+    /// Duration of the move.
+    pub duration: &'a [f64],
+    /// Start angle of OA (default 0).
+    pub phi10: Option<&'a [f64]>,
+    /// Start angle of AB (default 0).
+    pub phi20: Option<&'a [f64]>,
+    /// The B-spline coefficients of OA's normalized profile.
+    pub coef1: &'a [f64],
+    /// The B-spline coefficients of AB's normalized profile.
+    pub coef2: &'a [f64],
+}
+
+impl SplineColumns<'_> {
+    /// The law of design `i` (coefficients beyond [`MAX_SPLINE_COEFFS`] or counts that
+    /// differ, refused by [`SplineColumns::validate`], are cut to what fits).
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Spline {
+        let mut coef = [[0.0; MAX_SPLINE_COEFFS]; 2];
+        let n = self
+            .coef1
+            .len()
+            .min(self.coef2.len())
+            .min(MAX_SPLINE_COEFFS);
+        coef[0][..n].copy_from_slice(&self.coef1[..n]);
+        coef[1][..n].copy_from_slice(&self.coef2[..n]);
+        Spline {
+            a1: at(self.a1, i),
+            a2: at(self.a2, i),
+            duration: at(self.duration, i),
+            phi10: self.phi10.map_or(0.0, |c| at(c, i)),
+            phi20: self.phi20.map_or(0.0, |c| at(c, i)),
+            knots: n.max(3) - 3,
+            coef,
+        }
+    }
+
+    fn columns(&self) -> [(&'static str, Option<&[f64]>); 5] {
+        [
+            ("A1", Some(self.a1)),
+            ("A2", Some(self.a2)),
+            ("duration", Some(self.duration)),
+            ("phi10", self.phi10),
+            ("phi20", self.phi20),
+        ]
+    }
+
+    /// Checks the coefficients (their counts, values and end conditions), then lengths
+    /// against `n` and every design's values.
+    pub fn validate(&self, n: usize) -> Result<()> {
+        Spline::new([0.0; 2], 1.0, [0.0; 2], [self.coef1, self.coef2])?;
+        check_coefficients("coef1", self.coef1)?;
+        validate_law_columns(&self.columns(), n, |i| self.get(i).validate())
+    }
+
+    /// True when every parameter is shared.
+    pub(crate) fn all_shared(&self) -> bool {
+        self.columns()
+            .iter()
+            .all(|(_, c)| c.is_none_or(|c| c.len() == 1))
+    }
+}
+
+/// A motion law over a batch: the cycloidal law, a point-to-point move or a spline move.
 #[derive(Debug, Clone, Copy)]
 pub enum LawColumns<'a> {
     /// The paper's law.
     Cycloidal(CycloidalColumns<'a>),
     /// A point-to-point move.
     PointToPoint(PointToPointColumns<'a>),
+    /// A spline move.
+    Spline(SplineColumns<'a>),
 }
 
 impl<'a> From<CycloidalColumns<'a>> for LawColumns<'a> {
@@ -186,6 +261,7 @@ impl LawColumns<'_> {
         match self {
             LawColumns::Cycloidal(l) => Law::Cycloidal(l.get(i)),
             LawColumns::PointToPoint(l) => Law::PointToPoint(l.get(i)),
+            LawColumns::Spline(l) => Law::Spline(l.get(i)),
         }
     }
 
@@ -194,6 +270,7 @@ impl LawColumns<'_> {
         match self {
             LawColumns::Cycloidal(l) => l.validate(n),
             LawColumns::PointToPoint(l) => l.validate(n),
+            LawColumns::Spline(l) => l.validate(n),
         }
     }
 }

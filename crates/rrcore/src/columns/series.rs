@@ -1,8 +1,8 @@
 //! The columns of series over the times: explicit joint states ([`StateColumns`]), how the
 //! joints move ([`MotionColumns`]) and where the motor torques come from ([`TorqueColumns`]).
 
-use super::PointToPointColumns;
 use super::{series_column, ArmColumns, CycloidalColumns, LawColumns, PlatformColumns};
+use super::{PointToPointColumns, SplineColumns};
 use crate::error::{checked_len, Result};
 
 /// Explicit joint states: each slice has `T` values (shared by all designs) or `n * T`.
@@ -52,6 +52,8 @@ pub enum MotionColumns<'a> {
     Cycloidal(CycloidalColumns<'a>),
     /// A point-to-point move (docs/theory.md §14).
     PointToPoint(PointToPointColumns<'a>),
+    /// A spline move (docs/theory.md §20).
+    Spline(SplineColumns<'a>),
     /// Sampled angles, rates and accelerations.
     States(StateColumns<'a>),
 }

@@ -7,10 +7,11 @@ pub mod drive;
 pub mod motion;
 pub mod platform;
 pub mod profile;
+pub mod spline;
 
 pub use arm::{default_centre, default_inertia, Arm, ArmParams, Coeffs};
 pub use drive::{Drive, Drives, RotorForces, DRIVE_FIELDS};
-pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, State};
+pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, Spline, State};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
 };

@@ -5,6 +5,7 @@ use crate::columns::{finite, positive};
 use crate::error::Result;
 use crate::lanes::real::Real;
 pub use crate::model::profile::{PointToPoint, Profile, DEFAULT_ACCEL_FRACTION};
+pub use crate::model::spline::Spline;
 use std::f64::consts::PI;
 
 /// Angles, rates and accelerations of both bars at one instant (absolute angles, from the
@@ -159,6 +160,8 @@ pub enum Law {
     Cycloidal(Cycloidal),
     /// A point-to-point move along a normalized profile (docs/theory.md §14).
     PointToPoint(PointToPoint),
+    /// A spline move (docs/theory.md §20).
+    Spline(Spline),
 }
 
 impl Law {
@@ -167,6 +170,7 @@ impl Law {
         match self {
             Law::Cycloidal(l) => l.validate(),
             Law::PointToPoint(l) => l.validate(),
+            Law::Spline(l) => l.validate(),
         }
     }
 
@@ -176,6 +180,7 @@ impl Law {
         match self {
             Law::Cycloidal(l) => l.state(t),
             Law::PointToPoint(l) => l.state(t),
+            Law::Spline(l) => l.state(t),
         }
     }
 
@@ -190,6 +195,13 @@ impl Law {
                 ("phi20", l.phi20),
             ],
             Law::PointToPoint(l) => vec![
+                ("A1", l.a1),
+                ("A2", l.a2),
+                ("duration", l.duration),
+                ("phi10", l.phi10),
+                ("phi20", l.phi20),
+            ],
+            Law::Spline(l) => vec![
                 ("A1", l.a1),
                 ("A2", l.a2),
                 ("duration", l.duration),

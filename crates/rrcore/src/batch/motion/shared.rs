@@ -182,6 +182,7 @@ impl MotionBatch<'_> {
         };
         match &self.motion {
             MotionColumns::PointToPoint(l) if l.all_shared() => Some(full()),
+            MotionColumns::Spline(l) if l.all_shared() => Some(full()),
             MotionColumns::PointToPoint(l) if l.timing_shared() => {
                 let mut out = ProfileColumns {
                     cols: [col(), col(), col()],

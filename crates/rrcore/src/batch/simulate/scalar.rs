@@ -31,6 +31,7 @@ pub(super) enum Source<'a> {
 pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
     match law {
         Law::Cycloidal(l) => l.state_from(t, fast_sin_cos(l.omega0 * t)),
+        Law::Spline(l) => l.state(t),
         Law::PointToPoint(l) => {
             let x = l.state(Lanes::<1>([t]));
             State {
