@@ -154,6 +154,9 @@ fn cycloidal_state<R: Real>(
 }
 
 /// A motion law of one design: the paper's cycloidal law or a point-to-point move.
+// A spline's coefficients are held inline (a few hundred bytes) so that a law stays a plain
+// `Copy` value; laws are read per design, by reference in the integrators, never per sample.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Law {
     /// The paper's law (1)-(2), with a start pose.

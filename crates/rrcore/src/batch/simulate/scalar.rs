@@ -60,23 +60,24 @@ impl Source<'_> {
     /// The motor torques at time `t`, state `y` (whose angles' trigonometry is `tr`).
     #[inline(always)]
     pub(super) fn torque(&self, t: f64, y: &[f64; 5], tr: &Trig<f64>) -> Torques<f64> {
-        match *self {
+        // By reference: a spline law is a few hundred bytes, not worth a copy per evaluation.
+        match self {
             Source::Zero => Torques { m1: 0.0, m2: 0.0 },
             Source::Feedforward(law, plan_arm, plan_p) => {
-                let r = law_state(&law, t);
-                let grad = gradient_forces(&plan_arm, &plan_p, r.phi1, r.phi2);
+                let r = law_state(law, t);
+                let grad = gradient_forces(plan_arm, plan_p, r.phi1, r.phi2);
                 let rt = Trig::fast(r.phi1, r.phi2);
                 feedforward(&plan_arm.coeffs(), &plan_p.state_at(t), &r, &rt, grad)
             }
             Source::Sampled(ts, m1, m2, cubic) => Torques {
-                m1: interpolate(ts, m1, t, cubic),
-                m2: interpolate(ts, m2, t, cubic),
+                m1: interpolate(ts, m1, t, *cubic),
+                m2: interpolate(ts, m2, t, *cubic),
             },
             Source::Tracking(law, plan_arm, plan_p, gains) => {
-                let r = law_state(&law, t);
-                let grad = gradient_forces(&plan_arm, &plan_p, y[0], y[1]);
+                let r = law_state(law, t);
+                let grad = gradient_forces(plan_arm, plan_p, y[0], y[1]);
                 let (k, p) = (plan_arm.coeffs(), plan_p.state_at(t));
-                tracking(&k, &p, &r, [y[0], y[1]], [y[2], y[3]], gains, tr, grad)
+                tracking(&k, &p, &r, [y[0], y[1]], [y[2], y[3]], *gains, tr, grad)
             }
         }
     }
