@@ -64,7 +64,8 @@ def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_site_builds_with_its_pages(site: Path) -> None:
     for page in ("index", "getting-started", "guide/platforms", "guide/motions",
-                 "guide/forward", "guide/sweeps", "guide/cli", "theory", "sweep", "parameters",
+                 "guide/forward", "guide/sweeps", "guide/optimal", "guide/cli", "theory", "sweep",
+                 "parameters",
                  "api/index", "api/rrplane", "auto_examples/index"):
         assert (site / f"{page}.html").is_file(), page
 
@@ -119,7 +120,10 @@ def test_theory_page_renders_its_equations(site: Path) -> None:
 
 def test_gallery_examples_ran_and_drew(site: Path) -> None:
     scripts = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
-    assert len(scripts) >= 9
+    assert len(scripts) >= 10
+    # the list: the paper's figures, the station's terms, tracking, a sweep map, sizing,
+    # an optimal motion, the free platform, identification (and the animation, the loads)
+    assert "plot_optimal_motion" in {s.stem for s in scripts}
     images = site / "_images"
     for script in scripts:
         page = site / "auto_examples" / f"{script.stem}.html"

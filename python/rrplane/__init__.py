@@ -58,6 +58,7 @@ from .model import (
     PointToPoint,
     SplineLaw,
 )
+from .optimize import OBJECTIVES, LawReport, OptimalMotion, optimize_motion
 from .sizing import LIMIT_NAMES, Sizing, min_duration
 from .sweep import SweepStoreError, open_sweep, sweep
 
@@ -75,6 +76,7 @@ __all__ = [
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
     "MU_EARTH",
+    "OBJECTIVES",
     "PROFILES",
     "TERM_NAMES",
     "Arm",
@@ -91,8 +93,10 @@ __all__ = [
     "JointStates",
     "Kinematics",
     "LoadTerm",
+    "LawReport",
     "Loads",
     "NonFiniteError",
+    "OptimalMotion",
     "ParameterError",
     "Platform",
     "PlatformTorque",
@@ -120,6 +124,7 @@ __all__ = [
     "kinematics",
     "mass_matrix",
     "min_duration",
+    "optimize_motion",
     "open_sweep",
     "regressor",
     "simulate",

@@ -20,6 +20,7 @@ from ..errors import ParameterError, RrplaneError
 from ..sweep.errors import MissingDependencyError, SweepStoreError
 from .animate import _add_animate
 from .commands import _add_demo, _add_equations, _add_paper, _add_torques
+from .optimize import _add_optimize
 from .options import UsageError, _one_line
 from .simulate import _add_simulate
 from .size import _add_size
@@ -53,6 +54,7 @@ COMMANDS: tuple[Callable[[Any], object], ...] = (
     _add_equations,
     _add_sweep,
     _add_size,
+    _add_optimize,
 )
 
 

@@ -125,8 +125,8 @@ def rest_to_rest_jacobian(knots: int, smooth: bool = False) -> NDArray[np.float6
     """
     n = free_count(knots, smooth)
     base = rest_to_rest(np.zeros(n), knots, smooth)
-    return np.stack([rest_to_rest(np.eye(n)[j], knots, smooth) - base for j in range(n)],
-                    axis=1)
+    cols = [rest_to_rest(np.eye(n)[j], knots, smooth) - base for j in range(n)]
+    return np.stack(cols, axis=1) if cols else np.zeros((knots + 3, 0))
 
 
 def cubic_coefficients(knots: int) -> NDArray[np.float64]:

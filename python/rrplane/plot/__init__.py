@@ -22,6 +22,7 @@ Modules: :mod:`~rrplane.plot.style` (the shared style, :func:`save`),
 :mod:`~rrplane.plot.motion` (:func:`plot_motion`, :func:`plot_simulation`),
 :mod:`~rrplane.plot.torques` (:func:`plot_torques`), :mod:`~rrplane.plot.sweep`
 (:func:`plot_sweep`), :mod:`~rrplane.plot.drives` (:func:`plot_operating_points`),
+:mod:`~rrplane.plot.optimal` (:func:`plot_optimal`),
 :mod:`~rrplane.plot.animation` (:func:`plot_arm`, :func:`animate`,
 :func:`arm_animation`: the arm in motion, positions from :func:`rrplane.kinematics`).
 """
@@ -30,6 +31,7 @@ from .animation import animate, arm_animation, plot_arm
 from .drives import plot_operating_points
 from .loads import plot_loads
 from .motion import plot_motion, plot_simulation
+from .optimal import plot_optimal
 from .style import (
     BARS,
     LINESTYLES,
@@ -57,6 +59,7 @@ __all__ = [
     "plot_loads",
     "plot_motion",
     "plot_operating_points",
+    "plot_optimal",
     "plot_simulation",
     "plot_sweep",
     "plot_torques",

@@ -1,0 +1,80 @@
+"""The ``optimize`` command: the optimal rest-to-rest move (:func:`rrplane.optimize_motion`)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from ..optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
+from .options import (
+    _describe,
+    add_arm_options,
+    add_law_options,
+    add_platform_options,
+    arm_from_args,
+    law_from_args,
+    platform_from_args,
+    samples,
+    steps,
+)
+from .output import _use_agg
+
+
+def optimize(args: argparse.Namespace) -> int:
+    """Print the optimal law's objective against every textbook profile's (and plot)."""
+    arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
+    duration = float(law.period)  # a point-to-point move's duration, the cycloid's period
+    over = ("profile", "start") if args.optimize_start else ("profile",)
+    res = optimize_motion(arm, platform, float(law.A1), float(law.A2), duration,
+                          objective=args.objective, over=over, knots=args.knots,
+                          smooth=args.smooth, phi10=float(law.phi10), phi20=float(law.phi20),
+                          samples=args.samples, maxiter=args.maxiter)
+    units = OBJECTIVE_UNITS[args.objective]
+    print(f"{_describe(platform)}; move A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad "
+          f"over {duration:g} s; {args.knots} intervals{' (smooth)' if args.smooth else ''}")
+    print(f"optimal {args.objective}: {res.value:.6g} {units}, "
+          f"{100 * res.improvement:.2f} % below the best textbook profile "
+          f"({res.best_textbook}); SLSQP: {res.message} ({res.iterations} iterations)")
+    if args.optimize_start:
+        print(f"optimal start pose: phi10 = {float(res.law.phi10):.6g} rad, "
+              f"phi20 = {float(res.law.phi20):.6g} rad")
+    print(res.table())
+    if args.plot is not None:
+        _use_agg()
+        from .. import plot
+        from ..plot.optimal import plot_optimal
+
+        plot.save(plot_optimal(res, arm, platform), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _add_optimize(sub: Any) -> None:
+    p = sub.add_parser(
+        "optimize", help="the optimal rest-to-rest move, against every textbook profile",
+        description="The rest-to-rest move of the given amplitudes (--A1, --A2) and duration "
+                    "(--duration, or the cycloidal law's period 2 pi/omega0) whose cubic-spline "
+                    "profiles minimize an objective on the platform (docs/theory.md §20.3); "
+                    "prints its value and every textbook profile's on the same move, with the "
+                    "joints' peak torques. Objectives and units: "
+                    f"{', '.join(f'{k} ({v})' for k, v in OBJECTIVE_UNITS.items())}.")
+    add_platform_options(p)
+    add_law_options(p)
+    add_arm_options(p)
+    g = p.add_argument_group("optimization")
+    g.add_argument("--objective", choices=OBJECTIVES, default="peak",
+                   help="what to minimize (default peak: the larger peak |M1|, |M2|, or the "
+                        "motor-side torques with drives)")
+    g.add_argument("--knots", type=steps, default=8,
+                   help="uniform intervals of each joint's spline (default 8)")
+    g.add_argument("--smooth", action="store_true",
+                   help="also zero the accelerations at both ends")
+    g.add_argument("--optimize-start", action="store_true",
+                   help="optimize the start pose too (--phi10, --phi20 are the first guess)")
+    g.add_argument("--samples", type=samples, default=None,
+                   help="samples of the move (default 25 per interval + 1)")
+    g.add_argument("--maxiter", type=steps, default=300,
+                   help="the optimizer's iteration budget (default 300)")
+    g.add_argument("--plot", metavar="PNG",
+                   help="also draw the optimal and the textbook laws' torques and profiles")
+    p.set_defaults(func=optimize)

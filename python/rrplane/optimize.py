@@ -1,0 +1,539 @@
+"""Optimal motions (docs/theory.md §20.3): :func:`optimize_motion` finds the rest-to-rest move
+of given amplitudes and duration whose spline profiles minimize peak torque, rms torque,
+energy, the platform drive's angular impulse or the peak hinge force, and reports the same
+objective for every textbook profile on the same move.
+
+The torques and their derivatives with respect to the joint states come from the core (one
+derivative pass per evaluation, six directions); the chain to the spline coefficients uses
+the core's basis (:func:`rrplane.model.spline.basis`); the optimizer is SciPy's SLSQP (an
+epigraph form for the peaks). Nothing is differenced.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._params import as_count, as_flag, as_real
+from .dynamics import inverse_dynamics
+from .errors import ParameterError
+from .model import PROFILES, Arm, Platform, PointToPoint, SplineLaw
+from .model.spline import (
+    MAX_KNOTS,
+    basis,
+    cubic_coefficients,
+    free_count,
+    rest_to_rest,
+    rest_to_rest_jacobian,
+)
+
+__all__ = ["OBJECTIVES", "LawReport", "OptimalMotion", "optimize_motion"]
+
+#: The objectives :func:`optimize_motion` minimizes (docs/theory.md §20.3).
+OBJECTIVES: tuple[str, ...] = ("peak", "rms", "energy", "angular_impulse", "F_peak")
+#: What it may vary: the profiles, and the start pose.
+OVER: tuple[str, ...] = ("profile", "start")
+#: Units of each objective.
+OBJECTIVE_UNITS = {"peak": "N m", "rms": "N m", "energy": "N^2 m^2 s",
+                   "angular_impulse": "N m s", "F_peak": "N"}
+_STATES = ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2")
+#: The smoothing of |M0| in the angular-impulse objective, relative to the start's peak |M0|.
+_DELTA = 1e-3
+
+
+@dataclass(frozen=True)
+class LawReport:
+    """One law's figures on the move: the objective and the joints' peak torques.
+
+    Parameters
+    ----------
+    name : str
+        ``"optimal"`` or the profile's name (:data:`rrplane.PROFILES`).
+    objective : float
+        The objective's value on the samples (its units in :data:`OBJECTIVE_UNITS`).
+    M1_peak, M2_peak : float
+        Peak ``|M1|``, ``|M2|`` on the samples (N m): the joint torques.
+    tau1_peak, tau2_peak : float or None
+        Peak motor-side torques (N m) when drives are given.
+    """
+
+    name: str
+    objective: float
+    M1_peak: float
+    M2_peak: float
+    tau1_peak: float | None = None
+    tau2_peak: float | None = None
+
+
+@dataclass(frozen=True)
+class OptimalMotion:
+    """The result of :func:`optimize_motion`.
+
+    Parameters
+    ----------
+    law : SplineLaw
+        The optimal move: a motion usable everywhere one is (inverse dynamics, Feedforward,
+        Tracking, sweeps, plots).
+    objective : str
+        The objective minimized.
+    value : float
+        Its value for ``law`` on the samples.
+    reports : dict of str to LawReport
+        ``"optimal"`` and every textbook profile of :data:`rrplane.PROFILES` on the same move
+        (amplitudes, duration, samples; the given start pose), with their objectives and peaks.
+    t : numpy.ndarray
+        The sample times (s).
+    start : tuple of float
+        The start pose the textbook profiles were given (rad): ``phi10``, ``phi20`` of the
+        call (the optimal law's own start differs when ``over`` includes ``"start"``).
+    success : bool
+        SciPy's verdict.
+    message : str
+        SciPy's message.
+    iterations : int
+        Optimizer iterations.
+    evaluations : int
+        Core evaluations (each one value and derivative pass).
+    """
+
+    law: SplineLaw
+    objective: str
+    value: float
+    reports: dict[str, LawReport]
+    t: NDArray[np.float64] = field(repr=False)
+    start: tuple[float, float] = (0.0, 0.0)
+    success: bool = True
+    message: str = ""
+    iterations: int = 0
+    evaluations: int = 0
+
+    @property
+    def best_textbook(self) -> str:
+        """The name of the textbook profile with the lowest objective."""
+        names = [k for k in self.reports if k != "optimal"]
+        return min(names, key=lambda k: self.reports[k].objective)
+
+    @property
+    def improvement(self) -> float:
+        """How much lower the optimal law's objective is than the best textbook profile's,
+        as a fraction of the latter (0.1 is 10 % lower)."""
+        best = self.reports[self.best_textbook].objective
+        return float(1.0 - self.value / best) if best else 0.0
+
+    def table(self) -> str:
+        """The reports as a plain-text table, best first.
+
+        Returns
+        -------
+        str
+            One row per law: name, objective, peak |M1|, peak |M2| (and motor-side peaks).
+        """
+        units = OBJECTIVE_UNITS[self.objective]
+        drives = self.reports["optimal"].tau1_peak is not None
+        head = f"{'law':<20}{self.objective + ' (' + units + ')':>24}{'|M1| peak':>12}" \
+               f"{'|M2| peak':>12}" + (f"{'|tau1| peak':>13}{'|tau2| peak':>13}" if drives
+                                       else "")
+        rows = [head]
+        for r in sorted(self.reports.values(), key=lambda r: r.objective):
+            row = f"{r.name:<20}{r.objective:>24.6g}{r.M1_peak:>12.5g}{r.M2_peak:>12.5g}"
+            if drives:
+                row += f"{r.tau1_peak:>13.5g}{r.tau2_peak:>13.5g}"
+            rows.append(row)
+        return "\n".join(rows)
+
+
+@dataclass
+class _Problem:
+    """The sampled problem: fixed inputs, the basis, and the map from the design vector."""
+
+    arm: Arm
+    platform: Platform
+    amp: tuple[float, float]
+    duration: float
+    start: tuple[float, float]
+    knots: int
+    smooth: bool
+    vary_start: bool
+    objective: str
+    t: NDArray[np.float64]
+    weights: NDArray[np.float64]
+    basis: tuple[NDArray[np.float64], ...]
+    zmap: NDArray[np.float64]
+    delta: float = 0.0
+    evaluations: int = 0
+
+    @property
+    def n_free(self) -> int:
+        return free_count(self.knots, self.smooth)
+
+    def law(self, v: NDArray[np.float64]) -> SplineLaw:
+        n = self.n_free
+        c1, c2 = (rest_to_rest(v[j * n:(j + 1) * n], self.knots, self.smooth) for j in (0, 1))
+        p0 = (v[2 * n], v[2 * n + 1]) if self.vary_start else self.start
+        return SplineLaw(self.amp[0], self.amp[1], self.duration, c1, c2, phi10=p0[0],
+                         phi20=p0[1])
+
+    def evaluate(self, v: NDArray[np.float64]) -> tuple[dict[str, NDArray[np.float64]],
+                                                         dict[str, NDArray[np.float64]]]:
+        """The objective's series at the samples and their derivatives by the design vector
+        (each ``(n_samples, n_vars)``)."""
+        self.evaluations += 1
+        law = self.law(v)
+        states = law.states(self.t)
+        needs_loads = self.objective in ("angular_impulse", "F_peak")
+        res = inverse_dynamics(self.arm, self.platform, states, self.t, loads=needs_loads,
+                               wrt=_STATES)
+        drives = self.arm.drives is not None
+        names = ("tau1", "tau2", "M1", "M2") if drives else ("M1", "M2")
+        series = {k: np.asarray(getattr(res, k)) for k in names}
+        if needs_loads:
+            loads = res.loads
+            series.update(Fx=loads.Fx, Fy=loads.Fy, M0=loads.M0)
+        b, db, ddb = self.basis
+        n = self.n_free
+        cols = 2 * n + (2 if self.vary_start else 0)
+        grads = {}
+        for k in series:
+            g = np.zeros((self.t.size, cols))
+            for i in (0, 1):
+                d = [_grad_of(res.grad[s], k) for s in (f"phi{i + 1}", f"dphi{i + 1}",
+                                                         f"ddphi{i + 1}")]
+                a, tt = self.amp[i], self.duration
+                dc = a * (d[0][:, None] * b + d[1][:, None] * db / tt
+                          + d[2][:, None] * ddb / tt ** 2)
+                g[:, i * n:(i + 1) * n] = dc @ self.zmap
+                if self.vary_start:
+                    g[:, 2 * n + i] = d[0]
+            grads[k] = g
+        return series, grads
+
+
+def _grad_of(gradient: Any, name: str) -> NDArray[np.float64]:
+    """One output's derivative from a :class:`rrplane.Gradient` (loads by their names)."""
+    if name in ("Fx", "Fy", "M0"):
+        return np.asarray(getattr(gradient.loads, name))
+    value = getattr(gradient, name, None)
+    if value is None:
+        raise ParameterError(f"drives: the derivatives of {name} are not available",
+                             name="drives", value=name)
+    return np.asarray(value)
+
+
+def _objective_value(p: _Problem, series: dict[str, NDArray[np.float64]],
+                     smoothed: bool = False) -> float:
+    """The objective of sampled series (the true one, or the smoothed form minimized)."""
+    j1, j2 = (series["tau1"], series["tau2"]) if "tau1" in series else (series["M1"],
+                                                                          series["M2"])
+    w = p.weights
+    if p.objective == "peak":
+        return float(max(np.max(np.abs(j1)), np.max(np.abs(j2))))
+    if p.objective == "F_peak":
+        return float(np.max(np.hypot(series["Fx"], series["Fy"])))
+    if p.objective == "energy":
+        return float(w @ (j1 ** 2 + j2 ** 2))
+    if p.objective == "rms":
+        return float(np.sqrt(w @ (j1 ** 2 + j2 ** 2) / p.duration))
+    m0 = series["M0"]
+    if smoothed:
+        return float(w @ (np.sqrt(m0 ** 2 + p.delta ** 2) - p.delta))
+    return float(w @ np.abs(m0))
+
+
+def _smooth_gradient(p: _Problem, series: dict[str, NDArray[np.float64]],
+                     grads: dict[str, NDArray[np.float64]]) -> NDArray[np.float64]:
+    """The gradient of a smooth objective (rms, energy, angular_impulse) by the design."""
+    k1, k2 = ("tau1", "tau2") if "tau1" in series else ("M1", "M2")
+    w = p.weights
+    if p.objective in ("energy", "rms"):
+        e = w @ (series[k1] ** 2 + series[k2] ** 2)
+        de = 2 * ((w * series[k1]) @ grads[k1] + (w * series[k2]) @ grads[k2])
+        if p.objective == "energy":
+            return np.asarray(de)
+        rms = np.sqrt(e / p.duration)
+        return np.asarray(de / (2 * p.duration * rms)) if rms > 0 else np.zeros_like(de)
+    m0 = series["M0"]
+    return np.asarray((w * m0 / np.sqrt(m0 ** 2 + p.delta ** 2)) @ grads["M0"])
+
+
+def _trapezoid(t: NDArray[np.float64]) -> NDArray[np.float64]:
+    w = np.zeros_like(t)
+    h = np.diff(t)
+    w[:-1] += h / 2
+    w[1:] += h / 2
+    return w
+
+
+def _start_free(knots: int, smooth: bool) -> NDArray[np.float64]:
+    """The start profile's free variables: the cubic ``3 tau^2 - 2 tau^3`` (exact), or with
+    ``smooth`` the least-squares fit of the 3-4-5 polynomial in the admissible space."""
+    n = free_count(knots, smooth)
+    if not smooth:
+        c = cubic_coefficients(knots)
+        return np.concatenate([[c[0], c[knots] - 1.0], c[3:knots]])
+    tau = np.linspace(0.0, 1.0, 20 * knots + 1)
+    b = basis(knots, tau)[0]
+    z = rest_to_rest_jacobian(knots, smooth)
+    base = rest_to_rest(np.zeros(n), knots, smooth)
+    target = 10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5
+    return np.linalg.lstsq(b @ z, target - b @ base, rcond=None)[0]
+
+
+def _free_of(law: SplineLaw, knots: int, smooth: bool) -> NDArray[np.float64]:
+    """The free variables of an initial law's profiles (which must be admissible)."""
+    if law.knots != knots:
+        raise ParameterError(f"initial: a SplineLaw of {law.knots} intervals, expected knots = "
+                             f"{knots}", name="initial", value=law.knots)
+    out = []
+    for name, c in (("coef1", law.coef1), ("coef2", law.coef2)):
+        x = np.concatenate([[c[0], c[knots] - 1.0], c[3:knots]])
+        x = x[2:] if smooth else x
+        if not np.allclose(rest_to_rest(x, knots, smooth), c, rtol=0, atol=1e-9):
+            raise ParameterError(f"initial.{name}: not a profile with zero end accelerations "
+                                 "(smooth=True)", name=f"initial.{name}", value=c)
+        out.append(x)
+    return np.concatenate(out)
+
+
+def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> tuple[
+        Arm, tuple[str, ...]]:
+    if not isinstance(arm, Arm):
+        raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm", name="arm", value=arm)
+    if not isinstance(platform, Platform):
+        raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
+                             name="platform", value=platform)
+    if platform.kind == "free":
+        raise ParameterError("platform: optimize_motion needs a prescribed platform (a free "
+                             "platform's rate is integrated, not a law)", name="platform",
+                             value=platform)
+    if objective not in OBJECTIVES:
+        raise ParameterError(f"objective = {objective!r}: expected one of "
+                             f"{', '.join(OBJECTIVES)}", name="objective", value=objective)
+    names = (over,) if isinstance(over, str) else over
+    if not isinstance(names, Iterable):
+        raise ParameterError(f"over = {over!r}: expected a tuple of {', '.join(OVER)}",
+                             name="over", value=over)
+    names = tuple(names)
+    if "profile" not in names or any(n not in OVER for n in names):
+        raise ParameterError(f"over = {over!r}: expected ('profile',) or ('profile', 'start')",
+                             name="over", value=over)
+    shape = arm.shape or platform.shape
+    if arm.shape != () or platform.shape != ():
+        raise ParameterError(f"arm, platform: optimize_motion optimizes one design; got batch "
+                             f"shape {shape}", name="arm", value=shape)
+    if drives is not None:
+        if arm.drives is not None:
+            raise ParameterError("drives: the arm already has drives; give them once",
+                                 name="drives", value=drives)
+        arm = Arm(**{k: v for k, v in arm.params().items() if v is not None}, drives=drives)
+    if arm.drives is not None and objective in ("angular_impulse", "F_peak"):
+        raise ParameterError(f"objective = {objective!r}: the loads with drive trains have no "
+                             "derivatives; use peak, rms or energy with drives",
+                             name="objective", value=objective)
+    return arm, names
+
+
+def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa: N803
+                    duration: float, *, objective: str = "peak", drives: Any = None,
+                    over: tuple[str, ...] = ("profile",), knots: int = 8, smooth: bool = False,
+                    phi10: float = 0.0, phi20: float = 0.0, samples: int | None = None,
+                    initial: SplineLaw | None = None, maxiter: int = 300,
+                    tol: float = 1e-10) -> OptimalMotion:
+    """The rest-to-rest move of given amplitudes and duration that minimizes an objective.
+
+    Each joint's profile is a cubic spline on ``knots`` uniform intervals with ``s(0) = 0``,
+    ``s(1) = 1`` and zero rates at both ends (``smooth=True`` also zeroes the accelerations);
+    with ``over=("profile", "start")`` the start angles are optimized too. The objective is
+    sampled at ``samples`` uniform times over the move (docs/theory.md §20.3):
+
+    * ``"peak"``: the larger of peak ``|M1|`` and peak ``|M2|`` (N m), or of the motor-side
+      torques ``tau1``, ``tau2`` when drives are given; minimized in epigraph form (a bound
+      ``z`` and the constraints ``z >= +-M_j(t_m)``);
+    * ``"rms"``: ``sqrt(1/T int (M1^2 + M2^2) dt)`` (N m);
+    * ``"energy"``: ``int (M1^2 + M2^2) dt`` (N^2 m^2 s), the quadratic effort;
+    * ``"angular_impulse"``: ``int |M0| dt`` (N m s), the angular impulse the platform's drive
+      supplies in absolute value (``|M0|`` smoothed by 1e-3 of its start peak while
+      optimizing; the value reported is the true one);
+    * ``"F_peak"``: the peak magnitude of the hinge force on the platform (N), epigraph form.
+
+    Integrals use the trapezoidal rule on the samples. Gradients are exact: the core's
+    derivatives of the torques (and loads) with respect to the joint states, chained with the
+    spline basis. The optimizer is SciPy's SLSQP, started from the cubic ``3 tau^2 - 2 tau^3``
+    (or ``initial``).
+
+    Parameters
+    ----------
+    arm : Arm
+        One design (no batch shape).
+    platform : Platform
+        A prescribed platform (not free); a station with the uniform field (derivatives through
+        the central field's gradient are not available).
+    A1, A2 : float
+        Amplitudes of the move (rad).
+    duration : float
+        Duration of the move (s).
+    objective : str, optional
+        One of :data:`OBJECTIVES`.
+    drives : tuple of two Drive, optional
+        Drive trains: the peak, rms and energy objectives then use the motor-side torques.
+    over : tuple of str, optional
+        ``("profile",)`` or ``("profile", "start")``.
+    knots : int, optional
+        Uniform intervals of each profile, 1 to 29 (3 to 29 when smooth).
+    smooth : bool, optional
+        Zero accelerations at both ends.
+    phi10, phi20 : float, optional
+        The start angles (rad): fixed, or the optimizer's start with ``over`` including
+        ``"start"``.
+    samples : int, optional
+        Sample count over the move, at least 2 per interval (default ``25 knots + 1``, so
+        every knot is a sample).
+    initial : SplineLaw, optional
+        The profiles to start from (``knots`` intervals; admissible for ``smooth``).
+    maxiter : int, optional
+        The optimizer's iteration budget.
+    tol : float, optional
+        SLSQP's ``ftol`` on the objective scaled by its value at the start.
+
+    Returns
+    -------
+    OptimalMotion
+        The law, its objective, and the reports of every textbook profile on the same move.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown objective or ``over``, a batched arm or platform, a free platform, a
+        central field, bad counts, or the loads objectives with drives.
+    """
+    from scipy.optimize import minimize  # the optimizer: SciPy is a dependency of this call
+
+    arm, over = _check(arm, platform, objective, over, drives)
+    knots = as_count("knots", knots)
+    smooth = as_flag("smooth", smooth)
+    least = 3 if smooth else 1
+    if not least <= knots <= MAX_KNOTS:
+        raise ParameterError(f"knots = {knots}: must lie in {least} to {MAX_KNOTS}",
+                             name="knots", value=knots)
+    amp = (float(as_real("A1", A1)), float(as_real("A2", A2)))  # type: ignore[arg-type]
+    duration = float(as_real("duration", duration, positive=True))  # type: ignore[arg-type]
+    start = (float(as_real("phi10", phi10)), float(as_real("phi20", phi20)))  # type: ignore[arg-type]
+    n_samples = 25 * knots + 1 if samples is None else as_count("samples", samples)
+    if not 2 * knots + 1 <= n_samples <= 1_000_000:
+        raise ParameterError(f"samples = {n_samples}: must lie in {2 * knots + 1} (two per "
+                             "interval) to 1000000", name="samples", value=n_samples)
+    maxiter = as_count("maxiter", maxiter)
+    t = np.linspace(0.0, duration, n_samples)
+    tau = t / duration
+    vary_start = "start" in over
+    problem = _Problem(arm=arm, platform=platform, amp=amp, duration=duration, start=start,
+                       knots=knots, smooth=smooth, vary_start=vary_start, objective=objective,
+                       t=t, weights=_trapezoid(t), basis=basis(knots, tau),
+                       zmap=rest_to_rest_jacobian(knots, smooth))
+    free = (np.concatenate([_start_free(knots, smooth)] * 2) if initial is None
+            else _free_of(initial, knots, smooth))
+    v0 = np.concatenate([free, list(start)]) if vary_start else free
+    series0, _ = problem.evaluate(v0)
+    if objective == "angular_impulse":
+        problem.delta = _DELTA * max(float(np.max(np.abs(series0["M0"]))), 1e-300)
+    scale = _objective_value(problem, series0, smoothed=True) or 1.0
+    cache: dict[bytes, tuple[Any, Any]] = {}
+
+    def at(v: NDArray[np.float64]) -> tuple[Any, Any]:
+        key = v.tobytes()
+        if key not in cache:
+            cache.clear()
+            cache[key] = problem.evaluate(v)
+        return cache[key]
+
+    nv = v0.size
+    if objective in ("peak", "F_peak"):
+        # Epigraph: x = [v, z], minimize z (scaled) subject to z >= each sampled magnitude.
+        def fun(x: NDArray[np.float64]) -> float:
+            return float(x[-1])
+
+        def jac(x: NDArray[np.float64]) -> NDArray[np.float64]:
+            g = np.zeros_like(x)
+            g[-1] = 1.0
+            return g
+
+        def cons(x: NDArray[np.float64]) -> NDArray[np.float64]:
+            s, _ = at(x[:-1])
+            return np.concatenate([x[-1] - m / scale for m in _magnitudes(s, objective)])
+
+        def cons_jac(x: NDArray[np.float64]) -> NDArray[np.float64]:
+            s, g = at(x[:-1])
+            rows = [np.hstack([-d / scale, np.ones((d.shape[0], 1))])
+                    for d in _magnitude_grads(s, g, objective)]
+            return np.vstack(rows)
+
+        x0 = np.concatenate([v0, [1.0]])
+        res = minimize(fun, x0, jac=jac, method="SLSQP",
+                       constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
+                       options={"maxiter": maxiter, "ftol": tol})
+        v = res.x[:nv]
+    else:
+        def fun(x: NDArray[np.float64]) -> float:
+            s, _ = at(x)
+            return _objective_value(problem, s, smoothed=True) / scale
+
+        def jac(x: NDArray[np.float64]) -> NDArray[np.float64]:
+            s, g = at(x)
+            return _smooth_gradient(problem, s, g) / scale
+
+        res = minimize(fun, v0, jac=jac, method="SLSQP",
+                       options={"maxiter": maxiter, "ftol": tol})
+        v = res.x
+    law = problem.law(np.asarray(v, dtype=np.float64))
+    series, _ = at(np.asarray(v, dtype=np.float64))
+    value = _objective_value(problem, series)
+    reports = {"optimal": _report("optimal", problem, series)}
+    for name in PROFILES:
+        ptp = PointToPoint(amp[0], amp[1], duration, profile=name, phi10=start[0],
+                           phi20=start[1])
+        reports[name] = _report(name, problem, _series_of(problem, ptp))
+    return OptimalMotion(law=law, objective=objective, value=value, reports=reports, t=t,
+                         start=start, success=bool(res.success), message=str(res.message),
+                         iterations=int(res.nit), evaluations=problem.evaluations)
+
+
+def _magnitudes(s: dict[str, NDArray[np.float64]], objective: str) -> list[NDArray[np.float64]]:
+    """The sampled magnitudes an epigraph bounds: +-M1, +-M2 (or tau), or |F|."""
+    if objective == "F_peak":
+        return [np.hypot(s["Fx"], s["Fy"])]
+    k1, k2 = ("tau1", "tau2") if "tau1" in s else ("M1", "M2")
+    return [s[k1], -s[k1], s[k2], -s[k2]]
+
+
+def _magnitude_grads(s: dict[str, NDArray[np.float64]], g: dict[str, NDArray[np.float64]],
+                     objective: str) -> list[NDArray[np.float64]]:
+    """The derivatives of :func:`_magnitudes` by the design vector."""
+    if objective == "F_peak":
+        f = np.maximum(np.hypot(s["Fx"], s["Fy"]), 1e-300)
+        return [(s["Fx"] / f)[:, None] * g["Fx"] + (s["Fy"] / f)[:, None] * g["Fy"]]
+    k1, k2 = ("tau1", "tau2") if "tau1" in s else ("M1", "M2")
+    return [g[k1], -g[k1], g[k2], -g[k2]]
+
+
+def _series_of(p: _Problem, law: Any) -> dict[str, NDArray[np.float64]]:
+    """A law's sampled series on the problem's samples (no derivatives)."""
+    loads = p.objective in ("angular_impulse", "F_peak")
+    res = inverse_dynamics(p.arm, p.platform, law, p.t, loads=loads)
+    names = ("tau1", "tau2", "M1", "M2") if p.arm.drives is not None else ("M1", "M2")
+    out = {k: np.asarray(getattr(res, k)) for k in names}
+    if loads:
+        out.update(Fx=res.loads.Fx, Fy=res.loads.Fy, M0=res.loads.M0)
+    return out
+
+
+def _report(name: str, p: _Problem, s: dict[str, NDArray[np.float64]]) -> LawReport:
+    m1, m2 = s["M1"], s["M2"]
+    tau = ("tau1" in s) and (float(np.max(np.abs(s["tau1"]))),
+                             float(np.max(np.abs(s["tau2"]))))
+    return LawReport(name=name, objective=_objective_value(p, s),
+                     M1_peak=float(np.max(np.abs(m1))), M2_peak=float(np.max(np.abs(m2))),
+                     tau1_peak=tau[0] if tau else None, tau2_peak=tau[1] if tau else None)
+

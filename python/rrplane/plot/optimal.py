@@ -1,0 +1,98 @@
+"""The optimal motion against the textbook profiles (:func:`plot_optimal`)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..dynamics import inverse_dynamics
+from ..errors import ParameterError
+from .style import _figure, _styled, _suptitle
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from matplotlib.figure import Figure
+
+    from ..model import Arm, Platform
+    from ..optimize import OptimalMotion
+
+
+@_styled
+def plot_optimal(result: OptimalMotion, arm: Arm, platform: Platform, *,
+                 title: str | None = None, figsize: tuple[float, float] = (10.0, 6.5)) -> Figure:
+    """The torques of an optimal motion and of every textbook profile on the same move.
+
+    Top row: ``M1(t)`` and ``M2(t)`` (N m), or the motor-side ``tau1``, ``tau2`` when the arm
+    has drives, of the optimal law (thick) and of each profile of :data:`rrplane.PROFILES`
+    (thin); bottom row: the normalized profiles ``s_1``, ``s_2`` of the optimal law against the
+    textbook ones. The legend gives each law's objective.
+
+    Parameters
+    ----------
+    result : OptimalMotion
+        A result of :func:`rrplane.optimize_motion`.
+    arm : Arm
+        The arm it was computed for (with its drives, if any).
+    platform : Platform
+        The platform it was computed for.
+    title : str or None, optional
+        The figure's title (default: the objective and the gain over the best profile).
+    figsize : tuple of float, optional
+        Width and height (inches).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ParameterError
+        If ``result`` is not an :class:`~rrplane.optimize.OptimalMotion`.
+    """
+    from ..model import PointToPoint
+    from ..optimize import OBJECTIVE_UNITS, OptimalMotion
+
+    if not isinstance(result, OptimalMotion):
+        raise ParameterError(f"result = {type(result).__name__}: expected the OptimalMotion of "
+                             "rrplane.optimize_motion", name="result", value=result)
+    law = result.law
+    t = result.t
+    drives = arm.drives is not None
+    keys = ("tau1", "tau2") if drives else ("M1", "M2")
+    fig, axes = _figure(2, 2, figsize)
+    units = OBJECTIVE_UNITS[result.objective]
+    tau = t / float(law.duration)
+    for name, rep in result.reports.items():
+        motion: Any = law if name == "optimal" else PointToPoint(
+            law.A1, law.A2, law.duration, profile=name, phi10=result.start[0],
+            phi20=result.start[1])
+        r = inverse_dynamics(arm, platform, motion, t)
+        best = name == "optimal"
+        style = dict(lw=2.4 if best else 0.9, color="k" if best else None,
+                     alpha=1.0 if best else 0.75, zorder=3 if best else 2)
+        label = f"{name} ({result.objective} {rep.objective:.4g} {units})"
+        for j, key in enumerate(keys):
+            axes[0, j].plot(t, np.asarray(getattr(r, key)), label=label, **style)
+        if best:
+            prof = law.profiles(tau)
+            for j in (0, 1):
+                axes[1, j].plot(tau, prof[j][0], label="optimal", **style)
+        else:
+            st = (motion.states(t).phi1, motion.states(t).phi2)
+            for j, a in enumerate((law.A1, law.A2)):
+                if float(a) != 0:
+                    s = (np.asarray(st[j]) - result.start[j]) / float(a)
+                    axes[1, j].plot(tau, s, label=name, **style)
+    for j, key in enumerate(keys):
+        axes[0, j].set_xlabel("t (s)")
+        axes[0, j].set_ylabel(f"{key} (N m)")
+        axes[1, j].set_xlabel("tau = t / duration")
+        axes[1, j].set_ylabel(f"s{j + 1}")
+    axes[0, 0].legend(fontsize="small")
+    axes[1, 0].legend(fontsize="small", ncols=2)
+    if title is None:
+        title = (f"optimal motion ({result.objective}): {100 * result.improvement:.1f} % below "
+                 f"the best textbook profile ({result.best_textbook})")
+    _suptitle(fig, title)
+    return fig

@@ -1,0 +1,145 @@
+"""optimize_motion (docs/theory.md §20.3) against known optima and its own gradients.
+
+Known optima: with a vanishing second bar on a fixed platform without field, the torque of
+joint 1 is I_O phi1'' and the minimum-energy rest-to-rest move is the cubic 3 tau^2 - 2 tau^3;
+the minimum-peak move approaches the bang-bang profile's 4 A1 I_O / T^2 from above. The
+gradients the optimizer is given are checked against central differences of the objective.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rrplane
+from rrplane import presets
+from rrplane.model.spline import free_count, rest_to_rest
+from rrplane.optimize import _objective_value, _Problem, _smooth_gradient
+
+# A vanishing second bar: m2, J2 tiny (I_O = A11 = (m1/3 + m2) l1^2 -> 1/3 kg m^2).
+THIN = rrplane.Arm(1.0, 1.0, 1.0, 1e-9, J2=1e-12)
+I_O = 1.0 / 3.0 + 1e-9
+FIXED = rrplane.Platform.fixed()
+
+
+def wiggly_initial(knots: int, smooth: bool = False) -> rrplane.SplineLaw:
+    """A start far from every optimum: an admissible but lopsided profile."""
+    n = free_count(knots, smooth)
+    x = np.linspace(-0.3, 1.4, n) ** 2
+    c = rest_to_rest(x, knots, smooth)
+    return rrplane.SplineLaw(1.0, 1.0, 1.0, c, c)
+
+
+def test_minimum_energy_is_the_cubic() -> None:
+    res = rrplane.optimize_motion(THIN, FIXED, 1.2, 0.0, 1.5, objective="energy",
+                                  initial=wiggly_initial(8))
+    tau = np.linspace(0, 1, 201)
+    s = res.law.profiles(tau)[0][0]
+    assert np.max(np.abs(s - (3 * tau ** 2 - 2 * tau ** 3))) < 1e-3
+    # the cubic's energy by hand: int (I A s''/T^2)^2 dt = I^2 A^2 / T^3 int_0^1 (6 - 12 tau)^2
+    want = I_O ** 2 * 1.2 ** 2 / 1.5 ** 3 * 12.0
+    assert res.value == pytest.approx(want, rel=2e-4)  # trapezoid on 201 samples
+    assert res.success
+
+
+def test_minimum_peak_approaches_bang_bang_from_above() -> None:
+    a1, t = 1.0, 1.0
+    bang = 4 * a1 * I_O / t ** 2
+    res = rrplane.optimize_motion(THIN, FIXED, a1, 0.0, t, objective="peak")
+    # M1 is piecewise linear between knots here and every knot is a sample, so the sampled
+    # peak is the true one: never below the bang-bang bound, and within 5 % of it.
+    fine = np.linspace(0, t, 4001)
+    peak = np.max(np.abs(rrplane.inverse_dynamics(THIN, FIXED, res.law, fine).M1))
+    assert bang * (1 - 1e-9) <= peak <= 1.05 * bang
+    assert res.value == pytest.approx(peak, rel=1e-9)
+    # and far below the best textbook profile (trapezoidal, 4.5 A I/T^2)
+    assert res.value < res.reports[res.best_textbook].objective
+
+
+@pytest.mark.parametrize("objective", ["energy", "rms", "angular_impulse"])
+def test_gradients_match_differences(objective: str) -> None:
+    arm = rrplane.Arm(1.0, 0.8, 1.2, 0.9, payload=0.3)
+    platform = rrplane.Platform(0.9, 0.6, (0.2, -1.5), omega_dot=0.2)
+    res = rrplane.optimize_motion(arm, platform, 0.8, 1.1, 1.3, objective=objective, knots=4,
+                                  maxiter=1, over=("profile", "start"))
+    assert res.evaluations >= 1
+    from rrplane.model.spline import basis, rest_to_rest_jacobian
+    from rrplane.optimize import _trapezoid
+
+    t = np.linspace(0, 1.3, 41)
+    p = _Problem(arm=arm, platform=platform, amp=(0.8, 1.1), duration=1.3, start=(0.1, 0.2),
+                 knots=4, smooth=False, vary_start=True, objective=objective, t=t,
+                 weights=_trapezoid(t), basis=basis(4, t / 1.3),
+                 zmap=rest_to_rest_jacobian(4, False), delta=0.05)
+    rng = np.random.default_rng(2)
+    v = np.concatenate([rng.normal(0.5, 0.3, 2 * free_count(4)), [0.1, 0.2]])
+    s, g = p.evaluate(v)
+    grad = _smooth_gradient(p, s, g)
+    for j in range(v.size):
+        def f(h: float, j: int = j) -> float:
+            w = v.copy()
+            w[j] += h
+            return _objective_value(p, p.evaluate(w)[0], smoothed=True)
+
+        h = 1e-4
+        d1 = (f(h) - f(-h)) / (2 * h)
+        d2 = (f(h / 2) - f(-h / 2)) / h
+        assert grad[j] == pytest.approx((4 * d2 - d1) / 3, rel=1e-6, abs=1e-9)
+
+
+@pytest.mark.parametrize("kind, platform", presets.paper_platforms())
+def test_paper_case_beats_every_textbook_profile(kind: str, platform: rrplane.Platform) -> None:
+    arm = presets.paper_arm()
+    res = rrplane.optimize_motion(arm, platform, 1.0, 2.0, 1.0, objective="peak")
+    best = res.reports[res.best_textbook].objective
+    assert res.value < best
+    # the report's figures are the law's own torques
+    r = rrplane.inverse_dynamics(arm, platform, res.law, res.t)
+    assert res.reports["optimal"].M1_peak == pytest.approx(np.max(np.abs(r.M1)), rel=1e-12)
+    cyc = rrplane.inverse_dynamics(arm, platform, presets.paper_law(), res.t)
+    assert res.reports["cycloidal"].M2_peak == pytest.approx(np.max(np.abs(cyc.M2)), rel=1e-9)
+
+
+def test_optimizing_the_start_pose_never_loses() -> None:
+    arm = presets.paper_arm()
+    platform = rrplane.Platform(0.0, 0.0, (0.0, -9.81))
+    fixed = rrplane.optimize_motion(arm, platform, 1.0, 1.0, 1.0, objective="energy", knots=5)
+    free = rrplane.optimize_motion(arm, platform, 1.0, 1.0, 1.0, objective="energy", knots=5,
+                                   over=("profile", "start"))
+    assert free.value <= fixed.value * (1 + 1e-9)
+    assert (free.law.phi10, free.law.phi20) != (0.0, 0.0)
+
+
+def test_f_peak_and_smooth_profiles() -> None:
+    arm = presets.paper_arm()
+    platform = rrplane.Platform(1.0, 0.5)
+    res = rrplane.optimize_motion(arm, platform, 1.0, 2.0, 1.0, objective="F_peak", knots=6,
+                                  smooth=True)
+    assert res.value <= res.reports[res.best_textbook].objective * (1 + 1e-9)
+    st = res.law.states(np.array([0.0, 1.0]))
+    np.testing.assert_allclose([st.ddphi1, st.ddphi2], 0.0, atol=1e-9)  # zero end accelerations
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"objective": "speed"}, "objective"),
+    ({"over": ("start",)}, "over"),
+    ({"over": 3}, "over"),
+    ({"knots": 0}, "knots"),
+    ({"knots": 30}, "knots"),
+    ({"knots": 2, "smooth": True}, "knots"),
+    ({"samples": 3}, "samples"),
+    ({"initial": wiggly_initial(5)}, "initial"),
+])
+def test_bad_arguments_are_refused(kwargs: dict, match: str) -> None:
+    with pytest.raises(rrplane.ParameterError, match=match):
+        rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 2.0, 1.0, **kwargs)
+
+
+def test_bad_models_are_refused() -> None:
+    with pytest.raises(rrplane.ParameterError, match="free"):
+        rrplane.optimize_motion(presets.paper_arm(), rrplane.Platform.free(inertia=10.0),
+                                1.0, 1.0, 1.0)
+    with pytest.raises(rrplane.ParameterError, match="one design"):
+        rrplane.optimize_motion(rrplane.Arm([1.0, 2.0], 1.0, 1.0, 1.0), FIXED, 1.0, 1.0, 1.0)
+    with pytest.raises(rrplane.ParameterError, match="duration"):
+        rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 1.0, -1.0)
