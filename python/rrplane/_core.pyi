@@ -10,8 +10,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 _Array = NDArray[np.float64]
-#: Any motion law's columns.
-_Laws = LawColumns | PointToPointColumns | SplineColumns
 
 REDUCTIONS: Final[list[str]]
 SIMD: Final[str]
@@ -116,6 +114,9 @@ class SplineColumns:
     coef2: _Array
     phi10: _Array | None
     phi20: _Array | None
+
+#: Any motion law's columns.
+_Laws = LawColumns | PointToPointColumns | SplineColumns
 
 class StateColumns:
     """Explicit joint states (one row of len(t) samples per design)."""

@@ -18,12 +18,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._params import as_count, as_flag, as_real
+from ._params import as_flag, as_real
 from .dynamics import inverse_dynamics
 from .errors import ParameterError
 from .model import PROFILES, Arm, Platform, PointToPoint, SplineLaw
 from .model.spline import (
     MAX_KNOTS,
+    _count,
     basis,
     cubic_coefficients,
     free_count,
@@ -187,6 +188,7 @@ class _Problem:
         needs_loads = self.objective in ("angular_impulse", "F_peak")
         res = inverse_dynamics(self.arm, self.platform, states, self.t, loads=needs_loads,
                                wrt=_STATES)
+        assert res.grad is not None  # asked for
         drives = self.arm.drives is not None
         names = ("tau1", "tau2", "M1", "M2") if drives else ("M1", "M2")
         series = {k: np.asarray(getattr(res, k)) for k in names}
@@ -279,7 +281,7 @@ def _start_free(knots: int, smooth: bool) -> NDArray[np.float64]:
     z = rest_to_rest_jacobian(knots, smooth)
     base = rest_to_rest(np.zeros(n), knots, smooth)
     target = 10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5
-    return np.linalg.lstsq(b @ z, target - b @ base, rcond=None)[0]
+    return np.asarray(np.linalg.lstsq(b @ z, target - b @ base, rcond=None)[0], dtype=np.float64)
 
 
 def _free_of(law: SplineLaw, knots: int, smooth: bool) -> NDArray[np.float64]:
@@ -412,7 +414,7 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     from scipy.optimize import minimize  # the optimizer: SciPy is a dependency of this call
 
     arm, over = _check(arm, platform, objective, over, drives)
-    knots = as_count("knots", knots)
+    knots = _count("knots", knots)
     smooth = as_flag("smooth", smooth)
     least = 3 if smooth else 1
     if not least <= knots <= MAX_KNOTS:
@@ -421,11 +423,11 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     amp = (float(as_real("A1", A1)), float(as_real("A2", A2)))  # type: ignore[arg-type]
     duration = float(as_real("duration", duration, positive=True))  # type: ignore[arg-type]
     start = (float(as_real("phi10", phi10)), float(as_real("phi20", phi20)))  # type: ignore[arg-type]
-    n_samples = 25 * knots + 1 if samples is None else as_count("samples", samples)
+    n_samples = 25 * knots + 1 if samples is None else _count("samples", samples)
     if not 2 * knots + 1 <= n_samples <= 1_000_000:
         raise ParameterError(f"samples = {n_samples}: must lie in {2 * knots + 1} (two per "
                              "interval) to 1000000", name="samples", value=n_samples)
-    maxiter = as_count("maxiter", maxiter)
+    maxiter = _count("maxiter", maxiter)
     t = np.linspace(0.0, duration, n_samples)
     tau = t / duration
     vary_start = "start" in over

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..dynamics import inverse_dynamics
+from ..model import Law
 from ..sizing import LIMIT_NAMES, LIMIT_UNITS, min_duration
 from .options import (
     UsageError,
@@ -26,6 +27,7 @@ from .output import _use_agg
 
 def size(args: argparse.Namespace) -> int:
     """Print the shortest duration, the binding limit and the margins (and plot, on request)."""
+    law: Law
     if args.config is not None:
         from ..sweep.config import load_config
 

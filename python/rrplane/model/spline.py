@@ -29,6 +29,13 @@ from .states import JointStates
 MAX_KNOTS = 29
 
 
+def _count(name: str, value: Any) -> int:
+    """An integer count >= 1 (:func:`rrplane._params.as_count`), never None."""
+    n = as_count(name, value)
+    assert n is not None  # not optional
+    return n
+
+
 def _coefficients(name: str, value: ArrayLike) -> NDArray[np.float64]:
     c = np.array(as_array(name, value), dtype=np.float64)
     if c.ndim != 1:
@@ -88,7 +95,7 @@ def rest_to_rest(free: ArrayLike, knots: int, smooth: bool = False) -> NDArray[n
         If ``knots`` is outside 1 to :data:`MAX_KNOTS` (3 to it when smooth) or ``free`` has
         the wrong length.
     """
-    knots = as_count("knots", knots)
+    knots = _count("knots", knots)
     least = 3 if smooth else 1
     if not least <= knots <= MAX_KNOTS:
         raise ParameterError(f"knots = {knots}: must lie in {least} to {MAX_KNOTS}"
@@ -167,7 +174,7 @@ def basis(knots: int, tau: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.f
         Each ``(len(tau), K + 3)``: the basis functions and their first and second
         derivatives with respect to ``tau``.
     """
-    knots = as_count("knots", knots)
+    knots = _count("knots", knots)
     x = np.ascontiguousarray(as_array("tau", tau), dtype=np.float64).reshape(-1)
     flat = _core.spline_basis(knots, x)
     return tuple(a.reshape(x.size, knots + 3) for a in flat)  # type: ignore[return-value]
