@@ -3,7 +3,7 @@
 //! the bias forces and the energies.
 
 use crate::args::{count_arg, frame_of, threads_arg};
-use crate::run::{guarded, run, slices, writers, zeros};
+use crate::run::{guarded, run_sized, slices, writers, zeros};
 use crate::with_batch;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -42,7 +42,7 @@ pub fn kinematics<'py>(
             {
                 let mut w = writers(&arrays);
                 let bufs = slices(py, &mut w)?;
-                run(py, threads, |stop| {
+                run_sized(py, batch.motion.samples(), threads, |stop| {
                     kinematics_until(batch, frame, bufs, stop)
                 })?;
             }
@@ -83,7 +83,8 @@ pub fn dynamics_accessors<'py>(
             {
                 let mut w = writers(&arrays);
                 let bufs = slices(py, &mut w)?;
-                run(py, threads, |stop| accessors_until(batch, bufs, stop))?;
+                let len = batch.motion.samples();
+                run_sized(py, len, threads, |stop| accessors_until(batch, bufs, stop))?;
             }
             Ok(arrays)
         })?;

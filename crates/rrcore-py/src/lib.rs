@@ -263,7 +263,8 @@ fn joint_states<'py>(
         {
             let mut w = writers(&arrays);
             let out = six(py, slices(py, &mut w)?)?;
-            run(py, None, |stop| {
+            // Small jobs inline (an optimizer or a simulation's reference calls this often).
+            run_sized(py, motion.samples(), None, |stop| {
                 batch::joint_states_until(&motion, out, stop)
             })?;
         }
