@@ -20,7 +20,7 @@ from . import _core
 from ._params import as_threads
 from .errors import ParameterError
 from .loads import Loads
-from .model import Cycloidal, JointStates, Platform, PointToPoint
+from .model import Cycloidal, JointStates, Platform, PointToPoint, SplineLaw
 
 __all__ = ["DERIVATIVE_PARAMS", "Gradient"]
 
@@ -123,7 +123,7 @@ def check_applicable(names: tuple[str, ...], platform: Platform, motion: Any,
         Checked names (:func:`as_wrt`).
     platform : Platform
         The platform.
-    motion : Cycloidal, PointToPoint or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         The motion.
     drives : tuple of two Drive or None, optional
         The arm's drives (a drive parameter is refused without them).
@@ -143,8 +143,9 @@ def check_applicable(names: tuple[str, ...], platform: Platform, motion: Any,
                    "omega0), or pass the law's states as rrplane.JointStates")
         elif n == "duration" and isinstance(motion, Cycloidal):
             why = "is a point-to-point move's; the cycloidal law has omega0 instead"
-        elif n == "omega0" and isinstance(motion, PointToPoint):
-            why = "is the cycloidal law's; a point-to-point move has a duration instead"
+        elif n == "omega0" and isinstance(motion, (PointToPoint, SplineLaw)):
+            why = ("is the cycloidal law's; a point-to-point or spline move has a duration "
+                   "instead")
         elif n in _DRIVE and drives is None:
             why = "is a drive train's parameter; the arm has no drives (Arm(..., drives=...))"
         elif n == "altitude" and platform.kind != "station":

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from ..model import Arm, Cycloidal, Platform, PointToPoint
+from ..model import Arm, Law, Platform, PointToPoint, SplineLaw
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
@@ -246,7 +246,7 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
     return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v, drives=drives)
 
 
-def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
+def law_from_args(args: argparse.Namespace) -> Law:
     """The law of the command line's motion options.
 
     Parameters
@@ -273,7 +273,7 @@ def law_from_args(args: argparse.Namespace) -> Cycloidal | PointToPoint:
                          "--profile, --accel-fraction) takes --duration instead") from exc
 
 
-def describe_law(law: Cycloidal | PointToPoint) -> str:
+def describe_law(law: Law) -> str:
     """A short text naming a scalar law, for figure titles.
 
     Parameters
@@ -289,6 +289,8 @@ def describe_law(law: Cycloidal | PointToPoint) -> str:
     amp = f"A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad"
     if isinstance(law, PointToPoint):
         return f"{law.profile} move, {amp}, over {float(law.duration):.4g} s"
+    if isinstance(law, SplineLaw):
+        return f"spline move ({law.knots} intervals), {amp}, over {float(law.duration):.4g} s"
     return f"{amp}, ω0 = {float(law.omega0):.4g} rad/s"
 
 
