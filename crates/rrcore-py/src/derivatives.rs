@@ -3,7 +3,7 @@
 
 use crate::args::{bool_arg, count_arg, frame_of, str_arg, threads_arg};
 use crate::errors::param_err;
-use crate::run::{guarded, run, slices, writers, zeros};
+use crate::run::{guarded, run_sized, slices, writers, zeros};
 use crate::with_batch;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -89,7 +89,9 @@ pub fn inverse_derivatives<'py>(
             {
                 let mut w = writers(&arrays);
                 let bufs = slices(py, &mut w)?;
-                run(py, threads, |stop| {
+                // A derivative sample costs a few value samples: inline below a chunk's worth.
+                let work = batch.motion.samples().saturating_mul(1 + params.len());
+                run_sized(py, work, threads, |stop| {
                     inverse_derivatives_with_drives_until(
                         batch,
                         drive_cols.as_ref(),
