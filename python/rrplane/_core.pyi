@@ -30,6 +30,8 @@ DEFAULT_MAX_STEPS: Final[int]
 KINEMATICS_NAMES: Final[list[str]]
 ACCESSOR_NAMES: Final[list[str]]
 DERIVATIVE_PARAMS: Final[list[str]]
+GRADIENT_REDUCTIONS: Final[list[str]]
+LOAD_GRADIENT_REDUCTIONS: Final[list[str]]
 LIMIT_NAMES: Final[list[str]]
 NO_BINDING: Final[float]
 SIZING_FLOOR: Final[float]
@@ -185,6 +187,10 @@ def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
                         motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
                         wrt: list[str], frame: str | None = None, loads: bool | None = None,
                         threads: int | None = None) -> dict[str, _Array]: ...
+def reduce_gradients(n: int, arm: ArmColumns, platform: PlatformColumns,
+                     motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                     wrt: list[str], frame: str | None = None, loads: bool | None = None,
+                     threads: int | None = None) -> dict[str, _Array]: ...
 
 class OneDesign:
     """One design's column group held as plain numbers (the small-call fast path)."""

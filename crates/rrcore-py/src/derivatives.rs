@@ -35,40 +35,7 @@ pub fn inverse_derivatives<'py>(
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
-        let list = wrt.cast::<PyList>().map_err(|_| {
-            param_err(
-                py,
-                "wrt",
-                Some(wrt),
-                format!("wrt = {wrt}: expected a list of parameter names"),
-            )
-        })?;
-        let mut params: Vec<Param> = Vec::new();
-        let mut names: Vec<String> = Vec::new();
-        for item in list.iter() {
-            let name = str_arg(py, "wrt", &item)?;
-            let p = Param::from_name(&name).ok_or_else(|| {
-                param_err(
-                    py,
-                    "wrt",
-                    Some(&item),
-                    format!(
-                        "wrt = {name:?}: not a parameter with a derivative; the known ones are {}",
-                        PARAM_NAMES.join(", ")
-                    ),
-                )
-            })?;
-            if params.contains(&p) {
-                return Err(param_err(
-                    py,
-                    "wrt",
-                    Some(&item),
-                    format!("wrt = {name:?}: named twice"),
-                ));
-            }
-            params.push(p);
-            names.push(name);
-        }
+        let (params, names) = params_arg(py, wrt)?;
         let per = outputs_per_direction(with_loads);
         let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
             let arrays = zeros::<f64>(
@@ -94,6 +61,49 @@ pub fn inverse_derivatives<'py>(
         }
         Ok(out)
     })
+}
+
+/// The parameters of a `wrt` list of names (from `DERIVATIVE_PARAMS`, each once), with the
+/// names as given.
+pub(crate) fn params_arg(
+    py: Python<'_>,
+    wrt: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<Param>, Vec<String>)> {
+    let list = wrt.cast::<PyList>().map_err(|_| {
+        param_err(
+            py,
+            "wrt",
+            Some(wrt),
+            format!("wrt = {wrt}: expected a list of parameter names"),
+        )
+    })?;
+    let mut params: Vec<Param> = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    for item in list.iter() {
+        let name = str_arg(py, "wrt", &item)?;
+        let p = Param::from_name(&name).ok_or_else(|| {
+            param_err(
+                py,
+                "wrt",
+                Some(&item),
+                format!(
+                    "wrt = {name:?}: not a parameter with a derivative; the known ones are {}",
+                    PARAM_NAMES.join(", ")
+                ),
+            )
+        })?;
+        if params.contains(&p) {
+            return Err(param_err(
+                py,
+                "wrt",
+                Some(&item),
+                format!("wrt = {name:?}: named twice"),
+            ));
+        }
+        params.push(p);
+        names.push(name);
+    }
+    Ok((params, names))
 }
 
 /// Registers the derivative pass and its parameter names.

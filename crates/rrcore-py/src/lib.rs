@@ -16,6 +16,7 @@
 //! - `accessors.rs`: kinematics, mass matrix, bias forces, energies; `derivatives.rs`: the
 //!   derivatives by dual numbers; `regressor.rs`: the regressor; `sizing.rs`: the shortest move
 //!   the drives allow; `reductions.rs`: reductions of given series and of the drives;
+//!   `reduce_grad.rs`: the gradients of the sweep's reductions;
 //! - `small.rs`: the one-design fast path and `out=` arrays;
 //! - `columns.rs`: the column groups' schemas and read views; `classes.rs`: their Python classes
 //!   (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the exceptions of `rrplane.errors`;
@@ -29,6 +30,7 @@ mod columns;
 mod derivatives;
 mod errors;
 mod free;
+mod reduce_grad;
 mod reductions;
 mod regressor;
 mod run;
@@ -419,6 +421,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<small::OneDesign>()?;
     accessors::register(m)?;
     derivatives::register(m)?;
+    reduce_grad::register(m)?;
     sizing::register(m)?;
     reductions::register(m)?;
     m.add_class::<ArmColumns>()?;

@@ -49,6 +49,9 @@ def run(args: argparse.Namespace) -> int:
         cfg = load_config(args.config)
     except OSError as exc:  # a missing or unreadable file is bad input (status 2)
         raise ConfigError(f"{args.config}: cannot read: {exc.strerror or exc}") from None
+    if args.wrt is not None:
+        # The option replaces the file's wrt; the sweep checks the names.
+        cfg.wrt = [w.strip() for w in args.wrt.split(",") if w.strip()] or None
     client = None
     if args.scheduler:
         try:
@@ -114,6 +117,10 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the chunks on the Dask cluster of this scheduler "
                         "(e.g. tcp://host:8786); default: in-process on all cores")
+    p.add_argument("--wrt", metavar="NAMES",
+                   help="comma-separated parameter names (e.g. m2,omega): add the gradients "
+                        "d<var>_d<name> of the reductions (docs/sweep.md); replaces the file's "
+                        "wrt")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 

@@ -32,7 +32,8 @@ Modules: :mod:`~rrplane.sweep.plan` (the grid's names, axes, validation, the pla
 :mod:`~rrplane.sweep.chunks` (a chunk's columns, computing it, the chunking),
 :mod:`~rrplane.sweep.fingerprint`, :mod:`~rrplane.sweep.store` (the Zarr store, format 2),
 :mod:`~rrplane.sweep.dataset` (attributes, :func:`open_sweep`), :mod:`~rrplane.sweep.run`
-(:func:`sweep`), :mod:`~rrplane.sweep.config` (the TOML reader), :mod:`~rrplane.sweep.errors`.
+(:func:`sweep`), :mod:`~rrplane.sweep.config` (the TOML reader), :mod:`~rrplane.sweep.errors`,
+:mod:`~rrplane.sweep.gradients` (``wrt=``: the reductions' gradients, docs/theory.md §19).
 The ``rrplane sweep`` command is :mod:`rrplane.cli.sweep`. Note that ``rrplane.sweep`` is the
 function :func:`sweep`; this package is ``sys.modules["rrplane.sweep"]``.
 """
@@ -42,6 +43,14 @@ from .config import ConfigError, SweepConfig, load_config, parse_config
 from .dataset import dataset_attrs, open_sweep
 from .errors import MissingDependencyError, SweepStoreError
 from .fingerprint import STORE_FORMAT, fingerprint_components
+from .gradients import (
+    GRADIENT_REDUCTIONS,
+    PEAK_REDUCTIONS,
+    gradient_attrs,
+    gradient_name,
+    gradient_variables,
+    parse_gradient_name,
+)
 from .plan import (
     ARM_NAMES,
     COORD_UNITS,
@@ -66,12 +75,13 @@ from .store import REFERENCES
 
 __all__ = [
     "ARM_NAMES", "COORD_UNITS", "DRIVE_NAMES", "DRIVE_REDUCTIONS", "FORWARD_REDUCTIONS",
-    "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS",
+    "GRADIENT_REDUCTIONS", "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS", "PEAK_REDUCTIONS",
     "LOAD_REDUCTIONS",
     "MOTION_NAMES", "PLATFORM_NAMES", "REFERENCES", "SIMULATE_OPTIONS", "SIZING_REDUCTIONS",
     "STORE_FORMAT",
     "VARIABLES", "Chunking", "ConfigError", "MissingDependencyError", "SweepConfig", "SweepPlan",
     "SweepStoreError", "chunk_columns", "dataset_attrs", "default_chunk_size",
-    "fingerprint_components", "grid_chunking", "load_config", "make_plan", "open_sweep",
-    "parse_config", "run_chunk", "sweep",
+    "fingerprint_components", "gradient_attrs", "gradient_name", "gradient_variables",
+    "grid_chunking", "load_config", "make_plan", "open_sweep", "parse_config",
+    "parse_gradient_name", "run_chunk", "sweep",
 ]

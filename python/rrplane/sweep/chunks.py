@@ -18,6 +18,7 @@ from .._core import ArmColumns, LawColumns, PlatformColumns, PointToPointColumns
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
 from ..model import Arm
+from .gradients import chunk_gradients, parse_gradient_name
 from .plan import (
     _STATION_DERIVED,
     ARM_NAMES,
@@ -169,7 +170,14 @@ def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
     out = _core.reduce_inverse(n, arm_c, platform_c, law, plan.t, frame=plan.frame,
                                threads=threads, loads=loads, linear=linear_grid(plan.names))
-    return {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables}
+    result = {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables
+              if parse_gradient_name(v) is None}
+    if plan.wrt:
+        # The gradients' own pass over the chunk (dual numbers, docs/theory.md §19): no series
+        # held either.
+        result.update(chunk_gradients(n, (arm_c, platform_c, law), plan.t, plan.wrt,
+                                      tuple(result), plan.frame, loads, threads))
+    return {v: result[v] for v in plan.variables}
 
 
 def drive_chunk_columns(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import parameters
+from ..derivatives import DERIVATIVE_PARAMS
 from ..errors import ParameterError
 from ..forward import METHODS, Feedforward, Tracking
 from ..model import Arm, Cycloidal, Platform, PointToPoint
@@ -37,8 +38,8 @@ DEFAULT_MOTION: dict[str, float | str] = {
 #: Default number of time samples.
 DEFAULT_COUNT = 1001
 
-_TOP_KEYS = ("kind", "frame", "reductions", "chunk_size", "threads", "arm", "platform", "motion",
-             "drives", "t", "grid", "forward")
+_TOP_KEYS = ("kind", "frame", "reductions", "wrt", "chunk_size", "threads", "arm", "platform",
+             "motion", "drives", "t", "grid", "forward")
 _SIMULATE_KEYS = ("method", "rtol", "atol", "step", "max_step", "max_steps")
 _FORWARD_KEYS = ("torque", "kp", "kd", "feedforward", "plan_arm", "plan_platform") + _SIMULATE_KEYS
 _TORQUES = ("feedforward", "tracking", "none")
@@ -86,6 +87,8 @@ class SweepConfig:
         The torque source of a forward sweep.
     simulate_options : dict of str to object, optional
         The integrator's options of a forward sweep.
+    wrt : list of str or None, optional
+        The parameters of the reductions' gradients (None: none).
     """
 
     arm: Arm
@@ -100,6 +103,7 @@ class SweepConfig:
     threads: int | None = None
     torque: Any = None
     simulate_options: dict[str, Any] = field(default_factory=dict)
+    wrt: list[str] | None = None
 
     def run(self, **kwargs: Any) -> Any:
         """Run :func:`rrplane.sweep` with these arguments.
@@ -117,6 +121,8 @@ class SweepConfig:
         extra: dict[str, Any] = {}
         if self.kind == "forward":
             extra = {"torque": self.torque, "simulate_options": self.simulate_options}
+        if self.wrt:
+            extra["wrt"] = self.wrt
         return sweep(self.arm, self.platform, self.motion, self.t, self.grid, frame=self.frame,
                      kind=self.kind, reduce=self.reduce, chunk_size=self.chunk_size,
                      threads=self.threads, **extra, **kwargs)
@@ -306,6 +312,12 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
         if not isinstance(red, list) or not red:
             raise r.fail("reductions", f"expected a non-empty list of names, got {red!r}")
         reduce = [r.choice(x, "reductions", names) for x in red]
+    wrt = None
+    if "wrt" in doc:
+        wrt = doc["wrt"]
+        if not isinstance(wrt, list) or not wrt:
+            raise r.fail("wrt", f"expected a non-empty list of parameter names, got {wrt!r}")
+        wrt = [r.choice(x, "wrt", DERIVATIVE_PARAMS) for x in wrt]
     chunk_size = (None if "chunk_size" not in doc
                   else r.integer(doc["chunk_size"], "chunk_size", 1))
     threads = None if "threads" not in doc else r.integer(doc["threads"], "threads", 1)
@@ -350,7 +362,7 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
                     options[k] = r.number(ft[k], f"[forward] {k}")
     return SweepConfig(arm=arm, platform=platform, motion=motion, t=t, grid=grid, kind=kind,
                        frame=frame, reduce=reduce, chunk_size=chunk_size, threads=threads,
-                       torque=torque, simulate_options=options)
+                       torque=torque, simulate_options=options, wrt=wrt)
 
 
 def load_config(path: str | Path) -> SweepConfig:

@@ -76,7 +76,8 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     -------
     dict of str to str
         A digest (or the value itself, when short) per group: format, version, kind, frame,
-        grid, fixed parameters, t, torque, simulate_options, reduce, chunk_size.
+        grid, fixed parameters, t, torque, simulate_options, reduce (with the gradient
+        variables), wrt, chunk_size.
     """
     from .. import __version__
 
@@ -92,5 +93,6 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "torque": _digest(plan.torque),
         "simulate_options": _digest(plan.options),
         "reduce": ",".join(plan.variables),
+        "wrt": ",".join(plan.wrt),
         "chunk_size": str(chunk_size),
     }

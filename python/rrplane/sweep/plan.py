@@ -20,6 +20,7 @@ from ..drives import drive_params
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
+from .gradients import check_wrt, gradient_variables
 from ..model import (
     EARTH_RADIUS,
     MU_EARTH,
@@ -170,6 +171,9 @@ class SweepPlan:
         A station's recipe without the orbit (see :meth:`orbit`).
     drives : bool, optional
         Whether the designs have drive trains (the arm's, or a swept drive parameter).
+    wrt : tuple of str, optional
+        The parameters of the gradients (``variables`` then ends with their ``d<var>_d<name>``
+        variables, :mod:`rrplane.sweep.gradients`).
     """
 
     kind: str
@@ -193,6 +197,8 @@ class SweepPlan:
     station: dict[str, Any] = field(default_factory=dict)
     #: Whether the designs have drive trains (the arm's, or a swept drive parameter).
     drives: bool = False
+    #: The parameters of the gradients of the reductions (empty: none).
+    wrt: tuple[str, ...] = ()
 
     def orbit(self, altitude: Any) -> Platform:
         """The station at an altitude, built as the sweep's base station was.
@@ -379,6 +385,7 @@ def make_plan(
     torque: Any = _MISSING,
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
+    wrt: Sequence[str] | str | None = None,
 ) -> SweepPlan:
     """Validate the arguments of :func:`sweep` and gather them into a plan.
 
@@ -406,6 +413,8 @@ def make_plan(
         Keywords of :func:`rrplane.simulate` for a forward sweep.
     threads : int or None, optional
         Threads per chunk.
+    wrt : sequence of str or str or None, optional
+        Parameters of the reductions' gradients (:func:`rrplane.sweep`).
 
     Returns
     -------
@@ -576,12 +585,15 @@ def make_plan(
                                              "depend on when it starts)")
         if not variables or len(set(variables)) != len(variables):
             raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")
+    wrt_names = check_wrt(wrt, kind=kind, drives=has_drives, platform=platform, motion=motion,
+                          variables=variables)
+    variables = variables + gradient_variables(variables, wrt_names)
     threads = as_threads(threads)
     return SweepPlan(
         kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
-        drives=has_drives,
+        drives=has_drives, wrt=wrt_names,
     )
 
 

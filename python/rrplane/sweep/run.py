@@ -136,6 +136,7 @@ def sweep(
     torque: TorqueSource = _MISSING,
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
+    wrt: Sequence[str] | str | None = None,
 ) -> xr.Dataset:
     """Reduce the dynamics of every design of a grid's outer product to a labelled Dataset.
 
@@ -200,11 +201,21 @@ def sweep(
         Threads per chunk in the core (default: all cores in-process; on a Dask worker, the
         worker's thread count, so a cluster never runs more compute threads than it has
         worker threads); results do not depend on it.
+    wrt : sequence of str or str or None, optional
+        ``kind="inverse"`` without drive trains only: parameter names from
+        :data:`rrplane.DERIVATIVE_PARAMS` (a swept name too: the derivative along its axis).
+        For every kept reduction that has a gradient
+        (:data:`rrplane.sweep.gradients.GRADIENT_REDUCTIONS`: all but ``nonfinite``) and every
+        name the Dataset gains ``d<var>_d<name>`` (e.g. ``dM1_rms_dm2``, units the
+        reduction's per the parameter's), computed in the core chunk by chunk
+        (docs/theory.md §19): an rms, ``work``, ``net_work`` and ``angular_impulse`` exactly
+        (the derivative of their trapezoidal formula), a peak by the derivative at the peak's
+        sample (``sgn(M) dM/dp`` there; one-sided where the peak moves between samples).
 
     Returns
     -------
     xarray.Dataset
-        One data variable per reduction, of the grid's shape, with the grid's values as
+        One data variable per reduction (then per gradient), of the grid's shape, with the grid's values as
         coordinates; attributes record the fixed parameters, t's range and size, the frame and
         the package version. With ``store``, a result of at most ``RESULT_IN_MEMORY`` bytes
         (256 MiB) is read back from the store into memory; a larger one is the store's lazy
@@ -215,7 +226,10 @@ def sweep(
     ------
     ParameterError
         Unknown grid name, empty or non-finite values, times not strictly increasing, bad
-        fixed parameters or options, a ``client`` that is not a Dask client.
+        fixed parameters or options, a ``client`` that is not a Dask client; in ``wrt`` an
+        unknown, repeated or inapplicable name (``omega0`` of a PointToPoint, a law's on
+        joint states, ``altitude`` off a station), a forward sweep, a sweep with drive
+        trains or a central field, or no kept reduction with a gradient.
     SweepStoreError
         ``store`` holds a different sweep, is not a sweep store (or of an older format), has
         edited metadata or a corrupt chunk (the message names it and says what to do).
@@ -229,7 +243,8 @@ def sweep(
                          progress=progress, simulate_options=simulate_options, threads=threads)
     _check_client(client)
     plan = make_plan(arm, platform, motion, t, grid, frame=frame, kind=kind, reduce=reduce,
-                     torque=torque, simulate_options=simulate_options, threads=threads)
+                     torque=torque, simulate_options=simulate_options, threads=threads,
+                     wrt=wrt)
     n = plan.size
     if chunk_size is None:
         chunk_size = default_chunk_size(plan)

@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
 from .chunks import Chunking
 from .errors import SweepStoreError, _require
 from .fingerprint import STORE_FORMAT, _digest
+from .gradients import gradient_attrs, parse_gradient_name
 from .plan import COORD_UNITS, VARIABLES, SweepPlan
 
 _META = "rrplane_sweep"
@@ -50,6 +51,9 @@ _WRITE_EMPTY = {"write_empty_chunks": True}  # a chunk of all NaN is still a fil
 
 def _variable_attrs(v: str) -> dict[str, str]:
     """Units and long name of a data variable (a generic entry for a reduction not listed)."""
+    grad = parse_gradient_name(v)
+    if grad is not None:
+        return gradient_attrs(grad[0], grad[1], VARIABLES[grad[0]]["units"])
     return dict(VARIABLES.get(v, {"long_name": f"{v} (reduction of the Rust core)"}))
 
 

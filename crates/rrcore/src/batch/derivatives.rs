@@ -227,7 +227,7 @@ pub fn inverse_derivatives_until(
 }
 
 /// Refuses the parameters this batch has no derivative for.
-fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
+pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     if batch.platform.has_gradient() {
         let mu = batch.platform.gradient_mu.map_or(0.0, |c| c[0]);
         return Err(Error::parameter(
@@ -282,12 +282,14 @@ fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     Ok(())
 }
 
-/// What every chunk needs.
-struct Job<'a, 'b> {
-    batch: &'a Batch<'b>,
-    frame: Frame,
-    with_loads: bool,
-    states: Option<&'a [Vec<f64>]>,
+/// What every chunk needs (also the sweep's gradient pass, [`super::reduce_grad`]).
+pub(crate) struct Job<'a, 'b> {
+    pub(crate) batch: &'a Batch<'b>,
+    pub(crate) frame: Frame,
+    pub(crate) with_loads: bool,
+    /// Explicit joint states of every sample, read once; None reads the batch's own columns
+    /// (`T` values shared by every design, or `n * T`).
+    pub(crate) states: Option<&'a [Vec<f64>]>,
 }
 
 impl Job<'_, '_> {
@@ -309,16 +311,19 @@ impl Job<'_, '_> {
         }
     }
 
-    /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`.
+    /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`:
+    /// those of [`DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
+    /// rates `dphi1`, `dphi2` (for the motors' powers).
     #[inline(always)]
-    fn sample<const K: usize>(
+    pub(crate) fn sample<const K: usize>(
         &self,
         group: &[Param],
         b: usize,
         j: usize,
         i: usize,
-    ) -> [Dual<K>; 6] {
+    ) -> [Dual<K>; 8] {
         let batch = self.batch;
+        let nt = batch.motion.t.len();
         let t = batch.motion.t[j];
         let arm = batch.arm.get(b);
         let pl = batch.platform.get(b);
@@ -401,9 +406,16 @@ impl Job<'_, '_> {
                     td,
                 )
             }
-            MotionColumns::States(_) => {
+            MotionColumns::States(cols) => {
                 let s = self.states.unwrap_or(&[]);
-                let at = |k: usize| c(s.get(k).map_or(f64::NAN, |v| v[i]));
+                let own = cols.columns();
+                let at = |k: usize| match self.states {
+                    Some(_) => c(s.get(k).map_or(f64::NAN, |v| v[i])),
+                    None => {
+                        let col = own[k].1;
+                        c(col[if col.len() == nt { j } else { i }])
+                    }
+                };
                 State {
                     phi1: at(0),
                     phi2: at(1),
@@ -421,7 +433,7 @@ impl Job<'_, '_> {
             Frame::Platform => platform_terms(&k, &p, &x, &tr).total(),
         };
         let zero = c(0.0);
-        let mut vals = [m.m1, m.m2, zero, zero, zero, zero];
+        let mut vals = [m.m1, m.m2, zero, zero, zero, zero, x.dphi1, x.dphi2];
         if self.with_loads {
             let ip = seed(pl.inertia, Param::Inertia);
             let l = match self.frame {
@@ -438,7 +450,7 @@ impl Job<'_, '_> {
                     loads::platform_terms(&k, ap.mass(), &p, ip, &x, &tr, [zero; 3]).total()
                 }
             };
-            vals[2..].copy_from_slice(&[l.fx, l.fy, l.mz, l.m0]);
+            vals[2..6].copy_from_slice(&[l.fx, l.fy, l.mz, l.m0]);
         }
         vals
     }

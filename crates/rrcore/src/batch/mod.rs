@@ -17,6 +17,7 @@
 //! * [`simulate`]: forward dynamics of a batch (RK4 in lanes of designs, or one design at a time);
 //! * [`regressor`]: the regressor of the torques in the base inertial parameters;
 //! * [`reduce`]: reductions of inverse dynamics over time, without storing the series;
+//! * [`reduce_grad`]: the gradients of those reductions with respect to named parameters;
 //! * [`sizing`]: the shortest duration of a move the drives allow.
 
 pub mod accessors;
@@ -29,6 +30,7 @@ pub(crate) mod linear;
 pub mod motion;
 pub(crate) mod parallel;
 pub mod reduce;
+pub mod reduce_grad;
 pub mod regressor;
 pub mod simulate;
 pub mod sizing;

@@ -55,7 +55,7 @@ const DESIGNS_PER_TASK: usize = 16;
 /// Trapezoid weights of the times: `int f dt = sum w_j f_j` with `w_j = (t_j+1 - t_j-1)/2`
 /// (half intervals at the ends), padded with zeros to whole lane blocks so the tail lanes
 /// (which repeat the last sample) weigh nothing.
-fn trapezoid_weights(t: &[f64]) -> Result<Vec<f64>> {
+pub(crate) fn trapezoid_weights(t: &[f64]) -> Result<Vec<f64>> {
     let nt = t.len();
     let len = nt.div_ceil(W) * W;
     let mut w = try_vec(len, "the trapezoid weights")?;

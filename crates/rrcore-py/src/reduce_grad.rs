@@ -1,0 +1,76 @@
+//! Gradients of the sweep's reductions with respect to named parameters
+//! (`rrcore::batch::reduce_grad`, docs/theory.md §19).
+
+use crate::args::{bool_arg, count_arg, frame_of, threads_arg};
+use crate::derivatives::params_arg;
+use crate::errors::to_py;
+use crate::run::{guarded, run, slices, writers, zeros};
+use crate::with_batch;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrcore::batch::reduce_grad::{
+    gradients_per_direction, reduce_gradients_until, GRADIENT_REDUCTIONS, LOAD_GRADIENT_REDUCTIONS,
+};
+use rrcore::batch::{check_times, Frame};
+
+/// Gradients of a batch's reductions: a dict of arrays of `n` values keyed
+/// `"<name>/<reduction>"` for every parameter name of `wrt` (a list of names from
+/// `DERIVATIVE_PARAMS`) and every reduction of `GRADIENT_REDUCTIONS` (with `loads`, also of
+/// `LOAD_GRADIENT_REDUCTIONS`). Arguments as for `reduce_inverse`.
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn reduce_gradients<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    wrt: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let threads = threads_arg(py, threads)?;
+        let (params, names) = params_arg(py, wrt)?;
+        let per = gradients_per_direction(with_loads);
+        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+            check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
+            let arrays = zeros::<f64>(py, per * params.len(), n, "float64", "the gradients")?;
+            {
+                let mut w = writers(&arrays);
+                let bufs = slices(py, &mut w)?;
+                run(py, threads, |stop| {
+                    reduce_gradients_until(batch, frame, &params, with_loads, bufs, stop)
+                })?;
+            }
+            Ok(arrays)
+        })?;
+        let reductions: Vec<&str> = GRADIENT_REDUCTIONS
+            .iter()
+            .chain(LOAD_GRADIENT_REDUCTIONS.iter())
+            .copied()
+            .collect();
+        let out = PyDict::new(py);
+        for (k, a) in arrays.into_iter().enumerate() {
+            out.set_item(format!("{}/{}", names[k / per], reductions[k % per]), a)?;
+        }
+        Ok(out)
+    })
+}
+
+/// Registers the entry and the names of the reductions that have gradients.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(reduce_gradients, m)?)?;
+    m.add("GRADIENT_REDUCTIONS", GRADIENT_REDUCTIONS.to_vec())?;
+    m.add(
+        "LOAD_GRADIENT_REDUCTIONS",
+        LOAD_GRADIENT_REDUCTIONS.to_vec(),
+    )?;
+    Ok(())
+}
