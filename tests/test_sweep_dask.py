@@ -63,6 +63,15 @@ def test_dask_result_is_identical_to_the_in_process_run(client: Client) -> None:
                                      frame="platform", reduce=["M2_rms", "net_work"]))
 
 
+def test_dask_gradients_are_identical_to_the_in_process_run(client: Client) -> None:
+    """sweep(..., wrt=...) on worker processes: the plan with its wrt pickles, and the
+    gradients (docs/theory.md §19) are the in-process bits."""
+    kw = dict(chunk_size=113, reduce=["M1_rms", "work", "M0_peak"], wrt=["m2", "radius"])
+    dask = sweep(ARM, PLATFORM, LAW, T, GRID, client=client, **kw)
+    assert "dM0_peak_dradius" in dask
+    assert identical(dask, sweep(ARM, PLATFORM, LAW, T, GRID, **kw))
+
+
 def test_each_task_computes_on_its_workers_threads(client: Client) -> None:
     """A task's core pool is its worker's size (1 here), not every core of the machine; an
     explicit threads= wins; outside a worker the default stays (all cores)."""

@@ -199,7 +199,7 @@ def test_attributes_names_and_no_gradient_for_the_flag() -> None:
             assert got == pytest.approx(want, rel=1e-12)
 
 
-def test_chunking_threads_store_and_dask_give_the_same_gradients(tmp_path: Path) -> None:
+def test_chunking_threads_and_a_store_give_the_same_gradients(tmp_path: Path) -> None:
     v, platform, law, _ = case("rotating")
     arm, motion, t = build(v, law)
     grid = {"m2": np.linspace(0.5, 1.5, 7), "omega": [0.3, 0.7, 1.1]}
@@ -218,12 +218,7 @@ def test_chunking_threads_store_and_dask_give_the_same_gradients(tmp_path: Path)
     with pytest.raises(SW.SweepStoreError):
         rrplane.sweep(arm, platform, motion, t, grid, chunk_size=5, store=tmp_path / "s.zarr",
                       reduce=kw["reduce"], wrt=["m2"])
-    distributed = pytest.importorskip("distributed")
-    with distributed.Client(processes=False, n_workers=1, threads_per_worker=1,
-                            dashboard_address=None) as client:
-        dask = rrplane.sweep(arm, platform, motion, t, grid, chunk_size=4, client=client, **kw)
-    for k in ref.data_vars:
-        np.testing.assert_array_equal(ref[k].values, dask[k].values)
+    # (the Dask path: tests/test_sweep_dask.py)
 
 
 def test_toml_and_cli_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
