@@ -33,6 +33,7 @@ from rrplane.errors import ParameterError
 
 pytest.importorskip("xarray")
 import rrplane.sweep  # noqa: E402,F401  (the package, for sys.modules)
+
 SW = sys.modules["rrplane.sweep"]
 GRADS = SW.gradients.GRADIENT_REDUCTIONS
 REDUCE = [*SW.INVERSE_REDUCTIONS, *SW.LOAD_REDUCTIONS]

@@ -20,7 +20,6 @@ from ..drives import drive_params
 from ..dynamics import FRAMES
 from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
-from .gradients import check_wrt, gradient_variables
 from ..model import (
     EARTH_RADIUS,
     MU_EARTH,
@@ -32,6 +31,7 @@ from ..model import (
     PointToPoint,
     profile_codes,
 )
+from .gradients import check_wrt, gradient_variables
 
 #: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
 ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)

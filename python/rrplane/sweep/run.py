@@ -215,12 +215,12 @@ def sweep(
     Returns
     -------
     xarray.Dataset
-        One data variable per reduction (then per gradient), of the grid's shape, with the grid's values as
-        coordinates; attributes record the fixed parameters, t's range and size, the frame and
-        the package version. With ``store``, a result of at most ``RESULT_IN_MEMORY`` bytes
-        (256 MiB) is read back from the store into memory; a larger one is the store's lazy
-        Dataset (dask arrays backed by its chunks: keep the store until it is computed).
-        Without a store, an in-memory one.
+        One data variable per reduction (then per gradient), of the grid's shape, with the
+        grid's values as coordinates; attributes record the fixed parameters, t's range and
+        size, the frame and the package version. With ``store``, a result of at most
+        ``RESULT_IN_MEMORY`` bytes (256 MiB) is read back from the store into memory; a larger
+        one is the store's lazy Dataset (dask arrays backed by its chunks: keep the store until
+        it is computed). Without a store, an in-memory one.
 
     Raises
     ------
