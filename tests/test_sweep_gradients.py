@@ -167,9 +167,19 @@ def test_gradient_along_a_swept_axis_matches_np_gradient() -> None:
         span = float(np.max(np.abs(got)))
         assert span > 0
         assert np.max(np.abs(got - want)) <= 1e-4 * span, var
-    # the derivative along the second axis too (two values: a plain difference is no
-    # reference, the core's per-design values are: m2 enters the torques linearly)
     assert ds["dM1_rms_dm2"].dims == ("A1", "m2")
+    # a station's altitude on its axis (each altitude re-derives the orbit)
+    v, platform, law, _ = case("station")
+    arm, motion, t = build(v, law)
+    alt = np.linspace(3.5e5, 4.5e5, 41)
+    ds = rrplane.sweep(arm, platform, motion, t, {"altitude": alt},
+                       reduce=["M1_rms", "M2_rms", "net_work"], wrt=["altitude"])
+    for var in ("M1_rms", "M2_rms", "net_work"):
+        got = np.asarray(ds[f"d{var}_daltitude"].values)[1:-1]
+        want = np.gradient(np.asarray(ds[var].values), alt)[1:-1]
+        span = float(np.max(np.abs(got)))
+        assert span > 0
+        assert np.max(np.abs(got - want)) <= 1e-4 * span, var
 
 
 def test_attributes_names_and_no_gradient_for_the_flag() -> None:
