@@ -56,7 +56,9 @@ from .model import (
     JointStates,
     Platform,
     PointToPoint,
+    SplineLaw,
 )
+from .optimize import OBJECTIVES, LawReport, OptimalMotion, optimize_motion
 from .sizing import LIMIT_NAMES, Sizing, min_duration
 from .sweep import SweepStoreError, open_sweep, sweep
 
@@ -74,6 +76,7 @@ __all__ = [
     "LOAD_NAMES",
     "LOAD_REDUCTIONS",
     "MU_EARTH",
+    "OBJECTIVES",
     "PROFILES",
     "TERM_NAMES",
     "Arm",
@@ -90,13 +93,16 @@ __all__ = [
     "JointStates",
     "Kinematics",
     "LoadTerm",
+    "LawReport",
     "Loads",
     "NonFiniteError",
+    "OptimalMotion",
     "ParameterError",
     "Platform",
     "PlatformTorque",
     "PointKinematics",
     "PointToPoint",
+    "SplineLaw",
     "Regressor",
     "RrplaneError",
     "SampledTorque",
@@ -118,6 +124,7 @@ __all__ = [
     "kinematics",
     "mass_matrix",
     "min_duration",
+    "optimize_motion",
     "open_sweep",
     "regressor",
     "simulate",
