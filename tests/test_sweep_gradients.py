@@ -268,6 +268,11 @@ m2 = [0.5, 1.0, 1.5]
                          reduce=cfg.reduce, wrt=("omega0", "m2"))
     for k in both.data_vars:
         np.testing.assert_array_equal(cli[k].values, both[k].values)
+    # the summary's row of a gradient: its min and max
+    row = next(line.split() for line in out.splitlines() if line.startswith("dM2_peak_domega0"))
+    assert row[1] == "N" and row[2] == "m/(rad/s)"
+    assert float(row[-2]) == pytest.approx(float(both["dM2_peak_domega0"].min()), rel=1e-5)
+    assert float(row[-1]) == pytest.approx(float(both["dM2_peak_domega0"].max()), rel=1e-5)
     # a bad name in the file is a ConfigError naming the key
     path.write_text(path.read_text().replace('"omega"]', '"omegaX"]'))
     with pytest.raises(SW.ConfigError, match="wrt"):

@@ -25,12 +25,15 @@ from ..sweep.plan import VARIABLES
 
 def summary(ds: Any) -> str:
     """A table of each data variable's unit, min and max."""
-    lines = [f"{'variable':<16}{'unit':<8}{'min':>16}{'max':>16}"]
+    # columns as wide as the longest name and unit (a gradient's, dwork_domega0 J/(rad/s))
+    w = max([16] + [len(str(n)) + 2 for n in ds.data_vars])
+    u = max([8] + [len(str(v.attrs.get("units", ""))) + 2 for v in ds.data_vars.values()])
+    lines = [f"{'variable':<{w}}{'unit':<{u}}{'min':>16}{'max':>16}"]
     for name, var in ds.data_vars.items():
         values = np.asarray(var.values)
         lo, hi = (float(np.nanmin(values)), float(np.nanmax(values))) if values.size else (
             math.nan, math.nan)
-        lines.append(f"{name:<16}{var.attrs.get('units', ''):<8}{lo:>16.6g}{hi:>16.6g}")
+        lines.append(f"{name:<{w}}{var.attrs.get('units', ''):<{u}}{lo:>16.6g}{hi:>16.6g}")
     return "\n".join(lines)
 
 
