@@ -77,11 +77,11 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     dict of str to str
         A digest (or the value itself, when short) per group: format, version, kind, frame,
         grid, fixed parameters, t, torque, simulate_options, reduce (with the gradient
-        variables), wrt, chunk_size.
+        variables), chunk_size, and wrt when given.
     """
     from .. import __version__
 
-    return {
+    components = {
         "format": str(STORE_FORMAT),
         "version": __version__,
         "kind": plan.kind,
@@ -93,6 +93,9 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "torque": _digest(plan.torque),
         "simulate_options": _digest(plan.options),
         "reduce": ",".join(plan.variables),
-        "wrt": ",".join(plan.wrt),
         "chunk_size": str(chunk_size),
     }
+    if plan.wrt:
+        # only when given, so a store written before gradients existed keeps its fingerprint
+        components["wrt"] = ",".join(plan.wrt)
+    return components
