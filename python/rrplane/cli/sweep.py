@@ -25,12 +25,15 @@ from ..sweep.plan import VARIABLES
 
 def summary(ds: Any) -> str:
     """A table of each data variable's unit, min and max."""
-    lines = [f"{'variable':<16}{'unit':<8}{'min':>16}{'max':>16}"]
+    # columns as wide as the longest name and unit (a gradient's, dwork_domega0 J/(rad/s))
+    w = max([16] + [len(str(n)) + 2 for n in ds.data_vars])
+    u = max([8] + [len(str(v.attrs.get("units", ""))) + 2 for v in ds.data_vars.values()])
+    lines = [f"{'variable':<{w}}{'unit':<{u}}{'min':>16}{'max':>16}"]
     for name, var in ds.data_vars.items():
         values = np.asarray(var.values)
         lo, hi = (float(np.nanmin(values)), float(np.nanmax(values))) if values.size else (
             math.nan, math.nan)
-        lines.append(f"{name:<16}{var.attrs.get('units', ''):<8}{lo:>16.6g}{hi:>16.6g}")
+        lines.append(f"{name:<{w}}{var.attrs.get('units', ''):<{u}}{lo:>16.6g}{hi:>16.6g}")
     return "\n".join(lines)
 
 
@@ -49,6 +52,9 @@ def run(args: argparse.Namespace) -> int:
         cfg = load_config(args.config)
     except OSError as exc:  # a missing or unreadable file is bad input (status 2)
         raise ConfigError(f"{args.config}: cannot read: {exc.strerror or exc}") from None
+    if args.wrt is not None:
+        # The option replaces the file's wrt; the sweep checks the names.
+        cfg.wrt = [w.strip() for w in args.wrt.split(",") if w.strip()] or None
     client = None
     if args.scheduler:
         try:
@@ -114,6 +120,10 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the chunks on the Dask cluster of this scheduler "
                         "(e.g. tcp://host:8786); default: in-process on all cores")
+    p.add_argument("--wrt", metavar="NAMES",
+                   help="comma-separated parameter names (e.g. m2,omega): add the gradients "
+                        "d<var>_d<name> of the reductions (docs/sweep.md); replaces the file's "
+                        "wrt")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 

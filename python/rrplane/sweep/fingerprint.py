@@ -76,11 +76,12 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     -------
     dict of str to str
         A digest (or the value itself, when short) per group: format, version, kind, frame,
-        grid, fixed parameters, t, torque, simulate_options, reduce, chunk_size.
+        grid, fixed parameters, t, torque, simulate_options, reduce (with the gradient
+        variables), chunk_size, and wrt when given.
     """
     from .. import __version__
 
-    return {
+    components = {
         "format": str(STORE_FORMAT),
         "version": __version__,
         "kind": plan.kind,
@@ -94,3 +95,7 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "reduce": ",".join(plan.variables),
         "chunk_size": str(chunk_size),
     }
+    if plan.wrt:
+        # only when given, so a store written before gradients existed keeps its fingerprint
+        components["wrt"] = ",".join(plan.wrt)
+    return components

@@ -334,7 +334,7 @@ pub fn inverse_derivatives_with_drives_until(
 }
 
 /// Refuses the parameters this batch has no derivative for.
-fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
+pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     if batch.platform.has_gradient() {
         let mu = batch.platform.gradient_mu.map_or(0.0, |c| c[0]);
         return Err(Error::parameter(
@@ -403,14 +403,20 @@ fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     Ok(())
 }
 
-/// What every chunk needs.
-struct Job<'a, 'b> {
-    batch: &'a Batch<'b>,
-    frame: Frame,
-    with_loads: bool,
-    states: Option<&'a [Vec<f64>]>,
-    drives: Option<&'a DriveColumns<'b>>,
-    slots: &'static [usize],
+/// The length of [`Job::sample`]'s outputs.
+pub(crate) const SAMPLE_LEN: usize = 10;
+
+/// What every chunk needs (also the sweep's gradient pass, [`super::reduce_grad`]).
+pub(crate) struct Job<'a, 'b> {
+    pub(crate) batch: &'a Batch<'b>,
+    pub(crate) frame: Frame,
+    pub(crate) with_loads: bool,
+    /// Explicit joint states of every sample, read once; None reads the batch's own columns
+    /// (`T` values shared by every design, or `n * T`).
+    pub(crate) states: Option<&'a [Vec<f64>]>,
+    pub(crate) drives: Option<&'a DriveColumns<'b>>,
+    /// The outputs of [`Job::sample`] the buffers hold, in order.
+    pub(crate) slots: &'static [usize],
 }
 
 impl Job<'_, '_> {
@@ -432,16 +438,19 @@ impl Job<'_, '_> {
         }
     }
 
-    /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`.
+    /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`:
+    /// those of [`DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
+    /// rates `dphi1`, `dphi2` (for the motors' powers).
     #[inline(always)]
-    fn sample<const K: usize>(
+    pub(crate) fn sample<const K: usize>(
         &self,
         group: &[Param],
         b: usize,
         j: usize,
         i: usize,
-    ) -> [Dual<K>; 8] {
+    ) -> [Dual<K>; SAMPLE_LEN] {
         let batch = self.batch;
+        let nt = batch.motion.t.len();
         let t = batch.motion.t[j];
         let arm = batch.arm.get(b);
         let pl = batch.platform.get(b);
@@ -533,10 +542,21 @@ impl Job<'_, '_> {
                     td,
                 )
             }
-            MotionColumns::States(_) => {
+            MotionColumns::States(cols) => {
                 let s = self.states.unwrap_or(&[]);
-                // Each sample's own entries are seeded (the Jacobian's diagonal, §18.1).
-                let at = |k: usize| seed(s.get(k).map_or(f64::NAN, |v| v[i]), STATE_PARAMS[k]);
+                let own = cols.columns();
+                // Each sample's own entries are seeded (the Jacobian's diagonal, §18.1); the
+                // sweep's pass reads them from the batch's columns (no copy held).
+                let at = |k: usize| {
+                    let v = match self.states {
+                        Some(_) => s.get(k).map_or(f64::NAN, |v| v[i]),
+                        None => {
+                            let col = own[k].1;
+                            col[if col.len() == nt { j } else { i }]
+                        }
+                    };
+                    seed(v, STATE_PARAMS[k])
+                };
                 State {
                     phi1: at(0),
                     phi2: at(1),
@@ -554,7 +574,11 @@ impl Job<'_, '_> {
             Frame::Platform => platform_terms(&k, &p, &x, &tr).total(),
         };
         let zero = c(0.0);
-        let mut vals = [m.m1, m.m2, zero, zero, zero, zero, zero, zero];
+        // m1 m2, the loads fx fy mz m0, the motor torques tau1 tau2, and the rates (the
+        // sweep's powers need them).
+        let mut vals = [
+            m.m1, m.m2, zero, zero, zero, zero, zero, zero, x.dphi1, x.dphi2,
+        ];
         if self.with_loads {
             let ip = seed(pl.inertia, Param::Inertia);
             let l = match self.frame {

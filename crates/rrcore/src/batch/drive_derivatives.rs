@@ -94,7 +94,7 @@ pub fn add_drives<const K: usize>(
     x: &State<Dual<K>>,
     wd: Dual<K>,
     with_loads: bool,
-    vals: &mut [Dual<K>; 8],
+    vals: &mut [Dual<K>; super::derivatives::SAMPLE_LEN],
 ) {
     let f = d.forces(x.ddphi1, x.ddphi2, wd).joint_torques();
     vals[0] = vals[0] + (f.relative[0] + f.euler[0]);
