@@ -30,6 +30,7 @@ from hypothesis import strategies as st
 
 import rrplane
 from rrplane import symbolic as S
+from rrplane.model.spline import free_count, rest_to_rest
 
 SYMPY_TOL = 1e-11
 FD_TOL = 1e-7
@@ -273,9 +274,13 @@ def test_mixed_with_parameters_and_batched() -> None:
         np.testing.assert_allclose(many["phi1"].M2[b], one["phi1"].M2, rtol=1e-15, atol=1e-15)
 
 
+_SPLINE_C = rest_to_rest(np.linspace(0.1, 0.9, free_count(6)), 6)
+
+
 @pytest.mark.parametrize("name", NAMES)
 @pytest.mark.parametrize("law", [rrplane.Cycloidal(0.8, 1.2, 2.0),
-                                 rrplane.PointToPoint(0.8, 1.2, 2.0, profile="poly345")])
+                                 rrplane.PointToPoint(0.8, 1.2, 2.0, profile="poly345"),
+                                 rrplane.SplineLaw(0.8, 1.2, 2.0, _SPLINE_C, _SPLINE_C)])
 def test_state_names_are_refused_on_a_law(law: object, name: str) -> None:
     with pytest.raises(rrplane.ParameterError, match=f"'{name}'.*explicit joint state") as e:
         rrplane.inverse_dynamics(ARM, rrplane.Platform.fixed(), law, T, wrt=("m2", name))
