@@ -42,7 +42,7 @@ OVER: tuple[str, ...] = ("profile", "start")
 OBJECTIVE_UNITS = {"peak": "N m", "rms": "N m", "energy": "N^2 m^2 s",
                    "angular_impulse": "N m s", "F_peak": "N"}
 _STATES = ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2")
-#: The smoothing of |M0| in the angular-impulse objective, relative to the start's peak |M0|.
+#: The smoothing of ``|M0|`` in the angular-impulse objective, relative to the start's peak.
 _DELTA = 1e-3
 
 
@@ -131,7 +131,8 @@ class OptimalMotion:
         Returns
         -------
         str
-            One row per law: name, objective, peak |M1|, peak |M2| (and motor-side peaks).
+            One row per law: name, objective, peak ``|M1|``, peak ``|M2|`` (and the
+            motor-side peaks).
         """
         units = OBJECTIVE_UNITS[self.objective]
         drives = self.reports["optimal"].tau1_peak is not None
