@@ -156,7 +156,7 @@ def bias_forces(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = 
     ----------
     arm, platform : Arm, Platform
         The design(s); array parameters broadcast to a batch shape S.
-    state : Cycloidal, PointToPoint, JointStates or SimulationResult
+    state : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The joints' motion (its accelerations are ignored); a simulation result gives its
         angles and rates at its own times.
     t : array_like, optional
@@ -194,7 +194,7 @@ def energy(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = None,
     ----------
     arm, platform : Arm, Platform
         The design(s); array parameters broadcast to a batch shape S.
-    state : Cycloidal, PointToPoint, JointStates or SimulationResult
+    state : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The joints' motion; a simulation result gives its angles and rates at its own times.
     t : array_like, optional
         1-D array of times (s); None with a simulation result.

@@ -114,7 +114,7 @@ def kinematics(
     ----------
     arm, platform : Arm, Platform
         The design(s); array parameters broadcast to a batch shape S.
-    motion : Cycloidal or JointStates
+    motion : Cycloidal, PointToPoint, SplineLaw or JointStates
         The joints' motion.
     t : array_like
         1-D array of times (s).

@@ -29,6 +29,7 @@ from .model import (
     Cycloidal,
     Platform,
     PointToPoint,
+    SplineLaw,
 )
 
 #: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
@@ -352,23 +353,29 @@ def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
 
 #: The parameters that make a law a point-to-point move (any of them given).
 POINT_TO_POINT_ONLY: tuple[str, ...] = ("duration", "profile", "accel_fraction")
+#: The arrays that make a law a :class:`~rrplane.SplineLaw` (both given): its joints'
+#: B-spline coefficients, not rows of the table (they are arrays shared by every design).
+SPLINE_ONLY: tuple[str, ...] = ("coef1", "coef2")
 
 
-def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
+def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint | SplineLaw:
     """The motion law of values by table name (None or absent: the default).
 
-    Any of ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
+    ``coef1`` and ``coef2`` (both) make it a :class:`SplineLaw` (with ``A1 A2 duration phi10
+    phi20``; ``omega0``, ``profile``, ``accel_fraction`` are then refused); else any of
+    ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
     (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`.
 
     Parameters
     ----------
     values : mapping of str to object
         The motion's values by table name (``A1``, ``A2``, ``omega0``, ``duration``,
-        ``profile``, ``accel_fraction``, ``phi10``, ``phi20``).
+        ``profile``, ``accel_fraction``, ``phi10``, ``phi20``), and a spline's coefficient
+        arrays ``coef1``, ``coef2``.
 
     Returns
     -------
-    Cycloidal or PointToPoint
+    Cycloidal or PointToPoint or SplineLaw
         The law.
 
     Raises
@@ -384,6 +391,17 @@ def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint:
         return given.get(name, BY_NAME[name].default)
 
     pose = {"phi10": get("phi10"), "phi20": get("phi20")}
+    if any(k in given for k in SPLINE_ONLY):
+        missing = [k for k in SPLINE_ONLY if k not in given]
+        if missing:
+            raise PlatformSpecError(f"{missing[0]} missing: a spline law takes both coef1 and "
+                                    "coef2 (the joints' B-spline coefficients)")
+        other = [k for k in ("omega0", "profile", "accel_fraction") if k in given]
+        if other:
+            raise PlatformSpecError(f"{other[0]} is not a spline law's parameter; a spline "
+                                    "move (coef1, coef2) takes A1, A2, duration, phi10, phi20")
+        return SplineLaw(get("A1"), get("A2"), get("duration"), given["coef1"], given["coef2"],
+                         **pose)
     if any(k in given for k in POINT_TO_POINT_ONLY):
         if "omega0" in given:
             raise PlatformSpecError("omega0 is the cycloidal law's; a point-to-point move "

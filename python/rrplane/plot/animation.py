@@ -230,8 +230,8 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     if reference is not None:
         if not isinstance(reference, (*LAWS, JointStates)):
             raise ParameterError(f"reference = {type(reference).__name__}: expected the "
-                                 "planned motion (rrplane.Cycloidal, PointToPoint or "
-                                 "JointStates)")
+                                 "planned motion (rrplane.Cycloidal, PointToPoint, "
+                                 "SplineLaw or JointStates)")
         ghost, _ = _track(arm, platform, reference, times, frame)
     label = "motor torques"
     result: InverseResult | None = None
@@ -270,7 +270,7 @@ def plot_arm(
     ----------
     arm, platform : Arm, Platform
         One design (no batch axes).
-    motion : Cycloidal, PointToPoint, JointStates or SimulationResult
+    motion : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The motion: a law or joint states (with ``t``), or a simulation (its own ``t``).
     t : array_like, optional
         Times (s) of a law or of joint states.
@@ -279,7 +279,7 @@ def plot_arm(
     frame : {"platform", "inertial"}
         Seen from the platform (O at the origin, the platform's axes fixed) or from the
         inertial frame (the rotation axis at the origin, the platform turning).
-    reference : Cycloidal, PointToPoint or JointStates, optional
+    reference : Cycloidal, PointToPoint, SplineLaw or JointStates, optional
         A planned motion drawn as a grey arm behind (a tracking study).
     torques : InverseResult or bool, optional
         The torque traces beside the arm: default the inverse dynamics of the motion (or of
@@ -326,7 +326,7 @@ def animate(
     ----------
     arm, platform : Arm, Platform
         One design (no batch axes), as for :func:`plot_arm`.
-    motion : Cycloidal, JointStates or SimulationResult
+    motion : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The motion, as for :func:`plot_arm`.
     t : array_like, optional
         Times (s) of a law or of joint states.
@@ -335,7 +335,7 @@ def animate(
     out : str or path-like
         The file written; its suffix chooses the format: ``.gif`` (always available) or
         ``.mp4`` (needs ffmpeg: on the PATH, or from the ``imageio-ffmpeg`` package).
-    reference : Cycloidal or JointStates, optional
+    reference : Cycloidal, PointToPoint, SplineLaw or JointStates, optional
         A planned motion drawn as a grey arm behind.
     torques : InverseResult or bool, optional
         The torque traces beside the arm, as for :func:`plot_arm`.
@@ -406,13 +406,13 @@ def arm_animation(
     ----------
     arm, platform : Arm, Platform
         One design (no batch axes), as for :func:`plot_arm`.
-    motion : Cycloidal, PointToPoint, JointStates or SimulationResult
+    motion : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The motion, as for :func:`plot_arm`.
     t : array_like, optional
         Times (s) of a law or of joint states.
     frame : {"platform", "inertial"}
         The view, as for :func:`plot_arm`.
-    reference : Cycloidal, PointToPoint or JointStates, optional
+    reference : Cycloidal, PointToPoint, SplineLaw or JointStates, optional
         A planned motion drawn as a grey arm behind.
     torques : InverseResult or bool, optional
         The torque traces beside the arm, as for :func:`plot_arm`.

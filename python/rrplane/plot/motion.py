@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..model import AngleSeries, JointStates
+from ..model import LAWS, AngleSeries, JointStates
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
@@ -39,7 +39,12 @@ def _states_and_times(
 ) -> tuple[JointStates | AngleSeries, NDArray[np.float64]]:
     """The joint states and times of one series (JointStates + t, or an object with both)."""
     states: JointStates | AngleSeries
-    if isinstance(item, JointStates):
+    if isinstance(item, LAWS):  # a law (Cycloidal, PointToPoint, SplineLaw): its states at t
+        if t is None:
+            raise ValueError("plot_motion: give the times t at which to plot the motion law")
+        states = item.states(t)
+        times = t
+    elif isinstance(item, JointStates):
         states = item
         times = t
     elif isinstance(item, AngleSeries):  # a SimulationResult: angles and rates, with its t
@@ -50,8 +55,8 @@ def _states_and_times(
         times = getattr(item, "t", None) if t is None else t
     else:
         raise TypeError(
-            f"plot_motion: expected rrplane.JointStates, a SimulationResult or a result with "
-            ".states and .t, "
+            f"plot_motion: expected rrplane.JointStates, a motion law, a SimulationResult or a "
+            "result with .states and .t, "
             f"got {type(item).__name__}"
         )
     if times is None:
@@ -78,14 +83,15 @@ def plot_motion(
 
     Parameters
     ----------
-    data : JointStates or SimulationResult or mapping
-        A :class:`rrplane.JointStates` (with ``t``), a :class:`rrplane.SimulationResult`
+    data : JointStates or Cycloidal or PointToPoint or SplineLaw or SimulationResult or mapping
+        A :class:`rrplane.JointStates` or a motion law (with ``t``), a
+        :class:`rrplane.SimulationResult`
         (angles and rates, at its own ``t``), an object with ``.states`` and ``.t``, or a
         mapping ``{label: any of these}`` for one line per case. States with batch axes draw
         one line per design. Series that are identical in every plotted quantity are drawn
         once, with one legend entry naming them (``all 5 cases (identical)``).
     t : array_like or None, optional
-        Times of the samples (s), for JointStates.
+        Times of the samples (s), for JointStates and laws.
     quantities : str or sequence of str or None, optional
         ``"angles"``, ``"rates"``, ``"accelerations"`` or a sequence of them: one row each.
         Default: all three, or angles and rates when a series has no accelerations (a

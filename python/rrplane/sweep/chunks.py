@@ -14,7 +14,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _core
-from .._core import ArmColumns, LawColumns, PlatformColumns, PointToPointColumns, StateColumns
+from .._core import (
+    ArmColumns,
+    LawColumns,
+    PlatformColumns,
+    PointToPointColumns,
+    SplineColumns,
+    StateColumns,
+)
 from ..errors import RrplaneError
 from ..forward import Feedforward, Tracking, simulate
 from ..model import Arm
@@ -150,16 +157,37 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
                         **exc.fields()) from exc
 
 
+#: The core's columns of any motion of a sweep.
+Motion = StateColumns | LawColumns | PointToPointColumns | SplineColumns
+
+
+def _law_columns(plan: SweepPlan, motion: dict[str, NDArray[np.float64]]) -> Motion:
+    """The core's law columns of a chunk's motion parameters, by the plan's law kind.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep (its ``law_kind``, and a spline law's ``coefficients``).
+    motion : dict of str to numpy.ndarray
+        The law's parameters by the core's names (:func:`chunk_columns`).
+
+    Returns
+    -------
+    rrplane._core.LawColumns or PointToPointColumns or SplineColumns
+        The columns.
+    """
+    if plan.law_kind == "spline":
+        coef1, coef2 = plan.coefficients
+        return SplineColumns(**motion, coef1=coef1, coef2=coef2)
+    if plan.law_kind == "point_to_point":
+        return PointToPointColumns(**motion)
+    return LawColumns(**motion)
+
+
 def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
                    threads: int | None) -> dict[str, NDArray[np.float64]]:
     arm, platform, motion = chunk_columns(plan, start, stop)
-    law: StateColumns | LawColumns | PointToPointColumns
-    if isinstance(motion, StateColumns):
-        law = motion
-    elif plan.law_kind == "point_to_point":
-        law = PointToPointColumns(**motion)
-    else:
-        law = LawColumns(**motion)
+    law = motion if isinstance(motion, StateColumns) else _law_columns(plan, motion)
     n = stop - start
     arm_c, platform_c = ArmColumns(**arm), PlatformColumns(**platform)
     if plan.drives:
@@ -193,7 +221,7 @@ def drive_chunk_columns(plan: SweepPlan, start: int, stop: int) -> dict[str, NDA
 
 
 def _drives_chunk(plan: SweepPlan, n: int, arm: ArmColumns, platform: PlatformColumns,
-                  law: StateColumns | LawColumns | PointToPointColumns,
+                  law: Motion,
                   drives: dict[str, NDArray[np.float64]],
                   threads: int | None) -> dict[str, NDArray[np.float64]]:
     """A chunk with drive trains: the joint torques with the rotors and the drives' series by
@@ -254,7 +282,7 @@ def _forward_chunk(plan: SweepPlan, start: int, stop: int,
     p = {k: _scalar_or_column(v) for k, v in plat_c.items()}
     platform = _platform(p, kind=plan.platform_kind)
     m = {k: _scalar_or_column(v) for k, v in mot_c.items()}
-    law = make_law(m)
+    law = make_law(m, plan.coefficients)
     torque = plan.torque
     if isinstance(torque, Feedforward):
         torque = Feedforward(law, arm=torque.arm, platform=torque.platform)

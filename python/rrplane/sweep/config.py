@@ -17,7 +17,7 @@ import numpy as np
 from .. import parameters
 from ..errors import ParameterError
 from ..forward import METHODS, Feedforward, Tracking
-from ..model import Arm, Cycloidal, Platform, PointToPoint
+from ..model import Arm, Law, Platform
 from .plan import (
     DRIVE_REDUCTIONS,
     FORWARD_REDUCTIONS,
@@ -66,8 +66,9 @@ class SweepConfig:
         The arm's fixed parameters.
     platform : Platform
         The platform's fixed parameters.
-    motion : Cycloidal
-        The law's fixed parameters.
+    motion : Cycloidal or PointToPoint or SplineLaw
+        The law's fixed parameters (a SplineLaw when ``[motion]`` has ``coef1`` and
+        ``coef2``).
     t : numpy.ndarray
         The times (s), 1-D.
     grid : dict of str to numpy.ndarray
@@ -90,7 +91,7 @@ class SweepConfig:
 
     arm: Arm
     platform: Platform
-    motion: Cycloidal | PointToPoint
+    motion: Law
     t: np.ndarray
     grid: dict[str, np.ndarray]
     kind: str = "inverse"
@@ -157,6 +158,12 @@ class _Reader:
         if not math.isfinite(v):
             raise self.fail(where, f"{v} is not finite")
         return v
+
+    def numbers(self, value: Any, where: str) -> list[float]:
+        """A non-empty list of finite numbers (a spline's coefficients)."""
+        if not isinstance(value, list) or not value:
+            raise self.fail(where, f"expected a non-empty list of numbers, got {value!r}")
+        return [self.number(x, where) for x in value]
 
     def integer(self, value: Any, where: str, least: int) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
@@ -277,11 +284,12 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True,
                 drives=r.table(doc, "drives", "[drives]", None))
     platform = r.platform(r.table(doc, "platform", "[platform]", None), "[platform]")
-    mt = r.table(doc, "motion", "[motion]", parameters.names("motion"))
-    mv = {k: (r.choice(x, f"[motion] {k}", parameters.BY_NAME[k].choices)
+    mt = r.table(doc, "motion", "[motion]", parameters.names("motion") + parameters.SPLINE_ONLY)
+    mv = {k: (r.numbers(x, f"[motion] {k}") if k in parameters.SPLINE_ONLY
+              else r.choice(x, f"[motion] {k}", parameters.BY_NAME[k].choices)
               if parameters.BY_NAME[k].choices else r.number(x, f"[motion] {k}"))
           for k, x in mt.items()}
-    try:  # duration, profile or accel_fraction given: a point-to-point move
+    try:  # coef1 and coef2: a spline move; duration, profile or accel_fraction: point-to-point
         motion = parameters.make_law(mv)
     except parameters.PlatformSpecError as exc:
         raise r.fail("[motion]", str(exc)) from None

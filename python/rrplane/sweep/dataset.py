@@ -80,6 +80,10 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
             attrs[k] = PROFILES[int(v)] if k == "profile" else v
     if plan.states is None:
         attrs["law"] = plan.law_kind
+    if plan.coefficients:  # a spline law's profiles: the store says what law made it
+        attrs["knots"] = int(plan.coefficients[0].size) - 3
+        attrs["coef1"] = _attr_value(plan.coefficients[0])
+        attrs["coef2"] = _attr_value(plan.coefficients[1])
     if plan.platform_kind == "station" and "altitude" not in plan.names:
         radius = plan.base.get("radius")
         if radius is not None:

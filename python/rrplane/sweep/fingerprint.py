@@ -76,11 +76,13 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     -------
     dict of str to str
         A digest (or the value itself, when short) per group: format, version, kind, frame,
-        grid, fixed parameters, t, torque, simulate_options, reduce, chunk_size.
+        grid, fixed parameters, t, torque, simulate_options, reduce, chunk_size; and for a
+        spline law its coefficients (``coef1``, ``coef2``: a group only then, so the stores of
+        the other laws keep their fingerprints).
     """
     from .. import __version__
 
-    return {
+    components = {
         "format": str(STORE_FORMAT),
         "version": __version__,
         "kind": plan.kind,
@@ -94,3 +96,8 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "reduce": ",".join(plan.variables),
         "chunk_size": str(chunk_size),
     }
+    if plan.coefficients:
+        components["coefficients"] = _digest({"law": plan.law_kind,
+                                               "coef1": plan.coefficients[0],
+                                               "coef2": plan.coefficients[1]})
+    return components

@@ -22,13 +22,16 @@ from ..errors import ParameterError
 from ..forward import Feedforward, SampledTorque, Tracking
 from ..model import (
     EARTH_RADIUS,
+    LAWS,
     MU_EARTH,
     PROFILES,
     Arm,
     Cycloidal,
     JointStates,
+    Law,
     Platform,
     PointToPoint,
+    SplineLaw,
     profile_codes,
 )
 
@@ -47,9 +50,13 @@ DRIVE_NAMES: tuple[str, ...] = parameters.names("drive", sweepable=True)
 LAW_NAMES: dict[str, tuple[str, ...]] = {
     "cycloidal": ("A1", "A2", "omega0", "phi10", "phi20"),
     "point_to_point": ("A1", "A2", "duration", "profile", "accel_fraction", "phi10", "phi20"),
+    "spline": ("A1", "A2", "duration", "phi10", "phi20"),
 }
-#: A motion law.
-Law = Cycloidal | PointToPoint
+#: The law class of each kind (for messages: which law has a parameter).
+_LAW_CLASSES: dict[str, type] = {"cycloidal": Cycloidal, "point_to_point": PointToPoint,
+                                 "spline": SplineLaw}
+#: A spline law's coefficient arrays: fixed by the base law, never a grid axis.
+COEFFICIENT_NAMES: tuple[str, ...] = ("coef1", "coef2")
 #: Every name a grid may use.
 GRID_NAMES: tuple[str, ...] = (ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
                                + DRIVE_NAMES)
@@ -164,8 +171,10 @@ class SweepPlan:
         The reductions kept.
     threads : int or None
         Threads per chunk (None: all cores).
-    law_kind : {"cycloidal", "point_to_point"}, optional
+    law_kind : {"cycloidal", "point_to_point", "spline"}, optional
         The law's kind (:data:`LAW_NAMES`).
+    coefficients : tuple of numpy.ndarray, optional
+        A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     station : dict of str to object, optional
         A station's recipe without the orbit (see :meth:`orbit`).
     drives : bool, optional
@@ -184,7 +193,8 @@ class SweepPlan:
     options: dict[str, Any]
     variables: tuple[str, ...]
     threads: int | None
-    #: The law's kind: ``"cycloidal"`` or ``"point_to_point"`` (:data:`LAW_NAMES`).
+    #: The law's kind: ``"cycloidal"``, ``"point_to_point"`` or ``"spline"``
+    #: (:data:`LAW_NAMES`).
     law_kind: str = "cycloidal"
     #: A station's recipe, from which each swept altitude's station is built.
     #:
@@ -193,6 +203,9 @@ class SweepPlan:
     station: dict[str, Any] = field(default_factory=dict)
     #: Whether the designs have drive trains (the arm's, or a swept drive parameter).
     drives: bool = False
+    #: A spline law's ``(coef1, coef2)`` (read-only arrays), shared by every design; empty for
+    #: the other laws.
+    coefficients: tuple[NDArray[np.float64], ...] = ()
 
     def orbit(self, altitude: Any) -> Platform:
         """The station at an altitude, built as the sweep's base station was.
@@ -225,6 +238,11 @@ def _grid_axes(grid: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
         raise ParameterError(f"grid = {grid!r}: expected a mapping of names to 1-D value arrays")
     axes: dict[str, NDArray[np.float64]] = {}
     for name, values in grid.items():
+        if name in COEFFICIENT_NAMES:
+            raise ParameterError(
+                f"grid[{name!r}]: a SplineLaw's coefficients are fixed by the base law (every "
+                "design shares its profiles); sweep A1 A2 duration phi10 phi20, or run one sweep "
+                "per coefficient set", name=name, value=values)
         if name not in GRID_NAMES:
             raise ParameterError(
                 f"grid: unknown parameter {name!r}; known: {', '.join(GRID_NAMES)}"
@@ -278,9 +296,11 @@ def _fixed_value(owner: str, name: str, value: Any) -> float | None:
 
 
 def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float | None],
-                   station: Mapping[str, Any]) -> None:
+                   station: Mapping[str, Any],
+                   coefficients: tuple[NDArray[np.float64], ...] = ()) -> None:
     """Check each swept parameter's values by the model's rules, the others at their base value
-    (swept ones at their first value); ``station`` is the base station's recipe."""
+    (swept ones at their first value); ``station`` is the base station's recipe,
+    ``coefficients`` a spline law's."""
     first: dict[str, Any] = {**base, **{k: float(v[0]) for k, v in axes.items()}}
     if "altitude" in axes:
         orbit = Platform.station(altitude=first["altitude"], **station)
@@ -298,17 +318,21 @@ def _validate_axes(axes: dict[str, NDArray[np.float64]], base: dict[str, float |
         elif name in DRIVE_NAMES:
             parameters.make_drives({k: p.get(k) for k in DRIVE_NAMES} | {name: values})
         else:
-            make_law(p)
+            make_law(p, coefficients)
 
 
-def make_law(p: Mapping[str, Any]) -> Law:
+def make_law(p: Mapping[str, Any], coefficients: Sequence[ArrayLike] = ()) -> Law:
     """The law of parameters by name (``profile`` as codes; absent ones the table's defaults):
-    a PointToPoint when ``duration`` is among them, else a Cycloidal."""
+    a SplineLaw when ``coefficients`` (``coef1, coef2``) are given, else a PointToPoint when
+    ``duration`` is among them, else a Cycloidal."""
     def get(name: str) -> Any:
         value = p.get(name)
         return parameters.BY_NAME[name].default if value is None else value
 
     pose = {"phi10": get("phi10"), "phi20": get("phi20")}
+    if len(coefficients):
+        coef1, coef2 = coefficients
+        return SplineLaw(get("A1"), get("A2"), get("duration"), coef1, coef2, **pose)
     if p.get("duration") is not None:
         codes = np.asarray(get("profile"))
         names = (get("profile") if codes.dtype.kind in "UO"
@@ -321,7 +345,12 @@ def make_law(p: Mapping[str, Any]) -> Law:
 
 def law_kind(motion: Law) -> str:
     """The kind of a law (a key of :data:`LAW_NAMES`)."""
-    return "point_to_point" if isinstance(motion, PointToPoint) else "cycloidal"
+    return next(k for k, cls in _LAW_CLASSES.items() if isinstance(motion, cls))
+
+
+def law_coefficients(motion: Law) -> tuple[NDArray[np.float64], ...]:
+    """A law's fixed arrays: a SplineLaw's ``(coef1, coef2)``, else empty."""
+    return (motion.coef1, motion.coef2) if isinstance(motion, SplineLaw) else ()
 
 
 def _platform(p: dict[str, Any], kind: str = "general") -> Platform:
@@ -339,9 +368,9 @@ def _check_torque(torque: Any) -> None:
     if torque is None:
         return
     if isinstance(torque, (Feedforward, Tracking)):
-        if not isinstance(torque.motion, (Cycloidal, PointToPoint)):
-            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal "
-                                 "or rrplane.PointToPoint")
+        if not isinstance(torque.motion, LAWS):
+            raise ParameterError(f"torque.motion = {torque.motion!r}: expected rrplane.Cycloidal, "
+                                 "rrplane.PointToPoint or rrplane.SplineLaw")
         for what in ("arm", "platform"):
             obj = getattr(torque, what)
             if obj is not None:
@@ -362,8 +391,9 @@ def _check_torque(torque: Any) -> None:
 
 
 def _same_law(a: Law, b: Law) -> bool:
+    fixed = zip(law_coefficients(a), law_coefficients(b))
     return type(a) is type(b) and all(np.array_equal(np.asarray(x), np.asarray(y))
-               for x, y in zip(a.params().values(), b.params().values()))
+               for x, y in [*zip(a.params().values(), b.params().values()), *fixed])
 
 
 def make_plan(
@@ -388,7 +418,7 @@ def make_plan(
         The fixed arm.
     platform : Platform
         The fixed platform.
-    motion : Cycloidal or JointStates or None
+    motion : Cycloidal, PointToPoint, SplineLaw, JointStates or None
         The fixed motion (None: a forward sweep's torque source's law).
     t : array_like
         The times (s), 1-D, at least two.
@@ -465,15 +495,16 @@ def make_plan(
         law = getattr(torque, "motion", None)
         if motion is None:
             motion = law
-        elif law is not None and (not isinstance(motion, (Cycloidal, PointToPoint))
+        elif law is not None and (not isinstance(motion, LAWS)
                                   or not _same_law(law, motion)):
             raise ParameterError(
                 "motion and torque.motion differ: with kind='forward' the reference of the "
                 "angle errors is the torque source's law; pass the same law (or None)"
             )
-        if not isinstance(motion, (Cycloidal, PointToPoint)):
-            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal or "
-                                 "PointToPoint reference law (or a torque source that has one)")
+        if not isinstance(motion, LAWS):
+            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal, "
+                                 "PointToPoint or SplineLaw reference law (or a torque source "
+                                 "that has one)")
         for key, value in dict(simulate_options or {}).items():
             if key not in SIMULATE_OPTIONS:
                 raise ParameterError(f"simulate_options: unknown option {key!r}; known: "
@@ -492,18 +523,20 @@ def make_plan(
         if clash:
             raise ParameterError(f"grid[{clash[0]!r}]: explicit joint states have no law to sweep")
         states = motion
-    elif not isinstance(motion, (Cycloidal, PointToPoint)):
+    elif not isinstance(motion, LAWS):
         raise ParameterError(f"motion = {motion!r}: expected rrplane.Cycloidal, "
-                             "rrplane.PointToPoint or JointStates")
-    kind_of_law = law_kind(motion) if isinstance(motion, (Cycloidal, PointToPoint)) \
-        else "cycloidal"
+                             "rrplane.PointToPoint, rrplane.SplineLaw or JointStates")
+    kind_of_law = law_kind(motion) if isinstance(motion, LAWS) else "cycloidal"
+    coefficients = law_coefficients(motion) if isinstance(motion, LAWS) else ()
     if states is None:
         others = [k for k in MOTION_NAMES if k in axes and k not in LAW_NAMES[kind_of_law]]
         if others:
-            other = "PointToPoint" if kind_of_law == "cycloidal" else "Cycloidal"
+            owners = " or ".join(f"rrplane.{_LAW_CLASSES[k].__name__}" for k, names
+                                 in LAW_NAMES.items() if others[0] in names)
             raise ParameterError(
                 f"grid[{others[0]!r}]: the motion is a {type(motion).__name__}, which has no "
-                f"{others[0]} (it is a parameter of rrplane.{other})")
+                f"{others[0]} (it is a parameter of {owners})", name=others[0],
+                value=axes[others[0]])
 
     # the fixed parameters
     swept = set(axes)
@@ -514,7 +547,7 @@ def make_plan(
         base[k] = None if k in swept else _fixed_value("arm", k, v)
     for k, v in platform.params().items():
         base[k] = None if k in swept else _fixed_value("platform", k, v)
-    if isinstance(motion, (Cycloidal, PointToPoint)):
+    if isinstance(motion, LAWS):
         for k, v in motion.params().items():
             base[k] = None if k in swept else _fixed_value("motion", k, v)
     has_drives = arm.drives is not None or any(k in axes for k in DRIVE_NAMES)
@@ -536,7 +569,7 @@ def make_plan(
                    "earth_radius": recipe.get("earth_radius", EARTH_RADIUS),
                    "field": recipe.get("field", "central" if float(np.max(
                        platform.gradient_mu)) > 0 else "uniform")}
-    _validate_axes(axes, base, station)
+    _validate_axes(axes, base, station, coefficients)
 
     names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
              if kind == "inverse" else FORWARD_REDUCTIONS)
@@ -567,8 +600,9 @@ def make_plan(
                                      "includes the rotors (docs/theory.md §15.8)")
             if var in SIZING_REDUCTIONS:
                 if states is not None:
-                    raise ParameterError("reduce: 'T_min' needs a motion law (Cycloidal or "
-                                         "PointToPoint), not explicit joint states")
+                    raise ParameterError("reduce: 'T_min' needs a motion law (Cycloidal, "
+                                         "PointToPoint or SplineLaw), not explicit joint "
+                                         "states")
                 for k in ("omega_dot", "spin_duration"):
                     if k in axes or base.get(k):
                         raise ParameterError(f"reduce: 'T_min' needs a platform of constant "
@@ -581,7 +615,7 @@ def make_plan(
         kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
-        drives=has_drives,
+        drives=has_drives, coefficients=coefficients,
     )
 
 

@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._params import check_sweep_keywords
 from ..errors import ParameterError
-from ..model import Arm, Cycloidal, JointStates, Platform, PointToPoint
+from ..model import Arm, JointStates, Law, Platform
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
@@ -122,7 +122,7 @@ def _in_memory_result(n: int, variables: Sequence[str]) -> dict[str, NDArray[np.
 def sweep(
     arm: Arm,
     platform: Platform,
-    motion: Cycloidal | PointToPoint | JointStates | None,
+    motion: Law | JointStates | None,
     t: ArrayLike,
     grid: Mapping[str, ArrayLike],
     *,
@@ -141,11 +141,13 @@ def sweep(
 
     Parameters
     ----------
-    arm, platform, motion : Arm, Platform, Cycloidal or JointStates or None
+    arm, platform, motion : Arm, Platform, Cycloidal, PointToPoint, SplineLaw, JointStates or None
         The values of everything not swept (single values). ``motion`` is a
-        :class:`Cycloidal` or :class:`PointToPoint` law, or (``kind="inverse"``) explicit
-        :class:`JointStates` of shape ``t.shape`` shared by every design; with
-        ``kind="forward"`` it may be None (the torque source's law).
+        :class:`Cycloidal`, :class:`PointToPoint` or :class:`SplineLaw` law, or
+        (``kind="inverse"``) explicit :class:`JointStates` of shape ``t.shape`` shared by every
+        design; with ``kind="forward"`` it may be None (the torque source's law). A
+        SplineLaw's coefficients ``coef1 coef2`` are shared by every design (not a grid axis);
+        they enter the store's fingerprint and the Dataset's attributes.
     t : array_like
         1-D array of times (s), shared by every design.
     grid : mapping of str to array_like
@@ -154,7 +156,8 @@ def sweep(
         (arm), ``omega omega_dot radius gravity_x gravity_y`` (platform; on a station
         ``altitude`` instead, which re-derives omega, radius and the field as
         :meth:`Platform.station` does), ``A1 A2 phi10 phi20`` and ``omega0`` (Cycloidal) or
-        ``duration profile accel_fraction`` (PointToPoint; ``profile`` a list of names).
+        ``duration profile accel_fraction`` (PointToPoint; ``profile`` a list of names) or
+        ``duration`` (SplineLaw).
     frame : {"inertial", "platform"}, optional
         ``"inertial"`` or ``"platform"``: the formulation of the torques (``kind="inverse"``).
     kind : {"inverse", "forward"}, optional
@@ -168,7 +171,7 @@ def sweep(
         ``"forward"``: :func:`rrplane.simulate` under ``torque`` from the reference law's state
         at ``t[0]``, reduced per chunk to ``phi1_err_peak phi2_err_peak``
         (``max over t of |phi_i - phi_i_ref|``, the reference being the torque source's law with
-        the swept A1 A2 omega0) and the final state ``phi1_final phi2_final dphi1_final
+        the swept law parameters) and the final state ``phi1_final phi2_final dphi1_final
         dphi2_final`` at ``t[-1]``.
     reduce : sequence of str or None, optional
         The variables to keep (default: all of the kind's torque or state variables; the

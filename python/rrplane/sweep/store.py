@@ -487,7 +487,8 @@ class _Store:
 def _check_meta(where: str, found: Mapping[str, Any], meta: dict[str, Any]) -> None:
     if found["fingerprint"] != meta["fingerprint"]:
         old = found.get("components", {})
-        differ = [k for k, v in meta["components"].items() if old.get(k) != v]
+        new = meta["components"]
+        differ = [k for k in {**new, **old} if old.get(k) != new.get(k)]
         raise SweepStoreError(
             f"store {where} holds a different sweep (differs in: "
             f"{', '.join(differ) or 'unknown'}); rerun with the same arguments to resume it, or "
