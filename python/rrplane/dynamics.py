@@ -360,8 +360,9 @@ def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, fr
                              "computed in the inertial frame only (frame='inertial')")
     if not isinstance(motion, Cycloidal):
         raise ParameterError(f"motion = {motion!r}: on a free platform the motion must be a law "
-                             "(rrplane.Cycloidal): the platform's rate is integrated between the "
-                             "output times")
+                             "(rrplane.Cycloidal; PointToPoint and SplineLaw moves not yet): "
+                             "the platform's rate is integrated between the output times",
+                             name="motion", value=motion)
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     t = as_times(t)

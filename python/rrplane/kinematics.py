@@ -170,7 +170,8 @@ def _free_theta(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, fram
                              "are the free platform's)")
     if not isinstance(motion, Cycloidal):
         raise ParameterError(f"motion = {motion!r}: on a free platform the kinematics need a "
-                             "law (rrplane.Cycloidal), whose platform angle is integrated; for "
+                             "cycloidal law (rrplane.Cycloidal), whose platform angle is "
+                             "integrated (PointToPoint and SplineLaw moves not yet); for "
                              "other motions use a prescribed platform (the relative kinematics "
                              "do not depend on it)")
     res = inverse_dynamics(arm, platform, motion, t, threads=threads)
