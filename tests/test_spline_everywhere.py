@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -494,6 +495,21 @@ def test_toml_spline_motion(tmp_path) -> None:  # type: ignore[no-untyped-def]
     direct = rrplane.sweep(Arm(**DEFAULT_ARM), Platform.fixed(), law, cfg.t,
                            {"A1": [0.4, -1.1]})
     np.testing.assert_array_equal(ds["M1_peak"].values, direct["M1_peak"].values)
+    # the command line reads the same file into a store that says what law made it
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from cli_runner import run
+
+    code, _, err = run(["sweep", str(path), "--out", str(tmp_path / "cli.zarr")])
+    assert code == 0, err
+    back = rrplane.open_sweep(tmp_path / "cli.zarr")
+    assert back.attrs["law"] == "spline" and back.attrs["coef2"] == list(law.coef2)
+    np.testing.assert_array_equal(back["M1_peak"].values, direct["M1_peak"].values)
+    from rrplane.cli.options import describe_law
+
+    assert describe_law(cfg.motion) == "spline move (K = 4), A1 = 0.9 rad, A2 = -1.3 rad, over " \
+        "0.8 s"
     import tomllib
 
     doc = tomllib.loads(text)

@@ -98,6 +98,21 @@ class PointToPointColumns:
     phi10: _Array | None
     phi20: _Array | None
 
+class SplineColumns:
+    """A spline move (docs/theory.md §20): A1, A2, duration, the joints' B-spline coefficients
+    coef1, coef2 (K + 3 each, shared by every design) and the optional phi10, phi20."""
+
+    FIELDS: Final[list[str]]
+    def __init__(self, *, A1: _Array, A2: _Array, duration: _Array, coef1: _Array,
+                 coef2: _Array, phi10: _Array | None = ..., phi20: _Array | None = ...) -> None: ...
+    A1: _Array
+    A2: _Array
+    duration: _Array
+    coef1: _Array
+    coef2: _Array
+    phi10: _Array | None
+    phi20: _Array | None
+
 class StateColumns:
     """Explicit joint states (one row of len(t) samples per design)."""
 
@@ -126,13 +141,14 @@ class TorqueColumns:
     """The columns of a torque source (which are needed depends on the kind)."""
 
     FIELDS: Final[list[str]]
-    def __init__(self, *, law: LawColumns | PointToPointColumns | None = ...,
+    def __init__(self, *, law: LawColumns | PointToPointColumns | SplineColumns | None = ...,
                  arm: ArmColumns | None = ..., platform: PlatformColumns | None = ...,
                  t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ...,
                  kp: _Array | None = ..., kd: _Array | None = ...) -> None: ...
 
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
-                     motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                     motion: LawColumns | PointToPointColumns | SplineColumns |
+                         StateColumns, t: _Array,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
                      loads: bool | None = None,
@@ -143,13 +159,15 @@ def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Arr
 def reduce_series(t: _Array, m1: _Array, m2: _Array, dphi1: _Array, dphi2: _Array, *,
                   threads: int | None = None) -> dict[str, _Array]: ...
 def min_duration(n: int, arm: ArmColumns, platform: PlatformColumns,
-                 law: LawColumns | PointToPointColumns, drives: dict[str, _Array], *,
+                 law: LawColumns | PointToPointColumns |
+                     SplineColumns, drives: dict[str, _Array], *,
                  samples: int | None = None, max_iter: int | None = None,
                  rtol: float | None = None, threads: int | None = None) -> dict[str, _Array]: ...
-def joint_states(n: int, motion: LawColumns | PointToPointColumns | StateColumns,
+def spline_basis(knots: int, tau: _Array) -> list[_Array]: ...
+def joint_states(n: int, motion: LawColumns | PointToPointColumns | SplineColumns | StateColumns,
                  t: _Array) -> list[_Array]: ...
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
-             motion: LawColumns | PointToPointColumns | None = None,
+             motion: LawColumns | PointToPointColumns | SplineColumns | None = None,
              drives: dict[str, _Array] | None = None) -> None: ...
 def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
              torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
@@ -171,18 +189,21 @@ def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: Law
                  threads: int | None = None) -> dict[str, _Array]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
 def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
-                   motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                   motion: LawColumns | PointToPointColumns | SplineColumns |
+                       StateColumns, t: _Array,
                    frame: str | None = None, threads: int | None = None,
                    loads: bool | None = None,
                    linear: bool | None = None) -> dict[str, _Array]: ...
 def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
-               motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+               motion: LawColumns | PointToPointColumns | SplineColumns | StateColumns, t: _Array,
                frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
 def dynamics_accessors(n: int, arm: ArmColumns, platform: PlatformColumns,
-                       motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                       motion: LawColumns | PointToPointColumns | SplineColumns |
+                           StateColumns, t: _Array,
                        threads: int | None = None) -> dict[str, _Array]: ...
 def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
-                        motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+                        motion: LawColumns | PointToPointColumns | SplineColumns |
+                            StateColumns, t: _Array,
                         wrt: list[str], frame: str | None = None, loads: bool | None = None,
                         threads: int | None = None) -> dict[str, _Array]: ...
 
@@ -194,5 +215,5 @@ def one_design(group: ArmColumns | PlatformColumns | LawColumns | PointToPointCo
 def inverse_one(arm: OneDesign, platform: OneDesign, motion: OneDesign, t: _Array,
                 out: tuple[_Array, _Array] | None = None) -> tuple[_Array, _Array] | None: ...
 def regressor(n: int, arm: ArmColumns, platform: PlatformColumns,
-              motion: LawColumns | PointToPointColumns | StateColumns, t: _Array,
+              motion: LawColumns | PointToPointColumns | SplineColumns | StateColumns, t: _Array,
               threads: int | None = None) -> dict[str, _Array]: ...

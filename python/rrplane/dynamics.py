@@ -142,7 +142,8 @@ def _check_frame(frame: str) -> Frame:
 def _inputs(
     arm: Arm, platform: Platform, motion: Motion, t: ArrayLike
 ) -> tuple[int, tuple[int, ...], _core.ArmColumns, _core.PlatformColumns,
-           _core.LawColumns | _core.PointToPointColumns | _core.StateColumns,
+           _core.LawColumns | _core.PointToPointColumns | _core.SplineColumns
+           | _core.StateColumns,
            NDArray[np.float64]]:
     """Validated, flattened inputs of a batch call: (n, S, arm, platform, motion columns, t)."""
     if not isinstance(arm, Arm):
@@ -155,7 +156,8 @@ def _inputs(
         from .drives import drive_params
 
         parts.update(drive_params(arm.drives))
-    motion_cols: _core.LawColumns | _core.PointToPointColumns | _core.StateColumns
+    motion_cols: (_core.LawColumns | _core.PointToPointColumns | _core.SplineColumns
+                  | _core.StateColumns)
     if isinstance(motion, LAWS):
         parts.update(motion.params())
         shape = broadcast_shape(parts)

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from ..model import Arm, Law, Platform, PointToPoint
+from ..model import Arm, Law, Platform, PointToPoint, SplineLaw
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
@@ -278,7 +278,7 @@ def describe_law(law: Law) -> str:
 
     Parameters
     ----------
-    law : Cycloidal or PointToPoint
+    law : Cycloidal or PointToPoint or SplineLaw
         The law (scalar parameters).
 
     Returns
@@ -289,6 +289,8 @@ def describe_law(law: Law) -> str:
     amp = f"A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad"
     if isinstance(law, PointToPoint):
         return f"{law.profile} move, {amp}, over {float(law.duration):.4g} s"
+    if isinstance(law, SplineLaw):
+        return f"spline move (K = {law.knots}), {amp}, over {float(law.duration):.4g} s"
     return f"{amp}, ω0 = {float(law.omega0):.4g} rad/s"
 
 

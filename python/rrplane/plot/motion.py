@@ -39,6 +39,7 @@ def _states_and_times(
 ) -> tuple[JointStates | AngleSeries, NDArray[np.float64]]:
     """The joint states and times of one series (JointStates + t, or an object with both)."""
     states: JointStates | AngleSeries
+    times: ArrayLike | None
     if isinstance(item, LAWS):  # a law (Cycloidal, PointToPoint, SplineLaw): its states at t
         if t is None:
             raise ValueError("plot_motion: give the times t at which to plot the motion law")
