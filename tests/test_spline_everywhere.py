@@ -508,8 +508,8 @@ def test_toml_spline_motion(tmp_path) -> None:  # type: ignore[no-untyped-def]
     np.testing.assert_array_equal(back["M1_peak"].values, direct["M1_peak"].values)
     from rrplane.cli.options import describe_law
 
-    assert describe_law(cfg.motion) == "spline move (K = 4), A1 = 0.9 rad, A2 = -1.3 rad, over " \
-        "0.8 s"
+    assert describe_law(cfg.motion) == "spline move (4 intervals), A1 = 0.9 rad, A2 = -1.3 rad, " \
+        "over 0.8 s"
     import tomllib
 
     doc = tomllib.loads(text)

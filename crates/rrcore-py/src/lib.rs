@@ -97,7 +97,10 @@ fn with_batch<'py, T>(
 }
 
 /// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
-fn drives_arg(py: Python<'_>, drives: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Columns>> {
+pub(crate) fn drives_arg(
+    py: Python<'_>,
+    drives: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Columns>> {
     match drives.filter(|d| !d.is_none()) {
         Some(d) => {
             let dict = d.cast::<PyDict>().map_err(|_| {
@@ -263,7 +266,8 @@ fn joint_states<'py>(
         {
             let mut w = writers(&arrays);
             let out = six(py, slices(py, &mut w)?)?;
-            run(py, None, |stop| {
+            // Small jobs inline (an optimizer or a simulation's reference calls this often).
+            run_sized(py, motion.samples(), None, |stop| {
                 batch::joint_states_until(&motion, out, stop)
             })?;
         }

@@ -278,7 +278,7 @@ def describe_law(law: Law) -> str:
 
     Parameters
     ----------
-    law : Cycloidal or PointToPoint or SplineLaw
+    law : Cycloidal or PointToPoint
         The law (scalar parameters).
 
     Returns
@@ -290,7 +290,7 @@ def describe_law(law: Law) -> str:
     if isinstance(law, PointToPoint):
         return f"{law.profile} move, {amp}, over {float(law.duration):.4g} s"
     if isinstance(law, SplineLaw):
-        return f"spline move (K = {law.knots}), {amp}, over {float(law.duration):.4g} s"
+        return f"spline move ({law.knots} intervals), {amp}, over {float(law.duration):.4g} s"
     return f"{amp}, ω0 = {float(law.omega0):.4g} rad/s"
 
 
