@@ -645,3 +645,20 @@ def test_plots_of_a_spline(where: str) -> None:
             plot.plot_motion(law)
     finally:
         plt.close("all")
+
+
+def test_sweep_plan_of_a_spline_pickles_for_dask_workers() -> None:
+    """A Dask worker gets the plan by pickle: the coefficients travel with it."""
+    from rrplane.sweep.chunks import run_chunk
+    from rrplane.sweep.plan import make_plan
+
+    base = law_of(8, True, seed=21)
+    t = times()
+    plan = make_plan(ARM, PLATFORMS["spin_up"], base, t, GRID)
+    assert plan.law_kind == "spline"
+    back = pickle.loads(pickle.dumps(plan))
+    np.testing.assert_array_equal(back.coefficients[1], base.coef2)
+    got = run_chunk(back, 2, 7)
+    want = rrplane.sweep(ARM, PLATFORMS["spin_up"], base, t, GRID)
+    for v, values in got.items():
+        np.testing.assert_array_equal(values, want[v].values.reshape(-1)[2:7])
