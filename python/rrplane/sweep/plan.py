@@ -173,12 +173,12 @@ class SweepPlan:
         Threads per chunk (None: all cores).
     law_kind : {"cycloidal", "point_to_point", "spline"}, optional
         The law's kind (:data:`LAW_NAMES`).
-    coefficients : tuple of numpy.ndarray, optional
-        A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     station : dict of str to object, optional
         A station's recipe without the orbit (see :meth:`orbit`).
     drives : bool, optional
         Whether the designs have drive trains (the arm's, or a swept drive parameter).
+    coefficients : tuple of numpy.ndarray, optional
+        A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     """
 
     kind: str
@@ -193,8 +193,7 @@ class SweepPlan:
     options: dict[str, Any]
     variables: tuple[str, ...]
     threads: int | None
-    #: The law's kind: ``"cycloidal"``, ``"point_to_point"`` or ``"spline"``
-    #: (:data:`LAW_NAMES`).
+    #: The law's kind, a key of :data:`LAW_NAMES` (``"spline"`` for a SplineLaw).
     law_kind: str = "cycloidal"
     #: A station's recipe, from which each swept altitude's station is built.
     #:
@@ -203,8 +202,7 @@ class SweepPlan:
     station: dict[str, Any] = field(default_factory=dict)
     #: Whether the designs have drive trains (the arm's, or a swept drive parameter).
     drives: bool = False
-    #: A spline law's ``(coef1, coef2)`` (read-only arrays), shared by every design; empty for
-    #: the other laws.
+    #: A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     coefficients: tuple[NDArray[np.float64], ...] = ()
 
     def orbit(self, altitude: Any) -> Platform:
