@@ -28,6 +28,7 @@ from .model.spline import (
     basis,
     cubic_coefficients,
     free_count,
+    free_of,
     rest_to_rest,
     rest_to_rest_jacobian,
 )
@@ -273,31 +274,33 @@ def _trapezoid(t: NDArray[np.float64]) -> NDArray[np.float64]:
 def _start_free(knots: int, smooth: bool) -> NDArray[np.float64]:
     """The start profile's free variables: the cubic ``3 tau^2 - 2 tau^3`` (exact), or with
     ``smooth`` the least-squares fit of the 3-4-5 polynomial in the admissible space."""
-    n = free_count(knots, smooth)
     if not smooth:
-        c = cubic_coefficients(knots)
-        return np.concatenate([[c[0], c[knots] - 1.0], c[3:knots]])
+        return free_of(cubic_coefficients(knots), knots)
+    n = free_count(knots, smooth)
     tau = np.linspace(0.0, 1.0, 20 * knots + 1)
     b = basis(knots, tau)[0]
     z = rest_to_rest_jacobian(knots, smooth)
     base = rest_to_rest(np.zeros(n), knots, smooth)
     target = 10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5
-    return np.asarray(np.linalg.lstsq(b @ z, target - b @ base, rcond=None)[0], dtype=np.float64)
+    fit = np.linalg.lstsq(b @ z, target - b @ base, rcond=None)[0]
+    return np.asarray(fit, dtype=np.float64)
 
 
 def _free_of(law: SplineLaw, knots: int, smooth: bool) -> NDArray[np.float64]:
     """The free variables of an initial law's profiles (which must be admissible)."""
+    if not isinstance(law, SplineLaw):
+        raise ParameterError(f"initial = {law!r}: expected a rrplane.SplineLaw", name="initial",
+                             value=law)
     if law.knots != knots:
         raise ParameterError(f"initial: a SplineLaw of {law.knots} intervals, expected knots = "
                              f"{knots}", name="initial", value=law.knots)
     out = []
     for name, c in (("coef1", law.coef1), ("coef2", law.coef2)):
-        x = np.concatenate([[c[0], c[knots] - 1.0], c[3:knots]])
-        x = x[2:] if smooth else x
-        if not np.allclose(rest_to_rest(x, knots, smooth), c, rtol=0, atol=1e-9):
-            raise ParameterError(f"initial.{name}: not a profile with zero end accelerations "
-                                 "(smooth=True)", name=f"initial.{name}", value=c)
-        out.append(x)
+        try:
+            out.append(free_of(c, knots, smooth))
+        except ParameterError as exc:
+            raise ParameterError(f"initial.{name}: {exc}", name=f"initial.{name}",
+                                 value=c) from None
     return np.concatenate(out)
 
 

@@ -107,12 +107,60 @@ def rest_to_rest(free: ArrayLike, knots: int, smooth: bool = False) -> NDArray[n
         raise ParameterError(f"free: expected {want} values for knots = {knots}"
                              f"{' (smooth)' if smooth else ''}, got {x.size}", name="free",
                              value=x.size)
+    if not smooth and knots == 1:  # the ends share every coefficient: one profile fits
+        return np.array([2.0, -1.0, 2.0, -1.0])
+    if not smooth and knots == 2:  # the ends share c_2: c_0 = c_2 = 1 + b, one free value
+        a = x[0]
+        return np.array([a, -a / 2, a, 1.5 - a / 2, a])
     a, b, inner = (0.0, 0.0, x) if smooth else (x[0], x[1], x[2:])
     c = np.empty(knots + 3)
     c[0], c[1], c[2] = a, -a / 2, a
     c[3:knots] = inner
     c[knots], c[knots + 1], c[knots + 2] = 1 + b, 1 - b / 2, 1 + b
     return c
+
+
+def free_of(coef: ArrayLike, knots: int, smooth: bool = False) -> NDArray[np.float64]:
+    """The free variables of a rest-to-rest profile's coefficients (:func:`rest_to_rest`'s
+    inverse).
+
+    Parameters
+    ----------
+    coef : array_like
+        The ``K + 3`` coefficients.
+    knots : int
+        Uniform intervals ``K``.
+    smooth : bool, optional
+        Zero accelerations at both ends.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``free_count(knots, smooth)`` values.
+
+    Raises
+    ------
+    ParameterError
+        If the coefficients are not of that kind of profile (to 1e-9) or their count is not
+        ``K + 3``.
+    """
+    c = np.asarray(as_array("coef", coef), dtype=np.float64).reshape(-1)
+    if c.size != knots + 3:
+        raise ParameterError(f"coef: {c.size} coefficients, expected {knots + 3} for knots = "
+                             f"{knots}", name="coef", value=c.size)
+    if smooth:
+        x = c[3:knots]
+    elif knots == 1:
+        x = np.zeros(0)
+    elif knots == 2:
+        x = c[:1]
+    else:
+        x = np.concatenate([[c[0], c[knots] - 1.0], c[3:knots]])
+    if not np.allclose(rest_to_rest(x, knots, smooth), c, rtol=0, atol=1e-9):
+        kind = "rest-to-rest profile with zero end accelerations" if smooth else \
+            "rest-to-rest profile"
+        raise ParameterError(f"coef: not the coefficients of a {kind}", name="coef", value=c)
+    return x
 
 
 def rest_to_rest_jacobian(knots: int, smooth: bool = False) -> NDArray[np.float64]:

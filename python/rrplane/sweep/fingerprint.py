@@ -77,7 +77,9 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     dict of str to str
         A digest (or the value itself, when short) per group: format, version, kind, frame,
         grid, fixed parameters, t, torque, simulate_options, reduce (with the gradient
-        variables), chunk_size, and wrt when given.
+        variables), chunk_size; wrt when given; and for a spline law its coefficients
+        (``coef1``, ``coef2``). Both are groups only then, so the stores of other sweeps keep
+        their fingerprints.
     """
     from .. import __version__
 
@@ -98,4 +100,8 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     if plan.wrt:
         # only when given, so a store written before gradients existed keeps its fingerprint
         components["wrt"] = ",".join(plan.wrt)
+    if plan.coefficients:
+        components["coefficients"] = _digest({"law": plan.law_kind,
+                                               "coef1": plan.coefficients[0],
+                                               "coef2": plan.coefficients[1]})
     return components
