@@ -20,6 +20,7 @@ from rrplane.model.spline import (
     basis,
     cubic_coefficients,
     free_count,
+    free_of,
     rest_to_rest,
     rest_to_rest_jacobian,
 )
@@ -69,7 +70,9 @@ def test_cubic_blossom_reproduces_the_cubic(knots: int) -> None:
 @pytest.mark.parametrize("smooth", [False, True])
 def test_rest_to_rest_end_conditions(smooth: bool) -> None:
     rng = np.random.default_rng(3)
-    for knots in (3, 5, 8, 29):
+    for knots in (1, 2, 3, 5, 8, 29):
+        if smooth and knots < 3:
+            continue
         c = random_profile(rng, knots, smooth)
         s = scipy_profile(c, np.array([0.0, 1.0 - 1e-15]))
         np.testing.assert_allclose(s[:2, 0], [0.0, 0.0], atol=1e-12)
@@ -81,7 +84,9 @@ def test_rest_to_rest_end_conditions(smooth: bool) -> None:
         x = rng.normal(size=free_count(knots, smooth))
         base = rest_to_rest(np.zeros_like(x), knots, smooth)
         np.testing.assert_allclose(rest_to_rest(x, knots, smooth), base + z @ x, atol=1e-14)
-        assert np.linalg.matrix_rank(z) == z.shape[1]
+        assert z.shape[1] == 0 or np.linalg.matrix_rank(z) == z.shape[1]
+        np.testing.assert_allclose(free_of(rest_to_rest(x, knots, smooth), knots, smooth), x,
+                                   atol=1e-14)
 
 
 def test_states_match_scipy_with_chain_rule_and_holds() -> None:
@@ -196,3 +201,21 @@ def test_pickle_repr_and_with_params() -> None:
     np.testing.assert_allclose(longer.states(2 * t).phi1, law.states(t).phi1, atol=1e-14)
     with pytest.raises(rrplane.ParameterError, match="omega0"):
         law.with_params(omega0=1.0)
+
+
+def test_duration_derivative_on_a_knot() -> None:
+    # A sample on a knot: the pure cubic has no jump in its third derivative there, so the
+    # derivative is the exact one; a general spline gets the one-sided one for a shortening
+    # duration (docs/theory.md §20.1).
+    arm, platform = rrplane.Arm(1, 1, 1, 1), rrplane.Platform.fixed()
+    t = np.array([0.25, 0.5, 0.8])  # 0.25 and 0.5 are knots of K = 8 at T = 1
+    for c, side in ((cubic_coefficients(8), 0), (rest_to_rest(np.linspace(0.3, 1.2, 7), 8), -1)):
+        def m1(d: float, c: np.ndarray = c) -> np.ndarray:
+            return rrplane.inverse_dynamics(arm, platform, rrplane.SplineLaw(1.0, 0.5, d, c, c),
+                                            t).M1
+
+        got = rrplane.inverse_dynamics(arm, platform, rrplane.SplineLaw(1.0, 0.5, 1.0, c, c), t,
+                                       wrt=("duration",)).grad["duration"].M1
+        h = 1e-6
+        want = (m1(1 + h) - m1(1 - h)) / (2 * h) if side == 0 else (m1(1.0) - m1(1 - h)) / h
+        np.testing.assert_allclose(got, want, rtol=1e-4, atol=1e-4)

@@ -21,7 +21,7 @@ res = rrplane.optimize_motion(arm, platform, A1=1.0, A2=2.0, duration=1.0, objec
 print(res.table())
 print(f"{100 * res.improvement:.1f} % below the best textbook profile ({res.best_textbook})")
 
-fig = plot_optimal(res, arm, platform)
+fig = plot_optimal(res)
 
 # %%
 # The optimal law is a motion like any other: fed forward on the same arm, the simulated arm

@@ -11,6 +11,7 @@ epigraph form for the peaks). Nothing is differenced.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -20,7 +21,7 @@ from numpy.typing import NDArray
 
 from ._params import as_flag, as_real
 from .dynamics import inverse_dynamics
-from .errors import ParameterError
+from .errors import NonFiniteError, ParameterError, UnitsWarning
 from .model import PROFILES, Arm, Platform, PointToPoint, SplineLaw
 from .model.spline import (
     MAX_KNOTS,
@@ -83,7 +84,8 @@ class OptimalMotion:
     objective : str
         The objective minimized.
     value : float
-        Its value for ``law`` on the samples.
+        Its value for ``law`` on the samples: the best point the optimizer evaluated, so
+        never above the start profile's.
     reports : dict of str to LawReport
         ``"optimal"`` and every textbook profile of :data:`rrplane.PROFILES` on the same move
         (amplitudes, duration, samples; the given start pose), with their objectives and peaks.
@@ -100,6 +102,10 @@ class OptimalMotion:
         Optimizer iterations.
     evaluations : int
         Core evaluations (each one value and derivative pass).
+    arm : Arm or None
+        The arm it was computed for (with its drives, if any).
+    platform : Platform or None
+        The platform it was computed for.
     """
 
     law: SplineLaw
@@ -112,6 +118,8 @@ class OptimalMotion:
     message: str = ""
     iterations: int = 0
     evaluations: int = 0
+    arm: Arm | None = field(default=None, repr=False)
+    platform: Platform | None = field(default=None, repr=False)
 
     @property
     def best_textbook(self) -> str:
@@ -208,7 +216,7 @@ class _Problem:
                                                          f"ddphi{i + 1}")]
                 a, tt = self.amp[i], self.duration
                 dc = a * (d[0][:, None] * b + d[1][:, None] * db / tt
-                          + d[2][:, None] * ddb / tt ** 2)
+                          + d[2][:, None] * ddb / (tt * tt))
                 g[:, i * n:(i + 1) * n] = dc @ self.zmap
                 if self.vary_start:
                     g[:, 2 * n + i] = d[0]
@@ -311,6 +319,11 @@ def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> t
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
                              name="platform", value=platform)
+    if np.any(np.asarray(platform.gradient_mu) != 0):
+        raise ParameterError("platform: optimize_motion needs the derivatives of the torques, "
+                             "which are not available through a central field's gravity "
+                             "gradient; use Platform.station(..., field='uniform') (on the "
+                             "command line --field uniform)", name="platform", value=platform)
     if platform.kind == "free":
         raise ParameterError("platform: optimize_motion needs a prescribed platform (a free "
                              "platform's rate is integrated, not a law)", name="platform",
@@ -335,6 +348,13 @@ def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> t
             raise ParameterError("drives: the arm already has drives; give them once",
                                  name="drives", value=drives)
         arm = Arm(**{k: v for k, v in arm.params().items() if v is not None}, drives=drives)
+    if arm.drives is not None:
+        from .drives import drive_params
+
+        shape = np.broadcast_shapes(*(np.shape(v) for v in drive_params(arm.drives).values()))
+        if shape != ():
+            raise ParameterError(f"drives: optimize_motion optimizes one design; the drives have "
+                                 f"batch shape {shape}", name="drives", value=shape)
     if arm.drives is not None and objective in ("angular_impulse", "F_peak"):
         raise ParameterError(f"objective = {objective!r}: the loads with drive trains have no "
                              "derivatives; use peak, rms or energy with drives",
@@ -432,6 +452,11 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
         raise ParameterError(f"samples = {n_samples}: must lie in {2 * knots + 1} (two per "
                              "interval) to 1000000", name="samples", value=n_samples)
     maxiter = _count("maxiter", maxiter)
+    if maxiter > 100_000:
+        raise ParameterError(f"maxiter = {maxiter}: at most 100000 (SLSQP's iteration count is "
+                             "a 32-bit integer, and an evaluation is a core pass)",
+                             name="maxiter", value=maxiter)
+    tol = float(as_real("tol", tol, positive=True))  # type: ignore[arg-type]
     t = np.linspace(0.0, duration, n_samples)
     tau = t / duration
     vary_start = "start" in over
@@ -444,19 +469,32 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     v0 = np.concatenate([free, list(start)]) if vary_start else free
     series0, _ = problem.evaluate(v0)
     if objective == "angular_impulse":
-        problem.delta = _DELTA * max(float(np.max(np.abs(series0["M0"]))), 1e-300)
+        peak_m0 = float(np.max(np.abs(series0["M0"])))
+        # (any positive width serves where M0 vanishes: the objective is then zero)
+        problem.delta = _DELTA * peak_m0 if peak_m0 > 1e-150 else 1.0
     scale = _objective_value(problem, series0, smoothed=True) or 1.0
+    if not np.isfinite(scale):
+        raise NonFiniteError(f"the start profile's {objective} is {scale}: the move is out of "
+                             "the floating-point range (check duration and amplitudes)")
     cache: dict[bytes, tuple[Any, Any]] = {}
+    # The best point evaluated (by the true objective): SLSQP's last iterate can be worse
+    # than where it has been (a failed line search), and never worse than the start is kept.
+    best: list[Any] = [_objective_value(problem, series0), v0]
 
     def at(v: NDArray[np.float64]) -> tuple[Any, Any]:
         key = v.tobytes()
         if key not in cache:
             cache.clear()
             cache[key] = problem.evaluate(v)
+            value = _objective_value(problem, cache[key][0])
+            if value < best[0]:
+                best[:] = [value, v.copy()]
         return cache[key]
 
     nv = v0.size
-    if objective in ("peak", "F_peak"):
+    if nv == 0:  # one admissible profile (K = 1, or K = 3 with smooth): nothing to search
+        res = _NoSearch()
+    elif objective in ("peak", "F_peak"):
         # Epigraph: x = [v, z], minimize z (scaled) subject to z >= each sampled magnitude.
         def fun(x: NDArray[np.float64]) -> float:
             return float(x[-1])
@@ -480,7 +518,7 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
         res = minimize(fun, x0, jac=jac, method="SLSQP",
                        constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
                        options={"maxiter": maxiter, "ftol": tol})
-        v = res.x[:nv]
+        at(np.asarray(res.x[:nv], dtype=np.float64))
     else:
         def fun(x: NDArray[np.float64]) -> float:
             s, _ = at(x)
@@ -492,18 +530,30 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
 
         res = minimize(fun, v0, jac=jac, method="SLSQP",
                        options={"maxiter": maxiter, "ftol": tol})
-        v = res.x
-    law = problem.law(np.asarray(v, dtype=np.float64))
-    series, _ = at(np.asarray(v, dtype=np.float64))
+        at(np.asarray(res.x, dtype=np.float64))
+    v = np.asarray(best[1], dtype=np.float64)
+    law = problem.law(v)
+    series, _ = at(v)
     value = _objective_value(problem, series)
     reports = {"optimal": _report("optimal", problem, series)}
-    for name in PROFILES:
-        ptp = PointToPoint(amp[0], amp[1], duration, profile=name, phi10=start[0],
-                           phi20=start[1])
-        reports[name] = _report(name, problem, _series_of(problem, ptp))
+    with warnings.catch_warnings():  # the amplitudes' UnitsWarning was given once, above
+        warnings.simplefilter("ignore", UnitsWarning)
+        for name in PROFILES:
+            ptp = PointToPoint(amp[0], amp[1], duration, profile=name, phi10=start[0],
+                               phi20=start[1])
+            reports[name] = _report(name, problem, _series_of(problem, ptp))
     return OptimalMotion(law=law, objective=objective, value=value, reports=reports, t=t,
                          start=start, success=bool(res.success), message=str(res.message),
-                         iterations=int(res.nit), evaluations=problem.evaluations)
+                         iterations=int(res.nit), evaluations=problem.evaluations, arm=arm,
+                         platform=platform)
+
+
+class _NoSearch:
+    """SciPy's result where there is nothing to search."""
+
+    success = True
+    message = "one admissible profile: nothing to optimize"
+    nit = 0
 
 
 def _magnitudes(s: dict[str, NDArray[np.float64]], objective: str) -> list[NDArray[np.float64]]:

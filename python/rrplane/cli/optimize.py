@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from ..optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
@@ -17,11 +18,14 @@ from .options import (
     samples,
     steps,
 )
-from .output import _use_agg
+from .output import _check_dir, _use_agg, plot_path
 
 
 def optimize(args: argparse.Namespace) -> int:
     """Print the optimal law's objective against every textbook profile's (and plot)."""
+    if args.plot is not None:  # fail before the work, as every command does
+        args.plot = str(plot_path(args.plot))
+        _check_dir(Path(args.plot), "--plot")
     arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
     duration = float(law.period)  # a point-to-point move's duration, the cycloid's period
     over = ("profile", "start") if args.optimize_start else ("profile",)
@@ -44,7 +48,7 @@ def optimize(args: argparse.Namespace) -> int:
         from .. import plot
         from ..plot.optimal import plot_optimal
 
-        plot.save(plot_optimal(res, arm, platform), args.plot)
+        plot.save(plot_optimal(res), args.plot)
         print(f"wrote {args.plot}")
     return 0
 

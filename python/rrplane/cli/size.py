@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,11 +23,14 @@ from .options import (
     platform_from_args,
     samples,
 )
-from .output import _use_agg
+from .output import _check_dir, _use_agg, plot_path
 
 
 def size(args: argparse.Namespace) -> int:
     """Print the shortest duration, the binding limit and the margins (and plot, on request)."""
+    if args.plot is not None:  # fail before the work, as every command does
+        args.plot = str(plot_path(args.plot))
+        _check_dir(Path(args.plot), "--plot")
     law: Law
     if args.config is not None:
         from ..sweep.config import load_config

@@ -13,13 +13,12 @@ from .style import _figure, _styled, _suptitle
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
 
-    from ..model import Arm, Platform
     from ..optimize import OptimalMotion
 
 
 @_styled
-def plot_optimal(result: OptimalMotion, arm: Arm, platform: Platform, *,
-                 title: str | None = None, figsize: tuple[float, float] = (10.0, 6.5)) -> Figure:
+def plot_optimal(result: OptimalMotion, *, title: str | None = None,
+                 figsize: tuple[float, float] = (10.0, 6.5)) -> Figure:
     """The torques of an optimal motion and of every textbook profile on the same move.
 
     Top row: ``M1(t)`` and ``M2(t)`` (N m), or the motor-side ``tau1``, ``tau2`` when the arm
@@ -30,11 +29,7 @@ def plot_optimal(result: OptimalMotion, arm: Arm, platform: Platform, *,
     Parameters
     ----------
     result : OptimalMotion
-        A result of :func:`rrplane.optimize_motion`.
-    arm : Arm
-        The arm it was computed for (with its drives, if any).
-    platform : Platform
-        The platform it was computed for.
+        A result of :func:`rrplane.optimize_motion` (it carries its arm and platform).
     title : str or None, optional
         The figure's title (default: the objective and the gain over the best profile).
     figsize : tuple of float, optional
@@ -53,9 +48,10 @@ def plot_optimal(result: OptimalMotion, arm: Arm, platform: Platform, *,
     from ..model import PointToPoint
     from ..optimize import OBJECTIVE_UNITS, OptimalMotion
 
-    if not isinstance(result, OptimalMotion):
+    if not isinstance(result, OptimalMotion) or result.arm is None or result.platform is None:
         raise ParameterError(f"result = {type(result).__name__}: expected the OptimalMotion of "
                              "rrplane.optimize_motion", name="result", value=result)
+    arm, platform = result.arm, result.platform
     law = result.law
     t = result.t
     drives = arm.drives is not None

@@ -3,10 +3,9 @@
 //! intervals of `tau in [0, 1]`, written in the uniform B-spline basis.
 //!
 //! The profile is `s(tau) = sum_k c_k N(K tau - k + 3)`, `k = 0 .. K + 2`, with `N` the
-//! cardinal cubic B-spline on `[0, 4]`. `N` is evaluated branch-free (every coefficient's
-//! term is computed with its argument clamped to `[0, 4]`, where `N` and its derivatives
-//! vanish at both ends), so one code serves `f64`, lanes and dual numbers. The cost is `K + 3`
-//! basis terms per sample, fine for the knot counts an optimizer uses (at most
+//! cardinal cubic B-spline on `[0, 4]`. `N` is evaluated branch-free (its four pieces, one
+//! picked per sample by value), so one code serves `f64`, lanes and dual numbers. The cost is
+//! `K + 3` basis terms per sample, fine for the knot counts an optimizer uses (at most
 //! [`MAX_SPLINE_KNOTS`]).
 
 use crate::columns::{finite, positive};
@@ -45,25 +44,48 @@ pub struct Spline {
     pub coef: [[f64; MAX_SPLINE_COEFFS]; 2],
 }
 
-/// `[N, N', N'']` of the cardinal cubic B-spline at `x`, clamped to its support `[0, 4]`
-/// (all three vanish at both ends, so the clamp adds nothing but keeps every term bounded:
-/// the truncated powers never exceed `4^3`).
+/// `[N, N', N'']` of the cardinal cubic B-spline at `x`: its four cubic pieces on `[0, 1)`,
+/// `[1, 2)`, `[2, 3)`, `[3, 4)` (zero outside), the piece picked by [`Real::select_lt`].
+///
+/// Picking by value (not clamping with `min`/`max`) makes every tie take the piece on its
+/// right, for the value and for a dual number's derivatives alike: at a knot, where the
+/// spline's third derivative jumps, a derivative through `tau` (a duration's) is then that
+/// of one side, the same for every basis function (docs/theory.md §20.1).
 #[inline(always)]
 fn cardinal<R: Real>(x: R) -> [R; 3] {
     let c = R::splat;
     let zero = c(0.0);
-    let x = x.max(zero).min(c(4.0));
-    let (p1, p2, p3) = (
-        (x - c(1.0)).max(zero),
-        (x - c(2.0)).max(zero),
-        (x - c(3.0)).max(zero),
-    );
-    let (x2, q1, q2, q3) = (x * x, p1 * p1, p2 * p2, p3 * p3);
-    [
-        (x2 * x - c(4.0) * q1 * p1 + c(6.0) * q2 * p2 - c(4.0) * q3 * p3) * c(1.0 / 6.0),
-        (x2 - c(4.0) * q1 + c(6.0) * q2 - c(4.0) * q3) * c(0.5),
-        x - c(4.0) * p1 + c(6.0) * p2 - c(4.0) * p3,
-    ]
+    let (u1, u2) = (x - c(1.0), x - c(2.0));
+    let w = c(4.0) - x;
+    let pieces = [
+        [x * x * x * c(1.0 / 6.0), x * x * c(0.5), x],
+        [
+            ((c(-3.0) * u1 + c(3.0)) * u1 * u1 + c(3.0) * u1 + c(1.0)) * c(1.0 / 6.0),
+            ((c(-3.0) * u1 + c(2.0)) * u1 + c(1.0)) * c(0.5),
+            c(1.0) - c(3.0) * u1,
+        ],
+        [
+            ((c(3.0) * u2 - c(6.0)) * u2 * u2 + c(4.0)) * c(1.0 / 6.0),
+            (c(3.0) * u2 - c(4.0)) * u2 * c(0.5),
+            c(3.0) * u2 - c(2.0),
+        ],
+        [w * w * w * c(1.0 / 6.0), -(w * w) * c(0.5), w],
+    ];
+    std::array::from_fn(|i| {
+        x.select_lt(
+            0.0,
+            zero,
+            x.select_lt(
+                1.0,
+                pieces[0][i],
+                x.select_lt(
+                    2.0,
+                    pieces[1][i],
+                    x.select_lt(3.0, pieces[2][i], x.select_lt(4.0, pieces[3][i], zero)),
+                ),
+            ),
+        )
+    })
 }
 
 /// `[B_k, dB_k/dtau, d2B_k/dtau2]` of basis function `k` of `knots` uniform intervals at `tau`
