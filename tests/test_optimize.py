@@ -143,3 +143,98 @@ def test_bad_models_are_refused() -> None:
         rrplane.optimize_motion(rrplane.Arm([1.0, 2.0], 1.0, 1.0, 1.0), FIXED, 1.0, 1.0, 1.0)
     with pytest.raises(rrplane.ParameterError, match="duration"):
         rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 1.0, -1.0)
+
+
+def test_never_worse_than_the_start() -> None:
+    """SLSQP's last iterate after a failed line search was 5x worse than the start cubic (the
+    adversarial pass's case): the result is the best point evaluated."""
+    platform = rrplane.Platform(-0.21487302649533913, 2.4594144381413847,
+                                (-4.502378033592907, -3.1153844575170577),
+                                omega_dot=0.9054554627880589)
+    arm = rrplane.Arm(0.38552248433278347, 0.41808133222743854, 1.1805670808521942,
+                      0.7927181025546302)
+    a1, a2, d = -1.412444218869379, -1.235842711759583, 5.199141789369112
+    res = rrplane.optimize_motion(arm, platform, a1, a2, d, objective="peak", knots=8)
+    from rrplane.model.spline import cubic_coefficients
+
+    c = cubic_coefficients(8)
+    start = rrplane.inverse_dynamics(arm, platform, rrplane.SplineLaw(a1, a2, d, c, c), res.t)
+    start_peak = max(np.max(np.abs(start.M1)), np.max(np.abs(start.M2)))
+    assert res.value <= start_peak * (1 + 1e-12)
+    mine = rrplane.inverse_dynamics(arm, platform, res.law, res.t)
+    assert res.value == pytest.approx(max(np.max(np.abs(mine.M1)), np.max(np.abs(mine.M2))),
+                                      rel=1e-12)
+
+
+@pytest.mark.parametrize("knots, smooth", [(1, False), (3, True)])
+def test_one_admissible_profile_needs_no_search(knots: int, smooth: bool) -> None:
+    res = rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 2.0, 1.0, knots=knots,
+                                  smooth=smooth, objective="energy")
+    assert res.iterations == 0 and res.success
+    s = res.law.profiles(np.array([0.0, 1.0]))
+    np.testing.assert_allclose(s[:, 0, :], [[0.0, 1.0], [0.0, 1.0]], atol=1e-12)
+
+
+def test_two_intervals_and_a_motionless_platform_drive() -> None:
+    res = rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 2.0, 1.0, knots=2)
+    assert res.value <= res.reports["optimal"].objective * (1 + 1e-12)
+    # nothing moves: no torque, no load, objective 0 (the smoothing must not divide 0 by 0)
+    still = rrplane.optimize_motion(presets.paper_arm(), FIXED, 0.0, 0.0, 1.0,
+                                    objective="angular_impulse")
+    assert still.value == 0.0
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"tol": float("nan")}, "tol"),
+    ({"tol": -1.0}, "tol"),
+    ({"tol": "a"}, "tol"),
+    ({"maxiter": 10 ** 12}, "maxiter"),
+    ({"initial": rrplane.PointToPoint(1.0, 1.0, 1.0)}, "initial"),
+    ({"drives": (rrplane.Drive(gear=[1.0, 2.0]), rrplane.Drive())}, "one design"),
+])
+def test_more_bad_arguments_are_refused(kwargs: dict, match: str) -> None:
+    with pytest.raises(rrplane.ParameterError, match=match):
+        rrplane.optimize_motion(presets.paper_arm(), FIXED, 1.0, 2.0, 1.0, **kwargs)
+
+
+def test_a_central_field_is_refused_naming_the_platform() -> None:
+    with pytest.raises(rrplane.ParameterError, match="platform.*field='uniform'"):
+        rrplane.optimize_motion(presets.paper_arm(),
+                                rrplane.Platform.station(altitude=4e5, field="central"),
+                                1.0, 2.0, 1.0)
+
+
+def test_plot_optimal_draws_the_result_it_is_given() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rrplane.plot import plot_optimal
+
+    res = rrplane.optimize_motion(presets.paper_arm(), rrplane.Platform.rotating(1.0), 1.0, 2.0,
+                                  1.0, knots=4)
+    fig = plot_optimal(res)
+    line = fig.axes[0].lines[0]  # the optimal law's M1, first drawn
+    r = rrplane.inverse_dynamics(presets.paper_arm(), rrplane.Platform.rotating(1.0), res.law,
+                                 res.t)
+    np.testing.assert_allclose(line.get_ydata(), r.M1, rtol=1e-12)
+    with pytest.raises(rrplane.ParameterError, match="result"):
+        plot_optimal(None)  # type: ignore[arg-type]
+
+
+def test_cli_optimize_prints_the_table_and_refuses_a_bad_plot(tmp_path: object) -> None:
+    import subprocess
+    import sys
+
+    png = f"{tmp_path}/opt.png"
+    argv = [sys.executable, "-m", "rrplane", "optimize", "--platform", "rotating", "--omega",
+            "1", "--duration", "1", "--knots", "4", "--objective", "energy", "--plot", png]
+    out = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
+    want = rrplane.optimize_motion(presets.paper_arm(), rrplane.Platform.rotating(1.0), 1.0,
+                                   2.0, 1.0, knots=4, objective="energy")
+    assert f"optimal energy: {want.value:.6g}" in out and "poly345" in out
+    import os
+
+    assert os.path.getsize(png) > 1000
+    for bad in ("/nonexistent/dir/x.png", f"{tmp_path}/x.txt"):
+        r = subprocess.run([*argv[:-1], bad], capture_output=True, text=True)
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr

@@ -403,7 +403,8 @@ def test_sweep_forward_equals_direct(source: str, where: str, knots: int, smooth
     platform = PLATFORMS[where]
     base = law_of(knots, smooth, seed=knots + 9)
     t = np.linspace(0.0, 1.1, 41)
-    options = {"rtol": 1e-10, "atol": 1e-12}
+    # K = 29 reaches ~2000 rad/s^2: a tighter tolerance keeps its angle error below 1e-6
+    options = {"rtol": 1e-10, "atol": 1e-12} if knots < 29 else {"rtol": 1e-12, "atol": 1e-14}
 
     def source_of(law: SplineLaw) -> Feedforward | Tracking:
         return Feedforward(law) if source == "feedforward" else Tracking(law, 300.0, 30.0)
