@@ -168,3 +168,24 @@ def test_station_kinetic_energy_includes_the_orbit() -> None:
     w = math.sqrt(MU_EARTH / R_STATION**3)
     mass = BARS.m1 + BARS.m2 + BARS.payload
     assert abs(e.kinetic[0] - 0.5 * mass * (w * R_STATION) ** 2) < 1e-6 * e.kinetic[0]
+
+
+def test_mass_matrix_includes_the_rotors_of_the_drives() -> None:
+    """With drives the mass matrix gains the rotors' constant M_r of docs/theory.md §15.2, by
+    hand here: rotor 1 on the platform turns n1 phi1; rotor 2, on OA, turns
+    phi1 + n2 (phi2 - phi1)."""
+    n1, n2, j1, j2 = 50.0, 30.0, 1e-4, 5e-5
+    drives = (rrplane.Drive(gear=n1, rotor_inertia=j1, efficiency=0.9, viscous=0.01),
+              rrplane.Drive(gear=n2, rotor_inertia=j2, coulomb=0.02))
+    arm = rrplane.Arm(1.0, 0.8, 1.2, 0.9, drives=drives)
+    bare = rrplane.Arm(1.0, 0.8, 1.2, 0.9)
+    platform = rrplane.Platform(0.7, 0.5, (0.0, -9.81), omega_dot=0.2)
+    phi1, phi2 = np.array([0.3, 1.0, -2.0]), np.array([1.2, 0.1, 0.5])
+    b = 1.0 - n2
+    rotors = np.array([[j1 * n1 ** 2 + j2 * b ** 2, j2 * n2 * b], [j2 * n2 * b, j2 * n2 ** 2]])
+    m = rrplane.mass_matrix(arm, platform, phi1, phi2)
+    np.testing.assert_allclose(m, rrplane.mass_matrix(bare, platform, phi1, phi2) + rotors,
+                               rtol=1e-13, atol=1e-15)
+    assert rrplane.mass_matrix(arm, platform, 0.3, 1.2).shape == (2, 2)
+    with pytest.raises(rrplane.ParameterError, match="drive"):
+        rrplane.bias_forces(arm, platform, rrplane.Cycloidal(1.0, 1.0, 1.0), np.array([0.1]))

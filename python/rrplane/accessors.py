@@ -86,6 +86,26 @@ def _run(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike,
     return {k: v.reshape(full) for k, v in out.items()}, full, tt
 
 
+def _with_rotors(arm: Arm, platform: Platform, states: JointStates, t: NDArray[np.float64],
+                 threads: int | None) -> NDArray[np.float64]:
+    """The mass matrix with the drives' rotors (docs/theory.md §15.2): the derivatives of the
+    generalized forces ``Q1 = M1 - M2``, ``Q2 = M2`` with respect to the accelerations, from
+    the core's dual numbers (the torques are affine in the accelerations, so these are exact
+    and hold whatever the rates and the platform)."""
+    from .dynamics import inverse_dynamics
+
+    _platform(platform)
+    r = inverse_dynamics(arm, platform, states, t, wrt=("ddphi1", "ddphi2"), threads=threads)
+    assert r.grad is not None  # asked for
+    g1, g2 = r.grad["ddphi1"], r.grad["ddphi2"]
+    m = np.empty(np.shape(g1.M1) + (2, 2))
+    m[..., 0, 0] = g1.M1 - g1.M2
+    m[..., 0, 1] = g2.M1 - g2.M2
+    m[..., 1, 0] = g1.M2
+    m[..., 1, 1] = g2.M2
+    return m
+
+
 def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, *,
                 threads: int | None = None) -> NDArray[np.float64]:
     """The mass matrix of the absolute angles at the poses ``(phi1, phi2)``.
@@ -93,7 +113,10 @@ def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, 
     ``M = [[A11, A12 cos(phi2 - phi1)], [A12 cos(phi2 - phi1), A22]]`` (kg m^2), symmetric and
     positive definite, with the coefficients of docs/theory.md §3.1: the inertia the
     generalized forces ``Q1 = M1 - M2``, ``Q2 = M2`` see (docs/theory.md §16.4). It does not
-    depend on the platform, whose rate and field enter the bias forces only.
+    depend on the platform, whose rate and field enter the bias forces only. With drives on
+    the arm the rotors' constant mass matrix ``M_r`` of docs/theory.md §15.2 is included
+    (computed as the derivatives of the generalized forces with respect to the
+    accelerations, from the core).
 
     Parameters
     ----------
@@ -132,8 +155,11 @@ def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, 
     a1, a2 = np.atleast_1d(a1), np.atleast_1d(a2)
     z = np.zeros(a1.shape)
     states = JointStates(a1, a2, z, z, z, z)
-    out, full, _ = _run(arm, platform, states, np.arange(a1.shape[-1], dtype=np.float64),
-                        threads)
+    times = np.arange(a1.shape[-1], dtype=np.float64)
+    if isinstance(arm, Arm) and arm.drives is not None:
+        m = _with_rotors(arm, platform, states, times, threads)
+        return m[..., 0, :, :] if scalar else m
+    out, full, _ = _run(arm, platform, states, times, threads)
     m = np.empty(full + (2, 2))
     m[..., 0, 0] = out["M11"]
     m[..., 0, 1] = m[..., 1, 0] = out["M12"]
