@@ -238,3 +238,34 @@ def test_cli_optimize_prints_the_table_and_refuses_a_bad_plot(tmp_path: object) 
     for bad in ("/nonexistent/dir/x.png", f"{tmp_path}/x.txt"):
         r = subprocess.run([*argv[:-1], bad], capture_output=True, text=True)
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+@pytest.mark.parametrize("objective", ["peak", "angular_impulse", "F_peak"])
+def test_objectives_with_drives(objective: str) -> None:
+    """With drives the peak is the motor side's and the loads include the rotors (their
+    derivatives too): the result's value is recomputed from inverse dynamics by hand."""
+    drives = (rrplane.Drive(gear=50.0, rotor_inertia=1e-4, efficiency=0.9),
+              rrplane.Drive(gear=30.0, rotor_inertia=5e-5))
+    arm = rrplane.Arm(1.0, 1.0, 1.0, 1.0, drives=drives)
+    platform = rrplane.Platform.rotating(1.0)
+    res = rrplane.optimize_motion(presets.paper_arm(), platform, 1.0, 2.0, 1.0,
+                                  objective=objective, drives=drives, knots=5)
+    r = rrplane.inverse_dynamics(arm, platform, res.law, res.t, loads=True)
+    w = np.zeros_like(res.t)
+    w[:-1] += np.diff(res.t) / 2
+    w[1:] += np.diff(res.t) / 2
+    want = {"peak": max(np.max(np.abs(r.tau1)), np.max(np.abs(r.tau2))),
+            "angular_impulse": w @ np.abs(r.loads.M0),
+            "F_peak": np.max(np.hypot(r.loads.Fx, r.loads.Fy))}[objective]
+    assert res.value == pytest.approx(want, rel=1e-10)
+    assert res.value <= res.reports[res.best_textbook].objective * (1 + 1e-9)
+
+
+def test_mass_matrix_with_drives_on_a_central_field() -> None:
+    drives = (rrplane.Drive(gear=50.0, rotor_inertia=1e-4), rrplane.Drive(gear=30.0,
+                                                                         rotor_inertia=5e-5))
+    arm = rrplane.Arm(1.0, 1.0, 1.0, 1.0, drives=drives)
+    central = rrplane.Platform.station(altitude=4e5, field="central")
+    np.testing.assert_allclose(rrplane.mass_matrix(arm, central, 0.3, 1.2),
+                               rrplane.mass_matrix(arm, rrplane.Platform(), 0.3, 1.2),
+                               rtol=1e-15)

@@ -91,11 +91,13 @@ def _with_rotors(arm: Arm, platform: Platform, states: JointStates, t: NDArray[n
     """The mass matrix with the drives' rotors (docs/theory.md §15.2): the derivatives of the
     generalized forces ``Q1 = M1 - M2``, ``Q2 = M2`` with respect to the accelerations, from
     the core's dual numbers (the torques are affine in the accelerations, so these are exact
-    and hold whatever the rates and the platform)."""
+    and hold whatever the rates and the platform, which is checked and then set at rest)."""
     from .dynamics import inverse_dynamics
 
     _platform(platform)
-    r = inverse_dynamics(arm, platform, states, t, wrt=("ddphi1", "ddphi2"), threads=threads)
+    # on a platform at rest without field: the mass matrix does not depend on the platform,
+    # and a central field's gradient would refuse the derivatives
+    r = inverse_dynamics(arm, Platform(), states, t, wrt=("ddphi1", "ddphi2"), threads=threads)
     assert r.grad is not None  # asked for
     g1, g2 = r.grad["ddphi1"], r.grad["ddphi2"]
     m = np.empty(np.shape(g1.M1) + (2, 2))

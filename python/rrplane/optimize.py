@@ -355,10 +355,6 @@ def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> t
         if shape != ():
             raise ParameterError(f"drives: optimize_motion optimizes one design; the drives have "
                                  f"batch shape {shape}", name="drives", value=shape)
-    if arm.drives is not None and objective in ("angular_impulse", "F_peak"):
-        raise ParameterError(f"objective = {objective!r}: the loads with drive trains have no "
-                             "derivatives; use peak, rms or energy with drives",
-                             name="objective", value=objective)
     return arm, names
 
 
@@ -382,7 +378,9 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     * ``"energy"``: ``int (M1^2 + M2^2) dt`` (N^2 m^2 s), the quadratic effort;
     * ``"angular_impulse"``: ``int |M0| dt`` (N m s), the angular impulse the platform's drive
       supplies in absolute value (``|M0|`` smoothed by 1e-3 of its start peak while
-      optimizing; the value reported is the true one);
+      optimizing; the value reported is the true one). Not the sweep's ``angular_impulse``,
+      the signed ``int M0 dt``, which the end poses alone set on a platform turning at a
+      constant rate (docs/theory.md §20.3);
     * ``"F_peak"``: the peak magnitude of the hinge force on the platform (N), epigraph form.
 
     Integrals use the trapezoidal rule on the samples. Gradients are exact: the core's
@@ -433,7 +431,7 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     ------
     ParameterError
         For an unknown objective or ``over``, a batched arm or platform, a free platform, a
-        central field, bad counts, or the loads objectives with drives.
+        central field, or bad counts.
     """
     from scipy.optimize import minimize  # the optimizer: SciPy is a dependency of this call
 

@@ -179,6 +179,9 @@ fn add_to<const K: usize>(acc: &mut [f64; K], w: f64, a: f64, b: &[f64; K]) {
 /// The gradient of an rms from `sum w M^2` and `sum w M M'`.
 fn rms_grad(sq: f64, cross: f64, span: f64) -> f64 {
     let rms = if span > 0.0 { (sq / span).sqrt() } else { 0.0 };
+    if rms.is_nan() {
+        return f64::NAN; // a non-finite series: its gradient too (as the peaks' and works')
+    }
     if rms > 0.0 {
         cross / (span * rms)
     } else {
