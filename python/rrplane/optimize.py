@@ -129,8 +129,10 @@ class OptimalMotion:
 
     @property
     def improvement(self) -> float:
-        """How much lower the optimal law's objective is than the best textbook profile's,
-        as a fraction of the latter (0.1 is 10 % lower)."""
+        """The optimal objective's gain over the best textbook profile's, as a fraction.
+
+        0.1 means 10 % lower than the best textbook profile's objective.
+        """
         best = self.reports[self.best_textbook].objective
         return float(1.0 - self.value / best) if best else 0.0
 

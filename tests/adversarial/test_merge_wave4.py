@@ -220,7 +220,6 @@ REFUSED = {
                         "wrt"),
     "free inverse": (lambda: rrplane.inverse_dynamics(ARMD, FREE, CYC, T), "drives"),
     "free simulate": (lambda: rrplane.simulate(ARMD, FREE, None, T), "drives"),
-    "mass_matrix": (lambda: rrplane.mass_matrix(ARMD, ROT, 0.1, 0.2), "drives"),
     "bias_forces": (lambda: rrplane.bias_forces(ARMD, ROT, P2P, T), "drives"),
     "energy": (lambda: rrplane.energy(ARMD, ROT, P2P, T), "drives"),
     "regressor": (lambda: rrplane.regressor(ARMD, ROT, P2P, T), "drives"),

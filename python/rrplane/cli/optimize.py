@@ -67,8 +67,8 @@ def _add_optimize(sub: Any) -> None:
     add_arm_options(p)
     g = p.add_argument_group("optimization")
     g.add_argument("--objective", choices=OBJECTIVES, default="peak",
-                   help="what to minimize (default peak: the larger peak |M1|, |M2|, or the "
-                        "motor-side torques with drives)")
+                   help="what to minimize (default peak: the larger of the peak abs(M1) and "
+                        "abs(M2), or of the motor-side torques with drives)")
     g.add_argument("--knots", type=steps, default=8,
                    help="uniform intervals of each joint's spline (default 8)")
     g.add_argument("--smooth", action="store_true",

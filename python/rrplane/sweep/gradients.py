@@ -82,7 +82,7 @@ def _per(unit: str, denominator: str) -> str:
 
 
 def gradient_attrs(var: str, name: str, units: str) -> dict[str, str]:
-    """Units and long name of ``d<var>_d<name>``.
+    """The units and long name of ``d<var>_d<name>``.
 
     Parameters
     ----------
@@ -107,8 +107,10 @@ def gradient_attrs(var: str, name: str, units: str) -> dict[str, str]:
 
 
 def gradient_variables(variables: Sequence[str], wrt: Sequence[str]) -> tuple[str, ...]:
-    """The gradient variables of kept reductions: ``d<var>_d<name>`` for each reduction that
-    has a gradient (in order), each name of ``wrt`` (in order).
+    """The gradient variables ``d<var>_d<name>`` of the kept reductions.
+
+    One for each reduction that has a gradient (in order), then each name of ``wrt`` (in
+    order).
 
     Parameters
     ----------
