@@ -30,6 +30,7 @@ from peers.report import (
     write_markdown,
 )
 from peers.round2 import bench_identify, bench_linsweep, bench_out, bench_small
+from peers.scale import bench_batch, bench_dask
 
 #: The entry point, re-executed as it was started.
 SCRIPT = BENCHES / "peers.py"
@@ -48,7 +49,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--cc", default=os.environ.get("CC", "cc"), help="C compiler")
     ap.add_argument("--cflags", default="-O2", help="C compiler flags for closed_form.c")
     ap.add_argument("--tol", type=float, default=1e-8, help="rtol = atol of dopri5 / DOP853")
-    ap.add_argument("--only", default="inverse,rk4,dopri5,sweep,small,out,identify,linsweep",
+    ap.add_argument("--only",
+                    default="inverse,rk4,dopri5,sweep,small,out,identify,linsweep,batch,dask",
                     help="comma-separated benchmarks to run")
     for name, full, quick, what in (
         ("inverse-samples", 10**7, 10**6, "inverse samples"),
@@ -63,6 +65,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         ("out-samples", 10**7, 10**6, "samples of the out= benchmark"),
         ("identify-samples", 10**5, 10**4, "samples of the identification benchmark"),
         ("linsweep-side", 32, 12, "values per axis of the m1 x m2 x payload x J2 sweep"),
+        ("batch-trajectories", 1000, 100, "trajectories of the adaptive batch"),
+        ("batch-scipy-trajectories", 10, 3, "of them integrated by SciPy"),
     ):
         ap.add_argument(f"--{name}", type=int, default=None,
                         help=f"{what} (default {full:g}, --quick {quick:g})")
@@ -141,6 +145,10 @@ def main(argv: list[str] | None = None) -> int:
             bench_identify(args, rep)
         if "linsweep" in only:
             bench_linsweep(args, rep)
+        if "batch" in only:
+            bench_batch(args, rep)
+        if "dask" in only:
+            bench_dask(args, rep)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
     env["run time"] = f"{time.perf_counter() - started:.0f} s"

@@ -60,16 +60,16 @@ def rr_states(res: Any) -> FloatArray:
     return np.stack(rows).transpose(2, 0, 1)  # (batch, T) each -> (T, 5, batch)
 
 
-def rr_sweep(grid: SweepGrid, threads: int | None) -> Callable[[], Any]:
+def rr_sweep(grid: SweepGrid, threads: int | None, client: Any = None) -> Callable[[], Any]:
     """``rrplane.sweep`` of every design of ``grid`` as a prepared call returning the labelled
     result (see :func:`sweep_reductions`): the swept names in the grid's C order (A2, l2, m2),
-    the rest fixed."""
+    the rest fixed; on a Dask ``client`` when one is given."""
     station = rrplane.Platform.station(altitude=ALTITUDE)
     axes = {"A2": grid.a2, "l2": grid.l2, "m2": grid.m2}
     arm, law = rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Cycloidal(*LAW)
 
     def run() -> Any:
-        return rrplane.sweep(arm, station, law, grid.t, axes, threads=threads)
+        return rrplane.sweep(arm, station, law, grid.t, axes, threads=threads, client=client)
 
     return run
 
