@@ -2,14 +2,12 @@
 //! the bias forces (everything but the mass-matrix term, `M(phi) phi'' + h = Q`) and the
 //! energies (kinetic, potential, Jacobi integral) at every design and time.
 
-use super::inverse::check_out;
-use super::motion::joint_states_until;
-use super::parallel::for_each_chunk;
+use super::per_sample::for_each_sample;
 use super::Batch;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::gradient::gradient;
 use crate::algorithm::inverse::{inertial_with_gradient, Trig};
-use crate::error::{try_vec, Error, Result, Stop, NEVER};
+use crate::error::{Result, Stop, NEVER};
 use crate::model::motion::State;
 use crate::model::{Coeffs, PlatformState};
 
@@ -68,92 +66,48 @@ pub fn accessors(batch: &Batch<'_>, out: Vec<&mut [f64]>) -> Result<()> {
 /// (`-K1 g.e1 - K2 g.e2` plus the gravity gradient's); `H` the Jacobi integral of §9.3 with
 /// the gradient's potential. Stops with [`Error::Cancelled`] once `stop` is raised; a
 /// non-finite output is an [`Error::NonFinite`].
-#[allow(clippy::needless_range_loop)] // `k` addresses all eight buffers at once
 pub fn accessors_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> Result<()> {
-    batch.validate()?;
-    let len = batch.motion.samples();
-    if out.len() != OUTPUTS {
-        return Err(Error::Shape {
-            name: "accessor outputs".into(),
-            got: out.len(),
-            expected: OUTPUTS.to_string(),
-        });
-    }
-    for buf in &out {
-        check_out("accessors", buf, len)?;
-    }
-    let states = state_columns(batch, len, stop)?;
-    let t = batch.motion.t;
-    let nt = t.len();
-    let bad = for_each_chunk(out, OUTPUTS, stop, |start, bufs| {
-        let count = bufs[0].len();
-        let mut design = usize::MAX;
-        let (mut arm, mut platform) = (batch.arm.get(0), batch.platform.get(0));
-        let mut k = arm.coeffs();
-        for q in 0..count {
-            let i = start + q;
-            let (b, j) = (i / nt, i % nt);
-            if b != design {
-                design = b;
-                arm = batch.arm.get(b);
-                platform = batch.platform.get(b);
-                k = arm.coeffs();
-            }
+    let design = |b: usize| {
+        let arm = batch.arm.get(b);
+        (arm, batch.platform.get(b), arm.coeffs())
+    };
+    for_each_sample(
+        batch,
+        "accessors",
+        &ACCESSOR_NAMES,
+        out,
+        stop,
+        design,
+        |d, t, x| {
+            let (arm, platform, k) = d;
+            // The bias forces ignore the joint accelerations.
             let x = State {
-                phi1: states[0][i],
-                phi2: states[1][i],
-                dphi1: states[2][i],
-                dphi2: states[3][i],
                 ddphi1: 0.0,
                 ddphi2: 0.0,
+                ..*x
             };
             let tr = Trig::new(x.phi1, x.phi2);
-            let p = platform.state_at(t[j]);
+            let p = platform.state_at(t);
             let (grad, dv) = if platform.gradient_mu > 0.0 {
-                gradient(&arm, platform.radius, platform.gradient_mu, x.phi1, x.phi2)
+                gradient(arm, platform.radius, platform.gradient_mu, x.phi1, x.phi2)
             } else {
                 ([0.0; 2], 0.0)
             };
             // h: the generalized forces Q1 = M1 - M2, Q2 = M2 at zero joint acceleration.
-            let h = inertial_with_gradient(&k, &p, &x, &tr, grad);
+            let h = inertial_with_gradient(k, &p, &x, &tr, grad);
             let v =
                 -k.k1 * (p.gx * tr.c1 + p.gy * tr.s1) - k.k2 * (p.gx * tr.c2 + p.gy * tr.s2) + dv;
-            let m = mass_matrix_entries(&k, &tr);
-            let vals = [
+            let m = mass_matrix_entries(k, &tr);
+            [
                 m[0],
                 m[1],
                 m[2],
                 h.m1 - h.m2,
                 h.m2,
-                kinetic(&k, arm.params().mass(), &p, &x, &tr),
+                kinetic(k, arm.params().mass(), &p, &x, &tr),
                 v,
-                jacobi(&k, &p, [x.phi1, x.phi2], [x.dphi1, x.dphi2]) + dv,
-            ];
-            for (o, val) in vals.into_iter().enumerate() {
-                bufs[o][q] = val;
-            }
-        }
-    })?;
-    match bad {
-        Some(at) => Err(batch.nonfinite(ACCESSOR_NAMES[at.buf], at)),
-        None => Ok(()),
-    }
-}
-
-/// The joint states of every sample (`phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`), by the motion's
-/// own code.
-pub(crate) fn state_columns(batch: &Batch<'_>, len: usize, stop: &Stop) -> Result<Vec<Vec<f64>>> {
-    let mut states: Vec<Vec<f64>> = try_vec(6, "the joint states")?;
-    for _ in 0..6 {
-        let mut v = try_vec(len, "the joint states")?;
-        v.resize(len, 0.0);
-        states.push(v);
-    }
-    {
-        let [a, b, c, d, e, f] = &mut states[..] else {
-            unreachable!("six state buffers")
-        };
-        joint_states_until(&batch.motion, [a, b, c, d, e, f], stop)?;
-    }
-    Ok(states)
+                jacobi(k, &p, [x.phi1, x.phi2], [x.dphi1, x.dphi2]) + dv,
+            ]
+        },
+    )
 }

@@ -9,11 +9,11 @@
 //! Explicit joint states are seeded the same way, each sample's entries along their own
 //! directions (docs/theory.md §18).
 
-use super::accessors::state_columns;
 pub use super::drive_derivatives::output_names;
 use super::drive_derivatives::{add_drives, check_drive_params, output_slots, seeded, ALL_OUTPUTS};
 use super::inverse::{check_out, Frame};
 use super::parallel::for_each_chunk;
+use super::per_sample::state_columns;
 use super::Batch;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};
 use crate::algorithm::loads::{self, Bodies};

@@ -30,6 +30,7 @@ pub mod kinematics;
 pub(crate) mod linear;
 pub mod motion;
 pub(crate) mod parallel;
+mod per_sample;
 pub mod reduce;
 pub mod reduce_grad;
 pub mod regressor;

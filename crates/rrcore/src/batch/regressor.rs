@@ -1,14 +1,11 @@
 //! The regressor of a batch: for every design and time the rows of `Y` with `M = Y pi`
 //! ([`crate::algorithm::regressor`], docs/theory.md §17).
 
-use super::inverse::check_out;
-use super::motion::joint_states_until;
-use super::parallel::for_each_chunk;
+use super::per_sample::for_each_sample;
 use super::Batch;
 use crate::algorithm::inverse::Trig;
 use crate::algorithm::regressor::{rows, BASE, BASE_NAMES};
-use crate::error::{try_vec, Error, Result, Stop, NEVER};
-use crate::model::motion::State;
+use crate::error::{Error, Result, Stop, NEVER};
 
 /// Number of outputs: the rows of M1 and of M2, one column per base parameter.
 pub const OUTPUTS: usize = 2 * BASE;
@@ -28,7 +25,6 @@ pub fn regressor(batch: &Batch<'_>, out: Vec<&mut [f64]>) -> Result<()> {
 /// `l1` enters (the lengths fix the kinematics; every inertial parameter is in `pi`). A central
 /// field (`gradient_mu > 0`) is refused: its gravity gradient is not linear in `pi`. Stops with
 /// [`Error::Cancelled`] once `stop` is raised; a non-finite entry is an [`Error::NonFinite`].
-#[allow(clippy::needless_range_loop)] // the sample index addresses all eight buffers at once
 pub fn regressor_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> Result<()> {
     batch.validate()?;
     if let Some(b) = (0..batch.platform.gradient_mu.map_or(0, |c| c.len()))
@@ -42,66 +38,22 @@ pub fn regressor_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> 
                      parameters: the regressor needs a uniform field (docs/theory.md §17)",
         });
     }
-    let len = batch.motion.samples();
-    if out.len() != OUTPUTS {
-        return Err(Error::Shape {
-            name: "regressor outputs".into(),
-            got: out.len(),
-            expected: OUTPUTS.to_string(),
-        });
-    }
-    for buf in &out {
-        check_out("regressor", buf, len)?;
-    }
-    let mut states: Vec<Vec<f64>> = try_vec(6, "the joint states")?;
-    for _ in 0..6 {
-        let mut v = try_vec(len, "the joint states")?;
-        v.resize(len, 0.0);
-        states.push(v);
-    }
-    {
-        let [a, b, c, d, e, f] = &mut states[..] else {
-            unreachable!("six state buffers")
-        };
-        joint_states_until(&batch.motion, [a, b, c, d, e, f], stop)?;
-    }
-    let t = batch.motion.t;
-    let nt = t.len();
-    let bad = for_each_chunk(out, OUTPUTS, stop, |start, bufs| {
-        let count = bufs[0].len();
-        let mut design = usize::MAX;
-        let (mut arm, mut platform) = (batch.arm.get(0), batch.platform.get(0));
-        for k in 0..count {
-            let i = start + k;
-            let (b, j) = (i / nt, i % nt);
-            if b != design {
-                design = b;
-                arm = batch.arm.get(b);
-                platform = batch.platform.get(b);
-            }
-            let x = State {
-                phi1: states[0][i],
-                phi2: states[1][i],
-                dphi1: states[2][i],
-                dphi2: states[3][i],
-                ddphi1: states[4][i],
-                ddphi2: states[5][i],
-            };
-            let y = rows(
-                arm.l1,
-                &platform.state_at(t[j]),
-                &x,
-                &Trig::new(x.phi1, x.phi2),
-            );
-            for q in 0..BASE {
-                bufs[q][k] = y.m1[q];
-                bufs[BASE + q][k] = y.m2[q];
-            }
-        }
-    })?;
+    let design = |b: usize| (batch.arm.get(b).l1, batch.platform.get(b));
     debug_assert_eq!(REGRESSOR_NAMES[0], format!("M1.{}", BASE_NAMES[0]));
-    match bad {
-        Some(at) => Err(batch.nonfinite(REGRESSOR_NAMES[at.buf], at)),
-        None => Ok(()),
-    }
+    for_each_sample(
+        batch,
+        "regressor",
+        &REGRESSOR_NAMES,
+        out,
+        stop,
+        design,
+        |d, t, x| {
+            let (l1, platform) = d;
+            let y = rows(*l1, &platform.state_at(t), x, &Trig::new(x.phi1, x.phi2));
+            let mut v = [0.0; OUTPUTS];
+            v[..BASE].copy_from_slice(&y.m1);
+            v[BASE..].copy_from_slice(&y.m2);
+            v
+        },
+    )
 }
