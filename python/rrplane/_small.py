@@ -69,16 +69,32 @@ def one_design(obj: Any) -> Any:
     -------
     rrplane._core.OneDesign or None
         Its parameters held in the binding (computed once and cached on ``obj``); None when
-        ``obj`` is a batch (a parameter is an array) or has a field the fast path does not
-        know.
+        ``obj`` is a batch (a parameter is an array), has a field the fast path does not
+        know, or is not one the fast paths take (a subclass, an arm with drive trains, a free
+        platform): the binding's ``inverse_fast`` trusts a cached ``OneDesign`` on an object
+        of exactly its class.
     """
     d = obj.__dict__
     held = d.get(CACHE_KEY)
     if held is None:
-        held = _core.one_design(obj.columns(())) if obj.shape == () else False
+        held = (_core.one_design(obj.columns(())) if obj.shape == () and _plain(obj)
+                else False)
         held = held if held is not None else False
         d[CACHE_KEY] = held
     return held or None
+
+
+def _plain(obj: Any) -> bool:
+    """Whether ``obj`` is exactly an Arm without drive trains, a prescribed Platform, a
+    Cycloidal or a PointToPoint (the objects of the fast paths)."""
+    from .model import Arm, Cycloidal, Platform, PointToPoint
+
+    kind = type(obj)
+    if kind is Arm:
+        return bool(obj.drives is None)
+    if kind is Platform:
+        return bool(obj.kind != "free")
+    return kind is Cycloidal or kind is PointToPoint
 
 
 def without_cache(state: dict[str, Any]) -> dict[str, Any]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Literal, cast
 
 import numpy as np
@@ -260,8 +260,14 @@ def inverse_dynamics(
     (:class:`Cycloidal`), and the result carries ``theta`` and ``omega`` (docs/theory.md
     §13.4). Only ``frame="inertial"`` is available there.
     """
-    # The fast path of one design (rrplane._small): exactly the plain call, every option at its
-    # default; anything else (a new option too: add it to this test) takes the general path.
+    # The fast paths of one design (rrplane._small): exactly the plain call, every option at
+    # its default (a new option too: add it to both tests). The binding's entry takes the
+    # call whole once the model objects hold their OneDesign; the first call (which caches
+    # them) and out= take the second; anything else the general path.
+    fast = _core.inverse_fast(arm, platform, motion, t, frame, threads, loads, platform_torque,
+                              wrt, out)
+    if fast is not None:
+        return cast(InverseResult, fast)
     if (loads is False and platform_torque is None and threads is None and wrt is None
             and type(frame) is str and frame == "inertial" and type(t) is np.ndarray
             and type(arm) is Arm and arm.drives is None and type(platform) is Platform
@@ -340,13 +346,19 @@ def _out_pair(out: Any, shape: tuple[int, ...]) -> tuple[NDArray[np.float64],
 _FAST_MOTIONS = (Cycloidal, PointToPoint)  # not SplineLaw: no one-design cache
 
 
+#: The ``__dict__`` of a plain inertial result: every field with its default (``t``, ``M1``,
+#: ``M2`` replaced per call), in the order ``__init__`` sets them, so a result made from it is
+#: indistinguishable from one made by ``__init__``.
+_PLAIN = {f.name: None for f in fields(InverseResult)} | {"frame": "inertial"}
+_core.register_inverse(Arm, Platform, _FAST_MOTIONS, InverseResult, _PLAIN)
+
+
 def _result(t: NDArray[np.float64], m1: NDArray[np.float64],
             m2: NDArray[np.float64]) -> InverseResult:
     """An inertial-frame :class:`InverseResult` without terms or loads, made without the
-    dataclass's ``__init__`` (eight ``object.__setattr__`` calls: a third of a small call)."""
+    dataclass's ``__init__`` (thirteen ``object.__setattr__`` calls: a third of a small call)."""
     r = object.__new__(InverseResult)
-    r.__dict__.update(t=t, M1=m1, M2=m2, frame="inertial", terms=None, theta=None,
-                      omega=None, computed_loads=None)
+    object.__setattr__(r, "__dict__", {**_PLAIN, "t": t, "M1": m1, "M2": m2})
     return r
 
 

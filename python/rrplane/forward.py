@@ -6,14 +6,15 @@ The torque sources are descriptions, evaluated inside the Rust core at every int
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Literal
+from dataclasses import dataclass, fields
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._out import out_arrays
+from ._small import one_design
 from ._params import (
     METHODS,
     Param,
@@ -335,6 +336,11 @@ class SimulationResult(AngleSeries):
     omega: NDArray[np.float64] | None = None
 
 
+#: A plain result's ``__dict__`` (every field with its default, in ``__init__``'s order): the
+#: fast path's results copy it, so they are indistinguishable from ``__init__``'s.
+_core.register_simulate(SimulationResult, {f.name: None for f in fields(SimulationResult)})
+
+
 
 def _drive_columns(drives: Any, shape: tuple[int, ...]) -> dict[str, Any]:
     from .drives import drive_columns
@@ -522,10 +528,20 @@ def simulate(
     :class:`Tracking` controller whose model platform is free (the default) uses the measured
     platform angle and rate and the free platform's inverse dynamics.
     """
+    # The fast path of one design under no torque (rrplane._small): the binding takes the call
+    # whole when every argument is of its plain type (a new option: add it to the entry too);
+    # anything else, and the first call (which caches the OneDesigns below), the general path.
+    fast = _core.simulate_fast(arm, platform, torque, t, q0, dq0, method, rtol, atol, step,
+                               max_step, max_steps, threads, output_every, platform_torque, out)
+    if fast is not None:
+        return cast(SimulationResult, fast)
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
+    if torque is None:
+        one_design(arm)  # cached for the fast path's next call
+        one_design(platform)
     solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)

@@ -42,7 +42,8 @@ mod spline;
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
 };
-use run::{guarded, run, run_sized, slices, writers, zeros};
+use rrcore::error::Stop;
+use run::{guarded, run, run_here, run_sized, slices, writers, zeros, INLINE_WORK};
 
 use classes::{
     group_arg, law_arg, motion_arg, ArmColumns, InitialColumns, LawColumns, PlatformColumns,
@@ -424,6 +425,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         rrcore::algorithm::regressor::BASE_NAMES.to_vec(),
     )?;
     m.add_function(wrap_pyfunction!(small::inverse_one, m)?)?;
+    m.add_function(wrap_pyfunction!(small::inverse_fast, m)?)?;
+    m.add_function(wrap_pyfunction!(small::register_inverse, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate_fast, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::register_simulate, m)?)?;
     m.add_class::<small::OneDesign>()?;
     accessors::register(m)?;
     derivatives::register(m)?;

@@ -6,10 +6,11 @@ use numpy::{PyArray1, PyArrayMethods, PyReadwriteArray1};
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use rrcore::error::Stop;
+use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::mpsc::{channel, RecvTimeoutError};
 use std::sync::{Arc, Mutex, OnceLock};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Thread pools kept alive for reuse (least recently used dropped first).
 const POOLS_KEPT: usize = 4;
@@ -145,6 +146,73 @@ pub fn run_sized<T: Send>(
         return run(py, threads, f);
     }
     match catch_unwind(AssertUnwindSafe(|| f(&rrcore::error::NEVER))) {
+        Ok(r) => r.map_err(|e| to_py(py, e)),
+        Err(p) => Err(internal(py, &*p)),
+    }
+}
+
+thread_local! {
+    /// While a [`run_here`] computes on this thread: when Python's signals were last checked.
+    static HERE: Cell<Option<Instant>> = const { Cell::new(None) };
+    /// The exception a signal handler raised during this thread's [`run_here`] (Ctrl-C's
+    /// KeyboardInterrupt), kept until the run returns.
+    static INTERRUPT: RefCell<Option<PyErr>> = const { RefCell::new(None) };
+}
+
+/// The poll function of [`run_here`]'s [`Stop`]: on the thread of a `run_here` (elsewhere,
+/// a pool's worker say, nothing to do) and at most every [`SIGNAL_POLL`], attaches to the
+/// interpreter and runs Python's signal handlers; true once one raised (its exception kept in
+/// [`INTERRUPT`]). The core reads the flag every few hundred steps of an integrator and
+/// between chunks, so the check itself is a clock read.
+fn poll_here() -> bool {
+    let Some(last) = HERE.get() else {
+        return false;
+    };
+    if last.elapsed() < SIGNAL_POLL {
+        return false;
+    }
+    // No borrow is held across the handlers: they may run Python code, even another run_here.
+    match Python::attach(|py| py.check_signals()) {
+        Ok(()) => {
+            HERE.set(Some(Instant::now()));
+            false
+        }
+        Err(e) => {
+            INTERRUPT.with(|i| {
+                i.borrow_mut().get_or_insert(e);
+            });
+            true
+        }
+    }
+}
+
+/// Runs `f` on this thread with the GIL released (other Python threads run meanwhile), without
+/// a pool: for a job that is one piece (one trajectory), which a pool would only hand to one
+/// of its threads, at a hand-off of 10-30 us (far more on a busy machine) and 100-200 us in
+/// the peers' one-trajectory benchmark. Ctrl-C is answered as under [`run`]: the computation
+/// itself polls Python's signals every [`SIGNAL_POLL`] through its [`Stop`] (the core reads
+/// it every few hundred integration steps), stops with the handler's exception
+/// (KeyboardInterrupt), and the step budget is the core's as ever. A panic in the core becomes
+/// InternalError.
+pub fn run_here<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
+) -> PyResult<T> {
+    let stop = Stop::polling(poll_here);
+    let (outcome, interrupt) = py.detach(|| {
+        // Nested runs (a signal handler's own call) keep and restore the outer run's state.
+        let outer = HERE.replace(Some(Instant::now()));
+        let outer_interrupt = INTERRUPT.with(|i| i.borrow_mut().take());
+        let outcome = catch_unwind(AssertUnwindSafe(|| f(&stop)));
+        HERE.set(outer);
+        let interrupt =
+            INTERRUPT.with(|i| std::mem::replace(&mut *i.borrow_mut(), outer_interrupt));
+        (outcome, interrupt)
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    match outcome {
         Ok(r) => r.map_err(|e| to_py(py, e)),
         Err(p) => Err(internal(py, &*p)),
     }

@@ -2,7 +2,11 @@
 //! validated and run with the GIL released (docs/theory.md §10).
 
 use super::*;
+use crate::columns::{ARM, PLATFORM};
 use crate::free::DriveArrays;
+use pyo3::intern;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyFloat, PyInt, PyList, PySlice, PyTuple, PyType};
 
 /// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
 /// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,
@@ -220,28 +224,24 @@ pub(crate) fn simulate<'py>(
                 None
             };
             let series = six(py, bufs)?;
-            // Inline only when the steps are bounded small up front (RK4 on the output times,
-            // or a small max_steps): an adaptive run may take many more steps than outputs,
-            // and must then stay interruptible.
+            // Inline with the GIL held only when the steps are bounded small up front (RK4 on
+            // the output times, or a small max_steps). Else one trajectory runs on this thread
+            // with the GIL released, polling Ctrl-C itself (an adaptive run may take many more
+            // steps than outputs, and must stay interruptible); a batch runs on the pool.
             let steps = match &method {
                 Method::Rk4 { step: None, .. } => t.len() as u64,
                 _ => max_steps,
             };
             let work = (n as u64).saturating_mul(steps.min(max_steps));
-            run_sized(
-                py,
-                usize::try_from(work).unwrap_or(usize::MAX),
-                threads,
-                |stop| {
-                    forward::simulate_every(
-                        &batch,
-                        method,
-                        every,
-                        SimOut { series, platform },
-                        stop,
-                    )
-                },
-            )?
+            let work = usize::try_from(work).unwrap_or(usize::MAX);
+            let job = |stop: &Stop| {
+                forward::simulate_every(&batch, method, every, SimOut { series, platform }, stop)
+            };
+            if work > INLINE_WORK && n == 1 {
+                run_here(py, job)?
+            } else {
+                run_sized(py, work, threads, job)?
+            }
         };
         for (a, pick) in counts.iter().zip([
             (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
@@ -272,5 +272,227 @@ pub(crate) fn simulate<'py>(
         out.set_item("evaluations", evaluations)?;
         out.set_item("method", method.name())?;
         Ok(out)
+    })
+}
+
+/// The result class of [`simulate_fast`] and the `__dict__` of a plain result (every field in
+/// order with its default), registered by `rrplane.forward` ([`register_simulate`]).
+static SIMULATE_FAST: PyOnceLock<(Py<PyType>, Py<PyDict>)> = PyOnceLock::new();
+
+/// Registers `SimulationResult` and its plain `__dict__` for [`simulate_fast`].
+#[pyfunction]
+pub(crate) fn register_simulate(
+    py: Python<'_>,
+    result: Bound<'_, PyType>,
+    template: Bound<'_, PyDict>,
+) -> PyResult<()> {
+    let _ = SIMULATE_FAST.set(py, (result.unbind(), template.unbind()));
+    Ok(())
+}
+
+/// An argument the fast path takes as it is: None, or a value of exactly the plain type the
+/// general path would accept unchanged. `Err(())`: anything else (the general path converts or
+/// refuses it, with its message).
+type Plain<T> = Result<Option<T>, ()>;
+
+/// None, or an exact float, finite and positive (as `as_real(..., positive=True)` keeps it).
+fn plain_positive(v: &Bound<'_, PyAny>) -> Plain<f64> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let x = v.cast_exact::<PyFloat>().map_err(|_| ())?.value();
+    (x.is_finite() && x > 0.0).then_some(Some(x)).ok_or(())
+}
+
+/// None, or an exact int (not a bool) in `least ..= most`.
+fn plain_count(v: &Bound<'_, PyAny>, least: u64, most: u64) -> Plain<u64> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let k: u64 = v.cast_exact::<PyInt>().map_err(|_| ())?.extract().map_err(|_| ())?;
+    (least..=most).contains(&k).then_some(Some(k)).ok_or(())
+}
+
+/// None, or an exact tuple or list of two finite numbers (exact floats, or exact ints of at
+/// most 2^53 in magnitude, which convert exactly), as `(phi1, phi2)`.
+fn plain_pair(v: &Bound<'_, PyAny>) -> Plain<[f64; 2]> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let items: Vec<Bound<'_, PyAny>> = if let Ok(t) = v.cast_exact::<PyTuple>() {
+        t.iter().collect()
+    } else if let Ok(l) = v.cast_exact::<PyList>() {
+        l.iter().collect()
+    } else {
+        return Err(());
+    };
+    let one = |x: &Bound<'_, PyAny>| -> Result<f64, ()> {
+        if let Ok(f) = x.cast_exact::<PyFloat>() {
+            let f = f.value();
+            return f.is_finite().then_some(f).ok_or(());
+        }
+        let i: i64 = x.cast_exact::<PyInt>().map_err(|_| ())?.extract().map_err(|_| ())?;
+        (i.unsigned_abs() <= 1 << 53).then_some(i as f64).ok_or(())
+    };
+    match items.as_slice() {
+        [a, b] => Ok(Some([one(a)?, one(b)?])),
+        _ => Err(()),
+    }
+}
+
+/// The plain call `simulate(arm, platform, None, t, ...)` of one design under no torque as one
+/// entry: the `SimulationResult`, or None when the call is not one it takes (a torque source,
+/// `out=`, `platform_torque=`, a model object not of exactly its class or without its
+/// `OneDesign` yet, an option of another type than the plain one, ...): the caller then takes
+/// the general path. It builds the same `SimBatch` and runs the same validation and
+/// integration as the general path, so its answers are the same bits and its errors (those of
+/// the times, the tolerances' domain, the integration) the same messages.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simulate_fast<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    torque: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    q0: &Bound<'py, PyAny>,
+    dq0: &Bound<'py, PyAny>,
+    method: &Bound<'py, PyAny>,
+    rtol: &Bound<'py, PyAny>,
+    atol: &Bound<'py, PyAny>,
+    step: &Bound<'py, PyAny>,
+    max_step: &Bound<'py, PyAny>,
+    max_steps: &Bound<'py, PyAny>,
+    threads: &Bound<'py, PyAny>,
+    output_every: &Bound<'py, PyAny>,
+    platform_torque: &Bound<'py, PyAny>,
+    out: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    guarded(py, || {
+        let (Some(models), Some((result, template))) =
+            (small::INVERSE_FAST.get(py), SIMULATE_FAST.get(py))
+        else {
+            return Ok(None);
+        };
+        if !(torque.is_none() && platform_torque.is_none() && out.is_none()) {
+            return Ok(None);
+        }
+        let Some(a) = small::held(arm, &models.arm, &ARM)? else {
+            return Ok(None);
+        };
+        let Some(p) = small::held(platform, &models.platform, &PLATFORM)? else {
+            return Ok(None);
+        };
+        let plain = (|| {
+            let method = if method.is_none() {
+                None
+            } else {
+                Some(
+                    ["rk4", "dopri5", "dop853"]
+                        .into_iter()
+                        .find(|m| small::is_str(method, m))
+                        .ok_or(())?,
+                )
+            };
+            // rtol and atol are never None here (their defaults are numbers).
+            let rtol = plain_positive(rtol)?.ok_or(())?;
+            let atol = plain_positive(atol)?.ok_or(())?;
+            let step = plain_positive(step)?;
+            let max_step = plain_positive(max_step)?;
+            let max_steps = plain_count(max_steps, 1, MAX_STEPS)?.ok_or(())?;
+            plain_count(threads, 1, MAX_THREADS as u64)?;
+            let every = plain_count(output_every, 1, u64::MAX)?.unwrap_or(1);
+            let every = usize::try_from(every).map_err(|_| ())?;
+            let q0 = plain_pair(q0)?.unwrap_or([0.0; 2]);
+            let dq0 = plain_pair(dq0)?.unwrap_or([0.0; 2]);
+            Ok::<_, ()>((method, rtol, atol, step, max_step, max_steps, every, q0, dq0))
+        })();
+        let Ok((method, rtol, atol, step, max_step, max_steps, every, q0, dq0)) = plain else {
+            return Ok(None);
+        };
+        let Some(times) = small::fast_times(t, usize::MAX) else {
+            return Ok(None);
+        };
+        // Borrowed through rust-numpy's tracking, as by the general path.
+        let Ok(times_ro) = times.try_readonly() else {
+            return Ok(None);
+        };
+        let Ok(ts) = times_ro.as_slice() else {
+            return Ok(None);
+        };
+        let defaults = Tolerances::default();
+        let tol = Tolerances {
+            rtol,
+            atol,
+            max_step: max_step.unwrap_or(defaults.max_step),
+            min_step: defaults.min_step,
+            max_steps,
+        };
+        let torque = TorqueSource::Zero;
+        let method = match method {
+            None => Method::adaptive(tol, &torque),
+            Some("rk4") => Method::Rk4 { step, max_steps },
+            Some("dopri5") => Method::Dopri5(tol),
+            Some(_) => Method::Dop853(tol),
+        };
+        let (a, p) = (a.get(), p.get());
+        let (q1, q2, d1, d2) = ([q0[0]], [q0[1]], [dq0[0]], [dq0[1]]);
+        let batch = SimBatch {
+            n: 1,
+            arm: a.arm(),
+            platform: p.platform(),
+            torque,
+            q0: [&q1, &q2],
+            dq0: [&d1, &d2],
+            t: ts,
+            free: None,
+            drives: None,
+        };
+        batch.validate(&method).map_err(|e| to_py(py, e))?;
+        let len = forward::output_times(ts, every).len();
+        let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
+        let steps = match &method {
+            Method::Rk4 { step: None, .. } => ts.len() as u64,
+            _ => max_steps,
+        };
+        let work = usize::try_from(steps.min(max_steps)).unwrap_or(usize::MAX);
+        let stats = small::fill_fresh(&arrays, |bufs| {
+            let series = six(py, bufs)?;
+            let job = |stop: &Stop| {
+                let out = SimOut {
+                    series,
+                    platform: None,
+                };
+                forward::simulate_every(&batch, method, every, out, stop)
+            };
+            // As in `simulate`: inline when bounded small, else on this thread, detached.
+            if work > INLINE_WORK {
+                run_here(py, job)
+            } else {
+                run_sized(py, work, None, job)
+            }
+        })?;
+        let Some(s) = stats.first() else {
+            return Err(rr_err(py, Class::Internal, "one step count expected"));
+        };
+        // The general path's shapes and flags: its series are views of the binding's arrays
+        // (`reshape`), its counts 0-d views of int64 copies, its times `t[::every]`.
+        let d = template.bind(py).copy()?;
+        let every_slice = PySlice::new(py, 0, isize::MAX, every as isize);
+        d.set_item(intern!(py, "t"), times.get_item(every_slice)?)?;
+        let names = forward::SERIES_NAMES;
+        for (name, a) in names.iter().zip(&arrays) {
+            d.set_item(*name, a.reshape([len])?)?;
+        }
+        for (name, v) in [
+            ("accepted", s.accepted),
+            ("rejected", s.rejected),
+            ("evaluations", s.evaluations),
+        ] {
+            let c = PyArray1::<i64>::from_slice(py, &[i64::try_from(v).unwrap_or(i64::MAX)]);
+            d.set_item(name, c.reshape(())?)?;
+        }
+        d.set_item(intern!(py, "method"), method.name())?;
+        small::instance(py, result.bind(py), &d).map(Some)
     })
 }

@@ -13,12 +13,16 @@ use crate::columns::{Schema, ARM, LAW, PLATFORM, POINT_TO_POINT};
 use crate::errors::{param_err, to_py};
 use crate::run::{guarded, run_sized, INLINE_WORK};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyDict, PyString, PyTuple, PyType};
 use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch};
+use rrcore::error::NEVER;
 
-/// The fields this path knows, per schema. A group with any other field set (a field added
-/// later, say) is not held here, and its calls take the general path.
+/// The fields this path knows, per schema, in the order [`OneDesign`] holds them (its `arm`,
+/// `platform` and `motion` read them by position). A group with any other field set (a field
+/// added later, say) is not held here, and its calls take the general path.
 const KNOWN: [(&str, &[&str]); 4] = [
     (
         "ArmColumns",
@@ -52,7 +56,8 @@ const KNOWN: [(&str, &[&str]); 4] = [
     ),
 ];
 
-/// One design's group (arm, platform or law): each field's single value, or None when unset.
+/// One design's group (arm, platform or law): each known field's single value (None when
+/// unset), in the order of its [`KNOWN`] list, so that a call reads them by position.
 #[pyclass(frozen, module = "rrplane._core")]
 pub struct OneDesign {
     schema: &'static Schema,
@@ -60,61 +65,61 @@ pub struct OneDesign {
 }
 
 impl OneDesign {
-    fn get(&self, name: &str) -> Option<&[f64]> {
-        let i = self.schema.fields.iter().position(|(f, _)| *f == name)?;
-        self.values[i].as_ref().map(std::slice::from_ref)
+    /// The field at position `i` of the group's [`KNOWN`] list, as a column of one value.
+    fn get(&self, i: usize) -> Option<&[f64]> {
+        self.values.get(i)?.as_ref().map(std::slice::from_ref)
     }
 
     /// A required field (present by construction: the group was built by its schema).
-    fn need(&self, name: &str) -> &[f64] {
-        self.get(name).unwrap_or(&[])
+    fn need(&self, i: usize) -> &[f64] {
+        self.get(i).unwrap_or(&[])
     }
 
-    fn arm(&self) -> batch::ArmColumns<'_> {
+    pub(crate) fn arm(&self) -> batch::ArmColumns<'_> {
         batch::ArmColumns {
-            l1: self.need("l1"),
-            l2: self.need("l2"),
-            m1: self.need("m1"),
-            m2: self.need("m2"),
-            c1: self.get("c1"),
-            c2: self.get("c2"),
-            j1: self.get("J1"),
-            j2: self.get("J2"),
-            payload: self.get("payload"),
+            l1: self.need(0),
+            l2: self.need(1),
+            m1: self.need(2),
+            m2: self.need(3),
+            c1: self.get(4),
+            c2: self.get(5),
+            j1: self.get(6),
+            j2: self.get(7),
+            payload: self.get(8),
         }
     }
 
-    fn platform(&self) -> batch::PlatformColumns<'_> {
+    pub(crate) fn platform(&self) -> batch::PlatformColumns<'_> {
         batch::PlatformColumns {
-            omega: self.need("omega"),
-            omega_dot: self.need("omega_dot"),
-            radius: self.need("radius"),
-            gx: self.need("gravity_x"),
-            gy: self.need("gravity_y"),
-            spin_duration: self.get("spin_duration"),
-            gradient_mu: self.get("gradient_mu"),
-            inertia: self.get("inertia"),
+            omega: self.need(0),
+            omega_dot: self.need(1),
+            radius: self.need(2),
+            gx: self.need(3),
+            gy: self.need(4),
+            spin_duration: self.get(5),
+            gradient_mu: self.get(6),
+            inertia: self.get(7),
         }
     }
 
     fn motion(&self) -> batch::MotionColumns<'_> {
         if self.schema.class == POINT_TO_POINT.class {
             return batch::MotionColumns::PointToPoint(batch::PointToPointColumns {
-                a1: self.need("A1"),
-                a2: self.need("A2"),
-                duration: self.need("duration"),
-                profile: self.need("profile"),
-                accel_fraction: self.get("accel_fraction"),
-                phi10: self.get("phi10"),
-                phi20: self.get("phi20"),
+                a1: self.need(0),
+                a2: self.need(1),
+                duration: self.need(2),
+                profile: self.need(3),
+                accel_fraction: self.get(4),
+                phi10: self.get(5),
+                phi20: self.get(6),
             });
         }
         batch::MotionColumns::Cycloidal(batch::CycloidalColumns {
-            a1: self.need("A1"),
-            a2: self.need("A2"),
-            omega0: self.need("omega0"),
-            phi10: self.get("phi10"),
-            phi20: self.get("phi20"),
+            a1: self.need(0),
+            a2: self.need(1),
+            omega0: self.need(2),
+            phi10: self.get(3),
+            phi20: self.get(4),
         })
     }
 }
@@ -149,11 +154,15 @@ pub fn one_design<'py>(
             [ARM.class, PLATFORM.class, LAW.class, POINT_TO_POINT.class].contains(&schema.class)
         );
         let held = cols.read(py)?;
-        let mut values = Vec::with_capacity(schema.fields.len());
         for (name, _) in schema.fields {
+            if !known.contains(name) && held.get(name)?.is_some() {
+                return Ok(None);
+            }
+        }
+        let mut values = Vec::with_capacity(known.len());
+        for name in known.iter() {
             match held.get(name)? {
                 None => values.push(None),
-                Some(_) if !known.contains(name) => return Ok(None),
                 Some([v]) => values.push(Some(*v)),
                 Some(_) => return Ok(None),
             }
@@ -359,4 +368,235 @@ pub fn out_series<'py>(
         arrays.push(a);
     }
     Ok(arrays)
+}
+
+/// What the fast entries recognise, registered once by the Python layer at import
+/// ([`register_inverse`]): the model classes (exactly these, no subclass: their caches are
+/// filled by `rrplane._small.one_design` only) and the result class with the instance
+/// `__dict__` of a plain inertial result (every field, defaults filled) to copy.
+pub(crate) struct InverseFast {
+    pub(crate) arm: Py<PyType>,
+    pub(crate) platform: Py<PyType>,
+    laws: [Py<PyType>; 2],
+    result: Py<PyType>,
+    template: Py<PyDict>,
+}
+
+pub(crate) static INVERSE_FAST: PyOnceLock<InverseFast> = PyOnceLock::new();
+
+/// Registers the classes of [`inverse_fast`] (called once, by `rrplane.dynamics`): `Arm`,
+/// `Platform`, the laws `(Cycloidal, PointToPoint)`, `InverseResult` and the `__dict__` of a
+/// plain inertial result (every field, in order, with its default; `t`, `M1`, `M2` replaced).
+#[pyfunction]
+pub fn register_inverse(
+    py: Python<'_>,
+    arm: Bound<'_, PyType>,
+    platform: Bound<'_, PyType>,
+    laws: (Bound<'_, PyType>, Bound<'_, PyType>),
+    result: Bound<'_, PyType>,
+    template: Bound<'_, PyDict>,
+) -> PyResult<()> {
+    let fast = InverseFast {
+        arm: arm.unbind(),
+        platform: platform.unbind(),
+        laws: [laws.0.unbind(), laws.1.unbind()],
+        result: result.unbind(),
+        template: template.unbind(),
+    };
+    // A second registration (a reload) keeps the first: the classes are the same.
+    let _ = INVERSE_FAST.set(py, fast);
+    Ok(())
+}
+
+/// The `OneDesign` cached on a model object of exactly the class `class` whose group has the
+/// schema `schema`, or None (another class, no cache yet, or not one design).
+pub(crate) fn held<'py>(
+    obj: &Bound<'py, PyAny>,
+    class: &Py<PyType>,
+    schema: &Schema,
+) -> PyResult<Option<Bound<'py, OneDesign>>> {
+    if obj.get_type_ptr() != class.as_ptr().cast::<pyo3::ffi::PyTypeObject>() {
+        return Ok(None);
+    }
+    let Some(v) = obj.getattr_opt(intern!(obj.py(), "_one_design"))? else {
+        return Ok(None);
+    };
+    Ok(v.cast_into::<OneDesign>()
+        .ok()
+        .filter(|d| d.get().schema.class == schema.class))
+}
+
+/// Whether `v` is exactly the str `s` (a str subclass is not: it takes the general path).
+pub(crate) fn is_str(v: &Bound<'_, PyAny>, s: &str) -> bool {
+    v.cast_exact::<PyString>()
+        .is_ok_and(|v| v.to_str().is_ok_and(|v| v == s))
+}
+
+/// The times of a fast call: an exact `numpy.ndarray`, 1-D, of native float64, C-contiguous
+/// and aligned, of 1 ..= `most` samples; None otherwise (the general path converts or refuses
+/// it with its message).
+pub(crate) fn fast_times<'py>(
+    t: &Bound<'py, PyAny>,
+    most: usize,
+) -> Option<Bound<'py, PyArray1<f64>>> {
+    if !t.is_exact_instance_of::<numpy::PyUntypedArray>() {
+        return None;
+    }
+    let t = t.cast::<PyArray1<f64>>().ok()?;
+    let aligned = (t.data() as usize).is_multiple_of(std::mem::align_of::<f64>());
+    let len = t.len();
+    (aligned && t.is_c_contiguous() && len > 0 && len <= most).then(|| t.clone())
+}
+
+/// `object.__new__` and `object.__setattr__`, looked up once.
+static OBJECT: PyOnceLock<(Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
+
+/// A new instance of the dataclass `class` whose `__dict__` is `dict`, made by
+/// `object.__new__(class)` and `object.__setattr__(r, "__dict__", dict)` (the frozen
+/// dataclass's `__init__` costs thirteen `object.__setattr__` calls).
+pub fn instance<'py>(
+    py: Python<'py>,
+    class: &Bound<'py, PyType>,
+    dict: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (new, set) = match OBJECT.get(py) {
+        Some(f) => f,
+        None => {
+            let object = py.get_type::<pyo3::types::PyAny>();
+            let f = (
+                object.getattr("__new__")?.unbind(),
+                object.getattr("__setattr__")?.unbind(),
+            );
+            OBJECT.get_or_init(py, || f)
+        }
+    };
+    let obj = new.bind(py).call1((class,))?;
+    set.bind(py).call1((&obj, intern!(py, "__dict__"), dict))?;
+    Ok(obj)
+}
+
+/// New float64 arrays of zeros (`fresh`, just made by the caller and not yet seen by anyone
+/// else) handed to `fill` as mutable slices, without rust-numpy's borrow tracking.
+#[allow(unsafe_code)]
+pub(crate) fn fill_fresh<R>(
+    fresh: &[Bound<'_, PyArray1<f64>>],
+    fill: impl FnOnce(Vec<&mut [f64]>) -> PyResult<R>,
+) -> PyResult<R> {
+    let mut slices = Vec::with_capacity(fresh.len());
+    for a in fresh {
+        // SAFETY: each array was just made by the caller, contiguous, and no other reference
+        // to it exists until the caller returns it: these slices are its only views while
+        // `fill` runs. Python code that may run meanwhile (other threads while the GIL is
+        // released, a signal handler) cannot reach them, so rust-numpy's borrow tracking (a
+        // registration per array, a sizeable part of a small call) has nothing to guard.
+        slices.push(unsafe { a.as_slice_mut()? });
+    }
+    fill(slices)
+}
+
+/// Two new float64 arrays of `len` zeros, filled by `fill` before anyone else sees them.
+fn fresh_pair<'py>(
+    py: Python<'py>,
+    len: usize,
+    fill: impl FnOnce(&mut [f64], &mut [f64]) -> PyResult<()>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    let pair = [
+        PyArray1::<f64>::zeros(py, len, false),
+        PyArray1::<f64>::zeros(py, len, false),
+    ];
+    fill_fresh(&pair, |mut s| {
+        let (m2, m1) = (s.pop().unwrap_or_default(), s.pop().unwrap_or_default());
+        fill(m1, m2)
+    })?;
+    let [a1, a2] = pair;
+    Ok((a1, a2))
+}
+
+/// The plain call `inverse_dynamics(arm, platform, motion, t)` of one design as one entry: the
+/// `InverseResult`, or None when anything differs from it (an option not at its default, a
+/// model object not of exactly its class or without its `OneDesign` yet, a batch, times that
+/// are not a small 1-D float64 array, ...): the caller then takes the slower paths, whose
+/// answers are the same bits (same kernel, same chunk) and whose errors this entry never
+/// pre-empts; the errors it raises (the times, by the core's one rule) are the same too.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_fast<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: &Bound<'py, PyAny>,
+    threads: &Bound<'py, PyAny>,
+    loads: &Bound<'py, PyAny>,
+    platform_torque: &Bound<'py, PyAny>,
+    wrt: &Bound<'py, PyAny>,
+    out: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    guarded(py, || {
+        let Some(fast) = INVERSE_FAST.get(py) else {
+            return Ok(None);
+        };
+        let defaults = loads.is(PyBool::new(py, false))
+            && threads.is_none()
+            && platform_torque.is_none()
+            && wrt.is_none()
+            && out.is_none()
+            && is_str(frame, "inertial");
+        if !defaults {
+            return Ok(None);
+        }
+        let Some(a) = held(arm, &fast.arm, &ARM)? else {
+            return Ok(None);
+        };
+        let Some(p) = held(platform, &fast.platform, &PLATFORM)? else {
+            return Ok(None);
+        };
+        let m = match held(motion, &fast.laws[0], &LAW)? {
+            Some(m) => m,
+            None => match held(motion, &fast.laws[1], &POINT_TO_POINT)? {
+                Some(m) => m,
+                None => return Ok(None),
+            },
+        };
+        let Some(times) = fast_times(t, INLINE_WORK) else {
+            return Ok(None);
+        };
+        // The times are borrowed through rust-numpy's tracking: an array another call is
+        // writing right now (an `out=` of a run with the GIL released) is refused here as by
+        // the general path, which then says so.
+        let Ok(times_ro) = times.try_readonly() else {
+            return Ok(None);
+        };
+        let Ok(ts) = times_ro.as_slice() else {
+            return Ok(None);
+        };
+        let len = ts.len();
+        let (a, p, m) = (a.get(), p.get(), m.get());
+        let batch = Batch {
+            arm: a.arm(),
+            platform: p.platform(),
+            motion: MotionBatch {
+                n: 1,
+                motion: m.motion(),
+                t: ts,
+            },
+        };
+        let (a1, a2) = fresh_pair(py, len, |m1, m2| {
+            let out = InverseOut {
+                m1,
+                m2,
+                terms: None,
+            };
+            // Inline with the GIL held: at most INLINE_WORK samples, a few tens of us at most
+            // (no Ctrl-C poll needed), and the same chunk as on any number of threads.
+            batch::inverse_dynamics_with_loads_until(&batch, Frame::Inertial, out, None, &NEVER)
+                .map_err(|e| to_py(py, e))
+        })?;
+        let d = fast.template.bind(py).copy()?;
+        d.set_item(intern!(py, "t"), times)?;
+        d.set_item(intern!(py, "M1"), a1)?;
+        d.set_item(intern!(py, "M2"), a2)?;
+        instance(py, fast.result.bind(py), &d).map(Some)
+    })
 }

@@ -112,25 +112,61 @@ impl Error {
 
 /// A flag that stops a long computation: the core polls it between chunks of work (and every
 /// few hundred integration steps) and returns [`Error::Cancelled`] once it is raised. The core
-/// never raises it itself; a caller (the Python binding, on Ctrl-C) does.
+/// never raises it itself; a caller (the Python binding, on Ctrl-C) does, from another thread,
+/// or through a poll function ([`Stop::polling`]) that the computation itself calls whenever
+/// it reads the flag, for a caller whose computation runs on its own thread.
 #[derive(Debug, Default)]
-pub struct Stop(AtomicBool);
+pub struct Stop {
+    flag: AtomicBool,
+    poll: Option<fn() -> bool>,
+}
 
 impl Stop {
     /// A flag that is not raised.
     pub const fn new() -> Self {
-        Stop(AtomicBool::new(false))
+        Stop {
+            flag: AtomicBool::new(false),
+            poll: None,
+        }
+    }
+
+    /// A flag that is not raised, and that asks `poll` each time it is read while down: once
+    /// `poll` returns true the flag is raised. `poll` runs on whichever thread reads the flag
+    /// (a pool's worker too), so it must be cheap, thread-safe and decide itself whether it
+    /// has anything to do on that thread.
+    pub const fn polling(poll: fn() -> bool) -> Self {
+        Stop {
+            flag: AtomicBool::new(false),
+            poll: Some(poll),
+        }
     }
 
     /// Raises the flag: every computation polling it stops soon.
     pub fn raise(&self) {
-        self.0.store(true, Ordering::Relaxed);
+        self.flag.store(true, Ordering::Relaxed);
     }
 
-    /// Whether the flag was raised.
+    /// Whether the flag was raised (asking the poll function first, if any, while it is down).
     #[inline(always)]
     pub fn raised(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
+        if self.flag.load(Ordering::Relaxed) {
+            return true;
+        }
+        match self.poll {
+            None => false,
+            Some(poll) => self.ask(poll),
+        }
+    }
+
+    /// The poll function's answer, raising the flag on true (out of line: the integrators'
+    /// step loops read the flag).
+    #[inline(never)]
+    fn ask(&self, poll: fn() -> bool) -> bool {
+        let stop = poll();
+        if stop {
+            self.raise();
+        }
+        stop
     }
 
     /// `Err(Error::Cancelled)` once the flag is raised.

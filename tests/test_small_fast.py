@@ -1,0 +1,330 @@
+"""The binding's one-entry fast path of small calls (``rrplane._core.inverse_fast``) and the
+one-trajectory runs on the calling thread give the general path's answers and errors.
+
+References: the general path itself, forced by ``threads=1`` (any option off its default
+leaves the fast paths), which the rest of the suite checks against the closed form and the
+oracles; bitwise equality is asserted, since both run the same kernel on the same chunk. For
+the one-trajectory runs: the same trajectory inside a batch of two (run on the pool).
+"""
+
+from __future__ import annotations
+
+import pickle
+import signal
+import subprocess
+import sys
+import time
+from typing import Any
+
+import numpy as np
+import pytest
+from cli_runner import interruptible
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import rrplane
+from rrplane import _core
+
+INLINE = 4096  # rrcore::batch::CHUNK, the binding's INLINE_WORK
+
+PLATFORMS = {
+    "fixed": rrplane.Platform.fixed(),
+    "fixed-gravity": rrplane.Platform.fixed(gravity=(0.0, -9.81)),
+    "rotating": rrplane.Platform.rotating(0.8),
+    "rotating-offset": rrplane.Platform.rotating(-0.6, radius=0.45),
+    "spin-up": rrplane.Platform.spin_up(1.5, duration=2.0, radius=0.4),
+    "station": rrplane.Platform.station(altitude=400e3),
+    "station-central": rrplane.Platform.station(altitude=400e3, field="central"),
+    "general": rrplane.Platform(0.5, 1.1, (0.3, -2.0), omega_dot=-0.2),
+}
+ARMS = [rrplane.Arm(1.0, 1.0, 1.0, 1.0),
+        rrplane.Arm(0.9, 0.7, 1.3, 0.6, c1=0.35, J2=0.02, payload=0.25)]
+LAWS = [rrplane.Cycloidal(1.0, 2.0, 1.0),
+        rrplane.Cycloidal(1.0, -2.0, 2 * np.pi, phi10=0.3),
+        rrplane.PointToPoint(0.8, 1.5, 1.0, profile="harmonic"),
+        rrplane.PointToPoint(-0.4, 0.9, 0.7)]
+
+
+def _general(arm: Any, platform: Any, law: Any, t: Any, **kw: Any) -> Any:
+    return rrplane.inverse_dynamics(arm, platform, law, t, threads=1, **kw)
+
+
+def _same_result(fast: Any, general: Any) -> None:
+    """Same attributes, values (bitwise), dtypes, shapes and flags as today's results."""
+    for k in ("M1", "M2"):
+        a, b = getattr(fast, k), getattr(general, k)
+        assert a.dtype == b.dtype == np.float64 and a.shape == b.shape
+        np.testing.assert_array_equal(a, b)
+        assert a.flags.writeable and a.flags.c_contiguous
+    assert fast.t is general.t or np.array_equal(fast.t, general.t)
+    for k in ("frame", "terms", "theta", "omega", "computed_loads", "grad", "tau1", "tau2",
+              "w1", "w2"):
+        assert getattr(fast, k) == getattr(general, k)
+    assert type(fast) is type(general) is rrplane.InverseResult
+    assert list(vars(fast)) == list(vars(general))
+    assert repr(fast) == repr(general)
+    back = pickle.loads(pickle.dumps(fast))
+    np.testing.assert_array_equal(back.M1, fast.M1)
+    assert back.frame == "inertial" and back.terms is None
+    with pytest.raises(rrplane.ParameterError, match="loads = False"):
+        _ = fast.loads
+
+
+@settings(max_examples=40, deadline=None)
+@given(platform=st.sampled_from(sorted(PLATFORMS)), arm=st.sampled_from(range(len(ARMS))),
+       law=st.sampled_from(range(len(LAWS))),
+       nt=st.one_of(st.integers(1, 200), st.sampled_from([INLINE - 1, INLINE, INLINE + 1])),
+       t0=st.floats(-2.0, 2.0), with_out=st.booleans())
+def test_fast_entry_is_the_general_path_bitwise(platform: str, arm: int, law: int, nt: int,
+                                                t0: float, with_out: bool) -> None:
+    p, a, m = PLATFORMS[platform], ARMS[arm], LAWS[law]
+    t = np.linspace(t0, t0 + 1.7, nt) if nt > 1 else np.array([t0])
+    general = _general(a, p, m, t)
+    first = rrplane.inverse_dynamics(a, p, m, t)  # caches the OneDesigns
+    fast = rrplane.inverse_dynamics(a, p, m, t)
+    _same_result(first, general)
+    _same_result(fast, general)
+    assert fast.t is t and fast.M1 is not first.M1
+    entry = _core.inverse_fast(a, p, m, t, "inertial", None, False, None, None, None)
+    if nt <= INLINE:  # the binding's entry takes the call whole
+        assert entry is not None
+        _same_result(entry, general)
+        assert entry.M1.flags.owndata
+    else:
+        assert entry is None
+    if with_out:
+        m1, m2 = np.full(nt, np.nan), np.full(nt, np.nan)
+        r = rrplane.inverse_dynamics(a, p, m, t, out=(m1, m2))
+        assert r.M1 is m1 and r.M2 is m2
+        np.testing.assert_array_equal(m1, general.M1)
+        np.testing.assert_array_equal(m2, general.M2)
+        again = rrplane.inverse_dynamics(a, p, m, t, out=r)
+        assert again.M1 is m1
+        assert list(vars(again)) == list(vars(general))
+
+
+def _outcome(call: Any) -> tuple[str, Any]:
+    try:
+        r = call()
+    except rrplane.RrplaneError as e:
+        return type(e).__name__, str(e)
+    return "ok", (r.M1.tolist(), r.M2.tolist())
+
+
+BAD_TIMES = {
+    "inf": (np.array([0.0, np.inf]), "t"),
+    "-inf": (np.array([-np.inf, 0.0, 0.1]), "t"),
+    "nan": (np.array([0.0, 0.1, np.nan, 0.3]), "t"),
+    "nan-only": (np.array([np.nan]), "t"),
+    "decreasing": (np.array([0.0, 0.2, 0.1]), "increasing"),
+    "repeated": (np.array([0.0, 0.1, 0.1]), "increasing"),
+    "2-D": (np.array([[0.0, 0.1]]), "1-D"),
+    "int": (np.array([0, 1, 2]), None),
+    "empty": (np.array([]), "non-empty"),
+    "0-D": (np.array(0.5), "1-D"),
+    "float32": (np.array([0.0, 0.1], dtype=np.float32), None),
+    "list": ([0.0, 0.1, 0.2], None),
+    "list-nan": ([0.0, float("nan")], "t"),
+    "subclass": (np.array([0.0, 0.2, 0.1]).view(np.matrix), None),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD_TIMES))
+@pytest.mark.parametrize("law", [LAWS[1], LAWS[2]], ids=type)
+def test_fast_entry_errors_are_the_general_paths(name: str, law: Any) -> None:
+    """Every bad t raises the general path's exception with its message through the fast
+    path too (or gives its answer, for the times it converts)."""
+    bad, match = BAD_TIMES[name]
+    arm, p = ARMS[1], PLATFORMS["general"]
+    rrplane.inverse_dynamics(arm, p, law, np.array([0.1]))  # the caches are filled
+    fast = _outcome(lambda: rrplane.inverse_dynamics(arm, p, law, bad))
+    general = _outcome(lambda: _general(arm, p, law, bad))
+    assert fast == general
+    if match is not None:
+        assert fast[0] != "ok" and match in fast[1]
+
+
+def test_fast_entry_leaves_every_other_call_to_the_general_path() -> None:
+    """Options off their default, batches, other classes, free platforms, drives: None."""
+    arm, p, law = ARMS[0], PLATFORMS["station"], LAWS[0]
+    t = np.linspace(0.0, 1.0, 5)
+    rrplane.inverse_dynamics(arm, p, law, t)
+    base = dict(frame="inertial", threads=None, loads=False, platform_torque=None, wrt=None,
+                out=None)
+    assert _core.inverse_fast(arm, p, law, t, *base.values()) is not None
+    changed = [("frame", "platform"), ("threads", 1), ("loads", True), ("loads", 0),
+               ("platform_torque", 0.0), ("wrt", "m2"), ("out", (np.empty(5), np.empty(5)))]
+    for k, v in changed:
+        assert _core.inverse_fast(arm, p, law, t, *{**base, k: v}.values()) is None, k
+
+    class MyArm(rrplane.Arm):
+        pass
+
+    sub = MyArm(1.0, 1.0, 1.0, 1.0)
+    batch = rrplane.Arm(1.0, 1.0, 1.0, np.array([1.0, 2.0]))
+    drives = rrplane.Arm(1.0, 1.0, 1.0, 1.0, drives=(rrplane.Drive(gear=10.0, rotor_inertia=1e-4),
+                                                     rrplane.Drive(gear=5.0, rotor_inertia=1e-4)))
+    free = rrplane.Platform.free(inertia=50.0)
+    for a, q in ((sub, p), (batch, p), (drives, p), (arm, free), (p, arm)):
+        try:
+            rrplane.inverse_dynamics(a, q, law, t)  # would fill a cache
+        except rrplane.RrplaneError:
+            pass
+        assert _core.inverse_fast(a, q, law, t, *base.values()) is None
+    r = rrplane.inverse_dynamics(drives, p, law, t)
+    assert r.tau1 is not None  # the general path's result, with the drives
+
+
+# ---------------------------------------------------------------------------------------------
+# One trajectory on the calling thread
+
+
+@pytest.mark.parametrize("method", ["dopri5", "dop853", "rk4"])
+def test_one_trajectory_is_the_batch_trajectory_bitwise(method: str) -> None:
+    """One trajectory (run on the calling thread) equals the same trajectory in a batch of
+    two (run on the pool), bitwise, with its step counts."""
+    t = np.linspace(0.0, 10.0, 1001)
+    p = PLATFORMS["rotating-offset"]
+    kw: dict[str, Any] = dict(q0=(-1.27, -1.07), method=method, rtol=1e-8, atol=1e-8)
+    if method == "rk4":
+        kw = dict(q0=(-1.27, -1.07), method=method, step=1e-3)
+    one = rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.3), p, None, t, **kw)
+    two = rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, np.array([0.7, 1.3])), p, None, t,
+                           threads=2, **kw)
+    for k in ("phi1", "phi2", "dphi1", "dphi2", "H", "work"):
+        np.testing.assert_array_equal(getattr(one, k), getattr(two, k)[1])
+    assert one.accepted == two.accepted[1] and one.evaluations == two.evaluations[1]
+
+
+def test_one_trajectory_keeps_its_step_budget() -> None:
+    t = np.array([0.0, 1000.0])
+    for method in ("dopri5", "dop853"):
+        with pytest.raises(rrplane.IntegrationError, match="max_steps = 500 exceeded"):
+            rrplane.simulate(ARMS[0], PLATFORMS["rotating"], None, t, q0=(0.1, 0.2),
+                             method=method, rtol=1e-12, atol=1e-12, max_steps=500)
+
+
+LONG = ("rrplane.simulate(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform.rotating(0.5), "
+        "None, np.array([0.0, 1e7]), q0=(0.1, 0.2), method={method!r}, rtol=1e-13, atol=1e-13, "
+        "max_steps=rrplane._core.MAX_STEPS)")
+
+
+@pytest.mark.parametrize("method", ["dopri5", "dop853"])
+def test_ctrl_c_stops_one_long_adaptive_trajectory(method: str) -> None:
+    """An adaptive trajectory run on the calling thread (no pool) still answers Ctrl-C with
+    KeyboardInterrupt, within a second."""
+    code = f"import numpy as np, rrplane\nprint('go', flush=True)\n{LONG.format(method=method)}\n"
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
+    try:
+        assert proc.stdout is not None
+        proc.stdout.readline()
+        time.sleep(1.0)
+        assert proc.poll() is None, "finished before the interrupt: not a long computation"
+        proc.send_signal(signal.SIGINT)
+        # Within a second of polling (the margin: a loaded machine), as the other Ctrl-C tests.
+        _, err = proc.communicate(timeout=3.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert "KeyboardInterrupt" in err and "panicked" not in err, err[-500:]
+
+
+# ---------------------------------------------------------------------------------------------
+# simulate of one design
+
+
+SERIES = ("phi1", "phi2", "dphi1", "dphi2", "H", "work")
+
+
+def _same_simulation(fast: Any, general: Any) -> None:
+    """Same attributes, values (bitwise), dtypes, shapes and flags as the general path's."""
+    for k in (*SERIES, "accepted", "rejected", "evaluations", "t"):
+        a, b = getattr(fast, k), getattr(general, k)
+        assert a.dtype == b.dtype and a.shape == b.shape, k
+        np.testing.assert_array_equal(a, b)
+        for flag in ("writeable", "c_contiguous", "owndata"):
+            assert a.flags[flag] == b.flags[flag], (k, flag)
+        assert (a.base is None) == (b.base is None)
+        if a.base is not None:
+            assert a.base.shape == b.base.shape and a.base.dtype == b.base.dtype, k
+    assert fast.method == general.method and fast.theta is None and fast.omega is None
+    assert type(fast) is type(general) is rrplane.SimulationResult
+    assert list(vars(fast)) == list(vars(general))
+    assert repr(fast) == repr(general)
+    back = pickle.loads(pickle.dumps(fast))
+    np.testing.assert_array_equal(back.H, fast.H)
+
+
+@settings(max_examples=30, deadline=None)
+@given(platform=st.sampled_from(sorted(PLATFORMS)), arm=st.sampled_from(range(len(ARMS))),
+       method=st.sampled_from([None, "rk4", "dopri5", "dop853"]),
+       nt=st.integers(2, 40), every=st.sampled_from([None, 1, 3]),
+       q0=st.sampled_from([None, (0.1, 0.2), [0.3, -1], (1, 2)]),
+       dq0=st.sampled_from([None, (0.0, 0.5), [-0.2, 0.1]]),
+       tol=st.sampled_from([None, 1e-6, 1e-10]), threads=st.sampled_from([None, 1, 2]))
+def test_simulate_fast_is_the_general_path_bitwise(platform: str, arm: int, method: str | None,
+                                                   nt: int, every: int | None, q0: Any, dq0: Any,
+                                                   tol: float | None, threads: int | None
+                                                   ) -> None:
+    p, a = PLATFORMS[platform], ARMS[arm]
+    t = np.linspace(0.0, 0.3, nt)
+    kw: dict[str, Any] = dict(method=method, output_every=every, threads=threads)
+    if tol is not None:
+        kw.update(rtol=tol, atol=tol)
+    general = rrplane.simulate(a, p, None, t, q0=None if q0 is None else np.array(q0, float),
+                               dq0=None if dq0 is None else np.array(dq0, float), **kw)
+    rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)  # caches the OneDesigns
+    entry = _core.simulate_fast(a, p, None, t, q0, dq0, method,
+                                kw.get("rtol", rrplane.forward.DEFAULT_RTOL),
+                                kw.get("atol", rrplane.forward.DEFAULT_ATOL), None, None,
+                                rrplane.forward.DEFAULT_MAX_STEPS, threads, every, None, None)
+    assert entry is not None  # the binding's entry takes these calls whole
+    fast = rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)
+    _same_simulation(fast, general)
+
+
+SIM_BAD: dict[str, dict[str, Any]] = {
+    "decreasing": dict(t=np.array([0.0, 0.2, 0.1])),
+    "nan-t": dict(t=np.array([0.0, np.nan, 0.3])),
+    "one-t": dict(t=np.array([0.1])),
+    "2-D": dict(t=np.array([[0.0, 0.1]])),
+    "int-t": dict(t=np.array([0, 1])),
+    "rtol": dict(rtol=-1.0),
+    "rtol-nan": dict(rtol=float("nan")),
+    "max_steps": dict(max_steps=0),
+    "max_steps-huge": dict(max_steps=2**70),
+    "max_steps-bool": dict(max_steps=True),
+    "budget": dict(t=np.array([0.0, 100.0]), method="dopri5", rtol=1e-12, atol=1e-12,
+                   max_steps=50),
+    "method": dict(method="euler"),
+    "q0-nan": dict(q0=(float("nan"), 0.0)),
+    "q0-three": dict(q0=(0.1, 0.2, 0.3)),
+    "q0-str": dict(q0="ab"),
+    "step": dict(method="rk4", step=-0.1),
+    "step-big": dict(method="rk4", step=10.0),
+    "every": dict(output_every=0),
+    "threads": dict(threads=0),
+    "torque": dict(torque=5.0),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SIM_BAD))
+def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
+    """Every bad argument gives the same exception and message through the fast path as
+    through the general path (forced by a q0 array), or the same answer."""
+    a, p = ARMS[1], PLATFORMS["rotating-offset"]
+    args: dict[str, Any] = {"torque": None, "t": np.linspace(0.0, 0.2, 5), **SIM_BAD[name]}
+    torque, t = args.pop("torque"), args.pop("t")
+    rrplane.simulate(a, p, None, np.linspace(0.0, 0.2, 5))  # the caches are filled
+
+    def outcome(q0: Any) -> tuple[str, Any]:
+        try:
+            r = rrplane.simulate(a, p, torque, t, **{"q0": q0, **args})
+        except rrplane.RrplaneError as e:
+            return type(e).__name__, str(e)
+        return "ok", (r.phi1.tolist(), r.accepted.tolist())
+
+    assert outcome((0.1, 0.2)) == outcome(np.array([0.1, 0.2]))
+    assert outcome((0.1, 0.2))[0] != "ok"
