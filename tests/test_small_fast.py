@@ -29,9 +29,9 @@ INLINE = 4096  # rrcore::batch::CHUNK, the binding's INLINE_WORK
 
 PLATFORMS = {
     "fixed": rrplane.Platform.fixed(),
-    "fixed-gravity": rrplane.Platform.fixed(gravity=(0.0, -9.81)),
+    "fixed-gravity": rrplane.Platform(0.0, 0.0, (0.0, -9.81)),
     "rotating": rrplane.Platform.rotating(0.8),
-    "rotating-offset": rrplane.Platform.rotating(-0.6, radius=0.45),
+    "rotating-offset": rrplane.Platform(-0.6, 0.45, (0.0, 0.0)),
     "spin-up": rrplane.Platform.spin_up(1.5, duration=2.0, radius=0.4),
     "station": rrplane.Platform.station(altitude=400e3),
     "station-central": rrplane.Platform.station(altitude=400e3, field="central"),
@@ -244,7 +244,7 @@ def _same_simulation(fast: Any, general: Any) -> None:
         a, b = getattr(fast, k), getattr(general, k)
         assert a.dtype == b.dtype and a.shape == b.shape, k
         np.testing.assert_array_equal(a, b)
-        for flag in ("writeable", "c_contiguous", "owndata"):
+        for flag in ("WRITEABLE", "C_CONTIGUOUS", "OWNDATA"):
             assert a.flags[flag] == b.flags[flag], (k, flag)
         assert (a.base is None) == (b.base is None)
         if a.base is not None:
@@ -310,6 +310,10 @@ SIM_BAD: dict[str, dict[str, Any]] = {
 }
 
 
+#: The arguments of SIM_BAD both paths take (converted, or valid after all).
+SIM_ACCEPTED = {"int-t", "one-t", "step-big"}
+
+
 @pytest.mark.parametrize("name", sorted(SIM_BAD))
 def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
     """Every bad argument gives the same exception and message through the fast path as
@@ -327,4 +331,4 @@ def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
         return "ok", (r.phi1.tolist(), r.accepted.tolist())
 
     assert outcome((0.1, 0.2)) == outcome(np.array([0.1, 0.2]))
-    assert outcome((0.1, 0.2))[0] != "ok"
+    assert (outcome((0.1, 0.2))[0] == "ok") == (name in SIM_ACCEPTED)

@@ -267,7 +267,7 @@ def inverse_dynamics(
     fast = _core.inverse_fast(arm, platform, motion, t, frame, threads, loads, platform_torque,
                               wrt, out)
     if fast is not None:
-        return cast(InverseResult, fast)
+        return fast  # the binding built an InverseResult
     if (loads is False and platform_torque is None and threads is None and wrt is None
             and type(frame) is str and frame == "inertial" and type(t) is np.ndarray
             and type(arm) is Arm and arm.drives is None and type(platform) is Platform

@@ -7,14 +7,13 @@ The torque sources are descriptions, evaluated inside the Rust core at every int
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Literal, cast
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._out import out_arrays
-from ._small import one_design
 from ._params import (
     METHODS,
     Param,
@@ -30,6 +29,7 @@ from ._params import (
     simulate_keywords,
     size,
 )
+from ._small import one_design
 from .errors import ParameterError
 from .model import LAWS, AngleSeries, Arm, Law, Platform
 
@@ -534,7 +534,7 @@ def simulate(
     fast = _core.simulate_fast(arm, platform, torque, t, q0, dq0, method, rtol, atol, step,
                                max_step, max_steps, threads, output_every, platform_torque, out)
     if fast is not None:
-        return cast(SimulationResult, fast)
+        return fast  # the binding built a SimulationResult
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
