@@ -309,7 +309,11 @@ fn plain_count(v: &Bound<'_, PyAny>, least: u64, most: u64) -> Plain<u64> {
     if v.is_none() {
         return Ok(None);
     }
-    let k: u64 = v.cast_exact::<PyInt>().map_err(|_| ())?.extract().map_err(|_| ())?;
+    let k: u64 = v
+        .cast_exact::<PyInt>()
+        .map_err(|_| ())?
+        .extract()
+        .map_err(|_| ())?;
     (least..=most).contains(&k).then_some(Some(k)).ok_or(())
 }
 
@@ -331,7 +335,11 @@ fn plain_pair(v: &Bound<'_, PyAny>) -> Plain<[f64; 2]> {
             let f = f.value();
             return f.is_finite().then_some(f).ok_or(());
         }
-        let i: i64 = x.cast_exact::<PyInt>().map_err(|_| ())?.extract().map_err(|_| ())?;
+        let i: i64 = x
+            .cast_exact::<PyInt>()
+            .map_err(|_| ())?
+            .extract()
+            .map_err(|_| ())?;
         (i.unsigned_abs() <= 1 << 53).then_some(i as f64).ok_or(())
     };
     match items.as_slice() {
@@ -405,7 +413,9 @@ pub(crate) fn simulate_fast<'py>(
             let every = usize::try_from(every).map_err(|_| ())?;
             let q0 = plain_pair(q0)?.unwrap_or([0.0; 2]);
             let dq0 = plain_pair(dq0)?.unwrap_or([0.0; 2]);
-            Ok::<_, ()>((method, rtol, atol, step, max_step, max_steps, every, q0, dq0))
+            Ok::<_, ()>((
+                method, rtol, atol, step, max_step, max_steps, every, q0, dq0,
+            ))
         })();
         let Ok((method, rtol, atol, step, max_step, max_steps, every, q0, dq0)) = plain else {
             return Ok(None);
