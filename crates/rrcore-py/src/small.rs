@@ -494,12 +494,15 @@ pub(crate) fn fill_fresh<R>(
     fill(slices)
 }
 
+/// Two float64 arrays (`M1`, `M2`).
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// Two new float64 arrays of `len` zeros, filled by `fill` before anyone else sees them.
 fn fresh_pair<'py>(
     py: Python<'py>,
     len: usize,
     fill: impl FnOnce(&mut [f64], &mut [f64]) -> PyResult<()>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<ArrayPair<'py>> {
     let pair = [
         PyArray1::<f64>::zeros(py, len, false),
         PyArray1::<f64>::zeros(py, len, false),
