@@ -200,3 +200,31 @@ pub fn checked_len(n: usize, m: usize, what: &str) -> Result<usize> {
         what: format!("{what} ({n} x {m} values)"),
     })
 }
+
+#[cfg(test)]
+mod stop_tests {
+    use super::*;
+    use std::sync::atomic::AtomicUsize;
+
+    static ASKED: AtomicUsize = AtomicUsize::new(0);
+
+    /// Says stop from its third call on.
+    fn third_time() -> bool {
+        ASKED.fetch_add(1, Ordering::Relaxed) >= 2
+    }
+
+    #[test]
+    fn a_polling_flag_asks_while_down_and_stays_raised() {
+        let stop = Stop::polling(third_time);
+        assert!(!stop.raised());
+        assert!(stop.check().is_ok());
+        assert!(stop.raised()); // the third ask raises the flag
+        assert!(stop.raised());
+        assert!(matches!(stop.check(), Err(Error::Cancelled)));
+        assert_eq!(ASKED.load(Ordering::Relaxed), 3); // raised: not asked again
+        let plain = Stop::new();
+        assert!(!plain.raised());
+        plain.raise();
+        assert!(plain.raised());
+    }
+}
