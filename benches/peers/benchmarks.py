@@ -208,8 +208,8 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
                       t_eval=t)
     ok_sp, check_sp = rep.agree("SciPy DOP853 vs itself at 1e-13",
                                 float(np.max(np.abs(sol.y[:4] - tight.y[:4]))), 1e3 * tol)
-    # One trajectory is one task: the default call runs it on rayon's global pool, while
-    # threads=1 builds a one-thread pool per call (its start-up is part of that row).
+    # One trajectory runs on the calling thread whatever `threads` says (Ctrl-C polled by the
+    # computation); both calls are timed to show that the default costs nothing more.
     items: list[Timed] = []
     for method in ("dopri5", "dop853"):
         for threads in (None, 1):
@@ -220,8 +220,8 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
             row = Row(bench, f"rrplane.simulate(method='{method}')",
                       "default" if threads is None else "1", unit="trajectory",
                       note=f"1001 dense outputs; {calls} rhs calls; " + (
-                          "threads=None: the global pool" if threads is None
-                          else "threads=1: a one-thread pool (built once, then reused)"))
+                          "threads=None: the default call" if threads is None
+                          else "threads=1") + "; one trajectory runs on the calling thread")
             err = float(np.max(np.abs(rr_states(res)[:, :4, 0].T - tight.y[:4])))
             ok, row.check = rep.agree(f"rrplane {method} (threads={threads}) vs DOP853 at 1e-13",
                                       err, 1e3 * tol)
@@ -234,7 +234,7 @@ def bench_dopri5(args: argparse.Namespace, rep: Report) -> None:
     rows = rep.timed(items, args.fast_repeat)
     rep.extend(items)
     for method, target in (("dopri5", 300.0), ("dop853", 150.0)):
-        note = "rrplane's default call (one trajectory runs on one thread)"
+        note = "rrplane's default call (one trajectory runs on the calling thread)"
         ratio = speedup(rows["scipy"], rows[f"{method} default"])
         with_one = speedup(rows["scipy"], rows[f"{method} 1"])
         if with_one:
