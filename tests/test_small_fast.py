@@ -9,6 +9,7 @@ the one-trajectory runs: the same trajectory inside a batch of two (run on the p
 
 from __future__ import annotations
 
+import inspect
 import pickle
 import signal
 import subprocess
@@ -332,3 +333,17 @@ def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
 
     assert outcome((0.1, 0.2)) == outcome(np.array([0.1, 0.2]))
     assert (outcome((0.1, 0.2))[0] == "ok") == (name in SIM_ACCEPTED)
+
+
+@pytest.mark.parametrize(("public", "entry"), [
+    (rrplane.inverse_dynamics, rrplane._core.inverse_fast),
+    (rrplane.simulate, rrplane._core.simulate_fast),
+])
+def test_fast_entries_take_every_option_of_the_public_call(public, entry) -> None:
+    # The binding's fast entries see every argument of the public call, in its order, so that
+    # an option added later is either handled there or makes them decline; a new keyword the
+    # entry does not take would be silently ignored by the fast path.
+    names = list(inspect.signature(public).parameters)
+    sig = entry.__text_signature__
+    assert sig is not None
+    assert [p.strip() for p in sig.strip("()").split(",")] == names
