@@ -4,16 +4,18 @@
 //! the same pass, by the same frame.
 
 use super::motion::{with_variant, DesignWork, SharedMotion, StateSource};
-use super::parallel::for_each_chunk;
+use super::parallel::{for_each_chunk, NonFiniteAt, CHUNK};
 use super::Batch;
 use crate::algorithm::gradient::{gradient, gradient_wrench};
 use crate::algorithm::inverse::{
     inertial_with_gradient, platform_terms_with_gradient, Terms, Torques, Trig,
 };
 use crate::algorithm::loads::{self, Bodies, LoadTerms, Loads};
+use crate::columns::{check_reach, check_times};
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::io::store_lanes;
 use crate::lanes::real::{Lanes, Real};
+use crate::lanes::scan::first_nonfinite;
 use crate::lanes::W;
 use crate::model::{Arm, Coeffs, Platform, PlatformState, State};
 
@@ -421,6 +423,52 @@ pub fn inverse_dynamics_with_loads_until(
     const SCANNED: [&str; 6] = ["M1", "M2", "Fx", "Fy", "Mz", "M0"];
     match bad {
         Some(at) => Err(batch.nonfinite(SCANNED[at.buf], at)),
+        None => Ok(()),
+    }
+}
+
+/// The inertial-frame torques of one design at its times (at most [`CHUNK`] of them), for a
+/// caller that has already checked the design's arm, platform and motion law each by its own
+/// `validate` with `n = 1` (the binding does so once per frozen model object): the per-call
+/// checks left are those that join them (the reach) and the times. The
+/// torques are [`inverse_dynamics_with_loads_until`]'s bit for bit: the same chunk kernel on
+/// the same one chunk, here on the calling thread without the chunk table, and the same
+/// error on a non-finite torque.
+///
+/// # Errors
+/// [`Error::Shape`] if the batch is not of one design, has more than [`CHUNK`] samples or an
+/// output is not of its length; the times' and the reach's errors; [`Error::NonFinite`].
+pub fn inverse_one_checked(batch: &Batch<'_>, m1: &mut [f64], m2: &mut [f64]) -> Result<()> {
+    let len = batch.motion.t.len();
+    if batch.motion.n != 1 || len > CHUNK {
+        return Err(Error::Shape {
+            name: "batch".into(),
+            got: batch.motion.samples(),
+            expected: format!("one design of at most {CHUNK} samples"),
+        });
+    }
+    check_times("t", batch.motion.t, 1)?;
+    check_reach(&batch.arm, &batch.platform, 1)?;
+    check_out("M1", m1, len)?;
+    check_out("M2", m2, len)?;
+    let shared = batch.motion.shared();
+    let with = Outputs {
+        terms: false,
+        loads: false,
+        load_terms: false,
+    };
+    let mut bufs = [m1, m2];
+    inverse_chunk(batch, Frame::Inertial, shared.as_ref(), with, 0, &mut bufs);
+    // The lowest sample first, M1 before M2 at a sample: as the general path reports it.
+    let bad = (0..2)
+        .filter_map(|i| first_nonfinite(bufs[i]).map(|j| (j, i)))
+        .min();
+    match bad {
+        Some((index, buf)) => {
+            let value = bufs[buf][index];
+            let at = NonFiniteAt { index, buf, value };
+            Err(batch.nonfinite(["M1", "M2"][buf], at))
+        }
         None => Ok(()),
     }
 }

@@ -54,7 +54,8 @@ pub use drives::{
 pub use free_inverse::{inverse_free, inverse_free_until, FreeInverseOut};
 pub use inverse::{
     inverse_dynamics, inverse_dynamics_until, inverse_dynamics_with_loads,
-    inverse_dynamics_with_loads_until, Frame, InverseOut, LoadsOut, LOAD_NAMES, TERM_NAMES,
+    inverse_dynamics_with_loads_until, inverse_one_checked, Frame, InverseOut, LoadsOut,
+    LOAD_NAMES, TERM_NAMES,
 };
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
 pub use parallel::CHUNK;

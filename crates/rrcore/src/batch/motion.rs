@@ -40,12 +40,7 @@ impl MotionBatch<'_> {
         }
         check_times("t", self.t, 1)?;
         checked_len(self.n, self.t.len(), "the designs' time series")?;
-        match &self.motion {
-            MotionColumns::Cycloidal(law) => law.validate(self.n),
-            MotionColumns::PointToPoint(law) => law.validate(self.n),
-            MotionColumns::Spline(law) => law.validate(self.n),
-            MotionColumns::States(states) => states.validate(self.n, self.t.len()),
-        }
+        self.motion.validate(self.n, self.t.len())
     }
 
     /// Number of samples, `n * T` (saturating; [`MotionBatch::validate`] refuses a batch

@@ -596,3 +596,62 @@ fn overflowing_loads_are_flagged_nonfinite() {
     assert_eq!(red[8], vec![0.0, 1.0], "M0_rms {:?}", lr[3]);
     assert!(lr[3][1].is_infinite() && lr[3][0].is_finite());
 }
+
+/// `inverse_one_checked` against the general entry on one design: the same bits, and on a
+/// non-finite torque, bad times or an arm reaching the centre the same error.
+#[test]
+fn the_one_design_entry_is_the_general_path() {
+    let general = |b: &Batch<'_>| {
+        let len = b.motion.samples();
+        let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
+        let out = InverseOut {
+            m1: &mut m1,
+            m2: &mut m2,
+            terms: None,
+        };
+        inverse_dynamics(b, Frame::Inertial, out).map(|()| (m1, m2))
+    };
+    let one = |b: &Batch<'_>| {
+        let len = b.motion.t.len();
+        let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
+        inverse_one_checked(b, &mut m1, &mut m2).map(|()| (m1, m2))
+    };
+    for (omega, nt) in [(0.3, 1), (-2.0, 7), (1e200, 5), (5.0, CHUNK)] {
+        let mut o = owned(1, nt.max(2));
+        o.omega[0] = omega;
+        o.t.truncate(nt);
+        if nt == 1 {
+            o.t[0] = 0.37;
+        }
+        let b = batch(&o);
+        let (g, h) = (general(&b), one(&b));
+        match (&g, &h) {
+            (Ok((g1, g2)), Ok((h1, h2))) => {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!((bits(g1), bits(g2)), (bits(h1), bits(h2)), "omega {omega}");
+            }
+            // Debug text: the value in a non-finite error may be NaN (never equal to itself).
+            _ => assert_eq!(format!("{g:?}"), format!("{h:?}"), "omega {omega}"),
+        }
+        assert_eq!(g.is_err(), omega == 1e200);
+    }
+    // Times out of order, and a central field the arm reaches: the general path's errors.
+    let mut o = owned(1, 4);
+    o.t.swap(1, 2);
+    let b = batch(&o);
+    assert_eq!(one(&b).unwrap_err(), general(&b).unwrap_err());
+    let o = owned(1, 4);
+    let mut b = batch(&o);
+    b.platform = PlatformColumns {
+        radius: &[1.0],
+        gradient_mu: Some(&[1.0]),
+        ..b.platform
+    };
+    assert!(matches!(one(&b).unwrap_err(), Error::Parameter { .. }));
+    assert_eq!(one(&b).unwrap_err(), general(&b).unwrap_err());
+    // Not one design, or more than one chunk: refused, not computed.
+    let o = owned(2, 4);
+    assert!(matches!(one(&batch(&o)).unwrap_err(), Error::Shape { .. }));
+    let o = owned(1, CHUNK + 1);
+    assert!(matches!(one(&batch(&o)).unwrap_err(), Error::Shape { .. }));
+}

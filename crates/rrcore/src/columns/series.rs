@@ -58,6 +58,18 @@ pub enum MotionColumns<'a> {
     States(StateColumns<'a>),
 }
 
+impl MotionColumns<'_> {
+    /// Checks the motion's columns for `n` designs at `nt` times (each law's own rule).
+    pub fn validate(&self, n: usize, nt: usize) -> Result<()> {
+        match self {
+            MotionColumns::Cycloidal(law) => law.validate(n),
+            MotionColumns::PointToPoint(law) => law.validate(n),
+            MotionColumns::Spline(law) => law.validate(n),
+            MotionColumns::States(states) => states.validate(n, nt),
+        }
+    }
+}
+
 /// Where the motor torques come from, over a batch.
 #[derive(Debug, Clone, Copy)]
 pub enum TorqueColumns<'a> {
