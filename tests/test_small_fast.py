@@ -9,11 +9,13 @@ the one-trajectory runs: the same trajectory inside a batch of two (run on the p
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import pickle
 import signal
 import subprocess
 import sys
+import threading
 import time
 from typing import Any
 
@@ -64,6 +66,8 @@ def _same_result(fast: Any, general: Any) -> None:
     assert type(fast) is type(general) is rrplane.InverseResult
     assert list(vars(fast)) == list(vars(general))
     assert repr(fast) == repr(general)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.M1 = general.M1
     back = pickle.loads(pickle.dumps(fast))
     np.testing.assert_array_equal(back.M1, fast.M1)
     assert back.frame == "inertial" and back.terms is None
@@ -174,6 +178,69 @@ def test_fast_entry_leaves_every_other_call_to_the_general_path() -> None:
         assert _core.inverse_fast(a, q, law, t, *base.values()) is None
     r = rrplane.inverse_dynamics(drives, p, law, t)
     assert r.tau1 is not None  # the general path's result, with the drives
+
+
+def test_one_design_holds_only_groups_the_core_accepts() -> None:
+    """A column group the core's own check refuses (here built directly, past the model
+    objects' checks) is not held as a OneDesign: its calls take the general path, which says
+    why. The same group with good values is held."""
+    one = np.array([1.0])
+    good = dict(l1=one, l2=one, m1=one, m2=one)
+    assert _core.one_design(_core.ArmColumns(**good)) is not None
+    for k, v in (("l1", -1.0), ("m2", np.nan), ("l2", 0.0)):
+        assert _core.one_design(_core.ArmColumns(**{**good, k: np.array([v])})) is None, k
+    law = dict(A1=one, A2=one, omega0=one)
+    assert _core.one_design(_core.LawColumns(**law)) is not None
+    assert _core.one_design(_core.LawColumns(**{**law, "omega0": np.array([-1.0])})) is None
+
+
+def test_times_a_detached_run_is_writing_are_left_to_the_general_path() -> None:
+    """While a run with the GIL released writes an array (``out=``), the fast entry reads its
+    times through rust-numpy's borrow tracking: times that are (a view of) that array take
+    the general path (None here), other times are still answered, bitwise the general path.
+    With no such run, the times are read directly."""
+    arm, p, law = ARMS[0], PLATFORMS["rotating"], LAWS[0]
+    n = 4_000_000
+    big_t = np.linspace(0.0, 1.0, n)
+    m1, m2 = np.empty(n), np.empty(n)
+    t = np.linspace(0.0, 1.0, 5)
+    expected = _general(arm, p, law, t)
+    rrplane.inverse_dynamics(arm, p, law, t)  # the caches are filled
+    args = ("inertial", None, False, None, None, None)
+    assert _core.detached_runs() == 0
+
+    def writer() -> None:
+        rrplane.inverse_dynamics(arm, p, law, big_t, out=(m1, m2), threads=2)
+
+    refused = answered = 0
+    deadline = time.monotonic() + 120.0
+    while (refused < 3 or answered < 3) and time.monotonic() < deadline:
+        # One run per thread: the count of detached runs rises once and falls once, so a call
+        # between two readings above zero was made while the run was writing.
+        th = threading.Thread(target=writer)
+        th.start()
+        while th.is_alive() and (refused < 3 or answered < 3):
+            if _core.detached_runs() == 0:
+                time.sleep(0.0005)
+                continue
+            try:
+                busy = _core.inverse_fast(arm, p, law, m1[:5], *args)
+            except rrplane.RrplaneError:
+                busy = "read"  # the run had ended: m1 held torques, not times
+            other = _core.inverse_fast(arm, p, law, t, *args)
+            if _core.detached_runs() == 0:
+                continue  # the run may have ended in between: no conclusion
+            assert busy is None
+            refused += 1
+            assert other is not None
+            np.testing.assert_array_equal(other.M1, expected.M1)
+            np.testing.assert_array_equal(other.M2, expected.M2)
+            answered += 1
+        th.join()
+    assert refused >= 3 and answered >= 3
+    assert _core.detached_runs() == 0
+    again = _core.inverse_fast(arm, p, law, t, *args)
+    np.testing.assert_array_equal(again.M1, expected.M1)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -426,6 +426,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add_function(wrap_pyfunction!(small::inverse_one, m)?)?;
     m.add_function(wrap_pyfunction!(small::inverse_fast, m)?)?;
+    m.add_function(wrap_pyfunction!(small::detached_runs, m)?)?;
     m.add_function(wrap_pyfunction!(small::register_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate_fast, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::register_simulate, m)?)?;

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use rrcore::error::Stop;
 use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{channel, RecvTimeoutError};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
@@ -92,6 +93,33 @@ pub fn pool(py: Python<'_>, k: usize) -> PyResult<Arc<rayon::ThreadPool>> {
     Ok(p)
 }
 
+/// Runs of this module in progress with the GIL released, in any thread ([`run`],
+/// [`run_here`]: the only code of ours that writes arrays without the GIL).
+static DETACHED: AtomicUsize = AtomicUsize::new(0);
+
+/// How many runs of this module are in progress with the GIL released. Zero, read with the
+/// GIL held, stays zero until this thread releases the GIL: no array is then being written
+/// by this module, and a small call may read its times without rust-numpy's borrow tracking.
+pub fn detached_runs() -> usize {
+    DETACHED.load(Ordering::SeqCst)
+}
+
+/// Counts a detached run in [`DETACHED`] for its lifetime (a panic included).
+struct Detached;
+
+impl Detached {
+    fn new() -> Self {
+        DETACHED.fetch_add(1, Ordering::SeqCst);
+        Detached
+    }
+}
+
+impl Drop for Detached {
+    fn drop(&mut self) {
+        DETACHED.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
 /// Runs `f` with the GIL released, on a pool of `threads` threads when given (else rayon's
 /// global pool, sized by RAYON_NUM_THREADS or the core count), mapping errors.
 ///
@@ -108,6 +136,7 @@ pub fn run<T: Send>(
     let pool = threads.map(|k| pool(py, k)).transpose()?;
     let stop = Stop::new();
     let mut pending: Option<PyErr> = None;
+    let _counted = Detached::new();
     let outcome = py.detach(|| match &pool {
         Some(p) => p.in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
         None => rayon::in_place_scope(|s| wait_for(s, f, &stop, &mut pending)),
@@ -199,6 +228,7 @@ pub fn run_here<T: Send>(
     f: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
 ) -> PyResult<T> {
     let stop = Stop::polling(poll_here);
+    let _counted = Detached::new();
     let (outcome, interrupt) = py.detach(|| {
         // Nested runs (a signal handler's own call) keep and restore the outer run's state.
         let outer = HERE.replace(Some(Instant::now()));

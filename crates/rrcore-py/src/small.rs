@@ -18,7 +18,6 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyDict, PyString, PyTuple, PyType};
 use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch};
-use rrcore::error::NEVER;
 
 /// The fields this path knows, per schema, in the order [`OneDesign`] holds them (its `arm`,
 /// `platform` and `motion` read them by position). A group with any other field set (a field
@@ -57,7 +56,8 @@ const KNOWN: [(&str, &[&str]); 4] = [
 ];
 
 /// One design's group (arm, platform or law): each known field's single value (None when
-/// unset), in the order of its [`KNOWN`] list, so that a call reads them by position.
+/// unset), in the order of its [`KNOWN`] list, so that a call reads them by position. Every
+/// `OneDesign` passed its group's core `validate` at construction ([`one_design`]).
 #[pyclass(frozen, module = "rrplane._core")]
 pub struct OneDesign {
     schema: &'static Schema,
@@ -167,7 +167,21 @@ pub fn one_design<'py>(
                 Some(_) => return Ok(None),
             }
         }
-        Ok(Some(Bound::new(py, OneDesign { schema, values })?))
+        let held = OneDesign { schema, values };
+        // The core's own rule for the group, once: a call then checks only what joins the
+        // groups and the times (`batch::inverse_one_checked`). A group it refuses is not held,
+        // and its calls take the general path, which says why.
+        let checked = if schema.class == ARM.class {
+            held.arm().validate(1)
+        } else if schema.class == PLATFORM.class {
+            held.platform().validate(1)
+        } else {
+            held.motion().validate(1, 1)
+        };
+        if checked.is_err() {
+            return Ok(None);
+        }
+        Ok(Some(Bound::new(py, held)?))
     })
 }
 
@@ -448,30 +462,41 @@ pub(crate) fn fast_times<'py>(
     (aligned && t.is_c_contiguous() && len > 0 && len <= most).then(|| t.clone())
 }
 
-/// `object.__new__` and `object.__setattr__`, looked up once.
-static OBJECT: PyOnceLock<(Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
-
-/// A new instance of the dataclass `class` whose `__dict__` is `dict`, made by
-/// `object.__new__(class)` and `object.__setattr__(r, "__dict__", dict)` (the frozen
-/// dataclass's `__init__` costs thirteen `object.__setattr__` calls).
+/// A new instance of the dataclass `class` whose `__dict__` is `dict`: what
+/// `object.__new__(class)` and `object.__setattr__(r, "__dict__", dict)` do, by the C API's
+/// `PyType_GenericNew` and `PyObject_GenericSetAttr` (the frozen dataclass's `__init__` costs
+/// thirteen `object.__setattr__` calls, and two calls through Python a tenth of a small call).
+#[allow(unsafe_code)]
 pub fn instance<'py>(
     py: Python<'py>,
     class: &Bound<'py, PyType>,
     dict: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (new, set) = match OBJECT.get(py) {
-        Some(f) => f,
-        None => {
-            let object = py.get_type::<pyo3::types::PyAny>();
-            let f = (
-                object.getattr("__new__")?.unbind(),
-                object.getattr("__setattr__")?.unbind(),
-            );
-            OBJECT.get_or_init(py, || f)
-        }
+    use pyo3::ffi;
+    // SAFETY: `class` is a type object (held by the caller, so alive); `PyType_GenericNew`
+    // is `object.__new__` without its argument check (it takes none here) and ignores its
+    // argument pointers; it returns a new reference or NULL with an exception set.
+    let obj = unsafe {
+        let new = ffi::PyType_GenericNew(
+            class.as_ptr().cast(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+        );
+        Bound::from_owned_ptr_or_err(py, new)?
     };
-    let obj = new.bind(py).call1((class,))?;
-    set.bind(py).call1((&obj, intern!(py, "__dict__"), dict))?;
+    // SAFETY: three live objects; the generic setattr finds the class's `__dict__` descriptor
+    // (a dataclass without slots has one), as `object.__setattr__` does, and returns -1 with
+    // an exception set on failure.
+    let r = unsafe {
+        ffi::PyObject_GenericSetAttr(
+            obj.as_ptr(),
+            intern!(py, "__dict__").as_ptr(),
+            dict.as_ptr(),
+        )
+    };
+    if r < 0 {
+        return Err(PyErr::fetch(py));
+    }
     Ok(obj)
 }
 
@@ -513,6 +538,36 @@ fn fresh_pair<'py>(
     })?;
     let [a1, a2] = pair;
     Ok((a1, a2))
+}
+
+/// How many runs of this module are in progress with the GIL released, in any thread
+/// (diagnostics: while none is, a small call reads its times without rust-numpy's borrow
+/// tracking).
+#[pyfunction]
+pub fn detached_runs() -> usize {
+    crate::run::detached_runs()
+}
+
+/// `f` of the values of `times` (a [`fast_times`] array), or None when they cannot be read
+/// now (the caller then takes the general path, which says why).
+///
+/// An array another call of this module is writing right now (an `out=` of a run with the
+/// GIL released) must be refused as by the general path: while such a run exists, the times
+/// are borrowed through rust-numpy's tracking, which sees it. While none does (the usual
+/// case), nothing of ours can be writing them, and none can start while this thread holds the
+/// GIL: they are read directly, without the tracking's registration (a tenth of a small call).
+#[allow(unsafe_code)]
+fn with_times<R>(times: &Bound<'_, PyArray1<f64>>, f: impl FnOnce(&[f64]) -> R) -> Option<R> {
+    if crate::run::detached_runs() == 0 {
+        // SAFETY: no run of this module is in progress with the GIL released (the only code of
+        // ours that writes arrays without the GIL), and this thread holds the GIL while `f`
+        // runs (`f` does not release it): no writer of ours exists while the slice lives.
+        let ts = unsafe { times.as_slice() }.ok()?;
+        Some(f(ts))
+    } else {
+        let ro = times.try_readonly().ok()?;
+        Some(f(ro.as_slice().ok()?))
+    }
 }
 
 /// The plain call `inverse_dynamics(arm, platform, motion, t)` of one design as one entry: the
@@ -565,37 +620,28 @@ pub fn inverse_fast<'py>(
         let Some(times) = fast_times(t, INLINE_WORK) else {
             return Ok(None);
         };
-        // The times are borrowed through rust-numpy's tracking: an array another call is
-        // writing right now (an `out=` of a run with the GIL released) is refused here as by
-        // the general path, which then says so.
-        let Ok(times_ro) = times.try_readonly() else {
-            return Ok(None);
-        };
-        let Ok(ts) = times_ro.as_slice() else {
-            return Ok(None);
-        };
-        let len = ts.len();
-        let (a, p, m) = (a.get(), p.get(), m.get());
-        let batch = Batch {
-            arm: a.arm(),
-            platform: p.platform(),
-            motion: MotionBatch {
-                n: 1,
-                motion: m.motion(),
-                t: ts,
-            },
-        };
-        let (a1, a2) = fresh_pair(py, len, |m1, m2| {
-            let out = InverseOut {
-                m1,
-                m2,
-                terms: None,
+        let Some(pair) = with_times(&times, |ts| {
+            let len = ts.len();
+            let (a, p, m) = (a.get(), p.get(), m.get());
+            let batch = Batch {
+                arm: a.arm(),
+                platform: p.platform(),
+                motion: MotionBatch {
+                    n: 1,
+                    motion: m.motion(),
+                    t: ts,
+                },
             };
-            // Inline with the GIL held: at most INLINE_WORK samples, a few tens of us at most
-            // (no Ctrl-C poll needed), and the same chunk as on any number of threads.
-            batch::inverse_dynamics_with_loads_until(&batch, Frame::Inertial, out, None, &NEVER)
-                .map_err(|e| to_py(py, e))
-        })?;
+            fresh_pair(py, len, |m1, m2| {
+                // Inline with the GIL held: at most INLINE_WORK samples, a few tens of us at
+                // most (no Ctrl-C poll needed), and the same chunk as on any number of threads;
+                // the groups were checked when their OneDesign was made.
+                batch::inverse_one_checked(&batch, m1, m2).map_err(|e| to_py(py, e))
+            })
+        }) else {
+            return Ok(None);
+        };
+        let (a1, a2) = pair?;
         let d = fast.template.bind(py).copy()?;
         d.set_item(intern!(py, "t"), times)?;
         d.set_item(intern!(py, "M1"), a1)?;
