@@ -236,18 +236,9 @@ pub fn inverse_derivatives(
     inverse_derivatives_until(batch, frame, wrt, with_loads, out, &NEVER)
 }
 
-/// Number of output buffers per direction.
-pub fn outputs_per_direction(with_loads: bool) -> usize {
-    if with_loads {
-        6
-    } else {
-        2
-    }
-}
-
 /// Writes the derivatives of the motor torques (and with `with_loads` of the loads `Fx Fy Mz
 /// M0`) with respect to each parameter of `wrt`, in the formulation `frame`: buffer
-/// `d * q + i` (q = [`outputs_per_direction`]) holds output `i` of [`DERIVATIVE_NAMES`]
+/// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`DERIVATIVE_NAMES`]
 /// differentiated along `wrt[d]`, `n * T` values design-major. A homogeneous bar's default
 /// centre and inertia follow its length and mass (`c = l/2`, `J = m l^2/12`), as they do in a
 /// sweep. The explicit joint states' names ([`STATE_PARAMS`]) give at every sample the

@@ -55,6 +55,27 @@ fn shared_kinematics(batch: &Batch<'_>) -> bool {
     nt <= MAX_TIMES && one(batch.arm.l1) && platform && motion
 }
 
+/// `|x|` per lane (one AND of the sign bit; `max(x, -x)` is two operations and a NaN fix-up).
+#[inline(always)]
+fn abs(x: Lanes<W>) -> Lanes<W> {
+    Lanes(x.0.map(f64::abs))
+}
+
+/// The larger of `a` and `b` per lane, by one compare-select (the processor's `max`), not
+/// `f64::max`'s NaN rule (three operations): a NaN here is never lost, since every sample's
+/// `m1`, `m2`, `p1`, `p2` also enters a sum, which then is NaN too and sends the design to
+/// the direct path.
+#[inline(always)]
+fn peak_of(a: Lanes<W>, b: Lanes<W>) -> Lanes<W> {
+    Lanes(std::array::from_fn(|i| {
+        if a.0[i] > b.0[i] {
+            a.0[i]
+        } else {
+            b.0[i]
+        }
+    }))
+}
+
 impl Linear {
     /// The shared regressor of `batch`, or None when the designs do not share their
     /// kinematics (see [`shared_kinematics`]).
@@ -98,16 +119,9 @@ impl Linear {
             rate: [col()?, col()?],
         };
         let (l1, platform) = (batch.arm.l1[0], batch.platform.get(0));
-        for j in 0..nt {
-            let s = State {
-                phi1: x[0][j],
-                phi2: x[1][j],
-                dphi1: x[2][j],
-                dphi2: x[3][j],
-                ddphi1: x[4][j],
-                ddphi2: x[5][j],
-            };
-            let r = rows(l1, &platform.state_at(t[j]), &s, &Trig::new(s.phi1, s.phi2));
+        for (j, &tj) in t.iter().enumerate() {
+            let s = State::from_columns(&x, j);
+            let r = rows(l1, &platform.state_at(tj), &s, &Trig::new(s.phi1, s.phi2));
             for q in 0..BASE {
                 lin.y[q][j] = r.m1[q];
                 lin.y[BASE + q][j] = r.m2[q];
@@ -152,9 +166,9 @@ impl Linear {
             let w = sp(weights[j]);
             let p1 = m1 * sp(r0[j]);
             let p2 = m2 * sp(r1[j]);
-            let v = [m1.max(-m1), m2.max(-m2), p1.max(-p1), p2.max(-p2)];
+            let v = [abs(m1), abs(m2), abs(p1), abs(p2)];
             for (pk, x) in peak.iter_mut().zip(v) {
-                *pk = pk.max(x);
+                *pk = peak_of(*pk, x);
             }
             sum[0] = sum[0] + w * m1 * m1;
             sum[1] = sum[1] + w * m2 * m2;

@@ -53,14 +53,7 @@ pub(crate) fn for_each_sample<D, const N: usize>(
             let Some((_, ctx)) = current.as_ref() else {
                 unreachable!("the design's context was just made")
             };
-            let x = State {
-                phi1: states[0][i],
-                phi2: states[1][i],
-                dphi1: states[2][i],
-                dphi2: states[3][i],
-                ddphi1: states[4][i],
-                ddphi2: states[5][i],
-            };
+            let x = State::from_columns(&states, i);
             for (o, v) in sample(ctx, t[j], &x).into_iter().enumerate() {
                 bufs[o][q] = v;
             }

@@ -26,6 +26,23 @@ pub struct State<R> {
     pub ddphi2: R,
 }
 
+impl State<f64> {
+    /// Sample `j` of the six state columns `x` (the first six), in
+    /// [`crate::batch::STATE_NAMES`] order (`phi1`, `phi2`, `dphi1`, `dphi2`, `ddphi1`,
+    /// `ddphi2`).
+    #[inline(always)]
+    pub fn from_columns<C: AsRef<[f64]>>(x: &[C], j: usize) -> Self {
+        State {
+            phi1: x[0].as_ref()[j],
+            phi2: x[1].as_ref()[j],
+            dphi1: x[2].as_ref()[j],
+            dphi2: x[3].as_ref()[j],
+            ddphi1: x[4].as_ref()[j],
+            ddphi2: x[5].as_ref()[j],
+        }
+    }
+}
+
 /// `phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)`: each bar goes from its
 /// start angle `phi_i0` by `A_i` over `T = 2 pi / omega0`, at rest at both ends (and, as the
 /// paper's formula does, keeps going past one period).
