@@ -88,26 +88,24 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
                 rrplane.simulate(arm, plat, None, t_sim, q0=(0.1, 0.2), method=method)
         return run
 
-    def core_sim(method: str) -> Any:
-        """The integration alone: the core's entry with prepared columns."""
-        n, cols = 1, (arm.columns(()), plat.columns(()))
-        init = _core.InitialColumns(phi1=np.array([0.1]), phi2=np.array([0.2]),
-                                    dphi1=np.array([0.0]), dphi2=np.array([0.0]))
-        torque = _core.TorqueColumns()
+    def bare_sim(method: str) -> Any:
+        """The same call over a span of 1 us: one or two steps, so its time is the call's
+        own (validation, the binding, the result), the integration's being negligible."""
+        t_bare = np.array([0.0, 1e-6])
 
         def run() -> None:
             for _ in range(calls // 10):
-                _core.simulate(n, cols[0], cols[1], "zero", torque, init, t_sim, method=method)
+                rrplane.simulate(arm, plat, None, t_bare, q0=(0.1, 0.2), method=method)
         return run
 
     for method in ("rk4", "dopri5"):
         items.append(Timed(f"sim {method}", Row(
             bench, f"rrplane.simulate, {method}, 11 output times (0.1 s)", "1", unit="call",
             note="CPU time"), cpu_timed(sim_calls(method)), calls // 10))
-        items.append(Timed(f"core {method}", Row(
-            bench, f"  the same integration, _core.simulate alone ({method})", "1", unit="call",
-            note="CPU time; prepared columns: the integration and the binding"),
-            cpu_timed(core_sim(method)), calls // 10))
+        items.append(Timed(f"bare {method}", Row(
+            bench, f"  the same call over 1 us (the call's own cost, {method})", "1",
+            unit="call", note="CPU time; one or two steps: the integration is negligible"),
+            cpu_timed(bare_sim(method)), calls // 10))
     rows = rep.timed(items, args.fast_repeat)
     rep.extend(items)
     pin_t = rows["pin"].seconds
@@ -117,11 +115,12 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
                    2 * pin_t / rr_t if (pin_t and rr_t) else None, 1.0,
                    "1.0 = within 2x of one rnea call")
     for method in ("rk4", "dopri5"):
-        s, c = rows[f"sim {method}"].seconds, rows[f"core {method}"].seconds
+        s, c = rows[f"sim {method}"].seconds, rows[f"bare {method}"].seconds
         if s and c:
-            rep.target(f"simulate {method}: 30 us / (call - integration)",
-                       30e-6 / max(s - c, 1e-9), 1.0,
-                       f"overhead {1e6 * (s - c):.1f} us over the core's {1e6 * c:.1f} us")
+            rep.target(f"simulate {method}: 30 us / the call's own cost",
+                       30e-6 / c, 1.0,
+                       f"{1e6 * c:.1f} us per call without integration; "
+                       f"{1e6 * s:.1f} us with 0.1 s of it")
 
 
 def bench_out(args: argparse.Namespace, rep: Report) -> None:
