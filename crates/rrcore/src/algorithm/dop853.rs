@@ -12,10 +12,10 @@ use super::integrate::{initial_step, step_guard, within_budget, Failure, Ode, St
 use crate::error::Stop;
 
 #[allow(clippy::excessive_precision)] // the constants as Hairer publishes them
-mod tableau {
+pub(crate) mod tableau {
     /// Nodes `c_i` of the 16 stages (12 of the step, the FSAL stage 12 at `c = 1`, 3 for the
     /// dense output).
-    pub(super) const C: [f64; 16] = [
+    pub(crate) const C: [f64; 16] = [
         0.0,
         0.526001519587677318785587544488e-01,
         0.789002279381515978178381316732e-01,
@@ -34,7 +34,7 @@ mod tableau {
         0.777777777777777777777777777778,
     ];
     /// The nonzero `a_ij` of each stage as `(j, a_ij)`; row 12 is the solution's weights `b_j`.
-    pub(super) const A: [&[(usize, f64)]; 16] = [
+    pub(crate) const A: [&[(usize, f64)]; 16] = [
         &[],
         &[(0, 5.26001519587677318785587544488e-2)],
         &[
@@ -148,13 +148,13 @@ mod tableau {
         ],
     ];
     /// The third-order estimator's weights `bhh` (Hairer's), subtracted from `b` at stages 0, 8, 11.
-    pub(super) const BHH: [(usize, f64); 3] = [
+    pub(crate) const BHH: [(usize, f64); 3] = [
         (0, 0.244094488188976377952755905512),
         (8, 0.733846688281611857341361741547),
         (11, 0.220588235294117647058823529412e-1),
     ];
     /// The fifth-order error estimator's weights `er` (nonzero at stages 0 and 5..=11).
-    pub(super) const E5: [(usize, f64); 8] = [
+    pub(crate) const E5: [(usize, f64); 8] = [
         (0, 0.1312004499419488073250102996e-1),
         (5, -0.1225156446376204440720569753e+1),
         (6, -0.4957589496572501915214079952),
@@ -165,7 +165,7 @@ mod tableau {
         (11, -0.2235530786388629525884427845e-1),
     ];
     /// The dense output's coefficients `d_4..d_7` (rows) over the 16 stages (nonzero at 0, 5..=15).
-    pub(super) const D: [[(usize, f64); 12]; 4] = [
+    pub(crate) const D: [[(usize, f64); 12]; 4] = [
         [
             (0, -0.84289382761090128651353491142e+1),
             (5, 0.56671495351937776962531783590),

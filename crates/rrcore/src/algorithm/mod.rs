@@ -20,6 +20,7 @@ pub mod forward;
 pub mod free;
 pub mod gradient;
 pub mod integrate;
+pub(crate) mod integrate_lanes;
 pub mod inverse;
 pub mod kinematics;
 pub mod loads;

@@ -4,6 +4,7 @@
 //! gravity gradient run one design at a time ([`scalar`]); so do free platforms, with three
 //! coordinates ([`free`], docs/theory.md §13).
 
+mod adaptive_lanes;
 mod free;
 mod lanes;
 mod scalar;
@@ -17,6 +18,7 @@ use crate::columns::{
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
+use adaptive_lanes::{AdaptiveChunk, ADAPTIVE_CHUNK};
 use lanes::{Rk4Group, RK4_LANES};
 use rayon::prelude::*;
 use scalar::ScalarDesign;
@@ -351,12 +353,42 @@ pub fn simulate_every(
         }
         _ => false,
     };
-    let lanes = matches!(method, Method::Rk4 { .. })
-        && !matches!(batch.torque, TorqueColumns::Sampled { .. })
+    let lane_sources = !matches!(batch.torque, TorqueColumns::Sampled { .. })
         && !batch.platform.has_gradient()
         && !plan_gradient
         && batch.drives.is_none();
-    if let (true, Method::Rk4 { step, max_steps }) = (lanes, method) {
+    let lanes = matches!(method, Method::Rk4 { .. }) && lane_sources;
+    if adaptive_lanes::qualifies(batch, &method, lane_sources, &t_out) {
+        // dopri5 and DOP853 with the same sources: designs in lanes, each lane with its own
+        // steps (docs/theory.md §21); a lane that finishes takes the next design of its chunk.
+        rows.par_chunks_mut(ADAPTIVE_CHUNK)
+            .zip(stats.par_chunks_mut(ADAPTIVE_CHUNK))
+            .enumerate()
+            .for_each(|(g, (rows, stats))| {
+                let first = g * ADAPTIVE_CHUNK;
+                if stop.raised() {
+                    return;
+                }
+                let r = simd::dispatch(AdaptiveChunk {
+                    batch,
+                    t_out: &t_out,
+                    method,
+                    stop,
+                    first,
+                    rows,
+                    stats,
+                });
+                if let Some((b, f)) = r {
+                    report(&|p| p.fail(b, f.clone()));
+                }
+                for (l, row) in rows.iter().enumerate() {
+                    if let Some(at) = row_nonfinite(first + l, nt, row) {
+                        report(&|p| p.bad(at));
+                        break;
+                    }
+                }
+            });
+    } else if let (true, Method::Rk4 { step, max_steps }) = (lanes, method) {
         // RK4 with a law-based (or no) torque: groups of designs in vector lanes.
         rows.par_chunks_mut(RK4_LANES)
             .zip(stats.par_chunks_mut(RK4_LANES))

@@ -1,0 +1,688 @@
+//! Adaptive integration of `W` systems in vector lanes, each lane with its own time, step
+//! size, acceptance and output times (docs/theory.md §21).
+//!
+//! The scalar integrators ([`super::integrate::dopri5`], [`super::dop853::dop853`]) step one
+//! system; here `W` systems share each right-hand side evaluation (one [`Lanes`] call), while
+//! everything that decides a step is per lane: the step `h`, the error norm, accept or reject,
+//! the next output index, the step budget and the failure. A lane's arithmetic is the scalar
+//! integrator's, operation for operation (lane operations are element-wise IEEE arithmetic),
+//! so a lane's trajectory is the scalar one bit for bit, whatever the other lanes hold. When a
+//! lane's system is done (or fails), the lane takes the next system of the chunk
+//! ([`LaneProblem::load`]); lanes with nothing left idle with a zero step.
+
+use super::dop853::tableau::{A, BHH, C, D, E5};
+use super::integrate::{step_guard, within_budget, Failure, Stats, Tolerances};
+use crate::error::Stop;
+use crate::lanes::real::{Lanes, Real};
+
+/// A system `y' = f(t, y)` in `W` lanes, each lane at its own time.
+pub(crate) trait LaneOde<const N: usize, const W: usize> {
+    /// The derivative of every lane at its `(t, y)`.
+    fn rhs(&self, t: Lanes<W>, y: &[Lanes<W>; N]) -> [Lanes<W>; N];
+}
+
+/// The systems integrated, `items` of them, and where their results go.
+pub(crate) trait LaneProblem<const N: usize, const W: usize>: LaneOde<N, W> {
+    /// Puts system `item` into lane `lane` (its parameters); returns its initial state.
+    fn load(&mut self, lane: usize, item: usize) -> [f64; N];
+    /// The state of system `item` at output time `j`.
+    fn write(&mut self, item: usize, j: usize, y: &[f64; N]);
+    /// System `item` is done: its step counts, or why it stopped.
+    fn finish(&mut self, item: usize, result: Result<Stats, Failure>);
+}
+
+/// An embedded Runge–Kutta pair stepped in lanes (the arithmetic of its scalar integrator).
+pub(crate) trait LaneMethod<const N: usize, const W: usize> {
+    /// The method's name in failure messages.
+    const NAME: &'static str;
+    /// One over the error estimator's order plus one (for the starting step and the factors).
+    const EXPONENT: f64;
+    /// Right-hand sides per trial step.
+    const STAGES: u64;
+    /// Extra right-hand sides of the dense output on a step with an output inside.
+    const DENSE_STAGES: u64;
+    /// The first stage `f(t, y)` (set at the start, and by first-same-as-last after a step).
+    fn first(&mut self) -> &mut [Lanes<W>; N];
+    /// A trial step of size `h` from `(tc, y)` ending at `t1`: the new state, the error norm
+    /// of each lane and whether its trial is finite.
+    fn trial<F: LaneOde<N, W>>(
+        &mut self,
+        f: &F,
+        tc: Lanes<W>,
+        y: &[Lanes<W>; N],
+        h: Lanes<W>,
+        t1: Lanes<W>,
+        tol: &Tolerances,
+    ) -> ([Lanes<W>; N], [f64; W], [bool; W]);
+    /// Readies the dense output of the trial step (all lanes; used where a lane needs it).
+    fn prepare_dense<F: LaneOde<N, W>>(
+        &mut self,
+        f: &F,
+        tc: Lanes<W>,
+        y: &[Lanes<W>; N],
+        y1: &[Lanes<W>; N],
+        h: Lanes<W>,
+    );
+    /// Lane `l`'s dense output at `theta` of the step from `y` (its values) to `y1`.
+    fn dense_at(&self, l: usize, y: &[f64; N], y1: &[f64; N], h: f64, theta: f64) -> [f64; N];
+    /// Lane `l` accepted its step: its last stage becomes its next first.
+    fn advance(&mut self, l: usize);
+    /// The step factor after an accepted step with error `err`.
+    fn accept_factor(err: f64, rejected_last: bool) -> f64;
+    /// The step factor after a rejected step with error `err`.
+    fn reject_factor(err: f64) -> f64;
+}
+
+/// Lane `l` of the states `y`.
+#[inline(always)]
+fn lane<const N: usize, const W: usize>(y: &[Lanes<W>; N], l: usize) -> [f64; N] {
+    std::array::from_fn(|i| y[i].0[l])
+}
+
+/// Hairer's starting step of one lane, from its `f0 = f(t0, y0)` and `f1 = f(t0 + h0, y0 +
+/// h0 f0)`: [`super::integrate::initial_step`]'s arithmetic, split around its second
+/// right-hand side (which the lanes evaluate together). Returns `h0` (first part) or the step.
+struct StartNorms {
+    d1: f64,
+    h0: f64,
+}
+
+#[inline(always)]
+fn start_norm<const N: usize>(v: &[f64; N], y0: &[f64; N], tol: &Tolerances) -> f64 {
+    let s: f64 = (0..N)
+        .map(|i| (v[i] / (tol.atol + tol.rtol * y0[i].abs())).powi(2))
+        .sum();
+    (s / N as f64).sqrt()
+}
+
+#[inline(always)]
+fn start_first<const N: usize>(
+    y0: &[f64; N],
+    f0: &[f64; N],
+    tol: &Tolerances,
+    span: f64,
+) -> StartNorms {
+    let (d0, d1) = (start_norm(y0, y0, tol), start_norm(f0, y0, tol));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    StartNorms {
+        d1,
+        h0: h0.min(span),
+    }
+}
+
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // the scalar code's loop, kept for its arithmetic
+fn start_second<const N: usize>(
+    s: &StartNorms,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    f1: &[f64; N],
+    tol: &Tolerances,
+    span: f64,
+    exponent: f64,
+) -> f64 {
+    let (d1, h0) = (s.d1, s.h0);
+    let mut diff = [0.0; N];
+    for i in 0..N {
+        diff[i] = f1[i] - f0[i];
+    }
+    let d2 = start_norm(&diff, y0, tol) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(exponent)
+    };
+    (100.0 * h0).min(h1).min(span).min(tol.max_step)
+}
+
+/// The per-lane state of the driver.
+struct LaneState {
+    /// The lane's system, `None` when the lane idles.
+    item: Option<usize>,
+    tc: f64,
+    h: f64,
+    next: usize,
+    rejected_last: bool,
+    fresh: bool,
+    stats: Stats,
+}
+
+/// Integrates systems `0 .. items` of `p` from `t[0]` to the last output time (`t` strictly
+/// increasing, at least two times), `W` at a time, each lane as the method's scalar
+/// integrator would: `p.write(item, j, y)` receives the state at `t[j]` and `p.finish` the
+/// step counts or the failure. Systems are taken in order as lanes free up.
+#[inline(always)]
+pub(crate) fn integrate_lanes<const N: usize, const W: usize, M, P>(
+    method: &mut M,
+    p: &mut P,
+    items: usize,
+    t: &[f64],
+    tol: &Tolerances,
+    stop: &Stop,
+) where
+    M: LaneMethod<N, W>,
+    P: LaneProblem<N, W>,
+{
+    let (t0, t_end) = (t[0], t[t.len() - 1]);
+    if let Err(f) = within_budget(M::NAME, t0, t_end, tol) {
+        for item in 0..items {
+            p.finish(item, Err(f.clone()));
+        }
+        return;
+    }
+    let span = t_end - t0;
+    let mut y = [Lanes::<W>::splat(0.0); N];
+    let mut taken = 0;
+    let mut st: [LaneState; W] = std::array::from_fn(|_| LaneState {
+        item: None,
+        tc: t0,
+        h: 0.0,
+        next: 1,
+        rejected_last: false,
+        fresh: false,
+        stats: Stats::default(),
+    });
+    for (l, s) in st.iter_mut().enumerate() {
+        // Idle lanes hold a copy of the first system (finite values, no slow paths).
+        let item = if taken < items {
+            taken += 1;
+            Some(taken - 1)
+        } else {
+            None
+        };
+        let y0 = p.load(l, item.unwrap_or(0));
+        for i in 0..N {
+            y[i].0[l] = y0[i];
+        }
+        if let Some(it) = item {
+            p.write(it, 0, &y0);
+        }
+        s.item = item;
+        s.fresh = item.is_some();
+    }
+    while st.iter().any(|s| s.item.is_some()) {
+        if st.iter().any(|s| s.fresh) {
+            // The starting step of the new lanes (two right-hand sides, for all lanes).
+            let f0 = p.rhs(Lanes::splat(t0), &y);
+            let starts: [StartNorms; W] =
+                std::array::from_fn(|l| start_first(&lane(&y, l), &lane(&f0, l), tol, span));
+            let h0 = Lanes::from_fn(|l| if st[l].fresh { starts[l].h0 } else { 0.0 });
+            let mut y1 = y;
+            for i in 0..N {
+                // The scalar `axpy(y0, h0, &[(1.0, f0)])`.
+                y1[i] = y1[i] + h0 * Lanes::splat(1.0) * f0[i];
+            }
+            let f1 = p.rhs(Lanes::splat(t0) + h0, &y1);
+            let k0 = method.first();
+            for (l, s) in st.iter_mut().enumerate() {
+                if !s.fresh {
+                    continue;
+                }
+                for i in 0..N {
+                    k0[i].0[l] = f0[i].0[l];
+                }
+                let (y0l, f0l, f1l) = (lane(&y, l), lane(&f0, l), lane(&f1, l));
+                s.h = start_second(&starts[l], &y0l, &f0l, &f1l, tol, span, M::EXPONENT);
+                s.stats.evaluations += 2;
+                s.fresh = false;
+            }
+        }
+        // The checks before the step (budget, underflow, Ctrl-C), per lane.
+        let mut active = [false; W];
+        let mut last = [false; W];
+        let mut h_try = [0.0; W];
+        for (l, s) in st.iter_mut().enumerate() {
+            let Some(item) = s.item else { continue };
+            if let Err(f) = step_guard(&s.stats, s.tc, s.h, tol, stop) {
+                p.finish(item, Err(f));
+                s.item = None;
+                continue;
+            }
+            active[l] = true;
+            last[l] = s.tc + s.h >= t_end;
+            h_try[l] = if last[l] { t_end - s.tc } else { s.h };
+        }
+        let tc = Lanes::from_fn(|l| st[l].tc);
+        let h = Lanes(h_try);
+        let t1 = Lanes::from_fn(|l| if last[l] { t_end } else { st[l].tc + h_try[l] });
+        if active.iter().any(|&a| a) {
+            let (y1, err, ok) = method.trial(p, tc, &y, h, t1, tol);
+            // Which accepted lanes have an output strictly inside their step.
+            let mut accepted = [false; W];
+            let mut dense = [false; W];
+            for l in 0..W {
+                if !active[l] {
+                    continue;
+                }
+                let s = &mut st[l];
+                s.stats.evaluations += M::STAGES;
+                if !ok[l] || !err[l].is_finite() {
+                    // A non-finite trial is treated as a failed step: shrink and retry.
+                    s.stats.rejected += 1;
+                    s.h = 0.2 * h_try[l];
+                    s.rejected_last = true;
+                } else if err[l] <= 1.0 {
+                    accepted[l] = true;
+                    let mut j = s.next;
+                    while j < t.len() && (t[j] <= t1.0[l] || last[l]) {
+                        dense[l] |= t[j] != t1.0[l];
+                        j += 1;
+                    }
+                } else {
+                    s.stats.rejected += 1;
+                    s.h = h_try[l] * M::reject_factor(err[l]);
+                    s.rejected_last = true;
+                }
+            }
+            if dense.iter().any(|&d| d) {
+                method.prepare_dense(p, tc, &y, &y1, h);
+            }
+            for l in 0..W {
+                if !accepted[l] {
+                    continue;
+                }
+                let s = &mut st[l];
+                let item = s.item.unwrap_or(0);
+                s.stats.accepted += 1;
+                if dense[l] {
+                    s.stats.evaluations += M::DENSE_STAGES;
+                }
+                let (yl, y1l) = (lane(&y, l), lane(&y1, l));
+                let t1l = t1.0[l];
+                while s.next < t.len() && (t[s.next] <= t1l || last[l]) {
+                    let yo = if t[s.next] == t1l {
+                        y1l // exact at the step's end
+                    } else {
+                        method.dense_at(l, &yl, &y1l, h_try[l], (t[s.next] - s.tc) / h_try[l])
+                    };
+                    p.write(item, s.next, &yo);
+                    s.next += 1;
+                }
+                for i in 0..N {
+                    y[i].0[l] = y1l[i];
+                }
+                method.advance(l);
+                s.tc = t1l;
+                let fac = M::accept_factor(err[l], s.rejected_last);
+                s.h = (h_try[l] * fac).min(tol.max_step);
+                s.rejected_last = false;
+                if s.next >= t.len() {
+                    p.finish(item, Ok(s.stats));
+                    s.item = None;
+                }
+            }
+        }
+        // Lanes that are done take the next systems.
+        for (l, s) in st.iter_mut().enumerate() {
+            if s.item.is_some() || taken >= items {
+                continue;
+            }
+            let item = taken;
+            taken += 1;
+            let y0 = p.load(l, item);
+            for i in 0..N {
+                y[i].0[l] = y0[i];
+            }
+            p.write(item, 0, &y0);
+            *s = LaneState {
+                item: Some(item),
+                tc: t0,
+                h: 0.0,
+                next: 1,
+                rejected_last: false,
+                fresh: true,
+                stats: Stats::default(),
+            };
+        }
+    }
+}
+
+/// The 16 stage derivatives of a DOP853 step in lanes.
+type Stages<const N: usize, const W: usize> = [[Lanes<W>; N]; 16];
+
+/// DOP853 in lanes: [`super::dop853::dop853`]'s arithmetic per lane.
+pub(crate) struct Dop853Lanes<const N: usize, const W: usize> {
+    k: Stages<N, W>,
+    /// The dense output's coefficients of the last prepared step.
+    c: [[Lanes<W>; N]; 7],
+}
+
+impl<const N: usize, const W: usize> Dop853Lanes<N, W> {
+    /// A stepper with every stage zero.
+    pub(crate) fn new() -> Self {
+        Dop853Lanes {
+            k: [[Lanes::splat(0.0); N]; 16],
+            c: [[Lanes::splat(0.0); N]; 7],
+        }
+    }
+}
+
+/// `sum_j a_j k_j` over a sparse row, in the scalar `combine`'s order.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // plain loops, as in dop853.rs
+fn combine<const N: usize, const W: usize>(
+    row: &[(usize, f64)],
+    k: &Stages<N, W>,
+) -> [Lanes<W>; N] {
+    let mut s = [Lanes::splat(0.0); N];
+    for &(j, a) in row {
+        let a = Lanes::splat(a);
+        for i in 0..N {
+            s[i] = s[i] + a * k[j][i];
+        }
+    }
+    s
+}
+
+/// `y + h * sum_j a_j k_j` (the sum first, then one multiply by each lane's `h`).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn stage<const N: usize, const W: usize>(
+    y: &[Lanes<W>; N],
+    h: Lanes<W>,
+    row: &[(usize, f64)],
+    k: &Stages<N, W>,
+) -> [Lanes<W>; N] {
+    let mut out = *y;
+    let s = combine(row, k);
+    for i in 0..N {
+        out[i] = out[i] + h * s[i];
+    }
+    out
+}
+
+impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
+    const NAME: &'static str = "dop853";
+    const EXPONENT: f64 = 1.0 / 8.0;
+    const STAGES: u64 = 12;
+    const DENSE_STAGES: u64 = 3;
+
+    #[inline(always)]
+    fn first(&mut self) -> &mut [Lanes<W>; N] {
+        &mut self.k[0]
+    }
+
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn trial<F: LaneOde<N, W>>(
+        &mut self,
+        f: &F,
+        tc: Lanes<W>,
+        y: &[Lanes<W>; N],
+        h: Lanes<W>,
+        t1: Lanes<W>,
+        tol: &Tolerances,
+    ) -> ([Lanes<W>; N], [f64; W], [bool; W]) {
+        let k = &mut self.k;
+        for s in 1..12 {
+            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, A[s], k));
+        }
+        let b = combine(A[12], k);
+        let mut y1 = *y;
+        for i in 0..N {
+            y1[i] = y1[i] + h * b[i];
+        }
+        k[12] = f.rhs(t1, &y1);
+        // Hairer's error norm, as dop853.rs's `error_norm`.
+        let e5s = combine(&E5, k);
+        let mut e3s = b;
+        for &(j, e) in &BHH {
+            let e = Lanes::splat(e);
+            for i in 0..N {
+                e3s[i] = e3s[i] - e * k[j][i];
+            }
+        }
+        let (mut s5, mut s3) = (Lanes::<W>::splat(0.0), Lanes::<W>::splat(0.0));
+        let (atol, rtol) = (Lanes::splat(tol.atol), Lanes::splat(tol.rtol));
+        for i in 0..N {
+            let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
+            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
+            let (e5, e3) = (e5s[i] / sc, e3s[i] / sc);
+            s5 = s5 + e5 * e5;
+            s3 = s3 + e3 * e3;
+        }
+        let err = std::array::from_fn(|l| {
+            let (s5, s3) = (s5.0[l], s3.0[l]);
+            if s5 == 0.0 && s3 == 0.0 {
+                0.0
+            } else {
+                h.0[l].abs() * s5 / ((s5 + 0.01 * s3) * N as f64).sqrt()
+            }
+        });
+        let ok = std::array::from_fn(|l| {
+            (0..N).all(|i| y1[i].0[l].is_finite() && k[12][i].0[l].is_finite())
+        });
+        (y1, err, ok)
+    }
+
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn prepare_dense<F: LaneOde<N, W>>(
+        &mut self,
+        f: &F,
+        tc: Lanes<W>,
+        y: &[Lanes<W>; N],
+        y1: &[Lanes<W>; N],
+        h: Lanes<W>,
+    ) {
+        let k = &mut self.k;
+        for s in 13..16 {
+            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, A[s], k));
+        }
+        let c = &mut self.c;
+        let two = Lanes::splat(2.0);
+        for i in 0..N {
+            let dy = y1[i] - y[i];
+            c[0][i] = dy;
+            c[1][i] = h * k[0][i] - dy;
+            c[2][i] = two * dy - h * (k[12][i] + k[0][i]);
+        }
+        for r in 0..4 {
+            let s = combine(&D[r], k);
+            for i in 0..N {
+                c[3 + r][i] = h * s[i];
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn dense_at(&self, l: usize, y: &[f64; N], _y1: &[f64; N], _h: f64, theta: f64) -> [f64; N] {
+        let c = |r: usize, i: usize| self.c[r][i].0[l];
+        let th1 = 1.0 - theta;
+        std::array::from_fn(|i| {
+            let v = c(5, i) + theta * c(6, i);
+            let v = c(4, i) + th1 * v;
+            let v = c(3, i) + theta * v;
+            let v = c(2, i) + th1 * v;
+            let v = c(1, i) + theta * v;
+            let v = c(0, i) + th1 * v;
+            y[i] + theta * v
+        })
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, l: usize) {
+        for i in 0..N {
+            self.k[0][i].0[l] = self.k[12][i].0[l];
+        }
+    }
+
+    #[inline(always)]
+    fn accept_factor(err: f64, rejected_last: bool) -> f64 {
+        let mut fac = if err == 0.0 {
+            10.0
+        } else {
+            (0.9 * err.powf(-1.0 / 8.0)).min(10.0)
+        };
+        if rejected_last {
+            fac = fac.min(1.0);
+        }
+        fac
+    }
+
+    #[inline(always)]
+    fn reject_factor(err: f64) -> f64 {
+        (0.9 * err.powf(-1.0 / 8.0)).max(0.2)
+    }
+}
+
+/// Dormand–Prince 5(4) in lanes: [`super::integrate::dopri5`]'s arithmetic per lane.
+pub(crate) struct Dopri5Lanes<const N: usize, const W: usize> {
+    /// Stages `k1 .. k7` of the last trial step.
+    k: [[Lanes<W>; N]; 7],
+}
+
+impl<const N: usize, const W: usize> Dopri5Lanes<N, W> {
+    /// A stepper with every stage zero.
+    pub(crate) fn new() -> Self {
+        Dopri5Lanes {
+            k: [[Lanes::splat(0.0); N]; 7],
+        }
+    }
+}
+
+/// The scalar `axpy(y, h, terms)`: `y + (h c) k` term by term.
+#[inline(always)]
+fn axpy_lanes<const N: usize, const W: usize>(
+    y: &[Lanes<W>; N],
+    h: Lanes<W>,
+    terms: &[(f64, &[Lanes<W>; N])],
+) -> [Lanes<W>; N] {
+    let mut out = *y;
+    for (c, k) in terms {
+        let hc = h * Lanes::splat(*c);
+        for (o, ki) in out.iter_mut().zip(k.iter()) {
+            *o = *o + hc * *ki;
+        }
+    }
+    out
+}
+
+impl<const N: usize, const W: usize> LaneMethod<N, W> for Dopri5Lanes<N, W> {
+    const NAME: &'static str = "dopri5";
+    const EXPONENT: f64 = 1.0 / 5.0;
+    const STAGES: u64 = 6;
+    const DENSE_STAGES: u64 = 0;
+
+    #[inline(always)]
+    fn first(&mut self) -> &mut [Lanes<W>; N] {
+        &mut self.k[0]
+    }
+
+    #[inline(always)]
+    fn trial<F: LaneOde<N, W>>(
+        &mut self,
+        f: &F,
+        tc: Lanes<W>,
+        y: &[Lanes<W>; N],
+        h: Lanes<W>,
+        t1: Lanes<W>,
+        tol: &Tolerances,
+    ) -> ([Lanes<W>; N], [f64; W], [bool; W]) {
+        use super::integrate::{
+            A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, A71, A73,
+            A74, A75, A76, C2, C3, C4, C5, E1, E3, E4, E5 as EE5, E6, E7,
+        };
+        let c = |x: f64| tc + Lanes::splat(x) * h;
+        let k1 = self.k[0];
+        let k2 = f.rhs(c(C2), &axpy_lanes(y, h, &[(A21, &k1)]));
+        let k3 = f.rhs(c(C3), &axpy_lanes(y, h, &[(A31, &k1), (A32, &k2)]));
+        let k4 = f.rhs(
+            c(C4),
+            &axpy_lanes(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+        );
+        let k5 = f.rhs(
+            c(C5),
+            &axpy_lanes(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+        );
+        let k6 = f.rhs(
+            tc + h,
+            &axpy_lanes(
+                y,
+                h,
+                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+            ),
+        );
+        let y1 = axpy_lanes(
+            y,
+            h,
+            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+        );
+        let k7 = f.rhs(t1, &y1);
+        let s = Lanes::splat;
+        let mut sum = s(0.0);
+        let (atol, rtol) = (s(tol.atol), s(tol.rtol));
+        for i in 0..N {
+            let e = h
+                * (s(E1) * k1[i]
+                    + s(E3) * k3[i]
+                    + s(E4) * k4[i]
+                    + s(EE5) * k5[i]
+                    + s(E6) * k6[i]
+                    + s(E7) * k7[i]);
+            let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
+            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
+            let q = e / sc;
+            sum = sum + q * q;
+        }
+        let err = std::array::from_fn(|l| (sum.0[l] / N as f64).sqrt());
+        let ok = std::array::from_fn(|l| (0..N).all(|i| y1[i].0[l].is_finite()));
+        self.k = [k1, k2, k3, k4, k5, k6, k7];
+        (y1, err, ok)
+    }
+
+    #[inline(always)]
+    fn prepare_dense<F: LaneOde<N, W>>(
+        &mut self,
+        _f: &F,
+        _tc: Lanes<W>,
+        _y: &[Lanes<W>; N],
+        _y1: &[Lanes<W>; N],
+        _h: Lanes<W>,
+    ) {
+        // The fourth-order dense output needs no more stages.
+    }
+
+    #[inline(always)]
+    fn dense_at(&self, l: usize, y: &[f64; N], y1: &[f64; N], h: f64, theta: f64) -> [f64; N] {
+        use super::integrate::{D1, D3, D4, D5, D6, D7};
+        let k = |s: usize, i: usize| self.k[s][i].0[l];
+        let th1 = 1.0 - theta;
+        std::array::from_fn(|i| {
+            let r1 = y[i];
+            let r2 = y1[i] - y[i];
+            let r3 = h * k(0, i) - r2;
+            let r4 = r2 - h * k(6, i) - r3;
+            let r5 = h
+                * (D1 * k(0, i)
+                    + D3 * k(2, i)
+                    + D4 * k(3, i)
+                    + D5 * k(4, i)
+                    + D6 * k(5, i)
+                    + D7 * k(6, i));
+            r1 + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)))
+        })
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, l: usize) {
+        for i in 0..N {
+            self.k[0][i].0[l] = self.k[6][i].0[l];
+        }
+    }
+
+    #[inline(always)]
+    fn accept_factor(err: f64, rejected_last: bool) -> f64 {
+        let fac = 0.9 * err.max(1e-10).powf(-0.2);
+        fac.clamp(0.2, if rejected_last { 1.0 } else { 10.0 })
+    }
+
+    #[inline(always)]
+    fn reject_factor(err: f64) -> f64 {
+        (0.9 * err.powf(-0.2)).max(0.2)
+    }
+}
