@@ -13,7 +13,12 @@
 //! * `forward/dopri5`, `forward/dop853`: `forward::simulate` with Dormand–Prince 5(4) and with
 //!   DOP853, one 10 s trajectory at rtol = atol = 1e-8, 1001 output times (the peer is SciPy's
 //!   `solve_ivp(method="DOP853")`); each prints its right-hand side count once, so that the
-//!   time per right-hand side is the bench's time over it.
+//!   time per right-hand side is the bench's time over it;
+//! * `lanes/{dop853,dopri5}_{lanes,scalar}_1000`, `lanes/rk4_lanes_1000`: 1000 designs (masses
+//!   of AB from 0.5 to 2 kg) x 10 s at rtol = atol = 1e-8 (1001 output times), in the adaptive
+//!   lanes (one batch) against the scalar path on the same designs (one batch of one design
+//!   each), with RK4's lanes (1000 steps) beside; before them, one interleaved round-robin
+//!   of the five (medians of 5) prints the nanoseconds per right-hand side per trajectory.
 //!
 //! The sweep reductions are benched in `sweep.rs`.
 
@@ -253,9 +258,81 @@ fn bench_simulate(c: &mut Criterion) {
     group.finish();
 }
 
+/// The adaptive lanes against the scalar path on the same 1000 designs, and RK4's lanes.
+fn bench_lanes(c: &mut Criterion) {
+    let pool = one_thread();
+    let designs = 1000;
+    let m2: Vec<f64> = (0..designs)
+        .map(|i| 0.5 + 1.5 * i as f64 / (designs - 1) as f64)
+        .collect();
+    let t = times(1001);
+    let tol = Tolerances {
+        rtol: 1e-8,
+        atol: 1e-8,
+        ..Tolerances::default()
+    };
+    let mut series: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; designs * t.len()]);
+    let mut one: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; t.len()]);
+    let rk4 = Method::Rk4 {
+        step: None,
+        max_steps: 1_000_000,
+    };
+    // (name, method, in lanes: one batch of all; otherwise one batch per design).
+    let cases = [
+        ("dop853_lanes_1000", Method::Dop853(tol), true),
+        ("dop853_scalar_1000", Method::Dop853(tol), false),
+        ("dopri5_lanes_1000", Method::Dopri5(tol), true),
+        ("dopri5_scalar_1000", Method::Dopri5(tol), false),
+        ("rk4_lanes_1000", rk4, true),
+    ];
+    let mut once = |method: Method, lanes: bool| -> u64 {
+        let stats = if lanes {
+            run_simulation(&m2, &t, method, &mut series)
+        } else {
+            m2.iter()
+                .flat_map(|m| run_simulation(&[*m], &t, method, &mut one))
+                .collect()
+        };
+        stats.iter().map(|s| s.evaluations).sum()
+    };
+    // Interleaved: each round runs every case once; medians over the rounds.
+    let rounds = 5;
+    let mut ns: Vec<Vec<f64>> = vec![Vec::new(); cases.len()];
+    let mut evals = vec![0u64; cases.len()];
+    pool.install(|| {
+        for _ in 0..rounds {
+            for (i, (_, method, lanes)) in cases.iter().enumerate() {
+                let start = std::time::Instant::now();
+                evals[i] = once(*method, *lanes);
+                ns[i].push(start.elapsed().as_nanos() as f64);
+            }
+        }
+    });
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    eprintln!("lanes: interleaved, medians of {rounds}, one thread, load average {load}");
+    for (i, (name, _, _)) in cases.iter().enumerate() {
+        ns[i].sort_by(f64::total_cmp);
+        let med = ns[i][rounds / 2];
+        eprintln!(
+            "lanes/{name}: {:.1} ms, {} right-hand sides, {:.2} ns per right-hand side per \
+             trajectory",
+            med / 1e6,
+            evals[i],
+            med / evals[i] as f64
+        );
+    }
+    let mut group = c.benchmark_group("lanes");
+    group.measurement_time(Duration::from_secs(5));
+    group.throughput(Throughput::Elements(designs as u64));
+    for (name, method, lanes) in cases {
+        group.bench_function(name, |b| pool.install(|| b.iter(|| once(method, lanes))));
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config(2);
-    targets = bench_accelerations, bench_rk4_step, bench_simulate
+    targets = bench_accelerations, bench_rk4_step, bench_simulate, bench_lanes
 }
 criterion_main!(benches);
