@@ -272,7 +272,8 @@ const fn dense_rows() -> [[f64; 16]; 16] {
 /// Stages `from..to`: `k[s] = f(t + c_s h, y + h sum_(j < s-1) a_sj k_j + (h a_s,s-1) k_(s-1))`.
 ///
 /// A loop, not written out: its body holds a whole right-hand side, and fourteen copies of it
-/// would not fit the decoded-instruction cache. The rows are dense (a fixed count of
+/// would multiply the kernel's code (which runs from the decoded-instruction cache as a
+/// loop). The rows are dense (a fixed count of
 /// multiply-adds, no bounds check per term; adding `0 k_j` leaves a finite sum unchanged) and
 /// the newest stage `k_(s-1)` (every row's last nonzero) is added last, in one multiply-add
 /// onto a sum that was ready before it: the stages' chain of dependences is as short as it
