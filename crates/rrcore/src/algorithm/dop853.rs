@@ -252,7 +252,7 @@ fn combine<const N: usize>(row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
 }
 
 /// The rows of [`A`] dense (zero where Hairer's coefficient is absent), for the stage loops.
-const A_DENSE: [[f64; 16]; 16] = dense_rows();
+pub(crate) const A_DENSE: [[f64; 16]; 16] = dense_rows();
 
 const fn dense_rows() -> [[f64; 16]; 16] {
     let mut m = [[0.0; 16]; 16];
@@ -377,7 +377,12 @@ fn dense_coefficients<const N: usize>(
 /// by Horner's rule in fused multiply-adds where the CPU has them (`fused`, see
 /// [`crate::lanes::simd::fused`]): half the chain of dependences per output time.
 #[inline(always)]
-fn dense_at<const N: usize>(c: &[[f64; N]; 7], y0: &[f64; N], theta: f64, fused: bool) -> [f64; N] {
+pub(crate) fn dense_at<const N: usize>(
+    c: &[[f64; N]; 7],
+    y0: &[f64; N],
+    theta: f64,
+    fused: bool,
+) -> [f64; N] {
     let th1 = 1.0 - theta;
     let mut out = [0.0; N];
     for i in 0..N {
@@ -421,6 +426,29 @@ fn stages<const N: usize>(
         y1[i] += h * b[i];
     }
     (b, y1)
+}
+
+/// The step factor after an accepted step of error `err` (SciPy's: safety 0.9, at most 10, at
+/// most 1 right after a rejection). Shared with the lanes' stepper, so that a lane takes the
+/// scalar integrator's steps bit for bit.
+#[inline(always)]
+pub(crate) fn accept_factor(err: f64, rejected_last: bool) -> f64 {
+    let fac = if err == 0.0 {
+        10.0
+    } else {
+        (0.9 * inv_eighth_root(err)).min(10.0)
+    };
+    if rejected_last {
+        fac.min(1.0)
+    } else {
+        fac
+    }
+}
+
+/// The step factor after a rejected step of error `err` (safety 0.9, at least 0.2).
+#[inline(always)]
+pub(crate) fn reject_factor(err: f64) -> f64 {
+    (0.9 * inv_eighth_root(err)).max(0.2)
 }
 
 /// `x^(-1/8)` by three square roots (correctly rounded each, so within a few ulps of
@@ -526,19 +554,12 @@ pub fn dop853<const N: usize>(
             y = y1;
             k[0] = k[12]; // first same as last
             tc = t1;
-            let mut fac = if err == 0.0 {
-                10.0
-            } else {
-                (0.9 * inv_eighth_root(err)).min(10.0)
-            };
-            if rejected_last {
-                fac = fac.min(1.0);
-            }
+            let fac = accept_factor(err, rejected_last);
             h = (h_try * fac).min(tol.max_step);
             rejected_last = false;
         } else {
             stats.rejected += 1;
-            h = h_try * (0.9 * inv_eighth_root(err)).max(0.2);
+            h = h_try * reject_factor(err);
             rejected_last = true;
         }
     }

@@ -11,6 +11,7 @@
 //! ([`LaneProblem::load`]); lanes with nothing left idle with a zero step.
 
 use super::dop853::tableau::{A, BHH, C, D, E5};
+use super::dop853::{self, A_DENSE};
 use super::integrate::{step_guard, within_budget, Failure, Stats, Tolerances};
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
@@ -297,7 +298,13 @@ pub(crate) fn integrate_lanes<const N: usize, const W: usize, M, P>(
                     let yo = if t[s.next] == t1l {
                         y1l // exact at the step's end
                     } else {
-                        method.dense_at(l, &yl, &y1l, h_try[l], (t[s.next] - s.tc) / h_try[l])
+                        method.dense_at(
+                            l,
+                            &yl,
+                            &y1l,
+                            h_try[l],
+                            (t[s.next] - s.tc) * (1.0 / h_try[l]),
+                        )
                     };
                     p.write(item, s.next, &yo);
                     s.next += 1;
@@ -349,6 +356,8 @@ pub(crate) struct Dop853Lanes<const N: usize, const W: usize> {
     k: Stages<N, W>,
     /// The dense output's coefficients of the last prepared step.
     c: [[Lanes<W>; N]; 7],
+    /// Whether the dense output's Horner runs in fused multiply-adds, as the scalar one's.
+    fused: bool,
 }
 
 impl<const N: usize, const W: usize> Dop853Lanes<N, W> {
@@ -357,6 +366,7 @@ impl<const N: usize, const W: usize> Dop853Lanes<N, W> {
         Dop853Lanes {
             k: [[Lanes::splat(0.0); N]; 16],
             c: [[Lanes::splat(0.0); N]; 7],
+            fused: crate::lanes::simd::fused(),
         }
     }
 }
@@ -378,21 +388,30 @@ fn combine<const N: usize, const W: usize>(
     s
 }
 
-/// `y + h * sum_j a_j k_j` (the sum first, then one multiply by each lane's `h`).
+/// The input of stage `s`, `y + h sum_(j < s-1) a_sj k_j + (h a_s,s-1) k_(s-1)`, in the scalar
+/// `eval_stages`' order (dense rows, the newest stage added last).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn stage<const N: usize, const W: usize>(
     y: &[Lanes<W>; N],
     h: Lanes<W>,
-    row: &[(usize, f64)],
+    s: usize,
     k: &Stages<N, W>,
 ) -> [Lanes<W>; N] {
-    let mut out = *y;
-    let s = combine(row, k);
-    for i in 0..N {
-        out[i] = out[i] + h * s[i];
+    let row = &A_DENSE[s];
+    let mut acc = [Lanes::splat(0.0); N];
+    for j in 0..s - 1 {
+        let a = Lanes::splat(row[j]);
+        for i in 0..N {
+            acc[i] = acc[i] + a * k[j][i];
+        }
     }
-    out
+    let hl = h * Lanes::splat(row[s - 1]);
+    let mut ys = *y;
+    for i in 0..N {
+        ys[i] = (ys[i] + h * acc[i]) + hl * k[s - 1][i];
+    }
+    ys
 }
 
 impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
@@ -419,7 +438,7 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
     ) -> ([Lanes<W>; N], [f64; W], [bool; W]) {
         let k = &mut self.k;
         for s in 1..12 {
-            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, A[s], k));
+            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, s, k));
         }
         let b = combine(A[12], k);
         let mut y1 = *y;
@@ -440,8 +459,8 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
         let (atol, rtol) = (Lanes::splat(tol.atol), Lanes::splat(tol.rtol));
         for i in 0..N {
             let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
-            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
-            let (e5, e3) = (e5s[i] / sc, e3s[i] / sc);
+            let inv = Lanes::splat(1.0) / (atol + rtol * abs(y[i]).max(abs(y1[i])));
+            let (e5, e3) = (e5s[i] * inv, e3s[i] * inv);
             s5 = s5 + e5 * e5;
             s3 = s3 + e3 * e3;
         }
@@ -471,7 +490,7 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
     ) {
         let k = &mut self.k;
         for s in 13..16 {
-            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, A[s], k));
+            k[s] = f.rhs(tc + Lanes::splat(C[s]) * h, &stage(y, h, s, k));
         }
         let c = &mut self.c;
         let two = Lanes::splat(2.0);
@@ -491,17 +510,8 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
 
     #[inline(always)]
     fn dense_at(&self, l: usize, y: &[f64; N], _y1: &[f64; N], _h: f64, theta: f64) -> [f64; N] {
-        let c = |r: usize, i: usize| self.c[r][i].0[l];
-        let th1 = 1.0 - theta;
-        std::array::from_fn(|i| {
-            let v = c(5, i) + theta * c(6, i);
-            let v = c(4, i) + th1 * v;
-            let v = c(3, i) + theta * v;
-            let v = c(2, i) + th1 * v;
-            let v = c(1, i) + theta * v;
-            let v = c(0, i) + th1 * v;
-            y[i] + theta * v
-        })
+        let c: [[f64; N]; 7] = std::array::from_fn(|r| std::array::from_fn(|i| self.c[r][i].0[l]));
+        dop853::dense_at(&c, y, theta, self.fused)
     }
 
     #[inline(always)]
@@ -513,20 +523,12 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
 
     #[inline(always)]
     fn accept_factor(err: f64, rejected_last: bool) -> f64 {
-        let mut fac = if err == 0.0 {
-            10.0
-        } else {
-            (0.9 * err.powf(-1.0 / 8.0)).min(10.0)
-        };
-        if rejected_last {
-            fac = fac.min(1.0);
-        }
-        fac
+        dop853::accept_factor(err, rejected_last)
     }
 
     #[inline(always)]
     fn reject_factor(err: f64) -> f64 {
-        (0.9 * err.powf(-1.0 / 8.0)).max(0.2)
+        dop853::reject_factor(err)
     }
 }
 
