@@ -148,12 +148,32 @@ struct Chunk<'a, 'b, 'c> {
 }
 
 impl LaneOde<5, W> for Chunk<'_, '_, '_> {
+    /// Out of line, compiled once per instruction set ([`ChunkRhs`]): the integrators call it
+    /// from five places each (two for the starting steps, the stages, the last stage, the
+    /// dense stages), and inlined at each one it made the crate's build take longer than
+    /// everything else together; a call costs a few ns against the hundreds of the work.
     #[inline(always)]
     fn rhs(&self, t: Lanes<W>, y: &[Lanes<W>; 5]) -> [Lanes<W>; 5] {
+        simd::dispatch(ChunkRhs { chunk: self, t, y })
+    }
+}
+
+/// One right-hand side of a chunk's lanes, as a dispatched kernel (see [`Chunk::rhs`]).
+struct ChunkRhs<'x, 'a, 'b, 'c> {
+    chunk: &'x Chunk<'a, 'b, 'c>,
+    t: Lanes<W>,
+    y: &'x [Lanes<W>; 5],
+}
+
+impl simd::Kernel for ChunkRhs<'_, '_, '_, '_> {
+    type Output = [Lanes<W>; 5];
+    #[inline(always)]
+    fn run(self) -> [Lanes<W>; 5] {
+        let (t, y) = (self.t, self.y);
         // The scalar `System::rhs` (scalar.rs) in lanes; no gravity gradient here.
         let tr = Trig::new(y[0], y[1]);
         let zero = Lanes::splat(0.0);
-        let m = match &self.source {
+        let m = match &self.chunk.source {
             None => Torques { m1: zero, m2: zero },
             Some(s) => {
                 let r = s.state(t);
@@ -173,9 +193,9 @@ impl LaneOde<5, W> for Chunk<'_, '_, '_> {
                 }
             }
         };
-        let p = self.platforms.state(t);
+        let p = self.chunk.platforms.state(t);
         let (q, dq) = ([y[0], y[1]], [y[2], y[3]]);
-        let [a1, a2] = accelerations_trig(&self.k, &p, &tr, q, dq, m, [zero; 2]);
+        let [a1, a2] = accelerations_trig(&self.chunk.k, &p, &tr, q, dq, m, [zero; 2]);
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
 }
