@@ -75,7 +75,9 @@ def test_the_jacobi_integral_is_kept_on_a_torque_free_rotating_platform() -> Non
     for method in ("dopri5", "dop853"):
         r = run(m2, w, q1, method)
         drift = np.max(np.abs(r.H - r.H[:, :1]), axis=1)
-        assert np.all(drift < 1e-7 * np.maximum(np.abs(r.H[:, 0]), 1.0)), (method, drift)
+        # rtol 1e-9 over 3 s: dopri5 drifts up to about 5e-7, DOP853 2e-7 (on these designs,
+        # shrinking a hundredfold at rtol 1e-11); a wrong right-hand side drifts by O(1).
+        assert np.all(drift < 2e-6 * np.maximum(np.abs(r.H[:, 0]), 1.0)), (method, drift)
         assert np.ptp(r.phi2, axis=1).min() > 0.1  # they moved
 
 
@@ -103,3 +105,53 @@ def test_a_bad_design_fails_alone_as_in_its_single_run() -> None:
             run(m2b[first:first + 1], wb[first:first + 1], q1b[first:first + 1], method,
                 max_steps=budget)
         assert (e.value.t, e.value.reason) == (alone.value.t, alone.value.reason)
+
+
+# The cross product: torque source x law x platform x method x batch size, each design of a
+# batch its own single run bit for bit (whichever path, lanes or scalar, the batch takes).
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from rrplane import Cycloidal, Feedforward, PointToPoint, Tracking  # noqa: E402
+
+PLATFORMS = {
+    "rotating": lambda w: Platform(w, 0.4, (0.0, 0.0)),
+    "gravity-offset": lambda w: Platform(w, 0.4, (0.3, -9.81), omega_dot=0.05),
+    "spin-up": lambda w: Platform.spin_up(w, duration=1.5, radius=0.3),
+    "station": lambda w: Platform.station(altitude=400e3),
+}
+LAW_KINDS = {
+    "cycloidal": lambda a: Cycloidal(1.0, a, 2.0),
+    "harmonic": lambda a: PointToPoint(0.6, a, 1.2, profile="harmonic"),
+    "trapezoid": lambda a: PointToPoint(-0.4, a, 2.0),
+}
+SOURCES = {
+    "none": lambda law: None,
+    "feedforward": lambda law: Feedforward(law),
+    "feedforward-planned-fixed": lambda law: Feedforward(law, platform=Platform.fixed()),
+    "tracking": lambda law: Tracking(law, kp=40.0, kd=12.0),
+    "tracking-no-ff": lambda law: Tracking(law, kp=25.0, kd=10.0, feedforward=False),
+}
+
+
+@settings(max_examples=30, deadline=None)
+@given(source=st.sampled_from(sorted(SOURCES)), law=st.sampled_from(sorted(LAW_KINDS)),
+       plat=st.sampled_from(sorted(PLATFORMS)), method=st.sampled_from(["dopri5", "dop853"]),
+       n=st.integers(2, 2 * LANES + 3), seed=st.integers(0, 2**16))
+def test_cross_product_each_design_is_its_single_run(source: str, law: str, plat: str,
+                                                     method: str, n: int, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    m2, w, a2 = rng.uniform(0.5, 1.5, n), rng.uniform(-1.0, 1.0, n), rng.uniform(-1.5, 1.5, n)
+    t = np.linspace(0.0, 2.0, 23)
+
+    def sim(idx: slice) -> object:
+        lw = LAW_KINDS[law](a2[idx])
+        return simulate(Arm(1.0, 0.8, 1.2, m2[idx]), PLATFORMS[plat](w[idx]), SOURCES[source](lw),
+                        t, method=method, rtol=1e-8, atol=1e-10)
+
+    batch = sim(slice(None))
+    for i in range(n):
+        one = sim(slice(i, i + 1))
+        for key in (*SERIES, "accepted", "rejected", "evaluations"):
+            got, want = getattr(batch, key), getattr(one, key)
+            assert np.array_equal(got[i], want[0], equal_nan=True), (i, key)

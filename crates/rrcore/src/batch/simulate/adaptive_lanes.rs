@@ -246,7 +246,12 @@ impl LaneProblem<5, W> for Chunk<'_, '_, '_> {
     fn finish(&mut self, item: usize, result: Result<Stats, Failure>) {
         let b = self.first + item;
         let (k, p) = (self.batch.arm.get(b).coeffs(), self.batch.platform.get(b));
-        jacobi_series(&k, &p, self.t_out, &mut self.rows[item][..]);
+        simd::dispatch(Jacobi {
+            k,
+            p,
+            t: self.t_out,
+            row: &mut self.rows[item][..],
+        });
         match result {
             Ok(s) => self.stats[item] = s,
             Err(f) => {
@@ -255,6 +260,24 @@ impl LaneProblem<5, W> for Chunk<'_, '_, '_> {
                 }
             }
         }
+    }
+}
+
+/// A design's Jacobi integral series ([`jacobi_series`]) as a dispatched kernel: `finish` is
+/// called outside the integrators' kernel, where its polynomial `sin_cos` would be compiled
+/// without FMA and call libm's `fma` (a fifth of a batch's time).
+struct Jacobi<'x, 'c> {
+    k: Coeffs<f64>,
+    p: Platform,
+    t: &'x [f64],
+    row: &'x mut [&'c mut [f64]],
+}
+
+impl simd::Kernel for Jacobi<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        jacobi_series(&self.k, &self.p, self.t, self.row);
     }
 }
 
