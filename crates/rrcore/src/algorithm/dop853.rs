@@ -8,9 +8,7 @@
 //! size control is SciPy's `DOP853` (safety 0.9, factors 0.2 to 10, exponent 1/8) on Hairer's
 //! error norm, so step counts are comparable with `solve_ivp(method="DOP853")`.
 
-use super::integrate::{
-    finite, initial_step, step_guard, within_budget, Failure, Ode, Stats, Tolerances,
-};
+use super::integrate::{initial_step, step_guard, within_budget, Failure, Ode, Stats, Tolerances};
 use crate::error::Stop;
 
 #[allow(clippy::excessive_precision)] // the constants as Hairer publishes them
@@ -251,59 +249,16 @@ fn combine<const N: usize>(row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
     s
 }
 
-/// The rows of [`A`] dense (zero where Hairer's coefficient is absent), for the stage loops.
-pub(crate) const A_DENSE: [[f64; 16]; 16] = dense_rows();
-
-const fn dense_rows() -> [[f64; 16]; 16] {
-    let mut m = [[0.0; 16]; 16];
-    let mut s = 0;
-    while s < 16 {
-        let row = A[s];
-        let mut i = 0;
-        while i < row.len() {
-            m[s][row[i].0] = row[i].1;
-            i += 1;
-        }
-        s += 1;
-    }
-    m
-}
-
-/// Stages `from..to`: `k[s] = f(t + c_s h, y + h sum_(j < s-1) a_sj k_j + (h a_s,s-1) k_(s-1))`.
-///
-/// A loop, not written out: its body holds a whole right-hand side, and fourteen copies of it
-/// would multiply the kernel's code (which runs from the decoded-instruction cache as a
-/// loop). The rows are dense (a fixed count of
-/// multiply-adds, no bounds check per term; adding `0 k_j` leaves a finite sum unchanged) and
-/// the newest stage `k_(s-1)` (every row's last nonzero) is added last, in one multiply-add
-/// onto a sum that was ready before it: the stages' chain of dependences is as short as it
-/// can be.
+/// `y + h * sum_j a_j k_j` over the sparse row `row` (the sum first, then one multiply by `h`).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // see above
-fn eval_stages<const N: usize>(
-    f: &impl Ode<N>,
-    t: f64,
-    y: &[f64; N],
-    h: f64,
-    k: &mut Stages<N>,
-    from: usize,
-    to: usize,
-) {
-    for s in from..to {
-        let row = &A_DENSE[s];
-        let mut acc = [0.0; N];
-        for j in 0..s - 1 {
-            for i in 0..N {
-                acc[i] += row[j] * k[j][i];
-            }
-        }
-        let hl = h * row[s - 1];
-        let mut ys = *y;
-        for i in 0..N {
-            ys[i] = (ys[i] + h * acc[i]) + hl * k[s - 1][i];
-        }
-        k[s] = f.rhs(t + C[s] * h, &ys);
+fn stage<const N: usize>(y: &[f64; N], h: f64, row: &[(usize, f64)], k: &Stages<N>) -> [f64; N] {
+    let mut out = *y;
+    let s = combine(row, k);
+    for i in 0..N {
+        out[i] += h * s[i];
     }
+    out
 }
 
 /// Hairer's error norm of DOP853: the fifth-order estimate `err5`, damped where the
@@ -327,11 +282,10 @@ fn error_norm<const N: usize>(
         }
     }
     for i in 0..N {
-        // One division per state, not four.
-        let inv = 1.0 / (tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs()));
-        let (e5, e3) = (e5s[i] * inv, e3s[i] * inv);
-        s5 += e5 * e5;
-        s3 += e3 * e3;
+        let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        let (e5, e3) = (e5s[i], e3s[i]);
+        s5 += (e5 / sc) * (e5 / sc);
+        s3 += (e3 / sc) * (e3 / sc);
     }
     if s5 == 0.0 && s3 == 0.0 {
         return 0.0;
@@ -351,7 +305,9 @@ fn dense_coefficients<const N: usize>(
     h: f64,
     k: &mut Stages<N>,
 ) -> [[f64; N]; 7] {
-    eval_stages(f, t, y0, h, k, 13, 16);
+    for s in 13..16 {
+        k[s] = f.rhs(t + C[s] * h, &stage(y0, h, A[s], k));
+    }
     let mut c = [[0.0; N]; 7];
     for i in 0..N {
         let dy = y1[i] - y0[i];
@@ -359,54 +315,55 @@ fn dense_coefficients<const N: usize>(
         c[1][i] = h * k[0][i] - dy;
         c[2][i] = 2.0 * dy - h * (k[12][i] + k[0][i]);
     }
-    let d = [
-        combine(&D[0], k),
-        combine(&D[1], k),
-        combine(&D[2], k),
-        combine(&D[3], k),
-    ];
     for r in 0..4 {
+        let s = combine(&D[r], k);
         for i in 0..N {
-            c[3 + r][i] = h * d[r][i];
+            c[3 + r][i] = h * s[i];
         }
     }
     c
 }
 
-/// The dense output at `theta` in `[0, 1]` of the step from `y0` (see [`dense_coefficients`]),
-/// by Horner's rule in fused multiply-adds where the CPU has them (`fused`, see
-/// [`crate::lanes::simd::fused`]): half the chain of dependences per output time.
+/// The step factor after an accepted step of error `err` (SciPy's: safety 0.9, at most 10, at
+/// most 1 right after a rejection). Shared with the lanes' stepper
+/// ([`super::integrate_lanes`]), so that a lane takes this integrator's steps bit for bit.
 #[inline(always)]
-pub(crate) fn dense_at<const N: usize>(
-    c: &[[f64; N]; 7],
-    y0: &[f64; N],
-    theta: f64,
-    fused: bool,
-) -> [f64; N] {
+pub(crate) fn accept_factor(err: f64, rejected_last: bool) -> f64 {
+    let fac = if err == 0.0 {
+        10.0
+    } else {
+        (0.9 * err.powf(-1.0 / 8.0)).min(10.0)
+    };
+    if rejected_last {
+        fac.min(1.0)
+    } else {
+        fac
+    }
+}
+
+/// The step factor after a rejected step of error `err` (safety 0.9, at least 0.2); shared
+/// with the lanes' stepper as [`accept_factor`] is.
+#[inline(always)]
+pub(crate) fn reject_factor(err: f64) -> f64 {
+    (0.9 * err.powf(-1.0 / 8.0)).max(0.2)
+}
+
+/// The dense output at `theta` in `[0, 1]` of the step from `y0` (see [`dense_coefficients`]).
+#[inline(always)]
+pub(crate) fn dense_at<const N: usize>(c: &[[f64; N]; 7], y0: &[f64; N], theta: f64) -> [f64; N] {
     let th1 = 1.0 - theta;
     let mut out = [0.0; N];
     for i in 0..N {
         // Written out: a loop over the factors kept its branch per term.
-        let v = madd(fused, theta, c[6][i], c[5][i]);
-        let v = madd(fused, th1, v, c[4][i]);
-        let v = madd(fused, theta, v, c[3][i]);
-        let v = madd(fused, th1, v, c[2][i]);
-        let v = madd(fused, theta, v, c[1][i]);
-        let v = madd(fused, th1, v, c[0][i]);
-        out[i] = madd(fused, theta, v, y0[i]);
+        let v = c[5][i] + theta * c[6][i];
+        let v = c[4][i] + th1 * v;
+        let v = c[3][i] + theta * v;
+        let v = c[2][i] + th1 * v;
+        let v = c[1][i] + theta * v;
+        let v = c[0][i] + th1 * v;
+        out[i] = y0[i] + theta * v;
     }
     out
-}
-
-/// `a b + c`: one fused multiply-add with `fused`, else a multiply and an add (a fused
-/// multiply-add without hardware FMA is a slow libm call).
-#[inline(always)]
-pub(crate) fn madd(fused: bool, a: f64, b: f64, c: f64) -> f64 {
-    if fused {
-        a.mul_add(b, c)
-    } else {
-        a * b + c
-    }
 }
 
 /// Stages 1 to 11 of a step of size `h` from `(t, y)` (with `k[0] = f(t, y)` set): returns
@@ -419,43 +376,15 @@ fn stages<const N: usize>(
     h: f64,
     k: &mut Stages<N>,
 ) -> ([f64; N], [f64; N]) {
-    eval_stages(f, t, y, h, k, 1, 12);
+    for s in 1..12 {
+        k[s] = f.rhs(t + C[s] * h, &stage(y, h, A[s], k));
+    }
     let b = combine(A[12], k);
     let mut y1 = *y;
     for i in 0..N {
         y1[i] += h * b[i];
     }
     (b, y1)
-}
-
-/// The step factor after an accepted step of error `err` (SciPy's: safety 0.9, at most 10, at
-/// most 1 right after a rejection). Shared with the lanes' stepper, so that a lane takes the
-/// scalar integrator's steps bit for bit.
-#[inline(always)]
-pub(crate) fn accept_factor(err: f64, rejected_last: bool) -> f64 {
-    let fac = if err == 0.0 {
-        10.0
-    } else {
-        (0.9 * inv_eighth_root(err)).min(10.0)
-    };
-    if rejected_last {
-        fac.min(1.0)
-    } else {
-        fac
-    }
-}
-
-/// The step factor after a rejected step of error `err` (safety 0.9, at least 0.2).
-#[inline(always)]
-pub(crate) fn reject_factor(err: f64) -> f64 {
-    (0.9 * inv_eighth_root(err)).max(0.2)
-}
-
-/// `x^(-1/8)` by three square roots (correctly rounded each, so within a few ulps of
-/// `powf(-1/8)`), without the libm `pow` call per step.
-#[inline(always)]
-fn inv_eighth_root(x: f64) -> f64 {
-    1.0 / x.sqrt().sqrt().sqrt()
 }
 
 /// One DOP853 step of size `h` from `(t, y)` without error control: the eighth-order
@@ -473,7 +402,7 @@ pub fn dop853_step<const N: usize>(
     let (_, y1) = stages(f, t, y, h, &mut k);
     k[12] = f.rhs(t + h, &y1);
     let c = dense_coefficients(f, t, y, &y1, h, &mut k);
-    (y1, dense_at(&c, y, theta, crate::lanes::simd::fused()))
+    (y1, dense_at(&c, y, theta))
 }
 
 /// Adaptive DOP853 from `t[0]` to the last output time, as [`super::integrate::dopri5`]:
@@ -502,7 +431,6 @@ pub fn dop853<const N: usize>(
         }
         return Ok(stats);
     }
-    let fused = crate::lanes::simd::fused();
     let mut k: Stages<N> = [[0.0; N]; 16];
     k[0] = f.rhs(t0, &y);
     let mut h = initial_step(f, t0, &y, &k[0], tol, t_end - t0, 1.0 / 8.0);
@@ -519,7 +447,7 @@ pub fn dop853<const N: usize>(
         k[12] = f.rhs(t1, &y1);
         stats.evaluations += 12;
         let err = error_norm(&k, &b, &y, &y1, h_try, tol);
-        if !err.is_finite() || !finite(&y1) || !finite(&k[12]) {
+        if !err.is_finite() || !y1.iter().chain(&k[12]).all(|v| v.is_finite()) {
             // A non-finite trial is treated as a failed step: shrink and retry.
             stats.rejected += 1;
             h = 0.2 * h_try;
@@ -530,7 +458,6 @@ pub fn dop853<const N: usize>(
             stats.accepted += 1;
             // The dense output's three extra stages only for a step with an output inside.
             let mut dense: Option<[[f64; N]; 7]> = None;
-            let inv_h = 1.0 / h_try;
             while next < t.len() && (t[next] <= t1 || last) {
                 let yo = if t[next] == t1 {
                     y1 // exact at the step's end
@@ -546,7 +473,7 @@ pub fn dop853<const N: usize>(
                             c
                         }
                     };
-                    dense_at(&c, &y, (t[next] - tc) * inv_h, fused)
+                    dense_at(&c, &y, (t[next] - tc) / h_try)
                 };
                 out(next, &yo);
                 next += 1;
@@ -554,8 +481,7 @@ pub fn dop853<const N: usize>(
             y = y1;
             k[0] = k[12]; // first same as last
             tc = t1;
-            let fac = accept_factor(err, rejected_last);
-            h = (h_try * fac).min(tol.max_step);
+            h = (h_try * accept_factor(err, rejected_last)).min(tol.max_step);
             rejected_last = false;
         } else {
             stats.rejected += 1;

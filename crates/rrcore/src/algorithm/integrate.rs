@@ -61,15 +61,8 @@ pub(crate) fn axpy<const N: usize, S: Real>(
     out
 }
 
-/// Whether every value is finite (a plain loop: inside a dispatched kernel iterator adapters
-/// can stay calls).
-#[inline(always)]
 pub(crate) fn finite<const N: usize>(y: &[f64; N]) -> bool {
-    let mut ok = true;
-    for v in y {
-        ok &= v.is_finite();
-    }
-    ok
+    y.iter().all(|v| v.is_finite())
 }
 
 /// One classic fourth-order Runge–Kutta step of size `h` from `(t, y)`.
@@ -258,8 +251,8 @@ fn error_norm<const N: usize>(
 ) -> f64 {
     let mut sum = 0.0;
     for i in 0..N {
-        let e = err[i] / (tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs()));
-        sum += e * e;
+        let sc = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        sum += (err[i] / sc) * (err[i] / sc);
     }
     (sum / N as f64).sqrt()
 }
@@ -433,46 +426,28 @@ pub fn dopri5<const N: usize>(
         }
         if err <= 1.0 {
             stats.accepted += 1;
-            // Dense output on [tc, t1] for every output time it covers; its coefficients
-            // once per step that has one (not per output time).
-            let mut dense: Option<[[f64; N]; 4]> = None;
-            let inv_h = 1.0 / h_try;
+            // Dense output on [tc, t1] for every output time it covers.
             while next < t.len() && (t[next] <= t1 || last) {
-                let yo = if t[next] == t1 {
-                    y1 // exact at the step's end
-                } else {
-                    let r = match dense {
-                        Some(r) => r,
-                        None => {
-                            let mut r = [[0.0; N]; 4];
-                            for i in 0..N {
-                                r[0][i] = y1[i] - y[i];
-                                r[1][i] = h_try * k1[i] - r[0][i];
-                                r[2][i] = r[0][i] - h_try * k7[i] - r[1][i];
-                                r[3][i] = h_try
-                                    * (D1 * k1[i]
-                                        + D3 * k3[i]
-                                        + D4 * k4[i]
-                                        + D5 * k5[i]
-                                        + D6 * k6[i]
-                                        + D7 * k7[i]);
-                            }
-                            dense = Some(r);
-                            r
-                        }
-                    };
-                    let theta = (t[next] - tc) * inv_h;
-                    let th1 = 1.0 - theta;
-                    let mut yo = [0.0; N];
-                    for i in 0..N {
-                        // Not fused: dopri5 also runs outside dispatched kernels, where a
-                        // fused multiply-add would be a libm call.
-                        yo[i] = y[i]
-                            + theta
-                                * (r[0][i] + th1 * (r[1][i] + theta * (r[2][i] + th1 * r[3][i])));
-                    }
-                    yo
-                };
+                let theta = (t[next] - tc) / h_try;
+                let th1 = 1.0 - theta;
+                let mut yo = [0.0; N];
+                for i in 0..N {
+                    let r1 = y[i];
+                    let r2 = y1[i] - y[i];
+                    let r3 = h_try * k1[i] - r2;
+                    let r4 = r2 - h_try * k7[i] - r3;
+                    let r5 = h_try
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                    yo[i] = r1 + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)));
+                }
+                if t[next] == t1 {
+                    yo = y1; // exact at the step's end
+                }
                 out(next, &yo);
                 next += 1;
             }

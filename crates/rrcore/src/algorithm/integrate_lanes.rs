@@ -10,8 +10,8 @@
 //! lane's system is done (or fails), the lane takes the next system of the chunk
 //! ([`LaneProblem::load`]); lanes with nothing left idle with a zero step.
 
+use super::dop853;
 use super::dop853::tableau::{A, BHH, C, D, E5};
-use super::dop853::{self, A_DENSE};
 use super::integrate::{step_guard, within_budget, Failure, Stats, Tolerances};
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
@@ -298,13 +298,7 @@ pub(crate) fn integrate_lanes<const N: usize, const W: usize, M, P>(
                     let yo = if t[s.next] == t1l {
                         y1l // exact at the step's end
                     } else {
-                        method.dense_at(
-                            l,
-                            &yl,
-                            &y1l,
-                            h_try[l],
-                            (t[s.next] - s.tc) * (1.0 / h_try[l]),
-                        )
+                        method.dense_at(l, &yl, &y1l, h_try[l], (t[s.next] - s.tc) / h_try[l])
                     };
                     p.write(item, s.next, &yo);
                     s.next += 1;
@@ -356,8 +350,6 @@ pub(crate) struct Dop853Lanes<const N: usize, const W: usize> {
     k: Stages<N, W>,
     /// The dense output's coefficients of the last prepared step.
     c: [[Lanes<W>; N]; 7],
-    /// Whether the dense output's Horner runs in fused multiply-adds, as the scalar one's.
-    fused: bool,
 }
 
 impl<const N: usize, const W: usize> Dop853Lanes<N, W> {
@@ -366,7 +358,6 @@ impl<const N: usize, const W: usize> Dop853Lanes<N, W> {
         Dop853Lanes {
             k: [[Lanes::splat(0.0); N]; 16],
             c: [[Lanes::splat(0.0); N]; 7],
-            fused: crate::lanes::simd::fused(),
         }
     }
 }
@@ -388,8 +379,8 @@ fn combine<const N: usize, const W: usize>(
     s
 }
 
-/// The input of stage `s`, `y + h sum_(j < s-1) a_sj k_j + (h a_s,s-1) k_(s-1)`, in the scalar
-/// `eval_stages`' order (dense rows, the newest stage added last).
+/// The input of stage `s`, `y + h sum_j a_sj k_j` over the sparse row (the sum first, then
+/// one multiply by `h`), in the scalar `stage`'s order.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn stage<const N: usize, const W: usize>(
@@ -398,18 +389,10 @@ fn stage<const N: usize, const W: usize>(
     s: usize,
     k: &Stages<N, W>,
 ) -> [Lanes<W>; N] {
-    let row = &A_DENSE[s];
-    let mut acc = [Lanes::splat(0.0); N];
-    for j in 0..s - 1 {
-        let a = Lanes::splat(row[j]);
-        for i in 0..N {
-            acc[i] = acc[i] + a * k[j][i];
-        }
-    }
-    let hl = h * Lanes::splat(row[s - 1]);
+    let sum = combine(A[s], k);
     let mut ys = *y;
     for i in 0..N {
-        ys[i] = (ys[i] + h * acc[i]) + hl * k[s - 1][i];
+        ys[i] = ys[i] + h * sum[i];
     }
     ys
 }
@@ -459,10 +442,10 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
         let (atol, rtol) = (Lanes::splat(tol.atol), Lanes::splat(tol.rtol));
         for i in 0..N {
             let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
-            let inv = Lanes::splat(1.0) / (atol + rtol * abs(y[i]).max(abs(y1[i])));
-            let (e5, e3) = (e5s[i] * inv, e3s[i] * inv);
-            s5 = s5 + e5 * e5;
-            s3 = s3 + e3 * e3;
+            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
+            let (e5, e3) = (e5s[i], e3s[i]);
+            s5 = s5 + (e5 / sc) * (e5 / sc);
+            s3 = s3 + (e3 / sc) * (e3 / sc);
         }
         let err = std::array::from_fn(|l| {
             let (s5, s3) = (s5.0[l], s3.0[l]);
@@ -511,7 +494,7 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
     #[inline(always)]
     fn dense_at(&self, l: usize, y: &[f64; N], _y1: &[f64; N], _h: f64, theta: f64) -> [f64; N] {
         let c: [[f64; N]; 7] = std::array::from_fn(|r| std::array::from_fn(|i| self.c[r][i].0[l]));
-        dop853::dense_at(&c, y, theta, self.fused)
+        dop853::dense_at(&c, y, theta)
     }
 
     #[inline(always)]

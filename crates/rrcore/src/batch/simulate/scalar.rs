@@ -109,20 +109,6 @@ impl Ode<5> for System<'_> {
     }
 }
 
-/// The Jacobi integral with the gravity gradient's potential at output time `t` (out of line:
-/// only the gradient's designs compute H per output, and the integrator's loop stays small).
-#[inline(never)]
-fn gradient_jacobi(sys: &System<'_>, t: f64, y: &[f64; 5]) -> f64 {
-    let p = sys.platform.state_at(t);
-    let pl = &sys.platform;
-    let mut h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
-        + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
-    if let Some(d) = &sys.drives {
-        h += d.jacobi(p.w, y[2], y[3]);
-    }
-    h
-}
-
 /// One design integrated by itself (dopri5, sampled torques, the gravity gradient), run
 /// dispatched so its polynomial `sin_cos` uses hardware FMA.
 pub(super) struct ScalarDesign<'a, 'b, 'c> {
@@ -164,12 +150,16 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         // output would cost as much as the integration's right-hand sides at tight tolerances).
         let per_output = sys.platform.gradient_mu != 0.0;
         let mut write = |j: usize, y: &[f64; 5]| {
-            // Small, so inlined into the integrator's loop; the rare per-output H apart.
-            let h = if per_output {
-                gradient_jacobi(&sys, t_out[j], y)
-            } else {
-                0.0
-            };
+            let mut h = 0.0;
+            if per_output {
+                let p = sys.platform.state_at(t_out[j]);
+                let pl = &sys.platform;
+                h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
+                    + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+                if let Some(d) = &sys.drives {
+                    h += d.jacobi(p.w, y[2], y[3]);
+                }
+            }
             // Plain stores (iterator adapters are left as calls inside the big kernel).
             let v = [y[0], y[1], y[2], y[3], h, y[4]];
             for i in 0..6 {
