@@ -26,7 +26,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rrplane
-from rrplane import _core
+from rrplane import _core, _small
 
 INLINE = 4096  # rrcore::batch::CHUNK, the binding's INLINE_WORK
 
@@ -192,6 +192,33 @@ def test_one_design_holds_only_groups_the_core_accepts() -> None:
     law = dict(A1=one, A2=one, omega0=one)
     assert _core.one_design(_core.LawColumns(**law)) is not None
     assert _core.one_design(_core.LawColumns(**{**law, "omega0": np.array([-1.0])})) is None
+
+
+def test_a_platform_restored_in_place_drops_its_caches() -> None:
+    """``__setstate__`` on a live platform (as ``copy`` and ``pickle`` call it on a fresh one)
+    gives the new state's torques on both paths, not those of its cached old state."""
+    arm, law, t = ARMS[1], LAWS[1], np.linspace(0.0, 1.0, 5)
+    for new in (rrplane.Platform(5.0, 0.5, (0.0, 0.0)), rrplane.Platform.free(inertia=50.0)):
+        p = rrplane.Platform.rotating(1.0)
+        rrplane.inverse_dynamics(arm, p, law, t)  # the caches are filled
+        p.__setstate__(new.__getstate__())
+        fresh = _outcome(lambda new=new: _general(arm, new, law, t))
+        assert _outcome(lambda p=p: rrplane.inverse_dynamics(arm, p, law, t)) == fresh
+        assert _outcome(lambda p=p: _general(arm, p, law, t)) == fresh
+
+
+def test_inverse_one_takes_each_group_only_in_its_own_slot() -> None:
+    """``_core.inverse_one`` reads a OneDesign by position: a group in another's slot is left
+    to the general path (None), never computed as that group."""
+    arm, p, law = ARMS[0], PLATFORMS["rotating"], LAWS[0]
+    t = np.linspace(0.0, 1.0, 5)
+    groups = [_small.one_design(x) for x in (arm, p, law, LAWS[2])]
+    assert all(g is not None for g in groups)
+    a, q, m, m2 = groups
+    assert _core.inverse_one(a, q, m, t) is not None
+    assert _core.inverse_one(a, q, m2, t) is not None
+    for slots in ((m, q, m), (q, a, m), (a, m, q), (a, q, a), (m2, q, a)):
+        assert _core.inverse_one(*slots, t) is None, slots
 
 
 def test_times_a_detached_run_is_writing_are_left_to_the_general_path() -> None:

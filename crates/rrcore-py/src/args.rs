@@ -3,7 +3,7 @@
 
 use crate::errors::param_err;
 use crate::MAX_THREADS;
-use numpy::PyReadonlyArray1;
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 use rrcore::batch::Frame;
@@ -103,18 +103,24 @@ pub fn times_arg<'py>(
     v: &Bound<'py, PyAny>,
 ) -> PyResult<PyReadonlyArray1<'py, f64>> {
     let t: PyReadonlyArray1<'py, f64> = v.extract().map_err(|_| {
-        param_err(
-            py,
-            "t",
-            Some(v),
+        // A 1-D float64 array that cannot be borrowed is one another call is writing.
+        let message = if v.cast::<PyArray1<f64>>().is_ok() {
+            "t: the array is in use (another call is writing it, as its out=)".to_string()
+        } else {
             format!(
                 "t: expected a 1-D float64 numpy array, got {}",
                 type_name(v)
-            ),
-        )
+            )
+        };
+        param_err(py, "t", Some(v), message)
     })?;
     if t.as_slice().is_err() {
-        return Err(param_err(py, "t", None, "t: array is not contiguous"));
+        return Err(param_err(
+            py,
+            "t",
+            None,
+            "t: array is not contiguous and aligned",
+        ));
     }
     Ok(t)
 }

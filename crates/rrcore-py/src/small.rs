@@ -258,6 +258,12 @@ pub fn inverse_one<'py>(
             return Ok(None);
         }
         let (arm, platform, motion) = (arm.get(), platform.get(), motion.get());
+        // Each group in its own slot (a OneDesign is read by position: a law's in the arm's
+        // slot would be computed as an arm). Anything else takes the general path.
+        let law = [LAW.class, POINT_TO_POINT.class].contains(&motion.schema.class);
+        if arm.schema.class != ARM.class || platform.schema.class != PLATFORM.class || !law {
+            return Ok(None);
+        }
         let batch = Batch {
             arm: arm.arm(),
             platform: platform.platform(),

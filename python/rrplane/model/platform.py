@@ -396,7 +396,9 @@ class Platform:
     def __setstate__(self, state: dict[str, Any]) -> None:
         if isinstance(state.get("recipe"), dict):
             state = {**state, "recipe": MappingProxyType(state["recipe"])}
-        self.__dict__.update(state)
+        # Called on a live object too: its caches of the old state must go (rrplane._small).
+        self.__dict__.clear()
+        self.__dict__.update(without_cache(state))
 
     def __repr__(self) -> str:
         return model_repr(self, {"kind": self.kind, **self.params()})
