@@ -77,7 +77,14 @@ def drives_cross(d1: dict[str, float], d2: dict[str, float], kind: str, law: str
                    "every limit", "no limit binds")
         if not any(a in text for a in allowed):
             raise Wrong(f"min_duration refused for another reason: {text}") from None
-        if kind in ("spin-up", "general", "free") and not any(
+        # Six infinite limits are refused before the platform is looked at (on any platform
+        # but a free one, which is refused first): every duration meets them.
+        unlimited = kind != "free" and all(
+            math.isinf(d[k]) for d in (d1, d2)
+            for k in ("torque_max", "speed_max", "torque_rms_max"))
+        if unlimited and "every limit" not in text:
+            raise Wrong(f"min_duration with every limit inf: {text}") from None
+        if kind in ("spin-up", "general", "free") and not unlimited and not any(
                 a in text for a in allowed[:3]):
             raise Wrong(f"min_duration on a {kind} platform: {text}") from None
         return out
