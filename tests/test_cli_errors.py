@@ -168,7 +168,7 @@ def test_python_m_usage_error_has_no_traceback(tmp_path: Path) -> None:
         _one_error_line(proc.stderr, args[0])
         assert _files(tmp_path) == set()
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
-    proc = subprocess.run([sys.executable, "-m", "rrplane.sweep_cli", "nothing.toml", "--out",
+    proc = subprocess.run([sys.executable, "-m", "rrplane", "sweep", "nothing.toml", "--out",
                            "s.zarr"], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 2

@@ -213,6 +213,6 @@ def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
     assert apigen.undocumented(documented) == []
     flagged = apigen.undocumented({})
     assert "rrplane.dynamics.inverse_dynamics" in flagged and "rrplane.plot.plot_sweep" in flagged
-    assert {"rrplane", "rrplane.plot", "rrplane.sweep", "rrplane.cli"} <= set(pages)
+    assert {"rrplane", "rrplane.plot", "rrplane.grid", "rrplane.cli"} <= set(pages)
     text = (tmp_path / "rrplane.rst").read_text()
     assert "   inverse_dynamics" in text and ".. py:data:: MU_EARTH" in text

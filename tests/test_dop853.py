@@ -97,7 +97,7 @@ def test_free_arm_on_a_fixed_platform_keeps_energy_and_momentum() -> None:
 
 def test_the_default_method_follows_the_core_rule() -> None:
     arm, p, t = GENERAL_BARS.arm(), Platform(0.7, 0.4, (1.0, -9.81)), np.linspace(0, 2, 41)
-    assert rrplane.forward.DOP853_BELOW_RTOL == 1e-8
+    assert rrplane.dynamics.forward.DOP853_BELOW_RTOL == 1e-8
     for rtol, want in ((1e-10, "dop853"), (1e-9, "dop853"), (1e-8, "dopri5"), (1e-6, "dopri5")):
         r = simulate(arm, p, None, t, q0=(0.1, 0.2), rtol=rtol)
         assert r.method == want

@@ -21,7 +21,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import rrplane
-from rrplane.parameters import PlatformSpecError, make_platform
+from rrplane.errors import PlatformSpecError
+from rrplane.model.build import make_platform
 
 pin = pytest.importorskip("pinocchio")
 from oracles.pinocchio_free import FreeArm, momentum_energy, simulate_free  # noqa: E402
@@ -227,7 +228,7 @@ def test_properties_over_sources_and_arms(inertia: float, radius: float, omega: 
     a = FreeArm(1.0, 0.8, 1.0, 0.8, 0.5, c2, 1 / 12, j2, payload, radius, inertia)
     law = rrplane.Cycloidal(0.8, -1.2, 2 * np.pi)
     t = np.linspace(0.0, 1.5, 31)
-    torque: rrplane.forward.TorqueSource = {
+    torque: rrplane.model.TorqueSource = {
         "none": None,
         "sampled": rrplane.SampledTorque(t, np.sin(3 * t), 0.5 * np.cos(2 * t), kind="cubic"),
         "feedforward": rrplane.Feedforward(law, platform=rrplane.Platform.rotating(omega)),

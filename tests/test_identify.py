@@ -17,7 +17,7 @@ from scipy import stats
 
 import rrplane
 from rrplane import _core
-from rrplane.dynamics import _inputs
+from rrplane.dynamics.inverse import _inputs
 
 ARM = rrplane.Arm(0.9, 0.7, 1.3, 0.6, c1=0.35, c2=0.3, J1=0.04, J2=0.02, payload=0.25)
 T = np.linspace(0.0, 1.2, 301)

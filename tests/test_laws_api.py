@@ -18,7 +18,7 @@ import rrplane
 from oracles.reductions import reductions
 from rrplane import ParameterError, PointToPoint
 from rrplane.cli import build_parser, law_from_args
-from rrplane.sweep_cli import parse_config
+from rrplane.grid.config import parse_config
 
 ARM = rrplane.Arm(1.0, 0.8, 1.2, 0.7, payload=0.3)
 
@@ -131,9 +131,9 @@ def test_toml_and_cli_build_a_move() -> None:
     assert isinstance(law, PointToPoint) and law.profile == "modified_trapezoid"
     assert (law.duration, law.phi20, law.A2) == (2.0, 0.25, 2.0)
     assert cfg.t[-1] == 2.0  # the default time span is the move
-    with pytest.raises(rrplane.sweep_cli.ConfigError, match="omega0"):
+    with pytest.raises(rrplane.ConfigError, match="omega0"):
         parse_config({"motion": {"omega0": 3.0, "duration": 2.0}}, "test")
-    with pytest.raises(rrplane.sweep_cli.ConfigError, match="profile"):
+    with pytest.raises(rrplane.ConfigError, match="profile"):
         parse_config({"motion": {"profile": "cubic"}}, "test")
     args = build_parser().parse_args(["torques", "--duration", "0.7", "--profile", "trapezoidal",
                                       "--accel-fraction", "0.25", "--out", "x.csv"])
@@ -195,7 +195,7 @@ def test_a_toml_sweep_over_profiles() -> None:
     m = PointToPoint(1.0, 3.0, 0.5, profile="poly4567")
     r = rrplane.inverse_dynamics(cfg.arm, cfg.platform, m, cfg.t)
     assert float(ds["M1_peak"].values[1, 1]) == pytest.approx(np.max(np.abs(r.M1)), rel=1e-12)
-    with pytest.raises(rrplane.sweep_cli.ConfigError, match="profile"):
+    with pytest.raises(rrplane.ConfigError, match="profile"):
         parse_config({"motion": {"duration": 0.5}, "grid": {"profile": ["harmonic", "x"]}},
                      "test")
 

@@ -324,7 +324,7 @@ def test_sweep_reductions_of_the_loads() -> None:
 def test_toml_reaches_the_load_reductions() -> None:
     """The TOML configuration names load reductions (and the platform's inertia) like any
     other; the configured sweep's values equal the API's single calls."""
-    from rrplane.sweep.config import parse_config
+    from rrplane.grid.config import parse_config
 
     cfg = parse_config({"reductions": ["F_peak", "angular_impulse"],
                         "platform": {"kind": "general", "omega": 0.5, "omega_dot": 0.2,
@@ -360,7 +360,7 @@ def test_the_sweep_command_line_writes_the_load_reductions(tmp_path: Path) -> No
     assert code == 0, err.getvalue()
     ds = xr.open_zarr(tmp_path / "r.zarr")
     assert ds["angular_impulse"].attrs["units"] == "N m s"
-    from rrplane.sweep.config import load_config
+    from rrplane.grid.config import load_config
 
     want = load_config(config).run()
     assert np.array_equal(ds["M0_peak"].values, want["M0_peak"].values)

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 import rrplane
-from rrplane import presets
+from rrplane.design.optimize import _objective_value, _Problem, _smooth_gradient
 from rrplane.model.spline import free_count, rest_to_rest
-from rrplane.optimize import _objective_value, _Problem, _smooth_gradient
+from rrplane.paper import presets
 
 # A vanishing second bar: m2, J2 tiny (I_O = A11 = (m1/3 + m2) l1^2 -> 1/3 kg m^2).
 THIN = rrplane.Arm(1.0, 1.0, 1.0, 1e-9, J2=1e-12)
@@ -63,8 +63,8 @@ def test_gradients_match_differences(objective: str) -> None:
     res = rrplane.optimize_motion(arm, platform, 0.8, 1.1, 1.3, objective=objective, knots=4,
                                   maxiter=1, over=("profile", "start"))
     assert res.evaluations >= 1
+    from rrplane.design.optimize import _trapezoid
     from rrplane.model.spline import basis, rest_to_rest_jacobian
-    from rrplane.optimize import _trapezoid
 
     t = np.linspace(0, 1.3, 41)
     p = _Problem(arm=arm, platform=platform, amp=(0.8, 1.1), duration=1.3, start=(0.1, 0.2),

@@ -16,10 +16,12 @@ import pytest
 
 import rrplane
 from oracles.reductions import reductions, trapezoid
-from rrplane import parameters, sweeps
+from rrplane import grid as sweeps
+from rrplane import parameters
 from rrplane.cli import arm_from_args, build_parser, law_from_args, platform_from_args
+from rrplane.grid.config import parse_config
+from rrplane.model import build
 from rrplane.parameters import BY_NAME, PARAMETERS, PLATFORM_KINDS
-from rrplane.sweep_cli import parse_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -311,7 +313,7 @@ def _design(name: str, value: float | str
     a = dict(arm)
     drives = None
     if name in parameters.names("drive"):
-        drives = parameters.make_drives({**DRIVES, name: value})
+        drives = build.make_drives({**DRIVES, name: value})
     return (rrplane.Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a,
                         drives=drives), platform,
             rrplane.PointToPoint(**law) if move else rrplane.Cycloidal(**law))  # type: ignore
@@ -377,7 +379,7 @@ def test_every_platform_kind_is_buildable_from_the_table() -> None:
     for kind in PLATFORM_KINDS:
         values = ({"omega": 1.0, "spin_duration": 2.0} if kind == "spin-up" else
                   {"inertia": 1.0} if kind == "free" else {})
-        assert isinstance(parameters.make_platform(kind, values), rrplane.Platform)
+        assert isinstance(build.make_platform(kind, values), rrplane.Platform)
 
 
 def test_plot_torques_terms_on_a_central_field_station_has_every_term() -> None:

@@ -40,7 +40,7 @@ def _drives(**kw: float) -> tuple[Drive, Drive]:
 def _ratios(arm: Arm, platform: Platform, law: Cycloidal | PointToPoint, T: float
             ) -> dict[str, float]:
     """Each limit's ratio to its use for the law of duration T, by inverse_dynamics."""
-    from rrplane.sizing import with_duration
+    from rrplane.design.sizing import with_duration
 
     t = np.linspace(0.0, 1.0, NS) * T
     t[-1] = T
@@ -78,7 +78,7 @@ def test_fixed_platform_closed_form_from_one_evaluation(law: Cycloidal | PointTo
     assert float(s.margins[binding]) == pytest.approx(1.0, rel=1e-9)
     assert float(s.margins[binding]) >= 1.0  # the duration returned is feasible
     # the law's own duration (the search's start) does not matter
-    s2 = rrplane.min_duration(arm, p, rrplane.sizing.with_duration(law, 37.0), samples=NS)
+    s2 = rrplane.min_duration(arm, p, rrplane.design.sizing.with_duration(law, 37.0), samples=NS)
     assert float(s2.duration) == pytest.approx(want, rel=1e-9)
 
 

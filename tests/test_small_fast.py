@@ -26,7 +26,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rrplane
-from rrplane import _core, _small
+from rrplane import _core
+from rrplane.model import _cache as _small
 
 INLINE = 4096  # rrcore::batch::CHUNK, the binding's INLINE_WORK
 
@@ -372,9 +373,10 @@ def test_simulate_fast_is_the_general_path_bitwise(platform: str, arm: int, meth
                                dq0=None if dq0 is None else np.array(dq0, float), **kw)
     rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)  # caches the OneDesigns
     entry = _core.simulate_fast(a, p, None, t, q0, dq0, method,
-                                kw.get("rtol", rrplane.forward.DEFAULT_RTOL),
-                                kw.get("atol", rrplane.forward.DEFAULT_ATOL), None, None,
-                                rrplane.forward.DEFAULT_MAX_STEPS, threads, every, None, None)
+                                kw.get("rtol", rrplane.dynamics.forward.DEFAULT_RTOL),
+                                kw.get("atol", rrplane.dynamics.forward.DEFAULT_ATOL), None, None,
+                                rrplane.dynamics.forward.DEFAULT_MAX_STEPS, threads, every, None,
+                                None)
     assert entry is not None  # the binding's entry takes these calls whole
     fast = rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)
     _same_simulation(fast, general)

@@ -478,7 +478,8 @@ def test_store_records_and_guards_the_coefficients(tmp_path) -> None:  # type: i
 
 
 def test_toml_spline_motion(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from rrplane.sweep.config import DEFAULT_ARM, ConfigError, load_config, parse_config
+    from rrplane.errors import ConfigError
+    from rrplane.grid.config import DEFAULT_ARM, load_config, parse_config
 
     law = law_of(4, True, seed=5)
     c1 = ", ".join(repr(float(x)) for x in law.coef1)
@@ -650,8 +651,8 @@ def test_plots_of_a_spline(where: str) -> None:
 
 def test_sweep_plan_of_a_spline_pickles_for_dask_workers() -> None:
     """A Dask worker gets the plan by pickle: the coefficients travel with it."""
-    from rrplane.sweep.chunks import run_chunk
-    from rrplane.sweep.plan import make_plan
+    from rrplane.grid.chunks import run_chunk
+    from rrplane.grid.plan import make_plan
 
     base = law_of(8, True, seed=21)
     t = times()

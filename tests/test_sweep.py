@@ -43,18 +43,12 @@ from rrplane import (
     Tracking,
     inverse_dynamics,
     simulate,
-    sweep_cli,
 )
-from rrplane.sweeps import (
-    FORWARD_REDUCTIONS,
-    INVERSE_REDUCTIONS,
-    SweepStoreError,
-    open_sweep,
-    sweep,
-)
+from rrplane.cli import main as rrplane_main
+from rrplane.grid import FORWARD_REDUCTIONS, INVERSE_REDUCTIONS, SweepStoreError, open_sweep, sweep
 
-#: The module that runs the chunks, rrplane.sweep.run (``rrplane.sweep`` is its main function).
-SWEEP_MODULE = sys.modules["rrplane.sweep.run"]
+#: The module that runs the chunks, rrplane.grid.run.
+SWEEP_MODULE = sys.modules["rrplane.grid.run"]
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
 LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
@@ -575,7 +569,7 @@ omega = { start = 0.0, stop = 1.5, num = 4 }
 def run_cli(argv: list[str]) -> tuple[int, str, str]:
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = sweep_cli.main(argv)
+        code = rrplane_main(["sweep", *argv])
     return code, out.getvalue(), err.getvalue()
 
 
@@ -670,7 +664,7 @@ def test_cli_interrupted_with_ctrl_c_resumes(tmp_path: Path) -> None:
         omega = { start = 0.0, stop = 2.0, num = 200 }
     """))
     store = tmp_path / "long.zarr"
-    proc = subprocess.Popen([sys.executable, "-m", "rrplane.sweep_cli", str(config), "--out",
+    proc = subprocess.Popen([sys.executable, "-m", "rrplane", "sweep", str(config), "--out",
                              str(store), "--no-progress"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
     try:

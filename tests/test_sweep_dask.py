@@ -25,7 +25,7 @@ import zarr
 from distributed import Client, LocalCluster
 
 from rrplane import Arm, Cycloidal, Feedforward, Platform
-from rrplane.sweeps import open_sweep, sweep
+from rrplane.grid import open_sweep, sweep
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
 LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
@@ -75,7 +75,7 @@ def test_dask_gradients_are_identical_to_the_in_process_run(client: Client) -> N
 def test_each_task_computes_on_its_workers_threads(client: Client) -> None:
     """A task's core pool is its worker's size (1 here), not every core of the machine; an
     explicit threads= wins; outside a worker the default stays (all cores)."""
-    from rrplane.sweep import chunks
+    from rrplane.grid import chunks
 
     futures = [client.submit(chunks.task_threads, None, pure=False) for _ in range(8)]
     assert [f.result() for f in futures] == [1] * 8
@@ -84,7 +84,7 @@ def test_each_task_computes_on_its_workers_threads(client: Client) -> None:
 
 
 def test_a_threaded_worker_gives_its_tasks_its_thread_count() -> None:
-    from rrplane.sweep import chunks
+    from rrplane.grid import chunks
 
     with LocalCluster(n_workers=1, processes=False, threads_per_worker=3,
                       dashboard_address=":0") as cluster, Client(cluster) as c:

@@ -32,9 +32,9 @@ import rrplane
 from rrplane.errors import ParameterError
 
 pytest.importorskip("xarray")
-import rrplane.sweep  # noqa: E402,F401  (the package, for sys.modules)
+import rrplane.grid  # noqa: E402,F401  (the package, for sys.modules)
 
-SW = sys.modules["rrplane.sweep"]
+SW = sys.modules["rrplane.grid"]
 GRADS = SW.gradients.GRADIENT_REDUCTIONS
 REDUCE = [*SW.INVERSE_REDUCTIONS, *SW.LOAD_REDUCTIONS]
 FD_TOL = 1e-7
@@ -233,7 +233,7 @@ def test_chunking_threads_and_a_store_give_the_same_gradients(tmp_path: Path) ->
 
 
 def test_toml_and_cli_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from rrplane.cli.main import main
+    from rrplane.cli import main
 
     path = tmp_path / "s.toml"
     path.write_text("""

@@ -39,14 +39,14 @@ from hypothesis import strategies as st
 
 import rrplane
 from rrplane import Arm, Cycloidal, Feedforward, ParameterError, Platform, simulate
-from rrplane.sweeps import SweepStoreError, open_sweep, sweep
+from rrplane.grid import SweepStoreError, open_sweep, sweep
 
-SWEEP_MODULE = sys.modules["rrplane.sweeps"]
+SWEEP_MODULE = sys.modules["rrplane.grid"]
 #: The modules of rrplane.sweep whose globals the tests replace: the runner (run_chunk), the
 #: chunks (_core) and the plan (INVERSE_REDUCTIONS).
-RUN_MODULE = sys.modules["rrplane.sweep.run"]
-CHUNKS_MODULE = sys.modules["rrplane.sweep.chunks"]
-PLAN_MODULE = sys.modules["rrplane.sweep.plan"]
+RUN_MODULE = sys.modules["rrplane.grid.run"]
+CHUNKS_MODULE = sys.modules["rrplane.grid.chunks"]
+PLAN_MODULE = sys.modules["rrplane.grid.plan"]
 DOI = "https://doi.org/10.13111/2066-8201.2019.11.4.11"
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
@@ -95,7 +95,7 @@ def identical(a: xr.Dataset, b: xr.Dataset) -> bool:
 
 
 class CountingChunks:
-    """Wraps rrplane.sweep.run.run_chunk, recording the design ranges computed."""
+    """Wraps rrplane.grid.run.run_chunk, recording the design ranges computed."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.calls: list[tuple[int, int]] = []
@@ -462,7 +462,7 @@ def test_open_sweep_and_sweep_return_lazy_datasets(master: Path, plain: xr.Datas
                                                    tmp_path: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     # A result larger than RESULT_IN_MEMORY stays the store's lazy Dataset (here: all of them).
-    monkeypatch.setattr(sys.modules["rrplane.sweep.run"], "RESULT_IN_MEMORY", 0)
+    monkeypatch.setattr(sys.modules["rrplane.grid.run"], "RESULT_IN_MEMORY", 0)
     for ds in (open_sweep(master), open_sweep(master, verify=False),
                run(zarr.storage.MemoryStore())):
         assert all(isinstance(ds[v].data, dask.array.Array) for v in ds.data_vars)
@@ -525,8 +525,8 @@ HUGE = textwrap.dedent("""
     import json, resource, sys
     import numpy as np
     import rrplane
-    from rrplane.sweeps import open_sweep
-    module = sys.modules["rrplane.sweep.run"]
+    from rrplane.grid import open_sweep
+    module = sys.modules["rrplane.grid.run"]
     real, seen = module.run_chunk, []
 
     def three_chunks(plan, start, stop):  # then stop, as Ctrl-C would
@@ -586,7 +586,7 @@ def test_a_huge_sweep_with_a_store_streams_in_bounded_memory(tmp_path: Path) -> 
                                          Cycloidal(1.0, 2.0, 6.0), t)
             assert math.isclose(out["corner"][i][j], float(np.max(np.abs(r.M1))), rel_tol=1e-12)
     # One float64 per design and reduction (nine since the core added `nonfinite`).
-    n_vars = len(rrplane.sweeps.INVERSE_REDUCTIONS)
+    n_vars = len(rrplane.grid.INVERSE_REDUCTIONS)
     assert n_vars == 9
     assert "store=" in out["no_store"] and str(10**9 * n_vars * 8) in out["no_store"]
     assert out["maxrss"] < 3 << 30
@@ -649,11 +649,11 @@ def test_a_bad_client_is_a_parameter_error(tmp_path: Path, client: Any) -> None:
 
 def test_unknown_reductions_get_a_generic_entry() -> None:
     """A reduction the core adds later must not KeyError in the store or the Dataset."""
-    attrs = SWEEP_MODULE._variable_attrs("nonfinite_new")
+    attrs = sys.modules["rrplane.grid.store"]._variable_attrs("nonfinite_new")
     assert attrs["long_name"] and "units" not in attrs
-    assert SWEEP_MODULE._variable_attrs("M1_peak") == {"units": "N m",
+    assert sys.modules["rrplane.grid.store"]._variable_attrs("M1_peak") == {"units": "N m",
                                                        "long_name": "max over t of |M1|"}
-    assert rrplane.sweeps.REFERENCES == DOI
+    assert rrplane.grid.REFERENCES == DOI
 
 
 @settings(max_examples=60, deadline=None)
@@ -680,7 +680,7 @@ def test_a_reduction_the_core_adds_is_stored_and_opened(tmp_path: Path,
                                                        monkeypatch: pytest.MonkeyPatch) -> None:
     """A new name in _core.REDUCTIONS (e.g. a per-design non-finite flag) flows through the
     store and xarray with a generic entry: no KeyError anywhere."""
-    real = SWEEP_MODULE._core
+    real = CHUNKS_MODULE._core
 
     class Core:
         REDUCTIONS = (*real.REDUCTIONS, "extra_flag")
@@ -693,6 +693,7 @@ def test_a_reduction_the_core_adds_is_stored_and_opened(tmp_path: Path,
 
     monkeypatch.setattr(CHUNKS_MODULE, "_core", Core)
     monkeypatch.setattr(PLAN_MODULE, "INVERSE_REDUCTIONS", Core.REDUCTIONS)
+    monkeypatch.setattr(sys.modules["rrplane.grid.names"], "INVERSE_REDUCTIONS", Core.REDUCTIONS)
     store = tmp_path / "x.zarr"
     got = run(store)
     ds = xr.open_zarr(store)

@@ -27,7 +27,7 @@ from peers.harness import Report, Row, Timed, discard, rel_error
 from peers.numpy_peer import numpy_law
 from peers.pinocchio_peer import pinocchio_inputs, pinocchio_model
 from rrplane import _core
-from rrplane.dynamics import _inputs
+from rrplane.dynamics.inverse import _inputs
 
 
 def cpu_timed(fn: Callable[[], Any]) -> Callable[[], float]:

@@ -20,7 +20,7 @@ from peers.cases import (
     SweepGrid,
 )
 from rrplane import _core
-from rrplane.dynamics import _inputs
+from rrplane.dynamics.inverse import _inputs
 
 
 def rr_inverse(t: FloatArray, threads: int | None) -> Callable[[], Any]:

@@ -27,30 +27,37 @@ from typing import Any
 #: first that lists it), with a one-line title each.
 NAMESPACES: list[tuple[str, str]] = [
     ("rrplane", "rrplane: models, dynamics, simulation, sweeps, errors"),
-    ("rrplane.model", "rrplane.model: the model objects (arm, platform, laws, states)"),
+    ("rrplane.model", "rrplane.model: the model objects (arm, platform, laws, drives, torque "
+     "sources)"),
+    ("rrplane.dynamics", "rrplane.dynamics: inverse and forward dynamics, loads, kinematics, "
+     "derivatives"),
+    ("rrplane.design", "rrplane.design: sizing, optimal motions, identification"),
+    ("rrplane.grid", "rrplane.grid: sweeps, stores, configurations"),
     ("rrplane.plot", "rrplane.plot: figures"),
-    ("rrplane.sweep", "rrplane.sweep: sweeps, stores, configurations"),
     ("rrplane.parameters", "rrplane.parameters: the parameter table"),
-    ("rrplane.presets", "rrplane.presets: the paper's parameters"),
+    ("rrplane.errors", "rrplane.errors: the exceptions"),
+    ("rrplane.paper.presets", "rrplane.paper.presets: the paper's parameters"),
     ("rrplane.paper", "rrplane.paper: the paper's report"),
     ("rrplane.cli", "rrplane.cli: the command line"),
     ("rrplane.symbolic", "rrplane.symbolic: equations of motion by SymPy"),
-    ("rrplane.dynamics", "rrplane.dynamics: inverse dynamics"),
-    ("rrplane.forward", "rrplane.forward: forward dynamics"),
-    ("rrplane.kinematics", "rrplane.kinematics: positions, velocities, accelerations"),
-    ("rrplane.drives", "rrplane.drives: drive trains"),
-    ("rrplane.sizing", "rrplane.sizing: the shortest move the drives allow"),
-    ("rrplane.identification", "rrplane.identification: the regressor and identification"),
+    ("rrplane.dynamics.inverse", "rrplane.dynamics.inverse: inverse dynamics"),
+    ("rrplane.dynamics.forward", "rrplane.dynamics.forward: forward dynamics"),
+    ("rrplane.dynamics.points", "rrplane.dynamics.points: positions, velocities, "
+     "accelerations"),
+    ("rrplane.model.drive", "rrplane.model.drive: drive trains"),
+    ("rrplane.dynamics.drives", "rrplane.dynamics.drives: the drives' reductions"),
+    ("rrplane.design.sizing", "rrplane.design.sizing: the shortest move the drives allow"),
+    ("rrplane.design.identification", "rrplane.design.identification: the regressor and "
+     "identification"),
 ]
-#: Modules kept only so that old imports work (they re-export names documented elsewhere).
-SHIMS = {"rrplane.sweeps", "rrplane.sweep_cli"}
+#: Modules kept only so that old imports work (none: old paths are aliases in rrplane/__init__).
+SHIMS: set[str] = set()
 
 KINDS = [("Classes", "class"), ("Exceptions and warnings", "class"), ("Functions", "function"),
          ("Constants", "data")]
 
 
 def _module(name: str) -> ModuleType:
-    # rrplane.sweep is both a function (the attribute) and a package (the module).
     importlib.import_module(name)
     import sys
 

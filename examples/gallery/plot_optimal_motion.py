@@ -12,7 +12,7 @@ from the core's derivatives; the result is a ``SplineLaw``, usable wherever a mo
 import numpy as np
 
 import rrplane
-from rrplane import presets
+from rrplane.paper import presets
 from rrplane.plot import plot_optimal
 
 arm = presets.paper_arm()

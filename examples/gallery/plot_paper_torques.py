@@ -16,7 +16,7 @@ import numpy as np
 
 import rrplane
 import rrplane.plot as rp
-from rrplane.presets import paper_arm, paper_law, paper_platforms, paper_times
+from rrplane.paper.presets import paper_arm, paper_law, paper_platforms, paper_times
 
 arm = paper_arm()
 law = paper_law()

@@ -142,6 +142,43 @@ class NonFiniteError(ParameterError):
         self.hint = hint
 
 
+class PlatformSpecError(ParameterError):
+    """A kind and values that do not make a platform or a law (the message names the key).
+
+    The command line and the TOML reader report it in their own words.
+
+    Parameters
+    ----------
+    message : str, optional
+        The message.
+    name, value, index, reason : optional
+        As for :class:`rrplane.ParameterError`.
+    """
+
+
+class ConfigError(ParameterError):
+    """A sweep configuration file that cannot be used (the message names file, table and key).
+
+    Parameters
+    ----------
+    message : str, optional
+        The message.
+    name, value, index, reason : optional
+        As for :class:`rrplane.ParameterError`.
+    """
+
+
+class SweepStoreError(RrplaneError, ValueError):
+    """A store that cannot be used: written by a different sweep, or not a sweep store."""
+
+
+class MissingDependencyError(RrplaneError, ImportError):
+    """An optional dependency is not installed; the message says how to install it.
+
+    xarray, zarr, dask and tqdm are optional dependencies of sweeps (``rrplane[sweep]``).
+    """
+
+
 class InternalError(RrplaneError, RuntimeError):
     """A bug in rrplane's core (a Rust panic caught at the binding): please report it."""
 

@@ -15,24 +15,24 @@ the TOML and CLI spelling onto the :class:`~rrplane.Platform` constructors.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
-from .drives import Drive
-from .model import (
-    DEFAULT_ACCEL_FRACTION,
-    EARTH_RADIUS,
-    MU_EARTH,
-    PROFILES,
-    STATION_FIELDS,
-    Cycloidal,
-    Platform,
-    PointToPoint,
-    SplineLaw,
-)
+from . import _core
 
-#: Platform kinds of the TOML ``[platform] kind`` key and the CLI's ``--platform``.
+#: Earth's gravitational parameter, eq. (22) of the paper (m^3/s^2).
+MU_EARTH = 3.986004418e14
+#: Mean Earth radius (m).
+EARTH_RADIUS = 6371e3
+#: Field models of a station: the paper's uniform field, or the central field with its gradient.
+STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
+#: The profiles' names, in the order of the core's codes (``_core.PROFILES``).
+PROFILES: tuple[str, ...] = tuple(_core.PROFILES)
+#: The trapezoid's default accelerating fraction.
+DEFAULT_ACCEL_FRACTION = 1.0 / 3.0
+
+#: The kinds of platform: the labels of the :class:`~rrplane.Platform` constructors, the TOML
+#: ``[platform] kind`` key's and the CLI's ``--platform`` values (``general`` is the plain
+#: constructor).
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")
 #: The rate of a ``rotating`` platform given no ``omega`` (rad/s).
 ROTATING_OMEGA = 1.0
@@ -272,175 +272,11 @@ def platform_keys(kind: str) -> tuple[str, ...]:
     return tuple(keys)
 
 
-class PlatformSpecError(ValueError):
-    """A kind and values that do not make a platform (the message names the key)."""
-
-
-def make_platform(kind: str, values: Mapping[str, Any]) -> Platform:
-    """The platform of ``kind`` from values by table name (None or absent: the default).
-
-    ``values`` may hold the field as ``gravity = (gx, gy)`` or as ``gravity_x``/``gravity_y``,
-    and ``field`` (``"uniform"`` or ``"central"``) for a station. A key that does not apply to
-    the kind raises :class:`PlatformSpecError` (the CLI and the TOML reader report it in their
-    own words). Values are checked by the constructors (ParameterError).
-
-    Parameters
-    ----------
-    kind : str
-        One of :data:`PLATFORM_KINDS`.
-    values : mapping of str to object
-        The parameters by table name (None or absent: the default).
-
-    Returns
-    -------
-    Platform
-        The platform.
-
-    Raises
-    ------
-    PlatformSpecError
-        For an unknown kind, a key that does not apply to the kind, or a missing one.
-    ParameterError
-        For a value outside its domain.
-    """
-    if kind not in PLATFORM_KINDS:
-        raise PlatformSpecError(f"platform kind {kind!r}: expected one of "
-                                f"{', '.join(PLATFORM_KINDS)}")
-    given = {k: v for k, v in values.items() if v is not None}
-    if "gravity" in given:
-        gx, gy = given.pop("gravity")
-        given.update(gravity_x=gx, gravity_y=gy)
-    allowed = set(platform_names(kind)) | ({"field"} if kind == "station" else set())
-    for k in given:
-        if k not in allowed:
-            key = BY_NAME[k].key if k in BY_NAME else k
-            raise PlatformSpecError(f"{key!r} does not apply to platform kind {kind!r} (it takes "
-                                    f"{', '.join(platform_keys(kind)) or 'no other key'})")
-
-    def get(name: str) -> Any:
-        return given.get(name, BY_NAME[name].default)
-
-    gravity = (get("gravity_x"), get("gravity_y"))
-    if kind == "fixed":
-        return Platform.fixed()
-    if kind == "rotating":
-        return Platform.rotating(given.get("omega", ROTATING_OMEGA))
-    if kind == "spin-up":
-        if "omega" not in given or "spin_duration" not in given:
-            raise PlatformSpecError("platform kind 'spin-up' needs omega (the final rate) and "
-                                    "spin_duration")
-        return Platform.spin_up(given["omega"], given["spin_duration"], radius=get("radius"),
-                                gravity=gravity, inertia=get("inertia"))
-    if kind == "station":
-        if "altitude" in given and "radius" in given:
-            raise PlatformSpecError("give altitude or radius for a station, not both")
-        field = given.get("field", "uniform")
-        if field not in STATION_FIELDS:
-            raise PlatformSpecError(f"field = {field!r}: expected one of "
-                                    f"{', '.join(STATION_FIELDS)}")
-        orbit = ({"radius": given["radius"]} if "radius" in given
-                 else {"altitude": get("altitude")})
-        return Platform.station(**orbit, mu=get("mu"), earth_radius=get("earth_radius"),
-                                field=field)
-    if kind == "free":
-        if "inertia" not in given:
-            raise PlatformSpecError("platform kind 'free' needs inertia (kg m^2, positive)")
-        return Platform.free(given["inertia"], get("omega"), get("radius"), gravity)
-    return Platform(get("omega"), get("radius"), gravity, omega_dot=get("omega_dot"),
-                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"),
-                    inertia=get("inertia"))
-
-
 #: The parameters that make a law a point-to-point move (any of them given).
 POINT_TO_POINT_ONLY: tuple[str, ...] = ("duration", "profile", "accel_fraction")
 #: The arrays that make a law a :class:`~rrplane.SplineLaw` (both given): its joints'
 #: B-spline coefficients, not rows of the table (they are arrays shared by every design).
 SPLINE_ONLY: tuple[str, ...] = ("coef1", "coef2")
-
-
-def make_law(values: Mapping[str, Any]) -> Cycloidal | PointToPoint | SplineLaw:
-    """The motion law of values by table name (None or absent: the default).
-
-    ``coef1`` and ``coef2`` (both) make it a :class:`SplineLaw` (with ``A1 A2 duration phi10
-    phi20``; ``omega0``, ``profile``, ``accel_fraction`` are then refused); else any of
-    ``duration``, ``profile``, ``accel_fraction`` makes it a :class:`PointToPoint`
-    (``omega0`` is then refused), else it is the paper's :class:`Cycloidal`.
-
-    Parameters
-    ----------
-    values : mapping of str to object
-        The motion's values by table name (``A1``, ``A2``, ``omega0``, ``duration``,
-        ``profile``, ``accel_fraction``, ``phi10``, ``phi20``), and a spline's coefficient
-        arrays ``coef1``, ``coef2``.
-
-    Returns
-    -------
-    Cycloidal or PointToPoint or SplineLaw
-        The law.
-
-    Raises
-    ------
-    PlatformSpecError
-        A wrong combination (the CLI and the TOML reader report it in their own words).
-    ParameterError
-        A bad value (checked by the constructors).
-    """
-    given = {k: v for k, v in values.items() if v is not None}
-
-    def get(name: str) -> Any:
-        return given.get(name, BY_NAME[name].default)
-
-    pose = {"phi10": get("phi10"), "phi20": get("phi20")}
-    if any(k in given for k in SPLINE_ONLY):
-        missing = [k for k in SPLINE_ONLY if k not in given]
-        if missing:
-            raise PlatformSpecError(f"{missing[0]} missing: a spline law takes both coef1 and "
-                                    "coef2 (the joints' B-spline coefficients)")
-        other = [k for k in ("omega0", "profile", "accel_fraction") if k in given]
-        if other:
-            raise PlatformSpecError(f"{other[0]} is not a spline law's parameter; a spline "
-                                    "move (coef1, coef2) takes A1, A2, duration, phi10, phi20")
-        return SplineLaw(get("A1"), get("A2"), get("duration"), given["coef1"], given["coef2"],
-                         **pose)
-    if any(k in given for k in POINT_TO_POINT_ONLY):
-        if "omega0" in given:
-            raise PlatformSpecError("omega0 is the cycloidal law's; a point-to-point move "
-                                    "(duration, profile, accel_fraction) takes duration instead")
-        return PointToPoint(get("A1"), get("A2"), get("duration"), profile=get("profile"),
-                            accel_fraction=get("accel_fraction"), **pose)
-    return Cycloidal(get("A1"), get("A2"), get("omega0"), **pose)
-
-
-def make_drives(values: Mapping[str, Any]) -> tuple[Drive, Drive] | None:
-    """The arm's two drives of values by table name (``gear1``, ..., ``torque_rms_max2``).
-
-    Absent or None values take the table's defaults; no value at all gives None (no drive
-    trains: ideal direct drives without rotors).
-
-    Parameters
-    ----------
-    values : mapping of str to object
-        Drive parameters by table name (other names are ignored).
-
-    Returns
-    -------
-    tuple of Drive or None
-        ``(d1, d2)`` for ``Arm(..., drives=...)``, or None.
-
-    Raises
-    ------
-    ParameterError
-        For a value outside its domain (named without the joint's number, as by
-        :class:`rrplane.Drive`).
-    """
-    rows = names("drive")
-    given = {k: v for k, v in values.items() if k in rows and v is not None}
-    if not given:
-        return None
-    kw: list[dict[str, Any]] = [{f: given.get(f"{f}{i}", BY_NAME[f"{f}{i}"].default)
-                                 for f, _, _, _ in DRIVE_ROWS} for i in (1, 2)]
-    d1, d2 = Drive(**kw[0]), Drive(**kw[1])
-    return d1, d2
 
 
 @dataclass(frozen=True)

@@ -410,7 +410,7 @@ def test_sweep_linear_path_is_the_direct_path(grid: dict[str, list[float]], plat
     mot = {"p2p": P2P, "cyc": CYC,
            "states": rrplane.JointStates(np.sin(t), np.cos(t), np.cos(t), -np.sin(t),
                                          -np.sin(t), -np.cos(t))}[motion]
-    chunks = importlib.import_module("rrplane.sweep.chunks")
+    chunks = importlib.import_module("rrplane.grid.chunks")
     for frame, reduce in (("inertial", None), ("platform", None),
                           ("inertial", ["M1_peak", "work", "F_peak"])):
         fast = rrplane.sweep(BARE, PLATFORMS[plat], mot, t, grid, frame=frame, reduce=reduce)

@@ -3,7 +3,7 @@
 Commands: ``demo`` (peak torques of the paper's arm), ``paper`` (the paper's numerical
 applications, its conclusions tested, its errata: see :mod:`rrplane.paper`), ``torques``
 (inverse dynamics of one design to CSV, optionally plotted), ``simulate`` (forward dynamics of
-one design under a torque source of :mod:`rrplane.forward`, to CSV, optionally plotted) and
+one design under a torque source of :mod:`rrplane.model.sources`, to CSV, optionally plotted) and
 ``equations`` (the equations of motion derived by SymPy, see :mod:`rrplane.symbolic`).
 
 Every error is one line on stderr, never a traceback: exit status 2 for a usage error or bad
@@ -19,10 +19,10 @@ built in :mod:`rrplane.paper` and figures are drawn by :mod:`rrplane.plot`.
 Modules: :mod:`~rrplane.cli.options` (value types, the shared options read from the parameter
 table, the ``*_from_args`` builders), :mod:`~rrplane.cli.output` (files and plot paths),
 :mod:`~rrplane.cli.commands` (demo, paper, torques, equations), :mod:`~rrplane.cli.simulate`,
-:mod:`~rrplane.cli.sweep`, :mod:`~rrplane.cli.main` (the parser, :func:`main`, exit statuses).
+:mod:`~rrplane.cli.sweep`, :mod:`~rrplane.cli.app` (the parser, :func:`main`, exit statuses).
 """
 
-from .main import COMMANDS, USAGE_ERRORS, build_parser, exit_status, main, run_command
+from .app import COMMANDS, USAGE_ERRORS, build_parser, exit_status, main, run_command
 from .options import (
     PLATFORMS,
     UsageError,

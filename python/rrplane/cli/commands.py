@@ -13,8 +13,15 @@ from typing import Any, cast
 
 import numpy as np
 
-from ..dynamics import FRAMES, TERM_NAMES, Frame, inverse_dynamics
-from ..presets import PAPER, STATION_ALTITUDE, paper_arm, paper_law, paper_platforms, paper_times
+from ..dynamics.inverse import FRAMES, TERM_NAMES, Frame, inverse_dynamics
+from ..paper.presets import (
+    PAPER,
+    STATION_ALTITUDE,
+    paper_arm,
+    paper_law,
+    paper_platforms,
+    paper_times,
+)
 from .options import (
     PLATFORMS,
     UsageError,

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from ..optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
+from ..design.optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
 from .options import (
     _describe,
     add_arm_options,

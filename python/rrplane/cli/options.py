@@ -10,7 +10,8 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from ..model import Arm, Law, Platform, PointToPoint, SplineLaw
+from ..errors import PlatformSpecError
+from ..model import Arm, Law, Platform, PointToPoint, SplineLaw, build
 
 #: Platform kinds of ``--platform``.
 PLATFORMS: tuple[str, ...] = parameters.PLATFORM_KINDS
@@ -199,8 +200,8 @@ def _platform(kind: str, values: dict[str, Any], flags: str = "--",
             if values.get(name) is None:
                 raise UsageError(f"{what} spin-up needs {flags}{name.replace('_', '-')}")
     try:
-        return parameters.make_platform(kind, values)
-    except parameters.PlatformSpecError as exc:
+        return build.make_platform(kind, values)
+    except PlatformSpecError as exc:
         raise UsageError(str(exc)) from None
 
 
@@ -241,7 +242,7 @@ def arm_from_args(args: argparse.Namespace) -> Arm:
         The arm.
     """
     v = {k: getattr(args, k) for k in parameters.names("arm")}
-    drives = parameters.make_drives({k: getattr(args, k, None)
+    drives = build.make_drives({k: getattr(args, k, None)
                                      for k in parameters.names("drive")})
     return Arm(v.pop("l1"), v.pop("l2"), v.pop("m1"), v.pop("m2"), **v, drives=drives)
 
@@ -267,8 +268,8 @@ def law_from_args(args: argparse.Namespace) -> Law:
         If ``--omega0`` is given with a point-to-point move.
     """
     try:
-        return parameters.make_law({k: getattr(args, k) for k in parameters.names("motion")})
-    except parameters.PlatformSpecError as exc:
+        return build.make_law({k: getattr(args, k) for k in parameters.names("motion")})
+    except PlatformSpecError as exc:
         raise UsageError("--omega0 is the cycloidal law's: a point-to-point move (--duration, "
                          "--profile, --accel-fraction) takes --duration instead") from exc
 

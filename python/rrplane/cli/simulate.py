@@ -9,18 +9,16 @@ from typing import Any
 import numpy as np
 
 from .. import parameters
-from ..forward import (
+from ..dynamics.forward import (
     DEFAULT_ATOL,
     DEFAULT_MAX_STEPS,
     DEFAULT_RTOL,
     DOP853_BELOW_RTOL,
     METHODS,
-    Feedforward,
-    TorqueSource,
-    Tracking,
     simulate,
 )
 from ..model import JointStates, Law, Platform
+from ..model.sources import Feedforward, TorqueSource, Tracking
 from .options import (
     _PLATFORM_OPTIONS,
     PLATFORMS,

@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from ..dynamics import inverse_dynamics
+from ..design.sizing import LIMIT_NAMES, LIMIT_UNITS, min_duration
+from ..dynamics.inverse import inverse_dynamics
 from ..model import Law
-from ..sizing import LIMIT_NAMES, LIMIT_UNITS, min_duration
 from .options import (
     UsageError,
     _describe,
@@ -33,7 +33,7 @@ def size(args: argparse.Namespace) -> int:
         _check_dir(Path(args.plot), "--plot")
     law: Law
     if args.config is not None:
-        from ..sweep.config import load_config
+        from ..grid.config import load_config
 
         cfg = load_config(args.config)
         arm, platform, law = cfg.arm, cfg.platform, cfg.motion

@@ -12,15 +12,13 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from ..errors import RrplaneError
-from ..sweep.config import ConfigError, SweepConfig, load_config
-from ..sweep.errors import MissingDependencyError
-from ..sweep.plan import VARIABLES
+from ..errors import ConfigError, MissingDependencyError, RrplaneError
+from ..grid.config import SweepConfig, load_config
+from ..grid.names import VARIABLES
 
 
 def summary(ds: Any) -> str:
@@ -126,11 +124,3 @@ def add_parser(subparsers: Any) -> None:
                         "wrt")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m rrplane.sweep_cli CONFIG.toml --out STORE``: the subcommand on its own, with
-    the exit statuses and one-line errors of ``rrplane sweep`` (see :mod:`rrplane.cli`)."""
-    from .main import main as rrplane_main
-
-    return rrplane_main(["sweep", *(sys.argv[1:] if argv is None else argv)])

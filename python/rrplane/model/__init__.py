@@ -12,6 +12,7 @@ rules, so a bad value fails where it is written.
 """
 
 from .arm import Arm
+from .drive import DRIVE_FIELDS, Drive
 from .laws import (
     AMPLITUDE_CEILING,
     DEFAULT_ACCEL_FRACTION,
@@ -20,6 +21,7 @@ from .laws import (
     PointToPoint,
     profile_codes,
 )
+from .motion import LAWS, Law
 from .platform import (
     EARTH_RADIUS,
     MU_EARTH,
@@ -30,17 +32,15 @@ from .platform import (
     STATION_FIELDS,
     Platform,
 )
+from .sources import Feedforward, PlatformTorque, SampledTorque, TorqueSource, Tracking
 from .spline import SplineLaw
 from .states import AngleSeries, JointStates
-
-#: The motion-law classes: a law is an instance of one of them (``isinstance(x, LAWS)``).
-LAWS = (Cycloidal, PointToPoint, SplineLaw)
-#: A motion law, for annotations.
-Law = Cycloidal | PointToPoint | SplineLaw
 
 __all__ = [
     "AMPLITUDE_CEILING", "DEFAULT_ACCEL_FRACTION", "EARTH_RADIUS", "MU_EARTH", "MU_FLOOR",
     "ORBIT_FLOOR", "PLATFORM_KINDS", "PROFILES", "RADIUS_FLOOR", "STATION_FIELDS", "AngleSeries",
-    "Arm", "Cycloidal", "JointStates", "LAWS", "Law", "Platform", "PointToPoint", "SplineLaw",
+    "Arm", "Cycloidal", "DRIVE_FIELDS", "Drive", "Feedforward", "JointStates", "LAWS", "Law",
+    "Platform", "PlatformTorque", "PointToPoint", "SampledTorque", "SplineLaw", "TorqueSource",
+    "Tracking",
     "profile_codes",
 ]

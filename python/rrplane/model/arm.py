@@ -2,19 +2,19 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._params import Param, as_param, broadcast_shape, columns, size
-from .._small import columns_of_one, without_cache
-from ._checks import model_repr
+from .._params import Param, as_param, broadcast_shape, size
+from ._cache import ModelObject, takes_fast
 
 
-@dataclass(frozen=True, eq=False)
-class Arm:
+@dataclass(frozen=True, eq=False, repr=False)
+class Arm(ModelObject):
     """Two bars OA (1) and AB (2): lengths (m), masses (kg), centres and inertias.
 
     ``c1``, ``c2`` are the distances of the centres of mass from the hinges O and A (default:
@@ -46,6 +46,8 @@ class Arm:
         If a value is outside its domain or not a number (docs/theory.md §3.1).
     """
 
+    COLUMNS: ClassVar[Callable[..., Any]] = _core.ArmColumns
+
     l1: Param
     l2: Param
     m1: Param
@@ -71,7 +73,7 @@ class Arm:
         payload: ArrayLike | None = None,
         drives: Any = None,
     ) -> None:
-        from ..drives import as_drives, drive_params
+        from .drive import as_drives, drive_params  # noqa: PLC0415
 
         object.__setattr__(self, "drives", as_drives(drives))
         given = dict(l1=l1, l2=l2, m1=m1, m2=m2, c1=c1, c2=c2, J1=J1, J2=J2, payload=payload)
@@ -95,32 +97,6 @@ class Arm:
         names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
         return {k: getattr(self, k) for k in names}
 
-    def columns(self, shape: tuple[int, ...]) -> _core.ArmColumns:
-        """The core's columns of the arm broadcast to a batch shape.
 
-        Parameters
-        ----------
-        shape : tuple of int
-            The batch shape S of the call.
-
-        Returns
-        -------
-        rrplane._core.ArmColumns
-            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
-        """
-        if shape == ():  # one design: made once (the object is frozen)
-            return columns_of_one(
-                self, lambda: _core.ArmColumns(**columns(self.params(), ())))
-        return _core.ArmColumns(**columns(self.params(), shape))
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Batch shape of the arm's parameters."""
-        return broadcast_shape(self.params())
-
-    def __getstate__(self) -> dict[str, Any]:
-        # Pickled and copied without the fast path's caches (rrplane._small).
-        return without_cache(self.__dict__)
-
-    def __repr__(self) -> str:
-        return model_repr(self, self.params())
+# The fast paths take an arm without drive trains (their terms are the general path's).
+takes_fast(Arm, lambda arm: arm.drives is None)

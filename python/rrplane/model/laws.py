@@ -12,23 +12,21 @@ names them, checks the parameters and hands them over.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import Param, as_param, as_times, broadcast_shape, columns, size
-from .._small import columns_of_one, without_cache
+from .._params import Param, as_param, as_times, size
 from ..errors import ParameterError
-from ._checks import model_repr, units_warning
+from ..parameters import DEFAULT_ACCEL_FRACTION, PROFILES
+from ._cache import ModelObject, takes_fast
+from ._checks import units_warning
 from .states import JointStates
 
-#: The profiles' names, in the order of the core's codes (``_core.PROFILES``).
-PROFILES: tuple[str, ...] = tuple(_core.PROFILES)
-#: The trapezoid's default accelerating fraction.
-DEFAULT_ACCEL_FRACTION = 1.0 / 3.0
 #: Amplitudes of a motion law beyond two turns (rad) are taken for degrees (UnitsWarning).
 AMPLITUDE_CEILING = 4 * math.pi
 
@@ -50,8 +48,8 @@ def warn_if_degrees(law: Any) -> None:
                           stacklevel=4)
 
 
-@dataclass(frozen=True, eq=False)
-class Cycloidal:
+@dataclass(frozen=True, eq=False, repr=False)
+class Cycloidal(ModelObject):
     """The paper's motion law, its equations (1)-(2), from a start pose.
 
     ``phi_i(t) = phi_i0 + A_i omega0/(2 pi) (t - sin(omega0 t)/omega0)``: each bar turns from
@@ -75,6 +73,8 @@ class Cycloidal:
     ParameterError
         If a value is not finite or ``omega0`` is not positive.
     """
+
+    COLUMNS: ClassVar[Callable[..., Any]] = _core.LawColumns
 
     A1: Param
     A2: Param
@@ -104,29 +104,6 @@ class Cycloidal:
         return {"A1": self.A1, "A2": self.A2, "omega0": self.omega0, "phi10": self.phi10,
                 "phi20": self.phi20}
 
-    def columns(self, shape: tuple[int, ...]) -> _core.LawColumns:
-        """The core's columns of the law broadcast to a batch shape.
-
-        Parameters
-        ----------
-        shape : tuple of int
-            The batch shape S of the call.
-
-        Returns
-        -------
-        rrplane._core.LawColumns
-            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
-        """
-        if shape == ():  # one design: made once (the object is frozen)
-            return columns_of_one(
-                self, lambda: _core.LawColumns(**columns(self.params(), ())))
-        return _core.LawColumns(**columns(self.params(), shape))
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Batch shape of the law's parameters."""
-        return broadcast_shape(self.params())
-
     @property
     def period(self) -> Param:
         """Duration of the motion, ``2 pi / omega0`` (s)."""
@@ -149,13 +126,6 @@ class Cycloidal:
         shape = self.shape
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
-
-    def __getstate__(self) -> dict[str, Any]:
-        # Pickled and copied without the fast path's caches (rrplane._small).
-        return without_cache(self.__dict__)
-
-    def __repr__(self) -> str:
-        return model_repr(self, self.params())
 
 
 def profile_codes(value: Any, name: str = "profile") -> Param:
@@ -195,8 +165,8 @@ def profile_codes(value: Any, name: str = "profile") -> Param:
     return float(codes) if codes.ndim == 0 else codes
 
 
-@dataclass(frozen=True, eq=False)
-class PointToPoint:
+@dataclass(frozen=True, eq=False, repr=False)
+class PointToPoint(ModelObject):
     """A point-to-point move along a normalized profile (docs/theory.md §14).
 
     ``phi_i(t) = phi_i0 + A_i s(t / duration)`` on ``0 <= t <= duration``; before ``t = 0``
@@ -229,6 +199,8 @@ class PointToPoint:
     -----
     Every numeric parameter is a float or an array; all broadcast to the batch shape S.
     """
+
+    COLUMNS: ClassVar[Callable[..., Any]] = _core.PointToPointColumns
 
     A1: Param
     A2: Param
@@ -268,29 +240,6 @@ class PointToPoint:
                 "profile": profile_codes(self.profile), "accel_fraction": self.accel_fraction,
                 "phi10": self.phi10, "phi20": self.phi20}
 
-    def columns(self, shape: tuple[int, ...]) -> _core.PointToPointColumns:
-        """The core's columns of the law broadcast to a batch shape.
-
-        Parameters
-        ----------
-        shape : tuple of int
-            The batch shape S of the call.
-
-        Returns
-        -------
-        rrplane._core.PointToPointColumns
-            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
-        """
-        if shape == ():  # one design: made once (the object is frozen)
-            return columns_of_one(
-                self, lambda: _core.PointToPointColumns(**columns(self.params(), ())))
-        return _core.PointToPointColumns(**columns(self.params(), shape))
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Batch shape of the law's parameters."""
-        return broadcast_shape(self.params())
-
     @property
     def period(self) -> Param:
         """Duration of the move (s): the same as ``duration`` (named as Cycloidal's)."""
@@ -314,9 +263,9 @@ class PointToPoint:
         flat = _core.joint_states(size(shape), self.columns(shape), t)
         return JointStates(*(a.reshape(shape + t.shape) for a in flat))
 
-    def __getstate__(self) -> dict[str, Any]:
-        # Pickled and copied without the fast path's caches (rrplane._small).
-        return without_cache(self.__dict__)
+    def _shown(self) -> dict[str, Any]:
+        return {**self.params(), "profile": self.profile}
 
-    def __repr__(self) -> str:
-        return model_repr(self, {**self.params(), "profile": self.profile})
+
+takes_fast(Cycloidal)
+takes_fast(PointToPoint)

@@ -4,24 +4,21 @@ and the constructors of the paper's platforms (fixed, rotating, spin-up, station
 from __future__ import annotations
 
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, cast
+from typing import Any, ClassVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._params import Param, as_choice, as_param, broadcast_shape, columns, size
-from .._small import columns_of_one, without_cache
+from .._params import Param, as_choice, as_param, size
 from ..errors import ParameterError
-from ._checks import check_all, model_repr, positive_scalar, units_warning
+from ..parameters import EARTH_RADIUS, MU_EARTH, PLATFORM_KINDS, STATION_FIELDS
+from ._cache import ModelObject, takes_fast, without_cache
+from ._checks import check_all, positive_scalar, units_warning
 
-#: Earth's gravitational parameter, eq. (22) of the paper (m^3/s^2).
-MU_EARTH = 3.986004418e14
-#: Mean Earth radius (m).
-EARTH_RADIUS = 6371e3
 #: Below this altitude (m) no orbit lasts (the Karman line, 100 km): a station altitude in
 #: (0, ORBIT_FLOOR) is taken for kilometres given as metres and warned about (UnitsWarning).
 ORBIT_FLOOR = 100e3
@@ -31,14 +28,10 @@ RADIUS_FLOOR = 100e3
 #: A body with a gravitational parameter below this (m^3/s^2) is taken for one given in
 #: km^3/s^2 and warned about (UnitsWarning).
 MU_FLOOR = 1e9
-#: The kinds of Platform (labels of the constructors).
-PLATFORM_KINDS: tuple[str, ...] = ("general", "fixed", "rotating", "spin-up", "station", "free")
-#: Field models of a station: the paper's uniform field, or the central field with its gradient.
-STATION_FIELDS: tuple[str, ...] = ("uniform", "central")
 
 
-@dataclass(frozen=True, eq=False)
-class Platform:
+@dataclass(frozen=True, eq=False, repr=False)
+class Platform(ModelObject):
     """The platform the arm stands on.
 
     It rotates at ``omega + omega_dot t`` (rad/s) about an axis normal to the plane; the hinge O
@@ -81,6 +74,8 @@ class Platform:
     ParameterError
         If a value is outside its domain (docs/theory.md §4).
     """
+
+    COLUMNS: ClassVar[Callable[..., Any]] = _core.PlatformColumns
 
     omega: Param = 0.0
     radius: Param = 0.0
@@ -343,24 +338,6 @@ class Platform:
         p = cls(omega=omega, radius=radius, gravity=gravity, inertia=inertia, kind="free")
         return p._built(inertia=p.inertia, omega=p.omega, radius=p.radius, gravity=p.gravity)
 
-    def columns(self, shape: tuple[int, ...]) -> _core.PlatformColumns:
-        """The core's columns of the platform broadcast to a batch shape.
-
-        Parameters
-        ----------
-        shape : tuple of int
-            The batch shape S of the call.
-
-        Returns
-        -------
-        rrplane._core.PlatformColumns
-            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all).
-        """
-        if shape == ():  # one design: made once (the object is frozen)
-            return columns_of_one(
-                self, lambda: _core.PlatformColumns(**columns(self.params(), ())))
-        return _core.PlatformColumns(**columns(self.params(), shape))
-
     def params(self) -> dict[str, Param]:
         """The parameters by the core's names.
 
@@ -380,11 +357,6 @@ class Platform:
             "inertia": self.inertia,
         }
 
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Batch shape of the platform's parameters."""
-        return broadcast_shape(self.params())
-
     def __getstate__(self) -> dict[str, Any]:
         # Pickled and copied without the fast path's caches (rrplane._small), and with the
         # recipe as a plain dict (a mappingproxy does not pickle).
@@ -400,8 +372,8 @@ class Platform:
         self.__dict__.clear()
         self.__dict__.update(without_cache(state))
 
-    def __repr__(self) -> str:
-        return model_repr(self, {"kind": self.kind, **self.params()})
+    def _shown(self) -> dict[str, Any]:
+        return {"kind": self.kind, **self.params()}
 
 
 def check_free(p: Platform) -> None:
@@ -415,3 +387,7 @@ def check_free(p: Platform) -> None:
         v = np.asarray(getattr(p, name))
         check_all(name, v, v == 0, f"a free platform's rate is a state: it cannot take {why} "
                    "(use Platform(...) or the preset for a prescribed rate)")
+
+
+# The fast paths take a prescribed platform (a free one's rate follows the arm).
+takes_fast(Platform, lambda platform: platform.kind != "free")

@@ -11,17 +11,17 @@ coefficients from an optimizer's free variables (:func:`rest_to_rest`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import Param, as_array, as_count, as_param, as_times, broadcast_shape, columns, size
-from .._small import without_cache
+from .._params import Param, as_array, as_count, as_param, as_times, size
 from ..errors import ParameterError
-from ._checks import model_repr
+from ._cache import ModelObject
 from .laws import warn_if_degrees
 from .states import JointStates
 
@@ -228,8 +228,8 @@ def basis(knots: int, tau: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.f
     return tuple(a.reshape(x.size, knots + 3) for a in flat)  # type: ignore[return-value]
 
 
-@dataclass(frozen=True, eq=False)
-class SplineLaw:
+@dataclass(frozen=True, eq=False, repr=False)
+class SplineLaw(ModelObject):
     """A rest-to-rest move whose joints follow cubic-spline profiles (docs/theory.md §20).
 
     ``phi_i(t) = phi_i0 + A_i s_i(t / duration)`` on ``0 <= t <= duration``; before ``t = 0``
@@ -260,6 +260,8 @@ class SplineLaw:
         outside 4 to 32 or differ, or a profile is not rest-to-rest (the message names the
         coefficient array and the end condition it misses).
     """
+
+    COLUMNS: ClassVar[Callable[..., Any]] = _core.SplineColumns
 
     A1: Param
     A2: Param
@@ -298,28 +300,6 @@ class SplineLaw:
         """
         return {"A1": self.A1, "A2": self.A2, "duration": self.duration, "phi10": self.phi10,
                 "phi20": self.phi20}
-
-    def columns(self, shape: tuple[int, ...]) -> _core.SplineColumns:
-        """The core's columns of the law broadcast to a batch shape.
-
-        Parameters
-        ----------
-        shape : tuple of int
-            The batch shape S of the call.
-
-        Returns
-        -------
-        rrplane._core.SplineColumns
-            Flat columns of length ``prod(S)`` (or 1 for a parameter shared by all), and the
-            two coefficient arrays.
-        """
-        return _core.SplineColumns(**columns(self.params(), shape), coef1=self.coef1,
-                                   coef2=self.coef2)
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Batch shape of the law's parameters."""
-        return broadcast_shape(self.params())
 
     @property
     def period(self) -> Param:
@@ -387,8 +367,9 @@ class SplineLaw:
         return SplineLaw(p["A1"], p["A2"], p["duration"], self.coef1, self.coef2,
                          phi10=p["phi10"], phi20=p["phi20"])
 
-    def __getstate__(self) -> dict[str, Any]:
-        return without_cache(self.__dict__)
+    def _fixed_columns(self) -> dict[str, Any]:
+        # the coefficient arrays are the law's own, not parameters of the batch
+        return {"coef1": self.coef1, "coef2": self.coef2}
 
-    def __repr__(self) -> str:
-        return model_repr(self, {**self.params(), "knots": self.knots})
+    def _shown(self) -> dict[str, Any]:
+        return {**self.params(), "knots": self.knots}

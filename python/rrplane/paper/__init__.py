@@ -22,16 +22,6 @@ its evidence), :mod:`~rrplane.paper.figures` (the figures, drawn by :mod:`rrplan
 The paper's parameters are :mod:`rrplane.presets`.
 """
 
-from ..presets import (
-    GEO_RADIUS,
-    PAPER,
-    PAPER_RATES,
-    SIDEREAL_DAY,
-    STATION_ALTITUDE,
-    paper_arm,
-    paper_law,
-    paper_times,
-)
 from .analysis import (
     SMALL_RATE,
     AmplitudeStat,
@@ -65,6 +55,16 @@ from .cases import (
 from .conclusions import conclusions_markdown
 from .errata import errata_evidence, errata_markdown, gradient_rows
 from .loads import LOADS_HEADER, load_results, load_rows, loads_markdown
+from .presets import (
+    GEO_RADIUS,
+    PAPER,
+    PAPER_RATES,
+    SIDEREAL_DAY,
+    STATION_ALTITUDE,
+    paper_arm,
+    paper_law,
+    paper_times,
+)
 from .report import Report, write_report
 
 __all__ = [

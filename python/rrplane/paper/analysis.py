@@ -13,14 +13,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__
-from ..dynamics import inverse_dynamics
+from .._version import __version__
+from ..dynamics.inverse import inverse_dynamics
 from ..model import Arm, Cycloidal, Platform
-from ..presets import (
-    PAPER,
-    PAPER_RATES,
-    paper_law,
-)
+from .presets import PAPER, PAPER_RATES, paper_law
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr

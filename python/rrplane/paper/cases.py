@@ -16,13 +16,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._io import atomic_open
-from ..dynamics import equivalence, inverse_dynamics
+from ..dynamics.inverse import equivalence, inverse_dynamics
 from ..model import Arm, Cycloidal, Platform
-from ..presets import (
-    PAPER_RATES,
-    STATION_ALTITUDE,
-    paper_platforms,
-)
+from .presets import PAPER_RATES, STATION_ALTITUDE, paper_platforms
 
 #: Rate of the rotating platform whose torque terms fig8 shows (rad/s).
 TERMS_OMEGA = 2.0

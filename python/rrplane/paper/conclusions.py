@@ -7,11 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__
-from ..presets import (
-    PAPER,
-    PAPER_RATES,
-)
+from .._version import __version__
 from .analysis import (
     SAMPLING_FACTOR,
     SMALL_RATE,
@@ -22,6 +18,7 @@ from .analysis import (
     _first_rate,
 )
 from .cases import REL_TOL, SWEEP_OMEGA0_FACTORS
+from .presets import PAPER, PAPER_RATES
 
 #: Share of the (omega0, A1, A2) cases whose peak never decreases as |omega| grows above which
 #: "the torques grow generally with the platform's rate" counts as holding for a motor and a

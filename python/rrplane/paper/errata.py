@@ -12,11 +12,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__, presets
-from ..dynamics import equivalence, inverse_dynamics
+from .._version import __version__
+from ..dynamics.inverse import equivalence, inverse_dynamics
 from ..model import Arm, Cycloidal, JointStates, Platform
-from ..presets import GEO_RADIUS
+from . import presets
 from .cases import _peak
+from .presets import GEO_RADIUS
 
 
 def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:

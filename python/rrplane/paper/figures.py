@@ -12,11 +12,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..dynamics import InverseResult
+from ..dynamics.inverse import InverseResult
 from ..model import JointStates
-from ..presets import PAPER
 from .analysis import relative_to_fixed
 from .cases import AMPLITUDE_PAIRS
+from .presets import PAPER
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr

@@ -18,8 +18,8 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
-from .. import __version__
 from .._io import write_text
+from .._version import __version__
 
 #: Captions of the figures ``rrplane paper`` draws; a figure not listed gets its file name.
 CAPTIONS: dict[str, str] = {

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..dynamics import TERM_NAMES, InverseResult, inverse_dynamics
+from ..dynamics.inverse import TERM_NAMES, InverseResult, inverse_dynamics
 from ..model import Arm, Cycloidal
 from ..parameters import TERMS
 from .cases import Case

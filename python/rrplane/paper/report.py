@@ -8,16 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from .._io import write_text
-from ..dynamics import InverseResult, inverse_dynamics
+from ..dynamics.inverse import InverseResult, inverse_dynamics
 from ..model import Platform
-from ..presets import (
-    PAPER,
-    PAPER_RATES,
-    STATION_ALTITUDE,
-    paper_arm,
-    paper_law,
-    paper_times,
-)
 from . import figures, html
 from .analysis import Findings, analyse, paper_thresholds, sampling_error, sweep
 from .cases import (
@@ -35,6 +27,7 @@ from .cases import (
 from .conclusions import conclusions_markdown
 from .errata import errata_evidence, errata_markdown
 from .loads import LOADS_HEADER, load_results, load_rows, loads_figure, loads_markdown
+from .presets import PAPER, PAPER_RATES, STATION_ALTITUDE, paper_arm, paper_law, paper_times
 
 # --------------------------------------------------------------------------------------------
 # the report

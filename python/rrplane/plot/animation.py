@@ -28,7 +28,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.animation import FuncAnimation
     from matplotlib.figure import Figure
 
-    from ..dynamics import InverseResult
+    from ..dynamics.inverse import InverseResult
 
 __all__ = ["animate", "arm_animation", "plot_arm"]
 
@@ -71,7 +71,7 @@ def _states(motion: Any, t: NDArray[np.float64] | None) -> tuple[
 
 def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | None,
            frame: str) -> tuple[_Track, NDArray[np.float64]]:
-    from ..kinematics import kinematics
+    from ..dynamics.points import kinematics
 
     states, times, theta_sim = _states(motion, t)
     # a simulated free platform's angle is the simulation's; the relative kinematics do not
@@ -217,7 +217,7 @@ def arm_reach(arm: Arm) -> float:
 def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
              reference: Any, torques: InverseResult | None | bool, title: str | None,
              figsize: tuple[float, float] | None) -> _Drawing:
-    from ..dynamics import InverseResult, inverse_dynamics
+    from ..dynamics.inverse import InverseResult, inverse_dynamics
 
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")

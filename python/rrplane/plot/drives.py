@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..dynamics import InverseResult
+from ..dynamics.inverse import InverseResult
 from ..errors import ParameterError
 from .style import _figure, _styled, _suptitle
 

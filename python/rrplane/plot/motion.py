@@ -16,7 +16,7 @@ from ..model import LAWS, AngleSeries, JointStates
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
 
-    from ..forward import SimulationResult
+    from ..dynamics.forward import SimulationResult
 from .style import (
     BARS,
     QUANTITIES,

@@ -6,14 +6,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..dynamics import inverse_dynamics
+from ..dynamics.inverse import inverse_dynamics
 from ..errors import ParameterError
 from .style import _figure, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
 
-    from ..optimize import OptimalMotion
+    from ..design.optimize import OptimalMotion
 
 
 @_styled
@@ -45,8 +45,8 @@ def plot_optimal(result: OptimalMotion, *, title: str | None = None,
     ParameterError
         If ``result`` is not an :class:`~rrplane.optimize.OptimalMotion`.
     """
+    from ..design.optimize import OBJECTIVE_UNITS, OptimalMotion
     from ..model import PointToPoint
-    from ..optimize import OBJECTIVE_UNITS, OptimalMotion
 
     if not isinstance(result, OptimalMotion) or result.arm is None or result.platform is None:
         raise ParameterError(f"result = {type(result).__name__}: expected the OptimalMotion of "

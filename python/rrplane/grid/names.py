@@ -1,0 +1,101 @@
+"""The names of a sweep: the parameters a grid may vary (from the parameter table), the
+reductions each kind of sweep computes, and the units and descriptions of its variables."""
+
+from __future__ import annotations
+
+from .. import _core, parameters
+from ..model import Cycloidal, PointToPoint, SplineLaw
+
+#: Arm parameters that can be swept (the parameter table's, see :mod:`rrplane.parameters`).
+ARM_NAMES: tuple[str, ...] = parameters.names("arm", sweepable=True)
+#: Platform parameters that can be swept (``altitude`` only on a station).
+PLATFORM_NAMES: tuple[str, ...] = tuple(
+    n for n in parameters.names("platform", sweepable=True) if n != "altitude"
+)
+#: Motion-law parameters that can be swept.
+MOTION_NAMES: tuple[str, ...] = parameters.names("motion", sweepable=True)
+#: Drive-train parameters that can be swept (``gear1`` ... ``torque_rms_max2``): sweeping any
+#: gives every design both drives (the arm's, or the table's defaults).
+DRIVE_NAMES: tuple[str, ...] = parameters.names("drive", sweepable=True)
+#: The parameters of each law kind (the core's columns), by the kind's name.
+LAW_NAMES: dict[str, tuple[str, ...]] = {
+    "cycloidal": ("A1", "A2", "omega0", "phi10", "phi20"),
+    "point_to_point": ("A1", "A2", "duration", "profile", "accel_fraction", "phi10", "phi20"),
+    "spline": ("A1", "A2", "duration", "phi10", "phi20"),
+}
+#: The law class of each kind (for messages: which law has a parameter).
+_LAW_CLASSES: dict[str, type] = {"cycloidal": Cycloidal, "point_to_point": PointToPoint,
+                                 "spline": SplineLaw}
+#: A spline law's coefficient arrays: fixed by the base law, never a grid axis.
+COEFFICIENT_NAMES: tuple[str, ...] = ("coef1", "coef2")
+#: Every name a grid may use.
+GRID_NAMES: tuple[str, ...] = (ARM_NAMES + PLATFORM_NAMES + ("altitude",) + MOTION_NAMES
+                               + DRIVE_NAMES)
+#: The drive limits, which a grid may set to inf (no limit).
+_LIMITS: frozenset[str] = frozenset(n for n in DRIVE_NAMES if "_max" in n)
+#: The station's parameters that follow from its altitude.
+_STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
+
+#: Reductions of ``kind="inverse"`` (computed in the Rust core), the default set.
+INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
+#: Reductions of the loads on the platform (computed in the Rust core, in the same pass, when
+#: one is asked for by name: ``reduce=["M0_peak", ...]``; not in the default set).
+LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
+#: Reductions of the drive trains (computed in the Rust core; in the default set of a sweep
+#: with drives).
+DRIVE_REDUCTIONS: tuple[str, ...] = tuple(_core.DRIVE_REDUCTIONS)
+#: The shortest duration the drives allow (:func:`rrplane.min_duration`, computed in the
+#: Rust core, on request: ``reduce=["T_min"]``).
+SIZING_REDUCTIONS: tuple[str, ...] = ("T_min",)
+#: Reductions of ``kind="forward"`` (computed with numpy per chunk).
+FORWARD_REDUCTIONS: tuple[str, ...] = (
+    "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
+)
+#: What a sweep computes: ``"inverse"`` (torques of a motion) or ``"forward"`` (simulation).
+KINDS: tuple[str, ...] = ("inverse", "forward")
+#: Keyword arguments of :func:`rrplane.simulate` that ``simulate_options`` may set.
+SIMULATE_OPTIONS: tuple[str, ...] = (
+    "method", "rtol", "atol", "step", "max_step", "max_steps", "q0", "dq0",
+)
+
+#: Units and descriptions of the data variables.
+VARIABLES: dict[str, dict[str, str]] = {
+    "M1_peak": {"units": "N m", "long_name": "max over t of |M1|"},
+    "M2_peak": {"units": "N m", "long_name": "max over t of |M2|"},
+    "M1_rms": {"units": "N m", "long_name": "sqrt(int M1^2 dt / (t[-1] - t[0]))"},
+    "M2_rms": {"units": "N m", "long_name": "sqrt(int M2^2 dt / (t[-1] - t[0]))"},
+    "P1_peak": {"units": "W", "long_name": "max over t of |P1|, P1 = M1 dphi1"},
+    "P2_peak": {"units": "W", "long_name": "max over t of |P2|, P2 = M2 (dphi2 - dphi1)"},
+    "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
+    "net_work": {"units": "J", "long_name": "int (P1 + P2) dt (trapezoidal rule)"},
+    "nonfinite": {"units": "1", "long_name": "1 if any torque, power or load sample is not "
+                                                "finite"},
+    "F_peak": {"units": "N",
+               "long_name": "max over t of |F|, the arm's force on the platform at O"},
+    "Mz_peak": {"units": "N m",
+                "long_name": "max over t of |Mz|, the arm's torque on the platform about O"},
+    "M0_peak": {"units": "N m",
+                "long_name": "max over t of |M0|, the platform drive's torque about its axis"},
+    "M0_rms": {"units": "N m", "long_name": "sqrt(int M0^2 dt / (t[-1] - t[0]))"},
+    "angular_impulse": {"units": "N m s",
+                        "long_name": "int M0 dt (trapezoidal rule), the angular momentum the "
+                                     "platform's drive supplies over the motion"},
+    "tau1_peak": {"units": "N m", "long_name": "max over t of |tau1|, drive 1's motor torque"},
+    "tau2_peak": {"units": "N m", "long_name": "max over t of |tau2|, drive 2's motor torque"},
+    "tau1_rms": {"units": "N m", "long_name": "sqrt(int tau1^2 dt / (t[-1] - t[0]))"},
+    "tau2_rms": {"units": "N m", "long_name": "sqrt(int tau2^2 dt / (t[-1] - t[0]))"},
+    "w1_peak": {"units": "rad/s", "long_name": "max over t of |w1|, rotor 1's speed"},
+    "w2_peak": {"units": "rad/s", "long_name": "max over t of |w2|, rotor 2's speed"},
+    "margin": {"units": "1", "long_name": "smallest ratio of a drive limit to its use "
+                                           "(below 1: infeasible)"},
+    "T_min": {"units": "s", "long_name": "shortest duration of the move the drives allow "
+                                         "(rrplane.min_duration; inf: none)"},
+    "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
+    "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
+    "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},
+    "phi2_final": {"units": "rad", "long_name": "phi2 at t[-1]"},
+    "dphi1_final": {"units": "rad/s", "long_name": "dphi1 at t[-1]"},
+    "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
+}
+#: Units of the grid's coordinates.
+COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES}
