@@ -65,7 +65,7 @@ def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_site_builds_with_its_pages(site: Path) -> None:
     for page in ("index", "getting-started", "guide/platforms", "guide/motions",
                  "guide/forward", "guide/sweeps", "guide/optimal", "guide/cli", "theory", "sweep",
-                 "parameters",
+                 "parameters", "validation",
                  "api/index", "api/rrplane", "auto_examples/index"):
         assert (site / f"{page}.html").is_file(), page
 
