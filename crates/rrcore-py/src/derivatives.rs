@@ -7,9 +7,9 @@ use crate::run::{guarded, run_sized, slices, writers, zeros};
 use crate::with_batch;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rrcore::batch::derivatives::{
-    inverse_derivatives_with_drives_until, output_names, Param, PARAM_NAMES,
-};
+use rrcore::batch::derivatives::inverse_derivatives_with_drives_until;
+use rrcore::batch::derivatives::outputs::output_names;
+use rrcore::batch::derivatives::params::{Param, PARAM_NAMES};
 use rrcore::batch::Frame;
 
 /// Derivatives of a batch's torques (and with `loads` its loads): a dict of flat arrays of

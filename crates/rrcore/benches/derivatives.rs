@@ -16,7 +16,8 @@ mod common;
 use common::{config, one_thread};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rrcore::algorithm::inverse::{inertial, Trig};
-use rrcore::batch::derivatives::{inverse_derivatives, Param};
+use rrcore::batch::derivatives::inverse_derivatives;
+use rrcore::batch::derivatives::params::Param;
 use rrcore::batch::{
     inverse_dynamics, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch,
     MotionColumns, PlatformColumns,

@@ -9,8 +9,10 @@
 //! Explicit joint states are seeded the same way, each sample's entries along their own
 //! directions (docs/theory.md §18).
 
-pub use super::drive_derivatives::output_names;
-use super::drive_derivatives::{add_drives, check_drive_params, output_slots, seeded, ALL_OUTPUTS};
+mod drives;
+pub mod outputs;
+pub mod params;
+
 use super::inverse::{check_out, Frame};
 use super::parallel::for_each_chunk;
 use super::per_sample::state_columns;
@@ -22,208 +24,9 @@ use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;
 use crate::lanes::real::Real;
 use crate::model::{default_centre, platform_state, ArmParams, CycloidalParams, Spin, State};
-
-/// A parameter a derivative can be taken with respect to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Param {
-    /// Length of OA.
-    L1,
-    /// Length of AB.
-    L2,
-    /// Mass of OA.
-    M1,
-    /// Mass of AB.
-    M2,
-    /// Centre of OA.
-    C1,
-    /// Centre of AB.
-    C2,
-    /// Central inertia of OA.
-    J1,
-    /// Central inertia of AB.
-    J2,
-    /// Point mass at B.
-    Payload,
-    /// Platform rate at t = 0.
-    Omega,
-    /// Platform angular acceleration.
-    OmegaDot,
-    /// Distance of O from the axis.
-    Radius,
-    /// Field along the platform's x axis.
-    GravityX,
-    /// Field along the platform's y axis.
-    GravityY,
-    /// Spin-up duration.
-    SpinDuration,
-    /// The platform's own inertia.
-    Inertia,
-    /// A station's altitude: moves the radius, the orbital rate and the field together.
-    Altitude,
-    /// Amplitude of OA.
-    A1,
-    /// Amplitude of AB.
-    A2,
-    /// The cycloidal law's angular frequency.
-    Omega0,
-    /// A point-to-point move's duration.
-    Duration,
-    /// Start angle of OA.
-    Phi10,
-    /// Start angle of AB.
-    Phi20,
-    /// Explicit joint states' absolute angle of OA at each sample (docs/theory.md §18).
-    Phi1,
-    /// Explicit joint states' absolute angle of AB at each sample.
-    Phi2,
-    /// Explicit joint states' rate of OA at each sample.
-    Dphi1,
-    /// Explicit joint states' rate of AB at each sample.
-    Dphi2,
-    /// Explicit joint states' acceleration of OA at each sample.
-    Ddphi1,
-    /// Explicit joint states' acceleration of AB at each sample.
-    Ddphi2,
-    /// Drive 1's gear ratio (docs/theory.md §18.2).
-    Gear1,
-    /// Drive 2's gear ratio.
-    Gear2,
-    /// Rotor 1's spin inertia.
-    RotorInertia1,
-    /// Rotor 2's spin inertia.
-    RotorInertia2,
-    /// Drive 1's viscous friction.
-    Viscous1,
-    /// Drive 2's viscous friction.
-    Viscous2,
-    /// Drive 1's Coulomb friction.
-    Coulomb1,
-    /// Drive 2's Coulomb friction.
-    Coulomb2,
-    /// Drive 1's gearbox efficiency.
-    Efficiency1,
-    /// Drive 2's gearbox efficiency.
-    Efficiency2,
-}
-
-/// Every parameter, in the order of [`PARAM_NAMES`].
-pub const PARAMS: [Param; 39] = [
-    Param::L1,
-    Param::L2,
-    Param::M1,
-    Param::M2,
-    Param::C1,
-    Param::C2,
-    Param::J1,
-    Param::J2,
-    Param::Payload,
-    Param::Omega,
-    Param::OmegaDot,
-    Param::Radius,
-    Param::GravityX,
-    Param::GravityY,
-    Param::SpinDuration,
-    Param::Inertia,
-    Param::Altitude,
-    Param::A1,
-    Param::A2,
-    Param::Omega0,
-    Param::Duration,
-    Param::Phi10,
-    Param::Phi20,
-    Param::Phi1,
-    Param::Phi2,
-    Param::Dphi1,
-    Param::Dphi2,
-    Param::Ddphi1,
-    Param::Ddphi2,
-    Param::Gear1,
-    Param::Gear2,
-    Param::RotorInertia1,
-    Param::RotorInertia2,
-    Param::Viscous1,
-    Param::Viscous2,
-    Param::Coulomb1,
-    Param::Coulomb2,
-    Param::Efficiency1,
-    Param::Efficiency2,
-];
-
-/// The explicit joint states' entries, in the order of the state columns
-/// (`phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`).
-pub const STATE_PARAMS: [Param; 6] = [
-    Param::Phi1,
-    Param::Phi2,
-    Param::Dphi1,
-    Param::Dphi2,
-    Param::Ddphi1,
-    Param::Ddphi2,
-];
-
-/// The parameters' public names (those of the Python API and the parameter table).
-pub const PARAM_NAMES: [&str; 39] = [
-    "l1",
-    "l2",
-    "m1",
-    "m2",
-    "c1",
-    "c2",
-    "J1",
-    "J2",
-    "payload",
-    "omega",
-    "omega_dot",
-    "radius",
-    "gravity_x",
-    "gravity_y",
-    "spin_duration",
-    "inertia",
-    "altitude",
-    "A1",
-    "A2",
-    "omega0",
-    "duration",
-    "phi10",
-    "phi20",
-    "phi1",
-    "phi2",
-    "dphi1",
-    "dphi2",
-    "ddphi1",
-    "ddphi2",
-    "gear1",
-    "gear2",
-    "rotor_inertia1",
-    "rotor_inertia2",
-    "viscous1",
-    "viscous2",
-    "coulomb1",
-    "coulomb2",
-    "efficiency1",
-    "efficiency2",
-];
-
-impl Param {
-    /// The parameter of a public name (None for an unknown one: the caller lists
-    /// [`PARAM_NAMES`]).
-    pub fn from_name(name: &str) -> Option<Param> {
-        PARAM_NAMES
-            .iter()
-            .position(|n| *n == name)
-            .map(|i| PARAMS[i])
-    }
-
-    /// The public name.
-    pub fn name(self) -> &'static str {
-        PARAM_NAMES[PARAMS.iter().position(|p| *p == self).unwrap_or(0)]
-    }
-}
-
-/// Directions per pass: the largest dual width (more parameters take several passes).
-pub const MAX_DIRECTIONS: usize = 8;
-
-/// Names of the derivative outputs per direction: the torques, then the loads when asked.
-pub const DERIVATIVE_NAMES: [&str; 6] = ["M1", "M2", "Fx", "Fy", "Mz", "M0"];
+use drives::{add_drives, check_drive_params, seeded};
+use outputs::{output_slots, ALL_OUTPUTS, SAMPLE_LEN};
+use params::{Param, MAX_DIRECTIONS, STATE_PARAMS};
 
 /// [`inverse_derivatives_until`] that is never cancelled.
 pub fn inverse_derivatives(
@@ -238,7 +41,7 @@ pub fn inverse_derivatives(
 
 /// Writes the derivatives of the motor torques (and with `with_loads` of the loads `Fx Fy Mz
 /// M0`) with respect to each parameter of `wrt`, in the formulation `frame`: buffer
-/// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`DERIVATIVE_NAMES`]
+/// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`outputs::DERIVATIVE_NAMES`]
 /// differentiated along `wrt[d]`, `n * T` values design-major. A homogeneous bar's default
 /// centre and inertia follow its length and mass (`c = l/2`, `J = m l^2/12`), as they do in a
 /// sweep. The explicit joint states' names ([`STATE_PARAMS`]) give at every sample the
@@ -260,7 +63,7 @@ pub fn inverse_derivatives_until(
 /// [`inverse_derivatives_until`] with the arm's drive trains (docs/theory.md §18.2): the joint
 /// torques (and loads) include the rotors, and each direction also has the motor-side
 /// torques `tau1 tau2`; buffer `d * q + i` (q = `output_slots(with_loads, true).len()`)
-/// holds output [`output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`. The drive
+/// holds output [`outputs::output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`. The drive
 /// parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
 /// differentiated then; the efficiency's branch and Coulomb friction's sign are those of the
 /// sample's values (their switching surfaces are the derivative's exceptions, §16.1).
@@ -394,9 +197,6 @@ pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     Ok(())
 }
 
-/// The length of [`Job::sample`]'s outputs.
-pub(crate) const SAMPLE_LEN: usize = 10;
-
 /// What every chunk needs (also the sweep's gradient pass, [`super::reduce_grad`]).
 pub(crate) struct Job<'a, 'b> {
     pub(crate) batch: &'a Batch<'b>,
@@ -430,7 +230,7 @@ impl Job<'_, '_> {
     }
 
     /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`:
-    /// those of [`DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
+    /// those of [`outputs::DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
     /// rates `dphi1`, `dphi2` (for the motors' powers).
     #[inline(always)]
     pub(crate) fn sample<const K: usize>(
@@ -603,6 +403,7 @@ impl Job<'_, '_> {
 
 #[cfg(test)]
 mod tests {
+    use super::params::PARAMS;
     use super::*;
     use crate::batch::{
         inverse_dynamics, ArmColumns, CycloidalColumns, InverseOut, MotionBatch, PlatformColumns,

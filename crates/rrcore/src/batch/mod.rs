@@ -22,7 +22,6 @@
 
 pub mod accessors;
 pub mod derivatives;
-mod drive_derivatives;
 pub mod drives;
 pub mod free_inverse;
 pub mod inverse;

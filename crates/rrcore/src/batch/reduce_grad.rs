@@ -18,7 +18,8 @@
 //! depend on the threads. Non-finite samples give non-finite gradients (the reductions flag
 //! such designs with `nonfinite`), never an error.
 
-use super::derivatives::{check_params, Job, Param, MAX_DIRECTIONS};
+use super::derivatives::params::{Param, MAX_DIRECTIONS};
+use super::derivatives::{check_params, Job};
 use super::inverse::Frame;
 use super::parallel::for_each_chunk_of;
 use super::reduce::trapezoid_weights;

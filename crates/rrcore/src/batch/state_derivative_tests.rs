@@ -1,7 +1,8 @@
 //! The derivatives with respect to explicit joint states (docs/theory.md §18) against central
 //! differences of the values; the Python suite checks them against SymPy to 1e-11.
 
-use super::derivatives::{inverse_derivatives, Param, STATE_PARAMS};
+use super::derivatives::inverse_derivatives;
+use super::derivatives::params::{Param, STATE_PARAMS};
 use super::{
     inverse_dynamics, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch,
     MotionColumns, PlatformColumns, StateColumns,

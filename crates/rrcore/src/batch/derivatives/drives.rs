@@ -2,34 +2,12 @@
 //! motor-side torques on dual numbers, by the drives' one generic arithmetic
 //! ([`crate::model::DrivesTerms`]), seeded by the drive parameters asked for.
 
-use super::derivatives::Param;
+use super::outputs::SAMPLE_LEN;
+use super::params::Param;
 use crate::columns::DriveColumns;
 use crate::error::{Error, Result};
 use crate::lanes::dual::Dual;
 use crate::model::{DriveTerms, Drives, DrivesTerms, State};
-
-/// Every output a sample can have, in the order of its value array: the joint torques, the
-/// loads, the motor-side torques.
-pub const ALL_OUTPUTS: [&str; 8] = ["M1", "M2", "Fx", "Fy", "Mz", "M0", "tau1", "tau2"];
-
-/// The outputs written per direction: indices into [`ALL_OUTPUTS`] (the torques, then the
-/// loads with `with_loads`, then `tau1 tau2` with drives).
-pub fn output_slots(with_loads: bool, with_drives: bool) -> &'static [usize] {
-    match (with_loads, with_drives) {
-        (false, false) => &[0, 1],
-        (true, false) => &[0, 1, 2, 3, 4, 5],
-        (false, true) => &[0, 1, 6, 7],
-        (true, true) => &[0, 1, 2, 3, 4, 5, 6, 7],
-    }
-}
-
-/// The names of [`output_slots`], in order.
-pub fn output_names(with_loads: bool, with_drives: bool) -> Vec<&'static str> {
-    output_slots(with_loads, with_drives)
-        .iter()
-        .map(|&i| ALL_OUTPUTS[i])
-        .collect()
-}
 
 /// The drive parameters with a derivative, by joint then field (gear, rotor inertia, viscous,
 /// Coulomb friction, efficiency).
@@ -94,7 +72,7 @@ pub fn add_drives<const K: usize>(
     x: &State<Dual<K>>,
     wd: Dual<K>,
     with_loads: bool,
-    vals: &mut [Dual<K>; super::derivatives::SAMPLE_LEN],
+    vals: &mut [Dual<K>; SAMPLE_LEN],
 ) {
     let f = d.forces(x.ddphi1, x.ddphi2, wd).joint_torques();
     vals[0] = vals[0] + (f.relative[0] + f.euler[0]);
