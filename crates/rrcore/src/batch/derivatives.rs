@@ -13,8 +13,8 @@ mod drives;
 pub mod outputs;
 pub mod params;
 
-use super::inverse::{check_out, Frame};
-use super::parallel::for_each_chunk;
+use super::inverse::Frame;
+use super::parallel::{check_out, for_each_chunk};
 use super::per_sample::state_columns;
 use super::Batch;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};

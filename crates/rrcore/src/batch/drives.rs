@@ -5,8 +5,9 @@
 //! accelerations and `W'` and need no trigonometry, and a batch without drives runs exactly
 //! the code it ran before (bit-identical torques).
 
-use super::inverse::{check_out, Frame, TERM_NAMES};
+use super::inverse::{Frame, TERM_NAMES};
 use super::motion::joint_states;
+use super::parallel::check_out;
 use super::Batch;
 use crate::columns::DriveColumns;
 use crate::error::{Error, Result};

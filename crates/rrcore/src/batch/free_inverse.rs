@@ -95,7 +95,7 @@ pub fn inverse_free_until(
     let len = batch.motion.samples();
     let bufs = [out.m1, out.m2, out.theta, out.omega];
     for (name, buf) in FREE_INVERSE_NAMES.iter().zip(bufs.iter()) {
-        super::inverse::check_out(name, buf, len)?;
+        super::parallel::check_out(name, buf, len)?;
     }
     let t = batch.motion.t;
     let mut rows: Vec<[&mut [f64]; 4]> = try_vec(n, "the designs' rows")?;

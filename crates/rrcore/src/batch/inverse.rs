@@ -4,7 +4,7 @@
 //! the same pass, by the same frame.
 
 use super::motion::{with_variant, DesignWork, SharedMotion, StateSource};
-use super::parallel::{for_each_chunk, NonFiniteAt, CHUNK};
+use super::parallel::{check_out, for_each_chunk, NonFiniteAt, CHUNK};
 use super::Batch;
 use crate::algorithm::gradient::{gradient, gradient_wrench};
 use crate::algorithm::inverse::{
@@ -75,18 +75,6 @@ pub struct InverseOut<'a> {
     /// Platform frame only: 14 buffers, the M1 and M2 contributions of each of
     /// [`TERM_NAMES`] in turn (`[relative.m1, relative.m2, transport.m1, ...]`).
     pub terms: Option<Vec<&'a mut [f64]>>,
-}
-
-pub(crate) fn check_out(name: &str, buf: &[f64], len: usize) -> Result<()> {
-    if buf.len() == len {
-        Ok(())
-    } else {
-        Err(Error::Shape {
-            name: name.to_string(),
-            got: buf.len(),
-            expected: len.to_string(),
-        })
-    }
 }
 
 /// One design segment's torques (M1, M2, then the terms if asked), [`W`] time samples at a

@@ -3,8 +3,7 @@
 //! kernel's block of states comes from ([`StateSource`]), and the joint states as output. The
 //! shared part lives in `shared`, the state sources in `source`.
 
-use super::inverse::check_out;
-use super::parallel::{extreme_hint, for_each_chunk};
+use super::parallel::{check_out, extreme_hint, for_each_chunk};
 use crate::columns::{check_times, MotionColumns};
 use crate::error::{checked_len, Error, Result, Stop, NEVER};
 use crate::lanes::io::load_lanes;

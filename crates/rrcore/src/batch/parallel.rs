@@ -2,7 +2,7 @@
 //! scan of every output for non-finite values, and the words an error uses to describe the
 //! design that produced one.
 
-use crate::error::{try_vec, Result, Stop};
+use crate::error::{try_vec, Error, Result, Stop};
 use crate::lanes::scan::first_nonfinite;
 use crate::model::{Arm, Platform};
 use rayon::prelude::*;
@@ -17,6 +17,19 @@ pub(crate) struct NonFiniteAt {
     pub index: usize,
     pub buf: usize,
     pub value: f64,
+}
+
+/// Refuses an output buffer `name` whose length is not `len`.
+pub(crate) fn check_out(name: &str, buf: &[f64], len: usize) -> Result<()> {
+    if buf.len() == len {
+        Ok(())
+    } else {
+        Err(Error::Shape {
+            name: name.to_string(),
+            got: buf.len(),
+            expected: len.to_string(),
+        })
+    }
 }
 
 /// Splits every buffer into consecutive chunks of [`CHUNK`] values and runs `f(start, chunk)`

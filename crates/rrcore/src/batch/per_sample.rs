@@ -3,9 +3,8 @@
 //! evaluated once by its own code, then a function of each design and sample written in
 //! parallel chunks, and the first non-finite output named.
 
-use super::inverse::check_out;
 use super::motion::joint_states_until;
-use super::parallel::for_each_chunk;
+use super::parallel::{check_out, for_each_chunk};
 use super::Batch;
 use crate::error::{try_vec, Error, Result, Stop};
 use crate::model::motion::State;

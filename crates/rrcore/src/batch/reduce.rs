@@ -334,10 +334,10 @@ pub fn reduce_series(
     let nt = t.len();
     let n = series[0].len() / nt;
     for (name, s) in ["M1", "M2", "dphi1", "dphi2"].iter().zip(series) {
-        crate::batch::inverse::check_out(name, s, n * nt)?;
+        crate::batch::parallel::check_out(name, s, n * nt)?;
     }
     for (name, o) in REDUCTIONS.iter().zip(&out) {
-        crate::batch::inverse::check_out(name, o, n)?;
+        crate::batch::parallel::check_out(name, o, n)?;
     }
     let w = trapezoid_weights(t)?;
     let span = t[nt - 1] - t[0];

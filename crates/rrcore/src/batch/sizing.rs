@@ -427,11 +427,11 @@ pub fn min_duration(
         margins,
     } = out;
     for (name, b) in [("duration", &duration), ("binding", &binding)] {
-        super::inverse::check_out(name, b, n)?;
+        super::parallel::check_out(name, b, n)?;
     }
-    super::inverse::check_out("evaluations", evaluations, n)?;
+    super::parallel::check_out("evaluations", evaluations, n)?;
     for (name, b) in LIMIT_NAMES.iter().zip(&margins) {
-        super::inverse::check_out(name, b, n)?;
+        super::parallel::check_out(name, b, n)?;
     }
     let [r0, r1, r2, r3, r4, r5] = margins;
     let bufs = vec![duration, binding, evaluations, r0, r1, r2, r3, r4, r5];
