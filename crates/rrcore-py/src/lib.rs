@@ -55,13 +55,15 @@ use numpy::PyReadonlyArray1;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rrcore::algorithm::integrate::{Tolerances, MAX_STEPS};
+use rrcore::batch::reduce;
+use rrcore::batch::simulate::{
+    self as core_sim, Method, SimBatch, SimOut, TorqueColumns as TorqueSource,
+};
 use rrcore::batch::{
     self, Batch, Frame, FreeColumns, FreeInverseOut, InverseOut, LoadsOut, MotionBatch,
     PlatformTorqueColumns, LOAD_NAMES, TERM_NAMES,
 };
-use rrcore::forward::{self, Method, SimBatch, SimOut, TorqueColumns as TorqueSource};
-use rrcore::integrate::{Tolerances, MAX_STEPS};
-use rrcore::sweep;
 
 /// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
 /// this only cost memory and start-up time on any machine rrplane targets.
@@ -320,7 +322,7 @@ fn validate<'py>(
     })
 }
 
-/// Sweep reductions of a batch (see rrcore::sweep): a dict of the arrays of `n` values named
+/// Sweep reductions of a batch (see rrcore::batch::reduce): a dict of the arrays of `n` values named
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
 /// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
 /// Arguments as for [`inverse_dynamics`].
@@ -348,9 +350,9 @@ fn reduce_inverse<'py>(
         let threads = threads_arg(py, threads)?;
         let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let linear = linear.map_or(Ok(true), |v| bool_arg(py, "linear", v))?;
-        let mut names: Vec<&str> = sweep::REDUCTIONS.to_vec();
+        let mut names: Vec<&str> = reduce::REDUCTIONS.to_vec();
         if loads {
-            names.extend(sweep::LOAD_REDUCTIONS);
+            names.extend(reduce::LOAD_REDUCTIONS);
         }
         let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
             batch::check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
@@ -358,7 +360,7 @@ fn reduce_inverse<'py>(
             {
                 let mut w = writers(&arrays);
                 let mut bufs = slices(py, &mut w)?;
-                let rest = bufs.split_off(sweep::REDUCTIONS.len());
+                let rest = bufs.split_off(reduce::REDUCTIONS.len());
                 let out: [&mut [f64]; 9] = bufs
                     .try_into()
                     .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
@@ -370,7 +372,7 @@ fn reduce_inverse<'py>(
                     None
                 };
                 run(py, threads, |stop| {
-                    sweep::reduce_inverse_paths_until(batch, frame, out, load_out, linear, stop)
+                    reduce::reduce_inverse_paths_until(batch, frame, out, load_out, linear, stop)
                 })?;
             }
             Ok(arrays)
@@ -446,21 +448,24 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StateColumns>()?;
     m.add_class::<InitialColumns>()?;
     m.add_class::<TorqueColumns>()?;
-    m.add("REDUCTIONS", sweep::REDUCTIONS.to_vec())?;
-    m.add("SIMD", rrcore::simd::isa().name())?;
+    m.add("REDUCTIONS", reduce::REDUCTIONS.to_vec())?;
+    m.add("SIMD", rrcore::lanes::simd::isa().name())?;
     // Whether the polynomial sin_cos fuses multiply-add (false on a CPU without FMA).
-    m.add("FMA", rrcore::simd::fused())?;
+    m.add("FMA", rrcore::lanes::simd::fused())?;
     m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
     m.add("DRIVE_REDUCTIONS", batch::DRIVE_REDUCTIONS.to_vec())?;
     m.add("DRIVE_FIELDS", columns::DRIVES.names())?;
     m.add("LOAD_NAMES", LOAD_NAMES.to_vec())?;
-    m.add("LOAD_REDUCTIONS", sweep::LOAD_REDUCTIONS.to_vec())?;
+    m.add("LOAD_REDUCTIONS", reduce::LOAD_REDUCTIONS.to_vec())?;
     m.add("MAX_THREADS", MAX_THREADS)?;
     m.add("MAX_STEPS", MAX_STEPS)?;
     // The solver's defaults, read from the core (Python's signatures and help use these).
     let tol = Tolerances::default();
     // simulate's method when none is named: DOP853 below this rtol, else dopri5.
-    m.add("DOP853_BELOW_RTOL", rrcore::integrate::DOP853_BELOW_RTOL)?;
+    m.add(
+        "DOP853_BELOW_RTOL",
+        rrcore::algorithm::integrate::DOP853_BELOW_RTOL,
+    )?;
     m.add("DEFAULT_RTOL", tol.rtol)?;
     m.add("DEFAULT_ATOL", tol.atol)?;
     m.add("DEFAULT_MIN_STEP", tol.min_step)?;

@@ -1,4 +1,4 @@
-//! Reductions of series computed by another pass (`rrcore::sweep::reduce_series`): a sweep
+//! Reductions of series computed by another pass (`rrcore::batch::reduce::reduce_series`): a sweep
 //! with drive trains reduces the joint torques that include the rotors.
 
 use super::*;
@@ -7,7 +7,7 @@ use crate::errors::{param_err, rr_err, Class};
 use crate::run::{guarded, run, slices, writers, zeros};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrcore::sweep::{reduce_series as core_reduce_series, REDUCTIONS};
+use rrcore::batch::reduce::{reduce_series as core_reduce_series, REDUCTIONS};
 
 /// The reductions `REDUCTIONS` of the series `M1`, `M2`, `dphi1`, `dphi2` (each
 /// `n * len(t)` values, design-major) over `t`: a dict of arrays of `n` values.

@@ -204,7 +204,7 @@ pub(crate) fn simulate<'py>(
         };
         // Every input is checked before anything is allocated.
         batch.validate(&method).map_err(|e| to_py(py, e))?;
-        let len = n.saturating_mul(forward::output_times(t, every).len());
+        let len = n.saturating_mul(core_sim::output_times(t, every).len());
         let k = if is_free { 8 } else { 6 };
         let arrays = match &out {
             None => zeros::<f64>(py, k, len, "float64", "the simulated series")?,
@@ -235,7 +235,7 @@ pub(crate) fn simulate<'py>(
             let work = (n as u64).saturating_mul(steps.min(max_steps));
             let work = usize::try_from(work).unwrap_or(usize::MAX);
             let job = |stop: &Stop| {
-                forward::simulate_every(&batch, method, every, SimOut { series, platform }, stop)
+                core_sim::simulate_every(&batch, method, every, SimOut { series, platform }, stop)
             };
             if work > INLINE_WORK && n == 1 {
                 run_here(py, job)?
@@ -244,7 +244,7 @@ pub(crate) fn simulate<'py>(
             }
         };
         for (a, pick) in counts.iter().zip([
-            (|s: &rrcore::integrate::Stats| s.accepted) as fn(&_) -> u64,
+            (|s: &rrcore::algorithm::integrate::Stats| s.accepted) as fn(&_) -> u64,
             |s| s.rejected,
             |s| s.evaluations,
         ]) {
@@ -257,9 +257,9 @@ pub(crate) fn simulate<'py>(
             }
         }
         let out = PyDict::new(py);
-        let names = forward::SERIES_NAMES
+        let names = core_sim::SERIES_NAMES
             .iter()
-            .chain(forward::PLATFORM_SERIES_NAMES.iter());
+            .chain(core_sim::PLATFORM_SERIES_NAMES.iter());
         for (name, a) in names.zip(arrays) {
             out.set_item(name, a)?;
         }
@@ -459,7 +459,7 @@ pub(crate) fn simulate_fast<'py>(
             drives: None,
         };
         batch.validate(&method).map_err(|e| to_py(py, e))?;
-        let len = forward::output_times(ts, every).len();
+        let len = core_sim::output_times(ts, every).len();
         let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
         let steps = match &method {
             Method::Rk4 { step: None, .. } => ts.len() as u64,
@@ -473,7 +473,7 @@ pub(crate) fn simulate_fast<'py>(
                     series,
                     platform: None,
                 };
-                forward::simulate_every(&batch, method, every, out, stop)
+                core_sim::simulate_every(&batch, method, every, out, stop)
             };
             // As in `simulate`: inline when bounded small, else on this thread, detached.
             if work > INLINE_WORK {
@@ -490,7 +490,7 @@ pub(crate) fn simulate_fast<'py>(
         let d = template.bind(py).copy()?;
         let every_slice = PySlice::new(py, 0, isize::MAX, every as isize);
         d.set_item(intern!(py, "t"), times.get_item(every_slice)?)?;
-        let names = forward::SERIES_NAMES;
+        let names = core_sim::SERIES_NAMES;
         for (name, a) in names.iter().zip(&arrays) {
             d.set_item(*name, a.reshape([len])?)?;
         }

@@ -8,9 +8,9 @@
 //!   `[[A11, A12 c], [A12 c, A22]] phi'' = Q - bias` for 10^5 states per iteration;
 //! * `forward/rk4_step`: one classic RK4 step of the free arm (4 states), 1000 dependent
 //!   steps per iteration;
-//! * `forward/rk4_batch`: `forward::simulate` with RK4, 1000 trajectories (different masses)
+//! * `forward/rk4_batch`: `batch::simulate::simulate` with RK4, 1000 trajectories (different masses)
 //!   x 1000 steps (the peer is numpy's batched RK4 in `benches/peers.py`);
-//! * `forward/dopri5`, `forward/dop853`: `forward::simulate` with Dormand–Prince 5(4) and with
+//! * `forward/dopri5`, `forward/dop853`: `batch::simulate::simulate` with Dormand–Prince 5(4) and with
 //!   DOP853, one 10 s trajectory at rtol = atol = 1e-8, 1001 output times (the peer is SciPy's
 //!   `solve_ivp(method="DOP853")`); each prints its right-hand side count once, so that the
 //!   time per right-hand side is the bench's time over it;
@@ -26,10 +26,11 @@ mod common;
 
 use common::one_thread;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rrcore::algorithm::accelerations::accelerations;
+use rrcore::algorithm::integrate::{rk4_step, Ode, Tolerances};
+use rrcore::algorithm::inverse::Torques;
+use rrcore::batch::simulate::{simulate, Method, SimBatch, SimOut, TorqueColumns};
 use rrcore::batch::{ArmColumns, PlatformColumns};
-use rrcore::forward::{accelerations, simulate, Method, SimBatch, SimOut, TorqueColumns};
-use rrcore::integrate::{rk4_step, Ode, Tolerances};
-use rrcore::inverse::Torques;
 use rrcore::model::StationField;
 use rrcore::{Arm, Coeffs, Platform};
 use std::f64::consts::FRAC_PI_2;
@@ -165,13 +166,13 @@ fn bench_rk4_step(c: &mut Criterion) {
     group.finish();
 }
 
-/// Runs `forward::simulate` on `n` designs (masses of AB from 0.5 to 2 kg) over `t`.
+/// Runs `batch::simulate::simulate` on `n` designs (masses of AB from 0.5 to 2 kg) over `t`.
 fn run_simulation(
     m2: &[f64],
     t: &[f64],
     method: Method,
     series: &mut [Vec<f64>; 6],
-) -> Vec<rrcore::integrate::Stats> {
+) -> Vec<rrcore::algorithm::integrate::Stats> {
     let p = forward_platform();
     let batch = SimBatch {
         n: m2.len(),

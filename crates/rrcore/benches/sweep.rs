@@ -11,11 +11,11 @@ mod common;
 
 use common::one_thread;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rrcore::batch::reduce::reduce_inverse;
 use rrcore::batch::{
     ArmColumns, Batch, CycloidalColumns, Frame, MotionBatch, MotionColumns, PlatformColumns,
 };
 use rrcore::model::StationField;
-use rrcore::sweep::reduce_inverse;
 use rrcore::Platform;
 use std::f64::consts::TAU;
 use std::hint::black_box;

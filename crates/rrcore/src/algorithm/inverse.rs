@@ -50,7 +50,7 @@ pub struct Trig<R> {
 
 impl Trig<f64> {
     /// [`Trig::new`] by the polynomial `sin_cos` (for scalar kernels run under
-    /// [`crate::simd::dispatch`], where its fused multiply-adds are hardware instructions).
+    /// [`crate::lanes::simd::dispatch`], where its fused multiply-adds are hardware instructions).
     #[inline(always)]
     pub fn fast(phi1: f64, phi2: f64) -> Self {
         Self::from_sin_cos(fast_sin_cos(phi1), fast_sin_cos(phi2))

@@ -2,7 +2,7 @@
 //! ([`crate::lanes::real::Real`]: one sample in `f64`, or a block of samples in lanes):
 //!
 //! * [`inverse`]: motor torques of a motion, inertial and platform frame (with its terms);
-//! * [`forward`]: joint accelerations under given torques (the mass-matrix solve);
+//! * [`accelerations`]: joint accelerations under given torques (the mass-matrix solve);
 //! * [`loads`]: the loads on the platform (force and torque at O, the drive's torque), inertial
 //!   and platform frame (with its terms);
 //! * [`energy`]: the Jacobi integral;
@@ -14,9 +14,9 @@
 //! * [`integrate`]: the RK4 and Dormand–Prince 5(4) integrators;
 //! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output.
 
+pub mod accelerations;
 pub mod dop853;
 pub mod energy;
-pub mod forward;
 pub mod free;
 pub mod gradient;
 pub mod integrate;

@@ -72,7 +72,7 @@ impl Real for f64 {
 
 /// `W` values processed together; every operation is element-wise, written as plain loops
 /// over a fixed-size array so the compiler emits vector instructions for the target it was
-/// dispatched to (see `crate::simd`).
+/// dispatched to (see `crate::lanes::simd`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lanes<const W: usize>(pub [f64; W]);
 

@@ -9,7 +9,7 @@
 use super::lanes::jacobi_series;
 use super::scalar::law_state;
 use super::{Method, Row, SimBatch};
-use crate::algorithm::forward::accelerations_trig;
+use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::integrate::{Failure, Stats, Tolerances};
 use crate::algorithm::integrate_lanes::{
     integrate_lanes, Dop853Lanes, Dopri5Lanes, LaneOde, LaneProblem,

@@ -2,8 +2,8 @@
 //! are element-wise, so each design's result does not depend on its neighbours).
 
 use super::{Row, SimBatch};
+use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::forward::accelerations_trig;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};

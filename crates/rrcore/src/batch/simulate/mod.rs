@@ -24,8 +24,8 @@ use rayon::prelude::*;
 use scalar::ScalarDesign;
 
 // Kept at this path for the binding and the benches.
+pub use crate::algorithm::accelerations::accelerations;
 pub use crate::algorithm::energy::jacobi;
-pub use crate::algorithm::forward::accelerations;
 pub use crate::columns::{PlatformTorqueColumns, TorqueColumns};
 
 /// One design's six output series (phi1, phi2, phi1', phi2', H, work), `T` values each.
@@ -56,11 +56,11 @@ pub enum Method {
 
 impl Method {
     /// The adaptive method used when none is named for `torque`: DOP853 below
-    /// [`crate::integrate::DOP853_BELOW_RTOL`] unless the torques are sampled, dopri5
-    /// otherwise (see [`crate::integrate::default_is_dop853`]).
+    /// [`crate::algorithm::integrate::DOP853_BELOW_RTOL`] unless the torques are sampled, dopri5
+    /// otherwise (see [`crate::algorithm::integrate::default_is_dop853`]).
     pub fn adaptive(tol: Tolerances, torque: &TorqueColumns<'_>) -> Method {
         let smooth = !matches!(torque, TorqueColumns::Sampled { .. });
-        if crate::integrate::default_is_dop853(tol.rtol, smooth) {
+        if crate::algorithm::integrate::default_is_dop853(tol.rtol, smooth) {
             Method::Dop853(tol)
         } else {
             Method::Dopri5(tol)

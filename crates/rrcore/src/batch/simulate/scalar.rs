@@ -2,9 +2,9 @@
 
 use super::lanes::jacobi_series;
 use super::{Method, Row, SimBatch};
+use crate::algorithm::accelerations::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::forward::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::gradient::gradient;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};

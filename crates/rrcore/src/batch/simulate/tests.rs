@@ -4,7 +4,7 @@
 use super::lanes::{LaneSource, LaneSystem, PlatformLanes};
 use super::scalar::{gradient_forces, Source};
 use super::*;
-use crate::algorithm::forward::accelerations_trig;
+use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::integrate::Ode;
 use crate::algorithm::inverse::{inertial, Trig};
 use crate::algorithm::torque::{interpolate, Gains};
