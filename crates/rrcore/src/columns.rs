@@ -187,7 +187,7 @@ fn check_finite(name: &str, col: &[f64]) -> Result<()> {
 /// every design. (The field is singular there; the quadrature would return finite but
 /// meaningless torques, or none.) Call after both columns are validated.
 pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usize) -> Result<()> {
-    if !p.has_gradient() {
+    if !p.has_central_field() {
         return Ok(());
     }
     let cols = [Some(arm.l1), Some(arm.l2), Some(p.radius), p.gradient_mu];

@@ -2,7 +2,7 @@
 //! the platform-frame equations of docs/theory.md §10.1 (relative terms plus transport,
 //! Coriolis, Euler, origin and field forces) solved as a 2x2 system in the mass matrix.
 
-use crate::algorithm::inverse::{platform_terms_with_gradient, Torques, Trig};
+use crate::algorithm::inverse::{platform_terms_with_central_field, Torques, Trig};
 use crate::lanes::real::Real;
 use crate::model::{Coeffs, Drives, PlatformState, State};
 
@@ -30,7 +30,7 @@ pub(crate) fn accelerations_trig<R: Real>(
     phi: [R; 2],
     dphi: [R; 2],
     m: Torques<R>,
-    grad: [R; 2],
+    central: [R; 2],
 ) -> [R; 2] {
     let zero = R::splat(0.0);
     let x = State {
@@ -42,7 +42,7 @@ pub(crate) fn accelerations_trig<R: Real>(
         ddphi2: zero,
     };
     // Motor torques that would hold the arm at zero acceleration, in motor form.
-    let h = platform_terms_with_gradient(k, p, &x, tr, grad).total();
+    let h = platform_terms_with_central_field(k, p, &x, tr, central).total();
     let r1 = (m.m1 - h.m1) - (m.m2 - h.m2);
     let r2 = m.m2 - h.m2;
     let a12c = k.a12 * tr.c;
@@ -65,7 +65,7 @@ pub(crate) fn accelerations_with_drives(
     phi: [f64; 2],
     dphi: [f64; 2],
     m: Torques<f64>,
-    grad: [f64; 2],
+    central: [f64; 2],
     d: &Drives,
 ) -> [f64; 2] {
     let x = State {
@@ -76,7 +76,7 @@ pub(crate) fn accelerations_with_drives(
         ddphi1: 0.0,
         ddphi2: 0.0,
     };
-    let h = platform_terms_with_gradient(k, p, &x, tr, grad).total();
+    let h = platform_terms_with_central_field(k, p, &x, tr, central).total();
     let e = d.euler_coefficients();
     let r1 = (m.m1 - h.m1) - (m.m2 - h.m2) - e[0] * p.wd;
     let r2 = (m.m2 - h.m2) - e[1] * p.wd;

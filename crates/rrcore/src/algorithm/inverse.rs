@@ -95,18 +95,18 @@ pub fn inertial<R: Real>(
     tr: &Trig<R>,
 ) -> Torques<R> {
     let zero = R::splat(0.0);
-    inertial_with_gradient(k, p, x, tr, [zero, zero])
+    inertial_with_central_field(k, p, x, tr, [zero, zero])
 }
 
-/// [`inertial`] with the gravity gradient's generalized forces `grad` (see [`crate::gradient`])
+/// [`inertial`] with the gravity gradient's generalized forces `central` (see [`crate::algorithm::central_field`])
 /// added to the field.
 #[inline(always)]
-pub fn inertial_with_gradient<R: Real>(
+pub fn inertial_with_central_field<R: Real>(
     k: &Coeffs<R>,
     p: &PlatformState<R>,
     x: &State<R>,
     tr: &Trig<R>,
-    grad: [R; 2],
+    central: [R; 2],
 ) -> Torques<R> {
     let Trig {
         s1,
@@ -126,14 +126,14 @@ pub fn inertial_with_gradient<R: Real>(
         + k.k1 * (w2r * s1 + wdr * c1)
         + p.wd * (k.a11 + a12c)
         - k.k1 * (p.gy * c1 - p.gx * s1)
-        - grad[0];
+        - central[0];
     let q2 = a12c * x.ddphi1
         + k.a22 * x.ddphi2
         + a12s * th1 * th1
         + k.k2 * (w2r * s2 + wdr * c2)
         + p.wd * (a12c + k.a22)
         - k.k2 * (p.gy * c2 - p.gx * s2)
-        - grad[1];
+        - central[1];
     motor_torques(q1, q2)
 }
 
@@ -157,8 +157,9 @@ pub struct Terms<R> {
     pub origin: Torques<R>,
     /// Minus the field's generalized forces, eqs. (24)-(27).
     pub gravity: Torques<R>,
-    /// Minus the gravity gradient's generalized forces (central field only).
-    pub gradient: Torques<R>,
+    /// Minus the gravity gradient's generalized forces (central field only); the term named
+    /// `gradient` in the batch's `TERM_NAMES`.
+    pub central_field: Torques<R>,
 }
 
 impl<R: Real> Terms<R> {
@@ -171,7 +172,7 @@ impl<R: Real> Terms<R> {
             self.euler,
             self.origin,
             self.gravity,
-            self.gradient,
+            self.central_field,
         ];
         let mut sum = self.relative;
         for p in parts {
@@ -198,17 +199,17 @@ pub fn platform_terms<R: Real>(
     tr: &Trig<R>,
 ) -> Terms<R> {
     let zero = R::splat(0.0);
-    platform_terms_with_gradient(k, p, x, tr, [zero, zero])
+    platform_terms_with_central_field(k, p, x, tr, [zero, zero])
 }
 
-/// [`platform_terms`] with the gravity gradient's generalized forces `grad` as its own term.
+/// [`platform_terms`] with the gravity gradient's generalized forces `central` as its own term.
 #[inline(always)]
-pub fn platform_terms_with_gradient<R: Real>(
+pub fn platform_terms_with_central_field<R: Real>(
     k: &Coeffs<R>,
     p: &PlatformState<R>,
     x: &State<R>,
     tr: &Trig<R>,
-    grad: [R; 2],
+    central: [R; 2],
 ) -> Terms<R> {
     let Trig {
         s1,
@@ -246,7 +247,7 @@ pub fn platform_terms_with_gradient<R: Real>(
         euler: required(eul),
         origin: required(ori),
         gravity: required(gra),
-        gradient: required((grad[0], grad[1])),
+        central_field: required((central[0], central[1])),
     }
 }
 

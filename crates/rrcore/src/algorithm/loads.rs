@@ -108,8 +108,8 @@ fn axpy<R: Real>(a: V2<R>, k: R, b: V2<R>) -> V2<R> {
 /// frame aligned with them; the loads' platform components do not depend on the platform
 /// angle, §4.3). Each body of mass `m` at `rho` (from O) contributes `m (g - a)` to the force on
 /// the platform and `rho x m (g - a)` to the moment about O; the bars' spins add `-J_i th_i''`.
-/// `grad` is the gravity gradient's force and moment about O on the whole arm
-/// ([`crate::gradient::gradient_wrench`]); `ip` the platform's inertia.
+/// `central` is the gravity gradient's force and moment about O on the whole arm
+/// ([`crate::algorithm::central_field::central_field_wrench`]); `ip` the platform's inertia.
 #[inline(always)]
 pub fn inertial<R: Real>(
     b: &Bodies<R>,
@@ -117,7 +117,7 @@ pub fn inertial<R: Real>(
     ip: R,
     x: &State<R>,
     tr: &Trig<R>,
-    grad: [R; 3],
+    central: [R; 3],
 ) -> Loads<R> {
     let (u1, n1) = ((tr.c1, tr.s1), (-tr.s1, tr.c1));
     let (u2, n2) = ((tr.c2, tr.s2), (-tr.s2, tr.c2));
@@ -139,7 +139,7 @@ pub fn inertial<R: Real>(
         (b.m[1], axpy(r_a, b.c[1], u2), axpy(a_a, b.c[1], e2)),
         (b.m[2], axpy(r_a, b.l[1], u2), axpy(a_a, b.l[1], e2)),
     ];
-    let (mut fx, mut fy, mut mz) = (grad[0], grad[1], grad[2]);
+    let (mut fx, mut fy, mut mz) = (central[0], central[1], central[2]);
     for (m, rho, a) in bodies {
         let f = (m * (p.gx - a.0), m * (p.gy - a.1));
         fx = fx + f.0;
@@ -171,8 +171,9 @@ pub struct LoadTerms<R> {
     pub origin: Loads<R>,
     /// The uniform field: the arm's weight `m_total g` and its moment.
     pub gravity: Loads<R>,
-    /// The gravity gradient (central field only).
-    pub gradient: Loads<R>,
+    /// The gravity gradient (central field only); the term named `gradient` in the batch's
+    /// `TERM_NAMES`.
+    pub central_field: Loads<R>,
 }
 
 impl<R: Real> LoadTerms<R> {
@@ -185,7 +186,7 @@ impl<R: Real> LoadTerms<R> {
             self.euler,
             self.origin,
             self.gravity,
-            self.gradient,
+            self.central_field,
         ]
     }
 
@@ -211,7 +212,7 @@ impl<R: Real> LoadTerms<R> {
 /// ```
 ///
 /// and each term's `M0 = -(Mz + R Fy)` (the euler term also `+ Ip W'`). `mass` is the arm's
-/// whole mass; `grad` as for [`inertial`].
+/// whole mass; `central` as for [`inertial`].
 #[inline(always)]
 pub fn platform_terms<R: Real>(
     k: &Coeffs<R>,
@@ -220,7 +221,7 @@ pub fn platform_terms<R: Real>(
     ip: R,
     x: &State<R>,
     tr: &Trig<R>,
-    grad: [R; 3],
+    central: [R; 3],
 ) -> LoadTerms<R> {
     let (u1, n1) = ((tr.c1, tr.s1), (-tr.s1, tr.c1));
     let (u2, n2) = ((tr.c2, tr.s2), (-tr.s2, tr.c2));
@@ -273,7 +274,7 @@ pub fn platform_terms<R: Real>(
     let origin = term(-(mass * a_o.0), -(mass * a_o.1), -cross(first, a_o));
     let g = (p.gx, p.gy);
     let gravity = term(mass * g.0, mass * g.1, cross(first, g));
-    let gradient = term(grad[0], grad[1], grad[2]);
+    let central_field = term(central[0], central[1], central[2]);
     LoadTerms {
         relative,
         transport,
@@ -281,15 +282,15 @@ pub fn platform_terms<R: Real>(
         euler,
         origin,
         gravity,
-        gradient,
+        central_field,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algorithm::gradient::{gradient, gradient_wrench};
-    use crate::algorithm::inverse::{inertial_with_gradient, platform_terms as torque_terms};
+    use crate::algorithm::central_field::{central_field, central_field_wrench};
+    use crate::algorithm::inverse::{inertial_with_central_field, platform_terms as torque_terms};
     use crate::model::{Platform, StationField};
 
     fn states() -> Vec<State<f64>> {
@@ -335,13 +336,13 @@ mod tests {
         }
     }
 
-    fn both(a: &Arm, pl: &Platform, t: f64, x: &State<f64>, grad: [f64; 3]) -> [Loads<f64>; 2] {
+    fn both(a: &Arm, pl: &Platform, t: f64, x: &State<f64>, central: [f64; 3]) -> [Loads<f64>; 2] {
         let p = pl.state_at(t);
         let tr = Trig::new(x.phi1, x.phi2);
         let mass = a.m1 + a.m2 + a.payload;
         [
-            inertial(&Bodies::of(a), &p, pl.inertia, x, &tr, grad),
-            platform_terms(&a.coeffs(), mass, &p, pl.inertia, x, &tr, grad).total(),
+            inertial(&Bodies::of(a), &p, pl.inertia, x, &tr, central),
+            platform_terms(&a.coeffs(), mass, &p, pl.inertia, x, &tr, central).total(),
         ]
     }
 
@@ -359,7 +360,7 @@ mod tests {
             for (u, v) in [(l.fx, q.fx), (l.fy, q.fy), (l.mz, q.mz), (l.m0, q.m0)] {
                 assert!(close(u, v, s), "{l:?} {q:?}");
             }
-            let m = inertial_with_gradient(
+            let m = inertial_with_central_field(
                 &a.coeffs(),
                 &pl.state_at(t),
                 x,
@@ -399,7 +400,7 @@ mod tests {
             t.euler.m1,
             t.origin.m1,
             t.gravity.m1,
-            t.gradient.m1,
+            t.central_field.m1,
         ]
     }
 
@@ -441,14 +442,14 @@ mod tests {
     }
 
     #[test]
-    fn the_gradients_moment_is_the_sum_of_its_generalized_forces() {
+    fn the_central_fields_moment_is_the_sum_of_its_generalized_forces() {
         // A rigid turn of the whole arm about O by d: both angles change by d, so the moment
         // about O is Q1 + Q2.
         let (mu, r) = (3.986004418e14, 6771e3);
         let a = arm();
         for &(p1, p2) in &[(0.3, -1.2), (2.0, 0.4), (-2.5, 3.0)] {
-            let (q, _) = gradient(&a, r, mu, p1, p2);
-            let w = gradient_wrench(&a, r, mu, p1, p2);
+            let (q, _) = central_field(&a, r, mu, p1, p2);
+            let w = central_field_wrench(&a, r, mu, p1, p2);
             assert!((w[2] - (q[0] + q[1])).abs() < 1e-12 * q[0].abs().max(1e-9));
             // Leading order: the tidal force of the first moment, W^2 (2 Sx, -Sy).
             let w2 = mu / (r * r * r);

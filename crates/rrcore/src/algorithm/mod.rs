@@ -6,7 +6,7 @@
 //! * [`loads`]: the loads on the platform (force and torque at O, the drive's torque), inertial
 //!   and platform frame (with its terms);
 //! * [`energy`]: the Jacobi integral;
-//! * [`gradient`]: the central field's gravity-gradient forces and potential;
+//! * [`central_field`]: the central field's gravity-gradient forces and potential;
 //! * [`regressor`]: the torques as a linear function of the base inertial parameters;
 //! * [`kinematics`]: positions, velocities, accelerations of A, B and the centres;
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
@@ -15,10 +15,10 @@
 //! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output.
 
 pub mod accelerations;
+pub mod central_field;
 pub mod dop853;
 pub mod energy;
 pub mod free;
-pub mod gradient;
 pub mod integrate;
 pub(crate) mod integrate_lanes;
 pub mod inverse;

@@ -6,21 +6,21 @@
 //!   with the commanded acceleration ([`tracking_state`]);
 //! * sampled: torques interpolated from samples ([`interpolate`], scalar only).
 
-use crate::algorithm::inverse::{inertial_with_gradient, Torques, Trig};
+use crate::algorithm::inverse::{inertial_with_central_field, Torques, Trig};
 use crate::lanes::real::Real;
 use crate::model::{Coeffs, PlatformState, State};
 
 /// Feedforward: the planned model's (`k`, `p`) inverse-dynamics torques of the reference state
-/// `r`, whose angles' trigonometry is `tr` and gravity-gradient forces `grad`.
+/// `r`, whose angles' trigonometry is `tr` and gravity-gradient forces `central`.
 #[inline(always)]
 pub fn feedforward<R: Real>(
     k: &Coeffs<R>,
     p: &PlatformState<R>,
     r: &State<R>,
     tr: &Trig<R>,
-    grad: [R; 2],
+    central: [R; 2],
 ) -> Torques<R> {
-    inertial_with_gradient(k, p, r, tr, grad)
+    inertial_with_central_field(k, p, r, tr, central)
 }
 
 /// Gains of the computed-torque law: proportional `kp` (1/s^2), derivative `kd` (1/s), and
@@ -36,7 +36,7 @@ pub struct Gains<R> {
 }
 
 /// Computed-torque tracking of the reference state `r` from the actual angles `phi` and rates
-/// `dphi`: the planned model's inverse dynamics at [`tracking_state`]; `tr` and `grad` are the
+/// `dphi`: the planned model's inverse dynamics at [`tracking_state`]; `tr` and `central` are the
 /// trigonometry and gravity-gradient forces of the actual angles.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -48,10 +48,10 @@ pub fn tracking<R: Real>(
     dphi: [R; 2],
     gains: Gains<R>,
     tr: &Trig<R>,
-    grad: [R; 2],
+    central: [R; 2],
 ) -> Torques<R> {
     let x = tracking_state(r, phi, dphi, gains.kp, gains.kd, gains.feedforward);
-    inertial_with_gradient(k, p, &x, tr, grad)
+    inertial_with_central_field(k, p, &x, tr, central)
 }
 
 /// The state at which the computed-torque law evaluates the controller's inverse dynamics:

@@ -4,9 +4,9 @@
 
 use super::per_sample::for_each_sample;
 use super::Batch;
+use crate::algorithm::central_field::central_field;
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::gradient::gradient;
-use crate::algorithm::inverse::{inertial_with_gradient, Trig};
+use crate::algorithm::inverse::{inertial_with_central_field, Trig};
 use crate::error::{Result, Stop, NEVER};
 use crate::model::motion::State;
 use crate::model::{Coeffs, PlatformState};
@@ -88,13 +88,13 @@ pub fn accessors_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> 
             };
             let tr = Trig::new(x.phi1, x.phi2);
             let p = platform.state_at(t);
-            let (grad, dv) = if platform.gradient_mu > 0.0 {
-                gradient(arm, platform.radius, platform.gradient_mu, x.phi1, x.phi2)
+            let (central, dv) = if platform.gradient_mu > 0.0 {
+                central_field(arm, platform.radius, platform.gradient_mu, x.phi1, x.phi2)
             } else {
                 ([0.0; 2], 0.0)
             };
             // h: the generalized forces Q1 = M1 - M2, Q2 = M2 at zero joint acceleration.
-            let h = inertial_with_gradient(k, &p, &x, &tr, grad);
+            let h = inertial_with_central_field(k, &p, &x, &tr, central);
             let v =
                 -k.k1 * (p.gx * tr.c1 + p.gy * tr.s1) - k.k2 * (p.gx * tr.c2 + p.gy * tr.s2) + dv;
             let m = mass_matrix_entries(k, &tr);

@@ -6,9 +6,9 @@
 use super::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use super::parallel::{check_out, for_each_chunk, NonFiniteAt, CHUNK};
 use super::Batch;
-use crate::algorithm::gradient::{gradient, gradient_wrench};
+use crate::algorithm::central_field::{central_field, central_field_wrench};
 use crate::algorithm::inverse::{
-    inertial_with_gradient, platform_terms_with_gradient, Terms, Torques, Trig,
+    inertial_with_central_field, platform_terms_with_central_field, Terms, Torques, Trig,
 };
 use crate::algorithm::loads::{self, Bodies, LoadTerms, Loads};
 use crate::columns::{check_reach, check_times};
@@ -61,7 +61,7 @@ fn term_list<R: Real>(t: &Terms<R>) -> [Torques<R>; 7] {
         t.euler,
         t.origin,
         t.gravity,
-        t.gradient,
+        t.central_field,
     ]
 }
 
@@ -239,14 +239,14 @@ impl Design {
     ) -> Block {
         let (t, x, tr) = src.states(&batch.motion, self.b, jb, j1);
         let p = self.platform.state_with::<_, SPIN>(t);
-        let grad = self.gradient(&x);
+        let central = self.central_field(&x);
         let (total, terms) = match frame {
             Frame::Inertial => (
-                inertial_with_gradient(&self.coeffs, &p, &x, &tr, grad),
+                inertial_with_central_field(&self.coeffs, &p, &x, &tr, central),
                 None,
             ),
             Frame::Platform => {
-                let terms = platform_terms_with_gradient(&self.coeffs, &p, &x, &tr, grad);
+                let terms = platform_terms_with_central_field(&self.coeffs, &p, &x, &tr, central);
                 (terms.total(), Some(terms))
             }
         };
@@ -280,11 +280,15 @@ impl Design {
             mass: Lanes::splat(a.m1 + a.m2 + a.payload),
             inertia: Lanes::splat(self.platform.inertia),
         };
-        let grad = self.gradient_wrench(x);
+        let central = self.central_field_wrench(x);
         match frame {
-            Frame::Inertial => (loads::inertial(&d.bodies, p, d.inertia, x, tr, grad), None),
+            Frame::Inertial => (
+                loads::inertial(&d.bodies, p, d.inertia, x, tr, central),
+                None,
+            ),
             Frame::Platform => {
-                let terms = loads::platform_terms(&self.coeffs, d.mass, p, d.inertia, x, tr, grad);
+                let terms =
+                    loads::platform_terms(&self.coeffs, d.mass, p, d.inertia, x, tr, central);
                 (terms.total(), Some(terms))
             }
         }
@@ -292,13 +296,13 @@ impl Design {
 
     /// The gravity gradient's force and moment about O at the block's angles (zero for a
     /// uniform field), lane by lane.
-    fn gradient_wrench(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 3] {
+    fn central_field_wrench(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 3] {
         let p = &self.platform;
         if p.gradient_mu == 0.0 {
             return [Lanes::splat(0.0); 3];
         }
         let q: [[f64; 3]; W] = std::array::from_fn(|l| {
-            gradient_wrench(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l])
+            central_field_wrench(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l])
         });
         std::array::from_fn(|c| Lanes::from_fn(|l| q[l][c]))
     }
@@ -306,21 +310,21 @@ impl Design {
     /// The gravity gradient's generalized forces at the block's angles (zero for a uniform
     /// field; the rare central-field case is computed lane by lane).
     #[inline(always)]
-    fn gradient(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
+    fn central_field(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
         if self.platform.gradient_mu == 0.0 {
             return [Lanes::splat(0.0), Lanes::splat(0.0)];
         }
-        self.gradient_lanes(x)
+        self.central_field_lanes(x)
     }
 
     /// The gradient lane by lane, kept out of line: it is rare, and inlined it would crowd the
     /// vector kernel's registers (measured: 26% slower inverse dynamics).
     #[cold]
     #[inline(never)]
-    fn gradient_lanes(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
+    fn central_field_lanes(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
         let p = &self.platform;
         let q: [[f64; 2]; W] = std::array::from_fn(|l| {
-            gradient(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l]).0
+            central_field(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l]).0
         });
         [Lanes::from_fn(|l| q[l][0]), Lanes::from_fn(|l| q[l][1])]
     }

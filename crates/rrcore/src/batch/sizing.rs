@@ -15,8 +15,8 @@
 //! `ln m(e^x) = 0` in `x = ln T`. Every loop is bounded and polls the [`Stop`] flag.
 
 use super::parallel::for_each_chunk_of;
-use crate::algorithm::gradient::gradient;
-use crate::algorithm::inverse::{inertial_with_gradient, Trig};
+use crate::algorithm::central_field::central_field;
+use crate::algorithm::inverse::{inertial_with_central_field, Trig};
 use crate::columns::{ArmColumns, DriveColumns, LawColumns, PlatformColumns};
 use crate::error::{try_vec, Error, Result, Stop};
 use crate::model::{Cycloidal, Drives, Law, State};
@@ -120,7 +120,7 @@ struct Design {
     /// The unit law's states at the samples (`T = 1`).
     x: Vec<State<f64>>,
     tr: Vec<Trig<f64>>,
-    grad: Vec<[f64; 2]>,
+    central: Vec<[f64; 2]>,
     /// Trapezoid weights of the samples in `tau` (they sum to 1).
     weight: Vec<f64>,
 }
@@ -157,7 +157,7 @@ impl Design {
                 ddphi1: x0.ddphi1 * (u * u),
                 ddphi2: x0.ddphi2 * (u * u),
             };
-            let m = inertial_with_gradient(&self.k, &self.p, &x, &self.tr[j], self.grad[j]);
+            let m = inertial_with_central_field(&self.k, &self.p, &x, &self.tr[j], self.central[j]);
             let f = d.forces(x.ddphi1, x.ddphi2, 0.0);
             let (m1, m2) = (m.m1 + f.relative[0] + f.relative[1], m.m2 + f.relative[1]);
             let tau = if u == 0.0 {
@@ -462,7 +462,7 @@ pub fn min_duration(
         }
     })?;
     if no_memory.into_inner() {
-        // x, tr, grad and weight of one design: the State, Trig and [f64; 2] per sample, and
+        // x, tr, central and weight of one design: the State, Trig and [f64; 2] per sample, and
         // the weight.
         let per = std::mem::size_of::<State<f64>>()
             + std::mem::size_of::<Trig<f64>>()
@@ -490,16 +490,16 @@ fn design(
     let ns = weight.len();
     let mut x = try_vec(ns, "the sizing's samples").ok()?;
     let mut tr = try_vec(ns, "the sizing's samples").ok()?;
-    let mut grad = try_vec(ns, "the sizing's samples").ok()?;
+    let mut central = try_vec(ns, "the sizing's samples").ok()?;
     for j in 0..ns {
         // j / (ns - 1) exactly 0 and 1 at the ends.
         let tau = j as f64 / (ns - 1) as f64;
         let s: State<f64> = unit.state(tau);
         tr.push(Trig::new(s.phi1, s.phi2));
-        grad.push(if p.gradient_mu == 0.0 {
+        central.push(if p.gradient_mu == 0.0 {
             [0.0, 0.0]
         } else {
-            gradient(&a, p.radius, p.gradient_mu, s.phi1, s.phi2).0
+            central_field(&a, p.radius, p.gradient_mu, s.phi1, s.phi2).0
         });
         x.push(s);
     }
@@ -510,7 +510,7 @@ fn design(
             p: p.state_at(0.0),
             x,
             tr,
-            grad,
+            central,
             weight: {
                 let mut w = try_vec(ns, "the sizing's samples").ok()?;
                 w.extend_from_slice(weight);
@@ -572,7 +572,7 @@ mod tests {
             k: arm.coeffs(),
             p: p.state_at(0.0),
             tr: x.iter().map(|s| Trig::new(s.phi1, s.phi2)).collect(),
-            grad: vec![[0.0, 0.0]; ns],
+            central: vec![[0.0, 0.0]; ns],
             x,
             weight,
         };

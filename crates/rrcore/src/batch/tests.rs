@@ -272,7 +272,7 @@ fn terms_add_up_to_the_torques() {
 }
 
 #[test]
-fn frames_agree_with_gradient_spin_up_and_payload() {
+fn frames_agree_with_central_field_spin_up_and_payload() {
     let o = owned(9, 64);
     let mut b = batch(&o);
     b.arm.payload = Some(&[0.4]);

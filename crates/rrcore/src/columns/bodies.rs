@@ -153,7 +153,7 @@ impl PlatformColumns<'_> {
     }
 
     /// Whether any design has a gravity gradient.
-    pub fn has_gradient(&self) -> bool {
+    pub fn has_central_field(&self) -> bool {
         self.gradient_mu
             .is_some_and(|c| c.iter().any(|&v| v != 0.0))
     }

@@ -144,9 +144,16 @@ impl<const W: usize> Ode<5, Lanes<W>> for LaneSystem<W> {
             }
         };
         let p = gather_platform(&self.platforms, t);
-        let no_gradient = [zero, zero];
-        let [a1, a2] =
-            accelerations_trig(&self.k, &p, &tr, [y[0], y[1]], [y[2], y[3]], m, no_gradient);
+        let no_central_field = [zero, zero];
+        let [a1, a2] = accelerations_trig(
+            &self.k,
+            &p,
+            &tr,
+            [y[0], y[1]],
+            [y[2], y[3]],
+            m,
+            no_central_field,
+        );
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
 }

@@ -347,15 +347,15 @@ pub fn simulate_every(
     };
     // The lanes take the common case; sampled torques and the gravity gradient (per-sample
     // table lookups, per-lane quadrature) keep the scalar path.
-    let plan_gradient = match batch.torque {
+    let plan_central_field = match batch.torque {
         TorqueColumns::Feedforward { platform, .. } | TorqueColumns::Tracking { platform, .. } => {
-            platform.has_gradient()
+            platform.has_central_field()
         }
         _ => false,
     };
     let lane_sources = !matches!(batch.torque, TorqueColumns::Sampled { .. })
-        && !batch.platform.has_gradient()
-        && !plan_gradient
+        && !batch.platform.has_central_field()
+        && !plan_central_field
         && batch.drives.is_none();
     let lanes = matches!(method, Method::Rk4 { .. }) && lane_sources;
     if adaptive_lanes::qualifies(batch, &method, lane_sources, &t_out) {

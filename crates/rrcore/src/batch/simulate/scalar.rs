@@ -3,9 +3,9 @@
 use super::lanes::jacobi_series;
 use super::{Method, Row, SimBatch};
 use crate::algorithm::accelerations::{accelerations_trig, accelerations_with_drives};
+use crate::algorithm::central_field::central_field;
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::energy::jacobi;
-use crate::algorithm::gradient::gradient;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, interpolate, tracking, Gains};
@@ -48,11 +48,11 @@ pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
 
 /// The gravity gradient's generalized forces on `arm` (zero for a uniform field).
 #[inline(always)]
-pub(super) fn gradient_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> [f64; 2] {
+pub(super) fn central_field_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> [f64; 2] {
     if p.gradient_mu == 0.0 {
         [0.0, 0.0]
     } else {
-        gradient(arm, p.radius, p.gradient_mu, phi1, phi2).0
+        central_field(arm, p.radius, p.gradient_mu, phi1, phi2).0
     }
 }
 
@@ -65,9 +65,9 @@ impl Source<'_> {
             Source::Zero => Torques { m1: 0.0, m2: 0.0 },
             Source::Feedforward(law, plan_arm, plan_p) => {
                 let r = law_state(law, t);
-                let grad = gradient_forces(plan_arm, plan_p, r.phi1, r.phi2);
+                let central = central_field_forces(plan_arm, plan_p, r.phi1, r.phi2);
                 let rt = Trig::fast(r.phi1, r.phi2);
-                feedforward(&plan_arm.coeffs(), &plan_p.state_at(t), &r, &rt, grad)
+                feedforward(&plan_arm.coeffs(), &plan_p.state_at(t), &r, &rt, central)
             }
             Source::Sampled(ts, m1, m2, cubic) => Torques {
                 m1: interpolate(ts, m1, t, *cubic),
@@ -75,9 +75,9 @@ impl Source<'_> {
             },
             Source::Tracking(law, plan_arm, plan_p, gains) => {
                 let r = law_state(law, t);
-                let grad = gradient_forces(plan_arm, plan_p, y[0], y[1]);
+                let central = central_field_forces(plan_arm, plan_p, y[0], y[1]);
                 let (k, p) = (plan_arm.coeffs(), plan_p.state_at(t));
-                tracking(&k, &p, &r, [y[0], y[1]], [y[2], y[3]], *gains, tr, grad)
+                tracking(&k, &p, &r, [y[0], y[1]], [y[2], y[3]], *gains, tr, central)
             }
         }
     }
@@ -99,11 +99,11 @@ impl Ode<5> for System<'_> {
         let tr = Trig::fast(y[0], y[1]);
         let m = self.source.torque(t, y, &tr);
         let p = self.platform.state_at(t);
-        let grad = gradient_forces(&self.arm, &self.platform, y[0], y[1]);
+        let central = central_field_forces(&self.arm, &self.platform, y[0], y[1]);
         let (q, dq) = ([y[0], y[1]], [y[2], y[3]]);
         let [a1, a2] = match &self.drives {
-            None => accelerations_trig(&self.k, &p, &tr, q, dq, m, grad),
-            Some(d) => accelerations_with_drives(&self.k, &p, &tr, q, dq, m, grad, d),
+            None => accelerations_trig(&self.k, &p, &tr, q, dq, m, central),
+            Some(d) => accelerations_with_drives(&self.k, &p, &tr, q, dq, m, central, d),
         };
         [y[2], y[3], a1, a2, m.m1 * y[2] + m.m2 * (y[3] - y[2])]
     }
@@ -155,7 +155,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
                 let p = sys.platform.state_at(t_out[j]);
                 let pl = &sys.platform;
                 h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
-                    + gradient(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+                    + central_field(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
                 if let Some(d) = &sys.drives {
                     h += d.jacobi(p.w, y[2], y[3]);
                 }

@@ -2,7 +2,7 @@
 //! tracking, sampled-torque interpolation, the drivers (budget, cancel, extreme designs).
 
 use super::lanes::{LaneSource, LaneSystem, PlatformLanes};
-use super::scalar::{gradient_forces, Source};
+use super::scalar::{central_field_forces, Source};
 use super::*;
 use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::integrate::Ode;
@@ -106,9 +106,9 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
             },
         )
         .torque(t, &y, &tr);
-        let grad = gradient_forces(&arm, &p, y[0], y[1]);
+        let central = central_field_forces(&arm, &p, y[0], y[1]);
         let ps = p.state_at(t);
-        let a = accelerations_trig(&k, &ps, &tr, [y[0], y[1]], [y[2], y[3]], m, grad);
+        let a = accelerations_trig(&k, &ps, &tr, [y[0], y[1]], [y[2], y[3]], m, central);
         assert!((a[0] - want[0]).abs() < 1e-11 && (a[1] - want[1]).abs() < 1e-11);
         // The lanes (uniform field: no gradient there).
         let uniform = Platform {

@@ -91,7 +91,7 @@ impl Sum {
 /// Generalized forces `(Q1, Q2)` (N m) of the gravity gradient and its potential `dV` (J), at
 /// angles `phi1`, `phi2`, for O at distance `radius` from a body of gravitational parameter
 /// `mu`.
-pub fn gradient(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64; 2], f64) {
+pub fn central_field(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64; 2], f64) {
     let sum = integrate(arm, radius, phi1, phi2);
     // Q = (mu/R^2) sum m a~ . d rho/d phi, with a~ the dimensionless difference above.
     let g = mu * sum.inv_r * sum.inv_r;
@@ -100,8 +100,8 @@ pub fn gradient(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> ([f64;
 
 /// The gravity gradient's force on the whole arm (N, platform axes) and its moment about O
 /// (N m), `[Fx, Fy, Mz]`: the field's part the loads of [`crate::algorithm::loads`] add to the
-/// uniform field's weight. Same quadrature as [`gradient`].
-pub fn gradient_wrench(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> [f64; 3] {
+/// uniform field's weight. Same quadrature as [`central_field`].
+pub fn central_field_wrench(arm: &Arm, radius: f64, mu: f64, phi1: f64, phi2: f64) -> [f64; 3] {
     let sum = integrate(arm, radius, phi1, phi2);
     let g = mu * sum.inv_r * sum.inv_r;
     [g * sum.f[0], g * sum.f[1], g * sum.mz]
@@ -157,11 +157,13 @@ mod tests {
         let (mu, r) = (3.986004418e14, 6771e3);
         let arm = station_arm();
         for &(p1, p2) in &[(0.3, -1.2), (2.0, 0.4), (-2.5, 3.0)] {
-            let (q, _) = gradient(&arm, r, mu, p1, p2);
+            let (q, _) = central_field(&arm, r, mu, p1, p2);
             let h = 1e-5;
-            let dv1 = (gradient(&arm, r, mu, p1 + h, p2).1 - gradient(&arm, r, mu, p1 - h, p2).1)
+            let dv1 = (central_field(&arm, r, mu, p1 + h, p2).1
+                - central_field(&arm, r, mu, p1 - h, p2).1)
                 / (2.0 * h);
-            let dv2 = (gradient(&arm, r, mu, p1, p2 + h).1 - gradient(&arm, r, mu, p1, p2 - h).1)
+            let dv2 = (central_field(&arm, r, mu, p1, p2 + h).1
+                - central_field(&arm, r, mu, p1, p2 - h).1)
                 / (2.0 * h);
             assert!(
                 (q[0] + dv1).abs() < 1e-6 * q[0].abs().max(1e-12),
@@ -187,7 +189,7 @@ mod tests {
         let w2 = mu / (r * r * r);
         let arm = Arm::homogeneous(1.0, 1.0, 1.0, 1.0);
         let phi: f64 = 0.7;
-        let (q, _) = gradient(&arm, r, mu, phi, phi);
+        let (q, _) = central_field(&arm, r, mu, phi, phi);
         // Both bars along phi: second moments about O: bar 1 m l^2/3, bar 2 m (l^2/3 + l^2 + l^2)
         // = m (7/3) l^2 (from 1 to 2). Total 8/3.
         let i_o = 1.0 / 3.0 + 7.0 / 3.0;
