@@ -326,7 +326,7 @@ fn dense_coefficients<const N: usize>(
 
 /// The step factor after an accepted step of error `err` (SciPy's: safety 0.9, at most 10, at
 /// most 1 right after a rejection). Shared with the lanes' stepper
-/// ([`super::integrate_lanes`]), so that a lane takes this integrator's steps bit for bit.
+/// ([`super::dop853_lanes`]), so that a lane takes this integrator's steps bit for bit.
 #[inline(always)]
 pub(crate) fn accept_factor(err: f64, rejected_last: bool) -> f64 {
     let fac = if err == 0.0 {

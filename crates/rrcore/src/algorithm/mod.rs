@@ -12,11 +12,16 @@
 //! * [`torque`]: the motor-torque laws (feedforward, computed-torque tracking, sampled);
 //! * [`free`]: the three-coordinate equations of a free platform (f64 only);
 //! * [`integrate`]: the RK4 and Dormand–Prince 5(4) integrators;
-//! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output.
+//! * [`dop853`]: Hairer's eighth-order Dormand–Prince pair with its dense output;
+//! * `integrate_lanes`: the adaptive driver of `W` systems in vector lanes, each lane with its
+//!   own step; `dopri5_lanes`, `dop853_lanes`: the two pairs stepped in lanes, each lane the
+//!   scalar integrator's arithmetic.
 
 pub mod accelerations;
 pub mod central_field;
 pub mod dop853;
+pub(crate) mod dop853_lanes;
+pub(crate) mod dopri5_lanes;
 pub mod energy;
 pub mod free;
 pub mod integrate;

@@ -10,10 +10,10 @@ use super::lanes::jacobi_series;
 use super::scalar::law_state;
 use super::{Method, Row, SimBatch};
 use crate::algorithm::accelerations::accelerations_trig;
+use crate::algorithm::dop853_lanes::Dop853Lanes;
+use crate::algorithm::dopri5_lanes::Dopri5Lanes;
 use crate::algorithm::integrate::{Failure, Stats, Tolerances};
-use crate::algorithm::integrate_lanes::{
-    integrate_lanes, Dop853Lanes, Dopri5Lanes, LaneOde, LaneProblem,
-};
+use crate::algorithm::integrate_lanes::{integrate_lanes, LaneOde, LaneProblem};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};
 use crate::columns::{at, TorqueColumns};
