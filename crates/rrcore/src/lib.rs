@@ -12,7 +12,8 @@
 //! path, its room's:
 //!
 //! * [`model`]: one design's parameters (arm, platform, motion law) and derived coefficients;
-//! * [`columns`]: the structure-of-arrays columns of a batch and the one set of validators;
+//! * `checks`: the one set of input validators (single values and columns), a leaf;
+//! * [`columns`]: the structure-of-arrays columns of a batch;
 //! * [`lanes`]: the scalar type (`f64` or lanes, [`lanes::real`]), SIMD dispatch
 //!   ([`lanes::simd`]), lane load/store and scans;
 //! * [`algorithm`]: inverse dynamics, the accelerations of forward dynamics, the Jacobi
@@ -26,6 +27,7 @@
 
 pub mod algorithm;
 pub mod batch;
+pub(crate) mod checks;
 pub mod columns;
 pub mod error;
 pub mod lanes;

@@ -236,7 +236,7 @@ pub fn reduce_drives(
     series: [&[f64]; 4],
     out: [&mut [f64]; 7],
 ) -> Result<()> {
-    crate::columns::check_times("t", t, 2)?;
+    crate::checks::check_times("t", t, 2)?;
     let nt = t.len();
     let n = series[0].len() / nt;
     for (name, s) in DRIVE_OUTPUTS.iter().zip(series) {

@@ -11,7 +11,8 @@ use crate::algorithm::inverse::{
     inertial_with_central_field, platform_terms_with_central_field, Terms, Torques, Trig,
 };
 use crate::algorithm::loads::{self, Bodies, LoadTerms, Loads};
-use crate::columns::{check_reach, check_times};
+use crate::checks::check_times;
+use crate::columns::check_reach;
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::io::store_lanes;
 use crate::lanes::real::{Lanes, Real};

@@ -41,10 +41,11 @@ use crate::error::{Error, Result};
 use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
+pub use crate::checks::check_times;
 pub use crate::columns::{
-    check_times, ArmColumns, CycloidalColumns, DriveColumns, FreeColumns, LawColumns,
-    MotionColumns, PlatformColumns, PlatformTorqueColumns, PointToPointColumns, SplineColumns,
-    StateColumns, TorqueColumns,
+    ArmColumns, CycloidalColumns, DriveColumns, FreeColumns, LawColumns, MotionColumns,
+    PlatformColumns, PlatformTorqueColumns, PointToPointColumns, SplineColumns, StateColumns,
+    TorqueColumns,
 };
 pub use drives::{
     apply_drives, inverse_dynamics_with_drives_until, reduce_drives, DriveOut, DRIVE_OUTPUTS,

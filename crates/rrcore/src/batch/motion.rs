@@ -4,7 +4,8 @@
 //! shared part lives in `shared`, the state sources in `source`.
 
 use super::parallel::{check_out, extreme_hint, for_each_chunk};
-use crate::columns::{check_times, MotionColumns};
+use crate::checks::check_times;
+use crate::columns::MotionColumns;
 use crate::error::{checked_len, Error, Result, Stop, NEVER};
 use crate::lanes::io::load_lanes;
 use crate::lanes::real::Lanes;

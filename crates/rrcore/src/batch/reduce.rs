@@ -22,7 +22,7 @@ use crate::batch::linear::Linear;
 use crate::batch::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use crate::batch::parallel::for_each_chunk_of;
 use crate::batch::Batch;
-use crate::columns::check_times;
+use crate::checks::check_times;
 use crate::error::{try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::simd;

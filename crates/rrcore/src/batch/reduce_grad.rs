@@ -24,7 +24,7 @@ use super::inverse::Frame;
 use super::parallel::for_each_chunk_of;
 use super::reduce::trapezoid_weights;
 use super::Batch;
-use crate::columns::check_times;
+use crate::checks::check_times;
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;
 

@@ -1,7 +1,8 @@
 //! The columns of the bodies: the arm's bars ([`ArmColumns`]) and the platform
 //! ([`PlatformColumns`]), with the design-by-design validation of their values.
 
-use super::{at, check_len, distinct, indexed};
+use super::at;
+use crate::checks::{check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::{default_centre, default_inertia, Arm, Platform};
 

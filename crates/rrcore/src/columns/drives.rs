@@ -1,7 +1,8 @@
 //! The columns of the drive trains ([`DriveColumns`], docs/theory.md §15), with the
 //! design-by-design validation of their values.
 
-use super::{at, check_len, distinct, indexed};
+use super::at;
+use crate::checks::{check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::{Drive, Drives, DRIVE_FIELDS};
 

@@ -1,7 +1,8 @@
 //! The columns that make a batch's platforms free (docs/theory.md §13): the platform's drive
 //! and the checks a free platform needs.
 
-use super::{at, check_times, distinct, finite_column, indexed, series_column, PlatformColumns};
+use super::{at, PlatformColumns};
+use crate::checks::{check_times, distinct, finite_column, indexed, series_column};
 use crate::error::{checked_len, Error, Result};
 
 /// A torque about the axis applied to a free platform (its drive), over a batch.

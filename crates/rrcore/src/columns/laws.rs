@@ -2,7 +2,8 @@
 //! point-to-point moves ([`PointToPointColumns`]), the spline moves ([`SplineColumns`]), and
 //! [`LawColumns`], any of them.
 
-use super::{at, check_len, distinct, indexed};
+use super::at;
+use crate::checks::{check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::profile::DEFAULT_ACCEL_FRACTION;
 use crate::model::spline::{check_coefficients, Spline, MAX_SPLINE_COEFFS};

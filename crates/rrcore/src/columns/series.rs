@@ -1,8 +1,9 @@
 //! The columns of series over the times: explicit joint states ([`StateColumns`]), how the
 //! joints move ([`MotionColumns`]) and where the motor torques come from ([`TorqueColumns`]).
 
-use super::{series_column, ArmColumns, CycloidalColumns, LawColumns, PlatformColumns};
+use super::{ArmColumns, CycloidalColumns, LawColumns, PlatformColumns};
 use super::{PointToPointColumns, SplineColumns};
+use crate::checks::series_column;
 use crate::error::{checked_len, Result};
 
 /// Explicit joint states: each slice has `T` values (shared by all designs) or `n * T`.

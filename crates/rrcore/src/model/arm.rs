@@ -1,7 +1,7 @@
 //! The arm: its two bars OA and AB (lengths, masses, centres, inertias, payload) and the
 //! inertia coefficients the dynamics is written in (docs/theory.md §3.1).
 
-use crate::columns::{centre, non_negative, positive};
+use crate::checks::{centre, non_negative, positive};
 use crate::error::Result;
 use crate::lanes::real::Real;
 

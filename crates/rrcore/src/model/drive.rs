@@ -6,7 +6,7 @@
 //! absolute rate (`W + n1 phi1'`, `W + phi1' + n2 (phi2' - phi1')`), which gives more than the
 //! usual reflected inertia `n^2 J` on the diagonal: cross terms and terms in `W'`.
 
-use crate::columns::{non_negative, positive};
+use crate::checks::{non_negative, positive};
 use crate::error::{Error, Result};
 use nalgebra::Matrix2;
 

@@ -1,7 +1,7 @@
 //! Joint motion: the paper's cycloidal law, eqs. (1)-(2), the point-to-point laws of
 //! docs/theory.md §14 (normalized cam profiles, [`Profile`]), and explicit joint states.
 
-use crate::columns::{finite, positive};
+use crate::checks::{finite, positive};
 use crate::error::Result;
 use crate::lanes::real::Real;
 pub use crate::model::profile::{PointToPoint, Profile, DEFAULT_ACCEL_FRACTION};

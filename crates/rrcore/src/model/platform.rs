@@ -2,7 +2,7 @@
 //! spin-up), the hinge's distance from the axis, the uniform field and the central field's
 //! parameter; the presets built from physical constants ([`Platform::station`]).
 
-use crate::columns::{finite, non_negative};
+use crate::checks::{finite, non_negative};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
 

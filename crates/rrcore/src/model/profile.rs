@@ -5,7 +5,7 @@
 //! derivatives; piecewise profiles pick their segment with [`Real::select_lt`] (branch-free
 //! in lanes). The forms are those of Norton's *Cam Design and Manufacturing Handbook* (ch. 3).
 
-use crate::columns::{finite, positive};
+use crate::checks::{finite, positive};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
 use crate::model::State;

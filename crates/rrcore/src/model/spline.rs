@@ -8,7 +8,7 @@
 //! `K + 3` basis terms per sample, fine for the knot counts an optimizer uses (at most
 //! [`MAX_SPLINE_KNOTS`]).
 
-use crate::columns::{finite, positive};
+use crate::checks::{finite, positive};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
 use crate::model::State;
@@ -129,7 +129,7 @@ pub fn basis_table(knots: usize, tau: &[f64], out: [&mut [f64]; 3]) -> Result<()
         ));
     }
     let m = knots + 3;
-    crate::columns::finite_column("tau", tau, tau.len())?;
+    crate::checks::finite_column("tau", tau, tau.len())?;
     let need = tau.len().checked_mul(m);
     if out.iter().any(|o| Some(o.len()) != need) {
         return Err(Error::Shape {

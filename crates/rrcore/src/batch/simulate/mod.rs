@@ -11,10 +11,8 @@ mod scalar;
 
 use crate::algorithm::integrate::{Failure, Stats, Tolerances, INTERRUPTED};
 use crate::batch::parallel::{design_params, extreme_hint, NonFiniteAt};
-use crate::columns::{
-    check_reach, check_times, finite_column, series_column, ArmColumns, DriveColumns, FreeColumns,
-    PlatformColumns,
-};
+use crate::checks::{check_times, finite_column, series_column};
+use crate::columns::{check_reach, ArmColumns, DriveColumns, FreeColumns, PlatformColumns};
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
