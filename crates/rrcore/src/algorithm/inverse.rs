@@ -7,7 +7,7 @@
 //! results".
 
 use crate::lanes::real::{fast_sin_cos, Real};
-use crate::model::motion::State;
+use crate::model::State;
 use crate::model::{Coeffs, PlatformState};
 use nalgebra::{Matrix2, Vector2};
 

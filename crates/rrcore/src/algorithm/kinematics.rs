@@ -4,8 +4,8 @@
 //! axes those of the platform at `t = 0`).
 
 use crate::lanes::real::Real;
-use crate::model::motion::State;
 use crate::model::PlatformState;
+use crate::model::State;
 
 /// Position, velocity and acceleration of one point (m, m/s, m/s^2).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -16,7 +16,7 @@
 
 use super::inverse::Trig;
 use crate::lanes::real::Real;
-use crate::model::motion::State;
+use crate::model::State;
 use crate::model::{Arm, Coeffs, PlatformState};
 
 /// The loads of one sample.

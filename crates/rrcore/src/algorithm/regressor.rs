@@ -20,7 +20,7 @@
 
 use crate::algorithm::inverse::Trig;
 use crate::lanes::real::Real;
-use crate::model::motion::State;
+use crate::model::State;
 use crate::model::{Arm, PlatformState};
 
 /// Number of base parameters.

@@ -8,7 +8,7 @@ use crate::algorithm::central_field::central_field;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::inverse::{inertial_with_central_field, Trig};
 use crate::error::{Result, Stop, NEVER};
-use crate::model::motion::State;
+use crate::model::State;
 use crate::model::{Coeffs, PlatformState};
 
 /// Number of outputs of [`accessors_until`].

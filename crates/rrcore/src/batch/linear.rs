@@ -16,7 +16,7 @@ use crate::columns::MotionColumns;
 use crate::error::{try_vec, Result, Stop};
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::W;
-use crate::model::motion::State;
+use crate::model::State;
 
 /// Largest time count of the fast path (its columns stay in cache).
 const MAX_TIMES: usize = 1 << 16;

@@ -7,7 +7,7 @@ use super::motion::joint_states_until;
 use super::parallel::{check_out, for_each_chunk};
 use super::Batch;
 use crate::error::{try_vec, Error, Result, Stop};
-use crate::model::motion::State;
+use crate::model::State;
 
 /// Writes `N` buffers of `n * T` values (design-major, named `names`) along the batch's motion:
 /// at flat sample `i` of design `b` and time `t[j]`, `sample(&ctx, t[j], &x)` with `x` the

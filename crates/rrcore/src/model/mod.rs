@@ -1,6 +1,6 @@
-//! The model of one design: the arm ([`arm`]), the platform ([`platform`]) and the joints'
-//! motion laws ([`motion`]). Plain parameters with their validation and derived coefficients;
-//! no batching, no algorithms.
+//! The model of one design: the arm ([`arm`]), the platform ([`platform`]), the joints' state
+//! ([`state`]) and motion laws ([`motion`], [`profile`], [`spline`]). Plain parameters with
+//! their validation and derived coefficients; no batching, no algorithms.
 
 pub mod arm;
 pub mod drive;
@@ -9,14 +9,16 @@ pub mod motion;
 pub mod platform;
 pub mod profile;
 pub mod spline;
+pub mod state;
 
 pub use arm::{default_centre, default_inertia, Arm, ArmParams, Coeffs};
 pub use drive::{Drive, Drives, DRIVE_FIELDS};
 pub use drive_terms::{DriveTerms, DrivesTerms, RotorForces};
-pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, Spline, State};
+pub use motion::{Cycloidal, CycloidalParams, Law, PointToPoint, Profile, Spline};
 pub use platform::{
     platform_state, Platform, PlatformState, Spin, StationField, EARTH_RADIUS, MU_EARTH,
 };
+pub use state::State;
 
 #[cfg(test)]
 mod tests {

@@ -8,7 +8,7 @@
 use crate::checks::{finite, positive};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
-use crate::model::State;
+use crate::model::state::State;
 use std::f64::consts::{PI, TAU};
 
 /// A normalized rise profile.

@@ -11,7 +11,7 @@
 use crate::checks::{finite, positive};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
-use crate::model::State;
+use crate::model::state::State;
 
 /// The most intervals a spline law may have (its coefficients are held inline, so a law stays
 /// a plain `Copy` value like the others).
