@@ -55,7 +55,7 @@ use numpy::PyReadonlyArray1;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rrcore::algorithm::integrate::{Tolerances, MAX_STEPS};
+use rrcore::algorithm::integrate::{Tolerances, DOP853_BELOW_RTOL, MAX_STEPS};
 use rrcore::batch::reduce;
 use rrcore::batch::simulate::{
     self as core_sim, Method, SimBatch, SimOut, TorqueColumns as TorqueSource,
@@ -322,7 +322,7 @@ fn validate<'py>(
     })
 }
 
-/// Sweep reductions of a batch (see rrcore::batch::reduce): a dict of the arrays of `n` values named
+/// Sweep reductions of a batch (rrcore::batch::reduce): a dict of the arrays of `n` values named
 /// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
 /// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
 /// Arguments as for [`inverse_dynamics`].
@@ -462,10 +462,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // The solver's defaults, read from the core (Python's signatures and help use these).
     let tol = Tolerances::default();
     // simulate's method when none is named: DOP853 below this rtol, else dopri5.
-    m.add(
-        "DOP853_BELOW_RTOL",
-        rrcore::algorithm::integrate::DOP853_BELOW_RTOL,
-    )?;
+    m.add("DOP853_BELOW_RTOL", DOP853_BELOW_RTOL)?;
     m.add("DEFAULT_RTOL", tol.rtol)?;
     m.add("DEFAULT_ATOL", tol.atol)?;
     m.add("DEFAULT_MIN_STEP", tol.min_step)?;
