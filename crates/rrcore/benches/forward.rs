@@ -8,12 +8,12 @@
 //!   `[[A11, A12 c], [A12 c, A22]] phi'' = Q - bias` for 10^5 states per iteration;
 //! * `forward/rk4_step`: one classic RK4 step of the free arm (4 states), 1000 dependent
 //!   steps per iteration;
-//! * `forward/rk4_batch`: `batch::simulate::simulate` with RK4, 1000 trajectories (different masses)
-//!   x 1000 steps (the peer is numpy's batched RK4 in `benches/peers.py`);
-//! * `forward/dopri5`, `forward/dop853`: `batch::simulate::simulate` with Dormand–Prince 5(4) and with
-//!   DOP853, one 10 s trajectory at rtol = atol = 1e-8, 1001 output times (the peer is SciPy's
-//!   `solve_ivp(method="DOP853")`); each prints its right-hand side count once, so that the
-//!   time per right-hand side is the bench's time over it;
+//! * `forward/rk4_batch`: `batch::simulate::simulate` with RK4, 1000 trajectories (different
+//!   masses) x 1000 steps (the peer is numpy's batched RK4 in `benches/peers.py`);
+//! * `forward/dopri5`, `forward/dop853`: `batch::simulate::simulate` with Dormand–Prince 5(4)
+//!   and with DOP853, one 10 s trajectory at rtol = atol = 1e-8, 1001 output times (the peer
+//!   is SciPy's `solve_ivp(method="DOP853")`); each prints its right-hand side count once, so
+//!   that the time per right-hand side is the bench's time over it;
 //! * `lanes/{dop853,dopri5}_{lanes,scalar}_1000`, `lanes/rk4_lanes_1000`: 1000 designs (masses
 //!   of AB from 0.5 to 2 kg) x 10 s at rtol = atol = 1e-8 (1001 output times), in the adaptive
 //!   lanes (one batch) against the scalar path on the same designs (one batch of one design

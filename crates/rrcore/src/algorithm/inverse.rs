@@ -98,8 +98,8 @@ pub fn inertial<R: Real>(
     inertial_with_central_field(k, p, x, tr, [zero, zero])
 }
 
-/// [`inertial`] with the gravity gradient's generalized forces `central` (see [`crate::algorithm::central_field`])
-/// added to the field.
+/// [`inertial`] with the gravity gradient's generalized forces `central` (see
+/// [`crate::algorithm::central_field`]) added to the field.
 #[inline(always)]
 pub fn inertial_with_central_field<R: Real>(
     k: &Coeffs<R>,

@@ -63,8 +63,8 @@ pub fn inverse_derivatives_until(
 /// [`inverse_derivatives_until`] with the arm's drive trains (docs/theory.md §18.2): the joint
 /// torques (and loads) include the rotors, and each direction also has the motor-side
 /// torques `tau1 tau2`; buffer `d * q + i` (q = `output_slots(with_loads, true).len()`)
-/// holds output [`outputs::output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`. The drive
-/// parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
+/// holds output [`outputs::output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`.
+/// The drive parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
 /// differentiated then; the efficiency's branch and Coulomb friction's sign are those of the
 /// sample's values (their switching surfaces are the derivative's exceptions, §16.1).
 pub fn inverse_derivatives_with_drives_until(

@@ -13,7 +13,8 @@ use crate::lanes::real::Real;
 /// cycloidal spin-up `s(t) = tau - sin(2 pi tau)/(2 pi)`, `tau = clamp(t/D, 0, 1)`: from rest to
 /// `omega` over `D` with zero acceleration at both ends. With `gradient_mu > 0` the field is
 /// the exact central field of a body of that gravitational parameter at distance `radius`
-/// (the uniform part `(gx, gy)` plus the gravity gradient, see [`crate::algorithm::central_field`]).
+/// (the uniform part `(gx, gy)` plus the gravity gradient, see
+/// [`crate::algorithm::central_field`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Platform {
     /// Rate at t = 0 (rad/s).
