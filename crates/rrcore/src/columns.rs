@@ -3,8 +3,8 @@
 //! A batch has `n` parameter sets (designs). Each parameter is a contiguous slice of length
 //! `n`, or of length 1 for a value shared by the whole batch ([`at`] broadcasts it); joint
 //! states and sampled torques are series of `T` values (shared) or `n * T`. Every entry point
-//! validates its columns with the one set of validators ([`crate::checks`]) and, for an arm on
-//! a central field, [`check_reach`] here.
+//! validates its columns with the one set of validators (`crate::checks`) and, for an arm on
+//! a central field, `check_reach` here.
 //!
 //! The column types live beside, one file per group: [`bodies`] (the arm and the platform),
 //! [`laws`] (the motion laws), [`series`] (explicit states and the torque sources), `free`
