@@ -2,8 +2,8 @@
 //! the bias forces (everything but the mass-matrix term, `M(phi) phi'' + h = Q`) and the
 //! energies (kinetic, potential, Jacobi integral) at every design and time.
 
+use super::inputs::Batch;
 use super::per_sample::for_each_sample;
-use super::Batch;
 use crate::algorithm::central_field::central_field;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::inverse::{inertial_with_central_field, Trig};

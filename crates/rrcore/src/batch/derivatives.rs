@@ -13,10 +13,10 @@ mod drives;
 pub mod outputs;
 pub mod params;
 
+use super::inputs::Batch;
 use super::inverse::Frame;
 use super::parallel::{check_out, for_each_chunk};
 use super::per_sample::state_columns;
-use super::Batch;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};
 use crate::algorithm::loads::{self, Bodies};
 use crate::columns::{DriveColumns, MotionColumns};

@@ -5,10 +5,10 @@
 //! accelerations and `W'` and need no trigonometry, and a batch without drives runs exactly
 //! the code it ran before (bit-identical torques).
 
+use super::inputs::Batch;
 use super::inverse::{Frame, TERM_NAMES};
 use super::motion::joint_states;
 use super::parallel::check_out;
-use super::Batch;
 use crate::columns::DriveColumns;
 use crate::error::{Error, Result};
 
@@ -89,7 +89,7 @@ pub fn apply_drives(
     };
     let (mut load_bufs, mut load_terms) = match loads {
         Some((l, t)) => {
-            for (name, b) in super::LOAD_NAMES.iter().zip(l.iter()) {
+            for (name, b) in super::inverse::LOAD_NAMES.iter().zip(l.iter()) {
                 check_out(name, b, len)?;
             }
             if l.len() != 4 {
@@ -168,23 +168,23 @@ pub fn apply_drives(
     Ok(())
 }
 
-/// [`super::inverse_dynamics_with_loads_until`] with drive trains: the arm's torques by
+/// [`super::inverse::inverse_dynamics_with_loads_until`] with drive trains: the arm's torques by
 /// `frame`, then [`apply_drives`]. Without drives it is exactly the arm's inverse dynamics.
 /// With `loads` the rotors' share of the loads is added (docs/theory.md §15.8).
 pub fn inverse_dynamics_with_drives_until(
     batch: &Batch<'_>,
     frame: Frame,
-    out: super::InverseOut<'_>,
-    loads: Option<super::LoadsOut<'_>>,
+    out: super::inverse::InverseOut<'_>,
+    loads: Option<super::inverse::LoadsOut<'_>>,
     drives: Option<(&DriveColumns<'_>, DriveOut<'_>)>,
     stop: &crate::error::Stop,
 ) -> Result<()> {
     let Some((cols, dout)) = drives else {
-        return super::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop);
+        return super::inverse::inverse_dynamics_with_loads_until(batch, frame, out, loads, stop);
     };
     cols.validate(batch.motion.n)?;
-    let super::InverseOut { m1, m2, mut terms } = out;
-    let arm = super::InverseOut {
+    let super::inverse::InverseOut { m1, m2, mut terms } = out;
+    let arm = super::inverse::InverseOut {
         m1: &mut *m1,
         m2: &mut *m2,
         terms: terms
@@ -192,16 +192,16 @@ pub fn inverse_dynamics_with_drives_until(
             .map(|t| t.iter_mut().map(|b| &mut **b).collect()),
     };
     let (mut lbufs, mut lterms) = match loads {
-        Some(super::LoadsOut { loads, terms }) => (Some(loads), terms),
+        Some(super::inverse::LoadsOut { loads, terms }) => (Some(loads), terms),
         None => (None, None),
     };
-    let arm_loads = lbufs.as_mut().map(|l| super::LoadsOut {
+    let arm_loads = lbufs.as_mut().map(|l| super::inverse::LoadsOut {
         loads: l.iter_mut().map(|b| &mut **b).collect(),
         terms: lterms
             .as_mut()
             .map(|t| t.iter_mut().map(|b| &mut **b).collect()),
     });
-    super::inverse_dynamics_with_loads_until(batch, frame, arm, arm_loads, stop)?;
+    super::inverse::inverse_dynamics_with_loads_until(batch, frame, arm, arm_loads, stop)?;
     let rotor_loads = lbufs.as_deref_mut().map(|l| (l, lterms.as_deref_mut()));
     apply_drives(
         batch,

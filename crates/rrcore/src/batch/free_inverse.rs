@@ -8,8 +8,8 @@
 //! Dormand–Prince pair at [`TOLERANCES`]. The arm's motion must be a law (it is evaluated
 //! between the output times).
 
+use super::inputs::Batch;
 use super::parallel::{design_params, extreme_hint};
-use super::Batch;
 use crate::algorithm::free::FreeModel;
 use crate::algorithm::integrate::{dopri5, Failure, Ode, Tolerances, INTERRUPTED};
 use crate::algorithm::inverse::Trig;

@@ -3,9 +3,9 @@
 //! [`W`] time samples in lanes; optionally the loads on the platform (docs/theory.md §12) in
 //! the same pass, by the same frame.
 
+use super::inputs::Batch;
 use super::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use super::parallel::{check_out, for_each_chunk, NonFiniteAt, CHUNK};
-use super::Batch;
 use crate::algorithm::central_field::{central_field, central_field_wrench};
 use crate::algorithm::inverse::{
     inertial_with_central_field, platform_terms_with_central_field, Terms, Torques, Trig,

@@ -1,9 +1,9 @@
 //! Kinematics of a batch: positions, velocities and accelerations of A, B, C1 and C2 for every
 //! design and time ([`crate::algorithm::kinematics`]), and the platform's angle.
 
+use super::inputs::Batch;
 use super::inverse::Frame;
 use super::per_sample::for_each_sample;
-use super::Batch;
 use crate::algorithm::kinematics::{inertial, relative, Geometry};
 use crate::error::{Result, Stop, NEVER};
 

@@ -8,8 +8,8 @@
 //! against the closed form, and the order of the sums). A design with any non-finite reduction is recomputed by the direct path, so the
 //! NaN rules and the `nonfinite` flag are the direct path's exactly.
 
+use super::inputs::Batch;
 use super::motion::{joint_states_until, MotionBatch};
-use super::Batch;
 use crate::algorithm::inverse::Trig;
 use crate::algorithm::regressor::{base_params, rows, BASE};
 use crate::columns::MotionColumns;

@@ -24,6 +24,7 @@ pub mod accessors;
 pub mod derivatives;
 pub mod drives;
 pub mod free_inverse;
+mod inputs;
 pub mod inverse;
 pub mod kinematics;
 pub(crate) mod linear;
@@ -35,10 +36,6 @@ pub mod reduce_grad;
 pub mod regressor;
 pub mod simulate;
 pub mod sizing;
-
-use crate::columns::check_reach;
-use crate::error::{Error, Result};
-use parallel::{design_params, extreme_hint, NonFiniteAt};
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::checks::check_times;
@@ -60,46 +57,8 @@ pub use inverse::{
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
 pub use parallel::CHUNK;
 
-/// A batch of designs (arm and platform) with their motion.
-#[derive(Debug, Clone, Copy)]
-pub struct Batch<'a> {
-    /// The arms.
-    pub arm: ArmColumns<'a>,
-    /// The platforms.
-    pub platform: PlatformColumns<'a>,
-    /// The designs' count, motion and times.
-    pub motion: MotionBatch<'a>,
-}
-
-impl Batch<'_> {
-    /// Checks every input; after this the kernels cannot fail.
-    pub fn validate(&self) -> Result<()> {
-        self.motion.validate()?;
-        self.arm.validate(self.motion.n)?;
-        self.platform.validate(self.motion.n)?;
-        check_reach(&self.arm, &self.platform, self.motion.n)
-    }
-}
-
-impl Batch<'_> {
-    /// [`Error::NonFinite`] for output `output` found at flat sample `at`.
-    pub(crate) fn nonfinite(&self, output: &'static str, at: NonFiniteAt) -> Error {
-        let nt = self.motion.t.len();
-        let (b, j) = (at.index / nt, at.index % nt);
-        let (arm, p) = (self.arm.get(b), self.platform.get(b));
-        let mut params = design_params(&arm, &p);
-        params.extend(self.motion.params(b));
-        params.extend(self.motion.state_params(b, j));
-        Error::NonFinite {
-            output,
-            value: at.value,
-            design: b,
-            sample: j,
-            t: self.motion.t[j],
-            hint: extreme_hint(&params, Some(&arm), Some(&p)),
-        }
-    }
-}
+/// The inputs of every batch entry point.
+pub use inputs::Batch;
 
 #[cfg(test)]
 mod state_derivative_tests;

@@ -3,9 +3,9 @@
 //! evaluated once by its own code, then a function of each design and sample written in
 //! parallel chunks, and the first non-finite output named.
 
+use super::inputs::Batch;
 use super::motion::joint_states_until;
 use super::parallel::{check_out, for_each_chunk};
-use super::Batch;
 use crate::error::{try_vec, Error, Result, Stop};
 use crate::model::State;
 

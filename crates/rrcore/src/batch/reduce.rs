@@ -17,11 +17,11 @@
 //! the result does not depend on how the designs are spread over threads.
 
 use crate::algorithm::loads::Loads;
+use crate::batch::inputs::Batch;
 use crate::batch::inverse::{Design, Frame};
 use crate::batch::linear::Linear;
 use crate::batch::motion::{with_variant, DesignWork, SharedMotion, StateSource};
 use crate::batch::parallel::for_each_chunk_of;
-use crate::batch::Batch;
 use crate::checks::check_times;
 use crate::error::{try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::real::{Lanes, Real};

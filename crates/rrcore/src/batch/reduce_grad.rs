@@ -20,10 +20,10 @@
 
 use super::derivatives::params::{Param, MAX_DIRECTIONS};
 use super::derivatives::{check_params, Job};
+use super::inputs::Batch;
 use super::inverse::Frame;
 use super::parallel::for_each_chunk_of;
 use super::reduce::trapezoid_weights;
-use super::Batch;
 use crate::checks::check_times;
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;

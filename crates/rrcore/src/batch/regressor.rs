@@ -1,8 +1,8 @@
 //! The regressor of a batch: for every design and time the rows of `Y` with `M = Y pi`
 //! ([`crate::algorithm::regressor`], docs/theory.md §17).
 
+use super::inputs::Batch;
 use super::per_sample::for_each_sample;
-use super::Batch;
 use crate::algorithm::inverse::Trig;
 use crate::algorithm::regressor::{rows, BASE, BASE_NAMES};
 use crate::error::{Error, Result, Stop, NEVER};

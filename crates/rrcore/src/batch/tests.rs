@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::algorithm::inverse::Trig;
-use crate::error::Stop;
+use crate::error::{Error, Stop};
 
 use crate::algorithm::inverse::inertial;
 use crate::model::State;
