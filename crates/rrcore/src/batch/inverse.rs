@@ -4,7 +4,8 @@
 //! the same pass, by the same frame.
 
 use super::inputs::Batch;
-use super::motion::{with_variant, DesignWork, SharedMotion, StateSource};
+use super::motion::shared::SharedMotion;
+use super::motion::source::{with_variant, DesignWork, StateSource};
 use super::parallel::{check_out, for_each_chunk, NonFiniteAt, CHUNK};
 use crate::algorithm::central_field::{central_field, central_field_wrench};
 use crate::algorithm::inverse::{

@@ -1,7 +1,8 @@
 //! The designs' motion over the shared times: a law per design or explicit states
-//! ([`MotionBatch`]), the part every design shares computed once ([`SharedMotion`]), where a
-//! kernel's block of states comes from ([`StateSource`]), and the joint states as output. The
-//! shared part lives in `shared`, the state sources in `source`.
+//! ([`MotionBatch`], with [`Pre`], what a block may take from the cache), the part every design
+//! shares computed once ([`shared::SharedMotion`]), where a kernel's block of states comes from
+//! ([`source::StateSource`]), and the joint states as output. `shared` and `source` build on
+//! this file's types; nothing here imports them.
 
 use super::parallel::{check_out, extreme_hint, for_each_chunk};
 use crate::checks::check_times;
@@ -12,10 +13,19 @@ use crate::lanes::real::Lanes;
 use crate::lanes::{simd, W};
 use crate::model::{Law, State};
 
-mod shared;
-mod source;
-pub(crate) use shared::{Pre, SharedMotion};
-pub(crate) use source::{with_variant, DesignWork, StateSource};
+pub(crate) mod shared;
+pub(crate) mod source;
+
+/// What a block's law may take from the cache instead of computing it.
+#[derive(Clone, Copy)]
+pub(crate) enum Pre<const W: usize> {
+    /// Nothing: the law computes its state.
+    None,
+    /// The cycloidal law's clock `(sin omega0 t, cos omega0 t)`.
+    Clock((Lanes<W>, Lanes<W>)),
+    /// The point-to-point profile in time, `[s, ds/dt, d2s/dt2]`.
+    Profile([Lanes<W>; 3]),
+}
 
 /// How `n` designs move at the shared times `t`.
 #[derive(Debug, Clone, Copy)]

@@ -493,7 +493,7 @@ fn point_to_point_cache_gives_the_same_bits() {
     // One timing (duration, profile, fraction) for all: with amplitudes and start angles per
     // design only the profile in time is shared, with everything shared the whole motion.
     // The times run past both ends of the move (the hold), odd sizes off the lane blocks.
-    use crate::batch::motion::SharedMotion;
+    use crate::batch::motion::shared::SharedMotion;
     use crate::columns::PointToPointColumns;
     use crate::model::Profile;
     let mut o = owned(11, 301);

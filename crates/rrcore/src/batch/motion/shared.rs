@@ -2,24 +2,13 @@
 //! ([`SharedMotion`]): the whole motion, the cycloidal law's clock, or a point-to-point
 //! profile in time, filled by the same lane code as the per-design path.
 
-use super::MotionBatch;
+use super::{MotionBatch, Pre};
 use crate::algorithm::inverse::Trig;
 use crate::columns::MotionColumns;
 use crate::lanes::io::load_lanes;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::{simd, W};
 use crate::model::PointToPoint;
-
-/// What a block's law may take from the cache instead of computing it.
-#[derive(Clone, Copy)]
-pub(crate) enum Pre<const W: usize> {
-    /// Nothing: the law computes its state.
-    None,
-    /// The cycloidal law's clock `(sin omega0 t, cos omega0 t)`.
-    Clock((Lanes<W>, Lanes<W>)),
-    /// The point-to-point profile in time, `[s, ds/dt, d2s/dt2]`.
-    Profile([Lanes<W>; 3]),
-}
 
 /// What every design of a batch shares of its motion, computed once per call: a sweep over
 /// arms and platforms then pays only the dynamics' arithmetic per design, and a sweep over

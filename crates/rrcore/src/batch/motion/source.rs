@@ -1,9 +1,9 @@
 //! Where a kernel's block of states comes from ([`StateSource`]): the law per design, or the
-//! shared cache of [`super::SharedMotion`]; and [`with_variant`], which picks the source and
+//! shared cache of [`super::shared::SharedMotion`]; and [`with_variant`], which picks the source and
 //! the spin-up variant once per design segment.
 
-use super::shared::{block, Clock, FullMotion, Pre, ProfileColumns, SharedMotion};
-use super::MotionBatch;
+use super::shared::{block, Clock, FullMotion, ProfileColumns, SharedMotion};
+use super::{MotionBatch, Pre};
 use crate::algorithm::inverse::Trig;
 use crate::lanes::real::Lanes;
 use crate::lanes::{simd, W};
