@@ -6,9 +6,9 @@
 //! neighbours are. The torque sources are those of the RK4 lanes (none, feedforward,
 //! tracking) without the gravity gradient or drives.
 
+use super::inputs::{Method, Row, SimBatch};
 use super::lanes::jacobi_series;
 use super::scalar::law_state;
-use super::{Method, Row, SimBatch};
 use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::dop853_lanes::Dop853Lanes;
 use crate::algorithm::dopri5_lanes::Dopri5Lanes;

@@ -4,6 +4,7 @@
 //! reports them; the Jacobi integral of a torque-free rotating platform is conserved.
 
 use super::ADAPTIVE_LANES as W;
+use crate::algorithm::integrate::Tolerances;
 use crate::batch::simulate::*;
 use crate::columns::{ArmColumns, CycloidalColumns, LawColumns, PointToPointColumns};
 use crate::columns::{PlatformColumns, TorqueColumns};

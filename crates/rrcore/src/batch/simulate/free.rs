@@ -3,8 +3,9 @@
 //! the platform's row couples every stage to the torque source). The step budget, the Stop
 //! polling and the non-finite checks are those of the other paths.
 
+use super::inputs::{Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
+use super::problems::FirstProblem;
 use super::scalar::Source;
-use super::{FirstProblem, Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::free::FreeModel;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats, INTERRUPTED};
@@ -127,7 +128,7 @@ pub(super) fn simulate_free(
                 Err(f) => report(&|p| p.fail(b, f.clone())),
             }
             let bad = row.iter().enumerate().find_map(|(i, buf)| {
-                first_nonfinite(buf).map(|j| super::NonFiniteAt {
+                first_nonfinite(buf).map(|j| crate::batch::parallel::NonFiniteAt {
                     index: b * nt + j,
                     buf: i,
                     value: buf[j],

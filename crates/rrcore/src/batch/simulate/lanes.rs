@@ -1,7 +1,7 @@
 //! RK4 over a group of designs at once, one design per lane (the same steps for all; lanes
 //! are element-wise, so each design's result does not depend on its neighbours).
 
-use super::{Row, SimBatch};
+use super::inputs::{Row, SimBatch};
 use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};

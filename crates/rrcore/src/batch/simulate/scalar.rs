@@ -1,7 +1,7 @@
 //! One design integrated by itself (dopri5, DOP853, sampled torques, the gravity gradient), in `f64`.
 
+use super::inputs::{Method, Row, SimBatch};
 use super::lanes::jacobi_series;
-use super::{Method, Row, SimBatch};
 use crate::algorithm::accelerations::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::central_field::central_field;
 use crate::algorithm::dop853::dop853;

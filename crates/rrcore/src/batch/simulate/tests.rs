@@ -4,10 +4,11 @@
 use super::lanes::{LaneSource, LaneSystem, PlatformLanes};
 use super::scalar::{central_field_forces, Source};
 use super::*;
-use crate::algorithm::accelerations::accelerations_trig;
-use crate::algorithm::integrate::Ode;
+use crate::algorithm::accelerations::{accelerations, accelerations_trig};
+use crate::algorithm::integrate::{Ode, Tolerances};
 use crate::algorithm::inverse::{inertial, Trig};
 use crate::algorithm::torque::{interpolate, Gains};
+use crate::columns::{ArmColumns, FreeColumns, PlatformColumns};
 use crate::lanes::real::{Lanes, Real};
 use crate::model::{Arm, Cycloidal, Law, Platform, State};
 
