@@ -1,9 +1,9 @@
 //! The columns of the bodies: the arm's bars ([`ArmColumns`]) and the platform
 //! ([`PlatformColumns`]), with the design-by-design validation of their values.
 
-use super::at;
+use super::broadcast::at;
 use crate::checks::{check_len, distinct, indexed};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::{default_centre, default_inertia, Arm, Platform};
 
 /// The arm's parameters over a batch. `None` for `c` or `J` means a homogeneous bar.
@@ -193,4 +193,31 @@ impl PlatformColumns<'_> {
         let m = distinct(&all, n);
         (0..m).try_for_each(|i| self.get(i).validate().map_err(|e| indexed(e, i, n)))
     }
+}
+
+/// With a central field, the arm must not reach the body's centre: `l1 + l2 < radius` for
+/// every design. (The field is singular there; the quadrature would return finite but
+/// meaningless torques, or none.) Call after both columns are validated.
+pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usize) -> Result<()> {
+    if !p.has_central_field() {
+        return Ok(());
+    }
+    let cols = [Some(arm.l1), Some(arm.l2), Some(p.radius), p.gradient_mu];
+    (0..distinct(&cols, n)).try_for_each(|i| {
+        let (a, pl) = (arm.get(i), p.get(i));
+        if pl.gradient_mu > 0.0 && a.l1 + a.l2 >= pl.radius {
+            Err(indexed(
+                Error::parameter(
+                    "radius",
+                    pl.radius,
+                    "must exceed the arm's reach l1 + l2 with a central field \
+                     (gradient_mu > 0): the arm would reach the body's centre",
+                ),
+                i,
+                n,
+            ))
+        } else {
+            Ok(())
+        }
+    })
 }

@@ -1,7 +1,7 @@
 //! The columns of the drive trains ([`DriveColumns`], docs/theory.md §15), with the
 //! design-by-design validation of their values.
 
-use super::at;
+use super::broadcast::at;
 use crate::checks::{check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::{Drive, Drives, DRIVE_FIELDS};

@@ -1,7 +1,8 @@
 //! The columns that make a batch's platforms free (docs/theory.md §13): the platform's drive
 //! and the checks a free platform needs.
 
-use super::{at, PlatformColumns};
+use super::bodies::PlatformColumns;
+use super::broadcast::at;
 use crate::checks::{check_times, distinct, finite_column, indexed, series_column};
 use crate::error::{checked_len, Error, Result};
 

@@ -2,7 +2,7 @@
 //! point-to-point moves ([`PointToPointColumns`]), the spline moves ([`SplineColumns`]), and
 //! [`LawColumns`], any of them.
 
-use super::at;
+use super::broadcast::at;
 use crate::checks::{check_len, distinct, indexed};
 use crate::error::Result;
 use crate::model::profile::DEFAULT_ACCEL_FRACTION;

@@ -1,8 +1,8 @@
 //! The columns of series over the times: explicit joint states ([`StateColumns`]), how the
 //! joints move ([`MotionColumns`]) and where the motor torques come from ([`TorqueColumns`]).
 
-use super::{ArmColumns, CycloidalColumns, LawColumns, PlatformColumns};
-use super::{PointToPointColumns, SplineColumns};
+use super::bodies::{ArmColumns, PlatformColumns};
+use super::laws::{CycloidalColumns, LawColumns, PointToPointColumns, SplineColumns};
 use crate::checks::series_column;
 use crate::error::{checked_len, Result};
 
