@@ -9,12 +9,14 @@
 //! Explicit joint states are seeded the same way, each sample's entries along their own
 //! directions (docs/theory.md §18).
 
-pub use super::drive_derivatives::output_names;
-use super::drive_derivatives::{add_drives, check_drive_params, output_slots, seeded, ALL_OUTPUTS};
-use super::inverse::{check_out, Frame};
-use super::parallel::for_each_chunk;
+mod drives;
+pub mod outputs;
+pub mod params;
+
+use super::inputs::Batch;
+use super::inverse::Frame;
+use super::parallel::{check_out, for_each_chunk};
 use super::per_sample::state_columns;
-use super::Batch;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};
 use crate::algorithm::loads::{self, Bodies};
 use crate::columns::{DriveColumns, MotionColumns};
@@ -22,208 +24,9 @@ use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;
 use crate::lanes::real::Real;
 use crate::model::{default_centre, platform_state, ArmParams, CycloidalParams, Spin, State};
-
-/// A parameter a derivative can be taken with respect to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Param {
-    /// Length of OA.
-    L1,
-    /// Length of AB.
-    L2,
-    /// Mass of OA.
-    M1,
-    /// Mass of AB.
-    M2,
-    /// Centre of OA.
-    C1,
-    /// Centre of AB.
-    C2,
-    /// Central inertia of OA.
-    J1,
-    /// Central inertia of AB.
-    J2,
-    /// Point mass at B.
-    Payload,
-    /// Platform rate at t = 0.
-    Omega,
-    /// Platform angular acceleration.
-    OmegaDot,
-    /// Distance of O from the axis.
-    Radius,
-    /// Field along the platform's x axis.
-    GravityX,
-    /// Field along the platform's y axis.
-    GravityY,
-    /// Spin-up duration.
-    SpinDuration,
-    /// The platform's own inertia.
-    Inertia,
-    /// A station's altitude: moves the radius, the orbital rate and the field together.
-    Altitude,
-    /// Amplitude of OA.
-    A1,
-    /// Amplitude of AB.
-    A2,
-    /// The cycloidal law's angular frequency.
-    Omega0,
-    /// A point-to-point move's duration.
-    Duration,
-    /// Start angle of OA.
-    Phi10,
-    /// Start angle of AB.
-    Phi20,
-    /// Explicit joint states' absolute angle of OA at each sample (docs/theory.md §18).
-    Phi1,
-    /// Explicit joint states' absolute angle of AB at each sample.
-    Phi2,
-    /// Explicit joint states' rate of OA at each sample.
-    Dphi1,
-    /// Explicit joint states' rate of AB at each sample.
-    Dphi2,
-    /// Explicit joint states' acceleration of OA at each sample.
-    Ddphi1,
-    /// Explicit joint states' acceleration of AB at each sample.
-    Ddphi2,
-    /// Drive 1's gear ratio (docs/theory.md §18.2).
-    Gear1,
-    /// Drive 2's gear ratio.
-    Gear2,
-    /// Rotor 1's spin inertia.
-    RotorInertia1,
-    /// Rotor 2's spin inertia.
-    RotorInertia2,
-    /// Drive 1's viscous friction.
-    Viscous1,
-    /// Drive 2's viscous friction.
-    Viscous2,
-    /// Drive 1's Coulomb friction.
-    Coulomb1,
-    /// Drive 2's Coulomb friction.
-    Coulomb2,
-    /// Drive 1's gearbox efficiency.
-    Efficiency1,
-    /// Drive 2's gearbox efficiency.
-    Efficiency2,
-}
-
-/// Every parameter, in the order of [`PARAM_NAMES`].
-pub const PARAMS: [Param; 39] = [
-    Param::L1,
-    Param::L2,
-    Param::M1,
-    Param::M2,
-    Param::C1,
-    Param::C2,
-    Param::J1,
-    Param::J2,
-    Param::Payload,
-    Param::Omega,
-    Param::OmegaDot,
-    Param::Radius,
-    Param::GravityX,
-    Param::GravityY,
-    Param::SpinDuration,
-    Param::Inertia,
-    Param::Altitude,
-    Param::A1,
-    Param::A2,
-    Param::Omega0,
-    Param::Duration,
-    Param::Phi10,
-    Param::Phi20,
-    Param::Phi1,
-    Param::Phi2,
-    Param::Dphi1,
-    Param::Dphi2,
-    Param::Ddphi1,
-    Param::Ddphi2,
-    Param::Gear1,
-    Param::Gear2,
-    Param::RotorInertia1,
-    Param::RotorInertia2,
-    Param::Viscous1,
-    Param::Viscous2,
-    Param::Coulomb1,
-    Param::Coulomb2,
-    Param::Efficiency1,
-    Param::Efficiency2,
-];
-
-/// The explicit joint states' entries, in the order of the state columns
-/// (`phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`).
-pub const STATE_PARAMS: [Param; 6] = [
-    Param::Phi1,
-    Param::Phi2,
-    Param::Dphi1,
-    Param::Dphi2,
-    Param::Ddphi1,
-    Param::Ddphi2,
-];
-
-/// The parameters' public names (those of the Python API and the parameter table).
-pub const PARAM_NAMES: [&str; 39] = [
-    "l1",
-    "l2",
-    "m1",
-    "m2",
-    "c1",
-    "c2",
-    "J1",
-    "J2",
-    "payload",
-    "omega",
-    "omega_dot",
-    "radius",
-    "gravity_x",
-    "gravity_y",
-    "spin_duration",
-    "inertia",
-    "altitude",
-    "A1",
-    "A2",
-    "omega0",
-    "duration",
-    "phi10",
-    "phi20",
-    "phi1",
-    "phi2",
-    "dphi1",
-    "dphi2",
-    "ddphi1",
-    "ddphi2",
-    "gear1",
-    "gear2",
-    "rotor_inertia1",
-    "rotor_inertia2",
-    "viscous1",
-    "viscous2",
-    "coulomb1",
-    "coulomb2",
-    "efficiency1",
-    "efficiency2",
-];
-
-impl Param {
-    /// The parameter of a public name (None for an unknown one: the caller lists
-    /// [`PARAM_NAMES`]).
-    pub fn from_name(name: &str) -> Option<Param> {
-        PARAM_NAMES
-            .iter()
-            .position(|n| *n == name)
-            .map(|i| PARAMS[i])
-    }
-
-    /// The public name.
-    pub fn name(self) -> &'static str {
-        PARAM_NAMES[PARAMS.iter().position(|p| *p == self).unwrap_or(0)]
-    }
-}
-
-/// Directions per pass: the largest dual width (more parameters take several passes).
-pub const MAX_DIRECTIONS: usize = 8;
-
-/// Names of the derivative outputs per direction: the torques, then the loads when asked.
-pub const DERIVATIVE_NAMES: [&str; 6] = ["M1", "M2", "Fx", "Fy", "Mz", "M0"];
+use drives::{add_drives, check_drive_params, seeded};
+use outputs::{output_slots, ALL_OUTPUTS, SAMPLE_LEN};
+use params::{Param, MAX_DIRECTIONS, STATE_PARAMS};
 
 /// [`inverse_derivatives_until`] that is never cancelled.
 pub fn inverse_derivatives(
@@ -238,7 +41,7 @@ pub fn inverse_derivatives(
 
 /// Writes the derivatives of the motor torques (and with `with_loads` of the loads `Fx Fy Mz
 /// M0`) with respect to each parameter of `wrt`, in the formulation `frame`: buffer
-/// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`DERIVATIVE_NAMES`]
+/// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`outputs::DERIVATIVE_NAMES`]
 /// differentiated along `wrt[d]`, `n * T` values design-major. A homogeneous bar's default
 /// centre and inertia follow its length and mass (`c = l/2`, `J = m l^2/12`), as they do in a
 /// sweep. The explicit joint states' names ([`STATE_PARAMS`]) give at every sample the
@@ -260,8 +63,8 @@ pub fn inverse_derivatives_until(
 /// [`inverse_derivatives_until`] with the arm's drive trains (docs/theory.md §18.2): the joint
 /// torques (and loads) include the rotors, and each direction also has the motor-side
 /// torques `tau1 tau2`; buffer `d * q + i` (q = `output_slots(with_loads, true).len()`)
-/// holds output [`output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`. The drive
-/// parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
+/// holds output [`outputs::output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`.
+/// The drive parameters `gear rotor_inertia viscous coulomb efficiency` (of joint 1 or 2) can be
 /// differentiated then; the efficiency's branch and Coulomb friction's sign are those of the
 /// sample's values (their switching surfaces are the derivative's exceptions, §16.1).
 pub fn inverse_derivatives_with_drives_until(
@@ -326,7 +129,7 @@ pub fn inverse_derivatives_with_drives_until(
 
 /// Refuses the parameters this batch has no derivative for.
 pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
-    if batch.platform.has_gradient() {
+    if batch.platform.has_central_field() {
         let mu = batch.platform.gradient_mu.map_or(0.0, |c| c[0]);
         return Err(Error::parameter(
             "gradient_mu",
@@ -394,9 +197,6 @@ pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     Ok(())
 }
 
-/// The length of [`Job::sample`]'s outputs.
-pub(crate) const SAMPLE_LEN: usize = 10;
-
 /// What every chunk needs (also the sweep's gradient pass, [`super::reduce_grad`]).
 pub(crate) struct Job<'a, 'b> {
     pub(crate) batch: &'a Batch<'b>,
@@ -430,7 +230,7 @@ impl Job<'_, '_> {
     }
 
     /// The outputs of design `b` at time `j` (flat sample `i`) in duals seeded by `group`:
-    /// those of [`DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
+    /// those of [`outputs::DERIVATIVE_NAMES`] (the loads zero without `with_loads`), then the joint
     /// rates `dphi1`, `dphi2` (for the motors' powers).
     #[inline(always)]
     pub(crate) fn sample<const K: usize>(
@@ -602,137 +402,5 @@ impl Job<'_, '_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::batch::{
-        inverse_dynamics, ArmColumns, CycloidalColumns, InverseOut, MotionBatch, PlatformColumns,
-    };
-
-    /// One design's inputs by [`PARAM_NAMES`] (altitude and duration unused here).
-    fn values() -> Vec<f64> {
-        vec![
-            1.1, 0.8, 2.0, 0.9, 0.45, 0.35, 0.25, 0.06, 0.3, 0.7, -0.2, 1.3, 0.4, -9.81, 0.9, 5.0,
-            0.0, 0.8, -1.4, 2.2, 0.0, 0.3, -0.5,
-        ]
-    }
-
-    fn run(v: &[f64], t: &[f64], frame: Frame, wrt: &[Param]) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let one = |i: usize| std::slice::from_ref(&v[i]);
-        let batch = Batch {
-            arm: ArmColumns {
-                c1: Some(one(4)),
-                c2: Some(one(5)),
-                j1: Some(one(6)),
-                j2: Some(one(7)),
-                payload: Some(one(8)),
-                ..ArmColumns::homogeneous(one(0), one(1), one(2), one(3))
-            },
-            platform: PlatformColumns {
-                omega_dot: one(10),
-                spin_duration: Some(one(14)),
-                inertia: Some(one(15)),
-                ..PlatformColumns::uniform(one(9), one(11), one(12), one(13))
-            },
-            motion: MotionBatch {
-                n: 1,
-                motion: MotionColumns::Cycloidal(CycloidalColumns {
-                    phi10: Some(one(21)),
-                    phi20: Some(one(22)),
-                    ..CycloidalColumns::from_zero(one(17), one(18), one(19))
-                }),
-                t,
-            },
-        };
-        let (mut m1, mut m2) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-        inverse_dynamics(
-            &batch,
-            frame,
-            InverseOut {
-                m1: &mut m1,
-                m2: &mut m2,
-                terms: None,
-            },
-        )
-        .unwrap();
-        let mut d = vec![vec![0.0; t.len()]; 2 * wrt.len()];
-        inverse_derivatives(
-            &batch,
-            frame,
-            wrt,
-            false,
-            d.iter_mut().map(|b| &mut b[..]).collect(),
-        )
-        .unwrap();
-        m1.extend(m2);
-        (m1, d)
-    }
-
-    /// Every parameter of a cycloidal design against a central difference of the values (the
-    /// production lane path); the Python suite checks against SymPy to 1e-11.
-    #[test]
-    fn derivatives_match_central_differences() {
-        let t: Vec<f64> = (0..23).map(|j| 0.13 * j as f64).collect();
-        // The parameters of `values()` (the first 23: no states, no drives).
-        let wrt: Vec<Param> = PARAMS[..23]
-            .iter()
-            .copied()
-            .filter(|p| !matches!(p, Param::Altitude | Param::Duration))
-            .collect();
-        for frame in [Frame::Inertial, Frame::Platform] {
-            let (_, d) = run(&values(), &t, frame, &wrt);
-            for (k, p) in wrt.iter().enumerate() {
-                let i = PARAMS.iter().position(|q| q == p).unwrap();
-                let h = 1e-6 * values()[i].abs().max(1.0);
-                let at = |s: f64| {
-                    let mut v = values();
-                    v[i] += s * h;
-                    run(&v, &t, frame, &[]).0
-                };
-                let (up, down) = (at(1.0), at(-1.0));
-                for j in 0..t.len() {
-                    for o in 0..2 {
-                        let fd = (up[o * t.len() + j] - down[o * t.len() + j]) / (2.0 * h);
-                        let exact = d[2 * k + o][j];
-                        assert!(
-                            (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
-                            "{} {frame:?} t={} out {o}: {fd} vs {exact}",
-                            p.name(),
-                            t[j]
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn explicit_states_have_no_law_parameters() {
-        let (z, s, t) = ([0.0], [0.0, 0.0], [0.0, 1.0]);
-        let batch = Batch {
-            arm: ArmColumns::homogeneous(&[1.0], &[1.0], &[1.0], &[1.0]),
-            platform: PlatformColumns::uniform(&z, &z, &z, &z),
-            motion: MotionBatch {
-                n: 1,
-                motion: MotionColumns::States(crate::batch::StateColumns {
-                    phi1: &s,
-                    phi2: &s,
-                    dphi1: &s,
-                    dphi2: &s,
-                    ddphi1: &s,
-                    ddphi2: &s,
-                }),
-                t: &t,
-            },
-        };
-        let mut b = [vec![0.0; 2], vec![0.0; 2]];
-        let e = inverse_derivatives(
-            &batch,
-            Frame::Inertial,
-            &[Param::A1],
-            false,
-            b.iter_mut().map(|b| &mut b[..]).collect(),
-        )
-        .unwrap_err();
-        assert!(e.to_string().starts_with("A1 = NaN"), "{e}");
-    }
-}
+#[path = "derivatives_tests.rs"]
+mod tests;

@@ -3,12 +3,11 @@
 //! evaluated once by its own code, then a function of each design and sample written in
 //! parallel chunks, and the first non-finite output named.
 
-use super::inverse::check_out;
+use super::inputs::Batch;
 use super::motion::joint_states_until;
-use super::parallel::for_each_chunk;
-use super::Batch;
+use super::parallel::{check_out, for_each_chunk};
 use crate::error::{try_vec, Error, Result, Stop};
-use crate::model::motion::State;
+use crate::model::State;
 
 /// Writes `N` buffers of `n * T` values (design-major, named `names`) along the batch's motion:
 /// at flat sample `i` of design `b` and time `t[j]`, `sample(&ctx, t[j], &x)` with `x` the

@@ -18,12 +18,13 @@
 //! depend on the threads. Non-finite samples give non-finite gradients (the reductions flag
 //! such designs with `nonfinite`), never an error.
 
-use super::derivatives::{check_params, Job, Param, MAX_DIRECTIONS};
+use super::derivatives::params::{Param, MAX_DIRECTIONS};
+use super::derivatives::{check_params, Job};
+use super::inputs::Batch;
 use super::inverse::Frame;
 use super::parallel::for_each_chunk_of;
 use super::reduce::trapezoid_weights;
-use super::Batch;
-use crate::columns::check_times;
+use crate::checks::check_times;
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::dual::Dual;
 

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::algorithm::inverse::Trig;
-use crate::error::Stop;
+use crate::error::{Error, Stop};
 
 use crate::algorithm::inverse::inertial;
 use crate::model::State;
@@ -272,7 +272,7 @@ fn terms_add_up_to_the_torques() {
 }
 
 #[test]
-fn frames_agree_with_gradient_spin_up_and_payload() {
+fn frames_agree_with_central_field_spin_up_and_payload() {
     let o = owned(9, 64);
     let mut b = batch(&o);
     b.arm.payload = Some(&[0.4]);
@@ -493,7 +493,7 @@ fn point_to_point_cache_gives_the_same_bits() {
     // One timing (duration, profile, fraction) for all: with amplitudes and start angles per
     // design only the profile in time is shared, with everything shared the whole motion.
     // The times run past both ends of the move (the hold), odd sizes off the lane blocks.
-    use crate::batch::motion::SharedMotion;
+    use crate::batch::motion::shared::SharedMotion;
     use crate::columns::PointToPointColumns;
     use crate::model::Profile;
     let mut o = owned(11, 301);
