@@ -42,13 +42,13 @@ from ._out import out_arrays
 
 #: A motion law: the paper's cycloidal law or a point-to-point move.
 
-#: The solver's defaults, read from the core (``rrcore::integrate::Tolerances::default``).
+#: The solver's defaults, read from the core (``rrcore::algorithm::integrate::Tolerances::default``).
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
 #: With no ``method`` named, :func:`simulate` takes DOP853 for ``rtol`` below this, else dopri5,
 #: and dopri5 under a :class:`SampledTorque` (the core's rule,
-#: ``rrcore::integrate::DOP853_BELOW_RTOL``).
+#: ``rrcore::algorithm::integrate::DOP853_BELOW_RTOL``).
 DOP853_BELOW_RTOL: float = _core.DOP853_BELOW_RTOL
 
 Method = Literal["dopri5", "dop853", "rk4"]
@@ -238,7 +238,7 @@ def simulate(
         misjudges the steps).
     rtol, atol : float, optional
         Relative and absolute tolerances of the adaptive methods (default: the core's,
-        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`, ``rrcore::integrate::Tolerances``).
+        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`, ``rrcore::algorithm::integrate::Tolerances``).
     step : float or None, optional
         RK4's step (s), at most the spacing of ``t`` (default: that spacing).
     max_step : float or None, optional
