@@ -140,7 +140,7 @@ group_class!(
 );
 group_class!(
     /// Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
-    /// spin_duration, gradient_mu, inertia.
+    /// spin_duration, central_mu, inertia.
     PlatformColumns,
     PLATFORM
 );

@@ -57,7 +57,7 @@ pub const PLATFORM: Schema = Schema {
         ("gravity_x", true),
         ("gravity_y", true),
         ("spin_duration", false),
-        ("gradient_mu", false),
+        ("central_mu", false),
         ("inertia", false),
     ],
 };
@@ -366,7 +366,7 @@ impl Held<'_> {
             gx: self.need("gravity_x")?,
             gy: self.need("gravity_y")?,
             spin_duration: self.get("spin_duration")?,
-            gradient_mu: self.get("gradient_mu")?,
+            central_mu: self.get("central_mu")?,
             inertia: self.get("inertia")?,
         })
     }

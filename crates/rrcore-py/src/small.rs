@@ -36,7 +36,7 @@ const KNOWN: [(&str, &[&str]); 4] = [
             "gravity_x",
             "gravity_y",
             "spin_duration",
-            "gradient_mu",
+            "central_mu",
             "inertia",
         ],
     ),
@@ -97,7 +97,7 @@ impl OneDesign {
             gx: self.need(3),
             gy: self.need(4),
             spin_duration: self.get(5),
-            gradient_mu: self.get(6),
+            central_mu: self.get(6),
             inertia: self.get(7),
         }
     }

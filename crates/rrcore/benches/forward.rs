@@ -184,7 +184,7 @@ fn run_simulation(
             gx: &[p.gx],
             gy: &[p.gy],
             spin_duration: None,
-            gradient_mu: None,
+            central_mu: None,
             inertia: None,
         },
         torque: TorqueColumns::Zero,

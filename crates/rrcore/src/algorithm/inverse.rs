@@ -158,7 +158,7 @@ pub struct Terms<R> {
     /// Minus the field's generalized forces, eqs. (24)-(27).
     pub gravity: Torques<R>,
     /// Minus the gravity gradient's generalized forces (central field only); the term named
-    /// `gradient` in the batch's `TERM_NAMES`.
+    /// `central_field` in the batch's `TERM_NAMES`.
     pub central_field: Torques<R>,
 }
 
@@ -321,7 +321,7 @@ mod tests {
             gx: 1.0,
             gy: -9.81,
             spin_duration: 0.0,
-            gradient_mu: 0.0,
+            central_mu: 0.0,
             inertia: 0.0,
         };
         for (i, x) in sample_states().iter().enumerate() {
@@ -411,7 +411,7 @@ mod tests {
             gx: 0.2,
             gy: -3.0,
             spin_duration: 0.0,
-            gradient_mu: 0.0,
+            central_mu: 0.0,
             inertia: 0.0,
         }
         .state_at(0.5);

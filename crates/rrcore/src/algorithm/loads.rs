@@ -171,7 +171,7 @@ pub struct LoadTerms<R> {
     pub origin: Loads<R>,
     /// The uniform field: the arm's weight `m_total g` and its moment.
     pub gravity: Loads<R>,
-    /// The gravity gradient (central field only); the term named `gradient` in the batch's
+    /// The gravity gradient (central field only); the term named `central_field` in the batch's
     /// `TERM_NAMES`.
     pub central_field: Loads<R>,
 }
@@ -331,7 +331,7 @@ mod tests {
             gx: 1.0,
             gy: -9.81,
             spin_duration: 0.0,
-            gradient_mu: 0.0,
+            central_mu: 0.0,
             inertia: 3.0,
         }
     }

@@ -88,8 +88,8 @@ pub fn accessors_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> 
             };
             let tr = Trig::new(x.phi1, x.phi2);
             let p = platform.state_at(t);
-            let (central, dv) = if platform.gradient_mu > 0.0 {
-                central_field(arm, platform.radius, platform.gradient_mu, x.phi1, x.phi2)
+            let (central, dv) = if platform.central_mu > 0.0 {
+                central_field(arm, platform.radius, platform.central_mu, x.phi1, x.phi2)
             } else {
                 ([0.0; 2], 0.0)
             };

@@ -130,9 +130,9 @@ pub fn inverse_derivatives_with_drives_until(
 /// Refuses the parameters this batch has no derivative for.
 pub(crate) fn check_params(batch: &Batch<'_>, wrt: &[Param]) -> Result<()> {
     if batch.platform.has_central_field() {
-        let mu = batch.platform.gradient_mu.map_or(0.0, |c| c[0]);
+        let mu = batch.platform.central_mu.map_or(0.0, |c| c[0]);
         return Err(Error::parameter(
-            "gradient_mu",
+            "central_mu",
             mu,
             "derivatives through the central field's gravity gradient are not available (use \
              the station's uniform field, field='uniform')",

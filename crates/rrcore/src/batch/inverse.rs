@@ -38,7 +38,7 @@ pub const TERM_NAMES: [&str; 7] = [
     "euler",
     "origin",
     "gravity",
-    "gradient",
+    "central_field",
 ];
 
 /// Names of the loads, in the order of [`LoadsOut::loads`]: the force of the arm on the
@@ -300,11 +300,11 @@ impl Design {
     /// uniform field), lane by lane.
     fn central_field_wrench(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 3] {
         let p = &self.platform;
-        if p.gradient_mu == 0.0 {
+        if p.central_mu == 0.0 {
             return [Lanes::splat(0.0); 3];
         }
         let q: [[f64; 3]; W] = std::array::from_fn(|l| {
-            central_field_wrench(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l])
+            central_field_wrench(&self.arm, p.radius, p.central_mu, x.phi1.0[l], x.phi2.0[l])
         });
         std::array::from_fn(|c| Lanes::from_fn(|l| q[l][c]))
     }
@@ -313,7 +313,7 @@ impl Design {
     /// field; the rare central-field case is computed lane by lane).
     #[inline(always)]
     fn central_field(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
-        if self.platform.gradient_mu == 0.0 {
+        if self.platform.central_mu == 0.0 {
             return [Lanes::splat(0.0), Lanes::splat(0.0)];
         }
         self.central_field_lanes(x)
@@ -326,7 +326,7 @@ impl Design {
     fn central_field_lanes(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
         let p = &self.platform;
         let q: [[f64; 2]; W] = std::array::from_fn(|l| {
-            central_field(&self.arm, p.radius, p.gradient_mu, x.phi1.0[l], x.phi2.0[l]).0
+            central_field(&self.arm, p.radius, p.central_mu, x.phi1.0[l], x.phi2.0[l]).0
         });
         [Lanes::from_fn(|l| q[l][0]), Lanes::from_fn(|l| q[l][1])]
     }

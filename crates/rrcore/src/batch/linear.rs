@@ -43,7 +43,7 @@ fn shared_kinematics(batch: &Batch<'_>) -> bool {
         && one(p.gy)
         && opt(p.spin_duration)
         && opt(p.inertia)
-        && p.gradient_mu.is_none_or(|c| c.iter().all(|&v| v == 0.0));
+        && p.central_mu.is_none_or(|c| c.iter().all(|&v| v == 0.0));
     let motion = match &batch.motion.motion {
         MotionColumns::Cycloidal(l) => l.omega0.len() == 1 && l.pose_shared(),
         MotionColumns::PointToPoint(l) => l.all_shared(),

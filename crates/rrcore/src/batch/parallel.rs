@@ -118,7 +118,7 @@ pub(crate) fn extreme_hint(
         .collect();
     if let (Some(a), Some(p)) = (arm, p) {
         let reach = a.l1 + a.l2;
-        if p.gradient_mu > 0.0 && reach >= p.radius {
+        if p.central_mu > 0.0 && reach >= p.radius {
             notes.push(format!(
                 "the arm (l1 + l2 = {reach:e}) can reach the centre of the central field \
                  (radius = {:e})",
@@ -163,7 +163,7 @@ pub(crate) fn design_params(a: &Arm, p: &Platform) -> Vec<(&'static str, f64)> {
         ("gravity_x", p.gx),
         ("gravity_y", p.gy),
         ("spin_duration", p.spin_duration),
-        ("gradient_mu", p.gradient_mu),
+        ("central_mu", p.central_mu),
         ("inertia", p.inertia),
     ]
 }

@@ -23,16 +23,16 @@ pub fn regressor(batch: &Batch<'_>, out: Vec<&mut [f64]>) -> Result<()> {
 /// Writes the [`OUTPUTS`] buffers of `n * T` values (design-major, [`REGRESSOR_NAMES`]): the
 /// regressor's entries of each design's torques at each time, inertial frame. Only the arm's
 /// `l1` enters (the lengths fix the kinematics; every inertial parameter is in `pi`). A central
-/// field (`gradient_mu > 0`) is refused: its gravity gradient is not linear in `pi`. Stops with
+/// field (`central_mu > 0`) is refused: its gravity gradient is not linear in `pi`. Stops with
 /// [`Error::Cancelled`] once `stop` is raised; a non-finite entry is an [`Error::NonFinite`].
 pub fn regressor_until(batch: &Batch<'_>, out: Vec<&mut [f64]>, stop: &Stop) -> Result<()> {
     batch.validate()?;
-    if let Some(b) = (0..batch.platform.gradient_mu.map_or(0, |c| c.len()))
-        .find(|&b| batch.platform.gradient_mu.is_some_and(|c| c[b] > 0.0))
+    if let Some(b) = (0..batch.platform.central_mu.map_or(0, |c| c.len()))
+        .find(|&b| batch.platform.central_mu.is_some_and(|c| c[b] > 0.0))
     {
         return Err(Error::Parameter {
-            name: "gradient_mu".into(),
-            value: batch.platform.gradient_mu.map_or(0.0, |c| c[b]),
+            name: "central_mu".into(),
+            value: batch.platform.central_mu.map_or(0.0, |c| c[b]),
             index: (batch.motion.n > 1).then_some(b),
             reason: "the central field's gravity gradient is not linear in the inertial \
                      parameters: the regressor needs a uniform field (docs/theory.md §17)",

@@ -238,7 +238,7 @@ fn an_arm_reaching_the_centre_of_a_central_field_is_refused() {
     let radius = [100.0, 100.0, 1.5];
     b.platform = PlatformColumns {
         radius: &radius,
-        gradient_mu: Some(&[1.0]),
+        central_mu: Some(&[1.0]),
         ..b.platform
     };
     b.motion.n = 3;
@@ -285,7 +285,7 @@ fn frames_agree_with_central_field_spin_up_and_payload() {
         gx: &gx,
         gy: &[0.0],
         spin_duration: Some(&[0.6]),
-        gradient_mu: Some(&mus),
+        central_mu: Some(&mus),
         inertia: None,
     };
     let (i1, i2) = run(&b, Frame::Inertial);
@@ -296,7 +296,7 @@ fn frames_agree_with_central_field_spin_up_and_payload() {
         assert!((i2[k] - p2[k]).abs() < 1e-13 * scale, "{} {}", i2[k], p2[k]);
     }
     // The gradient changes the torques (by a tiny amount at this size).
-    b.platform.gradient_mu = None;
+    b.platform.central_mu = None;
     let (u1, _) = run(&b, Frame::Inertial);
     let diff = i1
         .iter()
@@ -644,7 +644,7 @@ fn the_one_design_entry_is_the_general_path() {
     let mut b = batch(&o);
     b.platform = PlatformColumns {
         radius: &[1.0],
-        gradient_mu: Some(&[1.0]),
+        central_mu: Some(&[1.0]),
         ..b.platform
     };
     assert!(matches!(one(&b).unwrap_err(), Error::Parameter { .. }));

@@ -116,7 +116,7 @@ pub struct PlatformColumns<'a> {
     /// Spin-up duration (default 0: constant rate).
     pub spin_duration: Option<&'a [f64]>,
     /// Gravitational parameter of a central field's body (default 0: uniform field).
-    pub gradient_mu: Option<&'a [f64]>,
+    pub central_mu: Option<&'a [f64]>,
     /// The platform's own moment of inertia about its axis (default 0).
     pub inertia: Option<&'a [f64]>,
 }
@@ -131,7 +131,7 @@ impl<'a> PlatformColumns<'a> {
             gx,
             gy,
             spin_duration: None,
-            gradient_mu: None,
+            central_mu: None,
             inertia: None,
         }
     }
@@ -148,15 +148,14 @@ impl PlatformColumns<'_> {
             gx: at(self.gx, i),
             gy: at(self.gy, i),
             spin_duration: self.spin_duration.map_or(0.0, |c| at(c, i)),
-            gradient_mu: self.gradient_mu.map_or(0.0, |c| at(c, i)),
+            central_mu: self.central_mu.map_or(0.0, |c| at(c, i)),
             inertia: self.inertia.map_or(0.0, |c| at(c, i)),
         }
     }
 
     /// Whether any design has a gravity gradient.
     pub fn has_central_field(&self) -> bool {
-        self.gradient_mu
-            .is_some_and(|c| c.iter().any(|&v| v != 0.0))
+        self.central_mu.is_some_and(|c| c.iter().any(|&v| v != 0.0))
     }
 
     /// Checks lengths against `n` and every design's values.
@@ -173,7 +172,7 @@ impl PlatformColumns<'_> {
         }
         for (name, col) in [
             ("spin_duration", self.spin_duration),
-            ("gradient_mu", self.gradient_mu),
+            ("central_mu", self.central_mu),
             ("inertia", self.inertia),
         ] {
             if let Some(col) = col {
@@ -187,7 +186,7 @@ impl PlatformColumns<'_> {
             Some(self.gx),
             Some(self.gy),
             self.spin_duration,
-            self.gradient_mu,
+            self.central_mu,
             self.inertia,
         ];
         let m = distinct(&all, n);
@@ -202,16 +201,16 @@ pub(crate) fn check_reach(arm: &ArmColumns<'_>, p: &PlatformColumns<'_>, n: usiz
     if !p.has_central_field() {
         return Ok(());
     }
-    let cols = [Some(arm.l1), Some(arm.l2), Some(p.radius), p.gradient_mu];
+    let cols = [Some(arm.l1), Some(arm.l2), Some(p.radius), p.central_mu];
     (0..distinct(&cols, n)).try_for_each(|i| {
         let (a, pl) = (arm.get(i), p.get(i));
-        if pl.gradient_mu > 0.0 && a.l1 + a.l2 >= pl.radius {
+        if pl.central_mu > 0.0 && a.l1 + a.l2 >= pl.radius {
             Err(indexed(
                 Error::parameter(
                     "radius",
                     pl.radius,
                     "must exceed the arm's reach l1 + l2 with a central field \
-                     (gradient_mu > 0): the arm would reach the body's centre",
+                     (central_mu > 0): the arm would reach the body's centre",
                 ),
                 i,
                 n,

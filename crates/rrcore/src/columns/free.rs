@@ -87,7 +87,7 @@ impl FreeColumns<'_> {
             Some(platform.gx),
             Some(platform.gy),
             platform.spin_duration,
-            platform.gradient_mu,
+            platform.central_mu,
             platform.inertia,
         ];
         let m = distinct(&all, n);
@@ -112,10 +112,10 @@ impl FreeColumns<'_> {
                     p.spin_duration,
                     "must be 0 on a free platform: its rate is a state, not a law",
                 ))
-            } else if p.gradient_mu != 0.0 {
+            } else if p.central_mu != 0.0 {
                 Some(Error::parameter(
-                    "gradient_mu",
-                    p.gradient_mu,
+                    "central_mu",
+                    p.central_mu,
                     "must be 0 on a free platform (a central field presumes the orbital rate)",
                 ))
             } else {

@@ -11,7 +11,7 @@ use crate::lanes::real::Real;
 ///
 /// The rate is `omega s(t) + omega_dot t`, with `s = 1` or, when `spin_duration = D > 0`, the
 /// cycloidal spin-up `s(t) = tau - sin(2 pi tau)/(2 pi)`, `tau = clamp(t/D, 0, 1)`: from rest to
-/// `omega` over `D` with zero acceleration at both ends. With `gradient_mu > 0` the field is
+/// `omega` over `D` with zero acceleration at both ends. With `central_mu > 0` the field is
 /// the exact central field of a body of that gravitational parameter at distance `radius`
 /// (the uniform part `(gx, gy)` plus the gravity gradient, see
 /// [`crate::algorithm::central_field`]).
@@ -31,7 +31,7 @@ pub struct Platform {
     pub spin_duration: f64,
     /// Gravitational parameter of the central body for the gravity gradient (m^3/s^2); 0
     /// for a uniform field.
-    pub gradient_mu: f64,
+    pub central_mu: f64,
     /// The platform's own moment of inertia about its rotation axis (kg m^2), default 0: the
     /// drive's torque `M0` of the loads includes `inertia * W'` (docs/theory.md §12), and a
     /// free platform (docs/theory.md §13) needs it positive.
@@ -69,7 +69,7 @@ impl Platform {
             omega: (mu / (r * r * r)).sqrt(),
             radius: r,
             gx: -mu / (r * r),
-            gradient_mu: if field == StationField::Central {
+            central_mu: if field == StationField::Central {
                 mu
             } else {
                 0.0
@@ -87,9 +87,9 @@ impl Platform {
         finite("gravity_x", self.gx)?;
         finite("gravity_y", self.gy)?;
         non_negative("spin_duration", self.spin_duration)?;
-        non_negative("gradient_mu", self.gradient_mu)?;
+        non_negative("central_mu", self.central_mu)?;
         non_negative("inertia", self.inertia)?;
-        if self.gradient_mu > 0.0 && self.radius <= 0.0 {
+        if self.central_mu > 0.0 && self.radius <= 0.0 {
             return Err(Error::parameter(
                 "radius",
                 self.radius,

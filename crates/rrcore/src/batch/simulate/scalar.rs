@@ -49,10 +49,10 @@ pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
 /// The gravity gradient's generalized forces on `arm` (zero for a uniform field).
 #[inline(always)]
 pub(super) fn central_field_forces(arm: &Arm, p: &Platform, phi1: f64, phi2: f64) -> [f64; 2] {
-    if p.gradient_mu == 0.0 {
+    if p.central_mu == 0.0 {
         [0.0, 0.0]
     } else {
-        central_field(arm, p.radius, p.gradient_mu, phi1, phi2).0
+        central_field(arm, p.radius, p.central_mu, phi1, phi2).0
     }
 }
 
@@ -148,14 +148,14 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         // H is computed per output only with the gravity gradient (its potential is a
         // quadrature); otherwise after the integration, in time lanes (a libm sin_cos pair per
         // output would cost as much as the integration's right-hand sides at tight tolerances).
-        let per_output = sys.platform.gradient_mu != 0.0;
+        let per_output = sys.platform.central_mu != 0.0;
         let mut write = |j: usize, y: &[f64; 5]| {
             let mut h = 0.0;
             if per_output {
                 let p = sys.platform.state_at(t_out[j]);
                 let pl = &sys.platform;
                 h = jacobi(&sys.k, &p, [y[0], y[1]], [y[2], y[3]])
-                    + central_field(&sys.arm, pl.radius, pl.gradient_mu, y[0], y[1]).1;
+                    + central_field(&sys.arm, pl.radius, pl.central_mu, y[0], y[1]).1;
                 if let Some(d) = &sys.drives {
                     h += d.jacobi(p.w, y[2], y[3]);
                 }

@@ -33,7 +33,7 @@ fn accelerations_invert_the_inverse_dynamics() {
         gx: 0.5,
         gy: -9.81,
         spin_duration: 0.0,
-        gradient_mu: 0.0,
+        central_mu: 0.0,
         inertia: 0.0,
     }
     .state_at(0.7);
@@ -69,7 +69,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         gx: -5.0,
         gy: 1.0,
         spin_duration: 0.0,
-        gradient_mu: 50.0,
+        central_mu: 50.0,
         inertia: 0.0,
     };
     let law = Cycloidal {
@@ -113,7 +113,7 @@ fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
         assert!((a[0] - want[0]).abs() < 1e-11 && (a[1] - want[1]).abs() < 1e-11);
         // The lanes (uniform field: no gradient there).
         let uniform = Platform {
-            gradient_mu: 0.0,
+            central_mu: 0.0,
             inertia: 0.0,
             ..p
         };

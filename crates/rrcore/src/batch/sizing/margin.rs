@@ -142,10 +142,10 @@ pub(super) fn design(
         let tau = j as f64 / (ns - 1) as f64;
         let s: State<f64> = unit.state(tau);
         tr.push(Trig::new(s.phi1, s.phi2));
-        central.push(if p.gradient_mu == 0.0 {
+        central.push(if p.central_mu == 0.0 {
             [0.0, 0.0]
         } else {
-            central_field(&a, p.radius, p.gradient_mu, s.phi1, s.phi2).0
+            central_field(&a, p.radius, p.central_mu, s.phi1, s.phi2).0
         });
         x.push(s);
     }
