@@ -29,7 +29,7 @@ from peers.report import (
     versions,
     write_markdown,
 )
-from peers.round2 import bench_identify, bench_linsweep, bench_out, bench_small
+from peers.fast_paths import bench_identify, bench_linsweep, bench_out, bench_small
 from peers.scale import bench_batch, bench_dask
 
 #: The entry point, re-executed as it was started.

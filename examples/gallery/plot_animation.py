@@ -22,10 +22,10 @@ platform = rrplane.Platform.rotating(1.0)
 
 # %%
 # Seen from the platform.
-platform_view = rp.arm_animation(arm, platform, law, t, frame="platform", torques=True,
+platform_view = rp.arm_animation(arm, platform, law, t, axes="platform", torques=True,
                                  frames=25, fps=8, title="Platform frame, 1 rad/s")
 
 # %%
 # Seen from the inertial frame: the platform turns by 1 rad over the move.
-inertial_view = rp.arm_animation(arm, platform, law, t, frame="inertial", torques=True,
+inertial_view = rp.arm_animation(arm, platform, law, t, axes="inertial", torques=True,
                                  frames=25, fps=8, title="Inertial frame, 1 rad/s")

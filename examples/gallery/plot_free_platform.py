@@ -45,8 +45,8 @@ fig.suptitle("The arm's move on a free platform")
 # turn included.
 free = rrplane.Platform.free(10.0)
 planned = rrplane.inverse_dynamics(arm, free, law, t)
-sim = rrplane.simulate(arm, free, rrplane.SampledTorque(t, planned.M1, planned.M2, kind="cubic"),
-                       t, rtol=1e-10, atol=1e-12)
+sampled = rrplane.SampledTorque(t, planned.M1, planned.M2, interpolation="cubic")
+sim = rrplane.simulate(arm, free, sampled, t, rtol=1e-10, atol=1e-12)
 assert sim.theta is not None and planned.theta is not None
 states = law.states(t)
 print(f"largest angle error of the simulation: "

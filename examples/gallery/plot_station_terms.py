@@ -37,7 +37,7 @@ fig = rp.plot_torques(r, terms=True, title="Station at 400 km: terms of the moto
 central = rrplane.Platform.station(altitude=400e3, field="central")
 c = rrplane.inverse_dynamics(arm, central, law, t, frame="platform")
 assert c.terms is not None
-gradient = c.terms["gradient"]
+gradient = c.terms["central_field"]
 print(f"max |gradient term| / max |M1| = "
       f"{np.max(np.abs(gradient.M1)) / np.max(np.abs(c.M1)):.3e}")
 

@@ -1,7 +1,8 @@
 """Type stub of the extension module ``rrplane._core`` (crates/rrcore-py).
 
-Hand-written; tests/test_typing.py checks every name, signature and field list here against the
-built module. Arrays are 1-D, contiguous float64 of length 1 (shared) or n (one per design).
+Hand-written; tests/package/test_typing.py checks every name, signature and field list here
+against the built module. Arrays are 1-D, contiguous float64 of length 1 (shared) or n (one
+per design).
 """
 
 from typing import Any, Final
@@ -58,19 +59,19 @@ class ArmColumns:
 
 class PlatformColumns:
     """Platform parameters: omega, omega_dot, radius, gravity_x, gravity_y and the optional
-    spin_duration, gradient_mu, inertia."""
+    spin_duration, central_mu, inertia."""
 
     FIELDS: Final[list[str]]
     def __init__(self, *, omega: _Array, omega_dot: _Array, radius: _Array,
                  gravity_x: _Array, gravity_y: _Array, spin_duration: _Array | None = ...,
-                 gradient_mu: _Array | None = ..., inertia: _Array | None = ...) -> None: ...
+                 central_mu: _Array | None = ..., inertia: _Array | None = ...) -> None: ...
     omega: _Array
     omega_dot: _Array
     radius: _Array
     gravity_x: _Array
     gravity_y: _Array
     spin_duration: _Array | None
-    gradient_mu: _Array | None
+    central_mu: _Array | None
     inertia: _Array | None
 
 class LawColumns:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import numbers
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -216,6 +217,32 @@ def as_choice(name: str, value: Any, choices: Sequence[str]) -> str:
     return value
 
 
+def renamed(old: str, new: str, stacklevel: int = 3) -> None:
+    """Warn that ``old`` is the deprecated spelling of ``new`` (a DeprecationWarning naming it).
+
+    Every renamed keyword, attribute, key and TOML entry keeps its old spelling one release
+    through a call of this at its entry point.
+    """
+    warnings.warn(f"{old} is deprecated: write {new} (the old spelling goes in the next "
+                  "release)", DeprecationWarning, stacklevel=stacklevel)
+
+
+def renamed_keyword(where: str, old: str, new: str, old_value: Any, new_value: Any,
+                    default: Any) -> Any:
+    """The value of keyword ``new`` of ``where``, given ``old_value`` of its old name ``old``.
+
+    ``old_value`` None: the old keyword was not given, ``new_value`` is returned. Otherwise
+    warns (DeprecationWarning, at the caller of ``where``) and returns ``old_value``; giving
+    both (``new_value`` not the ``default`` object) is a :class:`ParameterError`.
+    """
+    if old_value is None:
+        return new_value
+    if new_value is not default:
+        raise ParameterError(f"{where}: give {new}= only ({old}= is its deprecated spelling)")
+    renamed(f"{where}({old}=...)", f"{new}=...", stacklevel=4)
+    return old_value
+
+
 def shape_of(value: Param | None) -> tuple[int, ...]:
     """Shape of a parameter (``()`` for a float or None)."""
     return () if value is None or isinstance(value, float) else value.shape
@@ -308,7 +335,7 @@ def check_sweep_keywords(
     grid: Any = None,
     *,
     frame: Any = "inertial",
-    kind: Any = "inverse",
+    dynamics: Any = "inverse",
     reduce: Any = None,
     chunk_size: Any = None,
     progress: Any = False,
@@ -318,7 +345,7 @@ def check_sweep_keywords(
     """The type checks of :func:`rrplane.sweep`'s arguments (store and client aside), by the
     same rules as every other entry point; the sweep itself checks names and domains."""
     as_choice("frame", frame, FRAMES)
-    as_choice("kind", kind, SWEEP_KINDS)
+    as_choice("dynamics", dynamics, SWEEP_KINDS)
     if reduce is not None and not isinstance(reduce, str):
         if not isinstance(reduce, (list, tuple)):
             raise ParameterError(

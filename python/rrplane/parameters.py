@@ -153,9 +153,9 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter("spin_duration", "s", "platform",
               "spin-up from rest to omega over this time (cycloidal rate law; 0: constant rate)",
               kinds=("spin-up", "general"), default=0.0),
-    Parameter("gradient_mu", "m^3/s^2", "platform",
-              "gravitational parameter of a central field's body at radius from O (0: uniform "
-              "field)", kinds=_GENERAL, default=0.0),
+    Parameter("central_mu", "m^3/s^2", "platform",
+              "gravitational parameter of the exact central field's body, at radius from O (0: "
+              "uniform field)", kinds=_GENERAL, default=0.0),
     Parameter("inertia", "kg m^2", "platform",
               "the platform's own moment of inertia about its axis: the drive's torque M0 of "
               "the loads includes inertia W' (free: positive; its rate is then a state)",
@@ -197,6 +197,10 @@ PARAMETERS: tuple[Parameter, ...] = (
 
 #: The rows by name.
 BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}
+#: The table's old spellings, kept one release (old name -> new name): the Python keyword, the
+#: sweep grid's name, the TOML key and the CLI option of each are still accepted, with a
+#: DeprecationWarning (TOML, Python) or a warning on stderr (CLI) that names the new one.
+RENAMED: dict[str, str] = {"gradient_mu": "central_mu"}
 
 
 def names(owner: str, *, sweepable: bool | None = None) -> tuple[str, ...]:
@@ -306,7 +310,7 @@ TERMS: tuple[Term, ...] = (
     Term("euler", "Euler", "the platform's angular acceleration"),
     Term("origin", "origin", "acceleration of the hinge O as the platform turns about its axis"),
     Term("gravity", "field", "the uniform field (the station's g_h, or a ground arm's weight)"),
-    Term("gradient", "field gradient",
+    Term("central_field", "field gradient",
          "the central field's departure from uniform (the gravity gradient)"),
 )
 

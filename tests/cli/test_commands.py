@@ -218,7 +218,7 @@ def test_errata_md_gives_the_gravity_gradient_from_the_api(paper_dir) -> None:
                 "geostationary": Platform.station(radius=report.GEO_RADIUS, field="central")}
     for orbit, station in stations.items():
         r = inverse_dynamics(ARM, station, LAW, T_PAPER, frame="platform")
-        g = r.terms["gradient"]
+        g = r.terms["central_field"]
         d1, d2, p1, p2 = peak(g.M1), peak(g.M2), peak(r.M1), peak(r.M2)
         assert 0 < max(d1 / p1, d2 / p2) < 1e-6  # the neglected term is tiny
         assert (f"| {orbit} | {float(station.radius) / 1e3:.6g} | {float(station.omega):.4g} | "

@@ -83,7 +83,7 @@ def test_regressor_of_a_batch_and_of_joint_states() -> None:
 
 def test_regressor_refuses_what_is_not_linear() -> None:
     central = rrplane.Platform.station(altitude=400e3, field="central")
-    with pytest.raises(rrplane.ParameterError, match="gradient_mu"):
+    with pytest.raises(rrplane.ParameterError, match="central_mu"):
         rrplane.regressor(ARM, central, MOTIONS["cycloidal"], T)
     free = rrplane.Platform.free(inertia=50.0)
     with pytest.raises(rrplane.ParameterError, match="free platform"):

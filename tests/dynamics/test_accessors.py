@@ -7,7 +7,7 @@ docs/theory.md §16.4) against independent references:
   absolute angles: ``M_q = T' M T``, ``tau_q = T' h`` with ``T = [[1, 0], [1, 1]]``. Rule:
   ``1e-12`` of the largest entry on every prescribed platform kind except the station, where
   the chain's Earth-centred lever arms cost digits (``station_allowance``, as in
-  tests/test_pinocchio.py);
+  tests/dynamics/test_pinocchio.py);
 * the kinetic energy against the velocities of the bars' points (tests/oracles/energy.py), the
   Jacobi integral against the closed form (tests/oracles/closed_form.py) and its conservation
   in free motion, the potential against ``-sum m g . r`` from the kinematics' positions.

@@ -13,7 +13,7 @@
 
 Cases: every parameter name applicable to the case, on every prescribed platform kind (fixed,
 rotating, spin-up, station, general), for the cycloidal law and a point-to-point move (3-4-5
-polynomial), in both frames. A free platform is refused (tests/adversarial).
+polynomial), in both frames. A free platform is refused (tests/fuzz).
 """
 
 from __future__ import annotations

@@ -106,7 +106,7 @@ def test_the_default_method_follows_the_core_rule() -> None:
             assert np.array_equal(getattr(r, key), getattr(named, key)), (rtol, key)
     assert simulate(arm, p, None, t, q0=(0.1, 0.2)).method == "dop853"  # default rtol 1e-10
     # Sampled torques are not smooth at their samples: dopri5 at every tolerance.
-    sampled = SampledTorque(t, np.sin(t), np.cos(t), kind="cubic")
+    sampled = SampledTorque(t, np.sin(t), np.cos(t), interpolation="cubic")
     assert simulate(arm, p, sampled, t, rtol=1e-12).method == "dopri5"
 
 

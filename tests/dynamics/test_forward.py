@@ -327,10 +327,11 @@ def batch_cases() -> list[tuple[str, dict, list[dict]]]:
                                                    platform=Platform.fixed()),
                                    q0=(0.1, 0.0)), singles))
     singles = [dict(arm=Arm(l1[j], 0.8, 2.0, 1.0), platform=Platform.rotating(w[i, 0]),
-                    torque=SampledTorque(ts, ms[j], -ms[j], kind="cubic"))
+                    torque=SampledTorque(ts, ms[j], -ms[j], interpolation="cubic"))
                for i in range(2) for j in range(3)]
     cases.append(("sampled", dict(arm=Arm(l1, 0.8, 2.0, 1.0), platform=Platform.rotating(w),
-                                  torque=SampledTorque(ts, ms, -ms, kind="cubic")), singles))
+                                  torque=SampledTorque(ts, ms, -ms, interpolation="cubic")),
+                 singles))
     return cases
 
 
@@ -407,7 +408,7 @@ def test_tracking_without_gains_imposes_the_reference_acceleration() -> None:
 
 def test_tracking_recovers_from_an_initial_offset() -> None:
     # The computed-torque law with the exact model makes the error obey e'' + kd e' + kp e = 0
-    # (tests/test_tracking_law.py checks it to 1e-8 against the closed forms). Critically
+    # (tests/model/test_tracking_law.py checks it to 1e-8 against the closed forms). Critically
     # damped, kp = a^2, kd = 2 a, from e(0) = e0, e'(0) = 0: e0 (1 + a t) exp(-a t).
     a, e0 = 20.0, 0.05
     law = Cycloidal(*LAW)
@@ -552,8 +553,8 @@ def test_sampled_torque_shape_mismatch() -> None:
         SampledTorque([0.0, 1.0, 2.0], [1.0, 2.0], [1.0, 2.0, 3.0])
     with pytest.raises(ParameterError, match="M2 has 4 samples"):
         SampledTorque([0.0, 1.0, 2.0], [1.0, 2.0, 3.0], [[1.0, 2.0, 3.0, 4.0]])
-    with pytest.raises(ParameterError, match="kind"):
-        SampledTorque([0.0, 1.0], [1.0, 2.0], [1.0, 2.0], kind="quadratic")
+    with pytest.raises(ParameterError, match="interpolation"):
+        SampledTorque([0.0, 1.0], [1.0, 2.0], [1.0, 2.0], interpolation="quadratic")
     # Times that do not increase are refused at construction (the core's rule and message).
     for ts in ([0.0, 1.0, 1.0], [0.0, 2.0, 1.0]):
         with pytest.raises(ParameterError, match=r"torque t = \S+ \(at index 2\).*increasing"):

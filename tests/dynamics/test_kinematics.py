@@ -48,9 +48,9 @@ def test_against_pinocchio_in_both_frames(kind: str, radius: float) -> None:
     law = Cycloidal(1.0, -2.0, 5.0)
     t = np.linspace(-0.1, 1.4, 23)
     x = law.states(t)
-    inertial = rrplane.kinematics(arm, platform, law, t, frame="inertial")
-    relative = rrplane.kinematics(arm, platform, law, t, frame="platform")
-    assert inertial.frame == "inertial" and relative.frame == "platform"
+    inertial = rrplane.kinematics(arm, platform, law, t, axes="inertial")
+    relative = rrplane.kinematics(arm, platform, law, t, axes="platform")
+    assert inertial.axes == "inertial" and relative.axes == "platform"
     for j, tj in enumerate(t):
         # the platform angle: the integral of the rate, by quadrature
         theta = quad(lambda s: float(rate.w(np.array(s))), 0.0, tj, epsabs=1e-13,
@@ -74,7 +74,7 @@ def test_random_states_against_pinocchio(phi, omega, radius, l1, l2) -> None:
     arm = Arm(l1, l2, 1.0, 1.0)
     states = JointStates(*(np.array([v]) for v in phi))
     t = np.array([0.37])
-    k = rrplane.kinematics(arm, Platform(omega, radius), states, t, frame="inertial")
+    k = rrplane.kinematics(arm, Platform(omega, radius), states, t, axes="inertial")
     ref = pinocchio_points(l1, l2, l1 / 2, l2 / 2, radius, omega * 0.37, omega, 0.0, *phi)
     assert compare(k, ref, 0) < 1e-12
 
@@ -84,7 +84,7 @@ def test_velocities_are_derivatives_of_positions_and_batches_broadcast() -> None
     platform = Platform.spin_up(1.5, 0.8, radius=0.6)
     law = Cycloidal(np.array([[1.0], [2.0], [-0.5]]), 2.0, 2 * math.pi)
     t = np.linspace(0.0, 1.0, 4001)
-    k = rrplane.kinematics(arm, platform, law, t, frame="inertial")
+    k = rrplane.kinematics(arm, platform, law, t, axes="inertial")
     assert k.B.x.shape == (3, 2, t.size) and k.theta.shape == (3, 2, t.size)
     h = t[1] - t[0]
     for p in ("A", "B", "C2"):
@@ -105,8 +105,8 @@ def test_velocities_are_derivatives_of_positions_and_batches_broadcast() -> None
 
 def test_bad_input() -> None:
     arm, law, t = Arm(1.0, 1.0, 1.0, 1.0), Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, 5)
-    with pytest.raises(ParameterError, match="frame"):
-        rrplane.kinematics(arm, Platform.fixed(), law, t, frame="body")
+    with pytest.raises(ParameterError, match="axes"):
+        rrplane.kinematics(arm, Platform.fixed(), law, t, axes="body")
     with pytest.raises(ParameterError, match="point"):
         rrplane.kinematics(arm, Platform.fixed(), law, t).point("D")
     with pytest.raises(ParameterError, match="t"):

@@ -99,8 +99,8 @@ def test_against_pinocchio(case: str, bars: str, frame: str) -> None:
 def station_allowance(omega: float, radius: float, mass: float) -> float:
     """Pinocchio's own rounding of the torque about O on the station's Earth-centred chain: its
     velocities are of the orbital speed v = W R, and RNEA's cancellations leave about eps m v^2
-    on the torques about the joints (as for the motor torques, tests/test_pinocchio.py). Returns
-    4 eps m v^2 (N m)."""
+    on the torques about the joints (as for the motor torques,
+    tests/dynamics/test_pinocchio.py). Returns 4 eps m v^2 (N m)."""
     v = omega * radius
     return 4 * EPS * mass * v * v
 
@@ -133,7 +133,7 @@ def test_gradient_against_mpmath() -> None:
     r = float(p.radius)
     t, s = _states(11, 6)
     res = rrplane.inverse_dynamics(bars.arm(), p, s, t, frame="platform", loads=True)
-    term = res.loads.terms["gradient"]
+    term = res.loads.terms["central_field"]
     for k in range(t.size):
         fx, fy, mz = mp_gradient_wrench(bars, r, MU_EARTH, float(s.phi1[k]), float(s.phi2[k]))
         scale = max(abs(fx), abs(fy))
@@ -279,9 +279,9 @@ def test_loads_flag_and_missing_loads() -> None:
     res = rrplane.inverse_dynamics(arm, rrplane.Platform.fixed(), law, t)
     with pytest.raises(rrplane.ParameterError, match="loads=True"):
         _ = res.loads
-    with pytest.raises(rrplane.ParameterError, match="kind='inverse'"):
+    with pytest.raises(rrplane.ParameterError, match="dynamics='inverse'"):
         rrplane.sweep(arm, rrplane.Platform.fixed(), law, t, {"m2": [1.0, 2.0]},
-                      kind="forward", reduce=["M0_peak"], torque=None)
+                      dynamics="forward", reduce=["M0_peak"], torque=None)
 
 
 def test_a_non_finite_load_is_reported() -> None:
@@ -350,7 +350,7 @@ def test_the_sweep_command_line_writes_the_load_reductions(tmp_path: Path) -> No
     from rrplane import cli
 
     config = tmp_path / "loads.toml"
-    config.write_text('reductions = ["M0_peak", "angular_impulse"]\n'
+    config.write_text('reduce = ["M0_peak", "angular_impulse"]\n'
                       '[platform]\nkind = "spin-up"\nomega = 1.0\nspin_duration = 0.5\n'
                       'inertia = 2.0\n[grid]\nm2 = [1.0, 2.0]\n')
     err = io.StringIO()

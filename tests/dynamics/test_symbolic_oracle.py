@@ -428,8 +428,9 @@ def test_platform_frame_terms_match_oracle(case: str, bars: str) -> None:
     for cfg, ref in zip(_configs(case, bars), _oracle(case, bars)):
         res = _inverse_dynamics(cfg, "platform")
         # The oracle's field is uniform: the core's gravity-gradient term must be exactly 0.
-        assert set(res.terms) == set(TERM_NAMES) | {"gradient"}
-        assert not np.any(res.terms["gradient"].M1) and not np.any(res.terms["gradient"].M2)
+        assert set(res.terms) == set(TERM_NAMES) | {"central_field"}
+        assert not np.any(res.terms["central_field"].M1)
+        assert not np.any(res.terms["central_field"].M2)
         for name in TERM_NAMES:
             pairs.append((res.terms[name].M1, ref[name + ".M1"]))
             pairs.append((res.terms[name].M2, ref[name + ".M2"]))

@@ -96,11 +96,10 @@ def drives_cross(d1: dict[str, float], d2: dict[str, float], kind: str, law: str
     tt = np.linspace(0.0, 1.0, 65) * T
     tt[-1] = T
     rr = rrplane.inverse_dynamics(arm, p, s.law, tt)
-    red = rrplane.drive_reductions(tt, drives, {k: getattr(rr, k)
-                                                 for k in ("tau1", "tau2", "w1", "w2")})
-    if not red["margin"] >= 1.0 - 1e-9:
-        raise Wrong(f"the duration {T} is infeasible: margin {red['margin']}")
-    if abs(float(s.margins[s.binding.item()]) - float(red["margin"])) > 1e-6 * red["margin"]:
+    red = rrplane.drive_reductions(rr)
+    if not red.margin >= 1.0 - 1e-9:
+        raise Wrong(f"the duration {T} is infeasible: margin {red.margin}")
+    if abs(float(s.margins[s.binding.item()]) - float(red.margin)) > 1e-6 * red.margin:
         raise Wrong("the binding limit's ratio is not the margin")
     return out + [s.duration]
 

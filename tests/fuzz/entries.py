@@ -28,7 +28,7 @@ from .drives_cross import SIZING_INTERRUPT, drives_cross
 from .harness import Wrong, check_finite
 
 ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
-PLATFORM_KEYS = ("omega", "radius", "omega_dot", "spin_duration", "gradient_mu")
+PLATFORM_KEYS = ("omega", "radius", "omega_dot", "spin_duration", "central_mu")
 
 
 def _shape(value: Any) -> tuple[int, ...]:
@@ -422,7 +422,7 @@ def simulate(arm: dict[str, Any], platform: tuple[str, dict[str, Any]], torque: 
 
 OWNER = {**{k: "arm" for k in ARM_KEYS},
          **{k: "platform" for k in ("omega", "omega_dot", "radius", "gravity_x", "gravity_y",
-                                      "spin_duration", "gradient_mu")},
+                                      "spin_duration", "central_mu")},
          **{k: "motion" for k in ("A1", "A2", "omega0")}}
 
 
@@ -535,7 +535,7 @@ def forward_sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, 
                   grid: dict[str, Any], torque: tuple[Any, ...],
                   options: dict[str, Any]) -> Any:
     ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform),
-                       rrplane.Cycloidal(**law), t, grid, kind="forward",
+                       rrplane.Cycloidal(**law), t, grid, dynamics="forward",
                        torque=make_torque(torque), **options)
     check_finite(ds)
     return ds
@@ -795,7 +795,7 @@ def memory(what: str, n: int, nt: int) -> Any:
     one = {"l1": np.ones(1), "l2": np.ones(1), "m1": np.ones(1), "m2": np.ones(1)}
     law = {"A1": np.ones(1), "A2": np.ones(1), "omega0": np.full(1, 6.0)}
     plat = {k: np.zeros(1) for k in ("omega", "omega_dot", "radius", "gravity_x", "gravity_y",
-                                     "spin_duration", "gradient_mu")}
+                                     "spin_duration", "central_mu")}
     t = np.linspace(0.0, 1.0, nt)
     if what == "core-inverse":
         return _core.inverse_dynamics(n, one, plat, law, t, frame="platform", terms=True)
@@ -962,7 +962,7 @@ def kinematics12(arm: dict[str, Any], platform: tuple[str, dict[str, Any]],
     agree with finite differences (the samples are dense enough for that, when t is good)."""
     p = make_platform(platform)
     m = _motion12(motion, t)
-    k = rrplane.kinematics(make_arm(arm), p, m, t, frame=frame)
+    k = rrplane.kinematics(make_arm(arm), p, m, t, axes=frame)
     tt = np.asarray(t, dtype=float)
     if p.kind == "free":
         theta = rrplane.inverse_dynamics(make_arm(arm), p, m, t).theta
@@ -999,7 +999,7 @@ def animate12(platform: tuple[str, dict[str, Any]], motion: tuple[str, Any], t: 
         m = rrplane.simulate(a, p, rrplane.Tracking(law, kp=20.0, kd=4.0), t)
     d = tempfile.mkdtemp()
     try:
-        path = plot.animate(a, p, m, None if simulated else t, frame=frame,
+        path = plot.animate(a, p, m, None if simulated else t, axes=frame,
                             out=out.format(tmp=d), frames=2, dpi=dpi)
         if not os.path.getsize(path) > 0:
             raise Wrong(f"animate wrote an empty {path}")

@@ -2,7 +2,7 @@
 
 A case is ``(entry, kwargs)``: :mod:`.entries` maps ``entry`` to a function that builds the
 rrplane objects from ``kwargs`` and calls the API. The parent pickles a batch of cases to a
-file; a worker (``python -m tests.adversarial.harness BATCH``) runs them in order and prints one
+file; a worker (``python -m fuzz.harness BATCH``) runs them in order and prints one
 JSON line per finished case. The parent reads the lines with a per-case timeout: a case that
 does not finish in time is a hang, a worker that dies (signal, abort, non-zero status) crashed
 on the case it was running; either way the worker is restarted after that case.
@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-#: How pytest imported this package (``adversarial`` with the tests/ directory on sys.path): the
+#: How pytest imported this package (``fuzz`` with the tests/ directory on sys.path): the
 #: worker imports it by the same name, so pickled cases load there.
-PACKAGE = __name__.rpartition(".")[0] or "adversarial"
+PACKAGE = __name__.rpartition(".")[0] or "fuzz"
 
 #: Cases tried, per entry point (read by conftest's terminal summary).
 COUNTS: Counter[str] = Counter()

@@ -128,12 +128,12 @@ def platform_spec() -> st.SearchStrategy[tuple]:
     general = st.one_of(
         st.builds(_mutate, valid_general(),
                   st.sampled_from(("omega", "radius", "omega_dot", "spin_duration",
-                                   "gradient_mu", "inertia", "kind")), hostile_array()),
+                                   "central_mu", "inertia", "kind")), hostile_array()),
         st.builds(lambda b, g: _mutate(b, "gravity", g), valid_general(),
                   st.one_of(hostile_scalar(), st.tuples(hostile_array(), st.floats(-1, 1)),
                             st.tuples(st.floats(-1, 1), hostile_array()),
                             st.just((1.0, 2.0, 3.0)))),
-        st.builds(lambda b, m: {**b, "gradient_mu": m}, valid_general(),
+        st.builds(lambda b, m: {**b, "central_mu": m}, valid_general(),
                   st.sampled_from([3.986004418e14, 1e300, -1.0, 1.0])),
         valid_general(),
     ).map(lambda kw: ("general", kw))

@@ -23,7 +23,7 @@ STATES = LAW.states(T)
 
 def test_unknown_wrt_names_list_the_known_ones() -> None:
     names = draw(st.one_of(st.text(max_size=12), st.integers(), st.none(), st.floats(),
-                           st.sampled_from(["M1", "g", "gravity", "mu", "gradient_mu", "L1",
+                           st.sampled_from(["M1", "g", "gravity", "mu", "central_mu", "L1",
                                             "accel_fraction", "profile", ""])), 40)
     for bad in names:
         if isinstance(bad, str) and bad in rrplane.DERIVATIVE_PARAMS:

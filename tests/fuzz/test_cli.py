@@ -56,7 +56,7 @@ FIXED = [
     ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--duration", "0.5",
      "--profile", "trapezoidal"],
     ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--platform", "free",
-     "--inertia", "1e-12", "--frame", "inertial"],
+     "--inertia", "1e-12", "--axes", "inertial"],
     ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--platform", "free",
      "--inertia", "1e12", "--omega", "1e300"],
     ["animate", "--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3", "--dpi", "4"],
@@ -112,7 +112,7 @@ TOMLS = [
     "threads = 0\n" + BASE_TOML, "threads = 100000\n" + BASE_TOML,
     "chunk_size = 99999999999999999999\n" + BASE_TOML, "not toml [[[",
     BASE_TOML.replace("l1 = 1.0", "l1 = -1.0"), BASE_TOML.replace("l1 = 1.0", "l1 = true"),
-    "kind = \"forward\"\n" + BASE_TOML + "[forward]\nmethod = \"rk4\"\nrtol = nan\n",
+    "dynamics = \"forward\"\n" + BASE_TOML + "[forward]\nmethod = \"rk4\"\nrtol = nan\n",
     BASE_TOML + "[motion]\nprofile = \"cubic\"\n",
     BASE_TOML + "[motion]\nduration = -1.0\n",
     BASE_TOML + "[motion]\nduration = 1.0\naccel_fraction = 0.9\n",
@@ -125,14 +125,14 @@ TOMLS = [
     BASE_TOML.replace("m2 = [0.5, 1.0]", "duration = [1.0, 2.0]"),
     # issue 12: load reductions (an overflowing drive torque must not pass as a table), a free
     # platform (refused), the platform's inertia swept
-    "reductions = [\"F_peak\", \"M0_peak\"]\n[platform]\nkind = \"spin-up\"\nomega = 1.0\n"
+    "reduce = [\"F_peak\", \"M0_peak\"]\n[platform]\nkind = \"spin-up\"\nomega = 1.0\n"
     "spin_duration = 0.3\n[t]\ncount = 21\n[grid]\ninertia = [0.0, 1e308]\n",
-    "reductions = [\"M0_rms\", \"angular_impulse\", \"nonfinite\"]\nframe = \"platform\"\n"
+    "reduce = [\"M0_rms\", \"angular_impulse\", \"nonfinite\"]\nframe = \"platform\"\n"
     "[platform]\nkind = \"general\"\ninertia = 1.0\nomega_dot = 0.5\n[t]\ncount = 21\n[grid]\n"
     "omega_dot = [1.0, 1e308]\n",
-    "reductions = [\"F_peak\"]\n[platform]\nkind = \"free\"\ninertia = 2.0\n[t]\ncount = 21\n"
+    "reduce = [\"F_peak\"]\n[platform]\nkind = \"free\"\ninertia = 2.0\n[t]\ncount = 21\n"
     "[grid]\nl1 = [0.5, 1.0]\n",
-    "kind = \"forward\"\nreductions = [\"M0_peak\"]\n" + BASE_TOML,
+    "dynamics = \"forward\"\nreduce = [\"M0_peak\"]\n" + BASE_TOML,
 ]
 
 

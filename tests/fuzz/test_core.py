@@ -19,7 +19,7 @@ from .harness import Case, assert_no_failures, run_cases
 ARM = ("l1", "l2", "m1", "m2")
 LAW = ("A1", "A2", "omega0")
 PLATFORM = ("omega", "radius", "gravity_x", "gravity_y", "omega_dot", "spin_duration",
-            "gradient_mu")
+            "central_mu")
 STATES = ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2")
 INIT = ("phi1", "phi2", "dphi1", "dphi2")
 N_SMALL = [0, 1, 2, 3, 7]

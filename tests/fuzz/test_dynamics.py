@@ -49,7 +49,7 @@ def _inverse_spec() -> st.SearchStrategy[dict]:
         st.builds(lambda b, v: swap(b, "arm", {"l1": v, "l2": 1.0, "m1": v, "m2": 1.0}),
                   valid, st.sampled_from([1e-300, 5e-324, 1e200, 1e300])),
         st.builds(lambda b, r: swap(b, "platform", ("general", {"omega": 1.0, "radius": r,
-                                                               "gradient_mu": 3.986e14})),
+                                                               "central_mu": 3.986e14})),
                   valid, st.sampled_from([1e-300, 0.5, 1.0, 1.5, 2.0, 1e300])),
         st.builds(lambda b, t: swap(b, "t", t), valid,
                   st.sampled_from([np.array([0.0, 1e300]), np.linspace(0, 1e200, 5),

@@ -215,7 +215,7 @@ FREE = rrplane.Platform.free(5.0, 0.3)
 
 REFUSED = {
     # (derivatives with drives, refused here before, are computed since docs/theory.md §18.2;
-    # tests/test_drive_derivatives.py; a drive's limit is refused by name there)
+    # tests/dynamics/test_drive_derivatives.py; a drive's limit is refused by name there)
     "wrt drive limit": (lambda: rrplane.inverse_dynamics(ARMD, ROT, P2P, T, wrt="torque_max1"),
                         "wrt"),
     "free inverse": (lambda: rrplane.inverse_dynamics(ARMD, FREE, CYC, T), "drives"),
@@ -241,7 +241,7 @@ REFUSED = {
     "min_duration omega_dot": (lambda: rrplane.min_duration(ARMD, PLATFORMS["general"], P2P),
                                "omega_dot"),
     "regressor central field": (lambda: rrplane.regressor(BARE, PLATFORMS["station"], P2P, T),
-                                "gradient_mu"),
+                                "central_mu"),
     "Regressor.torques NaN": (lambda: rrplane.regressor(BARE, ROT, P2P, T).torques(
         [np.nan, 1.0, 1.0, 1.0]), "pi"),
 }
@@ -492,6 +492,7 @@ def test_derivatives_with_loads_out_and_frames_are_central_differences(name: str
 # drive_reductions given what a user has at hand
 
 
+@pytest.mark.filterwarnings("ignore:drive_reductions.t, drives, series. is deprecated")
 def test_drive_reductions_refuses_what_is_not_a_result_with_drives() -> None:
     """Found here: a mapping without tau1 was a KeyError, drives=(1, 2) an AttributeError, a
     series of another length a core message about 'length 0'."""
@@ -508,9 +509,9 @@ def test_drive_reductions_refuses_what_is_not_a_result_with_drives() -> None:
     with pytest.raises(rrplane.ParameterError, match="text"):
         rrplane.drive_reductions(T, d, {**series, "w1": "fast"})
     r = rrplane.inverse_dynamics(ARMD, ROT, P2P, T)
-    red = rrplane.drive_reductions(T, d, {k: getattr(r, k) for k in ("tau1", "tau2", "w1", "w2")})
-    assert float(red["tau1_peak"]) == float(np.max(np.abs(r.tau1)))
-    assert float(red["margin"]) == pytest.approx(min(2.0 / np.max(np.abs(r.tau1)),
+    red = rrplane.drive_reductions(r)
+    assert float(red.tau1_peak) == float(np.max(np.abs(r.tau1)))
+    assert float(red.margin) == pytest.approx(min(2.0 / np.max(np.abs(r.tau1)),
                                                      1.0 / np.max(np.abs(r.tau2))), rel=1e-14)
 
 
@@ -527,15 +528,17 @@ def test_simulate_with_drives_follows_the_inverse_dynamics_torques(plat: str) ->
     r = rrplane.inverse_dynamics(arm, p, P2P, t)
     s0 = P2P.states(t)
     kw = dict(q0=(0.3, 0.2), dq0=(0.0, 0.0), rtol=1e-11, atol=1e-12)
-    sim = rrplane.simulate(arm, p, rrplane.SampledTorque(t, r.M1, r.M2, kind="cubic"), t, **kw)
+    sim = rrplane.simulate(arm, p, rrplane.SampledTorque(t, r.M1, r.M2, interpolation="cubic"),
+                           t, **kw)
     assert np.max(np.abs(sim.phi1 - s0.phi1)) < 1e-6
     assert np.max(np.abs(sim.phi2 - s0.phi2)) < 1e-6
     bars = rrplane.inverse_dynamics(rrplane.Arm(0.8, 0.6, 1.2, 0.7), p, P2P, t)
-    off = rrplane.simulate(arm, p, rrplane.SampledTorque(t, bars.M1, bars.M2, kind="cubic"), t,
-                           **kw)
+    off = rrplane.simulate(arm, p, rrplane.SampledTorque(t, bars.M1, bars.M2,
+                                                         interpolation="cubic"), t, **kw)
     assert np.max(np.abs(off.phi1 - s0.phi1)) > 1e-3
 
 
+@pytest.mark.filterwarnings("ignore:drive_reductions.t, drives, series. is deprecated")
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
 @pytest.mark.parametrize("key", ["tau1", "tau2", "w1", "w2"])
 def test_drive_reductions_refuse_a_non_finite_series(key: str, bad: float) -> None:

@@ -24,7 +24,7 @@ PLATFORMS = st.sampled_from([
     ("general", {"omega": 1.0, "omega_dot": 0.7, "radius": 0.4, "gravity": (0.3, -9.8),
                  "inertia": 2.0}),
     ("general", {"omega": np.array([0.5, 1.0, 2.0]), "radius": 1.5}),
-    ("general", {"omega": 1.0, "radius": 1.0, "gradient_mu": 3.986e14}),
+    ("general", {"omega": 1.0, "radius": 1.0, "central_mu": 3.986e14}),
 ])
 MOTIONS = st.one_of(
     st.builds(lambda kw: ("cycloidal", kw), s.valid_law()),

@@ -16,7 +16,7 @@ ARM = {"l1": 1.0, "l2": 1.2, "m1": 1.0, "m2": 0.8}
 PLATFORM = {"omega": 0.5, "radius": 0.3, "gravity": (0.0, -9.81)}
 LAW = {"A1": 1.0, "A2": 2.0, "omega0": 2 * np.pi}
 NAMES = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload", "omega", "omega_dot",
-         "radius", "gravity_x", "gravity_y", "spin_duration", "gradient_mu", "A1", "A2",
+         "radius", "gravity_x", "gravity_y", "spin_duration", "central_mu", "A1", "A2",
          "omega0")
 #: Valid values of each name (the physical domain), 1-3 of them.
 VALID = {
@@ -24,7 +24,7 @@ VALID = {
     "c1": [0.2, 0.4], "c2": [0.3], "J1": [0.05, 0.1], "J2": [0.1, 0.2], "payload": [0.0, 0.5],
     "omega": [0.0, 1.0, -2.0], "omega_dot": [0.0, 0.3], "radius": [0.0, 2.0],
     "gravity_x": [0.0, -9.81], "gravity_y": [-9.81, 1.0], "spin_duration": [0.5, 1.0],
-    "gradient_mu": [1.0, 3.0], "A1": [0.5, 1.0], "A2": [2.0, -1.0], "omega0": [3.0, 6.0],
+    "central_mu": [1.0, 3.0], "A1": [0.5, 1.0], "A2": [2.0, -1.0], "omega0": [3.0, 6.0],
 }
 
 

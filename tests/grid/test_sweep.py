@@ -235,7 +235,7 @@ def test_import_rrplane_stays_light() -> None:
         ({"grid": {"altitude": [1e5]}}, "station"),
         ({"grid": {"omega0": [0.0]}}, "omega0"),
         ({"grid": ["m2"]}, "mapping"),
-        ({"kind": "sideways"}, "kind"),
+        ({"dynamics": "sideways"}, "dynamics"),
         ({"frame": "rotating"}, "frame"),
         ({"reduce": ["M3_peak"]}, "M3_peak"),
         ({"reduce": []}, "at least one"),
@@ -454,14 +454,14 @@ def test_sweep_killed_mid_way_resumes_and_matches(tmp_path: Path,
 
 
 # --------------------------------------------------------------------------------------------
-# kind="forward"
+# dynamics="forward"
 
 
 def test_forward_feedforward_planned_for_a_fixed_platform_drifts_with_omega() -> None:
     t = np.linspace(0.0, 1.0, 101)
     torque = Feedforward(LAW, platform=Platform.fixed())
     omega = [0.0, 0.2, 1.0]
-    ds = sweep(ARM, Platform.fixed(), None, t, {"omega": omega}, kind="forward", torque=torque,
+    ds = sweep(ARM, Platform.fixed(), None, t, {"omega": omega}, dynamics="forward", torque=torque,
                chunk_size=2)
     assert list(ds.data_vars) == list(FORWARD_REDUCTIONS)
     assert ds.attrs["kind"] == "forward" and "frame" not in ds.attrs
@@ -488,7 +488,7 @@ def test_forward_sweeps_the_reference_law_and_the_arm() -> None:
     torque = Tracking(LAW, kp=400.0, kd=40.0, platform=Platform.fixed())
     grid = {"A2": [1.0, 3.0], "m2": [0.9, 1.8]}
     opts = {"method": "rk4", "step": 0.005}
-    ds = sweep(ARM, Platform.rotating(0.5), LAW, t, grid, kind="forward", torque=torque,
+    ds = sweep(ARM, Platform.rotating(0.5), LAW, t, grid, dynamics="forward", torque=torque,
                simulate_options=opts, reduce=["phi2_err_peak", "phi2_final"])
     assert list(ds.data_vars) == ["phi2_err_peak", "phi2_final"]
     assert ds.attrs["simulate_method"] == "rk4"
@@ -504,15 +504,15 @@ def test_forward_sweeps_the_reference_law_and_the_arm() -> None:
 
 def test_forward_free_motion_and_sampled_torques() -> None:
     t = np.linspace(0.0, 0.5, 26)
-    free = sweep(ARM, Platform.fixed(), LAW, t, {"omega": [0.0, 1.0]}, kind="forward",
+    free = sweep(ARM, Platform.fixed(), LAW, t, {"omega": [0.0, 1.0]}, dynamics="forward",
                  torque=None)
     # at rest on the law's start (phi = 0): a fixed platform leaves the arm at rest
     assert free["phi1_final"].values[0] == 0.0
     assert free["phi1_err_peak"].values[0] == pytest.approx(
         np.max(np.abs(LAW.states(t).phi1)), rel=1e-12)
     plan = inverse_dynamics(ARM, Platform.fixed(), LAW, t)
-    sampled = SampledTorque(t, plan.M1, plan.M2, kind="cubic")
-    ds = sweep(ARM, Platform.fixed(), LAW, t, {"m1": [1.2, 2.4]}, kind="forward",
+    sampled = SampledTorque(t, plan.M1, plan.M2, interpolation="cubic")
+    ds = sweep(ARM, Platform.fixed(), LAW, t, {"m1": [1.2, 2.4]}, dynamics="forward",
                torque=sampled)
     assert ds["phi1_err_peak"].values[0] < 1e-3 < ds["phi1_err_peak"].values[1]
 
@@ -521,16 +521,16 @@ def test_forward_bad_arguments() -> None:
     t = np.linspace(0.0, 1.0, 11)
     with pytest.raises(ParameterError, match="differ"):
         sweep(ARM, PLATFORM, Cycloidal(1.0, 3.0, 2 * math.pi), t, {"m2": [1.0]},
-              kind="forward", torque=Feedforward(LAW))
+              dynamics="forward", torque=Feedforward(LAW))
     with pytest.raises(ParameterError, match="reference"):
-        sweep(ARM, PLATFORM, None, t, {"m2": [1.0]}, kind="forward", torque=None)
+        sweep(ARM, PLATFORM, None, t, {"m2": [1.0]}, dynamics="forward", torque=None)
     with pytest.raises(ParameterError, match="unknown option 'tol'"):
-        sweep(ARM, PLATFORM, LAW, t, {"m2": [1.0]}, kind="forward", torque=None,
+        sweep(ARM, PLATFORM, LAW, t, {"m2": [1.0]}, dynamics="forward", torque=None,
               simulate_options={"tol": 1e-3})
     with pytest.raises(ParameterError, match="simulate_options"):
         sweep(ARM, PLATFORM, LAW, t, {"m2": [1.0]}, simulate_options={"rtol": 1e-3})
     with pytest.raises(ParameterError, match="torque"):
-        sweep(ARM, PLATFORM, LAW, t, {"m2": [1.0]}, kind="forward", torque="feedforward")
+        sweep(ARM, PLATFORM, LAW, t, {"m2": [1.0]}, dynamics="forward", torque="feedforward")
 
 
 # --------------------------------------------------------------------------------------------
@@ -540,7 +540,7 @@ def test_forward_bad_arguments() -> None:
 CONFIG = """
 # a small sweep: 3 masses x 4 platform rates
 frame = "inertial"
-reductions = ["M1_peak", "M2_peak", "work"]
+reduce = ["M1_peak", "M2_peak", "work"]
 chunk_size = 5
 
 [arm]
@@ -602,7 +602,7 @@ def test_cli_sweep_writes_the_store_and_prints_a_summary(tmp_path: Path) -> None
 def test_cli_forward_config(tmp_path: Path) -> None:
     config = tmp_path / "forward.toml"
     config.write_text(textwrap.dedent("""
-        kind = "forward"
+        dynamics = "forward"
         [platform]
         kind = "rotating"
         [t]
@@ -621,7 +621,7 @@ def test_cli_forward_config(tmp_path: Path) -> None:
     assert code == 0, err
     t = np.linspace(0.0, 0.5, 21)
     want = sweep(Arm(1.0, 1.0, 1.0, 1.0), Platform.rotating(1.0), LAW, t, {"omega": [0.0, 1.0]},
-                 kind="forward", torque=Feedforward(LAW, platform=Platform.fixed()),
+                 dynamics="forward", torque=Feedforward(LAW, platform=Platform.fixed()),
                  simulate_options={"method": "rk4"})
     assert identical(open_sweep(store), want)
     assert "phi1_err_peak" in out and "forward dynamics" in out
@@ -635,8 +635,8 @@ def test_cli_forward_config(tmp_path: Path) -> None:
         ("[grid]\nm2 = {start = 1.0, stop = 2.0}\n", "missing num"),
         ("[arm]\nl3 = 1.0\n", "unknown key 'l3'"),
         ("[platform]\nkind = \"fixed\"\nomega = 1.0\n", "does not apply"),
-        ("kind = \"inverse\"\n[forward]\ntorque = \"none\"\n", "only for kind"),
-        ("reductions = [\"M9\"]\n", "M9"),
+        ("dynamics = \"inverse\"\n[forward]\ntorque = \"none\"\n", "only for dynamics"),
+        ("reduce = [\"M9\"]\n", "M9"),
         ("[t]\nstart = 1.0\nstop = 0.5\n", "greater than"),
         ("[grid]\nm2 = [1.0, -2.0]\n", "m2"),
         ("frame = \n", "not valid TOML"),
@@ -720,7 +720,7 @@ def test_a_chunk_error_names_its_designs_and_keeps_the_core_error_fields() -> No
     law, t = Cycloidal(1.0, 2.0, 2 * np.pi), np.linspace(0, 1, 11)
     with pytest.raises(rrplane.IntegrationError) as info:
         sweep(Arm(1.0, 1.0, 1.0, 1.0), Platform.rotating(1.0), law, t,
-              {"omega": [1.0, 1e200]}, kind="forward", torque=None, chunk_size=1)
+              {"omega": [1.0, 1e200]}, dynamics="forward", torque=None, chunk_size=1)
     e = info.value
     assert str(e).startswith("designs 1..1 of the sweep: ")
     assert (e.index, e.t) == (0, 0.0) and "omega = 1e200" in e.reason

@@ -229,7 +229,7 @@ def test_chunking_threads_and_a_store_give_the_same_gradients(tmp_path: Path) ->
     with pytest.raises(SW.SweepStoreError):
         rrplane.sweep(arm, platform, motion, t, grid, chunk_size=5, store=tmp_path / "s.zarr",
                       reduce=kw["reduce"], wrt=["m2"])
-    # (the Dask path: tests/test_sweep_dask.py)
+    # (the Dask path: tests/grid/test_sweep_dask.py)
 
 
 def test_toml_and_cli_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -237,7 +237,7 @@ def test_toml_and_cli_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[s
 
     path = tmp_path / "s.toml"
     path.write_text("""
-reductions = ["M1_rms", "M2_peak", "nonfinite"]
+reduce = ["M1_rms", "M2_peak", "nonfinite"]
 wrt = ["m2", "omega"]
 [platform]
 kind = "rotating"
@@ -297,7 +297,7 @@ def test_refusals_name_the_parameter() -> None:
     refused("altitude is a station's", wrt=["altitude"])
     states = motion.states(t)
     refused("explicit joint states", motion=states, wrt=["A1"])
-    refused("forward sweep has no gradients", kind="forward",
+    refused("forward sweep has no gradients", dynamics="forward",
             torque=rrplane.Feedforward(motion), wrt=["m2"])
     drives = (rrplane.Drive(50.0, 1e-4), rrplane.Drive(30.0, 1e-4))
     refused("drive trains", arm=rrplane.Arm(1.1, 0.8, 2.0, 0.9, drives=drives), wrt=["m2"])

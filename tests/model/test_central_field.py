@@ -1,4 +1,4 @@
-"""The gravity gradient: ``Platform.station(..., field="central")`` and ``gradient_mu``.
+"""The gravity gradient: ``Platform.station(..., field="central")`` and ``central_mu``.
 
 The exact central field ``-mu r/|r|^3`` on every element of each bar, minus the uniform field
 ``-mu/R^2`` toward the centre that the paper keeps, adds generalized forces the core integrates
@@ -10,7 +10,7 @@ it is homogeneous) and the payload as a point mass at B. Here:
   written from first principles with Earth-centred positions (exact at that precision);
   rule: ``max |M_core - M_mp| <= 1e-9 max(|M1_mp|, |M2_mp|)`` per sample;
 * the routes by which the API exposes the gradient agree: a platform at rest with the gradient
-  alone, the station's ``terms["gradient"]``, the station with the central field minus the
+  alone, the station's ``terms["central_field"]``, the station with the central field minus the
   station with the uniform one, and the two formulations;
 * to leading order the gradient is the Hill-frame tidal potential
   ``-(W^2/2) sum dm (2 x^2 - y^2)`` (x radial, ``W^2 = mu/R^3``), the relative difference
@@ -82,7 +82,7 @@ def at_rest(phi1: Array, phi2: Array) -> JointStates:
 def gradient_alone(radius: float, mu: float = MU) -> Platform:
     """A platform that does not turn, with no uniform field: its only force is the gradient of
     a body at distance ``radius`` from O."""
-    return Platform(0.0, radius, (0.0, 0.0), gradient_mu=mu)
+    return Platform(0.0, radius, (0.0, 0.0), central_mu=mu)
 
 
 def core_gradient(bars: Bars, radius: float, phi1: Array, phi2: Array,
@@ -158,10 +158,10 @@ def _station_states(rng: np.random.Generator, n: int) -> JointStates:
 
 
 def test_station_terms_have_a_gradient_entry() -> None:
-    """``.terms["gradient"]`` of the central-field station is the gradient alone (the torques of
-    the arm at rest on :func:`gradient_alone`, same angles), the other terms are those of the
-    uniform station, and the terms add up to M1, M2 (1e-12 of the largest term).
-    Measured: terms['gradient'] equals the gradient alone bitwise."""
+    """``.terms["central_field"]`` of the central-field station is the gradient alone (the
+    torques of the arm at rest on :func:`gradient_alone`, same angles), the other terms are those
+    of the uniform station, and the terms add up to M1, M2 (1e-12 of the largest term).
+    Measured: terms['central_field'] equals the gradient alone bitwise."""
     rng = np.random.default_rng(7)
     bars = random_bars(rng, "payload")
     st = _station_states(rng, 40)
@@ -170,18 +170,18 @@ def test_station_terms_have_a_gradient_entry() -> None:
                                frame="platform")
     uniform = inverse_dynamics(bars.arm(), Platform.station(400e3), st, t, frame="platform")
     assert central.terms is not None and uniform.terms is not None
-    assert "gradient" in rrplane.TERM_NAMES
+    assert "central_field" in rrplane.TERM_NAMES
     assert set(central.terms) == set(rrplane.TERM_NAMES)
     alone = core_gradient(bars, R_LEO, st.phi1, st.phi2)
-    g = central.terms["gradient"]
+    g = central.terms["central_field"]
     rel = per_sample_rel(np.stack([g.M1, g.M2]), alone)
-    print(f"terms['gradient'] vs the gradient alone: {rel:.2e}")
+    print(f"terms['central_field'] vs the gradient alone: {rel:.2e}")
     assert rel <= 1e-13
     for name in rrplane.TERM_NAMES:
-        if name != "gradient":
+        if name != "central_field":
             np.testing.assert_array_equal(central.terms[name].M1, uniform.terms[name].M1)
             np.testing.assert_array_equal(central.terms[name].M2, uniform.terms[name].M2)
-    np.testing.assert_array_equal(uniform.terms["gradient"].M1, 0.0)
+    np.testing.assert_array_equal(uniform.terms["central_field"].M1, 0.0)
     scale = max(float(np.max(np.abs(v.M1))) for v in central.terms.values())
     for m in ("M1", "M2"):
         total = sum(getattr(v, m) for v in central.terms.values())
@@ -226,10 +226,10 @@ def test_two_formulations_agree_with_the_gradient() -> None:
 
 
 def test_station_parameters_with_the_central_field() -> None:
-    """``field="central"`` changes only ``gradient_mu`` (to mu); the uniform part stays."""
+    """``field="central"`` changes only ``central_mu`` (to mu); the uniform part stays."""
     a = Platform.station(400e3)
     b = Platform.station(400e3, field="central")
-    assert float(a.gradient_mu) == 0.0 and float(b.gradient_mu) == MU
+    assert float(a.central_mu) == 0.0 and float(b.central_mu) == MU
     assert (a.omega, a.radius, a.gravity) == (b.omega, b.radius, b.gravity)
 
 
@@ -303,7 +303,7 @@ def own_jacobi(bars: Bars, platform: Platform, r: rrplane.SimulationResult,
             mpf = mpmath.mpf
             h = closed_form.jacobi(coef, mpf(w), mpf(big_r), gx, gy, mpf(p1), mpf(p2), mpf(d1),
                                    mpf(d2), sin=mpmath.sin, cos=mpmath.cos)
-        out[n] = float(h) + mp_gradient(bars, big_r, float(platform.gradient_mu), p1, p2)[2]
+        out[n] = float(h) + mp_gradient(bars, big_r, float(platform.central_mu), p1, p2)[2]
     return out
 
 
@@ -413,11 +413,11 @@ def test_sweep_carries_the_gradient(frame: str) -> None:
 def test_gradient_needs_a_radius() -> None:
     """A gradient with O on the body's centre is refused, naming the radius."""
     with pytest.raises(ParameterError, match=r"^radius = 0"):
-        Platform(gradient_mu=1e14)
-    with pytest.raises(ParameterError, match=r"^gradient_mu = -1"):
-        Platform(radius=1.0, gradient_mu=-1.0)
-    with pytest.raises(ParameterError, match=r"^gradient_mu = (inf|nan)"):
-        Platform(radius=1.0, gradient_mu=math.inf)
+        Platform(central_mu=1e14)
+    with pytest.raises(ParameterError, match=r"^central_mu = -1"):
+        Platform(radius=1.0, central_mu=-1.0)
+    with pytest.raises(ParameterError, match=r"^central_mu = (inf|nan)"):
+        Platform(radius=1.0, central_mu=math.inf)
 
 
 def test_station_field_must_be_uniform_or_central() -> None:

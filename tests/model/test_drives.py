@@ -2,7 +2,8 @@
 
 * the rotors' Lagrangian with their absolute rates, derived in SymPy
   (rrplane.symbolic.derive_drives) and added to the arm's (rrplane.symbolic.derive), for every
-  platform kind: 1e-12 of the case's largest torque (the rule of tests/test_symbolic_oracle.py);
+  platform kind: 1e-12 of the case's largest torque (the rule of
+  tests/dynamics/test_symbolic_oracle.py);
 * forward dynamics with rotors: the motors' work against the change of H (1e-10 J), and the
   trajectory against SciPy integrating the SymPy equations;
 * on a fixed platform, the reflected-inertia special case against Pinocchio's armature for motor 1
@@ -243,18 +244,40 @@ def test_reductions_and_margin() -> None:
     law = rrplane.Cycloidal(1.0, 2.0, 2 * math.pi)
     t = np.linspace(0, 1, 201)
     res = rrplane.inverse_dynamics(Arm(**ARM, drives=(d1, d2)), platform, law, t)
-    red = rrplane.drive_reductions(t, (d1, d2), {k: getattr(res, k) for k in
-                                                 ("tau1", "tau2", "w1", "w2")})
-    assert set(red) == set(rrplane.DRIVE_REDUCTIONS)
+    red = rrplane.drive_reductions(res)
+    assert tuple(red.as_dict()) == rrplane.DRIVE_REDUCTIONS
     w = np.full(t.size, t[1] - t[0])
     w[[0, -1]] /= 2
     rms1 = math.sqrt(float(np.sum(w * res.tau1**2)) / (t[-1] - t[0]))
-    assert red["tau1_rms"] == pytest.approx(rms1, rel=1e-13)
-    assert red["tau2_peak"] == pytest.approx(np.max(np.abs(res.tau2)), rel=1e-15)
-    assert red["w1_peak"] == pytest.approx(np.max(np.abs(res.w1)), rel=1e-15)
-    ratios = [2.0 / red["tau1_peak"], 1.0 / red["tau2_peak"], 200.0 / red["w1_peak"],
-              150.0 / red["w2_peak"], 1.0 / rms1]
-    assert red["margin"] == pytest.approx(min(ratios), rel=1e-13)
+    assert red.tau1_rms == pytest.approx(rms1, rel=1e-13)
+    assert red.tau2_peak == pytest.approx(np.max(np.abs(res.tau2)), rel=1e-15)
+    assert red.w1_peak == pytest.approx(np.max(np.abs(res.w1)), rel=1e-15)
+    ratios = [2.0 / red.tau1_peak, 1.0 / red.tau2_peak, 200.0 / red.w1_peak,
+              150.0 / red.w2_peak, 1.0 / rms1]
+    assert red.margin == pytest.approx(min(ratios), rel=1e-13)
+
+
+def test_drive_reductions_old_call_warns_and_agrees() -> None:
+    """The old call ``drive_reductions(t, drives, series)`` and dict access still work one
+    release, with a DeprecationWarning naming the new spelling, and give the same bits."""
+    d1 = Drive(gear=20.0, torque_max=2.0, speed_max=200.0)
+    d2 = Drive(gear=12.0, torque_max=1.0)
+    t = np.linspace(0, 1, 51)
+    res = rrplane.inverse_dynamics(Arm(**ARM, drives=(d1, d2)), Platform.rotating(1.0),
+                                   rrplane.Cycloidal(1.0, 2.0, 2 * math.pi), t)
+    new = rrplane.drive_reductions(res)
+    with pytest.warns(DeprecationWarning, match=r"drive_reductions\(result\)"):
+        old = rrplane.drive_reductions(t, (d1, d2), {k: getattr(res, k)
+                                                     for k in ("tau1", "tau2", "w1", "w2")})
+    with pytest.warns(DeprecationWarning, match=r"\.margin"):
+        assert old["margin"] == new.margin
+    for k in rrplane.DRIVE_REDUCTIONS:
+        np.testing.assert_array_equal(getattr(old, k), getattr(new, k))
+    with pytest.raises(rrplane.ParameterError, match="no drive trains"):
+        rrplane.drive_reductions(rrplane.inverse_dynamics(Arm(**ARM), Platform.fixed(),
+                                                          rrplane.Cycloidal(1.0, 2.0, 1.0), t))
+    with pytest.raises(rrplane.ParameterError, match="expected an InverseResult"):
+        rrplane.drive_reductions({"tau1": 1.0})
 
 
 @pytest.mark.parametrize(("kw", "name", "value"), [
@@ -308,7 +331,8 @@ def test_motor_work_equals_the_change_of_h_with_rotors(platform: Platform) -> No
     drives = (Drive(gear=30.0, rotor_inertia=4e-4), Drive(gear=20.0, rotor_inertia=2e-4))
     arm = Arm(**ARM, drives=drives)
     ts = np.linspace(0.0, 2.0, 9)
-    torque = rrplane.SampledTorque(ts, 3.0 * np.sin(3 * ts), -1.5 * np.cos(2 * ts), kind="cubic")
+    torque = rrplane.SampledTorque(ts, 3.0 * np.sin(3 * ts), -1.5 * np.cos(2 * ts),
+                                   interpolation="cubic")
     t = np.linspace(0.0, 2.0, 41)
     r = rrplane.simulate(arm, platform, torque, t, q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-13,
                          atol=1e-13)
@@ -362,7 +386,7 @@ def test_simulate_with_rotors_against_scipy_on_the_sympy_equations() -> None:
     m1s, m2s = 2.0 * np.sin(3 * ts), -1.0 * np.cos(2 * ts)
     arm = Arm(**ARM, drives=(Drive(gear=30.0, rotor_inertia=4e-4),
                              Drive(gear=20.0, rotor_inertia=2e-4)))
-    r = rrplane.simulate(arm, plat, rrplane.SampledTorque(ts, m1s, m2s, kind="cubic"), t,
+    r = rrplane.simulate(arm, plat, rrplane.SampledTorque(ts, m1s, m2s, interpolation="cubic"), t,
                          q0=(0.2, -0.4), dq0=(0.5, -1.0), rtol=1e-12, atol=1e-12)
     # The sampled torque's cubic interpolation (3001 samples) differs from the exact sines by
     # ~1e-11 N m; the trajectories agree far below the rotors' effect (checked > 1e-3 above).
@@ -402,7 +426,7 @@ def test_loads_with_rotors_balance_the_angular_momentum_about_the_axis(frame: st
     law = rrplane.PointToPoint(1.0, -1.5, 1.2, profile="poly4567", phi10=0.2, phi20=0.5)
     t = np.linspace(0.0, 1.2, 4001)
     r = rrplane.inverse_dynamics(arm, platform, law, t, frame=frame, loads=True)
-    k = rrplane.kinematics(arm, platform, law, t, frame="inertial")
+    k = rrplane.kinematics(arm, platform, law, t, axes="inertial")
     s = law.states(t)
     w = 1.3
 

@@ -188,7 +188,7 @@ def test_inverse_torques_drive_the_free_platform_along_the_law() -> None:
     inv = rrplane.inverse_dynamics(_arm(a), _platform(a, 0.4), law, fine)
     t = fine[::200]
     sim = rrplane.simulate(_arm(a), _platform(a, 0.4),
-                           rrplane.SampledTorque(fine, inv.M1, inv.M2, kind="cubic"), t,
+                           rrplane.SampledTorque(fine, inv.M1, inv.M2, interpolation="cubic"), t,
                            **TIGHT)
     st = law.states(t)
     assert np.max(np.abs(sim.phi1 - st.phi1)) < 1e-6
@@ -230,7 +230,8 @@ def test_properties_over_sources_and_arms(inertia: float, radius: float, omega: 
     t = np.linspace(0.0, 1.5, 31)
     torque: rrplane.model.TorqueSource = {
         "none": None,
-        "sampled": rrplane.SampledTorque(t, np.sin(3 * t), 0.5 * np.cos(2 * t), kind="cubic"),
+        "sampled": rrplane.SampledTorque(t, np.sin(3 * t), 0.5 * np.cos(2 * t),
+                                         interpolation="cubic"),
         "feedforward": rrplane.Feedforward(law, platform=rrplane.Platform.rotating(omega)),
         "tracking": rrplane.Tracking(law, kp=100.0, kd=20.0),
     }[source]
@@ -290,7 +291,7 @@ def test_negative_inertia_is_refused_everywhere() -> None:
 
 
 @pytest.mark.parametrize("name,value", [("omega_dot", 0.1), ("spin_duration", 2.0),
-                                        ("gradient_mu", 1e14)])
+                                        ("central_mu", 1e14)])
 def test_a_free_platform_refuses_a_rate_law(name: str, value: float) -> None:
     with pytest.raises(rrplane.ParameterError, match=name):
         rrplane.Platform(radius=1e7, inertia=1.0, kind="free", **{name: value})

@@ -8,8 +8,8 @@ Checks:
   ``pinocchio_torques(..., payload=)``) and against the SymPy oracle (the payload's kinetic
   and potential energy in the inertial-frame Lagrangian, symbol ``mp``), in both frames, on
   fixed, rotating, general (W' != 0, R > 0, a field) and station platforms, to the rules of
-  tests/test_pinocchio.py (1e-10 S plus the station allowance) and
-  tests/test_symbolic_oracle.py (1e-12 S), S the largest |M| of a case;
+  tests/dynamics/test_pinocchio.py (1e-10 S plus the station allowance) and
+  tests/dynamics/test_symbolic_oracle.py (1e-12 S), S the largest |M| of a case;
 * the payload is equivalent to a heavier bar AB with its centre and inertia moved by the
   parallel-axis theorem (uniform fields; the gravity gradient sees the payload as a point);
 * ``payload=0`` is the arm without payload; forward dynamics conserves the Jacobi integral
@@ -117,7 +117,7 @@ def pinocchio(d: Design, st: JointStates) -> Array:
 
 def design_allowance(d: Design) -> float:
     """Pinocchio's own rounding on the station, with Earth-centred lever arms: 2 eps v^2 m,
-    v = W R the orbital speed, m the arm's whole mass (tests/test_pinocchio.py's rule, the
+    v = W R the orbital speed, m the arm's whole mass (tests/dynamics/test_pinocchio.py's rule, the
     payload's mass included)."""
     return station_allowance(d.omega, d.radius, d.m1 + d.m2 + d.payload)
 

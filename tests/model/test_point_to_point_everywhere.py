@@ -119,7 +119,7 @@ def test_forward_sweep_over_start_angles_follows_each_move() -> None:
     law = PointToPoint(1.0, -0.5, 0.8, profile="poly345")
     t = np.linspace(0.0, 1.0, 41)
     ds = rrplane.sweep(ARM, rrplane.Platform.rotating(0.5), None, t, {"phi10": [-1.0, 0.5]},
-                       kind="forward", torque=rrplane.Feedforward(law))
+                       dynamics="forward", torque=rrplane.Feedforward(law))
     for i, phi10 in enumerate([-1.0, 0.5]):
         assert float(ds["phi1_final"].values[i]) == pytest.approx(phi10 + 1.0, abs=1e-6)
 

@@ -10,7 +10,7 @@ The rate law (tests/oracles/motion.py, independently of the core): with
 
 * inverse dynamics against Pinocchio's RNEA with the platform joint's velocity W(t) and
   acceleration W'(t) prescribed from the formula above, both formulations, at times before,
-  during and after the spin-up (rule of tests/test_pinocchio.py: max |dM| <= 1e-10 S, S the
+  during and after the spin-up (rule of tests/dynamics/test_pinocchio.py: max |dM| <= 1e-10 S, S the
   largest |M| of the case), and against the SymPy oracle (1e-12 S);
 * the inertial and platform-frame formulations agree;
 * energy: on a spin-up platform with R > 0 (no field) the inertial mechanical energy E changes
@@ -343,7 +343,7 @@ def test_spin_up_parameters() -> None:
     p = Platform.spin_up(3.0, 2.0, radius=1.5, gravity=(0.0, -9.81))
     assert float(p.omega) == 3.0 and float(p.spin_duration) == 2.0
     assert float(p.radius) == 1.5 and p.gravity == (0.0, -9.81)
-    assert float(p.omega_dot) == 0.0 and float(p.gradient_mu) == 0.0
+    assert float(p.omega_dot) == 0.0 and float(p.central_mu) == 0.0
 
 
 @pytest.mark.parametrize("duration", [0.0, -1.0, math.inf, math.nan])

@@ -128,7 +128,7 @@ def evaluate(entry: str, platform: Platform, motion: object, t: np.ndarray) -> l
     if entry == "kinematics":
         out = []
         for frame in ("platform", "inertial"):
-            k = rrplane.kinematics(ARM, platform, motion, t, frame=frame)
+            k = rrplane.kinematics(ARM, platform, motion, t, axes=frame)
             out += [getattr(getattr(k, p), q) for p in ("A", "B", "C1", "C2")
                     for q in ("x", "y", "vx", "vy", "ax", "ay")]
         return out
@@ -410,7 +410,7 @@ def test_sweep_forward_equals_direct(source: str, where: str, knots: int, smooth
         return Feedforward(law) if source == "feedforward" else Tracking(law, 300.0, 30.0)
 
     grid = {"A1": [0.4, -1.1], "duration": [0.6, 0.9]}
-    ds = rrplane.sweep(ARM, platform, None, t, grid, kind="forward", torque=source_of(base),
+    ds = rrplane.sweep(ARM, platform, None, t, grid, dynamics="forward", torque=source_of(base),
                        simulate_options=options)
     assert ds.attrs["law"] == "spline"
 
@@ -452,7 +452,7 @@ def test_sweep_refuses_coefficient_axes_and_other_laws_names() -> None:
     other = SplineLaw(0.9, -1.3, DURATION, *coefficients(4, False, 99), phi10=0.2,
                       phi20=-0.4)
     with pytest.raises(rrplane.ParameterError, match="differ"):
-        rrplane.sweep(ARM, Platform.fixed(), law, times(), {"A1": [1.0]}, kind="forward",
+        rrplane.sweep(ARM, Platform.fixed(), law, times(), {"A1": [1.0]}, dynamics="forward",
                       torque=Feedforward(other))
 
 
@@ -624,9 +624,9 @@ def test_plots_of_a_spline(where: str) -> None:
         _same_figures(plot.plot_motion(law, t), plot.plot_motion(ref, t))
         _same_figures(plot.plot_motion({"spline": law}, t), plot.plot_motion({"spline": ref}, t))
         for frame in ("platform", "inertial"):
-            _same_figures(plot.plot_arm(ARM, platform, law, t, at=0.37, frame=frame,
+            _same_figures(plot.plot_arm(ARM, platform, law, t, at=0.37, axes=frame,
                                         torques=True),
-                          plot.plot_arm(ARM, platform, ref, t, at=0.37, frame=frame,
+                          plot.plot_arm(ARM, platform, ref, t, at=0.37, axes=frame,
                                         torques=True))
         _same_figures(plot.plot_torques(rrplane.inverse_dynamics(ARM, platform, law, t,
                                                                  frame="platform"), terms=True),

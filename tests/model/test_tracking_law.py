@@ -43,7 +43,7 @@ PLATFORMS = {
     "general": Platform(1.3, 2.0, (0.7, -9.81), omega_dot=0.4),
     "spin-up": Platform.spin_up(2.0, 0.6, radius=1.0, gravity=(0.3, -2.0)),
     "central": Platform(math.sqrt(MU / R_CENTRAL**3), R_CENTRAL, (-MU / R_CENTRAL**2, 0.0),
-                        gradient_mu=MU),
+                        central_mu=MU),
 }
 #: (kp, kd): underdamped (zeta = 0.2), critically damped (kd^2 = 4 kp exactly), overdamped.
 GAINS = np.array([[100.0, 4.0], [400.0, 40.0], [100.0, 50.0]])
@@ -272,7 +272,7 @@ def test_scalar_and_lane_paths_run_the_same_law() -> None:
     arm, plat, model, _, kp, kd, y0 = MISMATCHED["both-spin-up"]
     runs = []
     for mu in (0.0, 1e-30):
-        plan = Platform(2.0, 1.0, gradient_mu=mu)
+        plan = Platform(2.0, 1.0, central_mu=mu)
         runs.append(simulate(arm.arm(), plat.platform(),
                              Tracking(Cycloidal(*LAW), kp, kd, arm=model.arm(), platform=plan),
                              T, q0=y0[:2], dq0=y0[2:], method="rk4", step=1e-3))

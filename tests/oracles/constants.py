@@ -31,9 +31,10 @@ FRAMES: tuple[str, str] = ("inertial", "platform")
 """rrplane's two formulations of the inverse dynamics."""
 
 PIN_REL_TOL: float = 1e-10
-"""Pinocchio agreement, relative to the largest |M| of a case (tests/test_pinocchio.py)."""
+"""Pinocchio agreement, relative to the largest |M| of a case (tests/dynamics/test_pinocchio.py)."""
 SYMPY_REL_TOL: float = 1e-12
-"""SymPy agreement, relative to the largest |M| of a case (tests/test_symbolic_oracle.py)."""
+"""SymPy agreement, relative to the largest |M| of a case
+(tests/dynamics/test_symbolic_oracle.py)."""
 PAPER_REL_TOL: float = 1e-12
 """Agreement with the paper's printed systems, relative to the largest |M| of a sample set."""
 STATION_ERROR_FACTOR: float = 2.0

@@ -20,9 +20,9 @@ an inertial vector: it is set at each sample to ``Rot_z(theta) (gx, gy, 0)``. RN
 instantaneous, so setting it per sample is exact.
 
 Nothing here uses rrplane or the spec's closed forms: the chain is built from first principles
-and checked by hand calculations in ``tests/test_pinocchio.py``. For the station the chain is
-Earth-centred (lever arms of about 7e6 m) and RNEA cancels terms of size m v^2 (v = W R, the
-orbital speed), which leaves an absolute error of about eps m v^2: some 5e-10 of the torques at
+and checked by hand calculations in ``tests/dynamics/test_pinocchio.py``. For the station the
+chain is Earth-centred (lever arms of about 7e6 m) and RNEA cancels terms of size m v^2 (v = W R,
+the orbital speed), which leaves an absolute error of about eps m v^2: some 5e-10 of the torques at
 400 km.
 """
 
@@ -77,7 +77,7 @@ def station_platform(
 def station_allowance(omega: float, radius: float, mass: float) -> float:
     """Absolute error (N m) Pinocchio's Earth-centred kinematics may add on a station:
     ``c eps v^2 m``, v = W R the orbital speed, m the arm's whole mass, c =
-    STATION_ERROR_FACTOR (derivation and measured figures: ``tests/test_pinocchio.py``)."""
+    STATION_ERROR_FACTOR (derivation and measured figures: ``tests/dynamics/test_pinocchio.py``)."""
     return STATION_ERROR_FACTOR * EPS * (omega * radius) ** 2 * mass
 
 

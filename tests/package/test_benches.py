@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-BENCHES = Path(__file__).resolve().parents[1] / "benches"
+BENCHES = Path(__file__).resolve().parents[2] / "benches"
 
 pytest.importorskip("pinocchio")
 pytest.importorskip("scipy")

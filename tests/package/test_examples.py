@@ -17,7 +17,7 @@ import pytest
 import rrplane
 from rrplane import Arm, Cycloidal, Feedforward, Platform, Tracking
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def run(script: str, *args: str, cwd: Path) -> str:

@@ -158,7 +158,7 @@ def _sweep_grid(name: str, value: Any) -> object:
 NUMERIC: list[tuple[str, str, Callable[[str, Any], object]]] = [
     *((f"Arm.{n}", n, _arm) for n in ARM_NAMES),
     *((f"Platform.{n}", n, _platform) for n in ("omega", "radius", "gravity_x", "gravity_y",
-                                                "omega_dot", "spin_duration", "gradient_mu")),
+                                                "omega_dot", "spin_duration", "central_mu")),
     ("Platform.rotating", "omega", lambda n, v: Platform.rotating(v)),
     *((f"Platform.spin_up.{n}", n, _spin_up) for n in ("omega_final", "duration")),
     *((f"Platform.station.{n}", n, _station) for n in ("altitude", "radius", "mu",
@@ -248,7 +248,7 @@ def _count_calls() -> list[Any]:
         ("sweep", "threads", lambda v: sweep(ARM, FIXED, LAW, T, {}, threads=v)),
         ("sweep", "chunk_size", lambda v: sweep(ARM, FIXED, LAW, T, {}, chunk_size=v)),
         ("sweep.simulate_options", "max_steps",
-         lambda v: sweep(ARM, FIXED, LAW, T, {}, kind="forward", torque=Feedforward(LAW),
+         lambda v: sweep(ARM, FIXED, LAW, T, {}, dynamics="forward", torque=Feedforward(LAW),
                          simulate_options={"max_steps": v})),
     ]
     return [pytest.param(name, call, value, id=f"{entry}.{name}-{label}")
@@ -308,11 +308,12 @@ def _choice_calls() -> list[Any]:
          lambda v: inverse_dynamics(ARM, FIXED, LAW, T, frame=v)),
         ("sweep", "frame", ("inertial", "platform"),
          lambda v: sweep(ARM, FIXED, LAW, T, {}, frame=v)),
-        ("sweep", "kind", ("inverse", "forward"), lambda v: sweep(ARM, FIXED, LAW, T, {}, kind=v)),
+        ("sweep", "dynamics", ("inverse", "forward"),
+         lambda v: sweep(ARM, FIXED, LAW, T, {}, dynamics=v)),
         ("simulate", "method", ("dopri5", "dop853", "rk4"),
          lambda v: simulate(ARM, FIXED, None, T, method=v)),
-        ("SampledTorque", "kind", ("linear", "cubic"),
-         lambda v: SampledTorque([0.0, 1.0], [0.0, 1.0], [0.0, 1.0], kind=v)),
+        ("SampledTorque", "interpolation", ("linear", "cubic"),
+         lambda v: SampledTorque([0.0, 1.0], [0.0, 1.0], [0.0, 1.0], interpolation=v)),
         ("Platform.station", "field", ("uniform", "central"),
          lambda v: Platform.station(400e3, field=v)),
         ("Platform", "kind", ("general", "fixed", "rotating", "spin-up", "station"),

@@ -23,7 +23,7 @@ from rrplane.grid.config import parse_config
 from rrplane.model import build
 from rrplane.parameters import BY_NAME, PARAMETERS, PLATFORM_KINDS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 #: Constructor arguments that are spelled differently from the table (the constructor's own
 #: keyword: the table's name). Everything else must be a table name.
@@ -52,6 +52,8 @@ def _constructors() -> list[tuple[str, object]]:
 def test_every_constructor_parameter_is_in_the_table(owner: str, ctor: object) -> None:
     for name in inspect.signature(ctor).parameters:  # type: ignore[arg-type]
         if name in ("self", "motion", "arm", "platform", "feedforward"):
+            continue
+        if name in parameters.RENAMED:  # a deprecated spelling (tests/package/test_renamed.py)
             continue
         if (owner, name) in OBJECTS:  # checked through that class's constructor
             assert OBJECTS[owner, name] in [c[0] for c in _constructors()]
@@ -91,7 +93,7 @@ def test_grid_names_are_the_sweepable_parameters_with_units() -> None:
 
 VALUE = {"l1": 1.3, "l2": 0.7, "m1": 2.5, "m2": 0.4, "c1": 0.6, "c2": 0.3, "J1": 0.2, "J2": 0.05,
          "payload": 0.8, "omega": 0.9, "omega_dot": 0.05, "radius": 2.0, "gravity_x": 1.5,
-         "gravity_y": -9.81, "spin_duration": 3.0, "gradient_mu": 1e12, "altitude": 5e5,
+         "gravity_y": -9.81, "spin_duration": 3.0, "central_mu": 1e12, "altitude": 5e5,
          "mu": 3.9e14, "earth_radius": 6.4e6, "A1": 0.7, "A2": -1.2, "omega0": 3.0,
          "phi10": 0.4, "phi20": -0.3, "duration": 1.7, "profile": "poly345",
          "accel_fraction": 0.25, "kp": 50.0, "kd": 10.0, "inertia": 4.5,
@@ -129,7 +131,7 @@ def _expected_platform(kind: str, values: dict[str, float]) -> rrplane.Platform:
                             (v.get("gravity_x", 0.0), v.get("gravity_y", 0.0)),
                             omega_dot=v.get("omega_dot", 0.0),
                             spin_duration=v.get("spin_duration", 0.0),
-                            gradient_mu=v.get("gradient_mu", 0.0),
+                            central_mu=v.get("central_mu", 0.0),
                             inertia=v.get("inertia", 0.0))
 
 
@@ -138,7 +140,7 @@ def _case_values(kind: str, name: str) -> dict[str, float]:
     if kind == "spin-up":
         values.setdefault("omega", VALUE["omega"])
         values.setdefault("spin_duration", VALUE["spin_duration"])
-    if name == "gradient_mu":
+    if name == "central_mu":
         values["radius"] = 7e6
     if kind == "station" and name == "radius":
         values["radius"] = 7e6
@@ -261,7 +263,7 @@ SWEEP_VALUES = {
     "J2": [0.02, 0.08, 0.2], "payload": [0.0, 0.5, 2.0], "omega": [0.0, 0.5, 2.0],
     "omega_dot": [-0.2, 0.0, 0.3], "radius": [0.0, 1.0, 5.0], "gravity_x": [-9.81, 0.0, 2.0],
     "gravity_y": [-9.81, 0.0, 2.0], "spin_duration": [0.0, 0.5, 2.0],
-    "gradient_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6], "inertia": [0.0, 1.0, 5.0],
+    "central_mu": [0.0, 1e14, 3.986e14], "altitude": [3e5, 4e5, 1e6], "inertia": [0.0, 1.0, 5.0],
     "A1": [-1.0, 0.5, 1.0], "A2": [-2.0, 0.3, 2.0], "omega0": [np.pi, 2 * np.pi, 4 * np.pi],
     "phi10": [-1.0, 0.0, 2.0], "phi20": [-2.5, 0.3, 1.0], "duration": [0.5, 1.0, 2.0],
     "profile": ["modified_sine", "trapezoidal", "harmonic"], "accel_fraction": [0.1, 0.3, 0.5],
@@ -297,8 +299,8 @@ def _design(name: str, value: float | str
         law[name] = value
     if name == "altitude":
         platform = rrplane.Platform.station(value)
-    elif name == "gradient_mu":
-        platform = rrplane.Platform(1e-3, 7e6, gradient_mu=value)
+    elif name == "central_mu":
+        platform = rrplane.Platform(1e-3, 7e6, central_mu=value)
     else:
         g = dict(GENERAL)
         if name in ("gravity_x", "gravity_y"):
@@ -358,13 +360,13 @@ def _drive_reductions(r: rrplane.InverseResult, drives: tuple[rrplane.Drive, rrp
     return out
 
 
-@pytest.mark.parametrize("name", ["payload", "spin_duration", "gradient_mu", "J2", "altitude"])
+@pytest.mark.parametrize("name", ["payload", "spin_duration", "central_mu", "J2", "altitude"])
 def test_a_forward_sweep_over_each_name_equals_a_loop_of_simulations(name: str) -> None:
     values = np.array(SWEEP_VALUES[name])
     arm, platform, law = _design(name, float(values[1]))
     t = np.linspace(0.0, 1.0, 51)
     planned = rrplane.Feedforward(law, platform=rrplane.Platform.fixed())
-    ds = rrplane.sweep(arm, platform, None, t, {name: values}, kind="forward", torque=planned)
+    ds = rrplane.sweep(arm, platform, None, t, {name: values}, dynamics="forward", torque=planned)
     for i, v in enumerate(values):
         a, p, m = _design(name, float(v))
         sim = rrplane.simulate(a, p, rrplane.Feedforward(m, platform=rrplane.Platform.fixed()), t)
@@ -395,7 +397,7 @@ def test_plot_torques_terms_on_a_central_field_station_has_every_term() -> None:
                                  frame="platform")
     fig = plot.plot_torques(r, terms=True)
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert "gradient (field gradient)" in labels and "total" in labels  # the API name first
+    assert "central_field (field gradient)" in labels and "total" in labels  # the API name first
 
 
 def test_plot_motion_takes_a_simulation_result() -> None:

@@ -348,7 +348,7 @@ def test_simulation_of_an_extreme_rate_is_an_error(omega: float, method: str) ->
 def test_an_arm_reaching_the_centre_of_the_central_field_is_refused(reach: float,
                                                                     radius: float) -> None:
     arm = Arm(0.5 * reach, 0.5 * reach, 1.0, 1.0)
-    platform = Platform(0.0, radius * reach, (0.0, 0.0), gradient_mu=3.986e14)
+    platform = Platform(0.0, radius * reach, (0.0, 0.0), central_mu=3.986e14)
     for call in (lambda: rp.inverse_dynamics(arm, platform, LAW, T),
                  lambda: rp.simulate(arm, platform, None, T),
                  lambda: rp.sweep(arm, platform, LAW, T, {"A1": [1.0, 2.0]})):

@@ -17,7 +17,7 @@ import rrplane
 from rrplane import _core
 from rrplane.errors import IntegrationError, NonFiniteError, ParameterError
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUB = ROOT / "python" / "rrplane" / "_core.pyi"
 CLASSES = ("ArmColumns", "PlatformColumns", "LawColumns", "StateColumns", "InitialColumns",
            "TorqueColumns")

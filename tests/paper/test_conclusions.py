@@ -1,9 +1,10 @@
 """conclusions.md states only what the analysis computed: perturbed findings change the text.
 
 The findings come from rrplane itself (:func:`rrplane.paper.analyse` on a small sweep of
-:func:`rrplane.inverse_dynamics`); these tests do not check the physics (tests/test_cli.py checks
-the report's numbers against the API) but that every verdict and number of the text follows the
-:class:`~rrplane.paper.Findings` it is given: change a number and the sentence changes with it.
+:func:`rrplane.inverse_dynamics`); these tests do not check the physics
+(tests/cli/test_commands.py checks the report's numbers against the API) but that every verdict
+and number of the text follows the :class:`~rrplane.paper.Findings` it is given: change a
+number and the sentence changes with it.
 """
 
 from __future__ import annotations

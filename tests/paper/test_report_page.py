@@ -27,7 +27,7 @@ from rrplane.paper import html as page  # noqa: E402
 from rrplane.paper import write_report  # noqa: E402
 from rrplane.paper.cases import OUTPUTS  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 INSTALL = ("install them with `sh tools/install-browser` (Debian: apt-get install chromium "
            "chromium-driver)")
 

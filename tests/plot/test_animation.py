@@ -61,7 +61,7 @@ def projected(fig, ax, point: np.ndarray) -> tuple[float, float]:
 def test_a_frame_puts_the_tip_where_the_angles_say(frame: str, at: float) -> None:
     rate, radius = Rate(1.5), 0.5
     platform = rate.platform(radius=radius)
-    fig = rp.plot_arm(ARM, platform, LAW, T, at=at, frame=frame, torques=False)
+    fig = rp.plot_arm(ARM, platform, LAW, T, at=at, axes=frame, torques=False)
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
     ax = fig.axes[0]
@@ -81,7 +81,7 @@ def test_a_frame_puts_the_tip_where_the_angles_say(frame: str, at: float) -> Non
 
 
 def test_gif_has_the_frames_and_size_asked_for(tmp_path: Path) -> None:
-    out = rp.animate(ARM, Platform.rotating(1.0), LAW, T, frame="inertial", out=tmp_path / "a.gif",
+    out = rp.animate(ARM, Platform.rotating(1.0), LAW, T, axes="inertial", out=tmp_path / "a.gif",
                      frames=12, dpi=50, figsize=(6.0, 3.0))
     assert out == tmp_path / "a.gif"
     with Image.open(out) as im:
@@ -128,8 +128,8 @@ def test_bad_input(tmp_path: Path) -> None:
         rp.plot_arm(ARM, Platform.fixed(), LAW)
     with pytest.raises(ParameterError, match="frames"):
         rp.animate(ARM, Platform.fixed(), LAW, T, out=tmp_path / "a.gif", frames=0)
-    with pytest.raises(ParameterError, match="frame"):
-        rp.plot_arm(ARM, Platform.fixed(), LAW, T, frame="body")
+    with pytest.raises(ParameterError, match="axes"):
+        rp.plot_arm(ARM, Platform.fixed(), LAW, T, axes="body")
     with pytest.raises(ParameterError, match="motion"):
         rp.plot_arm(ARM, Platform.fixed(), "law", T)
 
@@ -138,7 +138,7 @@ def test_the_animate_command(tmp_path: Path, capsys) -> None:
     from rrplane.cli import main
 
     out = tmp_path / "arm.gif"
-    status = main(["animate", "--platform", "rotating", "--omega", "1.5", "--frame", "inertial",
+    status = main(["animate", "--platform", "rotating", "--omega", "1.5", "--axes", "inertial",
                    "--out", str(out), "--frames", "7", "--samples", "51", "--dpi", "40"])
     assert status == 0
     assert f"wrote {out} (7 frames, inertial frame)" in capsys.readouterr().out

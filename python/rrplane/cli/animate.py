@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from .options import (
+    Renamed,
     UsageError,
     _describe,
     add_arm_options,
@@ -41,11 +42,11 @@ def animate(args: argparse.Namespace) -> int:
 
     # the law's own description: --omega0 is None unless given (a point-to-point move has none)
     title = f"{_describe(platform)}; {describe_law(law)}"
-    where = plot.animate(arm, platform, law, t, frame=args.frame, out=out, frames=args.frames,
+    where = plot.animate(arm, platform, law, t, axes=args.axes, out=out, frames=args.frames,
                          fps=args.fps, dpi=args.dpi, title=title,
                          torques=not args.no_torques)
     count = min(args.frames, t.size)
-    print(f"wrote {where} ({count} frames, {args.frame} frame)")
+    print(f"wrote {where} ({count} frames, {args.axes} frame)")
     return 0
 
 
@@ -60,9 +61,11 @@ def _add_animate(sub: Any) -> None:
     add_arm_options(p)
     g = p.add_argument_group("output")
     add_time_options(g)
-    g.add_argument("--frame", choices=FRAMES, default="platform",
+    g.add_argument("--axes", choices=FRAMES, default="platform",
                    help="seen from the platform (default) or from the inertial frame, where "
                         "the platform turns")
+    g.add_argument("--frame", dest="axes", choices=FRAMES, action=Renamed, new="--axes",
+                   help=argparse.SUPPRESS)
     g.add_argument("--out", default="arm.gif", metavar="FILE",
                    help="the file written, .gif or .mp4 (default arm.gif)")
     g.add_argument("--frames", type=samples, default=100,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -160,6 +161,24 @@ def _add_platform_option(g: Any, key: str, prefix: str = "", what: str = "") -> 
     row = parameters.BY_NAME[key]
     g.add_argument(flag, dest=dest, type=finite, metavar=row.unit.upper().replace(" ", ""),
                    help=f"{what}{_help(key)}; applies to {', '.join(row.kinds)}")
+    for old in (o for o, n in parameters.RENAMED.items() if n == key):
+        g.add_argument(f"--{prefix}{old.replace('_', '-')}", dest=dest, type=finite,
+                       action=Renamed, new=flag, help=argparse.SUPPRESS)
+
+
+class Renamed(argparse.Action):
+    """An option's old spelling (``parameters.RENAMED``): stores the value under the new
+    option's name and says on stderr which option to write instead (kept one release)."""
+
+    def __init__(self, *args: Any, new: str, **kwargs: Any) -> None:
+        self.new = new
+        super().__init__(*args, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        print(f"{parser.prog}: warning: {option_string} is deprecated: write {self.new} (the "
+              "old option goes in the next release)", file=sys.stderr)
+        setattr(namespace, self.dest, values)
 
 
 def add_platform_options(p: argparse.ArgumentParser) -> None:

@@ -38,7 +38,7 @@ def summary(ds: Any) -> str:
 def _headline(cfg: SweepConfig, ds: Any) -> str:
     dims = " x ".join(f"{d} {n}" for d, n in ds.sizes.items()) or "one design"
     designs = math.prod(ds.sizes.values())
-    what = (f"inverse dynamics ({cfg.frame} frame)" if cfg.kind == "inverse"
+    what = (f"inverse dynamics ({cfg.frame} frame)" if cfg.dynamics == "inverse"
             else "forward dynamics")
     return (f"rrplane sweep: {designs} designs ({dims}), {cfg.t.size} samples over "
             f"[{cfg.t[0]:g}, {cfg.t[-1]:g}] s, {what}")

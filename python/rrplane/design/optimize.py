@@ -171,7 +171,7 @@ def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> t
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
                              name="platform", value=platform)
-    if np.any(np.asarray(platform.gradient_mu) != 0):
+    if np.any(np.asarray(platform.central_mu) != 0):
         raise ParameterError("platform: optimize_motion needs the derivatives of the torques, "
                              "which are not available through a central field's gravity "
                              "gradient; use Platform.station(..., field='uniform') (on the "

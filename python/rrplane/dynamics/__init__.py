@@ -10,7 +10,7 @@ drives' reductions over time). Each imports only the model below it.
 
 from .accessors import Energy, bias_forces, energy, mass_matrix
 from .derivatives import DERIVATIVE_PARAMS, Gradient
-from .drives import DRIVE_REDUCTIONS, drive_reductions
+from .drives import DRIVE_REDUCTIONS, DriveReductions, drive_reductions
 from .forward import SimulationResult, simulate
 from .inverse import (
     TERM_NAMES,
@@ -25,7 +25,8 @@ from .points import Kinematics, PointKinematics, kinematics
 
 __all__ = [
     "DERIVATIVE_PARAMS", "DRIVE_REDUCTIONS", "LOAD_NAMES", "LOAD_REDUCTIONS", "TERM_NAMES",
-    "Energy", "Equivalence", "Gradient", "InverseResult", "Kinematics", "LoadTerm", "Loads",
+    "DriveReductions", "Energy", "Equivalence", "Gradient", "InverseResult", "Kinematics",
+    "LoadTerm", "Loads",
     "PointKinematics", "SimulationResult", "TermTorques", "bias_forces", "drive_reductions",
     "energy", "equivalence", "inverse_dynamics", "kinematics", "mass_matrix", "simulate",
 ]

@@ -155,7 +155,7 @@ def check_applicable(names: tuple[str, ...], platform: Platform, motion: Any,
     if platform.kind == "free":
         raise ParameterError("wrt: derivatives are not available on a free platform (its "
                              "rate is integrated, not a law)", name="wrt", value=names)
-    if np.any(np.asarray(platform.gradient_mu) != 0):
+    if np.any(np.asarray(platform.central_mu) != 0):
         raise ParameterError("wrt: derivatives through a central field's gravity gradient are "
                              "not available; use Platform.station(..., field='uniform')",
                              name="wrt", value=names)

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -10,9 +13,9 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from .._params import as_array, as_times, broadcast_shape
 from ..errors import ParameterError, ShapeError
-from ..model.drive import Drive, as_drives, drive_columns, drive_params
+from ..model.drive import as_drives, drive_columns, drive_params
 
-__all__ = ["DRIVE_REDUCTIONS", "DRIVE_UNITS", "drive_reductions"]
+__all__ = ["DRIVE_REDUCTIONS", "DRIVE_UNITS", "DriveReductions", "drive_reductions"]
 
 #: The drives' reductions over time, in the core's order.
 DRIVE_REDUCTIONS: tuple[str, ...] = tuple(_core.DRIVE_REDUCTIONS)
@@ -33,25 +36,102 @@ DRIVE_UNITS: dict[str, tuple[str, str]] = {
 
 
 
-def drive_reductions(t: ArrayLike, drives: tuple[Drive, Drive],
-                     series: Mapping[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
+@dataclass(frozen=True, eq=False)
+class DriveReductions:
+    """The drives' reductions of an inverse-dynamics result (:func:`drive_reductions`).
+
+    Each is an array of the result's batch shape ``S``.
+
+    Parameters
+    ----------
+    tau1_peak, tau2_peak : numpy.ndarray
+        Peak ``|motor-side torque|`` of each drive (N m).
+    tau1_rms, tau2_rms : numpy.ndarray
+        RMS motor-side torque of each drive over the result's times (N m).
+    w1_peak, w2_peak : numpy.ndarray
+        Peak ``|rotor speed|`` relative to the stator (rad/s).
+    margin : numpy.ndarray
+        The smallest ratio of a drive limit to its use (dimensionless; below 1: infeasible).
+    """
+
+    tau1_peak: NDArray[np.float64]
+    tau2_peak: NDArray[np.float64]
+    tau1_rms: NDArray[np.float64]
+    tau2_rms: NDArray[np.float64]
+    w1_peak: NDArray[np.float64]
+    w2_peak: NDArray[np.float64]
+    margin: NDArray[np.float64]
+
+    def __getitem__(self, key: str) -> NDArray[np.float64]:
+        """``reductions["margin"]``: the dict access of the old ``drive_reductions``, kept one
+        release (DeprecationWarning); read the attribute."""
+        if key not in DRIVE_REDUCTIONS:
+            raise KeyError(key)
+        warnings.warn(f"drive_reductions(...)[{key!r}] is deprecated: read the attribute "
+                      f"(.{key}); the result is a DriveReductions, no longer a dict",
+                      DeprecationWarning, stacklevel=2)
+        return getattr(self, key)
+
+    def as_dict(self) -> dict[str, NDArray[np.float64]]:
+        """The reductions by name.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Every reduction, in :data:`DRIVE_REDUCTIONS`' order.
+        """
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def drive_reductions(result: Any, drives: Any = None, series: Any = None) -> DriveReductions:
     """The drives' reductions over time of an inverse-dynamics result, computed in the core.
 
     Parameters
     ----------
-    t : array_like
-        The result's times (s), at least two.
-    drives : tuple of Drive
-        The arm's two drives (their limits give ``margin``).
-    series : mapping
-        ``tau1``, ``tau2``, ``w1``, ``w2`` of shape ``S + t.shape``.
+    result : InverseResult
+        A result of :func:`rrplane.inverse_dynamics` for an arm with drive trains (its
+        ``tau1``, ``tau2``, ``w1``, ``w2`` and ``drives``), with at least two times.
+    drives, series : optional
+        Deprecated: the old call ``drive_reductions(t, drives, series)`` with the times, the
+        pair of drives and a mapping of ``tau1``, ``tau2``, ``w1``, ``w2`` still works one
+        release, with a DeprecationWarning.
 
     Returns
     -------
-    dict
+    DriveReductions
         ``tau1_peak``, ``tau2_peak``, ``tau1_rms``, ``tau2_rms``, ``w1_peak``, ``w2_peak`` and
-        ``margin`` (the smallest ratio of a limit to its use; below 1: infeasible), shape S.
+        ``margin``, each of the result's batch shape ``S``.
+
+    Raises
+    ------
+    ParameterError
+        ``result`` is not an inverse-dynamics result with drives (the message says how to get
+        one), or the old call's arguments are bad.
     """
+    from .inverse import InverseResult
+
+    if isinstance(result, InverseResult):
+        if drives is not None or series is not None:
+            raise ParameterError("drive_reductions(result): give the result only (its drives "
+                                 "come with it)", name="drives", value=drives)
+        if result.drives is None or result.tau1 is None:
+            raise ParameterError("result: it has no drive trains; compute it with "
+                                 "inverse_dynamics(Arm(..., drives=(Drive(...), Drive(...))), "
+                                 "...)", name="result", value=result)
+        return _reduce(result.t, result.drives,
+                       {k: getattr(result, k) for k in ("tau1", "tau2", "w1", "w2")})
+    if drives is None and series is None:
+        raise ParameterError(f"result = {type(result).__name__}: expected an InverseResult of "
+                             "an arm with drives (rrplane.inverse_dynamics)", name="result",
+                             value=result)
+    warnings.warn("drive_reductions(t, drives, series) is deprecated: write "
+                  "drive_reductions(result) with the InverseResult of an arm with drives (the "
+                  "old call goes in the next release)", DeprecationWarning, stacklevel=2)
+    return _reduce(result, drives, series)
+
+
+def _reduce(t: ArrayLike, drives: Any, series: Any) -> DriveReductions:
+    """The reductions of the series ``tau1 tau2 w1 w2`` over ``t`` under ``drives``."""
     pair = as_drives(drives)
     if pair is None:
         raise ParameterError("drives = None: expected a pair (Drive, Drive)", name="drives",
@@ -86,4 +166,4 @@ def drive_reductions(t: ArrayLike, drives: tuple[Drive, Drive],
                                  "be finite", name=k, value=float(a[bad[0]]))
     out = _core.reduce_drives(tt, drive_columns(drives, lead), flat["tau1"], flat["tau2"],
                               flat["w1"], flat["w2"])
-    return {k: np.asarray(out[k]).reshape(lead) for k in DRIVE_REDUCTIONS}
+    return DriveReductions(**{k: np.asarray(out[k]).reshape(lead) for k in DRIVE_REDUCTIONS})

@@ -42,7 +42,8 @@ from ._out import out_arrays
 
 #: A motion law: the paper's cycloidal law or a point-to-point move.
 
-#: The solver's defaults, read from the core (``rrcore::algorithm::integrate::Tolerances::default``).
+#: The solver's defaults, read from the core
+#: (``rrcore::algorithm::integrate::Tolerances::default``).
 DEFAULT_RTOL: float = _core.DEFAULT_RTOL
 DEFAULT_ATOL: float = _core.DEFAULT_ATOL
 DEFAULT_MAX_STEPS: int = _core.DEFAULT_MAX_STEPS
@@ -238,7 +239,8 @@ def simulate(
         misjudges the steps).
     rtol, atol : float, optional
         Relative and absolute tolerances of the adaptive methods (default: the core's,
-        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`, ``rrcore::algorithm::integrate::Tolerances``).
+        :data:`DEFAULT_RTOL` and :data:`DEFAULT_ATOL`,
+        ``rrcore::algorithm::integrate::Tolerances``).
     step : float or None, optional
         RK4's step (s), at most the spacing of ``t`` (default: that spacing).
     max_step : float or None, optional
@@ -359,7 +361,7 @@ def simulate(
     res = _core.simulate(
         n, arm.columns(shape), platform.columns(shape), kind, torque_cols,
         _core.InitialColumns(**columns(initial, shape)), t, **solver,
-        cubic=isinstance(torque, SampledTorque) and torque.kind == "cubic",
+        cubic=isinstance(torque, SampledTorque) and torque.interpolation == "cubic",
         feedforward=not isinstance(torque, Tracking) or torque.feedforward,
         threads=threads, free=platform.kind == "free", model_free=model_free, output_every=every,
         **_drive(platform_torque, platform, shape),

@@ -12,11 +12,11 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from .._params import FRAMES, as_choice, as_flag, as_threads, as_times, broadcast_shape, size
 from ..errors import ParameterError
-from ..model import LAWS, Arm, Cycloidal, JointStates, Law, Platform, PointToPoint
+from ..model import LAWS, Arm, Cycloidal, Drive, JointStates, Law, Platform, PointToPoint
 from ..model._cache import one_design
 from ._out import out_arrays
 from .derivatives import Gradient, as_wrt, check_applicable, gradients
-from .loads import LOAD_NAMES, Loads, LoadTerm
+from .loads import LOAD_NAMES, Loads, LoadTerm, Terms
 
 Frame = Literal["inertial", "platform"]
 Motion = Law | JointStates
@@ -77,6 +77,9 @@ class InverseResult:
     w1, w2 : numpy.ndarray or None
         With drive trains, the rotors' speeds relative to their stators (rad/s), shape
         ``S + t.shape``; None otherwise.
+    drives : (Drive, Drive) or None
+        With drive trains, the arm's drives these were computed with (their limits give
+        :func:`rrplane.drive_reductions`'s margin); None otherwise.
     """
 
     t: NDArray[np.float64]
@@ -92,6 +95,7 @@ class InverseResult:
     tau2: NDArray[np.float64] | None = None
     w1: NDArray[np.float64] | None = None
     w2: NDArray[np.float64] | None = None
+    drives: tuple[Drive, Drive] | None = None
 
     @property
     def loads(self) -> Loads:
@@ -318,18 +322,18 @@ def inverse_dynamics(
 
     terms = None
     if frame == "platform":
-        terms = {k: TermTorques(get(f"{k}.M1"), get(f"{k}.M2")) for k in TERM_NAMES}
+        terms = Terms({k: TermTorques(get(f"{k}.M1"), get(f"{k}.M2")) for k in TERM_NAMES})
     computed = None
     if with_loads:
         load_terms = None
         if frame == "platform":
-            load_terms = {k: LoadTerm(*[get(f"{k}.{q}") for q in LOAD_NAMES])
-                          for k in TERM_NAMES}
+            load_terms = Terms({k: LoadTerm(*[get(f"{k}.{q}") for q in LOAD_NAMES])
+                                for k in TERM_NAMES})
         fx, fy, mz, m0 = (get(q) for q in LOAD_NAMES)
         computed = Loads(fx, fy, mz, m0, terms=load_terms)
-    extra = {}
+    extra: dict[str, Any] = {}
     if drives is not None:
-        extra = {k: get(k) for k in ("tau1", "tau2", "w1", "w2")}
+        extra = {k: get(k) for k in ("tau1", "tau2", "w1", "w2")} | {"drives": drives}
     grad = (gradients(n, shape, (arm_c, plat_c, motion_c), t, names, frame, with_loads, threads,
                       drive_c) if names else None)
     return InverseResult(t=t, M1=get("M1"), M2=get("M2"), frame=frame, terms=terms,

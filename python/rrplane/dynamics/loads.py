@@ -8,12 +8,13 @@ the same pass and by the same frame as the motor torques; this module only holds
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import as_array
+from .._params import as_array, renamed
 from ..errors import NonFiniteError, ParameterError, ShapeError
 
 __all__ = ["LOAD_NAMES", "LOAD_REDUCTIONS", "LoadTerm", "Loads"]
@@ -22,6 +23,22 @@ __all__ = ["LOAD_NAMES", "LOAD_REDUCTIONS", "LoadTerm", "Loads"]
 LOAD_NAMES: tuple[str, ...] = tuple(_core.LOAD_NAMES)
 #: The sweep reductions of the loads (computed in the core, see :func:`rrplane.sweep`).
 LOAD_REDUCTIONS: tuple[str, ...] = tuple(_core.LOAD_REDUCTIONS)
+
+
+#: The platform-frame terms' old names, kept one release (old -> new).
+RENAMED_TERMS: dict[str, str] = {"gradient": "central_field"}
+
+
+class Terms(dict[str, Any]):
+    """The platform-frame terms of a result by name (``rrplane.TERM_NAMES``): a plain dict,
+    except that ``terms["gradient"]``, the old name of ``terms["central_field"]``, still reads
+    it for one release, with a DeprecationWarning."""
+
+    def __getitem__(self, key: str) -> Any:
+        if key in RENAMED_TERMS:
+            renamed(f"terms[{key!r}]", f"terms[{RENAMED_TERMS[key]!r}]")
+            key = RENAMED_TERMS[key]
+        return super().__getitem__(key)
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,7 +82,7 @@ class Loads:
         disturbance is :meth:`about` its centre of mass.
     terms : dict of str to LoadTerm or None
         ``frame="platform"`` only: each effect's share (relative, transport, coriolis, euler,
-        origin, gravity, gradient; ``rrplane.TERM_NAMES``), adding up to the totals. The
+        origin, gravity, central_field; ``rrplane.TERM_NAMES``), adding up to the totals. The
         platform's ``inertia * W'`` is in ``terms["euler"].M0``.
     """
 

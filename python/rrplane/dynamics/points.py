@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import FRAMES, as_choice, as_threads
+from .._params import FRAMES, as_choice, as_threads, renamed, renamed_keyword
 from ..errors import ParameterError
 from ..model import Arm, Cycloidal, Platform
 from .inverse import Motion, _inputs
@@ -60,8 +60,9 @@ class Kinematics:
     ----------
     t : numpy.ndarray
         The times (s), shape ``(nt,)``.
-    frame : str
-        The frame the points are seen from, ``"platform"`` or ``"inertial"``.
+    axes : str
+        The axes the points are given in, ``"platform"`` or ``"inertial"`` (see
+        :func:`kinematics`).
     theta : numpy.ndarray
         The platform's angle (rad, 0 at t = 0), shape ``S + t.shape``.
     A, B : PointKinematics
@@ -71,12 +72,18 @@ class Kinematics:
     """
 
     t: NDArray[np.float64]
-    frame: str
+    axes: str
     theta: NDArray[np.float64]
     A: PointKinematics
     B: PointKinematics
     C1: PointKinematics
     C2: PointKinematics
+
+    @property
+    def frame(self) -> str:
+        """Deprecated spelling of :attr:`axes` (one release, with a DeprecationWarning)."""
+        renamed("Kinematics.frame", "Kinematics.axes")
+        return self.axes
 
     def point(self, name: str) -> PointKinematics:
         """One point by its name.
@@ -99,14 +106,19 @@ class Kinematics:
         return cast(PointKinematics, getattr(self, as_choice("point", name, POINTS)))
 
 
+#: ``axes``'s default (its identity tells a given ``axes=`` from the default).
+_PLATFORM: Literal["platform", "inertial"] = "platform"
+
+
 def kinematics(
     arm: Arm,
     platform: Platform,
     motion: Motion,
     t: ArrayLike,
     *,
-    frame: Literal["platform", "inertial"] = "platform",
+    axes: Literal["platform", "inertial"] = _PLATFORM,
     threads: int | None = None,
+    frame: str | None = None,
 ) -> Kinematics:
     """Positions, velocities and accelerations of A, B, C1 and C2 along ``motion``.
 
@@ -118,13 +130,15 @@ def kinematics(
         The joints' motion.
     t : array_like
         1-D array of times (s).
-    frame : {"platform", "inertial"}
+    axes : {"platform", "inertial"}
         ``"platform"``: coordinates relative to O in the platform's axes, velocities and
         accelerations as an observer on the platform sees them (the relative motion).
         ``"inertial"``: coordinates from the rotation axis in axes fixed in space (those of the
         platform at its angle 0), absolute velocities and accelerations.
     threads : int, optional
         Number of threads (default: all cores). Results do not depend on it.
+    frame : str or None, optional
+        Deprecated spelling of ``axes`` (one release, with a DeprecationWarning).
 
     Returns
     -------
@@ -135,14 +149,15 @@ def kinematics(
     Raises
     ------
     ParameterError
-        A bad design, motion, time array or frame.
+        A bad design, motion, time array or axes.
     """
-    frame = cast(Literal["platform", "inertial"], as_choice("frame", frame, FRAMES))
+    axes = cast(Literal["platform", "inertial"], as_choice(
+        "axes", renamed_keyword("kinematics", "frame", "axes", frame, axes, _PLATFORM), FRAMES))
     free_theta = None
     if isinstance(platform, Platform) and platform.kind == "free":
-        free_theta = _free_theta(arm, platform, motion, t, frame, threads)
+        free_theta = _free_theta(arm, platform, motion, t, axes, threads)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
-    out = _core.kinematics(n, arm_c, plat_c, motion_c, t, frame=frame,
+    out = _core.kinematics(n, arm_c, plat_c, motion_c, t, frame=axes,
                            threads=as_threads(threads))
     full = shape + t.shape
 
@@ -151,20 +166,20 @@ def kinematics(
                                  for q in ("x", "y", "vx", "vy", "ax", "ay")))
 
     theta = out["theta"].reshape(full) if free_theta is None else free_theta
-    return Kinematics(t=t, frame=frame, theta=theta,
+    return Kinematics(t=t, axes=axes, theta=theta,
                       A=point("A"), B=point("B"), C1=point("C1"), C2=point("C2"))
 
 
-def _free_theta(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,
+def _free_theta(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, axes: str,
                 threads: int | None) -> NDArray[np.float64]:
     """A free platform's angle along ``motion``: the core's per-sample platform state is the
     prescribed one (the initial rate held), which a free platform does not keep, so the angle
     comes from the free inverse dynamics (the rate integrated under the arm's reaction)."""
     from .inverse import inverse_dynamics
 
-    if frame != "platform":
-        raise ParameterError(f"frame = {frame!r}: on a free platform the kinematics are given "
-                             "in the platform frame only (the inertial positions need the "
+    if axes != "platform":
+        raise ParameterError(f"axes = {axes!r}: on a free platform the kinematics are given "
+                             "in the platform's axes only (the inertial positions need the "
                              "platform's rate, which the arm's motion changes: use "
                              "simulate(...) or inverse_dynamics(...), whose theta and omega "
                              "are the free platform's)")

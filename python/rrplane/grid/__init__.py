@@ -1,8 +1,8 @@
 """Parameter sweeps at scale: reductions in the core, labelled results, resumable stores, Dask.
 
 :func:`sweep` evaluates the outer product of a grid of parameter values and reduces each design's
-torques (``kind="inverse"``) or simulated motion (``kind="forward"``) over time to a few numbers,
-returned as an :class:`xarray.Dataset` with one dimension per swept parameter.
+torques (``dynamics="inverse"``) or simulated motion (``dynamics="forward"``) over time to a few
+numbers, returned as an :class:`xarray.Dataset` with one dimension per swept parameter.
 
 How it runs. The grid's outer product is flattened in C order and cut into chunks of at most
 ``chunk_size`` consecutive designs, each a block of whole trailing rows of the grid

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import parameters
+from .._params import renamed
 from ..errors import ParameterError
 from ..model import (
     Arm,
@@ -33,6 +34,9 @@ def _grid_axes(grid: Mapping[str, ArrayLike]) -> dict[str, NDArray[np.float64]]:
         raise ParameterError(f"grid = {grid!r}: expected a mapping of names to 1-D value arrays")
     axes: dict[str, NDArray[np.float64]] = {}
     for name, values in grid.items():
+        if name in parameters.RENAMED:  # an old spelling, kept one release
+            renamed(f"grid[{name!r}]", f"grid[{parameters.RENAMED[name]!r}]", stacklevel=5)
+            name = parameters.RENAMED[name]
         if name in COEFFICIENT_NAMES:
             raise ParameterError(
                 f"grid[{name!r}]: a SplineLaw's coefficients are fixed by the base law (every "

@@ -1,7 +1,7 @@
 """Chunks of a sweep: the parameter columns of a chunk, computing it, and the grid's chunking.
 
-:func:`run_chunk` calls the Rust core (``rrplane._core.reduce_inverse``) for ``kind="inverse"``
-or :func:`rrplane.simulate` per design for ``kind="forward"``.
+:func:`run_chunk` calls the Rust core (``rrplane._core.reduce_inverse``) for ``dynamics="inverse"``
+or :func:`rrplane.simulate` per design for ``dynamics="forward"``.
 """
 
 from __future__ import annotations
@@ -148,7 +148,7 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     """
     threads = task_threads(plan.threads)
     try:
-        if plan.kind == "inverse":
+        if plan.dynamics == "inverse":
             return _inverse_chunk(plan, start, stop, threads)
         return _forward_chunk(plan, start, stop, threads)
     except RrplaneError as exc:

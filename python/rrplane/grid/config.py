@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,11 +40,13 @@ DEFAULT_MOTION: dict[str, float | str] = {
 #: Default number of time samples.
 DEFAULT_COUNT = 1001
 
-_TOP_KEYS = ("kind", "frame", "reductions", "wrt", "chunk_size", "threads", "arm", "platform",
+_TOP_KEYS = ("dynamics", "frame", "reduce", "wrt", "chunk_size", "threads", "arm", "platform",
              "motion", "drives", "t", "grid", "forward")
 _SIMULATE_KEYS = ("method", "rtol", "atol", "step", "max_step", "max_steps")
 _FORWARD_KEYS = ("torque", "kp", "kd", "feedforward", "plan_arm", "plan_platform") + _SIMULATE_KEYS
 _TORQUES = ("feedforward", "tracking", "none")
+#: Old top-level keys, accepted one release with a DeprecationWarning (old -> new).
+_RENAMED_TOP = {"kind": "dynamics", "reductions": "reduce"}
 
 
 @dataclass
@@ -63,7 +66,7 @@ class SweepConfig:
         The times (s), 1-D.
     grid : dict of str to numpy.ndarray
         The swept parameters' values, in order.
-    kind : {"inverse", "forward"}, optional
+    dynamics : {"inverse", "forward"}, optional
         What the sweep computes.
     frame : {"inertial", "platform"}, optional
         The formulation of an inverse sweep.
@@ -86,7 +89,7 @@ class SweepConfig:
     motion: Law
     t: np.ndarray
     grid: dict[str, np.ndarray]
-    kind: str = "inverse"
+    dynamics: str = "inverse"
     frame: str = "inertial"
     reduce: list[str] | None = None
     chunk_size: int | None = None
@@ -94,6 +97,13 @@ class SweepConfig:
     torque: Any = None
     simulate_options: dict[str, Any] = field(default_factory=dict)
     wrt: list[str] | None = None
+
+    @property
+    def kind(self) -> str:
+        """Deprecated spelling of :attr:`dynamics` (one release, with a DeprecationWarning)."""
+        warnings.warn("SweepConfig.kind is deprecated: write SweepConfig.dynamics (the old "
+                      "spelling goes in the next release)", DeprecationWarning, stacklevel=2)
+        return self.dynamics
 
     def run(self, **kwargs: Any) -> Any:
         """Run :func:`rrplane.sweep` with these arguments.
@@ -109,12 +119,12 @@ class SweepConfig:
             The sweep's result.
         """
         extra: dict[str, Any] = {}
-        if self.kind == "forward":
+        if self.dynamics == "forward":
             extra = {"torque": self.torque, "simulate_options": self.simulate_options}
         if self.wrt:
             extra["wrt"] = self.wrt
         return sweep(self.arm, self.platform, self.motion, self.t, self.grid, frame=self.frame,
-                     kind=self.kind, reduce=self.reduce, chunk_size=self.chunk_size,
+                     dynamics=self.dynamics, reduce=self.reduce, chunk_size=self.chunk_size,
                      threads=self.threads, **extra, **kwargs)
 
 
@@ -130,6 +140,21 @@ class _Reader:
 
     def fail(self, where: str, message: str) -> ConfigError:
         return ConfigError(f"{self.source}: {where}: {message}")
+
+    def renamed(self, table: Mapping[str, Any], renames: Mapping[str, str],
+                where: str) -> dict[str, Any]:
+        """``table`` with its old keys (``renames``: old -> new) under their new names, each
+        with a DeprecationWarning that names the new one (kept one release)."""
+        out = dict(table)
+        for old, new in renames.items():
+            if old in out:
+                if new in out:
+                    raise self.fail(where, f"give {new!r} only ({old!r} is its old name)")
+                warnings.warn(f"{self.source}: {where}: key {old!r} is deprecated: write "
+                              f"{new!r} (the old key goes in the next release)",
+                              DeprecationWarning, stacklevel=4)
+                out[new] = out.pop(old)
+        return out
 
     def table(self, doc: Mapping[str, Any], key: str, where: str,
               allowed: Sequence[str] | None) -> dict[str, Any]:
@@ -195,6 +220,7 @@ class _Reader:
         return build.make_drives(values)
 
     def platform(self, table: Mapping[str, Any], where: str) -> Platform:
+        table = self.renamed(table, parameters.RENAMED, where)
         kind = self.choice(table.get("kind", "fixed"), f"{where} kind", parameters.PLATFORM_KINDS)
         values: dict[str, Any] = {}
         for k, x in table.items():
@@ -273,8 +299,9 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
         For an unknown table or key, a value of the wrong type, or a missing required key.
     """
     r = _Reader(source)
+    doc = r.renamed(doc, _RENAMED_TOP, "top level")
     r.keys(doc, _TOP_KEYS, "top level")
-    kind = r.choice(doc.get("kind", "inverse"), "kind", ("inverse", "forward"))
+    dynamics = r.choice(doc.get("dynamics", "inverse"), "dynamics", ("inverse", "forward"))
     frame = r.choice(doc.get("frame", "inertial"), "frame", ("inertial", "platform"))
     arm = r.arm(r.table(doc, "arm", "[arm]", None), "[arm]", defaults=True,
                 drives=r.table(doc, "drives", "[drives]", None))
@@ -298,17 +325,18 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     t = np.linspace(start, stop, count)
 
     grid_table = r.table(doc, "grid", "[grid]", None)
+    grid_table = r.renamed(grid_table, parameters.RENAMED, "[grid]")
     grid = {name: r.axis(name, value) for name, value in grid_table.items()}
 
     reduce = None
-    if "reductions" in doc:
+    if "reduce" in doc:
         names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
-                 if kind == "inverse"
+                 if dynamics == "inverse"
                  else FORWARD_REDUCTIONS)
-        red = doc["reductions"]
+        red = doc["reduce"]
         if not isinstance(red, list) or not red:
-            raise r.fail("reductions", f"expected a non-empty list of names, got {red!r}")
-        reduce = [r.choice(x, "reductions", names) for x in red]
+            raise r.fail("reduce", f"expected a non-empty list of names, got {red!r}")
+        reduce = [r.choice(x, "reduce", names) for x in red]
     wrt = None
     if "wrt" in doc:
         wrt = doc["wrt"]
@@ -321,9 +349,9 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
 
     torque: Any = None
     options: dict[str, Any] = {}
-    if "forward" in doc and kind != "forward":
-        raise r.fail("[forward]", "only for kind = \"forward\"")
-    if kind == "forward":
+    if "forward" in doc and dynamics != "forward":
+        raise r.fail("[forward]", "only for dynamics = \"forward\"")
+    if dynamics == "forward":
         ft = r.table(doc, "forward", "[forward]", _FORWARD_KEYS)
         which = r.choice(ft.get("torque", "feedforward"), "[forward] torque", _TORQUES)
         plan_arm = (r.arm(r.table(ft, "plan_arm", "[forward.plan_arm]", None),
@@ -357,7 +385,7 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
                     options[k] = r.integer(ft[k], "[forward] max_steps", 1)
                 else:
                     options[k] = r.number(ft[k], f"[forward] {k}")
-    return SweepConfig(arm=arm, platform=platform, motion=motion, t=t, grid=grid, kind=kind,
+    return SweepConfig(arm=arm, platform=platform, motion=motion, t=t, grid=grid, dynamics=dynamics,
                        frame=frame, reduce=reduce, chunk_size=chunk_size, threads=threads,
                        torque=torque, simulate_options=options, wrt=wrt)
 

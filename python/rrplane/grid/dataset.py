@@ -25,7 +25,7 @@ def _describe_torque(torque: Any) -> str:
     if torque is None:
         return "none (free motion)"
     if isinstance(torque, SampledTorque):
-        return f"SampledTorque ({torque.kind}, {torque.t.size} samples)"
+        return f"SampledTorque ({torque.interpolation}, {torque.t.size} samples)"
     arm = "the simulated arm" if torque.arm is None else repr(torque.arm)
     platform = "the simulated platform" if torque.platform is None else repr(torque.platform)
     if isinstance(torque, Feedforward):
@@ -66,12 +66,12 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
     from .._version import __version__
 
     attrs: dict[str, Any] = {
-        "title": f"rrplane sweep ({plan.kind} dynamics)",
+        "title": f"rrplane sweep ({plan.dynamics} dynamics)",
         "source": "rrplane.sweep: two-link robot arm on a moving platform",
         "references": REFERENCES,
-        "kind": plan.kind,
+        "kind": plan.dynamics,
     }
-    if plan.kind == "inverse":
+    if plan.dynamics == "inverse":
         attrs["frame"] = plan.frame
     attrs["swept"] = " ".join(plan.names)
     attrs["platform_kind"] = plan.platform_kind
@@ -91,7 +91,7 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
     if plan.states is not None:
         attrs["motion"] = "explicit joint states"
     attrs.update(t_start=float(plan.t[0]), t_stop=float(plan.t[-1]), t_size=int(plan.t.size))
-    if plan.kind == "forward":
+    if plan.dynamics == "forward":
         attrs["torque"] = _describe_torque(plan.torque)
         attrs["reference"] = "the torque source's motion law, with the swept law parameters"
         for k, v in plan.options.items():

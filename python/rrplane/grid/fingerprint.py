@@ -86,7 +86,7 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     components = {
         "format": str(STORE_FORMAT),
         "version": __version__,
-        "kind": plan.kind,
+        "kind": plan.dynamics,
         "frame": plan.frame,
         "grid": _digest({"names": plan.names, "values": plan.values}),
         "fixed parameters": _digest({"base": plan.base, "platform": plan.platform_kind,

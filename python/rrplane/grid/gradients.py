@@ -128,7 +128,7 @@ def gradient_variables(variables: Sequence[str], wrt: Sequence[str]) -> tuple[st
                  for p in wrt)
 
 
-def check_wrt(wrt: Any, *, kind: str, drives: bool, platform: Any, motion: Any,
+def check_wrt(wrt: Any, *, dynamics: str, drives: bool, platform: Any, motion: Any,
               variables: Sequence[str]) -> tuple[str, ...]:
     """The checked names of a sweep's ``wrt`` (empty for None), or a refusal.
 
@@ -136,8 +136,8 @@ def check_wrt(wrt: Any, *, kind: str, drives: bool, platform: Any, motion: Any,
     ----------
     wrt : str or sequence of str or None
         The names, from :data:`rrplane.DERIVATIVE_PARAMS`.
-    kind : str
-        The sweep's kind.
+    dynamics : str
+        The sweep's dynamics ("inverse" or "forward").
     drives : bool
         Whether the designs have drive trains.
     platform : Platform
@@ -163,10 +163,10 @@ def check_wrt(wrt: Any, *, kind: str, drives: bool, platform: Any, motion: Any,
     names = as_wrt(wrt)
     if not names:
         return ()
-    if kind != "inverse":
+    if dynamics != "inverse":
         raise ParameterError("wrt: a forward sweep has no gradients (its reductions come from "
                              "a numerical integration, which is not differentiated); sweep "
-                             "kind='inverse'", name="wrt", value=list(names))
+                             "dynamics='inverse'", name="wrt", value=list(names))
     if drives:
         raise ParameterError("wrt: a sweep with drive trains has no gradients (the rotors' "
                              "terms are not seeded in the derivative pass, docs/theory.md "

@@ -36,7 +36,7 @@ _LIMITS: frozenset[str] = frozenset(n for n in DRIVE_NAMES if "_max" in n)
 #: The station's parameters that follow from its altitude.
 _STATION_DERIVED: tuple[str, ...] = ("omega", "radius", "gravity_x", "gravity_y")
 
-#: Reductions of ``kind="inverse"`` (computed in the Rust core), the default set.
+#: Reductions of ``dynamics="inverse"`` (computed in the Rust core), the default set.
 INVERSE_REDUCTIONS: tuple[str, ...] = tuple(_core.REDUCTIONS)
 #: Reductions of the loads on the platform (computed in the Rust core, in the same pass, when
 #: one is asked for by name: ``reduce=["M0_peak", ...]``; not in the default set).
@@ -47,7 +47,7 @@ DRIVE_REDUCTIONS: tuple[str, ...] = tuple(_core.DRIVE_REDUCTIONS)
 #: The shortest duration the drives allow (:func:`rrplane.min_duration`, computed in the
 #: Rust core, on request: ``reduce=["T_min"]``).
 SIZING_REDUCTIONS: tuple[str, ...] = ("T_min",)
-#: Reductions of ``kind="forward"`` (computed with numpy per chunk).
+#: Reductions of ``dynamics="forward"`` (computed with numpy per chunk).
 FORWARD_REDUCTIONS: tuple[str, ...] = (
     "phi1_err_peak", "phi2_err_peak", "phi1_final", "phi2_final", "dphi1_final", "dphi2_final",
 )
@@ -97,5 +97,7 @@ VARIABLES: dict[str, dict[str, str]] = {
     "dphi1_final": {"units": "rad/s", "long_name": "dphi1 at t[-1]"},
     "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
 }
-#: Units of the grid's coordinates.
-COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES}
+#: Units of the grid's coordinates (and of the old names' a store written before a rename holds,
+#: so that open_sweep still reads it: ``gradient_mu``, now ``central_mu``).
+COORD_UNITS: dict[str, str] = {n: parameters.unit(n) for n in GRID_NAMES} | {
+    old: parameters.unit(new) for old, new in parameters.RENAMED.items()}

@@ -50,7 +50,7 @@ from .names import (
 
 class _Missing:
     def __repr__(self) -> str:
-        return "<required with kind='forward'>"
+        return "<required with dynamics='forward'>"
 
 
 _MISSING: Any = _Missing()
@@ -65,7 +65,7 @@ class SweepPlan:
 
     Parameters
     ----------
-    kind : {"inverse", "forward"}
+    dynamics : {"inverse", "forward"}
         What the sweep computes.
     frame : {"inertial", "platform"}
         The formulation of an inverse sweep.
@@ -102,7 +102,7 @@ class SweepPlan:
         A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     """
 
-    kind: str
+    dynamics: str
     frame: str
     names: tuple[str, ...]
     values: tuple[NDArray[np.float64], ...]
@@ -204,7 +204,7 @@ def make_plan(
     grid: Mapping[str, ArrayLike],
     *,
     frame: str = "inertial",
-    kind: str = "inverse",
+    dynamics: str = "inverse",
     reduce: Sequence[str] | None = None,
     torque: Any = _MISSING,
     simulate_options: Mapping[str, Any] | None = None,
@@ -227,12 +227,12 @@ def make_plan(
         The swept names and their values.
     frame : {"inertial", "platform"}, optional
         The formulation of an inverse sweep.
-    kind : {"inverse", "forward"}, optional
+    dynamics : {"inverse", "forward"}, optional
         What the sweep computes.
     reduce : sequence of str or None, optional
         The variables to keep (None: all of the kind's).
     torque : object, optional
-        The torque source (required for, and only for, ``kind="forward"``).
+        The torque source (required for, and only for, ``dynamics="forward"``).
     simulate_options : mapping of str to object or None, optional
         Keywords of :func:`rrplane.simulate` for a forward sweep.
     threads : int or None, optional
@@ -251,8 +251,8 @@ def make_plan(
         For any argument that does not fit: an unknown name or reduction, an empty or
         non-finite grid, a value outside its domain, a wrong type.
     """
-    if kind not in KINDS:
-        raise ParameterError(f"kind = {kind!r}: expected one of {', '.join(KINDS)}")
+    if dynamics not in KINDS:
+        raise ParameterError(f"dynamics = {dynamics!r}: expected one of {', '.join(KINDS)}")
     if frame not in FRAMES:
         raise ParameterError(f"frame = {frame!r}: expected one of {', '.join(FRAMES)}")
     if not isinstance(arm, Arm):
@@ -282,17 +282,17 @@ def make_plan(
 
     # the torque source and the motion law
     options: dict[str, Any] = {}
-    if kind == "inverse":
+    if dynamics == "inverse":
         if torque is not _MISSING:
-            raise ParameterError("torque: only kind='forward' takes a torque source")
+            raise ParameterError("torque: only dynamics='forward' takes a torque source")
         if simulate_options:
-            raise ParameterError("simulate_options: only kind='forward' simulates")
+            raise ParameterError("simulate_options: only dynamics='forward' simulates")
         torque = None
     else:
         if torque is _MISSING:
             raise ParameterError(
-                "kind='forward' needs torque= (Feedforward, Tracking, SampledTorque, or None for "
-                "free motion)"
+                "dynamics='forward' needs torque= (Feedforward, Tracking, SampledTorque, or None "
+                "for free motion)"
             )
         _check_torque(torque)
         law = getattr(torque, "motion", None)
@@ -301,11 +301,11 @@ def make_plan(
         elif law is not None and (not isinstance(motion, LAWS)
                                   or not _same_law(law, motion)):
             raise ParameterError(
-                "motion and torque.motion differ: with kind='forward' the reference of the "
+                "motion and torque.motion differ: with dynamics='forward' the reference of the "
                 "angle errors is the torque source's law; pass the same law (or None)"
             )
         if not isinstance(motion, LAWS):
-            raise ParameterError(f"motion = {motion!r}: kind='forward' needs a Cycloidal, "
+            raise ParameterError(f"motion = {motion!r}: dynamics='forward' needs a Cycloidal, "
                                  "PointToPoint or SplineLaw reference law (or a torque source "
                                  "that has one)")
         for key, value in dict(simulate_options or {}).items():
@@ -359,10 +359,10 @@ def make_plan(
         for k in DRIVE_NAMES:
             v = given.get(k, parameters.BY_NAME[k].default)
             base[k] = None if k in swept else _fixed_value("drives", k, v)
-        if kind == "forward":
+        if dynamics == "forward":
             raise ParameterError("drives: a forward sweep with drive trains is not available "
                                  "(simulate integrates the rotors under sampled joint torques "
-                                 "only); sweep kind='inverse'")
+                                 "only); sweep dynamics='inverse'")
     # A station remembers how it was built: each swept altitude's station is built the same way
     # (its mu, earth_radius and field), nothing is reverse-engineered from omega and radius.
     station: dict[str, Any] = {}
@@ -371,27 +371,27 @@ def make_plan(
         station = {"mu": recipe.get("mu", MU_EARTH),
                    "earth_radius": recipe.get("earth_radius", EARTH_RADIUS),
                    "field": recipe.get("field", "central" if float(np.max(
-                       platform.gradient_mu)) > 0 else "uniform")}
+                       platform.central_mu)) > 0 else "uniform")}
     _validate_axes(axes, base, station, coefficients)
 
     names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
-             if kind == "inverse" else FORWARD_REDUCTIONS)
+             if dynamics == "inverse" else FORWARD_REDUCTIONS)
     if reduce is None:
-        variables = INVERSE_REDUCTIONS if kind == "inverse" else FORWARD_REDUCTIONS
-        if has_drives and kind == "inverse":
+        variables = INVERSE_REDUCTIONS if dynamics == "inverse" else FORWARD_REDUCTIONS
+        if has_drives and dynamics == "inverse":
             variables = variables + DRIVE_REDUCTIONS
     else:
         if isinstance(reduce, str):
             reduce = [reduce]
         variables = tuple(reduce)
         for var in variables:
-            if kind == "forward" and var in LOAD_REDUCTIONS:
+            if dynamics == "forward" and var in LOAD_REDUCTIONS:
                 raise ParameterError(f"reduce: {var!r} is a reduction of the loads on the "
                                      "platform, which need prescribed motion: use "
-                                     "kind='inverse'")
+                                     "dynamics='inverse'")
             if var not in names:
-                raise ParameterError(f"reduce: unknown reduction {var!r} for kind={kind!r}; "
-                                     f"known: {', '.join(names)}")
+                raise ParameterError(f"reduce: unknown reduction {var!r} for "
+                                     f"dynamics={dynamics!r}; known: {', '.join(names)}")
             if var in DRIVE_REDUCTIONS + SIZING_REDUCTIONS and not has_drives:
                 raise ParameterError(f"reduce: {var!r} is a reduction of the drive trains; "
                                      "give the arm drives (Arm(..., drives=...)) or sweep a "
@@ -413,12 +413,12 @@ def make_plan(
                                              "depend on when it starts)")
         if not variables or len(set(variables)) != len(variables):
             raise ParameterError(f"reduce = {list(variables)!r}: give distinct names, at least one")
-    wrt_names = check_wrt(wrt, kind=kind, drives=has_drives, platform=platform, motion=motion,
-                          variables=variables)
+    wrt_names = check_wrt(wrt, dynamics=dynamics, drives=has_drives, platform=platform,
+                          motion=motion, variables=variables)
     variables = variables + gradient_variables(variables, wrt_names)
     threads = as_threads(threads)
     return SweepPlan(
-        kind=kind, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
+        dynamics=dynamics, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
         drives=has_drives, wrt=wrt_names, coefficients=coefficients,
@@ -428,8 +428,8 @@ def make_plan(
 def default_chunk_size(plan: SweepPlan) -> int:
     """The designs per chunk when ``chunk_size`` is None.
 
-    About 1/64 of the sweep, within 1024..65536 for ``kind="inverse"`` (no series are held) and
-    at most about 2^21 / len(t) for ``kind="forward"`` (whose chunks hold the simulated
+    About 1/64 of the sweep, within 1024..65536 for ``dynamics="inverse"`` (no series are held) and
+    at most about 2^21 / len(t) for ``dynamics="forward"`` (whose chunks hold the simulated
     series).
 
     Parameters
@@ -443,10 +443,10 @@ def default_chunk_size(plan: SweepPlan) -> int:
         The chunk size.
     """
     n = plan.size
-    if plan.kind == "inverse" and plan.drives:
+    if plan.dynamics == "inverse" and plan.drives:
         # The drives' pass holds the chunk's series (about ten of n * len(t) values).
         size = max(1, min(4096, 2**20 // plan.t.size, math.ceil(n / 64)))
-    elif plan.kind == "inverse":
+    elif plan.dynamics == "inverse":
         size = min(65536, max(1024, math.ceil(n / 64)))
     else:
         size = max(1, min(1024, 2**21 // plan.t.size, math.ceil(n / 64)))

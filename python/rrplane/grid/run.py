@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._params import check_sweep_keywords
+from .._params import check_sweep_keywords, renamed_keyword
 from ..errors import ParameterError
 from ..model import Arm, JointStates, Law, Platform
 
@@ -119,6 +119,10 @@ def _in_memory_result(n: int, variables: Sequence[str]) -> dict[str, NDArray[np.
         raise MemoryError(message) from None
 
 
+#: ``dynamics``'s default (its identity tells a given ``dynamics=`` from the default).
+_INVERSE = "inverse"
+
+
 def sweep(
     arm: Arm,
     platform: Platform,
@@ -127,7 +131,7 @@ def sweep(
     grid: Mapping[str, ArrayLike],
     *,
     frame: str = "inertial",
-    kind: str = "inverse",
+    dynamics: str = _INVERSE,
     reduce: Sequence[str] | None = None,
     chunk_size: int | None = None,
     store: str | os.PathLike[str] | Any | None = None,
@@ -137,6 +141,7 @@ def sweep(
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
     wrt: Sequence[str] | str | None = None,
+    kind: str | None = None,
 ) -> xr.Dataset:
     """Reduce the dynamics of every design of a grid's outer product to a labelled Dataset.
 
@@ -145,8 +150,8 @@ def sweep(
     arm, platform, motion : Arm, Platform, Cycloidal, PointToPoint, SplineLaw, JointStates or None
         The values of everything not swept (single values). ``motion`` is a
         :class:`Cycloidal`, :class:`PointToPoint` or :class:`SplineLaw` law, or
-        (``kind="inverse"``) explicit :class:`JointStates` of shape ``t.shape`` shared by every
-        design; with ``kind="forward"`` it may be None (the torque source's law). A
+        (``dynamics="inverse"``) explicit :class:`JointStates` of shape ``t.shape`` shared by every
+        design; with ``dynamics="forward"`` it may be None (the torque source's law). A
         SplineLaw's coefficients ``coef1 coef2`` are shared by every design (not a grid axis);
         they enter the store's fingerprint and the Dataset's attributes.
     t : array_like
@@ -160,8 +165,8 @@ def sweep(
         ``duration profile accel_fraction`` (PointToPoint; ``profile`` a list of names) or
         ``duration`` (SplineLaw).
     frame : {"inertial", "platform"}, optional
-        ``"inertial"`` or ``"platform"``: the formulation of the torques (``kind="inverse"``).
-    kind : {"inverse", "forward"}, optional
+        ``"inertial"`` or ``"platform"``: the formulation of the torques (``dynamics="inverse"``).
+    dynamics : {"inverse", "forward"}, optional
         ``"inverse"``: the motor torques of ``motion``, reduced in the Rust core to
         ``M1_peak M2_peak`` (``max |M|``), ``M1_rms M2_rms`` (sqrt(int M^2 dt / (t[-1] - t[0]))),
         ``P1_peak P2_peak`` (``max |P|``, with the motor powers P1 = M1 dphi1 and
@@ -175,7 +180,7 @@ def sweep(
         the swept law parameters) and the final state ``phi1_final phi2_final dphi1_final
         dphi2_final`` at ``t[-1]``.
     reduce : sequence of str or None, optional
-        The variables to keep (default: all of the kind's torque or state variables; the
+        The variables to keep (default: all of the dynamics' torque or state variables; the
         loads' reductions only when named).
     chunk_size : int or None, optional
         At most this many designs per chunk (default: :func:`default_chunk_size`); memory is
@@ -193,19 +198,19 @@ def sweep(
     progress : bool, optional
         Show a tqdm progress bar over chunks.
     torque : Feedforward or Tracking or SampledTorque or None
-        ``kind="forward"`` only (required there): :class:`Feedforward`, :class:`Tracking`,
+        ``dynamics="forward"`` only (required there): :class:`Feedforward`, :class:`Tracking`,
         :class:`SampledTorque` (shared by every design) or None (free motion). A Feedforward
         or Tracking source's law is replaced by the swept law; its ``arm`` and ``platform``
         (if given) stay fixed, e.g. torques planned for a fixed platform applied across omega.
     simulate_options : mapping of str to object or None, optional
-        ``kind="forward"`` only: keyword arguments of :func:`rrplane.simulate` (method, rtol,
+        ``dynamics="forward"`` only: keyword arguments of :func:`rrplane.simulate` (method, rtol,
         atol, step, max_step, max_steps, q0, dq0).
     threads : int or None, optional
         Threads per chunk in the core (default: all cores in-process; on a Dask worker, the
         worker's thread count, so a cluster never runs more compute threads than it has
         worker threads); results do not depend on it.
     wrt : sequence of str or str or None, optional
-        ``kind="inverse"`` without drive trains only: parameter names from
+        ``dynamics="inverse"`` without drive trains only: parameter names from
         :data:`rrplane.DERIVATIVE_PARAMS` (a swept name too: the derivative along its axis).
         For every kept reduction that has a gradient
         (:data:`rrplane.sweep.gradients.GRADIENT_REDUCTIONS`: all but ``nonfinite``) and every
@@ -214,6 +219,9 @@ def sweep(
         (docs/theory.md §19): an rms, ``work``, ``net_work`` and ``angular_impulse`` exactly
         (the derivative of their trapezoidal formula), a peak by the derivative at the peak's
         sample (``sgn(M) dM/dp`` there; one-sided where the peak moves between samples).
+
+    kind : str or None, optional
+        Deprecated spelling of ``dynamics`` (one release, with a DeprecationWarning).
 
     Returns
     -------
@@ -242,10 +250,11 @@ def sweep(
         xarray (always), zarr (``store``), dask (``client``) or tqdm (``progress``) missing.
     """
     _require("xarray")
-    check_sweep_keywords(grid, frame=frame, kind=kind, reduce=reduce, chunk_size=chunk_size,
+    dynamics = renamed_keyword("sweep", "kind", "dynamics", kind, dynamics, _INVERSE)
+    check_sweep_keywords(grid, frame=frame, dynamics=dynamics, reduce=reduce, chunk_size=chunk_size,
                          progress=progress, simulate_options=simulate_options, threads=threads)
     _check_client(client)
-    plan = make_plan(arm, platform, motion, t, grid, frame=frame, kind=kind, reduce=reduce,
+    plan = make_plan(arm, platform, motion, t, grid, frame=frame, dynamics=dynamics, reduce=reduce,
                      torque=torque, simulate_options=simulate_options, threads=threads,
                      wrt=wrt)
     n = plan.size

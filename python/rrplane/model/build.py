@@ -107,7 +107,7 @@ def make_platform(kind: str, values: Mapping[str, Any], *, label: str = "general
             raise PlatformSpecError("platform kind 'free' needs inertia (kg m^2, positive)")
         return Platform.free(given["inertia"], get("omega"), get("radius"), gravity)
     return Platform(get("omega"), get("radius"), gravity, omega_dot=get("omega_dot"),
-                    spin_duration=get("spin_duration"), gradient_mu=get("gradient_mu"),
+                    spin_duration=get("spin_duration"), central_mu=get("central_mu"),
                     inertia=get("inertia"), kind=label)
 
 

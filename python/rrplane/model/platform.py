@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
-from .._params import Param, as_choice, as_param, size
+from .._params import Param, as_choice, as_param, renamed, renamed_keyword, size
 from ..errors import ParameterError
 from ..parameters import EARTH_RADIUS, MU_EARTH, PLATFORM_KINDS, STATION_FIELDS
 from ._cache import ModelObject, takes_fast, without_cache
@@ -28,6 +28,8 @@ RADIUS_FLOOR = 100e3
 #: A body with a gravitational parameter below this (m^3/s^2) is taken for one given in
 #: km^3/s^2 and warned about (UnitsWarning).
 MU_FLOOR = 1e9
+#: ``central_mu``'s default: a uniform field.
+_NO_FIELD = 0.0
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -41,7 +43,7 @@ class Platform(ModelObject):
 
     ``spin_duration = D > 0`` makes the rate spin up from rest to ``omega`` over ``D`` seconds
     along the cycloidal law, ``omega (tau - sin(2 pi tau)/(2 pi))`` with ``tau = t/D`` (see
-    :meth:`spin_up`), then hold it. ``gradient_mu > 0`` replaces the uniform field by the exact
+    :meth:`spin_up`), then hold it. ``central_mu > 0`` replaces the uniform field by the exact
     central field of a body with that gravitational parameter, at distance ``radius`` from O
     (``gravity`` is then its uniform part; see :meth:`station` with ``field="central"``).
     ``inertia`` (kg m^2, >= 0, default 0) is the platform's own moment of inertia about its
@@ -62,12 +64,15 @@ class Platform(ModelObject):
         Constant angular acceleration (rad/s^2).
     spin_duration : float or array_like, optional
         Duration D of a spin-up (s); 0 for none.
-    gradient_mu : float or array_like, optional
-        Gravitational parameter of a central field (m^3/s^2); 0 for a uniform field.
+    central_mu : float or array_like, optional
+        Gravitational parameter of the exact central field's body (m^3/s^2); 0 for a uniform
+        field.
     inertia : float or array_like, optional
         The platform's own moment of inertia about its axis (kg m^2), non-negative.
     kind : str, optional
         The label of the constructor (one of ``PLATFORM_KINDS``).
+    gradient_mu : float or array_like or None, optional
+        Deprecated spelling of ``central_mu`` (one release, with a DeprecationWarning).
 
     Raises
     ------
@@ -82,7 +87,7 @@ class Platform(ModelObject):
     gravity: tuple[Param, Param] = (0.0, 0.0)
     omega_dot: Param = 0.0
     spin_duration: Param = 0.0
-    gradient_mu: Param = 0.0
+    central_mu: Param = 0.0
     inertia: Param = 0.0
     kind: str = field(default="general", compare=False)
     #: How the platform was built: the preset's own arguments (read-only).
@@ -99,10 +104,13 @@ class Platform(ModelObject):
         *,
         omega_dot: ArrayLike = 0.0,
         spin_duration: ArrayLike = 0.0,
-        gradient_mu: ArrayLike = 0.0,
+        central_mu: ArrayLike = _NO_FIELD,
         inertia: ArrayLike = 0.0,
         kind: str = "general",
+        gradient_mu: ArrayLike | None = None,
     ) -> None:
+        central_mu = renamed_keyword("Platform", "gradient_mu", "central_mu", gradient_mu,
+                                     central_mu, _NO_FIELD)
         try:
             gx, gy = gravity
         except (TypeError, ValueError):
@@ -112,7 +120,7 @@ class Platform(ModelObject):
         object.__setattr__(self, "gravity", (as_param("gravity_x", gx), as_param("gravity_y", gy)))
         object.__setattr__(self, "omega_dot", as_param("omega_dot", omega_dot))
         object.__setattr__(self, "spin_duration", as_param("spin_duration", spin_duration))
-        object.__setattr__(self, "gradient_mu", as_param("gradient_mu", gradient_mu))
+        object.__setattr__(self, "central_mu", as_param("central_mu", central_mu))
         object.__setattr__(self, "inertia", as_param("inertia", inertia))
         object.__setattr__(self, "kind", as_choice("kind", kind, PLATFORM_KINDS))
         object.__setattr__(self, "recipe", MappingProxyType({}))
@@ -120,6 +128,12 @@ class Platform(ModelObject):
         _core.validate(size(shape), platform=self.columns(shape))
         if self.kind == "free":
             check_free(self)
+
+    @property
+    def gradient_mu(self) -> Param:
+        """Deprecated spelling of :attr:`central_mu` (one release, with a DeprecationWarning)."""
+        renamed("Platform.gradient_mu", "Platform.central_mu")
+        return self.central_mu
 
     def _built(self, **recipe: Any) -> Platform:
         """This platform, remembering the preset's arguments (see :attr:`recipe`)."""
@@ -219,7 +233,7 @@ class Platform(ModelObject):
         Earth's centre, and carries the paper's uniform field ``g_h = mu / R^2`` toward the
         Earth, ``gravity = (-g_h, 0)`` (gravity gradient neglected). ``field="central"`` keeps
         the gradient: the exact central field ``-mu r/|r|^3`` on every element of each bar
-        (docs/theory.md §4.6). ``field="central"`` is the old spelling of ``field="central"``:
+        (docs/theory.md §4.6). ``gravity="central"`` is the old spelling of ``field="central"``:
         still accepted, with a DeprecationWarning.
 
         The platform remembers these arguments in :attr:`recipe` (``altitude`` or ``radius``,
@@ -288,7 +302,7 @@ class Platform(ModelObject):
         omega = np.sqrt(mu / r**3)
         g_h = mu / r**2
         p = cls(omega=omega, radius=r, gravity=(-g_h, 0.0), kind="station",
-                gradient_mu=mu if field == "central" else 0.0)
+                central_mu=mu if field == "central" else 0.0)
         orbit = ({"altitude": as_param("altitude", altitude)} if altitude is not None
                  else {"radius": p.radius})
         return p._built(**orbit, mu=mu, earth_radius=earth_radius, field=field)
@@ -344,7 +358,7 @@ class Platform(ModelObject):
         Returns
         -------
         dict of str to float or numpy.ndarray
-            ``omega omega_dot radius gravity_x gravity_y spin_duration gradient_mu``.
+            ``omega omega_dot radius gravity_x gravity_y spin_duration central_mu``.
         """
         return {
             "omega": self.omega,
@@ -353,7 +367,7 @@ class Platform(ModelObject):
             "gravity_x": self.gravity[0],
             "gravity_y": self.gravity[1],
             "spin_duration": self.spin_duration,
-            "gradient_mu": self.gradient_mu,
+            "central_mu": self.central_mu,
             "inertia": self.inertia,
         }
 
@@ -368,6 +382,8 @@ class Platform(ModelObject):
     def __setstate__(self, state: dict[str, Any]) -> None:
         if isinstance(state.get("recipe"), dict):
             state = {**state, "recipe": MappingProxyType(state["recipe"])}
+        if "gradient_mu" in state:  # pickled before the rename to central_mu
+            state = {("central_mu" if k == "gradient_mu" else k): v for k, v in state.items()}
         # Called on a live object too: its caches of the old state must go (rrplane._small).
         self.__dict__.clear()
         self.__dict__.update(without_cache(state))
@@ -383,7 +399,7 @@ def check_free(p: Platform) -> None:
                "a free platform needs a positive, finite inertia (with none its rate is "
                "undetermined when the hinge is on the axis)")
     for name, why in (("omega_dot", "a rate law"), ("spin_duration", "a spin-up law"),
-                      ("gradient_mu", "a central field, which presumes the orbital rate")):
+                      ("central_mu", "a central field, which presumes the orbital rate")):
         v = np.asarray(getattr(p, name))
         check_all(name, v, v == 0, f"a free platform's rate is a state: it cannot take {why} "
                    "(use Platform(...) or the preset for a prescribed rate)")

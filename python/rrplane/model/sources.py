@@ -12,14 +12,39 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._params import Param, as_choice, as_flag, as_param, as_times, columns
+from .._params import (
+    Param,
+    as_choice,
+    as_flag,
+    as_param,
+    as_times,
+    columns,
+    renamed,
+    renamed_keyword,
+)
 from ..errors import ParameterError
 from .arm import Arm
 from .motion import LAWS, Law
 from .platform import Platform
 
-#: Interpolation kinds of :class:`SampledTorque`.
-SAMPLED_KINDS: tuple[str, ...] = ("linear", "cubic")
+#: The interpolations of :class:`SampledTorque` and :class:`PlatformTorque`.
+INTERPOLATIONS: tuple[str, ...] = ("linear", "cubic")
+#: Old name of :data:`INTERPOLATIONS`.
+SAMPLED_KINDS = INTERPOLATIONS
+#: ``interpolation``'s default (its identity tells a given ``interpolation=`` from the default).
+_LINEAR = "linear"
+
+
+class _Interpolated:
+    """The deprecated ``kind`` attribute of the sampled sources (now ``interpolation``)."""
+
+    interpolation: str
+
+    @property
+    def kind(self) -> str:
+        """Deprecated spelling of :attr:`interpolation` (one release, with a DeprecationWarning)."""
+        renamed(f"{type(self).__name__}.kind", f"{type(self).__name__}.interpolation")
+        return self.interpolation
 
 
 def _check_plan(motion: object, arm: object, platform: object) -> None:
@@ -72,13 +97,13 @@ class Feedforward:
 
 
 @dataclass(frozen=True, eq=False)
-class SampledTorque:
+class SampledTorque(_Interpolated):
     """Motor torques sampled at increasing times: ``M1``, ``M2`` of shape ``S + t.shape``.
 
     ``S`` may be empty: torques of shape ``t.shape`` are shared by every design.
 
-    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
-    constant outside the samples.
+    Interpolated linearly (``interpolation="cubic"``: cubic Hermite with Catmull-Rom slopes)
+    and held constant outside the samples.
 
     Parameters
     ----------
@@ -86,8 +111,10 @@ class SampledTorque:
         Sample times (s), 1-D, finite and strictly increasing.
     M1, M2 : array_like
         Torques of the motors at O and at A (N m), shape ``t.shape`` or ``S + t.shape``.
-    kind : {"linear", "cubic"}, optional
+    interpolation : {"linear", "cubic"}, optional
         The interpolation between samples.
+    kind : str or None, optional
+        Deprecated spelling of ``interpolation`` (one release, with a DeprecationWarning).
 
     Raises
     ------
@@ -99,9 +126,12 @@ class SampledTorque:
     t: NDArray[np.float64]
     M1: NDArray[np.float64]
     M2: NDArray[np.float64]
-    kind: str = "linear"
+    interpolation: str = "linear"
 
-    def __init__(self, t: ArrayLike, M1: ArrayLike, M2: ArrayLike, kind: str = "linear") -> None:  # noqa: N803
+    def __init__(self, t: ArrayLike, M1: ArrayLike, M2: ArrayLike,  # noqa: N803
+                 interpolation: str = _LINEAR, *, kind: str | None = None) -> None:
+        interpolation = renamed_keyword("SampledTorque", "kind", "interpolation", kind,
+                                        interpolation, _LINEAR)
         ts = as_times(t, "torque t", check=True)
         m1 = np.atleast_1d(as_param("M1", M1))
         m2 = np.atleast_1d(as_param("M2", M2))
@@ -110,8 +140,8 @@ class SampledTorque:
                 raise ParameterError(
                     f"{name} has {m.shape[-1]} samples on its last axis, t has {ts.size}"
                 )
-        kind = as_choice("kind", kind, SAMPLED_KINDS)
-        for k, v in (("t", ts), ("M1", m1), ("M2", m2), ("kind", kind)):
+        interpolation = as_choice("interpolation", interpolation, INTERPOLATIONS)
+        for k, v in (("t", ts), ("M1", m1), ("M2", m2), ("interpolation", interpolation)):
             object.__setattr__(self, k, v)
 
 
@@ -185,12 +215,12 @@ TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 
 @dataclass(frozen=True, eq=False)
-class PlatformTorque:
+class PlatformTorque(_Interpolated):
     """A torque about the axis applied to a free platform by its drive, sampled in time.
 
-    Interpolated linearly (``kind="cubic"``: cubic Hermite with Catmull-Rom slopes) and held
-    constant outside the samples; evaluated inside the core at every stage. A constant torque
-    is given to :func:`simulate` as a number (or an array broadcast over the batch) instead.
+    Interpolated linearly (``interpolation="cubic"``: cubic Hermite with Catmull-Rom slopes)
+    and held constant outside the samples; evaluated inside the core at every stage. A constant
+    torque is given to :func:`simulate` as a number (or an array broadcast over the batch) instead.
 
     Parameters
     ----------
@@ -198,21 +228,26 @@ class PlatformTorque:
         Strictly increasing sample times (s), 1-D.
     M0 : array_like
         The torque about the platform's axis (N m), shape ``t.shape`` or ``S + t.shape``.
-    kind : {"linear", "cubic"}, optional
+    interpolation : {"linear", "cubic"}, optional
         The interpolation between samples.
+    kind : str or None, optional
+        Deprecated spelling of ``interpolation`` (one release, with a DeprecationWarning).
 
     Raises
     ------
     ParameterError
         If ``t`` is not strictly increasing and finite, ``M0`` is not finite or its last axis
-        does not match ``t``, or ``kind`` is unknown.
+        does not match ``t``, or ``interpolation`` is unknown.
     """
 
     t: NDArray[np.float64]
     M0: NDArray[np.float64]
-    kind: str = "linear"
+    interpolation: str = "linear"
 
-    def __init__(self, t: ArrayLike, M0: ArrayLike, kind: str = "linear") -> None:  # noqa: N803
+    def __init__(self, t: ArrayLike, M0: ArrayLike, interpolation: str = _LINEAR,  # noqa: N803
+                 *, kind: str | None = None) -> None:
+        interpolation = renamed_keyword("PlatformTorque", "kind", "interpolation", kind,
+                                        interpolation, _LINEAR)
         ts = as_times(t, "platform_torque t", check=True)
         m0 = np.atleast_1d(as_param("M0", M0))
         if m0.shape[-1] != ts.size:
@@ -222,7 +257,8 @@ class PlatformTorque:
         if bad.size:
             raise ParameterError(f"M0 = {m0.reshape(-1)[bad[0]]} (at flat index {bad[0]}): "
                                  "platform torques must be finite")
-        for k, v in (("t", ts), ("M0", m0), ("kind", as_choice("kind", kind, SAMPLED_KINDS))):
+        for k, v in (("t", ts), ("M0", m0), ("interpolation",
+                     as_choice("interpolation", interpolation, INTERPOLATIONS))):
             object.__setattr__(self, k, v)
 
 
@@ -240,7 +276,7 @@ def _drive(platform_torque: ArrayLike | PlatformTorque | None, platform: Platfor
         flat = (np.ascontiguousarray(m0) if m0.ndim == 1 else np.ascontiguousarray(
             np.broadcast_to(m0, shape + (platform_torque.t.size,))).reshape(-1))
         return {"platform_torque": flat, "platform_torque_t": platform_torque.t,
-                "platform_torque_cubic": platform_torque.kind == "cubic"}
+                "platform_torque_cubic": platform_torque.interpolation == "cubic"}
     value = as_param("platform_torque", platform_torque)
     bad = np.flatnonzero(~np.isfinite(np.asarray(value).reshape(-1)))
     if bad.size:

@@ -105,7 +105,7 @@ def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list
     """The gravity gradient the paper neglects (section 2.3), at an altitude and on GEO.
 
     Per orbit (the given altitude and the geostationary orbit): its peak contribution to M1
-    and M2 (``terms['gradient']`` of the station with the exact central field, platform
+    and M2 (``terms['central_field']`` of the station with the exact central field, platform
     frame), the peak ``|M1|``, ``|M2|`` of that station, and the ratios of the two
     (``M1_ratio = M1_gradient / M1_peak``).
 
@@ -132,7 +132,7 @@ def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list
         station = Platform.station(**where, field="central")
         r = inverse_dynamics(arm, station, law, t, frame="platform")
         assert r.terms is not None
-        g = r.terms["gradient"]
+        g = r.terms["central_field"]
         row: dict[str, Any] = dict(orbit=label, radius=float(station.radius),
                                    omega=float(station.omega))
         for k in ("M1", "M2"):
@@ -254,7 +254,7 @@ def _gradient_section(rows: Sequence[dict]) -> list[str]:
         "The exact central field −μ r/|r|³ on every element of each bar "
         "(`Platform.station(..., field=\"central\")`) adds the gravity gradient: to leading "
         "order the tidal torques of Hill's frame, of order 3 ω² J. Its contribution to the "
-        "motor torques over the paper's motion is `terms['gradient']` of that station "
+        "motor torques over the paper's motion is `terms['central_field']` of that station "
         "(platform frame); peak |M| is the station's with the central field, and the ratio is "
         "peak |ΔM| / peak |M| per motor.",
         "",

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._io import atomic_path
-from .._params import FRAMES, as_choice, as_count, as_real, as_times
+from .._params import FRAMES, as_choice, as_count, as_real, as_times, renamed_keyword
 from ..errors import ParameterError
 from ..model import LAWS, AngleSeries, Arm, JointStates, Law, Platform
 from .style import STYLE, _styled, _suptitle
@@ -78,7 +78,7 @@ def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | N
     # depend on the platform, so they are taken on a fixed one (a free platform's kinematics
     # accept a law only)
     on = Platform.fixed() if platform.kind == "free" and theta_sim is not None else platform
-    k = kinematics(arm, on, states, times, frame="platform")
+    k = kinematics(arm, on, states, times, axes="platform")
     if k.A.x.ndim != 1:
         raise ParameterError(f"animate: one design at a time; the arm, platform and motion "
                              f"broadcast to the batch shape {k.A.x.shape[:-1]}")
@@ -223,7 +223,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
-    frame = as_choice("frame", frame, FRAMES)
+    frame = as_choice("axes", frame, FRAMES)
     times = None if t is None else as_times(t, "t")
     track, times = _track(arm, platform, motion, times, frame)
     ghost = None
@@ -248,6 +248,10 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     return _Drawing(arm, track, times, frame, ghost, result, label, title, size)
 
 
+#: ``axes``'s default (its identity tells a given ``axes=`` from the default).
+_PLATFORM: Literal["platform", "inertial"] = "platform"
+
+
 @_styled
 def plot_arm(
     arm: Arm,
@@ -256,11 +260,12 @@ def plot_arm(
     t: ArrayLike | None = None,
     *,
     at: float | None = None,
-    frame: Literal["platform", "inertial"] = "platform",
+    axes: Literal["platform", "inertial"] = _PLATFORM,
     reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
+    frame: str | None = None,
 ) -> Figure:
     """The arm drawn at one instant, as :func:`animate` shows it.
 
@@ -276,7 +281,7 @@ def plot_arm(
         Times (s) of a law or of joint states.
     at : float, optional
         The instant drawn (s); default the first sample.
-    frame : {"platform", "inertial"}
+    axes : {"platform", "inertial"}
         Seen from the platform (O at the origin, the platform's axes fixed) or from the
         inertial frame (the rotation axis at the origin, the platform turning).
     reference : Cycloidal, PointToPoint, SplineLaw or JointStates, optional
@@ -288,13 +293,16 @@ def plot_arm(
         Figure title.
     figsize : (float, float), optional
         Inches.
+    frame : str or None, optional
+        Deprecated spelling of ``axes`` (one release, with a DeprecationWarning).
 
     Returns
     -------
     matplotlib.figure.Figure
         The arm on its platform, with the torque traces beside it.
     """
-    drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
+    axes = renamed_keyword("plot_arm", "frame", "axes", frame, axes, _PLATFORM)
+    drawing = _prepare(arm, platform, motion, t, axes, reference, torques, title, figsize)
     j = 0
     if at is not None:
         when = float(as_real("at", at) or 0.0)
@@ -310,7 +318,7 @@ def animate(
     motion: Any,
     t: ArrayLike | None = None,
     *,
-    frame: Literal["platform", "inertial"] = "platform",
+    axes: Literal["platform", "inertial"] = _PLATFORM,
     out: str | os.PathLike[str] = "arm.gif",
     reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
@@ -319,6 +327,7 @@ def animate(
     dpi: float = 80.0,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
+    frame: str | None = None,
 ) -> Path:
     """Write the arm's motion as an animated GIF (Pillow) or MP4 (ffmpeg).
 
@@ -330,7 +339,7 @@ def animate(
         The motion, as for :func:`plot_arm`.
     t : array_like, optional
         Times (s) of a law or of joint states.
-    frame : {"platform", "inertial"}
+    axes : {"platform", "inertial"}
         The view, as for :func:`plot_arm`.
     out : str or path-like
         The file written; its suffix chooses the format: ``.gif`` (always available) or
@@ -349,6 +358,8 @@ def animate(
         Figure title.
     figsize : (float, float), optional
         Inches.
+    frame : str or None, optional
+        Deprecated spelling of ``axes`` (one release, with a DeprecationWarning).
 
     Returns
     -------
@@ -363,6 +374,7 @@ def animate(
     import matplotlib.pyplot as plt
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
+    axes = renamed_keyword("animate", "frame", "axes", frame, axes, _PLATFORM)
     path = Path(out)
     fmt = as_choice("out's suffix", path.suffix.lower().lstrip("."), WRITERS)
     fps = int(as_count("fps", fps, least=1) or 1)
@@ -373,7 +385,7 @@ def animate(
     else:
         _ffmpeg()
         writer = FFMpegWriter(fps=fps)
-    anim, fig = _animation(arm, platform, motion, t, frame, reference, torques, frames, fps,
+    anim, fig = _animation(arm, platform, motion, t, axes, reference, torques, frames, fps,
                            title, figsize, dpi)
     try:
         with atomic_path(path) as tmp:
@@ -389,13 +401,14 @@ def arm_animation(
     motion: Any,
     t: ArrayLike | None = None,
     *,
-    frame: Literal["platform", "inertial"] = "platform",
+    axes: Literal["platform", "inertial"] = _PLATFORM,
     reference: Law | JointStates | None = None,
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
+    frame: str | None = None,
 ) -> FuncAnimation:
     """The arm's motion as a matplotlib animation, for a notebook or a gallery page.
 
@@ -410,7 +423,7 @@ def arm_animation(
         The motion, as for :func:`plot_arm`.
     t : array_like, optional
         Times (s) of a law or of joint states.
-    frame : {"platform", "inertial"}
+    axes : {"platform", "inertial"}
         The view, as for :func:`plot_arm`.
     reference : Cycloidal, PointToPoint, SplineLaw or JointStates, optional
         A planned motion drawn as a grey arm behind.
@@ -424,6 +437,8 @@ def arm_animation(
         Figure title.
     figsize : (float, float), optional
         Inches.
+    frame : str or None, optional
+        Deprecated spelling of ``axes`` (one release, with a DeprecationWarning).
 
     Returns
     -------
@@ -435,7 +450,8 @@ def arm_animation(
     ParameterError
         A bad design, motion, frame or count.
     """
-    return _animation(arm, platform, motion, t, frame, reference, torques, frames, fps, title,
+    axes = renamed_keyword("arm_animation", "frame", "axes", frame, axes, _PLATFORM)
+    return _animation(arm, platform, motion, t, axes, reference, torques, frames, fps, title,
                       figsize)[0]
 
 
