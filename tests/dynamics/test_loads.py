@@ -281,7 +281,7 @@ def test_loads_flag_and_missing_loads() -> None:
         _ = res.loads
     with pytest.raises(rrplane.ParameterError, match="dynamics='inverse'"):
         rrplane.sweep(arm, rrplane.Platform.fixed(), law, t, {"m2": [1.0, 2.0]},
-                      dynamics="forward", reduce=["M0_peak"], torque=None)
+                      dynamics="forward", reduce=["M0_peak"], torque=None, window=True)
 
 
 def test_a_non_finite_load_is_reported() -> None:
@@ -302,7 +302,8 @@ def test_sweep_reductions_of_the_loads() -> None:
     inertia = np.array([0.0, 2.0, 7.0])
     platform = rrplane.Platform(0.5, 1.5, (0.0, -9.81), omega_dot=0.4)
     names = list(rrplane.LOAD_REDUCTIONS)
-    ds = rrplane.sweep(arm, platform, law, t, {"inertia": inertia}, reduce=["M1_peak", *names])
+    ds = rrplane.sweep(arm, platform, law, t, {"inertia": inertia}, reduce=["M1_peak", *names],
+                       window=True)
     assert ds["angular_impulse"].attrs["units"] == "N m s" and ds["F_peak"].attrs["units"] == "N"
     assert "drive" in ds["M0_peak"].attrs["long_name"]
     for i, ip in enumerate(inertia):
@@ -326,7 +327,7 @@ def test_toml_reaches_the_load_reductions() -> None:
     other; the configured sweep's values equal the API's single calls."""
     from rrplane.grid.config import parse_config
 
-    cfg = parse_config({"reductions": ["F_peak", "angular_impulse"],
+    cfg = parse_config({"reduce": ["F_peak", "angular_impulse"],
                         "platform": {"kind": "general", "omega": 0.5, "omega_dot": 0.2,
                                      "inertia": 3.0},
                         "grid": {"m2": [1.0, 2.0]}}, "test")

@@ -477,7 +477,7 @@ def sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t:
             kw["store"] = os.path.join(tmp, "s.zarr")
         motion = rrplane.Cycloidal(**law)
         ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform), motion, t, grid,
-                           **kw)
+                           **kw, window=True)
         check_finite(ds)
         no_coercion(t=t, **{f"grid.{k}": v for k, v in grid.items()})
         names = list(grid)
@@ -515,7 +515,7 @@ def sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, Any], t:
             back = rrplane.open_sweep(kw["store"])
             _same(ds, back, "open_sweep")
             again = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform), motion, t,
-                                  grid, **kw)
+                                  grid, **kw, window=True)
             _same(ds, again, "a resumed sweep")
         return ds
     finally:
@@ -536,7 +536,7 @@ def forward_sweep(arm: dict[str, Any], platform: dict[str, Any], law: dict[str, 
                   options: dict[str, Any]) -> Any:
     ds = rrplane.sweep(rrplane.Arm(**arm), rrplane.Platform(**platform),
                        rrplane.Cycloidal(**law), t, grid, dynamics="forward",
-                       torque=make_torque(torque), **options)
+                       torque=make_torque(torque), **options, window=True)
     check_finite(ds)
     return ds
 
@@ -556,7 +556,7 @@ def damaged_store(damage: str, which: int) -> Any:
         args = (rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(1.0),
                 rrplane.Cycloidal(1.0, 2.0, 2 * np.pi), np.linspace(0.0, 1.0, 21),
                 {"m2": np.linspace(0.5, 2.0, 6), "omega": np.array([0.0, 1.0])})
-        ref = rrplane.sweep(*args, chunk_size=4, store=where)
+        ref = rrplane.sweep(*args, chunk_size=4, store=where, window=True)
         files = sorted(os.path.join(d, f) for d, _, fs in os.walk(where) for f in fs)
         chunks = [f for f in files if os.path.basename(f) != "zarr.json"
                   and "/coords/" not in f and "/_done/" not in f]
@@ -595,7 +595,7 @@ def damaged_store(damage: str, which: int) -> Any:
             open(os.path.join(where, "zarr.json"), "w").write("{not json")
         for what, call in (("open_sweep", lambda: rrplane.open_sweep(where)),
                            ("a resumed sweep", lambda: rrplane.sweep(*args, chunk_size=4,
-                                                                     store=where))):
+                                                                     store=where, window=True))):
             try:
                 got = call()
             except rrplane.RrplaneError:
@@ -667,7 +667,7 @@ def threads_agree(call: str, n: int, thread_counts: tuple[Any, ...]) -> Any:
             results.append(np.stack([r.phi1, r.phi2, r.work]))
         else:
             ds = rrplane.sweep(rrplane.Arm(1.0, 1.3, 1.0, 1.0), p, law, t, {"m2": m2},
-                               threads=k, chunk_size=max(1, n // 3))
+                               threads=k, chunk_size=max(1, n // 3), window=True)
             results.append(np.stack([ds[v].values for v in ds.data_vars]))
     for k, r in zip(thread_counts[1:], results[1:]):
         if not np.array_equal(r, results[0]):
@@ -782,14 +782,15 @@ def memory(what: str, n: int, nt: int) -> Any:
     if what == "sweep":
         return rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(),
                              rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, 3),
-                             {"m2": np.linspace(1, 2, n), "omega": np.linspace(0, 1, nt)})
+                             {"m2": np.linspace(1, 2, n), "omega": np.linspace(0, 1, nt)},
+                             window=True)
     if what == "sweep-store":
         tmp = tempfile.mkdtemp(prefix="rrplane-adv-mem-")
         try:
             return rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(),
                                  rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0, 1, 3),
                                  {"m2": np.linspace(1, 2, n), "omega": np.linspace(0, 1, nt)},
-                                 store=os.path.join(tmp, "s.zarr"), chunk_size=n * nt)
+                                 store=os.path.join(tmp, "s.zarr"), chunk_size=n * nt, window=True)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
     one = {"l1": np.ones(1), "l2": np.ones(1), "m1": np.ones(1), "m2": np.ones(1)}
@@ -834,7 +835,7 @@ INTERRUPTIBLE = {
                     "max_steps=rrplane._core.MAX_STEPS)",
     "sweep": "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(), "
              "rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
-             "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)})",
+             "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)}, window=True)",
 }
 
 
@@ -1019,4 +1020,4 @@ INTERRUPTIBLE["sweep-loads"] = (
     "rrplane.sweep(rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Platform(omega=1.0, omega_dot=0.2, "
     "inertia=1.0), rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
     "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)}, frame='platform', "
-    "reduce=['F_peak', 'M0_rms', 'angular_impulse'])")
+    "reduce=['F_peak', 'M0_rms', 'angular_impulse'], window=True)")

@@ -413,11 +413,12 @@ def test_sweep_linear_path_is_the_direct_path(grid: dict[str, list[float]], plat
     chunks = importlib.import_module("rrplane.grid.chunks")
     for frame, reduce in (("inertial", None), ("platform", None),
                           ("inertial", ["M1_peak", "work", "F_peak"])):
-        fast = rrplane.sweep(BARE, PLATFORMS[plat], mot, t, grid, frame=frame, reduce=reduce)
+        fast = rrplane.sweep(BARE, PLATFORMS[plat], mot, t, grid, frame=frame, reduce=reduce,
+                             window=True)
         with monkeypatch.context() as mp:
             mp.setattr(chunks, "linear_grid", lambda names: False)
             direct = rrplane.sweep(BARE, PLATFORMS[plat], mot, t, grid, frame=frame,
-                                   reduce=reduce)
+                                   reduce=reduce, window=True)
         assert list(fast.data_vars) == list(direct.data_vars)
         for v in fast.data_vars:
             a, b = fast[v].values, direct[v].values

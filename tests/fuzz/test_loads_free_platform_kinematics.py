@@ -112,7 +112,7 @@ def test_sweep_flags_overflowing_loads() -> None:
     plat = rrplane.Platform.spin_up(omega_final=1.0, duration=0.3)
     t = np.linspace(0.0, 1.0, 21)
     ds = rrplane.sweep(arm, plat, law, t, {"inertia": [0.0, 1e308]},
-                       reduce=["M0_peak", "nonfinite"])
+                       reduce=["M0_peak", "nonfinite"], window=True)
     assert ds["nonfinite"].values.tolist() == [0, 1]
     ref = rrplane.inverse_dynamics(arm, plat, law, t, loads=True).loads.M0
     assert np.isclose(float(ds["M0_peak"].values[0]), float(np.max(np.abs(ref))), rtol=1e-12)

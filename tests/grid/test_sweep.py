@@ -112,7 +112,7 @@ def test_reductions_match_numpy_for_general_bars_and_platform_parameters() -> No
     base_platform = Platform(0.5, 0.2, (0.0, -9.81), omega_dot=0.3)
     grid = {"l1": [0.7, 1.1], "c2": [0.3, 0.6], "J1": [0.02, 0.2], "gravity_y": [-9.81, 3.0],
             "radius": [0.0, 2.0], "omega_dot": [0.0, -0.4], "omega0": [3.0, 7.0]}
-    ds = sweep(base_arm, base_platform, LAW, T, grid, chunk_size=17)
+    ds = sweep(base_arm, base_platform, LAW, T, grid, chunk_size=17, window=True)
     nd = len(grid)
     g = {k: along(v, i, nd) for i, (k, v) in enumerate(grid.items())}
     arm = Arm(g["l1"], 0.8, 1.2, 0.9, c1=0.4, c2=g["c2"], J1=g["J1"], J2=0.05)
@@ -353,10 +353,10 @@ def test_different_arguments_against_a_store_raise(tmp_path: Path, change: dict[
     store = tmp_path / "s.zarr"
     args: dict[str, Any] = {"arm": ARM, "platform": PLATFORM, "motion": LAW, "t": T,
                             "grid": GRID, "chunk_size": 4}
-    sweep(**args, store=store)
+    sweep(**args, store=store, window=True)
     before = open_sweep(store)
     with pytest.raises(SweepStoreError, match=f"differs in: {differs}"):
-        sweep(**{**args, **change}, store=store)
+        sweep(**{**args, **change}, store=store, window=True)
     assert identical(open_sweep(store), before)  # untouched
 
 
@@ -505,7 +505,7 @@ def test_forward_sweeps_the_reference_law_and_the_arm() -> None:
 def test_forward_free_motion_and_sampled_torques() -> None:
     t = np.linspace(0.0, 0.5, 26)
     free = sweep(ARM, Platform.fixed(), LAW, t, {"omega": [0.0, 1.0]}, dynamics="forward",
-                 torque=None)
+                 torque=None, window=True)
     # at rest on the law's start (phi = 0): a fixed platform leaves the arm at rest
     assert free["phi1_final"].values[0] == 0.0
     assert free["phi1_err_peak"].values[0] == pytest.approx(
@@ -513,7 +513,7 @@ def test_forward_free_motion_and_sampled_torques() -> None:
     plan = inverse_dynamics(ARM, Platform.fixed(), LAW, t)
     sampled = SampledTorque(t, plan.M1, plan.M2, interpolation="cubic")
     ds = sweep(ARM, Platform.fixed(), LAW, t, {"m1": [1.2, 2.4]}, dynamics="forward",
-               torque=sampled)
+               torque=sampled, window=True)
     assert ds["phi1_err_peak"].values[0] < 1e-3 < ds["phi1_err_peak"].values[1]
 
 
@@ -608,6 +608,7 @@ def test_cli_forward_config(tmp_path: Path) -> None:
         [t]
         stop = 0.5
         count = 21
+        window = true
         [grid]
         omega = [0.0, 1.0]
         [forward]
@@ -622,7 +623,7 @@ def test_cli_forward_config(tmp_path: Path) -> None:
     t = np.linspace(0.0, 0.5, 21)
     want = sweep(Arm(1.0, 1.0, 1.0, 1.0), Platform.rotating(1.0), LAW, t, {"omega": [0.0, 1.0]},
                  dynamics="forward", torque=Feedforward(LAW, platform=Platform.fixed()),
-                 simulate_options={"method": "rk4"})
+                 simulate_options={"method": "rk4"}, window=True)
     assert identical(open_sweep(store), want)
     assert "phi1_err_peak" in out and "forward dynamics" in out
 

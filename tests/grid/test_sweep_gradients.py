@@ -102,12 +102,12 @@ def test_gradients_match_richardson_differences_of_the_sweep(which: str, frame: 
     v, platform, law, names = case(which)
     arm, motion, t = build(v, law)
     ds = rrplane.sweep(arm, platform, motion, t, BASE_GRID, frame=frame, reduce=REDUCE,
-                       wrt=names)
+                       wrt=names, window=True)
     for n in names:
         h = STEP * scale(v, n)
         axis = v[n] + np.array([-h, -h / 2, h / 2, h])
         fd_ds = rrplane.sweep(arm, platform, motion, t, {**BASE_GRID, n: axis}, frame=frame,
-                              reduce=REDUCE)
+                              reduce=REDUCE, window=True)
         for var in GRADS:
             f = np.asarray(fd_ds[var].values)  # (2, 4)
             d1 = (f[:, 3] - f[:, 0]) / (2 * h)
@@ -255,7 +255,7 @@ m2 = [0.5, 1.0, 1.5]
     assert cfg.wrt == ["m2", "omega"]
     ds = cfg.run()
     direct = rrplane.sweep(cfg.arm, cfg.platform, cfg.motion, cfg.t, cfg.grid,
-                           reduce=cfg.reduce, wrt=("m2", "omega"))
+                           samples=cfg.samples, reduce=cfg.reduce, wrt=("m2", "omega"))
     for k in direct.data_vars:
         np.testing.assert_array_equal(ds[k].values, direct[k].values)
     assert {"dM1_rms_dm2", "dM1_rms_domega", "dM2_peak_dm2", "dM2_peak_domega"} <= set(ds)
@@ -265,7 +265,7 @@ m2 = [0.5, 1.0, 1.5]
     assert "dM1_rms_domega0" in out
     cli = rrplane.open_sweep(tmp_path / "a.zarr")
     both = rrplane.sweep(cfg.arm, cfg.platform, cfg.motion, cfg.t, cfg.grid,
-                         reduce=cfg.reduce, wrt=("omega0", "m2"))
+                         samples=cfg.samples, reduce=cfg.reduce, wrt=("omega0", "m2"))
     for k in both.data_vars:
         np.testing.assert_array_equal(cli[k].values, both[k].values)
     # the summary's row of a gradient: its min and max

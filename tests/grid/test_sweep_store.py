@@ -543,7 +543,7 @@ HUGE = textwrap.dedent("""
     grid = {"m2": np.linspace(0.5, 2.0, 10**5), "omega": np.linspace(-1.0, 2.0, 10**4)}
     out = {}
     try:
-        rrplane.sweep(arm, platform, law, t, grid, store=sys.argv[1], threads=1)
+        rrplane.sweep(arm, platform, law, t, grid, store=sys.argv[1], threads=1, window=True)
     except KeyboardInterrupt:
         out["stopped"] = seen
     ds = open_sweep(sys.argv[1])
@@ -552,7 +552,7 @@ HUGE = textwrap.dedent("""
     out["corner"] = ds["M1_peak"][:2, :3].values.tolist()
     out["far"] = bool(np.isnan(ds["M1_peak"][-1, -1].values))
     try:
-        rrplane.sweep(arm, platform, law, t, grid, threads=1)
+        rrplane.sweep(arm, platform, law, t, grid, threads=1, window=True)
     except MemoryError as exc:
         out["no_store"] = str(exc)
     out["maxrss"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024

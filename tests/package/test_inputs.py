@@ -178,7 +178,8 @@ NUMERIC: list[tuple[str, str, Callable[[str, Any], object]]] = [
 #: Parameters where None is the documented default (not a bad value), by entry point.
 NONE_ALLOWED = {*(f"Arm.{n}" for n in ("c1", "c2", "J1", "J2", "payload")),
                 "simulate.step", "simulate.max_step", "Platform.station.altitude",
-                "Platform.station.radius"}
+                "Platform.station.radius",
+                "sweep.t"}  # t=None: each design over its own move
 #: Parameters that must be single numbers: an array there is refused for being an array.
 SCALAR_ONLY = {"mu", "earth_radius", "rtol", "atol", "step", "max_step"}
 

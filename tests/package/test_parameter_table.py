@@ -326,20 +326,31 @@ def test_a_sweep_over_each_name_equals_a_loop_of_single_calls(name: str) -> None
     values = np.array(SWEEP_VALUES[name])
     value = (lambda v: str(v)) if name == "profile" else float
     arm, platform, law = _design(name, value(values[1]))
+    # a window of the moves (window=True), then each design over its own move (t=None): the
+    # times of design i are 257 samples from 0 to the end of its own move, computed here
     t = np.linspace(0.0, 1.0, 257)
-    ds = rrplane.sweep(arm, platform, law, t, {name: values})
-    assert ds[name].attrs["units"] == BY_NAME[name].unit
-    assert list(ds[name].values) == list(values)  # a profile sweep shows the names
+    windowed = rrplane.sweep(arm, platform, law, t, {name: values}, window=True)
+    own = rrplane.sweep(arm, platform, law, None, {name: values}, samples=257)
+    for ds in (windowed, own):
+        assert ds[name].attrs["units"] == BY_NAME[name].unit
+        assert list(ds[name].values) == list(values)  # a profile sweep shows the names
     for i, v in enumerate(values):
         a, p, m = _design(name, value(v))
-        r = rrplane.inverse_dynamics(a, p, m, t)
-        s = m.states(t)
-        want = reductions(r.M1, r.M2, s.dphi1, s.dphi2, t)
-        if a.drives is not None:  # the drives' reductions too, recomputed in numpy
-            want.update(_drive_reductions(r, a.drives, t))
-        for k, w in want.items():
-            got = float(ds[k].values[i])
-            assert got == pytest.approx(w, rel=1e-11, abs=1e-11 * want["M1_peak"]), (name, v, k)
+        end = float(m.period)
+        for ds, tt in ((windowed, t), (own, np.linspace(0.0, end, 257))):
+            r = rrplane.inverse_dynamics(a, p, m, tt)
+            s = m.states(tt)
+            want = reductions(r.M1, r.M2, s.dphi1, s.dphi2, tt)
+            if a.drives is not None:  # the drives' reductions too, recomputed in numpy
+                want.update(_drive_reductions(r, a.drives, tt))
+            for k, w in want.items():
+                got = float(ds[k].values[i])
+                assert got == pytest.approx(w, rel=1e-11, abs=1e-11 * want["M1_peak"]), (
+                    name, v, k)
+        if "t_stop" in own:  # the times it used: each design's own move's end
+            assert float(own["t_stop"].values[i]) == end
+        else:
+            assert own.attrs["t_stop"] == end
 
 
 def _drive_reductions(r: rrplane.InverseResult, drives: tuple[rrplane.Drive, rrplane.Drive],

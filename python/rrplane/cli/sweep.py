@@ -40,8 +40,9 @@ def _headline(cfg: SweepConfig, ds: Any) -> str:
     designs = math.prod(ds.sizes.values())
     what = (f"inverse dynamics ({cfg.frame} frame)" if cfg.dynamics == "inverse"
             else "forward dynamics")
-    return (f"rrplane sweep: {designs} designs ({dims}), {cfg.t.size} samples over "
-            f"[{cfg.t[0]:g}, {cfg.t[-1]:g}] s, {what}")
+    over = (f"{cfg.t.size} samples over [{cfg.t[0]:g}, {cfg.t[-1]:g}] s" if cfg.t is not None
+            else f"{cfg.samples} samples over each design's move")
+    return f"rrplane sweep: {designs} designs ({dims}), {over}, {what}"
 
 
 def run(args: argparse.Namespace) -> int:

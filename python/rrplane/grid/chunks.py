@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,18 +38,21 @@ from .names import (
     SIZING_REDUCTIONS,
 )
 from .plan import SweepPlan
+from .times import design_times
 
 
-def _design_values(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
-    """The swept parameters of the designs ``start..stop`` (flat C-order indices)."""
+def _design_values(plan: SweepPlan, start: int, stop: int,
+                   designs: NDArray[np.intp] | None = None) -> dict[str, NDArray[np.float64]]:
+    """The swept parameters of the designs ``start..stop`` (flat C-order indices), or of the
+    flat indices ``designs`` when given."""
     if not plan.names:
         return {}
-    index = np.unravel_index(np.arange(start, stop), plan.shape)
+    index = np.unravel_index(np.arange(start, stop) if designs is None else designs, plan.shape)
     return {name: values[i] for name, values, i in zip(plan.names, plan.values, index)}
 
 
 def chunk_columns(
-    plan: SweepPlan, start: int, stop: int
+    plan: SweepPlan, start: int, stop: int, designs: NDArray[np.intp] | None = None
 ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
            dict[str, NDArray[np.float64]] | StateColumns]:
     """Core columns (arm, platform, motion) of the designs ``start..stop``.
@@ -64,6 +67,8 @@ def chunk_columns(
         The sweep.
     start, stop : int
         The chunk's first and past-the-last design (flat C-order indices of the grid).
+    designs : numpy.ndarray, optional
+        The designs' flat indices instead (a chunk's designs that share their times).
 
     Returns
     -------
@@ -71,7 +76,7 @@ def chunk_columns(
         The arm's and the platform's columns (dicts of float arrays by the core's names) and
         the motion's (a dict, or the shared ``StateColumns`` of explicit joint states).
     """
-    swept = _design_values(plan, start, stop)
+    swept = _design_values(plan, start, stop, designs)
 
     def col(name: str) -> NDArray[np.float64] | None:
         if name in swept:
@@ -93,7 +98,7 @@ def chunk_columns(
         platform = {k: c for k in PLATFORM_NAMES if (c := col(k)) is not None}
     motion: dict[str, NDArray[np.float64]] | StateColumns
     if plan.states is not None:
-        motion = plan.states.columns((), plan.t.size)
+        motion = plan.states.columns((), plan.n_times)
     else:
         motion = {k: c for k in LAW_NAMES[plan.law_kind] if (c := col(k)) is not None}
     return arm, platform, motion
@@ -148,6 +153,8 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     """
     threads = task_threads(plan.threads)
     try:
+        if plan.t is None:
+            return _per_design_chunk(plan, start, stop, threads)
         if plan.dynamics == "inverse":
             return _inverse_chunk(plan, start, stop, threads)
         return _forward_chunk(plan, start, stop, threads)
@@ -156,6 +163,28 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
         # kept.
         raise type(exc)(f"designs {start}..{stop - 1} of the sweep: {exc}",
                         **exc.fields()) from exc
+
+
+def _per_design_chunk(plan: SweepPlan, start: int, stop: int,
+                      threads: int | None) -> dict[str, NDArray[np.float64]]:
+    """A chunk whose designs are each sampled over their own move: the designs that share the
+    move's end share their times, and are computed together (one group per swept value)."""
+    assert plan.per_design is not None and plan.samples is not None
+    designs = np.arange(start, stop)
+    value = _design_values(plan, start, stop)[plan.per_design]
+    out = {v: np.empty(stop - start) for v in plan.variables}
+    for v in np.unique(value):
+        take = np.flatnonzero(value == v)
+        group = replace(plan, t=design_times(plan.law_kind, float(v), plan.samples),
+                        samples=None, per_design=None,
+                        variables=tuple(x for x in plan.variables if x != "t_stop"))
+        compute = _inverse_chunk if plan.dynamics == "inverse" else _forward_chunk
+        part = compute(group, start, stop, threads, designs[take])
+        for k, x in part.items():
+            out[k][take] = x
+        assert group.t is not None
+        out["t_stop"][take] = group.t[-1]
+    return out
 
 
 #: The core's columns of any motion of a sweep.
@@ -185,15 +214,16 @@ def _law_columns(plan: SweepPlan, motion: dict[str, NDArray[np.float64]]) -> Mot
     return LawColumns(**motion)
 
 
-def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
-                   threads: int | None) -> dict[str, NDArray[np.float64]]:
-    arm, platform, motion = chunk_columns(plan, start, stop)
+def _inverse_chunk(plan: SweepPlan, start: int, stop: int, threads: int | None,
+                   designs: NDArray[np.intp] | None = None) -> dict[str, NDArray[np.float64]]:
+    arm, platform, motion = chunk_columns(plan, start, stop, designs)
     law = motion if isinstance(motion, StateColumns) else _law_columns(plan, motion)
-    n = stop - start
+    n = stop - start if designs is None else designs.size
+    assert plan.t is not None  # a chunk of shared times (_per_design_chunk gives each its own)
     arm_c, platform_c = ArmColumns(**arm), PlatformColumns(**platform)
     if plan.drives:
-        return _drives_chunk(plan, n, arm_c, platform_c, law, drive_chunk_columns(plan, start,
-                                                                                   stop), threads)
+        return _drives_chunk(plan, n, arm_c, platform_c, law,
+                             drive_chunk_columns(plan, start, stop, designs), threads)
     # The loads are computed only when one of their reductions is asked for.
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
     out = _core.reduce_inverse(n, arm_c, platform_c, law, plan.t, frame=plan.frame,
@@ -208,7 +238,9 @@ def _inverse_chunk(plan: SweepPlan, start: int, stop: int,
     return {v: result[v] for v in plan.variables}
 
 
-def drive_chunk_columns(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+def drive_chunk_columns(plan: SweepPlan, start: int, stop: int,
+                        designs: NDArray[np.intp] | None = None
+                        ) -> dict[str, NDArray[np.float64]]:
     """The drive columns (``gear1`` ...) of the designs ``start..stop``.
 
     Parameters
@@ -217,13 +249,15 @@ def drive_chunk_columns(plan: SweepPlan, start: int, stop: int) -> dict[str, NDA
         The sweep (with drives).
     start, stop : int
         The chunk's first and past-the-last design.
+    designs : numpy.ndarray, optional
+        The designs' flat indices instead.
 
     Returns
     -------
     dict of str to numpy.ndarray
         Swept names as columns of ``stop - start`` values, the others of one.
     """
-    swept = _design_values(plan, start, stop)
+    swept = _design_values(plan, start, stop, designs)
     return {k: swept[k] if k in swept else np.array([plan.base[k]], dtype=np.float64)
             for k in DRIVE_NAMES}
 
@@ -236,6 +270,7 @@ def _drives_chunk(plan: SweepPlan, n: int, arm: ArmColumns, platform: PlatformCo
     the core's inverse dynamics, reduced by the core (the arm's reductions of the torques that
     include the rotors, the drives' reductions), and the shortest duration when asked for."""
     out: dict[str, NDArray[np.float64]] = {}
+    assert plan.t is not None
     series_needed = any(v not in SIZING_REDUCTIONS for v in plan.variables)
     if series_needed:
         r = _core.inverse_dynamics(n, arm, platform, law, plan.t, frame=plan.frame,
@@ -280,10 +315,11 @@ def _scalar_or_column(c: NDArray[np.float64]) -> float | NDArray[np.float64]:
     return float(c[0]) if c.size == 1 else c
 
 
-def _forward_chunk(plan: SweepPlan, start: int, stop: int,
-                   threads: int | None) -> dict[str, NDArray[np.float64]]:
-    n = stop - start
-    arm_c, plat_c, mot_c = chunk_columns(plan, start, stop)
+def _forward_chunk(plan: SweepPlan, start: int, stop: int, threads: int | None,
+                   designs: NDArray[np.intp] | None = None) -> dict[str, NDArray[np.float64]]:
+    n = stop - start if designs is None else designs.size
+    assert plan.t is not None
+    arm_c, plat_c, mot_c = chunk_columns(plan, start, stop, designs)
     assert isinstance(mot_c, dict)  # a forward sweep follows a motion law, never joint states
     a = {k: _scalar_or_column(v) for k, v in arm_c.items()}
     arm = Arm(a.pop("l1"), a.pop("l2"), a.pop("m1"), a.pop("m2"), **a)

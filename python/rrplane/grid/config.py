@@ -29,7 +29,9 @@ from .names import (
     LOAD_REDUCTIONS,
     SIZING_REDUCTIONS,
 )
+from .plan import law_kind
 from .run import sweep
+from .times import MOVE_END_PARAMETER
 
 #: Defaults of [arm] and [motion]: the paper's arm and law (the parameter table's defaults).
 DEFAULT_ARM: dict[str, float] = {k: parameters.BY_NAME[k].default  # type: ignore[misc]
@@ -62,8 +64,8 @@ class SweepConfig:
     motion : Cycloidal or PointToPoint or SplineLaw
         The law's fixed parameters (a SplineLaw when ``[motion]`` has ``coef1`` and
         ``coef2``).
-    t : numpy.ndarray
-        The times (s), 1-D.
+    t : numpy.ndarray or None
+        The times (s), 1-D; None (a ``[t]`` without ``stop``): each design over its own move.
     grid : dict of str to numpy.ndarray
         The swept parameters' values, in order.
     dynamics : {"inverse", "forward"}, optional
@@ -82,12 +84,16 @@ class SweepConfig:
         The integrator's options of a forward sweep.
     wrt : list of str or None, optional
         The parameters of the reductions' gradients (None: none).
+    samples : int or None, optional
+        With ``t`` None: the samples of each design's move (``[t] count``).
+    window : bool, optional
+        Whether ``t`` may end before a design's move ends (``[t] window``).
     """
 
     arm: Arm
     platform: Platform
     motion: Law
-    t: np.ndarray
+    t: np.ndarray | None
     grid: dict[str, np.ndarray]
     dynamics: str = "inverse"
     frame: str = "inertial"
@@ -97,6 +103,8 @@ class SweepConfig:
     torque: Any = None
     simulate_options: dict[str, Any] = field(default_factory=dict)
     wrt: list[str] | None = None
+    samples: int | None = None
+    window: bool = False
 
     @property
     def kind(self) -> str:
@@ -123,6 +131,10 @@ class SweepConfig:
             extra = {"torque": self.torque, "simulate_options": self.simulate_options}
         if self.wrt:
             extra["wrt"] = self.wrt
+        if self.t is None:
+            extra["samples"] = self.samples
+        if self.window:
+            extra["window"] = True
         return sweep(self.arm, self.platform, self.motion, self.t, self.grid, frame=self.frame,
                      dynamics=self.dynamics, reduce=self.reduce, chunk_size=self.chunk_size,
                      threads=self.threads, **extra, **kwargs)
@@ -316,17 +328,29 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
     except PlatformSpecError as exc:
         raise r.fail("[motion]", str(exc)) from None
 
-    tt = r.table(doc, "t", "[t]", ("start", "stop", "count"))
-    start = r.number(tt.get("start", 0.0), "[t] start")
-    stop = r.number(tt.get("stop", start + float(motion.period)), "[t] stop")
+    # Without a stop each design is sampled over its own move (count samples from 0 to its
+    # end, rrplane.grid.times): a fixed stop would cut the longer moves of a duration sweep.
+    tt = r.table(doc, "t", "[t]", ("start", "stop", "count", "window"))
     count = r.integer(tt.get("count", DEFAULT_COUNT), "[t] count", 2)
-    if not stop > start:
-        raise r.fail("[t]", f"stop = {stop} must be greater than start = {start}")
-    t = np.linspace(start, stop, count)
+    window = tt.get("window", False)
+    if not isinstance(window, bool):
+        raise r.fail("[t] window", f"expected true or false, got {window!r}")
+    t: np.ndarray | None = None
+    if "stop" in tt:
+        start = r.number(tt.get("start", 0.0), "[t] start")
+        stop = r.number(tt["stop"], "[t] stop")
+        if not stop > start:
+            raise r.fail("[t]", f"stop = {stop} must be greater than start = {start}")
+        t = np.linspace(start, stop, count)
+    elif "start" in tt or window:
+        raise r.fail("[t]", "start and window need a stop (without one, each design is "
+                            "sampled over its own move, from 0 to its end)")
 
     grid_table = r.table(doc, "grid", "[grid]", None)
     grid_table = r.renamed(grid_table, parameters.RENAMED, "[grid]")
     grid = {name: r.axis(name, value) for name, value in grid_table.items()}
+    if t is None and MOVE_END_PARAMETER[law_kind(motion)] not in grid:
+        t = np.linspace(0.0, float(motion.period), count)  # every design's move: one t
 
     reduce = None
     if "reduce" in doc:
@@ -387,7 +411,8 @@ def parse_config(doc: Mapping[str, Any], source: str = "config") -> SweepConfig:
                     options[k] = r.number(ft[k], f"[forward] {k}")
     return SweepConfig(arm=arm, platform=platform, motion=motion, t=t, grid=grid, dynamics=dynamics,
                        frame=frame, reduce=reduce, chunk_size=chunk_size, threads=threads,
-                       torque=torque, simulate_options=options, wrt=wrt)
+                       torque=torque, simulate_options=options, wrt=wrt,
+                       samples=count if t is None else None, window=window)
 
 
 def load_config(path: str | Path) -> SweepConfig:

@@ -90,7 +90,12 @@ def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
             attrs["altitude"] = radius - EARTH_RADIUS
     if plan.states is not None:
         attrs["motion"] = "explicit joint states"
-    attrs.update(t_start=float(plan.t[0]), t_stop=float(plan.t[-1]), t_size=int(plan.t.size))
+    if plan.t is not None:
+        attrs.update(t_start=float(plan.t[0]), t_stop=float(plan.t[-1]), t_size=int(plan.t.size))
+    else:  # each design over its own move: its times end at its t_stop (a data variable)
+        attrs.update(t_start=0.0, t_size=int(plan.n_times),
+                     times=f"per design: {plan.n_times} samples from 0 to t_stop, the end of "
+                           f"its move (set by {plan.per_design})")
     if plan.dynamics == "forward":
         attrs["torque"] = _describe_torque(plan.torque)
         attrs["reference"] = "the torque source's motion law, with the swept law parameters"

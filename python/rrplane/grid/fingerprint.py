@@ -91,7 +91,8 @@ def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
         "grid": _digest({"names": plan.names, "values": plan.values}),
         "fixed parameters": _digest({"base": plan.base, "platform": plan.platform_kind,
                                      "station": plan.station, "states": plan.states}),
-        "t": _digest(plan.t),
+        "t": (_digest(plan.t) if plan.t is not None
+              else _digest({"per design": plan.per_design, "samples": plan.samples})),
         "torque": _digest(plan.torque),
         "simulate_options": _digest(plan.options),
         "reduce": ",".join(plan.variables),

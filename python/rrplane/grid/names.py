@@ -96,6 +96,8 @@ VARIABLES: dict[str, dict[str, str]] = {
     "phi2_final": {"units": "rad", "long_name": "phi2 at t[-1]"},
     "dphi1_final": {"units": "rad/s", "long_name": "dphi1 at t[-1]"},
     "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
+    "t_stop": {"units": "s", "long_name": "end of the design's times (its move's end; they "
+                                          "start at 0)"},
 }
 #: Units of the grid's coordinates (and of the old names' a store written before a rename holds,
 #: so that open_sweep still reads it: ``gradient_mu``, now ``central_mu``).

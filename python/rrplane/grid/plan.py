@@ -46,6 +46,7 @@ from .names import (
     SIMULATE_OPTIONS,
     SIZING_REDUCTIONS,
 )
+from .times import check_times
 
 
 class _Missing:
@@ -77,8 +78,9 @@ class SweepPlan:
         The fixed parameters by grid name (None: the homogeneous-bar default).
     platform_kind : str
         The kind of the base platform.
-    t : numpy.ndarray
-        The times (s), 1-D, read-only.
+    t : numpy.ndarray or None
+        The times (s) shared by every design, 1-D, read-only; None when each design is sampled
+        over its own move (``samples``, ``per_design``).
     states : JointStates or None
         Explicit joint states shared by every design, or None for the law.
     torque : object
@@ -100,6 +102,11 @@ class SweepPlan:
         variables, :mod:`rrplane.sweep.gradients`).
     coefficients : tuple of numpy.ndarray, optional
         A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
+    samples : int or None, optional
+        With ``t`` None: the samples of each design's move, from 0 to its end.
+    per_design : str or None, optional
+        With ``t`` None: the swept parameter that sets each design's move's end (``omega0``
+        or ``duration``, :mod:`rrplane.grid.times`).
     """
 
     dynamics: str
@@ -108,7 +115,7 @@ class SweepPlan:
     values: tuple[NDArray[np.float64], ...]
     base: dict[str, float | None]
     platform_kind: str
-    t: NDArray[np.float64]
+    t: NDArray[np.float64] | None
     states: JointStates | None
     torque: Any
     options: dict[str, Any]
@@ -127,6 +134,15 @@ class SweepPlan:
     wrt: tuple[str, ...] = ()
     #: A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     coefficients: tuple[NDArray[np.float64], ...] = ()
+    #: With ``t`` None: the samples of each design's own move.
+    samples: int | None = None
+    #: With ``t`` None: the swept parameter that sets each design's move's end.
+    per_design: str | None = None
+
+    @property
+    def n_times(self) -> int:
+        """The samples of each design's series."""
+        return self.t.size if self.t is not None else int(self.samples or 0)
 
     def orbit(self, altitude: Any) -> Platform:
         """The station at an altitude, built as the sweep's base station was.
@@ -200,7 +216,7 @@ def make_plan(
     arm: Arm,
     platform: Platform,
     motion: Law | JointStates | None,
-    t: ArrayLike,
+    t: ArrayLike | None,
     grid: Mapping[str, ArrayLike],
     *,
     frame: str = "inertial",
@@ -210,6 +226,8 @@ def make_plan(
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
     wrt: Sequence[str] | str | None = None,
+    samples: int | None = None,
+    window: bool = False,
 ) -> SweepPlan:
     """Validate the arguments of :func:`sweep` and gather them into a plan.
 
@@ -221,8 +239,8 @@ def make_plan(
         The fixed platform.
     motion : Cycloidal, PointToPoint, SplineLaw, JointStates or None
         The fixed motion (None: a forward sweep's torque source's law).
-    t : array_like
-        The times (s), 1-D, at least two.
+    t : array_like or None
+        The times (s), 1-D, at least two; None: each design over its own move.
     grid : mapping of str to array_like
         The swept names and their values.
     frame : {"inertial", "platform"}, optional
@@ -239,6 +257,10 @@ def make_plan(
         Threads per chunk.
     wrt : sequence of str or str or None, optional
         Parameters of the reductions' gradients (:func:`rrplane.sweep`).
+    samples : int or None, optional
+        With ``t=None``: samples per design (:func:`rrplane.grid.times.check_times`).
+    window : bool, optional
+        Whether an explicit ``t`` may end before a design's move ends.
 
     Returns
     -------
@@ -261,8 +283,9 @@ def make_plan(
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
     # The core's rule, checked before any store is created or any chunk runs; the reductions'
     # integrals need two samples. Ours: the caller's array is left as it is.
-    t = as_times(t, check=True, min_len=2).copy()
-    t.setflags(write=False)
+    if t is not None:
+        t = as_times(t, check=True, min_len=2).copy()
+        t.setflags(write=False)
     axes = _grid_axes(grid)
     if platform.kind == "free":
         raise ParameterError("platform: a free platform (Platform.free) cannot be swept yet; "
@@ -316,6 +339,9 @@ def make_plan(
 
     states = None
     if isinstance(motion, JointStates):
+        if t is None:
+            check_times(None, samples, window, law_kind=None, axes={}, base={}, wrt=None)
+        assert t is not None
         if len(motion.shape) != 1:
             raise ParameterError(f"motion: joint states of shape {motion.shape}: a sweep needs "
                                  "states shared by every design (shape t.shape)")
@@ -373,6 +399,9 @@ def make_plan(
                    "field": recipe.get("field", "central" if float(np.max(
                        platform.central_mu)) > 0 else "uniform")}
     _validate_axes(axes, base, station, coefficients)
+    t, samples, per_design = check_times(
+        t, samples, window, law_kind=None if states is not None else kind_of_law, axes=axes,
+        base=base, wrt=wrt)
 
     names = (INVERSE_REDUCTIONS + LOAD_REDUCTIONS + DRIVE_REDUCTIONS + SIZING_REDUCTIONS
              if dynamics == "inverse" else FORWARD_REDUCTIONS)
@@ -416,12 +445,15 @@ def make_plan(
     wrt_names = check_wrt(wrt, dynamics=dynamics, drives=has_drives, platform=platform,
                           motion=motion, variables=variables)
     variables = variables + gradient_variables(variables, wrt_names)
+    if per_design is not None:  # the times each design was sampled over end at its move's end
+        variables = variables + ("t_stop",)
     threads = as_threads(threads)
     return SweepPlan(
         dynamics=dynamics, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
-        drives=has_drives, wrt=wrt_names, coefficients=coefficients,
+        drives=has_drives, wrt=wrt_names, coefficients=coefficients, samples=samples,
+        per_design=per_design,
     )
 
 
@@ -445,9 +477,9 @@ def default_chunk_size(plan: SweepPlan) -> int:
     n = plan.size
     if plan.dynamics == "inverse" and plan.drives:
         # The drives' pass holds the chunk's series (about ten of n * len(t) values).
-        size = max(1, min(4096, 2**20 // plan.t.size, math.ceil(n / 64)))
+        size = max(1, min(4096, 2**20 // plan.n_times, math.ceil(n / 64)))
     elif plan.dynamics == "inverse":
         size = min(65536, max(1024, math.ceil(n / 64)))
     else:
-        size = max(1, min(1024, 2**21 // plan.t.size, math.ceil(n / 64)))
+        size = max(1, min(1024, 2**21 // plan.n_times, math.ceil(n / 64)))
     return max(1, min(n, size))

@@ -127,7 +127,7 @@ def sweep(
     arm: Arm,
     platform: Platform,
     motion: Law | JointStates | None,
-    t: ArrayLike,
+    t: ArrayLike | None,
     grid: Mapping[str, ArrayLike],
     *,
     frame: str = "inertial",
@@ -141,6 +141,8 @@ def sweep(
     simulate_options: Mapping[str, Any] | None = None,
     threads: int | None = None,
     wrt: Sequence[str] | str | None = None,
+    samples: int | None = None,
+    window: bool = False,
     kind: str | None = None,
 ) -> xr.Dataset:
     """Reduce the dynamics of every design of a grid's outer product to a labelled Dataset.
@@ -154,8 +156,13 @@ def sweep(
         design; with ``dynamics="forward"`` it may be None (the torque source's law). A
         SplineLaw's coefficients ``coef1 coef2`` are shared by every design (not a grid axis);
         they enter the store's fingerprint and the Dataset's attributes.
-    t : array_like
-        1-D array of times (s), shared by every design.
+    t : array_like or None
+        1-D array of times (s), shared by every design. A reduction covers the move: ``t``
+        must start at or before 0 and end at or after the longest move of the grid (a
+        Cycloidal's period ``2 pi/omega0``, a PointToPoint's or SplineLaw's ``duration``),
+        else the sweep is refused with the designs named, unless ``window=True``. None: each
+        design is sampled over its own move, ``samples`` times from 0 to its end (the Dataset
+        then has the variable ``t_stop``, s); explicit joint states need ``t``.
     grid : mapping of str to array_like
         Parameter names mapped to 1-D arrays of finite values; the sweep is their outer
         product, with one dimension per name in this order. Names: ``l1 l2 m1 m2 c1 c2 J1 J2``
@@ -220,6 +227,11 @@ def sweep(
         (the derivative of their trapezoidal formula), a peak by the derivative at the peak's
         sample (``sgn(M) dM/dp`` there; one-sided where the peak moves between samples).
 
+    samples : int or None, optional
+        With ``t=None``: the samples of each design's move (default 1001).
+    window : bool, optional
+        With an explicit ``t``: reduce over ``t`` as given even where it ends before a
+        design's move (a window of the move; default False refuses it).
     kind : str or None, optional
         Deprecated spelling of ``dynamics`` (one release, with a DeprecationWarning).
 
@@ -256,7 +268,7 @@ def sweep(
     _check_client(client)
     plan = make_plan(arm, platform, motion, t, grid, frame=frame, dynamics=dynamics, reduce=reduce,
                      torque=torque, simulate_options=simulate_options, threads=threads,
-                     wrt=wrt)
+                     wrt=wrt, samples=samples, window=window)
     n = plan.size
     if chunk_size is None:
         chunk_size = default_chunk_size(plan)
