@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +33,8 @@ def optimize(args: argparse.Namespace) -> int:
     res = optimize_motion(arm, platform, float(law.A1), float(law.A2), duration,
                           objective=args.objective, over=over, knots=args.knots,
                           smooth=args.smooth, phi10=float(law.phi10), phi20=float(law.phi20),
-                          samples=args.samples, maxiter=args.maxiter)
+                          samples=args.samples, maxiter=args.maxiter,
+                          joint_limits=_limits(args.joint_limits))
     units = OBJECTIVE_UNITS[args.objective]
     print(f"{_describe(platform)}; move A1 = {float(law.A1):g} rad, A2 = {float(law.A2):g} rad "
           f"over {duration:g} s; {args.knots} intervals{' (smooth)' if args.smooth else ''}")
@@ -42,6 +44,11 @@ def optimize(args: argparse.Namespace) -> int:
     if args.optimize_start:
         print(f"optimal start pose: phi10 = {float(res.law.phi10):.6g} rad, "
               f"phi20 = {float(res.law.phi20):.6g} rad")
+    if args.joint_limits is not None:
+        lo1, hi1, lo2, hi2 = (f"{b:g}" if b is not None else "none" for b in args.joint_limits)
+        print(f"joint limits: q1 in [{lo1}, {hi1}] rad, q2 = phi2 - phi1 in [{lo2}, {hi2}] "
+              f"rad; the optimum's largest excursion past them: "
+              f"{res.reports['optimal'].limit_excess:.3g} rad (past_lim)")
     print(res.table())
     if args.plot is not None:
         _use_agg()
@@ -53,6 +60,27 @@ def optimize(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bound(text: str) -> float | None:
+    """One bound of ``--joint-limits``: a number (rad), or ``none`` for no bound."""
+    if text.strip().lower() in ("none", "-", ""):
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number (rad) or none, got {text!r}"
+                                         ) from None
+    if math.isnan(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number")
+    return value
+
+
+def _limits(values: list[float | None] | None) -> Any:
+    """``--joint-limits LO1 HI1 LO2 HI2`` as ``joint_limits`` (checked by optimize_motion)."""
+    if values is None:
+        return None
+    return (values[0], values[1]), (values[2], values[3])
+
+
 def _add_optimize(sub: Any) -> None:
     p = sub.add_parser(
         "optimize", help="the optimal rest-to-rest move, against every textbook profile",
@@ -60,7 +88,9 @@ def _add_optimize(sub: Any) -> None:
                     "(--duration, or the cycloidal law's period 2 pi/omega0) whose cubic-spline "
                     "profiles minimize an objective on the platform (docs/theory.md §20.3); "
                     "prints its value and every textbook profile's on the same move, with the "
-                    "joints' peak torques. Objectives and units: "
+                    "joints' peak torques and what each move costs beyond its objective "
+                    "(overshoot past the move's range, torque jumps at the ends, peak speeds; "
+                    "docs/theory.md §20.4). Objectives and units: "
                     f"{', '.join(f'{k} ({v})' for k, v in OBJECTIVE_UNITS.items())}.")
     add_platform_options(p)
     add_law_options(p)
@@ -79,6 +109,11 @@ def _add_optimize(sub: Any) -> None:
                    help="samples of the move (default 25 per interval + 1)")
     g.add_argument("--maxiter", type=steps, default=300,
                    help="the optimizer's iteration budget (default 300)")
+    g.add_argument("--joint-limits", type=_bound, nargs=4, default=None,
+                   metavar=("LO1", "HI1", "LO2", "HI2"),
+                   help="keep the path inside these limits of the motors' joint angles "
+                        "q1 = phi1 and q2 = phi2 - phi1 (rad; 'none' for no bound, not -inf) at "
+                        "every instant (docs/theory.md §20.4)")
     g.add_argument("--plot", metavar="PNG",
                    help="also draw the optimal and the textbook laws' torques and profiles")
     p.set_defaults(func=optimize)

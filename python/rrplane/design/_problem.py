@@ -4,6 +4,7 @@ state derivatives chained through the spline basis), and the starting point."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,8 +23,61 @@ from ..model.spline import (
     rest_to_rest_jacobian,
 )
 
+#: The objectives :func:`rrplane.optimize_motion` minimizes (docs/theory.md §20.3).
+OBJECTIVES: tuple[str, ...] = ("peak", "rms", "energy", "angular_impulse", "F_peak")
+#: What it may vary: the profiles, and the start pose.
+OVER: tuple[str, ...] = ("profile", "start")
+
 #: The joint states the core differentiates by.
 _STATES = ("phi1", "phi2", "dphi1", "dphi2", "ddphi1", "ddphi2")
+
+
+def check_call(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> tuple[
+        Arm, tuple[str, ...]]:
+    """The models, objective and ``over`` of :func:`rrplane.optimize_motion` checked; the arm
+    with its drives."""
+    if not isinstance(arm, Arm):
+        raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm", name="arm", value=arm)
+    if not isinstance(platform, Platform):
+        raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
+                             name="platform", value=platform)
+    if np.any(np.asarray(platform.central_mu) != 0):
+        raise ParameterError("platform: optimize_motion needs the derivatives of the torques, "
+                             "which are not available through a central field's gravity "
+                             "gradient; use Platform.station(..., field='uniform') (on the "
+                             "command line --field uniform)", name="platform", value=platform)
+    if platform.kind == "free":
+        raise ParameterError("platform: optimize_motion needs a prescribed platform (a free "
+                             "platform's rate is integrated, not a law)", name="platform",
+                             value=platform)
+    if objective not in OBJECTIVES:
+        raise ParameterError(f"objective = {objective!r}: expected one of "
+                             f"{', '.join(OBJECTIVES)}", name="objective", value=objective)
+    names = (over,) if isinstance(over, str) else over
+    if not isinstance(names, Iterable):
+        raise ParameterError(f"over = {over!r}: expected a tuple of {', '.join(OVER)}",
+                             name="over", value=over)
+    names = tuple(names)
+    if "profile" not in names or any(n not in OVER for n in names):
+        raise ParameterError(f"over = {over!r}: expected ('profile',) or ('profile', 'start')",
+                             name="over", value=over)
+    shape = arm.shape or platform.shape
+    if arm.shape != () or platform.shape != ():
+        raise ParameterError(f"arm, platform: optimize_motion optimizes one design; got batch "
+                             f"shape {shape}", name="arm", value=shape)
+    if drives is not None:
+        if arm.drives is not None:
+            raise ParameterError("drives: the arm already has drives; give them once",
+                                 name="drives", value=drives)
+        arm = Arm(**{k: v for k, v in arm.params().items() if v is not None}, drives=drives)
+    if arm.drives is not None:
+        from ..model.drive import drive_params
+
+        shape = np.broadcast_shapes(*(np.shape(v) for v in drive_params(arm.drives).values()))
+        if shape != ():
+            raise ParameterError(f"drives: optimize_motion optimizes one design; the drives have "
+                                 f"batch shape {shape}", name="drives", value=shape)
+    return arm, names
 
 
 @dataclass

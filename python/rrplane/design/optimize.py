@@ -12,7 +12,6 @@ epigraph form for the peaks). Nothing is differenced.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,7 +27,18 @@ from ..model.spline import (
     basis,
     rest_to_rest_jacobian,
 )
+from ._costs import (
+    LIMIT_TOL,
+    Limits,
+    as_joint_limits,
+    check_ends,
+    costs,
+    inside_start,
+    limit_constraints,
+    linear,
+)
 from ._problem import (
+    OBJECTIVES,
     _free_of,
     _magnitude_grads,
     _magnitudes,
@@ -38,24 +48,25 @@ from ._problem import (
     _smooth_gradient,
     _start_free,
     _trapezoid,
+    check_call,
 )
 
 __all__ = ["OBJECTIVES", "LawReport", "OptimalMotion", "optimize_motion"]
 
-#: The objectives :func:`optimize_motion` minimizes (docs/theory.md §20.3).
-OBJECTIVES: tuple[str, ...] = ("peak", "rms", "energy", "angular_impulse", "F_peak")
-#: What it may vary: the profiles, and the start pose.
-OVER: tuple[str, ...] = ("profile", "start")
 #: Units of each objective.
 OBJECTIVE_UNITS = {"peak": "N m", "rms": "N m", "energy": "N^2 m^2 s",
                    "angular_impulse": "N m s", "F_peak": "N"}
 #: The smoothing of ``|M0|`` in the angular-impulse objective, relative to the start's peak.
 _DELTA = 1e-3
+#: How far (rad) a control point may sit past a joint limit at a point kept as the best: SLSQP
+#: satisfies its linear constraints to rounding, far inside the 1e-9 rad guaranteed.
+_SLACK = 1e-11
 
 
 @dataclass(frozen=True)
 class LawReport:
-    """One law's figures on the move: the objective and the joints' peak torques.
+    """One law's figures on the move: the objective, the peak torques and what the move costs
+    beyond its objective (docs/theory.md §20.4).
 
     Parameters
     ----------
@@ -67,6 +78,24 @@ class LawReport:
         Peak ``|M1|``, ``|M2|`` on the samples (N m): the joint torques.
     tau1_peak, tau2_peak : float or None
         Peak motor-side torques (N m) when drives are given.
+    overshoot1, overshoot2 : float
+        How far ``phi1``, ``phi2`` go beyond the closed interval between their start and end
+        angles (rad; 0 when the path stays inside).
+    overshoot_q2 : float
+        The same for the second motor's joint angle ``q2 = phi2 - phi1`` (rad).
+    jump_start, jump_end : float
+        The torque step where the move leaves rest and where it reaches it: the larger over
+        the two joints of ``|M_j - M_j,rest|`` at ``t = 0`` and ``t = T`` against the torque
+        holding the same pose at rest (N m; the motor-side ``tau`` with drives). 0 for a move
+        with zero end accelerations.
+    qdot1_peak, qdot2_peak : float
+        Peak ``|q1'|``, ``|q2'|`` (rad/s), the joint speeds (``q2' = phi2' - phi1'``).
+    w1_peak, w2_peak : float or None
+        Peak motor speeds ``|w1|``, ``|w2|`` (rad/s) when drives are given.
+    tau1_rms, tau2_rms : float or None
+        RMS motor-side torques over the move (N m) when drives are given.
+    limit_excess : float or None
+        With ``joint_limits``: how far the path goes past them (rad; 0 inside).
     """
 
     name: str
@@ -75,6 +104,18 @@ class LawReport:
     M2_peak: float
     tau1_peak: float | None = None
     tau2_peak: float | None = None
+    overshoot1: float = 0.0
+    overshoot2: float = 0.0
+    overshoot_q2: float = 0.0
+    jump_start: float = 0.0
+    jump_end: float = 0.0
+    qdot1_peak: float = 0.0
+    qdot2_peak: float = 0.0
+    w1_peak: float | None = None
+    w2_peak: float | None = None
+    tau1_rms: float | None = None
+    tau2_rms: float | None = None
+    limit_excess: float | None = None
 
 
 @dataclass(frozen=True)
@@ -111,6 +152,9 @@ class OptimalMotion:
         The arm it was computed for (with its drives, if any).
     platform : Platform or None
         The platform it was computed for.
+    joint_limits : tuple of two (lo, hi) pairs or None
+        The joint limits the path was kept inside (rad; ``-inf``, ``inf`` for no bound), in
+        the motors' coordinates ``q1 = phi1``, ``q2 = phi2 - phi1``.
     """
 
     law: SplineLaw
@@ -125,6 +169,7 @@ class OptimalMotion:
     evaluations: int = 0
     arm: Arm | None = field(default=None, repr=False)
     platform: Platform | None = field(default=None, repr=False)
+    joint_limits: Limits | None = None
 
     @property
     def best_textbook(self) -> str:
@@ -147,67 +192,35 @@ class OptimalMotion:
         Returns
         -------
         str
-            One row per law: name, objective, peak ``|M1|``, peak ``|M2|`` (and the
-            motor-side peaks).
+            One row per law (the optimum and every textbook profile): the objective, peak
+            ``|M1|``, ``|M2|``, the overshoots of ``phi1``, ``phi2``, ``q2``, the torque
+            jumps at start and end, peak joint speeds, with drives the motor-side peak and RMS
+            torques and peak motor speeds, and with joint limits the excursion past them
+            (docs/theory.md §20.4); a second header line gives the units.
         """
-        units = OBJECTIVE_UNITS[self.objective]
         drives = self.reports["optimal"].tau1_peak is not None
-        head = f"{'law':<20}{self.objective + ' (' + units + ')':>24}{'|M1| peak':>12}" \
-               f"{'|M2| peak':>12}" + (f"{'|tau1| peak':>13}{'|tau2| peak':>13}" if drives
-                                       else "")
-        rows = [head]
+        limits = self.reports["optimal"].limit_excess is not None
+        cols = [(self.objective, OBJECTIVE_UNITS[self.objective], "objective"),
+                ("|M1|pk", "N m", "M1_peak"), ("|M2|pk", "N m", "M2_peak")]
+        if drives:
+            cols += [("|tau1|pk", "N m", "tau1_peak"), ("|tau2|pk", "N m", "tau2_peak"),
+                     ("tau1rms", "N m", "tau1_rms"), ("tau2rms", "N m", "tau2_rms")]
+        jump = "N m"
+        cols += [("over1", "rad", "overshoot1"), ("over2", "rad", "overshoot2"),
+                 ("over_q2", "rad", "overshoot_q2"), ("jump0", jump, "jump_start"),
+                 ("jumpT", jump, "jump_end"), ("|q1'|pk", "rad/s", "qdot1_peak"),
+                 ("|q2'|pk", "rad/s", "qdot2_peak")]
+        if drives:
+            cols += [("|w1|pk", "rad/s", "w1_peak"), ("|w2|pk", "rad/s", "w2_peak")]
+        if limits:
+            cols += [("past_lim", "rad", "limit_excess")]
+        width = [max(11, len(h) + 2, len(u) + 4) for h, u, _ in cols]
+        rows = ["law".ljust(20) + "".join(h.rjust(w) for (h, _, _), w in zip(cols, width)),
+                "".ljust(20) + "".join(f"({u})".rjust(w) for (_, u, _), w in zip(cols, width))]
         for r in sorted(self.reports.values(), key=lambda r: r.objective):
-            row = f"{r.name:<20}{r.objective:>24.6g}{r.M1_peak:>12.5g}{r.M2_peak:>12.5g}"
-            if drives:
-                row += f"{r.tau1_peak:>13.5g}{r.tau2_peak:>13.5g}"
-            rows.append(row)
+            rows.append(r.name.ljust(20) + "".join(
+                f"{getattr(r, k):.5g}".rjust(w) for (_, _, k), w in zip(cols, width)))
         return "\n".join(rows)
-
-
-def _check(arm: Any, platform: Any, objective: Any, over: Any, drives: Any) -> tuple[
-        Arm, tuple[str, ...]]:
-    if not isinstance(arm, Arm):
-        raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm", name="arm", value=arm)
-    if not isinstance(platform, Platform):
-        raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
-                             name="platform", value=platform)
-    if np.any(np.asarray(platform.central_mu) != 0):
-        raise ParameterError("platform: optimize_motion needs the derivatives of the torques, "
-                             "which are not available through a central field's gravity "
-                             "gradient; use Platform.station(..., field='uniform') (on the "
-                             "command line --field uniform)", name="platform", value=platform)
-    if platform.kind == "free":
-        raise ParameterError("platform: optimize_motion needs a prescribed platform (a free "
-                             "platform's rate is integrated, not a law)", name="platform",
-                             value=platform)
-    if objective not in OBJECTIVES:
-        raise ParameterError(f"objective = {objective!r}: expected one of "
-                             f"{', '.join(OBJECTIVES)}", name="objective", value=objective)
-    names = (over,) if isinstance(over, str) else over
-    if not isinstance(names, Iterable):
-        raise ParameterError(f"over = {over!r}: expected a tuple of {', '.join(OVER)}",
-                             name="over", value=over)
-    names = tuple(names)
-    if "profile" not in names or any(n not in OVER for n in names):
-        raise ParameterError(f"over = {over!r}: expected ('profile',) or ('profile', 'start')",
-                             name="over", value=over)
-    shape = arm.shape or platform.shape
-    if arm.shape != () or platform.shape != ():
-        raise ParameterError(f"arm, platform: optimize_motion optimizes one design; got batch "
-                             f"shape {shape}", name="arm", value=shape)
-    if drives is not None:
-        if arm.drives is not None:
-            raise ParameterError("drives: the arm already has drives; give them once",
-                                 name="drives", value=drives)
-        arm = Arm(**{k: v for k, v in arm.params().items() if v is not None}, drives=drives)
-    if arm.drives is not None:
-        from ..model.drive import drive_params
-
-        shape = np.broadcast_shapes(*(np.shape(v) for v in drive_params(arm.drives).values()))
-        if shape != ():
-            raise ParameterError(f"drives: optimize_motion optimizes one design; the drives have "
-                                 f"batch shape {shape}", name="drives", value=shape)
-    return arm, names
 
 
 def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa: N803
@@ -215,7 +228,7 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
                     over: tuple[str, ...] = ("profile",), knots: int = 8, smooth: bool = False,
                     phi10: float = 0.0, phi20: float = 0.0, samples: int | None = None,
                     initial: SplineLaw | None = None, maxiter: int = 300,
-                    tol: float = 1e-10) -> OptimalMotion:
+                    tol: float = 1e-10, joint_limits: Any = None) -> OptimalMotion:
     """The rest-to-rest move of given amplitudes and duration that minimizes an objective.
 
     Each joint's profile is a cubic spline on ``knots`` uniform intervals with ``s(0) = 0``,
@@ -273,6 +286,13 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
         The optimizer's iteration budget.
     tol : float, optional
         SLSQP's ``ftol`` on the objective scaled by its value at the start.
+    joint_limits : tuple of two (lo, hi) pairs, optional
+        Limits of the motors' joint angles ``((lo1, hi1), (lo2, hi2))`` (rad), in the joint
+        coordinates ``q1 = phi1``, ``q2 = phi2 - phi1`` (as URDF limits are); None for a bound
+        means none. The path is kept inside at every instant, not only at the samples (to
+        1e-9 rad), by linear constraints on the splines' control points (their convex hull,
+        docs/theory.md §20.4); the start and end poses must lie inside (and the given start
+        pose with ``over`` including ``"start"``).
 
     Returns
     -------
@@ -283,11 +303,12 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     ------
     ParameterError
         For an unknown objective or ``over``, a batched arm or platform, a free platform, a
-        central field, or bad counts.
+        central field, bad counts, or joint limits that are malformed, exclude the start or
+        end pose, or leave no spline of ``knots`` intervals provably inside.
     """
     from scipy.optimize import minimize  # the optimizer: SciPy is a dependency of this call
 
-    arm, over = _check(arm, platform, objective, over, drives)
+    arm, over = check_call(arm, platform, objective, over, drives)
     knots = _count("knots", knots)
     smooth = as_flag("smooth", smooth)
     least = 3 if smooth else 1
@@ -307,6 +328,9 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
                              "a 32-bit integer, and an evaluation is a core pass)",
                              name="maxiter", value=maxiter)
     tol = float(as_real("tol", tol, positive=True))  # type: ignore[arg-type]
+    limits = as_joint_limits(joint_limits)
+    if limits is not None:
+        check_ends(limits, start, amp)
     t = np.linspace(0.0, duration, n_samples)
     tau = t / duration
     vary_start = "start" in over
@@ -317,6 +341,9 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     free = (np.concatenate([_start_free(knots, smooth)] * 2) if initial is None
             else _free_of(initial, knots, smooth))
     v0 = np.concatenate([free, list(start)]) if vary_start else free
+    g_lim, h_lim = (limit_constraints(limits, amp, start, knots, smooth, vary_start)
+                    if limits is not None else (np.zeros((0, v0.size)), np.zeros(0)))
+    v0 = inside_start(g_lim, h_lim, v0, knots, smooth, vary_start)
     series0, _ = problem.evaluate(v0)
     if objective == "angular_impulse":
         peak_m0 = float(np.max(np.abs(series0["M0"])))
@@ -337,7 +364,8 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
             cache.clear()
             cache[key] = problem.evaluate(v)
             value = _objective_value(problem, cache[key][0])
-            if value < best[0]:
+            inside = not h_lim.size or np.min(g_lim @ v + h_lim) >= -_SLACK
+            if value < best[0] and inside:
                 best[:] = [value, v.copy()]
         return cache[key]
 
@@ -365,8 +393,10 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
             return np.vstack(rows)
 
         x0 = np.concatenate([v0, [1.0]])
+        g_x = np.hstack([g_lim, np.zeros((g_lim.shape[0], 1))])
         res = minimize(fun, x0, jac=jac, method="SLSQP",
-                       constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac}],
+                       constraints=[{"type": "ineq", "fun": cons, "jac": cons_jac},
+                                    *linear(g_x, h_lim)],
                        options={"maxiter": maxiter, "ftol": tol})
         at(np.asarray(res.x[:nv], dtype=np.float64))
     else:
@@ -378,24 +408,29 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
             s, g = at(x)
             return _smooth_gradient(problem, s, g) / scale
 
-        res = minimize(fun, v0, jac=jac, method="SLSQP",
+        res = minimize(fun, v0, jac=jac, method="SLSQP", constraints=linear(g_lim, h_lim),
                        options={"maxiter": maxiter, "ftol": tol})
         at(np.asarray(res.x, dtype=np.float64))
     v = np.asarray(best[1], dtype=np.float64)
     law = problem.law(v)
     series, _ = at(v)
     value = _objective_value(problem, series)
-    reports = {"optimal": _report("optimal", problem, series)}
+    reports = {"optimal": _report("optimal", problem, series, law, limits)}
+    excess = reports["optimal"].limit_excess
+    if excess is not None and excess > LIMIT_TOL:  # one admissible profile, outside
+        raise ParameterError(f"joint_limits: the one admissible profile of {knots} intervals "
+                             f"goes {excess:.3g} rad past them; widen them or give more knots",
+                             name="joint_limits", value=limits)
     with warnings.catch_warnings():  # the amplitudes' UnitsWarning was given once, above
         warnings.simplefilter("ignore", UnitsWarning)
         for name in PROFILES:
             ptp = PointToPoint(amp[0], amp[1], duration, profile=name, phi10=start[0],
                                phi20=start[1])
-            reports[name] = _report(name, problem, _series_of(problem, ptp))
+            reports[name] = _report(name, problem, _series_of(problem, ptp), ptp, limits)
     return OptimalMotion(law=law, objective=objective, value=value, reports=reports, t=t,
                          start=start, success=bool(res.success), message=str(res.message),
                          iterations=int(res.nit), evaluations=problem.evaluations, arm=arm,
-                         platform=platform)
+                         platform=platform, joint_limits=limits)
 
 
 class _NoSearch:
@@ -406,11 +441,12 @@ class _NoSearch:
     nit = 0
 
 
-def _report(name: str, p: _Problem, s: dict[str, NDArray[np.float64]]) -> LawReport:
+def _report(name: str, p: _Problem, s: dict[str, NDArray[np.float64]], law: Any,
+            limits: Limits | None) -> LawReport:
     m1, m2 = s["M1"], s["M2"]
     tau = ("tau1" in s) and (float(np.max(np.abs(s["tau1"]))),
                              float(np.max(np.abs(s["tau2"]))))
     return LawReport(name=name, objective=_objective_value(p, s),
                      M1_peak=float(np.max(np.abs(m1))), M2_peak=float(np.max(np.abs(m2))),
-                     tau1_peak=tau[0] if tau else None, tau2_peak=tau[1] if tau else None)
-
+                     tau1_peak=tau[0] if tau else None, tau2_peak=tau[1] if tau else None,
+                     **costs(p.arm, p.platform, law, p.t, p.knots, p.amp, limits))

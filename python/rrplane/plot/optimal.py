@@ -18,13 +18,17 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 @_styled
 def plot_optimal(result: OptimalMotion, *, title: str | None = None,
-                 figsize: tuple[float, float] = (10.0, 6.5)) -> Figure:
+                 figsize: tuple[float, float] = (10.0, 9.5)) -> Figure:
     """The torques of an optimal motion and of every textbook profile on the same move.
 
     Top row: ``M1(t)`` and ``M2(t)`` (N m), or the motor-side ``tau1``, ``tau2`` when the arm
     has drives, of the optimal law (thick) and of each profile of :data:`rrplane.PROFILES`
-    (thin); bottom row: the normalized profiles ``s_1``, ``s_2`` of the optimal law against the
-    textbook ones. The legend gives each law's objective.
+    (thin); middle row: the normalized profiles ``s_1``, ``s_2`` of the optimal law against the
+    textbook ones; bottom row: the motors' joint angles ``q1 = phi1``, ``q2 = phi2 - phi1``
+    (rad) with the move's range (dotted) and the joint limits (dashed red) if any. The first
+    legend gives each law's objective, the one below the figure what each move costs
+    (docs/theory.md §20.4): the overshoots of ``phi1``, ``phi2``, ``q2``, the larger torque
+    jump at the ends and the peak joint speeds.
 
     Parameters
     ----------
@@ -56,7 +60,7 @@ def plot_optimal(result: OptimalMotion, *, title: str | None = None,
     t = result.t
     drives = arm.drives is not None
     keys = ("tau1", "tau2") if drives else ("M1", "M2")
-    fig, axes = _figure(2, 2, figsize)
+    fig, axes = _figure(3, 2, figsize)
     units = OBJECTIVE_UNITS[result.objective]
     tau = t / float(law.duration)
     for name, rep in result.reports.items():
@@ -80,6 +84,29 @@ def plot_optimal(result: OptimalMotion, *, title: str | None = None,
                 if float(a) != 0:
                     s = (np.asarray(st[j]) - result.start[j]) / float(a)
                     axes[1, j].plot(tau, s, label=name, **style)
+        path = motion.states(t)
+        cost = (f"{name}: over {_small(rep.overshoot1)}/{_small(rep.overshoot2)}/"
+                f"{_small(rep.overshoot_q2)} "
+                f"rad, jump {_small(max(rep.jump_start, rep.jump_end))} N m, |q'| "
+                f"{rep.qdot1_peak:.3g}/{rep.qdot2_peak:.3g} rad/s")
+        for j, q in enumerate((path.phi1, np.asarray(path.phi2) - np.asarray(path.phi1))):
+            axes[2, j].plot(t, np.asarray(q), label=cost if j == 0 else None, **style)
+    p0 = (float(law.phi10), float(law.phi20))
+    ends = ((p0[0], p0[0] + float(law.A1)),
+            (p0[1] - p0[0], p0[1] - p0[0] + float(law.A2) - float(law.A1)))
+    for j in (0, 1):
+        for v in ends[j]:
+            axes[2, j].axhline(v, color="0.4", lw=0.8, ls=":", zorder=1)
+        if result.joint_limits is not None:
+            for v in result.joint_limits[j]:
+                if np.isfinite(v):
+                    axes[2, j].axhline(v, color="tab:red", lw=1.2, ls="--", zorder=1)
+        axes[2, j].set_xlabel("t (s)")
+        axes[2, j].set_ylabel(f"q{j + 1} (rad)")
+    handles, labels = axes[2, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize="x-small",
+               title="overshoot phi1/phi2/q2, larger end jump, peak |q1'|/|q2'|",
+               title_fontsize="x-small")
     for j, key in enumerate(keys):
         axes[0, j].set_xlabel("t (s)")
         axes[0, j].set_ylabel(f"{key} (N m)")
@@ -92,3 +119,8 @@ def plot_optimal(result: OptimalMotion, *, title: str | None = None,
                  f"the best textbook profile ({result.best_textbook})")
     _suptitle(fig, title)
     return fig
+
+
+def _small(x: float) -> str:
+    """A cost for a legend: 3 digits, rounding (below 1e-12) shown as 0."""
+    return "0" if abs(x) < 1e-12 else f"{x:.3g}"
