@@ -65,8 +65,7 @@ _SLACK = 1e-11
 
 @dataclass(frozen=True)
 class LawReport:
-    """One law's figures on the move: the objective, the peak torques and what the move costs
-    beyond its objective (docs/theory.md §20.4).
+    """One law's figures on the move: objective, peak torques and costs (docs/theory.md §20.4).
 
     Parameters
     ----------
