@@ -30,7 +30,7 @@ for name, r in results.items():
     print(f"{name:17s} peak |F| {np.max(lo.F):8.3f} N, peak |Mz| {np.max(np.abs(lo.Mz)):7.3f} "
           f"N m, peak |M0| {np.max(np.abs(lo.M0)):.4g} N m")
 
-fig = rp.plot_loads(results, quantities=("F", "Mz", "M0"), symlog=("M0",),
+fig = rp.plot_loads(results, quantities=("F", "Mz", "M0"), apart=("M0",),
                     title="The arm's loads on its platform")
 
 # %%

@@ -54,4 +54,4 @@ ax.axvline(6000, color="0.5", ls="-.", label="speed limit")
 ax.set_xlabel("rotor speed (rpm)")
 ax.set_ylabel("motor torque (N m)")
 ax.set_title("The fastest poly345 move, drive 2")
-ax.legend(loc="lower left", fontsize=8)
+fig.legend(loc="outside lower center", ncols=2, fontsize=8)  # below: over no line

@@ -184,7 +184,8 @@ def test_plot_torques_terms_draw_each_term_and_name_the_cancelling_pair() -> Non
     # euler vanishes at a constant rate and is left out; legends use the API's term names
     assert labels == ["relative", "transport", "coriolis", "origin", "gravity (field)", "total"]
     titles = [sf._suptitle.get_text() for sf in fig.subfigs]
-    assert titles[0] == "rotating"
+    # terms zero in a row are named, not drawn (they would hide each other on the zero line)
+    assert titles[0] == "rotating\nzero here: transport, origin, gravity"
     # the station's origin and uniform-field terms cancel (docs/theory.md §7.6): said so
     assert titles[1].startswith("station\norigin and gravity cancel (M1: each peaks at")
     names = ("relative", "transport", "coriolis", "origin", "gravity")
@@ -195,10 +196,16 @@ def test_plot_torques_terms_draw_each_term_and_name_the_cancelling_pair() -> Non
         np.testing.assert_array_equal(total[0].get_ydata(), getattr(r, m))
         # one line per term (no stacked areas whose edges kink where a term changes sign)
         assert not ax.collections
-        drawn = [ln.get_ydata() for ln in lines if ln.get_color() != "black"
-                 and len(ln.get_ydata()) == T.size]
-        for k, y in zip(names, drawn):
-            np.testing.assert_array_equal(y, getattr(r.terms[k], m))
+        drawn = [ln for ln in lines if ln.get_color() != "black" and len(ln.get_ydata()) == T.size]
+        by_colour = {rp.TERM_COLORS[k]: k for k in names}
+        peaks = {k: np.max(np.abs(getattr(r.terms[k], m))) for k in names}
+        top = max(np.max(np.abs(getattr(r, m))), *peaks.values())
+        # drawn: every term above 0.1 % of the panel's largest (the rest named in the heading)
+        assert sorted(by_colour[ln.get_color()] for ln in drawn) == \
+            sorted(k for k in names if peaks[k] >= 1e-3 * top)
+        for ln in drawn:
+            np.testing.assert_array_equal(ln.get_ydata(),
+                                          getattr(r.terms[by_colour[ln.get_color()]], m))
     assert_laid_out(fig)
 
 

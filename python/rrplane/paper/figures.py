@@ -78,7 +78,9 @@ def conclusions_figure(ds: xr.Dataset, omega0: float, rates: Sequence[float]) ->
 def conclusions_sweep_figure(ds: xr.Dataset, rates: Sequence[float]) -> Any:
     """Fig. 9b: the same change over every omega0 of the conclusions sweep, one column per
     (A1, A2) of AMPLITUDE_PAIRS, one line per omega0; a symmetric log scale, as the changes
-    range from a fraction of a percent to a thousand percent."""
+    range from a fraction of a percent to a thousand percent. The paper's rates are dots
+    without their values (four lines a panel would pile the values on each other; Fig. 9 and
+    conclusions.md give them)."""
     import xarray as xr
 
     from .. import plot
@@ -92,9 +94,12 @@ def conclusions_sweep_figure(ds: xr.Dataset, rates: Sequence[float]) -> Any:
     return plot.plot_sweep(pairs, x="omega", y=["M1_peak", "M2_peak"], hue="omega0",
                            col="amplitudes", hline=0.0, vline=0.0, yscale="symlog",
                            linthresh=1.0, mark=[r for r in rates if r != 0.0],
+                           label_marks=False,
                            title="Fig. 9b: change of the peak torques from the fixed platform "
                                  "against the platform rate, over the whole sweep (symmetric "
-                                 "log scale, linear within ±1 %; dots: the paper's rates)")
+                                 "log scale, linear within ±1 %; dots: the paper's rates, "
+                                 "their values at the paper's amplitudes in Fig. 9 and "
+                                 "conclusions.md)")
 
 
 def amplitudes_figure(ds: xr.Dataset, omega0: float, rates: Sequence[float]) -> Any:

@@ -197,10 +197,11 @@ def loads_markdown(cases: Sequence[Case], rows: Sequence[dict],
 
 
 def loads_figure(results: Mapping[str, InverseResult], subtitle: str) -> Any:
-    """fig11: |F| at O, Mz and M0 against time, one line per case (M0 on a symmetric log
-    scale: the station's is R Fy, some 1e6 times the others)."""
+    """fig11: |F| at O, Mz and M0 against time, one line per case; M0 in two panels, the
+    turntables' and the station's (its M0 is R Fy, some 1e6 times the others: on one scale
+    it flattens them)."""
     from .. import plot
 
-    return plot.plot_loads(results, ("F", "Mz", "M0"), symlog=("M0",),
-                           figsize=(8.0, 8.0),
+    return plot.plot_loads(results, ("F", "Mz", "M0"), apart=("M0",),
+                           figsize=(8.0, 10.0),
                            title=f"Fig. 11: loads on the platform ({subtitle})")

@@ -169,8 +169,8 @@ class _Drawing:
                 tax.axhline(0.0, color="0.3", linewidth=0.6)
                 tax.set_ylabel(f"$M_{b + 1}$ (N m)")
                 self.cursors.append(tax.axvline(float(times[0]), color="black", linewidth=0.8))
+                tax.set_xlabel("t (s)")
             self.tax[0].set_title(torque_label, fontsize=STYLE["axes.titlesize"])
-            self.tax[1].set_xlabel("t (s)")
         if title:
             _suptitle(self.fig, title)
 

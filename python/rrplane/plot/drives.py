@@ -8,7 +8,7 @@ import numpy as np
 
 from ..dynamics.inverse import InverseResult
 from ..errors import ParameterError
-from .style import _figure, _styled, _suptitle
+from .style import _figure, _legend, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
@@ -21,7 +21,8 @@ def plot_operating_points(result: InverseResult, drives: Any, *, title: str | No
 
     One panel per drive: the points ``(w_i(t), tau_i(t))`` of an inverse-dynamics result with
     drive trains, the peak torque limit (``+-torque_max``, dashed), the RMS torque limit
-    (``+-torque_rms_max``, dotted) and the speed limit (``+-speed_max``, dash-dotted).
+    (``+-torque_rms_max``, dotted) and the speed limit (``+-speed_max``, dash-dotted), their
+    values in the panel's title, one legend below both panels.
 
     Parameters
     ----------
@@ -53,21 +54,28 @@ def plot_operating_points(result: InverseResult, drives: Any, *, title: str | No
                              "design", name="result", value=np.shape(result.tau1))
     fig, axes = _figure(1, 2, figsize)
     series = ((result.w1, result.tau1), (result.w2, result.tau2))
+    kinds = (("torque_max", "--", "h", "peak torque limit ±torque_max", "|τ| ≤ {:.3g} N m"),
+             ("torque_rms_max", ":", "h", "RMS torque limit ±torque_rms_max",
+              "RMS ≤ {:.3g} N m"),
+             ("speed_max", "-.", "v", "speed limit ±speed_max", "|w| ≤ {:.3g} rad/s"))
+    keys: dict[str, Any] = {}  # legend entry -> handle: one legend below both panels
     for i, (ax, (w, tau), d) in enumerate(zip(axes[0], series, drives), 1):
-        ax.plot(w, tau, ".", markersize=2, color="C0", label="operating points")
-        limits = [(float(np.max(d.torque_max)), "--", "torque_max", "h"),
-                  (float(np.max(d.torque_rms_max)), ":", "torque_rms_max", "h"),
-                  (float(np.max(d.speed_max)), "-.", "speed_max", "v")]
-        for value, style, name, how in limits:
+        (pts,) = ax.plot(w, tau, ".", markersize=2, color="C0")
+        keys.setdefault("operating points (w, τ)", pts)
+        values = []
+        for name, style, how, entry, said in kinds:
+            value = float(np.max(getattr(d, name)))
             if not np.isfinite(value):
                 continue
+            values.append(said.format(value))
             line = ax.axhline if how == "h" else ax.axvline
-            line(value, linestyle=style, color="C3", label=f"{name} = {value:g}")
+            keys.setdefault(entry, line(value, linestyle=style, color="C3"))
             line(-value, linestyle=style, color="C3")
         ax.set_xlabel(f"rotor {i} speed $w_{i}$ (rad/s)")
         ax.set_ylabel(f"motor {i} torque $\\tau_{i}$ (N m)")
-        ax.set_title(f"drive {i}")
-        ax.legend(fontsize="small", loc="best")
+        ax.set_title(f"drive {i}" + (": " + ", ".join(values) if values else ""),
+                     fontsize="small")
+    _legend(fig, list(keys.values()), list(keys), ncols=2)
     if title:
         _suptitle(fig, title)
     return fig

@@ -182,7 +182,8 @@ def plot_simulation(
     result : SimulationResult
         The simulation (a single design).
     reference : JointStates or None, optional
-        The reference motion at ``result.t``, drawn dashed.
+        The reference motion at ``result.t``, drawn as a wide grey line under the
+        simulated one (visible around it where the two agree).
     errors : tuple of two numpy.ndarray or None, optional
         Tracking errors ``(e1, e2)`` (rad) at ``result.t``, drawn in a second row.
     title : str or None, optional
@@ -201,8 +202,10 @@ def plot_simulation(
         ax = axes[0, b]
         lines = []
         if reference is not None:
-            lines += ax.plot(result.t, getattr(reference, f"phi{b + 1}"), color="0.45",
-                             linestyle="--", linewidth=1.2)
+            # wide and pale underneath: visible beside the simulation, and around it where
+            # the arm tracks the law exactly
+            lines += ax.plot(result.t, getattr(reference, f"phi{b + 1}"), color="0.7",
+                             linewidth=4.0, solid_capstyle="butt")
         lines += ax.plot(result.t, getattr(result, f"phi{b + 1}"), **_style(0))
         ax.set_title(BARS[b])
         ax.set_ylabel(f"$\\varphi_{b + 1}$ (rad)")

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..dynamics.inverse import inverse_dynamics
 from ..errors import ParameterError
-from .style import _figure, _styled, _suptitle
+from .style import _figure, _legend, _style, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
@@ -18,13 +18,13 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 
 @_styled
 def plot_optimal(result: OptimalMotion, *, title: str | None = None,
-                 figsize: tuple[float, float] = (10.0, 6.5)) -> Figure:
+                 figsize: tuple[float, float] = (10.0, 7.0)) -> Figure:
     """The torques of an optimal motion and of every textbook profile on the same move.
 
     Top row: ``M1(t)`` and ``M2(t)`` (N m), or the motor-side ``tau1``, ``tau2`` when the arm
     has drives, of the optimal law (thick) and of each profile of :data:`rrplane.PROFILES`
     (thin); bottom row: the normalized profiles ``s_1``, ``s_2`` of the optimal law against the
-    textbook ones. The legend gives each law's objective.
+    textbook ones. One legend below the panels gives each law's objective.
 
     Parameters
     ----------
@@ -59,34 +59,39 @@ def plot_optimal(result: OptimalMotion, *, title: str | None = None,
     fig, axes = _figure(2, 2, figsize)
     units = OBJECTIVE_UNITS[result.objective]
     tau = t / float(law.duration)
-    for name, rep in result.reports.items():
+    handles: list[Any] = []
+    labels: list[str] = []
+    for n, (name, rep) in enumerate(result.reports.items()):
         motion: Any = law if name == "optimal" else PointToPoint(
             law.A1, law.A2, law.duration, profile=name, phi10=result.start[0],
             phi20=result.start[1])
         r = inverse_dynamics(arm, platform, motion, t)
         best = name == "optimal"
-        style = dict(lw=2.4 if best else 0.9, color="k" if best else None,
-                     alpha=1.0 if best else 0.75, zorder=3 if best else 2)
-        label = f"{name} ({result.objective} {rep.objective:.4g} {units})"
+        # one colour and style per law in both rows, so that one legend (below the panels,
+        # never over a curve) names them all
+        style = dict(lw=2.4 if best else 0.9, alpha=1.0 if best else 0.75,
+                     zorder=3 if best else 2,
+                     **({"color": "k", "linestyle": "-"} if best else _style(n)))
+        labels.append(f"{name} ({result.objective} {rep.objective:.4g} {units})")
         for j, key in enumerate(keys):
-            axes[0, j].plot(t, np.asarray(getattr(r, key)), label=label, **style)
+            (line,) = axes[0, j].plot(t, np.asarray(getattr(r, key)), **style)
+        handles.append(line)
         if best:
             prof = law.profiles(tau)
             for j in (0, 1):
-                axes[1, j].plot(tau, prof[j][0], label="optimal", **style)
+                axes[1, j].plot(tau, prof[j][0], **style)
         else:
             st = (motion.states(t).phi1, motion.states(t).phi2)
             for j, a in enumerate((law.A1, law.A2)):
                 if float(a) != 0:
                     s = (np.asarray(st[j]) - result.start[j]) / float(a)
-                    axes[1, j].plot(tau, s, label=name, **style)
+                    axes[1, j].plot(tau, s, **style)
     for j, key in enumerate(keys):
         axes[0, j].set_xlabel("t (s)")
         axes[0, j].set_ylabel(f"{key} (N m)")
-        axes[1, j].set_xlabel("tau = t / duration")
-        axes[1, j].set_ylabel(f"s{j + 1}")
-    axes[0, 0].legend(fontsize="small")
-    axes[1, 0].legend(fontsize="small", ncols=2)
+        axes[1, j].set_xlabel("τ = t / duration (1)")
+        axes[1, j].set_ylabel(f"$s_{j + 1}$, normalized profile (1)")
+    _legend(fig, handles, labels, ncols=3)
     if title is None:
         title = (f"optimal motion ({result.objective}): {100 * result.improvement:.1f} % below "
                  f"the best textbook profile ({result.best_textbook})")

@@ -174,3 +174,66 @@ def save(fig: Figure, path: Any, dpi: float = 150) -> None:
             fig.savefig(path, dpi=dpi)
     finally:
         plt.close(fig)
+
+
+def _line_pixels(ax: Any) -> NDArray[np.float64]:
+    """The display points of every visible line of ``ax``, one per pixel along each line."""
+    out = [np.empty((0, 2))]
+    for line in ax.get_lines():
+        if not line.get_visible():
+            continue
+        xy = line.get_transform().transform_path(line.get_path()).vertices
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if xy.shape[0] > 1 and str(line.get_linestyle()) not in ("None", "none", "", " "):
+            seg = np.diff(xy, axis=0)
+            n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]))).astype(int)
+            s = np.concatenate([np.arange(k) / k for k in n])
+            start = np.repeat(xy[:-1], n, axis=0)
+            xy = np.concatenate([start + s[:, None] * np.repeat(seg, n, axis=0), xy[-1:]])
+        out.append(xy)
+    return np.concatenate(out)
+
+
+#: Offsets (points) and alignments tried, nearest first, for a value written beside its dot.
+_PLACES = [(dx * k, dy * k, ha, va) for k in (1, 2, 3.2)
+           for dx, dy, ha, va in ((5, 4, "left", "bottom"), (5, -4, "left", "top"),
+                                  (-5, 4, "right", "bottom"), (-5, -4, "right", "top"),
+                                  (0, 7, "center", "bottom"), (0, -7, "center", "top"))]
+
+
+def _place_labels(fig: Any, marks: Sequence[tuple[Any, float, float, str, str]],
+                  fontsize: float) -> None:
+    """Write each ``(axes, x, y, text, colour)`` beside its point (data coordinates) at the
+    nearest place where its box covers no line of its axes, no other label and stays inside
+    the axes (the best place found when none is free). Draws the figure once, for the final
+    layout; the labels are kept out of the layout, so that it does not move after."""
+    if not marks:
+        return
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    pixels = {id(ax): _line_pixels(ax) for ax, *_ in marks}
+    placed: list[Any] = []
+    for ax, x, y, text, color in marks:
+        pts, frame = pixels[id(ax)], ax.bbox
+        best: tuple[float, Any] | None = None
+        for dx, dy, ha, va in _PLACES:
+            ann = ax.annotate(text, (x, y), textcoords="offset points", xytext=(dx, dy),
+                              ha=ha, va=va, fontsize=fontsize, color=color)
+            ann.set_in_layout(False)
+            box = ann.get_window_extent(renderer).padded(1.0)
+            on_lines = np.count_nonzero((pts[:, 0] > box.x0) & (pts[:, 0] < box.x1)
+                                        & (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1))
+            clash = sum(box.overlaps(b) for b in placed)
+            out = not (frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0
+                       and box.y1 <= frame.y1)
+            score = on_lines + 1000.0 * (clash + out)
+            if best is None or score < best[0]:
+                if best is not None:
+                    best[1].remove()
+                best = (score, ann)
+            else:
+                ann.remove()
+            if score == 0:
+                break
+        assert best is not None
+        placed.append(best[1].get_window_extent(renderer))

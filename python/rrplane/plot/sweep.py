@@ -11,7 +11,7 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr
     from matplotlib.figure import Figure
 
-from .style import STYLE, _figure, _legend, _style, _styled, _suptitle
+from .style import STYLE, _figure, _legend, _place_labels, _style, _styled, _suptitle
 
 # --------------------------------------------------------------------------------------------
 # sweeps
@@ -57,6 +57,7 @@ def plot_sweep(
     yscale: str = "linear",
     linthresh: float = 1.0,
     mark: Sequence[float] | None = None,
+    label_marks: bool = True,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
 ) -> Figure:
@@ -87,6 +88,9 @@ def plot_sweep(
     mark : sequence of float or None, optional
         Values of ``x`` to mark on every line with a dot and the line's value there (e.g. the
         rates a paper reports); each must be a value of the ``x`` coordinate.
+    label_marks : bool, optional
+        Write each marked value beside its dot (default), placed where it covers no line
+        and no other label; False draws the dots only (a crowded figure).
     title : str or None, optional
         Figure title.
     figsize : tuple of two float or None, optional
@@ -148,6 +152,7 @@ def plot_sweep(
     fig, axes = _figure(len(ys), ncols, size, sharex=True, sharey="row")
     handles: list[Any] = []
     labels: list[str] = []
+    labels_at: list[tuple[Any, float, float, str, str]] = []
     for r, var in enumerate(ys):
         da = ds[var]
         for c in range(ncols):
@@ -158,13 +163,12 @@ def plot_sweep(
                 values = line_da.transpose(x).values
                 (line,) = ax.plot(xs, values, **_style(h))
                 units = da.attrs.get("units", "")
-                for j, i in enumerate(at):
+                for i in at:
                     ax.plot(xs[i], values[i], "o", color=line.get_color(), markersize=4)
-                    ax.annotate(f"{values[i]:+.2g}{' ' + units if units else ''}",
-                                (xs[i], values[i]), textcoords="offset points",
-                                xytext=(4, -12 if (h + j) % 2 else 5),
-                                fontsize=float(STYLE["xtick.labelsize"]) - 1.5,
-                                color=line.get_color())
+                    if label_marks:
+                        labels_at.append((ax, float(xs[i]), float(values[i]),
+                                          f"{values[i]:+.2g}{' ' + units if units else ''}",
+                                          line.get_color()))
                 if hue and r == 0 and c == 0:
                     handles.append(line)
                     labels.append(_coord_text(ds, hue, h))
@@ -185,4 +189,6 @@ def plot_sweep(
     _legend(fig, handles, labels, ncols=6)
     if title:
         _suptitle(fig, title)
+    # last: the labels go where the final layout leaves them clear of every line
+    _place_labels(fig, labels_at, float(STYLE["xtick.labelsize"]) - 1.0)
     return fig

@@ -73,6 +73,36 @@ def cancelling_pairs(parts: dict[str, NDArray[np.float64]]) -> list[tuple[str, s
     return out
 
 
+#: A term whose peak is below this fraction of its panel's largest is named, not drawn.
+NEGLIGIBLE = 1e-3
+
+#: Curves closer than this fraction of the panel's range everywhere are drawn as one.
+SAME_CURVE = 2e-3
+
+
+def _one_curve(items: list[tuple[str | None, Any, Any, Any]]) -> list[
+        tuple[list[tuple[int, str | None]], Any, Any, Any, float]]:
+    """Group the series ``(name, t, M1, M2)`` whose torques lie within :data:`SAME_CURVE` of
+    both panels' ranges of an earlier one: ``(numbered names, t, M1, M2, largest deviation)``
+    per curve drawn. A curve drawn over another that close would hide it; one line with one
+    legend entry naming both (and how far apart they are) shows what the figure can."""
+    ranges = [max((float(np.ptp(m)) for it in items for m in [np.asarray(it[b + 2])]),
+                  default=0.0) for b in range(2)]
+    groups: list[tuple[list[tuple[int, str | None]], Any, Any, Any, float]] = []
+    for i, (name, t, m1, m2) in enumerate(items):
+        for g, (names, t0, a1, a2, dev) in enumerate(groups):
+            if np.shape(t) != np.shape(t0) or not np.array_equal(t, t0):
+                continue
+            d = (float(np.max(np.abs(m1 - a1))), float(np.max(np.abs(m2 - a2))))
+            if d[0] <= SAME_CURVE * ranges[0] and d[1] <= SAME_CURVE * ranges[1]:
+                names.append((i, name))
+                groups[g] = (names, t0, a1, a2, max(dev, *d))
+                break
+        else:
+            groups.append(([(i, name)], t, m1, m2, 0.0))
+    return groups
+
+
 @_styled
 def plot_torques(
     result: Any,
@@ -87,14 +117,17 @@ def plot_torques(
     ----------
     result : InverseResult or mapping of str to InverseResult
         An :class:`rrplane.InverseResult` or a mapping ``{label: result}`` (one line per case;
-        batch results draw one line per design).
+        batch results draw one line per design). Cases within 0.2 % of the panels' ranges of
+        an earlier one everywhere (:data:`SAME_CURVE`) are drawn as its curve, one legend
+        entry naming them all and their largest difference.
     terms : bool, optional
         Split each torque into the platform-frame contributions (relative, transport,
         Coriolis, Euler, origin, field, field gradient): one coloured line per term, the total
         as a black line; two terms that nearly cancel (see :func:`cancelling_pairs`) are
-        named in a note on the panel. Needs results computed with ``frame="platform"``, each
-        for a single design; one row per result. Terms that vanish in every result are left
-        out.
+        named in a note on the panel, and so is a term below 0.1 % of the panel's largest
+        (:data:`NEGLIGIBLE`; drawn, it would lie hidden on the zero line). Needs results
+        computed with ``frame="platform"``, each for a single design; one row per result.
+        Terms that vanish in every result are left out.
     title : str or None, optional
         Figure title.
     figsize : tuple of two float or None, optional
@@ -112,16 +145,16 @@ def plot_torques(
         fig, axes = _figure(1, 2, figsize or (7.0, height), sharex=True)
         handles: list[Any] = []
         labels: list[str] = []
-        k = 0
-        for label, r in series:
-            for index in _batch_index(r.shape[:-1]):
-                for b, m in enumerate((r.M1, r.M2)):
-                    (line,) = axes[0, b].plot(r.t, m[index], **_style(k))
-                if labelled:
-                    handles.append(line)
-                    name = _item_label(label, index)
-                    labels.append(name if name is not None else f"case {k + 1}")
-                k += 1
+        items = [(_item_label(label, index), r.t, r.M1[index], r.M2[index])
+                 for label, r in series for index in _batch_index(r.shape[:-1])]
+        for k, (names, t, m1, m2, dev) in enumerate(_one_curve(items)):
+            for b, m in enumerate((m1, m2)):
+                (line,) = axes[0, b].plot(t, m, **_style(k))
+            if labelled:
+                handles.append(line)
+                named = [n if n is not None else f"case {i + 1}" for i, n in names]
+                labels.append(named[0] if len(named) == 1 else ", ".join(named) + (
+                    " (identical)" if dev == 0 else f" (one curve: within {dev:.2g} N m)"))
         for b in range(2):
             axes[0, b].set_title(_panel_title(b))
             axes[0, b].set_ylabel(f"$M_{b + 1}$ (N m)")
@@ -149,19 +182,29 @@ def plot_torques(
         height = 2.8 * len(series) + 0.5 + (0.3 if title else 0.0)
         fig = plt.figure(figsize=figsize or (7.0, height), layout="constrained")
         rows = fig.subfigures(len(series), 1, squeeze=False)[:, 0]
+        drawn: set[str] = set()
         for row, (label, r) in enumerate(series):
             axes = rows[row].subplots(1, 2, sharex=True, squeeze=False)
             if label:
                 rows[row].suptitle(label)
             cancel: dict[tuple[str, str], list[tuple[str, float, float]]] = {}
+            tiny: dict[str, float] = {}
             for b, key in enumerate(("M1", "M2")):
                 ax = axes[0, b]
                 parts = {k: getattr((r.terms or {})[k], key) for k in shown}
+                peaks = {k: float(np.max(np.abs(v))) for k, v in parts.items()}
+                top = max([float(np.max(np.abs(getattr(r, key)))), *peaks.values()])
                 # one line per term: a signed stacked area would draw kinks where a term
                 # changes sign, and hide which term is which; the total underneath, wider,
-                # so that a term equal to it stays visible on top
-                ax.plot(r.t, getattr(r, key), color="black", linewidth=2.4, zorder=1.5)
+                # so that a term equal to it stays visible on top. A term below
+                # NEGLIGIBLE of the panel's largest would lie on the zero line under the
+                # others: it is named in the heading instead
+                ax.plot(r.t, getattr(r, key), color="black", linewidth=3.4, zorder=1.5)
                 for name, y in parts.items():
+                    if peaks[name] < NEGLIGIBLE * top:
+                        tiny[name] = max(tiny.get(name, 0.0), peaks[name])
+                        continue
+                    drawn.add(name)
                     ax.plot(r.t, y, color=TERM_COLORS[name], linewidth=1.1, zorder=2)
                 ax.axhline(0.0, color="0.3", linewidth=0.6)
                 ax.set_ylabel(f"$M_{b + 1}$ (N m)")
@@ -169,19 +212,27 @@ def plot_torques(
                 ax.set_xlabel("t (s)")
                 for one, other, small, both in cancelling_pairs(parts):
                     cancel.setdefault((one, other), []).append((key, small, both))
+            notes = []
             if cancel:
-                said = "; ".join(
+                notes.append("; ".join(
                     f"{a} and {b} cancel (" + "; ".join(
-                        f"{m}: each peaks at {small:.3g} N m, their sum at {both:.2g} N m"
-                        for m, small, both in where) + ")"
-                    for (a, b), where in cancel.items())
-                heading = f"{label}\n{said}" if label else said
-                _suptitle(rows[row], heading)
+                        f"{m}: each peaks at {peak:.3g} N m, their sum at {both:.2g} N m"
+                        for m, peak, both in where) + ")"
+                    for (a, b), where in cancel.items()))
+            zero = [k for k, v in tiny.items() if v == 0]
+            if zero:
+                notes.append("zero here: " + ", ".join(zero))
+            if len(zero) < len(tiny):
+                notes.append("not drawn where below 0.1 % of the largest: " + ", ".join(
+                    f"{k} (peak {v:.2g} N m)" for k, v in tiny.items() if v > 0))
+            if notes:
+                _suptitle(rows[row], "\n".join(([label] if label else []) + notes))
         from matplotlib.lines import Line2D
 
-        handles = [Line2D([], [], color=TERM_COLORS[k], linewidth=1.1) for k in shown]
-        handles.append(Line2D([], [], color="black", linewidth=2.4))
-        _legend(fig, handles, [term_legend(k) for k in shown] + ["total"], ncols=7)
+        legend = [k for k in shown if k in drawn]
+        handles = [Line2D([], [], color=TERM_COLORS[k], linewidth=1.1) for k in legend]
+        handles.append(Line2D([], [], color="black", linewidth=3.4))
+        _legend(fig, handles, [term_legend(k) for k in legend] + ["total"], ncols=7)
     if title:
         _suptitle(fig, title)
     return fig
