@@ -141,7 +141,9 @@ def test_the_animate_command(tmp_path: Path, capsys) -> None:
     status = main(["animate", "--platform", "rotating", "--omega", "1.5", "--axes", "inertial",
                    "--out", str(out), "--frames", "7", "--samples", "51", "--dpi", "40"])
     assert status == 0
-    assert f"wrote {out} (7 frames, inertial frame)" in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert f"wrote {out} (7 frames, inertial frame)" in captured.out
+    assert "7/7" in captured.err  # the progress bar
     with Image.open(out) as im:
         assert im.n_frames == 7
     # a point-to-point move too (its title names the profile and the duration)
@@ -149,3 +151,25 @@ def test_the_animate_command(tmp_path: Path, capsys) -> None:
                  str(tmp_path / "p2p.gif"), "--frames", "3", "--samples", "11", "--dpi", "30"]) == 0
     assert main(["animate", "--out", str(tmp_path / "arm.avi")]) == 2
     assert "the suffix chooses the format" in capsys.readouterr().err
+
+
+def test_frames_are_not_redrawn_from_scratch(tmp_path: Path, monkeypatch) -> None:
+    """The figure is drawn once; each frame redraws only the moving artists (blitting)."""
+    from matplotlib.figure import Figure
+
+    draws = []
+    full = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, r: (draws.append(1), full(self, r))[1])
+    rp.animate(ARM, Platform.rotating(1.0), LAW, T, out=tmp_path / "a.gif", frames=20, dpi=40)
+    assert len(draws) == 1
+
+
+def test_default_size_and_progress(tmp_path: Path, capsys) -> None:
+    out = rp.animate(ARM, Platform.fixed(), LAW, T, out=tmp_path / "a.gif", frames=3,
+                     progress=True)
+    with Image.open(out) as im:
+        assert im.size[0] >= 1000 and im.n_frames == 3
+    err = capsys.readouterr().err
+    assert "3/3" in err  # tqdm's bar or the counter, on standard error
+    rp.animate(ARM, Platform.fixed(), LAW, T, out=tmp_path / "b.gif", frames=3, dpi=30)
+    assert capsys.readouterr().err == ""  # the API's default: no bar

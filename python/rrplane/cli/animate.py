@@ -44,7 +44,7 @@ def animate(args: argparse.Namespace) -> int:
     title = f"{_describe(platform)}; {describe_law(law)}"
     where = plot.animate(arm, platform, law, t, axes=args.axes, out=out, frames=args.frames,
                          fps=args.fps, dpi=args.dpi, title=title,
-                         torques=not args.no_torques)
+                         torques=not args.no_torques, progress=True)
     count = min(args.frames, t.size)
     print(f"wrote {where} ({count} frames, {args.axes} frame)")
     return 0
@@ -71,8 +71,9 @@ def _add_animate(sub: Any) -> None:
     g.add_argument("--frames", type=samples, default=100,
                    help="number of frames, spread over the samples (default 100)")
     g.add_argument("--fps", type=samples, default=20, help="frames per second (default 20)")
-    g.add_argument("--dpi", type=positive, default=80.0,
-                   help="pixels per inch of the frames (default 80)")
+    g.add_argument("--dpi", type=positive, default=110.0,
+                   help="pixels per inch of the frames (default 110: 1045 x 506 pixels with "
+                        "the torques)")
     g.add_argument("--no-torques", action="store_true",
                    help="draw the arm only, without the torque traces")
     p.set_defaults(func=animate)

@@ -22,6 +22,7 @@ from .._io import atomic_path
 from .._params import FRAMES, as_choice, as_count, as_real, as_times, renamed_keyword
 from ..errors import ParameterError
 from ..model import LAWS, AngleSeries, Arm, JointStates, Law, Platform
+from . import _frames
 from .style import STYLE, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -99,7 +100,7 @@ def _track(arm: Arm, platform: Platform, motion: Any, t: NDArray[np.float64] | N
     return _Track(o, a, b, theta), times
 
 
-def _frames(n_times: int, frames: int | None) -> NDArray[np.intp]:
+def _frame_samples(n_times: int, frames: int | None) -> NDArray[np.intp]:
     count = n_times if frames is None else min(frames, n_times)
     return np.unique(np.linspace(0, n_times - 1, max(1, count)).round().astype(np.intp))
 
@@ -324,9 +325,10 @@ def animate(
     torques: InverseResult | bool | None = None,
     frames: int | None = 100,
     fps: int = 20,
-    dpi: float = 80.0,
+    dpi: float = 110.0,
     title: str | None = None,
     figsize: tuple[float, float] | None = None,
+    progress: bool = False,
     frame: str | None = None,
 ) -> Path:
     """Write the arm's motion as an animated GIF (Pillow) or MP4 (ffmpeg).
@@ -353,18 +355,23 @@ def animate(
     fps : int
         Frames per second of the file.
     dpi : float
-        Pixels per inch: the frame is ``figsize * dpi`` pixels.
+        Pixels per inch: the frame is ``figsize * dpi`` pixels (default 110: 1045 x 506 with
+        the torque traces).
     title : str, optional
         Figure title.
     figsize : (float, float), optional
         Inches.
+    progress : bool, optional
+        Show a progress bar over the frames on standard error (tqdm's when installed, else
+        a counter); ``rrplane animate`` shows it.
     frame : str or None, optional
         Deprecated spelling of ``axes`` (one release, with a DeprecationWarning).
 
     Returns
     -------
     pathlib.Path
-        The file written (atomically: a failure leaves no partial file).
+        The file written (atomically: a failure leaves no partial file). The figure is
+        drawn once and each frame redraws only what moves (:mod:`rrplane.plot._frames`).
 
     Raises
     ------
@@ -372,26 +379,22 @@ def animate(
         A bad design, motion, frame, format or count.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FFMpegWriter, PillowWriter
 
     axes = renamed_keyword("animate", "frame", "axes", frame, axes, _PLATFORM)
     path = Path(out)
     fmt = as_choice("out's suffix", path.suffix.lower().lstrip("."), WRITERS)
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)
-    writer: Any  # chosen first: a missing ffmpeg fails before any figure exists
-    if fmt == "gif":
-        writer = PillowWriter(fps=fps)
-    else:
-        _ffmpeg()
-        writer = FFMpegWriter(fps=fps)
-    anim, fig = _animation(arm, platform, motion, t, axes, reference, torques, frames, fps,
-                           title, figsize, dpi)
+    if fmt == "mp4":
+        _frames.ffmpeg()  # first: a missing ffmpeg fails before any figure exists
+    drawing, order = _drawing(arm, platform, motion, t, axes, reference, torques, frames,
+                              title, figsize, dpi)
     try:
         with atomic_path(path) as tmp:
-            anim.save(str(tmp), writer=writer, dpi=dpi)
+            _frames.write(drawing.fig, drawing.draw, order, drawing.follow, Path(tmp), fmt,
+                          fps, dpi, progress)
     finally:
-        plt.close(fig)
+        plt.close(drawing.fig)
     return path
 
 
@@ -455,20 +458,17 @@ def arm_animation(
                       figsize)[0]
 
 
-def _animation(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
-               reference: Any, torques: Any, frames: int | None, fps: int, title: str | None,
-               figsize: tuple[float, float] | None,
-               dpi: float | None = None) -> tuple[FuncAnimation, Figure]:
-    """The animation and the figure it draws on (checked arguments, frames chosen).
+def _drawing(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
+             reference: Any, torques: Any, frames: int | None, title: str | None,
+             figsize: tuple[float, float] | None,
+             dpi: float | None = None) -> tuple[_Drawing, NDArray[np.intp]]:
+    """The drawing and the samples of its frames (checked arguments, frames chosen).
 
-    With ``dpi`` the frame's pixel size is checked before the animation exists (an animation
-    dropped unrendered makes matplotlib warn).
+    With ``dpi`` the frame's pixel size is checked before anything is drawn.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation
 
     count = None if frames is None else as_count("frames", frames, least=1)
-    fps = int(as_count("fps", fps, least=1) or 1)
     drawing = _prepare(arm, platform, motion, t, frame, reference, torques, title, figsize)
     if dpi is not None:
         # matplotlib's renderers fail obscurely (an IndexError, a huge allocation) on a frame
@@ -478,23 +478,18 @@ def _animation(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, f
             plt.close(drawing.fig)
             raise ParameterError(f"dpi = {dpi!r}: the frame would be {inches[0] * dpi:.3g} x "
                                  f"{inches[1] * dpi:.3g} pixels; expected 32 to 32768 a side")
-    order = _frames(drawing.times.size, count)
+    return drawing, _frame_samples(drawing.times.size, count)
+
+
+def _animation(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, frame: str,
+               reference: Any, torques: Any, frames: int | None, fps: int, title: str | None,
+               figsize: tuple[float, float] | None) -> tuple[FuncAnimation, Figure]:
+    """The matplotlib animation of :func:`arm_animation` and the figure it draws on."""
+    from matplotlib.animation import FuncAnimation
+
+    fps = int(as_count("fps", fps, least=1) or 1)
+    drawing, order = _drawing(arm, platform, motion, t, frame, reference, torques, frames,
+                              title, figsize)
     anim = FuncAnimation(drawing.fig, lambda k: drawing.draw(int(order[k])),
                          frames=len(order), interval=1000.0 / fps, blit=False, repeat=False)
     return anim, drawing.fig
-
-
-def _ffmpeg() -> None:
-    """Point matplotlib at an ffmpeg: the PATH's, or imageio-ffmpeg's bundled binary."""
-    import shutil
-
-    import matplotlib
-
-    if shutil.which(str(matplotlib.rcParams["animation.ffmpeg_path"])):
-        return
-    try:
-        import imageio_ffmpeg  # type: ignore[import-untyped]
-    except ImportError:
-        raise ParameterError("out: writing .mp4 needs ffmpeg (on the PATH, or pip install "
-                             "imageio-ffmpeg); .gif needs nothing more") from None
-    matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
