@@ -40,12 +40,13 @@ T_OWN = np.linspace(0.0, 1.5, 51)
 
 
 def read_columns(path: Path) -> dict[str, np.ndarray]:
-    """The CSV's columns by header name."""
+    """The CSV's columns by name (the header's ``name (unit)`` without its unit)."""
     with path.open(newline="") as f:
         reader = csv.DictReader(f)
         rows = list(reader)
         header = list(reader.fieldnames or [])
-    return {h: np.array([float(r[h]) for r in rows]) for h in header}
+    assert all(h.endswith(")") and " (" in h for h in header), header  # every unit given
+    return {h.split(" (")[0]: np.array([float(r[h]) for r in rows]) for h in header}
 
 
 def simulate_here(argv: list[str], tmp_path: Path) -> tuple[dict[str, np.ndarray], str]:
@@ -144,7 +145,10 @@ def test_csv_to_stdout(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     code, stdout, stderr = run(["simulate", "--samples", "11", "--out", "-"])
     assert code == 0, stderr
     lines = stdout.splitlines()
-    assert lines[0] == ",".join(STATE + REFERENCE) and len(lines) == 12
+    from rrplane.cli.output import csv_unit
+
+    header = ",".join(f"{n} ({csv_unit(n)})" for n in STATE + REFERENCE)
+    assert lines[0] == header and len(lines) == 12
     assert stderr.startswith("wrote stdout (11 samples, feedforward; peak |e1| = ")
     data = np.loadtxt(io.StringIO(stdout), delimiter=",", skiprows=1)
     t = np.linspace(0.0, 1.0, 11)

@@ -42,7 +42,7 @@ PNG_SIZES = {
     "fig9_conclusions.png": (1050, 840),
     "fig9b_conclusions_sweep.png": (1560, 870),
     "fig10_amplitudes.png": (1050, 870),
-    "fig11_loads.png": (1200, 1200),
+    "fig11_loads.png": (1200, 1500),
 }
 
 
@@ -303,7 +303,7 @@ def test_torques_defaults_and_stdout(tmp_path: Path, monkeypatch: pytest.MonkeyP
     code, stdout, stderr = run(["torques", "--out", "-"])
     assert code == 0, stderr
     lines = stdout.splitlines()
-    assert lines[0] == "t,M1,M2" and len(lines) == 1 + 1001
+    assert lines[0] == "t (s),M1 (N m),M2 (N m)" and len(lines) == 1 + 1001
     assert stderr.startswith("wrote stdout (1001 samples, inertial frame")
     data = np.loadtxt(io.StringIO(stdout), delimiter=",", skiprows=1)
     t = np.linspace(0.0, 1.0, 1001)  # default: the paper's law, one period, fixed platform

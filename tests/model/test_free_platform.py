@@ -362,8 +362,8 @@ def test_cli_writes_the_free_platform_series(tmp_path: object) -> None:
           "tracking", "--out", str(out)])
     rows = list(csv.DictReader(out.open()))
     law = rrplane.Cycloidal(1.0, 2.0, 2 * np.pi)
-    t = np.array([float(r["t"]) for r in rows])
+    t = np.array([float(r["t (s)"]) for r in rows])
     ref = rrplane.simulate(rrplane.Arm(1, 1, 1, 1), rrplane.Platform.free(2.0, omega=0.5),
                            rrplane.Tracking(law, kp=100.0, kd=20.0), t)
     assert ref.omega is not None
-    assert np.allclose([float(r["omega"]) for r in rows], ref.omega, rtol=0, atol=1e-12)
+    assert np.allclose([float(r["omega (rad/s)"]) for r in rows], ref.omega, rtol=0, atol=1e-12)

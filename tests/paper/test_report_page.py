@@ -16,6 +16,7 @@ import csv
 import os
 import re
 import shutil
+from html.parser import HTMLParser
 from pathlib import Path
 
 import matplotlib
@@ -101,6 +102,8 @@ def test_the_page_loads_with_every_image_and_table(report_dir: Path, browser) ->
     expected: list[tuple[str, int, int]] = [("parameters", 6, 2)]
     for name in OUTPUTS:  # the page shows the tables in the order the report wrote them
         anchor = name.replace(".", "-")
+        if name in page.SHOWN_BY:
+            continue  # its table is the markdown page's (one loads table)
         if name.endswith(".csv"):
             with (report_dir / name).open(newline="") as f:
                 table = list(csv.reader(f))
@@ -149,3 +152,126 @@ def test_markdown_subset() -> None:
     assert "<p>A paragraph with <code>code &lt;b&gt;</code> and a second line.</p>" in out
     assert "<li>one <code>x</code></li>" in out and "<li>two continued</li>" in out
     assert "<th>b | c</th>" in out and out.count("<tr>") == 3
+
+
+# --------------------------------------------------------------------------------------------
+# the page's numbers, figures and tables, and the CSVs, read with the standard library
+
+
+class Sections(HTMLParser):
+    """Per ``<section>``: its paragraphs' text, its images, its tables' cells."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.sections: dict[str, dict[str, list]] = {}
+        self.now: str | None = None
+        self.where: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "section":
+            self.now = a["id"]
+            self.sections[self.now] = {"p": [], "img": [], "td": [], "table": []}
+        elif self.now is not None:
+            if tag == "img":
+                self.sections[self.now]["img"].append(a["src"])
+            elif tag == "table":
+                self.sections[self.now]["table"].append(a)
+            elif tag in ("p", "li", "td"):
+                self.sections[self.now][tag if tag != "li" else "p"].append("")
+        self.where.append(tag)
+
+    def handle_endtag(self, tag):
+        if tag == "section":
+            self.now = None
+        if self.where:
+            self.where.pop()
+
+    def handle_data(self, data):
+        if self.now is None:
+            return
+        for tag in reversed(self.where):
+            if tag in ("p", "li", "td"):
+                key = "p" if tag == "li" else tag
+                self.sections[self.now][key][-1] += data
+                break
+            if tag in ("figcaption", "figure"):
+                break
+
+
+NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def significant(text: str) -> int:
+    mantissa = text.lstrip("+-").split("e")[0].split("E")[0].replace(".", "").lstrip("0")
+    return len(mantissa.rstrip("0")) if "." not in text.split("e")[0] else len(mantissa)
+
+
+def parsed(report_dir: Path) -> dict[str, dict[str, list]]:
+    parser = Sections()
+    parser.feed((report_dir / "index.html").read_text(encoding="utf-8"))
+    return parser.sections
+
+
+def test_table_numbers_have_at_most_six_significant_digits(report_dir: Path) -> None:
+    cells = [c.strip() for sec in parsed(report_dir).values() for c in sec["td"]]
+    numbers = [c for c in cells if NUMBER.match(c)]
+    assert len(numbers) > 50
+    long = [c for c in numbers if significant(c) > 6]
+    assert long == []
+    assert not any(re.fullmatch(r"-0(\.0*)?(e[+-]?\d+)?", c) for c in numbers)
+    # the CSVs keep full precision: some field has more than six digits
+    fields = [f for p in report_dir.glob("*.csv") for row in csv.reader(p.open())
+              for f in row if NUMBER.match(f)]
+    assert any(significant(f) > 6 for f in fields)
+
+
+def test_each_figure_is_in_the_section_that_discusses_it(report_dir: Path) -> None:
+    sections = parsed(report_dir)
+    pngs = sorted(p.name for p in report_dir.glob("*.png"))
+    seen = []
+    for sid, sec in sections.items():
+        text = " ".join(sec["p"])
+        for src in sec["img"]:
+            seen.append(src)
+            assert src in text, (src, sid)  # a paragraph of the same section names it
+    assert sorted(seen) == pngs
+
+
+def test_one_loads_table(report_dir: Path) -> None:
+    html = (report_dir / "index.html").read_text(encoding="utf-8")
+    heads = re.findall(r"<thead><tr>(.*?)</tr></thead>", html)
+    loads = [h for h in heads if "M0" in h]
+    assert len(loads) == 1
+    assert 'href="loads.csv"' in html  # the full-precision file is linked
+
+
+def check_csv(path: Path) -> None:
+    with path.open(newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    for h, column in zip(header, zip(*rows[1:])):
+        if all(NUMBER.match(v) for v in column):  # a numeric column names its unit
+            assert re.search(r"\([^()]+\)$", h), (path.name, h)
+    bad = [v for row in rows[1:] for v in row if NUMBER.match(v) and float(v) == 0
+           and v.startswith("-")]
+    assert bad == [], path.name
+
+
+def test_every_csv_header_has_its_unit_and_no_negative_zero(report_dir: Path, tmp_path: Path,
+                                                           monkeypatch) -> None:
+    from rrplane.cli import main
+
+    for p in sorted(report_dir.glob("*.csv")):
+        check_csv(p)
+    monkeypatch.chdir(tmp_path)
+    assert main(["torques", "--platform", "rotating", "--omega", "1", "--out", "torques.csv",
+                 "--samples", "21"]) == 0
+    # the terms on a rotating platform: the Euler term is zero, and was written -0
+    assert main(["torques", "--terms", "--platform", "rotating", "--omega", "1", "--out",
+                 "terms.csv", "--samples", "21"]) == 0
+    assert main(["simulate", "--out", "sim.csv", "--samples", "21"]) == 0
+    for name in ("torques.csv", "terms.csv", "sim.csv"):
+        check_csv(tmp_path / name)
+    with (tmp_path / "torques.csv").open() as f:
+        assert f.readline().strip() == "t (s),M1 (N m),M2 (N m)"

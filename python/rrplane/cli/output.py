@@ -107,11 +107,30 @@ def _times(args: argparse.Namespace, law: Law) -> np.ndarray:
     return np.linspace(0.0, t_end, args.samples)
 
 
+#: Units of the columns the commands write (``name (unit)`` in the header); a term's
+#: ``<term>_M1`` / ``<term>_M2`` is a torque (N m).
+CSV_UNITS: dict[str, str] = {
+    "t": "s", "M1": "N m", "M2": "N m", "theta": "rad", "omega": "rad/s",
+    "tau1": "N m", "tau2": "N m", "w1": "rad/s", "w2": "rad/s",
+    "phi1": "rad", "phi2": "rad", "dphi1": "rad/s", "dphi2": "rad/s", "H": "J", "work": "J",
+    "phi1_ref": "rad", "phi2_ref": "rad", "e1": "rad", "e2": "rad",
+}
+
+
+def csv_unit(name: str) -> str:
+    """The unit of a column the commands write (a KeyError for a column without one)."""
+    if name.endswith(("_M1", "_M2")):
+        return "N m"
+    return CSV_UNITS[name]
+
+
 def _write_csv(out: str, names: Sequence[str], cols: Sequence[np.ndarray]) -> str:
-    """Write the columns with a header line to the file ``out`` ('-': standard output), every
-    number with 17 significant digits (read back exactly); returns where it went."""
-    table = np.column_stack(cols)
-    options: dict[str, Any] = dict(delimiter=",", header=",".join(names), comments="",
+    """Write the columns with a header line ``name (unit)`` to the file ``out`` ('-': standard
+    output), every number with 17 significant digits (read back exactly; a negative zero
+    written as 0); returns where it went."""
+    table = np.column_stack(cols) + 0.0  # -0.0 + 0.0 is +0.0: no "-0" field
+    header = ",".join(f"{n} ({csv_unit(n)})" for n in names)
+    options: dict[str, Any] = dict(delimiter=",", header=header, comments="",
                                    fmt="%.17g")
     if out == "-":
         np.savetxt(sys.stdout, table, **options)

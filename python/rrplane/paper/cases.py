@@ -225,7 +225,9 @@ def _write_csv(path: Path, header: Sequence[str], rows: Sequence[dict]) -> None:
         w = csv.writer(f)
         w.writerow(csv_header(header))
         for row in rows:
-            w.writerow([repr(v) if isinstance(v, float) else v for v in (row[h] for h in header)])
+            # full precision (repr reads back exactly); a negative zero is written as 0.0
+            w.writerow([repr(v + 0.0) if isinstance(v, float) else v
+                        for v in (row[h] for h in header)])
 
 
 def format_peaks(rows: Sequence[dict]) -> str:

@@ -1,8 +1,11 @@
 """``index.html``: the report of ``rrplane paper`` as one page, readable offline and printable.
 
-The page lists what :func:`rrplane.paper.write_report` wrote, in order: each figure (beside the
-page, linked by a relative path, so the directory can be copied or zipped as it is), each CSV
-table as an HTML table, and the markdown files (conclusions, errata) rendered. The parameters
+The page lists what :func:`rrplane.paper.write_report` wrote, in order: each CSV table as an
+HTML table (its numbers to six significant digits; the CSV beside it keeps full precision) and
+the markdown files (conclusions, errata, loads) rendered, each figure in the section whose text
+discusses it (:data:`FIGURE_SECTIONS`; the files beside the page, linked by relative paths, so
+the directory can be copied or zipped as it is). A CSV whose table a page already shows
+(loads.csv in loads.md) is linked there, not shown twice. The parameters
 the report was computed with and the package version head the page. No script, no web font,
 no network access: a browser opens it from the file system.
 
@@ -33,6 +36,36 @@ CAPTIONS: dict[str, str] = {
     "fig10_amplitudes.png": "Fig. 10: the amplitude conclusion.",
     "fig11_loads.png": "Fig. 11: the loads the arm puts on its platform (force at O, M0).",
 }
+
+#: The section each figure goes in, beside the text about it (a figure not listed: a section
+#: of its own at the end).
+FIGURE_SECTIONS: dict[str, str] = {
+    "fig4_angles.png": "peaks.csv",
+    "fig5_rates.png": "peaks.csv",
+    "fig6_accelerations.png": "peaks.csv",
+    "fig7_torques.png": "peaks.csv",
+    "fig8_terms.png": "peaks.csv",
+    "fig9_conclusions.png": "conclusions.md",
+    "fig9b_conclusions_sweep.png": "conclusions.md",
+    "fig10_amplitudes.png": "conclusions.md",
+    "fig11_loads.png": "loads.md",
+}
+
+#: Text shown above a CSV table (the figures of its section are discussed here).
+TABLE_TEXT: dict[str, str] = {
+    "peaks.csv": ("The paper's cases: the prescribed motion relative to the platform, the same "
+                  "on every platform (fig4_angles.png, fig5_rates.png, "
+                  "fig6_accelerations.png), the motor torques on each platform "
+                  "(fig7_torques.png), the torques split into the platform-frame terms "
+                  "(fig8_terms.png), and the peak torques in the table below."),
+}
+
+#: A CSV whose table a markdown page already shows: linked from that page's section, not
+#: shown twice.
+SHOWN_BY: dict[str, str] = {"loads.csv": "loads.md"}
+
+#: Significant digits of the numbers in the page's tables (the CSVs keep full precision).
+DIGITS = 6
 
 #: Headings of the CSV tables; a table not listed gets its file name.
 TABLES: dict[str, str] = {
@@ -81,11 +114,24 @@ def _cells(line: str) -> list[str]:
     return [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", body)]
 
 
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def _number(cell: str) -> str:
+    """A cell that is a number, to :data:`DIGITS` significant digits (no ``-0``); any other
+    cell as it is."""
+    text = cell.strip()
+    if not _NUMBER.match(text):
+        return cell
+    value = float(text) + 0.0  # a negative zero prints as 0
+    return f"{value:.{DIGITS}g}"
+
+
 def _table(header: Sequence[str], rows: Iterable[Sequence[str]], inline: bool = True,
            cls: str = "") -> str:
     fmt = _inline if inline else html.escape
     head = "".join(f"<th>{fmt(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{fmt(c)}</td>" for c in row) + "</tr>\n"
+    body = "".join("<tr>" + "".join(f"<td>{fmt(_number(c))}</td>" for c in row) + "</tr>\n"
                    for row in rows)
     attr = f' class="{cls}"' if cls else ""
     return (f'<div class="scroll"><table{attr}>\n<thead><tr>{head}</tr></thead>\n<tbody>\n'
@@ -161,18 +207,29 @@ def index_html(out: Path, files: Sequence[Path], parameters: Mapping[str, str]) 
     """The page for the report in ``out`` made of ``files`` (in the order written), headed by
     ``parameters`` (name -> value with units) and the package version."""
     sections: list[tuple[str, str, str]] = []  # (anchor, heading, body)
-    figures: list[str] = []
+    names = {p.name for p in files}
+    figures: dict[str, list[str]] = {}  # section's file -> its figures
+    links: dict[str, list[str]] = {}  # section's file -> CSVs it links (tables shown there)
     for path in files:
         name = path.name
         if path.suffix == ".png":
             caption = CAPTIONS.get(name, name)
-            figures.append(
+            home = FIGURE_SECTIONS.get(name, name)
+            figures.setdefault(home if home in names else name, []).append(
                 f'<figure id="{_anchor(name)}"><img src="{html.escape(name)}" '
                 f'alt="{html.escape(caption)}">\n<figcaption>{html.escape(caption)} '
                 f'(<a href="{html.escape(name)}">{html.escape(name)}</a>)</figcaption></figure>')
-        elif path.suffix == ".csv":
+        elif path.suffix == ".csv" and SHOWN_BY.get(name) in names:
+            links.setdefault(SHOWN_BY[name], []).append(name)
+    for path in files:
+        name = path.name
+        here = "\n".join(figures.get(name, []))
+        if path.suffix == ".png" and name in figures:  # a figure with no section of its own
+            sections.append((_anchor(name), CAPTIONS.get(name, name), here))
+        elif path.suffix == ".csv" and name not in {c for v in links.values() for c in v}:
             title = TABLES.get(name, name)
-            body = (_csv_table(path)
+            text = f"<p>{_inline(TABLE_TEXT[name])}</p>\n" if name in TABLE_TEXT else ""
+            body = (text + here + ("\n" if here else "") + _csv_table(path)
                     + f'\n<p>Download: <a href="{html.escape(name)}">{html.escape(name)}</a></p>')
             sections.append((_anchor(name), title, body))
         elif path.suffix == ".md":
@@ -180,12 +237,15 @@ def index_html(out: Path, files: Sequence[Path], parameters: Mapping[str, str]) 
             first = text.lstrip().splitlines()[0] if text.strip() else name
             title = first.lstrip("# ").strip() if first.startswith("#") else name
             rest = text.lstrip().split("\n", 1)[1] if first.startswith("#") else text
-            body = (markdown_to_html(rest, shift=1)
-                    + f'\n<p>Source: <a href="{html.escape(name)}">{html.escape(name)}</a></p>')
+            also = "".join(f', <a href="{html.escape(c)}">{html.escape(c)}</a> (the table '
+                           "above, at full precision)" for c in links.get(name, []))
+            body = (markdown_to_html(rest, shift=1) + ("\n" + here if here else "")
+                    + f'\n<p>Source: <a href="{html.escape(name)}">{html.escape(name)}</a>'
+                    + also + "</p>")
             sections.append((_anchor(name), title, body))
     params = _table(["parameter", "value"], [[k, v] for k, v in parameters.items()],
                     cls="text")
-    toc = [("parameters", "Parameters"), ("figures", "Figures")] + [
+    toc = [("parameters", "Parameters")] + [
         (a, h) for a, h, _ in sections]
     nav = "".join(f'<li><a href="#{a}">{html.escape(h)}</a></li>' for a, h in toc)
     body = "\n".join(f'<section id="{a}"><h2>{html.escape(h)}</h2>\n{b}\n</section>'
@@ -207,9 +267,6 @@ number and figure on this page was computed by that command; the files are besid
 <nav><ul>{nav}</ul></nav>
 <section id="parameters"><h2>Parameters</h2>
 {params}
-</section>
-<section id="figures"><h2>Figures</h2>
-{chr(10).join(figures)}
 </section>
 {body}
 </body>

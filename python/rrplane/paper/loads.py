@@ -181,7 +181,8 @@ def loads_markdown(cases: Sequence[Case], rows: Sequence[dict],
         "exerts on the platform at O (F, N), its torque about O (Mz, N m), the torque the "
         "platform's drive must supply about the rotation axis to keep the rate (M0, N m) and "
         "its angular impulse int M0 dt over the motion (N m s). docs/theory.md §12 defines "
-        "them; on the station the axis is the Earth's centre.",
+        "them; on the station the axis is the Earth's centre. fig11_loads.png shows them "
+        "against time (M0 in two panels: the station's is some 1e6 times the others).",
         "",
         "| case | ω (rad/s) | peak \\|F\\| (N) | peak \\|Mz\\| (N m) | peak \\|M0\\| (N m) | "
         "∫ M0 dt (N m s) |",

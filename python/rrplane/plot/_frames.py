@@ -43,7 +43,7 @@ def _progress(total: int, show: bool) -> tuple[Callable[[], None], Callable[[], 
     return (lambda: bar.update(1)), bar.close
 
 
-def rendered(fig: Any, move: Callable[[int], Sequence[Any]], order: Sequence[int],
+def rendered(fig: Any, move: Callable[[int], Sequence[Any]], order: Any,
              follow: bool) -> Iterator[np.ndarray]:
     """The RGBA pixels (a view valid until the next frame) of each frame ``move(j)`` draws.
 
@@ -78,7 +78,7 @@ def rendered(fig: Any, move: Callable[[int], Sequence[Any]], order: Sequence[int
         yield np.asarray(canvas.buffer_rgba())
 
 
-def write(fig: Any, move: Callable[[int], Sequence[Any]], order: Sequence[int], follow: bool,
+def write(fig: Any, move: Callable[[int], Sequence[Any]], order: Any, follow: bool,
           path: Path, fmt: str, fps: int, dpi: float, progress: bool) -> None:
     """Write the frames to ``path`` (a temporary name, renamed by the caller) as ``fmt``."""
     fig.set_dpi(dpi)
