@@ -181,7 +181,8 @@ def loads_markdown(cases: Sequence[Case], rows: Sequence[dict],
         "exerts on the platform at O (F, N), its torque about O (Mz, N m), the torque the "
         "platform's drive must supply about the rotation axis to keep the rate (M0, N m) and "
         "its angular impulse int M0 dt over the motion (N m s). docs/theory.md §12 defines "
-        "them; on the station the axis is the Earth's centre.",
+        "them; on the station the axis is the Earth's centre. fig11_loads.png shows them "
+        "against time (M0 in two panels: the station's is some 1e6 times the others).",
         "",
         "| case | ω (rad/s) | peak \\|F\\| (N) | peak \\|Mz\\| (N m) | peak \\|M0\\| (N m) | "
         "∫ M0 dt (N m s) |",
@@ -197,10 +198,11 @@ def loads_markdown(cases: Sequence[Case], rows: Sequence[dict],
 
 
 def loads_figure(results: Mapping[str, InverseResult], subtitle: str) -> Any:
-    """fig11: |F| at O, Mz and M0 against time, one line per case (M0 on a symmetric log
-    scale: the station's is R Fy, some 1e6 times the others)."""
+    """fig11: |F| at O, Mz and M0 against time, one line per case; M0 in two panels, the
+    turntables' and the station's (its M0 is R Fy, some 1e6 times the others: on one scale
+    it flattens them)."""
     from .. import plot
 
-    return plot.plot_loads(results, ("F", "Mz", "M0"), symlog=("M0",),
-                           figsize=(8.0, 8.0),
+    return plot.plot_loads(results, ("F", "Mz", "M0"), apart=("M0",),
+                           figsize=(8.0, 10.0),
                            title=f"Fig. 11: loads on the platform ({subtitle})")
