@@ -74,15 +74,16 @@ def _scalar(name: str, value: Any, element: bool = False) -> float:
     why = _why_not_number(value)
     if why is not None:
         lead = "expected an array of numbers; " if element else ""
-        raise ParameterError(f"{name} = {_short(value)}: {lead}{why}")
+        raise ParameterError(f"{name} = {_short(value)}: {lead}{why}", name=name, value=value)
     try:
         return float(value)
     except OverflowError:
         raise ParameterError(
-            f"{name} = {_short(value)}: too large for a float (at most about 1.8e308)"
-        ) from None
+            f"{name} = {_short(value)}: too large for a float (at most about 1.8e308)",
+            name=name, value=value) from None
     except (TypeError, ValueError) as exc:  # a Real subclass that will not convert
-        raise ParameterError(f"{name} = {_short(value)}: expected a real number") from exc
+        raise ParameterError(f"{name} = {_short(value)}: expected a real number", name=name,
+                             value=value) from exc
 
 
 def _check_leaves(name: str, value: Sequence[Any], index: tuple[int, ...] = ()) -> None:
@@ -102,14 +103,12 @@ def _numeric_array(name: str, arr: np.ndarray) -> None:
     if isinstance(arr, np.ma.MaskedArray):
         raise ParameterError(
             f"{name}: a masked array is not accepted (its mask would be ignored); pass "
-            "arr.filled(value) or arr.compressed()"
-        )
+            "arr.filled(value) or arr.compressed()", name=name, value=arr)
     if arr.dtype.kind not in _NUMERIC_KINDS:
         what = _KIND_NAMES.get(arr.dtype.kind, f"dtype {arr.dtype}")
         raise ParameterError(
             f"{name}: an array of {what} (dtype {arr.dtype}) is not accepted; expected "
-            "integers or floats"
-        )
+            "integers or floats", name=name, value=arr)
 
 
 def as_array(name: str, value: Any, copy: bool = True) -> NDArray[np.float64]:
@@ -133,8 +132,8 @@ def as_array(name: str, value: Any, copy: bool = True) -> NDArray[np.float64]:
         raw = np.asarray(value)
     except (TypeError, ValueError) as exc:  # ragged lists and the like
         raise ParameterError(
-            f"{name} = {_short(value)}: expected a number or an array of numbers"
-        ) from exc
+            f"{name} = {_short(value)}: expected a number or an array of numbers", name=name,
+            value=value) from exc
     if raw.dtype.kind == "O" and raw.ndim == 0:  # an array-like wrapping one Python object
         return np.array(_scalar(name, raw.item()))
     _numeric_array(name, raw)
@@ -148,7 +147,7 @@ def as_param(name: str, value: ArrayLike) -> Param:
     if arr.ndim == 0:
         return float(arr)
     if arr.size == 0:
-        raise ParameterError(f"{name}: empty array")
+        raise ParameterError(f"{name}: empty array", name=name, value=arr)
     arr.setflags(write=False)
     return arr
 
@@ -172,9 +171,9 @@ def as_real(
         value = value[()]
     v = _scalar(name, value)
     if not math.isfinite(v):
-        raise ParameterError(f"{name} = {v}: must be finite")
+        raise ParameterError(f"{name} = {v}: must be finite", name=name, value=v)
     if positive and not v > 0:
-        raise ParameterError(f"{name} = {v:g}: must be positive")
+        raise ParameterError(f"{name} = {v:g}: must be positive", name=name, value=v)
     return v
 
 
@@ -190,12 +189,13 @@ def as_count(
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise ParameterError(
             f"{name} = {_short(value)}: expected an integer >= {least}, got a "
-            f"{type(value).__name__}"
-        )
+            f"{type(value).__name__}", name=name, value=value)
     if value < least:
-        raise ParameterError(f"{name} = {value}: expected an integer >= {least}")
+        raise ParameterError(f"{name} = {value}: expected an integer >= {least}", name=name,
+                             value=value)
     if most is not None and value > most:
-        raise ParameterError(f"{name} = {value}: expected an integer <= {most}")
+        raise ParameterError(f"{name} = {value}: expected an integer <= {most}", name=name,
+                             value=value)
     return int(value)
 
 
@@ -203,8 +203,8 @@ def as_flag(name: str, value: Any) -> bool:
     """A Python or numpy bool; anything else (``"no"``, ``0``, None) is refused."""
     if not isinstance(value, (bool, np.bool_)):
         raise ParameterError(
-            f"{name} = {_short(value)}: expected True or False, got a {type(value).__name__}"
-        )
+            f"{name} = {_short(value)}: expected True or False, got a {type(value).__name__}",
+            name=name, value=value)
     return bool(value)
 
 
@@ -212,8 +212,8 @@ def as_choice(name: str, value: Any, choices: Sequence[str]) -> str:
     """One of the strings ``choices`` (the message lists them)."""
     if not isinstance(value, str) or value not in choices:
         raise ParameterError(
-            f"{name} = {_short(value)}: expected one of {', '.join(map(repr, choices))}"
-        )
+            f"{name} = {_short(value)}: expected one of {', '.join(map(repr, choices))}",
+            name=name, value=value)
     return value
 
 
@@ -238,7 +238,8 @@ def renamed_keyword(where: str, old: str, new: str, old_value: Any, new_value: A
     if old_value is None:
         return new_value
     if new_value is not default:
-        raise ParameterError(f"{where}: give {new}= only ({old}= is its deprecated spelling)")
+        raise ParameterError(f"{where}: give {new}= only ({old}= is its deprecated spelling)",
+                             name=old, value=old_value)
     renamed(f"{where}({old}=...)", f"{new}=...", stacklevel=4)
     return old_value
 
@@ -291,8 +292,8 @@ def as_times(t: ArrayLike, name: str = "t", *, check: bool = False,
     if raw.ndim != 1 or raw.size == 0:
         hint = f" (write [{float(raw)}] for one instant)" if raw.ndim == 0 else ""
         raise ParameterError(
-            f"{name}: expected a non-empty 1-D array of times, got shape {raw.shape}{hint}"
-        )
+            f"{name}: expected a non-empty 1-D array of times, got shape {raw.shape}{hint}",
+            name=name, value=raw)
     arr = np.ascontiguousarray(raw)
     if check:
         from . import _core
@@ -349,17 +350,20 @@ def check_sweep_keywords(
     if reduce is not None and not isinstance(reduce, str):
         if not isinstance(reduce, (list, tuple)):
             raise ParameterError(
-                f"reduce = {_short(reduce)}: expected a reduction name or a list of names")
+                f"reduce = {_short(reduce)}: expected a reduction name or a list of names",
+                name="reduce", value=reduce)
         for i, r in enumerate(reduce):
             if not isinstance(r, str):
-                raise ParameterError(f"reduce[{i}] = {_short(r)}: expected a reduction name")
+                raise ParameterError(f"reduce[{i}] = {_short(r)}: expected a reduction name",
+                                     name="reduce", value=r)
     as_count("chunk_size", chunk_size, optional=True)
     as_flag("progress", progress)
     as_threads(threads)
     if simulate_options is not None:
         if not isinstance(simulate_options, Mapping):
             raise ParameterError(f"simulate_options = {_short(simulate_options)}: expected a "
-                                 "mapping of simulate's keyword arguments")
+                                 "mapping of simulate's keyword arguments",
+                                 name="simulate_options", value=simulate_options)
         simulate_keywords(simulate_options)
     if isinstance(grid, Mapping):
         for name, values in grid.items():

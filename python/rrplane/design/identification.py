@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from .._params import as_array, as_real, as_threads
 from ..dynamics.inverse import Motion, _inputs
-from ..errors import ParameterError, ShapeError
+from ..errors import NonFiniteError, ParameterError, ShapeError
 from ..model import Arm, Platform
 
 __all__ = ["BASE_NAMES", "Identification", "Regressor", "base_parameters", "identify",
@@ -269,5 +269,9 @@ def identify(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, M1: Arr
         s = float(np.sqrt(res @ res / (2 * nt - k)))
     else:
         s = float(as_real("sigma", sigma, positive=True))  # type: ignore[arg-type]
-    cov = s**2 * np.linalg.inv(a.T @ a)
+    with np.errstate(over="ignore", invalid="ignore"):
+        cov = s * (s * np.linalg.inv(a.T @ a))  # not s**2: a float's square may overflow
+    if not np.all(np.isfinite(cov)):
+        raise NonFiniteError(f"sigma = {s:g}: the covariance sigma^2 (Y^T Y)^-1 overflows the "
+                             "floating-point range (give sigma in N m)", name="sigma", value=s)
     return Identification(params=pi, covariance=cov, sigma=s, residuals=res.reshape(2, nt))

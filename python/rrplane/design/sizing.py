@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _core
-from .._params import as_threads, broadcast_shape, size
+from .._params import as_array, as_real, as_threads, broadcast_shape, size
 from ..errors import NonFiniteError, ParameterError
 from ..model import LAWS, Arm, Cycloidal, Law, Platform, PointToPoint, SplineLaw
 from ..model.drive import Drive, as_drives, drive_columns, drive_params
@@ -32,6 +32,12 @@ LIMIT_UNITS: dict[str, str] = {n: "rad/s" if n.startswith("speed") else "N m"
 #: Default samples of the move (``tau_j = j / (samples - 1)``).
 DEFAULT_SAMPLES = 1001
 
+#: The most samples of a move (each margin evaluation reads them in one piece).
+MAX_SAMPLES = 1_000_000
+#: The quantity each limit bounds (a drive reduction's name).
+_QUANTITIES = {"torque_max1": "tau1_peak", "torque_max2": "tau2_peak",
+               "torque_rms_max1": "tau1_rms", "torque_rms_max2": "tau2_rms",
+               "speed_max1": "w1_peak", "speed_max2": "w2_peak"}
 #: What each limit is, for messages.
 _USES = {"torque_max": "peak motor torque", "torque_rms_max": "RMS motor torque",
          "speed_max": "peak rotor speed"}
@@ -92,8 +98,13 @@ def with_duration(law: Law, duration: Any) -> Law:
     if isinstance(law, SplineLaw):
         return law.with_params(duration=duration)
     if isinstance(law, Cycloidal):
-        d = np.asarray(duration, dtype=np.float64)
-        omega0 = 2 * math.pi / d if d.ndim else 2 * math.pi / float(d)
+        d = as_array("duration", duration)
+        if not np.all(d > 0) or not np.all(np.isfinite(d)):
+            bad = d.reshape(-1)[np.flatnonzero(~((d > 0) & np.isfinite(d)))[0]]
+            raise ParameterError(f"duration = {float(bad)!r}: must be positive and finite",
+                                 name="duration", value=float(bad))
+        with np.errstate(over="ignore"):
+            omega0 = 2 * math.pi / d if d.ndim else 2 * math.pi / float(d)
         return Cycloidal(law.A1, law.A2, omega0, phi10=law.phi10, phi20=law.phi20)
     raise ParameterError(f"law = {law!r}: expected rrplane.Cycloidal, rrplane.PointToPoint or "
                          "rrplane.SplineLaw", name="law", value=law)
@@ -128,7 +139,7 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
     drives : tuple of Drive, optional
         The two drives (default: the arm's, ``Arm(..., drives=...)``).
     samples : int, optional
-        Samples of the move (at least 3; default 1001).
+        Samples of the move (3 to 10^6; default 1001).
     max_iter : int, optional
         Iterations of the root finder (default 100).
     rtol : float, optional
@@ -144,13 +155,14 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
     Raises
     ------
     NonFiniteError
-        A design whose motor torques at rest overflow (an extreme parameter).
+        A design whose motor torques at rest overflow, or whose RMS motor torque overflows
+        from finite samples (an extreme parameter; the error names the quantity).
     ParameterError
-        No drives, no finite limit, a law or platform that does not fit (a free platform, a
-        rate that changes in time), a limit that no duration can meet (exceeded at rest by the
-        field, the platform's rotation or friction: the message names the limit, its value and
-        the use at rest), or a move that loads no limited quantity (every duration meets the
-        limits).
+        No drives, no finite limit, ``samples`` outside 3 to 10^6, a law or platform that
+        does not fit (a free platform, a rate that changes in time), a limit that no duration
+        can meet (exceeded at rest by the field, the platform's rotation or friction: the
+        message names the limit, its value and the use at rest), or a move that loads no
+        limited quantity (every duration meets the limits).
     """
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm", name="arm", value=arm)
@@ -173,8 +185,14 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
         v = locals()[name]
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
             raise ParameterError(f"{name} = {v!r}: expected an integer", name=name, value=v)
-    if isinstance(rtol, bool) or not isinstance(rtol, (int, float, np.floating, np.integer)) \
-            or not 0.0 < float(rtol) <= 0.1:
+    if not 3 <= samples <= MAX_SAMPLES:
+        # every margin evaluation reads the whole move in one piece: beyond 10^6 samples one
+        # piece runs for seconds without a chance to answer Ctrl-C, and the sampling error
+        # (O(samples^-2)) is already below any duration tolerance
+        raise ParameterError(f"samples = {samples}: must lie in 3 to {MAX_SAMPLES}",
+                             name="samples", value=samples)
+    rtol = as_real("rtol", rtol)
+    if not 0.0 < rtol <= 0.1:  # type: ignore[operator]
         # the root finder stops within rtol of the shortest duration: 1 or more would accept
         # any bracketing point (a duration 16 % long passed with rtol = 1)
         raise ParameterError(f"rtol = {rtol!r}: the duration's relative tolerance must be in "
@@ -206,8 +224,16 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
         name = LIMIT_NAMES[int(code[i])]
         limit = float(np.broadcast_to(params[name], shape).reshape(-1)[i])
         margin = float(margins[name].reshape(-1)[i])
-        use = limit / margin
         where = f" (design {i})" if n > 1 else ""
+        if not margin > 0.0:
+            # the use overflowed (an RMS whose squares exceed the float range, from finite
+            # samples): the core's margin is limit / inf
+            raise NonFiniteError(
+                f"{name} = {limit:g} {LIMIT_UNITS[name]}{where}: the {_USES[name[:-1]]} of "
+                f"drive {name[-1]} overflows the floating-point range (inf) although its samples "
+                "are finite: some drive parameter (coulomb, viscous, gear) is extreme",
+                name=_QUANTITIES[name], value=math.inf, index=i if n > 1 else None)
+        use = limit / margin
         if int(np.asarray(out["evaluations"]).reshape(-1)[i]) > 1 and margin < 1.0:
             # The core's search doubled the duration until the use vanished in rounding
             # (docs/theory.md §15.7): the margins are those of the last duration resolved.

@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 from .._params import as_array, as_times, broadcast_shape
-from ..errors import ParameterError, ShapeError
+from ..errors import NonFiniteError, ParameterError, ShapeError
 from ..model.drive import as_drives, drive_columns, drive_params
 
 __all__ = ["DRIVE_REDUCTIONS", "DRIVE_UNITS", "DriveReductions", "drive_reductions"]
@@ -104,6 +104,9 @@ def drive_reductions(result: Any, drives: Any = None, series: Any = None) -> Dri
 
     Raises
     ------
+    NonFiniteError
+        A reduction overflows from finite series (e.g. the RMS of a Coulomb friction of
+        1e200 N m): the error names it.
     ParameterError
         ``result`` is not an inverse-dynamics result with drives (the message says how to get
         one), or the old call's arguments are bad.
@@ -166,4 +169,15 @@ def _reduce(t: ArrayLike, drives: Any, series: Any) -> DriveReductions:
                                  "be finite", name=k, value=float(a[bad[0]]))
     out = _core.reduce_drives(tt, drive_columns(drives, lead), flat["tau1"], flat["tau2"],
                               flat["w1"], flat["w2"])
+    for k in DRIVE_REDUCTIONS:
+        v = np.asarray(out[k]).reshape(-1)
+        # finite series, so a non-finite reduction is an overflow (an RMS's squares beyond the
+        # float range); only the margin is infinite by meaning (no finite limit, or no use)
+        bad = np.flatnonzero(np.isnan(v) if k == "margin" else ~np.isfinite(v))
+        if bad.size:
+            i = int(bad[0])
+            raise NonFiniteError(
+                f"{k} = {v[i]} ({DRIVE_UNITS[k][1]}) at flat index {i}: it overflows the "
+                "floating-point range although the series are finite (some drive parameter, "
+                "e.g. coulomb or viscous, is extreme)", name=k, value=float(v[i]), index=i)
     return DriveReductions(**{k: np.asarray(out[k]).reshape(lead) for k in DRIVE_REDUCTIONS})

@@ -149,13 +149,44 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     threads = task_threads(plan.threads)
     try:
         if plan.dynamics == "inverse":
-            return _inverse_chunk(plan, start, stop, threads)
+            return flag_nonfinite(_inverse_chunk(plan, start, stop, threads))
         return _forward_chunk(plan, start, stop, threads)
     except RrplaneError as exc:
         # The same error with the chunk's designs named, its attributes (name, value, index...)
         # kept.
         raise type(exc)(f"designs {start}..{stop - 1} of the sweep: {exc}",
                         **exc.fields()) from exc
+
+
+#: Reductions whose infinite value is a result, not an overflow (no finite limit; no duration
+#: meets the limits): only their NaN marks a design non-finite.
+INFINITE_OK: frozenset[str] = frozenset({"margin", "T_min"})
+
+
+def flag_nonfinite(out: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
+    """``out`` with ``nonfinite`` (when computed) also set for every design whose other
+    reductions are not finite: the core flags non-finite samples, but a reduction can overflow
+    from finite samples (the RMS of a Coulomb friction of 1e200 N m squares past the float
+    range), and a design flagged finite must have finite reductions.
+
+    Parameters
+    ----------
+    out : dict of str to numpy.ndarray
+        A chunk's reductions, one array per variable.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The same mapping, its ``nonfinite`` array updated in place.
+    """
+    flag = out.get("nonfinite")
+    if flag is None:
+        return out
+    for k, v in out.items():
+        if k != "nonfinite":
+            bad = np.isnan(v) if k in INFINITE_OK else ~np.isfinite(v)
+            flag[bad] = 1.0
+    return out
 
 
 #: The core's columns of any motion of a sweep.
