@@ -365,7 +365,25 @@ def check_sweep_keywords(
                                  "mapping of simulate's keyword arguments",
                                  name="simulate_options", value=simulate_options)
         simulate_keywords(simulate_options)
+        for key in ("q0", "dq0"):
+            _shared_pair(key, simulate_options.get(key))
     if isinstance(grid, Mapping):
         for name, values in grid.items():
             if name != "profile":  # a dimension of names, checked by the sweep's plan
                 as_array(f"grid[{name!r}]", values)
+
+
+def _shared_pair(name: str, value: Any) -> None:
+    """A sweep's ``q0`` or ``dq0``: None or one pair of numbers, shared by every design (an
+    array would add batch axes of its own to each chunk's simulation)."""
+    if value is None:
+        return
+    pair = list(value) if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    if len(pair) != 2:
+        raise ParameterError(f"simulate_options[{name!r}] = {_short(value)}: expected a pair "
+                             f"(phi1, phi2) of numbers", name=name, value=value)
+    for i, v in enumerate(pair):
+        if as_array(f"{name}[{i}]", v).ndim != 0:
+            raise ParameterError(f"simulate_options[{name!r}][{i}] = {_short(v)}: a sweep's "
+                                 f"{name} is one pair of numbers shared by every design",
+                                 name=name, value=value)

@@ -26,6 +26,8 @@ from rrplane import _core
 
 from .drives_cross import SIZING_INTERRUPT, drives_cross
 from .harness import Wrong, check_finite
+from .overflow import INTERRUPTIBLE as OVERFLOW_INTERRUPTIBLE
+from .overflow import overflow
 
 ARM_KEYS = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
 PLATFORM_KEYS = ("omega", "radius", "omega_dot", "spin_duration", "central_mu")
@@ -1020,3 +1022,7 @@ INTERRUPTIBLE["sweep-loads"] = (
     "inertia=1.0), rrplane.Cycloidal(1.0, 2.0, 6.0), np.linspace(0.0, 1.0, 2000), "
     "{'m2': np.linspace(1, 2, 3000), 'omega': np.linspace(0, 1, 3000)}, frame='platform', "
     "reduce=['F_peak', 'M0_rms', 'angular_impulse'])")
+
+# issue 25 item 13: overflow in every reduction, Ctrl-C during every long entry point
+ENTRIES["overflow"] = overflow
+INTERRUPTIBLE.update(OVERFLOW_INTERRUPTIBLE)

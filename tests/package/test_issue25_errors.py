@@ -73,3 +73,91 @@ def test_identify_sigma_whose_square_overflows() -> None:
     with pytest.raises(rp.NonFiniteError) as e:  # was a raw OverflowError
         rp.identify(arm, plat, law, t, r.M1, r.M2, sigma=1e308)
     assert e.value.name == "sigma"
+
+
+# item 12: rrplane exceptions naming the parameter, silent coercions refused
+
+ARM = rp.Arm(0.5, 0.4, 2.0, 1.0)
+PLAT = rp.Platform.rotating(1.0)
+CYC = rp.Cycloidal(0.5, -0.8, 6.0)
+T51 = np.linspace(0.0, 1.0, 51)
+
+
+def _misaligned(n: int) -> np.ndarray:
+    return np.zeros(n * 8 + 1, dtype=np.uint8)[1:].view(np.float64)
+
+
+def _refused(name: str, call, *args, **kwargs) -> rp.ParameterError:  # type: ignore[no-untyped-def]
+    with pytest.raises(rp.ParameterError) as e:
+        call(*args, **kwargs)
+    assert e.value.name == name, (e.value.name, str(e.value))
+    return e.value
+
+
+def test_a_misaligned_out_array() -> None:  # was a raw TypeError
+    _refused("out.M1", rp.inverse_dynamics, ARM, PLAT, CYC, T51,
+             out={"M1": _misaligned(51), "M2": _misaligned(51)})
+
+
+def test_a_forward_sweep_q0_of_its_own_shape() -> None:  # was numpy's ValueError
+    _refused("q0", rp.sweep, ARM, PLAT, CYC, T51, {"m1": [1.0, 2.0]}, dynamics="forward",
+             torque=rp.Feedforward(CYC), simulate_options={"q0": (np.zeros(3), 0.0)})
+
+
+@pytest.mark.parametrize("kw,name", [
+    (dict(method="dopri5", step=1e-3), "step"),
+    (dict(step=1e-3), "step"),
+    (dict(method="rk4", rtol=1e-3), "rtol"),
+    (dict(method="rk4", atol=1e-3), "atol"),
+    (dict(method="rk4", max_step=1e-3), "max_step"),
+    (dict(method="rk4", step=10.0), "step"),
+])
+def test_simulate_refuses_options_its_method_ignores(kw: dict, name: str) -> None:
+    _refused(name, rp.simulate, ARM, PLAT, rp.Feedforward(CYC), T51, **kw)
+
+
+def test_simulate_still_takes_the_options_of_its_method() -> None:
+    rp.simulate(ARM, PLAT, rp.Feedforward(CYC), T51, method="rk4", step=1e-3)
+    rp.simulate(ARM, PLAT, rp.Feedforward(CYC), T51, method="dopri5", rtol=1e-8, max_step=0.1)
+
+
+def test_a_dict_of_drives_or_wrt_is_not_read_by_its_keys() -> None:
+    _refused("drives", rp.Arm, 0.5, 0.4, 2.0, 1.0, drives={rp.Drive(): 1, rp.Drive(): 2})
+    _refused("wrt", rp.inverse_dynamics, ARM, PLAT, CYC, T51, wrt={"m1": 1})
+    _refused("wrt", rp.inverse_dynamics, ARM, PLAT, CYC, T51, wrt="")
+    _refused("wrt", rp.sweep, ARM, PLAT, CYC, T51, {"m1": [1.0, 2.0]}, wrt={"m1": 1})
+
+
+def test_open_sweep_verify_is_a_flag(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    _refused("verify", rp.open_sweep, tmp_path / "s.zarr", verify="no")
+
+
+def test_dataclasses_replace_on_a_platform() -> None:  # failed on the internal field recipe
+    import dataclasses
+
+    p = dataclasses.replace(rp.Platform.station(altitude=400e3), omega=2.0)
+    assert p.omega == 2.0 and dict(p.recipe) == {}
+
+
+def test_plots_name_their_bad_arguments(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rrplane import plot
+
+    res = rp.inverse_dynamics(ARM, PLAT, CYC, T51)
+    try:
+        # the hidden temporary file, matplotlib's empty image and AttributeError before
+        _refused("out", plot.animate, ARM, PLAT, CYC, T51, out=str(tmp_path / "no" / "a.gif"),
+                 frames=2)
+        _refused("figsize", plot.plot_torques, res, figsize=(0, 1))
+        _refused("title", plot.plot_torques, res, title=5)
+        _refused("at", plot.plot_arm, ARM, PLAT, CYC, T51, at=5.0)  # accepted before
+        other = rp.inverse_dynamics(ARM, PLAT, CYC, np.linspace(0.0, 2.0, 31))
+        _refused("torques", plot.animate, ARM, PLAT, CYC, T51, out=str(tmp_path / "a.gif"),
+                 frames=2, torques=other)  # another motion's torques, drawn before
+        plot.plot_arm(ARM, PLAT, CYC, T51, at=1.0, torques=res)  # the motion's own: fine
+    finally:
+        plt.close("all")

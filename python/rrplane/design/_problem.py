@@ -93,6 +93,44 @@ class _Problem:
         return series, grads
 
 
+#: The largest SLSQP subproblem of an epigraph objective (constraints times variables): SciPy
+#: solves each in one C call that holds the interpreter (about 4e-6 s per unit on a busy
+#: 2-core machine), so a larger one would leave Ctrl-C unanswered for seconds.
+EPIGRAPH_BUDGET = 200_000
+
+
+def check_search_size(objective: str, samples: int, knots: int, smooth: bool,
+                      vary_start: bool) -> None:
+    """Refuse an epigraph search (``peak``, ``F_peak``: two constraints per sample) whose
+    subproblem would run for seconds in one uninterruptible SciPy call.
+
+    Parameters
+    ----------
+    objective : str
+        The objective.
+    samples, knots : int
+        The samples of the move and the spline's intervals.
+    smooth, vary_start : bool
+        The profile's options (they set the number of variables).
+
+    Raises
+    ------
+    ParameterError
+        ``samples`` too many for the objective (the message gives the most it takes).
+    """
+    if objective not in ("peak", "F_peak"):
+        return
+    n = 2 * free_count(knots, smooth) + (2 if vary_start else 0) + 1
+    most = EPIGRAPH_BUDGET // (2 * n)
+    if samples > most:
+        raise ParameterError(
+            f"samples = {samples}: objective={objective!r} with {knots} knots takes at most "
+            f"{most} samples (its SLSQP subproblem has 2 constraints per sample and {n} "
+            "variables, solved by SciPy in one call that does not answer Ctrl-C: it would run "
+            "for seconds); give fewer samples or knots, or objective='rms'", name="samples",
+            value=samples)
+
+
 def _grad_of(gradient: Any, name: str) -> NDArray[np.float64]:
     """One output's derivative from a :class:`rrplane.Gradient` (loads by their names)."""
     if name in ("Fx", "Fy", "M0"):

@@ -38,6 +38,7 @@ from ._problem import (
     _smooth_gradient,
     _start_free,
     _trapezoid,
+    check_search_size,
 )
 
 __all__ = ["OBJECTIVES", "LawReport", "OptimalMotion", "optimize_motion"]
@@ -301,6 +302,7 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     if not 2 * knots + 1 <= n_samples <= 1_000_000:
         raise ParameterError(f"samples = {n_samples}: must lie in {2 * knots + 1} (two per "
                              "interval) to 1000000", name="samples", value=n_samples)
+    check_search_size(objective, n_samples, knots, smooth, "start" in over)
     maxiter = _count("maxiter", maxiter)
     if maxiter > 100_000:
         raise ParameterError(f"maxiter = {maxiter}: at most 100000 (SLSQP's iteration count is "

@@ -191,8 +191,8 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
         # (O(samples^-2)) is already below any duration tolerance
         raise ParameterError(f"samples = {samples}: must lie in 3 to {MAX_SAMPLES}",
                              name="samples", value=samples)
-    rtol = as_real("rtol", rtol)
-    if not 0.0 < rtol <= 0.1:  # type: ignore[operator]
+    rtol = float(as_real("rtol", rtol))  # type: ignore[arg-type]
+    if not 0.0 < rtol <= 0.1:
         # the root finder stops within rtol of the shortest duration: 1 or more would accept
         # any bracketing point (a duration 16 % long passed with rtol = 1)
         raise ParameterError(f"rtol = {rtol!r}: the duration's relative tolerance must be in "

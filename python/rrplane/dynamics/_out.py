@@ -75,7 +75,12 @@ def out_arrays(out: Any, names: Sequence[str], shape: tuple[int, ...],
         if a.shape != shape:
             raise ShapeError(f"{where}: expected shape {shape}, got {a.shape}")
         if not a.flags.c_contiguous:
-            raise ParameterError(f"{where}: the array to fill is not C-contiguous")
+            raise ParameterError(f"{where}: the array to fill is not C-contiguous", name=where,
+                                 value=a)
+        if not a.flags.aligned:
+            raise ParameterError(f"{where}: the array to fill is misaligned (its data does not "
+                                 "start on an 8-byte boundary: a view into a byte buffer at an "
+                                 "odd offset); pass numpy.empty(shape)", name=where, value=a)
         if not a.flags.writeable:
             raise ParameterError(f"{where}: the array to fill is read-only")
     for i, a in enumerate(arrays):

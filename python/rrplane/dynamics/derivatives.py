@@ -9,7 +9,7 @@ differenced) and cost about ``1 + k`` value passes for ``k`` parameters.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -90,6 +90,10 @@ def as_wrt(wrt: Any) -> tuple[str, ...]:
         known names).
     """
     names = (wrt,) if isinstance(wrt, str) else wrt
+    if isinstance(names, (Mapping, set, frozenset)):
+        # a dict would be read by its keys, a set in no fixed order: say which names, in order
+        raise ParameterError(f"wrt = {wrt!r}: expected a parameter name or a list or tuple of "
+                             f"them, not a {type(wrt).__name__}", name="wrt", value=wrt)
     if not isinstance(names, Iterable):
         raise ParameterError(f"wrt = {wrt!r}: expected a parameter name or a sequence of "
                              f"them, from {', '.join(DERIVATIVE_PARAMS)}", name="wrt",

@@ -19,6 +19,7 @@ from .._params import (
     as_array,
     as_count,
     as_param,
+    as_real,
     as_threads,
     as_times,
     broadcast_shape,
@@ -296,6 +297,7 @@ def simulate(
     :class:`Tracking` controller whose model platform is free (the default) uses the measured
     platform angle and rate and the free platform's inverse dynamics.
     """
+    _refuse_unused(method, rtol, atol, step, max_step, t)
     # The fast path of one design under no torque (rrplane._small): the binding takes the call
     # whole when every argument is of its plain type (a new option: add it to the entry too);
     # anything else, and the first call (which caches the OneDesigns below), the general path.
@@ -376,6 +378,35 @@ def simulate(
         rejected=res["rejected"].astype(np.int64).reshape(shape),
         evaluations=res["evaluations"].astype(np.int64).reshape(shape), method=res["method"],
     )
+
+
+def _refuse_unused(method: Any, rtol: Any, atol: Any, step: Any, max_step: Any,
+                   t: ArrayLike) -> None:
+    """Refuse the solver options the chosen method would ignore (as the CLI does): ``step``
+    with an adaptive method, tolerances and ``max_step`` with RK4, a step no interval of ``t``
+    is long enough to use (RK4 steps at most the spacing of ``t``)."""
+    rk4 = method == "rk4"
+    if step is not None and not rk4:
+        raise ParameterError(f"step = {step!r}: applies to method='rk4' only (method = "
+                             f"{method!r} is adaptive: give max_step or rtol/atol)", name="step",
+                             value=step)
+    if rk4:
+        given = {"rtol": (rtol, DEFAULT_RTOL), "atol": (atol, DEFAULT_ATOL),
+                 "max_step": (max_step, None)}
+        for name, (value, default) in given.items():
+            if value is not default and value != default:
+                raise ParameterError(f"{name} = {value!r}: applies to the adaptive methods "
+                                     "(dopri5, dop853) only; method='rk4' steps by the spacing "
+                                     "of t or by step", name=name, value=value)
+        if step is not None:
+            h = as_real("step", step, positive=True)
+            tt = as_times(t)
+            widest = float(np.max(np.diff(tt))) if tt.size > 1 else 0.0
+            if tt.size > 1 and h > widest:  # type: ignore[operator]
+                raise ParameterError(f"step = {h:g} s: longer than every interval of t (the "
+                                     f"longest is {widest:g} s), so RK4 would ignore it (it "
+                                     "steps at most the spacing of t); omit step or give a "
+                                     "smaller one", name="step", value=h)
 
 
 def _check_free_plan(torque: TorqueSource, plan: _Plan | None, platform: Platform) -> bool:

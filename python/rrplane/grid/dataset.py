@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._params import as_flag
 from ..model import EARTH_RADIUS, PROFILES
 from ..model.sources import Feedforward, SampledTorque
 
@@ -147,6 +148,7 @@ def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
         Not a sweep store, a store of another format, edited metadata, deleted arrays, or (with
         ``verify``) a chunk that fails its checksum or is marked done but missing.
     """
+    verify = as_flag("verify", verify)
     opened = _Store.open_existing(store)
     if verify:
         opened.done(decode=True, lost_ok=False)

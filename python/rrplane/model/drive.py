@@ -11,7 +11,7 @@ torques ``M1``, ``M2`` (which include the rotors).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -117,6 +117,10 @@ def as_drives(drives: object) -> tuple[Drive, Drive] | None:
     if drives is None:
         return None
     pair: tuple[Any, ...] = ()
+    if isinstance(drives, (Mapping, set, frozenset)):  # read by its keys, or in no fixed order
+        raise ParameterError(f"drives = {drives!r}: expected a pair (Drive, Drive) as a tuple "
+                             f"or list, not a {type(drives).__name__}", name="drives",
+                             value=drives)
     if isinstance(drives, Iterable) and not isinstance(drives, (str, bytes)):
         pair = tuple(drives)
     if len(pair) != 2:

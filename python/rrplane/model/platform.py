@@ -94,7 +94,9 @@ class Platform(ModelObject):
     #:
     #: A station's altitude or radius, mu, earth_radius and field; a spin-up's omega_final,
     #: duration, radius and gravity; a rotating platform's omega; empty for a general platform.
-    recipe: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    #: Not an argument of the constructor, so ``dataclasses.replace`` builds a platform of the
+    #: new values with an empty recipe (it is no longer the preset's).
+    recipe: Mapping[str, Any] = field(default_factory=dict, compare=False, init=False)
 
     def __init__(
         self,

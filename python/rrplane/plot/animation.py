@@ -22,6 +22,7 @@ from .._io import atomic_path
 from .._params import FRAMES, as_choice, as_count, as_real, as_times, renamed_keyword
 from ..errors import ParameterError
 from ..model import LAWS, AngleSeries, Arm, JointStates, Law, Platform
+from . import style as checks
 from .style import STYLE, _styled, _suptitle
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
@@ -236,7 +237,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
     label = "motor torques"
     result: InverseResult | None = None
     if isinstance(torques, InverseResult):
-        result = torques
+        result = checks._torques_of(torques, times)
     elif torques is True or torques is None:
         law = motion if isinstance(motion, (*LAWS, JointStates)) else reference
         if law is not None:
@@ -244,7 +245,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
             label = "motor torques" if law is motion else "planned motor torques"
     elif torques is not False:
         raise ParameterError(f"torques = {torques!r}: expected an InverseResult, True or False")
-    size = figsize or ((9.5, 4.6) if result is not None else (5.6, 5.0))
+    size = checks._check_figsize(figsize) or ((9.5, 4.6) if result is not None else (5.6, 5.0))
     return _Drawing(arm, track, times, frame, ghost, result, label, title, size)
 
 
@@ -303,11 +304,7 @@ def plot_arm(
     """
     axes = renamed_keyword("plot_arm", "frame", "axes", frame, axes, _PLATFORM)
     drawing = _prepare(arm, platform, motion, t, axes, reference, torques, title, figsize)
-    j = 0
-    if at is not None:
-        when = float(as_real("at", at) or 0.0)
-        j = int(np.argmin(np.abs(drawing.times - when)))
-    drawing.draw(j)
+    drawing.draw(0 if at is None else checks._nearest_sample(drawing.times, at))
     return drawing.fig
 
 
@@ -375,7 +372,7 @@ def animate(
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
     axes = renamed_keyword("animate", "frame", "axes", frame, axes, _PLATFORM)
-    path = Path(out)
+    path = checks._check_out_dir(Path(out))
     fmt = as_choice("out's suffix", path.suffix.lower().lstrip("."), WRITERS)
     fps = int(as_count("fps", fps, least=1) or 1)
     dpi = float(as_real("dpi", dpi, positive=True) or 0.0)

@@ -15,6 +15,8 @@ from numpy.typing import NDArray
 
 from .. import parameters
 from .._io import atomic_path
+from .._params import as_real
+from ..errors import ParameterError
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from matplotlib.figure import Figure
@@ -95,7 +97,7 @@ def _figure(
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=figsize, layout="constrained", squeeze=False, **kwargs
+        nrows, ncols, figsize=_check_figsize(figsize), layout="constrained", squeeze=False, **kwargs
     )
     return fig, axes
 
@@ -110,6 +112,7 @@ def _suptitle(fig: Any, title: str) -> None:
     runs off the canvas). ``fig`` may be a figure or a subfigure."""
     import textwrap
 
+    _check_title(title)
     size = float(STYLE["figure.titlesize"])
     width = fig.figure.get_figwidth()  # a subfigure's .figure is its root figure
     chars = max(20, int(width * 72 / (0.52 * size)))  # serif glyphs average ~0.52 em
@@ -168,9 +171,68 @@ def save(fig: Figure, path: Any, dpi: float = 150) -> None:
     try:
         if isinstance(path, (str, os.PathLike)):
             fmt = Path(path).suffix[1:].lower() or None
-            with atomic_path(path) as tmp:
+            with atomic_path(_check_out_dir(Path(path), "path")) as tmp:
                 fig.savefig(tmp, dpi=dpi, format=fmt)
         else:
             fig.savefig(path, dpi=dpi)
     finally:
         plt.close(fig)
+
+
+def _check_figsize(figsize: Any) -> tuple[float, float] | None:
+    """``figsize`` as a pair of positive finite inches, or None (matplotlib would fail deep in
+    its layout, or write an empty image, on ``(0, 1)``)."""
+    if figsize is None:
+        return None
+    try:
+        w, h = figsize
+    except (TypeError, ValueError):
+        raise ParameterError(f"figsize = {figsize!r}: expected a pair (width, height) in "
+                             "inches", name="figsize", value=figsize) from None
+    pair = (as_real("figsize[0]", w), as_real("figsize[1]", h))
+    if not all(v is not None and 0.5 <= v <= 200.0 for v in pair):
+        raise ParameterError(f"figsize = {figsize!r}: each side must lie in 0.5 to 200 inches",
+                             name="figsize", value=figsize)
+    return pair  # type: ignore[return-value]
+
+
+def _check_title(title: Any) -> str | None:
+    """``title`` as text, or None (a number or a list is refused, not drawn as its repr)."""
+    if title is not None and not isinstance(title, str):
+        raise ParameterError(f"title = {title!r}: expected a str, got a {type(title).__name__}",
+                             name="title", value=title)
+    return title
+
+
+def _check_out_dir(path: Path, name: str = "out") -> Path:
+    """``path``, if its folder exists (else the error would name a hidden temporary file)."""
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise ParameterError(f"{name} = {str(path)!r}: the folder {str(folder)!r} does not "
+                             "exist", name=name, value=str(path))
+    return path
+
+
+def _nearest_sample(times: NDArray[np.float64], at: Any) -> int:
+    """The index of the sample nearest ``at``, which must lie within ``times``."""
+    when = float(as_real("at", at))  # type: ignore[arg-type]
+    lo, hi = float(times[0]), float(times[-1])
+    if not lo - 1e-9 * (hi - lo) <= when <= hi + 1e-9 * (hi - lo):
+        raise ParameterError(f"at = {when:g} s: outside the motion's times {lo:g} to {hi:g} s",
+                             name="at", value=when)
+    return int(np.argmin(np.abs(times - when)))
+
+
+def _torques_of(result: Any, times: NDArray[np.float64]) -> Any:
+    """``result`` (an InverseResult), if it is one design's torques at the times drawn."""
+    rt = np.asarray(result.t, dtype=np.float64)
+    span = float(times[-1] - times[0]) or 1.0
+    if np.ndim(result.M1) != 1:
+        raise ParameterError(f"torques: M1 of shape {np.shape(result.M1)}: expected one "
+                             "design's torques (no batch axes)", name="torques", value=result)
+    if rt.shape != times.shape or not np.allclose(rt, times, rtol=0.0, atol=1e-12 * span):
+        raise ParameterError(f"torques: their times ({rt.size} from {rt[0]:g} to {rt[-1]:g} s) "
+                             f"are not the motion's ({times.size} from {times[0]:g} to "
+                             f"{times[-1]:g} s): compute them with inverse_dynamics over the "
+                             "same t", name="torques", value=result)
+    return result
