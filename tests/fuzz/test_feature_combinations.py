@@ -339,12 +339,14 @@ def test_a_huge_sample_count_is_a_memory_error_not_an_abort() -> None:
             "try:\n"
             "    rrplane.min_duration(arm, rrplane.Platform.rotating(1.0), "
             "rrplane.PointToPoint(1.0, -1.0, 1.0), samples=10**15)\n"
-            "except MemoryError as e:\n"
-            "    print('MemoryError', e)\n")
+            "except rrplane.ParameterError as e:\n"
+            "    print('ParameterError', e.name)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
-    assert r.stdout.startswith("MemoryError") and "sizing" in r.stdout
+    # issue 25 item 10: more than 10^6 samples is refused by name before the core (which
+    # would answer MemoryError for 10^15, and ignore Ctrl-C for seconds at 10^8)
+    assert r.stdout.strip() == "ParameterError samples"
 
 
 @pytest.mark.parametrize("profile", PROFILES + ("Cycloidal",))
