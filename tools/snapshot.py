@@ -136,12 +136,30 @@ def write(path: str) -> None:
     print(f"{path}: {len(arrays)} arrays")
 
 
+#: Keys renamed by issue 24 (the same array under its new name): old part -> new part.
+RENAMED_KEYS = {".gradient.": ".central_field.", ".gradient_mu": ".central_mu"}
+
+
+def _renamed(files: Any) -> dict[str, str]:
+    """The new name of each key of an .npz (by :data:`RENAMED_KEYS`) -> its key in the file."""
+    out = {}
+    for k in files:
+        new = k
+        for old, part in RENAMED_KEYS.items():
+            new = new.replace(old, part)
+        out[new] = k
+    return out
+
+
 def compare(a: str, b: str) -> int:
-    x, y = np.load(a), np.load(b)
-    only = sorted(set(x.files) ^ set(y.files))
-    differ = [k for k in sorted(set(x.files) & set(y.files))
+    xs, ys = np.load(a), np.load(b)
+    xk, yk = _renamed(xs.files), _renamed(ys.files)
+    x = {k: xs[v] for k, v in xk.items()}
+    y = {k: ys[v] for k, v in yk.items()}
+    only = sorted(set(x) ^ set(y))
+    differ = [k for k in sorted(set(x) & set(y))
               if x[k].shape != y[k].shape or x[k].tobytes() != y[k].tobytes()]
-    print(f"{len(set(x.files) & set(y.files))} arrays in both, {len(differ)} differ bitwise, "
+    print(f"{len(set(x) & set(y))} arrays in both, {len(differ)} differ bitwise, "
           f"{len(only)} in one only")
     for k in differ[:20]:
         print("  differs:", k)

@@ -39,7 +39,8 @@ The ``rrplane sweep`` command is :mod:`rrplane.cli.sweep`; ``rrplane.sweep`` is 
 """
 
 from ..errors import ConfigError, MissingDependencyError, SweepStoreError
-from .chunks import Chunking, chunk_columns, grid_chunking, run_chunk
+from .chunking import Chunking, grid_chunking
+from .chunks import chunk_columns, run_chunk
 from .config import SweepConfig, load_config, parse_config
 from .dataset import dataset_attrs, open_sweep
 from .fingerprint import STORE_FORMAT, fingerprint_components

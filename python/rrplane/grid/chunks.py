@@ -6,9 +6,8 @@ or :func:`rrplane.simulate` per design for ``dynamics="forward"``.
 
 from __future__ import annotations
 
-import math
 import sys
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -154,9 +153,10 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     threads = task_threads(plan.threads)
     try:
         if plan.t is None:
-            return _per_design_chunk(plan, start, stop, threads)
+            out = _per_design_chunk(plan, start, stop, threads)
+            return flag_nonfinite(out) if plan.dynamics == "inverse" else out
         if plan.dynamics == "inverse":
-            return _inverse_chunk(plan, start, stop, threads)
+            return flag_nonfinite(_inverse_chunk(plan, start, stop, threads))
         return _forward_chunk(plan, start, stop, threads)
     except RrplaneError as exc:
         # The same error with the chunk's designs named, its attributes (name, value, index...)
@@ -184,6 +184,37 @@ def _per_design_chunk(plan: SweepPlan, start: int, stop: int,
             out[k][take] = x
         assert group.t is not None
         out["t_stop"][take] = group.t[-1]
+    return out
+
+
+#: Reductions whose infinite value is a result, not an overflow (no finite limit; no duration
+#: meets the limits): only their NaN marks a design non-finite.
+INFINITE_OK: frozenset[str] = frozenset({"margin", "T_min"})
+
+
+def flag_nonfinite(out: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
+    """``out`` with ``nonfinite`` (when computed) also set for every design whose other
+    reductions are not finite: the core flags non-finite samples, but a reduction can overflow
+    from finite samples (the RMS of a Coulomb friction of 1e200 N m squares past the float
+    range), and a design flagged finite must have finite reductions.
+
+    Parameters
+    ----------
+    out : dict of str to numpy.ndarray
+        A chunk's reductions, one array per variable.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The same mapping, its ``nonfinite`` array updated in place.
+    """
+    flag = out.get("nonfinite")
+    if flag is None:
+        return out
+    for k, v in out.items():
+        if k != "nonfinite":
+            bad = np.isnan(v) if k in INFINITE_OK else ~np.isfinite(v)
+            flag[bad] = 1.0
     return out
 
 
@@ -352,138 +383,3 @@ def _forward_chunk(plan: SweepPlan, start: int, stop: int, threads: int | None,
         "dphi2_final": res.dphi2[..., -1],
     }
     return {v: per_design(out[v]) for v in plan.variables}
-
-
-# the chunking: one sweep chunk is one block of whole trailing rows of the grid
-
-
-@dataclass(frozen=True)
-class Chunking:
-    """How a grid of ``shape`` is cut into chunks: each chunk is one zarr chunk of the N-d arrays.
-
-    A chunk fixes the indices of the axes before ``axis`` (one value each), takes a range of
-    ``chunks[axis]`` values of ``axis`` (shorter at its end) and every value of the axes after
-    it. In the C-order flattening of the grid a chunk is a contiguous range of designs, and the
-    chunks follow each other in order, so :func:`run_chunk` still gets ``start..stop``.
-
-    Parameters
-    ----------
-    shape : tuple of int
-        The grid's shape.
-    chunks : tuple of int
-        The chunk's shape (the zarr chunk shape).
-    axis : int
-        The axis split into ranges (-1 for a grid of no axes).
-    """
-
-    shape: tuple[int, ...]
-    chunks: tuple[int, ...]
-    axis: int
-
-    @property
-    def per_axis(self) -> int:
-        """Chunks along ``axis``."""
-        return 1 if not self.shape else -(-self.shape[self.axis] // self.chunks[self.axis])
-
-    @property
-    def n_chunks(self) -> int:
-        """Number of chunks."""
-        return math.prod(self.shape[: max(self.axis, 0)]) * self.per_axis
-
-    def _split(self, i: int) -> tuple[int, int, int]:
-        """Chunk ``i`` as (leading flat index, range start and stop along ``axis``)."""
-        lead, q = divmod(i, self.per_axis)
-        c = self.chunks[self.axis]
-        return lead, q * c, min((q + 1) * c, self.shape[self.axis])
-
-    def bounds(self, i: int) -> tuple[int, int]:
-        """Flat design indices of a chunk.
-
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
-
-        Returns
-        -------
-        tuple of int
-            ``(start, stop)``.
-        """
-        if not self.shape:
-            return 0, 1
-        lead, lo, hi = self._split(i)
-        trailing = math.prod(self.shape[self.axis + 1:])
-        base = lead * self.shape[self.axis] * trailing
-        return base + lo * trailing, base + hi * trailing
-
-    def block(self, i: int) -> tuple[slice, ...]:
-        """A chunk as slices of the N-d arrays.
-
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
-
-        Returns
-        -------
-        tuple of slice
-            One slice per axis of the grid.
-        """
-        if not self.shape:
-            return ()
-        lead, lo, hi = self._split(i)
-        index = np.unravel_index(lead, self.shape[: self.axis]) if self.axis else ()
-        return (tuple(slice(int(k), int(k) + 1) for k in index) + (slice(lo, hi),)
-                + tuple(slice(0, s) for s in self.shape[self.axis + 1:]))
-
-    def key(self, i: int) -> str:
-        """A chunk's key in a zarr v3 array (default chunk key encoding).
-
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
-
-        Returns
-        -------
-        str
-            E.g. ``"c/0/3"``.
-        """
-        if not self.shape:
-            return "c"
-        lead, q = divmod(i, self.per_axis)
-        index = []
-        for size in reversed(self.shape[: self.axis]):  # plain ints: called per chunk
-            lead, k = divmod(lead, size)
-            index.append(k)
-        index.reverse()
-        index += [q] + [0] * (len(self.shape) - self.axis - 1)
-        return "c/" + "/".join(map(str, index))
-
-
-def grid_chunking(shape: tuple[int, ...], chunk_size: int) -> Chunking:
-    """The chunks of at most ``chunk_size`` designs: whole trailing rows of the grid.
-
-    The first axis whose trailing rows (the product of the later axes' sizes) fit in
-    ``chunk_size`` is split into equal pieces of at most ``chunk_size // rows`` values.
-
-    Parameters
-    ----------
-    shape : tuple of int
-        The grid's shape.
-    chunk_size : int
-        The most designs per chunk, positive.
-
-    Returns
-    -------
-    Chunking
-        The chunking.
-    """
-    if not shape:
-        return Chunking((), (), -1)
-    rows = [math.prod(shape[j + 1:]) for j in range(len(shape))]
-    axis = next(j for j in range(len(shape)) if rows[j] <= chunk_size)
-    most = min(shape[axis], chunk_size // rows[axis])
-    pieces = -(-shape[axis] // most)
-    c = -(-shape[axis] // pieces)  # balanced: no sliver at the end
-    return Chunking(tuple(shape), (1,) * axis + (c,) + tuple(shape[axis + 1:]), axis)

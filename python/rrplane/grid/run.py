@@ -19,7 +19,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..model.sources import TorqueSource
 
-from .chunks import Chunking, grid_chunking, run_chunk
+from .chunking import Chunking, grid_chunking
+from .chunks import run_chunk
 from .dataset import _dataset, dataset_attrs
 from .fingerprint import STORE_FORMAT, _digest, fingerprint_components
 from .optional import _require

@@ -21,7 +21,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
 
 from ..errors import SweepStoreError
-from .chunks import Chunking
+from .chunking import Chunking
 from .fingerprint import STORE_FORMAT, _digest
 from .gradients import gradient_attrs, parse_gradient_name
 from .names import COORD_UNITS, VARIABLES
