@@ -326,7 +326,10 @@ def test_resume_computes_only_the_missing_chunks(tmp_path: Path,
     group["_sweep/done"][5] = False
     group["_sweep/done"][6] = False
     group["M1_peak"][3, 0:3] = -1.0
-    assert open_sweep(store).attrs["chunks_done"] == "9/12"
+    # the Dataset would show chunk 6's file: not the one this sweep wrote, so refused
+    with pytest.raises(SweepStoreError, match="chunk 6 .* M1_peak/c/3/0 is not the file"):
+        open_sweep(store)
+    assert open_sweep(store, verify=False).attrs["chunks_done"] == "9/12"
     counter = CountingChunks(monkeypatch)
     resumed = sweep(ARM, PLATFORM, LAW, T, GRID, chunk_size=4, store=store)
     assert sorted(counter.calls) == [(5, 8), (13, 15), (15, 18)]

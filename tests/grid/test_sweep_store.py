@@ -19,6 +19,7 @@ import itertools
 import json
 import math
 import os
+import re
 import resource
 import shutil
 import subprocess
@@ -277,7 +278,8 @@ def test_a_flipped_bit_is_refused(master: Path, plain: xr.Dataset, data: st.Data
             assert identical(run(store), plain)
             assert identical(open_sweep(store), plain)
             return
-        assert (name if top != "_sweep" else "_sweep/done") in str(opened.value)
+        assert (name if top != "_sweep" else "/".join(name.split("/")[:2])) \
+            in str(opened.value)
         with pytest.raises(SweepStoreError, match="corrupt.*delete") as resumed:
             run(store)
         assert str(opened.value).split(" (")[0] in str(resumed.value)
@@ -292,6 +294,136 @@ def test_a_truncated_chunk_is_refused(master: Path, keep: int) -> None:
         path.write_bytes(raw[:keep] if keep >= 0 else raw[:keep])
         for call in (lambda: open_sweep(store), lambda: run(store)):
             with pytest.raises(SweepStoreError, match=f"M2_rms/{key}.*corrupt"):
+                call()
+
+
+# --------------------------------------------------------------------------------------------
+# chunks in the wrong place: a valid file where another belongs is refused, naming the chunk
+
+
+@pytest.fixture(scope="module")
+def other(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished store of another sweep of the same shape and chunking (another arm)."""
+    path = tmp_path_factory.mktemp("other") / "s.zarr"
+    sweep(Arm(1.1, 0.8, 1.2, 0.9), PLATFORM, LAW, T, GRID, chunk_size=CHUNK, store=path)
+    return path
+
+
+def _copy(src: Path, dst: Path) -> None:
+    dst.write_bytes(src.read_bytes())
+
+
+def _swap(a: Path, b: Path) -> None:
+    raw = a.read_bytes()
+    a.write_bytes(b.read_bytes())
+    b.write_bytes(raw)
+
+
+def _link(src: Path, dst: Path) -> None:
+    dst.unlink()
+    dst.symlink_to(src)
+
+
+#: Each attack: (what it does to a store, given the store, the other sweep's store and the chunk
+#: keys; the (variable, chunk) it leaves in the wrong place).
+PLACEMENTS: dict[str, Callable[[Path, Path, list[str]], tuple[str, int]]] = {
+    "copy onto another chunk": lambda s, o, k: (_copy(s / "M1_rms" / k[1], s / "M1_rms" / k[4]),
+                                                ("M1_rms", 4))[1],
+    "swap two chunks": lambda s, o, k: (_swap(s / "work" / k[2], s / "work" / k[6]),
+                                        ("work", 2))[1],
+    "another variable's chunk": lambda s, o, k: (_copy(s / "M2_peak" / k[3], s / "M1_peak" / k[3]),
+                                                 ("M1_peak", 3))[1],
+    "another sweep's chunk": lambda s, o, k: (_copy(o / "P1_peak" / k[0], s / "P1_peak" / k[0]),
+                                              ("P1_peak", 0))[1],
+    "another sweep's chunk and digests": lambda s, o, k: (
+        _copy(o / "P2_peak" / k[5], s / "P2_peak" / k[5]),
+        _copy(o / "_sweep" / "digests" / "c" / "0" / "0", s / "_sweep" / "digests" / "c" / "0"
+              / "0"), ("M1_peak", 0))[2],
+    "a symlink to another chunk": lambda s, o, k: (_link(s / "net_work" / k[0],
+                                                         s / "net_work" / k[1]),
+                                                   ("net_work", 1))[1],
+    "a symlink to another store": lambda s, o, k: (_link(o / "M2_rms" / k[6], s / "M2_rms" / k[6]),
+                                                   ("M2_rms", 6))[1],
+}
+
+
+@pytest.mark.parametrize("attack", list(PLACEMENTS))
+def test_a_chunk_in_the_wrong_place_is_refused(master: Path, other: Path, plain: xr.Dataset,
+                                               monkeypatch: pytest.MonkeyPatch,
+                                               attack: str) -> None:
+    keys = [key for key, _ in zarr_chunks(master, "work")]
+    with copy_of(master) as store:
+        v, i = PLACEMENTS[attack](store, other, keys)
+        pattern = f"chunk {i} \\(designs .*\\) of variable {v}: its file {v}/{keys[i]} is"
+        with pytest.raises(SweepStoreError, match=pattern + ".*delete that chunk file"):
+            open_sweep(store)
+        counter = CountingChunks(monkeypatch)
+        with pytest.raises(SweepStoreError, match=pattern):
+            run(store)
+        assert counter.calls == []  # refused before computing anything, nothing overwritten
+        # doing what the messages say repairs it: delete the files named (a swap names two),
+        # or the whole store (another sweep's digests: every chunk is refused)
+        for _ in range(3):
+            try:
+                resumed = run(store)
+                break
+            except SweepStoreError as exc:
+                (store / re.search(r"its file (\S+) is", str(exc)).group(1)).unlink()
+        else:
+            shutil.rmtree(store)
+            resumed = run(store)
+        assert identical(resumed, plain)
+        assert identical(open_sweep(store), plain)
+
+
+def test_a_symlink_to_a_copy_of_the_right_file_is_refused(master: Path) -> None:
+    key = zarr_chunks(master, "work")[3][0]
+    with copy_of(master) as store, tempfile.TemporaryDirectory() as elsewhere:
+        copy = Path(elsewhere) / "chunk"
+        _copy(store / "work" / key, copy)
+        _link(copy, store / "work" / key)
+        for call in (lambda: open_sweep(store), lambda: run(store)):
+            with pytest.raises(SweepStoreError, match=f"work/{key} is a symbolic link"):
+                call()
+
+
+def test_a_misplaced_file_of_a_chunk_not_done_is_refused_on_open_and_recomputed(
+        master: Path, plain: xr.Dataset, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A partial store shows the files of chunks not done: one from another place is refused
+    (never shown as that chunk's numbers); a resume recomputes the chunk over it."""
+    chunks = zarr_chunks(master, "work")
+    with copy_of(master) as store:
+        zarr.open_group(str(store), mode="r+")["_sweep/done"][5] = False
+        assert open_sweep(store).attrs["chunks_done"] == f"{len(chunks) - 1}/{len(chunks)}"
+        _copy(store / "work" / chunks[0][0], store / "work" / chunks[5][0])
+        with pytest.raises(SweepStoreError, match="chunk 5 .* of variable work: its file"):
+            open_sweep(store)
+        counter = CountingChunks(monkeypatch)
+        assert identical(run(store), plain)
+        assert counter.calls == [chunks[5][1]]
+        assert identical(open_sweep(store), plain)
+
+
+def test_a_correct_store_opens_and_resumes_bit_identically(master: Path, plain: xr.Dataset,
+                                                           monkeypatch: pytest.MonkeyPatch
+                                                           ) -> None:
+    with copy_of(master) as store:
+        before = {name: (store / name).read_bytes() for name in chunk_files(store)}
+        assert identical(open_sweep(store), plain)
+        counter = CountingChunks(monkeypatch)
+        assert identical(run(store), plain)
+        assert counter.calls == []
+        assert {name: (store / name).read_bytes() for name in chunk_files(store)} == before
+
+
+def test_a_format_2_store_is_refused_with_what_to_do(master: Path) -> None:
+    """Format 2 stores had no chunk digests: refused with what to do, never trusted."""
+    with copy_of(master) as store:
+        edit(store / "_sweep" / "zarr.json",
+             lambda d: d["attributes"]["rrplane_sweep"].update(format=2))
+        for call in (lambda: open_sweep(store), lambda: run(store)):
+            with pytest.raises(SweepStoreError,
+                               match="store format 2; this version .* format 3 only: delete"):
                 call()
 
 

@@ -17,10 +17,11 @@ results do not depend on the chunking, the number of threads or the machine a ch
   dimension names, coordinates, attributes, consolidated metadata, a crc32c checksum on every
   chunk (layout: "the store" below). Each finished chunk is written at once, then marked done;
   nothing of the grid's size is held in memory. A sweep restarted with the same arguments
-  checks the metadata, trusts a chunk only if it is flagged done, exists and passes its
-  checksum, and computes the rest. A store written by a different sweep, with edited metadata
-  or a corrupt chunk raises :class:`SweepStoreError`. :func:`open_sweep` reads a store back as
-  a lazy Dataset.
+  checks the metadata, trusts a chunk only if it is flagged done, exists, passes its
+  checksum and is the file this sweep wrote in that place (a digest per chunk and variable),
+  and computes the rest. A store written by a different sweep, with edited metadata, a corrupt
+  chunk or a chunk in the wrong place raises :class:`SweepStoreError`. :func:`open_sweep`
+  reads a store back as a lazy Dataset.
 * ``client``: a :class:`dask.distributed.Client`. Each missing chunk becomes one task
   (:func:`run_chunk`, fed plain numpy arrays), a bounded number in flight; results are gathered
   as they complete and written to the store. A worker lost mid-sweep makes Dask run its tasks

@@ -132,8 +132,9 @@ def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
     store : str or os.PathLike or zarr store
         The store's directory, or a zarr store object.
     verify : bool, optional
-        Also read every done chunk once (one at a time) to verify its checksum, so that a
-        corrupt chunk is reported here rather than when the lazy arrays are read. The metadata
+        Also read every chunk file once (one at a time) to verify its checksum and that it is
+        the file this sweep wrote in that place, so that a corrupt or misplaced chunk is
+        reported here rather than read as another design's numbers. The metadata
         of every array is always checked against what :func:`sweep` writes.
 
     Returns
@@ -145,7 +146,8 @@ def open_sweep(store: Any, *, verify: bool = True) -> xr.Dataset:
     ------
     SweepStoreError
         Not a sweep store, a store of another format, edited metadata, deleted arrays, or (with
-        ``verify``) a chunk that fails its checksum or is marked done but missing.
+        ``verify``) a chunk that fails its checksum, is in the wrong place (copied, swapped,
+        linked, from another variable or sweep) or is marked done but missing.
     """
     opened = _Store.open_existing(store)
     if verify:

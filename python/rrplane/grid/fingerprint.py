@@ -13,8 +13,9 @@ from ..errors import ParameterError
 from .plan import SweepPlan, _Missing
 
 #: Version of the store layout (part of the fingerprint). 2: N-d arrays with dimension names,
-#: crc32c checksums, metadata in ``_sweep`` (format 1 stores are refused).
-STORE_FORMAT = 2
+#: crc32c checksums, metadata in ``_sweep``. 3: a digest per chunk and variable binding each
+#: chunk file to its place (``_sweep/digests``). Stores of other formats are refused.
+STORE_FORMAT = 3
 
 
 # fingerprints: a store belongs to one sweep
@@ -58,6 +59,15 @@ def _digest(obj: Any) -> str:
     h = hashlib.sha256()
     _feed(h, obj)
     return h.hexdigest()
+
+
+def place_digest(fingerprint: str, variable: str, index: int, data: bytes) -> int:
+    """A chunk file's digest bound to its place: its bytes, its variable, its chunk index and
+    the sweep's fingerprint (BLAKE2b, 64 bits; never 0, which means "not written")."""
+    h = hashlib.blake2b(digest_size=8, person=b"rrplane-chunk")
+    _feed(h, (fingerprint, variable, int(index)))
+    h.update(data)
+    return int.from_bytes(h.digest(), "little") or 1
 
 
 def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:

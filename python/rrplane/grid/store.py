@@ -1,4 +1,5 @@
-"""The Zarr store (format 2): layout, metadata, chunk checksums and their verification.
+"""The Zarr store (format 3): layout, metadata, chunk checksums, chunk places and their
+verification.
 
 """
 
@@ -22,31 +23,35 @@ if TYPE_CHECKING:  # pragma: no cover
 
 from ..errors import SweepStoreError
 from .chunks import Chunking
-from .fingerprint import STORE_FORMAT, _digest
+from .fingerprint import STORE_FORMAT, _digest, place_digest
 from .gradients import gradient_attrs, parse_gradient_name
 from .names import COORD_UNITS, VARIABLES
 from .optional import _require
 from .plan import SweepPlan
-from .zarr_io import _codecs, _get, _get_many, _json, _keys, _set, _sync
+from .zarr_io import _codecs, _get, _get_many, _json, _keys, _linked, _set, _sync
 
 _META = "rrplane_sweep"
 
 
 # the store
 #
-# Layout (zarr v3, STORE_FORMAT 2), readable by xarray.open_zarr:
+# Layout (zarr v3, STORE_FORMAT 3), readable by xarray.open_zarr:
 #   zarr.json            the group; attributes = the Dataset's attributes; consolidated metadata
 #   <variable>/          float64, the grid's shape, dimension_names = the swept names, one zarr
 #                        chunk per sweep chunk; attributes units, long_name
 #   <name>/              float64 1-D coordinate of each swept name, dimension_names = [name]
 #   _sweep/zarr.json     a group (ignored by xarray); attribute rrplane_sweep = the metadata
 #   _sweep/done/         bool, one flag per sweep chunk
-# Every array's codecs end with crc32c, so a changed byte in any chunk is detected.
+#   _sweep/digests/      uint64 (sweep chunk, variable): place_digest of the chunk file as written
+# Every array's codecs end with crc32c, so a changed byte in any chunk is detected; the digests
+# bind each chunk file to its variable, chunk index and sweep (a file copied, swapped, linked or
+# brought from another sweep is refused).
 
 #: The paper whose model rrplane implements (the Dataset's ``references``).
 REFERENCES = "https://doi.org/10.13111/2066-8201.2019.11.4.11"
 _SWEEP = "_sweep"
 _DONE = "_sweep/done"
+_DIGESTS = "_sweep/digests"
 #: Done flags per zarr chunk of ``_sweep/done`` (each write replaces one small file atomically).
 _DONE_CHUNK = 1024
 _WRITE_EMPTY = {"write_empty_chunks": True}  # a chunk of all NaN is still a file: it was written
@@ -97,6 +102,9 @@ def _documents(meta_json: str) -> str:
     n_chunks = meta["n_chunks"]
     group.create_array("done", shape=(n_chunks,), chunks=(min(n_chunks, _DONE_CHUNK),),
                        dtype="bool", fill_value=False, compressors=[zarr.codecs.Crc32cCodec()])
+    group.create_array("digests", shape=(n_chunks, len(meta["variables"])),
+                       chunks=(min(n_chunks, _DONE_CHUNK), len(meta["variables"])),
+                       dtype="uint64", fill_value=0, compressors=[zarr.codecs.Crc32cCodec()])
     docs = {}
     for key in sorted(_keys(mem, "")):
         if key.endswith("zarr.json"):
@@ -273,7 +281,7 @@ class _Store:
                 raise SweepStoreError(f"store {where}: empty, not an rrplane sweep store")
             docs = _expected_documents(meta)
             missing = _check_documents(obj, where, docs, consolidated=True)
-            lost = [p for p in missing if p != _DONE]
+            lost = [p for p in missing if p not in (_DONE, _DIGESTS)]
             if lost:
                 raise SweepStoreError(f"store {where}: {', '.join(map(repr, lost))} deleted; "
                                       "rerun the sweep with the same arguments to recompute")
@@ -299,70 +307,99 @@ class _Store:
         except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
             raise _corrupt(self.where, name, "c/0", "the coordinate", exc) from None
 
-    def flags(self) -> NDArray[np.bool_]:
-        """The done flag of every chunk, as stored."""
-        if not _sync(self.store.exists(f"{_DONE}/zarr.json")):
-            return np.zeros(self.chunking.n_chunks, dtype=bool)
+    def flags(self, path: str = _DONE) -> NDArray[Any]:
+        """The done flag of every chunk (``_DONE``) or its digests (``_DIGESTS``), as stored."""
+        shape: tuple[int, ...] = (self.chunking.n_chunks,)
+        if path == _DIGESTS:
+            shape += (len(self.meta["variables"]),)
+        if not _sync(self.store.exists(f"{path}/zarr.json")):
+            return np.zeros(shape, dtype=bool if path == _DONE else np.uint64)
+        what = "done flags" if path == _DONE else "chunk digests"
         try:
-            return np.asarray(self._array(_DONE)[:], dtype=bool)
+            return np.asarray(self._array(path)[:]).reshape(shape)
         except Exception as exc:  # noqa: BLE001 - a checksum or decoding failure
             raise SweepStoreError(
-                f"store {self.where}: the done flags ({_DONE}) are corrupt ({type(exc).__name__}:"
-                f" {exc}); delete the folder {_DONE} and rerun the sweep (every chunk is then "
+                f"store {self.where}: the {what} ({path}) are corrupt ({type(exc).__name__}:"
+                f" {exc}); delete the folder {path} and rerun the sweep (every chunk is then "
                 "recomputed), or delete the store"
             ) from None
 
     def done(self, decode: bool = True, lost_ok: bool = True) -> NDArray[np.bool_]:
         """One flag per chunk: its values are in the store, in every variable.
 
-        A chunk counts as done when it is flagged and each variable's chunk file exists; with
-        ``decode`` each such file is also read (its checksum verified), one chunk at a time.
-        A file that does not decode raises SweepStoreError naming it. A chunk flagged done
-        whose file is missing was lost: with ``lost_ok`` (a resume) it is simply not done and
-        is computed again; otherwise (reading the store) it raises SweepStoreError.
+        A chunk counts as done when it is flagged, each variable's chunk file exists and a
+        digest of it was recorded; with ``decode`` each such file is also read (its checksum
+        and its digest verified: the file is the one this sweep wrote for that variable and
+        chunk), one chunk at a time. A file that does not decode or is not in its place raises
+        SweepStoreError naming it. A chunk flagged done whose file or digest is missing was
+        lost: with ``lost_ok`` (a resume) it is simply not done and is computed again;
+        otherwise (reading the store) it raises SweepStoreError, as does (with ``decode``) a
+        chunk file of a chunk not done that is not the one this sweep wrote there.
         """
-        done = self.flags()
+        done = np.asarray(self.flags(), dtype=bool)
+        digests = self.flags(_DIGESTS)
         ch = self.chunking
         flagged = [int(i) for i in np.flatnonzero(done)]
-        keys = [ch.key(i) for i in flagged]
-        for v in self.meta["variables"]:
+        stray: list[tuple[str, int]] = []
+        for j, v in enumerate(self.meta["variables"]):
             present = _keys(self.store, f"{v}/c")
-            for i, key in zip(flagged, keys):
-                if f"{v}/{key}" not in present:
+            for i in flagged:
+                key = ch.key(i)
+                file = f"{v}/{key}" in present
+                if not file or not digests[i, j]:
                     if not lost_ok:
                         a, b = ch.bounds(i)
+                        what = f"its file {v}/{key} is missing" if not file else \
+                            f"no digest of its file {v}/{key} was recorded ({_DIGESTS})"
                         raise SweepStoreError(
                             f"store {self.where}: chunk {i} (designs {a}..{b - 1}) of variable "
-                            f"{v} is marked done but its file {v}/{key} is missing: run the "
-                            "same sweep again with this store to recompute it")
+                            f"{v} is marked done but {what}: run the same sweep again with "
+                            "this store to recompute it")
                     done[i] = False
+            if not lost_ok:  # files of chunks not done: shown by the Dataset, so checked too
+                stray += [(v, i) for i in range(ch.n_chunks)
+                          if not done[i] and f"{v}/{ch.key(i)}" in present]
         if decode:
             self._verify([(v, int(i)) for v in self.meta["variables"]
-                          for i in np.flatnonzero(done)])
+                          for i in np.flatnonzero(done)] + stray, digests)
         return done
 
-    def _verify(self, chunks: Sequence[tuple[str, int]]) -> None:
-        """Check the crc32c checksum of each chunk file (the last 4 bytes, little-endian, of
-        the crc32c of the rest: the zarr v3 crc32c codec), read in batches of about 32 MiB."""
+    def _verify(self, chunks: Sequence[tuple[str, int]], digests: NDArray[np.uint64]) -> None:
+        """Check each chunk file: its crc32c checksum (the last 4 bytes, little-endian, of the
+        crc32c of the rest: the zarr v3 crc32c codec), then that it is the file this sweep
+        wrote for its variable and chunk (its recorded :func:`place_digest`; not a symbolic
+        link), read in batches of about 32 MiB."""
         import google_crc32c
 
         ch = self.chunking
+        column = {v: j for j, v in enumerate(self.meta["variables"])}
         per_batch = max(1, 2**25 // (8 * max(1, math.prod(ch.chunks))))
         for first in range(0, len(chunks), per_batch):
             batch = chunks[first:first + per_batch]
             keys = [f"{v}/{ch.key(i)}" for v, i in batch]
-            for (v, i), data in zip(batch, _get_many(self.store, keys)):
+            for (v, i), key, data in zip(batch, keys, _get_many(self.store, keys)):
+                place = None
                 if data is None:
                     problem = "the file disappeared while it was read"
                 elif len(data) < 4:
                     problem = f"{len(data)} bytes, shorter than its checksum"
                 elif google_crc32c.value(data[:-4]) != int.from_bytes(data[-4:], "little"):
                     problem = "crc32c checksum mismatch"
+                elif _linked(self.store, key):
+                    place = "is a symbolic link; a store's chunk files must be its own"
+                elif place_digest(self.meta["fingerprint"], v, i, data) \
+                        != int(digests[i, column[v]]):
+                    place = ("is not the file this sweep wrote there (copied or moved from "
+                             "another chunk, another variable or another sweep's store)")
                 else:
                     continue
                 a, b = ch.bounds(i)
-                raise _corrupt(self.where, v, ch.key(i),
-                               f"chunk {i} (designs {a}..{b - 1}) of variable", problem)
+                what = f"chunk {i} (designs {a}..{b - 1}) of variable"
+                if place is None:
+                    raise _corrupt(self.where, v, ch.key(i), what, problem)
+                raise SweepStoreError(
+                    f"store {self.where}: {what} {v}: its file {key} {place}; delete that "
+                    "chunk file (or the whole store) and rerun the sweep to recompute it")
 
     def write(self, i: int, values: Mapping[str, NDArray[np.float64]]) -> None:
         """Write chunk ``i``'s values, then mark it done (a kill in between recomputes it)."""
@@ -371,14 +408,26 @@ class _Store:
         try:
             import asyncio
 
+            from zarr.core.buffer import default_buffer_prototype
+
+            prototype = default_buffer_prototype()
             arrays = [(self._array(v).async_array, np.asarray(values[v]).reshape(shape))
                       for v in self.meta["variables"]]
 
             flags = self._array(_DONE).async_array
+            sums = self._array(_DIGESTS).async_array
+            keys = [f"{v}/{self.chunking.key(i)}" for v in self.meta["variables"]]
+            fingerprint = self.meta["fingerprint"]
 
             async def chunk() -> None:
-                # the variables at once (compression runs concurrently), then the flag
+                # the variables at once (compression runs concurrently), then the digests of
+                # the files as written, then the flag
                 await asyncio.gather(*(a.setitem(block, x) for a, x in arrays))
+                files = await asyncio.gather(*(self.store.get(k, prototype=prototype)
+                                               for k in keys))
+                row = [place_digest(fingerprint, v, i, b"" if f is None else f.to_bytes())
+                       for v, f in zip(self.meta["variables"], files)]
+                await sums.setitem((i, slice(None)), np.asarray(row, dtype=np.uint64))
                 await flags.setitem(i, True)
 
             _sync(chunk())

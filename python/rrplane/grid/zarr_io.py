@@ -4,6 +4,7 @@ synchronously over zarr's asynchronous store API."""
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -56,6 +57,15 @@ def _keys(store: Any, prefix: str) -> set[str]:
         return {k async for k in store.list_prefix(prefix)}
 
     return _sync(collect())
+
+
+def _linked(store: Any, key: str) -> bool:
+    """Whether ``key`` of a local store, or a folder on its way, is a symbolic link."""
+    root = getattr(store, "root", None)
+    if root is None:
+        return False
+    parts = key.split("/")
+    return any(os.path.islink(os.path.join(root, *parts[:n])) for n in range(1, len(parts) + 1))
 
 
 def _json(store: Any, key: str, where: str) -> Any:
