@@ -37,6 +37,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError, ShapeError
 
+#: The largest count a command line option or a configuration entry takes (samples, frames,
+#: knots, steps, a range's ``num``): 2**40, already 8 TiB per array of float64. A larger one
+#: is refused as bad input before any work (a count that merely does not fit in this machine's
+#: memory is an out-of-memory failure instead).
+MAX_COUNT = 2**40
+
 #: A parameter: a number or an array of numbers (broadcast with numpy's rules).
 Param = float | NDArray[np.float64]
 

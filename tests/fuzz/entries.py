@@ -759,6 +759,150 @@ def cli(argv: list[str], files: dict[str, str] | None = None, timeout: float = 9
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+#: The failures while running (status 1) that docs/guide/cli.rst documents.
+_RUNTIME_FAILURES = ("integration failed", "out of memory")
+_MARGIN_INF = __import__("re").compile(r"^\S+\s+inf$")
+
+
+def cli_main(argv: list[str], files: dict[str, str] | None = None) -> int:
+    """``rrplane.cli.main(ARGV)`` in this worker (issue 25 item 11): status 0 or 2, never 1 for
+    a value of an option (that is a failure while running); never "internal error", never a
+    traceback or an exception out of main; a failure is one line on stderr (warnings aside)."""
+    import contextlib
+    import io
+
+    from rrplane.cli import main
+
+    tmp = tempfile.mkdtemp(prefix="rrplane-adv-opt-")
+    here = os.getcwd()
+    out, err = io.StringIO(), io.StringIO()
+    try:
+        for name, text in (files or {}).items():
+            with open(os.path.join(tmp, name), "w") as f:
+                f.write(text)
+        args = [a.replace("{tmp}", tmp) for a in argv]
+        os.chdir(tmp)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = main(args)
+        text = err.getvalue()
+        lines = [ln for ln in text.splitlines() if ln.strip() and ": warning: " not in ln]
+        if "Traceback" in text or "internal error" in text:
+            raise Wrong(f"status {rc}: {' | '.join(lines[-2:])}")
+        # 1 only for what the docs call a failure while running, which an accepted value may
+        # cause: an integration that cannot proceed, out of memory
+        runtime = rc == 1 and len(lines) == 1 and any(
+            f": error: {m}" in lines[0] for m in _RUNTIME_FAILURES)
+        if rc not in (0, 2) and not runtime:
+            raise Wrong(f"exit status {rc} for an option's value: {' | '.join(lines[-2:])}")
+        if rc != 0 and len(lines) != 1:
+            raise Wrong(f"status {rc} with {len(lines)} lines on stderr: "
+                        f"{' | '.join(lines[:3])}")
+        # printed numbers (not the names of files written; a size margin is inf by meaning
+        # when a motor does not move)
+        shown = "\n".join(ln for ln in out.getvalue().splitlines() if not ln.startswith("wrote ")
+                          and not (args[0] == "size" and _MARGIN_INF.match(ln)))
+        if rc == 0 and _NONFINITE.search(shown):
+            raise Wrong(f"status 0 but stdout shows a non-finite number: "
+                        f"{_NONFINITE.search(shown).group(0)!r}")
+        return rc
+    finally:
+        os.chdir(here)
+        import matplotlib.pyplot as plt
+
+        plt.close("all")
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+#: Small finished stores built once per worker: (kind, seed) -> path (see store_placement).
+_STORES: dict[str, str] = {}
+
+
+def _placement_store(which: str) -> str:
+    """A finished store of a tiny sweep ("this"), or of another sweep of its shape ("other")."""
+    if which not in _STORES:
+        path = os.path.join(tempfile.mkdtemp(prefix="rrplane-adv-store-"), "s.zarr")
+        arm = rrplane.Arm(1.0 if which == "this" else 1.3, 0.8, 1.2, 0.9)
+        rrplane.sweep(arm, rrplane.Platform(0.7, 0.5, (0.3, -9.81)),
+                      rrplane.Cycloidal(1.0, 2.0, 2 * math.pi), np.linspace(0.0, 1.0, 21),
+                      {"m2": np.linspace(0.5, 2.0, 4), "omega": np.linspace(-1.0, 2.0, 3)},
+                      chunk_size=3, store=path)
+        _STORES[which] = path
+    return _STORES[which]
+
+
+def store_placement(attack: str, seed: int) -> int:
+    """A valid chunk file put in the wrong place (issue 25 item 7) must be refused by open_sweep
+    and by a resume, naming the chunk; nothing is computed by the refused resume."""
+    import re
+
+    from rrplane.grid import INVERSE_REDUCTIONS, SweepStoreError, open_sweep
+
+    rng = np.random.default_rng(seed)
+    master, other = _placement_store("this"), _placement_store("other")
+    names = list(INVERSE_REDUCTIONS)
+    tmp = tempfile.mkdtemp(prefix="rrplane-adv-place-")
+    store = os.path.join(tmp, "s.zarr")
+    try:
+        shutil.copytree(master, store)
+        keys = [f"c/{i}/0" for i in range(4)]  # one chunk per m2 row (3 designs)
+
+        def path(root: str, v: str, i: int) -> str:
+            return os.path.join(root, v, *keys[i].split("/"))
+
+        def differ(a: str, b: str) -> bool:
+            with open(a, "rb") as f, open(b, "rb") as g:
+                return f.read() != g.read()
+
+        v, w = (str(x) for x in rng.choice(names, 2, replace=False))
+        i, j = (int(x) for x in rng.choice(4, 2, replace=False))
+        if attack == "copy":
+            src, dst = path(store, v, j), path(store, v, i)
+        elif attack == "swap":
+            src, dst = path(store, v, j), path(store, v, i)
+        elif attack == "variable":
+            src, dst = path(store, w, i), path(store, v, i)
+        elif attack == "sweep":
+            src, dst = path(other, v, i), path(store, v, i)
+        else:  # a symlink, to another chunk of this store or of the other's
+            src, dst = path(store if rng.integers(2) else other, v, j), path(store, v, i)
+        if not differ(src, dst):
+            return 0  # identical bytes (a constant reduction): the same numbers, harmless
+        if attack == "swap":
+            with open(src, "rb") as f, open(dst, "rb") as g:
+                a, b = f.read(), g.read()
+            with open(src, "wb") as f:
+                f.write(b)
+            with open(dst, "wb") as g:
+                g.write(a)
+        elif attack == "symlink":
+            os.unlink(dst)
+            os.symlink(src, dst)
+        else:
+            shutil.copyfile(src, dst)
+        named = re.compile(rf"chunk \d+ \(designs .*\) of variable {v}: its file {v}/c/\d+/0 is")
+        for what, call in (("open_sweep", lambda: open_sweep(store)),
+                           ("resume", lambda: rrplane.sweep(
+                               rrplane.Arm(1.0, 0.8, 1.2, 0.9),
+                               rrplane.Platform(0.7, 0.5, (0.3, -9.81)),
+                               rrplane.Cycloidal(1.0, 2.0, 2 * math.pi),
+                               np.linspace(0.0, 1.0, 21),
+                               {"m2": np.linspace(0.5, 2.0, 4),
+                                "omega": np.linspace(-1.0, 2.0, 3)},
+                               chunk_size=3, store=store))):
+            try:
+                call()
+            except SweepStoreError as exc:
+                if not named.search(str(exc)):
+                    raise Wrong(f"{attack} ({v} chunk {i}): {what} refused it without naming "
+                                f"the chunk: {exc}") from None
+                continue
+            raise Wrong(f"{attack} ({v} chunk {i} from {src}): {what} accepted a chunk in the "
+                        "wrong place")
+        return 1
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 # ---------------------------------------------------------------------------------------------
 # memory-sized requests (run with RLIMIT_AS; MemoryError or an rrplane error expected)
 
@@ -819,7 +963,8 @@ ENTRIES: dict[str, Callable[..., Any]] = {
     "inverse_dynamics": inverse_dynamics, "equivalence": equivalence, "simulate": simulate,
     "sweep": sweep, "sweep_forward": forward_sweep, "store_damage": damaged_store,
     "open_sweep": open_sweep, "_core": core, "threads": threads_agree,
-    "thread_pools": thread_pools, "cli": cli, "memory": memory,
+    "thread_pools": thread_pools, "cli": cli, "memory": memory, "cli_main": cli_main,
+    "store_placement": store_placement,
     "drives_cross": drives_cross,
 }
 

@@ -4,6 +4,9 @@ and never a traceback; a success prints and writes finite numbers only."""
 
 from __future__ import annotations
 
+import argparse
+
+import numpy as np
 from hypothesis import strategies as st
 
 from .conftest import draw
@@ -145,3 +148,69 @@ def test_cli() -> None:
         cases.append(Case("cli", {"argv": argv, "files": {"c.toml": text}},
                           rlimit_as=4 << 30, label="cli sweep"))
     assert_no_failures(run_cases(cases, timeout=20.0), "cli")
+
+
+# --------------------------------------------------------------------------------------------
+# every option of every command with extreme values (issue 25 items 9, 11), generated from the
+# argparse parsers so that a new option is covered without editing this file
+
+#: Extreme values: huge, negative, NaN, inf, empty, garbage (text, a hex float, a list).
+EXTREME = ["1e300", "-1e300", str(2**63), "9" * 30, "-1", "0", "-0", "nan", "inf", "-inf", "",
+           " ", "abc", "1e400", "5e-324", "0x10", "1,2", "--", "\x00"]
+#: Options to make each command cheap, so that a value it accepts runs in well under a second.
+CHEAP: dict[str, list[str]] = {
+    "demo": ["--samples", "3"],
+    "paper": ["--out", "{tmp}/p", "--samples", "3"],
+    "torques": ["--out", "{tmp}/a.csv", "--samples", "3"],
+    "simulate": ["--out", "{tmp}/a.csv", "--samples", "3"],
+    "animate": ["--out", "{tmp}/a.gif", "--frames", "2", "--samples", "3"],
+    "equations": [],
+    "sweep": ["{tmp}/c.toml", "--out", "{tmp}/s.zarr", "--no-progress"],
+    "size": ["--gear1", "10", "--torque-max1", "50", "--samples", "3"],
+    "optimize": ["--maxiter", "1"],
+}
+#: Values tried per option (drawn from EXTREME by a seeded Generator); commands whose accepted
+#: values cost seconds (figures, an optimization) get fewer.
+PER_OPTION = {"paper": 1, "animate": 1, "optimize": 1}
+
+
+def option_cases(seed: int = 25) -> list[list[str]]:
+    """For each command and each of its options, argv with that option set to extreme values
+    (the others cheap), from the live parsers."""
+    from rrplane.cli.app import build_parser
+
+    rng = np.random.default_rng(seed)
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    out: list[list[str]] = []
+    for command, p in sub.choices.items():
+        assert command in CHEAP, f"new command {command}: give it cheap options in CHEAP"
+        for action in p._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            if action.nargs == 0:  # a flag: on, with the cheap options
+                out.append([command, *CHEAP[command], action.option_strings[0]])
+                continue
+            n = PER_OPTION.get(command, 2)
+            for value in rng.choice(EXTREME, n, replace=False):
+                values = [str(value)] * (action.nargs if isinstance(action.nargs, int) else 1)
+                if not action.option_strings:  # the positional (sweep's configuration)
+                    out.append([command, *values, *CHEAP[command][1:]])
+                else:
+                    out.append([command, *CHEAP[command], action.option_strings[0], *values])
+    return out
+
+
+def test_every_option_with_extreme_values() -> None:
+    cases = [Case("cli_main", {"argv": a, "files": {"c.toml": BASE_TOML}}, rlimit_as=4 << 30,
+                  label=f"cli option {a[0]}") for a in option_cases()]
+    assert_no_failures(run_cases(cases, timeout=20.0), "cli options")
+
+
+def test_chunks_in_the_wrong_place() -> None:
+    rng = np.random.default_rng(7)
+    attacks = ["copy", "swap", "variable", "sweep", "symlink"]
+    cases = [Case("store_placement", {"attack": a, "seed": int(s)}, label=f"store {a}")
+             for a in attacks for s in rng.integers(0, 2**31, 6)]
+    outcomes = run_cases(cases, timeout=20.0)
+    assert_no_failures(outcomes, "store placement")

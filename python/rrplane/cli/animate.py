@@ -17,9 +17,9 @@ from .options import (
     add_time_options,
     arm_from_args,
     describe_law,
+    dpi,
     law_from_args,
     platform_from_args,
-    positive,
     samples,
 )
 from .output import _check_dir, _times, _use_agg
@@ -71,8 +71,8 @@ def _add_animate(sub: Any) -> None:
     g.add_argument("--frames", type=samples, default=100,
                    help="number of frames, spread over the samples (default 100)")
     g.add_argument("--fps", type=samples, default=20, help="frames per second (default 20)")
-    g.add_argument("--dpi", type=positive, default=80.0,
-                   help="pixels per inch of the frames (default 80)")
+    g.add_argument("--dpi", type=dpi, default=80.0,
+                   help="pixels per inch of the frames (1 to 1200; default 80)")
     g.add_argument("--no-torques", action="store_true",
                    help="draw the arm only, without the torque traces")
     p.set_defaults(func=animate)

@@ -39,6 +39,15 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
 
 
+#: Exit statuses: bad usage or input, a failure while running, Ctrl-C.
+EXIT_USAGE, EXIT_FAILURE, EXIT_INTERRUPTED = 2, 1, 130
+#: The exit statuses as every command's --help states them (docs/guide/cli.rst says the same).
+EXIT_HELP = ("Exit status: 0 on success; 2 for a usage error or bad input (an option, a value, a "
+             "configuration entry, a store that does not fit); 1 for a failure while running "
+             "(an integration that cannot proceed, an I/O error, out of memory); 130 for "
+             "Ctrl-C. Every error is one line on stderr.")
+
+
 #: The subcommands, in the order of ``rrplane --help``: each adds its parser to the argparse
 #: subparsers object it is given (its return value is ignored) and sets ``func``, called with
 #: the parsed arguments and returning the exit status. To add one, append its adder here, e.g.
@@ -73,11 +82,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in COMMANDS:
         add(sub)
+    for p in (parser, *sub.choices.values()):
+        p.epilog = EXIT_HELP
     return parser
 
 
-#: Exit statuses: bad usage or input, a failure while running, Ctrl-C.
-EXIT_USAGE, EXIT_FAILURE, EXIT_INTERRUPTED = 2, 1, 130
 #: Errors that mean: the command line or its input is wrong (exit status 2).
 #: A SweepStoreError counts as one: the store given with --out does not fit the sweep (another
 #: sweep's, or damaged): the message says what to do with it.
@@ -122,7 +131,7 @@ def exit_status(exc: BaseException) -> int:
 def run_command(command: str, call: Callable[[], int]) -> int:
     """Run a command, turning whatever it raises into one line on stderr and an exit status.
 
-    Warnings are printed as one line each.
+    Warnings are printed as one line each, each text once.
 
     Parameters
     ----------
@@ -136,8 +145,14 @@ def run_command(command: str, call: Callable[[], int]) -> int:
     int
         The status ``call`` returned, or :func:`exit_status` of what it raised.
     """
+    shown: set[str] = set()
+
     def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
-        print(f"rrplane {command}: warning: {_one_line(message)}", file=sys.stderr)
+        # once per text: the same check may warn from several places (the plan, each chunk)
+        line = f"rrplane {command}: warning: {_one_line(message)}"
+        if line not in shown:
+            shown.add(line)
+            print(line, file=sys.stderr)
 
     with warnings.catch_warnings():  # the filters stay the user's; only the format changes
         warnings.showwarning = show

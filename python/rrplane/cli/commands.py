@@ -33,6 +33,7 @@ from .options import (
     arm_from_args,
     columns,
     describe_law,
+    dpi,
     law_from_args,
     nonnegative,
     platform_from_args,
@@ -165,7 +166,8 @@ def _add_paper(sub: Any) -> None:
     p.add_argument("--samples", type=samples, default=2001,
                    help="time samples over one period for Figs. 4-8 and the tables "
                         "(default 2001)")
-    p.add_argument("--dpi", type=positive, default=150, help="figure resolution (default 150)")
+    p.add_argument("--dpi", type=dpi, default=150,
+                   help="figure resolution (1 to 1200 dpi; default 150)")
     p.set_defaults(func=paper)
 
 

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
+from .._params import MAX_COUNT
 from ..errors import PlatformSpecError
 from ..model import Arm, Law, Platform, PointToPoint, SplineLaw, build
 
@@ -57,6 +58,9 @@ def _not_nan(text: str) -> float:
     return value
 
 positive = _number("a positive number", lambda v: v > 0)
+#: A figure's resolution: from 1 dpi to 1200 dpi (beyond, a figure exceeds the 2**16 pixels a
+#: side that matplotlib draws, or the memory of most machines).
+dpi = _number("a resolution from 1 to 1200 dpi", lambda v: 1 <= v <= 1200)
 nonnegative = _number("a number >= 0", lambda v: v >= 0)
 
 
@@ -68,6 +72,9 @@ def _integer(least: int, what: str) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
         if value < least:
             raise argparse.ArgumentTypeError(f"{value} is {what}")
+        if value > MAX_COUNT:
+            raise argparse.ArgumentTypeError(f"{value} is too large (at most 2**40 = "
+                                             f"{MAX_COUNT})")
         return value
 
     return parse

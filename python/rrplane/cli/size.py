@@ -24,6 +24,11 @@ from .options import (
     samples,
 )
 from .output import _check_dir, _use_agg, plot_path
+from .sweep import read_config
+
+#: The options that give the design (dest -> flag), refused with --config; and their defaults.
+_DESIGN: dict[str, str] = {}
+_DESIGN_DEFAULTS: dict[str, Any] = {}
 
 
 def size(args: argparse.Namespace) -> int:
@@ -32,12 +37,24 @@ def size(args: argparse.Namespace) -> int:
         args.plot = str(plot_path(args.plot))
         _check_dir(Path(args.plot), "--plot")
     law: Law
+    # The design's options default to None here, so that one given with --config is seen
+    # (and refused: the file gives the design) rather than dropped.
+    given = [dest for dest in _DESIGN if getattr(args, dest) is not None]
     if args.config is not None:
-        from ..grid.config import load_config
-
-        cfg = load_config(args.config)
+        if given:
+            flags = ", ".join(_DESIGN[dest] for dest in given)
+            raise UsageError(f"{flags}: not with --config (the file gives the arm, platform, "
+                             "motion and drives): set them in the file, or drop --config")
+        cfg = read_config(args.config)
+        if cfg.grid:
+            raise UsageError(f"--config {args.config}: its [grid] ({', '.join(cfg.grid)}) does "
+                             "not apply: size answers for one design (remove the [grid] "
+                             "table, or run rrplane sweep)")
         arm, platform, law = cfg.arm, cfg.platform, cfg.motion
     else:
+        for dest, default in _DESIGN_DEFAULTS.items():
+            if getattr(args, dest) is None:
+                setattr(args, dest, default)
         arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
     if arm.drives is None:
         raise UsageError("no drives: give --gear1 ... --torque-rms-max2 (or a [drives] table "
@@ -75,6 +92,11 @@ def _add_size(sub: Any) -> None:
     add_platform_options(p)
     add_law_options(p)
     add_arm_options(p)
+    for action in p._actions:
+        if action.option_strings and action.dest != "help":
+            _DESIGN.setdefault(action.dest, action.option_strings[0])
+            _DESIGN_DEFAULTS.setdefault(action.dest, action.default)
+    p.set_defaults(**dict.fromkeys(_DESIGN))
     g = p.add_argument_group("sizing")
     g.add_argument("--config", metavar="TOML",
                    help="read [arm], [platform], [motion] and [drives] from a TOML file "

@@ -19,6 +19,7 @@ import numpy as np
 from ..errors import ConfigError, MissingDependencyError, RrplaneError
 from ..grid.config import SweepConfig, load_config
 from ..grid.names import VARIABLES
+from .options import UsageError
 
 
 def summary(ds: Any) -> str:
@@ -44,17 +45,29 @@ def _headline(cfg: SweepConfig, ds: Any) -> str:
             f"[{cfg.t[0]:g}, {cfg.t[-1]:g}] s, {what}")
 
 
+def read_config(path: str) -> SweepConfig:
+    """The configuration in the TOML file ``path``; a missing or unreadable file is bad input
+    (a ConfigError: status 2), as a bad entry is."""
+    try:
+        return load_config(path)
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the sweep of ``args.config`` into the store ``args.out``; print the summary."""
-    try:
-        cfg = load_config(args.config)
-    except OSError as exc:  # a missing or unreadable file is bad input (status 2)
-        raise ConfigError(f"{args.config}: cannot read: {exc.strerror or exc}") from None
+    cfg = read_config(args.config)
+    if args.scheduler is not None and not args.scheduler.strip():
+        raise UsageError("--scheduler '': expected a scheduler address, e.g. tcp://host:8786 "
+                         "(leave the option out to run in-process)")
+    if args.wrt is not None and not args.wrt.strip(", "):
+        raise UsageError("--wrt '': expected comma-separated parameter names, e.g. m2,omega "
+                         "(leave the option out for no gradients)")
     if args.wrt is not None:
         # The option replaces the file's wrt; the sweep checks the names.
         cfg.wrt = [w.strip() for w in args.wrt.split(",") if w.strip()] or None
     client = None
-    if args.scheduler:
+    if args.scheduler is not None:
         try:
             from distributed import Client
         except ImportError as exc:
@@ -64,6 +77,9 @@ def run(args: argparse.Namespace) -> int:
             client = Client(args.scheduler, timeout="30s")
         except (OSError, TimeoutError) as exc:
             raise RrplaneError(f"--scheduler {args.scheduler}: cannot connect: {exc}") from None
+        except (ValueError, TypeError) as exc:  # not an address: bad input (status 2)
+            raise UsageError(f"--scheduler {args.scheduler}: not a scheduler address "
+                             f"({exc}); e.g. tcp://host:8786") from None
     try:
         ds = cfg.run(store=args.out, client=client, progress=not args.no_progress)
     except KeyboardInterrupt:

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from .. import parameters
+from .._params import MAX_COUNT
 from ..dynamics.derivatives import DERIVATIVE_PARAMS
 from ..dynamics.forward import METHODS
 from ..errors import ConfigError, PlatformSpecError
@@ -190,6 +191,8 @@ class _Reader:
             raise self.fail(where, f"expected an integer, got {value!r}")
         if value < least:
             raise self.fail(where, f"{value} is less than {least}")
+        if value > MAX_COUNT:
+            raise self.fail(where, f"{value} is too large (at most 2**40 = {MAX_COUNT})")
         return int(value)
 
     def choice(self, value: Any, where: str, choices: Sequence[str]) -> str:
