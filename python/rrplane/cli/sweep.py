@@ -73,11 +73,22 @@ def run(args: argparse.Namespace) -> int:
         except ImportError as exc:
             raise MissingDependencyError("--scheduler needs dask.distributed "
                                          "(pip install 'rrplane[sweep]')") from exc
+        import copy
+
+        import dask
+
+        # a Client that fails half-built leaves dask configured for it ("scheduler": the
+        # distributed one): put the configuration back, so that this process still runs
+        saved = copy.deepcopy(dask.config.config)
         try:
             client = Client(args.scheduler, timeout="30s")
-        except (OSError, TimeoutError) as exc:
-            raise RrplaneError(f"--scheduler {args.scheduler}: cannot connect: {exc}") from None
-        except (ValueError, TypeError) as exc:  # not an address: bad input (status 2)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            dask.config.config.clear()
+            dask.config.config.update(saved)
+            if isinstance(exc, (OSError, TimeoutError)):
+                raise RrplaneError(f"--scheduler {args.scheduler}: cannot connect: {exc}") \
+                    from None
+            # not an address: bad input (status 2)
             raise UsageError(f"--scheduler {args.scheduler}: not a scheduler address "
                              f"({exc}); e.g. tcp://host:8786") from None
     try:
