@@ -265,6 +265,15 @@ def costs(arm: Any, platform: Any, law: Any, t: NDArray[np.float64], knots: int,
         w = np.zeros_like(t)
         w[:-1] += np.diff(t) / 2
         w[1:] += np.diff(t) / 2
-        out["tau1_rms"], out["tau2_rms"] = (
-            float(np.sqrt(w @ np.asarray(x) ** 2 / duration)) for x in (r.tau1, r.tau2))
+        out["tau1_rms"], out["tau2_rms"] = (_rms(np.asarray(x), w, duration)
+                                            for x in (r.tau1, r.tau2))
     return out
+
+
+def _rms(x: NDArray[np.float64], w: NDArray[np.float64], duration: float) -> float:
+    """``sqrt(int x^2 dt / duration)`` with the trapezoid weights ``w``, scaled by the peak so
+    that finite samples (a friction of 1e200 N m) do not square past the float range."""
+    peak = float(np.max(np.abs(x)))
+    if peak == 0.0 or not math.isfinite(peak):
+        return peak
+    return peak * float(np.sqrt(w @ (x / peak) ** 2 / duration))

@@ -214,12 +214,14 @@ class OptimalMotion:
             cols += [("|w1|pk", "rad/s", "w1_peak"), ("|w2|pk", "rad/s", "w2_peak")]
         if limits:
             cols += [("past_lim", "rad", "limit_excess")]
-        width = [max(11, len(h) + 2, len(u) + 4) for h, u, _ in cols]
-        rows = ["law".ljust(20) + "".join(h.rjust(w) for (h, _, _), w in zip(cols, width)),
-                "".ljust(20) + "".join(f"({u})".rjust(w) for (_, u, _), w in zip(cols, width))]
+        # every cell after a space: a wide value (1.875e+300) never runs into its neighbour
+        width = [max(11, len(h) + 1, len(u) + 3) for h, u, _ in cols]
+        rows = ["law".ljust(20) + "".join(" " + h.rjust(w) for (h, _, _), w in zip(cols, width)),
+                "".ljust(20) + "".join(" " + f"({u})".rjust(w)
+                                       for (_, u, _), w in zip(cols, width))]
         for r in sorted(self.reports.values(), key=lambda r: r.objective):
             rows.append(r.name.ljust(20) + "".join(
-                f"{getattr(r, k):.5g}".rjust(w) for (_, _, k), w in zip(cols, width)))
+                " " + f"{getattr(r, k):.5g}".rjust(w) for (_, _, k), w in zip(cols, width)))
         return "\n".join(rows)
 
 
