@@ -369,6 +369,10 @@ def test_simulate_fast_is_the_general_path_bitwise(platform: str, arm: int, meth
     kw: dict[str, Any] = dict(method=method, output_every=every, threads=threads)
     if tol is not None:
         kw.update(rtol=tol, atol=tol)
+    if tol is not None and method == "rk4":  # refused before either path (RK4 has no rtol)
+        with pytest.raises(rrplane.ParameterError, match="rtol"):
+            rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)
+        return
     general = rrplane.simulate(a, p, None, t, q0=None if q0 is None else np.array(q0, float),
                                dq0=None if dq0 is None else np.array(dq0, float), **kw)
     rrplane.simulate(a, p, None, t, q0=q0, dq0=dq0, **kw)  # caches the OneDesigns
@@ -407,8 +411,9 @@ SIM_BAD: dict[str, dict[str, Any]] = {
 }
 
 
-#: The arguments of SIM_BAD both paths take (converted, or valid after all).
-SIM_ACCEPTED = {"int-t", "one-t", "step-big"}
+#: The arguments of SIM_BAD both paths take (converted, or valid after all); a step longer
+#: than every interval of t is refused by both (RK4 would ignore it).
+SIM_ACCEPTED = {"int-t", "one-t"}
 
 
 @pytest.mark.parametrize("name", sorted(SIM_BAD))

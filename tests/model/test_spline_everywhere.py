@@ -552,10 +552,10 @@ def _bad_cases() -> list[tuple[str, object, object]]:
 def test_bad_coefficients_refused_by_name(name: str, c1: object, c2: object) -> None:
     with pytest.raises(rrplane.ParameterError, match=name) as info:
         SplineLaw(1.0, 1.0, 1.0, c1, c2)
-    # the message starts with the name (and its value or the failed condition); the
-    # package's number checks (as_array) leave the name attribute unset, the others set it
+    # the message starts with the name (and its value or the failed condition), and so does
+    # the name attribute (an element's: coef2[0])
     assert str(info.value).startswith(name)
-    assert info.value.name in (name, None)
+    assert info.value.name is not None and info.value.name.startswith(name)
 
 
 def test_mismatched_counts_refused() -> None:

@@ -408,7 +408,14 @@ def test_plot_torques_terms_on_a_central_field_station_has_every_term() -> None:
                                  frame="platform")
     fig = plot.plot_torques(r, terms=True)
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert "central_field (field gradient)" in labels and "total" in labels  # the API name first
+    assert "total" in labels
+    # the central field's term (4.7e-6 N m of 22 N m here) is below the drawing threshold: it
+    # is named by its API name with its peak in the note, not drawn
+    import matplotlib.text as mtext
+
+    notes = " ".join(x.get_text() for x in fig.findobj(mtext.Text))
+    peak = float(np.max(np.abs(r.terms["central_field"].M1)))
+    assert f"central_field (peak {peak:.2g} N m)" in notes, notes
 
 
 def test_plot_motion_takes_a_simulation_result() -> None:

@@ -64,17 +64,17 @@ def test_central_field_term() -> None:
 
 def test_sweep_keywords_grid_names_and_toml() -> None:
     grid = {"m2": [1.0, 2.0]}
-    new = rrplane.sweep(ARM, Platform.rotating(1.0), LAW, T, grid, dynamics="inverse")
+    new = rrplane.sweep(ARM, Platform.rotating(1.0), LAW, T, grid, dynamics="inverse", window=True)
     with pytest.warns(DeprecationWarning, match="dynamics="):
-        old = rrplane.sweep(ARM, Platform.rotating(1.0), LAW, T, grid, kind="inverse")
+        old = rrplane.sweep(ARM, Platform.rotating(1.0), LAW, T, grid, kind="inverse", window=True)
     _same(old["M1_peak"].values, new["M1_peak"].values)
     base = Platform(0.001, 6.8e6, (-8.6, 0.0), central_mu=MU)
-    new = rrplane.sweep(ARM, base, LAW, T, {"central_mu": [MU, 2 * MU]})
+    new = rrplane.sweep(ARM, base, LAW, T, {"central_mu": [MU, 2 * MU]}, window=True)
     with pytest.warns(DeprecationWarning, match="central_mu"):
-        old = rrplane.sweep(ARM, base, LAW, T, {"gradient_mu": [MU, 2 * MU]})
+        old = rrplane.sweep(ARM, base, LAW, T, {"gradient_mu": [MU, 2 * MU]}, window=True)
     _same(old["M1_peak"].values, new["M1_peak"].values)
     with pytest.raises(rrplane.ParameterError):
-        rrplane.sweep(ARM, Platform.fixed(), LAW, T, {}, dynamics="sideways")
+        rrplane.sweep(ARM, Platform.fixed(), LAW, T, {}, dynamics="sideways", window=True)
 
     from rrplane.grid.config import parse_config
     doc_new = {"dynamics": "inverse", "reduce": ["M1_peak"],

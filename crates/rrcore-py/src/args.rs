@@ -5,7 +5,7 @@ use crate::errors::param_err;
 use crate::MAX_THREADS;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rrcore::batch::Frame;
 
 /// A count argument (`n`): a non-negative Python or numpy integer, not a bool.
@@ -170,4 +170,68 @@ pub fn array_arg<'py>(
         ));
     }
     Ok(a)
+}
+
+/// Whether `v` is exactly the str `s` (a str subclass is not: it takes the general path).
+pub(crate) fn is_str(v: &Bound<'_, PyAny>, s: &str) -> bool {
+    v.cast_exact::<PyString>()
+        .is_ok_and(|v| v.to_str().is_ok_and(|v| v == s))
+}
+
+/// An argument the fast path takes as it is: None, or a value of exactly the plain type the
+/// general path would accept unchanged. `Err(())`: anything else (the general path converts or
+/// refuses it, with its message).
+pub(crate) type Plain<T> = Result<Option<T>, ()>;
+
+/// None, or an exact float, finite and positive (as `as_real(..., positive=True)` keeps it).
+pub(crate) fn plain_positive(v: &Bound<'_, PyAny>) -> Plain<f64> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let x = v.cast_exact::<PyFloat>().map_err(|_| ())?.value();
+    (x.is_finite() && x > 0.0).then_some(Some(x)).ok_or(())
+}
+
+/// None, or an exact int (not a bool) in `least ..= most`.
+pub(crate) fn plain_count(v: &Bound<'_, PyAny>, least: u64, most: u64) -> Plain<u64> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let k: u64 = v
+        .cast_exact::<PyInt>()
+        .map_err(|_| ())?
+        .extract()
+        .map_err(|_| ())?;
+    (least..=most).contains(&k).then_some(Some(k)).ok_or(())
+}
+
+/// None, or an exact tuple or list of two finite numbers (exact floats, or exact ints of at
+/// most 2^53 in magnitude, which convert exactly), as `(phi1, phi2)`.
+pub(crate) fn plain_pair(v: &Bound<'_, PyAny>) -> Plain<[f64; 2]> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    let items: Vec<Bound<'_, PyAny>> = if let Ok(t) = v.cast_exact::<PyTuple>() {
+        t.iter().collect()
+    } else if let Ok(l) = v.cast_exact::<PyList>() {
+        l.iter().collect()
+    } else {
+        return Err(());
+    };
+    let one = |x: &Bound<'_, PyAny>| -> Result<f64, ()> {
+        if let Ok(f) = x.cast_exact::<PyFloat>() {
+            let f = f.value();
+            return f.is_finite().then_some(f).ok_or(());
+        }
+        let i: i64 = x
+            .cast_exact::<PyInt>()
+            .map_err(|_| ())?
+            .extract()
+            .map_err(|_| ())?;
+        (i.unsigned_abs() <= 1 << 53).then_some(i as f64).ok_or(())
+    };
+    match items.as_slice() {
+        [a, b] => Ok(Some([one(a)?, one(b)?])),
+        _ => Err(()),
+    }
 }

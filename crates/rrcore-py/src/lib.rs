@@ -30,6 +30,7 @@ mod columns;
 mod derivatives;
 mod errors;
 mod free;
+mod out;
 mod reduce_grad;
 mod reductions;
 mod regressor;
@@ -180,7 +181,7 @@ fn inverse_dynamics<'py>(
             let arrays = match &out {
                 None => zeros::<f64>(py, names.len(), len, "float64", "the torques")?,
                 Some(pair) => {
-                    let mut given = small::out_pair(py, pair, len)?;
+                    let mut given = out::out_pair(py, pair, len)?;
                     given.extend(zeros::<f64>(
                         py,
                         names.len() - 2,
@@ -192,7 +193,7 @@ fn inverse_dynamics<'py>(
                 }
             };
             {
-                let mut w = small::try_writers(py, &arrays)?;
+                let mut w = out::try_writers(py, &arrays)?;
                 let mut bufs = slices(py, &mut w)?;
                 let drive_bufs = if drive_cols.is_some() {
                     bufs.split_off(bufs.len() - batch::DRIVE_OUTPUTS.len())

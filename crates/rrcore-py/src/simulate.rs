@@ -2,6 +2,7 @@
 //! validated and run with the GIL released (docs/theory.md §10).
 
 use super::*;
+use crate::args::{plain_count, plain_pair, plain_positive};
 use crate::columns::{ARM, PLATFORM};
 use crate::free::DriveArrays;
 use pyo3::intern;
@@ -208,11 +209,11 @@ pub(crate) fn simulate<'py>(
         let k = if is_free { 8 } else { 6 };
         let arrays = match &out {
             None => zeros::<f64>(py, k, len, "float64", "the simulated series")?,
-            Some(given) => small::out_series(py, given, k, len)?,
+            Some(given) => out::out_series(py, given, k, len)?,
         };
         let counts = zeros::<u64>(py, 3, n, "uint64", "the step counts")?;
         let stats = {
-            let mut w = small::try_writers(py, &arrays)?;
+            let mut w = out::try_writers(py, &arrays)?;
             let mut bufs = slices(py, &mut w)?;
             let platform = if is_free {
                 let extra = bufs.split_off(6);
@@ -290,64 +291,6 @@ pub(crate) fn register_simulate(
     Ok(())
 }
 
-/// An argument the fast path takes as it is: None, or a value of exactly the plain type the
-/// general path would accept unchanged. `Err(())`: anything else (the general path converts or
-/// refuses it, with its message).
-type Plain<T> = Result<Option<T>, ()>;
-
-/// None, or an exact float, finite and positive (as `as_real(..., positive=True)` keeps it).
-fn plain_positive(v: &Bound<'_, PyAny>) -> Plain<f64> {
-    if v.is_none() {
-        return Ok(None);
-    }
-    let x = v.cast_exact::<PyFloat>().map_err(|_| ())?.value();
-    (x.is_finite() && x > 0.0).then_some(Some(x)).ok_or(())
-}
-
-/// None, or an exact int (not a bool) in `least ..= most`.
-fn plain_count(v: &Bound<'_, PyAny>, least: u64, most: u64) -> Plain<u64> {
-    if v.is_none() {
-        return Ok(None);
-    }
-    let k: u64 = v
-        .cast_exact::<PyInt>()
-        .map_err(|_| ())?
-        .extract()
-        .map_err(|_| ())?;
-    (least..=most).contains(&k).then_some(Some(k)).ok_or(())
-}
-
-/// None, or an exact tuple or list of two finite numbers (exact floats, or exact ints of at
-/// most 2^53 in magnitude, which convert exactly), as `(phi1, phi2)`.
-fn plain_pair(v: &Bound<'_, PyAny>) -> Plain<[f64; 2]> {
-    if v.is_none() {
-        return Ok(None);
-    }
-    let items: Vec<Bound<'_, PyAny>> = if let Ok(t) = v.cast_exact::<PyTuple>() {
-        t.iter().collect()
-    } else if let Ok(l) = v.cast_exact::<PyList>() {
-        l.iter().collect()
-    } else {
-        return Err(());
-    };
-    let one = |x: &Bound<'_, PyAny>| -> Result<f64, ()> {
-        if let Ok(f) = x.cast_exact::<PyFloat>() {
-            let f = f.value();
-            return f.is_finite().then_some(f).ok_or(());
-        }
-        let i: i64 = x
-            .cast_exact::<PyInt>()
-            .map_err(|_| ())?
-            .extract()
-            .map_err(|_| ())?;
-        (i.unsigned_abs() <= 1 << 53).then_some(i as f64).ok_or(())
-    };
-    match items.as_slice() {
-        [a, b] => Ok(Some([one(a)?, one(b)?])),
-        _ => Err(()),
-    }
-}
-
 /// The plain call `simulate(arm, platform, None, t, ...)` of one design under no torque as one
 /// entry: the `SimulationResult`, or None when the call is not one it takes (a torque source,
 /// `out=`, `platform_torque=`, a model object not of exactly its class or without its
@@ -398,7 +341,7 @@ pub(crate) fn simulate_fast<'py>(
                 Some(
                     ["rk4", "dopri5", "dop853"]
                         .into_iter()
-                        .find(|m| small::is_str(method, m))
+                        .find(|m| crate::args::is_str(method, m))
                         .ok_or(())?,
                 )
             };
@@ -466,7 +409,7 @@ pub(crate) fn simulate_fast<'py>(
             _ => max_steps,
         };
         let work = usize::try_from(steps.min(max_steps)).unwrap_or(usize::MAX);
-        let stats = small::fill_fresh(&arrays, |bufs| {
+        let stats = out::fill_fresh(&arrays, |bufs| {
             let series = six(py, bufs)?;
             let job = |stop: &Stop| {
                 let out = SimOut {

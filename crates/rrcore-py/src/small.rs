@@ -9,8 +9,10 @@
 //! and the output arrays. Anything this path does not handle returns None, and the caller takes
 //! the general path: it never answers differently, only faster.
 
+use crate::args::is_str;
 use crate::columns::{Schema, ARM, LAW, PLATFORM, POINT_TO_POINT};
 use crate::errors::{param_err, to_py};
+use crate::out::{fresh_pair, out_array};
 use crate::run::{guarded, run_sized, INLINE_WORK};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::intern;
@@ -185,49 +187,6 @@ pub fn one_design<'py>(
     })
 }
 
-/// A shape as Python writes it: `(3,)`, `(2, 3)`.
-pub fn py_shape(s: &[usize]) -> String {
-    match s {
-        [k] => format!("({k},)"),
-        _ => format!(
-            "({})",
-            s.iter()
-                .map(|k| k.to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
-}
-
-/// An output array given by the caller (`out=`): a C-contiguous float64 array of shape
-/// `shape`, or a ParameterError naming it and what is wrong (a read-only one is refused when
-/// it is borrowed for writing, [`try_writers`]).
-pub fn out_array<'py>(
-    py: Python<'py>,
-    name: &str,
-    v: &Bound<'py, PyAny>,
-    shape: &[usize],
-) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
-    let bad = |why: String| param_err(py, name, None, format!("{name}: {why}"));
-    let a = v.cast::<numpy::PyArrayDyn<f64>>().map_err(|_| {
-        bad(format!(
-            "expected a float64 numpy array to fill, got {}",
-            crate::args::type_name(v)
-        ))
-    })?;
-    if !a.is_c_contiguous() {
-        return Err(bad("the array to fill is not C-contiguous".into()));
-    }
-    if a.shape() != shape {
-        return Err(bad(format!(
-            "the array to fill has shape {}; expected {}",
-            py_shape(a.shape()),
-            py_shape(shape)
-        )));
-    }
-    Ok(a.clone())
-}
-
 /// Motor torques of one design (`OneDesign`s of an arm, a platform and a law) at the times `t`,
 /// inertial frame: `(M1, M2)`, each a new array of `len(t)` values, or the caller's arrays
 /// `out` (a pair, each C-contiguous float64 of `len(t)` values) filled and returned. None when
@@ -319,77 +278,6 @@ pub fn inverse_one<'py>(
     })
 }
 
-/// The caller's `out=(M1, M2)` of a batch entry: two distinct 1-D arrays of `len` values each
-/// (checked by [`out_array`]).
-pub fn out_pair<'py>(
-    py: Python<'py>,
-    pair: &(Bound<'py, PyAny>, Bound<'py, PyAny>),
-    len: usize,
-) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
-    let a1 = out_array(py, "out.M1", &pair.0, &[len])?;
-    let a2 = out_array(py, "out.M2", &pair.1, &[len])?;
-    if a1.is(&a2) {
-        return Err(param_err(
-            py,
-            "out",
-            None,
-            "out: M1 and M2 are the same array",
-        ));
-    }
-    Ok(vec![
-        a1.cast_into::<PyArray1<f64>>()?,
-        a2.cast_into::<PyArray1<f64>>()?,
-    ])
-}
-
-/// Mutable views of output arrays, some of them the caller's: an array already borrowed (an
-/// input given as an output too, say) is a ParameterError, not a panic.
-pub fn try_writers<'py>(
-    py: Python<'py>,
-    arrays: &[Bound<'py, PyArray1<f64>>],
-) -> PyResult<Vec<numpy::PyReadwriteArray1<'py, f64>>> {
-    arrays
-        .iter()
-        .map(|a| {
-            a.try_readwrite().map_err(|_| {
-                param_err(
-                    py,
-                    "out",
-                    None,
-                    "out: an array to fill is read-only or in use (is it also an input, or \
-                     given twice?)",
-                )
-            })
-        })
-        .collect()
-}
-
-/// The caller's `out=` of `simulate`: `k` distinct 1-D arrays of `len` values each.
-pub fn out_series<'py>(
-    py: Python<'py>,
-    given: &[Bound<'py, PyAny>],
-    k: usize,
-    len: usize,
-) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
-    if given.len() != k {
-        return Err(param_err(
-            py,
-            "out",
-            None,
-            format!("out: expected {k} arrays to fill, got {}", given.len()),
-        ));
-    }
-    let mut arrays: Vec<Bound<'py, PyArray1<f64>>> = Vec::with_capacity(k);
-    for (i, v) in given.iter().enumerate() {
-        let a = out_array(py, &format!("out[{i}]"), v, &[len])?.cast_into::<PyArray1<f64>>()?;
-        if arrays.iter().any(|b| b.is(&a)) {
-            return Err(param_err(py, "out", None, "out: an array is given twice"));
-        }
-        arrays.push(a);
-    }
-    Ok(arrays)
-}
-
 /// What the fast entries recognise, registered once by the Python layer at import
 /// ([`register_inverse`]): the model classes (exactly these, no subclass: their caches are
 /// filled by `rrplane._small.one_design` only) and the result class with the instance
@@ -446,12 +334,6 @@ pub(crate) fn held<'py>(
         .filter(|d| d.get().schema.class == schema.class))
 }
 
-/// Whether `v` is exactly the str `s` (a str subclass is not: it takes the general path).
-pub(crate) fn is_str(v: &Bound<'_, PyAny>, s: &str) -> bool {
-    v.cast_exact::<PyString>()
-        .is_ok_and(|v| v.to_str().is_ok_and(|v| v == s))
-}
-
 /// The times of a fast call: an exact `numpy.ndarray`, 1-D, of native float64, C-contiguous
 /// and aligned, of 1 ..= `most` samples; None otherwise (the general path converts or refuses
 /// it with its message).
@@ -504,46 +386,6 @@ pub fn instance<'py>(
         return Err(PyErr::fetch(py));
     }
     Ok(obj)
-}
-
-/// New float64 arrays of zeros (`fresh`, just made by the caller and not yet seen by anyone
-/// else) handed to `fill` as mutable slices, without rust-numpy's borrow tracking.
-#[allow(unsafe_code)]
-pub(crate) fn fill_fresh<R>(
-    fresh: &[Bound<'_, PyArray1<f64>>],
-    fill: impl FnOnce(Vec<&mut [f64]>) -> PyResult<R>,
-) -> PyResult<R> {
-    let mut slices = Vec::with_capacity(fresh.len());
-    for a in fresh {
-        // SAFETY: each array was just made by the caller, contiguous, and no other reference
-        // to it exists until the caller returns it: these slices are its only views while
-        // `fill` runs. Python code that may run meanwhile (other threads while the GIL is
-        // released, a signal handler) cannot reach them, so rust-numpy's borrow tracking (a
-        // registration per array, a sizeable part of a small call) has nothing to guard.
-        slices.push(unsafe { a.as_slice_mut()? });
-    }
-    fill(slices)
-}
-
-/// Two float64 arrays (`M1`, `M2`).
-type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
-
-/// Two new float64 arrays of `len` zeros, filled by `fill` before anyone else sees them.
-fn fresh_pair<'py>(
-    py: Python<'py>,
-    len: usize,
-    fill: impl FnOnce(&mut [f64], &mut [f64]) -> PyResult<()>,
-) -> PyResult<ArrayPair<'py>> {
-    let pair = [
-        PyArray1::<f64>::zeros(py, len, false),
-        PyArray1::<f64>::zeros(py, len, false),
-    ];
-    fill_fresh(&pair, |mut s| {
-        let (m2, m1) = (s.pop().unwrap_or_default(), s.pop().unwrap_or_default());
-        fill(m1, m2)
-    })?;
-    let [a1, a2] = pair;
-    Ok((a1, a2))
 }
 
 /// How many runs of this module are in progress with the GIL released, in any thread

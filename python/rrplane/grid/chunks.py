@@ -169,14 +169,14 @@ def _per_design_chunk(plan: SweepPlan, start: int, stop: int,
                       threads: int | None) -> dict[str, NDArray[np.float64]]:
     """A chunk whose designs are each sampled over their own move: the designs that share the
     move's end share their times, and are computed together (one group per swept value)."""
-    assert plan.per_design is not None and plan.samples is not None
+    assert plan.per_design and plan.samples
     designs = np.arange(start, stop)
     value = _design_values(plan, start, stop)[plan.per_design]
     out = {v: np.empty(stop - start) for v in plan.variables}
     for v in np.unique(value):
         take = np.flatnonzero(value == v)
         group = replace(plan, t=design_times(plan.law_kind, float(v), plan.samples),
-                        samples=None, per_design=None,
+                        samples=0, per_design="",
                         variables=tuple(x for x in plan.variables if x != "t_stop"))
         compute = _inverse_chunk if plan.dynamics == "inverse" else _forward_chunk
         part = compute(group, start, stop, threads, designs[take])

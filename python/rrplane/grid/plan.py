@@ -102,11 +102,11 @@ class SweepPlan:
         variables, :mod:`rrplane.sweep.gradients`).
     coefficients : tuple of numpy.ndarray, optional
         A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
-    samples : int or None, optional
-        With ``t`` None: the samples of each design's move, from 0 to its end.
-    per_design : str or None, optional
-        With ``t`` None: the swept parameter that sets each design's move's end (``omega0``
-        or ``duration``, :mod:`rrplane.grid.times`).
+    samples : int, optional
+        With ``t`` None: the samples of each design's move, from 0 to its end (else 0).
+    per_design : str, optional
+        With ``t`` None (else ""): the swept parameter that sets each design's move's end
+        (``omega0`` or ``duration``, :mod:`rrplane.grid.times`).
     """
 
     dynamics: str
@@ -134,10 +134,10 @@ class SweepPlan:
     wrt: tuple[str, ...] = ()
     #: A spline law's ``(coef1, coef2)``, shared by every design (empty for other laws).
     coefficients: tuple[NDArray[np.float64], ...] = ()
-    #: With ``t`` None: the samples of each design's own move.
-    samples: int | None = None
-    #: With ``t`` None: the swept parameter that sets each design's move's end.
-    per_design: str | None = None
+    #: With ``t`` None: the samples of each design's own move (0 when ``t`` is shared).
+    samples: int = 0
+    #: With ``t`` None: the swept parameter that sets each design's end ("": ``t`` shared).
+    per_design: str = ""
 
     @property
     def n_times(self) -> int:
@@ -452,8 +452,8 @@ def make_plan(
         dynamics=dynamics, frame=frame, names=tuple(axes), values=tuple(axes.values()), base=base,
         platform_kind=platform.kind, t=t, states=states, torque=torque, options=options,
         variables=variables, threads=threads, station=station, law_kind=kind_of_law,
-        drives=has_drives, wrt=wrt_names, coefficients=coefficients, samples=samples,
-        per_design=per_design,
+        drives=has_drives, wrt=wrt_names, coefficients=coefficients, samples=samples or 0,
+        per_design=per_design or "",
     )
 
 
