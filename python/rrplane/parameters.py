@@ -36,6 +36,64 @@ DEFAULT_ACCEL_FRACTION = 1.0 / 3.0
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")
 #: The rate of a ``rotating`` platform given no ``omega`` (rad/s).
 ROTATING_OMEGA = 1.0
+#: A platform kind's own defaults where they differ from the table's ``default`` column:
+#: ``{kind: {name: value}}``, the value a number, ``REQUIRED`` (the kind needs the parameter)
+#: or a text saying how it is derived. :func:`rrplane.model.build.make_platform` follows them
+#: (a test checks it), and the options' help and ``docs/parameters.md`` state them.
+REQUIRED = "required"
+KIND_DEFAULTS: dict[str, dict[str, float | str]] = {
+    "rotating": {"omega": ROTATING_OMEGA},
+    "spin-up": {"omega": REQUIRED, "spin_duration": REQUIRED},
+    "station": {"radius": "from altitude"},
+    "free": {"inertia": REQUIRED},
+}
+
+
+def format_default(value: float | str) -> str:
+    """A default as the help and the parameter reference print it: the shortest form that
+    reads back as the same float (``1``, ``0.3333333333333333``, ``3.986004418e+14``), or the
+    text of a name or a rule.
+
+    Parameters
+    ----------
+    value : float or str
+        The default.
+
+    Returns
+    -------
+    str
+        Its text.
+    """
+    if isinstance(value, str):
+        return value
+    for digits in range(6, 18):
+        text = f"{value:.{digits}g}"
+        if float(text) == value:
+            return text
+    return repr(value)  # pragma: no cover (17 digits always round-trip)
+
+
+def describe_default(name: str) -> str:
+    """The default of a parameter with its platform kinds' own (``0; rotating: 1; spin-up:
+    required``), or ``""`` for a derived one.
+
+    Parameters
+    ----------
+    name : str
+        A row of the table.
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    row = BY_NAME[name]
+    if row.default is None:
+        return ""
+    parts = [format_default(row.default)]
+    parts += [f"{kind}: {format_default(own[name])}" for kind, own in KIND_DEFAULTS.items()
+              if name in own]
+    return "; ".join(parts)
 
 
 @dataclass(frozen=True)
@@ -341,8 +399,7 @@ def markdown_table() -> str:
     section = {"arm": "[arm]", "platform": "[platform]", "motion": "[motion]",
                "drive": "[drives]", "tracking": "[forward]"}
     for p in PARAMETERS:
-        default = ("derived" if p.default is None else p.default if isinstance(p.default, str)
-                   else f"{p.default:g}")
+        default = describe_default(p.name) or "derived"
         if p.choices:
             default += " (one of " + ", ".join(f"`{c}`" for c in p.choices) + ")"
         lines.append(

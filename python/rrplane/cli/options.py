@@ -85,9 +85,8 @@ steps = _integer(1, "fewer than 1 step")
 def _help(name: str) -> str:
     """The help text of a parameter's option, from the parameter table."""
     row = parameters.BY_NAME[name]
-    default = ("" if row.default is None else f"; default {row.default}"
-               if isinstance(row.default, str) else f"; default {row.default:g}")
-    return f"{row.description} ({row.unit}{default})"
+    default = parameters.describe_default(name)
+    return f"{row.description} ({row.unit}{'; default ' + default if default else ''})"
 
 
 def add_arm_options(p: argparse.ArgumentParser) -> None:

@@ -106,15 +106,15 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
     """The shortest duration of a move that both drive trains allow.
 
     For each design the law keeps its amplitudes, profile and start pose; its duration (a
-    :class:`~rrplane.PointToPoint`'s ``duration``, a :class:`~rrplane.Cycloidal`'s period
-    ``2 pi / omega0``) is the shortest for which both motors stay within ``torque_max`` (peak
-    ``|tau|``), ``speed_max`` (peak ``|w|``) and ``torque_rms_max`` (RMS of ``tau`` over the
-    move), ``tau`` and ``w`` as :func:`rrplane.inverse_dynamics` gives them with the drives
-    (docs/theory.md §15.4), at ``samples`` equally spaced points of the move. The search
-    (docs/theory.md §15.7) starts at the law's own duration, brackets on a geometric grid of
-    durations (ratio ``2^(1/4)``) and refines with the Illinois root finder on the log of the
-    margin, bounded by ``max_iter`` iterations; it runs in the Rust core over all designs and
-    answers Ctrl-C.
+    :class:`~rrplane.PointToPoint`'s or :class:`~rrplane.SplineLaw`'s ``duration``, a
+    :class:`~rrplane.Cycloidal`'s period ``2 pi / omega0``) is the shortest for which both
+    motors stay within ``torque_max`` (peak ``|tau|``), ``speed_max`` (peak ``|w|``) and
+    ``torque_rms_max`` (RMS of ``tau`` over the move), ``tau`` and ``w`` as
+    :func:`rrplane.inverse_dynamics` gives them with the drives (docs/theory.md §15.4), at
+    ``samples`` equally spaced points of the move. The search (docs/theory.md §15.7) starts at
+    the law's own duration, brackets on a geometric grid of durations (ratio ``2^(1/4)``) and
+    refines with the Illinois root finder on the log of the margin, bounded by ``max_iter``
+    iterations; it runs in the Rust core over all designs and answers Ctrl-C.
 
     Parameters
     ----------
@@ -123,8 +123,9 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
     platform : Platform
         A platform of constant rate: fixed, rotating, station, or general with
         ``omega_dot = 0`` and ``spin_duration = 0``.
-    law : Cycloidal or PointToPoint
-        The move; its own duration is the search's start.
+    law : Cycloidal, PointToPoint or SplineLaw
+        The move; its own duration is the search's start (a SplineLaw keeps its
+        coefficients, so its path is the same, only faster or slower).
     drives : tuple of Drive, optional
         The two drives (default: the arm's, ``Arm(..., drives=...)``).
     samples : int, optional
@@ -158,8 +159,8 @@ def min_duration(arm: Arm, platform: Platform, law: Law, *,
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform",
                              name="platform", value=platform)
     if not isinstance(law, LAWS):
-        raise ParameterError(f"law = {law!r}: min_duration sizes a rrplane.PointToPoint or "
-                             "rrplane.Cycloidal law", name="law", value=law)
+        raise ParameterError(f"law = {law!r}: min_duration sizes a rrplane.PointToPoint, "
+                             "rrplane.SplineLaw or rrplane.Cycloidal law", name="law", value=law)
     pair = as_drives(drives) if drives is not None else arm.drives
     if pair is None:
         raise ParameterError("drives = None: min_duration needs the drive trains (drives= or "
