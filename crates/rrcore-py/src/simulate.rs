@@ -7,7 +7,7 @@ use crate::columns::{ARM, PLATFORM};
 use crate::free::DriveArrays;
 use pyo3::intern;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyFloat, PyInt, PyList, PySlice, PyTuple, PyType};
+use pyo3::types::{PySlice, PyType};
 
 /// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
 /// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,

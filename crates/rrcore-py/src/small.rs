@@ -18,7 +18,7 @@ use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBool, PyDict, PyString, PyTuple, PyType};
+use pyo3::types::{PyBool, PyDict, PyTuple, PyType};
 use rrcore::batch::{self, Batch, Frame, InverseOut, MotionBatch};
 
 /// The fields this path knows, per schema, in the order [`OneDesign`] holds them (its `arm`,
