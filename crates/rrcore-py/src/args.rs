@@ -2,7 +2,6 @@
 //! frame), converted by hand so that a wrong type is a ParameterError naming the argument.
 
 use crate::errors::param_err;
-use crate::MAX_THREADS;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -26,6 +25,10 @@ pub fn count_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<u
     }
     v.extract::<usize>().map_err(|_| bad())
 }
+
+/// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
+/// this only cost memory and start-up time on any machine rrplane targets.
+pub const MAX_THREADS: usize = 256;
 
 /// `threads=`: None, or an integer in `1 ..= MAX_THREADS`.
 pub fn threads_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {

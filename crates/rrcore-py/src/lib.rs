@@ -42,6 +42,7 @@ mod spline;
 
 use args::{
     array_arg, bool_arg, count_arg, float_arg, frame_of, str_arg, threads_arg, times, times_arg,
+    MAX_THREADS,
 };
 use rrcore::error::Stop;
 use run::{guarded, run, run_here, run_sized, slices, writers, zeros, INLINE_WORK};
@@ -65,10 +66,6 @@ use rrcore::batch::{
     self, Batch, Frame, FreeColumns, FreeInverseOut, InverseOut, LoadsOut, MotionBatch,
     PlatformTorqueColumns, LOAD_NAMES, TERM_NAMES,
 };
-
-/// Largest `threads=` accepted (exported as `rrplane._core.MAX_THREADS`): more threads than
-/// this only cost memory and start-up time on any machine rrplane targets.
-pub const MAX_THREADS: usize = 256;
 
 /// Reads the columns and times of a batch call, checks every input (before anything is
 /// allocated) and hands the batch to `f`: the one place where inverse_dynamics and
