@@ -158,7 +158,7 @@ def test_friction_alone_exceeding_the_torque_limit_is_refused() -> None:
     ("free", "free platform"),
     ("spin-up", "spin_duration"),
     ("omega_dot", "omega_dot"),
-    ("states", "PointToPoint or rrplane.Cycloidal"),
+    ("states", "PointToPoint, rrplane.SplineLaw or rrplane.Cycloidal"),
     ("still", "no limit binds"),
     ("samples", "samples"),
 ])

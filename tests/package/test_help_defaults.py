@@ -15,6 +15,7 @@ restated), and :func:`make_platform`'s platforms.
 from __future__ import annotations
 
 import argparse
+import copy
 import inspect
 import re
 
@@ -74,10 +75,17 @@ def _table_row(dest: str) -> parameters.Parameter | None:
 
 def test_every_stated_default_is_the_default() -> None:
     checked = 0
+    from rrplane.cli import size
+
     for command, parser in _subparsers().items():
         for action in parser._actions:
             if not action.help or action.help is argparse.SUPPRESS:
                 continue
+            if command == "size" and action.dest in size._DESIGN_DEFAULTS:
+                # size sets its design options' defaults to None, to tell a given option from
+                # a default next to --config; what it applies otherwise is the parser's own
+                action = copy.copy(action)
+                action.default = size._DESIGN_DEFAULTS[action.dest]
             help_text = " ".join(action.help.split())
             where = f"rrplane {command} {'/'.join(action.option_strings)}"
             if action.dest == "platform" and command != "equations":
