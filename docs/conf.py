@@ -7,7 +7,10 @@ Build it with (from the repository root)::
 The API reference is written from the packages' public names at build time
 (``_ext/apigen.py``), the command-line reference from the argparse parser
 (``rrplane.cli.build_parser``, by sphinx-argparse), and the gallery runs the scripts of
-``examples/gallery`` (sphinx-gallery). Every public docstring is validated by numpydoc
+``examples/gallery`` (sphinx-gallery). The formulas render offline: MathJax is copied into
+the site from the docs extra's ``django-static-mathjax`` (``_ext/offline_math.py``), and the
+citations "docs/theory.md §N" become links to the theory page's sections
+(``_ext/theorylinks.py``). Every public docstring is validated by numpydoc
 (``numpydoc_validation_checks`` below); with ``-W`` a missing or malformed one fails the build.
 """
 
@@ -30,13 +33,14 @@ version = release
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
-    "sphinx.ext.mathjax",
+    "offline_math",  # sphinx.ext.mathjax with MathJax served from the site (offline)
     "matplotlib.sphinxext.plot_directive",
     "numpydoc",
     "myst_parser",
     "sphinxarg.ext",
     "sphinx_gallery.gen_gallery",
     "apigen",
+    "theorylinks",  # "docs/theory.md §15.4" in docstrings and pages: a link to the section
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}

@@ -4,13 +4,17 @@ When the configuration is read (``config-inited``) this extension writes
 ``api/<namespace>.rst`` for each documented namespace (:data:`NAMESPACES`): the namespace's
 docstring, then one ``autosummary`` table per kind (classes, exceptions and warnings,
 functions) with a generated page per name, and the constants with their ``#:`` comments.
-The names are the namespace's ``__all__`` or, for a module without one, the functions and
-classes defined in it and the constants assigned at its top level. A function or class is
-documented once, under the first namespace that lists it; later namespaces link to it.
+The names are :data:`PUBLIC`'s list, the namespace's ``__all__`` or, for a module without
+one, the functions and classes defined in it and the constants assigned at its top level. A
+function or class is documented once, under the first namespace that lists it; later
+namespaces link to it.
 
-It then checks that every name in the ``__all__`` of every public module of rrplane is
-documented somewhere (by identity), and emits a warning otherwise: under ``sphinx-build -W``
-a public name that the reference forgets fails the build.
+Only the public API is documented: the namespaces of :data:`NAMESPACES`, with the names of
+:data:`PUBLIC` where a namespace's ``__all__`` also serves its sibling modules (``rrplane.cli``
+exports its option helpers to its commands; the user's entry is ``main``). The extension then
+checks that every one of these names is documented somewhere (by identity), and emits a
+warning otherwise: under ``sphinx-build -W`` a public name that the reference forgets fails the
+build.
 """
 
 from __future__ import annotations
@@ -24,7 +28,9 @@ from types import ModuleType
 from typing import Any
 
 #: The documented namespaces, in the order of the reference (a name is documented under the
-#: first that lists it), with a one-line title each.
+#: first that lists it), with a one-line title each. These are the public API: what a user
+#: imports. Every other module (the layers' implementation modules, ``rrplane.parameters`` and
+#: the paper's machinery) is internal, even where it has an ``__all__`` for its siblings.
 NAMESPACES: list[tuple[str, str]] = [
     ("rrplane", "rrplane: models, dynamics, simulation, sweeps, errors"),
     ("rrplane.model", "rrplane.model: the model objects (arm, platform, laws, drives, torque "
@@ -34,22 +40,27 @@ NAMESPACES: list[tuple[str, str]] = [
     ("rrplane.design", "rrplane.design: sizing, optimal motions, identification"),
     ("rrplane.grid", "rrplane.grid: sweeps, stores, configurations"),
     ("rrplane.plot", "rrplane.plot: figures"),
-    ("rrplane.parameters", "rrplane.parameters: the parameter table"),
     ("rrplane.errors", "rrplane.errors: the exceptions"),
     ("rrplane.paper.presets", "rrplane.paper.presets: the paper's parameters"),
     ("rrplane.paper", "rrplane.paper: the paper's report"),
     ("rrplane.cli", "rrplane.cli: the command line"),
     ("rrplane.symbolic", "rrplane.symbolic: equations of motion by SymPy"),
-    ("rrplane.dynamics.inverse", "rrplane.dynamics.inverse: inverse dynamics"),
-    ("rrplane.dynamics.forward", "rrplane.dynamics.forward: forward dynamics"),
-    ("rrplane.dynamics.points", "rrplane.dynamics.points: positions, velocities, "
-     "accelerations"),
-    ("rrplane.model.drive", "rrplane.model.drive: drive trains"),
-    ("rrplane.dynamics.drives", "rrplane.dynamics.drives: the drives' reductions"),
-    ("rrplane.design.sizing", "rrplane.design.sizing: the shortest move the drives allow"),
-    ("rrplane.design.identification", "rrplane.design.identification: the regressor and "
-     "identification"),
 ]
+#: The public names of the namespaces whose ``__all__`` also serves their siblings: the sweep
+#: machinery a user touches (the chunk and plan functions are what ``sweep`` runs), the
+#: report ``rrplane paper`` writes, and the command line's entry point. Other namespaces: their
+#: ``__all__`` (or, without one, what the module defines).
+PUBLIC: dict[str, list[str]] = {
+    "rrplane.grid": [
+        "ARM_NAMES", "COORD_UNITS", "DRIVE_NAMES", "DRIVE_REDUCTIONS", "FORWARD_REDUCTIONS",
+        "GRADIENT_REDUCTIONS", "GRID_NAMES", "INVERSE_REDUCTIONS", "KINDS", "PEAK_REDUCTIONS",
+        "LOAD_REDUCTIONS", "MOTION_NAMES", "PLATFORM_NAMES", "REFERENCES", "SIMULATE_OPTIONS",
+        "SIZING_REDUCTIONS", "STORE_FORMAT", "VARIABLES", "ConfigError",
+        "MissingDependencyError", "SweepConfig", "SweepStoreError", "load_config", "open_sweep",
+        "parse_config", "sweep"],
+    "rrplane.paper": ["write_report"],
+    "rrplane.cli": ["main"],
+}
 #: Modules kept only so that old imports work (none: old paths are aliases in rrplane/__init__).
 SHIMS: set[str] = set()
 
@@ -81,7 +92,10 @@ def _top_level_assignments(mod: ModuleType) -> set[str]:
 
 
 def public_names(mod: ModuleType) -> list[str]:
-    """The module's ``__all__``, or the public functions, classes and constants defined in it."""
+    """The documented names of a namespace: :data:`PUBLIC`'s list, else the module's
+    ``__all__``, else the public functions, classes and constants defined in it."""
+    if mod.__name__ in PUBLIC:
+        return list(PUBLIC[mod.__name__])
     if hasattr(mod, "__all__"):
         return [n for n in mod.__all__ if n != "__version__"]
     assigned = _top_level_assignments(mod)
@@ -203,26 +217,29 @@ def write_pages(outdir: Path) -> tuple[list[str], dict[int, str], list[str]]:
 
 
 def undocumented(documented: dict[int, str]) -> list[str]:
-    """``module.name`` of every name in a public module's ``__all__`` documented nowhere."""
-    import rrplane
-
+    """``namespace.name`` of every public name (:func:`public_names` of each namespace of
+    :data:`NAMESPACES`, and each name of its ``__all__`` that is the same object as a public
+    name elsewhere) documented nowhere."""
     found = []
-    documented_ns = {ns for ns, _ in NAMESPACES}
-    for info in pkgutil.walk_packages(rrplane.__path__, "rrplane."):
-        name = info.name
-        if name in SHIMS or any(p.startswith("_") for p in name.split(".")):
-            continue
-        mod = _module(name)
-        for attr in getattr(mod, "__all__", []):
+    for ns, _ in NAMESPACES:
+        mod = _module(ns)
+        for attr in public_names(mod):
+            if ns in PUBLIC and attr not in getattr(mod, "__all__", []):
+                found.append(f"{ns}.{attr} (apigen.PUBLIC names it; the module does not)")
+                continue
             obj = getattr(mod, attr)
-            if _kind(obj) == "Constants":
-                # A constant is a value: it counts as documented where its module is.
-                if name not in documented_ns and not any(
-                        getattr(_module(ns), attr, None) is obj for ns in documented_ns):
-                    found.append(f"{name}.{attr}")
-            elif id(obj) not in documented:
-                found.append(f"{name}.{attr}")
+            # A constant is a value: it counts as documented where its namespace is.
+            if _kind(obj) != "Constants" and id(obj) not in documented:
+                found.append(f"{ns}.{attr}")
     return found
+
+
+def internal(names: list[str]) -> list[str]:
+    """Those of ``names`` (``module.name``, as the generated pages are named) that are not a
+    public name of a documented namespace, or have a part starting with an underscore."""
+    public = {f"{ns}.{n}" for ns, _ in NAMESPACES for n in public_names(_module(ns))}
+    return [n for n in names
+            if n not in public or any(p.startswith("_") for p in n.split("."))]
 
 
 def write_api(app: Any) -> None:

@@ -9,6 +9,12 @@ reader needs: the API page of a function with its parameters, the command-line r
 every command of the parser, the theory page with its equations, and the gallery with each
 example's figure.
 
+The site is read offline: its pages load no script from the network (MathJax is served from
+the site, ``docs/_ext/offline_math.py``, and a headless Chromium typesets the theory page's
+formulas from it), the API reference has pages for the public names only
+(``docs/_ext/apigen.py``), and each citation "docs/theory.md §N" of a docstring or page is a link
+to an existing section of the theory page (``docs/_ext/theorylinks.py``).
+
 Reference: Sphinx's and numpydoc's own checks, and rrplane's parser for the list of commands.
 """
 
@@ -118,6 +124,118 @@ def test_theory_page_renders_its_equations(site: Path) -> None:
     assert 'class="math' in text  # dollarmath: $...$ and $$...$$ became math nodes
 
 
+SCRIPT_SRC = re.compile(r"<script[^>]*\bsrc=\"([^\"]*)\"")
+
+
+def test_no_page_loads_a_script_from_the_network(site: Path) -> None:
+    """Every page's scripts are the site's own files (no CDN): the formulas render offline."""
+    remote = []
+    for page in site.rglob("*.html"):
+        for src in SCRIPT_SRC.findall(page.read_text(encoding="utf-8")):
+            if re.match(r"(https?:)?//", src) or "cdn" in src or "jsdelivr" in src:
+                remote.append(f"{page.relative_to(site)}: {src}")
+    assert not remote, remote[:10]
+
+
+def test_theory_page_loads_the_local_mathjax(site: Path) -> None:
+    text = (site / "theory.html").read_text(encoding="utf-8")
+    scripts = [s for s in SCRIPT_SRC.findall(text) if "mathjax" in s.lower()]
+    assert scripts == ["_static/mathjax/tex-chtml-full.js"], scripts
+    assert (site / scripts[0]).stat().st_size > 500_000  # the component, not a stub
+    fonts = site / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2"
+    assert (fonts / "MathJax_Main-Regular.woff").is_file()
+    # an equation of docs/theory.md §2.1, as MathJax's input in a display-math element
+    assert re.search(r'<div class="math[^"]*">\s*\\\[\s*\\mathbf\{u\}_i=\\cos\\varphi_i', text)
+    size = sum(f.stat().st_size for f in (site / "_static" / "mathjax").rglob("*") if f.is_file())
+    assert size < 3_000_000  # only what the component needs
+
+
+def test_mathjax_typesets_the_theory_page_offline(site: Path) -> None:
+    """Headless Chromium opens the built page from disk: MathJax (the site's copy) typesets its
+    formulas, and the page requests nothing but local files."""
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver_path = shutil.which("chromedriver")
+    if chromium is None or driver_path is None:
+        pytest.fail("this test needs Chromium and chromedriver: sh tools/install-browser")
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = chromium
+    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                "--allow-file-access-from-files"):
+        options.add_argument(arg)
+    driver = webdriver.Chrome(options=options, service=Service(driver_path))
+    try:
+        driver.set_page_load_timeout(60)
+        driver.get((site / "theory.html").as_uri())
+        WebDriverWait(driver, 60).until(lambda d: d.execute_script(
+            "return document.querySelectorAll('mjx-container').length") > 100)
+        rendered = driver.execute_script(
+            "return document.querySelectorAll('mjx-container mjx-math').length")
+        errors = driver.execute_script(
+            "return document.querySelectorAll('mjx-merror, [data-mjx-error]').length")
+        version = driver.execute_script("return window.MathJax && MathJax.version")
+        # what the page fetched (Chromium lists network requests here, not file:// ones)
+        urls = driver.execute_script(
+            "return performance.getEntriesByType('resource').map(e => e.name)")
+    finally:
+        driver.quit()
+    assert rendered > 100
+    assert errors == 0
+    assert str(version).startswith("3."), version
+    assert all(u.startswith("file:") for u in urls), [u for u in urls if not u.startswith("file:")]
+
+
+def _generated_pages(site: Path) -> list[str]:
+    return sorted(p.stem for p in (site / "api" / "generated").glob("*.html"))
+
+
+def test_api_reference_lists_only_the_public_api(site: Path) -> None:
+    """A page per public name, none for an internal one: a name outside the documented
+    namespaces' public names (``apigen.public_names``), or with an underscore part."""
+    apigen = _apigen()
+    pages = _generated_pages(site)
+    assert apigen.internal(pages) == []
+    for name in ("rrplane.cli.add_arm_options", "rrplane.cli.build_parser",
+                 "rrplane.paper.analyse", "rrplane.grid.make_plan", "rrplane.grid.run_chunk"):
+        assert name not in pages, name
+    assert {"rrplane.cli.main", "rrplane.paper.write_report", "rrplane.grid.SweepConfig",
+            "rrplane.grid.load_config", "rrplane.sweep", "rrplane.open_sweep"} <= set(pages)
+    cli = re.sub(r"<[^>]+>", "", (site / "api" / "rrplane.cli.html").read_text())
+    assert "add_arm_options" not in cli and "main" in cli
+    # the internal checks' own test: these are flagged
+    assert apigen.internal(["rrplane.cli.add_arm_options", "rrplane.paper.sweep",
+                            "rrplane.model._checks.finite", "rrplane.sweep"]) == [
+        "rrplane.cli.add_arm_options", "rrplane.paper.sweep", "rrplane.model._checks.finite"]
+
+
+THEORY_LINK = re.compile(r'<a class="[^"]*theory-ref[^"]*" href="([^"#]*)#([^"]+)"[^>]*>'
+                         r"(.*?)</a>", re.S)
+
+
+def test_theory_citations_are_links_to_its_sections(site: Path) -> None:
+    """"docs/theory.md §N" in docstrings and pages links to the section's heading; every such
+    link, site-wide, points at an anchor the theory page has."""
+    ids = set(re.findall(r'id="([^"]+)"', (site / "theory.html").read_text(encoding="utf-8")))
+    arm = (site / "api" / "generated" / "rrplane.Arm.html").read_text(encoding="utf-8")
+    links = THEORY_LINK.findall(arm)  # the docstring of rrplane.Arm cites §15 and §3.1
+    assert ("../../theory.html", "31-inertia-coefficients", "docs/theory.md §3.1") in links, links
+    assert any(a == "15-drive-trains" for _, a, _ in links), links
+    # "docs/theory.md §6.3, §7.2, §9.3" (a guide page): each section is a link
+    validation = THEORY_LINK.findall((site / "validation.html").read_text(encoding="utf-8"))
+    assert [(a, t) for _, a, t in validation[:3]] == [
+        ("63-the-closed-form", "docs/theory.md §6.3"), ("72-generalized-inertial-forces", "§7.2"),
+        ("93-the-jacobi-integral", "§9.3")], validation[:3]
+    count = 0
+    for page in site.rglob("*.html"):
+        for href, anchor, _ in THEORY_LINK.findall(page.read_text(encoding="utf-8")):
+            count += 1
+            assert href.endswith("theory.html") and anchor in ids, (page, href, anchor)
+    assert count > 50
+
+
 def test_gallery_examples_ran_and_drew(site: Path) -> None:
     scripts = sorted((ROOT / "examples" / "gallery").glob("plot_*.py"))
     assert len(scripts) >= 10
@@ -200,14 +318,19 @@ def test_a_malformed_docstring_fails_the_build(tmp_path: Path) -> None:
     assert good.returncode == 0, good.stderr
 
 
-def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
-    """docs/_ext/apigen.py: every name of a public module's ``__all__`` is on a page, and the
-    check does flag names when nothing is documented."""
+def _apigen():
     sys.path.insert(0, str(ROOT / "docs" / "_ext"))
     try:
         import apigen
     finally:
         sys.path.remove(str(ROOT / "docs" / "_ext"))
+    return apigen
+
+
+def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
+    """docs/_ext/apigen.py: every public name is on a page, no internal one is, and the check
+    does flag names when nothing is documented."""
+    apigen = _apigen()
     pages, documented, missing = apigen.write_pages(tmp_path)
     assert not missing, missing  # every public constant has its #: comment
     assert apigen.undocumented(documented) == []
@@ -216,3 +339,7 @@ def test_the_api_reference_covers_every_public_name(tmp_path: Path) -> None:
     assert {"rrplane", "rrplane.plot", "rrplane.grid", "rrplane.cli"} <= set(pages)
     text = (tmp_path / "rrplane.rst").read_text()
     assert "   inverse_dynamics" in text and ".. py:data:: MU_EARTH" in text
+    listed = [f"{page}.{name}" for page in pages
+              for name in re.findall(r"^   (\w+)$", (tmp_path / f"{page}.rst").read_text(), re.M)]
+    assert "rrplane.cli.main" in listed and apigen.internal(listed) == []
+    assert "rrplane.cli.add_arm_options" not in listed
