@@ -36,11 +36,12 @@ DEFAULT_ACCEL_FRACTION = 1.0 / 3.0
 PLATFORM_KINDS: tuple[str, ...] = ("fixed", "rotating", "spin-up", "station", "general", "free")
 #: The rate of a ``rotating`` platform given no ``omega`` (rad/s).
 ROTATING_OMEGA = 1.0
+#: The default of a parameter a platform kind needs given (a value of :data:`KIND_DEFAULTS`).
+REQUIRED = "required"
 #: A platform kind's own defaults where they differ from the table's ``default`` column:
 #: ``{kind: {name: value}}``, the value a number, ``REQUIRED`` (the kind needs the parameter)
 #: or a text saying how it is derived. :func:`rrplane.model.build.make_platform` follows them
 #: (a test checks it), and the options' help and ``docs/parameters.md`` state them.
-REQUIRED = "required"
 KIND_DEFAULTS: dict[str, dict[str, float | str]] = {
     "rotating": {"omega": ROTATING_OMEGA},
     "spin-up": {"omega": REQUIRED, "spin_duration": REQUIRED},
@@ -50,9 +51,10 @@ KIND_DEFAULTS: dict[str, dict[str, float | str]] = {
 
 
 def format_default(value: float | str) -> str:
-    """A default as the help and the parameter reference print it: the shortest form that
-    reads back as the same float (``1``, ``0.3333333333333333``, ``3.986004418e+14``), or the
-    text of a name or a rule.
+    """A default as the help and the parameter reference print it.
+
+    The shortest form that reads back as the same float (``1``, ``0.3333333333333333``,
+    ``3.986004418e+14``), or the text of a name or a rule.
 
     Parameters
     ----------
@@ -74,8 +76,9 @@ def format_default(value: float | str) -> str:
 
 
 def describe_default(name: str) -> str:
-    """The default of a parameter with its platform kinds' own (``0; rotating: 1; spin-up:
-    required``), or ``""`` for a derived one.
+    """The default of a parameter with its platform kinds' own.
+
+    E.g. ``0; rotating: 1; spin-up: required``, or ``""`` for a derived one.
 
     Parameters
     ----------
