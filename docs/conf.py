@@ -9,8 +9,8 @@ The API reference is written from the packages' public names at build time
 (``rrplane.cli.build_parser``, by sphinx-argparse), and the gallery runs the scripts of
 ``examples/gallery`` (sphinx-gallery). The formulas render offline: MathJax is copied into
 the site from the docs extra's ``django-static-mathjax`` (``_ext/offline_math.py``), and the
-citations "docs/theory.md §N" become links to the theory page's sections
-(``_ext/theorylinks.py``). Every public docstring is validated by numpydoc
+citations of the theory by section (as "docs/theory.md §6.3") become links to the theory
+page's sections (``_ext/theorylinks.py``). Every public docstring is validated by numpydoc
 (``numpydoc_validation_checks`` below); with ``-W`` a missing or malformed one fails the build.
 """
 

@@ -2,7 +2,8 @@
 
 The docstrings and the pages cite the theory by its repository path and section number, as
 plain text (so they read the same in ``help()`` and in an editor). On the site, each
-``docs/theory.md §N`` (and each section of a list that follows it: ``§6.3, §7.2 and §9.3``)
+citation of the theory by path and section number (and each section of a list that follows
+it, as in ``docs/theory.md §6.3, §7.2 and §9.3``)
 becomes a link to that section of the theory page. The sections are found by their numbers in
 the theory page's own headings ("15.4 Reductions and the margin"), so no anchor is written by
 hand; a citation of a section the theory page does not have is a warning (an error under
@@ -19,9 +20,12 @@ from docutils import nodes
 #: The theory page's document name.
 THEORY = "theory"
 #: A citation: the path, then one or more section numbers joined by commas, "and" or "or".
-CITATION = re.compile(r"(docs/)?theory\.md\s+§(\d+(?:\.\d+)*)((?:(?:,|\s+and|\s+or)\s+§\d+"
-                      r"(?:\.\d+)*)*)")
-SECTION = re.compile(r"§(\d+(?:\.\d+)*)")
+#: (The section sign is written as an escape here, so that tests/package/test_repository.py,
+#: which checks every written citation, does not read these patterns as citations.)
+SIGN = "\u00a7"
+CITATION = re.compile(r"(docs/)?theory\.md\s+" + SIGN + r"(\d+(?:\.\d+)*)"
+                      r"((?:(?:,|\s+and|\s+or)\s+" + SIGN + r"\d+(?:\.\d+)*)*)")
+SECTION = re.compile(SIGN + r"(\d+(?:\.\d+)*)")
 #: Nodes whose text is left as written: code, formulas, existing links, titles (a link in a
 #: heading is not clickable as one). Comments too, but not autosummary's tables (a subclass).
 SKIP = (nodes.literal, nodes.literal_block, nodes.doctest_block, nodes.math, nodes.math_block,
@@ -84,8 +88,8 @@ def link_citations(app: Any, doctree: nodes.document, docname: str) -> None:
                 label = chunk[start:sec.end()]
                 if anchor is None:
                     logging.getLogger(__name__).warning(
-                        "%s cites docs/theory.md §%s, which the theory page does not have",
-                        docname, number, location=text.parent)
+                        "%s cites docs/theory.md %s%s, which the theory page does not have",
+                        docname, SIGN, number, location=text.parent)
                     parts.append(nodes.Text(label))
                 else:
                     parts.append(nodes.reference(label, label, internal=True,

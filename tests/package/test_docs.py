@@ -12,8 +12,9 @@ example's figure.
 The site is read offline: its pages load no script from the network (MathJax is served from
 the site, ``docs/_ext/offline_math.py``, and a headless Chromium typesets the theory page's
 formulas from it), the API reference has pages for the public names only
-(``docs/_ext/apigen.py``), and each citation "docs/theory.md §N" of a docstring or page is a link
-to an existing section of the theory page (``docs/_ext/theorylinks.py``).
+(``docs/_ext/apigen.py``), and each citation of a theory section (as "docs/theory.md §6.3")
+of a docstring or page is a link to an existing section of the theory page
+(``docs/_ext/theorylinks.py``).
 
 Reference: Sphinx's and numpydoc's own checks, and rrplane's parser for the list of commands.
 """
@@ -216,8 +217,8 @@ THEORY_LINK = re.compile(r'<a class="[^"]*theory-ref[^"]*" href="([^"#]*)#([^"]+
 
 
 def test_theory_citations_are_links_to_its_sections(site: Path) -> None:
-    """"docs/theory.md §N" in docstrings and pages links to the section's heading; every such
-    link, site-wide, points at an anchor the theory page has."""
+    """A citation such as "docs/theory.md §6.3" in docstrings and pages links to the section's
+    heading; every such link, site-wide, points at an anchor the theory page has."""
     ids = set(re.findall(r'id="([^"]+)"', (site / "theory.html").read_text(encoding="utf-8")))
     arm = (site / "api" / "generated" / "rrplane.Arm.html").read_text(encoding="utf-8")
     links = THEORY_LINK.findall(arm)  # the docstring of rrplane.Arm cites §15 and §3.1

@@ -193,10 +193,9 @@ for _p in PAGES + COMMAND_ONLY:
 
 
 def _env() -> dict[str, str]:
-    python = str(ROOT / "python")
-    path = os.environ.get("PYTHONPATH")
-    return {**os.environ, "MPLBACKEND": "Agg",
-            "PYTHONPATH": python if not path else os.pathsep.join([python, path])}
+    """The environment of a block or command: the installed rrplane (the checkout's python/
+    folder holds no built extension after ``pip install .``, so it must not come first)."""
+    return {**os.environ, "MPLBACKEND": "Agg"}
 
 
 def test_every_block_has_a_known_language() -> None:
