@@ -233,16 +233,24 @@ def renamed(old: str, new: str, stacklevel: int = 3) -> None:
                   "release)", DeprecationWarning, stacklevel=stacklevel)
 
 
+class Default(str):
+    """A renamed keyword's default text, an object of its own: :func:`renamed_keyword` tells it
+    from the same text given by the caller by identity (Python interns short literals, so a
+    plain ``"inverse"`` default would be the very object the caller passes)."""
+
+
 def renamed_keyword(where: str, old: str, new: str, old_value: Any, new_value: Any,
                     default: Any) -> Any:
     """The value of keyword ``new`` of ``where``, given ``old_value`` of its old name ``old``.
 
     ``old_value`` None: the old keyword was not given, ``new_value`` is returned. Otherwise
     warns (DeprecationWarning, at the caller of ``where``) and returns ``old_value``; giving
-    both (``new_value`` not the ``default`` object) is a :class:`ParameterError`.
+    both (``new_value`` not the ``default`` object: a :class:`Default` for text, a float of
+    the callee's own otherwise) is a :class:`ParameterError`. A :class:`Default` comes back
+    as a plain str.
     """
     if old_value is None:
-        return new_value
+        return str(new_value) if isinstance(new_value, Default) else new_value
     if new_value is not default:
         raise ParameterError(f"{where}: give {new}= only ({old}= is its deprecated spelling)",
                              name=old, value=old_value)

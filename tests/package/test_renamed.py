@@ -174,3 +174,25 @@ def test_old_script_path_runs_the_command() -> None:
                           timeout=120)
     assert done.returncode == 0, done.stderr
     assert "rrplane sweep" in done.stderr and "usage" in done.stdout
+
+
+def test_both_spellings_are_refused_even_when_the_new_one_is_its_default_text() -> None:
+    """An explicit new keyword equal to its default (``interpolation="linear"``) beside the
+    old one is two answers, not the old one: refused, never dropped (Python interns the
+    literal, so the default is told apart by an object of its own)."""
+    m = np.sin(T)
+    calls = [
+        lambda: rrplane.SampledTorque(T, m, -m, interpolation="linear", kind="cubic"),
+        lambda: rrplane.PlatformTorque(T, m, interpolation="linear", kind="cubic"),
+        lambda: rrplane.sweep(ARM, Platform.rotating(1.0), LAW, T, {"m2": [1.0]},
+                              dynamics="inverse", kind="forward", window=True),
+        lambda: rrplane.kinematics(ARM, Platform.rotating(1.0), LAW, T, axes="platform",
+                                   frame="inertial"),
+    ]
+    for call in calls:
+        with pytest.raises(rrplane.ParameterError, match="only"):
+            call()
+    # the defaults come back as plain text
+    assert type(rrplane.SampledTorque(T, m, -m).interpolation) is str
+    assert type(rrplane.kinematics(ARM, Platform.fixed(), LAW, T).axes) is str
+

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import FRAMES, as_choice, as_threads, renamed, renamed_keyword
+from .._params import FRAMES, Default, as_choice, as_threads, renamed, renamed_keyword
 from ..errors import ParameterError
 from ..model import Arm, Cycloidal, Platform
 from .inverse import Motion, _inputs
@@ -107,7 +107,7 @@ class Kinematics:
 
 
 #: ``axes``'s default (its identity tells a given ``axes=`` from the default).
-_PLATFORM: Literal["platform", "inertial"] = "platform"
+_PLATFORM: Literal["platform", "inertial"] = Default("platform")  # type: ignore[assignment]
 
 
 def kinematics(

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._params import check_sweep_keywords, renamed_keyword
+from .._params import Default, check_sweep_keywords, renamed_keyword
 from ..errors import ParameterError
 from ..model import Arm, JointStates, Law, Platform
 
@@ -121,7 +121,7 @@ def _in_memory_result(n: int, variables: Sequence[str]) -> dict[str, NDArray[np.
 
 
 #: ``dynamics``'s default (its identity tells a given ``dynamics=`` from the default).
-_INVERSE = "inverse"
+_INVERSE = Default("inverse")
 
 
 def sweep(

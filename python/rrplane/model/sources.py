@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._params import (
+    Default,
     Param,
     as_choice,
     as_flag,
@@ -32,7 +33,7 @@ INTERPOLATIONS: tuple[str, ...] = ("linear", "cubic")
 #: Old name of :data:`INTERPOLATIONS`.
 SAMPLED_KINDS = INTERPOLATIONS
 #: ``interpolation``'s default (its identity tells a given ``interpolation=`` from the default).
-_LINEAR = "linear"
+_LINEAR = Default("linear")
 
 
 class _Interpolated:

@@ -19,7 +19,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._io import atomic_path
-from .._params import FRAMES, as_choice, as_count, as_real, as_times, renamed_keyword
+from .._params import (
+    FRAMES,
+    Default,
+    as_choice,
+    as_count,
+    as_real,
+    as_times,
+    renamed_keyword,
+)
 from ..errors import ParameterError
 from ..model import LAWS, AngleSeries, Arm, JointStates, Law, Platform
 from . import _frames
@@ -251,7 +259,7 @@ def _prepare(arm: Arm, platform: Platform, motion: Any, t: ArrayLike | None, fra
 
 
 #: ``axes``'s default (its identity tells a given ``axes=`` from the default).
-_PLATFORM: Literal["platform", "inertial"] = "platform"
+_PLATFORM: Literal["platform", "inertial"] = Default("platform")  # type: ignore[assignment]
 
 
 @_styled
