@@ -134,12 +134,15 @@ def test_refusals_name_the_parameter() -> None:
         (dict(t=None, samples=2.5), "samples"),
         (dict(t=None, samples=10**12), "samples"),
         (dict(t=None, wrt=["duration"]), "wrt"),
+        # fixed too: the one t still stretches with it (the core's gradient would not)
+        (dict(t=None, wrt=["duration"], grid={"m2": [1.0, 2.0]}), "wrt"),
         (dict(t=np.linspace(0, 1, 5), window="yes"), "window"),
     ]
     for kw, name in cases:
         t = kw.pop("t")
+        grid = kw.pop("grid", {"duration": [1.0, 2.0]})
         with pytest.raises(rrplane.ParameterError) as info:
-            rrplane.sweep(ARM, ROT, law, t, {"duration": [1.0, 2.0]}, **kw)
+            rrplane.sweep(ARM, ROT, law, t, grid, **kw)
         assert info.value.name == name or str(info.value).startswith(name), (kw, info.value)
     with pytest.raises(rrplane.ParameterError, match="joint states need their times"):
         rrplane.sweep(ARM, ROT, law.states(np.linspace(0, 1, 5)), None, {"m2": [1.0]})

@@ -278,6 +278,9 @@ def test_drive_reductions_old_call_warns_and_agrees() -> None:
                                                           rrplane.Cycloidal(1.0, 2.0, 1.0), t))
     with pytest.raises(rrplane.ParameterError, match="expected an InverseResult"):
         rrplane.drive_reductions({"tau1": 1.0})
+    sim = rrplane.simulate(Arm(**ARM), Platform.fixed(), None, t)
+    with pytest.raises(rrplane.ParameterError, match="SimulationResult: expected an InverseResult"):
+        rrplane.drive_reductions(sim, (d1, d2))  # not read as the old call's times
 
 
 @pytest.mark.parametrize(("kw", "name", "value"), [

@@ -123,7 +123,8 @@ def drive_reductions(result: Any, drives: Any = None, series: Any = None) -> Dri
                                  "...)", name="result", value=result)
         return _reduce(result.t, result.drives,
                        {k: getattr(result, k) for k in ("tau1", "tau2", "w1", "w2")})
-    if drives is None and series is None:
+    if (drives is None and series is None) or hasattr(result, "__dataclass_fields__"):
+        # not a result with drives, nor the times of the old call (a SimulationResult, ...)
         raise ParameterError(f"result = {type(result).__name__}: expected an InverseResult of "
                              "an arm with drives (rrplane.inverse_dynamics)", name="result",
                              value=result)

@@ -123,17 +123,19 @@ def check_times(t: NDArray[np.float64] | None, samples: object, window: object, 
                      most=MAX_SAMPLES)
     assert count is not None
     name = MOVE_END_PARAMETER[law_kind]
-    if name not in axes:  # one move for every design: one shared t
-        end = float(move_ends(law_kind, np.asarray(base[name])))
-        shared = np.linspace(0.0, end, count)
-        shared.setflags(write=False)
-        return shared, None, None
+    # Swept or not, with t=None the times stretch with this parameter, which the core's
+    # gradient (at fixed times) does not follow: refused in both cases.
     names = [wrt] if isinstance(wrt, str) else list(wrt or ())
     if name in names:
         raise ParameterError(
             f"wrt: {name!r} sets each design's times with t=None, and the gradient of a "
             "reduction over a move that stretches with it is not computed; give an explicit t "
             "covering every move for the gradient at fixed times", name="wrt", value=name)
+    if name not in axes:  # one move for every design: one shared t
+        end = float(move_ends(law_kind, np.asarray(base[name])))
+        shared = np.linspace(0.0, end, count)
+        shared.setflags(write=False)
+        return shared, None, None
     return None, count, name
 
 
