@@ -392,7 +392,9 @@ def _shared_pair(name: str, value: Any) -> None:
     array would add batch axes of its own to each chunk's simulation)."""
     if value is None:
         return
-    pair = list(value) if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    listed = isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray)
+                                                  and value.ndim != 0)
+    pair = list(value) if listed else [value]
     if len(pair) != 2:
         raise ParameterError(f"simulate_options[{name!r}] = {_short(value)}: expected a pair "
                              f"(phi1, phi2) of numbers", name=name, value=value)

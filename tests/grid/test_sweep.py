@@ -441,6 +441,14 @@ def test_sweep_killed_mid_way_resumes_and_matches(tmp_path: Path,
     done = _done_count(store)
     total = 40 * 50 * 4 // 200
     assert 3 <= done < total, (done, total)
+    # the killed store opens (or, killed between a chunk's files and their digests, says so
+    # and what to do) and shows the chunks done so far
+    try:
+        partial = open_sweep(store)
+    except SweepStoreError as exc:
+        assert "was being written when the sweep stopped" in str(exc), exc
+        partial = open_sweep(store, verify=False)
+    assert partial.attrs["chunks_done"] == f"{done}/{total}"
 
     namespace: dict[str, Any] = {}
     exec(KILLED_SWEEP, namespace)  # noqa: S102 - our own code, shared with the subprocess

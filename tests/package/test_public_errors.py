@@ -162,3 +162,14 @@ def test_plots_name_their_bad_arguments(tmp_path) -> None:  # type: ignore[no-un
         plot.plot_arm(ARM, PLAT, CYC, T51, at=1.0, torques=res)  # the motion's own: fine
     finally:
         plt.close("all")
+
+
+def test_solver_options_judged_after_their_method_and_shape() -> None:
+    """Found in review: an array rtol with rk4 was numpy's ValueError (an ambiguous truth
+    value), a misspelled method with step= was called adaptive, and a 0-d q0 of a forward
+    sweep a raw TypeError (iteration over a 0-d array)."""
+    _refused("rtol", rp.simulate, ARM, PLAT, None, T51, method="rk4", rtol=np.array([1e-6, 1e-6]))
+    _refused("method", rp.simulate, ARM, PLAT, None, T51, method="RK4", step=0.01)
+    law = rp.PointToPoint(1.0, -0.5, 1.0)
+    _refused("q0", rp.sweep, ARM, PLAT, law, T51, {"m2": [1.0]}, dynamics="forward",
+             torque=rp.Feedforward(law), simulate_options={"q0": np.array(1.0)})

@@ -17,6 +17,7 @@ from .._params import (
     METHODS,
     Param,
     as_array,
+    as_choice,
     as_count,
     as_param,
     as_real,
@@ -385,6 +386,8 @@ def _refuse_unused(method: Any, rtol: Any, atol: Any, step: Any, max_step: Any,
     """Refuse the solver options the chosen method would ignore (as the CLI does): ``step``
     with an adaptive method, tolerances and ``max_step`` with RK4, a step no interval of ``t``
     is long enough to use (RK4 steps at most the spacing of ``t``)."""
+    if method is not None:  # named as such before any option is judged by it
+        method = as_choice("method", method, METHODS)
     rk4 = method == "rk4"
     if step is not None and not rk4:
         raise ParameterError(f"step = {step!r}: applies to method='rk4' only (method = "
@@ -394,7 +397,8 @@ def _refuse_unused(method: Any, rtol: Any, atol: Any, step: Any, max_step: Any,
         given = {"rtol": (rtol, DEFAULT_RTOL), "atol": (atol, DEFAULT_ATOL),
                  "max_step": (max_step, None)}
         for name, (value, default) in given.items():
-            if value is not default and value != default:
+            # an array is refused by its own check (simulate_keywords), not compared here
+            if value is not default and not (np.ndim(value) == 0 and value == default):
                 raise ParameterError(f"{name} = {value!r}: applies to the adaptive methods "
                                      "(dopri5, dop853) only; method='rk4' steps by the spacing "
                                      "of t or by step", name=name, value=value)

@@ -387,6 +387,10 @@ class _Store:
                     problem = "crc32c checksum mismatch"
                 elif _linked(self.store, key):
                     place = "is a symbolic link; a store's chunk files must be its own"
+                elif not int(digests[i, column[v]]):  # the sweep stopped before its digest
+                    raise SweepStoreError(f"store {self.where}: chunk {i} of {v} was being "
+                                          "written when the sweep stopped: rerun the sweep with "
+                                          "this store, or open_sweep(..., verify=False)")
                 elif place_digest(self.meta["fingerprint"], v, i, data) \
                         != int(digests[i, column[v]]):
                     place = ("is not the file this sweep wrote there (copied or moved from "
