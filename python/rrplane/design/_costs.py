@@ -225,11 +225,14 @@ def path_ranges(law: Any, dense: Any) -> dict[str, tuple[float, float]]:
 
 
 def costs(arm: Any, platform: Any, law: Any, t: NDArray[np.float64], knots: int,
-          amp: tuple[float, float], limits: Limits | None) -> dict[str, Any]:
+          amp: tuple[float, float], limits: Limits | None,
+          series: dict[str, NDArray[np.float64]], weights: NDArray[np.float64]
+          ) -> dict[str, Any]:
     """A law's costs on the move (docs/theory.md §20.4): overshoot of phi1, phi2 and q2 (rad),
     the torque jumps at both ends (N m), peak joint speeds (rad/s), with drives the motors' peak
     speeds (rad/s) and RMS torques (N m), and with limits the largest excursion past them
-    (rad)."""
+    (rad). ``series`` are the law's torques at ``t`` (``M1 M2``, with drives ``tau1 tau2``),
+    already computed for its objective, and ``weights`` the trapezoid weights of ``t``."""
     duration = float(t[-1])
     dense_t = dense_times(duration, knots)
     dense = law.states(dense_t)
@@ -250,23 +253,19 @@ def costs(arm: Any, platform: Any, law: Any, t: NDArray[np.float64], knots: int,
     # in the same pose at the same time; motor-side torques with drives.
     drives = arm.drives is not None
     k1, k2 = ("tau1", "tau2") if drives else ("M1", "M2")
-    r = inverse_dynamics(arm, platform, law, t)
     for name, i, pose in (("jump_start", 0, (p10, p20)),
                           ("jump_end", -1, (p10 + amp[0], p20 + amp[1]))):
         rest = JointStates(np.full(1, pose[0]), np.full(1, pose[1]), np.zeros(1), np.zeros(1),
                            np.zeros(1), np.zeros(1))
         held = inverse_dynamics(arm, platform, rest, t[[i]])
-        out[name] = float(max(abs(float(getattr(r, k)[i]) - float(getattr(held, k)[0]))
+        out[name] = float(max(abs(float(series[k][i]) - float(getattr(held, k)[0]))
                               for k in (k1, k2)))
     if drives:
         rd = inverse_dynamics(arm, platform, law, dense_t)
         out["w1_peak"], out["w2_peak"] = (float(np.max(np.abs(np.asarray(w))))
                                           for w in (rd.w1, rd.w2))
-        w = np.zeros_like(t)
-        w[:-1] += np.diff(t) / 2
-        w[1:] += np.diff(t) / 2
-        out["tau1_rms"], out["tau2_rms"] = (_rms(np.asarray(x), w, duration)
-                                            for x in (r.tau1, r.tau2))
+        out["tau1_rms"], out["tau2_rms"] = (_rms(series[k], weights, duration)
+                                            for k in ("tau1", "tau2"))
     return out
 
 

@@ -452,4 +452,4 @@ def _report(name: str, p: _Problem, s: dict[str, NDArray[np.float64]], law: Any,
     return LawReport(name=name, objective=_objective_value(p, s),
                      M1_peak=float(np.max(np.abs(m1))), M2_peak=float(np.max(np.abs(m2))),
                      tau1_peak=tau[0] if tau else None, tau2_peak=tau[1] if tau else None,
-                     **costs(p.arm, p.platform, law, p.t, p.knots, p.amp, limits))
+                     **costs(p.arm, p.platform, law, p.t, p.knots, p.amp, limits, s, p.weights))
