@@ -420,10 +420,11 @@ def optimize_motion(arm: Arm, platform: Platform, A1: float, A2: float,  # noqa:
     value = _objective_value(problem, series)
     reports = {"optimal": _report("optimal", problem, series, law, limits)}
     excess = reports["optimal"].limit_excess
-    if excess is not None and excess > LIMIT_TOL:  # one admissible profile, outside
-        raise ParameterError(f"joint_limits: the one admissible profile of {knots} intervals "
-                             f"goes {excess:.3g} rad past them; widen them or give more knots",
-                             name="joint_limits", value=limits)
+    if excess is not None and excess > LIMIT_TOL:  # outside: nothing admissible was found
+        what = (f"the one admissible profile of {knots} intervals" if nv == 0
+                else "the best path the search found")
+        raise ParameterError(f"joint_limits: {what} goes {excess:.3g} rad past them; widen "
+                             "them or give more knots", name="joint_limits", value=limits)
     with warnings.catch_warnings():  # the amplitudes' UnitsWarning was given once, above
         warnings.simplefilter("ignore", UnitsWarning)
         for name in PROFILES:

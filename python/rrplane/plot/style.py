@@ -189,7 +189,10 @@ def _line_pixels(ax: Any) -> NDArray[np.float64]:
         xy = xy[np.all(np.isfinite(xy), axis=1)]
         if xy.shape[0] > 1 and str(line.get_linestyle()) not in ("None", "none", "", " "):
             seg = np.diff(xy, axis=0)
-            n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]))).astype(int)
+            # a point per pixel, at most a few axes' perimeters per segment (a huge finite
+            # value far off the axes must not ask for billions of points)
+            most = 4.0 * (ax.bbox.width + ax.bbox.height) + 1.0
+            n = np.clip(np.ceil(np.hypot(seg[:, 0], seg[:, 1])), 1.0, most).astype(int)
             s = np.concatenate([np.arange(k) / k for k in n])
             start = np.repeat(xy[:-1], n, axis=0)
             xy = np.concatenate([start + s[:, None] * np.repeat(seg, n, axis=0), xy[-1:]])
