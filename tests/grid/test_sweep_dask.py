@@ -63,6 +63,19 @@ def test_dask_result_is_identical_to_the_in_process_run(client: Client) -> None:
                                      frame="platform", reduce=["M2_rms", "net_work"]))
 
 
+def test_dask_per_design_times_are_identical_to_the_in_process_run(client: Client) -> None:
+    """t=None (each design over its own move) on a cluster: the plan without a shared t and
+    the chunks' groups of designs by their move's end travel to the workers."""
+    from rrplane import PointToPoint
+
+    move = PointToPoint(1.0, -0.8, 1.0)
+    grid = {"duration": [0.5, 1.0, 2.0], "m2": [1.0, 2.0]}
+    local = sweep(ARM, PLATFORM, move, None, grid, samples=51, chunk_size=2)
+    assert identical(sweep(ARM, PLATFORM, move, None, grid, samples=51, chunk_size=2,
+                           client=client), local)
+    assert list(local["t_stop"].values[:, 0]) == [0.5, 1.0, 2.0]
+
+
 def test_dask_gradients_are_identical_to_the_in_process_run(client: Client) -> None:
     """sweep(..., wrt=...) on worker processes: the plan with its wrt pickles, and the
     gradients (docs/theory.md §19) are the in-process bits."""
