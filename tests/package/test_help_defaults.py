@@ -75,17 +75,16 @@ def _table_row(dest: str) -> parameters.Parameter | None:
 
 def test_every_stated_default_is_the_default() -> None:
     checked = 0
-    from rrplane.cli import size
-
     for command, parser in _subparsers().items():
+        design = parser.get_default("design") or {}
         for action in parser._actions:
             if not action.help or action.help is argparse.SUPPRESS:
                 continue
-            if command == "size" and action.dest in size._DESIGN_DEFAULTS:
+            if action.dest in design:
                 # size sets its design options' defaults to None, to tell a given option from
-                # a default next to --config; what it applies otherwise is the parser's own
+                # a default next to --config; what it applies otherwise is kept beside them
                 action = copy.copy(action)
-                action.default = size._DESIGN_DEFAULTS[action.dest]
+                action.default = design[action.dest][1]
             help_text = " ".join(action.help.split())
             where = f"rrplane {command} {'/'.join(action.option_strings)}"
             if action.dest == "platform" and command != "equations":

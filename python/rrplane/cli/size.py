@@ -26,10 +26,6 @@ from .options import (
 from .output import _check_dir, _use_agg, plot_path
 from .sweep import read_config
 
-#: The options that give the design (dest -> flag), refused with --config; and their defaults.
-_DESIGN: dict[str, str] = {}
-_DESIGN_DEFAULTS: dict[str, Any] = {}
-
 
 def size(args: argparse.Namespace) -> int:
     """Print the shortest duration, the binding limit and the margins (and plot, on request)."""
@@ -39,10 +35,12 @@ def size(args: argparse.Namespace) -> int:
     law: Law
     # The design's options default to None here, so that one given with --config is seen
     # (and refused: the file gives the design) rather than dropped.
-    given = [dest for dest in _DESIGN if getattr(args, dest) is not None]
+    # (``args.design``: dest -> (flag, default) of each, kept on the parser by _add_size)
+    design: dict[str, tuple[str, Any]] = args.design
+    given = [dest for dest in design if getattr(args, dest) is not None]
     if args.config is not None:
         if given:
-            flags = ", ".join(_DESIGN[dest] for dest in given)
+            flags = ", ".join(design[dest][0] for dest in given)
             raise UsageError(f"{flags}: not with --config (the file gives the arm, platform, "
                              "motion and drives): set them in the file, or drop --config")
         cfg = read_config(args.config)
@@ -52,7 +50,7 @@ def size(args: argparse.Namespace) -> int:
                              "table, or run rrplane sweep)")
         arm, platform, law = cfg.arm, cfg.platform, cfg.motion
     else:
-        for dest, default in _DESIGN_DEFAULTS.items():
+        for dest, (_, default) in design.items():
             if getattr(args, dest) is None:
                 setattr(args, dest, default)
         arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
@@ -92,11 +90,11 @@ def _add_size(sub: Any) -> None:
     add_platform_options(p)
     add_law_options(p)
     add_arm_options(p)
-    for action in p._actions:
-        if action.option_strings and action.dest != "help":
-            _DESIGN.setdefault(action.dest, action.option_strings[0])
-            _DESIGN_DEFAULTS.setdefault(action.dest, action.default)
-    p.set_defaults(**dict.fromkeys(_DESIGN))
+    # The options that give the design (refused with --config) default to None, with their own
+    # defaults kept beside them for size() to apply: the parser carries both.
+    design = {a.dest: (a.option_strings[0], a.default) for a in p._actions
+              if a.option_strings and a.dest != "help"}
+    p.set_defaults(design=design, **dict.fromkeys(design))
     g = p.add_argument_group("sizing")
     g.add_argument("--config", metavar="TOML",
                    help="read [arm], [platform], [motion] and [drives] from a TOML file "
