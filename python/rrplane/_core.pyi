@@ -5,7 +5,7 @@ against the built module. Arrays are 1-D, contiguous float64 of length 1 (shared
 per design).
 """
 
-from typing import Any, Final
+from typing import Any, Final, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -154,6 +154,7 @@ class TorqueColumns:
                  t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ...,
                  kp: _Array | None = ..., kd: _Array | None = ...) -> None: ...
 
+@overload
 def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      motion: _Laws | StateColumns, t: _Array,
                      frame: str | None = None, terms: bool | None = None,
@@ -161,6 +162,11 @@ def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
                      loads: bool | None = None,
                      drives: dict[str, _Array] | None = None,
                      out: tuple[_Array, _Array] | None = None) -> dict[str, _Array]: ...
+@overload
+def inverse_dynamics(n: None, arm: Any, platform: Any, motion: Any, t: Any,
+                     frame: Any = None, terms: Any = None, threads: Any = None,
+                     loads: Any = None, drives: Any = None,
+                     out: Any = None) -> Any | None: ...
 def reduce_drives(t: _Array, drives: dict[str, _Array], tau1: _Array, tau2: _Array,
                   w1: _Array, w2: _Array) -> dict[str, _Array]: ...
 def reduce_series(t: _Array, m1: _Array, m2: _Array, dphi1: _Array, dphi2: _Array, *,
@@ -174,19 +180,19 @@ def joint_states(n: int, motion: _Laws | StateColumns,
 def validate(n: int, arm: ArmColumns | None = None, platform: PlatformColumns | None = None,
              motion: _Laws | None = None,
              drives: dict[str, _Array] | None = None) -> None: ...
-def simulate(n: int, arm: ArmColumns, platform: PlatformColumns, torque_kind: str,
-             torque: TorqueColumns, initial: InitialColumns, t: _Array, *,
+def simulate(n: int | None, arm: Any, platform: Any, torque_kind: str | None,
+             torque: Any, initial: Any, t: Any, *,
              method: str | None = None, rtol: float | None = None, atol: float | None = None,
              step: float | None = None, max_step: float | None = None,
              min_step: float | None = None, max_steps: int | None = None,
              cubic: bool | None = None, feedforward: bool | None = None,
              threads: int | None = None, free: bool | None = None,
-             model_free: bool | None = None, platform_torque: _Array | None = None,
+             model_free: bool | None = None, platform_torque: Any = None,
              platform_torque_t: _Array | None = None,
              platform_torque_cubic: bool | None = None,
              output_every: int | None = None,
              drives: dict[str, _Array] | None = None,
-             out: list[_Array] | None = None) -> dict[str, Any]: ...
+             out: Any = None) -> Any: ...
 def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
                  t: _Array, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,
@@ -219,17 +225,10 @@ class OneDesign:
 
 def one_design(group: ArmColumns | PlatformColumns | LawColumns | PointToPointColumns
                ) -> OneDesign | None: ...
-def inverse_one(arm: OneDesign, platform: OneDesign, motion: OneDesign, t: _Array,
-                out: tuple[_Array, _Array] | None = None) -> tuple[_Array, _Array] | None: ...
-def register_inverse(arm: type, platform: type, laws: tuple[type, type], result: type,
-                     template: dict[str, Any]) -> None: ...
-def inverse_fast(arm: Any, platform: Any, motion: Any, t: Any, frame: Any, threads: Any,
-                 loads: Any, platform_torque: Any, wrt: Any, out: Any) -> Any | None: ...
+def register_inverse(arm: type, platform: type, laws: tuple[type, type],
+                     one_design: Any, result: type, template: dict[str, Any]) -> None: ...
 def detached_runs() -> int: ...
 def register_simulate(result: type, template: dict[str, Any]) -> None: ...
-def simulate_fast(arm: Any, platform: Any, torque: Any, t: Any, q0: Any, dq0: Any, method: Any,
-                  rtol: Any, atol: Any, step: Any, max_step: Any, max_steps: Any, threads: Any,
-                  output_every: Any, platform_torque: Any, out: Any) -> Any | None: ...
 def spline_basis(knots: int, tau: _Array) -> list[_Array]: ...
 def regressor(n: int, arm: ArmColumns, platform: PlatformColumns,
               motion: _Laws | StateColumns, t: _Array,

@@ -591,6 +591,9 @@ def test_fuzzed_core_calls_give_a_finite_result_or_an_rrplane_error(
             out = call()
         except (RrplaneError, MemoryError):
             continue
+        if out is None:  # n None: the small path's step, given no model objects, declines
+            assert n is None and name == "inverse"
+            continue
         arrays = list(out.values()) if isinstance(out, dict) else list(out)
         for a in arrays:
             if name == "reduce":

@@ -3,12 +3,12 @@
 //! the bias forces and the energies.
 
 use crate::args::{count_arg, frame_of, threads_arg};
-use crate::run::{guarded, run_sized, slices, writers, zeros};
-use crate::with_batch;
+use crate::inverse::batch_series;
+use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::accessors::{accessors_until, ACCESSOR_NAMES};
-use rrcore::batch::kinematics::{kinematics_until, KINEMATICS_NAMES, OUTPUTS};
+use rrcore::batch::kinematics::{kinematics_until, KINEMATICS_NAMES};
 use rrcore::batch::Frame;
 
 /// Kinematics of a batch: a dict of flat arrays of `n * len(t)` values, `A.x`, `A.y`, `A.vx`,
@@ -31,28 +31,20 @@ pub fn kinematics<'py>(
         let n = count_arg(py, "n", n)?;
         let frame = frame.map_or(Ok(Frame::Platform), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            let arrays = zeros::<f64>(
-                py,
-                OUTPUTS,
-                batch.motion.samples(),
-                "float64",
-                "the kinematics",
-            )?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                run_sized(py, batch.motion.samples(), threads, |stop| {
+        let call = (n, arm, platform, motion, t);
+        batch_series(
+            py,
+            call,
+            &KINEMATICS_NAMES,
+            false,
+            "the kinematics",
+            |batch, bufs| {
+                let len = batch.motion.samples();
+                run_sized(py, len, threads, |stop| {
                     kinematics_until(batch, frame, bufs, stop)
-                })?;
-            }
-            Ok(arrays)
-        })?;
-        let out = PyDict::new(py);
-        for (name, a) in KINEMATICS_NAMES.iter().zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        Ok(out)
+                })
+            },
+        )
     })
 }
 
@@ -72,27 +64,18 @@ pub fn dynamics_accessors<'py>(
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let threads = threads_arg(py, threads)?;
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            let arrays = zeros::<f64>(
-                py,
-                ACCESSOR_NAMES.len(),
-                batch.motion.samples(),
-                "float64",
-                "the accessors",
-            )?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
+        let call = (n, arm, platform, motion, t);
+        batch_series(
+            py,
+            call,
+            &ACCESSOR_NAMES,
+            false,
+            "the accessors",
+            |batch, bufs| {
                 let len = batch.motion.samples();
-                run_sized(py, len, threads, |stop| accessors_until(batch, bufs, stop))?;
-            }
-            Ok(arrays)
-        })?;
-        let out = PyDict::new(py);
-        for (name, a) in ACCESSOR_NAMES.iter().zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        Ok(out)
+                run_sized(py, len, threads, |stop| accessors_until(batch, bufs, stop))
+            },
+        )
     })
 }
 

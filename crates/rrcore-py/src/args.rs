@@ -238,3 +238,9 @@ pub(crate) fn plain_pair(v: &Bound<'_, PyAny>) -> Plain<[f64; 2]> {
         _ => Err(()),
     }
 }
+
+/// Registers the arguments' limits.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("MAX_THREADS", MAX_THREADS)?;
+    Ok(())
+}

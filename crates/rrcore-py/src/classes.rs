@@ -283,3 +283,19 @@ impl TorqueColumns {
         )
     }
 }
+
+/// Registers the column classes, the profiles' names and the drive trains' fields.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<ArmColumns>()?;
+    m.add_class::<PlatformColumns>()?;
+    m.add_class::<LawColumns>()?;
+    m.add_class::<PointToPointColumns>()?;
+    m.add_class::<SplineColumns>()?;
+    m.add_class::<StateColumns>()?;
+    m.add_class::<InitialColumns>()?;
+    m.add_class::<TorqueColumns>()?;
+    // The point-to-point profiles' names, in the order of their codes.
+    m.add("PROFILES", rrcore::Profile::names())?;
+    m.add("DRIVE_FIELDS", crate::columns::DRIVES.names())?;
+    Ok(())
+}

@@ -300,9 +300,12 @@ pub struct Held<'py> {
     arrays: Vec<Option<PyReadonlyArray1<'py, f64>>>,
 }
 
-impl Held<'_> {
-    /// The field `name` of the schema, if given.
-    pub fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
+impl Fields for Held<'_> {
+    fn schema(&self) -> &'static Schema {
+        self.schema
+    }
+
+    fn field(&self, name: &str) -> PyResult<Option<&[f64]>> {
         let what = self.schema.what;
         let Some(i) = self.schema.fields.iter().position(|(f, _)| *f == name) else {
             return Err(rr_err(
@@ -324,16 +327,32 @@ impl Held<'_> {
             }),
         }
     }
+}
+
+/// The fields of a group by name, and the group's conversions into rrcore's column structs,
+/// written once for every holder of a group: the arrays of a call ([`Held`]) and one design's
+/// numbers (`small::OneDesign`).
+pub trait Fields {
+    /// The group's schema.
+    fn schema(&self) -> &'static Schema;
+
+    /// The field `name` of the schema, if given.
+    fn field(&self, name: &str) -> PyResult<Option<&[f64]>>;
+
+    /// The field `name` of the schema, if given (the name of [`Fields::field`] at call sites).
+    fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
+        self.field(name)
+    }
 
     /// A required field (present by construction).
     fn need(&self, name: &str) -> PyResult<&[f64]> {
-        self.get(name)?.ok_or_else(|| {
-            let key = format!("{}.{name}", self.schema.what);
-            param_err(self.py, &key, None, format!("missing input {key}"))
+        self.field(name)?.ok_or_else(|| {
+            let key = format!("{}.{name}", self.schema().what);
+            Python::attach(|py| param_err(py, &key, None, format!("missing input {key}")))
         })
     }
 
-    pub fn arm(&self) -> PyResult<batch::ArmColumns<'_>> {
+    fn arm(&self) -> PyResult<batch::ArmColumns<'_>> {
         Ok(batch::ArmColumns {
             l1: self.need("l1")?,
             l2: self.need("l2")?,
@@ -348,17 +367,17 @@ impl Held<'_> {
     }
 
     /// The drive trains' columns (every field optional).
-    pub fn drives(&self) -> PyResult<batch::DriveColumns<'_>> {
+    fn drives(&self) -> PyResult<batch::DriveColumns<'_>> {
         let mut fields: [[Option<&[f64]>; 8]; 2] = [[None; 8]; 2];
         for (j, joint) in fields.iter_mut().enumerate() {
             for (k, f) in joint.iter_mut().enumerate() {
-                *f = self.get(self.schema.fields[8 * j + k].0)?;
+                *f = self.get(self.schema().fields[8 * j + k].0)?;
             }
         }
         Ok(batch::DriveColumns { fields })
     }
 
-    pub fn platform(&self) -> PyResult<batch::PlatformColumns<'_>> {
+    fn platform(&self) -> PyResult<batch::PlatformColumns<'_>> {
         Ok(batch::PlatformColumns {
             omega: self.need("omega")?,
             omega_dot: self.need("omega_dot")?,
@@ -372,8 +391,9 @@ impl Held<'_> {
     }
 
     /// A motion law: cycloidal, point-to-point or spline, by the group's class.
-    pub fn law(&self) -> PyResult<batch::LawColumns<'_>> {
-        if self.schema.class == SPLINE.class {
+    fn law(&self) -> PyResult<batch::LawColumns<'_>> {
+        let class = self.schema().class;
+        if class == SPLINE.class {
             return Ok(batch::LawColumns::Spline(batch::SplineColumns {
                 a1: self.need("A1")?,
                 a2: self.need("A2")?,
@@ -384,7 +404,7 @@ impl Held<'_> {
                 coef2: self.need("coef2")?,
             }));
         }
-        if self.schema.class == POINT_TO_POINT.class {
+        if class == POINT_TO_POINT.class {
             return Ok(batch::LawColumns::PointToPoint(
                 batch::PointToPointColumns {
                     a1: self.need("A1")?,
@@ -406,7 +426,7 @@ impl Held<'_> {
         }))
     }
 
-    pub fn states(&self) -> PyResult<batch::StateColumns<'_>> {
+    fn states(&self) -> PyResult<batch::StateColumns<'_>> {
         Ok(batch::StateColumns {
             phi1: self.need("phi1")?,
             phi2: self.need("phi2")?,
@@ -418,8 +438,8 @@ impl Held<'_> {
     }
 
     /// A motion: the law's columns if this is a law, else the joint states.
-    pub fn motion(&self) -> PyResult<batch::MotionColumns<'_>> {
-        if [LAW.class, POINT_TO_POINT.class, SPLINE.class].contains(&self.schema.class) {
+    fn motion(&self) -> PyResult<batch::MotionColumns<'_>> {
+        if [LAW.class, POINT_TO_POINT.class, SPLINE.class].contains(&self.schema().class) {
             Ok(match self.law()? {
                 batch::LawColumns::Cycloidal(l) => batch::MotionColumns::Cycloidal(l),
                 batch::LawColumns::PointToPoint(l) => batch::MotionColumns::PointToPoint(l),
@@ -431,7 +451,7 @@ impl Held<'_> {
     }
 
     /// `(phi, dphi)` of the initial state.
-    pub fn initial(&self) -> PyResult<(Pair<'_>, Pair<'_>)> {
+    fn initial(&self) -> PyResult<(Pair<'_>, Pair<'_>)> {
         Ok((
             [self.need("phi1")?, self.need("phi2")?],
             [self.need("dphi1")?, self.need("dphi2")?],
@@ -439,7 +459,7 @@ impl Held<'_> {
     }
 
     /// A field a torque kind needs.
-    pub fn required(&self, name: &str) -> PyResult<&[f64]> {
+    fn required(&self, name: &str) -> PyResult<&[f64]> {
         self.need(name)
     }
 }

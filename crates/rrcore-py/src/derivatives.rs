@@ -2,9 +2,10 @@
 //! (the core's dual-number pass, `rrcore::batch::derivatives`).
 
 use crate::args::{bool_arg, count_arg, frame_of, str_arg, threads_arg};
+use crate::columns::Fields;
 use crate::errors::param_err;
-use crate::run::{guarded, run_sized, slices, writers, zeros};
-use crate::with_batch;
+use crate::inverse::{batch_series, drives_arg};
+use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rrcore::batch::derivatives::inverse_derivatives_with_drives_until;
@@ -39,45 +40,26 @@ pub fn inverse_derivatives<'py>(
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
-        let drive_cols = crate::drives_arg(py, drives)?;
+        let drive_cols = drives_arg(py, drives)?;
         let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
         let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let (params, names) = params_arg(py, wrt)?;
         let outputs = output_names(with_loads, drive_cols.is_some());
         let per = outputs.len();
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            let arrays = zeros::<f64>(
-                py,
-                per * params.len(),
-                batch.motion.samples(),
-                "float64",
-                "the derivatives",
-            )?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                // A derivative sample costs a few value samples: inline below a chunk's worth.
-                let work = batch.motion.samples().saturating_mul(1 + params.len());
-                run_sized(py, work, threads, |stop| {
-                    inverse_derivatives_with_drives_until(
-                        batch,
-                        drive_cols.as_ref(),
-                        frame,
-                        &params,
-                        with_loads,
-                        bufs,
-                        stop,
-                    )
-                })?;
-            }
-            Ok(arrays)
-        })?;
-        let out = PyDict::new(py);
-        for (k, a) in arrays.into_iter().enumerate() {
-            let key = format!("{}/{}", names[k / per], outputs[k % per]);
-            out.set_item(key, a)?;
-        }
-        Ok(out)
+        let keys: Vec<String> = (0..per * params.len())
+            .map(|k| format!("{}/{}", names[k / per], outputs[k % per]))
+            .collect();
+        let call = (n, arm, platform, motion, t);
+        batch_series(py, call, &keys, false, "the derivatives", |batch, bufs| {
+            // A derivative sample costs a few value samples: inline below a chunk's worth.
+            let work = batch.motion.samples().saturating_mul(1 + params.len());
+            run_sized(py, work, threads, |stop| {
+                let drives = drive_cols.as_ref();
+                inverse_derivatives_with_drives_until(
+                    batch, drives, frame, &params, with_loads, bufs, stop,
+                )
+            })
+        })
     })
 }
 

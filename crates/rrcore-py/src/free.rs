@@ -1,7 +1,14 @@
 //! The free platform's entries (docs/theory.md §13): the platform drive's arrays and inverse
 //! dynamics with the platform turning freely.
 
-use super::*;
+use crate::args::{array_arg, bool_arg, count_arg, threads_arg};
+use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::inverse::{named, with_batch};
+use crate::run::{guarded, run, slices, writers, zeros};
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrcore::batch::{self, FreeColumns, FreeInverseOut, PlatformTorqueColumns};
 
 /// The arrays of a free platform's drive: a constant per design (`platform_torque` alone, 1
 /// or n values) or samples (`platform_torque` at the times `platform_torque_t`).
@@ -98,10 +105,12 @@ pub(crate) fn inverse_free<'py>(
             }
             Ok(arrays)
         })?;
-        let out = PyDict::new(py);
-        for (name, a) in batch::free_inverse::FREE_INVERSE_NAMES.iter().zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        Ok(out)
+        named(py, &batch::free_inverse::FREE_INVERSE_NAMES, arrays)
     })
+}
+
+/// Registers the entry.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(inverse_free, m)?)?;
+    Ok(())
 }

@@ -3,15 +3,14 @@
 
 use crate::args::{bool_arg, count_arg, frame_of, threads_arg};
 use crate::derivatives::params_arg;
-use crate::errors::to_py;
-use crate::run::{guarded, run, slices, writers, zeros};
-use crate::with_batch;
+use crate::inverse::batch_series;
+use crate::run::{guarded, run};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::reduce_grad::{
     gradients_per_direction, reduce_gradients_until, GRADIENT_REDUCTIONS, LOAD_GRADIENT_REDUCTIONS,
 };
-use rrcore::batch::{check_times, Frame};
+use rrcore::batch::Frame;
 
 /// Gradients of a batch's reductions: a dict of arrays of `n` values keyed
 /// `"<name>/<reduction>"` for every parameter name of `wrt` (a list of names from
@@ -39,28 +38,20 @@ pub fn reduce_gradients<'py>(
         let threads = threads_arg(py, threads)?;
         let (params, names) = params_arg(py, wrt)?;
         let per = gradients_per_direction(with_loads);
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
-            let arrays = zeros::<f64>(py, per * params.len(), n, "float64", "the gradients")?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                run(py, threads, |stop| {
-                    reduce_gradients_until(batch, frame, &params, with_loads, bufs, stop)
-                })?;
-            }
-            Ok(arrays)
-        })?;
         let reductions: Vec<&str> = GRADIENT_REDUCTIONS
             .iter()
             .chain(LOAD_GRADIENT_REDUCTIONS.iter())
             .copied()
             .collect();
-        let out = PyDict::new(py);
-        for (k, a) in arrays.into_iter().enumerate() {
-            out.set_item(format!("{}/{}", names[k / per], reductions[k % per]), a)?;
-        }
-        Ok(out)
+        let keys: Vec<String> = (0..per * params.len())
+            .map(|k| format!("{}/{}", names[k / per], reductions[k % per]))
+            .collect();
+        let call = (n, arm, platform, motion, t);
+        batch_series(py, call, &keys, true, "the gradients", |batch, bufs| {
+            run(py, threads, |stop| {
+                reduce_gradients_until(batch, frame, &params, with_loads, bufs, stop)
+            })
+        })
     })
 }
 

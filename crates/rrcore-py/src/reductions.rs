@@ -1,12 +1,14 @@
 //! Reductions of series computed by another pass (`rrcore::batch::reduce::reduce_series`): a sweep
 //! with drive trains reduces the joint torques that include the rotors.
 
-use super::*;
 use crate::args::{array_arg, threads_arg, times, times_arg};
-use crate::errors::{param_err, rr_err, Class};
+use crate::columns::Fields;
+use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::inverse::drives_arg;
 use crate::run::{guarded, run, slices, writers, zeros};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rrcore::batch;
 use rrcore::batch::reduce::{reduce_series as core_reduce_series, REDUCTIONS};
 
 /// The reductions `REDUCTIONS` of the series `M1`, `M2`, `dphi1`, `dphi2` (each
@@ -69,6 +71,8 @@ pub fn reduce_series<'py>(
 /// Registers the entry.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reduce_series, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce_drives, m)?)?;
+    m.add("DRIVE_REDUCTIONS", rrcore::batch::DRIVE_REDUCTIONS.to_vec())?;
     Ok(())
 }
 

@@ -2,8 +2,8 @@
 //! (rrcore::regressor, docs/theory.md §17).
 
 use crate::args::count_arg;
-use crate::run::{guarded, run_sized, slices, writers, zeros};
-use crate::with_batch;
+use crate::inverse::batch_series;
+use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::regressor::{regressor_until, REGRESSOR_NAMES};
@@ -25,20 +25,28 @@ pub fn regressor<'py>(
     guarded(py, || {
         let n = count_arg(py, "n", n)?;
         let threads = crate::args::threads_arg(py, threads)?;
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            let len = batch.motion.samples();
-            let arrays = zeros::<f64>(py, REGRESSOR_NAMES.len(), len, "float64", "the regressor")?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                run_sized(py, len, threads, |stop| regressor_until(batch, bufs, stop))?;
-            }
-            Ok(arrays)
-        })?;
-        let out = PyDict::new(py);
-        for (name, a) in REGRESSOR_NAMES.iter().zip(arrays) {
-            out.set_item(name, a)?;
-        }
-        Ok(out)
+        let call = (n, arm, platform, motion, t);
+        batch_series(
+            py,
+            call,
+            &REGRESSOR_NAMES,
+            false,
+            "the regressor",
+            |batch, bufs| {
+                let len = batch.motion.samples();
+                run_sized(py, len, threads, |stop| regressor_until(batch, bufs, stop))
+            },
+        )
     })
+}
+
+/// Registers the entry and the names of its columns and of the base parameters.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(regressor, m)?)?;
+    m.add("REGRESSOR_NAMES", REGRESSOR_NAMES.to_vec())?;
+    m.add(
+        "BASE_NAMES",
+        rrcore::algorithm::regressor::BASE_NAMES.to_vec(),
+    )?;
+    Ok(())
 }

@@ -1,13 +1,209 @@
 //! Forward dynamics from Python: `simulate`, every torque source and initial state of a batch read,
 //! validated and run with the GIL released (docs/theory.md §10).
 
-use super::*;
-use crate::args::{plain_count, plain_pair, plain_positive};
-use crate::columns::{ARM, PLATFORM};
+use crate::args::{
+    bool_arg, count_arg, float_arg, plain_count, plain_pair, plain_positive, str_arg, threads_arg,
+    times, times_arg, MAX_THREADS,
+};
+use crate::classes::{group_arg, ArmColumns, InitialColumns, PlatformColumns, TorqueColumns};
+use crate::columns::Fields;
+use crate::errors::{param_err, rr_err, to_py, Class};
 use crate::free::DriveArrays;
+use crate::inverse::drives_arg;
+use crate::out;
+use crate::run::guarded;
+use crate::run::{run_here, run_sized, slices, zeros, INLINE_WORK};
+use crate::small;
+use crate::states::six;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::intern;
+use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PySlice, PyType};
+use pyo3::types::{PyDict, PySlice, PyType};
+use rrcore::algorithm::integrate::{Tolerances, DOP853_BELOW_RTOL, MAX_STEPS};
+use rrcore::batch::simulate::{
+    self as core_sim, Method, SimBatch, SimOut, TorqueColumns as TorqueSource,
+};
+use rrcore::batch::FreeColumns;
+use rrcore::error::Stop;
+
+/// The methods by name, as `simulate(method=...)` takes them.
+const METHODS: [&str; 3] = ["rk4", "dopri5", "dop853"];
+
+/// The solver's options of a call, read once by [`Solver::read`] for both paths.
+struct Solver {
+    /// The method named, or None (the core's adaptive choice for the torque source).
+    method: Option<&'static str>,
+    tol: Tolerances,
+    /// RK4's largest step.
+    step: Option<f64>,
+    /// Write every `every`-th output time.
+    every: usize,
+}
+
+/// One option's reading: `Ok(Some(v))`; `Ok(None)`, the small path declines the value (the
+/// general path then converts or refuses it, with its message); `Err`, the general path's
+/// refusal.
+type Read<T> = PyResult<Option<T>>;
+
+impl Solver {
+    /// Reads `method rtol atol step max_step min_step max_steps output_every` (unset: the
+    /// core's defaults). `plain`: the small path's reading, which takes only the plain values
+    /// the Python layer would pass on unchanged (an exact str, float or int in its domain) and
+    /// declines anything else with `Ok(None)`.
+    #[allow(clippy::too_many_arguments)]
+    fn read<'py>(
+        py: Python<'py>,
+        plain: bool,
+        method: Option<&Bound<'py, PyAny>>,
+        rtol: Option<&Bound<'py, PyAny>>,
+        atol: Option<&Bound<'py, PyAny>>,
+        step: Option<&Bound<'py, PyAny>>,
+        max_step: Option<&Bound<'py, PyAny>>,
+        min_step: Option<&Bound<'py, PyAny>>,
+        max_steps: Option<&Bound<'py, PyAny>>,
+        output_every: Option<&Bound<'py, PyAny>>,
+    ) -> Read<Solver> {
+        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
+        // A real option: None (unset), or its value.
+        let real = |name: &str, v: Option<&Bound<'py, PyAny>>| -> Read<Option<f64>> {
+            match given(v) {
+                None => Ok(Some(None)),
+                Some(v) if plain => Ok(plain_positive(&v).ok()),
+                Some(v) => float_arg(py, name, &v).map(|x| Some(Some(x))),
+            }
+        };
+        // A count option in `1 ..= most`: None (unset), or its value.
+        let count = |name: &str, v: Option<&Bound<'py, PyAny>>, most: u64| -> Read<Option<u64>> {
+            match given(v) {
+                None => Ok(Some(None)),
+                Some(v) if plain => Ok(plain_count(&v, 1, most).ok()),
+                Some(v) => {
+                    let k = count_arg(py, name, &v)? as u64;
+                    if k == 0 || k > most {
+                        let range = if most == u64::MAX {
+                            "a positive integer".to_string()
+                        } else {
+                            format!("an integer from 1 to {most}")
+                        };
+                        return Err(param_err(
+                            py,
+                            name,
+                            Some(&v),
+                            format!("{name} = {k}: expected {range}"),
+                        ));
+                    }
+                    Ok(Some(Some(k)))
+                }
+            }
+        };
+        let method = match given(method) {
+            None => None,
+            Some(m) if plain => match METHODS.into_iter().find(|n| crate::args::is_str(&m, n)) {
+                Some(n) => Some(n),
+                None => return Ok(None),
+            },
+            Some(m) => {
+                let name = str_arg(py, "method", &m)?;
+                let Some(n) = METHODS.into_iter().find(|n| *n == name) else {
+                    return Err(param_err(
+                        py,
+                        "method",
+                        None,
+                        format!("method = {name:?}: expected 'rk4', 'dopri5' or 'dop853'"),
+                    ));
+                };
+                Some(n)
+            }
+        };
+        // The Python layer always passes these three as numbers (their defaults are numbers):
+        // None there is the caller's, which the general path refuses by name.
+        if plain && [rtol, atol, max_steps].iter().any(|v| given(*v).is_none()) {
+            return Ok(None);
+        }
+        let defaults = Tolerances::default();
+        let (Some(rtol), Some(atol), Some(step), Some(max_step), Some(min_step)) = (
+            real("rtol", rtol)?,
+            real("atol", atol)?,
+            real("step", step)?,
+            real("max_step", max_step)?,
+            // The small path is never given a least step (the Python layer's default).
+            if plain && given(min_step).is_some() {
+                None
+            } else {
+                real("min_step", min_step)?
+            },
+        ) else {
+            return Ok(None);
+        };
+        let (Some(max_steps), Some(every)) = (
+            count("max_steps", max_steps, MAX_STEPS)?,
+            count("output_every", output_every, u64::MAX)?,
+        ) else {
+            return Ok(None);
+        };
+        let Ok(every) = usize::try_from(every.unwrap_or(1)) else {
+            return Ok(None);
+        };
+        let tol = Tolerances {
+            rtol: rtol.unwrap_or(defaults.rtol),
+            atol: atol.unwrap_or(defaults.atol),
+            max_step: max_step.unwrap_or(defaults.max_step),
+            min_step: min_step.unwrap_or(defaults.min_step),
+            max_steps: max_steps.unwrap_or(defaults.max_steps),
+        };
+        Ok(Some(Solver {
+            method,
+            tol,
+            step,
+            every,
+        }))
+    }
+
+    /// The method for a torque source.
+    fn method(&self, torque: &TorqueSource<'_>) -> Method {
+        let (tol, max_steps) = (self.tol, self.tol.max_steps);
+        match self.method {
+            None => Method::adaptive(tol, torque),
+            Some("rk4") => Method::Rk4 {
+                step: self.step,
+                max_steps,
+            },
+            Some("dopri5") => Method::Dopri5(tol),
+            Some(_) => Method::Dop853(tol),
+        }
+    }
+}
+
+/// Runs the integration `job` of `n` trajectories: inline with the GIL held only when the
+/// steps are bounded small up front (RK4 on the output times, or a small max_steps); else one
+/// trajectory runs on this thread with the GIL released, polling Ctrl-C itself (an adaptive
+/// run may take many more steps than outputs, and must stay interruptible); a batch runs on
+/// the pool.
+fn integrate<T: Send>(
+    py: Python<'_>,
+    n: usize,
+    method: &Method,
+    outputs: usize,
+    threads: Option<usize>,
+    job: impl FnOnce(&Stop) -> rrcore::Result<T> + Send,
+) -> PyResult<T> {
+    let max_steps = match method {
+        Method::Rk4 { max_steps, .. } => *max_steps,
+        Method::Dopri5(tol) | Method::Dop853(tol) => tol.max_steps,
+    };
+    let steps = match method {
+        Method::Rk4 { step: None, .. } => outputs as u64,
+        _ => max_steps,
+    };
+    let work = (n as u64).saturating_mul(steps.min(max_steps));
+    let work = usize::try_from(work).unwrap_or(usize::MAX);
+    if work > INLINE_WORK && n == 1 {
+        run_here(py, job)
+    } else {
+        run_sized(py, work, threads, job)
+    }
+}
 
 /// Forward dynamics of a batch. `torque_kind` is one of zero, feedforward, sampled, tracking;
 /// `torque` (TorqueColumns) holds its columns (`law`, `arm`, `platform` of the plan; `t`, `M1`,
@@ -53,59 +249,73 @@ pub(crate) fn simulate<'py>(
     platform_torque_cubic: Option<&Bound<'py, PyAny>>,
     output_every: Option<&Bound<'py, PyAny>>,
     drives: Option<&Bound<'py, PyAny>>,
-    out: Option<Vec<Bound<'py, PyAny>>>,
-) -> PyResult<Bound<'py, PyDict>> {
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     guarded(py, || {
+        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
+        if n.is_none() {
+            // The model objects of one design: the small path, or None.
+            let plain = torque_kind.is_none()
+                && torque.is_none()
+                && [
+                    cubic,
+                    feedforward,
+                    free,
+                    model_free,
+                    platform_torque,
+                    platform_torque_t,
+                ]
+                .into_iter()
+                .chain([platform_torque_cubic, drives, out])
+                .all(|v| given(v).is_none());
+            let Some(solver) = Solver::read(
+                py,
+                true,
+                method,
+                rtol,
+                atol,
+                step,
+                max_step,
+                min_step,
+                max_steps,
+                output_every,
+            )?
+            else {
+                return Ok(py.None().into_bound(py));
+            };
+            let r = if plain {
+                small_simulate(py, arm, platform, initial, t, threads, solver)?
+            } else {
+                None
+            };
+            return Ok(r.unwrap_or_else(|| py.None().into_bound(py)));
+        }
         let drive_cols = drives_arg(py, drives)?;
         let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
         let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
-        let defaults = Tolerances::default();
-        let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
-        let real = |name: &str, v: Option<&Bound<'py, PyAny>>| {
-            given(v).map(|v| float_arg(py, name, &v)).transpose()
-        };
         let flag = |name: &str, v: Option<&Bound<'py, PyAny>>, default: bool| {
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
-        let method = given(method)
-            .map(|m| str_arg(py, "method", &m))
-            .transpose()?;
-        let every = match given(output_every) {
-            None => 1,
-            Some(v) => {
-                let k = count_arg(py, "output_every", &v)?;
-                if k == 0 {
-                    return Err(param_err(
-                        py,
-                        "output_every",
-                        Some(&v),
-                        "output_every = 0: expected a positive integer".to_string(),
-                    ));
-                }
-                k
-            }
+        let Some(solver) = Solver::read(
+            py,
+            false,
+            method,
+            rtol,
+            atol,
+            step,
+            max_step,
+            min_step,
+            max_steps,
+            output_every,
+        )?
+        else {
+            return Err(rr_err(py, Class::Internal, "the solver's options unread"));
         };
-        let rtol = real("rtol", rtol)?.unwrap_or(defaults.rtol);
-        let atol = real("atol", atol)?.unwrap_or(defaults.atol);
-        let step = real("step", step)?;
-        let max_step = real("max_step", max_step)?;
-        let min_step = real("min_step", min_step)?.unwrap_or(defaults.min_step);
-        let max_steps = match given(max_steps) {
-            None => defaults.max_steps,
-            Some(v) => {
-                let k = count_arg(py, "max_steps", &v)?;
-                if k == 0 || k as u64 > MAX_STEPS {
-                    return Err(param_err(
-                        py,
-                        "max_steps",
-                        Some(&v),
-                        format!("max_steps = {k}: expected an integer from 1 to {MAX_STEPS}"),
-                    ));
-                }
-                k as u64
-            }
-        };
+        let out: Option<Vec<Bound<'py, PyAny>>> = given(out)
+            .map(|o| o.extract())
+            .transpose()
+            .map_err(|_| param_err(py, "out", None, "out: expected a list of arrays"))?;
         let cubic = flag("cubic", cubic, false)?;
         let feedforward = flag("feedforward", feedforward, true)?;
         let is_free = flag("free", free, false)?;
@@ -166,27 +376,8 @@ pub(crate) fn simulate<'py>(
                 ));
             }
         };
-        let tol = Tolerances {
-            rtol,
-            atol,
-            max_step: max_step.unwrap_or(defaults.max_step),
-            min_step,
-            max_steps,
-        };
-        let method = match method.as_deref() {
-            None => Method::adaptive(tol, &torque),
-            Some("rk4") => Method::Rk4 { step, max_steps },
-            Some("dopri5") => Method::Dopri5(tol),
-            Some("dop853") => Method::Dop853(tol),
-            Some(other) => {
-                return Err(param_err(
-                    py,
-                    "method",
-                    None,
-                    format!("method = {other:?}: expected 'rk4', 'dopri5' or 'dop853'"),
-                ));
-            }
-        };
+        let method = solver.method(&torque);
+        let every = solver.every;
         let (q0, dq0) = initial.initial()?;
         let free = is_free.then(|| FreeColumns {
             torque: drive.columns(drive_cubic),
@@ -225,24 +416,10 @@ pub(crate) fn simulate<'py>(
                 None
             };
             let series = six(py, bufs)?;
-            // Inline with the GIL held only when the steps are bounded small up front (RK4 on
-            // the output times, or a small max_steps). Else one trajectory runs on this thread
-            // with the GIL released, polling Ctrl-C itself (an adaptive run may take many more
-            // steps than outputs, and must stay interruptible); a batch runs on the pool.
-            let steps = match &method {
-                Method::Rk4 { step: None, .. } => t.len() as u64,
-                _ => max_steps,
-            };
-            let work = (n as u64).saturating_mul(steps.min(max_steps));
-            let work = usize::try_from(work).unwrap_or(usize::MAX);
             let job = |stop: &Stop| {
                 core_sim::simulate_every(&batch, method, every, SimOut { series, platform }, stop)
             };
-            if work > INLINE_WORK && n == 1 {
-                run_here(py, job)?
-            } else {
-                run_sized(py, work, threads, job)?
-            }
+            integrate(py, n, &method, t.len(), threads, job)?
         };
         for (a, pick) in counts.iter().zip([
             (|s: &rrcore::algorithm::integrate::Stats| s.accepted) as fn(&_) -> u64,
@@ -272,180 +449,134 @@ pub(crate) fn simulate<'py>(
         out.set_item("rejected", rejected)?;
         out.set_item("evaluations", evaluations)?;
         out.set_item("method", method.name())?;
-        Ok(out)
+        Ok(out.into_any())
     })
 }
 
-/// The result class of [`simulate_fast`] and the `__dict__` of a plain result (every field in
-/// order with its default), registered by `rrplane.forward` ([`register_simulate`]).
-static SIMULATE_FAST: PyOnceLock<(Py<PyType>, Py<PyDict>)> = PyOnceLock::new();
+/// The result class of the small path and the `__dict__` of a plain result (every field in
+/// order with its default), registered by `rrplane.dynamics.forward` ([`register_simulate`]).
+static SIMULATE_RESULT: PyOnceLock<(Py<PyType>, Py<PyDict>)> = PyOnceLock::new();
 
-/// Registers `SimulationResult` and its plain `__dict__` for [`simulate_fast`].
+/// Registers `SimulationResult` and its plain `__dict__` for the small path.
 #[pyfunction]
 pub(crate) fn register_simulate(
     py: Python<'_>,
     result: Bound<'_, PyType>,
     template: Bound<'_, PyDict>,
 ) -> PyResult<()> {
-    let _ = SIMULATE_FAST.set(py, (result.unbind(), template.unbind()));
+    let _ = SIMULATE_RESULT.set(py, (result.unbind(), template.unbind()));
     Ok(())
 }
 
-/// The plain call `simulate(arm, platform, None, t, ...)` of one design under no torque as one
-/// entry: the `SimulationResult`, or None when the call is not one it takes (a torque source,
-/// `out=`, `platform_torque=`, a model object not of exactly its class or without its
-/// `OneDesign` yet, an option of another type than the plain one, ...): the caller then takes
-/// the general path. It builds the same `SimBatch` and runs the same validation and
-/// integration as the general path, so its answers are the same bits and its errors (those of
-/// the times, the tolerances' domain, the integration) the same messages.
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn simulate_fast<'py>(
+/// The first step of `simulate` given the model objects (`n` None): the plain call
+/// `simulate(arm, platform, None, t, q0, dq0, ...)` of one design under no torque, as the
+/// `SimulationResult`, or None when the call is not one it takes (a model object not of
+/// exactly its class or not one design, `initial` not a pair of plain pairs, times not a 1-D
+/// float64 array, ...): the caller then takes the general path. It builds the same
+/// `SimBatch` and runs the same validation and integration as the general path, so its
+/// answers are the same bits and its errors (those of the times, the tolerances' domain, the
+/// integration) the same messages.
+fn small_simulate<'py>(
     py: Python<'py>,
     arm: &Bound<'py, PyAny>,
     platform: &Bound<'py, PyAny>,
-    torque: &Bound<'py, PyAny>,
+    initial: &Bound<'py, PyAny>,
     t: &Bound<'py, PyAny>,
-    q0: &Bound<'py, PyAny>,
-    dq0: &Bound<'py, PyAny>,
-    method: &Bound<'py, PyAny>,
-    rtol: &Bound<'py, PyAny>,
-    atol: &Bound<'py, PyAny>,
-    step: &Bound<'py, PyAny>,
-    max_step: &Bound<'py, PyAny>,
-    max_steps: &Bound<'py, PyAny>,
-    threads: &Bound<'py, PyAny>,
-    output_every: &Bound<'py, PyAny>,
-    platform_torque: &Bound<'py, PyAny>,
-    out: &Bound<'py, PyAny>,
+    threads: Option<&Bound<'py, PyAny>>,
+    solver: Solver,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
-    guarded(py, || {
-        let (Some(models), Some((result, template))) =
-            (small::INVERSE_FAST.get(py), SIMULATE_FAST.get(py))
-        else {
-            return Ok(None);
-        };
-        if !(torque.is_none() && platform_torque.is_none() && out.is_none()) {
-            return Ok(None);
-        }
-        let Some(a) = small::held(arm, &models.arm, &ARM)? else {
-            return Ok(None);
-        };
-        let Some(p) = small::held(platform, &models.platform, &PLATFORM)? else {
-            return Ok(None);
-        };
-        let plain = (|| {
-            let method = if method.is_none() {
-                None
-            } else {
-                Some(
-                    ["rk4", "dopri5", "dop853"]
-                        .into_iter()
-                        .find(|m| crate::args::is_str(method, m))
-                        .ok_or(())?,
-                )
+    let (Some(models), Some((result, template))) = (small::models(py), SIMULATE_RESULT.get(py))
+    else {
+        return Ok(None);
+    };
+    if threads.is_some_and(|v| plain_count(v, 1, MAX_THREADS as u64).is_err()) {
+        return Ok(None);
+    }
+    let Ok((q0, dq0)) = initial.extract::<(Bound<'py, PyAny>, Bound<'py, PyAny>)>() else {
+        return Ok(None);
+    };
+    let (Ok(q0), Ok(dq0)) = (plain_pair(&q0), plain_pair(&dq0)) else {
+        return Ok(None);
+    };
+    let (q0, dq0) = (q0.unwrap_or([0.0; 2]), dq0.unwrap_or([0.0; 2]));
+    let Some(design) = models.design(arm, platform)? else {
+        return Ok(None);
+    };
+    let Some(times) = small::fast_times(t, usize::MAX) else {
+        return Ok(None);
+    };
+    // Borrowed through rust-numpy's tracking, as by the general path.
+    let Ok(times_ro) = times.try_readonly() else {
+        return Ok(None);
+    };
+    let Ok(ts) = times_ro.as_slice() else {
+        return Ok(None);
+    };
+    let torque = TorqueSource::Zero;
+    let method = solver.method(&torque);
+    let every = solver.every;
+    let (a, p) = (design.arm.get(), design.platform.get());
+    let (q1, q2, d1, d2) = ([q0[0]], [q0[1]], [dq0[0]], [dq0[1]]);
+    let batch = SimBatch {
+        n: 1,
+        arm: a.arm()?,
+        platform: p.platform()?,
+        torque,
+        q0: [&q1, &q2],
+        dq0: [&d1, &d2],
+        t: ts,
+        free: None,
+        drives: None,
+    };
+    batch.validate(&method).map_err(|e| to_py(py, e))?;
+    let len = core_sim::output_times(ts, every).len();
+    let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
+    let stats = out::fill_fresh(&arrays, |bufs| {
+        let series = six(py, bufs)?;
+        let job = |stop: &Stop| {
+            let out = SimOut {
+                series,
+                platform: None,
             };
-            // rtol and atol are never None here (their defaults are numbers).
-            let rtol = plain_positive(rtol)?.ok_or(())?;
-            let atol = plain_positive(atol)?.ok_or(())?;
-            let step = plain_positive(step)?;
-            let max_step = plain_positive(max_step)?;
-            let max_steps = plain_count(max_steps, 1, MAX_STEPS)?.ok_or(())?;
-            plain_count(threads, 1, MAX_THREADS as u64)?;
-            let every = plain_count(output_every, 1, u64::MAX)?.unwrap_or(1);
-            let every = usize::try_from(every).map_err(|_| ())?;
-            let q0 = plain_pair(q0)?.unwrap_or([0.0; 2]);
-            let dq0 = plain_pair(dq0)?.unwrap_or([0.0; 2]);
-            Ok::<_, ()>((
-                method, rtol, atol, step, max_step, max_steps, every, q0, dq0,
-            ))
-        })();
-        let Ok((method, rtol, atol, step, max_step, max_steps, every, q0, dq0)) = plain else {
-            return Ok(None);
+            core_sim::simulate_every(&batch, method, every, out, stop)
         };
-        let Some(times) = small::fast_times(t, usize::MAX) else {
-            return Ok(None);
-        };
-        // Borrowed through rust-numpy's tracking, as by the general path.
-        let Ok(times_ro) = times.try_readonly() else {
-            return Ok(None);
-        };
-        let Ok(ts) = times_ro.as_slice() else {
-            return Ok(None);
-        };
-        let defaults = Tolerances::default();
-        let tol = Tolerances {
-            rtol,
-            atol,
-            max_step: max_step.unwrap_or(defaults.max_step),
-            min_step: defaults.min_step,
-            max_steps,
-        };
-        let torque = TorqueSource::Zero;
-        let method = match method {
-            None => Method::adaptive(tol, &torque),
-            Some("rk4") => Method::Rk4 { step, max_steps },
-            Some("dopri5") => Method::Dopri5(tol),
-            Some(_) => Method::Dop853(tol),
-        };
-        let (a, p) = (a.get(), p.get());
-        let (q1, q2, d1, d2) = ([q0[0]], [q0[1]], [dq0[0]], [dq0[1]]);
-        let batch = SimBatch {
-            n: 1,
-            arm: a.arm(),
-            platform: p.platform(),
-            torque,
-            q0: [&q1, &q2],
-            dq0: [&d1, &d2],
-            t: ts,
-            free: None,
-            drives: None,
-        };
-        batch.validate(&method).map_err(|e| to_py(py, e))?;
-        let len = core_sim::output_times(ts, every).len();
-        let arrays = zeros::<f64>(py, 6, len, "float64", "the simulated series")?;
-        let steps = match &method {
-            Method::Rk4 { step: None, .. } => ts.len() as u64,
-            _ => max_steps,
-        };
-        let work = usize::try_from(steps.min(max_steps)).unwrap_or(usize::MAX);
-        let stats = out::fill_fresh(&arrays, |bufs| {
-            let series = six(py, bufs)?;
-            let job = |stop: &Stop| {
-                let out = SimOut {
-                    series,
-                    platform: None,
-                };
-                core_sim::simulate_every(&batch, method, every, out, stop)
-            };
-            // As in `simulate`: inline when bounded small, else on this thread, detached.
-            if work > INLINE_WORK {
-                run_here(py, job)
-            } else {
-                run_sized(py, work, None, job)
-            }
-        })?;
-        let Some(s) = stats.first() else {
-            return Err(rr_err(py, Class::Internal, "one step count expected"));
-        };
-        // The general path's shapes and flags: its series are views of the binding's arrays
-        // (`reshape`), its counts 0-d views of int64 copies, its times `t[::every]`.
-        let d = template.bind(py).copy()?;
-        let every_slice = PySlice::new(py, 0, isize::MAX, every as isize);
-        d.set_item(intern!(py, "t"), times.get_item(every_slice)?)?;
-        let names = core_sim::SERIES_NAMES;
-        for (name, a) in names.iter().zip(&arrays) {
-            d.set_item(*name, a.reshape([len])?)?;
-        }
-        for (name, v) in [
-            ("accepted", s.accepted),
-            ("rejected", s.rejected),
-            ("evaluations", s.evaluations),
-        ] {
-            let c = PyArray1::<i64>::from_slice(py, &[i64::try_from(v).unwrap_or(i64::MAX)]);
-            d.set_item(name, c.reshape(())?)?;
-        }
-        d.set_item(intern!(py, "method"), method.name())?;
-        small::instance(py, result.bind(py), &d).map(Some)
-    })
+        integrate(py, 1, &method, ts.len(), None, job)
+    })?;
+    let Some(s) = stats.first() else {
+        return Err(rr_err(py, Class::Internal, "one step count expected"));
+    };
+    // The general path's shapes and flags: its series are views of the binding's arrays
+    // (`reshape`), its counts 0-d views of int64 copies, its times `t[::every]`.
+    let d = template.bind(py).copy()?;
+    let every_slice = PySlice::new(py, 0, isize::MAX, every as isize);
+    d.set_item(intern!(py, "t"), times.get_item(every_slice)?)?;
+    for (name, a) in core_sim::SERIES_NAMES.iter().zip(&arrays) {
+        d.set_item(*name, a.reshape([len])?)?;
+    }
+    for (name, v) in [
+        ("accepted", s.accepted),
+        ("rejected", s.rejected),
+        ("evaluations", s.evaluations),
+    ] {
+        let c = PyArray1::<i64>::from_slice(py, &[i64::try_from(v).unwrap_or(i64::MAX)]);
+        d.set_item(name, c.reshape(())?)?;
+    }
+    d.set_item(intern!(py, "method"), method.name())?;
+    small::instance(py, result.bind(py), &d).map(Some)
+}
+
+/// Registers the entry, its result and the solver's constants.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(register_simulate, m)?)?;
+    m.add("MAX_STEPS", MAX_STEPS)?;
+    // The solver's defaults, read from the core (Python's signatures and help use these).
+    let tol = Tolerances::default();
+    // simulate's method when none is named: DOP853 below this rtol, else dopri5.
+    m.add("DOP853_BELOW_RTOL", DOP853_BELOW_RTOL)?;
+    m.add("DEFAULT_RTOL", tol.rtol)?;
+    m.add("DEFAULT_ATOL", tol.atol)?;
+    m.add("DEFAULT_MIN_STEP", tol.min_step)?;
+    m.add("DEFAULT_MAX_STEPS", tol.max_steps)?;
+    Ok(())
 }

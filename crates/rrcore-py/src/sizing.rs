@@ -2,7 +2,7 @@
 
 use crate::args::{count_arg, float_arg, threads_arg};
 use crate::classes::{group_arg, law_arg, ArmColumns, PlatformColumns};
-use crate::columns::{self, Columns};
+use crate::columns::{self, Columns, Fields};
 use crate::errors::param_err;
 use crate::run::{guarded, run, slices, writers, zeros};
 use pyo3::prelude::*;

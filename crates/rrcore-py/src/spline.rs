@@ -37,3 +37,9 @@ pub fn spline_basis<'py>(
         Ok(arrays)
     })
 }
+
+/// Registers the entry.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(spline_basis, m)?)?;
+    Ok(())
+}

@@ -30,7 +30,6 @@ from .._params import (
 )
 from ..errors import ParameterError
 from ..model import LAWS, AngleSeries, Arm, Law, Platform
-from ..model._cache import one_design
 from ..model.sources import (
     Feedforward,
     PlatformTorque,
@@ -299,20 +298,19 @@ def simulate(
     platform angle and rate and the free platform's inverse dynamics.
     """
     _refuse_unused(method, rtol, atol, step, max_step, t)
-    # The fast path of one design under no torque (rrplane._small): the binding takes the call
-    # whole when every argument is of its plain type (a new option: add it to the entry too);
-    # anything else, and the first call (which caches the OneDesigns below), the general path.
-    fast = _core.simulate_fast(arm, platform, torque, t, q0, dq0, method, rtol, atol, step,
-                               max_step, max_steps, threads, output_every, platform_torque, out)
+    # The binding's entry takes the model objects first: a plain call of one design under no
+    # torque is integrated there whole and returned as the result; anything else comes back
+    # None and takes the columns below.
+    fast = _core.simulate(None, arm, platform, None, torque, (q0, dq0), t, method=method,
+                          rtol=rtol, atol=atol, step=step, max_step=max_step,
+                          max_steps=max_steps, threads=threads, output_every=output_every,
+                          platform_torque=platform_torque, out=out)
     if fast is not None:
-        return fast  # the binding built a SimulationResult
+        return fast  # the binding built the result
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
     if not isinstance(platform, Platform):
         raise ParameterError(f"platform = {platform!r}: expected an rrplane.Platform")
-    if torque is None:
-        one_design(arm)  # cached for the fast path's next call
-        one_design(platform)
     solver = simulate_keywords(dict(method=method, rtol=rtol, atol=atol, step=step,
                                     max_step=max_step, max_steps=max_steps))
     threads = as_threads(threads)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import Any, Literal, cast
 
@@ -265,21 +264,14 @@ def inverse_dynamics(
     (:class:`Cycloidal`), and the result carries ``theta`` and ``omega`` (docs/theory.md
     §13.4). Only ``frame="inertial"`` is available there.
     """
-    # The fast paths of one design (inverse_one below): exactly the plain call, every option at
-    # its default (a new option too: add it to both tests). The binding's entry takes the
-    # call whole once the model objects hold their OneDesign; the first call (which caches
-    # them) and out= take the second; anything else the general path.
-    fast = _core.inverse_fast(arm, platform, motion, t, frame, threads, loads, platform_torque,
-                              wrt, out)
-    if fast is not None:
-        return fast  # the binding built an InverseResult
-    if (loads is False and platform_torque is None and threads is None and wrt is None
-            and type(frame) is str and frame == "inertial" and type(t) is np.ndarray
-            and type(arm) is Arm and arm.drives is None and type(platform) is Platform
-            and type(motion) in _FAST_MOTIONS and platform.kind != "free"):
-        fast = inverse_one(arm, platform, motion, t, out, _out_pair)
+    if wrt is None and platform_torque is None:
+        # The binding's entry takes the model objects first: a plain call of one design (every
+        # other option at its default, a few samples) is computed there whole and returned as
+        # the result; anything else comes back None and takes the columns below.
+        fast = _core.inverse_dynamics(None, arm, platform, motion, t, frame=frame,
+                                      threads=threads, loads=loads, out=out)
         if fast is not None:
-            return _result(t, fast[0], fast[1])
+            return fast  # the binding built the result
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
     names = as_wrt(wrt) if wrt is not None else ()
@@ -347,68 +339,14 @@ def _out_pair(out: Any, shape: tuple[int, ...]) -> tuple[NDArray[np.float64],
     return m1, m2
 
 
-#: The motions of the fast path.
-_FAST_MOTIONS = (Cycloidal, PointToPoint)  # not SplineLaw: no one-design cache
-
-
 #: The ``__dict__`` of a plain inertial result: every field with its default (``t``, ``M1``,
-#: ``M2`` replaced per call), in the order ``__init__`` sets them, so a result made from it is
-#: indistinguishable from one made by ``__init__``.
+#: ``M2`` replaced per call), in the order ``__init__`` sets them, so that the result the
+#: binding's small path makes from it is indistinguishable from one made by ``__init__``.
 _PLAIN = {f.name: None for f in fields(InverseResult)} | {"frame": "inertial"}
-_core.register_inverse(Arm, Platform, _FAST_MOTIONS, InverseResult, _PLAIN)
-
-
-def _result(t: NDArray[np.float64], m1: NDArray[np.float64],
-            m2: NDArray[np.float64]) -> InverseResult:
-    """An inertial-frame :class:`InverseResult` without terms or loads, made without the
-    dataclass's ``__init__`` (thirteen ``object.__setattr__`` calls: a third of a small call)."""
-    r = object.__new__(InverseResult)
-    object.__setattr__(r, "__dict__", {**_PLAIN, "t": t, "M1": m1, "M2": m2})
-    return r
-
-
-def inverse_one(arm: Any, platform: Any, motion: Any, t: Any, out: Any = None,
-                check_out: Callable[..., Any] | None = None,
-                ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
-    """``(M1, M2)`` of one design at the times ``t`` by the fast path, or None (take the
-    general path).
-
-    Parameters
-    ----------
-    arm, platform, motion : Arm, Platform, Cycloidal or PointToPoint
-        Model objects, already checked to be of exactly these types by the caller.
-    t : numpy.ndarray
-        The times (s); anything but a non-empty 1-D contiguous float64 array of at most
-        ``rrplane._core`` 's inline size returns None.
-    out : object, optional
-        The caller's ``out=``, checked by ``check_out(out, t.shape)`` once this path applies
-        (so that its errors are the general path's).
-    check_out : callable, optional
-        The checker of ``out`` (returns the pair of arrays).
-
-    Returns
-    -------
-    tuple of numpy.ndarray or None
-        The torques (N m), shape ``t.shape``; None when this path does not apply.
-    """
-    a = one_design(arm)
-    if a is None:
-        return None
-    p = one_design(platform)
-    if p is None:
-        return None
-    m = one_design(motion)
-    if m is None:
-        return None
-    if t.ndim != 1:
-        return None
-    pair = None
-    if out is not None:
-        if check_out is None:
-            return None
-        pair = check_out(out, t.shape)
-    r = _core.inverse_one(a, p, m, t, pair)
-    return None if r is None else (r[0], r[1])
+# The small path's model classes (exactly these; not SplineLaw, which has no one-design cache),
+# the cache's builder, called on an object's first small call, and the result.
+_core.register_inverse(Arm, Platform, (Cycloidal, PointToPoint), one_design, InverseResult,
+                       _PLAIN)
 
 
 def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: str,

@@ -71,7 +71,7 @@ def one_design(obj: Any) -> Any:
         Its parameters held in the binding (computed once and cached on ``obj``); None when
         ``obj`` is a batch (a parameter is an array), has a field the fast path does not
         know, or is not one the fast paths take (a subclass, an arm with drive trains, a free
-        platform): the binding's ``inverse_fast`` trusts a cached ``OneDesign`` on an object
+        platform): the binding's small path trusts a cached ``OneDesign`` on an object
         of exactly its class.
     """
     d = obj.__dict__

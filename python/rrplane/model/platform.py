@@ -374,7 +374,7 @@ class Platform(ModelObject):
         }
 
     def __getstate__(self) -> dict[str, Any]:
-        # Pickled and copied without the fast path's caches (rrplane._small), and with the
+        # Pickled and copied without the fast path's caches (rrplane.model._cache), and with the
         # recipe as a plain dict (a mappingproxy does not pickle).
         state = without_cache(self.__dict__)
         if isinstance(state.get("recipe"), MappingProxyType):
@@ -386,7 +386,7 @@ class Platform(ModelObject):
             state = {**state, "recipe": MappingProxyType(state["recipe"])}
         if "gradient_mu" in state:  # pickled before the rename to central_mu
             state = {("central_mu" if k == "gradient_mu" else k): v for k, v in state.items()}
-        # Called on a live object too: its caches of the old state must go (rrplane._small).
+        # Called on a live object too: its caches of the old state must go (rrplane.model._cache).
         self.__dict__.clear()
         self.__dict__.update(without_cache(state))
 

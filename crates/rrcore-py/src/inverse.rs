@@ -1,0 +1,330 @@
+//! Inverse dynamics from Python: `inverse_dynamics` (its first step the small path of one
+//! design, `small.rs`), the sweep's reductions of a batch (`reduce_inverse`), and the reading
+//! of a batch call's columns that every batch entry shares ([`with_batch`], [`batch_series`]).
+
+use crate::args::{bool_arg, count_arg, frame_of, threads_arg, times, times_arg};
+use crate::classes::{group_arg, motion_arg, ArmColumns, PlatformColumns};
+use crate::columns::{self, Columns, Fields};
+use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::out;
+use crate::run::{guarded, run, run_sized, slices, writers, zeros};
+use crate::small;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rrcore::batch::reduce;
+use rrcore::batch::{
+    self, Batch, Frame, InverseOut, LoadsOut, MotionBatch, LOAD_NAMES, TERM_NAMES,
+};
+
+/// Reads the columns and times of a batch call, checks every input (before anything is
+/// allocated) and hands the batch to `f`: the one place where inverse_dynamics and
+/// reduce_inverse build their input.
+pub(crate) fn with_batch<'py, T>(
+    py: Python<'py>,
+    n: usize,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    f: impl FnOnce(&Batch<'_>) -> PyResult<T>,
+) -> PyResult<T> {
+    let (arm, platform, motion) = (
+        group_arg::<ArmColumns>(py, arm)?.read(py)?,
+        group_arg::<PlatformColumns>(py, platform)?.read(py)?,
+        motion_arg(py, motion)?.read(py)?,
+    );
+    let t = times_arg(py, t)?;
+    let t = times(py, &t)?;
+    let batch = Batch {
+        arm: arm.arm()?,
+        platform: platform.platform()?,
+        motion: MotionBatch {
+            n,
+            motion: motion.motion()?,
+            t,
+        },
+    };
+    batch.validate().map_err(|e| to_py(py, e))?;
+    f(&batch)
+}
+
+/// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
+pub(crate) fn drives_arg(
+    py: Python<'_>,
+    drives: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Columns>> {
+    match drives.filter(|d| !d.is_none()) {
+        Some(d) => {
+            let dict = d.cast::<PyDict>().map_err(|_| {
+                param_err(
+                    py,
+                    "drives",
+                    Some(d),
+                    "drives: expected a dict of DriveColumns fields".to_string(),
+                )
+            })?;
+            Ok(Some(Columns::from_dict(py, &columns::DRIVES, Some(dict))?))
+        }
+        None => Ok(None),
+    }
+}
+
+/// The arrays named `names` of `n * len(t)` values each (or of `n` values with `per_design`)
+/// that `fill` writes for a batch call (read by [`with_batch`]), returned as a dict by name:
+/// what the batch entries (kinematics, accessors, regressor, derivatives, ...) share.
+/// `what` names the arrays in a MemoryError; `fill` gets the batch and the arrays' slices.
+/// Reductions per design (`per_design`) need two times at least, checked before anything is
+/// allocated.
+pub(crate) fn batch_series<'py, S: AsRef<str>>(
+    py: Python<'py>,
+    call: BatchCall<'_, 'py>,
+    names: &[S],
+    per_design: bool,
+    what: &str,
+    fill: impl FnOnce(&Batch<'_>, Vec<&mut [f64]>) -> PyResult<()>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (n, arm, platform, motion, t) = call;
+    let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+        let len = if per_design {
+            batch::check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
+            batch.motion.n
+        } else {
+            batch.motion.samples()
+        };
+        let arrays = zeros::<f64>(py, names.len(), len, "float64", what)?;
+        {
+            let mut w = writers(&arrays);
+            fill(batch, slices(py, &mut w)?)?;
+        }
+        Ok(arrays)
+    })?;
+    named(py, names, arrays)
+}
+
+/// A batch call's `(n, arm, platform, motion, t)`, as the entries receive them.
+pub(crate) type BatchCall<'a, 'py> = (
+    usize,
+    &'a Bound<'py, PyAny>,
+    &'a Bound<'py, PyAny>,
+    &'a Bound<'py, PyAny>,
+    &'a Bound<'py, PyAny>,
+);
+
+/// A dict of `arrays` by `names`, in order.
+pub(crate) fn named<'py, S: AsRef<str>, A: IntoPyObject<'py>>(
+    py: Python<'py>,
+    names: &[S],
+    arrays: impl IntoIterator<Item = A>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (name, a) in names.iter().zip(arrays) {
+        out.set_item(name.as_ref(), a)?;
+    }
+    Ok(out)
+}
+
+/// Motor torques of a batch: returns a dict of flat arrays of `n * len(t)` values, `M1`,
+/// `M2` and, when `terms` (platform frame), `<term>.M1`, `<term>.M2` for every term. With
+/// `loads`, also the loads on the platform `Fx`, `Fy`, `Mz`, `M0` (LOAD_NAMES) and, with
+/// `terms` in the platform frame, `<term>.Fx` ... `<term>.M0`.
+/// `arm`, `platform`: ArmColumns, PlatformColumns; `motion`: LawColumns or StateColumns.
+/// `out=(M1, M2)`: two 1-D, C-contiguous, writeable float64 arrays of `n * len(t)` values to
+/// fill instead of fresh ones (returned under `M1`, `M2`).
+///
+/// With `n` None, `arm`, `platform` and `motion` are the model objects (`rrplane.Arm`, ...)
+/// of a call of one design, and the entry's first step is the small path (`small::inverse`):
+/// it returns the `InverseResult` of a plain call, or None for any other (the caller then
+/// converts the objects to columns and calls again with `n`).
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
+    loads=None, drives=None, out=None))]
+#[allow(clippy::too_many_arguments)]
+fn inverse_dynamics<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    terms: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
+    drives: Option<&Bound<'py, PyAny>>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guarded(py, || {
+        if n.is_none() {
+            // `loads` as the Python layer passes it (exactly False); `terms` and `drives` it
+            // does not pass.
+            let plain = small::off(terms, false)
+                && small::off(loads, true)
+                && threads.is_none_or(|v| v.is_none())
+                && drives.is_none_or(|v| v.is_none())
+                && out.is_none_or(|v| v.is_none());
+            let r = small::inverse(py, arm, platform, motion, t, frame, plain)?;
+            return Ok(r.unwrap_or_else(|| py.None().into_bound(py)));
+        }
+        let n = count_arg(py, "n", n)?;
+        let out: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)> = out
+            .filter(|o| !o.is_none())
+            .map(|o| o.extract())
+            .transpose()
+            .map_err(|_| param_err(py, "out", None, "out: expected a pair of arrays (M1, M2)"))?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let drive_cols = drives_arg(py, drives)?;
+        let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
+        let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
+        let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
+        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let threads = threads_arg(py, threads)?;
+        let terms = terms && frame == Frame::Platform;
+        // Output names, in the order of the buffers.
+        let mut names: Vec<String> = vec!["M1".into(), "M2".into()];
+        if terms {
+            for t in TERM_NAMES {
+                names.extend([format!("{t}.M1"), format!("{t}.M2")]);
+            }
+        }
+        if loads {
+            names.extend(LOAD_NAMES.iter().map(|s| s.to_string()));
+            if terms {
+                for t in TERM_NAMES {
+                    names.extend(LOAD_NAMES.iter().map(|l| format!("{t}.{l}")));
+                }
+            }
+        }
+        if drive_cols.is_some() {
+            names.extend(batch::DRIVE_OUTPUTS.iter().map(|s| s.to_string()));
+        }
+        with_batch(py, n, arm, platform, motion, t, |batch| {
+            let len = batch.motion.samples();
+            let arrays = match &out {
+                None => zeros::<f64>(py, names.len(), len, "float64", "the torques")?,
+                Some(pair) => {
+                    let mut given = out::out_pair(py, pair, len)?;
+                    given.extend(zeros::<f64>(
+                        py,
+                        names.len() - 2,
+                        len,
+                        "float64",
+                        "the torques",
+                    )?);
+                    given
+                }
+            };
+            {
+                let mut w = out::try_writers(py, &arrays)?;
+                let mut bufs = slices(py, &mut w)?;
+                let drive_bufs = if drive_cols.is_some() {
+                    bufs.split_off(bufs.len() - batch::DRIVE_OUTPUTS.len())
+                } else {
+                    Vec::new()
+                };
+                let nt = if terms { 2 * TERM_NAMES.len() } else { 0 };
+                let mut rest = bufs.split_off(2);
+                let mut load_bufs = rest.split_off(nt);
+                let load_terms = load_bufs.split_off(load_bufs.len().min(LOAD_NAMES.len()));
+                let (Some(m2), Some(m1)) = (bufs.pop(), bufs.pop()) else {
+                    return Err(rr_err(py, Class::Internal, "two torque buffers expected"));
+                };
+                run_sized(py, len, threads, |stop| {
+                    let out = InverseOut {
+                        m1,
+                        m2,
+                        terms: terms.then_some(rest),
+                    };
+                    let loads = loads.then(|| LoadsOut {
+                        loads: load_bufs,
+                        terms: terms.then_some(load_terms),
+                    });
+                    let drives =
+                        match (drive_cols.as_ref(), <[&mut [f64]; 4]>::try_from(drive_bufs)) {
+                            (Some(c), Ok([tau1, tau2, w1, w2])) => {
+                                Some((c, batch::DriveOut { tau1, tau2, w1, w2 }))
+                            }
+                            _ => None,
+                        };
+                    batch::inverse_dynamics_with_drives_until(
+                        batch, frame, out, loads, drives, stop,
+                    )
+                })?;
+            }
+            Ok(arrays)
+        })
+        .and_then(|arrays| Ok(named(py, &names, arrays)?.into_any()))
+    })
+}
+
+/// Sweep reductions of a batch (rrcore::batch::reduce): a dict of the arrays of `n` values named
+/// by `REDUCTIONS` (the last, `nonfinite`, is 1.0 for a design with a non-finite torque or
+/// power sample). With `loads`, also the reductions of the loads named by `LOAD_REDUCTIONS`.
+/// Arguments as for [`inverse_dynamics`].
+/// `linear=False` forces the direct path (default: the regressor's fast path when the designs
+/// share their kinematics and differ only in inertial parameters, see rrcore's batch::linear).
+#[pyfunction]
+#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None, loads=None,
+    linear=None))]
+#[allow(clippy::too_many_arguments)]
+fn reduce_inverse<'py>(
+    py: Python<'py>,
+    n: &Bound<'py, PyAny>,
+    arm: &Bound<'py, PyAny>,
+    platform: &Bound<'py, PyAny>,
+    motion: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    frame: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
+    loads: Option<&Bound<'py, PyAny>>,
+    linear: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded(py, || {
+        let n = count_arg(py, "n", n)?;
+        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let threads = threads_arg(py, threads)?;
+        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let linear = linear.map_or(Ok(true), |v| bool_arg(py, "linear", v))?;
+        let mut names: Vec<&str> = reduce::REDUCTIONS.to_vec();
+        if loads {
+            names.extend(reduce::LOAD_REDUCTIONS);
+        }
+        let call = (n, arm, platform, motion, t);
+        batch_series(
+            py,
+            call,
+            &names,
+            true,
+            "the sweep reductions",
+            |batch, mut bufs| {
+                let rest = bufs.split_off(reduce::REDUCTIONS.len());
+                let out: [&mut [f64]; 9] = bufs
+                    .try_into()
+                    .map_err(|_| rr_err(py, Class::Internal, "nine reduction buffers expected"))?;
+                let load_out: Option<[&mut [f64]; 5]> = if loads {
+                    Some(rest.try_into().map_err(|_| {
+                        rr_err(py, Class::Internal, "five load reduction buffers expected")
+                    })?)
+                } else {
+                    None
+                };
+                run(py, threads, |stop| {
+                    reduce::reduce_inverse_paths_until(batch, frame, out, load_out, linear, stop)
+                })
+            },
+        )
+    })
+}
+
+/// Registers the entries of this file.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(inverse_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce_inverse, m)?)?;
+    m.add("TERM_NAMES", TERM_NAMES.to_vec())?;
+    m.add("LOAD_NAMES", LOAD_NAMES.to_vec())?;
+    m.add("REDUCTIONS", reduce::REDUCTIONS.to_vec())?;
+    m.add("LOAD_REDUCTIONS", reduce::LOAD_REDUCTIONS.to_vec())?;
+    m.add("SIMD", rrcore::lanes::simd::isa().name())?;
+    // Whether the polynomial sin_cos fuses multiply-add (false on a CPU without FMA).
+    m.add("FMA", rrcore::lanes::simd::fused())?;
+    Ok(())
+}
