@@ -221,7 +221,7 @@ def bench_linsweep(args: argparse.Namespace, rep: Report) -> None:
     n, _, a, pc, mc, tt = _inputs(arms, station, law, t)
 
     def call(linear: bool, threads: int) -> Any:
-        return lambda: _core.reduce_inverse(n, a, pc, mc, tt, threads=threads, linear=linear)
+        return lambda: _core.reduce_inverse((n, a, pc, mc, tt), threads=threads, linear=linear)
 
     fast, direct = call(True, 1)(), call(False, 1)()
     # net_work nearly cancels (rest to rest): measured on the scale of the work.

@@ -83,7 +83,7 @@ def rr_core_reducer(grid: SweepGrid, threads: int | None) -> Callable[[], Any]:
     n, _, arm_c, plat_c, motion_c, t = _inputs(arm, station, law, grid.t)
 
     def run() -> Any:
-        return _core.reduce_inverse(n, arm_c, plat_c, motion_c, t, "inertial", threads)
+        return _core.reduce_inverse((n, arm_c, plat_c, motion_c, t), "inertial", threads)
 
     return run
 

@@ -154,16 +154,20 @@ class TorqueColumns:
                  t: _Array | None = ..., M1: _Array | None = ..., M2: _Array | None = ...,
                  kp: _Array | None = ..., kd: _Array | None = ...) -> None: ...
 
+#: A batch call's first argument: (n, arm, platform, motion, t).
+_Batch = tuple[int, ArmColumns | dict[str, _Array], PlatformColumns | dict[str, _Array],
+               _Laws | StateColumns | dict[str, _Array], _Array]
+
+
 @overload
-def inverse_dynamics(n: int, arm: ArmColumns, platform: PlatformColumns,
-                     motion: _Laws | StateColumns, t: _Array,
+def inverse_dynamics(batch: _Batch,
                      frame: str | None = None, terms: bool | None = None,
                      threads: int | None = None,
                      loads: bool | None = None,
                      drives: dict[str, _Array] | None = None,
                      out: tuple[_Array, _Array] | None = None) -> dict[str, _Array]: ...
 @overload
-def inverse_dynamics(n: None, arm: Any, platform: Any, motion: Any, t: Any,
+def inverse_dynamics(batch: tuple[None, Any, Any, Any, Any],
                      frame: Any = None, terms: Any = None, threads: Any = None,
                      loads: Any = None, drives: Any = None,
                      out: Any = None) -> Any | None: ...
@@ -193,30 +197,24 @@ def simulate(n: int | None, arm: Any, platform: Any, torque_kind: str | None,
              output_every: int | None = None,
              drives: dict[str, _Array] | None = None,
              out: Any = None) -> Any: ...
-def inverse_free(n: int, arm: ArmColumns, platform: PlatformColumns, motion: LawColumns,
-                 t: _Array, *, platform_torque: _Array | None = None,
+def inverse_free(batch: _Batch, *, platform_torque: _Array | None = None,
                  platform_torque_t: _Array | None = None,
                  platform_torque_cubic: bool | None = None,
                  threads: int | None = None) -> dict[str, _Array]: ...
 def check_times(name: str, t: _Array, min_len: int = 1) -> None: ...
-def reduce_inverse(n: int, arm: ArmColumns, platform: PlatformColumns,
-                   motion: _Laws | StateColumns, t: _Array,
+def reduce_inverse(batch: _Batch,
                    frame: str | None = None, threads: int | None = None,
                    loads: bool | None = None,
                    linear: bool | None = None) -> dict[str, _Array]: ...
-def kinematics(n: int, arm: ArmColumns, platform: PlatformColumns,
-               motion: _Laws | StateColumns, t: _Array,
+def kinematics(batch: _Batch,
                frame: str | None = None, threads: int | None = None) -> dict[str, _Array]: ...
-def dynamics_accessors(n: int, arm: ArmColumns, platform: PlatformColumns,
-                       motion: _Laws | StateColumns, t: _Array,
+def dynamics_accessors(batch: _Batch,
                        threads: int | None = None) -> dict[str, _Array]: ...
-def inverse_derivatives(n: int, arm: ArmColumns, platform: PlatformColumns,
-                        motion: _Laws | StateColumns, t: _Array,
+def inverse_derivatives(batch: _Batch,
                         wrt: list[str], frame: str | None = None, loads: bool | None = None,
                         threads: int | None = None,
                         drives: dict[str, _Array] | None = None) -> dict[str, _Array]: ...
-def reduce_gradients(n: int, arm: ArmColumns, platform: PlatformColumns,
-                     motion: _Laws | StateColumns, t: _Array,
+def reduce_gradients(batch: _Batch,
                      wrt: list[str], frame: str | None = None, loads: bool | None = None,
                      threads: int | None = None) -> dict[str, _Array]: ...
 
@@ -230,6 +228,5 @@ def register_inverse(arm: type, platform: type, laws: tuple[type, type],
 def detached_runs() -> int: ...
 def register_simulate(result: type, template: dict[str, Any]) -> None: ...
 def spline_basis(knots: int, tau: _Array) -> list[_Array]: ...
-def regressor(n: int, arm: ArmColumns, platform: PlatformColumns,
-              motion: _Laws | StateColumns, t: _Array,
+def regressor(batch: _Batch,
               threads: int | None = None) -> dict[str, _Array]: ...

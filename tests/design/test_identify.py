@@ -140,7 +140,7 @@ def test_identify_errors() -> None:
 def _reduce(arm: rrplane.Arm, p: rrplane.Platform, m: object, t: np.ndarray,
             linear: bool) -> dict[str, np.ndarray]:
     n, _, a, pc, mc, tt = _inputs(arm, p, m, t)  # type: ignore[arg-type]
-    return _core.reduce_inverse(n, a, pc, mc, tt, linear=linear)
+    return _core.reduce_inverse((n, a, pc, mc, tt), linear=linear)
 
 
 @pytest.mark.parametrize("plat", ["fixed", "spin-up", "station", "general"])

@@ -98,7 +98,7 @@ def test_fast_entry_is_the_general_path_bitwise(platform: str, arm: int, law: in
     _same_result(first, general)
     _same_result(fast, general)
     assert fast.t is t and fast.M1 is not first.M1
-    entry = _core.inverse_dynamics(None, a, p, m, t, **PLAIN)
+    entry = _core.inverse_dynamics((None, a, p, m, t), **PLAIN)
     if nt <= INLINE:  # the binding's entry takes the call whole
         assert entry is not None
         _same_result(entry, general)
@@ -167,12 +167,12 @@ def test_fast_entry_leaves_every_other_call_to_the_general_path() -> None:
     t = np.linspace(0.0, 1.0, 5)
     rrplane.inverse_dynamics(arm, p, law, t)
     base: dict[str, Any] = dict(PLAIN, threads=None, out=None)
-    assert _core.inverse_dynamics(None, arm, p, law, t, **base) is not None
+    assert _core.inverse_dynamics((None, arm, p, law, t), **base) is not None
     changed = [("frame", "platform"), ("frame", None), ("threads", 1), ("loads", True),
                ("loads", 0), ("loads", None),
                ("out", (np.empty(5), np.empty(5))), ("terms", True), ("drives", {})]
     for k, v in changed:
-        assert _core.inverse_dynamics(None, arm, p, law, t, **{**base, k: v}) is None, k
+        assert _core.inverse_dynamics((None, arm, p, law, t), **{**base, k: v}) is None, k
 
     class MyArm(rrplane.Arm):
         pass
@@ -188,7 +188,7 @@ def test_fast_entry_leaves_every_other_call_to_the_general_path() -> None:
             rrplane.inverse_dynamics(a, q, m, t)  # would fill a cache
         except rrplane.RrplaneError:
             pass
-        assert _core.inverse_dynamics(None, a, q, m, t, **PLAIN) is None
+        assert _core.inverse_dynamics((None, a, q, m, t), **PLAIN) is None
     r = rrplane.inverse_dynamics(drives, p, law, t)
     assert r.tau1 is not None  # the general path's result, with the drives
 
@@ -249,10 +249,10 @@ def test_times_a_detached_run_is_writing_are_left_to_the_general_path() -> None:
                 time.sleep(0.0005)
                 continue
             try:
-                busy = _core.inverse_dynamics(None, arm, p, law, m1[:5], **PLAIN)
+                busy = _core.inverse_dynamics((None, arm, p, law, m1[:5]), **PLAIN)
             except rrplane.RrplaneError:
                 busy = "read"  # the run had ended: m1 held torques, not times
-            other = _core.inverse_dynamics(None, arm, p, law, t, **PLAIN)
+            other = _core.inverse_dynamics((None, arm, p, law, t), **PLAIN)
             if _core.detached_runs() == 0:
                 continue  # the run may have ended in between: no conclusion
             assert busy is None
@@ -264,7 +264,7 @@ def test_times_a_detached_run_is_writing_are_left_to_the_general_path() -> None:
         th.join()
     assert refused >= 3 and answered >= 3
     assert _core.detached_runs() == 0
-    again = _core.inverse_dynamics(None, arm, p, law, t, **PLAIN)
+    again = _core.inverse_dynamics((None, arm, p, law, t), **PLAIN)
     np.testing.assert_array_equal(again.M1, expected.M1)
 
 
@@ -435,26 +435,32 @@ def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
     assert (outcome((0.1, 0.2))[0] == "ok") == (name in SIM_ACCEPTED)
 
 
+def _is_small(node: ast.AST, name: str) -> bool:
+    """Whether ``node`` calls the binding's entry ``name`` with ``n`` None (its first argument
+    None, or the batch tuple's)."""
+    if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and node.func.attr == name and node.args):
+        return False
+    first = node.args[0]
+    if isinstance(first, ast.Tuple) and first.elts:
+        first = first.elts[0]
+    return isinstance(first, ast.Constant) and first.value is None
+
+
 def _small_call(public: Any) -> tuple[set[str], set[str]]:
-    """The keywords the public function hands the binding's small path (its call of the entry
-    with ``n`` None) and the names its guard of that call tests."""
+    """The keywords and names the public function hands the binding's small path (its call of
+    the entry with ``n`` None) and the names its guard of that call tests."""
     tree = ast.parse(inspect.getsource(public))
+    calls = [c for c in ast.walk(tree) if _is_small(c, public.__name__)]
+    assert len(calls) == 1, f"{public.__name__}: one call of the small path expected"
+    call = calls[0]
+    handed = {k.arg for k in call.keywords if k.arg}
+    handed |= {n.id for a in call.args for n in ast.walk(a) if isinstance(n, ast.Name)}
+    guard: set[str] = set()
     for node in ast.walk(tree):
-        if isinstance(node, ast.If):
-            calls = [c for c in ast.walk(node) if isinstance(c, ast.Call)
-                     and isinstance(c.func, ast.Attribute) and c.func.attr == public.__name__
-                     and c.args and isinstance(c.args[0], ast.Constant)
-                     and c.args[0].value is None]
-            if calls:
-                guard = {n.id for n in ast.walk(node.test) if isinstance(n, ast.Name)}
-                return {k.arg for k in calls[0].keywords if k.arg}, guard
-    for node in ast.walk(tree):
-        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                and node.func.attr == public.__name__ and node.args
-                and isinstance(node.args[0], ast.Constant) and node.args[0].value is None):
-            names = {n.id for a in node.args for n in ast.walk(a) if isinstance(n, ast.Name)}
-            return {k.arg for k in node.keywords if k.arg} | names, set()
-    raise AssertionError(f"{public.__name__}: no call of the small path")
+        if isinstance(node, ast.If) and any(c is call for c in ast.walk(node)):
+            guard |= {n.id for n in ast.walk(node.test) if isinstance(n, ast.Name)}
+    return handed, guard
 
 
 @pytest.mark.parametrize("public", [rrplane.inverse_dynamics, rrplane.simulate])

@@ -945,9 +945,9 @@ def memory(what: str, n: int, nt: int) -> Any:
                                      "spin_duration", "central_mu")}
     t = np.linspace(0.0, 1.0, nt)
     if what == "core-inverse":
-        return _core.inverse_dynamics(n, one, plat, law, t, frame="platform", terms=True)
+        return _core.inverse_dynamics((n, one, plat, law, t), frame="platform", terms=True)
     if what == "core-reduce":
-        return _core.reduce_inverse(n, one, plat, law, t)
+        return _core.reduce_inverse((n, one, plat, law, t))
     if what == "core-states":
         return _core.joint_states(n, law, t)
     if what == "core-simulate":

@@ -63,9 +63,9 @@ def core_calls(t: np.ndarray, n: int = 1) -> dict[str, object]:
     """Every entry of rrplane._core that takes times, as a call on `t` for `n` designs."""
     arm, platform, motion = core_columns()
     return {
-        "inverse_dynamics": lambda: _core.inverse_dynamics(n, arm, platform, motion, t),
+        "inverse_dynamics": lambda: _core.inverse_dynamics((n, arm, platform, motion, t)),
         "joint_states": lambda: _core.joint_states(n, motion, t),
-        "reduce_inverse": lambda: _core.reduce_inverse(n, arm, platform, motion, t),
+        "reduce_inverse": lambda: _core.reduce_inverse((n, arm, platform, motion, t)),
         "simulate": lambda: core_simulate(n, t),
     }
 
@@ -115,21 +115,21 @@ cases = {
     "issue": lambda: rp.inverse_dynamics(rp.Arm(1, 1, 1, np.linspace(1, 2, 10**5)),
                                          rp.Platform.rotating(1.0), rp.Cycloidal(1, 2, 6),
                                          np.linspace(0, 1, 10**5)),
-    "inverse_terms": lambda: _core.inverse_dynamics(10**4, arm, platform, motion,
-                                                    np.linspace(0, 1, 10**4), frame="platform",
+    "inverse_terms": lambda: _core.inverse_dynamics((10**4, arm, platform, motion,
+                                                     np.linspace(0, 1, 10**4)), frame="platform",
                                                     terms=True),
-    "inverse_partial": lambda: _core.inverse_dynamics(10**4, arm, platform, motion,
-                                                      np.linspace(0, 1, 2 * 10**4)),
-    "reduce": lambda: _core.reduce_inverse(10**9, arm, platform, motion, t4),
+    "inverse_partial": lambda: _core.inverse_dynamics((10**4, arm, platform, motion,
+                                                       np.linspace(0, 1, 2 * 10**4))),
+    "reduce": lambda: _core.reduce_inverse((10**9, arm, platform, motion, t4)),
     "states": lambda: _core.joint_states(10**7, motion, np.linspace(0, 1, 1000)),
     "simulate": lambda: _core.simulate(10**5, arm, platform, "zero", {}, initial,
                                        np.linspace(0, 1, 10**4)),
-    "overflow_inverse": lambda: _core.inverse_dynamics(2**62, arm, platform, motion, t4),
+    "overflow_inverse": lambda: _core.inverse_dynamics((2**62, arm, platform, motion, t4)),
     "overflow_states": lambda: _core.joint_states(2**62, motion, t4),
-    "overflow_reduce": lambda: _core.reduce_inverse(2**62, arm, platform, motion, t4),
+    "overflow_reduce": lambda: _core.reduce_inverse((2**62, arm, platform, motion, t4)),
     "overflow_simulate": lambda: _core.simulate(2**62, arm, platform, "zero", {}, initial, t4),
 }
-small = lambda: _core.inverse_dynamics(3, arm, platform, motion, t4)["M1"].tolist()
+small = lambda: _core.inverse_dynamics((3, arm, platform, motion, t4))["M1"].tolist()
 before = small()
 out = {}
 for name, call in cases.items():
@@ -197,9 +197,9 @@ def test_mismatched_column_lengths_are_shape_errors(n: int, wrong: int, which: s
     group, key = which.split(".")
     {"arm": arm, "platform": platform, "motion": motion}[group][key] = np.linspace(1, 2, wrong)
     with pytest.raises(ShapeError, match=key):
-        _core.inverse_dynamics(n, arm, platform, motion, T)
+        _core.inverse_dynamics((n, arm, platform, motion, T))
     with pytest.raises(ShapeError, match=key):
-        _core.reduce_inverse(n, arm, platform, motion, T)
+        _core.reduce_inverse((n, arm, platform, motion, T))
 
 
 def test_huge_n_of_shared_values_is_refused_at_once_not_looped() -> None:
@@ -208,7 +208,7 @@ def test_huge_n_of_shared_values_is_refused_at_once_not_looped() -> None:
     arm, platform, motion = core_columns()
     _core.validate(2**62, arm=arm, platform=platform, motion=motion)  # one visit, no loop
     with pytest.raises(MemoryError, match="address space"):
-        _core.inverse_dynamics(2**62, arm, platform, motion, T)
+        _core.inverse_dynamics((2**62, arm, platform, motion, T))
 
 
 # --------------------------------------------------------------------------------------------
@@ -268,7 +268,7 @@ def test_reductions_need_two_samples_other_entries_one() -> None:
     one = np.array([0.25])
     arm, platform, motion = core_columns()
     with pytest.raises(ShapeError, match="at least 2 time samples"):
-        _core.reduce_inverse(2, arm, platform, motion, one)
+        _core.reduce_inverse((2, arm, platform, motion, one))
     for entry in ("inverse_dynamics", "joint_states", "simulate"):
         core_calls(one)[entry]()
 
@@ -283,7 +283,7 @@ def test_peaks_propagate_nan_and_each_design_reports_nonfinite() -> None:
     omega = np.array([1.0, 1e200, 2.0, 1e200, -1.5])
     arm, platform, motion = core_columns()
     platform["omega"] = omega
-    red = _core.reduce_inverse(omega.size, arm, platform, motion, T)
+    red = _core.reduce_inverse((omega.size, arm, platform, motion, T))
     np.testing.assert_array_equal(red["nonfinite"], [0.0, 1.0, 0.0, 1.0, 0.0])
     for b, w in enumerate(omega):
         if w == 1e200:
@@ -411,7 +411,7 @@ def call():
         platform = {"omega": one(1), "omega_dot": one(0), "radius": one(0),
                     "gravity_x": one(0), "gravity_y": one(0)}
         motion = {"A1": one(1), "A2": one(2), "omega0": one(6)}
-        _core.reduce_inverse(10**6, arm, platform, motion, np.linspace(0, 1, 20001))
+        _core.reduce_inverse((10**6, arm, platform, motion, np.linspace(0, 1, 20001)))
     elif kind == "dopri5":
         rp.simulate(rp.Arm(1, 1, 1, 1), rp.Platform(1.0, 0.5, (0.0, -9.81)), None,
                     np.array([0.0, 1e9]), q0=(0.3, 1.0), dq0=(1.0, -2.0), rtol=1e-13,
@@ -461,8 +461,8 @@ def test_ctrl_c_stops_a_long_computation_with_keyboard_interrupt(kind: str,
 def test_threads_out_of_bounds_are_parameter_errors(threads: object) -> None:
     arm, platform, motion = core_columns()
     assert _core.MAX_THREADS == 256
-    for call in (lambda: _core.inverse_dynamics(1, arm, platform, motion, T, threads=threads),
-                 lambda: _core.reduce_inverse(1, arm, platform, motion, T, threads=threads)):
+    for call in (lambda: _core.inverse_dynamics((1, arm, platform, motion, T), threads=threads),
+                 lambda: _core.reduce_inverse((1, arm, platform, motion, T), threads=threads)):
         with pytest.raises(ParameterError, match="threads"):
             call()
 
@@ -511,13 +511,13 @@ def bad_core_calls() -> list[tuple[str, object]]:
     z = np.array([0.0])
     initial = {"phi1": z, "phi2": z, "dphi1": z, "dphi2": z}
     return [
-        ("n negative", lambda: _core.inverse_dynamics(-1, arm, platform, motion, T)),
-        ("n huge", lambda: _core.inverse_dynamics(10**30, arm, platform, motion, T)),
+        ("n negative", lambda: _core.inverse_dynamics((-1, arm, platform, motion, T))),
+        ("n huge", lambda: _core.inverse_dynamics((10**30, arm, platform, motion, T))),
         ("n float", lambda: _core.joint_states(1.5, motion, T)),
         ("n bool", lambda: _core.joint_states(True, motion, T)),
-        ("n str", lambda: _core.reduce_inverse("3", arm, platform, motion, T)),
+        ("n str", lambda: _core.reduce_inverse(("3", arm, platform, motion, T))),
         ("n None", lambda: _core.validate(None, arm=arm)),
-        ("dict is list", lambda: _core.inverse_dynamics(1, [], platform, motion, T)),
+        ("dict is list", lambda: _core.inverse_dynamics((1, [], platform, motion, T))),
         ("value is list", lambda: _core.joint_states(1, {"A1": [1.0], "A2": z,
                                                          "omega0": z + 1}, T)),
         ("missing key", lambda: _core.joint_states(1, {"A1": z}, T)),
@@ -525,9 +525,9 @@ def bad_core_calls() -> list[tuple[str, object]]:
         ("t 2-D", lambda: _core.joint_states(1, motion, np.zeros((2, 2)))),
         ("t int", lambda: _core.joint_states(1, motion, np.arange(3))),
         ("t strided", lambda: _core.joint_states(1, motion, np.linspace(0, 1, 10)[::2])),
-        ("frame", lambda: _core.inverse_dynamics(1, arm, platform, motion, T, frame="x")),
-        ("frame type", lambda: _core.inverse_dynamics(1, arm, platform, motion, T, frame=3)),
-        ("terms type", lambda: _core.inverse_dynamics(1, arm, platform, motion, T,
+        ("frame", lambda: _core.inverse_dynamics((1, arm, platform, motion, T), frame="x")),
+        ("frame type", lambda: _core.inverse_dynamics((1, arm, platform, motion, T), frame=3)),
+        ("terms type", lambda: _core.inverse_dynamics((1, arm, platform, motion, T),
                                                       terms="no")),
         ("kind", lambda: _core.simulate(1, arm, platform, "x", {}, initial, T)),
         ("method", lambda: _core.simulate(1, arm, platform, "zero", {}, initial, T,
@@ -583,9 +583,9 @@ def test_fuzzed_core_calls_give_a_finite_result_or_an_rrplane_error(
     if "m2" in arm:
         arm["m2"] = arm["m2"] * scale
     for name, call in {
-        "inverse": lambda: _core.inverse_dynamics(n, arm, platform, motion, t),
+        "inverse": lambda: _core.inverse_dynamics((n, arm, platform, motion, t)),
         "states": lambda: _core.joint_states(n, motion, t),
-        "reduce": lambda: _core.reduce_inverse(n, arm, platform, motion, t),
+        "reduce": lambda: _core.reduce_inverse((n, arm, platform, motion, t)),
     }.items():
         try:
             out = call()

@@ -2,8 +2,8 @@
 //! the arm's kinematics (positions, velocities, accelerations of its points), the mass matrix,
 //! the bias forces and the energies.
 
-use crate::args::{count_arg, frame_of, threads_arg};
-use crate::inverse::batch_series;
+use crate::args::{frame_of, threads_arg};
+use crate::inverse::{batch_series, BatchArg};
 use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -15,23 +15,18 @@ use rrcore::batch::Frame;
 /// ..., `C2.ay` and `theta` (the platform's angle); `frame` "platform" (relative to O, as seen
 /// on the platform) or "inertial" (origin on the rotation axis).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None))]
+#[pyo3(signature = (batch, frame=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn kinematics<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let frame = frame.map_or(Ok(Frame::Platform), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
-        let call = (n, arm, platform, motion, t);
         batch_series(
             py,
             call,
@@ -51,20 +46,15 @@ pub fn kinematics<'py>(
 /// Mass matrix, bias forces and energies of a batch along its motion: a dict of flat arrays
 /// of `n * len(t)` values keyed by `ACCESSOR_NAMES` (`M11 M12 M22 h1 h2 T V H`).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, threads=None))]
+#[pyo3(signature = (batch, threads=None))]
 pub fn dynamics_accessors<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let threads = threads_arg(py, threads)?;
-        let call = (n, arm, platform, motion, t);
         batch_series(
             py,
             call,

@@ -1,10 +1,10 @@
 //! Exact derivatives of the motor torques and the loads with respect to named parameters
 //! (the core's dual-number pass, `rrcore::batch::derivatives`).
 
-use crate::args::{bool_arg, count_arg, frame_of, str_arg, threads_arg};
+use crate::args::{bool_arg, frame_of, str_arg, threads_arg};
 use crate::columns::Fields;
 use crate::errors::param_err;
-use crate::inverse::{batch_series, drives_arg};
+use crate::inverse::{batch_series, drives_arg, BatchArg};
 use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -19,16 +19,12 @@ use rrcore::batch::Frame;
 /// of `DriveColumns` fields) the torques include the rotors and each name also has `tau1`,
 /// `tau2` (the motor-side torques' derivatives, after the loads).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None,
+#[pyo3(signature = (batch, wrt, frame=None, loads=None, threads=None,
     drives=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn inverse_derivatives<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     wrt: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
@@ -36,7 +32,7 @@ pub fn inverse_derivatives<'py>(
     drives: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
@@ -49,7 +45,6 @@ pub fn inverse_derivatives<'py>(
         let keys: Vec<String> = (0..per * params.len())
             .map(|k| format!("{}/{}", names[k / per], outputs[k % per]))
             .collect();
-        let call = (n, arm, platform, motion, t);
         batch_series(py, call, &keys, false, "the derivatives", |batch, bufs| {
             // A derivative sample costs a few value samples: inline below a chunk's worth.
             let work = batch.motion.samples().saturating_mul(1 + params.len());

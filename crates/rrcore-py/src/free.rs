@@ -1,9 +1,9 @@
 //! The free platform's entries (docs/theory.md §13): the platform drive's arrays and inverse
 //! dynamics with the platform turning freely.
 
-use crate::args::{array_arg, bool_arg, count_arg, threads_arg};
+use crate::args::{array_arg, bool_arg, threads_arg};
 use crate::errors::{param_err, rr_err, to_py, Class};
-use crate::inverse::{named, with_batch};
+use crate::inverse::{named, BatchArg};
 use crate::run::{guarded, run, slices, writers, zeros};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
@@ -56,23 +56,19 @@ impl<'py> DriveArrays<'py> {
 /// `n * len(t)` values, `M1`, `M2`, `theta`, `omega`. `motion` must be LawColumns; the
 /// platform's drive as for [`simulate`].
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, *, platform_torque=None, platform_torque_t=None,
+#[pyo3(signature = (batch, *, platform_torque=None, platform_torque_t=None,
     platform_torque_cubic=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn inverse_free<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     platform_torque: Option<&Bound<'py, PyAny>>,
     platform_torque_t: Option<&Bound<'py, PyAny>>,
     platform_torque_cubic: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let threads = threads_arg(py, threads)?;
         let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
         let cubic = platform_torque_cubic
@@ -82,8 +78,8 @@ pub(crate) fn inverse_free<'py>(
             torque: drive.columns(cubic),
             model_free: false,
         };
-        let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
-            free.validate(&batch.platform, n)
+        let arrays = call.with(py, |batch| {
+            free.validate(&batch.platform, batch.motion.n)
                 .map_err(|e| to_py(py, e))?;
             let len = batch.motion.samples();
             let arrays = zeros::<f64>(py, 4, len, "float64", "the free platform's series")?;

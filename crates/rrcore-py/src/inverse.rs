@@ -16,36 +16,77 @@ use rrcore::batch::{
     self, Batch, Frame, InverseOut, LoadsOut, MotionBatch, LOAD_NAMES, TERM_NAMES,
 };
 
-/// Reads the columns and times of a batch call, checks every input (before anything is
-/// allocated) and hands the batch to `f`: the one place where inverse_dynamics and
-/// reduce_inverse build their input.
-pub(crate) fn with_batch<'py, T>(
-    py: Python<'py>,
-    n: usize,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
-    f: impl FnOnce(&Batch<'_>) -> PyResult<T>,
-) -> PyResult<T> {
-    let (arm, platform, motion) = (
-        group_arg::<ArmColumns>(py, arm)?.read(py)?,
-        group_arg::<PlatformColumns>(py, platform)?.read(py)?,
-        motion_arg(py, motion)?.read(py)?,
-    );
-    let t = times_arg(py, t)?;
-    let t = times(py, &t)?;
-    let batch = Batch {
-        arm: arm.arm()?,
-        platform: platform.platform()?,
-        motion: MotionBatch {
+/// A batch call's first argument, `(n, arm, platform, motion, t)`: the count of designs, the
+/// column groups (`ArmColumns`, `PlatformColumns`, a law's columns or `StateColumns`, each a
+/// class instance or a dict of its fields) and the times. Every batch entry takes it whole.
+pub(crate) struct BatchArg<'py> {
+    /// The count as given (an entry reads it with [`BatchArg::count`]).
+    pub(crate) n: Bound<'py, PyAny>,
+    pub(crate) arm: Bound<'py, PyAny>,
+    pub(crate) platform: Bound<'py, PyAny>,
+    pub(crate) motion: Bound<'py, PyAny>,
+    pub(crate) t: Bound<'py, PyAny>,
+}
+
+impl<'py> BatchArg<'py> {
+    /// Unpacks the tuple (anything else is a ParameterError naming it).
+    pub(crate) fn read(py: Python<'py>, batch: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let parts: (
+            Bound<'py, PyAny>,
+            Bound<'py, PyAny>,
+            Bound<'py, PyAny>,
+            Bound<'py, PyAny>,
+            Bound<'py, PyAny>,
+        ) = batch.extract().map_err(|_| {
+            param_err(
+                py,
+                "batch",
+                Some(batch),
+                "batch: expected a tuple (n, arm, platform, motion, t)",
+            )
+        })?;
+        let (n, arm, platform, motion, t) = parts;
+        Ok(BatchArg {
             n,
-            motion: motion.motion()?,
+            arm,
+            platform,
+            motion,
             t,
-        },
-    };
-    batch.validate().map_err(|e| to_py(py, e))?;
-    f(&batch)
+        })
+    }
+
+    /// The count of designs.
+    pub(crate) fn count(&self, py: Python<'py>) -> PyResult<usize> {
+        count_arg(py, "n", &self.n)
+    }
+
+    /// Reads the columns and times, checks every input (before anything is allocated) and
+    /// hands the batch to `f`: the one place where the batch entries build their input.
+    pub(crate) fn with<T>(
+        &self,
+        py: Python<'py>,
+        f: impl FnOnce(&Batch<'_>) -> PyResult<T>,
+    ) -> PyResult<T> {
+        let n = self.count(py)?;
+        let (arm, platform, motion) = (
+            group_arg::<ArmColumns>(py, &self.arm)?.read(py)?,
+            group_arg::<PlatformColumns>(py, &self.platform)?.read(py)?,
+            motion_arg(py, &self.motion)?.read(py)?,
+        );
+        let t = times_arg(py, &self.t)?;
+        let t = times(py, &t)?;
+        let batch = Batch {
+            arm: arm.arm()?,
+            platform: platform.platform()?,
+            motion: MotionBatch {
+                n,
+                motion: motion.motion()?,
+                t,
+            },
+        };
+        batch.validate().map_err(|e| to_py(py, e))?;
+        f(&batch)
+    }
 }
 
 /// The drive trains' columns from a dict of `DriveColumns` fields (`gear1`, ...), or None.
@@ -77,14 +118,13 @@ pub(crate) fn drives_arg(
 /// allocated.
 pub(crate) fn batch_series<'py, S: AsRef<str>>(
     py: Python<'py>,
-    call: BatchCall<'_, 'py>,
+    call: BatchArg<'py>,
     names: &[S],
     per_design: bool,
     what: &str,
     fill: impl FnOnce(&Batch<'_>, Vec<&mut [f64]>) -> PyResult<()>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (n, arm, platform, motion, t) = call;
-    let arrays = with_batch(py, n, arm, platform, motion, t, |batch| {
+    let arrays = call.with(py, |batch| {
         let len = if per_design {
             batch::check_times("t", batch.motion.t, 2).map_err(|e| to_py(py, e))?;
             batch.motion.n
@@ -100,15 +140,6 @@ pub(crate) fn batch_series<'py, S: AsRef<str>>(
     })?;
     named(py, names, arrays)
 }
-
-/// A batch call's `(n, arm, platform, motion, t)`, as the entries receive them.
-pub(crate) type BatchCall<'a, 'py> = (
-    usize,
-    &'a Bound<'py, PyAny>,
-    &'a Bound<'py, PyAny>,
-    &'a Bound<'py, PyAny>,
-    &'a Bound<'py, PyAny>,
-);
 
 /// A dict of `arrays` by `names`, in order.
 pub(crate) fn named<'py, S: AsRef<str>, A: IntoPyObject<'py>>(
@@ -131,21 +162,18 @@ pub(crate) fn named<'py, S: AsRef<str>, A: IntoPyObject<'py>>(
 /// `out=(M1, M2)`: two 1-D, C-contiguous, writeable float64 arrays of `n * len(t)` values to
 /// fill instead of fresh ones (returned under `M1`, `M2`).
 ///
-/// With `n` None, `arm`, `platform` and `motion` are the model objects (`rrplane.Arm`, ...)
-/// of a call of one design, and the entry's first step is the small path (`small::inverse`):
-/// it returns the `InverseResult` of a plain call, or None for any other (the caller then
-/// converts the objects to columns and calls again with `n`).
+/// `batch` is `(n, arm, platform, motion, t)` ([`BatchArg`]). With `n` None, `arm`,
+/// `platform` and `motion` are the model objects (`rrplane.Arm`, ...) of a call of one
+/// design, and the entry's first step is the small path (`small::inverse`): it returns the
+/// `InverseResult` of a plain call, or None for any other (the caller then converts the
+/// objects to columns and calls again with `n`).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, terms=None, threads=None,
+#[pyo3(signature = (batch, frame=None, terms=None, threads=None,
     loads=None, drives=None, out=None))]
 #[allow(clippy::too_many_arguments)]
 fn inverse_dynamics<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     terms: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
@@ -154,7 +182,8 @@ fn inverse_dynamics<'py>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     guarded(py, || {
-        if n.is_none() {
+        let call = BatchArg::read(py, batch)?;
+        if call.n.is_none() {
             // `loads` as the Python layer passes it (exactly False); `terms` and `drives` it
             // does not pass.
             let plain = small::off(terms, false)
@@ -162,10 +191,10 @@ fn inverse_dynamics<'py>(
                 && threads.is_none_or(|v| v.is_none())
                 && drives.is_none_or(|v| v.is_none())
                 && out.is_none_or(|v| v.is_none());
-            let r = small::inverse(py, arm, platform, motion, t, frame, plain)?;
+            let (arm, platform, motion) = (&call.arm, &call.platform, &call.motion);
+            let r = small::inverse(py, arm, platform, motion, &call.t, frame, plain)?;
             return Ok(r.unwrap_or_else(|| py.None().into_bound(py)));
         }
-        let n = count_arg(py, "n", n)?;
         let out: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)> = out
             .filter(|o| !o.is_none())
             .map(|o| o.extract())
@@ -197,7 +226,7 @@ fn inverse_dynamics<'py>(
         if drive_cols.is_some() {
             names.extend(batch::DRIVE_OUTPUTS.iter().map(|s| s.to_string()));
         }
-        with_batch(py, n, arm, platform, motion, t, |batch| {
+        call.with(py, |batch| {
             let len = batch.motion.samples();
             let arrays = match &out {
                 None => zeros::<f64>(py, names.len(), len, "float64", "the torques")?,
@@ -263,23 +292,19 @@ fn inverse_dynamics<'py>(
 /// `linear=False` forces the direct path (default: the regressor's fast path when the designs
 /// share their kinematics and differ only in inertial parameters, see rrcore's batch::linear).
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, frame=None, threads=None, loads=None,
+#[pyo3(signature = (batch, frame=None, threads=None, loads=None,
     linear=None))]
 #[allow(clippy::too_many_arguments)]
 fn reduce_inverse<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
     linear: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let threads = threads_arg(py, threads)?;
         let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
@@ -288,7 +313,6 @@ fn reduce_inverse<'py>(
         if loads {
             names.extend(reduce::LOAD_REDUCTIONS);
         }
-        let call = (n, arm, platform, motion, t);
         batch_series(
             py,
             call,

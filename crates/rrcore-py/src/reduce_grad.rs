@@ -1,9 +1,9 @@
 //! Gradients of the sweep's reductions with respect to named parameters
 //! (`rrcore::batch::reduce_grad`, docs/theory.md §19).
 
-use crate::args::{bool_arg, count_arg, frame_of, threads_arg};
+use crate::args::{bool_arg, frame_of, threads_arg};
 use crate::derivatives::params_arg;
-use crate::inverse::batch_series;
+use crate::inverse::{batch_series, BatchArg};
 use crate::run::{guarded, run};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -17,22 +17,18 @@ use rrcore::batch::Frame;
 /// `DERIVATIVE_PARAMS`) and every reduction of `GRADIENT_REDUCTIONS` (with `loads`, also of
 /// `LOAD_GRADIENT_REDUCTIONS`). Arguments as for `reduce_inverse`.
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, wrt, frame=None, loads=None, threads=None))]
+#[pyo3(signature = (batch, wrt, frame=None, loads=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn reduce_gradients<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     wrt: &Bound<'py, PyAny>,
     frame: Option<&Bound<'py, PyAny>>,
     loads: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
         let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
         let threads = threads_arg(py, threads)?;
@@ -46,7 +42,6 @@ pub fn reduce_gradients<'py>(
         let keys: Vec<String> = (0..per * params.len())
             .map(|k| format!("{}/{}", names[k / per], reductions[k % per]))
             .collect();
-        let call = (n, arm, platform, motion, t);
         batch_series(py, call, &keys, true, "the gradients", |batch, bufs| {
             run(py, threads, |stop| {
                 reduce_gradients_until(batch, frame, &params, with_loads, bufs, stop)

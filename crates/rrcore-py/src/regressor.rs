@@ -1,8 +1,7 @@
 //! The regressor entry (`_core.regressor`): `M = Y pi` in the base inertial parameters
 //! (rrcore::regressor, docs/theory.md §17).
 
-use crate::args::count_arg;
-use crate::inverse::batch_series;
+use crate::inverse::{batch_series, BatchArg};
 use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -12,20 +11,15 @@ use rrcore::batch::regressor::{regressor_until, REGRESSOR_NAMES};
 /// `REGRESSOR_NAMES` (`M1.A11` ... `M2.K2`). Arguments as for `inverse_dynamics`; the motion
 /// is a law or joint states. A central field is a ParameterError.
 #[pyfunction]
-#[pyo3(signature = (n, arm, platform, motion, t, threads=None))]
+#[pyo3(signature = (batch, threads=None))]
 pub fn regressor<'py>(
     py: Python<'py>,
-    n: &Bound<'py, PyAny>,
-    arm: &Bound<'py, PyAny>,
-    platform: &Bound<'py, PyAny>,
-    motion: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
+    batch: &Bound<'py, PyAny>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let n = count_arg(py, "n", n)?;
+        let call = BatchArg::read(py, batch)?;
         let threads = crate::args::threads_arg(py, threads)?;
-        let call = (n, arm, platform, motion, t);
         batch_series(
             py,
             call,

@@ -155,7 +155,7 @@ def regressor(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, *,
         raise ParameterError("arm: the regressor does not include drive trains yet; give the "
                              "arm without drives=", name="drives", value=arm.drives)
     n, shape, arm_c, plat_c, motion_c, tt = _inputs(arm, platform, motion, t)
-    out = _core.regressor(n, arm_c, plat_c, motion_c, tt, threads=as_threads(threads))
+    out = _core.regressor((n, arm_c, plat_c, motion_c, tt), threads=as_threads(threads))
     full = shape + tt.shape
     cols = [out[name].reshape(full) for name in _core.REGRESSOR_NAMES]
     y = np.stack(cols, axis=-1).reshape(full + (2, len(BASE_NAMES)))

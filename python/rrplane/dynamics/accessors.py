@@ -81,7 +81,7 @@ def _run(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike,
                              "§16.4); give the arm without drives=", name="drives",
                              value=arm.drives)
     n, shape, arm_c, plat_c, motion_c, tt = _inputs(arm, platform, motion, t)
-    out = _core.dynamics_accessors(n, arm_c, plat_c, motion_c, tt, threads=as_threads(threads))
+    out = _core.dynamics_accessors((n, arm_c, plat_c, motion_c, tt), threads=as_threads(threads))
     full = shape + tt.shape
     return {k: v.reshape(full) for k, v in out.items()}, full, tt
 

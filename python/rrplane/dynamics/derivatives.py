@@ -199,7 +199,7 @@ def gradients(n: int, shape: tuple[int, ...], columns: tuple[Any, Any, Any],
         One entry per name.
     """
     arm_c, plat_c, motion_c = columns
-    out = _core.inverse_derivatives(n, arm_c, plat_c, motion_c, t, list(names), frame=frame,
+    out = _core.inverse_derivatives((n, arm_c, plat_c, motion_c, t), list(names), frame=frame,
                                     loads=loads, threads=as_threads(threads), drives=drives)
     full = shape + t.shape
 

@@ -268,7 +268,7 @@ def inverse_dynamics(
         # The binding's entry takes the model objects first: a plain call of one design (every
         # other option at its default, a few samples) is computed there whole and returned as
         # the result; anything else comes back None and takes the columns below.
-        fast = _core.inverse_dynamics(None, arm, platform, motion, t, frame=frame,
+        fast = _core.inverse_dynamics((None, arm, platform, motion, t), frame=frame,
                                       threads=threads, loads=loads, out=out)
         if fast is not None:
             return fast  # the binding built the result
@@ -303,7 +303,7 @@ def inverse_dynamics(
     given = None if out is None else _out_pair(out, full)
     flat = None if given is None else (given[0].reshape(-1), given[1].reshape(-1))
     res = _core.inverse_dynamics(
-        n, arm_c, plat_c, motion_c, t, frame=frame, terms=frame == "platform",
+        (n, arm_c, plat_c, motion_c, t), frame=frame, terms=frame == "platform",
         threads=as_threads(threads), loads=with_loads, drives=drive_c, out=flat,
     )
 
@@ -367,8 +367,8 @@ def _inverse_free(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, fr
     t = as_times(t)
     shape = broadcast_shape({**arm.params(), **platform.params(), **motion.params(),
                              **_drive_shape(platform_torque)})
-    out = _core.inverse_free(size(shape), arm.columns(shape), platform.columns(shape),
-                             motion.columns(shape), t, threads=as_threads(threads),
+    out = _core.inverse_free((size(shape), arm.columns(shape), platform.columns(shape),
+                             motion.columns(shape), t), threads=as_threads(threads),
                              **_drive(platform_torque, platform, shape))
     full = shape + t.shape
     return InverseResult(t=t, M1=out["M1"].reshape(full), M2=out["M2"].reshape(full),

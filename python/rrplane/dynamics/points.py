@@ -157,7 +157,7 @@ def kinematics(
     if isinstance(platform, Platform) and platform.kind == "free":
         free_theta = _free_theta(arm, platform, motion, t, axes, threads)
     n, shape, arm_c, plat_c, motion_c, t = _inputs(arm, platform, motion, t)
-    out = _core.kinematics(n, arm_c, plat_c, motion_c, t, frame=axes,
+    out = _core.kinematics((n, arm_c, plat_c, motion_c, t), frame=axes,
                            threads=as_threads(threads))
     full = shape + t.shape
 

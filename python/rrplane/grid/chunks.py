@@ -257,7 +257,7 @@ def _inverse_chunk(plan: SweepPlan, start: int, stop: int, threads: int | None,
                              drive_chunk_columns(plan, start, stop, designs), threads)
     # The loads are computed only when one of their reductions is asked for.
     loads = any(v in LOAD_REDUCTIONS for v in plan.variables)
-    out = _core.reduce_inverse(n, arm_c, platform_c, law, plan.t, frame=plan.frame,
+    out = _core.reduce_inverse((n, arm_c, platform_c, law, plan.t), frame=plan.frame,
                                threads=threads, loads=loads, linear=linear_grid(plan.names))
     result = {v: np.asarray(out[v], dtype=np.float64) for v in plan.variables
               if parse_gradient_name(v) is None}
@@ -304,7 +304,7 @@ def _drives_chunk(plan: SweepPlan, n: int, arm: ArmColumns, platform: PlatformCo
     assert plan.t is not None
     series_needed = any(v not in SIZING_REDUCTIONS for v in plan.variables)
     if series_needed:
-        r = _core.inverse_dynamics(n, arm, platform, law, plan.t, frame=plan.frame,
+        r = _core.inverse_dynamics((n, arm, platform, law, plan.t), frame=plan.frame,
                                    threads=threads, drives=drives)
         d1, d2 = _core.joint_states(n, law, plan.t)[2:4]
         if d1.size != r["M1"].size:  # joint states shared by every design

@@ -209,7 +209,7 @@ def chunk_gradients(n: int, columns: tuple[Any, Any, Any], t: NDArray[np.float64
         ``d<var>_d<name>`` to ``n`` values each.
     """
     arm, platform, motion = columns
-    out = _core.reduce_gradients(n, arm, platform, motion, t, list(wrt), frame=frame,
+    out = _core.reduce_gradients((n, arm, platform, motion, t), list(wrt), frame=frame,
                                  loads=loads, threads=threads)
     return {gradient_name(v, p): np.asarray(out[f"{p}/{v}"], dtype=np.float64)
             for v in variables if v in GRADIENT_REDUCTIONS for p in wrt}
