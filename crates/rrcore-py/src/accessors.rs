@@ -2,9 +2,9 @@
 //! the arm's kinematics (positions, velocities, accelerations of its points), the mass matrix,
 //! the bias forces and the energies.
 
-use crate::args::{frame_of, threads_arg};
-use crate::inverse::{batch_series, BatchArg};
-use crate::run::{guarded, run_sized};
+use crate::args::frame_of;
+use crate::inverse::sample_series;
+use crate::run::guarded;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::accessors::{accessors_until, ACCESSOR_NAMES};
@@ -24,21 +24,15 @@ pub fn kinematics<'py>(
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let call = BatchArg::read(py, batch)?;
         let frame = frame.map_or(Ok(Frame::Platform), |f| frame_of(py, f))?;
-        let threads = threads_arg(py, threads)?;
-        batch_series(
+        let names = &KINEMATICS_NAMES;
+        sample_series(
             py,
-            call,
-            &KINEMATICS_NAMES,
-            false,
+            batch,
+            names,
             "the kinematics",
-            |batch, bufs| {
-                let len = batch.motion.samples();
-                run_sized(py, len, threads, |stop| {
-                    kinematics_until(batch, frame, bufs, stop)
-                })
-            },
+            threads,
+            |batch, bufs, stop| kinematics_until(batch, frame, bufs, stop),
         )
     })
 }
@@ -53,19 +47,8 @@ pub fn dynamics_accessors<'py>(
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let call = BatchArg::read(py, batch)?;
-        let threads = threads_arg(py, threads)?;
-        batch_series(
-            py,
-            call,
-            &ACCESSOR_NAMES,
-            false,
-            "the accessors",
-            |batch, bufs| {
-                let len = batch.motion.samples();
-                run_sized(py, len, threads, |stop| accessors_until(batch, bufs, stop))
-            },
-        )
+        let names = &ACCESSOR_NAMES;
+        sample_series(py, batch, names, "the accessors", threads, accessors_until)
     })
 }
 

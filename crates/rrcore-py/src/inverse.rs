@@ -10,11 +10,12 @@ use crate::out;
 use crate::run::{guarded, run, run_sized, slices, writers, zeros};
 use crate::small;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 use rrcore::batch::reduce;
 use rrcore::batch::{
     self, Batch, Frame, InverseOut, LoadsOut, MotionBatch, LOAD_NAMES, TERM_NAMES,
 };
+use rrcore::error::Stop;
 
 /// A batch call's first argument, `(n, arm, platform, motion, t)`: the count of designs, the
 /// column groups (`ArmColumns`, `PlatformColumns`, a law's columns or `StateColumns`, each a
@@ -31,21 +32,20 @@ pub(crate) struct BatchArg<'py> {
 impl<'py> BatchArg<'py> {
     /// Unpacks the tuple (anything else is a ParameterError naming it).
     pub(crate) fn read(py: Python<'py>, batch: &Bound<'py, PyAny>) -> PyResult<Self> {
-        let parts: (
-            Bound<'py, PyAny>,
-            Bound<'py, PyAny>,
-            Bound<'py, PyAny>,
-            Bound<'py, PyAny>,
-            Bound<'py, PyAny>,
-        ) = batch.extract().map_err(|_| {
+        let bad = || {
             param_err(
                 py,
                 "batch",
                 Some(batch),
                 "batch: expected a tuple (n, arm, platform, motion, t)",
             )
-        })?;
-        let (n, arm, platform, motion, t) = parts;
+        };
+        let tuple = batch.cast::<PyTuple>().map_err(|_| bad())?;
+        if tuple.len() != 5 {
+            return Err(bad());
+        }
+        let item = |i: usize| tuple.get_item(i);
+        let (n, arm, platform, motion, t) = (item(0)?, item(1)?, item(2)?, item(3)?, item(4)?);
         Ok(BatchArg {
             n,
             arm,
@@ -139,6 +139,24 @@ pub(crate) fn batch_series<'py, S: AsRef<str>>(
         Ok(arrays)
     })?;
     named(py, names, arrays)
+}
+
+/// [`batch_series`] of one value per sample, each written by `kernel` (the core's batch pass)
+/// on `threads` threads, inline when the batch is small: kinematics, accessors, regressor.
+pub(crate) fn sample_series<'py, S: AsRef<str>>(
+    py: Python<'py>,
+    batch: &Bound<'py, PyAny>,
+    names: &[S],
+    what: &str,
+    threads: Option<&Bound<'py, PyAny>>,
+    kernel: impl FnOnce(&Batch<'_>, Vec<&mut [f64]>, &Stop) -> rrcore::Result<()> + Send,
+) -> PyResult<Bound<'py, PyDict>> {
+    let call = BatchArg::read(py, batch)?;
+    let threads = threads_arg(py, threads)?;
+    batch_series(py, call, names, false, what, |batch, bufs| {
+        let len = batch.motion.samples();
+        run_sized(py, len, threads, |stop| kernel(batch, bufs, stop))
+    })
 }
 
 /// A dict of `arrays` by `names`, in order.

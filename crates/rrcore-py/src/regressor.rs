@@ -1,8 +1,8 @@
 //! The regressor entry (`_core.regressor`): `M = Y pi` in the base inertial parameters
 //! (rrcore::regressor, docs/theory.md §17).
 
-use crate::inverse::{batch_series, BatchArg};
-use crate::run::{guarded, run_sized};
+use crate::inverse::sample_series;
+use crate::run::guarded;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::regressor::{regressor_until, REGRESSOR_NAMES};
@@ -18,19 +18,8 @@ pub fn regressor<'py>(
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let call = BatchArg::read(py, batch)?;
-        let threads = crate::args::threads_arg(py, threads)?;
-        batch_series(
-            py,
-            call,
-            &REGRESSOR_NAMES,
-            false,
-            "the regressor",
-            |batch, bufs| {
-                let len = batch.motion.samples();
-                run_sized(py, len, threads, |stop| regressor_until(batch, bufs, stop))
-            },
-        )
+        let names = &REGRESSOR_NAMES;
+        sample_series(py, batch, names, "the regressor", threads, regressor_until)
     })
 }
 

@@ -253,6 +253,12 @@ pub(crate) fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     guarded(py, || {
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
+        let read_solver = |plain: bool| {
+            let (steps, every) = (max_steps, output_every);
+            Solver::read(
+                py, plain, method, rtol, atol, step, max_step, min_step, steps, every,
+            )
+        };
         if n.is_none() {
             // The model objects of one design: the small path, or None.
             let plain = torque_kind.is_none()
@@ -268,19 +274,7 @@ pub(crate) fn simulate<'py>(
                 .into_iter()
                 .chain([platform_torque_cubic, drives, out])
                 .all(|v| given(v).is_none());
-            let Some(solver) = Solver::read(
-                py,
-                true,
-                method,
-                rtol,
-                atol,
-                step,
-                max_step,
-                min_step,
-                max_steps,
-                output_every,
-            )?
-            else {
+            let Some(solver) = read_solver(true)? else {
                 return Ok(py.None().into_bound(py));
             };
             let r = if plain {
@@ -297,19 +291,7 @@ pub(crate) fn simulate<'py>(
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
-        let Some(solver) = Solver::read(
-            py,
-            false,
-            method,
-            rtol,
-            atol,
-            step,
-            max_step,
-            min_step,
-            max_steps,
-            output_every,
-        )?
-        else {
+        let Some(solver) = read_solver(false)? else {
             return Err(rr_err(py, Class::Internal, "the solver's options unread"));
         };
         let out: Option<Vec<Bound<'py, PyAny>>> = given(out)
