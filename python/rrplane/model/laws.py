@@ -48,6 +48,27 @@ def warn_if_degrees(law: Any) -> None:
                           stacklevel=4)
 
 
+# The ``states`` method of every motion law (``states = law_states`` in Cycloidal, PointToPoint
+# and SplineLaw): the core evaluates the law from its columns.
+def law_states(self: ModelObject, t: ArrayLike) -> JointStates:
+    """Angles, rates and accelerations at the given times.
+
+    Parameters
+    ----------
+    t : array_like
+        1-D array of times (s).
+
+    Returns
+    -------
+    JointStates
+        Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
+    """
+    t = as_times(t)
+    shape = self.shape
+    flat = _core.joint_states(size(shape), self.columns(shape), t)
+    return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class Cycloidal(ModelObject):
     """The paper's motion law, its equations (1)-(2), from a start pose.
@@ -109,23 +130,7 @@ class Cycloidal(ModelObject):
         """Duration of the motion, ``2 pi / omega0`` (s)."""
         return 2.0 * math.pi / self.omega0
 
-    def states(self, t: ArrayLike) -> JointStates:
-        """Angles, rates and accelerations at the given times.
-
-        Parameters
-        ----------
-        t : array_like
-            1-D array of times (s).
-
-        Returns
-        -------
-        JointStates
-            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
-        """
-        t = as_times(t)
-        shape = self.shape
-        flat = _core.joint_states(size(shape), self.columns(shape), t)
-        return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+    states = law_states
 
 
 def profile_codes(value: Any, name: str = "profile") -> Param:
@@ -245,23 +250,7 @@ class PointToPoint(ModelObject):
         """Duration of the move (s): the same as ``duration`` (named as Cycloidal's)."""
         return self.duration
 
-    def states(self, t: ArrayLike) -> JointStates:
-        """Angles, rates and accelerations at the given times.
-
-        Parameters
-        ----------
-        t : array_like
-            1-D array of times (s).
-
-        Returns
-        -------
-        JointStates
-            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
-        """
-        t = as_times(t)
-        shape = self.shape
-        flat = _core.joint_states(size(shape), self.columns(shape), t)
-        return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+    states = law_states
 
     def _shown(self) -> dict[str, Any]:
         return {**self.params(), "profile": self.profile}

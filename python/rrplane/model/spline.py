@@ -19,11 +19,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import Param, as_array, as_count, as_param, as_times, size
+from .._params import Param, as_array, as_count, as_param, size
 from ..errors import ParameterError
 from ._cache import ModelObject
-from .laws import warn_if_degrees
-from .states import JointStates
+from .laws import law_states, warn_if_degrees
 
 #: The most uniform intervals a spline law may have.
 MAX_KNOTS = 29
@@ -322,23 +321,7 @@ class SplineLaw(ModelObject):
         b = basis(self.knots, tau)
         return np.stack([np.stack([m @ c for m in b]) for c in (self.coef1, self.coef2)])
 
-    def states(self, t: ArrayLike) -> JointStates:
-        """Angles, rates and accelerations at the given times.
-
-        Parameters
-        ----------
-        t : array_like
-            1-D array of times (s).
-
-        Returns
-        -------
-        JointStates
-            Each array of shape ``S + t.shape`` (rad, rad/s, rad/s^2).
-        """
-        t = as_times(t)
-        shape = self.shape
-        flat = _core.joint_states(size(shape), self.columns(shape), t)
-        return JointStates(*(a.reshape(shape + t.shape) for a in flat))
+    states = law_states
 
     def with_params(self, **values: Any) -> SplineLaw:
         """The same profiles with some numeric parameters replaced.
