@@ -48,6 +48,28 @@ def warn_if_degrees(law: Any) -> None:
                           stacklevel=4)
 
 
+def set_law(law: ModelObject, **fields: Any) -> None:
+    """Set a frozen law's fields (each converted and checked already, in the order given), then
+    check them together in the core.
+
+    Parameters
+    ----------
+    law : Cycloidal, PointToPoint or SplineLaw
+        The law being constructed.
+    **fields
+        Its fields by name.
+
+    Raises
+    ------
+    ParameterError
+        If the core rejects the fields together (a non-positive duration, ...).
+    """
+    for name, value in fields.items():
+        object.__setattr__(law, name, value)
+    shape = law.shape
+    _core.validate(size(shape), motion=law.columns(shape))
+
+
 # The ``states`` method of every motion law (``states = law_states`` in Cycloidal, PointToPoint
 # and SplineLaw): the core evaluates the law from its columns.
 def law_states(self: ModelObject, t: ArrayLike) -> JointStates:
@@ -105,13 +127,9 @@ class Cycloidal(ModelObject):
 
     def __init__(self, A1: ArrayLike, A2: ArrayLike, omega0: ArrayLike, *,  # noqa: N803
                  phi10: ArrayLike = 0.0, phi20: ArrayLike = 0.0) -> None:
-        object.__setattr__(self, "A1", as_param("A1", A1))
-        object.__setattr__(self, "A2", as_param("A2", A2))
-        object.__setattr__(self, "omega0", as_param("omega0", omega0))
-        object.__setattr__(self, "phi10", as_param("phi10", phi10))
-        object.__setattr__(self, "phi20", as_param("phi20", phi20))
-        shape = self.shape
-        _core.validate(size(shape), motion=self.columns(shape))
+        set_law(self, A1=as_param("A1", A1), A2=as_param("A2", A2),
+                omega0=as_param("omega0", omega0), phi10=as_param("phi10", phi10),
+                phi20=as_param("phi20", phi20))
         warn_if_degrees(self)
 
     def params(self) -> dict[str, Param]:
@@ -221,15 +239,10 @@ class PointToPoint(ModelObject):
                  accel_fraction: ArrayLike = DEFAULT_ACCEL_FRACTION) -> None:
         profile_codes(profile)
         names = profile if isinstance(profile, str) else np.asarray(profile, dtype=str)
-        object.__setattr__(self, "A1", as_param("A1", A1))
-        object.__setattr__(self, "A2", as_param("A2", A2))
-        object.__setattr__(self, "duration", as_param("duration", duration))
-        object.__setattr__(self, "profile", names)
-        object.__setattr__(self, "phi10", as_param("phi10", phi10))
-        object.__setattr__(self, "phi20", as_param("phi20", phi20))
-        object.__setattr__(self, "accel_fraction", as_param("accel_fraction", accel_fraction))
-        shape = self.shape
-        _core.validate(size(shape), motion=self.columns(shape))
+        set_law(self, A1=as_param("A1", A1), A2=as_param("A2", A2),
+                duration=as_param("duration", duration), profile=names,
+                phi10=as_param("phi10", phi10), phi20=as_param("phi20", phi20),
+                accel_fraction=as_param("accel_fraction", accel_fraction))
         warn_if_degrees(self)
 
     def params(self) -> dict[str, Param]:

@@ -19,10 +19,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import Param, as_array, as_count, as_param, size
+from .._params import Param, as_array, as_count, as_param
 from ..errors import ParameterError
 from ._cache import ModelObject
-from .laws import law_states, warn_if_degrees
+from .laws import law_states, set_law, warn_if_degrees
 
 #: The most uniform intervals a spline law may have.
 MAX_KNOTS = 29
@@ -273,15 +273,10 @@ class SplineLaw(ModelObject):
     def __init__(self, A1: ArrayLike, A2: ArrayLike, duration: ArrayLike,  # noqa: N803
                  coef1: ArrayLike, coef2: ArrayLike, *, phi10: ArrayLike = 0.0,
                  phi20: ArrayLike = 0.0) -> None:
-        object.__setattr__(self, "A1", as_param("A1", A1))
-        object.__setattr__(self, "A2", as_param("A2", A2))
-        object.__setattr__(self, "duration", as_param("duration", duration))
-        object.__setattr__(self, "coef1", _coefficients("coef1", coef1))
-        object.__setattr__(self, "coef2", _coefficients("coef2", coef2))
-        object.__setattr__(self, "phi10", as_param("phi10", phi10))
-        object.__setattr__(self, "phi20", as_param("phi20", phi20))
-        shape = self.shape
-        _core.validate(size(shape), motion=self.columns(shape))
+        set_law(self, A1=as_param("A1", A1), A2=as_param("A2", A2),
+                duration=as_param("duration", duration), coef1=_coefficients("coef1", coef1),
+                coef2=_coefficients("coef2", coef2), phi10=as_param("phi10", phi10),
+                phi20=as_param("phi20", phi20))
         warn_if_degrees(self)
 
     @property
