@@ -11,10 +11,12 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from peers import __doc__ as DESCRIPTION
 from peers.benchmarks import bench_dopri5, bench_inverse, bench_rk4, bench_sweep
+from peers.fast_paths import bench_identify, bench_linsweep, bench_out, bench_small
 from peers.harness import Report, fmt_ratio
 from peers.report import (
     BENCHES,
@@ -29,11 +31,24 @@ from peers.report import (
     versions,
     write_markdown,
 )
-from peers.fast_paths import bench_identify, bench_linsweep, bench_out, bench_small
 from peers.scale import bench_batch, bench_dask
 
 #: The entry point, re-executed as it was started.
 SCRIPT = BENCHES / "peers.py"
+#: The benchmarks by their ``--only`` name, in the order they run: each takes the options, the
+#: report and a scratch directory (only ``inverse`` writes there).
+BENCHMARKS: dict[str, Callable[[argparse.Namespace, Report, Path], None]] = {
+    "inverse": bench_inverse,
+    "rk4": lambda args, rep, _: bench_rk4(args, rep),
+    "dopri5": lambda args, rep, _: bench_dopri5(args, rep),
+    "sweep": lambda args, rep, _: bench_sweep(args, rep),
+    "small": lambda args, rep, _: bench_small(args, rep),
+    "out": lambda args, rep, _: bench_out(args, rep),
+    "identify": lambda args, rep, _: bench_identify(args, rep),
+    "linsweep": lambda args, rep, _: bench_linsweep(args, rep),
+    "batch": lambda args, rep, _: bench_batch(args, rep),
+    "dask": lambda args, rep, _: bench_dask(args, rep),
+}
 
 
 def parse_args(argv: list[str]) -> argparse.Namespace:
@@ -50,7 +65,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--cflags", default="-O2", help="C compiler flags for closed_form.c")
     ap.add_argument("--tol", type=float, default=1e-8, help="rtol = atol of dopri5 / DOP853")
     ap.add_argument("--only",
-                    default="inverse,rk4,dopri5,sweep,small,out,identify,linsweep,batch,dask",
+                    default=",".join(BENCHMARKS),
                     help="comma-separated benchmarks to run")
     for name, full, quick, what in (
         ("inverse-samples", 10**7, 10**6, "inverse samples"),
@@ -129,26 +144,9 @@ def main(argv: list[str] | None = None) -> int:
     only = set(args.only.split(","))
     workdir = Path(tempfile.mkdtemp(prefix="rrplane-peers-"))
     try:
-        if "inverse" in only:
-            bench_inverse(args, rep, workdir)
-        if "rk4" in only:
-            bench_rk4(args, rep)
-        if "dopri5" in only:
-            bench_dopri5(args, rep)
-        if "sweep" in only:
-            bench_sweep(args, rep)
-        if "small" in only:
-            bench_small(args, rep)
-        if "out" in only:
-            bench_out(args, rep)
-        if "identify" in only:
-            bench_identify(args, rep)
-        if "linsweep" in only:
-            bench_linsweep(args, rep)
-        if "batch" in only:
-            bench_batch(args, rep)
-        if "dask" in only:
-            bench_dask(args, rep)
+        for name, bench in BENCHMARKS.items():
+            if name in only:
+                bench(args, rep, workdir)
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
     env["run time"] = f"{time.perf_counter() - started:.0f} s"
