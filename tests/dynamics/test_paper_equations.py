@@ -1,14 +1,7 @@
 """rrplane.inverse_dynamics against the paper's printed systems (tests/oracles/paper.py).
 
-R. A. Petre, I. Stroe, A. Craifaleanu, "Rotation-Rotation Mechanism moving with Respect to a
-Plane", INCAS Bulletin 11(4), 2019.  Homogeneous bars, the paper's symbols:
-
-    A11 = (m1/3 + m2) l1^2 (7),  A22 = m2 l2^2 / 3 (8),  A12 = m2 l1 l2 / 2 (9),
-    K1 = (m1/2 + m2) l1,  K2 = m2 l2 / 2,  B_i = K_i R (29)-(30),  D_i = K_i g_h (24)-(27),
-
-with the errata of docs/theory.md §11 applied: D2 = m2 g_h l2 / 2 (27), B2 = m2 R l2 / 2
-((30) is labelled B1), "A22 phi''_12" reads A22 phi2'' in (6) and (11), angles absolute from the
-platform x axis.  Each system gives the generalized forces Q1 = M1 - M2, Q2 = M2 (5).
+The paper (Petre, Stroe, Craifaleanu, INCAS Bulletin 11(4), 2019), its symbols and the errata of
+docs/theory.md §11 applied to them are stated once, in the oracle's docstring.
 
 Tolerance rule (as in test_symbolic_oracle.py): for every sample and both torques,
     |M_rrplane - M_paper| <= REL_TOL * max(|M_paper|, S),  REL_TOL = 1e-12,
@@ -124,6 +117,22 @@ def _station() -> tuple[rrplane.Platform, float, float, float]:
     return plat, float(plat.omega), float(plat.radius), -float(plat.gravity[0])
 
 
+def _systems() -> dict[str, tuple[rrplane.Platform, Callable[[PaperArm, States], Torques]]]:
+    """The paper's printed systems by label, each with the rrplane platform it is."""
+    rotating = rrplane.Platform.rotating(OMEGA_ROTATING)
+    station, omega, radius, g_h = _station()
+    return {
+        "(6) fixed": (rrplane.Platform.fixed(), eq6_fixed),
+        "(11) rotating": (rotating, lambda a, s: eq11_rotating_inertial(a, s, OMEGA_ROTATING)),
+        "(20) rotating": (rotating, lambda a, s: eq20_rotating_platform(a, s, OMEGA_ROTATING)),
+        "(28) station": (station, lambda a, s: eq28_station_inertial(a, s, omega, radius, g_h)),
+        "(33) station": (station, lambda a, s: eq33_station_platform(a, s, omega, radius, g_h)),
+    }
+
+
+SYSTEMS = _systems()
+
+
 # --------------------------------------------------------------------------------------------------
 # Tests.
 # --------------------------------------------------------------------------------------------------
@@ -150,53 +159,12 @@ def test_motion_law_matches_eqs_1_2() -> None:
 
 
 @pytest.mark.parametrize("frame", FRAMES)
-def test_eq6_fixed_platform(frame: str) -> None:
-    """(6) is rrplane's fixed platform."""
-    assert _compare(rrplane.Platform.fixed(), frame, eq6_fixed, "(6) fixed") <= REL_TOL
-
-
-@pytest.mark.parametrize("frame", FRAMES)
-def test_eq11_rotating_platform_inertial(frame: str) -> None:
-    """(11) is rrplane's rotating platform."""
-    plat = rrplane.Platform.rotating(OMEGA_ROTATING)
-
-    def paper(a: PaperArm, s: States) -> Torques:
-        return eq11_rotating_inertial(a, s, OMEGA_ROTATING)
-
-    assert _compare(plat, frame, paper, "(11) rotating") <= REL_TOL
-
-
-@pytest.mark.parametrize("frame", FRAMES)
-def test_eq20_rotating_platform_frame(frame: str) -> None:
-    """(20) is rrplane's rotating platform."""
-    plat = rrplane.Platform.rotating(OMEGA_ROTATING)
-
-    def paper(a: PaperArm, s: States) -> Torques:
-        return eq20_rotating_platform(a, s, OMEGA_ROTATING)
-
-    assert _compare(plat, frame, paper, "(20) rotating") <= REL_TOL
-
-
-@pytest.mark.parametrize("frame", FRAMES)
-def test_eq28_station_inertial(frame: str) -> None:
-    """(28), with the corrected D2, is rrplane's station."""
-    plat, omega, radius, g_h = _station()
-
-    def paper(a: PaperArm, s: States) -> Torques:
-        return eq28_station_inertial(a, s, omega, radius, g_h)
-
-    assert _compare(plat, frame, paper, "(28) station") <= REL_TOL
-
-
-@pytest.mark.parametrize("frame", FRAMES)
-def test_eq33_station_platform_frame(frame: str) -> None:
-    """(33), with the corrected D2, is rrplane's station."""
-    plat, omega, radius, g_h = _station()
-
-    def paper(a: PaperArm, s: States) -> Torques:
-        return eq33_station_platform(a, s, omega, radius, g_h)
-
-    assert _compare(plat, frame, paper, "(33) station") <= REL_TOL
+@pytest.mark.parametrize("label", list(SYSTEMS))
+def test_printed_system_is_rrplanes_platform(label: str, frame: str) -> None:
+    """(6) is rrplane's fixed platform, (11) and (20) its rotating platform, (28) and (33), with
+    the corrected D2, its station."""
+    plat, paper = SYSTEMS[label]
+    assert _compare(plat, frame, paper, label) <= REL_TOL
 
 
 def test_the_papers_two_methods_agree() -> None:
