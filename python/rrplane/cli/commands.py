@@ -40,7 +40,7 @@ from .options import (
     positive,
     samples,
 )
-from .output import _check_outputs, _times, _use_agg, _write_csv
+from .output import _check_outputs, _times, _use_agg, _write_csv, _write_plot
 
 
 def demo(args: argparse.Namespace) -> int:
@@ -111,13 +111,8 @@ def torques(args: argparse.Namespace) -> int:
     print(f"wrote {where} ({t.size} samples, {frame} frame; "
           f"peak |M1| = {np.max(np.abs(r.M1)):.6g} N m, peak |M2| = "
           f"{np.max(np.abs(r.M2)):.6g} N m)", file=sys.stderr if args.out == "-" else sys.stdout)
-    if args.plot is not None:
-        _use_agg()
-        from .. import plot
-
-        title = f"{_describe(platform)}; {describe_law(law)}"
-        plot.save(plot.plot_torques(r, terms=args.terms, title=title), args.plot)
-        print(f"wrote {args.plot}")
+    _write_plot(args, lambda plot: plot.plot_torques(
+        r, terms=args.terms, title=f"{_describe(platform)}; {describe_law(law)}"))
     return 0
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path
 from typing import Any
 
 from ..design.optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
@@ -19,14 +18,12 @@ from .options import (
     samples,
     steps,
 )
-from .output import _check_dir, _use_agg, plot_path
+from .output import _check_plot, _write_plot
 
 
 def optimize(args: argparse.Namespace) -> int:
     """Print the optimal law's objective against every textbook profile's (and plot)."""
-    if args.plot is not None:  # fail before the work, as every command does
-        args.plot = str(plot_path(args.plot))
-        _check_dir(Path(args.plot), "--plot")
+    _check_plot(args)  # fail before the work, as every command does
     arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
     duration = float(law.period)  # a point-to-point move's duration, the cycloid's period
     over = ("profile", "start") if args.optimize_start else ("profile",)
@@ -50,13 +47,7 @@ def optimize(args: argparse.Namespace) -> int:
               f"rad; the optimum's largest excursion past them: "
               f"{res.reports['optimal'].limit_excess:.3g} rad (past_lim)")
     print(res.table())
-    if args.plot is not None:
-        _use_agg()
-        from .. import plot
-        from ..plot.optimal import plot_optimal
-
-        plot.save(plot_optimal(res), args.plot)
-        print(f"wrote {args.plot}")
+    _write_plot(args, lambda plot: plot.plot_optimal(res))
     return 0
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -87,14 +87,40 @@ def plot_path(text: str) -> Path:
     return path
 
 
+def _check_plot(args: argparse.Namespace) -> None:
+    """Fail early (before computing) when --plot, if given, cannot be written; ``args.plot``
+    becomes the path actually written (``.png`` added if it had no suffix)."""
+    if args.plot is not None:
+        args.plot = str(plot_path(args.plot))
+        _check_dir(Path(args.plot), "--plot")
+
+
+def _write_plot(args: argparse.Namespace, draw: Callable[[Any], Any]) -> None:
+    """Write the figure to --plot, if given, and say so.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (``args.plot`` checked already by :func:`_check_plot`).
+    draw : callable
+        Draws the figure, given the :mod:`rrplane.plot` module (imported only here, after
+        choosing the display-less Agg backend).
+    """
+    if args.plot is None:
+        return
+    _use_agg()
+    from .. import plot
+
+    plot.save(draw(plot), args.plot)
+    print(f"wrote {args.plot}")
+
+
 def _check_outputs(args: argparse.Namespace) -> None:
     """Fail early (before computing) when --out or --plot cannot be written: a missing or
     unwritable directory, a directory in the file's place, a figure format matplotlib does not
     have. ``args.plot`` becomes the path actually written (``.png`` added if it had no
     suffix)."""
-    if args.plot is not None:
-        args.plot = str(plot_path(args.plot))
-        _check_dir(Path(args.plot), "--plot")
+    _check_plot(args)
     if args.out != "-":
         _check_dir(Path(args.out), "--out")
         if args.plot is not None and Path(args.plot).resolve() == Path(args.out).resolve():

@@ -38,7 +38,7 @@ from .options import (
     positive,
     steps,
 )
-from .output import _check_outputs, _times, _use_agg, _write_csv
+from .output import _check_outputs, _times, _write_csv, _write_plot
 
 #: Torque sources of ``simulate --torque``.
 TORQUES: tuple[str, ...] = ("feedforward", "zero", "tracking")
@@ -167,13 +167,8 @@ def simulate_command(args: argparse.Namespace) -> int:
         how = "free motion"
     print(f"wrote {where} ({t.size} samples, {args.torque}; {how}; {int(r.accepted)} steps, "
           f"{int(r.rejected)} rejected)", file=sys.stderr if args.out == "-" else sys.stdout)
-    if args.plot is not None:
-        _use_agg()
-        from .. import plot
-
-        title = f"{_describe(platform)}; {told}"
-        plot.save(plot.plot_simulation(r, reference, errors, title), args.plot)
-        print(f"wrote {args.plot}")
+    _write_plot(args, lambda plot: plot.plot_simulation(r, reference, errors,
+                                                        f"{_describe(platform)}; {told}"))
     return 0
 
 

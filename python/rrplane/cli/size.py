@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,15 +22,13 @@ from .options import (
     platform_from_args,
     samples,
 )
-from .output import _check_dir, _use_agg, plot_path
+from .output import _check_plot, _write_plot
 from .sweep import read_config
 
 
 def size(args: argparse.Namespace) -> int:
     """Print the shortest duration, the binding limit and the margins (and plot, on request)."""
-    if args.plot is not None:  # fail before the work, as every command does
-        args.plot = str(plot_path(args.plot))
-        _check_dir(Path(args.plot), "--plot")
+    _check_plot(args)  # fail before the work, as every command does
     law: Law
     # The design's options default to None here, so that one given with --config is seen
     # (and refused: the file gives the design) rather than dropped.
@@ -66,16 +63,14 @@ def size(args: argparse.Namespace) -> int:
     for name in LIMIT_NAMES:
         m = float(s.margins[name])
         print(f"{name:<18}{m:>22.6g}")
-    if args.plot is not None:
-        _use_agg()
-        from .. import plot
 
-        t = np.linspace(0.0, duration, args.samples)
-        r = inverse_dynamics(arm, platform, s.law, t)
+    def draw(plot: Any) -> Any:
+        r = inverse_dynamics(arm, platform, s.law, np.linspace(0.0, duration, args.samples))
         title = (f"{_describe(platform)}; shortest {what} {duration:.4g} s "
                  f"(binding {s.binding.item()})")
-        plot.save(plot.plot_operating_points(r, arm.drives, title=title), args.plot)
-        print(f"wrote {args.plot}")
+        return plot.plot_operating_points(r, arm.drives, title=title)
+
+    _write_plot(args, draw)
     return 0
 
 
