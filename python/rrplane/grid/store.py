@@ -5,11 +5,12 @@ verification.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -213,6 +214,19 @@ def _corrupt(where: str, path: str, key: str, what: str,
     )
 
 
+@contextlib.contextmanager
+def _damage_wrapped(where: str, what: str = "unusable") -> Iterator[None]:
+    """Let rrplane's errors and OSError through; any other (zarr, numcodecs, JSON) becomes a
+    SweepStoreError: ``store {where}: {what} (the error); delete the store and rerun ...``."""
+    try:
+        yield
+    except (RrplaneError, OSError):
+        raise
+    except Exception as exc:  # noqa: BLE001 - zarr, numcodecs, JSON: wrap them
+        raise SweepStoreError(f"store {where}: {what} ({type(exc).__name__}: {exc}); "
+                              "delete the store and rerun the sweep") from None
+
+
 class _Store:
     """A sweep's zarr v3 store (see the layout above): verified when opened, written chunk by
     chunk, read back lazily."""
@@ -246,7 +260,7 @@ class _Store:
             raise SweepStoreError(f"store {where}: exists and is not an rrplane sweep store (a "
                                   "file); give a new path or an empty directory")
         docs = _expected_documents(meta)
-        try:
+        with _damage_wrapped(where):
             found = _read_meta(obj, where)
             if found is not None:
                 _check_meta(where, found, meta)
@@ -261,11 +275,6 @@ class _Store:
             self = cls(obj, where, meta, chunking)
             for name, values in zip(plan.names, plan.values):
                 self._array(name)[:] = values  # cheap, and repairs a damaged coordinate
-        except (RrplaneError, OSError):
-            raise
-        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs, JSON: wrap them
-            raise SweepStoreError(f"store {where}: unusable ({type(exc).__name__}: {exc}); "
-                                  "delete the store and rerun the sweep") from None
         return self
 
     @classmethod
@@ -275,7 +284,7 @@ class _Store:
         obj, where = _store_object(zarr, store, read_only=True)
         if isinstance(store, (str, os.PathLike)) and not os.path.isdir(where):
             raise SweepStoreError(f"store {where}: no such directory")
-        try:
+        with _damage_wrapped(where):
             meta = _read_meta(obj, where)
             if meta is None:
                 raise SweepStoreError(f"store {where}: empty, not an rrplane sweep store")
@@ -293,11 +302,6 @@ class _Store:
                     != meta["components"]["grid"]:
                 raise SweepStoreError(f"store {where}: the coordinates differ from the sweep's "
                                       "grid (edited); delete the store and rerun the sweep")
-        except (RrplaneError, OSError):
-            raise
-        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs, JSON: wrap them
-            raise SweepStoreError(f"store {where}: unusable ({type(exc).__name__}: {exc}); "
-                                  "delete the store and rerun the sweep") from None
         return self
 
     def coordinate(self, name: str) -> NDArray[np.float64]:
@@ -409,7 +413,7 @@ class _Store:
         """Write chunk ``i``'s values, then mark it done (a kill in between recomputes it)."""
         block = self.chunking.block(i)
         shape = tuple(s.stop - s.start for s in block)
-        try:
+        with _damage_wrapped(self.where, f"writing chunk {i} failed"):
             import asyncio
 
             from zarr.core.buffer import default_buffer_prototype
@@ -435,13 +439,6 @@ class _Store:
                 await flags.setitem(i, True)
 
             _sync(chunk())
-        except (RrplaneError, OSError):
-            raise
-        except Exception as exc:  # noqa: BLE001 - zarr, numcodecs: wrap them
-            raise SweepStoreError(
-                f"store {self.where}: writing chunk {i} failed ({type(exc).__name__}: {exc}); "
-                "delete the store and rerun the sweep"
-            ) from None
 
     def consolidate(self) -> None:
         """Consolidated metadata in the root zarr.json, for readers such as xarray."""
