@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import io
 import math
-import os
 import signal
 import subprocess
 import sys
@@ -28,6 +27,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import zarr
+from chunk_counter import CountingChunks
 from cli_runner import interruptible
 
 import rrplane
@@ -46,9 +46,6 @@ from rrplane import (
 )
 from rrplane.cli import main as rrplane_main
 from rrplane.grid import FORWARD_REDUCTIONS, INVERSE_REDUCTIONS, SweepStoreError, open_sweep, sweep
-
-#: The module that runs the chunks, rrplane.grid.run.
-SWEEP_MODULE = sys.modules["rrplane.grid.run"]
 
 ARM = Arm(1.0, 0.8, 1.2, 0.9)
 LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
@@ -284,19 +281,6 @@ def test_fixed_parameters_must_be_single_values() -> None:
 GRID = {"m2": np.linspace(0.5, 2.0, 6), "omega": np.linspace(0.0, 2.0, 5)}
 
 
-class CountingChunks:
-    """Wraps rrplane.sweep.run.run_chunk, counting the chunks computed."""
-
-    def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        self.calls: list[tuple[int, int]] = []
-        self.real = SWEEP_MODULE.run_chunk
-        monkeypatch.setattr(SWEEP_MODULE, "run_chunk", self)
-
-    def __call__(self, plan: Any, start: int, stop: int) -> Any:
-        self.calls.append((start, stop))
-        return self.real(plan, start, stop)
-
-
 def test_store_written_then_reused_without_computing(tmp_path: Path,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
     store = tmp_path / "s.zarr"
@@ -413,6 +397,24 @@ def _done_count(store: Path) -> int:
         return 0
 
 
+def _signal_after_chunks(proc: subprocess.Popen[str], store: Path, chunks: int,
+                         sig: signal.Signals) -> tuple[str, str]:
+    """Send ``sig`` to the sweep running in ``proc`` once ``store`` has ``chunks`` chunks done
+    (within 60 s, the process still running); its stdout and stderr. Never leaves it running."""
+    try:
+        deadline = time.monotonic() + 60
+        while _done_count(store) < chunks:
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "the subprocess made no progress"
+            time.sleep(0.01)
+        proc.send_signal(sig)
+        return proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
 def test_sweep_killed_mid_way_resumes_and_matches(tmp_path: Path,
                                                   monkeypatch: pytest.MonkeyPatch) -> None:
     store = tmp_path / "killed.zarr"
@@ -424,18 +426,7 @@ def test_sweep_killed_mid_way_resumes_and_matches(tmp_path: Path,
     """)
     proc = subprocess.Popen([sys.executable, "-c", script, str(store)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 60
-        while _done_count(store) < 3:
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "the subprocess made no progress"
-            time.sleep(0.01)
-        os.kill(proc.pid, signal.SIGKILL)
-        out, _ = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+    out, _ = _signal_after_chunks(proc, store, 3, signal.SIGKILL)
     assert proc.returncode == -signal.SIGKILL
     assert "finished" not in out
     done = _done_count(store)
@@ -679,18 +670,7 @@ def test_cli_interrupted_with_ctrl_c_resumes(tmp_path: Path) -> None:
     proc = subprocess.Popen([sys.executable, "-m", "rrplane", "sweep", str(config), "--out",
                              str(store), "--no-progress"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, preexec_fn=interruptible)
-    try:
-        deadline = time.monotonic() + 60
-        while _done_count(store) < 2:
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "the subprocess made no progress"
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+    out, err = _signal_after_chunks(proc, store, 2, signal.SIGINT)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "run the same command again to resume" in err
     done = _done_count(store)

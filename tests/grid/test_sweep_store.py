@@ -35,6 +35,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import zarr
+from chunk_counter import CountingChunks
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -93,19 +94,6 @@ def identical(a: xr.Dataset, b: xr.Dataset) -> bool:
                     for v in a.data_vars)
             and all(np.array_equal(a[c].values, b[c].values) for c in a.coords)
             and all(a[v].dims == b[v].dims for v in a.data_vars))
-
-
-class CountingChunks:
-    """Wraps rrplane.grid.run.run_chunk, recording the design ranges computed."""
-
-    def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        self.calls: list[tuple[int, int]] = []
-        self.real = RUN_MODULE.run_chunk
-        monkeypatch.setattr(RUN_MODULE, "run_chunk", self)
-
-    def __call__(self, plan: Any, start: int, stop: int) -> Any:
-        self.calls.append((start, stop))
-        return self.real(plan, start, stop)
 
 
 def zarr_chunks(store: Path, variable: str) -> list[tuple[str, tuple[int, int]]]:
