@@ -29,6 +29,7 @@ import sympy as sp
 
 import rrplane
 from oracles.constants import EARTH_RADIUS, MU_EARTH
+from oracles.differences import one_sided, richardson
 from rrplane import symbolic as S
 
 SYMPY_TOL = 1e-11
@@ -218,13 +219,20 @@ def torque_scale(kind: str, law: str, v: dict[str, float], t: np.ndarray, name: 
 CASES = [(k, law, f) for k in KINDS for law in LAWS for f in FRAMES]
 
 
-@pytest.mark.parametrize(("kind", "law", "frame"), CASES)
-def test_derivatives_match_sympy(kind: str, law: str, frame: str) -> None:
+def solved(kind: str, law: str, frame: str, loads: bool = False
+           ) -> tuple[dict[str, float], np.ndarray, tuple[str, ...], rrplane.InverseResult]:
+    """A case's values, times and parameter names, and its inverse dynamics with the
+    derivatives with respect to those names (and the loads, on request)."""
     v = values_of(kind, law)
     t = times(law, v)
     names = names_of(kind, law)
-    arm, platform, motion = build(kind, law, v)
-    res = rrplane.inverse_dynamics(arm, platform, motion, t, frame=frame, wrt=names)
+    res = rrplane.inverse_dynamics(*build(kind, law, v), t, frame=frame, wrt=names, loads=loads)
+    return v, t, names, res
+
+
+@pytest.mark.parametrize(("kind", "law", "frame"), CASES)
+def test_derivatives_match_sympy(kind: str, law: str, frame: str) -> None:
+    v, t, names, res = solved(kind, law, frame)
     assert res.grad is not None and set(res.grad) == set(names)
     want = reference(kind, law)
     for n in names:
@@ -259,34 +267,9 @@ def step_scale(kind: str, v: dict[str, float], name: str) -> float:
     return max(abs(v[name]), 1.0)
 
 
-def richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
-    def central(step: float) -> np.ndarray:
-        return (f(x + step) - f(x - step)) / (2 * step)
-
-    return (4 * central(h / 2) - central(h)) / 3
-
-
-def forward_richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
-    """For a parameter on the edge of its domain (a radius or a spin-up duration of 0): one-
-    sided differences extrapolated twice, error O(h^3)."""
-    f0 = f(x)
-
-    def forward(step: float) -> np.ndarray:
-        return (f(x + step) - f0) / step
-
-    d = [forward(h), forward(h / 2), forward(h / 4)]
-    r1, r2 = 2 * d[1] - d[0], 2 * d[2] - d[1]
-    return (4 * r2 - r1) / 3
-
-
 @pytest.mark.parametrize(("kind", "law", "frame"), CASES)
 def test_derivatives_match_richardson_differences(kind: str, law: str, frame: str) -> None:
-    v = values_of(kind, law)
-    t = times(law, v)
-    names = names_of(kind, law)
-    arm, platform, motion = build(kind, law, v)
-    res = rrplane.inverse_dynamics(arm, platform, motion, t, frame=frame, wrt=names,
-                                   loads=True)
+    v, t, names, res = solved(kind, law, frame, loads=True)
     assert res.grad is not None
     for n in names:
         def values(x: float, n: str = n) -> np.ndarray:
@@ -296,7 +279,7 @@ def test_derivatives_match_richardson_differences(kind: str, law: str, frame: st
 
         h = 1e-3 * step_scale(kind, v, n)
         edge = v[n] == 0 and (n == "spin_duration" or (n == "radius" and kind != "station"))
-        fd = (forward_richardson if edge else richardson)(values, v[n], h)
+        fd = (one_sided if edge else richardson)(values, v[n], h)
         g = res.grad[n]
         assert g.loads is not None
         got = np.stack([g.M1, g.M2, g.loads.Fx, g.loads.Fy, g.loads.Mz, g.loads.M0])

@@ -27,6 +27,7 @@ import pytest
 import sympy as sp
 
 import rrplane
+from oracles.differences import one_sided, richardson
 from rrplane import symbolic as S
 
 FD_TOL = 1e-7
@@ -69,13 +70,6 @@ def outputs(v: dict[str, float], motion: object, frame: str) -> np.ndarray:
     assert r.loads is not None and r.tau1 is not None and r.tau2 is not None
     return np.stack([r.M1, r.M2, r.loads.Fx, r.loads.Fy, r.loads.Mz, r.loads.M0, r.tau1,
                      r.tau2])
-
-
-def richardson(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
-    def central(step: float) -> np.ndarray:
-        return (f(x + step) - f(x - step)) / (2 * step)
-
-    return (4 * central(h / 2) - central(h)) / 3
 
 
 def check(label: str, got: np.ndarray, want: np.ndarray, floor: float, tol: float) -> float:
@@ -166,37 +160,13 @@ def param_fd(f: Callable[[float], np.ndarray], name: str, x: float
     inertia of 0); an efficiency's step, and a small drive parameter's, is a thousandth of
     it."""
     if name.startswith("efficiency"):
-        return x, (one_sided_below(f, x, 1e-3) if x == 1.0 else richardson(f, x, 1e-3 * x))
+        return x, (one_sided(f, x, 1e-3, side=-1.0) if x == 1.0 else richardson(f, x, 1e-3 * x))
     # A small non-negative drive parameter (a rotor inertia of 2e-4): steps of a thousandth
     # of it, which stay inside its domain.
     step = x if name in DRIVE_NAMES and 0 < x < 1 else max(abs(x), 1.0)
     if x == 0.0:
-        return step, one_sided_above(f, x, 1e-3 * step)
+        return step, one_sided(f, x, 1e-3 * step)
     return step, richardson(f, x, 1e-3 * step)
-
-
-def one_sided_above(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
-    """At the domain's lower edge (0): forward differences extrapolated twice (O(h^3))."""
-    f0 = f(x)
-
-    def fwd(step: float) -> np.ndarray:
-        return (f(x + step) - f0) / step
-
-    d = [fwd(h), fwd(h / 2), fwd(h / 4)]
-    r1, r2 = 2 * d[1] - d[0], 2 * d[2] - d[1]
-    return (4 * r2 - r1) / 3
-
-
-def one_sided_below(f: Callable[[float], np.ndarray], x: float, h: float) -> np.ndarray:
-    """At the domain's edge (an efficiency of 1): backward differences extrapolated twice."""
-    f0 = f(x)
-
-    def back(step: float) -> np.ndarray:
-        return (f0 - f(x - step)) / step
-
-    d = [back(h), back(h / 2), back(h / 4)]
-    r1, r2 = 2 * d[1] - d[0], 2 * d[2] - d[1]
-    return (4 * r2 - r1) / 3
 
 
 @pytest.mark.parametrize("frame", ("inertial", "platform"))

@@ -29,6 +29,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rrplane
+from oracles.differences import richardson
 from rrplane import symbolic as S
 from rrplane.model.spline import free_count, rest_to_rest
 
@@ -75,13 +76,6 @@ def values(platform: rrplane.Platform, x: rrplane.JointStates, frame: str,
     r = rrplane.inverse_dynamics(arm, platform, x, T, frame=frame, loads=True)
     assert r.loads is not None
     return np.stack([r.M1, r.M2, r.loads.Fx, r.loads.Fy, r.loads.Mz, r.loads.M0])
-
-
-def richardson(f: Callable[[np.ndarray], np.ndarray], x: np.ndarray, h: float) -> np.ndarray:
-    def central(step: float) -> np.ndarray:
-        return (f(x + step) - f(x - step)) / (2 * step)
-
-    return (4 * central(h / 2) - central(h)) / 3
 
 
 # ---- Central differences (Richardson) ----

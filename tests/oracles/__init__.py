@@ -20,6 +20,8 @@ oracle value is ever read back from rrplane.
   joint's torque, the hinge's transmitted force) and the gradient's force and moment by mpmath;
 * :mod:`oracles.gradient`: the gravity gradient by mpmath quadrature and the tidal potential;
 * :mod:`oracles.samples`: random joint states and the normwise error rules;
+* :mod:`oracles.differences`: finite differences extrapolated (Richardson), central and
+  one-sided;
 * :mod:`oracles.reductions`: the sweep's eight reductions of a time series.
 
 ``tests`` is on ``sys.path`` (``pythonpath`` in pyproject's ``[tool.pytest.ini_options]``), so
