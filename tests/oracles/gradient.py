@@ -10,6 +10,7 @@ a point mass at B. Shares no code with rrplane.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mpmath
 import numpy as np
@@ -34,6 +35,15 @@ def elements(bars: Bars) -> list[tuple[int, float, float, float]]:
     if mp > 0:
         out.append((2, mp, l2, l2))
     return out
+def field_excess(big_r: Any, m_u: Any, x: Any, y: Any) -> tuple[Any, Any, Any]:
+    """At ``(x, y)`` in the platform's axes (``r = (R + x, y)`` from the body's centre, mpmath
+    numbers): the field's acceleration minus the uniform one, ``a(r) - a_uniform`` with
+    ``a(r) = -mu r/|r|^3`` and ``a_uniform = (-mu/R^2, 0)``, its two components, and ``|r|``."""
+    rx = big_r + x
+    dist = mpmath.sqrt(rx * rx + y * y)
+    return -m_u * rx / dist**3 + m_u / big_r**2, -m_u * y / dist**3, dist
+
+
 def mp_gradient(bars: Bars, radius: float, mu: float, phi1: float, phi2: float,
                 dps: int = DPS) -> tuple[float, float, float]:
     """Generalized forces (Q1, Q2) (N m) and potential V (J) of the gravity gradient.
@@ -46,7 +56,6 @@ def mp_gradient(bars: Bars, radius: float, mu: float, phi1: float, phi2: float,
     mpf = mpmath.mpf
     with mpmath.workdps(dps):
         big_r, m_u = mpf(radius), mpf(mu)
-        g0 = m_u / big_r**2
         e1 = (mpmath.cos(mpf(phi1)), mpmath.sin(mpf(phi1)))
         e2 = (mpmath.cos(mpf(phi2)), mpmath.sin(mpf(phi2)))
         n1, n2 = (-e1[1], e1[0]), (-e2[1], e2[0])
@@ -62,10 +71,7 @@ def mp_gradient(bars: Bars, radius: float, mu: float, phi1: float, phi2: float,
             else:
                 x, y = a_pt[0] + s * e2[0], a_pt[1] + s * e2[1]
                 d1, d2 = (l1 * n1[0], l1 * n1[1]), (s * n2[0], s * n2[1])
-            rx = big_r + x
-            dist = mpmath.sqrt(rx * rx + y * y)
-            fx = -m_u * rx / dist**3 + g0
-            fy = -m_u * y / dist**3
+            fx, fy, dist = field_excess(big_r, m_u, x, y)
             v = -m_u * (1 / dist - 1 / big_r + x / big_r**2)
             return fx * d1[0] + fy * d1[1], fx * d2[0] + fy * d2[1], v
 

@@ -25,7 +25,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from oracles.bars import Bars
-from oracles.gradient import DPS, elements
+from oracles.gradient import DPS, elements, field_excess
 from oracles.pinocchio_chain import build_model
 
 Array = NDArray[np.float64]
@@ -77,7 +77,6 @@ def mp_gradient_wrench(bars: Bars, radius: float, mu: float, phi1: float,
     mpf = mpmath.mpf
     with mpmath.workdps(dps):
         big_r, m_u = mpf(radius), mpf(mu)
-        g0 = m_u / big_r**2
         e1 = (mpmath.cos(mpf(phi1)), mpmath.sin(mpf(phi1)))
         e2 = (mpmath.cos(mpf(phi2)), mpmath.sin(mpf(phi2)))
         l1 = mpf(bars.l1)
@@ -87,10 +86,7 @@ def mp_gradient_wrench(bars: Bars, radius: float, mu: float, phi1: float,
                 x, y = s * e1[0], s * e1[1]
             else:
                 x, y = l1 * e1[0] + s * e2[0], l1 * e1[1] + s * e2[1]
-            rx = big_r + x
-            dist = mpmath.sqrt(rx * rx + y * y)
-            fx = -m_u * rx / dist**3 + g0
-            fy = -m_u * y / dist**3
+            fx, fy, _ = field_excess(big_r, m_u, x, y)
             return fx, fy, x * fy - y * fx
 
         total = [mpf(0), mpf(0), mpf(0)]
