@@ -23,7 +23,6 @@ from oracles.motion import Rate, law_states
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
 from PIL import Image  # noqa: E402
 
 import rrplane  # noqa: E402
@@ -36,10 +35,7 @@ LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
 T = np.linspace(0.0, 1.0, 201)
 
 
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 def centroid(rgba: np.ndarray, color: str) -> tuple[float, float]:

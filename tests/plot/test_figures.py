@@ -34,10 +34,7 @@ LAW = Cycloidal(1.0, 2.0, 2 * math.pi)
 T = np.linspace(0.0, 1.0, 101)
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+pytestmark = pytest.mark.usefixtures("close_figures")
 
 
 def data_axes(fig) -> list:
