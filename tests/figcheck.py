@@ -119,6 +119,13 @@ def _inside(xy: np.ndarray, box: Any, pad: float) -> np.ndarray:
         (xy[:, 1] > box.y0 + pad) & (xy[:, 1] < box.y1 - pad)
 
 
+def _lines_under(ax: Any, box: Any, pad: float) -> list[tuple[Line2D, int]]:
+    """The data lines of ``ax`` with points inside ``box`` (less ``pad``), and how many."""
+    counts = [(line, int(np.count_nonzero(_inside(_line_points(line), box, pad))))
+              for line in _data_lines(ax)]
+    return [(line, n) for line, n in counts if n]
+
+
 def covered_lines(fig: Any, pad: float = 1.0) -> list[str]:
     """Legends whose box lies over points of a data line (of any axes)."""
     renderer = _renderer(fig)
@@ -126,11 +133,9 @@ def covered_lines(fig: Any, pad: float = 1.0) -> list[str]:
     for lg in _legends(fig):
         box = lg.get_window_extent(renderer)
         for ax in fig.get_axes():
-            for line in _data_lines(ax):
-                n = int(np.count_nonzero(_inside(_line_points(line), box, pad)))
-                if n:
-                    bad.append(f"legend {[t.get_text() for t in lg.get_texts()][:3]} covers "
-                               f"{n} points of line {line.get_label()!r} in {ax.get_title()!r}")
+            for line, n in _lines_under(ax, box, pad):
+                bad.append(f"legend {[t.get_text() for t in lg.get_texts()][:3]} covers "
+                           f"{n} points of line {line.get_label()!r} in {ax.get_title()!r}")
     return bad
 
 
@@ -143,11 +148,9 @@ def texts_on_lines(fig: Any, pad: float = 0.5) -> list[str]:
             if not t.get_visible() or not t.get_text().strip():
                 continue
             box = _box(t, renderer)
-            for line in _data_lines(ax):
-                n = int(np.count_nonzero(_inside(_line_points(line), box, pad)))
-                if n:
-                    bad.append(f"text {t.get_text()!r} lies on {n} points of line "
-                               f"{line.get_label()!r}")
+            for line, n in _lines_under(ax, box, pad):
+                bad.append(f"text {t.get_text()!r} lies on {n} points of line "
+                           f"{line.get_label()!r}")
     return bad
 
 
