@@ -26,6 +26,11 @@ def coefficients(l1: Any, l2: Any, m1: Any, m2: Any, c1: Any, c2: Any, j1: Any, 
     return a11, a12, a22, k1, k2
 
 
+def _coefficient(index: int) -> property:
+    """The read-only attribute of one of ``Bars.coefficients()`` (A11 A12 A22 K1 K2)."""
+    return property(lambda bars: bars.coefficients()[index])
+
+
 @dataclass(frozen=True)
 class Bars:
     """Lengths, masses, centres (from O and from A) and central inertias of the bars, and a
@@ -80,22 +85,9 @@ class Bars:
         """(A11, A12, A22, K1, K2)."""
         return coefficients(*self.full())
 
-    @property
-    def A11(self) -> float:  # noqa: N802 (the paper's symbols)
-        return self.coefficients()[0]
-
-    @property
-    def A12(self) -> float:  # noqa: N802
-        return self.coefficients()[1]
-
-    @property
-    def A22(self) -> float:  # noqa: N802
-        return self.coefficients()[2]
-
-    @property
-    def K1(self) -> float:  # noqa: N802
-        return self.coefficients()[3]
-
-    @property
-    def K2(self) -> float:  # noqa: N802
-        return self.coefficients()[4]
+    # The paper's symbols, each one of coefficients().
+    A11 = _coefficient(0)
+    A12 = _coefficient(1)
+    A22 = _coefficient(2)
+    K1 = _coefficient(3)
+    K2 = _coefficient(4)
