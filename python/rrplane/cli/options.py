@@ -96,6 +96,14 @@ def _help(name: str) -> str:
     return f"{row.description} ({row.unit}{'; default ' + default if default else ''})"
 
 
+def _add_number_option(g: Any, name: str, kind: Callable[[str], float], default: Any) -> None:
+    """The numeric option of a parameter of the table: its flag, ``dest`` the parameter's name,
+    its unit as the metavar, its description and default as the help."""
+    row = parameters.BY_NAME[name]
+    g.add_argument(row.option, dest=name, type=kind, default=default,
+                   metavar=row.unit.upper().replace(" ", ""), help=_help(name))
+
+
 def add_arm_options(p: argparse.ArgumentParser) -> None:
     """Add the arm's options to a parser.
 
@@ -108,15 +116,11 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
     """
     g = p.add_argument_group("arm")
     for name in parameters.names("arm"):
-        row = parameters.BY_NAME[name]
-        g.add_argument(row.option, dest=name, type=finite, default=row.default,
-                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
+        _add_number_option(g, name, finite, parameters.BY_NAME[name].default)
     d = p.add_argument_group("drive trains (docs/theory.md §15; any of them gives the arm both "
                              "drives, the others at their defaults)")
     for name in parameters.names("drive"):
-        row = parameters.BY_NAME[name]
-        d.add_argument(row.option, dest=name, type=_not_nan, default=None,
-                       metavar=row.unit.upper().replace(" ", ""), help=_help(name))
+        _add_number_option(d, name, _not_nan, None)
 
 
 def add_law_options(p: argparse.ArgumentParser) -> None:
@@ -140,8 +144,7 @@ def add_law_options(p: argparse.ArgumentParser) -> None:
             g.add_argument(row.option, dest=name, choices=row.choices, default=None,
                            help=_help(name))
             continue
-        g.add_argument(row.option, dest=name, type=finite, default=default,
-                       metavar=row.unit.upper(), help=_help(name))
+        _add_number_option(g, name, finite, default)
 
 
 #: The options of the platforms, by TOML key (``--omega-dot`` is ``omega_dot``): every
