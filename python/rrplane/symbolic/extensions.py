@@ -14,13 +14,13 @@ from .lagrange import (
     _REAL,
     J1,
     J2,
-    PLATFORMS,
     R,
     W,
     _t,
     _unit,
     c1,
     c2,
+    check_platform,
     ddphi1,
     ddphi2,
     dphi1,
@@ -132,8 +132,7 @@ def derive_drives(platform: str = "general") -> tuple[sp.Expr, sp.Expr, sp.Expr,
     ValueError
         For an unknown ``platform``.
     """
-    if platform not in PLATFORMS:
-        raise ValueError(f"platform must be one of {PLATFORMS}, got {platform!r}")
+    check_platform(platform)
     q1 = sp.Function("phi1", **_REAL)(_t)
     q2 = sp.Function("phi2", **_REAL)(_t)
     theta: sp.Expr

@@ -106,6 +106,12 @@ class Equations:
         return {s.name: s for s in (*self.state, *self.platform_symbols, *self.parameters)}
 
 
+def check_platform(platform: str) -> None:
+    """Refuse a platform kind that is not one of :data:`PLATFORMS` (ValueError naming them)."""
+    if platform not in PLATFORMS:
+        raise ValueError(f"platform must be one of {PLATFORMS}, got {platform!r}")
+
+
 def _unit(angle: sp.Expr) -> sp.Matrix:
     """Unit vector at ``angle`` from the inertial x axis."""
     return sp.Matrix([sp.cos(angle), sp.sin(angle)])
@@ -264,8 +270,7 @@ def derive(platform: str = "general") -> Equations:
     ValueError
         For an unknown ``platform``.
     """
-    if platform not in PLATFORMS:
-        raise ValueError(f"platform must be one of {PLATFORMS}, got {platform!r}")
+    check_platform(platform)
     raw1, raw2 = _generalized_forces(platform)
     q1, q2 = _tidy(raw1), _tidy(raw2)
     return Equations(
