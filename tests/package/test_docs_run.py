@@ -32,6 +32,7 @@ import re
 import shlex
 import subprocess
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -72,75 +73,88 @@ def _dedent(lines: list[str]) -> str:
     return "\n".join(ln[indent:] for ln in body) + "\n"
 
 
-def _rst_blocks(page: str, text: str) -> list[Block]:
-    lines = text.splitlines()
-    blocks: list[Block] = []
-    marker: str | None = None
-    i = 0
-    while i < len(lines):
-        line = lines[i]
-        stripped = line.strip()
-        m_mark = re.match(r"^\.\. not-run:\s*(.*)$", stripped)
-        if m_mark:
-            marker = m_mark.group(1) or "(no reason)"
-            i += 1
-            continue
-        directive = re.match(r"^(\s*)\.\. (code-block|code|sourcecode|plot)::\s*(\S*)", line)
-        literal = not directive and stripped.endswith("::") and not stripped.startswith("..")
-        if directive or literal:
-            base = len(line) - len(line.lstrip())
-            if directive:
-                kind = directive.group(2)
-                language = PLOT if kind == PLOT else (directive.group(3) or "")
-            else:
-                language = "literal"
-            j = i + 1
-            # options (":include-source: true") and blank lines before the body
-            while j < len(lines) and (not lines[j].strip() or (
-                    directive and lines[j].strip().startswith(":")
-                    and len(lines[j]) - len(lines[j].lstrip()) > base)):
-                j += 1
-            start = j
-            while j < len(lines) and (not lines[j].strip()
-                                      or len(lines[j]) - len(lines[j].lstrip()) > base):
-                j += 1
-            if start < j:
-                language = "python" if language == PLOT else language
-                blocks.append(Block(page, start + 1, language, _dedent(lines[start:j]), marker))
-            marker = None
-            i = j
-            continue
-        if stripped:
-            marker = None
-        i += 1
-    return blocks
+#: A block that starts at a line: its code's lines ``[start, stop)`` (0-based) and language, or
+#: None when it has no code; and the line the scan resumes at.
+Found = tuple[tuple[int, int, str] | None, int]
 
 
-def _md_blocks(page: str, text: str) -> list[Block]:
+def _scan(page: str, text: str, mark: str,
+          block_at: Callable[[list[str], int], Found | None]) -> list[Block]:
+    """The code blocks of a page: ``block_at(lines, i)`` finds the block that starts at line
+    ``i``, if any. A ``not-run`` marker (the pattern ``mark``, its group the reason) applies to
+    the next block when only blank lines come between."""
     lines = text.splitlines()
     blocks: list[Block] = []
     marker: str | None = None
     i = 0
     while i < len(lines):
         stripped = lines[i].strip()
-        m_mark = re.match(r"^<!--\s*not-run:\s*(.*?)\s*-->$", stripped)
+        m_mark = re.match(mark, stripped)
         if m_mark:
             marker = m_mark.group(1) or "(no reason)"
             i += 1
             continue
-        fence = re.match(r"^(\s*)```(\S*)\s*$", lines[i])
-        if fence:
-            j = i + 1
-            while j < len(lines) and lines[j].strip() != "```":
-                j += 1
-            blocks.append(Block(page, i + 2, fence.group(2), _dedent(lines[i + 1:j]), marker))
+        found = block_at(lines, i)
+        if found is not None:
+            code, i = found
+            if code is not None:
+                start, stop, language = code
+                blocks.append(Block(page, start + 1, language, _dedent(lines[start:stop]),
+                                    marker))
             marker = None
-            i = j + 1
             continue
         if stripped:
             marker = None
         i += 1
     return blocks
+
+
+def _rst_block_at(lines: list[str], i: int) -> Found | None:
+    """A code-block, code, sourcecode or plot directive, or a ``::`` literal block, at line i."""
+    line = lines[i]
+    stripped = line.strip()
+    directive = re.match(r"^(\s*)\.\. (code-block|code|sourcecode|plot)::\s*(\S*)", line)
+    literal = not directive and stripped.endswith("::") and not stripped.startswith("..")
+    if not (directive or literal):
+        return None
+    base = len(line) - len(line.lstrip())
+    if directive:
+        kind = directive.group(2)
+        language = PLOT if kind == PLOT else (directive.group(3) or "")
+    else:
+        language = "literal"
+    j = i + 1
+    # options (":include-source: true") and blank lines before the body
+    while j < len(lines) and (not lines[j].strip() or (
+            directive and lines[j].strip().startswith(":")
+            and len(lines[j]) - len(lines[j].lstrip()) > base)):
+        j += 1
+    start = j
+    while j < len(lines) and (not lines[j].strip()
+                              or len(lines[j]) - len(lines[j].lstrip()) > base):
+        j += 1
+    if start == j:
+        return None, j
+    return (start, j, "python" if language == PLOT else language), j
+
+
+def _md_block_at(lines: list[str], i: int) -> Found | None:
+    """A fenced block (its language after the opening fence) at line i."""
+    fence = re.match(r"^(\s*)```(\S*)\s*$", lines[i])
+    if not fence:
+        return None
+    j = i + 1
+    while j < len(lines) and lines[j].strip() != "```":
+        j += 1
+    return (i + 1, j, fence.group(2)), j + 1
+
+
+def _rst_blocks(page: str, text: str) -> list[Block]:
+    return _scan(page, text, r"^\.\. not-run:\s*(.*)$", _rst_block_at)
+
+
+def _md_blocks(page: str, text: str) -> list[Block]:
+    return _scan(page, text, r"^<!--\s*not-run:\s*(.*?)\s*-->$", _md_block_at)
 
 
 def blocks_of(path: Path) -> list[Block]:
