@@ -357,7 +357,7 @@ def _same_simulation(fast: Any, general: Any) -> None:
        q0=st.sampled_from([None, (0.1, 0.2), [0.3, -1], (1, 2)]),
        dq0=st.sampled_from([None, (0.0, 0.5), [-0.2, 0.1]]),
        tol=st.sampled_from([None, 1e-6, 1e-10]), threads=st.sampled_from([None, 1, 2]))
-def test_simulate_fast_is_the_general_path_bitwise(platform: str, arm: int, method: str | None,
+def test_small_simulate_is_the_general_path_bitwise(platform: str, arm: int, method: str | None,
                                                    nt: int, every: int | None, q0: Any, dq0: Any,
                                                    tol: float | None, threads: int | None
                                                    ) -> None:
@@ -416,7 +416,7 @@ SIM_ACCEPTED = {"int-t", "one-t"}
 
 
 @pytest.mark.parametrize("name", sorted(SIM_BAD))
-def test_simulate_fast_errors_are_the_general_paths(name: str) -> None:
+def test_small_simulate_errors_are_the_general_paths(name: str) -> None:
     """Every bad argument gives the same exception and message through the fast path as
     through the general path (forced by a q0 array), or the same answer."""
     a, p = ARMS[1], PLATFORMS["rotating-offset"]

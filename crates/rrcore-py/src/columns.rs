@@ -305,19 +305,11 @@ impl Fields for Held<'_> {
         self.schema
     }
 
-    fn field(&self, name: &str) -> PyResult<Option<&[f64]>> {
-        let what = self.schema.what;
-        let Some(i) = self.schema.fields.iter().position(|(f, _)| *f == name) else {
-            return Err(rr_err(
-                self.py,
-                Class::Internal,
-                format!("internal error: {} has no field {name}", self.schema.class),
-            ));
-        };
-        match &self.arrays[i] {
-            None => Ok(None),
-            Some(a) => a.as_slice().map(Some).map_err(|_| {
-                let key = format!("{what}.{name}");
+    fn at(&self, i: usize) -> PyResult<Option<&[f64]>> {
+        match self.arrays.get(i) {
+            Some(None) => Ok(None),
+            Some(Some(a)) => a.as_slice().map(Some).map_err(|_| {
+                let key = format!("{}.{}", self.schema.what, self.schema.fields[i].0);
                 param_err(
                     self.py,
                     &key,
@@ -325,68 +317,100 @@ impl Fields for Held<'_> {
                     format!("{key}: array is not contiguous"),
                 )
             }),
+            None => Err(rr_err(
+                self.py,
+                Class::Internal,
+                format!("internal error: {} has no field {i}", self.schema.class),
+            )),
         }
     }
 }
 
-/// The fields of a group by name, and the group's conversions into rrcore's column structs,
-/// written once for every holder of a group: the arrays of a call ([`Held`]) and one design's
-/// numbers (`small::OneDesign`).
+/// The fields of a group, and the group's conversions into rrcore's column structs, written
+/// once for every holder of a group: the arrays of a call ([`Held`]) and one design's numbers
+/// (`small::OneDesign`).
 pub trait Fields {
     /// The group's schema.
     fn schema(&self) -> &'static Schema;
 
-    /// The field `name` of the schema, if given.
-    fn field(&self, name: &str) -> PyResult<Option<&[f64]>>;
+    /// The field at position `i` of the schema, if given.
+    fn at(&self, i: usize) -> PyResult<Option<&[f64]>>;
 
-    /// The field `name` of the schema, if given (the name of [`Fields::field`] at call sites).
+    /// The field `name` of the schema, if given.
     fn get(&self, name: &str) -> PyResult<Option<&[f64]>> {
-        self.field(name)
+        let schema = self.schema();
+        match schema.fields.iter().position(|(f, _)| *f == name) {
+            Some(i) => self.at(i),
+            None => Err(Python::attach(|py| {
+                let msg = format!("internal error: {} has no field {name}", schema.class);
+                rr_err(py, Class::Internal, msg)
+            })),
+        }
     }
 
-    /// A required field (present by construction).
+    /// A required field.
     fn need(&self, name: &str) -> PyResult<&[f64]> {
-        self.field(name)?.ok_or_else(|| {
-            let key = format!("{}.{name}", self.schema().what);
-            Python::attach(|py| param_err(py, &key, None, format!("missing input {key}")))
-        })
+        self.get(name)?.ok_or_else(|| missing(self.schema(), name))
+    }
+
+    /// Every field of the group in the order of its schema, which must be `schema` (the
+    /// conversions below take them by position, without looking names up), each required one
+    /// checked present.
+    fn fields_of<const N: usize>(&self, schema: &Schema) -> PyResult<[Option<&[f64]>; N]> {
+        let own = self.schema();
+        if own.class != schema.class || own.fields.len() != N {
+            return Err(Python::attach(|py| {
+                let msg = format!("internal error: {} read as {}", own.class, schema.class);
+                rr_err(py, Class::Internal, msg)
+            }));
+        }
+        let mut out = [None; N];
+        for (i, slot) in out.iter_mut().enumerate() {
+            *slot = self.at(i)?;
+            if slot.is_none() && own.fields[i].1 {
+                return Err(missing(own, own.fields[i].0));
+            }
+        }
+        Ok(out)
     }
 
     fn arm(&self) -> PyResult<batch::ArmColumns<'_>> {
+        let [l1, l2, m1, m2, c1, c2, j1, j2, payload] = self.fields_of(&ARM)?;
         Ok(batch::ArmColumns {
-            l1: self.need("l1")?,
-            l2: self.need("l2")?,
-            m1: self.need("m1")?,
-            m2: self.need("m2")?,
-            c1: self.get("c1")?,
-            c2: self.get("c2")?,
-            j1: self.get("J1")?,
-            j2: self.get("J2")?,
-            payload: self.get("payload")?,
+            l1: present(l1),
+            l2: present(l2),
+            m1: present(m1),
+            m2: present(m2),
+            c1,
+            c2,
+            j1,
+            j2,
+            payload,
         })
     }
 
     /// The drive trains' columns (every field optional).
     fn drives(&self) -> PyResult<batch::DriveColumns<'_>> {
+        let all: [Option<&[f64]>; 16] = self.fields_of(&DRIVES)?;
         let mut fields: [[Option<&[f64]>; 8]; 2] = [[None; 8]; 2];
         for (j, joint) in fields.iter_mut().enumerate() {
-            for (k, f) in joint.iter_mut().enumerate() {
-                *f = self.get(self.schema().fields[8 * j + k].0)?;
-            }
+            joint.copy_from_slice(&all[8 * j..8 * j + 8]);
         }
         Ok(batch::DriveColumns { fields })
     }
 
     fn platform(&self) -> PyResult<batch::PlatformColumns<'_>> {
+        let [omega, omega_dot, radius, gx, gy, spin_duration, central_mu, inertia] =
+            self.fields_of(&PLATFORM)?;
         Ok(batch::PlatformColumns {
-            omega: self.need("omega")?,
-            omega_dot: self.need("omega_dot")?,
-            radius: self.need("radius")?,
-            gx: self.need("gravity_x")?,
-            gy: self.need("gravity_y")?,
-            spin_duration: self.get("spin_duration")?,
-            central_mu: self.get("central_mu")?,
-            inertia: self.get("inertia")?,
+            omega: present(omega),
+            omega_dot: present(omega_dot),
+            radius: present(radius),
+            gx: present(gx),
+            gy: present(gy),
+            spin_duration,
+            central_mu,
+            inertia,
         })
     }
 
@@ -394,46 +418,51 @@ pub trait Fields {
     fn law(&self) -> PyResult<batch::LawColumns<'_>> {
         let class = self.schema().class;
         if class == SPLINE.class {
+            let [a1, a2, duration, coef1, coef2, phi10, phi20] = self.fields_of(&SPLINE)?;
             return Ok(batch::LawColumns::Spline(batch::SplineColumns {
-                a1: self.need("A1")?,
-                a2: self.need("A2")?,
-                duration: self.need("duration")?,
-                phi10: self.get("phi10")?,
-                phi20: self.get("phi20")?,
-                coef1: self.need("coef1")?,
-                coef2: self.need("coef2")?,
+                a1: present(a1),
+                a2: present(a2),
+                duration: present(duration),
+                phi10,
+                phi20,
+                coef1: present(coef1),
+                coef2: present(coef2),
             }));
         }
         if class == POINT_TO_POINT.class {
+            let [a1, a2, duration, profile, accel_fraction, phi10, phi20] =
+                self.fields_of(&POINT_TO_POINT)?;
             return Ok(batch::LawColumns::PointToPoint(
                 batch::PointToPointColumns {
-                    a1: self.need("A1")?,
-                    a2: self.need("A2")?,
-                    duration: self.need("duration")?,
-                    profile: self.need("profile")?,
-                    accel_fraction: self.get("accel_fraction")?,
-                    phi10: self.get("phi10")?,
-                    phi20: self.get("phi20")?,
+                    a1: present(a1),
+                    a2: present(a2),
+                    duration: present(duration),
+                    profile: present(profile),
+                    accel_fraction,
+                    phi10,
+                    phi20,
                 },
             ));
         }
+        let [a1, a2, omega0, phi10, phi20] = self.fields_of(&LAW)?;
         Ok(batch::LawColumns::Cycloidal(batch::CycloidalColumns {
-            a1: self.need("A1")?,
-            a2: self.need("A2")?,
-            omega0: self.need("omega0")?,
-            phi10: self.get("phi10")?,
-            phi20: self.get("phi20")?,
+            a1: present(a1),
+            a2: present(a2),
+            omega0: present(omega0),
+            phi10,
+            phi20,
         }))
     }
 
     fn states(&self) -> PyResult<batch::StateColumns<'_>> {
+        let [phi1, phi2, dphi1, dphi2, ddphi1, ddphi2] = self.fields_of(&STATES)?;
         Ok(batch::StateColumns {
-            phi1: self.need("phi1")?,
-            phi2: self.need("phi2")?,
-            dphi1: self.need("dphi1")?,
-            dphi2: self.need("dphi2")?,
-            ddphi1: self.need("ddphi1")?,
-            ddphi2: self.need("ddphi2")?,
+            phi1: present(phi1),
+            phi2: present(phi2),
+            dphi1: present(dphi1),
+            dphi2: present(dphi2),
+            ddphi1: present(ddphi1),
+            ddphi2: present(ddphi2),
         })
     }
 
@@ -452,9 +481,10 @@ pub trait Fields {
 
     /// `(phi, dphi)` of the initial state.
     fn initial(&self) -> PyResult<(Pair<'_>, Pair<'_>)> {
+        let [phi1, phi2, dphi1, dphi2] = self.fields_of(&INITIAL)?;
         Ok((
-            [self.need("phi1")?, self.need("phi2")?],
-            [self.need("dphi1")?, self.need("dphi2")?],
+            [present(phi1), present(phi2)],
+            [present(dphi1), present(dphi2)],
         ))
     }
 
@@ -462,6 +492,17 @@ pub trait Fields {
     fn required(&self, name: &str) -> PyResult<&[f64]> {
         self.need(name)
     }
+}
+
+/// A required field, checked present by [`Fields::fields_of`].
+fn present(field: Option<&[f64]>) -> &[f64] {
+    field.unwrap_or_default()
+}
+
+/// The error of a required field not given.
+fn missing(schema: &Schema, name: &str) -> PyErr {
+    let key = format!("{}.{name}", schema.what);
+    Python::attach(|py| param_err(py, &key, None, format!("missing input {key}")))
 }
 
 pub fn field_of(py: Python<'_>, c: &Columns, name: &str) -> PyResult<Option<Py<PyArray1<f64>>>> {

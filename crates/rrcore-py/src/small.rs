@@ -1,6 +1,7 @@
 //! Small calls: one design's parameters held as plain numbers (`OneDesign`, built once per
-//! frozen model object and cached there by the Python layer), and the entry that computes one
-//! design's torques at a few times inline, without the thread pool.
+//! frozen model object and cached there by the Python layer), and the small path, the first
+//! step of the `inverse_dynamics` entry given the model objects, which computes one design's
+//! torques at a few times inline, without the thread pool.
 //!
 //! A call of one design and up to a hundred samples does microseconds of arithmetic; reading
 //! nine to twenty column arrays (each a numpy borrow), a hand-off to the pool and numpy's
@@ -35,10 +36,9 @@ impl Fields for OneDesign {
         self.schema
     }
 
-    fn field(&self, name: &str) -> PyResult<Option<&[f64]>> {
-        let i = self.schema.fields.iter().position(|(f, _)| *f == name);
-        Ok(i.and_then(|i| self.values[i].as_ref())
-            .map(std::slice::from_ref))
+    fn at(&self, i: usize) -> PyResult<Option<&[f64]>> {
+        let value = self.values.get(i).and_then(|v| v.as_ref());
+        Ok(value.map(std::slice::from_ref))
     }
 }
 

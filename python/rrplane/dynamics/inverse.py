@@ -268,8 +268,10 @@ def inverse_dynamics(
         # The binding's entry takes the model objects first: a plain call of one design (every
         # other option at its default, a few samples) is computed there whole and returned as
         # the result; anything else comes back None and takes the columns below.
-        fast = _core.inverse_dynamics((None, arm, platform, motion, t), frame=frame,
-                                      threads=threads, loads=loads, out=out)
+        # (positional: frame, terms, threads, loads, drives, out; keywords cost a tenth of
+        # the call)
+        fast = _core.inverse_dynamics((None, arm, platform, motion, t), frame, None, threads,
+                                      loads, None, out)
         if fast is not None:
             return fast  # the binding built the result
     frame = _check_frame(frame)
