@@ -567,3 +567,216 @@ def test_simulate_out(method: str) -> None:
     with pytest.raises(rrplane.ParameterError, match="expected 6 arrays"):
         rrplane.simulate(arm, OUT_PLATFORMS[0], None, t, method=method, out=arrays[:5])
 
+
+
+# ---------------------------------------------------------------------------------------------
+# Adversarial: the cross product of the options' forms, the times' forms and the model objects'
+# histories, small path against general path (forced here by giving t as a list, which the
+# small path never takes: every other argument is then exactly the same on both paths).
+
+
+class _Str(str):
+    pass
+
+
+class _Float(float):
+    pass
+
+
+class _Int(int):
+    pass
+
+
+def _restored_platform(p: Any) -> Any:
+    """``p`` restored in place over another platform whose caches are filled."""
+    q = rrplane.Platform.rotating(3.0)
+    rrplane.inverse_dynamics(ARMS[0], q, LAWS[0], np.array([0.1]))
+    q.__setstate__(p.__getstate__())
+    return q
+
+
+#: How a model object reaches the call: itself, or a copy made by pickling or copying (its
+#: caches not travelling), after the original's caches are filled.
+HISTORIES = {
+    "itself": lambda obj: obj,
+    "pickled": lambda obj: pickle.loads(pickle.dumps(obj)),
+    "pickled-0": lambda obj: pickle.loads(pickle.dumps(obj, protocol=0)),
+    "copy": copy.copy,
+    "deepcopy": copy.deepcopy,
+}
+
+
+def _times(form: str, nt: int) -> Any:
+    base = np.linspace(-0.3, 1.4, nt)
+    if form == "exact":
+        return base
+    if form == "read-only":
+        base.setflags(write=False)
+        return base
+    if form == "view":
+        return np.linspace(-0.5, 1.6, nt + 4)[2:-2]
+    if form == "strided":
+        return np.linspace(-0.3, 1.4, 2 * nt)[::2]
+    if form == "big-endian":
+        return base.astype(">f8")
+    if form == "float32":
+        return base.astype(np.float32)
+    if form == "int":
+        return np.arange(nt)
+    if form == "memoryview":
+        return memoryview(base)
+    raise AssertionError(form)
+
+
+INVERSE_OPTIONS: dict[str, list[Any]] = {
+    "frame": ["inertial", "platform", _Str("inertial"), np.str_("inertial"), "INERTIAL", None, 0],
+    "loads": [False, True, np.False_, np.True_, 0, None, "no"],
+    "threads": [None, 1, 2, np.int64(1), _Int(1), 0, True, 1.0, 257],
+}
+
+
+@settings(max_examples=300, deadline=None)
+@given(platform=st.sampled_from(sorted(PLATFORMS)), arm=st.sampled_from(range(len(ARMS))),
+       law=st.sampled_from(range(len(LAWS))), history=st.sampled_from(sorted(HISTORIES)),
+       restored=st.booleans(),
+       form=st.sampled_from(["exact", "read-only", "view", "strided", "big-endian", "float32",
+                             "int", "memoryview"]),
+       nt=st.one_of(st.integers(1, 40), st.sampled_from([INLINE, INLINE + 1])),
+       option=st.sampled_from(sorted(INVERSE_OPTIONS)), pick=st.integers(0, 8))
+def test_inverse_cross_product_small_is_general(platform: str, arm: int, law: int,
+                                                history: str, restored: bool, form: str,
+                                                nt: int, option: str, pick: int) -> None:
+    """Over platforms x arms x laws x the objects' histories (pickled, copied, restored in
+    place) x the times' forms x an option's forms (subclasses, numpy scalars, 0/1, None,
+    wrong case): the public call gives the general path's bits, or its exception and message.
+    """
+    values = INVERSE_OPTIONS[option]
+    kw = {option: values[pick % len(values)]}
+    objs = [ARMS[arm], PLATFORMS[platform], LAWS[law]]
+    rrplane.inverse_dynamics(*objs, np.array([0.2]))  # the originals' caches are filled
+    a, p, m = (HISTORIES[history](o) for o in objs)
+    if restored:
+        p = _restored_platform(p)
+    t = _times(form, nt)
+    listed = np.asarray(t, dtype=np.float64).tolist()
+    fast = _outcome(lambda: rrplane.inverse_dynamics(a, p, m, t, **kw))
+    again = _outcome(lambda: rrplane.inverse_dynamics(a, p, m, t, **kw))  # caches filled
+    general = _outcome(lambda: rrplane.inverse_dynamics(a, p, m, listed, **kw))
+    assert fast == general
+    assert again == general
+    reference = _outcome(lambda: _general(*objs, listed, **kw)) if option != "threads" else None
+    if reference is not None:
+        assert fast == reference  # a copy computes what its original does
+    plain = type(kw[option]) is type(PLAIN.get(option)) and kw[option] == PLAIN.get(option)
+    if plain and form in ("exact", "read-only", "view") and nt <= INLINE:
+        # not vacuous: these calls are the small path's
+        assert _core.inverse_dynamics((None, a, p, m, t), **PLAIN) is not None
+
+
+SIM_OPTIONS: dict[str, list[Any]] = {
+    "method": [None, "rk4", "dopri5", "dop853", _Str("rk4"), np.str_("dop853"), "RK4", b"rk4",
+               1],
+    "rtol": [1e-6, _Float(1e-6), np.float64(1e-6), 1, np.array(1e-6), True, None, -1.0,
+             float("nan")],
+    "max_steps": [1000, _Int(1000), np.int64(1000), 1000.0, True, None, 0, 2**70, 3],
+    "output_every": [None, 1, 2, 7, 10**6, 2**62, _Int(2), np.int64(3), True, 0, 2.0],
+    "threads": [None, 1, 2, np.int64(2), _Int(1), 0, True],
+    "step": [None, 0.01, _Float(0.01), np.float64(0.01), 1, 0.0, float("inf")],
+    "max_step": [None, 0.01, _Float(0.01), np.float64(0.02), 1, 0.0, float("inf")],
+}
+PAIRS: list[Any] = [None, (0.1, 0.2), [0.1, -1], (1, 2), (np.float64(0.1), 0.2),
+                    (np.int64(1), 2), (_Float(0.1), _Int(2)), np.array([0.1, 0.2]),
+                    (True, 0.0), (2**53 + 1, 0), (float("nan"), 0.0), (0.1,), "ab",
+                    (np.array(0.1), 0.2), range(2)]
+
+
+def _sim_outcome(call: Any) -> tuple[Any, ...]:
+    try:
+        r = call()
+    except rrplane.RrplaneError as e:
+        return type(e).__name__, str(e)
+    return ("ok", r.t.tolist(), r.method, r.accepted.tolist(), r.evaluations.tolist(),
+            *(getattr(r, k).tobytes() for k in SERIES), *(getattr(r, k).shape for k in SERIES))
+
+
+@settings(max_examples=300, deadline=None)
+@given(platform=st.sampled_from(sorted(PLATFORMS)), arm=st.sampled_from(range(len(ARMS))),
+       history=st.sampled_from(sorted(HISTORIES)), restored=st.booleans(),
+       form=st.sampled_from(["exact", "read-only", "view", "big-endian", "int"]),
+       nt=st.integers(2, 30), method=st.sampled_from([None, "rk4", "dopri5", "dop853"]),
+       option=st.sampled_from(sorted(SIM_OPTIONS)), pick=st.integers(0, 10),
+       q0=st.sampled_from(range(len(PAIRS))), dq0=st.sampled_from(range(len(PAIRS))))
+def test_simulate_cross_product_small_is_general(platform: str, arm: int, history: str,
+                                                 restored: bool, form: str, nt: int,
+                                                 method: str | None, option: str, pick: int,
+                                                 q0: int, dq0: int) -> None:
+    """Over platforms x arms x the objects' histories x the times' forms x q0, dq0 of odd
+    types x a solver option's forms: the public simulate gives the general path's bits (series,
+    times, counts, shapes), or its exception and message."""
+    values = SIM_OPTIONS[option]
+    kw: dict[str, Any] = {"method": method, option: values[pick % len(values)]}
+    if option == "step" and kw["step"] is not None:
+        kw["method"] = "rk4"
+    kw.update(q0=PAIRS[q0], dq0=PAIRS[dq0])
+    objs = [ARMS[arm], PLATFORMS[platform]]
+    rrplane.simulate(*objs, None, np.array([0.0, 0.1]))  # the originals' caches are filled
+    a, p = (HISTORIES[history](o) for o in objs)
+    if restored:
+        p = _restored_platform(p)
+    t = _times(form, nt) * 0.2
+    listed = np.asarray(t, dtype=np.float64).tolist()
+    fast = _sim_outcome(lambda: rrplane.simulate(a, p, None, t, **kw))
+    general = _sim_outcome(lambda: rrplane.simulate(a, p, None, listed, **kw))
+    assert fast == general
+    if fast[0] == "ok":
+        assert (len(fast[1]),) == fast[-1]  # the times, one per output
+
+
+def test_small_calls_on_many_threads_beside_big_calls_are_the_general_path() -> None:
+    """Three threads making small calls (inverse and simulate, several designs, caches filled
+    concurrently on first use) while two others run big calls on the pool (GIL released, into
+    their out= arrays): every small answer is the general path's, bitwise."""
+    arms = [rrplane.Arm(1.0, 1.0, 1.0, 1.0), rrplane.Arm(0.9, 0.7, 1.3, 0.6, c1=0.35)]
+    plats = [PLATFORMS["rotating"], PLATFORMS["station"], PLATFORMS["spin-up"]]
+    laws = [LAWS[0], LAWS[2]]
+    times = [np.linspace(0.0, 1.0, k) for k in (1, 3, 50, INLINE)]
+    st_ = np.linspace(0.0, 0.3, 20)
+    cases = [(i, j, k, m) for i in range(2) for j in range(3) for k in range(2) for m in range(4)]
+    ref = {c: _general(arms[c[0]], plats[c[1]], laws[c[2]], times[c[3]]) for c in cases}
+    sref = {(i, j): rrplane.simulate(arms[i], plats[j], None, st_, q0=np.array([0.1, 0.2]))
+            for i in range(2) for j in range(3)}
+    # Fresh objects (equal to the referenced ones) so that their caches fill under contention.
+    arms = [copy.copy(a) for a in arms]
+    plats = [copy.copy(p) for p in plats]
+    laws = [copy.copy(law) for law in laws]
+    big_t = np.linspace(0.0, 1.0, 400_000)
+    done = threading.Event()
+    bad: list[Any] = []
+
+    def small(seed: int) -> None:
+        for n in range(1500):
+            c = cases[(seed * 7919 + n * 104729) % len(cases)]
+            r = rrplane.inverse_dynamics(arms[c[0]], plats[c[1]], laws[c[2]], times[c[3]])
+            if not (np.array_equal(r.M1, ref[c].M1) and np.array_equal(r.M2, ref[c].M2)):
+                bad.append(("inverse", c))
+            i, j = c[0], c[1]
+            s = rrplane.simulate(arms[i], plats[j], None, st_, q0=(0.1, 0.2))
+            if not (np.array_equal(s.phi1, sref[i, j].phi1)
+                    and np.array_equal(s.H, sref[i, j].H)):
+                bad.append(("simulate", i, j))
+
+    def big() -> None:
+        m1, m2 = np.empty(big_t.size), np.empty(big_t.size)
+        while not done.is_set():
+            rrplane.inverse_dynamics(arms[1], plats[0], laws[0], big_t, out=(m1, m2), threads=2)
+
+    bigs = [threading.Thread(target=big) for _ in range(2)]
+    smalls = [threading.Thread(target=small, args=(s,)) for s in range(3)]
+    for th in bigs + smalls:
+        th.start()
+    for th in smalls:
+        th.join()
+    done.set()
+    for th in bigs:
+        th.join()
+    assert not bad, bad[:5]
