@@ -780,3 +780,17 @@ def test_small_calls_on_many_threads_beside_big_calls_are_the_general_path() -> 
     for th in bigs:
         th.join()
     assert not bad, bad[:5]
+
+
+@pytest.mark.parametrize("every", [2**63 - 1, 2**63, 2**63 + 5, 2**64 - 1])
+def test_small_simulate_keeps_its_times_at_an_output_every_beyond_isize(every: int) -> None:
+    """``output_every`` of 2**63 or more (a valid count up to 2**64 - 1) gives one output,
+    ``t[:1]``, on both paths. The small path slices its times with the step cast to isize
+    (``every as isize``, negative from 2**63 on): its ``t`` came back empty while its series
+    held one sample."""
+    a, p, t = ARMS[0], PLATFORMS["rotating"], np.linspace(0.0, 0.3, 5)
+    fast = rrplane.simulate(a, p, None, t, q0=(0.1, 0.2), method="rk4", output_every=every)
+    general = rrplane.simulate(a, p, None, t, q0=np.array([0.1, 0.2]), method="rk4",
+                               output_every=every)
+    assert general.t.shape == general.phi1.shape == (1,)
+    _same_simulation(fast, general)
