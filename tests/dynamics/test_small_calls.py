@@ -794,3 +794,33 @@ def test_small_simulate_keeps_its_times_at_an_output_every_beyond_isize(every: i
                                output_every=every)
     assert general.t.shape == general.phi1.shape == (1,)
     _same_simulation(fast, general)
+
+
+def _misaligned(n: int) -> np.ndarray:
+    """A writeable, C-contiguous float64 array whose data is not 8-byte aligned."""
+    a = np.frombuffer(bytearray(8 * n + 1), dtype=np.float64, offset=1, count=n)
+    assert a.flags.c_contiguous and a.flags.writeable and not a.flags.aligned
+    return a
+
+
+@pytest.mark.parametrize("nt", [5, 5000])
+def test_binding_entries_refuse_a_misaligned_out_as_a_parameter_error(nt: int) -> None:
+    """A misaligned ``out=`` array handed to the binding's entries is the caller's mistake: a
+    ParameterError naming ``out`` (as the Python layer's check says, "not aligned"), not an
+    InternalError ("output array is not contiguous", the class of rrplane's own bugs)."""
+    one = np.array([1.0])
+    arm = dict(l1=one, l2=one, m1=one, m2=one)
+    platform = dict(omega=one, omega_dot=0 * one, radius=0 * one, gravity_x=0 * one,
+                    gravity_y=0 * one)
+    law = dict(A1=one, A2=one, omega0=one)
+    t = np.linspace(0.0, 1.0, nt)
+    with pytest.raises(rrplane.ParameterError, match="out"):
+        _core.inverse_dynamics((1, arm, platform, law, t), out=(_misaligned(nt), np.empty(nt)))
+    initial = dict(phi1=one, phi2=one, dphi1=one, dphi2=one)
+    with pytest.raises(rrplane.ParameterError, match="out"):
+        _core.simulate(1, arm, platform, "zero", {}, initial, t,
+                       out=[_misaligned(nt)] + [np.empty(nt) for _ in range(5)])
+    # The public calls say so already (rrplane.dynamics._out).
+    with pytest.raises(rrplane.ParameterError, match="aligned"):
+        rrplane.inverse_dynamics(ARMS[0], PLATFORMS["rotating"], LAWS[0], t,
+                                 out=(_misaligned(nt), np.empty(nt)))
