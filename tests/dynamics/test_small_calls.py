@@ -824,3 +824,30 @@ def test_binding_entries_refuse_a_misaligned_out_as_a_parameter_error(nt: int) -
     with pytest.raises(rrplane.ParameterError, match="aligned"):
         rrplane.inverse_dynamics(ARMS[0], PLATFORMS["rotating"], LAWS[0], t,
                                  out=(_misaligned(nt), np.empty(nt)))
+
+
+@pytest.mark.parametrize("given", [np.array("harmonic"), np.array(["harmonic"]),
+                                   np.array(["harmonic", "poly345"])], ids=["0-d", "1", "2"])
+def test_a_point_to_point_law_keeps_its_own_profile(given: np.ndarray) -> None:
+    """A PointToPoint built from an array of profile names holds its own read-only copy (one
+    name as a str): the caller's later writes into that array change neither the law nor its
+    torques. (It held the caller's array itself: after a write the law showed the new profile
+    while its cached one-design columns, on both paths, still computed the old one.)"""
+    arm, p, t = ARMS[1], PLATFORMS["general"], np.linspace(0.0, 1.0, 7)
+    names = given.copy()
+    law = rrplane.PointToPoint(0.8, 1.5, 1.0, profile=names)
+    before = [rrplane.inverse_dynamics(arm, p, law, t) for _ in range(2)]  # caches filled
+    shown = repr(law)
+    names[...] = "poly345"
+    assert repr(law) == shown
+    fresh = rrplane.PointToPoint(0.8, 1.5, 1.0, profile=given)
+    for r in (rrplane.inverse_dynamics(arm, p, law, t), _general(arm, p, law, t),
+              rrplane.inverse_dynamics(arm, p, fresh, t), *before):
+        np.testing.assert_array_equal(r.M1, before[0].M1)
+        np.testing.assert_array_equal(r.M2, before[0].M2)
+    if given.ndim == 0:
+        assert law.profile == "harmonic" and type(law.profile) is str
+    else:
+        assert not law.profile.flags.writeable
+        with pytest.raises(ValueError, match="read-only"):
+            law.profile[0] = "poly345"

@@ -238,7 +238,19 @@ class PointToPoint(ModelObject):
                  phi20: ArrayLike = 0.0,
                  accel_fraction: ArrayLike = DEFAULT_ACCEL_FRACTION) -> None:
         profile_codes(profile)
-        names = profile if isinstance(profile, str) else np.asarray(profile, dtype=str)
+        # The law's own copy, read-only (the law is frozen, and one design's columns are
+        # cached): never the caller's array, whose later writes would change the profile the
+        # law shows but not the torques of its cached columns. One name (a 0-d array too) is
+        # held as a str, as as_param holds a 0-d number as a float.
+        names: str | NDArray[np.str_]
+        if isinstance(profile, str):
+            names = profile
+        else:
+            names = np.array(profile, dtype=str)
+            if names.ndim == 0:
+                names = str(names[()])
+            else:
+                names.setflags(write=False)
         set_law(self, A1=as_param("A1", A1), A2=as_param("A2", A2),
                 duration=as_param("duration", duration), profile=names,
                 phi10=as_param("phi10", phi10), phi20=as_param("phi20", phi20),
