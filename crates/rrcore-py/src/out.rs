@@ -39,6 +39,13 @@ pub(crate) fn out_array<'py>(
     if !a.is_c_contiguous() {
         return Err(bad("the array to fill is not C-contiguous".into()));
     }
+    if !(a.data() as usize).is_multiple_of(std::mem::align_of::<f64>()) {
+        return Err(bad(
+            "the array to fill is misaligned (its data does not start on an 8-byte \
+             boundary: a view into a byte buffer at an odd offset); pass numpy.empty(shape)"
+                .into(),
+        ));
+    }
     if a.shape() != shape {
         return Err(bad(format!(
             "the array to fill has shape {}; expected {}",

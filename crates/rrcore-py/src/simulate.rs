@@ -530,7 +530,9 @@ fn small_simulate<'py>(
     // The general path's shapes and flags: its series are views of the binding's arrays
     // (`reshape`), its counts 0-d views of int64 copies, its times `t[::every]`.
     let d = template.bind(py).copy()?;
-    let every_slice = PySlice::new(py, 0, isize::MAX, every as isize);
+    // (a step past isize::MAX keeps the first time, as numpy's t[::every] does)
+    let step = isize::try_from(every).unwrap_or(isize::MAX);
+    let every_slice = PySlice::new(py, 0, isize::MAX, step);
     d.set_item(intern!(py, "t"), times.get_item(every_slice)?)?;
     for (name, a) in core_sim::SERIES_NAMES.iter().zip(&arrays) {
         d.set_item(*name, a.reshape([len])?)?;
