@@ -137,7 +137,9 @@ def test_every_module_is_in_the_architecture_page() -> None:
 
 
 def test_no_source_file_over_500_lines() -> None:
-    long = {str(p.relative_to(ROOT)): n for p in PACKAGE.rglob("*.py")
+    """The Python package and the Rust crates, tests aside (``*tests.rs``, ``benches/``)."""
+    rust = [p for p in (ROOT / "crates").rglob("src/**/*.rs") if not p.stem.endswith("tests")]
+    long = {str(p.relative_to(ROOT)): n for p in [*PACKAGE.rglob("*.py"), *rust]
             if (n := len(p.read_text().splitlines())) > 500}
     assert not long, long
 

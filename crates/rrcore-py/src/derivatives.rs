@@ -2,8 +2,8 @@
 //! (the core's dual-number pass, `rrcore::batch::derivatives`).
 
 use crate::args::{bool_arg, frame_of, str_arg, threads_arg};
-use crate::columns::Fields;
 use crate::errors::param_err;
+use crate::fields::Fields;
 use crate::inverse::{batch_series, drives_arg, BatchArg};
 use crate::run::{guarded, run_sized};
 use pyo3::prelude::*;

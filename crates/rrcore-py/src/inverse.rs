@@ -4,8 +4,9 @@
 
 use crate::args::{bool_arg, count_arg, frame_of, threads_arg, times, times_arg};
 use crate::classes::{group_arg, motion_arg, ArmColumns, PlatformColumns};
-use crate::columns::{self, Columns, Fields};
+use crate::columns::{self, Columns};
 use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::fields::Fields;
 use crate::out;
 use crate::run::{guarded, run, run_sized, slices, writers, zeros};
 use crate::small;

@@ -13,13 +13,14 @@
 //! This file is the registry only: one entry per operation, each in the file of its concern:
 //! - `inverse.rs`: inverse dynamics (its first step the small path of one design, `small.rs`)
 //!   and the sweep's reductions of a batch; `states.rs`: joint states, validation, times;
-//! - `simulate.rs`: forward dynamics (its first step the small path too); `free.rs`: the free
-//!   platform's drive and inverse dynamics;
+//! - `simulate.rs`: forward dynamics (its first step the small path too), `solver.rs` its
+//!   solver's options; `free.rs`: the free platform's drive and inverse dynamics;
 //! - `accessors.rs`: kinematics, mass matrix, bias forces, energies; `derivatives.rs`: the
 //!   derivatives by dual numbers; `regressor.rs`: the regressor; `sizing.rs`: the shortest move
 //!   the drives allow; `reductions.rs`: reductions of given series and of the drives;
 //!   `reduce_grad.rs`: the gradients of the sweep's reductions; `spline.rs`: spline bases;
-//! - `columns.rs`: the column groups' schemas and read views; `classes.rs`: their Python classes
+//! - `columns.rs`: the column groups' schemas and read views, `fields.rs` their conversions
+//!   into rrcore's column structs; `classes.rs`: their Python classes
 //!   (`ArmColumns`, ...); `errors.rs`: rrcore's errors as the exceptions of `rrplane.errors`;
 //!   `args.rs`: scalar arguments; `out.rs`: `out=` arrays; `run.rs`: pools, the GIL released
 //!   with Ctrl-C polled, and output allocation.
@@ -30,6 +31,7 @@ mod classes;
 mod columns;
 mod derivatives;
 mod errors;
+mod fields;
 mod free;
 mod inverse;
 mod out;
@@ -40,6 +42,7 @@ mod run;
 mod simulate;
 mod sizing;
 mod small;
+mod solver;
 mod spline;
 mod states;
 

@@ -2,8 +2,8 @@
 //! with drive trains reduces the joint torques that include the rotors.
 
 use crate::args::{array_arg, threads_arg, times, times_arg};
-use crate::columns::Fields;
 use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::fields::Fields;
 use crate::inverse::drives_arg;
 use crate::run::{guarded, run, slices, writers, zeros};
 use pyo3::prelude::*;

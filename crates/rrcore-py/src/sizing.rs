@@ -2,8 +2,9 @@
 
 use crate::args::{count_arg, float_arg, threads_arg};
 use crate::classes::{group_arg, law_arg, ArmColumns, PlatformColumns};
-use crate::columns::{self, Columns, Fields};
+use crate::columns::{self, Columns};
 use crate::errors::param_err;
+use crate::fields::Fields;
 use crate::run::{guarded, run, slices, writers, zeros};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

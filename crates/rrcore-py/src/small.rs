@@ -11,8 +11,9 @@
 //! the general path: it never answers differently, only faster.
 
 use crate::args::is_str;
-use crate::columns::{Fields, Schema, ARM, LAW, PLATFORM, POINT_TO_POINT};
+use crate::columns::{Schema, ARM, LAW, PLATFORM, POINT_TO_POINT};
 use crate::errors::to_py;
+use crate::fields::Fields;
 use crate::out::fresh_pair;
 use crate::run::{guarded, INLINE_WORK};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};

@@ -3,8 +3,8 @@
 
 use crate::args::{count_arg, times, times_arg};
 use crate::classes::{group_arg, law_arg, motion_arg, ArmColumns, PlatformColumns};
-use crate::columns::Fields;
 use crate::errors::{rr_err, to_py, Class};
+use crate::fields::Fields;
 use crate::inverse::drives_arg;
 use crate::run::{guarded, run_sized, slices, writers, zeros};
 use numpy::PyArray1;
