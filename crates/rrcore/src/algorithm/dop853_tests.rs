@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::algorithm::integrate::{dopri5, INTERRUPTED};
+use crate::algorithm::test_cases::{times, Osc};
 use crate::error::NEVER;
 
 /// `y' = -2 t y^2`, `y(0) = 1`: `y = 1 / (1 + t^2)` (nonlinear and time-dependent, so every
@@ -16,18 +17,6 @@ impl Ode<1> for Rational {
 }
 fn rational(t: f64) -> f64 {
     1.0 / (1.0 + t * t)
-}
-
-/// Harmonic oscillator `y'' = -y`: `y = cos t`.
-struct Osc;
-impl Ode<2> for Osc {
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -y[0]]
-    }
-}
-
-fn times(n: usize, end: f64) -> Vec<f64> {
-    (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
 }
 
 #[test]

@@ -1,19 +1,8 @@
 //! Tests of RK4 and dopri5: the orders, tolerances, budgets and the Stop flag.
 
 use super::*;
+use crate::algorithm::test_cases::{times, Osc};
 use crate::error::NEVER;
-
-/// Harmonic oscillator y'' = -y: exact solution cos t.
-struct Osc;
-impl Ode<2> for Osc {
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -y[0]]
-    }
-}
-
-fn times(n: usize, end: f64) -> Vec<f64> {
-    (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
-}
 
 #[test]
 fn rk4_error_falls_as_h_to_the_fourth() {

@@ -274,57 +274,15 @@ pub fn bias_forces(k: &Coeffs<f64>, p: &PlatformState<f64>, x: &State<f64>) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::test_cases::{close, general_arm, general_platform, sample_states};
     use crate::model::{Arm, Platform, StationField};
-
-    fn sample_states() -> Vec<State<f64>> {
-        // Deterministic spread of states (no RNG crate needed).
-        (0..50)
-            .map(|i| {
-                let x = i as f64;
-                State {
-                    phi1: (0.37 * x).sin() * 3.0,
-                    phi2: (0.91 * x + 1.0).cos() * 3.0,
-                    dphi1: (1.3 * x).sin() * 2.0,
-                    dphi2: (0.7 * x).cos() * 4.0,
-                    ddphi1: (2.1 * x).sin() * 10.0,
-                    ddphi2: (1.9 * x).cos() * 10.0,
-                }
-            })
-            .collect()
-    }
-
-    fn general_arm() -> Arm {
-        Arm {
-            l1: 1.2,
-            l2: 0.8,
-            m1: 2.0,
-            m2: 0.7,
-            c1: 0.5,
-            c2: 0.45,
-            j1: 0.3,
-            j2: 0.05,
-            payload: 0.3,
-        }
-    }
-
-    fn close(a: f64, b: f64, scale: f64) -> bool {
-        (a - b).abs() <= 1e-13 * scale.max(1.0)
-    }
 
     #[test]
     fn both_frames_agree_on_general_platforms() {
         let k = general_arm().coeffs();
-        let plat = Platform {
-            omega: 1.7,
-            omega_dot: -0.4,
-            radius: 2.5,
-            gx: 1.0,
-            gy: -9.81,
-            spin_duration: 0.0,
-            central_mu: 0.0,
-            inertia: 0.0,
-        };
-        for (i, x) in sample_states().iter().enumerate() {
+        // The platform's inertia (general_platform's 3) does not enter the motor torques.
+        let plat = general_platform();
+        for (i, x) in sample_states(50).iter().enumerate() {
             let p = plat.state_at(0.1 * i as f64);
             let tr = Trig::new(x.phi1, x.phi2);
             let a = inertial(&k, &p, x, &tr);
@@ -346,7 +304,7 @@ mod tests {
             ..Platform::default()
         };
         let k = Arm::homogeneous(1.0, 1.0, 1.0, 1.0).coeffs();
-        for x in sample_states() {
+        for x in sample_states(50) {
             let tr = Trig::new(x.phi1, x.phi2);
             let terms = platform_terms(&k, &station.state_at(0.0), &x, &tr);
             let sum = terms.origin.m1 + terms.gravity.m1;
@@ -415,7 +373,7 @@ mod tests {
             inertia: 0.0,
         }
         .state_at(0.5);
-        for x in sample_states() {
+        for x in sample_states(50) {
             let q = mass_matrix(&k, x.phi1, x.phi2) * Vector2::new(x.ddphi1, x.ddphi2)
                 + bias_forces(&k, &p, &x);
             let t = inertial(&k, &p, &x, &Trig::new(x.phi1, x.phi2));
@@ -442,7 +400,7 @@ mod tests {
             ..Platform::default()
         }
         .state_at(0.0);
-        for x in sample_states() {
+        for x in sample_states(50) {
             let tr = Trig::new(x.phi1, x.phi2);
             let a = inertial(&arm.coeffs(), &p, &x, &tr);
             let b = inertial(&heavy.coeffs(), &p, &x, &tr);

@@ -291,50 +291,10 @@ mod tests {
     use super::*;
     use crate::algorithm::central_field::{central_field, central_field_wrench};
     use crate::algorithm::inverse::{inertial_with_central_field, platform_terms as torque_terms};
+    use crate::algorithm::test_cases::{
+        close, general_arm as arm, general_platform as general, sample_states,
+    };
     use crate::model::{Platform, StationField};
-
-    fn states() -> Vec<State<f64>> {
-        (0..40)
-            .map(|i| {
-                let x = i as f64;
-                State {
-                    phi1: (0.37 * x).sin() * 3.0,
-                    phi2: (0.91 * x + 1.0).cos() * 3.0,
-                    dphi1: (1.3 * x).sin() * 2.0,
-                    dphi2: (0.7 * x).cos() * 4.0,
-                    ddphi1: (2.1 * x).sin() * 10.0,
-                    ddphi2: (1.9 * x).cos() * 10.0,
-                }
-            })
-            .collect()
-    }
-
-    fn arm() -> Arm {
-        Arm {
-            l1: 1.2,
-            l2: 0.8,
-            m1: 2.0,
-            m2: 0.7,
-            c1: 0.5,
-            c2: 0.45,
-            j1: 0.3,
-            j2: 0.05,
-            payload: 0.3,
-        }
-    }
-
-    fn general() -> Platform {
-        Platform {
-            omega: 1.7,
-            omega_dot: -0.4,
-            radius: 2.5,
-            gx: 1.0,
-            gy: -9.81,
-            spin_duration: 0.0,
-            central_mu: 0.0,
-            inertia: 3.0,
-        }
-    }
 
     fn both(a: &Arm, pl: &Platform, t: f64, x: &State<f64>, central: [f64; 3]) -> [Loads<f64>; 2] {
         let p = pl.state_at(t);
@@ -346,14 +306,10 @@ mod tests {
         ]
     }
 
-    fn close(a: f64, b: f64, scale: f64) -> bool {
-        (a - b).abs() <= 1e-13 * scale.max(1.0)
-    }
-
     #[test]
     fn both_frames_agree_and_mz_is_minus_m1() {
         let (a, pl) = (arm(), general());
-        for (i, x) in states().iter().enumerate() {
+        for (i, x) in sample_states(40).iter().enumerate() {
             let t = 0.1 * i as f64;
             let [l, q] = both(&a, &pl, t, x, [0.0; 3]);
             let s = l.fx.abs().max(l.fy.abs()).max(l.mz.abs()).max(l.m0.abs());
@@ -375,7 +331,7 @@ mod tests {
     fn each_terms_moment_is_minus_its_motor_torque() {
         let (a, pl) = (arm(), general());
         let k = a.coeffs();
-        for x in states() {
+        for x in sample_states(40) {
             let p = pl.state_at(0.3);
             let tr = Trig::new(x.phi1, x.phi2);
             let lt = platform_terms(&k, 3.2, &p, 0.0, &x, &tr, [0.0; 3]).list();
@@ -477,7 +433,7 @@ mod tests {
     fn on_the_station_the_drive_torque_is_the_wrench_about_the_axis() {
         let pl = Platform::station(400e3, StationField::Uniform);
         let a = arm();
-        for x in states() {
+        for x in sample_states(40) {
             let [l, q] = both(&a, &pl, 0.0, &x, [0.0; 3]);
             assert!((l.m0 + l.mz + pl.radius * l.fy).abs() <= 1e-9 * l.m0.abs().max(1.0));
             assert!(

@@ -30,4 +30,6 @@ pub mod inverse;
 pub mod kinematics;
 pub mod loads;
 pub mod regressor;
+#[cfg(test)]
+pub(crate) mod test_cases;
 pub mod torque;
