@@ -8,7 +8,8 @@
 //! size control is SciPy's `DOP853` (safety 0.9, factors 0.2 to 10, exponent 1/8) on Hairer's
 //! error norm, so step counts are comparable with `solve_ivp(method="DOP853")`.
 
-use super::integrate::{initial_step, step_guard, within_budget, Failure, Ode, Stats, Tolerances};
+use super::integrate::{adaptive_start, step_guard, Failure, Ode, Stats, Tolerances};
+use super::start_step::initial_step;
 use crate::error::Stop;
 
 #[allow(clippy::excessive_precision)] // the constants as Hairer publishes them
@@ -421,14 +422,9 @@ pub fn dop853<const N: usize>(
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
     let (t0, t_end) = (t[0], t[t.len() - 1]);
-    within_budget("dop853", t0, t_end, tol)?;
     let mut stats = Stats::default();
     let mut y = y0;
-    out(0, &y);
-    if t.len() == 1 || t_end == t0 {
-        for j in 1..t.len() {
-            out(j, &y);
-        }
+    if !adaptive_start("dop853", t, &y, tol, &mut out)? {
         return Ok(stats);
     }
     let mut k: Stages<N> = [[0.0; N]; 16];

@@ -6,6 +6,7 @@
 //! allocation and report failures as values. Both write the state at every requested output
 //! time into a caller-provided callback.
 
+use super::start_step::initial_step;
 use crate::error::Stop;
 use crate::lanes::real::Real;
 
@@ -257,45 +258,6 @@ fn error_norm<const N: usize>(
     (sum / N as f64).sqrt()
 }
 
-/// Hairer's starting step: an explicit Euler step's behaviour sets the scale; `exponent` is
-/// one over the error estimator's order plus one (1/5 for dopri5, 1/8 for DOP853).
-pub(crate) fn initial_step<const N: usize>(
-    f: &impl Ode<N>,
-    t0: f64,
-    y0: &[f64; N],
-    f0: &[f64; N],
-    tol: &Tolerances,
-    span: f64,
-    exponent: f64,
-) -> f64 {
-    let norm = |v: &[f64; N]| {
-        let s: f64 = (0..N)
-            .map(|i| (v[i] / (tol.atol + tol.rtol * y0[i].abs())).powi(2))
-            .sum();
-        (s / N as f64).sqrt()
-    };
-    let (d0, d1) = (norm(y0), norm(f0));
-    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
-    let h0 = h0.min(span);
-    let y1 = axpy(y0, h0, &[(1.0, f0)]);
-    let f1 = f.rhs(t0 + h0, &y1);
-    let mut diff = [0.0; N];
-    for i in 0..N {
-        diff[i] = f1[i] - f0[i];
-    }
-    let d2 = norm(&diff) / h0;
-    let h1 = if d1.max(d2) <= 1e-15 {
-        (h0 * 1e-3).max(1e-6)
-    } else {
-        (0.01 / d1.max(d2)).powf(exponent)
-    };
-    (100.0 * h0).min(h1).min(span).min(tol.max_step)
-}
-
 /// A step cap that needs more steps than the budget fails at once (as RK4's does), instead
 /// of running for years before `max_steps` is reached.
 pub(crate) fn within_budget(
@@ -317,6 +279,29 @@ pub(crate) fn within_budget(
         });
     }
     Ok(())
+}
+
+/// The start shared by dopri5 and DOP853: the step budget checked against the span, the
+/// initial state written at `t[0]`; on a span with nothing to step (one time, or all equal)
+/// the initial state written at every time. Returns whether there is stepping to do.
+#[inline(always)]
+pub(crate) fn adaptive_start<const N: usize>(
+    method: &str,
+    t: &[f64],
+    y0: &[f64; N],
+    tol: &Tolerances,
+    out: &mut impl FnMut(usize, &[f64; N]),
+) -> Result<bool, Failure> {
+    let (t0, t_end) = (t[0], t[t.len() - 1]);
+    within_budget(method, t0, t_end, tol)?;
+    out(0, y0);
+    if t.len() == 1 || t_end == t0 {
+        for j in 1..t.len() {
+            out(j, y0);
+        }
+        return Ok(false);
+    }
+    Ok(true)
 }
 
 /// The checks before every adaptive step, shared by dopri5 and DOP853: Ctrl-C (polled every
@@ -365,14 +350,9 @@ pub fn dopri5<const N: usize>(
     mut out: impl FnMut(usize, &[f64; N]),
 ) -> Result<Stats, Failure> {
     let (t0, t_end) = (t[0], t[t.len() - 1]);
-    within_budget("dopri5", t0, t_end, tol)?;
     let mut stats = Stats::default();
     let mut y = y0;
-    out(0, &y);
-    if t.len() == 1 || t_end == t0 {
-        for j in 1..t.len() {
-            out(j, &y);
-        }
+    if !adaptive_start("dopri5", t, &y, tol, &mut out)? {
         return Ok(stats);
     }
     let mut k1 = f.rhs(t0, &y);

@@ -11,6 +11,7 @@
 //! ([`LaneProblem::load`]); lanes with nothing left idle with a zero step.
 
 use super::integrate::{step_guard, within_budget, Failure, Stats, Tolerances};
+use super::start_step::{start_first, start_second, StartNorms};
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
 
@@ -76,66 +77,6 @@ pub(crate) trait LaneMethod<const N: usize, const W: usize> {
 #[inline(always)]
 fn lane<const N: usize, const W: usize>(y: &[Lanes<W>; N], l: usize) -> [f64; N] {
     std::array::from_fn(|i| y[i].0[l])
-}
-
-/// Hairer's starting step of one lane, from its `f0 = f(t0, y0)` and `f1 = f(t0 + h0, y0 +
-/// h0 f0)`: [`super::integrate::initial_step`]'s arithmetic, split around its second
-/// right-hand side (which the lanes evaluate together). Returns `h0` (first part) or the step.
-struct StartNorms {
-    d1: f64,
-    h0: f64,
-}
-
-#[inline(always)]
-fn start_norm<const N: usize>(v: &[f64; N], y0: &[f64; N], tol: &Tolerances) -> f64 {
-    let s: f64 = (0..N)
-        .map(|i| (v[i] / (tol.atol + tol.rtol * y0[i].abs())).powi(2))
-        .sum();
-    (s / N as f64).sqrt()
-}
-
-#[inline(always)]
-fn start_first<const N: usize>(
-    y0: &[f64; N],
-    f0: &[f64; N],
-    tol: &Tolerances,
-    span: f64,
-) -> StartNorms {
-    let (d0, d1) = (start_norm(y0, y0, tol), start_norm(f0, y0, tol));
-    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
-    StartNorms {
-        d1,
-        h0: h0.min(span),
-    }
-}
-
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // the scalar code's loop, kept for its arithmetic
-fn start_second<const N: usize>(
-    s: &StartNorms,
-    y0: &[f64; N],
-    f0: &[f64; N],
-    f1: &[f64; N],
-    tol: &Tolerances,
-    span: f64,
-    exponent: f64,
-) -> f64 {
-    let (d1, h0) = (s.d1, s.h0);
-    let mut diff = [0.0; N];
-    for i in 0..N {
-        diff[i] = f1[i] - f0[i];
-    }
-    let d2 = start_norm(&diff, y0, tol) / h0;
-    let h1 = if d1.max(d2) <= 1e-15 {
-        (h0 * 1e-3).max(1e-6)
-    } else {
-        (0.01 / d1.max(d2)).powf(exponent)
-    };
-    (100.0 * h0).min(h1).min(span).min(tol.max_step)
 }
 
 /// The per-lane state of the driver.

@@ -30,6 +30,7 @@ pub mod inverse;
 pub mod kinematics;
 pub mod loads;
 pub mod regressor;
+pub(crate) mod start_step;
 #[cfg(test)]
 pub(crate) mod test_cases;
 pub mod torque;
