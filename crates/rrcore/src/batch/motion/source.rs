@@ -13,14 +13,26 @@ use crate::model::State;
 /// design segment, so that each dispatched kernel has a single source: a kernel holding all
 /// three (a branch per block) ran the common case 30% slower.
 pub(crate) trait StateSource: Copy {
-    /// The block of design `b` starting at time `jb` (lanes past `j1` repeat a sample).
+    /// What the law of the block starting at time `jb` takes from the cache: by default
+    /// nothing.
+    #[inline(always)]
+    fn pre(&self, _jb: usize) -> Pre<W> {
+        Pre::None
+    }
+
+    /// The block of design `b` starting at time `jb` (lanes past `j1` repeat a sample): by
+    /// default the law's, given what [`StateSource::pre`] takes from the cache.
+    #[inline(always)]
     fn states(
         &self,
         motion: &MotionBatch<'_>,
         b: usize,
         jb: usize,
         j1: usize,
-    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>);
+    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
+        let (t, x) = motion.lanes::<W>(b, jb, j1, self.pre(jb));
+        (t, x, Trig::new(x.phi1, x.phi2))
+    }
 }
 
 /// The law (or explicit states) evaluated per design.
@@ -39,20 +51,9 @@ pub(crate) struct ClockCache<'a>(&'a Clock);
 #[derive(Clone, Copy)]
 pub(crate) struct ProfileCache<'a>(&'a ProfileColumns);
 
-impl StateSource for Computed {
-    #[inline(always)]
-    fn states(
-        &self,
-        m: &MotionBatch<'_>,
-        b: usize,
-        jb: usize,
-        j1: usize,
-    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::None);
-        (t, x, Trig::new(x.phi1, x.phi2))
-    }
-}
+impl StateSource for Computed {}
 
+// The whole motion is cached: no law to evaluate, so the states are read, not computed.
 impl StateSource for FullCache<'_> {
     #[inline(always)]
     fn states(
@@ -85,31 +86,15 @@ impl StateSource for FullCache<'_> {
 
 impl StateSource for ClockCache<'_> {
     #[inline(always)]
-    fn states(
-        &self,
-        m: &MotionBatch<'_>,
-        b: usize,
-        jb: usize,
-        j1: usize,
-    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let clock = (block(&self.0.sin, jb), block(&self.0.cos, jb));
-        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::Clock(clock));
-        (t, x, Trig::new(x.phi1, x.phi2))
+    fn pre(&self, jb: usize) -> Pre<W> {
+        Pre::Clock((block(&self.0.sin, jb), block(&self.0.cos, jb)))
     }
 }
 
 impl StateSource for ProfileCache<'_> {
     #[inline(always)]
-    fn states(
-        &self,
-        m: &MotionBatch<'_>,
-        b: usize,
-        jb: usize,
-        j1: usize,
-    ) -> (Lanes<W>, State<Lanes<W>>, Trig<Lanes<W>>) {
-        let p = self.0.cols.each_ref().map(|c| block(c, jb));
-        let (t, x) = m.lanes::<W>(b, jb, j1, Pre::Profile(p));
-        (t, x, Trig::new(x.phi1, x.phi2))
+    fn pre(&self, jb: usize) -> Pre<W> {
+        Pre::Profile(self.0.cols.each_ref().map(|c| block(c, jb)))
     }
 }
 
