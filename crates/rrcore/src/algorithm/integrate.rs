@@ -46,6 +46,21 @@ pub struct Failure {
     pub lane: usize,
 }
 
+impl Failure {
+    /// The batch's error when its trajectory `index` failed so: [`crate::Error::Cancelled`]
+    /// when it was stopped, else [`crate::Error::Integration`] with the reason.
+    pub(crate) fn into_error(self, index: usize) -> crate::Error {
+        if self.reason == INTERRUPTED {
+            return crate::Error::Cancelled;
+        }
+        crate::Error::Integration {
+            index,
+            t: self.t,
+            reason: self.reason,
+        }
+    }
+}
+
 #[inline(always)]
 pub(crate) fn axpy<const N: usize, S: Real>(
     y: &[S; N],

@@ -11,7 +11,7 @@
 use super::inputs::Batch;
 use super::parallel::{design_params, extreme_hint};
 use crate::algorithm::free::FreeModel;
-use crate::algorithm::integrate::{dopri5, Failure, Ode, Tolerances, INTERRUPTED};
+use crate::algorithm::integrate::{dopri5, Failure, Ode, Tolerances};
 use crate::algorithm::inverse::Trig;
 use crate::columns::{FreeColumns, MotionColumns};
 use crate::error::{try_vec, Error, Result, Stop, NEVER};
@@ -137,14 +137,7 @@ pub fn inverse_free_until(
     });
     stop.check()?;
     if let Some((index, f)) = failure.into_inner().unwrap_or_else(|e| e.into_inner()) {
-        if f.reason == INTERRUPTED {
-            return Err(Error::Cancelled);
-        }
-        return Err(Error::Integration {
-            index,
-            t: f.t,
-            reason: f.reason,
-        });
+        return Err(f.into_error(index));
     }
     for (b, row) in rows.iter().enumerate() {
         for (name, buf) in FREE_INVERSE_NAMES.iter().zip(row.iter()) {

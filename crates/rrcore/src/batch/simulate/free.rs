@@ -4,20 +4,18 @@
 //! polling and the non-finite checks are those of the other paths.
 
 use super::inputs::{Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
-use super::problems::FirstProblem;
+use super::problems::run_groups;
 use super::scalar::Source;
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::free::FreeModel;
-use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats, INTERRUPTED};
+use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::tracking_state;
 use crate::batch::parallel::{design_params, extreme_hint};
 use crate::columns::{at, FreeColumns};
 use crate::error::{try_vec, Error, Result, Stop};
-use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
 use crate::model::motion::Law;
-use rayon::prelude::*;
 
 /// One design's eight output series: the six of [`SERIES_NAMES`] then theta and omega.
 type FreeRow<'c> = [&'c mut [f64]; 8];
@@ -105,50 +103,20 @@ pub(super) fn simulate_free(
     }
     let mut stats: Vec<Stats> = try_vec(n, "the step counts")?;
     stats.resize(n, Stats::default());
-    let problem = std::sync::Mutex::new(FirstProblem::default());
-    let report =
-        |f: &dyn Fn(&mut FirstProblem)| f(&mut problem.lock().unwrap_or_else(|e| e.into_inner()));
-    rows.par_iter_mut()
-        .zip(stats.par_iter_mut())
-        .enumerate()
-        .for_each(|(b, (row, stats))| {
-            if stop.raised() {
-                return;
-            }
-            let r = simd::dispatch(FreeDesign {
-                batch,
-                free,
-                method,
-                stop,
-                b,
-                row,
-            });
-            match r {
-                Ok(s) => *stats = s,
-                Err(f) => report(&|p| p.fail(b, f.clone())),
-            }
-            let bad = row.iter().enumerate().find_map(|(i, buf)| {
-                first_nonfinite(buf).map(|j| crate::batch::parallel::NonFiniteAt {
-                    index: b * nt + j,
-                    buf: i,
-                    value: buf[j],
-                })
-            });
-            if let Some(at) = bad {
-                report(&|p| p.bad(at));
-            }
+    let problem = run_groups(&mut rows, &mut stats, 1, nt, stop, |b, rows, stats| {
+        let r = simd::dispatch(FreeDesign {
+            batch,
+            free,
+            method,
+            stop,
+            b,
+            row: &mut rows[0],
         });
+        r.map(|s| stats[0] = s).err().map(|f| (b, f))
+    });
     stop.check()?;
-    let problem = problem.into_inner().unwrap_or_else(|e| e.into_inner());
     if let Some((index, f)) = problem.failure {
-        if f.reason == INTERRUPTED {
-            return Err(Error::Cancelled);
-        }
-        return Err(Error::Integration {
-            index,
-            t: f.t,
-            reason: f.reason,
-        });
+        return Err(f.into_error(index));
     }
     if let Some(at) = problem.nonfinite {
         let (b, j) = (at.index / nt, at.index % nt);

@@ -18,8 +18,7 @@ use crate::lanes::simd;
 use adaptive_lanes::{AdaptiveChunk, ADAPTIVE_CHUNK};
 use inputs::Row;
 use lanes::{Rk4Group, RK4_LANES};
-use problems::{row_nonfinite, FirstProblem};
-use rayon::prelude::*;
+use problems::run_groups;
 use scalar::ScalarDesign;
 
 // The simulation's public paths (the binding and the benches use them).
@@ -98,13 +97,6 @@ pub fn simulate_every(
     }
     let mut stats: Vec<Stats> = try_vec(n, "the step counts")?;
     stats.resize(n, Stats::default());
-    let problem = std::sync::Mutex::new(FirstProblem::default());
-    let report = |f: &dyn Fn(&mut FirstProblem)| {
-        // Rare (an error follows), so a lock is fine.
-        f(&mut problem.lock().unwrap_or_else(|e| e.into_inner()))
-    };
-    // The lanes take the common case; sampled torques and the gravity gradient (per-sample
-    // table lookups, per-lane quadrature) keep the scalar path.
     let plan_central_field = match batch.torque {
         TorqueColumns::Feedforward { platform, .. } | TorqueColumns::Tracking { platform, .. } => {
             platform.has_central_field()
@@ -116,18 +108,17 @@ pub fn simulate_every(
         && !plan_central_field
         && batch.drives.is_none();
     let lanes = matches!(method, Method::Rk4 { .. }) && lane_sources;
-    if adaptive_lanes::qualifies(batch, &method, lane_sources, &t_out) {
+    let problem = if adaptive_lanes::qualifies(batch, &method, lane_sources, &t_out) {
         // dopri5 and DOP853 with the same sources: designs in lanes, each lane with its own
         // steps (docs/theory.md §21); a lane that finishes takes the next design of its chunk.
-        rows.par_chunks_mut(ADAPTIVE_CHUNK)
-            .zip(stats.par_chunks_mut(ADAPTIVE_CHUNK))
-            .enumerate()
-            .for_each(|(g, (rows, stats))| {
-                let first = g * ADAPTIVE_CHUNK;
-                if stop.raised() {
-                    return;
-                }
-                let r = simd::dispatch(AdaptiveChunk {
+        run_groups(
+            &mut rows,
+            &mut stats,
+            ADAPTIVE_CHUNK,
+            nt,
+            stop,
+            |first, rows, stats| {
+                simd::dispatch(AdaptiveChunk {
                     batch,
                     t_out: &t_out,
                     method,
@@ -135,27 +126,18 @@ pub fn simulate_every(
                     first,
                     rows,
                     stats,
-                });
-                if let Some((b, f)) = r {
-                    report(&|p| p.fail(b, f.clone()));
-                }
-                for (l, row) in rows.iter().enumerate() {
-                    if let Some(at) = row_nonfinite(first + l, nt, row) {
-                        report(&|p| p.bad(at));
-                        break;
-                    }
-                }
-            });
+                })
+            },
+        )
     } else if let (true, Method::Rk4 { step, max_steps }) = (lanes, method) {
         // RK4 with a law-based (or no) torque: groups of designs in vector lanes.
-        rows.par_chunks_mut(RK4_LANES)
-            .zip(stats.par_chunks_mut(RK4_LANES))
-            .enumerate()
-            .for_each(|(g, (rows, stats))| {
-                let first = g * RK4_LANES;
-                if stop.raised() {
-                    return;
-                }
+        run_groups(
+            &mut rows,
+            &mut stats,
+            RK4_LANES,
+            nt,
+            stop,
+            |first, rows, stats| {
                 let r = simd::dispatch(Rk4Group {
                     batch,
                     grid,
@@ -167,62 +149,34 @@ pub fn simulate_every(
                     stop,
                     rows,
                 });
-                match r {
-                    Ok(s) => stats.fill(s),
-                    Err((b, f)) => report(&|p| p.fail(b, f.clone())),
-                }
-                for (l, row) in rows.iter().enumerate() {
-                    if let Some(at) = row_nonfinite(first + l, nt, row) {
-                        report(&|p| p.bad(at));
-                        break;
-                    }
-                }
-            });
+                r.map(|s| stats.fill(s)).err()
+            },
+        )
     } else {
-        rows.par_iter_mut()
-            .zip(stats.par_iter_mut())
-            .enumerate()
-            .for_each(|(b, (row, stats))| {
-                if stop.raised() {
-                    return;
-                }
-                let r = simd::dispatch(ScalarDesign {
-                    batch,
-                    grid,
-                    t_out: &t_out,
-                    every,
-                    method,
-                    stop,
-                    b,
-                    row,
-                });
-                match r {
-                    Ok(s) => *stats = s,
-                    Err(f) => report(&|p| p.fail(b, f.clone())),
-                }
-                if let Some(at) = row_nonfinite(b, nt, row) {
-                    report(&|p| p.bad(at));
-                }
+        run_groups(&mut rows, &mut stats, 1, nt, stop, |b, rows, stats| {
+            let r = simd::dispatch(ScalarDesign {
+                batch,
+                grid,
+                t_out: &t_out,
+                every,
+                method,
+                stop,
+                b,
+                row: &mut rows[0],
             });
-    }
+            r.map(|s| stats[0] = s).err().map(|f| (b, f))
+        })
+    };
     stop.check()?;
-    let problem = problem.into_inner().unwrap_or_else(|e| e.into_inner());
-    if let Some((index, f)) = problem.failure {
-        if f.reason == INTERRUPTED {
-            return Err(Error::Cancelled);
+    if let Some((index, mut f)) = problem.failure {
+        if f.reason != INTERRUPTED {
+            let (arm, p) = (batch.arm.get(index), batch.platform.get(index));
+            let hint = extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p));
+            if hint.starts_with("extreme") {
+                f.reason = format!("{}; {hint}", f.reason);
+            }
         }
-        let (arm, p) = (batch.arm.get(index), batch.platform.get(index));
-        let hint = extreme_hint(&design_params(&arm, &p), Some(&arm), Some(&p));
-        let reason = if hint.starts_with("extreme") {
-            format!("{}; {hint}", f.reason)
-        } else {
-            f.reason
-        };
-        return Err(Error::Integration {
-            index,
-            t: f.t,
-            reason,
-        });
+        return Err(f.into_error(index));
     }
     if let Some(at) = problem.nonfinite {
         let (b, j) = (at.index / nt, at.index % nt);
