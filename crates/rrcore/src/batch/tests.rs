@@ -6,7 +6,6 @@ use crate::algorithm::inverse::Trig;
 use crate::error::{Error, Stop};
 
 use crate::algorithm::inverse::inertial;
-use crate::model::State;
 
 struct Owned {
     l1: Vec<f64>,
@@ -411,14 +410,7 @@ fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
             .motion
             .lanes::<1>(d, j, j + 1, crate::batch::motion::Pre::None)
             .1;
-        let x = State {
-            phi1: x.phi1.0[0],
-            phi2: x.phi2.0[0],
-            dphi1: x.dphi1.0[0],
-            dphi2: x.dphi2.0[0],
-            ddphi1: x.ddphi1.0[0],
-            ddphi2: x.ddphi2.0[0],
-        };
+        let x = x.lane(0);
         let one = loads::inertial(
             &Bodies::of(&arm),
             &pl.state_at(o.t[j]),

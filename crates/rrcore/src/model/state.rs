@@ -1,5 +1,7 @@
 //! The joint state of the arm at one instant: both bars' angles, rates and accelerations.
 
+use crate::lanes::real::Lanes;
+
 /// Angles, rates and accelerations of both bars at one instant (absolute angles, from the
 /// platform's x axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +33,34 @@ impl State<f64> {
             dphi2: x[3].as_ref()[j],
             ddphi1: x[4].as_ref()[j],
             ddphi2: x[5].as_ref()[j],
+        }
+    }
+}
+
+impl<const W: usize> State<Lanes<W>> {
+    /// The states of `W` samples, sample `l` in lane `l` (a block gathered from scalar code).
+    #[inline(always)]
+    pub(crate) fn from_lanes(s: &[State<f64>; W]) -> Self {
+        State {
+            phi1: Lanes::from_fn(|l| s[l].phi1),
+            phi2: Lanes::from_fn(|l| s[l].phi2),
+            dphi1: Lanes::from_fn(|l| s[l].dphi1),
+            dphi2: Lanes::from_fn(|l| s[l].dphi2),
+            ddphi1: Lanes::from_fn(|l| s[l].ddphi1),
+            ddphi2: Lanes::from_fn(|l| s[l].ddphi2),
+        }
+    }
+
+    /// The state in lane `l`.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> State<f64> {
+        State {
+            phi1: self.phi1.0[l],
+            phi2: self.phi2.0[l],
+            dphi1: self.dphi1.0[l],
+            dphi2: self.dphi2.0[l],
+            ddphi1: self.ddphi1.0[l],
+            ddphi2: self.ddphi2.0[l],
         }
     }
 }

@@ -122,14 +122,7 @@ impl LawLanes {
             return c.state(t);
         }
         let s: [State<f64>; W] = std::array::from_fn(|l| law_state(&self.laws[l], t.0[l]));
-        State {
-            phi1: Lanes::from_fn(|l| s[l].phi1),
-            phi2: Lanes::from_fn(|l| s[l].phi2),
-            dphi1: Lanes::from_fn(|l| s[l].dphi1),
-            dphi2: Lanes::from_fn(|l| s[l].dphi2),
-            ddphi1: Lanes::from_fn(|l| s[l].ddphi1),
-            ddphi2: Lanes::from_fn(|l| s[l].ddphi2),
-        }
+        State::from_lanes(&s)
     }
 }
 

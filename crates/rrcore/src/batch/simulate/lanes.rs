@@ -82,14 +82,7 @@ pub(super) fn gather_platform<const W: usize>(
 #[inline(always)]
 pub(super) fn gather_law<const W: usize>(laws: &[Law; W], t: f64) -> State<Lanes<W>> {
     let s: [State<f64>; W] = std::array::from_fn(|l| laws[l].state(t));
-    State {
-        phi1: Lanes::from_fn(|l| s[l].phi1),
-        phi2: Lanes::from_fn(|l| s[l].phi2),
-        dphi1: Lanes::from_fn(|l| s[l].dphi1),
-        dphi2: Lanes::from_fn(|l| s[l].dphi2),
-        ddphi1: Lanes::from_fn(|l| s[l].ddphi1),
-        ddphi2: Lanes::from_fn(|l| s[l].ddphi2),
-    }
+    State::from_lanes(&s)
 }
 
 /// The law-based torque sources, for a group of lanes.

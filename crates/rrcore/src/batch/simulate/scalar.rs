@@ -32,17 +32,7 @@ pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
     match law {
         Law::Cycloidal(l) => l.state_from(t, fast_sin_cos(l.omega0 * t)),
         Law::Spline(l) => l.state(t),
-        Law::PointToPoint(l) => {
-            let x = l.state(Lanes::<1>([t]));
-            State {
-                phi1: x.phi1.0[0],
-                phi2: x.phi2.0[0],
-                dphi1: x.dphi1.0[0],
-                dphi2: x.dphi2.0[0],
-                ddphi1: x.ddphi1.0[0],
-                ddphi2: x.ddphi2.0[0],
-            }
-        }
+        Law::PointToPoint(l) => l.state(Lanes::<1>([t])).lane(0),
     }
 }
 
