@@ -403,4 +403,4 @@ impl Job<'_, '_> {
 
 #[cfg(test)]
 #[path = "derivatives_tests.rs"]
-mod tests;
+pub(super) mod tests;

@@ -66,6 +66,31 @@ fn run(v: &[f64], t: &[f64], frame: Frame, wrt: &[Param]) -> (Vec<f64>, Vec<Vec<
     (m1, d)
 }
 
+/// Asserts that `d`, the derivatives of M1 and M2 at the times `t` along `p`, match the central
+/// difference of the torques (M1 then M2) that `at(s)` gives with `p` moved by `s h`.
+pub(in crate::batch) fn assert_central_difference(
+    p: Param,
+    frame: Frame,
+    t: &[f64],
+    d: &[Vec<f64>],
+    h: f64,
+    at: impl Fn(f64) -> Vec<f64>,
+) {
+    let (up, down) = (at(1.0), at(-1.0));
+    for j in 0..t.len() {
+        for o in 0..2 {
+            let fd = (up[o * t.len() + j] - down[o * t.len() + j]) / (2.0 * h);
+            let exact = d[o][j];
+            assert!(
+                (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
+                "{} {frame:?} t={} out {o}: {fd} vs {exact}",
+                p.name(),
+                t[j]
+            );
+        }
+    }
+}
+
 /// Every parameter of a cycloidal design against a central difference of the values (the
 /// production lane path); the Python suite checks against SymPy to 1e-11.
 #[test]
@@ -87,19 +112,7 @@ fn derivatives_match_central_differences() {
                 v[i] += s * h;
                 run(&v, &t, frame, &[]).0
             };
-            let (up, down) = (at(1.0), at(-1.0));
-            for j in 0..t.len() {
-                for o in 0..2 {
-                    let fd = (up[o * t.len() + j] - down[o * t.len() + j]) / (2.0 * h);
-                    let exact = d[2 * k + o][j];
-                    assert!(
-                        (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
-                        "{} {frame:?} t={} out {o}: {fd} vs {exact}",
-                        p.name(),
-                        t[j]
-                    );
-                }
-            }
+            assert_central_difference(*p, frame, &t, &d[2 * k..2 * k + 2], h, at);
         }
     }
 }

@@ -276,20 +276,13 @@ fn design<const K: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::batch::reduce::{reduce_inverse_with_loads, LOAD_REDUCTIONS, REDUCTIONS};
+    use crate::batch::reduce::{LOAD_REDUCTIONS, REDUCTIONS};
+    use crate::batch::tests::reductions_with_loads;
     use crate::batch::{ArmColumns, CycloidalColumns, MotionBatch, MotionColumns, PlatformColumns};
 
     /// The 14 reductions of one design with `m2`, `omega`, `A1` given.
     fn reductions(v: [f64; 3], t: &[f64], frame: Frame) -> Vec<f64> {
-        let batch = batch_of(&v, t);
-        let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; 1]);
-        let mut lo: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; 1]);
-        {
-            let [a, b, c, d, e, f, g, h, k] = &mut red;
-            let [p, q, r, s, u] = &mut lo;
-            reduce_inverse_with_loads(&batch, frame, [a, b, c, d, e, f, g, h, k], [p, q, r, s, u])
-                .unwrap();
-        }
+        let (red, lo) = reductions_with_loads(&batch_of(&v, t), frame);
         red.iter().chain(lo.iter()).map(|x| x[0]).collect()
     }
 

@@ -3,6 +3,7 @@
 
 use super::derivatives::inverse_derivatives;
 use super::derivatives::params::{Param, STATE_PARAMS};
+use super::derivatives::tests::assert_central_difference;
 use super::{
     inverse_dynamics, ArmColumns, Batch, CycloidalColumns, Frame, InverseOut, MotionBatch,
     MotionColumns, PlatformColumns, StateColumns,
@@ -23,31 +24,41 @@ fn states(t: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// A platform with every term (rate, acceleration, offset, field).
+fn general_platform() -> PlatformColumns<'static> {
+    PlatformColumns {
+        omega_dot: &[-0.2],
+        ..PlatformColumns::uniform(&[0.7], &[1.3], &[0.4], &[-9.81])
+    }
+}
+
+/// One design moving along the explicit joint states `x` (six columns) at the times `t`.
+fn explicit<'a>(x: &'a [Vec<f64>], t: &'a [f64]) -> MotionBatch<'a> {
+    MotionBatch {
+        n: 1,
+        motion: MotionColumns::States(StateColumns {
+            phi1: &x[0],
+            phi2: &x[1],
+            dphi1: &x[2],
+            dphi2: &x[3],
+            ddphi1: &x[4],
+            ddphi2: &x[5],
+        }),
+        t,
+    }
+}
+
 /// The torques (M1 then M2) and, with `wrt`, their derivatives, on a platform with every
 /// term (rate, acceleration, offset, field).
 fn run(x: &[Vec<f64>], t: &[f64], frame: Frame, wrt: &[Param]) -> (Vec<f64>, Vec<Vec<f64>>) {
-    let (z, w, wd, r, gx, gy) = ([0.3], [0.7], [-0.2], [1.3], [0.4], [-9.81]);
+    let z = [0.3];
     let batch = Batch {
         arm: ArmColumns {
             payload: Some(&z),
             ..ArmColumns::homogeneous(&[1.1], &[0.8], &[2.0], &[0.9])
         },
-        platform: PlatformColumns {
-            omega_dot: &wd,
-            ..PlatformColumns::uniform(&w, &r, &gx, &gy)
-        },
-        motion: MotionBatch {
-            n: 1,
-            motion: MotionColumns::States(StateColumns {
-                phi1: &x[0],
-                phi2: &x[1],
-                dphi1: &x[2],
-                dphi2: &x[3],
-                ddphi1: &x[4],
-                ddphi2: &x[5],
-            }),
-            t,
-        },
+        platform: general_platform(),
+        motion: explicit(x, t),
     };
     let (mut m1, mut m2) = (vec![0.0; t.len()], vec![0.0; t.len()]);
     let out = InverseOut {
@@ -76,19 +87,7 @@ fn state_derivatives_match_central_differences() {
                 y[k].iter_mut().for_each(|v| *v += s * h);
                 run(&y, &t, frame, &[]).0
             };
-            let (up, down) = (at(1.0), at(-1.0));
-            for j in 0..t.len() {
-                for o in 0..2 {
-                    let fd = (up[o * t.len() + j] - down[o * t.len() + j]) / (2.0 * h);
-                    let exact = d[2 * k + o][j];
-                    assert!(
-                        (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
-                        "{} {frame:?} t={} out {o}: {fd} vs {exact}",
-                        p.name(),
-                        t[j]
-                    );
-                }
-            }
+            assert_central_difference(*p, frame, &t, &d[2 * k..2 * k + 2], h, at);
         }
     }
 }
@@ -128,7 +127,6 @@ fn run_drives(
 ) -> (Vec<f64>, Vec<Vec<f64>>) {
     use super::drives::{inverse_dynamics_with_drives_until, DriveOut};
     use super::DriveColumns;
-    let (w, wd, r, gx, gy) = ([0.7], [-0.2], [1.3], [0.4], [-9.81]);
     let cols: Vec<Vec<[f64; 1]>> = fields
         .iter()
         .map(|f| f.iter().map(|v| [*v]).collect())
@@ -141,22 +139,8 @@ fn run_drives(
     }
     let batch = Batch {
         arm: ArmColumns::homogeneous(&[1.1], &[0.8], &[2.0], &[0.9]),
-        platform: PlatformColumns {
-            omega_dot: &wd,
-            ..PlatformColumns::uniform(&w, &r, &gx, &gy)
-        },
-        motion: MotionBatch {
-            n: 1,
-            motion: MotionColumns::States(StateColumns {
-                phi1: &x[0],
-                phi2: &x[1],
-                dphi1: &x[2],
-                dphi2: &x[3],
-                ddphi1: &x[4],
-                ddphi2: &x[5],
-            }),
-            t,
-        },
+        platform: general_platform(),
+        motion: explicit(x, t),
     };
     let len = t.len();
     let mut v: Vec<Vec<f64>> = (0..6).map(|_| vec![0.0; len]).collect();

@@ -429,28 +429,27 @@ fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
     }
 }
 
+/// The reductions and the loads' reductions of every design of `b` (nine and five buffers of
+/// `n` values).
+pub(super) fn reductions_with_loads(b: &Batch<'_>, frame: Frame) -> ([Vec<f64>; 9], [Vec<f64>; 5]) {
+    let n = b.motion.n;
+    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
+    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
+    let out = red.each_mut().map(|v| v.as_mut_slice());
+    reduce::reduce_inverse_with_loads(b, frame, out, lr.each_mut().map(|v| v.as_mut_slice()))
+        .unwrap();
+    (red, lr)
+}
+
 #[test]
 #[allow(clippy::needless_range_loop)]
 fn load_reductions_match_the_series() {
-    use crate::batch::reduce::reduce_inverse_with_loads;
     let o = owned(21, 77);
     let mut b = batch(&o);
     b.platform.inertia = Some(&[1.5]);
     let (_, l) = run_loads(&b, Frame::Inertial, false);
     let n = b.motion.n;
-    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    {
-        let [a, bb, c, d, e, f, g, h, k] = &mut red;
-        let [p, q, r, s, u] = &mut lr;
-        reduce_inverse_with_loads(
-            &b,
-            Frame::Platform,
-            [a, bb, c, d, e, f, g, h, k],
-            [p, q, r, s, u],
-        )
-        .unwrap();
-    }
+    let (_, lr) = reductions_with_loads(&b, Frame::Platform);
     let t = &o.t;
     let nt = t.len();
     for d in 0..n {
@@ -565,25 +564,11 @@ fn point_to_point_cache_gives_the_same_bits() {
 fn overflowing_loads_are_flagged_nonfinite() {
     // inertia 1e308 with W' = 0.1: M0 ~ 1e307 is finite, its square in M0_rms is not, while the
     // motor torques stay finite. The design must be flagged (and the modest one not).
-    use crate::batch::reduce::reduce_inverse_with_loads;
     let o = owned(2, 31);
     let mut b = batch(&o);
     let inertia: Vec<f64> = vec![1.5, 1e308];
     b.platform.inertia = Some(&inertia);
-    let n = b.motion.n;
-    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    {
-        let [a, bb, c, d, e, f, g, h, k] = &mut red;
-        let [p, q, r, s, u] = &mut lr;
-        reduce_inverse_with_loads(
-            &b,
-            Frame::Inertial,
-            [a, bb, c, d, e, f, g, h, k],
-            [p, q, r, s, u],
-        )
-        .unwrap();
-    }
+    let (red, lr) = reductions_with_loads(&b, Frame::Inertial);
     assert!(red[0].iter().all(|v| v.is_finite()), "{:?}", red[0]);
     assert_eq!(red[8], vec![0.0, 1.0], "M0_rms {:?}", lr[3]);
     assert!(lr[3][1].is_infinite() && lr[3][0].is_finite());
