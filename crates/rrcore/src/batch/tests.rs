@@ -315,6 +315,41 @@ fn shared_motion_cache_gives_the_same_bits() {
     }
 }
 
+/// Checks that design `i` of `b` (made by [`batch`] from `o`) run alone, its law's columns
+/// narrowed to `motion` (so that nothing is shared), gives the bits of its row of the
+/// batch's torques `m`.
+fn assert_alone_gives_its_row<'a>(
+    o: &'a Owned,
+    b: &Batch<'a>,
+    i: usize,
+    motion: MotionColumns<'a>,
+    frame: Frame,
+    (m1, m2): (&[f64], &[f64]),
+    what: &str,
+) {
+    let one = Batch {
+        arm: ArmColumns {
+            l1: &o.l1[i..i + 1],
+            m2: &o.m2[i..i + 1],
+            ..b.arm
+        },
+        platform: PlatformColumns {
+            omega: &o.omega[i..i + 1],
+            ..b.platform
+        },
+        motion: MotionBatch {
+            n: 1,
+            motion,
+            ..b.motion
+        },
+    };
+    assert!(one.motion.shared().is_none());
+    let (s1, s2) = run(&one, frame);
+    let row = i * o.t.len()..(i + 1) * o.t.len();
+    assert_eq!(&m1[row.clone()], &s1[..], "{what}");
+    assert_eq!(&m2[row], &s2[..], "{what}");
+}
+
 fn shared_case(a2: Vec<f64>) {
     let mut o = owned(13, 333);
     o.a2 = a2;
@@ -323,35 +358,16 @@ fn shared_case(a2: Vec<f64>) {
     for frame in [Frame::Inertial, Frame::Platform] {
         let (m1, m2) = run(&b, frame);
         for i in [0, 5, 12] {
-            let one = Batch {
-                arm: ArmColumns {
-                    l1: &o.l1[i..i + 1],
-                    m2: &o.m2[i..i + 1],
-                    ..b.arm
-                },
-                platform: PlatformColumns {
-                    omega: &o.omega[i..i + 1],
-                    ..b.platform
-                },
-                motion: MotionBatch {
-                    n: 1,
-                    motion: match b.motion.motion {
-                        MotionColumns::Cycloidal(law) if law.a2.len() > 1 => {
-                            MotionColumns::Cycloidal(CycloidalColumns {
-                                a2: &o.a2[i..i + 1],
-                                ..law
-                            })
-                        }
-                        other => other,
-                    },
-                    ..b.motion
-                },
+            let motion = match b.motion.motion {
+                MotionColumns::Cycloidal(law) if law.a2.len() > 1 => {
+                    MotionColumns::Cycloidal(CycloidalColumns {
+                        a2: &o.a2[i..i + 1],
+                        ..law
+                    })
+                }
+                other => other,
             };
-            assert!(one.motion.shared().is_none());
-            let (s1, s2) = run(&one, frame);
-            let row = i * o.t.len()..(i + 1) * o.t.len();
-            assert_eq!(&m1[row.clone()], &s1[..]);
-            assert_eq!(&m2[row], &s2[..]);
+            assert_alone_gives_its_row(&o, &b, i, motion, frame, (&m1, &m2), "");
         }
     }
 }
@@ -534,27 +550,9 @@ fn point_to_point_cache_gives_the_same_bits() {
                     phi20: Some(&op2),
                     ..law
                 };
-                let one = Batch {
-                    arm: ArmColumns {
-                        l1: &o.l1[i..i + 1],
-                        m2: &o.m2[i..i + 1],
-                        ..b.arm
-                    },
-                    platform: PlatformColumns {
-                        omega: &o.omega[i..i + 1],
-                        ..b.platform
-                    },
-                    motion: MotionBatch {
-                        n: 1,
-                        motion: MotionColumns::PointToPoint(one_law),
-                        ..b.motion
-                    },
-                };
-                assert!(one.motion.shared().is_none());
-                let (s1, s2) = run(&one, Frame::Inertial);
-                let row = i * o.t.len()..(i + 1) * o.t.len();
-                assert_eq!(&m1[row.clone()], &s1[..], "{profile:?} {per_design}");
-                assert_eq!(&m2[row], &s2[..], "{profile:?} {per_design}");
+                let motion = MotionColumns::PointToPoint(one_law);
+                let what = format!("{profile:?} {per_design}");
+                assert_alone_gives_its_row(&o, &b, i, motion, Frame::Inertial, (&m1, &m2), &what);
             }
         }
     }
