@@ -32,15 +32,7 @@ pub(crate) fn accelerations_trig<R: Real>(
     m: Torques<R>,
     central: [R; 2],
 ) -> [R; 2] {
-    let zero = R::splat(0.0);
-    let x = State {
-        phi1: phi[0],
-        phi2: phi[1],
-        dphi1: dphi[0],
-        dphi2: dphi[1],
-        ddphi1: zero,
-        ddphi2: zero,
-    };
+    let x = State::unaccelerated(phi, dphi);
     // Motor torques that would hold the arm at zero acceleration, in motor form.
     let h = platform_terms_with_central_field(k, p, &x, tr, central).total();
     let r1 = (m.m1 - h.m1) - (m.m2 - h.m2);
@@ -68,14 +60,7 @@ pub(crate) fn accelerations_with_drives(
     central: [f64; 2],
     d: &Drives,
 ) -> [f64; 2] {
-    let x = State {
-        phi1: phi[0],
-        phi2: phi[1],
-        dphi1: dphi[0],
-        dphi2: dphi[1],
-        ddphi1: 0.0,
-        ddphi2: 0.0,
-    };
+    let x = State::unaccelerated(phi, dphi);
     let h = platform_terms_with_central_field(k, p, &x, tr, central).total();
     let e = d.euler_coefficients();
     let r1 = (m.m1 - h.m1) - (m.m2 - h.m2) - e[0] * p.wd;

@@ -143,14 +143,7 @@ impl FreeModel {
         tau: f64,
     ) -> (f64, [f64; 2]) {
         let g = self.field(theta);
-        let x = State {
-            phi1: phi[0],
-            phi2: phi[1],
-            dphi1: dphi[0],
-            dphi2: dphi[1],
-            ddphi1: 0.0,
-            ddphi2: 0.0,
-        };
+        let x = State::unaccelerated(phi, dphi);
         // The arm's rows at zero accelerations (W' = 0 too), in motor form.
         let h = inertial(&self.k, &self.platform_state(w, 0.0, g), &x, tr);
         let r1 = (m.m1 - h.m1) - (m.m2 - h.m2);

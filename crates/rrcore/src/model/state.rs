@@ -1,6 +1,6 @@
 //! The joint state of the arm at one instant: both bars' angles, rates and accelerations.
 
-use crate::lanes::real::Lanes;
+use crate::lanes::real::{Lanes, Real};
 
 /// Angles, rates and accelerations of both bars at one instant (absolute angles, from the
 /// platform's x axis).
@@ -33,6 +33,23 @@ impl State<f64> {
             dphi2: x[3].as_ref()[j],
             ddphi1: x[4].as_ref()[j],
             ddphi2: x[5].as_ref()[j],
+        }
+    }
+}
+
+impl<R: Real> State<R> {
+    /// The state at the angles `phi` and rates `dphi` with zero accelerations: where the
+    /// torques are the bias forces that the accelerations are solved against.
+    #[inline(always)]
+    pub(crate) fn unaccelerated(phi: [R; 2], dphi: [R; 2]) -> Self {
+        let zero = R::splat(0.0);
+        State {
+            phi1: phi[0],
+            phi2: phi[1],
+            dphi1: dphi[0],
+            dphi2: dphi[1],
+            ddphi1: zero,
+            ddphi2: zero,
         }
     }
 }
