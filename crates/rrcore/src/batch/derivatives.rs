@@ -303,6 +303,15 @@ impl Job<'_, '_> {
             spin,
             td,
         );
+        // The parameters a point-to-point move and a spline share: amplitudes, start angles,
+        // duration.
+        let seed_move = |[a1, a2]: [f64; 2], [phi10, phi20]: [f64; 2], duration: f64| {
+            (
+                [seed(a1, Param::A1), seed(a2, Param::A2)],
+                [seed(phi10, Param::Phi10), seed(phi20, Param::Phi20)],
+                seed(duration, Param::Duration),
+            )
+        };
         let x: State<Dual<K>> = match &batch.motion.motion {
             MotionColumns::Cycloidal(law) => {
                 let l = law.get(b);
@@ -317,21 +326,13 @@ impl Job<'_, '_> {
             }
             MotionColumns::PointToPoint(law) => {
                 let l = law.get(b);
-                l.state_of(
-                    [seed(l.a1, Param::A1), seed(l.a2, Param::A2)],
-                    [seed(l.phi10, Param::Phi10), seed(l.phi20, Param::Phi20)],
-                    seed(l.duration, Param::Duration),
-                    td,
-                )
+                let (amp, phi0, d) = seed_move([l.a1, l.a2], [l.phi10, l.phi20], l.duration);
+                l.state_of(amp, phi0, d, td)
             }
             MotionColumns::Spline(law) => {
                 let l = law.get(b);
-                l.state_of(
-                    [seed(l.a1, Param::A1), seed(l.a2, Param::A2)],
-                    [seed(l.phi10, Param::Phi10), seed(l.phi20, Param::Phi20)],
-                    seed(l.duration, Param::Duration),
-                    td,
-                )
+                let (amp, phi0, d) = seed_move([l.a1, l.a2], [l.phi10, l.phi20], l.duration);
+                l.state_of(amp, phi0, d, td)
             }
             MotionColumns::States(cols) => {
                 let s = self.states.unwrap_or(&[]);

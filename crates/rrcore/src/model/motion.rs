@@ -172,29 +172,19 @@ impl Law {
 
     /// The parameters by public name (for the hint of an error).
     pub fn params(&self) -> Vec<(&'static str, f64)> {
-        match self {
-            Law::Cycloidal(l) => vec![
-                ("A1", l.a1),
-                ("A2", l.a2),
-                ("omega0", l.omega0),
-                ("phi10", l.phi10),
-                ("phi20", l.phi20),
-            ],
-            Law::PointToPoint(l) => vec![
-                ("A1", l.a1),
-                ("A2", l.a2),
-                ("duration", l.duration),
-                ("phi10", l.phi10),
-                ("phi20", l.phi20),
-            ],
-            Law::Spline(l) => vec![
-                ("A1", l.a1),
-                ("A2", l.a2),
-                ("duration", l.duration),
-                ("phi10", l.phi10),
-                ("phi20", l.phi20),
-            ],
-        }
+        // Every law has amplitudes and start angles; the third parameter is its clock.
+        let (a1, a2, clock, phi10, phi20) = match self {
+            Law::Cycloidal(l) => (l.a1, l.a2, ("omega0", l.omega0), l.phi10, l.phi20),
+            Law::PointToPoint(l) => (l.a1, l.a2, ("duration", l.duration), l.phi10, l.phi20),
+            Law::Spline(l) => (l.a1, l.a2, ("duration", l.duration), l.phi10, l.phi20),
+        };
+        vec![
+            ("A1", a1),
+            ("A2", a2),
+            clock,
+            ("phi10", phi10),
+            ("phi20", phi20),
+        ]
     }
 }
 
