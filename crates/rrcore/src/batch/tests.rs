@@ -50,7 +50,8 @@ fn batch(o: &Owned) -> Batch<'_> {
     }
 }
 
-fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
+/// The torques M1, M2 of every design of `b`, or the batch's error.
+fn try_run(b: &Batch<'_>, frame: Frame) -> std::result::Result<(Vec<f64>, Vec<f64>), Error> {
     let len = b.motion.samples();
     let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
     let out = InverseOut {
@@ -58,8 +59,11 @@ fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
         m2: &mut m2,
         terms: None,
     };
-    inverse_dynamics(b, frame, out).unwrap();
-    (m1, m2)
+    inverse_dynamics(b, frame, out).map(|()| (m1, m2))
+}
+
+fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
+    try_run(b, frame).unwrap()
 }
 
 #[test]
@@ -576,16 +580,7 @@ fn overflowing_loads_are_flagged_nonfinite() {
 /// non-finite torque, bad times or an arm reaching the centre the same error.
 #[test]
 fn the_one_design_entry_is_the_general_path() {
-    let general = |b: &Batch<'_>| {
-        let len = b.motion.samples();
-        let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
-        let out = InverseOut {
-            m1: &mut m1,
-            m2: &mut m2,
-            terms: None,
-        };
-        inverse_dynamics(b, Frame::Inertial, out).map(|()| (m1, m2))
-    };
+    let general = |b: &Batch<'_>| try_run(b, Frame::Inertial);
     let one = |b: &Batch<'_>| {
         let len = b.motion.t.len();
         let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
