@@ -109,45 +109,25 @@ fn budget_stop_and_blow_up_are_failures() {
         max_steps,
         ..Tolerances::default()
     };
-    let e = dop853(
-        &Osc,
-        &times(5, 100.0),
-        [1.0, 0.0],
-        &tol(3),
-        &NEVER,
-        |_, _| {},
-    )
-    .unwrap_err();
+    // The failure of the oscillator over `t` (its outputs unused).
+    let fails = |t: &[f64], tol: &Tolerances, stop: &Stop| {
+        dop853(&Osc, t, [1.0, 0.0], tol, stop, |_, _| {}).unwrap_err()
+    };
+    let e = fails(&times(5, 100.0), &tol(3), &NEVER);
     assert_eq!(e.reason, "max_steps = 3 exceeded");
     let capped = Tolerances {
         max_step: 1e-3,
         max_steps: 10_000,
         ..Tolerances::default()
     };
-    let e = dop853(
-        &Osc,
-        &times(3, 100.0),
-        [1.0, 0.0],
-        &capped,
-        &NEVER,
-        |_, _| {},
-    )
-    .unwrap_err();
+    let e = fails(&times(3, 100.0), &capped, &NEVER);
     assert!(
         e.reason.contains("dop853 needs at least 1.000e5 steps"),
         "{e:?}"
     );
     let stop = Stop::new();
     stop.raise();
-    let e = dop853(
-        &Osc,
-        &times(3, 1.0),
-        [1.0, 0.0],
-        &tol(100),
-        &stop,
-        |_, _| {},
-    )
-    .unwrap_err();
+    let e = fails(&times(3, 1.0), &tol(100), &stop);
     assert_eq!(e.reason, INTERRUPTED);
     // y' = y^2 from y(0) = 1 blows up at t = 1: the steps shrink towards it until they
     // underflow (the numerical solution may cross the pole by a few ulps of t), far from 2.

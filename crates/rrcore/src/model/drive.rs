@@ -299,35 +299,22 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_named() {
-        let mut d = Drives::default();
-        d.d2.gear = 0.0;
-        assert!(d
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .starts_with("gear2 = 0"));
-        d.d2.gear = 1.0;
-        d.d1.efficiency = 1.5;
-        assert!(d
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .starts_with("efficiency1 = 1.5"));
-        d.d1.efficiency = 1.0;
-        d.d1.torque_max = f64::NAN;
-        assert!(d
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .starts_with("torque_max1 = NaN"));
-        d.d1.torque_max = f64::INFINITY;
-        d.d1.rotor_inertia = -1.0;
-        assert!(d
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .starts_with("rotor_inertia1 = -1"));
-        d.d1.rotor_inertia = 0.0;
-        assert!(d.validate().is_ok());
+        // One bad value at a time on valid drives, and the start of its message.
+        let spoilt = |spoil: fn(&mut Drives)| {
+            let mut d = Drives::default();
+            spoil(&mut d);
+            d
+        };
+        let cases = [
+            (spoilt(|d| d.d2.gear = 0.0), "gear2 = 0"),
+            (spoilt(|d| d.d1.efficiency = 1.5), "efficiency1 = 1.5"),
+            (spoilt(|d| d.d1.torque_max = f64::NAN), "torque_max1 = NaN"),
+            (spoilt(|d| d.d1.rotor_inertia = -1.0), "rotor_inertia1 = -1"),
+        ];
+        for (d, message) in cases {
+            let e = d.validate().unwrap_err().to_string();
+            assert!(e.starts_with(message), "{e}");
+        }
+        assert!(Drives::default().validate().is_ok());
     }
 }
