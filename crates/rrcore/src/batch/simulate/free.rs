@@ -11,7 +11,7 @@ use crate::algorithm::free::FreeModel;
 use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::tracking_state;
-use crate::batch::parallel::{design_params, extreme_hint};
+use crate::batch::parallel::{check_out, design_params, extreme_hint};
 use crate::columns::{at, FreeColumns};
 use crate::error::{try_vec, Error, Result, Stop};
 use crate::lanes::simd;
@@ -88,13 +88,7 @@ pub(super) fn simulate_free(
     let [p0, p1] = platform;
     let bufs: [&mut [f64]; 8] = [s0, s1, s2, s3, s4, s5, p0, p1];
     for buf in bufs.iter() {
-        if buf.len() != len {
-            return Err(Error::Shape {
-                name: "series".into(),
-                got: buf.len(),
-                expected: len.to_string(),
-            });
-        }
+        check_out("series", buf, len)?;
     }
     let mut rows: Vec<FreeRow<'_>> = try_vec(n, "the simulation's rows")?;
     let mut parts = bufs.map(|s| s.chunks_mut(nt));

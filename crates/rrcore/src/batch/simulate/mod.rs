@@ -12,7 +12,7 @@ mod problems;
 mod scalar;
 
 use crate::algorithm::integrate::{Stats, INTERRUPTED};
-use crate::batch::parallel::{design_params, extreme_hint};
+use crate::batch::parallel::{check_out, design_params, extreme_hint};
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::simd;
 use adaptive_lanes::{AdaptiveChunk, ADAPTIVE_CHUNK};
@@ -81,13 +81,7 @@ pub fn simulate_every(
         return free::simulate_free(batch, &free, method, out, stop);
     }
     for buf in out.series.iter() {
-        if buf.len() != len {
-            return Err(Error::Shape {
-                name: "series".into(),
-                got: buf.len(),
-                expected: len.to_string(),
-            });
-        }
+        check_out("series", buf, len)?;
     }
     let mut rows: Vec<Row<'_>> = try_vec(n, "the simulation's rows")?;
     let mut parts = out.series.map(|s| s.chunks_mut(nt));
