@@ -219,11 +219,8 @@ mod tests {
             motion: MotionBatch {
                 n: m1.len(),
                 motion: MotionColumns::Cycloidal(CycloidalColumns {
-                    a1: &[1.0],
-                    a2: &[2.0],
-                    omega0: &[std::f64::consts::TAU],
                     phi10: Some(&[0.2]),
-                    phi20: None,
+                    ..CycloidalColumns::from_zero(&[1.0], &[2.0], &[std::f64::consts::TAU])
                 }),
                 t: &t,
             },
@@ -231,12 +228,8 @@ mod tests {
         let n = m1.len();
         let run = |linear: bool| {
             let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-            {
-                let [a, b, c, d, e, f, g, h, k] = &mut red;
-                let out = [a, b, c, d, e, f, g, h, k].map(|v| v.as_mut_slice());
-                reduce_inverse_paths_until(&batch, Frame::Inertial, out, None, linear, &NEVER)
-                    .unwrap();
-            }
+            let out = red.each_mut().map(|v| v.as_mut_slice());
+            reduce_inverse_paths_until(&batch, Frame::Inertial, out, None, linear, &NEVER).unwrap();
             red
         };
         let (fast, direct) = (run(true), run(false));

@@ -2,6 +2,7 @@
 //! non-finite samples, and the two times they need.
 
 use super::*;
+use crate::batch::tests::{assert_reductions, trapezoid};
 use crate::batch::{
     ArmColumns, CycloidalColumns, InverseOut, MotionBatch, MotionColumns, PlatformColumns,
 };
@@ -16,22 +17,22 @@ fn reductions_match_the_series() {
         platform: PlatformColumns::uniform(&[1.2], &[0.5], &[0.0], &[-9.81]),
         motion: MotionBatch {
             n: m2.len(),
-            motion: MotionColumns::Cycloidal(CycloidalColumns {
-                a1: &[1.0],
-                a2: &[2.0],
-                omega0: &[std::f64::consts::TAU],
-                phi10: None,
-                phi20: None,
-            }),
+            motion: MotionColumns::Cycloidal(CycloidalColumns::from_zero(
+                &[1.0],
+                &[2.0],
+                &[std::f64::consts::TAU],
+            )),
             t: &t,
         },
     };
     let n = m2.len();
     let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-    {
-        let [a, b, c, d, e, f, g, h, k] = &mut red;
-        reduce_inverse(&batch, Frame::Inertial, [a, b, c, d, e, f, g, h, k]).unwrap();
-    }
+    reduce_inverse(
+        &batch,
+        Frame::Inertial,
+        red.each_mut().map(|v| v.as_mut_slice()),
+    )
+    .unwrap();
     let nt = t.len();
     let (mut s1, mut s2) = (vec![0.0; n * nt], vec![0.0; n * nt]);
     crate::batch::inverse_dynamics(
@@ -55,11 +56,7 @@ fn reductions_match_the_series() {
         let (d1, d2) = (&states[2][row.clone()], &states[3][row]);
         let p1: Vec<f64> = (0..nt).map(|j| m1[j] * d1[j]).collect();
         let p2: Vec<f64> = (0..nt).map(|j| m2[j] * (d2[j] - d1[j])).collect();
-        let trap = |f: &dyn Fn(usize) -> f64| -> f64 {
-            (1..nt)
-                .map(|j| 0.5 * (t[j] - t[j - 1]) * (f(j) + f(j - 1)))
-                .sum()
-        };
+        let trap = |f: &dyn Fn(usize) -> f64| trapezoid(&t, f);
         let max = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let span = t[nt - 1] - t[0];
         let want = [
@@ -73,13 +70,7 @@ fn reductions_match_the_series() {
             trap(&|j| p1[j] + p2[j]),
             0.0,
         ];
-        for (i, w) in want.iter().enumerate() {
-            assert!(
-                (red[i][b] - w).abs() <= 1e-12 * w.abs().max(1.0),
-                "{i} {b}: {} {w}",
-                red[i][b]
-            );
-        }
+        assert_reductions(&red, b, &want);
     }
 }
 

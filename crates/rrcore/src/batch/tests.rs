@@ -38,13 +38,11 @@ fn batch(o: &Owned) -> Batch<'_> {
         },
         motion: MotionBatch {
             n: o.l1.len(),
-            motion: MotionColumns::Cycloidal(CycloidalColumns {
-                a1: &[1.0],
-                a2: &o.a2,
-                omega0: &[std::f64::consts::TAU],
-                phi10: None,
-                phi20: None,
-            }),
+            motion: MotionColumns::Cycloidal(CycloidalColumns::from_zero(
+                &[1.0],
+                &o.a2,
+                &[std::f64::consts::TAU],
+            )),
             t: &o.t,
         },
     }
@@ -461,6 +459,24 @@ pub(super) fn reductions_with_loads(b: &Batch<'_>, frame: Frame) -> ([Vec<f64>; 
     (red, lr)
 }
 
+/// The trapezoid rule of `f(j)` over the times `t`: the reductions' integrals restated.
+pub(super) fn trapezoid(t: &[f64], f: &dyn Fn(usize) -> f64) -> f64 {
+    (1..t.len())
+        .map(|j| 0.5 * (t[j] - t[j - 1]) * (f(j) + f(j - 1)))
+        .sum()
+}
+
+/// Asserts that the reductions of design `d` (`got[i][d]`) are `want` to rounding.
+pub(super) fn assert_reductions(got: &[Vec<f64>], d: usize, want: &[f64]) {
+    for (i, w) in want.iter().enumerate() {
+        assert!(
+            (got[i][d] - w).abs() <= 1e-12 * w.abs().max(1.0),
+            "{i} {d}: {} {w}",
+            got[i][d]
+        );
+    }
+}
+
 #[test]
 #[allow(clippy::needless_range_loop)]
 fn load_reductions_match_the_series() {
@@ -474,11 +490,7 @@ fn load_reductions_match_the_series() {
     let nt = t.len();
     for d in 0..n {
         let row = |q: usize| &l[q][d * nt..(d + 1) * nt];
-        let trap = |f: &dyn Fn(usize) -> f64| -> f64 {
-            (1..nt)
-                .map(|j| 0.5 * (t[j] - t[j - 1]) * (f(j) + f(j - 1)))
-                .sum()
-        };
+        let trap = |f: &dyn Fn(usize) -> f64| trapezoid(t, f);
         let max = |f: &dyn Fn(usize) -> f64| (0..nt).fold(0.0f64, |a, j| a.max(f(j).abs()));
         let (fx, fy, mz, m0) = (row(0), row(1), row(2), row(3));
         let span = t[nt - 1] - t[0];
@@ -489,13 +501,7 @@ fn load_reductions_match_the_series() {
             (trap(&|j| m0[j] * m0[j]) / span).sqrt(),
             trap(&|j| m0[j]),
         ];
-        for (i, w) in want.iter().enumerate() {
-            assert!(
-                (lr[i][d] - w).abs() <= 1e-12 * w.abs().max(1.0),
-                "{i} {d}: {} {w}",
-                lr[i][d]
-            );
-        }
+        assert_reductions(&lr, d, &want);
     }
 }
 
