@@ -4,7 +4,7 @@
 
 use super::*;
 use crate::algorithm::integrate::{dopri5, INTERRUPTED};
-use crate::algorithm::test_cases::{times, Osc};
+use crate::algorithm::test_cases::{oscillator_tolerances, times, Osc};
 use crate::error::NEVER;
 
 /// `y' = -2 t y^2`, `y(0) = 1`: `y = 1 / (1 + t^2)` (nonlinear and time-dependent, so every
@@ -59,12 +59,8 @@ fn the_dense_output_is_of_order_seven() {
 
 #[test]
 fn dop853_meets_its_tolerance_between_steps_with_fewer_steps_than_dopri5() {
-    for rtol in [1e-6, 1e-9, 1e-12] {
-        let tol = Tolerances {
-            rtol,
-            atol: rtol * 1e-2,
-            ..Tolerances::default()
-        };
+    for tol in oscillator_tolerances() {
+        let rtol = tol.rtol;
         // 997 output times over 20 s: most fall strictly inside steps (dense output).
         let t = times(997, 20.0);
         let mut worst: f64 = 0.0;

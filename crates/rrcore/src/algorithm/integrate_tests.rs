@@ -1,7 +1,7 @@
 //! Tests of RK4 and dopri5: the orders, tolerances, budgets and the Stop flag.
 
 use super::*;
-use crate::algorithm::test_cases::{times, Osc};
+use crate::algorithm::test_cases::{oscillator_tolerances, times, Osc};
 use crate::error::NEVER;
 
 #[test]
@@ -23,12 +23,8 @@ fn rk4_error_falls_as_h_to_the_fourth() {
 
 #[test]
 fn dopri5_meets_its_tolerance_and_dense_output_is_accurate() {
-    for rtol in [1e-6, 1e-9, 1e-12] {
-        let tol = Tolerances {
-            rtol,
-            atol: rtol * 1e-2,
-            ..Tolerances::default()
-        };
+    for tol in oscillator_tolerances() {
+        let rtol = tol.rtol;
         let t = times(37, 20.0);
         let mut worst: f64 = 0.0;
         let stats = dopri5(&Osc, &t, [1.0, 0.0], &tol, &NEVER, |j, y| {

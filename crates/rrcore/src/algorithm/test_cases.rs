@@ -2,7 +2,7 @@
 //! general arm and platform, the tolerance the two formulations agree to, and the harmonic
 //! oscillator the integrators are checked on.
 
-use super::integrate::Ode;
+use super::integrate::{Ode, Tolerances};
 use crate::model::{Arm, Platform, State};
 
 /// `n` deterministic joint states spread over several turns and rates (no RNG crate needed).
@@ -68,4 +68,14 @@ impl Ode<2> for Osc {
 /// `n` equally spaced times from 0 to `end`.
 pub(crate) fn times(n: usize, end: f64) -> Vec<f64> {
     (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
+}
+
+/// The tolerances the integrators are held to on the oscillator: `rtol` from loose to tight,
+/// `atol` a hundredth of it (the solution is of order one).
+pub(crate) fn oscillator_tolerances() -> [Tolerances; 3] {
+    [1e-6, 1e-9, 1e-12].map(|rtol| Tolerances {
+        rtol,
+        atol: rtol * 1e-2,
+        ..Tolerances::default()
+    })
 }
