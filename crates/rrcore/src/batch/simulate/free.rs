@@ -4,7 +4,7 @@
 //! polling and the non-finite checks are those of the other paths.
 
 use super::inputs::{Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
-use super::problems::run_groups;
+use super::problems::run_designs;
 use super::scalar::Source;
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::free::FreeModel;
@@ -97,16 +97,15 @@ pub(super) fn simulate_free(
     }
     let mut stats: Vec<Stats> = try_vec(n, "the step counts")?;
     stats.resize(n, Stats::default());
-    let problem = run_groups(&mut rows, &mut stats, 1, nt, stop, |b, rows, stats| {
-        let r = simd::dispatch(FreeDesign {
+    let problem = run_designs(&mut rows, &mut stats, nt, stop, |b, row| {
+        simd::dispatch(FreeDesign {
             batch,
             free,
             method,
             stop,
             b,
-            row: &mut rows[0],
-        });
-        r.map(|s| stats[0] = s).err().map(|f| (b, f))
+            row,
+        })
     });
     stop.check()?;
     if let Some((index, f)) = problem.failure {

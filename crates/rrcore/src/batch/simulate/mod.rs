@@ -18,7 +18,7 @@ use crate::lanes::simd;
 use adaptive_lanes::{AdaptiveChunk, ADAPTIVE_CHUNK};
 use inputs::Row;
 use lanes::{Rk4Group, RK4_LANES};
-use problems::run_groups;
+use problems::{run_designs, run_groups};
 use scalar::ScalarDesign;
 
 // The simulation's public paths (the binding and the benches use them).
@@ -147,8 +147,8 @@ pub fn simulate_every(
             },
         )
     } else {
-        run_groups(&mut rows, &mut stats, 1, nt, stop, |b, rows, stats| {
-            let r = simd::dispatch(ScalarDesign {
+        run_designs(&mut rows, &mut stats, nt, stop, |b, row| {
+            simd::dispatch(ScalarDesign {
                 batch,
                 grid,
                 t_out: &t_out,
@@ -156,9 +156,8 @@ pub fn simulate_every(
                 method,
                 stop,
                 b,
-                row: &mut rows[0],
-            });
-            r.map(|s| stats[0] = s).err().map(|f| (b, f))
+                row,
+            })
         })
     };
     stop.check()?;

@@ -83,3 +83,26 @@ where
         });
     problem.into_inner().unwrap_or_else(|e| e.into_inner())
 }
+
+/// [`run_groups`] one design at a time: `run(b, row)` integrates design `b` into its row and
+/// returns its step counts or its failure.
+pub(super) fn run_designs<const K: usize, F>(
+    rows: &mut [[&mut [f64]; K]],
+    stats: &mut [Stats],
+    nt: usize,
+    stop: &Stop,
+    run: F,
+) -> FirstProblem
+where
+    F: Fn(usize, &mut [&mut [f64]; K]) -> Result<Stats, Failure> + Sync,
+{
+    run_groups(rows, stats, 1, nt, stop, |b, rows, stats| {
+        match run(b, &mut rows[0]) {
+            Ok(s) => {
+                stats[0] = s;
+                None
+            }
+            Err(f) => Some((b, f)),
+        }
+    })
+}
