@@ -12,6 +12,16 @@ use crate::error::{checked_len, Error, Result};
 /// One design's six output series (phi1, phi2, phi1', phi2', H, work), `T` values each.
 pub(super) type Row<'c> = [&'c mut [f64]; 6];
 
+/// The times of a simulation, as its kernels read them.
+#[derive(Clone, Copy)]
+pub(super) struct Times<'a> {
+    /// RK4's steps: the times of `batch.t` up to the last output time.
+    pub(super) grid: &'a [f64],
+    /// The output times (every `every`-th time of the grid).
+    pub(super) t_out: &'a [f64],
+    pub(super) every: usize,
+}
+
 /// Names of the output series, in the order of [`SimOut::series`].
 pub const SERIES_NAMES: [&str; 6] = ["phi1", "phi2", "dphi1", "dphi2", "H", "work"];
 

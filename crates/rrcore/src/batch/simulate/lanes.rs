@@ -1,7 +1,7 @@
 //! RK4 over a group of designs at once, one design per lane (the same steps for all; lanes
 //! are element-wise, so each design's result does not depend on its neighbours).
 
-use super::inputs::{Row, SimBatch};
+use super::inputs::{Row, SimBatch, Times};
 use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
@@ -177,11 +177,7 @@ pub(super) const JACOBI_LANES: usize = 8;
 /// One group of lanes: RK4 over designs `first .. first + rows.len()`.
 pub(super) struct Rk4Group<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
-    /// The steps: the times of `batch.t` up to the last output time.
-    pub(super) grid: &'a [f64],
-    /// The output times (every `every`-th time of the grid).
-    pub(super) t_out: &'a [f64],
-    pub(super) every: usize,
+    pub(super) times: Times<'a>,
     pub(super) first: usize,
     pub(super) step: Option<f64>,
     pub(super) max_steps: u64,
@@ -254,12 +250,12 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             Lanes::splat(0.0),
         ];
         let rows = self.rows;
-        let every = self.every;
+        let every = self.times.every;
         // The callback only scatters the lanes (closures are compiled apart from the
         // dispatched kernel); H is computed after, in time lanes, by the kernel itself.
         let result = rk4(
             &sys,
-            self.grid,
+            self.times.grid,
             y0,
             self.step,
             self.max_steps,
@@ -278,7 +274,7 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             },
         );
         for (row, (k, p)) in rows.iter_mut().zip(arms.iter().zip(platforms.iter())) {
-            jacobi_series(k, p, self.t_out, &mut row[..]);
+            jacobi_series(k, p, self.times.t_out, &mut row[..]);
         }
         result.map_err(|f| (self.first + f.lane, f))
     }

@@ -16,7 +16,7 @@ use crate::batch::parallel::{check_out, design_params, extreme_hint};
 use crate::error::{checked_len, try_vec, Error, Result, Stop, NEVER};
 use crate::lanes::simd;
 use adaptive_lanes::{AdaptiveChunk, ADAPTIVE_CHUNK};
-use inputs::Row;
+use inputs::{Row, Times};
 use lanes::{Rk4Group, RK4_LANES};
 use problems::{run_designs, run_groups};
 use scalar::ScalarDesign;
@@ -102,6 +102,11 @@ pub fn simulate_every(
         && !plan_central_field
         && batch.drives.is_none();
     let lanes = matches!(method, Method::Rk4 { .. }) && lane_sources;
+    let times = Times {
+        grid,
+        t_out: &t_out,
+        every,
+    };
     let problem = if adaptive_lanes::qualifies(batch, &method, lane_sources, &t_out) {
         // dopri5 and DOP853 with the same sources: designs in lanes, each lane with its own
         // steps (docs/theory.md §21); a lane that finishes takes the next design of its chunk.
@@ -134,9 +139,7 @@ pub fn simulate_every(
             |first, rows, stats| {
                 let r = simd::dispatch(Rk4Group {
                     batch,
-                    grid,
-                    t_out: &t_out,
-                    every,
+                    times,
                     first,
                     step,
                     max_steps,
@@ -150,9 +153,7 @@ pub fn simulate_every(
         run_designs(&mut rows, &mut stats, nt, stop, |b, row| {
             simd::dispatch(ScalarDesign {
                 batch,
-                grid,
-                t_out: &t_out,
-                every,
+                times,
                 method,
                 stop,
                 b,

@@ -1,6 +1,6 @@
 //! One design integrated by itself (dopri5, DOP853, sampled torques, the gravity gradient), in `f64`.
 
-use super::inputs::{Method, Row, SimBatch};
+use super::inputs::{Method, Row, SimBatch, Times};
 use super::lanes::jacobi_series;
 use crate::algorithm::accelerations::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::central_field::central_field;
@@ -103,11 +103,7 @@ impl Ode<5> for System<'_> {
 /// dispatched so its polynomial `sin_cos` uses hardware FMA.
 pub(super) struct ScalarDesign<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
-    /// RK4's steps: the times of `batch.t` up to the last output time.
-    pub(super) grid: &'a [f64],
-    /// The output times (every `every`-th time of the grid).
-    pub(super) t_out: &'a [f64],
-    pub(super) every: usize,
+    pub(super) times: Times<'a>,
     pub(super) method: Method,
     pub(super) stop: &'a Stop,
     pub(super) b: usize,
@@ -134,7 +130,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             at(batch.dq0[1], b),
             0.0,
         ];
-        let t_out = self.t_out;
+        let t_out = self.times.t_out;
         // H is computed per output only with the gravity gradient (its potential is a
         // quadrature); otherwise after the integration, in time lanes (a libm sin_cos pair per
         // output would cost as much as the integration's right-hand sides at tight tolerances).
@@ -158,12 +154,20 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         };
         let result = match self.method {
             Method::Rk4 { step, max_steps } => {
-                let every = self.every;
-                rk4(&sys, self.grid, y0, step, max_steps, self.stop, |j, y| {
-                    if j % every == 0 {
-                        write(j / every, y)
-                    }
-                })
+                let every = self.times.every;
+                rk4(
+                    &sys,
+                    self.times.grid,
+                    y0,
+                    step,
+                    max_steps,
+                    self.stop,
+                    |j, y| {
+                        if j % every == 0 {
+                            write(j / every, y)
+                        }
+                    },
+                )
             }
             Method::Dopri5(tol) => dopri5(&sys, t_out, y0, &tol, self.stop, write),
             Method::Dop853(tol) => dop853(&sys, t_out, y0, &tol, self.stop, write),
