@@ -166,7 +166,7 @@ pub(crate) fn integrate_lanes<const N: usize, const W: usize, M, P>(
                     k0[i].0[l] = f0[i].0[l];
                 }
                 let (y0l, f0l, f1l) = (lane(&y, l), lane(&f0, l), lane(&f1, l));
-                s.h = start_second(&starts[l], &y0l, &f0l, &f1l, tol, span, M::EXPONENT);
+                s.h = start_second(&starts[l], &y0l, &f0l, &f1l, tol, M::EXPONENT);
                 s.stats.evaluations += 2;
                 s.fresh = false;
             }

@@ -5,11 +5,13 @@
 
 use super::integrate::{axpy, Ode, Tolerances};
 
-/// What the first part hands to the second: the norm of `f0` and the trial step `h0`.
+/// What the first part hands to the second: the norm of `f0`, the trial step `h0` and the
+/// span that caps both steps.
 pub(crate) struct StartNorms {
     d1: f64,
     /// The explicit Euler trial step; the second right-hand side is at `t0 + h0`.
     pub(crate) h0: f64,
+    span: f64,
 }
 
 #[inline(always)]
@@ -37,6 +39,7 @@ pub(crate) fn start_first<const N: usize>(
     StartNorms {
         d1,
         h0: h0.min(span),
+        span,
     }
 }
 
@@ -50,10 +53,9 @@ pub(crate) fn start_second<const N: usize>(
     f0: &[f64; N],
     f1: &[f64; N],
     tol: &Tolerances,
-    span: f64,
     exponent: f64,
 ) -> f64 {
-    let (d1, h0) = (s.d1, s.h0);
+    let (d1, h0, span) = (s.d1, s.h0, s.span);
     let mut diff = [0.0; N];
     for i in 0..N {
         diff[i] = f1[i] - f0[i];
@@ -80,5 +82,5 @@ pub(crate) fn initial_step<const N: usize>(
     let s = start_first(y0, f0, tol, span);
     let y1 = axpy(y0, s.h0, &[(1.0, f0)]);
     let f1 = f.rhs(t0 + s.h0, &y1);
-    start_second(&s, y0, f0, &f1, tol, span, exponent)
+    start_second(&s, y0, f0, &f1, tol, exponent)
 }
