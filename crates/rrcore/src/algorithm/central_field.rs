@@ -145,6 +145,7 @@ fn integrate(arm: &Arm, radius: f64, phi1: f64, phi2: f64) -> Sum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::test_cases::{ANGLE_PAIRS, EARTH_ORBIT};
 
     fn station_arm() -> Arm {
         let mut arm = Arm::homogeneous(1.0, 1.0, 1.0, 1.0);
@@ -154,9 +155,9 @@ mod tests {
 
     #[test]
     fn forces_are_minus_the_potential_gradient() {
-        let (mu, r) = (3.986004418e14, 6771e3);
+        let (mu, r) = EARTH_ORBIT;
         let arm = station_arm();
-        for &(p1, p2) in &[(0.3, -1.2), (2.0, 0.4), (-2.5, 3.0)] {
+        for (p1, p2) in ANGLE_PAIRS {
             let (q, _) = central_field(&arm, r, mu, p1, p2);
             let h = 1e-5;
             let dv1 = (central_field(&arm, r, mu, p1 + h, p2).1
@@ -185,7 +186,7 @@ mod tests {
         // Hill's frame: V = -(W^2/2) sum dm (2 x^2 - y^2), W^2 = mu/R^3. For a single bar at
         // angle phi with the other folded along it: Q = -dV/dphi = -3 W^2 I sin(phi) cos(phi)
         // about O, with I = sum dm s^2 the second moment about O.
-        let (mu, r) = (3.986004418e14, 6771e3);
+        let (mu, r) = EARTH_ORBIT;
         let w2 = mu / (r * r * r);
         let arm = Arm::homogeneous(1.0, 1.0, 1.0, 1.0);
         let phi: f64 = 0.7;

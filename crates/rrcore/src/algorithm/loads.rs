@@ -292,7 +292,8 @@ mod tests {
     use crate::algorithm::central_field::{central_field, central_field_wrench};
     use crate::algorithm::inverse::{inertial_with_central_field, platform_terms as torque_terms};
     use crate::algorithm::test_cases::{
-        close, general_arm as arm, general_platform as general, sample_states,
+        close, general_arm as arm, general_platform as general, sample_states, ANGLE_PAIRS,
+        EARTH_ORBIT,
     };
     use crate::model::{Platform, StationField};
 
@@ -401,9 +402,9 @@ mod tests {
     fn the_central_fields_moment_is_the_sum_of_its_generalized_forces() {
         // A rigid turn of the whole arm about O by d: both angles change by d, so the moment
         // about O is Q1 + Q2.
-        let (mu, r) = (3.986004418e14, 6771e3);
+        let (mu, r) = EARTH_ORBIT;
         let a = arm();
-        for &(p1, p2) in &[(0.3, -1.2), (2.0, 0.4), (-2.5, 3.0)] {
+        for (p1, p2) in ANGLE_PAIRS {
             let (q, _) = central_field(&a, r, mu, p1, p2);
             let w = central_field_wrench(&a, r, mu, p1, p2);
             assert!((w[2] - (q[0] + q[1])).abs() < 1e-12 * q[0].abs().max(1e-9));

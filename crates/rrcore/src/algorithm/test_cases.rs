@@ -51,6 +51,13 @@ pub(crate) fn general_platform() -> Platform {
     }
 }
 
+/// A central field where its gradient matters: Earth's gravitational parameter (m^3/s^2)
+/// and a station orbit's radius (m).
+pub(crate) const EARTH_ORBIT: (f64, f64) = (crate::model::platform::MU_EARTH, 6771e3);
+
+/// Pairs of joint angles `(phi1, phi2)` spread over the turn.
+pub(crate) const ANGLE_PAIRS: [(f64, f64); 3] = [(0.3, -1.2), (2.0, 0.4), (-2.5, 3.0)];
+
 /// Whether two formulations of one quantity of size `scale` agree to rounding.
 pub(crate) fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-13 * scale.max(1.0)
