@@ -90,49 +90,51 @@ impl simd::Kernel for FullKernel<'_> {
     }
 }
 
-/// Fills the law's clock, [`W`] times at a time (`omega0` is shared: a one-value column).
-struct ClockKernel<'a> {
-    t: &'a [f64],
-    omega0: f64,
-    out: &'a mut Clock,
+/// What a column kernel evaluates at a block of shared times: `K` values a time.
+trait TimeLaw<const K: usize> {
+    /// The values at the times `t`.
+    fn at(&self, t: Lanes<W>) -> [Lanes<W>; K];
 }
 
-impl simd::Kernel for ClockKernel<'_> {
-    type Output = ();
+/// The cycloidal law's clock `(sin, cos)(omega0 t)` of one `omega0`.
+struct ClockLaw(f64);
+
+impl TimeLaw<2> for ClockLaw {
     #[inline(always)]
-    fn run(self) {
-        let nt = self.t.len();
-        let o = self.out;
-        for jb in (0..nt).step_by(W) {
-            let t = load_lanes::<W>(self.t, 0, jb, nt);
-            let (s, c) = (Lanes::splat(self.omega0) * t).sin_cos();
-            o.sin[jb..jb + W].copy_from_slice(&s.0);
-            o.cos[jb..jb + W].copy_from_slice(&c.0);
-        }
-        pad(nt, [&mut o.sin, &mut o.cos]);
+    fn at(&self, t: Lanes<W>) -> [Lanes<W>; 2] {
+        let (s, c) = (Lanes::splat(self.0) * t).sin_cos();
+        [s, c]
     }
 }
 
-/// Fills the profile in time of a law shared by every design's timing, [`W`] times at a time.
-struct ProfileKernel<'a> {
-    t: &'a [f64],
-    law: PointToPoint,
-    out: &'a mut ProfileColumns,
+/// A point-to-point law's profile in time, shared by every design's timing.
+impl TimeLaw<3> for PointToPoint {
+    #[inline(always)]
+    fn at(&self, t: Lanes<W>) -> [Lanes<W>; 3] {
+        self.profile_at(t)
+    }
 }
 
-impl simd::Kernel for ProfileKernel<'_> {
+/// Fills `K` columns of a law of time at the shared times, [`W`] times at a time.
+struct TimeKernel<'a, L, const K: usize> {
+    t: &'a [f64],
+    law: L,
+    out: [&'a mut Vec<f64>; K],
+}
+
+impl<L: TimeLaw<K>, const K: usize> simd::Kernel for TimeKernel<'_, L, K> {
     type Output = ();
     #[inline(always)]
     fn run(self) {
         let nt = self.t.len();
-        let o = self.out;
+        let mut out = self.out;
         for jb in (0..nt).step_by(W) {
             let t = load_lanes::<W>(self.t, 0, jb, nt);
-            for (col, v) in o.cols.iter_mut().zip(self.law.profile_at(t)) {
+            for (col, v) in out.iter_mut().zip(self.law.at(t)) {
                 col[jb..jb + W].copy_from_slice(&v.0);
             }
         }
-        pad(nt, o.cols.iter_mut());
+        pad(nt, out);
     }
 }
 
@@ -176,10 +178,10 @@ impl MotionBatch<'_> {
                 let mut out = ProfileColumns {
                     cols: [col(), col(), col()],
                 };
-                simd::dispatch(ProfileKernel {
+                simd::dispatch(TimeKernel {
                     t: self.t,
                     law: l.get(0),
-                    out: &mut out,
+                    out: out.cols.each_mut(),
                 });
                 Some(SharedMotion::Profile(out))
             }
@@ -191,10 +193,10 @@ impl MotionBatch<'_> {
                         sin: col(),
                         cos: col(),
                     };
-                    simd::dispatch(ClockKernel {
+                    simd::dispatch(TimeKernel {
                         t: self.t,
-                        omega0: l.omega0[0],
-                        out: &mut out,
+                        law: ClockLaw(l.omega0[0]),
+                        out: [&mut out.sin, &mut out.cos],
                     });
                     Some(SharedMotion::Clock(out))
                 }
