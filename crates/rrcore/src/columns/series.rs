@@ -3,6 +3,7 @@
 
 use super::bodies::{ArmColumns, PlatformColumns};
 use super::laws::{CycloidalColumns, LawColumns, PointToPointColumns, SplineColumns};
+use crate::algorithm::torque::Gains;
 use crate::checks::series_column;
 use crate::error::{checked_len, Result};
 
@@ -121,4 +122,46 @@ pub enum TorqueColumns<'a> {
         /// Include the reference acceleration `phi_ref''` in the commanded acceleration.
         feedforward: bool,
     },
+}
+
+/// The columns of a law-based torque, feedforward and tracking alike: the planned law, arm
+/// and platform, and with tracking the gains' columns.
+#[derive(Clone, Copy)]
+pub(crate) struct LawTorque<'a> {
+    pub(crate) law: LawColumns<'a>,
+    pub(crate) arm: ArmColumns<'a>,
+    pub(crate) platform: PlatformColumns<'a>,
+    pub(crate) gains: Option<Gains<&'a [f64]>>,
+}
+
+impl<'a> TorqueColumns<'a> {
+    /// The law-based torque's columns; `None` for no torque or sampled torques.
+    pub(crate) fn law_based(&self) -> Option<LawTorque<'a>> {
+        match *self {
+            TorqueColumns::Feedforward { law, arm, platform } => Some(LawTorque {
+                law,
+                arm,
+                platform,
+                gains: None,
+            }),
+            TorqueColumns::Tracking {
+                law,
+                arm,
+                platform,
+                kp,
+                kd,
+                feedforward,
+            } => Some(LawTorque {
+                law,
+                arm,
+                platform,
+                gains: Some(Gains {
+                    kp,
+                    kd,
+                    feedforward,
+                }),
+            }),
+            TorqueColumns::Zero | TorqueColumns::Sampled { .. } => None,
+        }
+    }
 }

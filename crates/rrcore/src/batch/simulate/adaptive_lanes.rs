@@ -16,7 +16,7 @@ use crate::algorithm::integrate::{Failure, Stats, Tolerances};
 use crate::algorithm::integrate_lanes::{integrate_lanes, LaneOde, LaneProblem};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};
-use crate::columns::{at, TorqueColumns};
+use crate::columns::at;
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::simd;
@@ -198,15 +198,11 @@ impl LaneProblem<5, W> for Chunk<'_, '_, '_> {
         let (batch, b) = (self.batch, self.first + item);
         set_coeffs(&mut self.k, l, batch.arm.get(b).coeffs());
         self.platforms.set(l, batch.platform.get(b));
-        let (law, arm, platform) = match &batch.torque {
-            TorqueColumns::Feedforward { law, arm, platform } => (law, arm, platform),
-            TorqueColumns::Tracking {
-                law, arm, platform, ..
-            } => (law, arm, platform),
-            _ => return self.y0(b),
+        let Some(lt) = batch.torque.law_based() else {
+            return self.y0(b);
         };
         if let Some(s) = &mut self.source {
-            let law = law.get(b);
+            let law = lt.law.get(b);
             if let (Some(c), Law::Cycloidal(x)) = (&mut s.cycloidal, &law) {
                 c.a1.0[l] = x.a1;
                 c.a2.0[l] = x.a2;
@@ -215,12 +211,11 @@ impl LaneProblem<5, W> for Chunk<'_, '_, '_> {
                 c.phi20.0[l] = x.phi20;
             }
             s.laws[l] = law;
-            set_coeffs(&mut s.plan_k, l, arm.get(b).coeffs());
-            s.plan_p.set(l, platform.get(b));
-            if let (Some(g), TorqueColumns::Tracking { kp, kd, .. }) = (&mut s.gains, &batch.torque)
-            {
-                g.kp.0[l] = at(kp, b);
-                g.kd.0[l] = at(kd, b);
+            set_coeffs(&mut s.plan_k, l, lt.arm.get(b).coeffs());
+            s.plan_p.set(l, lt.platform.get(b));
+            if let (Some(g), Some(cols)) = (&mut s.gains, lt.gains) {
+                g.kp.0[l] = at(cols.kp, b);
+                g.kd.0[l] = at(cols.kd, b);
             }
         }
         self.y0(b)
@@ -337,20 +332,15 @@ impl simd::Kernel for AdaptiveChunk<'_, '_, '_> {
             plan_p: Platforms::new(),
             gains,
         };
-        let source = match &batch.torque {
-            TorqueColumns::Feedforward { law, .. } => Some(law_lanes(law, None)),
-            TorqueColumns::Tracking {
-                law, feedforward, ..
-            } => Some(law_lanes(
-                law,
-                Some(Gains {
-                    kp: z,
-                    kd: z,
-                    feedforward: *feedforward,
-                }),
-            )),
-            _ => None,
-        };
+        // The gains' lanes are set per design as it is loaded.
+        let source = batch.torque.law_based().map(|lt| {
+            let gains = lt.gains.map(|g| Gains {
+                kp: z,
+                kd: z,
+                feedforward: g.feedforward,
+            });
+            law_lanes(&lt.law, gains)
+        });
         let items = self.rows.len();
         let mut chunk = Chunk {
             batch,

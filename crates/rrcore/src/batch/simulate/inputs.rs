@@ -153,34 +153,23 @@ impl SimBatch<'_> {
         for (name, col) in [("dq0[0]", self.dq0[0]), ("dq0[1]", self.dq0[1])] {
             finite_column(name, col, n)?;
         }
-        match self.torque {
-            TorqueColumns::Zero => {}
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                law.validate(n)?;
-                arm.validate(n)?;
-                platform.validate(n)?;
-                check_reach(&arm, &platform, n)?;
-            }
-            TorqueColumns::Sampled { t, m1, m2, .. } => {
-                check_times("torque.t", t, 1)?;
-                let all = checked_len(n, t.len(), "the sampled torques")?;
-                for (name, col) in [("torque.M1", m1), ("torque.M2", m2)] {
-                    series_column(name, col, t.len(), all, || format!("{} or {all}", t.len()))?;
+        if let Some(lt) = self.torque.law_based() {
+            lt.law.validate(n)?;
+            lt.arm.validate(n)?;
+            lt.platform.validate(n)?;
+            match lt.gains {
+                None => check_reach(&lt.arm, &lt.platform, n)?,
+                Some(g) => {
+                    finite_column("kp", g.kp, n)?;
+                    finite_column("kd", g.kd, n)?;
                 }
             }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                ..
-            } => {
-                law.validate(n)?;
-                arm.validate(n)?;
-                platform.validate(n)?;
-                finite_column("kp", kp, n)?;
-                finite_column("kd", kd, n)?;
+        }
+        if let TorqueColumns::Sampled { t, m1, m2, .. } = self.torque {
+            check_times("torque.t", t, 1)?;
+            let all = checked_len(n, t.len(), "the sampled torques")?;
+            for (name, col) in [("torque.M1", m1), ("torque.M2", m2)] {
+                series_column(name, col, t.len(), all, || format!("{} or {all}", t.len()))?;
             }
         }
         match method {

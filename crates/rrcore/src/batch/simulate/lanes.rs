@@ -7,7 +7,7 @@ use crate::algorithm::energy::jacobi;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};
-use crate::columns::{at, ArmColumns, LawColumns, PlatformColumns, TorqueColumns};
+use crate::columns::at;
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::simd;
@@ -202,40 +202,18 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
         let arms: [Coeffs<f64>; RK4_LANES] = std::array::from_fn(|l| batch.arm.get(b[l]).coeffs());
         let platforms: [Platform; RK4_LANES] = std::array::from_fn(|l| batch.platform.get(b[l]));
         // The planned law, arm and platform of the lanes (Feedforward and Tracking alike).
-        let law_source = |law: &LawColumns, arm: &ArmColumns, platform: &PlatformColumns, gains| {
-            LaneSource::Law {
-                laws: std::array::from_fn(|l| law.get(b[l])),
-                plan_k: gather_coeffs(&std::array::from_fn(|l| arm.get(b[l]).coeffs())),
-                plan_p: PlatformLanes::gather(&std::array::from_fn(|l| platform.get(b[l]))),
-                gains,
-            }
-        };
-        let source = match &batch.torque {
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                law_source(law, arm, platform, None)
-            }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                feedforward,
-            } => {
-                let kp = Lanes::from_fn(|l| at(kp, b[l]));
-                let kd = Lanes::from_fn(|l| at(kd, b[l]));
-                law_source(
-                    law,
-                    arm,
-                    platform,
-                    Some(Gains {
-                        kp,
-                        kd,
-                        feedforward: *feedforward,
-                    }),
-                )
-            }
-            _ => LaneSource::Zero,
+        let source = match batch.torque.law_based() {
+            Some(lt) => LaneSource::Law {
+                laws: std::array::from_fn(|l| lt.law.get(b[l])),
+                plan_k: gather_coeffs(&std::array::from_fn(|l| lt.arm.get(b[l]).coeffs())),
+                plan_p: PlatformLanes::gather(&std::array::from_fn(|l| lt.platform.get(b[l]))),
+                gains: lt.gains.map(|g| Gains {
+                    kp: Lanes::from_fn(|l| at(g.kp, b[l])),
+                    kd: Lanes::from_fn(|l| at(g.kd, b[l])),
+                    feedforward: g.feedforward,
+                }),
+            },
+            None => LaneSource::Zero,
         };
         let sys = LaneSystem {
             k: gather_coeffs(&arms),

@@ -189,11 +189,21 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
 impl SimBatch<'_> {
     /// Design `b`'s torque source.
     pub(super) fn source(&self, b: usize) -> Source<'_> {
+        if let Some(lt) = self.torque.law_based() {
+            let (law, arm, platform) = (lt.law.get(b), lt.arm.get(b), lt.platform.get(b));
+            return match lt.gains {
+                None => Source::Feedforward(law, arm, platform),
+                Some(g) => {
+                    let gains = Gains {
+                        kp: at(g.kp, b),
+                        kd: at(g.kd, b),
+                        feedforward: g.feedforward,
+                    };
+                    Source::Tracking(law, arm, platform, gains)
+                }
+            };
+        }
         match self.torque {
-            TorqueColumns::Zero => Source::Zero,
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                Source::Feedforward(law.get(b), arm.get(b), platform.get(b))
-            }
             TorqueColumns::Sampled { t, m1, m2, cubic } => {
                 let row = |c: &'_ [f64]| -> (usize, usize) {
                     if c.len() == t.len() {
@@ -206,23 +216,8 @@ impl SimBatch<'_> {
                 let (a2, e2) = row(m2);
                 Source::Sampled(t, &m1[a1..e1], &m2[a2..e2], cubic)
             }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                feedforward,
-            } => Source::Tracking(
-                law.get(b),
-                arm.get(b),
-                platform.get(b),
-                Gains {
-                    kp: at(kp, b),
-                    kd: at(kd, b),
-                    feedforward,
-                },
-            ),
+            // The law-based torques are taken above.
+            _ => Source::Zero,
         }
     }
 }
