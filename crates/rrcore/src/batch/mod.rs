@@ -61,6 +61,8 @@ pub use parallel::CHUNK;
 pub use inputs::Batch;
 
 #[cfg(test)]
+mod load_tests;
+#[cfg(test)]
 mod state_derivative_tests;
 #[cfg(test)]
 mod tests;

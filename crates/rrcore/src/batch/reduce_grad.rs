@@ -276,8 +276,8 @@ fn design<const K: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::batch::load_tests::reductions_with_loads;
     use crate::batch::reduce::{LOAD_REDUCTIONS, REDUCTIONS};
-    use crate::batch::tests::reductions_with_loads;
     use crate::batch::{ArmColumns, CycloidalColumns, MotionBatch, MotionColumns, PlatformColumns};
 
     /// The 14 reductions of one design with `m2`, `omega`, `A1` given.

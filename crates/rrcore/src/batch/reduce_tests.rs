@@ -2,7 +2,7 @@
 //! non-finite samples, and the two times they need.
 
 use super::*;
-use crate::batch::tests::{assert_reductions, trapezoid};
+use crate::batch::load_tests::{assert_reductions, trapezoid};
 use crate::batch::{
     ArmColumns, CycloidalColumns, InverseOut, MotionBatch, MotionColumns, PlatformColumns,
 };
