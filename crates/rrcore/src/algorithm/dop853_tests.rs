@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::algorithm::integrate::{dopri5, INTERRUPTED};
+use crate::algorithm::test_cases::{oscillator_tolerances, times, Osc};
 use crate::error::NEVER;
 
 /// `y' = -2 t y^2`, `y(0) = 1`: `y = 1 / (1 + t^2)` (nonlinear and time-dependent, so every
@@ -16,18 +17,6 @@ impl Ode<1> for Rational {
 }
 fn rational(t: f64) -> f64 {
     1.0 / (1.0 + t * t)
-}
-
-/// Harmonic oscillator `y'' = -y`: `y = cos t`.
-struct Osc;
-impl Ode<2> for Osc {
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -y[0]]
-    }
-}
-
-fn times(n: usize, end: f64) -> Vec<f64> {
-    (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
 }
 
 #[test]
@@ -70,12 +59,8 @@ fn the_dense_output_is_of_order_seven() {
 
 #[test]
 fn dop853_meets_its_tolerance_between_steps_with_fewer_steps_than_dopri5() {
-    for rtol in [1e-6, 1e-9, 1e-12] {
-        let tol = Tolerances {
-            rtol,
-            atol: rtol * 1e-2,
-            ..Tolerances::default()
-        };
+    for tol in oscillator_tolerances() {
+        let rtol = tol.rtol;
         // 997 output times over 20 s: most fall strictly inside steps (dense output).
         let t = times(997, 20.0);
         let mut worst: f64 = 0.0;
@@ -120,45 +105,25 @@ fn budget_stop_and_blow_up_are_failures() {
         max_steps,
         ..Tolerances::default()
     };
-    let e = dop853(
-        &Osc,
-        &times(5, 100.0),
-        [1.0, 0.0],
-        &tol(3),
-        &NEVER,
-        |_, _| {},
-    )
-    .unwrap_err();
+    // The failure of the oscillator over `t` (its outputs unused).
+    let fails = |t: &[f64], tol: &Tolerances, stop: &Stop| {
+        dop853(&Osc, t, [1.0, 0.0], tol, stop, |_, _| {}).unwrap_err()
+    };
+    let e = fails(&times(5, 100.0), &tol(3), &NEVER);
     assert_eq!(e.reason, "max_steps = 3 exceeded");
     let capped = Tolerances {
         max_step: 1e-3,
         max_steps: 10_000,
         ..Tolerances::default()
     };
-    let e = dop853(
-        &Osc,
-        &times(3, 100.0),
-        [1.0, 0.0],
-        &capped,
-        &NEVER,
-        |_, _| {},
-    )
-    .unwrap_err();
+    let e = fails(&times(3, 100.0), &capped, &NEVER);
     assert!(
         e.reason.contains("dop853 needs at least 1.000e5 steps"),
         "{e:?}"
     );
     let stop = Stop::new();
     stop.raise();
-    let e = dop853(
-        &Osc,
-        &times(3, 1.0),
-        [1.0, 0.0],
-        &tol(100),
-        &stop,
-        |_, _| {},
-    )
-    .unwrap_err();
+    let e = fails(&times(3, 1.0), &tol(100), &stop);
     assert_eq!(e.reason, INTERRUPTED);
     // y' = y^2 from y(0) = 1 blows up at t = 1: the steps shrink towards it until they
     // underflow (the numerical solution may cross the pole by a few ulps of t), far from 2.

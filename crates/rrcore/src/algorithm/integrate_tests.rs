@@ -1,19 +1,8 @@
 //! Tests of RK4 and dopri5: the orders, tolerances, budgets and the Stop flag.
 
 use super::*;
+use crate::algorithm::test_cases::{oscillator_tolerances, times, Osc};
 use crate::error::NEVER;
-
-/// Harmonic oscillator y'' = -y: exact solution cos t.
-struct Osc;
-impl Ode<2> for Osc {
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -y[0]]
-    }
-}
-
-fn times(n: usize, end: f64) -> Vec<f64> {
-    (0..n).map(|i| end * i as f64 / (n - 1) as f64).collect()
-}
 
 #[test]
 fn rk4_error_falls_as_h_to_the_fourth() {
@@ -34,12 +23,8 @@ fn rk4_error_falls_as_h_to_the_fourth() {
 
 #[test]
 fn dopri5_meets_its_tolerance_and_dense_output_is_accurate() {
-    for rtol in [1e-6, 1e-9, 1e-12] {
-        let tol = Tolerances {
-            rtol,
-            atol: rtol * 1e-2,
-            ..Tolerances::default()
-        };
+    for tol in oscillator_tolerances() {
+        let rtol = tol.rtol;
         let t = times(37, 20.0);
         let mut worst: f64 = 0.0;
         let stats = dopri5(&Osc, &t, [1.0, 0.0], &tol, &NEVER, |j, y| {

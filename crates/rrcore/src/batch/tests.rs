@@ -1,22 +1,22 @@
 //! Tests of the batches: against single samples, thread-count independence, validation and
-//! errors, cancellation, the central field's reach, the terms, both frames, the shared-motion cache.
+//! errors, cancellation, the central field's reach, the terms, both frames, the shared-motion
+//! cache (the loads' in `load_tests.rs`).
 
 use super::*;
 use crate::algorithm::inverse::Trig;
 use crate::error::{Error, Stop};
 
 use crate::algorithm::inverse::inertial;
-use crate::model::State;
 
-struct Owned {
+pub(super) struct Owned {
     l1: Vec<f64>,
     m2: Vec<f64>,
     omega: Vec<f64>,
     a2: Vec<f64>,
-    t: Vec<f64>,
+    pub(super) t: Vec<f64>,
 }
 
-fn owned(n: usize, nt: usize) -> Owned {
+pub(super) fn owned(n: usize, nt: usize) -> Owned {
     Owned {
         l1: (0..n).map(|i| 0.5 + 0.01 * i as f64).collect(),
         m2: (0..n).map(|i| 1.0 + 0.003 * i as f64).collect(),
@@ -26,7 +26,7 @@ fn owned(n: usize, nt: usize) -> Owned {
     }
 }
 
-fn batch(o: &Owned) -> Batch<'_> {
+pub(super) fn batch(o: &Owned) -> Batch<'_> {
     Batch {
         arm: ArmColumns {
             c2: Some(&[0.3]),
@@ -39,19 +39,18 @@ fn batch(o: &Owned) -> Batch<'_> {
         },
         motion: MotionBatch {
             n: o.l1.len(),
-            motion: MotionColumns::Cycloidal(CycloidalColumns {
-                a1: &[1.0],
-                a2: &o.a2,
-                omega0: &[std::f64::consts::TAU],
-                phi10: None,
-                phi20: None,
-            }),
+            motion: MotionColumns::Cycloidal(CycloidalColumns::from_zero(
+                &[1.0],
+                &o.a2,
+                &[std::f64::consts::TAU],
+            )),
             t: &o.t,
         },
     }
 }
 
-fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
+/// The torques M1, M2 of every design of `b`, or the batch's error.
+fn try_run(b: &Batch<'_>, frame: Frame) -> std::result::Result<(Vec<f64>, Vec<f64>), Error> {
     let len = b.motion.samples();
     let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
     let out = InverseOut {
@@ -59,8 +58,11 @@ fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
         m2: &mut m2,
         terms: None,
     };
-    inverse_dynamics(b, frame, out).unwrap();
-    (m1, m2)
+    inverse_dynamics(b, frame, out).map(|()| (m1, m2))
+}
+
+fn run(b: &Batch<'_>, frame: Frame) -> (Vec<f64>, Vec<f64>) {
+    try_run(b, frame).unwrap()
 }
 
 #[test]
@@ -316,6 +318,41 @@ fn shared_motion_cache_gives_the_same_bits() {
     }
 }
 
+/// Checks that design `i` of `b` (made by [`batch`] from `o`) run alone, its law's columns
+/// narrowed to `motion` (so that nothing is shared), gives the bits of its row of the
+/// batch's torques `m`.
+fn assert_alone_gives_its_row<'a>(
+    o: &'a Owned,
+    b: &Batch<'a>,
+    i: usize,
+    motion: MotionColumns<'a>,
+    frame: Frame,
+    (m1, m2): (&[f64], &[f64]),
+    what: &str,
+) {
+    let one = Batch {
+        arm: ArmColumns {
+            l1: &o.l1[i..i + 1],
+            m2: &o.m2[i..i + 1],
+            ..b.arm
+        },
+        platform: PlatformColumns {
+            omega: &o.omega[i..i + 1],
+            ..b.platform
+        },
+        motion: MotionBatch {
+            n: 1,
+            motion,
+            ..b.motion
+        },
+    };
+    assert!(one.motion.shared().is_none());
+    let (s1, s2) = run(&one, frame);
+    let row = i * o.t.len()..(i + 1) * o.t.len();
+    assert_eq!(&m1[row.clone()], &s1[..], "{what}");
+    assert_eq!(&m2[row], &s2[..], "{what}");
+}
+
 fn shared_case(a2: Vec<f64>) {
     let mut o = owned(13, 333);
     o.a2 = a2;
@@ -324,166 +361,16 @@ fn shared_case(a2: Vec<f64>) {
     for frame in [Frame::Inertial, Frame::Platform] {
         let (m1, m2) = run(&b, frame);
         for i in [0, 5, 12] {
-            let one = Batch {
-                arm: ArmColumns {
-                    l1: &o.l1[i..i + 1],
-                    m2: &o.m2[i..i + 1],
-                    ..b.arm
-                },
-                platform: PlatformColumns {
-                    omega: &o.omega[i..i + 1],
-                    ..b.platform
-                },
-                motion: MotionBatch {
-                    n: 1,
-                    motion: match b.motion.motion {
-                        MotionColumns::Cycloidal(law) if law.a2.len() > 1 => {
-                            MotionColumns::Cycloidal(CycloidalColumns {
-                                a2: &o.a2[i..i + 1],
-                                ..law
-                            })
-                        }
-                        other => other,
-                    },
-                    ..b.motion
-                },
+            let motion = match b.motion.motion {
+                MotionColumns::Cycloidal(law) if law.a2.len() > 1 => {
+                    MotionColumns::Cycloidal(CycloidalColumns {
+                        a2: &o.a2[i..i + 1],
+                        ..law
+                    })
+                }
+                other => other,
             };
-            assert!(one.motion.shared().is_none());
-            let (s1, s2) = run(&one, frame);
-            let row = i * o.t.len()..(i + 1) * o.t.len();
-            assert_eq!(&m1[row.clone()], &s1[..]);
-            assert_eq!(&m2[row], &s2[..]);
-        }
-    }
-}
-
-/// Torques and loads of a batch (with the platform frame's terms of both when asked).
-fn run_loads(b: &Batch<'_>, frame: Frame, terms: bool) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let len = b.motion.samples();
-    let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
-    let mut loads = vec![vec![0.0; len]; 4];
-    let mut parts = vec![vec![0.0; len]; 4 * TERM_NAMES.len()];
-    let out = InverseOut {
-        m1: &mut m1,
-        m2: &mut m2,
-        terms: None,
-    };
-    let lo = LoadsOut {
-        loads: loads.iter_mut().map(|p| p.as_mut_slice()).collect(),
-        terms: terms.then(|| parts.iter_mut().map(|p| p.as_mut_slice()).collect()),
-    };
-    inverse_dynamics_with_loads(b, frame, out, lo).unwrap();
-    (vec![m1, m2], [loads, parts].concat())
-}
-
-#[test]
-fn loads_of_a_batch_equal_single_samples_and_their_terms_add_up() {
-    use crate::algorithm::loads::{self, Bodies};
-    let o = owned(70, 90);
-    let mut b = batch(&o);
-    b.arm.payload = Some(&[0.4]);
-    b.platform.inertia = Some(&[2.0]);
-    b.platform.spin_duration = Some(&[0.5]);
-    let (m, inertial_loads) = run_loads(&b, Frame::Inertial, false);
-    let (mp, platform_loads) = run_loads(&b, Frame::Platform, true);
-    let nt = o.t.len();
-    let len = b.motion.samples();
-    for i in 0..len {
-        // The loads do not change the torques; Mz = -M1 to rounding.
-        assert!((m[0][i] - mp[0][i]).abs() < 1e-12 * m[0][i].abs().max(1.0));
-        assert!((inertial_loads[2][i] + m[0][i]).abs() < 1e-12 * m[0][i].abs().max(1.0));
-        for q in 0..4 {
-            let (a, p) = (inertial_loads[q][i], platform_loads[q][i]);
-            assert!((a - p).abs() < 1e-12 * a.abs().max(1.0), "{q} {i}: {a} {p}");
-            let sum: f64 = (0..TERM_NAMES.len())
-                .map(|k| platform_loads[4 + 4 * k + q][i])
-                .sum();
-            assert!(
-                (sum - p).abs() < 1e-12 * p.abs().max(1.0),
-                "{q} {i}: {sum} {p}"
-            );
-        }
-    }
-    for i in (0..len).step_by(53) {
-        let (d, j) = (i / nt, i % nt);
-        let (arm, pl) = (b.arm.get(d), b.platform.get(d));
-        let x = b
-            .motion
-            .lanes::<1>(d, j, j + 1, crate::batch::motion::Pre::None)
-            .1;
-        let x = State {
-            phi1: x.phi1.0[0],
-            phi2: x.phi2.0[0],
-            dphi1: x.dphi1.0[0],
-            dphi2: x.dphi2.0[0],
-            ddphi1: x.ddphi1.0[0],
-            ddphi2: x.ddphi2.0[0],
-        };
-        let one = loads::inertial(
-            &Bodies::of(&arm),
-            &pl.state_at(o.t[j]),
-            pl.inertia,
-            &x,
-            &Trig::new(x.phi1, x.phi2),
-            [0.0; 3],
-        );
-        for (q, v) in [one.fx, one.fy, one.mz, one.m0].iter().enumerate() {
-            let got = inertial_loads[q][i];
-            assert!(
-                (got - v).abs() < 1e-12 * v.abs().max(1.0),
-                "{q} {i}: {got} {v}"
-            );
-        }
-    }
-}
-
-#[test]
-#[allow(clippy::needless_range_loop)]
-fn load_reductions_match_the_series() {
-    use crate::batch::reduce::reduce_inverse_with_loads;
-    let o = owned(21, 77);
-    let mut b = batch(&o);
-    b.platform.inertia = Some(&[1.5]);
-    let (_, l) = run_loads(&b, Frame::Inertial, false);
-    let n = b.motion.n;
-    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    {
-        let [a, bb, c, d, e, f, g, h, k] = &mut red;
-        let [p, q, r, s, u] = &mut lr;
-        reduce_inverse_with_loads(
-            &b,
-            Frame::Platform,
-            [a, bb, c, d, e, f, g, h, k],
-            [p, q, r, s, u],
-        )
-        .unwrap();
-    }
-    let t = &o.t;
-    let nt = t.len();
-    for d in 0..n {
-        let row = |q: usize| &l[q][d * nt..(d + 1) * nt];
-        let trap = |f: &dyn Fn(usize) -> f64| -> f64 {
-            (1..nt)
-                .map(|j| 0.5 * (t[j] - t[j - 1]) * (f(j) + f(j - 1)))
-                .sum()
-        };
-        let max = |f: &dyn Fn(usize) -> f64| (0..nt).fold(0.0f64, |a, j| a.max(f(j).abs()));
-        let (fx, fy, mz, m0) = (row(0), row(1), row(2), row(3));
-        let span = t[nt - 1] - t[0];
-        let want = [
-            max(&|j| fx[j].hypot(fy[j])),
-            max(&|j| mz[j]),
-            max(&|j| m0[j]),
-            (trap(&|j| m0[j] * m0[j]) / span).sqrt(),
-            trap(&|j| m0[j]),
-        ];
-        for (i, w) in want.iter().enumerate() {
-            assert!(
-                (lr[i][d] - w).abs() <= 1e-12 * w.abs().max(1.0),
-                "{i} {d}: {} {w}",
-                lr[i][d]
-            );
+            assert_alone_gives_its_row(&o, &b, i, motion, frame, (&m1, &m2), "");
         }
     }
 }
@@ -543,74 +430,19 @@ fn point_to_point_cache_gives_the_same_bits() {
                     phi20: Some(&op2),
                     ..law
                 };
-                let one = Batch {
-                    arm: ArmColumns {
-                        l1: &o.l1[i..i + 1],
-                        m2: &o.m2[i..i + 1],
-                        ..b.arm
-                    },
-                    platform: PlatformColumns {
-                        omega: &o.omega[i..i + 1],
-                        ..b.platform
-                    },
-                    motion: MotionBatch {
-                        n: 1,
-                        motion: MotionColumns::PointToPoint(one_law),
-                        ..b.motion
-                    },
-                };
-                assert!(one.motion.shared().is_none());
-                let (s1, s2) = run(&one, Frame::Inertial);
-                let row = i * o.t.len()..(i + 1) * o.t.len();
-                assert_eq!(&m1[row.clone()], &s1[..], "{profile:?} {per_design}");
-                assert_eq!(&m2[row], &s2[..], "{profile:?} {per_design}");
+                let motion = MotionColumns::PointToPoint(one_law);
+                let what = format!("{profile:?} {per_design}");
+                assert_alone_gives_its_row(&o, &b, i, motion, Frame::Inertial, (&m1, &m2), &what);
             }
         }
     }
-}
-
-#[test]
-fn overflowing_loads_are_flagged_nonfinite() {
-    // inertia 1e308 with W' = 0.1: M0 ~ 1e307 is finite, its square in M0_rms is not, while the
-    // motor torques stay finite. The design must be flagged (and the modest one not).
-    use crate::batch::reduce::reduce_inverse_with_loads;
-    let o = owned(2, 31);
-    let mut b = batch(&o);
-    let inertia: Vec<f64> = vec![1.5, 1e308];
-    b.platform.inertia = Some(&inertia);
-    let n = b.motion.n;
-    let mut red: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut lr: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    {
-        let [a, bb, c, d, e, f, g, h, k] = &mut red;
-        let [p, q, r, s, u] = &mut lr;
-        reduce_inverse_with_loads(
-            &b,
-            Frame::Inertial,
-            [a, bb, c, d, e, f, g, h, k],
-            [p, q, r, s, u],
-        )
-        .unwrap();
-    }
-    assert!(red[0].iter().all(|v| v.is_finite()), "{:?}", red[0]);
-    assert_eq!(red[8], vec![0.0, 1.0], "M0_rms {:?}", lr[3]);
-    assert!(lr[3][1].is_infinite() && lr[3][0].is_finite());
 }
 
 /// `inverse_one_checked` against the general entry on one design: the same bits, and on a
 /// non-finite torque, bad times or an arm reaching the centre the same error.
 #[test]
 fn the_one_design_entry_is_the_general_path() {
-    let general = |b: &Batch<'_>| {
-        let len = b.motion.samples();
-        let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);
-        let out = InverseOut {
-            m1: &mut m1,
-            m2: &mut m2,
-            terms: None,
-        };
-        inverse_dynamics(b, Frame::Inertial, out).map(|()| (m1, m2))
-    };
+    let general = |b: &Batch<'_>| try_run(b, Frame::Inertial);
     let one = |b: &Batch<'_>| {
         let len = b.motion.t.len();
         let (mut m1, mut m2) = (vec![0.0; len], vec![0.0; len]);

@@ -4,20 +4,18 @@
 //! polling and the non-finite checks are those of the other paths.
 
 use super::inputs::{Method, SimBatch, SimOut, PLATFORM_SERIES_NAMES, SERIES_NAMES};
-use super::problems::FirstProblem;
+use super::problems::run_designs;
 use super::scalar::Source;
 use crate::algorithm::dop853::dop853;
 use crate::algorithm::free::FreeModel;
-use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats, INTERRUPTED};
+use crate::algorithm::integrate::{dopri5, rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::tracking_state;
-use crate::batch::parallel::{design_params, extreme_hint};
+use crate::batch::parallel::{check_out, design_params, extreme_hint};
 use crate::columns::{at, FreeColumns};
 use crate::error::{try_vec, Error, Result, Stop};
-use crate::lanes::scan::first_nonfinite;
 use crate::lanes::simd;
 use crate::model::motion::Law;
-use rayon::prelude::*;
 
 /// One design's eight output series: the six of [`SERIES_NAMES`] then theta and omega.
 type FreeRow<'c> = [&'c mut [f64]; 8];
@@ -90,13 +88,7 @@ pub(super) fn simulate_free(
     let [p0, p1] = platform;
     let bufs: [&mut [f64]; 8] = [s0, s1, s2, s3, s4, s5, p0, p1];
     for buf in bufs.iter() {
-        if buf.len() != len {
-            return Err(Error::Shape {
-                name: "series".into(),
-                got: buf.len(),
-                expected: len.to_string(),
-            });
-        }
+        check_out("series", buf, len)?;
     }
     let mut rows: Vec<FreeRow<'_>> = try_vec(n, "the simulation's rows")?;
     let mut parts = bufs.map(|s| s.chunks_mut(nt));
@@ -105,50 +97,19 @@ pub(super) fn simulate_free(
     }
     let mut stats: Vec<Stats> = try_vec(n, "the step counts")?;
     stats.resize(n, Stats::default());
-    let problem = std::sync::Mutex::new(FirstProblem::default());
-    let report =
-        |f: &dyn Fn(&mut FirstProblem)| f(&mut problem.lock().unwrap_or_else(|e| e.into_inner()));
-    rows.par_iter_mut()
-        .zip(stats.par_iter_mut())
-        .enumerate()
-        .for_each(|(b, (row, stats))| {
-            if stop.raised() {
-                return;
-            }
-            let r = simd::dispatch(FreeDesign {
-                batch,
-                free,
-                method,
-                stop,
-                b,
-                row,
-            });
-            match r {
-                Ok(s) => *stats = s,
-                Err(f) => report(&|p| p.fail(b, f.clone())),
-            }
-            let bad = row.iter().enumerate().find_map(|(i, buf)| {
-                first_nonfinite(buf).map(|j| crate::batch::parallel::NonFiniteAt {
-                    index: b * nt + j,
-                    buf: i,
-                    value: buf[j],
-                })
-            });
-            if let Some(at) = bad {
-                report(&|p| p.bad(at));
-            }
-        });
+    let problem = run_designs(&mut rows, &mut stats, nt, stop, |b, row| {
+        simd::dispatch(FreeDesign {
+            batch,
+            free,
+            method,
+            stop,
+            b,
+            row,
+        })
+    });
     stop.check()?;
-    let problem = problem.into_inner().unwrap_or_else(|e| e.into_inner());
     if let Some((index, f)) = problem.failure {
-        if f.reason == INTERRUPTED {
-            return Err(Error::Cancelled);
-        }
-        return Err(Error::Integration {
-            index,
-            t: f.t,
-            reason: f.reason,
-        });
+        return Err(f.into_error(index));
     }
     if let Some(at) = problem.nonfinite {
         let (b, j) = (at.index / nt, at.index % nt);

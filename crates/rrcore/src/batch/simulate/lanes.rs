@@ -1,13 +1,13 @@
 //! RK4 over a group of designs at once, one design per lane (the same steps for all; lanes
 //! are element-wise, so each design's result does not depend on its neighbours).
 
-use super::inputs::{Row, SimBatch};
+use super::inputs::{Row, SimBatch, Times};
 use crate::algorithm::accelerations::accelerations_trig;
 use crate::algorithm::energy::jacobi;
 use crate::algorithm::integrate::{rk4, Failure, Ode, Stats};
 use crate::algorithm::inverse::{Torques, Trig};
 use crate::algorithm::torque::{feedforward, tracking, Gains};
-use crate::columns::{at, ArmColumns, LawColumns, PlatformColumns, TorqueColumns};
+use crate::columns::at;
 use crate::error::Stop;
 use crate::lanes::real::{Lanes, Real};
 use crate::lanes::simd;
@@ -82,14 +82,7 @@ pub(super) fn gather_platform<const W: usize>(
 #[inline(always)]
 pub(super) fn gather_law<const W: usize>(laws: &[Law; W], t: f64) -> State<Lanes<W>> {
     let s: [State<f64>; W] = std::array::from_fn(|l| laws[l].state(t));
-    State {
-        phi1: Lanes::from_fn(|l| s[l].phi1),
-        phi2: Lanes::from_fn(|l| s[l].phi2),
-        dphi1: Lanes::from_fn(|l| s[l].dphi1),
-        dphi2: Lanes::from_fn(|l| s[l].dphi2),
-        ddphi1: Lanes::from_fn(|l| s[l].ddphi1),
-        ddphi2: Lanes::from_fn(|l| s[l].ddphi2),
-    }
+    State::from_lanes(&s)
 }
 
 /// The law-based torque sources, for a group of lanes.
@@ -184,11 +177,7 @@ pub(super) const JACOBI_LANES: usize = 8;
 /// One group of lanes: RK4 over designs `first .. first + rows.len()`.
 pub(super) struct Rk4Group<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
-    /// The steps: the times of `batch.t` up to the last output time.
-    pub(super) grid: &'a [f64],
-    /// The output times (every `every`-th time of the grid).
-    pub(super) t_out: &'a [f64],
-    pub(super) every: usize,
+    pub(super) times: Times<'a>,
     pub(super) first: usize,
     pub(super) step: Option<f64>,
     pub(super) max_steps: u64,
@@ -213,40 +202,18 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
         let arms: [Coeffs<f64>; RK4_LANES] = std::array::from_fn(|l| batch.arm.get(b[l]).coeffs());
         let platforms: [Platform; RK4_LANES] = std::array::from_fn(|l| batch.platform.get(b[l]));
         // The planned law, arm and platform of the lanes (Feedforward and Tracking alike).
-        let law_source = |law: &LawColumns, arm: &ArmColumns, platform: &PlatformColumns, gains| {
-            LaneSource::Law {
-                laws: std::array::from_fn(|l| law.get(b[l])),
-                plan_k: gather_coeffs(&std::array::from_fn(|l| arm.get(b[l]).coeffs())),
-                plan_p: PlatformLanes::gather(&std::array::from_fn(|l| platform.get(b[l]))),
-                gains,
-            }
-        };
-        let source = match &batch.torque {
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                law_source(law, arm, platform, None)
-            }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                feedforward,
-            } => {
-                let kp = Lanes::from_fn(|l| at(kp, b[l]));
-                let kd = Lanes::from_fn(|l| at(kd, b[l]));
-                law_source(
-                    law,
-                    arm,
-                    platform,
-                    Some(Gains {
-                        kp,
-                        kd,
-                        feedforward: *feedforward,
-                    }),
-                )
-            }
-            _ => LaneSource::Zero,
+        let source = match batch.torque.law_based() {
+            Some(lt) => LaneSource::Law {
+                laws: std::array::from_fn(|l| lt.law.get(b[l])),
+                plan_k: gather_coeffs(&std::array::from_fn(|l| lt.arm.get(b[l]).coeffs())),
+                plan_p: PlatformLanes::gather(&std::array::from_fn(|l| lt.platform.get(b[l]))),
+                gains: lt.gains.map(|g| Gains {
+                    kp: Lanes::from_fn(|l| at(g.kp, b[l])),
+                    kd: Lanes::from_fn(|l| at(g.kd, b[l])),
+                    feedforward: g.feedforward,
+                }),
+            },
+            None => LaneSource::Zero,
         };
         let sys = LaneSystem {
             k: gather_coeffs(&arms),
@@ -261,12 +228,12 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             Lanes::splat(0.0),
         ];
         let rows = self.rows;
-        let every = self.every;
+        let every = self.times.every;
         // The callback only scatters the lanes (closures are compiled apart from the
         // dispatched kernel); H is computed after, in time lanes, by the kernel itself.
         let result = rk4(
             &sys,
-            self.grid,
+            self.times.grid,
             y0,
             self.step,
             self.max_steps,
@@ -285,7 +252,7 @@ impl simd::Kernel for Rk4Group<'_, '_, '_> {
             },
         );
         for (row, (k, p)) in rows.iter_mut().zip(arms.iter().zip(platforms.iter())) {
-            jacobi_series(k, p, self.t_out, &mut row[..]);
+            jacobi_series(k, p, self.times.t_out, &mut row[..]);
         }
         result.map_err(|f| (self.first + f.lane, f))
     }

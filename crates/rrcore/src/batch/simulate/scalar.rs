@@ -1,6 +1,6 @@
 //! One design integrated by itself (dopri5, DOP853, sampled torques, the gravity gradient), in `f64`.
 
-use super::inputs::{Method, Row, SimBatch};
+use super::inputs::{Method, Row, SimBatch, Times};
 use super::lanes::jacobi_series;
 use crate::algorithm::accelerations::{accelerations_trig, accelerations_with_drives};
 use crate::algorithm::central_field::central_field;
@@ -32,17 +32,7 @@ pub(super) fn law_state(law: &Law, t: f64) -> State<f64> {
     match law {
         Law::Cycloidal(l) => l.state_from(t, fast_sin_cos(l.omega0 * t)),
         Law::Spline(l) => l.state(t),
-        Law::PointToPoint(l) => {
-            let x = l.state(Lanes::<1>([t]));
-            State {
-                phi1: x.phi1.0[0],
-                phi2: x.phi2.0[0],
-                dphi1: x.dphi1.0[0],
-                dphi2: x.dphi2.0[0],
-                ddphi1: x.ddphi1.0[0],
-                ddphi2: x.ddphi2.0[0],
-            }
-        }
+        Law::PointToPoint(l) => l.state(Lanes::<1>([t])).lane(0),
     }
 }
 
@@ -113,11 +103,7 @@ impl Ode<5> for System<'_> {
 /// dispatched so its polynomial `sin_cos` uses hardware FMA.
 pub(super) struct ScalarDesign<'a, 'b, 'c> {
     pub(super) batch: &'a SimBatch<'a>,
-    /// RK4's steps: the times of `batch.t` up to the last output time.
-    pub(super) grid: &'a [f64],
-    /// The output times (every `every`-th time of the grid).
-    pub(super) t_out: &'a [f64],
-    pub(super) every: usize,
+    pub(super) times: Times<'a>,
     pub(super) method: Method,
     pub(super) stop: &'a Stop,
     pub(super) b: usize,
@@ -144,7 +130,7 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
             at(batch.dq0[1], b),
             0.0,
         ];
-        let t_out = self.t_out;
+        let t_out = self.times.t_out;
         // H is computed per output only with the gravity gradient (its potential is a
         // quadrature); otherwise after the integration, in time lanes (a libm sin_cos pair per
         // output would cost as much as the integration's right-hand sides at tight tolerances).
@@ -168,12 +154,20 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
         };
         let result = match self.method {
             Method::Rk4 { step, max_steps } => {
-                let every = self.every;
-                rk4(&sys, self.grid, y0, step, max_steps, self.stop, |j, y| {
-                    if j % every == 0 {
-                        write(j / every, y)
-                    }
-                })
+                let every = self.times.every;
+                rk4(
+                    &sys,
+                    self.times.grid,
+                    y0,
+                    step,
+                    max_steps,
+                    self.stop,
+                    |j, y| {
+                        if j % every == 0 {
+                            write(j / every, y)
+                        }
+                    },
+                )
             }
             Method::Dopri5(tol) => dopri5(&sys, t_out, y0, &tol, self.stop, write),
             Method::Dop853(tol) => dop853(&sys, t_out, y0, &tol, self.stop, write),
@@ -195,11 +189,21 @@ impl simd::Kernel for ScalarDesign<'_, '_, '_> {
 impl SimBatch<'_> {
     /// Design `b`'s torque source.
     pub(super) fn source(&self, b: usize) -> Source<'_> {
+        if let Some(lt) = self.torque.law_based() {
+            let (law, arm, platform) = (lt.law.get(b), lt.arm.get(b), lt.platform.get(b));
+            return match lt.gains {
+                None => Source::Feedforward(law, arm, platform),
+                Some(g) => {
+                    let gains = Gains {
+                        kp: at(g.kp, b),
+                        kd: at(g.kd, b),
+                        feedforward: g.feedforward,
+                    };
+                    Source::Tracking(law, arm, platform, gains)
+                }
+            };
+        }
         match self.torque {
-            TorqueColumns::Zero => Source::Zero,
-            TorqueColumns::Feedforward { law, arm, platform } => {
-                Source::Feedforward(law.get(b), arm.get(b), platform.get(b))
-            }
             TorqueColumns::Sampled { t, m1, m2, cubic } => {
                 let row = |c: &'_ [f64]| -> (usize, usize) {
                     if c.len() == t.len() {
@@ -212,23 +216,8 @@ impl SimBatch<'_> {
                 let (a2, e2) = row(m2);
                 Source::Sampled(t, &m1[a1..e1], &m2[a2..e2], cubic)
             }
-            TorqueColumns::Tracking {
-                law,
-                arm,
-                platform,
-                kp,
-                kd,
-                feedforward,
-            } => Source::Tracking(
-                law.get(b),
-                arm.get(b),
-                platform.get(b),
-                Gains {
-                    kp: at(kp, b),
-                    kd: at(kd, b),
-                    feedforward,
-                },
-            ),
+            // The law-based torques are taken above.
+            _ => Source::Zero,
         }
     }
 }
