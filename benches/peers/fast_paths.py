@@ -111,9 +111,10 @@ def bench_small(args: argparse.Namespace, rep: Report) -> None:
     pin_t = rows["pin"].seconds
     for nt in (1, 100):
         rr_t = rows[f"rr{nt}"].seconds
-        rep.target(f"small call, {nt} sample(s): 2 x rnea call / rrplane call",
-                   2 * pin_t / rr_t if (pin_t and rr_t) else None, 1.0,
-                   "1.0 = within 2x of one rnea call")
+        # issue 24's target: a small call within 1.5x of one rnea call from Python
+        rep.target(f"small call, {nt} sample(s): 1.5 x rnea call / rrplane call",
+                   1.5 * pin_t / rr_t if (pin_t and rr_t) else None, 1.0,
+                   "1.0 = within 1.5x of one rnea call")
     for method in ("rk4", "dopri5"):
         s, c = rows[f"sim {method}"].seconds, rows[f"bare {method}"].seconds
         if s and c:
