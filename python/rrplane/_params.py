@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _core
 from .errors import ParameterError, ShapeError
 
 #: The largest count a command line option or a configuration entry takes (samples, frames,
@@ -321,8 +322,8 @@ def as_threads(threads: object) -> int | None:
     return as_count("threads", threads, optional=True)
 
 
-#: Integration methods of :func:`rrplane.simulate`.
-METHODS: tuple[str, ...] = ("dopri5", "dop853", "rk4")
+#: Integration methods of :func:`rrplane.simulate` (the binding's one list of them).
+METHODS: tuple[str, ...] = tuple(_core.METHODS)
 #: Formulations of :func:`rrplane.inverse_dynamics` and :func:`rrplane.sweep`.
 FRAMES: tuple[str, ...] = ("inertial", "platform")
 #: Kinds of :func:`rrplane.sweep`.

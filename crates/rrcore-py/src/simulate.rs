@@ -375,6 +375,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(register_simulate, m)?)?;
     m.add("MAX_STEPS", MAX_STEPS)?;
+    m.add("METHODS", crate::solver::METHODS.to_vec())?;
     // The solver's defaults, read from the core (Python's signatures and help use these).
     let tol = Tolerances::default();
     // simulate's method when none is named: DOP853 below this rtol, else dopri5.

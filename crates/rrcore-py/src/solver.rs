@@ -10,7 +10,8 @@ use rrcore::batch::simulate::{Method, TorqueColumns as TorqueSource};
 use rrcore::error::Stop;
 
 /// The methods by name, as `simulate(method=...)` takes them.
-const METHODS: [&str; 3] = ["rk4", "dopri5", "dop853"];
+/// (exported as `rrplane._core.METHODS`: the Python layer's list of them, in its order)
+pub(crate) const METHODS: [&str; 3] = ["dopri5", "dop853", "rk4"];
 
 /// The solver's options of a call, read once by [`Solver::read`] for both paths.
 pub(crate) struct Solver {
