@@ -175,6 +175,11 @@ pub fn array_arg<'py>(
     Ok(a)
 }
 
+/// Whether an optional argument is unset (not passed, or None).
+pub(crate) fn unset(v: Option<&Bound<'_, PyAny>>) -> bool {
+    v.is_none_or(|v| v.is_none())
+}
+
 /// Whether `v` is exactly the str `s` (a str subclass is not: it takes the general path).
 pub(crate) fn is_str(v: &Bound<'_, PyAny>, s: &str) -> bool {
     v.cast_exact::<PyString>()

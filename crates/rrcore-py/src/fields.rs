@@ -171,11 +171,6 @@ pub trait Fields {
             [present(dphi1), present(dphi2)],
         ))
     }
-
-    /// A field a torque kind needs.
-    fn required(&self, name: &str) -> PyResult<&[f64]> {
-        self.need(name)
-    }
 }
 
 /// A required field, checked present by [`Fields::fields_of`].

@@ -2,7 +2,7 @@
 //! design, `small.rs`), the sweep's reductions of a batch (`reduce_inverse`), and the reading
 //! of a batch call's columns that every batch entry shares ([`with_batch`], [`batch_series`]).
 
-use crate::args::{bool_arg, count_arg, frame_of, threads_arg, times, times_arg};
+use crate::args::{bool_arg, count_arg, frame_of, threads_arg, times, times_arg, unset};
 use crate::classes::{group_arg, motion_arg, ArmColumns, PlatformColumns};
 use crate::columns::{self, Columns};
 use crate::errors::{param_err, rr_err, to_py, Class};
@@ -203,13 +203,9 @@ fn inverse_dynamics<'py>(
     guarded(py, || {
         let call = BatchArg::read(py, batch)?;
         if call.n.is_none() {
-            // `loads` as the Python layer passes it (exactly False); `terms` and `drives` it
-            // does not pass.
-            let plain = small::off(terms, false)
-                && small::off(loads, true)
-                && threads.is_none_or(|v| v.is_none())
-                && drives.is_none_or(|v| v.is_none())
-                && out.is_none_or(|v| v.is_none());
+            // `loads` as the Python layer passes its default (exactly False); the rest unset.
+            let plain =
+                small::is_false(loads) && [terms, threads, drives, out].into_iter().all(unset);
             let (arm, platform, motion) = (&call.arm, &call.platform, &call.motion);
             let r = small::inverse(py, arm, platform, motion, &call.t, frame, plain)?;
             return Ok(r.unwrap_or_else(|| py.None().into_bound(py)));

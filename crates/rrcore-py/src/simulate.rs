@@ -2,7 +2,7 @@
 //! validated and run with the GIL released (docs/theory.md §10).
 
 use crate::args::{
-    bool_arg, count_arg, plain_count, plain_pair, str_arg, threads_arg, times, times_arg,
+    bool_arg, count_arg, plain_count, plain_pair, str_arg, threads_arg, times, times_arg, unset,
     MAX_THREADS,
 };
 use crate::classes::{group_arg, ArmColumns, InitialColumns, PlatformColumns, TorqueColumns};
@@ -84,17 +84,10 @@ pub(crate) fn simulate<'py>(
             // The model objects of one design: the small path, or None.
             let plain = torque_kind.is_none()
                 && torque.is_none()
-                && [
-                    cubic,
-                    feedforward,
-                    free,
-                    model_free,
-                    platform_torque,
-                    platform_torque_t,
-                ]
-                .into_iter()
-                .chain([platform_torque_cubic, drives, out])
-                .all(|v| given(v).is_none());
+                && [cubic, feedforward, free, model_free, drives, out]
+                    .into_iter()
+                    .chain([platform_torque, platform_torque_t, platform_torque_cubic])
+                    .all(unset);
             let Some(solver) = read_solver(true)? else {
                 return Ok(py.None().into_bound(py));
             };
@@ -154,17 +147,17 @@ pub(crate) fn simulate<'py>(
                 platform: plan_platform.platform()?,
             },
             ("sampled", _) => TorqueSource::Sampled {
-                t: source.required("t")?,
-                m1: source.required("M1")?,
-                m2: source.required("M2")?,
+                t: source.need("t")?,
+                m1: source.need("M1")?,
+                m2: source.need("M2")?,
                 cubic,
             },
             ("tracking", Some((law, plan_arm, plan_platform))) => TorqueSource::Tracking {
                 law: law.law()?,
                 arm: plan_arm.arm()?,
                 platform: plan_platform.platform()?,
-                kp: source.required("kp")?,
-                kd: source.required("kd")?,
+                kp: source.need("kp")?,
+                kd: source.need("kd")?,
                 feedforward,
             },
             (other, _) => {

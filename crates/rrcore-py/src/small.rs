@@ -68,8 +68,8 @@ pub fn one_design<'py>(
         let schema = cols.schema();
         let held = cols.read(py)?;
         let mut values = Vec::with_capacity(schema.fields.len());
-        for (name, _) in schema.fields {
-            match held.get(name)? {
+        for i in 0..schema.fields.len() {
+            match held.at(i)? {
                 None => values.push(None),
                 Some([v]) => values.push(Some(*v)),
                 Some(_) => return Ok(None),
@@ -341,12 +341,9 @@ pub(crate) fn inverse<'py>(
     instance(py, models.result.bind(py), &d).map(Some)
 }
 
-/// Whether a flag is exactly False (`given`: as the Python layer passes it; else unset too).
-pub(crate) fn off(v: Option<&Bound<'_, PyAny>>, given: bool) -> bool {
-    match v {
-        Some(v) => v.is(PyBool::new(v.py(), false)) || (!given && v.is_none()),
-        None => !given,
-    }
+/// Whether a flag is exactly False (as the Python layer passes its default).
+pub(crate) fn is_false(v: Option<&Bound<'_, PyAny>>) -> bool {
+    v.is_some_and(|v| v.is(PyBool::new(v.py(), false)))
 }
 
 /// Registers the small path's entries and class.
