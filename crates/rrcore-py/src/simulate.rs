@@ -14,7 +14,7 @@ use crate::out;
 use crate::run::guarded;
 use crate::run::{slices, zeros};
 use crate::small;
-use crate::solver::{integrate, Solver};
+use crate::solver::{integrate, Solver, SolverArgs};
 use crate::states::six;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::intern;
@@ -74,11 +74,15 @@ pub(crate) fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     guarded(py, || {
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
-        let read_solver = |plain: bool| {
-            let (steps, every) = (max_steps, output_every);
-            Solver::read(
-                py, plain, method, rtol, atol, step, max_step, min_step, steps, every,
-            )
+        let options = SolverArgs {
+            method,
+            rtol,
+            atol,
+            step,
+            max_step,
+            min_step,
+            max_steps,
+            output_every,
         };
         if n.is_none() {
             // The model objects of one design: the small path, or None.
@@ -88,7 +92,7 @@ pub(crate) fn simulate<'py>(
                     .into_iter()
                     .chain([platform_torque, platform_torque_t, platform_torque_cubic])
                     .all(unset);
-            let Some(solver) = read_solver(true)? else {
+            let Some(solver) = Solver::read(py, true, &options)? else {
                 return Ok(py.None().into_bound(py));
             };
             let r = if plain {
@@ -105,7 +109,7 @@ pub(crate) fn simulate<'py>(
             given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
         };
         let n = count_arg(py, "n", n)?;
-        let Some(solver) = read_solver(false)? else {
+        let Some(solver) = Solver::read(py, false, &options)? else {
             return Err(rr_err(py, Class::Internal, "the solver's options unread"));
         };
         let out: Option<Vec<Bound<'py, PyAny>>> = given(out)

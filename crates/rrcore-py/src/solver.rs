@@ -24,6 +24,19 @@ pub(crate) struct Solver {
     pub(crate) every: usize,
 }
 
+/// The solver's options of a `simulate` call as given (None: not passed).
+#[derive(Clone, Copy)]
+pub(crate) struct SolverArgs<'a, 'py> {
+    pub(crate) method: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) rtol: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) atol: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) step: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) max_step: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) min_step: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) max_steps: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) output_every: Option<&'a Bound<'py, PyAny>>,
+}
+
 /// One option's reading: `Ok(Some(v))`; `Ok(None)`, the small path declines the value (the
 /// general path then converts or refuses it, with its message); `Err`, the general path's
 /// refusal.
@@ -34,19 +47,21 @@ impl Solver {
     /// core's defaults). `plain`: the small path's reading, which takes only the plain values
     /// the Python layer would pass on unchanged (an exact str, float or int in its domain) and
     /// declines anything else with `Ok(None)`.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn read<'py>(
         py: Python<'py>,
         plain: bool,
-        method: Option<&Bound<'py, PyAny>>,
-        rtol: Option<&Bound<'py, PyAny>>,
-        atol: Option<&Bound<'py, PyAny>>,
-        step: Option<&Bound<'py, PyAny>>,
-        max_step: Option<&Bound<'py, PyAny>>,
-        min_step: Option<&Bound<'py, PyAny>>,
-        max_steps: Option<&Bound<'py, PyAny>>,
-        output_every: Option<&Bound<'py, PyAny>>,
+        args: &SolverArgs<'_, 'py>,
     ) -> Read<Solver> {
+        let SolverArgs {
+            method,
+            rtol,
+            atol,
+            step,
+            max_step,
+            min_step,
+            max_steps,
+            output_every,
+        } = *args;
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
         // A real option: None (unset), or its value.
         let real = |name: &str, v: Option<&Bound<'py, PyAny>>| -> Read<Option<f64>> {
