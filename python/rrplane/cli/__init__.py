@@ -27,10 +27,12 @@ from .options import (
     PLATFORMS,
     UsageError,
     add_arm_options,
+    add_design_options,
     add_law_options,
     add_platform_options,
     add_time_options,
     arm_from_args,
+    design_from_args,
     law_from_args,
     platform_from_args,
 )
@@ -39,8 +41,9 @@ from .simulate import KD, KP, TORQUES, planned_platform_from_args
 
 __all__ = [
     "COMMANDS", "DEFAULT_PLOT_SUFFIX", "KD", "KP", "PLATFORMS", "TORQUES", "USAGE_ERRORS",
-    "UsageError", "add_arm_options", "add_law_options", "add_platform_options",
-    "add_time_options", "arm_from_args", "build_parser", "exit_status", "law_from_args", "main",
+    "UsageError", "add_arm_options", "add_design_options", "add_law_options",
+    "add_platform_options", "add_time_options", "arm_from_args", "build_parser",
+    "design_from_args", "exit_status", "law_from_args", "main",
     "planned_platform_from_args", "platform_from_args", "plot_formats", "plot_path",
     "run_command",
 ]

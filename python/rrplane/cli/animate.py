@@ -11,15 +11,11 @@ from .options import (
     Renamed,
     UsageError,
     _describe,
-    add_arm_options,
-    add_law_options,
-    add_platform_options,
+    add_design_options,
     add_time_options,
-    arm_from_args,
     describe_law,
+    design_from_args,
     dpi,
-    law_from_args,
-    platform_from_args,
     samples,
 )
 from .output import _check_dir, _times, _use_agg
@@ -33,9 +29,7 @@ def animate(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".gif", ".mp4"):
         raise UsageError(f"--out {args.out}: the suffix chooses the format, .gif or .mp4")
     _check_dir(out, "--out")
-    arm = arm_from_args(args)
-    platform = platform_from_args(args)
-    law = law_from_args(args)
+    arm, platform, law = design_from_args(args)
     t = _times(args, law)
     _use_agg()
     from .. import plot
@@ -56,9 +50,7 @@ def _add_animate(sub: Any) -> None:
                                    "one platform, with the motor torques beside it, frame by "
                                    "frame into a GIF (always available) or an MP4 (needs "
                                    "ffmpeg, e.g. pip install imageio-ffmpeg).")
-    add_platform_options(p)
-    add_law_options(p)
-    add_arm_options(p)
+    add_design_options(p)
     g = p.add_argument_group("output")
     add_time_options(g)
     g.add_argument("--axes", choices=FRAMES, default="platform",

@@ -26,17 +26,13 @@ from .options import (
     PLATFORMS,
     UsageError,
     _describe,
-    add_arm_options,
-    add_law_options,
-    add_platform_options,
+    add_design_options,
     add_time_options,
-    arm_from_args,
     columns,
     describe_law,
+    design_from_args,
     dpi,
-    law_from_args,
     nonnegative,
-    platform_from_args,
     positive,
     samples,
 )
@@ -90,9 +86,7 @@ def torques(args: argparse.Namespace) -> int:
         frame = "platform"
     frame = frame or "inertial"
     _check_outputs(args)
-    arm = arm_from_args(args)
-    platform = platform_from_args(args)
-    law = law_from_args(args)
+    arm, platform, law = design_from_args(args)
     t = _times(args, law)
     r = inverse_dynamics(arm, platform, law, t, frame=cast(Frame, frame))
     names = ["t", "M1", "M2"]
@@ -172,9 +166,7 @@ def _add_torques(sub: Any) -> None:
                                    "platform: columns t, M1, M2 (N m), and with --terms the "
                                    "platform-frame contributions <term>_M1, <term>_M2 for "
                                    f"{', '.join(TERM_NAMES)}.")
-    add_platform_options(p)
-    add_law_options(p)
-    add_arm_options(p)
+    add_design_options(p)
     g = p.add_argument_group("output")
     add_time_options(g)
     g.add_argument("--frame", choices=FRAMES,

@@ -9,12 +9,8 @@ from typing import Any
 from ..design.optimize import OBJECTIVE_UNITS, OBJECTIVES, optimize_motion
 from .options import (
     _describe,
-    add_arm_options,
-    add_law_options,
-    add_platform_options,
-    arm_from_args,
-    law_from_args,
-    platform_from_args,
+    add_design_options,
+    design_from_args,
     samples,
     steps,
 )
@@ -24,7 +20,7 @@ from .output import _check_plot, _write_plot
 def optimize(args: argparse.Namespace) -> int:
     """Print the optimal law's objective against every textbook profile's (and plot)."""
     _check_plot(args)  # fail before the work, as every command does
-    arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
+    arm, platform, law = design_from_args(args)
     duration = float(law.period)  # a point-to-point move's duration, the cycloid's period
     over = ("profile", "start") if args.optimize_start else ("profile",)
     res = optimize_motion(arm, platform, float(law.A1), float(law.A2), duration,
@@ -83,9 +79,7 @@ def _add_optimize(sub: Any) -> None:
                     "(overshoot past the move's range, torque jumps at the ends, peak speeds; "
                     "docs/theory.md §20.4). Objectives and units: "
                     f"{', '.join(f'{k} ({v})' for k, v in OBJECTIVE_UNITS.items())}.")
-    add_platform_options(p)
-    add_law_options(p)
-    add_arm_options(p)
+    add_design_options(p)
     g = p.add_argument_group("optimization")
     g.add_argument("--objective", choices=OBJECTIVES, default="peak",
                    help="what to minimize (default peak: the larger of the peak abs(M1) and "

@@ -302,6 +302,48 @@ def law_from_args(args: argparse.Namespace) -> Law:
                          "--profile, --accel-fraction) takes --duration instead") from exc
 
 
+def add_design_options(p: argparse.ArgumentParser) -> None:
+    """Add the options of one design to a parser: the platform's, the law's, then the arm's.
+
+    Every command that computes one design takes these three groups, in this order (the order
+    of its ``--help``).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The (sub)command's parser.
+    """
+    add_platform_options(p)
+    add_law_options(p)
+    add_arm_options(p)
+
+
+def design_from_args(args: argparse.Namespace) -> tuple[Arm, Platform, Law]:
+    """The design of :func:`add_design_options`' options.
+
+    Built in the order arm, platform, law: the first bad option is the one reported.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    tuple of Arm, Platform and Law
+        ``(arm, platform, law)``, from :func:`arm_from_args`, :func:`platform_from_args` and
+        :func:`law_from_args`.
+
+    Raises
+    ------
+    UsageError
+        As those raise it.
+    """
+    arm = arm_from_args(args)
+    platform = platform_from_args(args)
+    return arm, platform, law_from_args(args)
+
+
 def describe_law(law: Law) -> str:
     """A short text naming a scalar law, for figure titles.
 

@@ -26,15 +26,11 @@ from .options import (
     _add_platform_option,
     _describe,
     _platform,
-    add_arm_options,
-    add_law_options,
-    add_platform_options,
+    add_design_options,
     add_time_options,
-    arm_from_args,
+    design_from_args,
     finite,
-    law_from_args,
     nonnegative,
-    platform_from_args,
     positive,
     steps,
 )
@@ -139,9 +135,7 @@ def _initial_from_args(
 def simulate_command(args: argparse.Namespace) -> int:
     """Forward dynamics of one design under a torque source, to CSV (and optionally a figure)."""
     _check_outputs(args)
-    arm = arm_from_args(args)
-    platform = platform_from_args(args)
-    law = law_from_args(args)
+    arm, platform, law = design_from_args(args)
     torque, told = _torque_from_args(args, law, platform)
     solver = _solver_from_args(args)
     t = _times(args, law)
@@ -184,9 +178,7 @@ def _add_simulate(sub: Any) -> None:
                     "tracking, phi1_ref, phi2_ref (the law) and e1, e2 (reference minus "
                     "simulated, rad). The arm starts on the law at t = 0 unless --q0, --dq0 "
                     "say otherwise.")
-    add_platform_options(p)
-    add_law_options(p)
-    add_arm_options(p)
+    add_design_options(p)
     g = p.add_argument_group("torques")
     g.add_argument("--torque", choices=TORQUES, default="feedforward",
                    help="torque source (default feedforward)")

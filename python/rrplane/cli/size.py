@@ -13,13 +13,9 @@ from ..model import Law
 from .options import (
     UsageError,
     _describe,
-    add_arm_options,
-    add_law_options,
-    add_platform_options,
-    arm_from_args,
+    add_design_options,
     describe_law,
-    law_from_args,
-    platform_from_args,
+    design_from_args,
     samples,
 )
 from .output import _check_plot, _write_plot
@@ -50,7 +46,7 @@ def size(args: argparse.Namespace) -> int:
         for dest, (_, default) in design.items():
             if getattr(args, dest) is None:
                 setattr(args, dest, default)
-        arm, platform, law = arm_from_args(args), platform_from_args(args), law_from_args(args)
+        arm, platform, law = design_from_args(args)
     if arm.drives is None:
         raise UsageError("no drives: give --gear1 ... --torque-rms-max2 (or a [drives] table "
                          "with --config)")
@@ -82,9 +78,7 @@ def _add_size(sub: Any) -> None:
                     "speed_max and torque_rms_max on the platform (docs/theory.md §15.7); "
                     "prints it, the binding limit and each limit's margin (limit / use). "
                     f"Units: {', '.join(f'{k} {v}' for k, v in LIMIT_UNITS.items())}.")
-    add_platform_options(p)
-    add_law_options(p)
-    add_arm_options(p)
+    add_design_options(p)
     # The options that give the design (refused with --config) default to None, with their own
     # defaults kept beside them for size() to apply: the parser carries both.
     design = {a.dest: (a.option_strings[0], a.default) for a in p._actions
