@@ -58,12 +58,18 @@ SIMULATE_OPTIONS: tuple[str, ...] = (
     "method", "rtol", "atol", "step", "max_step", "max_steps", "q0", "dq0",
 )
 
+
+def _per_joint(name: str, units: str, long_name: str) -> dict[str, dict[str, str]]:
+    """The entries of a quantity of each joint (or drive), joint 1's then joint 2's: ``{j}``
+    in ``name`` and ``long_name`` stands for the joint's number."""
+    return {name.format(j=j): {"units": units, "long_name": long_name.format(j=j)}
+            for j in (1, 2)}
+
+
 #: Units and descriptions of the data variables.
 VARIABLES: dict[str, dict[str, str]] = {
-    "M1_peak": {"units": "N m", "long_name": "max over t of |M1|"},
-    "M2_peak": {"units": "N m", "long_name": "max over t of |M2|"},
-    "M1_rms": {"units": "N m", "long_name": "sqrt(int M1^2 dt / (t[-1] - t[0]))"},
-    "M2_rms": {"units": "N m", "long_name": "sqrt(int M2^2 dt / (t[-1] - t[0]))"},
+    **_per_joint("M{j}_peak", "N m", "max over t of |M{j}|"),
+    **_per_joint("M{j}_rms", "N m", "sqrt(int M{j}^2 dt / (t[-1] - t[0]))"),
     "P1_peak": {"units": "W", "long_name": "max over t of |P1|, P1 = M1 dphi1"},
     "P2_peak": {"units": "W", "long_name": "max over t of |P2|, P2 = M2 (dphi2 - dphi1)"},
     "work": {"units": "J", "long_name": "int (|P1| + |P2|) dt (trapezoidal rule)"},
@@ -80,22 +86,16 @@ VARIABLES: dict[str, dict[str, str]] = {
     "angular_impulse": {"units": "N m s",
                         "long_name": "int M0 dt (trapezoidal rule), the angular momentum the "
                                      "platform's drive supplies over the motion"},
-    "tau1_peak": {"units": "N m", "long_name": "max over t of |tau1|, drive 1's motor torque"},
-    "tau2_peak": {"units": "N m", "long_name": "max over t of |tau2|, drive 2's motor torque"},
-    "tau1_rms": {"units": "N m", "long_name": "sqrt(int tau1^2 dt / (t[-1] - t[0]))"},
-    "tau2_rms": {"units": "N m", "long_name": "sqrt(int tau2^2 dt / (t[-1] - t[0]))"},
-    "w1_peak": {"units": "rad/s", "long_name": "max over t of |w1|, rotor 1's speed"},
-    "w2_peak": {"units": "rad/s", "long_name": "max over t of |w2|, rotor 2's speed"},
+    **_per_joint("tau{j}_peak", "N m", "max over t of |tau{j}|, drive {j}'s motor torque"),
+    **_per_joint("tau{j}_rms", "N m", "sqrt(int tau{j}^2 dt / (t[-1] - t[0]))"),
+    **_per_joint("w{j}_peak", "rad/s", "max over t of |w{j}|, rotor {j}'s speed"),
     "margin": {"units": "1", "long_name": "smallest ratio of a drive limit to its use "
                                            "(below 1: infeasible)"},
     "T_min": {"units": "s", "long_name": "shortest duration of the move the drives allow "
                                          "(rrplane.min_duration; inf: none)"},
-    "phi1_err_peak": {"units": "rad", "long_name": "max over t of |phi1 - phi1_ref|"},
-    "phi2_err_peak": {"units": "rad", "long_name": "max over t of |phi2 - phi2_ref|"},
-    "phi1_final": {"units": "rad", "long_name": "phi1 at t[-1]"},
-    "phi2_final": {"units": "rad", "long_name": "phi2 at t[-1]"},
-    "dphi1_final": {"units": "rad/s", "long_name": "dphi1 at t[-1]"},
-    "dphi2_final": {"units": "rad/s", "long_name": "dphi2 at t[-1]"},
+    **_per_joint("phi{j}_err_peak", "rad", "max over t of |phi{j} - phi{j}_ref|"),
+    **_per_joint("phi{j}_final", "rad", "phi{j} at t[-1]"),
+    **_per_joint("dphi{j}_final", "rad/s", "dphi{j} at t[-1]"),
     "t_stop": {"units": "s", "long_name": "end of the design's times (its move's end; they "
                                           "start at 0)"},
 }
