@@ -28,9 +28,11 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import numbers
+import re
+import textwrap
 import warnings
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -257,6 +259,45 @@ def renamed_keyword(where: str, old: str, new: str, old_value: Any, new_value: A
                              name=old, value=old_value)
     renamed(f"{where}({old}=...)", f"{new}=...", stacklevel=4)
     return old_value
+
+
+_Documented = TypeVar("_Documented", bound=Callable[..., Any])
+#: A docstring line that is only ``{name}``: where :func:`shared_doc` puts a fragment.
+_FIELD = re.compile(r"^( *)\{(\w+)\}$", re.MULTILINE)
+
+
+def shared_doc(**fragments: str) -> Callable[[_Documented], _Documented]:
+    """Fill a docstring's ``{name}`` lines with fragments that several entries share.
+
+    A fragment (the documentation of parameters, say, that two functions take alike) is
+    written once; each line of the docstring that is only ``{name}`` becomes the fragment,
+    re-indented to that line's indentation, so that it reads the same in a function's
+    docstring and in a method's. The rest of the docstring is left as written, braces and all.
+
+    Parameters
+    ----------
+    **fragments : str
+        The fragments by field name (any common indentation is removed first).
+
+    Returns
+    -------
+    callable
+        A decorator that fills the docstring of the function or class it is given, and returns
+        it. Under ``python -OO`` (no docstrings) it leaves the object alone.
+
+    Raises
+    ------
+    KeyError
+        At the decoration, for a field that no fragment fills.
+    """
+    def fill(obj: _Documented) -> _Documented:
+        if obj.__doc__:
+            obj.__doc__ = _FIELD.sub(
+                lambda m: textwrap.indent(textwrap.dedent(fragments[m[2]]).strip("\n"), m[1]),
+                obj.__doc__)
+        return obj
+
+    return fill
 
 
 def shape_of(value: Param | None) -> tuple[int, ...]:
