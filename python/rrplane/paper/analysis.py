@@ -13,10 +13,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from .._params import shared_doc
 from .._version import __version__
 from ..dynamics.inverse import inverse_dynamics
 from ..model import Arm, Cycloidal, Platform
-from .presets import PAPER, PAPER_RATES, paper_law
+from .presets import _PAPER_DOC, PAPER, PAPER_RATES, paper_law
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     import xarray as xr
@@ -272,6 +273,7 @@ def analyse(ds: xr.Dataset, thresholds: Sequence[Threshold] = (),
     return f
 
 
+@shared_doc(**_PAPER_DOC)
 def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Threshold]:
     """Where the peaks of the paper's motion sit below their fixed-platform values.
 
@@ -279,10 +281,7 @@ def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Thresho
 
     Parameters
     ----------
-    arm : Arm
-        The arm.
-    omega0 : float
-        The law's frequency (rad/s).
+    {omega0}
     points : int, optional
         Rates per sense of rotation, 0 included.
 
@@ -313,6 +312,7 @@ def paper_thresholds(arm: Arm, omega0: float, points: int = 801) -> list[Thresho
     return out
 
 
+@shared_doc(**_PAPER_DOC)
 def sampling_error(arm: Arm, omega0: float, samples: int = SWEEP_SAMPLES,
                    factor: int = SAMPLING_FACTOR) -> float:
     """How well a number of instants per period resolves a peak.
@@ -323,10 +323,7 @@ def sampling_error(arm: Arm, omega0: float, samples: int = SWEEP_SAMPLES,
 
     Parameters
     ----------
-    arm : Arm
-        The arm.
-    omega0 : float
-        The law's frequency (rad/s).
+    {omega0}
     samples : int, optional
         Instants per period.
     factor : int, optional

@@ -16,9 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._io import atomic_open
+from .._params import shared_doc
 from ..dynamics.inverse import equivalence, inverse_dynamics
 from ..model import Arm, Cycloidal, Platform
-from .presets import PAPER_RATES, STATION_ALTITUDE, paper_platforms
+from .presets import _PAPER_DOC, PAPER_RATES, STATION_ALTITUDE, paper_platforms
 
 #: Rate of the rotating platform whose torque terms fig8 shows (rad/s).
 TERMS_OMEGA = 2.0
@@ -97,17 +98,13 @@ class Case:
         return float(self.platform.omega)
 
 
+@shared_doc(**_PAPER_DOC)
 def paper_cases(
     altitude: float = STATION_ALTITUDE, rates: Sequence[float] = PAPER_RATES
 ) -> list[Case]:
     """The paper's cases: the fixed platform, rotating platforms at the other rates, the station.
 
-    Parameters
-    ----------
-    altitude : float, optional
-        The station's altitude (m).
-    rates : sequence of float, optional
-        The platform rates (rad/s).
+    {platforms}
 
     Returns
     -------
@@ -125,19 +122,11 @@ def _peak(m: NDArray[np.float64], axis: int = -1) -> Any:
     return np.max(np.abs(m), axis=axis)
 
 
+@shared_doc(**_PAPER_DOC)
 def peak_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
     """The rows of peaks.csv: ``case, omega, M1_peak, M2_peak`` per case.
 
-    Parameters
-    ----------
-    arm : Arm
-        The arm.
-    cases : sequence of Case
-        The cases.
-    law : Cycloidal
-        The law.
-    t : numpy.ndarray
-        The times (s), 1-D.
+    {rows}
 
     Returns
     -------
@@ -152,6 +141,7 @@ def peak_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> li
     return rows
 
 
+@shared_doc(**_PAPER_DOC)
 def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray) -> list[dict]:
     """The rows of equivalence.csv, one per case.
 
@@ -160,16 +150,7 @@ def equivalence_rows(arm: Arm, cases: Sequence[Case], law: Cycloidal, t: NDArray
     rate (N m; for the station this is the weightlessness check, for the fixed platform a
     check against rotating(0); a rotating case is its own reference, so 0).
 
-    Parameters
-    ----------
-    arm : Arm
-        The arm.
-    cases : sequence of Case
-        The cases.
-    law : Cycloidal
-        The law.
-    t : numpy.ndarray
-        The times (s), 1-D.
+    {rows}
 
     Returns
     -------

@@ -12,14 +12,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._params import shared_doc
 from .._version import __version__
 from ..dynamics.inverse import equivalence, inverse_dynamics
 from ..model import Arm, Cycloidal, JointStates, Platform
 from . import presets
 from .cases import _peak
-from .presets import GEO_RADIUS
+from .presets import _PAPER_DOC, GEO_RADIUS
 
 
+@shared_doc(**_PAPER_DOC)
 def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> dict[str, Any]:
     """The numbers of errata.md, all from inverse_dynamics (platform frame, with terms).
 
@@ -35,16 +37,7 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
     * B2 of (30): with B2 = K2 R the origin and field terms cancel on the station.
     * Angles/motors: the generalized force of phi1 is Q1 = M1 - M2, not M1.
 
-    Parameters
-    ----------
-    arm : Arm
-        The arm.
-    law : Cycloidal
-        The law.
-    t : numpy.ndarray
-        The times (s), 1-D.
-    altitude : float
-        The station's altitude (m).
+    {design}
 
     Returns
     -------
@@ -101,6 +94,7 @@ def errata_evidence(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> di
     }
 
 
+@shared_doc(**_PAPER_DOC)
 def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list[dict]:
     """The gravity gradient the paper neglects (section 2.3), at an altitude and on GEO.
 
@@ -109,16 +103,7 @@ def gradient_rows(arm: Arm, law: Cycloidal, t: NDArray, altitude: float) -> list
     frame), the peak ``|M1|``, ``|M2|`` of that station, and the ratios of the two
     (``M1_ratio = M1_gradient / M1_peak``).
 
-    Parameters
-    ----------
-    arm : Arm
-        The arm.
-    law : Cycloidal
-        The law.
-    t : numpy.ndarray
-        The times (s), 1-D.
-    altitude : float
-        The station's altitude (m).
+    {design}
 
     Returns
     -------

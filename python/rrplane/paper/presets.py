@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from .._params import shared_doc
 from ..model import MU_EARTH, Arm, Cycloidal, Platform
 from ..model.build import make_platform
 
@@ -30,6 +31,50 @@ STATION_ALTITUDE = 400e3
 SIDEREAL_DAY = 86164.0905
 #: The geostationary radius (m): the circular orbit whose period is the sidereal day.
 GEO_RADIUS = (MU_EARTH * (SIDEREAL_DAY / (2 * math.pi)) ** 2) ** (1 / 3)
+
+
+#: The parameters that the report's functions share, documented once (``shared_doc``'s
+#: fragments, by name).
+_PAPER_DOC: dict[str, str] = {
+    "platforms": """
+        Parameters
+        ----------
+        altitude : float, optional
+            The station's altitude (m).
+        rates : sequence of float, optional
+            The platform rates (rad/s).
+        """,
+    "rows": """
+        Parameters
+        ----------
+        arm : Arm
+            The arm.
+        cases : sequence of Case
+            The cases.
+        law : Cycloidal
+            The law.
+        t : numpy.ndarray
+            The times (s), 1-D.
+        """,
+    "design": """
+        Parameters
+        ----------
+        arm : Arm
+            The arm.
+        law : Cycloidal
+            The law.
+        t : numpy.ndarray
+            The times (s), 1-D.
+        altitude : float
+            The station's altitude (m).
+        """,
+    "omega0": """
+        arm : Arm
+            The arm.
+        omega0 : float
+            The law's frequency (rad/s).
+        """,
+}
 
 
 def paper_arm() -> Arm:
@@ -111,16 +156,12 @@ def station(altitude: float = STATION_ALTITUDE) -> Platform:
     return make_platform("station", {"altitude": altitude})
 
 
+@shared_doc(**_PAPER_DOC)
 def paper_platforms(altitude: float = STATION_ALTITUDE,
                     rates: Sequence[float] = PAPER_RATES) -> list[tuple[str, Platform]]:
     """The paper's platforms: one per rate (fixed for 0), and the station.
 
-    Parameters
-    ----------
-    altitude : float, optional
-        The station's altitude (m).
-    rates : sequence of float, optional
-        The platform rates (rad/s).
+    {platforms}
 
     Returns
     -------
