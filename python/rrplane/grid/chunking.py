@@ -8,6 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._params import shared_doc
+from .names import _SWEEP_DOC
+
 
 @dataclass(frozen=True)
 class Chunking:
@@ -48,13 +51,11 @@ class Chunking:
         c = self.chunks[self.axis]
         return lead, q * c, min((q + 1) * c, self.shape[self.axis])
 
+    @shared_doc(**_SWEEP_DOC)
     def bounds(self, i: int) -> tuple[int, int]:
         """Flat design indices of a chunk.
 
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
+        {chunk}
 
         Returns
         -------
@@ -68,13 +69,11 @@ class Chunking:
         base = lead * self.shape[self.axis] * trailing
         return base + lo * trailing, base + hi * trailing
 
+    @shared_doc(**_SWEEP_DOC)
     def block(self, i: int) -> tuple[slice, ...]:
         """A chunk as slices of the N-d arrays.
 
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
+        {chunk}
 
         Returns
         -------
@@ -88,13 +87,11 @@ class Chunking:
         return (tuple(slice(int(k), int(k) + 1) for k in index) + (slice(lo, hi),)
                 + tuple(slice(0, s) for s in self.shape[self.axis + 1:]))
 
+    @shared_doc(**_SWEEP_DOC)
     def key(self, i: int) -> str:
         """A chunk's key in a zarr v3 array (default chunk key encoding).
 
-        Parameters
-        ----------
-        i : int
-            The chunk's number, ``0 <= i < n_chunks``.
+        {chunk}
 
         Returns
         -------

@@ -21,6 +21,7 @@ from .._core import (
     SplineColumns,
     StateColumns,
 )
+from .._params import shared_doc
 from ..dynamics.forward import simulate
 from ..errors import RrplaneError
 from ..model import Arm, build
@@ -28,6 +29,7 @@ from ..model.sources import Feedforward, Tracking
 from .gradients import chunk_gradients, parse_gradient_name
 from .names import (
     _STATION_DERIVED,
+    _SWEEP_DOC,
     ARM_NAMES,
     COEFFICIENT_NAMES,
     DRIVE_NAMES,
@@ -50,6 +52,7 @@ def _design_values(plan: SweepPlan, start: int, stop: int,
     return {name: values[i] for name, values, i in zip(plan.names, plan.values, index)}
 
 
+@shared_doc(**_SWEEP_DOC)
 def chunk_columns(
     plan: SweepPlan, start: int, stop: int, designs: NDArray[np.intp] | None = None
 ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]],
@@ -60,12 +63,7 @@ def chunk_columns(
     whose altitude is swept, omega, radius and the field are derived from it as
     :meth:`Platform.station` does.
 
-    Parameters
-    ----------
-    plan : SweepPlan
-        The sweep.
-    start, stop : int
-        The chunk's first and past-the-last design (flat C-order indices of the grid).
+    {designs}
     designs : numpy.ndarray, optional
         The designs' flat indices instead (a chunk's designs that share their times).
 
@@ -126,6 +124,7 @@ def task_threads(threads: int | None) -> int | None:
     return int(nthreads) if nthreads else None
 
 
+@shared_doc(**_SWEEP_DOC)
 def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
     """The reductions of the designs ``start..stop``: one array of ``stop - start`` per variable.
 
@@ -133,12 +132,7 @@ def run_chunk(plan: SweepPlan, start: int, stop: int) -> dict[str, NDArray[np.fl
     the GIL, and on a worker it computes on the worker's threads (:func:`task_threads`). Errors
     name the designs of the chunk.
 
-    Parameters
-    ----------
-    plan : SweepPlan
-        The sweep.
-    start, stop : int
-        The chunk's first and past-the-last design (flat C-order indices of the grid).
+    {designs}
 
     Returns
     -------

@@ -8,13 +8,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._params import as_flag
+from .._params import as_flag, shared_doc
 from ..model import EARTH_RADIUS, PROFILES
 from ..model.sources import Feedforward, SampledTorque
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray as xr
 
+from .names import _SWEEP_DOC
 from .optional import _require
 from .plan import SweepPlan
 from .store import REFERENCES, _coord_attrs, _Store, _variable_attrs
@@ -49,15 +50,11 @@ def _attr_value(v: Any) -> str | int | float | list[float]:
     return values[0] if len(values) == 1 else values
 
 
+@shared_doc(**_SWEEP_DOC)
 def dataset_attrs(plan: SweepPlan, chunk_size: int) -> dict[str, Any]:
     """The attributes of a sweep's result.
 
-    Parameters
-    ----------
-    plan : SweepPlan
-        The sweep.
-    chunk_size : int
-        Its designs per chunk.
+    {chunking}
 
     Returns
     -------

@@ -9,7 +9,9 @@ from typing import Any
 
 import numpy as np
 
+from .._params import shared_doc
 from ..errors import ParameterError
+from .names import _SWEEP_DOC
 from .plan import SweepPlan, _Missing
 
 #: Version of the store layout (part of the fingerprint). 2: N-d arrays with dimension names,
@@ -70,17 +72,13 @@ def place_digest(fingerprint: str, variable: str, index: int, data: bytes) -> in
     return int.from_bytes(h.digest(), "little") or 1
 
 
+@shared_doc(**_SWEEP_DOC)
 def fingerprint_components(plan: SweepPlan, chunk_size: int) -> dict[str, str]:
     """The digests of each group of a sweep's arguments.
 
     The store's fingerprint is the digest of them all.
 
-    Parameters
-    ----------
-    plan : SweepPlan
-        The sweep.
-    chunk_size : int
-        Its designs per chunk.
+    {chunking}
 
     Returns
     -------

@@ -59,6 +59,34 @@ SIMULATE_OPTIONS: tuple[str, ...] = (
 )
 
 
+#: The parameters that a sweep's functions share, documented once (``shared_doc``'s
+#: fragments, by name).
+_SWEEP_DOC: dict[str, str] = {
+    "chunk": """
+        Parameters
+        ----------
+        i : int
+            The chunk's number, ``0 <= i < n_chunks``.
+        """,
+    "designs": """
+        Parameters
+        ----------
+        plan : SweepPlan
+            The sweep.
+        start, stop : int
+            The chunk's first and past-the-last design (flat C-order indices of the grid).
+        """,
+    "chunking": """
+        Parameters
+        ----------
+        plan : SweepPlan
+            The sweep.
+        chunk_size : int
+            Its designs per chunk.
+        """,
+}
+
+
 def _per_joint(name: str, units: str, long_name: str) -> dict[str, dict[str, str]]:
     """The entries of a quantity of each joint (or drive), joint 1's then joint 2's: ``{j}``
     in ``name`` and ``long_name`` stands for the joint's number."""
