@@ -11,7 +11,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .. import parameters
-from .._params import MAX_COUNT
+from .._params import MAX_COUNT, shared_doc
 from ..errors import PlatformSpecError
 from ..model import Arm, Law, Platform, PointToPoint, SplineLaw, build
 
@@ -96,6 +96,23 @@ def _help(name: str) -> str:
     return f"{row.description} ({row.unit}{'; default ' + default if default else ''})"
 
 
+#: The parameters the option helpers share (``shared_doc``'s fragments).
+_PARSER_DOC: dict[str, str] = {
+    "parser": """
+        Parameters
+        ----------
+        p : argparse.ArgumentParser
+            The (sub)command's parser.
+        """,
+    "args": """
+        Parameters
+        ----------
+        args : argparse.Namespace
+            The parsed command line.
+        """,
+}
+
+
 def _add_number_option(g: Any, name: str, kind: Callable[[str], float], default: Any) -> None:
     """The numeric option of a parameter of the table: its flag, ``dest`` the parameter's name,
     its unit as the metavar, its description and default as the help."""
@@ -104,15 +121,13 @@ def _add_number_option(g: Any, name: str, kind: Callable[[str], float], default:
                    metavar=row.unit.upper().replace(" ", ""), help=_help(name))
 
 
+@shared_doc(**_PARSER_DOC)
 def add_arm_options(p: argparse.ArgumentParser) -> None:
     """Add the arm's options to a parser.
 
     ``--l1 --l2 --m1 --m2`` (default: the paper's) and ``--c1 --c2 --J1 --J2 --payload``.
 
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The (sub)command's parser.
+    {parser}
     """
     g = p.add_argument_group("arm")
     for name in parameters.names("arm"):
@@ -123,6 +138,7 @@ def add_arm_options(p: argparse.ArgumentParser) -> None:
         _add_number_option(d, name, _not_nan, None)
 
 
+@shared_doc(**_PARSER_DOC)
 def add_law_options(p: argparse.ArgumentParser) -> None:
     """Add the motion law's options to a parser.
 
@@ -131,10 +147,7 @@ def add_law_options(p: argparse.ArgumentParser) -> None:
     Only the amplitudes get their default here: the others stay None when not given, so that
     :func:`law_from_args` can tell which law was asked for.
 
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The (sub)command's parser.
+    {parser}
     """
     g = p.add_argument_group("motion law: (1)-(2), or point-to-point with --duration")
     for name in parameters.names("motion"):
@@ -190,15 +203,13 @@ class Renamed(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
+@shared_doc(**_PARSER_DOC)
 def add_platform_options(p: argparse.ArgumentParser) -> None:
     """Add ``--platform`` and the options of each kind to a parser.
 
     Which options apply to which kind is checked by :func:`platform_from_args`.
 
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The (sub)command's parser.
+    {parser}
     """
     g = p.add_argument_group("platform")
     g.add_argument("--platform", choices=PLATFORMS, default="fixed",
@@ -233,13 +244,11 @@ def _platform(kind: str, values: dict[str, Any], flags: str = "--",
         raise UsageError(str(exc)) from None
 
 
+@shared_doc(**_PARSER_DOC)
 def platform_from_args(args: argparse.Namespace) -> Platform:
     """The platform of ``--platform`` and its options.
 
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed command line.
+    {args}
 
     Returns
     -------
@@ -254,15 +263,13 @@ def platform_from_args(args: argparse.Namespace) -> Platform:
     return _platform(args.platform, {k: getattr(args, k) for k in _PLATFORM_OPTIONS})
 
 
+@shared_doc(**_PARSER_DOC)
 def arm_from_args(args: argparse.Namespace) -> Arm:
     """The arm of ``--l1 --l2 --m1 --m2`` and the optional ``--c1 --c2 --J1 --J2 --payload``.
 
     Any drive option (``--gear1`` ... ``--torque-rms-max2``) gives the arm both drives.
 
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed command line.
+    {args}
 
     Returns
     -------
@@ -302,31 +309,27 @@ def law_from_args(args: argparse.Namespace) -> Law:
                          "--profile, --accel-fraction) takes --duration instead") from exc
 
 
+@shared_doc(**_PARSER_DOC)
 def add_design_options(p: argparse.ArgumentParser) -> None:
     """Add the options of one design to a parser: the platform's, the law's, then the arm's.
 
     Every command that computes one design takes these three groups, in this order (the order
     of its ``--help``).
 
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The (sub)command's parser.
+    {parser}
     """
     add_platform_options(p)
     add_law_options(p)
     add_arm_options(p)
 
 
+@shared_doc(**_PARSER_DOC)
 def design_from_args(args: argparse.Namespace) -> tuple[Arm, Platform, Law]:
     """The design of :func:`add_design_options`' options.
 
     Built in the order arm, platform, law: the first bad option is the one reported.
 
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed command line.
+    {args}
 
     Returns
     -------
