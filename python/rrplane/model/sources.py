@@ -22,6 +22,7 @@ from .._params import (
     columns,
     renamed,
     renamed_keyword,
+    shared_doc,
 )
 from ..errors import ParameterError
 from .arm import Arm
@@ -67,6 +68,17 @@ def _check_plan(motion: object, arm: object, platform: object) -> None:
         raise ParameterError(f"platform = {platform!r}: expected None or an rrplane.Platform")
 
 
+#: The interpolation of the sampled torque sources (a ``shared_doc`` fragment).
+_SAMPLED_DOC: dict[str, str] = {
+    "interpolation": """
+        interpolation : {"linear", "cubic"}, optional
+            The interpolation between samples.
+        kind : str or None, optional
+            Deprecated spelling of ``interpolation`` (one release, with a DeprecationWarning).
+        """,
+}
+
+
 @dataclass(frozen=True, eq=False)
 class Feedforward:
     """The inverse-dynamics torques of ``motion``, planned for ``arm`` and ``platform``.
@@ -97,6 +109,7 @@ class Feedforward:
         _check_plan(self.motion, self.arm, self.platform)
 
 
+@shared_doc(**_SAMPLED_DOC)
 @dataclass(frozen=True, eq=False)
 class SampledTorque(_Interpolated):
     """Motor torques sampled at increasing times: ``M1``, ``M2`` of shape ``S + t.shape``.
@@ -112,10 +125,7 @@ class SampledTorque(_Interpolated):
         Sample times (s), 1-D, finite and strictly increasing.
     M1, M2 : array_like
         Torques of the motors at O and at A (N m), shape ``t.shape`` or ``S + t.shape``.
-    interpolation : {"linear", "cubic"}, optional
-        The interpolation between samples.
-    kind : str or None, optional
-        Deprecated spelling of ``interpolation`` (one release, with a DeprecationWarning).
+    {interpolation}
 
     Raises
     ------
@@ -215,6 +225,7 @@ class Tracking:
 TorqueSource = Feedforward | SampledTorque | Tracking | None
 
 
+@shared_doc(**_SAMPLED_DOC)
 @dataclass(frozen=True, eq=False)
 class PlatformTorque(_Interpolated):
     """A torque about the axis applied to a free platform by its drive, sampled in time.
@@ -229,10 +240,7 @@ class PlatformTorque(_Interpolated):
         Strictly increasing sample times (s), 1-D.
     M0 : array_like
         The torque about the platform's axis (N m), shape ``t.shape`` or ``S + t.shape``.
-    interpolation : {"linear", "cubic"}, optional
-        The interpolation between samples.
-    kind : str or None, optional
-        Deprecated spelling of ``interpolation`` (one release, with a DeprecationWarning).
+    {interpolation}
 
     Raises
     ------

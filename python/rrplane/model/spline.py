@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import Param, as_array, as_count, as_param
+from .._params import Param, as_array, as_count, as_param, shared_doc
 from ..errors import ParameterError
 from ._cache import ModelObject
 from .laws import law_states, set_law, warn_if_degrees
@@ -44,6 +44,17 @@ def _coefficients(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return c
 
 
+#: The profile's parameters that the spline helpers share (a ``shared_doc`` fragment).
+_SPLINE_DOC: dict[str, str] = {
+    "ends": """
+        knots : int
+            Uniform intervals ``K``.
+        smooth : bool, optional
+            Zero accelerations at both ends.
+        """,
+}
+
+
 def free_count(knots: int, smooth: bool = False) -> int:
     """The number of free coefficients of one joint's rest-to-rest profile.
 
@@ -63,6 +74,7 @@ def free_count(knots: int, smooth: bool = False) -> int:
     return knots - 3 if smooth else knots - 1
 
 
+@shared_doc(**_SPLINE_DOC)
 def rest_to_rest(free: ArrayLike, knots: int, smooth: bool = False) -> NDArray[np.float64]:
     """The B-spline coefficients of a rest-to-rest profile from its free variables.
 
@@ -78,10 +90,7 @@ def rest_to_rest(free: ArrayLike, knots: int, smooth: bool = False) -> NDArray[n
     free : array_like
         ``free_count(knots, smooth)`` values: ``[c_0, b, c_3, ..., c_{K-1}]``, or without the
         first two when smooth.
-    knots : int
-        Uniform intervals ``K``.
-    smooth : bool, optional
-        Zero accelerations at both ends.
+    {ends}
 
     Returns
     -------
@@ -119,6 +128,7 @@ def rest_to_rest(free: ArrayLike, knots: int, smooth: bool = False) -> NDArray[n
     return c
 
 
+@shared_doc(**_SPLINE_DOC)
 def free_of(coef: ArrayLike, knots: int, smooth: bool = False) -> NDArray[np.float64]:
     """The free variables of a rest-to-rest profile's coefficients (:func:`rest_to_rest`'s
     inverse).
@@ -127,10 +137,7 @@ def free_of(coef: ArrayLike, knots: int, smooth: bool = False) -> NDArray[np.flo
     ----------
     coef : array_like
         The ``K + 3`` coefficients.
-    knots : int
-        Uniform intervals ``K``.
-    smooth : bool, optional
-        Zero accelerations at both ends.
+    {ends}
 
     Returns
     -------
@@ -162,15 +169,13 @@ def free_of(coef: ArrayLike, knots: int, smooth: bool = False) -> NDArray[np.flo
     return x
 
 
+@shared_doc(**_SPLINE_DOC)
 def rest_to_rest_jacobian(knots: int, smooth: bool = False) -> NDArray[np.float64]:
     """The constant Jacobian of :func:`rest_to_rest`: ``d c / d free``, ``(K + 3, n_free)``.
 
     Parameters
     ----------
-    knots : int
-        Uniform intervals ``K``.
-    smooth : bool, optional
-        Zero accelerations at both ends.
+    {ends}
 
     Returns
     -------
