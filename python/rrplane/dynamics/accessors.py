@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .._params import as_array, as_threads
+from .._params import as_array, as_threads, shared_doc
 from ..errors import ParameterError, ShapeError
 from ..model import Arm, JointStates, Platform
 from .inverse import Motion, _inputs
@@ -86,6 +86,15 @@ def _run(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike,
     return {k: v.reshape(full) for k, v in out.items()}, full, tt
 
 
+def _run_along(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None,
+               threads: int | None) -> tuple[dict[str, NDArray[np.float64]], NDArray[np.float64]]:
+    """The core's outputs along a motion or a simulation result (:func:`_states`), and the
+    times they are at."""
+    motion, tt = _states(state, t)
+    out, _, times = _run(arm, platform, motion, tt, threads)
+    return out, times
+
+
 def _with_rotors(arm: Arm, platform: Platform, states: JointStates, t: NDArray[np.float64],
                  threads: int | None) -> NDArray[np.float64]:
     """The mass matrix with the drives' rotors (docs/theory.md §15.2): the derivatives of the
@@ -106,6 +115,17 @@ def _with_rotors(arm: Arm, platform: Platform, states: JointStates, t: NDArray[n
     m[..., 1, 0] = g1.M2
     m[..., 1, 1] = g2.M2
     return m
+
+
+#: The times and threads of the accessors along a motion (a ``shared_doc`` fragment).
+_ACCESSOR_DOC: dict[str, str] = {
+    "times": """
+        t : array_like, optional
+            1-D array of times (s); None with a simulation result.
+        threads : int, optional
+            Number of threads (default: all cores).
+        """,
+}
 
 
 def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, *,
@@ -169,6 +189,7 @@ def mass_matrix(arm: Arm, platform: Platform, phi1: ArrayLike, phi2: ArrayLike, 
     return m[..., 0, :, :] if scalar else m
 
 
+@shared_doc(**_ACCESSOR_DOC)
 def bias_forces(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = None, *,
                 threads: int | None = None) -> NDArray[np.float64]:
     """The bias forces ``h``: everything but the mass-matrix term, ``M(phi) phi'' + h = Q``.
@@ -187,10 +208,7 @@ def bias_forces(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = 
     state : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The joints' motion (its accelerations are ignored); a simulation result gives its
         angles and rates at its own times.
-    t : array_like, optional
-        1-D array of times (s); None with a simulation result.
-    threads : int, optional
-        Number of threads (default: all cores).
+    {times}
 
     Returns
     -------
@@ -202,11 +220,11 @@ def bias_forces(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = 
     ParameterError
         A bad design, motion or time array; a free platform.
     """
-    motion, tt = _states(state, t)
-    out, _, _ = _run(arm, platform, motion, tt, threads)
+    out, _ = _run_along(arm, platform, state, t, threads)
     return np.stack((out["h1"], out["h2"]), axis=-1)
 
 
+@shared_doc(**_ACCESSOR_DOC)
 def energy(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = None, *,
            threads: int | None = None) -> Energy:
     """Kinetic and potential energy and the Jacobi integral along a motion.
@@ -224,10 +242,7 @@ def energy(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = None,
         The design(s); array parameters broadcast to a batch shape S.
     state : Cycloidal, PointToPoint, SplineLaw, JointStates or SimulationResult
         The joints' motion; a simulation result gives its angles and rates at its own times.
-    t : array_like, optional
-        1-D array of times (s); None with a simulation result.
-    threads : int, optional
-        Number of threads (default: all cores).
+    {times}
 
     Returns
     -------
@@ -239,6 +254,5 @@ def energy(arm: Arm, platform: Platform, state: Any, t: ArrayLike | None = None,
     ParameterError
         A bad design, motion or time array; a free platform.
     """
-    motion, tt = _states(state, t)
-    out, _, times = _run(arm, platform, motion, tt, threads)
+    out, times = _run_along(arm, platform, state, t, threads)
     return Energy(t=times, kinetic=out["T"], potential=out["V"], jacobi=out["H"])
