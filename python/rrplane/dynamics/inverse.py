@@ -274,6 +274,15 @@ def inverse_dynamics(
                                       loads, None, out)
         if fast is not None:
             return fast  # the binding built the result
+    return _inverse_general(arm, platform, motion, t, frame, threads, loads, platform_torque,
+                            wrt, out)
+
+
+def _inverse_general(arm: Arm, platform: Platform, motion: Motion, t: ArrayLike, frame: Any,
+                     threads: int | None, loads: Any, platform_torque: Any, wrt: Any,
+                     out: Any) -> InverseResult:
+    """:func:`inverse_dynamics` by the columns (every call but the small path's; a function of
+    its own so that the small call does not pay for this one's closure cells)."""
     frame = _check_frame(frame)
     with_loads = as_flag("loads", loads)
     names = as_wrt(wrt) if wrt is not None else ()

@@ -6,18 +6,16 @@
 use super::inputs::Batch;
 use super::motion::shared::SharedMotion;
 use super::motion::source::{with_variant, DesignWork, StateSource};
-use super::parallel::{check_out, for_each_chunk, NonFiniteAt, CHUNK};
+use super::motion::{MotionBatch, Pre};
+use super::parallel::{check_out, for_each_chunk};
 use crate::algorithm::central_field::{central_field, central_field_wrench};
 use crate::algorithm::inverse::{
     inertial_with_central_field, platform_terms_with_central_field, Terms, Torques, Trig,
 };
 use crate::algorithm::loads::{self, Bodies, LoadTerms, Loads};
-use crate::checks::check_times;
-use crate::columns::check_reach;
 use crate::error::{Error, Result, Stop, NEVER};
 use crate::lanes::io::store_lanes;
 use crate::lanes::real::{Lanes, Real};
-use crate::lanes::scan::first_nonfinite;
 use crate::lanes::W;
 use crate::model::{Arm, Coeffs, Platform, PlatformState, State};
 
@@ -179,11 +177,11 @@ fn inverse_chunk(
     }
 }
 
-/// One design's constants, as lanes.
-pub(crate) struct Design {
+/// One design's constants, as lanes (`L` of them: [`W`], or fewer for the small call's tail).
+pub(crate) struct Design<const L: usize = W> {
     b: usize,
     arm: Arm,
-    coeffs: Coeffs<Lanes<W>>,
+    coeffs: Coeffs<Lanes<L>>,
     platform: Platform,
 }
 
@@ -211,6 +209,11 @@ pub(crate) struct Block {
 impl Batch<'_> {
     #[inline(always)]
     pub(crate) fn design(&self, b: usize) -> Design {
+        self.design_lanes(b)
+    }
+
+    #[inline(always)]
+    pub(crate) fn design_lanes<const L: usize>(&self, b: usize) -> Design<L> {
         let arm = self.arm.get(b);
         Design {
             b,
@@ -308,11 +311,13 @@ impl Design {
         });
         std::array::from_fn(|c| Lanes::from_fn(|l| q[l][c]))
     }
+}
 
+impl<const L: usize> Design<L> {
     /// The gravity gradient's generalized forces at the block's angles (zero for a uniform
     /// field; the rare central-field case is computed lane by lane).
     #[inline(always)]
-    fn central_field(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
+    fn central_field(&self, x: &State<Lanes<L>>) -> [Lanes<L>; 2] {
         if self.platform.central_mu == 0.0 {
             return [Lanes::splat(0.0), Lanes::splat(0.0)];
         }
@@ -323,12 +328,28 @@ impl Design {
     /// vector kernel's registers (measured: 26% slower inverse dynamics).
     #[cold]
     #[inline(never)]
-    fn central_field_lanes(&self, x: &State<Lanes<W>>) -> [Lanes<W>; 2] {
+    fn central_field_lanes(&self, x: &State<Lanes<L>>) -> [Lanes<L>; 2] {
         let p = &self.platform;
-        let q: [[f64; 2]; W] = std::array::from_fn(|l| {
+        let q: [[f64; 2]; L] = std::array::from_fn(|l| {
             central_field(&self.arm, p.radius, p.central_mu, x.phi1.0[l], x.phi2.0[l]).0
         });
         [Lanes::from_fn(|l| q[l][0]), Lanes::from_fn(|l| q[l][1])]
+    }
+
+    /// The inertial-frame torques of this design at the times `jb .. min(jb + L, j1)` of its
+    /// law (the tail repeats its last time): [`Design::block_with`]'s for [`Frame::Inertial`]
+    /// without loads, lane for lane the same arithmetic at any `L`.
+    #[inline(always)]
+    pub(crate) fn inertial_block<const SPIN: bool>(
+        &self,
+        motion: &MotionBatch<'_>,
+        jb: usize,
+        j1: usize,
+    ) -> Torques<Lanes<L>> {
+        let (t, x) = motion.lanes::<L>(self.b, jb, j1, Pre::None);
+        let tr = Trig::new(x.phi1, x.phi2);
+        let p = self.platform.state_with::<_, SPIN>(t);
+        inertial_with_central_field(&self.coeffs, &p, &x, &tr, self.central_field(&x))
     }
 }
 
@@ -417,52 +438,6 @@ pub fn inverse_dynamics_with_loads_until(
     const SCANNED: [&str; 6] = ["M1", "M2", "Fx", "Fy", "Mz", "M0"];
     match bad {
         Some(at) => Err(batch.nonfinite(SCANNED[at.buf], at)),
-        None => Ok(()),
-    }
-}
-
-/// The inertial-frame torques of one design at its times (at most [`CHUNK`] of them), for a
-/// caller that has already checked the design's arm, platform and motion law each by its own
-/// `validate` with `n = 1` (the binding does so once per frozen model object): the per-call
-/// checks left are those that join them (the reach) and the times. The
-/// torques are [`inverse_dynamics_with_loads_until`]'s bit for bit: the same chunk kernel on
-/// the same one chunk, here on the calling thread without the chunk table, and the same
-/// error on a non-finite torque.
-///
-/// # Errors
-/// [`Error::Shape`] if the batch is not of one design, has more than [`CHUNK`] samples or an
-/// output is not of its length; the times' and the reach's errors; [`Error::NonFinite`].
-pub fn inverse_one_checked(batch: &Batch<'_>, m1: &mut [f64], m2: &mut [f64]) -> Result<()> {
-    let len = batch.motion.t.len();
-    if batch.motion.n != 1 || len > CHUNK {
-        return Err(Error::Shape {
-            name: "batch".into(),
-            got: batch.motion.samples(),
-            expected: format!("one design of at most {CHUNK} samples"),
-        });
-    }
-    check_times("t", batch.motion.t, 1)?;
-    check_reach(&batch.arm, &batch.platform, 1)?;
-    check_out("M1", m1, len)?;
-    check_out("M2", m2, len)?;
-    let shared = batch.motion.shared();
-    let with = Outputs {
-        terms: false,
-        loads: false,
-        load_terms: false,
-    };
-    let mut bufs = [m1, m2];
-    inverse_chunk(batch, Frame::Inertial, shared.as_ref(), with, 0, &mut bufs);
-    // The lowest sample first, M1 before M2 at a sample: as the general path reports it.
-    let bad = (0..2)
-        .filter_map(|i| first_nonfinite(bufs[i]).map(|j| (j, i)))
-        .min();
-    match bad {
-        Some((index, buf)) => {
-            let value = bufs[buf][index];
-            let at = NonFiniteAt { index, buf, value };
-            Err(batch.nonfinite(["M1", "M2"][buf], at))
-        }
         None => Ok(()),
     }
 }

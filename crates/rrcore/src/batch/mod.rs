@@ -36,6 +36,7 @@ pub mod reduce_grad;
 pub mod regressor;
 pub mod simulate;
 pub mod sizing;
+mod small;
 
 // The batch's public paths (the binding and the benches use them).
 pub use crate::checks::check_times;
@@ -51,11 +52,11 @@ pub use drives::{
 pub use free_inverse::{inverse_free, inverse_free_until, FreeInverseOut};
 pub use inverse::{
     inverse_dynamics, inverse_dynamics_until, inverse_dynamics_with_loads,
-    inverse_dynamics_with_loads_until, inverse_one_checked, Frame, InverseOut, LoadsOut,
-    LOAD_NAMES, TERM_NAMES,
+    inverse_dynamics_with_loads_until, Frame, InverseOut, LoadsOut, LOAD_NAMES, TERM_NAMES,
 };
 pub use motion::{joint_states, joint_states_until, MotionBatch, STATE_NAMES};
 pub use parallel::CHUNK;
+pub use small::inverse_one_checked;
 
 /// The inputs of every batch entry point.
 pub use inputs::Batch;

@@ -5,6 +5,7 @@
 use super::*;
 use crate::algorithm::inverse::Trig;
 use crate::error::{Error, Stop};
+use crate::lanes::W;
 
 use crate::algorithm::inverse::inertial;
 
@@ -486,4 +487,38 @@ fn the_one_design_entry_is_the_general_path() {
     assert!(matches!(one(&batch(&o)).unwrap_err(), Error::Shape { .. }));
     let o = owned(1, CHUNK + 1);
     assert!(matches!(one(&batch(&o)).unwrap_err(), Error::Shape { .. }));
+}
+
+/// The small call's kernel computes its tail in narrower blocks than the general one: at every
+/// length of tail (1 to 2W + 3 samples, uneven times), with a spin-up and with a central field
+/// the arm does not reach, every sample has the general path's bits.
+#[test]
+fn the_one_design_entry_has_the_general_bits_at_every_tail() {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for variant in ["plain", "spin", "central"] {
+        for nt in 1..=2 * W + 3 {
+            let mut o = owned(1, nt.max(2));
+            o.t = (0..nt)
+                .map(|j| 0.11 + 0.37 * j as f64 + 0.01 * (j * j) as f64)
+                .collect();
+            let mut b = batch(&o);
+            match variant {
+                "spin" => b.platform.spin_duration = Some(&[1.7]),
+                "central" => {
+                    b.platform.radius = &[40.0];
+                    b.platform.central_mu = Some(&[3.0e3]);
+                }
+                _ => {}
+            }
+            let (g1, g2) = try_run(&b, Frame::Inertial).unwrap();
+            let (mut h1, mut h2) = (vec![0.0; nt], vec![0.0; nt]);
+            inverse_one_checked(&b, &mut h1, &mut h2).unwrap();
+            assert_eq!(
+                (bits(&g1), bits(&g2)),
+                (bits(&h1), bits(&h2)),
+                "{variant} {nt}"
+            );
+            assert!(g1.iter().chain(&g2).all(|v| v.is_finite() && *v != 0.0));
+        }
+    }
 }
