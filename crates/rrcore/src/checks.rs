@@ -32,6 +32,18 @@ pub(crate) fn non_negative(name: &str, v: f64) -> Result<()> {
     }
 }
 
+/// The checks every motion law makes of its shape, in this order (the first bad value is the
+/// one reported): the amplitudes `A1 A2` finite, its time scale `scale` (`omega0` or
+/// `duration`) positive, the start angles `phi10 phi20` finite. `angles` is
+/// `[A1, A2, phi10, phi20]`.
+pub(crate) fn law_shape(angles: [f64; 4], scale: (&str, f64)) -> Result<()> {
+    finite("A1", angles[0])?;
+    finite("A2", angles[1])?;
+    positive(scale.0, scale.1)?;
+    finite("phi10", angles[2])?;
+    finite("phi20", angles[3])
+}
+
 pub(crate) fn centre(name: &str, c: f64, l: f64) -> Result<()> {
     if c.is_finite() && c > 0.0 && c <= l {
         Ok(())

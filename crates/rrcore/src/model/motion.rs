@@ -1,7 +1,7 @@
 //! Joint motion: the paper's cycloidal law, eqs. (1)-(2), the point-to-point laws of
 //! docs/theory.md §14 (normalized cam profiles, [`Profile`]), and explicit joint states.
 
-use crate::checks::{finite, positive};
+use crate::checks::law_shape;
 use crate::error::Result;
 use crate::lanes::real::Real;
 pub use crate::model::profile::{PointToPoint, Profile, DEFAULT_ACCEL_FRACTION};
@@ -29,12 +29,10 @@ pub struct Cycloidal {
 impl Cycloidal {
     /// Checks amplitudes are finite and `omega0 > 0`.
     pub fn validate(&self) -> Result<()> {
-        finite("A1", self.a1)?;
-        finite("A2", self.a2)?;
-        positive("omega0", self.omega0)?;
-        finite("phi10", self.phi10)?;
-        finite("phi20", self.phi20)?;
-        Ok(())
+        law_shape(
+            [self.a1, self.a2, self.phi10, self.phi20],
+            ("omega0", self.omega0),
+        )
     }
 
     /// Duration of the motion, `2 pi / omega0`.

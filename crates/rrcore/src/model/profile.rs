@@ -5,7 +5,7 @@
 //! derivatives; piecewise profiles pick their segment with [`Real::select_lt`] (branch-free
 //! in lanes). The forms are those of Norton's *Cam Design and Manufacturing Handbook* (ch. 3).
 
-use crate::checks::{finite, positive};
+use crate::checks::law_shape;
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
 use crate::model::state::State;
@@ -256,11 +256,10 @@ impl PointToPoint {
     /// Checks amplitudes and start angles are finite, `duration > 0` and `accel_fraction`
     /// in `(0, 1/2]`.
     pub fn validate(&self) -> Result<()> {
-        finite("A1", self.a1)?;
-        finite("A2", self.a2)?;
-        positive("duration", self.duration)?;
-        finite("phi10", self.phi10)?;
-        finite("phi20", self.phi20)?;
+        law_shape(
+            [self.a1, self.a2, self.phi10, self.phi20],
+            ("duration", self.duration),
+        )?;
         check_accel_fraction(self.accel_fraction)
     }
 

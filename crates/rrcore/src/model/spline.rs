@@ -8,7 +8,7 @@
 //! `K + 3` basis terms per sample, fine for the knot counts an optimizer uses (at most
 //! [`MAX_SPLINE_KNOTS`]).
 
-use crate::checks::{finite, positive};
+use crate::checks::{finite, law_shape};
 use crate::error::{Error, Result};
 use crate::lanes::real::Real;
 use crate::model::state::State;
@@ -241,11 +241,10 @@ impl Spline {
     /// Checks amplitudes and start angles are finite and `duration > 0` (the coefficients are
     /// checked when the law is made).
     pub fn validate(&self) -> Result<()> {
-        finite("A1", self.a1)?;
-        finite("A2", self.a2)?;
-        positive("duration", self.duration)?;
-        finite("phi10", self.phi10)?;
-        finite("phi20", self.phi20)
+        law_shape(
+            [self.a1, self.a2, self.phi10, self.phi20],
+            ("duration", self.duration),
+        )
     }
 
     /// The state at time `t`.
