@@ -15,7 +15,7 @@ pub mod params;
 
 use super::inputs::Batch;
 use super::inverse::Frame;
-use super::parallel::{check_out, for_each_chunk};
+use super::parallel::{check_count, check_out, for_each_chunk};
 use super::per_sample::state_columns;
 use crate::algorithm::inverse::{inertial, platform_terms, Trig};
 use crate::algorithm::loads::{self, Bodies};
@@ -28,17 +28,6 @@ use drives::{add_drives, check_drive_params, seeded};
 use outputs::{output_slots, ALL_OUTPUTS, SAMPLE_LEN};
 use params::{Param, MAX_DIRECTIONS, STATE_PARAMS};
 
-/// [`inverse_derivatives_until`] that is never cancelled.
-pub fn inverse_derivatives(
-    batch: &Batch<'_>,
-    frame: Frame,
-    wrt: &[Param],
-    with_loads: bool,
-    out: Vec<&mut [f64]>,
-) -> Result<()> {
-    inverse_derivatives_until(batch, frame, wrt, with_loads, out, &NEVER)
-}
-
 /// Writes the derivatives of the motor torques (and with `with_loads` of the loads `Fx Fy Mz
 /// M0`) with respect to each parameter of `wrt`, in the formulation `frame`: buffer
 /// `d * q + i` (q = `output_slots(with_loads, false).len()`: 2, or 6 with the loads) holds output `i` of [`outputs::DERIVATIVE_NAMES`]
@@ -48,19 +37,20 @@ pub fn inverse_derivatives(
 /// derivative with respect to that sample's own entry (docs/theory.md §18). Refused: a
 /// parameter the motion does not have (a law's on explicit joint states, a state's on a law,
 /// `omega0` of a point-to-point move, `duration` of the cycloidal law), `altitude` on a
-/// platform that is not a uniform-field station, and a central field's gradient.
-pub fn inverse_derivatives_until(
+/// platform that is not a uniform-field station, and a central field's gradient. Never
+/// cancelled and with no drive trains; [`inverse_derivatives_with_drives_until`] is the call
+/// with both.
+pub fn inverse_derivatives(
     batch: &Batch<'_>,
     frame: Frame,
     wrt: &[Param],
     with_loads: bool,
     out: Vec<&mut [f64]>,
-    stop: &Stop,
 ) -> Result<()> {
-    inverse_derivatives_with_drives_until(batch, None, frame, wrt, with_loads, out, stop)
+    inverse_derivatives_with_drives_until(batch, None, frame, wrt, with_loads, out, &NEVER)
 }
 
-/// [`inverse_derivatives_until`] with the arm's drive trains (docs/theory.md §18.2): the joint
+/// [`inverse_derivatives`] with the arm's drive trains (docs/theory.md §18.2): the joint
 /// torques (and loads) include the rotors, and each direction also has the motor-side
 /// torques `tau1 tau2`; buffer `d * q + i` (q = `output_slots(with_loads, true).len()`)
 /// holds output [`outputs::output_names`]`(with_loads, drives.is_some())[i]` along `wrt[d]`.
@@ -85,13 +75,7 @@ pub fn inverse_derivatives_with_drives_until(
     let len = batch.motion.samples();
     let slots = output_slots(with_loads, drives.is_some());
     let per = slots.len();
-    if out.len() != per * wrt.len() {
-        return Err(Error::Shape {
-            name: "derivative outputs".into(),
-            got: out.len(),
-            expected: (per * wrt.len()).to_string(),
-        });
-    }
+    check_count("derivative outputs", out.len(), per * wrt.len())?;
     for buf in &out {
         check_out("derivatives", buf, len)?;
     }

@@ -21,13 +21,18 @@ pub(crate) struct NonFiniteAt {
 
 /// Refuses an output buffer `name` whose length is not `len`.
 pub(crate) fn check_out(name: &str, buf: &[f64], len: usize) -> Result<()> {
-    if buf.len() == len {
+    check_count(name, buf.len(), len)
+}
+
+/// Refuses `got` things named `name` where `expected` are needed (buffers, values).
+pub(crate) fn check_count(name: &str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
         Ok(())
     } else {
         Err(Error::Shape {
             name: name.to_string(),
-            got: buf.len(),
-            expected: len.to_string(),
+            got,
+            expected: expected.to_string(),
         })
     }
 }

@@ -22,10 +22,10 @@ use super::derivatives::params::{Param, MAX_DIRECTIONS};
 use super::derivatives::{check_params, Job};
 use super::inputs::Batch;
 use super::inverse::Frame;
-use super::parallel::for_each_chunk_of;
+use super::parallel::{check_count, check_out, for_each_chunk_of};
 use super::reduce::trapezoid_weights;
 use crate::checks::check_times;
-use crate::error::{Error, Result, Stop, NEVER};
+use crate::error::{Result, Stop};
 use crate::lanes::dual::Dual;
 
 /// The reductions of [`super::reduce::REDUCTIONS`] that have a gradient, in the order of
@@ -52,22 +52,11 @@ pub fn gradients_per_direction(with_loads: bool) -> usize {
         }
 }
 
-/// [`reduce_gradients_until`] that is never cancelled.
-pub fn reduce_gradients(
-    batch: &Batch<'_>,
-    frame: Frame,
-    wrt: &[Param],
-    with_loads: bool,
-    out: Vec<&mut [f64]>,
-) -> Result<()> {
-    reduce_gradients_until(batch, frame, wrt, with_loads, out, &NEVER)
-}
-
 /// Writes the gradients of the reductions of every design (`n` values per buffer): buffer
 /// `d * q + r` (q = [`gradients_per_direction`]) holds reduction `r` of
 /// [`GRADIENT_REDUCTIONS`] (then with `with_loads` of [`LOAD_GRADIENT_REDUCTIONS`])
 /// differentiated along `wrt[d]`, in the formulation `frame`. The parameters refused are
-/// those of [`super::derivatives::inverse_derivatives_until`]. The times need two samples.
+/// those of [`super::derivatives::inverse_derivatives`]. The times need two samples.
 pub fn reduce_gradients_until(
     batch: &Batch<'_>,
     frame: Frame,
@@ -81,19 +70,9 @@ pub fn reduce_gradients_until(
     check_params(batch, wrt)?;
     let n = batch.motion.n;
     let per = gradients_per_direction(with_loads);
-    if out.len() != per * wrt.len() {
-        return Err(Error::Shape {
-            name: "gradient outputs".into(),
-            got: out.len(),
-            expected: (per * wrt.len()).to_string(),
-        });
-    }
-    if let Some(buf) = out.iter().find(|b| b.len() != n) {
-        return Err(Error::Shape {
-            name: "gradients".into(),
-            got: buf.len(),
-            expected: n.to_string(),
-        });
+    check_count("gradient outputs", out.len(), per * wrt.len())?;
+    for buf in &out {
+        check_out("gradients", buf, n)?;
     }
     let weights = trapezoid_weights(batch.motion.t)?;
     // Joint states are read from the batch's own columns (shared by every design or not), so
@@ -279,6 +258,7 @@ mod tests {
     use crate::batch::load_tests::reductions_with_loads;
     use crate::batch::reduce::{LOAD_REDUCTIONS, REDUCTIONS};
     use crate::batch::{ArmColumns, CycloidalColumns, MotionBatch, MotionColumns, PlatformColumns};
+    use crate::error::NEVER;
 
     /// The 14 reductions of one design with `m2`, `omega`, `A1` given.
     fn reductions(v: [f64; 3], t: &[f64], frame: Frame) -> Vec<f64> {
@@ -319,12 +299,13 @@ mod tests {
             let batch = batch_of(&v, &t);
             let per = gradients_per_direction(true);
             let mut g = vec![vec![0.0; 1]; per * wrt.len()];
-            reduce_gradients(
+            reduce_gradients_until(
                 &batch,
                 frame,
                 &wrt,
                 true,
                 g.iter_mut().map(|b| &mut b[..]).collect(),
+                &NEVER,
             )
             .unwrap();
             let names: Vec<&str> = GRADIENT_REDUCTIONS
