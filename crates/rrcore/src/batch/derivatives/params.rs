@@ -130,14 +130,21 @@ pub const PARAMS: [Param; 39] = [
 
 /// The explicit joint states' entries, in the order of the state columns
 /// (`phi1 phi2 dphi1 dphi2 ddphi1 ddphi2`).
-pub const STATE_PARAMS: [Param; 6] = [
-    Param::Phi1,
-    Param::Phi2,
-    Param::Dphi1,
-    Param::Dphi2,
-    Param::Ddphi1,
-    Param::Ddphi2,
-];
+pub const STATE_PARAMS: [Param; 6] = {
+    // The six entries of [`PARAMS`] from `phi1` on, so that the list is written once.
+    assert!(matches!(PARAMS[FIRST_STATE], Param::Phi1));
+    assert!(matches!(PARAMS[FIRST_STATE + 5], Param::Ddphi2));
+    let mut s = [Param::Phi1; 6];
+    let mut i = 0;
+    while i < 6 {
+        s[i] = PARAMS[FIRST_STATE + i];
+        i += 1;
+    }
+    s
+};
+
+/// Where the explicit joint states' entries start in [`PARAMS`].
+const FIRST_STATE: usize = 23;
 
 /// The parameters' public names (those of the Python API and the parameter table).
 pub const PARAM_NAMES: [&str; 39] = [
