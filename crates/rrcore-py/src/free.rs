@@ -1,10 +1,10 @@
 //! The free platform's entries (docs/theory.md §13): the platform drive's arrays and inverse
 //! dynamics with the platform turning freely.
 
-use crate::args::{array_arg, bool_arg, threads_arg};
-use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::args::{array_arg, flag_arg, threads_arg};
+use crate::errors::{param_err, to_py};
 use crate::inverse::{named, BatchArg};
-use crate::run::{guarded, run, slices, writers, zeros};
+use crate::run::{filled, guarded, run};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -71,9 +71,8 @@ pub(crate) fn inverse_free<'py>(
         let call = BatchArg::read(py, batch)?;
         let threads = threads_arg(py, threads)?;
         let drive = DriveArrays::read(py, platform_torque, platform_torque_t)?;
-        let cubic = platform_torque_cubic
-            .filter(|v| !v.is_none())
-            .map_or(Ok(false), |v| bool_arg(py, "platform_torque_cubic", v))?;
+        let cubic = platform_torque_cubic.filter(|v| !v.is_none());
+        let cubic = flag_arg(py, "platform_torque_cubic", cubic, false)?;
         let free = FreeColumns {
             torque: drive.columns(cubic),
             model_free: false,
@@ -82,24 +81,22 @@ pub(crate) fn inverse_free<'py>(
             free.validate(&batch.platform, batch.motion.n)
                 .map_err(|e| to_py(py, e))?;
             let len = batch.motion.samples();
-            let arrays = zeros::<f64>(py, 4, len, "float64", "the free platform's series")?;
-            {
-                let mut w = writers(&arrays);
-                let bufs = slices(py, &mut w)?;
-                let [m1, m2, theta, omega]: [&mut [f64]; 4] = bufs
-                    .try_into()
-                    .map_err(|_| rr_err(py, Class::Internal, "four buffers expected"))?;
-                run(py, threads, |stop| {
-                    let out = FreeInverseOut {
-                        m1,
-                        m2,
-                        theta,
-                        omega,
-                    };
-                    batch::inverse_free_until(batch, &free, out, stop)
-                })?;
-            }
-            Ok(arrays)
+            filled(
+                py,
+                len,
+                "the free platform's series",
+                |[m1, m2, theta, omega]| {
+                    run(py, threads, |stop| {
+                        let out = FreeInverseOut {
+                            m1,
+                            m2,
+                            theta,
+                            omega,
+                        };
+                        batch::inverse_free_until(batch, &free, out, stop)
+                    })
+                },
+            )
         })?;
         named(py, &batch::free_inverse::FREE_INVERSE_NAMES, arrays)
     })

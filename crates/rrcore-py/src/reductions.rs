@@ -2,10 +2,11 @@
 //! with drive trains reduces the joint torques that include the rotors.
 
 use crate::args::{array_arg, threads_arg, times, times_arg};
-use crate::errors::{param_err, rr_err, to_py, Class};
+use crate::errors::{param_err, to_py};
 use crate::fields::Fields;
-use crate::inverse::drives_arg;
-use crate::run::{guarded, run, slices, writers, zeros};
+use crate::inverse::{drives_arg, named};
+use crate::run::{filled, guarded, run};
+use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch;
@@ -29,41 +30,18 @@ pub fn reduce_series<'py>(
         let threads = threads_arg(py, threads)?;
         let t = times_arg(py, t)?;
         let t = times(py, &t)?;
-        let arrs = [
-            array_arg(py, "M1", m1)?,
-            array_arg(py, "M2", m2)?,
-            array_arg(py, "dphi1", dphi1)?,
-            array_arg(py, "dphi2", dphi2)?,
-        ];
-        let mut series: Vec<&[f64]> = Vec::new();
-        for (a, name) in arrs.iter().zip(["M1", "M2", "dphi1", "dphi2"]) {
-            series.push(a.as_slice().map_err(|_| {
-                param_err(py, name, None, format!("{name}: array is not contiguous"))
-            })?);
-        }
-        let n = if t.is_empty() {
-            0
-        } else {
-            series[0].len() / t.len()
-        };
-        let arrays = zeros::<f64>(py, REDUCTIONS.len(), n, "float64", "reductions")?;
-        {
-            let mut w = writers(&arrays);
-            let bufs = slices(py, &mut w)?;
-            let Ok(out) = <[&mut [f64]; 9]>::try_from(bufs) else {
-                return Err(rr_err(
-                    py,
-                    Class::Internal,
-                    "nine reduction buffers expected",
-                ));
-            };
-            let s = [series[0], series[1], series[2], series[3]];
-            run(py, threads, |stop| core_reduce_series(t, s, out, stop))?;
-        }
-        let out = PyDict::new(py);
-        for (key, a) in REDUCTIONS.iter().zip(arrays) {
-            out.set_item(key, a)?;
-        }
+        let arrs = series_arrays(
+            py,
+            [("M1", m1), ("M2", m2), ("dphi1", dphi1), ("dphi2", dphi2)],
+        )?;
+        let series = series_of(&arrs, ["M1", "M2", "dphi1", "dphi2"], |name| {
+            param_err(py, name, None, format!("{name}: array is not contiguous"))
+        })?;
+        let n = designs(&series, t);
+        let arrays = filled::<9>(py, n, "reductions", |out| {
+            run(py, threads, |stop| core_reduce_series(t, series, out, stop))
+        })?;
+        let out = named(py, &REDUCTIONS, arrays)?;
         Ok(out)
     })
 }
@@ -95,48 +73,51 @@ pub(crate) fn reduce_drives<'py>(
             .ok_or_else(|| param_err(py, "drives", None, "drives: a dict is required"))?;
         let held = cols.read(py)?;
         let dc = held.drives()?;
-        let arrs = [
-            array_arg(py, "tau1", tau1)?,
-            array_arg(py, "tau2", tau2)?,
-            array_arg(py, "w1", w1)?,
-            array_arg(py, "w2", w2)?,
-        ];
-        let mut series: Vec<&[f64]> = Vec::new();
-        for a in &arrs {
-            series.push(
-                a.as_slice()
-                    .map_err(|_| param_err(py, "drives", None, "series not contiguous"))?,
-            );
-        }
-        let n = if t.is_empty() {
-            0
-        } else {
-            series[0].len() / t.len()
-        };
-        let arrays = zeros::<f64>(
-            py,
-            batch::DRIVE_REDUCTIONS.len(),
-            n,
-            "float64",
-            "reductions",
-        )?;
-        {
-            let mut w = writers(&arrays);
-            let bufs = slices(py, &mut w)?;
-            let Ok(out) = <[&mut [f64]; 7]>::try_from(bufs) else {
-                return Err(rr_err(
-                    py,
-                    Class::Internal,
-                    "seven reduction buffers expected",
-                ));
-            };
-            batch::reduce_drives(t, &dc, [series[0], series[1], series[2], series[3]], out)
-                .map_err(|e| to_py(py, e))?;
-        }
-        let out = PyDict::new(py);
-        for (key, a) in batch::DRIVE_REDUCTIONS.iter().zip(arrays) {
-            out.set_item(key, a)?;
-        }
+        let arrs = series_arrays(py, [("tau1", tau1), ("tau2", tau2), ("w1", w1), ("w2", w2)])?;
+        let series = series_of(&arrs, ["tau1", "tau2", "w1", "w2"], |_| {
+            param_err(py, "drives", None, "series not contiguous")
+        })?;
+        let n = designs(&series, t);
+        let arrays = filled::<7>(py, n, "reductions", |out| {
+            batch::reduce_drives(t, &dc, series, out).map_err(|e| to_py(py, e))
+        })?;
+        let out = named(py, &batch::DRIVE_REDUCTIONS, arrays)?;
         Ok(out)
     })
+}
+
+/// The four series `named` (argument name, object) as 1-D float64 arrays, read in order.
+fn series_arrays<'py>(
+    py: Python<'py>,
+    named: [(&str, &Bound<'py, PyAny>); 4],
+) -> PyResult<[PyReadonlyArray1<'py, f64>; 4]> {
+    let [a, b, c, d] = named;
+    Ok([
+        array_arg(py, a.0, a.1)?,
+        array_arg(py, b.0, b.1)?,
+        array_arg(py, c.0, c.1)?,
+        array_arg(py, d.0, d.1)?,
+    ])
+}
+
+/// The values of the series `arrs` (named `names`), each contiguous, else `refuse(name)`.
+fn series_of<'a>(
+    arrs: &'a [PyReadonlyArray1<'_, f64>; 4],
+    names: [&str; 4],
+    refuse: impl Fn(&str) -> PyErr,
+) -> PyResult<[&'a [f64]; 4]> {
+    let mut series: [&[f64]; 4] = [&[]; 4];
+    for ((s, a), name) in series.iter_mut().zip(arrs).zip(names) {
+        *s = a.as_slice().map_err(|_| refuse(name))?;
+    }
+    Ok(series)
+}
+
+/// The designs the series hold over `t`: the first one's length over `t`'s (0 without times).
+fn designs(series: &[&[f64]; 4], t: &[f64]) -> usize {
+    if t.is_empty() {
+        0
+    } else {
+        series[0].len() / t.len()
+    }
 }

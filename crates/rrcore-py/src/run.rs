@@ -334,6 +334,26 @@ pub fn zeros<'py, T: numpy::Element>(
     Ok(out)
 }
 
+/// `K` new float64 output arrays of `len` zeros ([`zeros`]; `what` names them in a
+/// MemoryError), handed to `fill` as mutable slices: the arrays, once it has filled them.
+pub fn filled<'py, const K: usize>(
+    py: Python<'py>,
+    len: usize,
+    what: &str,
+    fill: impl FnOnce([&mut [f64]; K]) -> PyResult<()>,
+) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
+    let arrays = zeros::<f64>(py, K, len, "float64", what)?;
+    {
+        let mut w = writers(&arrays);
+        let Ok(bufs) = <[&mut [f64]; K]>::try_from(slices(py, &mut w)?) else {
+            let msg = format!("{K} output buffers expected");
+            return Err(rr_err(py, Class::Internal, msg));
+        };
+        fill(bufs)?;
+    }
+    Ok(arrays)
+}
+
 /// Mutable views of freshly made output arrays (no other reference to them exists yet).
 pub fn writers<'py>(arrays: &[Bound<'py, PyArray1<f64>>]) -> Vec<PyReadwriteArray1<'py, f64>> {
     arrays.iter().map(|a| a.readwrite()).collect()

@@ -5,7 +5,8 @@ use crate::classes::{group_arg, law_arg, ArmColumns, PlatformColumns};
 use crate::columns::{self, Columns};
 use crate::errors::param_err;
 use crate::fields::Fields;
-use crate::run::{guarded, run, slices, writers, zeros};
+use crate::inverse::named;
+use crate::run::{filled, guarded, run};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rrcore::batch::sizing::{
@@ -64,32 +65,27 @@ pub fn min_duration<'py>(
         );
         let dh = dcols.read(py)?;
         let (a, p, l, d) = (a.arm()?, p.platform()?, l.law()?, dh.drives()?);
-        let arrays = zeros::<f64>(py, 3 + LIMIT_NAMES.len(), n, "float64", "the sizing")?;
-        {
-            let mut w = writers(&arrays);
-            let bufs = slices(py, &mut w)?;
-            let mut it = bufs.into_iter();
-            let mut next = || it.next().unwrap_or_default();
-            let (duration, binding, evaluations) = (next(), next(), next());
-            let margins = [next(), next(), next(), next(), next(), next()];
-            let out = SizingOut {
-                duration,
-                binding,
-                evaluations,
-                margins,
-            };
-            run(py, threads, |stop| {
-                core_min_duration(n, &a, &p, &l, &d, &opts, out, stop)
-            })?;
-        }
-        let out = PyDict::new(py);
-        let names = ["duration", "binding", "evaluations"]
+        let arrays = filled(
+            py,
+            n,
+            "the sizing",
+            |[duration, binding, evaluations, m0, m1, m2, m3, m4, m5]| {
+                let out = SizingOut {
+                    duration,
+                    binding,
+                    evaluations,
+                    margins: [m0, m1, m2, m3, m4, m5],
+                };
+                run(py, threads, |stop| {
+                    core_min_duration(n, &a, &p, &l, &d, &opts, out, stop)
+                })
+            },
+        )?;
+        let names: Vec<&str> = ["duration", "binding", "evaluations"]
             .into_iter()
-            .chain(LIMIT_NAMES);
-        for (name, arr) in names.zip(arrays) {
-            out.set_item(name, arr)?;
-        }
-        Ok(out)
+            .chain(LIMIT_NAMES)
+            .collect();
+        named(py, &names, arrays)
     })
 }
 

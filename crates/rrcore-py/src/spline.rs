@@ -4,7 +4,7 @@
 
 use crate::args::{array_arg, count_arg};
 use crate::errors::to_py;
-use crate::run::{guarded, slices, writers, zeros};
+use crate::run::{filled, guarded};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
@@ -25,16 +25,9 @@ pub fn spline_basis<'py>(
         let basis = rrcore::model::spline::basis_table;
         basis(knots, &[], [&mut [], &mut [], &mut []]).map_err(|e| to_py(py, e))?;
         let len = tau.len().saturating_mul(knots.saturating_add(3));
-        let arrays = zeros::<f64>(py, 3, len, "float64", "the spline basis")?;
-        {
-            let mut w = writers(&arrays);
-            let s = slices(py, &mut w)?;
-            let [a, b, c]: [&mut [f64]; 3] = s.try_into().map_err(|_| {
-                crate::errors::rr_err(py, crate::errors::Class::Internal, "three outputs")
-            })?;
-            basis(knots, tau, [a, b, c]).map_err(|e| to_py(py, e))?;
-        }
-        Ok(arrays)
+        filled(py, len, "the spline basis", |out| {
+            basis(knots, tau, out).map_err(|e| to_py(py, e))
+        })
     })
 }
 

@@ -6,7 +6,7 @@ use crate::classes::{group_arg, law_arg, motion_arg, ArmColumns, PlatformColumns
 use crate::errors::{rr_err, to_py, Class};
 use crate::fields::Fields;
 use crate::inverse::drives_arg;
-use crate::run::{guarded, run_sized, slices, writers, zeros};
+use crate::run::{filled, guarded, run_sized};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use rrcore::batch::{self, MotionBatch};
@@ -38,16 +38,12 @@ fn joint_states<'py>(
             t,
         };
         motion.validate().map_err(|e| to_py(py, e))?;
-        let arrays = zeros::<f64>(py, 6, motion.samples(), "float64", "the joint states")?;
-        {
-            let mut w = writers(&arrays);
-            let out = six(py, slices(py, &mut w)?)?;
+        filled(py, motion.samples(), "the joint states", |out| {
             // Small jobs inline (an optimizer or a simulation's reference calls this often).
             run_sized(py, motion.samples(), None, |stop| {
                 batch::joint_states_until(&motion, out, stop)
-            })?;
-        }
-        Ok(arrays)
+            })
+        })
     })
 }
 
