@@ -81,6 +81,16 @@ pub fn bool_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<bo
     })
 }
 
+/// An optional flag argument ([`bool_arg`]): `default` when unset.
+pub fn flag_arg(
+    py: Python<'_>,
+    name: &str,
+    v: Option<&Bound<'_, PyAny>>,
+    default: bool,
+) -> PyResult<bool> {
+    v.map_or(Ok(default), |v| bool_arg(py, name, v))
+}
+
 /// A string argument.
 pub fn str_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
     v.extract::<String>().map_err(|_| {
@@ -132,6 +142,11 @@ pub fn times_arg<'py>(
 pub fn times<'a>(py: Python<'_>, t: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
     t.as_slice()
         .map_err(|_| param_err(py, "t", None, "t: array is not contiguous"))
+}
+
+/// The optional `frame` argument ([`frame_of`]): the inertial formulation when unset.
+pub fn frame_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyResult<Frame> {
+    v.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))
 }
 
 pub fn frame_of(py: Python<'_>, v: &Bound<'_, PyAny>) -> PyResult<Frame> {

@@ -1,7 +1,7 @@
 //! Exact derivatives of the motor torques and the loads with respect to named parameters
 //! (the core's dual-number pass, `rrcore::batch::derivatives`).
 
-use crate::args::{bool_arg, frame_of, str_arg, threads_arg};
+use crate::args::{flag_arg, frame_arg, str_arg, threads_arg};
 use crate::errors::param_err;
 use crate::fields::Fields;
 use crate::inverse::{batch_series, drives_arg, BatchArg};
@@ -11,7 +11,6 @@ use pyo3::types::{PyDict, PyList};
 use rrcore::batch::derivatives::inverse_derivatives_with_drives_until;
 use rrcore::batch::derivatives::outputs::output_names;
 use rrcore::batch::derivatives::params::{Param, PARAM_NAMES};
-use rrcore::batch::Frame;
 
 /// Derivatives of a batch's torques (and with `loads` its loads): a dict of flat arrays of
 /// `n * len(t)` values keyed `"<name>/<output>"` (`M1 M2`, then `Fx Fy Mz M0`) for every
@@ -33,8 +32,8 @@ pub fn inverse_derivatives<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let call = BatchArg::read(py, batch)?;
-        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
-        let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let frame = frame_arg(py, frame)?;
+        let with_loads = flag_arg(py, "loads", loads, false)?;
         let threads = threads_arg(py, threads)?;
         let drive_cols = drives_arg(py, drives)?;
         let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;

@@ -2,7 +2,7 @@
 //! design, `small.rs`), the sweep's reductions of a batch (`reduce_inverse`), and the reading
 //! of a batch call's columns that every batch entry shares ([`with_batch`], [`batch_series`]).
 
-use crate::args::{bool_arg, count_arg, frame_of, threads_arg, times, times_arg, unset};
+use crate::args::{count_arg, flag_arg, frame_arg, threads_arg, times, times_arg, unset};
 use crate::classes::{group_arg, motion_arg, ArmColumns, PlatformColumns};
 use crate::columns::{self, Columns};
 use crate::errors::{param_err, rr_err, to_py, Class};
@@ -215,12 +215,12 @@ fn inverse_dynamics<'py>(
             .map(|o| o.extract())
             .transpose()
             .map_err(|_| param_err(py, "out", None, "out: expected a pair of arrays (M1, M2)"))?;
-        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let frame = frame_arg(py, frame)?;
         let drive_cols = drives_arg(py, drives)?;
         let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
         let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
-        let terms = terms.map_or(Ok(false), |v| bool_arg(py, "terms", v))?;
-        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let terms = flag_arg(py, "terms", terms, false)?;
+        let loads = flag_arg(py, "loads", loads, false)?;
         let threads = threads_arg(py, threads)?;
         let terms = terms && frame == Frame::Platform;
         // Output names, in the order of the buffers.
@@ -320,10 +320,10 @@ fn reduce_inverse<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let call = BatchArg::read(py, batch)?;
-        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
+        let frame = frame_arg(py, frame)?;
         let threads = threads_arg(py, threads)?;
-        let loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
-        let linear = linear.map_or(Ok(true), |v| bool_arg(py, "linear", v))?;
+        let loads = flag_arg(py, "loads", loads, false)?;
+        let linear = flag_arg(py, "linear", linear, true)?;
         let mut names: Vec<&str> = reduce::REDUCTIONS.to_vec();
         if loads {
             names.extend(reduce::LOAD_REDUCTIONS);

@@ -1,7 +1,7 @@
 //! Gradients of the sweep's reductions with respect to named parameters
 //! (`rrcore::batch::reduce_grad`, docs/theory.md §19).
 
-use crate::args::{bool_arg, frame_of, threads_arg};
+use crate::args::{flag_arg, frame_arg, threads_arg};
 use crate::derivatives::params_arg;
 use crate::inverse::{batch_series, BatchArg};
 use crate::run::{guarded, run};
@@ -10,7 +10,6 @@ use pyo3::types::PyDict;
 use rrcore::batch::reduce_grad::{
     gradients_per_direction, reduce_gradients_until, GRADIENT_REDUCTIONS, LOAD_GRADIENT_REDUCTIONS,
 };
-use rrcore::batch::Frame;
 
 /// Gradients of a batch's reductions: a dict of arrays of `n` values keyed
 /// `"<name>/<reduction>"` for every parameter name of `wrt` (a list of names from
@@ -29,8 +28,8 @@ pub fn reduce_gradients<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
         let call = BatchArg::read(py, batch)?;
-        let frame = frame.map_or(Ok(Frame::Inertial), |f| frame_of(py, f))?;
-        let with_loads = loads.map_or(Ok(false), |v| bool_arg(py, "loads", v))?;
+        let frame = frame_arg(py, frame)?;
+        let with_loads = flag_arg(py, "loads", loads, false)?;
         let threads = threads_arg(py, threads)?;
         let (params, names) = params_arg(py, wrt)?;
         let per = gradients_per_direction(with_loads);

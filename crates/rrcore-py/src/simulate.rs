@@ -2,7 +2,7 @@
 //! validated and run with the GIL released (docs/theory.md §10).
 
 use crate::args::{
-    bool_arg, count_arg, plain_count, plain_pair, str_arg, threads_arg, times, times_arg, unset,
+    count_arg, flag_arg, plain_count, plain_pair, str_arg, threads_arg, times, times_arg, unset,
     MAX_THREADS,
 };
 use crate::classes::{group_arg, ArmColumns, InitialColumns, PlatformColumns, TorqueColumns};
@@ -106,7 +106,7 @@ pub(crate) fn simulate<'py>(
         let drive_held = drive_cols.as_ref().map(|c| c.read(py)).transpose()?;
         let drive_cols = drive_held.as_ref().map(|h| h.drives()).transpose()?;
         let flag = |name: &str, v: Option<&Bound<'py, PyAny>>, default: bool| {
-            given(v).map_or(Ok(default), |v| bool_arg(py, name, &v))
+            flag_arg(py, name, given(v).as_ref(), default)
         };
         let n = count_arg(py, "n", n)?;
         let Some(solver) = Solver::read(py, false, &options)? else {

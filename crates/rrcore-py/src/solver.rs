@@ -52,16 +52,6 @@ impl Solver {
         plain: bool,
         args: &SolverArgs<'_, 'py>,
     ) -> Read<Solver> {
-        let SolverArgs {
-            method,
-            rtol,
-            atol,
-            step,
-            max_step,
-            min_step,
-            max_steps,
-            output_every,
-        } = *args;
         let given = |v: Option<&Bound<'py, PyAny>>| v.filter(|v| !v.is_none()).cloned();
         // A real option: None (unset), or its value.
         let real = |name: &str, v: Option<&Bound<'py, PyAny>>| -> Read<Option<f64>> {
@@ -95,7 +85,7 @@ impl Solver {
                 }
             }
         };
-        let method = match given(method) {
+        let method = match given(args.method) {
             None => None,
             Some(m) if plain => match METHODS.into_iter().find(|n| crate::args::is_str(&m, n)) {
                 Some(n) => Some(n),
@@ -116,27 +106,31 @@ impl Solver {
         };
         // The Python layer always passes these three as numbers (their defaults are numbers):
         // None there is the caller's, which the general path refuses by name.
-        if plain && [rtol, atol, max_steps].iter().any(|v| given(*v).is_none()) {
+        if plain
+            && [args.rtol, args.atol, args.max_steps]
+                .iter()
+                .any(|v| given(*v).is_none())
+        {
             return Ok(None);
         }
         let defaults = Tolerances::default();
         let (Some(rtol), Some(atol), Some(step), Some(max_step), Some(min_step)) = (
-            real("rtol", rtol)?,
-            real("atol", atol)?,
-            real("step", step)?,
-            real("max_step", max_step)?,
+            real("rtol", args.rtol)?,
+            real("atol", args.atol)?,
+            real("step", args.step)?,
+            real("max_step", args.max_step)?,
             // The small path is never given a least step (the Python layer's default).
-            if plain && given(min_step).is_some() {
+            if plain && given(args.min_step).is_some() {
                 None
             } else {
-                real("min_step", min_step)?
+                real("min_step", args.min_step)?
             },
         ) else {
             return Ok(None);
         };
         let (Some(max_steps), Some(every)) = (
-            count("max_steps", max_steps, MAX_STEPS)?,
-            count("output_every", output_every, u64::MAX)?,
+            count("max_steps", args.max_steps, MAX_STEPS)?,
+            count("output_every", args.output_every, u64::MAX)?,
         ) else {
             return Ok(None);
         };
