@@ -137,44 +137,67 @@ pub fn inertial_with_central_field<R: Real>(
     motor_torques(q1, q2)
 }
 
-/// What each physical effect contributes to the motor torques, in the platform frame.
+/// What each physical effect of the platform frame contributes to an output `T` of one
+/// sample: the motor torques ([`Terms`]) or the loads on the platform
+/// ([`super::loads::LoadTerms`]), in the order of the batch's `TERM_NAMES`.
 ///
-/// Each field is the contribution to (M1, M2) of one term of docs/theory.md §7.2: `relative`
-/// is the left-hand side of the relative Lagrange equations; the others are the generalized
-/// inertial and field forces T, C, E, O, G (and the gravity gradient) moved to the torque side
-/// (their negatives), so the contributions add up to the motor torques ([`Terms::total`]).
+/// `relative` is the relative motion's own part; the others are the inertial and field
+/// effects T, C, E, O, G of docs/theory.md §7.2 (and the gravity gradient), each on the side
+/// of the output, so that the contributions add up to it (`total`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Terms<R> {
-    /// `A11 phi1'' + A12 c phi2'' - A12 s phi2'^2`, `A12 c phi1'' + A22 phi2'' + A12 s phi1'^2`.
-    pub relative: Torques<R>,
-    /// Minus the transport (rotation) forces, eq. (16).
-    pub transport: Torques<R>,
-    /// Minus the Coriolis forces, eqs. (17)-(19).
-    pub coriolis: Torques<R>,
-    /// Minus the Euler forces of a varying rate W'.
-    pub euler: Torques<R>,
-    /// Minus the forces of the origin's acceleration, eqs. (31)-(32).
-    pub origin: Torques<R>,
-    /// Minus the field's generalized forces, eqs. (24)-(27).
-    pub gravity: Torques<R>,
-    /// Minus the gravity gradient's generalized forces (central field only); the term named
-    /// `central_field` in the batch's `TERM_NAMES`.
-    pub central_field: Torques<R>,
+pub struct Effects<T> {
+    /// The relative motion. Torques: `A11 phi1'' + A12 c phi2'' - A12 s phi2'^2`,
+    /// `A12 c phi1'' + A22 phi2'' + A12 s phi1'^2`; loads: `-sum m a_rel` and minus the rate of
+    /// the relative angular momentum about O.
+    pub relative: T,
+    /// The rotation. Torques: minus the transport forces, eq. (16); loads: the centrifugal
+    /// force of the rotation about O, `W^2 sum m rho` (no moment about O).
+    pub transport: T,
+    /// Torques: minus the Coriolis forces, eqs. (17)-(19); loads: the Coriolis force
+    /// `-2 W k x sum m v_rel` and its moment `-W dJ_O/dt`.
+    pub coriolis: T,
+    /// Torques: minus the Euler forces of a varying rate W'; loads: the Euler force
+    /// `-W' k x sum m rho`, its moment `-W' J_O` (`M0` also holds `Ip W'`).
+    pub euler: T,
+    /// Torques: minus the forces of the origin's acceleration, eqs. (31)-(32); loads: the
+    /// acceleration of O, `-m_total a_O` and its moment.
+    pub origin: T,
+    /// Torques: minus the field's generalized forces, eqs. (24)-(27); loads: the uniform field,
+    /// the arm's weight `m_total g` and its moment.
+    pub gravity: T,
+    /// The gravity gradient (central field only; for the torques minus its generalized
+    /// forces); the term named `central_field` in the batch's `TERM_NAMES`.
+    pub central_field: T,
 }
 
-impl<R: Real> Terms<R> {
-    /// The motor torques: the sum of all contributions.
+impl<T: Copy> Effects<T> {
+    /// The terms as a list, in the order of their names.
     #[inline(always)]
-    pub fn total(&self) -> Torques<R> {
-        let parts = [
+    pub fn list(&self) -> [T; 7] {
+        [
+            self.relative,
             self.transport,
             self.coriolis,
             self.euler,
             self.origin,
             self.gravity,
             self.central_field,
-        ];
-        let mut sum = self.relative;
+        ]
+    }
+}
+
+/// What each physical effect contributes to the motor torques, in the platform frame
+/// ([`platform_terms`]): the generalized inertial and field forces moved to the torque side
+/// (their negatives), so that they add up to the motor torques ([`Terms::total`]).
+pub type Terms<R> = Effects<Torques<R>>;
+
+impl<R: Real> Effects<Torques<R>> {
+    /// The motor torques: the sum of all contributions.
+    #[inline(always)]
+    pub fn total(&self) -> Torques<R> {
+        // From the relative term on, in the order of the list (the sum's rounding is fixed).
+        let [relative, parts @ ..] = self.list();
+        let mut sum = relative;
         for p in parts {
             sum.m1 = sum.m1 + p.m1;
             sum.m2 = sum.m2 + p.m2;

@@ -14,7 +14,7 @@
 //! `M0 = Ip W' - (Mz + R Fy)`, the platform's own inertia plus minus the moment of the arm's
 //! wrench about the axis.
 
-use super::inverse::Trig;
+use super::inverse::{Effects, Trig};
 use crate::lanes::real::Real;
 use crate::model::State;
 use crate::model::{Arm, Coeffs, PlatformState};
@@ -155,41 +155,11 @@ pub fn inertial<R: Real>(
     }
 }
 
-/// The loads split by the effects of the platform frame, in the order of
-/// [`crate::batch::TERM_NAMES`]; they add up to the loads ([`LoadTerms::total`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LoadTerms<R> {
-    /// `-sum m a_rel` and minus the rate of the relative angular momentum about O.
-    pub relative: Loads<R>,
-    /// The centrifugal force of the rotation about O, `W^2 sum m rho` (no moment about O).
-    pub transport: Loads<R>,
-    /// The Coriolis force `-2 W k x sum m v_rel` and its moment `-W dJ_O/dt`.
-    pub coriolis: Loads<R>,
-    /// The Euler force `-W' k x sum m rho`, its moment `-W' J_O`; `M0` also holds `Ip W'`.
-    pub euler: Loads<R>,
-    /// The acceleration of O: `-m_total a_O` and its moment.
-    pub origin: Loads<R>,
-    /// The uniform field: the arm's weight `m_total g` and its moment.
-    pub gravity: Loads<R>,
-    /// The gravity gradient (central field only); the term named `central_field` in the batch's
-    /// `TERM_NAMES`.
-    pub central_field: Loads<R>,
-}
+/// The loads split by the effects of the platform frame ([`platform_terms`]); they add up to
+/// the loads ([`LoadTerms::total`]).
+pub type LoadTerms<R> = Effects<Loads<R>>;
 
-impl<R: Real> LoadTerms<R> {
-    /// The terms as a list, in the order of their names.
-    pub fn list(&self) -> [Loads<R>; 7] {
-        [
-            self.relative,
-            self.transport,
-            self.coriolis,
-            self.euler,
-            self.origin,
-            self.gravity,
-            self.central_field,
-        ]
-    }
-
+impl<R: Real> Effects<Loads<R>> {
     /// The loads: the sum of all contributions.
     #[inline(always)]
     pub fn total(&self) -> Loads<R> {
