@@ -4,7 +4,7 @@
 use super::dop853;
 use super::dop853::tableau::{A, BHH, C, D, E5};
 use super::integrate::Tolerances;
-use super::integrate_lanes::{LaneMethod, LaneOde};
+use super::integrate_lanes::{error_scale, finite_lanes, LaneMethod, LaneOde};
 use crate::lanes::real::{Lanes, Real};
 
 /// The 16 stage derivatives of a DOP853 step in lanes.
@@ -67,10 +67,11 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
     const EXPONENT: f64 = 1.0 / 8.0;
     const STAGES: u64 = 12;
     const DENSE_STAGES: u64 = 3;
+    const LAST: usize = 12;
 
     #[inline(always)]
-    fn first(&mut self) -> &mut [Lanes<W>; N] {
-        &mut self.k[0]
+    fn stages(&mut self) -> &mut [[Lanes<W>; N]] {
+        &mut self.k
     }
 
     #[inline(always)]
@@ -104,10 +105,8 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
             }
         }
         let (mut s5, mut s3) = (Lanes::<W>::splat(0.0), Lanes::<W>::splat(0.0));
-        let (atol, rtol) = (Lanes::splat(tol.atol), Lanes::splat(tol.rtol));
         for i in 0..N {
-            let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
-            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
+            let sc = error_scale(tol, y[i], y1[i]);
             let (e5, e3) = (e5s[i], e3s[i]);
             s5 = s5 + (e5 / sc) * (e5 / sc);
             s3 = s3 + (e3 / sc) * (e3 / sc);
@@ -120,9 +119,7 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
                 h.0[l].abs() * s5 / ((s5 + 0.01 * s3) * N as f64).sqrt()
             }
         });
-        let ok = std::array::from_fn(|l| {
-            (0..N).all(|i| y1[i].0[l].is_finite() && k[12][i].0[l].is_finite())
-        });
+        let ok = finite_lanes(&[&y1, &k[12]]);
         (y1, err, ok)
     }
 
@@ -160,13 +157,6 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dop853Lanes<N, W> {
     fn dense_at(&self, l: usize, y: &[f64; N], _y1: &[f64; N], _h: f64, theta: f64) -> [f64; N] {
         let c: [[f64; N]; 7] = std::array::from_fn(|r| std::array::from_fn(|i| self.c[r][i].0[l]));
         dop853::dense_at(&c, y, theta)
-    }
-
-    #[inline(always)]
-    fn advance(&mut self, l: usize) {
-        for i in 0..N {
-            self.k[0][i].0[l] = self.k[12][i].0[l];
-        }
     }
 
     #[inline(always)]

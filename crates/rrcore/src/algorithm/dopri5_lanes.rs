@@ -1,8 +1,9 @@
 //! Dormand–Prince 5(4) stepped in vector lanes ([`super::integrate_lanes`]): each lane takes
 //! the scalar [`super::integrate::dopri5`]'s steps, operation for operation.
 
+use super::integrate;
 use super::integrate::Tolerances;
-use super::integrate_lanes::{LaneMethod, LaneOde};
+use super::integrate_lanes::{error_scale, finite_lanes, LaneMethod, LaneOde};
 use crate::lanes::real::{Lanes, Real};
 
 /// Dormand–Prince 5(4) in lanes: [`super::integrate::dopri5`]'s arithmetic per lane.
@@ -42,10 +43,11 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dopri5Lanes<N, W> {
     const EXPONENT: f64 = 1.0 / 5.0;
     const STAGES: u64 = 6;
     const DENSE_STAGES: u64 = 0;
+    const LAST: usize = 6;
 
     #[inline(always)]
-    fn first(&mut self) -> &mut [Lanes<W>; N] {
-        &mut self.k[0]
+    fn stages(&mut self) -> &mut [[Lanes<W>; N]] {
+        &mut self.k
     }
 
     #[inline(always)]
@@ -90,7 +92,6 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dopri5Lanes<N, W> {
         let k7 = f.rhs(t1, &y1);
         let s = Lanes::splat;
         let mut sum = s(0.0);
-        let (atol, rtol) = (s(tol.atol), s(tol.rtol));
         for i in 0..N {
             let e = h
                 * (s(E1) * k1[i]
@@ -99,13 +100,11 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dopri5Lanes<N, W> {
                     + s(EE5) * k5[i]
                     + s(E6) * k6[i]
                     + s(E7) * k7[i]);
-            let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
-            let sc = atol + rtol * abs(y[i]).max(abs(y1[i]));
-            let q = e / sc;
+            let q = e / error_scale(tol, y[i], y1[i]);
             sum = sum + q * q;
         }
         let err = std::array::from_fn(|l| (sum.0[l] / N as f64).sqrt());
-        let ok = std::array::from_fn(|l| (0..N).all(|i| y1[i].0[l].is_finite()));
+        let ok = finite_lanes(&[&y1]);
         self.k = [k1, k2, k3, k4, k5, k6, k7];
         (y1, err, ok)
     }
@@ -144,20 +143,12 @@ impl<const N: usize, const W: usize> LaneMethod<N, W> for Dopri5Lanes<N, W> {
     }
 
     #[inline(always)]
-    fn advance(&mut self, l: usize) {
-        for i in 0..N {
-            self.k[0][i].0[l] = self.k[6][i].0[l];
-        }
-    }
-
-    #[inline(always)]
     fn accept_factor(err: f64, rejected_last: bool) -> f64 {
-        let fac = 0.9 * err.max(1e-10).powf(-0.2);
-        fac.clamp(0.2, if rejected_last { 1.0 } else { 10.0 })
+        integrate::accept_factor(err, rejected_last)
     }
 
     #[inline(always)]
     fn reject_factor(err: f64) -> f64 {
-        (0.9 * err.powf(-0.2)).max(0.2)
+        integrate::reject_factor(err)
     }
 }

@@ -77,6 +77,21 @@ pub(crate) fn axpy<const N: usize, S: Real>(
     out
 }
 
+/// DOPRI5's step factor after an accepted step with error `err` (at most 1 after a rejection).
+/// Shared with the lanes' stepper ([`super::dopri5_lanes`]), so that a lane takes this
+/// integrator's steps bit for bit.
+#[inline(always)]
+pub(crate) fn accept_factor(err: f64, rejected_last: bool) -> f64 {
+    let fac = 0.9 * err.max(1e-10).powf(-0.2);
+    fac.clamp(0.2, if rejected_last { 1.0 } else { 10.0 })
+}
+
+/// DOPRI5's step factor after a rejected step with error `err`, shared as [`accept_factor`].
+#[inline(always)]
+pub(crate) fn reject_factor(err: f64) -> f64 {
+    (0.9 * err.powf(-0.2)).max(0.2)
+}
+
 pub(crate) fn finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
@@ -449,13 +464,11 @@ pub fn dopri5<const N: usize>(
             y = y1;
             k1 = k7; // first same as last
             tc = t1;
-            let mut fac = 0.9 * err.max(1e-10).powf(-0.2);
-            fac = fac.clamp(0.2, if rejected_last { 1.0 } else { 10.0 });
-            h = (h_try * fac).min(tol.max_step);
+            h = (h_try * accept_factor(err, rejected_last)).min(tol.max_step);
             rejected_last = false;
         } else {
             stats.rejected += 1;
-            h = h_try * (0.9 * err.powf(-0.2)).max(0.2);
+            h = h_try * reject_factor(err);
             rejected_last = true;
         }
     }

@@ -41,8 +41,16 @@ pub(crate) trait LaneMethod<const N: usize, const W: usize> {
     const STAGES: u64;
     /// Extra right-hand sides of the dense output on a step with an output inside.
     const DENSE_STAGES: u64;
+    /// The stage that holds `f(t1, y1)` after a trial (the next step's first, by
+    /// first-same-as-last).
+    const LAST: usize;
+    /// The stages of the last trial step, `k[0]` the first.
+    fn stages(&mut self) -> &mut [[Lanes<W>; N]];
     /// The first stage `f(t, y)` (set at the start, and by first-same-as-last after a step).
-    fn first(&mut self) -> &mut [Lanes<W>; N];
+    #[inline(always)]
+    fn first(&mut self) -> &mut [Lanes<W>; N] {
+        &mut self.stages()[0]
+    }
     /// A trial step of size `h` from `(tc, y)` ending at `t1`: the new state, the error norm
     /// of each lane and whether its trial is finite.
     fn trial<F: LaneOde<N, W>>(
@@ -66,11 +74,33 @@ pub(crate) trait LaneMethod<const N: usize, const W: usize> {
     /// Lane `l`'s dense output at `theta` of the step from `y` (its values) to `y1`.
     fn dense_at(&self, l: usize, y: &[f64; N], y1: &[f64; N], h: f64, theta: f64) -> [f64; N];
     /// Lane `l` accepted its step: its last stage becomes its next first.
-    fn advance(&mut self, l: usize);
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // one lane of two stages: a plain loop reads best
+    fn advance(&mut self, l: usize) {
+        let k = self.stages();
+        for i in 0..N {
+            k[0][i].0[l] = k[Self::LAST][i].0[l];
+        }
+    }
     /// The step factor after an accepted step with error `err`.
     fn accept_factor(err: f64, rejected_last: bool) -> f64;
     /// The step factor after a rejected step with error `err`.
     fn reject_factor(err: f64) -> f64;
+}
+
+/// The error norm's scale of one component, `atol + rtol max(|y|, |y1|)`, as the scalar
+/// integrators compute it (the same operations in every lane).
+#[inline(always)]
+pub(crate) fn error_scale<const W: usize>(tol: &Tolerances, y: Lanes<W>, y1: Lanes<W>) -> Lanes<W> {
+    let abs = |v: Lanes<W>| Lanes(v.0.map(f64::abs));
+    Lanes::splat(tol.atol) + Lanes::splat(tol.rtol) * abs(y).max(abs(y1))
+}
+
+/// Whether every component of each of `ys` is finite, lane by lane (a trial that is not is
+/// rejected, as in the scalar integrators).
+#[inline(always)]
+pub(crate) fn finite_lanes<const N: usize, const W: usize>(ys: &[&[Lanes<W>; N]]) -> [bool; W] {
+    std::array::from_fn(|l| ys.iter().all(|y| (0..N).all(|i| y[i].0[l].is_finite())))
 }
 
 /// Lane `l` of the states `y`.
