@@ -18,6 +18,7 @@ from .._params import as_array, as_real, as_threads
 from ..dynamics.inverse import Motion, _inputs
 from ..errors import NonFiniteError, ParameterError, ShapeError
 from ..model import Arm, Platform
+from ..model.arm import resolved
 
 __all__ = ["BASE_NAMES", "Identification", "Regressor", "base_parameters", "identify",
            "regressor"]
@@ -100,12 +101,9 @@ def base_parameters(arm: Arm) -> NDArray[np.float64]:
     """
     if not isinstance(arm, Arm):
         raise ParameterError(f"arm = {arm!r}: expected an rrplane.Arm")
-    l1, l2, m1, m2 = (np.asarray(v, dtype=float) for v in (arm.l1, arm.l2, arm.m1, arm.m2))
-    c1 = 0.5 * l1 if arm.c1 is None else np.asarray(arm.c1, dtype=float)
-    c2 = 0.5 * l2 if arm.c2 is None else np.asarray(arm.c2, dtype=float)
-    j1 = m1 * l1**2 / 12.0 if arm.J1 is None else np.asarray(arm.J1, dtype=float)
-    j2 = m2 * l2**2 / 12.0 if arm.J2 is None else np.asarray(arm.J2, dtype=float)
-    mp = 0.0 if arm.payload is None else np.asarray(arm.payload, dtype=float)
+    v = resolved(arm)
+    l1, l2, m1, m2, c1, c2, j1, j2, mp = (v[k] for k in ("l1", "l2", "m1", "m2", "c1", "c2",
+                                                         "J1", "J2", "payload"))
     parts = np.broadcast_arrays(m1 * c1**2 + j1 + (m2 + mp) * l1**2,
                                 m2 * c2**2 + j2 + mp * l2**2,
                                 m1 * c1 + (m2 + mp) * l1,

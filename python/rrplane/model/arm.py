@@ -6,7 +6,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar, cast
 
-from numpy.typing import ArrayLike
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 from .._params import Param, as_param, broadcast_shape, size
@@ -96,6 +97,32 @@ class Arm(ModelObject):
         """
         names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
         return {k: getattr(self, k) for k in names}
+
+
+def resolved(arm: Arm) -> dict[str, NDArray[np.float64]]:
+    """The arm's nine parameters with the defaults filled in, by the core's rule.
+
+    A centre left None is ``l / 2``, an inertia ``m * l * l / 12`` (homogeneous bar), the
+    payload 0 (crates/rrcore/src/model/arm.rs, ``Arm::homogeneous``): the one place in the
+    Python package that spells the defaults out.
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``l1 l2 m1 m2 c1 c2 J1 J2 payload``, each float64 of its own shape (not broadcast).
+    """
+    v = {k: np.asarray(p, dtype=float) for k, p in arm.params().items() if p is not None}
+    for i in "12":
+        length, m = v["l" + i], v["m" + i]
+        v.setdefault("c" + i, 0.5 * length)
+        v.setdefault("J" + i, m * length * length / 12.0)
+    v.setdefault("payload", np.asarray(0.0))
+    return {k: v[k] for k in arm.params()}
 
 
 # The fast paths take an arm without drive trains (their terms are the general path's).
