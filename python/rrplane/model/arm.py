@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar, cast
@@ -97,6 +98,133 @@ class Arm(ModelObject):
         """
         names = ("l1", "l2", "m1", "m2", "c1", "c2", "J1", "J2", "payload")
         return {k: getattr(self, k) for k in names}
+
+    def to_urdf(self, path: str | os.PathLike[str] | None = None, *,
+                name: str = "rrplane_arm") -> str:
+        """The arm as a URDF robot: two revolute joints about z, its masses, centres, payload.
+
+        Joint ``O`` (continuous, about +z at the origin of the fixed link ``platform``) turns
+        link ``OA``; joint ``A`` (about +z at ``(l1, 0, 0)`` in OA's frame) turns ``AB``; link
+        ``B``, fixed at ``(l2, 0, 0)`` on AB, is the payload (mass 0 without one). Each bar's
+        inertial is its centre of mass ``(c, 0, 0)`` with ``izz = J`` and ``ixx = iyy = J/2``
+        (a lamina in the xy plane: a valid 3-D inertia; planar motion sees ``izz`` only). The
+        joint coordinates are ``q1 = phi1`` and ``q2 = phi2 - phi1``, so the joint torques are
+        ``M1``, ``M2`` (Pinocchio's ``rnea`` gives rrplane's fixed-platform torques; a
+        continuous joint's configuration there is ``(cos q, sin q)``). URDF has no gravity:
+        give the tool the platform's in-plane field ``(gx, gy, 0)``. Defaults are
+        written as their values; floats with ``repr``, so :meth:`from_urdf` reads every
+        parameter back exactly.
+
+        Parameters
+        ----------
+        path : str or os.PathLike or None, optional
+            Also write the text to this file (atomically: complete or absent).
+        name : str, optional
+            The robot's name.
+
+        Returns
+        -------
+        str
+            The URDF document.
+
+        Raises
+        ------
+        ParameterError
+            If the arm is a batch of more than one design (the message names its shape), or
+            has drive trains: URDF has no rotor inertia (armature) or gearbox; export
+            ``dataclasses.replace(arm, drives=None)`` or use :meth:`to_mjcf`.
+        OSError
+            If ``path`` cannot be written.
+        """
+        from .interchange import to_urdf  # noqa: PLC0415
+
+        return to_urdf(resolved(self), self.drives, path, name=name)
+
+    def to_mjcf(self, path: str | os.PathLike[str] | None = None, *, name: str = "rrplane_arm",
+                platform: Any = None) -> str:
+        """The arm as a MuJoCo MJCF model: two hinges about z, the masses, payload and rotors.
+
+        The bodies are :meth:`to_urdf`'s: ``OA`` with hinge ``O`` at the origin, ``AB`` with
+        hinge ``A`` at ``(l1, 0, 0)``, body ``B`` fixed at ``(l2, 0, 0)`` with the payload;
+        inertials at ``(c, 0, 0)`` with ``diaginertia = (izz/2, izz/2, izz)``. Capsule geoms
+        show the bars and take no part (no contact, no mass); joints have no damping; the
+        integrator is RK4. ``qfrc_inverse`` of ``mj_inverse`` is then ``(M1, M2)``.
+
+        Drive trains (docs/theory.md §15) become exact terms on a platform at rest: the
+        rotors' energy ``Jr1 (n1 q1')^2/2 + Jr2 (q1' + n2 q2')^2/2`` is the armature
+        ``Jr1 n1^2`` of ``O`` and ``Jr2 n2 (n2 - 1)`` of ``A``, plus ``Jr2 n2`` on AB's izz and
+        ``Jr2 (1 - n2)`` on OA's. The gears and the drives' limits are not written otherwise
+        (they do not change the joint torques). On a turning platform the rotors would also
+        see its rate, which MJCF's fixed world has no place for.
+
+        Parameters
+        ----------
+        path : str or os.PathLike or None, optional
+            Also write the text to this file (atomically: complete or absent).
+        name : str, optional
+            The model's name.
+        platform : Platform or None, optional
+            A platform at rest (``omega = omega_dot = central_mu = 0``, not free), e.g.
+            ``Platform(gravity=(0, -9.81))``: its in-plane gravity is written as
+            ``<option gravity="gx gy 0">``. None: no gravity.
+
+        Returns
+        -------
+        str
+            The MJCF document.
+
+        Raises
+        ------
+        ParameterError
+            If the arm (or a drive, or the platform) is a batch of more than one design; if a
+            drive has viscous or Coulomb friction or an efficiency below 1 (they act at the
+            motor, through the gear, and change only the motor-side torques: MJCF's joint
+            damping and friction would enter the dynamics); if ``gear2 < 1`` with a rotor (a
+            negative armature) or rotor 2's share ``Jr2 (1 - n2)`` leaves OA without a positive
+            izz; if a mass or inertia is not above MuJoCo's floor (1e-15, e.g. ``J1 = 0``); if
+            the platform turns, is free or has a central field.
+        OSError
+            If ``path`` cannot be written.
+        """
+        from .interchange import to_mjcf  # noqa: PLC0415
+
+        return to_mjcf(resolved(self), self.drives, path, name=name, platform=platform)
+
+    @classmethod
+    def from_urdf(cls, text_or_path: str | os.PathLike[str]) -> Arm:
+        """The arm of a URDF's planar two-revolute chain, as :meth:`to_urdf` writes it.
+
+        The chain: a fixed root link; two revolute or continuous joints (any names) about +z
+        with origins without rotation, the first at the root's origin, the second at
+        ``(l1, 0, 0)`` on bar 1; each bar's centre of mass on its x axis, ``(c, 0, 0)``, its
+        ``izz`` taken as ``J`` (``ixx``, ``iyy`` and the products are not seen by planar
+        motion and are ignored); and a fixed tip link at ``(l2, 0, 0)`` on bar 2, whose mass
+        (at its origin, none: 0) is the payload. Every value is read explicitly (a default
+        becomes its value).
+
+        Parameters
+        ----------
+        text_or_path : str or os.PathLike
+            URDF text (a string starting with ``<``) or the path of a URDF file.
+
+        Returns
+        -------
+        Arm
+            The arm, without drive trains.
+
+        Raises
+        ------
+        ParameterError
+            If the document is not well-formed XML or not that chain (a prismatic or third
+            moving joint, a joint or centre off the x axis, a tilted axis, an origin with a
+            rotation, joint damping or friction, no tip link, ...): the message says what was
+            found and where; or if a value read is outside the arm's domain.
+        OSError
+            If the file cannot be read.
+        """
+        from .interchange import from_urdf  # noqa: PLC0415
+
+        return from_urdf(text_or_path, cls)
 
 
 def resolved(arm: Arm) -> dict[str, NDArray[np.float64]]:
