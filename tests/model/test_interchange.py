@@ -161,11 +161,19 @@ def test_the_armature_mapping_written() -> None:
     arm = Arm(1.2, 0.8, 2.0, 1.5, J1=j1, J2=j2, drives=(Drive(gear=n1, rotor_inertia=jr1),
                                                          Drive(gear=n2, rotor_inertia=jr2)))
     text = arm.to_mjcf()
-    assert f'armature="{jr1 * n1 * n1!r}"' in text
+    assert f'armature="{jr1 * n1 * n1 + jr2 * (1.0 - n2)!r}"' in text
     assert f'armature="{jr2 * n2 * (n2 - 1.0)!r}"' in text
-    izz1, izz2 = j1 + jr2 * (1.0 - n2), j2 + jr2 * n2
-    assert f'diaginertia="{izz1 / 2!r} {izz1 / 2!r} {izz1!r}"' in text
+    izz2 = j2 + jr2 * n2
+    assert f'diaginertia="{j1 / 2!r} {j1 / 2!r} {j1!r}"' in text
     assert f'diaginertia="{izz2 / 2!r} {izz2 / 2!r} {izz2!r}"' in text
+    # Rotor 2's share of joint O above rotor 1's: the shortfall comes off OA's izz.
+    jr1 = 1e-9
+    arm = dataclasses.replace(arm, drives=(Drive(gear=n1, rotor_inertia=jr1),
+                                           Drive(gear=n2, rotor_inertia=jr2)))
+    text = arm.to_mjcf()
+    izz1 = j1 + jr1 * n1 * n1 + jr2 * (1.0 - n2)
+    assert 'armature="0.0"' in text
+    assert f'diaginertia="{izz1 / 2!r} {izz1 / 2!r} {izz1!r}"' in text
 
 
 def test_gravity_of_a_platform_at_rest() -> None:
@@ -277,8 +285,8 @@ def test_mjcf_refuses_what_armature_cannot_hold() -> None:
     with pytest.raises(ParameterError, match=r"gear2 = 0.5: .*armature .* would be negative"):
         slow.to_mjcf()
     big = dataclasses.replace(ARM, drives=(Drive(), Drive(gear=100.0, rotor_inertia=0.01)))
-    with pytest.raises(ParameterError, match=r"rotor_inertia2 = 0.01: bar OA's izz would be "
-                       r"J1 \+ rotor_inertia2 \(1 - gear2\) = -0.89"):
+    with pytest.raises(ParameterError, match=r"rotor_inertia2 = 0.01: the rotors' share of "
+                       r"joint O, .* is negative, and bar OA's izz would be J1 plus it = -0.89"):
         big.to_mjcf()
     with pytest.raises(ParameterError, match=r"J1 = 0.0: MuJoCo refuses a moving body"):
         Arm(1.0, 1.0, 1.0, 1.0, J1=0.0).to_mjcf()

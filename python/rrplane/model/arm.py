@@ -152,10 +152,11 @@ class Arm(ModelObject):
 
         Drive trains (docs/theory.md §15) become exact terms on a platform at rest: the
         rotors' energy ``Jr1 (n1 q1')^2/2 + Jr2 (q1' + n2 q2')^2/2`` is the armature
-        ``Jr1 n1^2`` of ``O`` and ``Jr2 n2 (n2 - 1)`` of ``A``, plus ``Jr2 n2`` on AB's izz and
-        ``Jr2 (1 - n2)`` on OA's. The gears and the drives' limits are not written otherwise
-        (they do not change the joint torques). On a turning platform the rotors would also
-        see its rate, which MJCF's fixed world has no place for.
+        ``Jr1 n1^2 + Jr2 (1 - n2)`` of ``O`` and ``Jr2 n2 (n2 - 1)`` of ``A``, plus ``Jr2 n2``
+        on AB's izz (where O's armature would be negative, OA's izz takes it). The gears and
+        the drives' limits are not written otherwise (they do not change the joint torques).
+        On a turning platform the rotors would also see its rate, which MJCF's fixed world has
+        no place for.
 
         Parameters
         ----------
@@ -180,9 +181,9 @@ class Arm(ModelObject):
             drive has viscous or Coulomb friction or an efficiency below 1 (they act at the
             motor, through the gear, and change only the motor-side torques: MJCF's joint
             damping and friction would enter the dynamics); if ``gear2 < 1`` with a rotor (a
-            negative armature) or rotor 2's share ``Jr2 (1 - n2)`` leaves OA without a positive
-            izz; if a mass or inertia is not above MuJoCo's floor (1e-15, e.g. ``J1 = 0``); if
-            the platform turns, is free or has a central field.
+            negative armature) or joint O's share ``Jr1 n1^2 + Jr2 (1 - n2)`` is negative and
+            leaves OA without a positive izz; if a mass or inertia is not above MuJoCo's floor
+            (1e-15, e.g. ``J1 = 0``); if the platform turns, is free or has a central field.
         OSError
             If ``path`` cannot be written.
         """

@@ -140,10 +140,10 @@ def to_urdf(values: Values, drives: Any = None, path: str | os.PathLike[str] | N
 _MJCF_NOTE = (" rrplane arm. Hinges O and A turn about +z; their coordinates are q1 = phi1 and "
               "q2 = phi2 - phi1, their torques M1 and M2 (qfrc_inverse). Each bar's inertial is "
               "its centre of mass with izz = J (plus the rotors' share) and ixx = iyy = izz/2. "
-              "The rotors of the drives are armature Jr1 n1^2 on O and Jr2 n2 (n2 - 1) on A, "
-              "with Jr2 n2 added to AB's izz and Jr2 (1 - n2) to OA's: exact on a platform at "
-              "rest. Body B, fixed at the tip, is the payload. The geoms are for display only "
-              "(no contact, no mass). ")
+              "The rotors of the drives are armature Jr1 n1^2 + Jr2 (1 - n2) on O and "
+              "Jr2 n2 (n2 - 1) on A, with Jr2 n2 added to AB's izz (a negative armature of O is "
+              "taken from OA's izz): exact on a platform at rest. Body B, fixed at the tip, is "
+              "the payload. The geoms are for display only (no contact, no mass). ")
 
 
 def _gravity(platform: Any) -> tuple[float, float]:
@@ -177,9 +177,12 @@ def _rotors(drives: Any, v: dict[str, float]) -> tuple[float, float, float, floa
 
     The rotors' kinetic energy on a platform at rest (docs/theory.md §15.1),
     ``Jr1 (n1 q1')^2 / 2 + Jr2 (q1' + n2 q2')^2 / 2``, is term for term
-    ``Jr1 n1^2 q1'^2 / 2`` (armature of O) ``+ Jr2 n2 (n2 - 1) q2'^2 / 2`` (armature of A)
-    ``+ Jr2 n2 (q1' + q2')^2 / 2`` (added to AB's izz, which turns at ``phi2' = q1' + q2'``)
-    ``+ Jr2 (1 - n2) q1'^2 / 2`` (added to OA's izz).
+    ``(Jr1 n1^2 + Jr2 (1 - n2)) q1'^2 / 2`` (armature of O)
+    ``+ Jr2 n2 (n2 - 1) q2'^2 / 2`` (armature of A)
+    ``+ Jr2 n2 (q1' + q2')^2 / 2`` (added to AB's izz, which turns at ``phi2' = q1' + q2'``).
+    A term in ``q1'^2`` alone is the same on O's armature as on OA's izz (bar OA turns at
+    ``q1'``): where O's armature would be negative (rotor 2's share ``Jr2 (n2 - 1)`` above rotor
+    1's ``Jr1 n1^2``), the shortfall is taken from OA's izz instead, which must stay positive.
     """
     izz1, izz2 = v["J1"], v["J2"]
     if drives is None:
@@ -207,14 +210,17 @@ def _rotors(drives: Any, v: dict[str, float]) -> tuple[float, float, float, floa
             f"rotor_inertia2 gear2 (gear2 - 1) = {armature2!r} would be negative, and MuJoCo's "
             "armature is >= 0; a gear2 below 1 with a rotor cannot be written",
             name="gear2", value=n2)
-    izz1 += jr2 * (1.0 - n2)
-    if jr2 != 0.0 and not izz1 / 2 > MJ_MINVAL:
-        raise ParameterError(
-            f"rotor_inertia2 = {jr2!r}: bar OA's izz would be J1 + rotor_inertia2 (1 - gear2) "
-            f"= {izz1!r} (gear2 = {n2!r}, J1 = {v['J1']!r}), and MuJoCo needs its principal "
-            f"inertias ixx = iyy = izz/2 above mjMINVAL = {MJ_MINVAL}", name="rotor_inertia2",
-            value=jr2)
-    return jr1 * n1 * n1, armature2, izz1, izz2 + jr2 * n2
+    armature1 = jr1 * n1 * n1 + jr2 * (1.0 - n2)
+    if armature1 < 0.0:
+        izz1, armature1 = izz1 + armature1, 0.0
+        if not izz1 / 2 > MJ_MINVAL:
+            raise ParameterError(
+                f"rotor_inertia2 = {jr2!r}: the rotors' share of joint O, rotor_inertia1 gear1^2 "
+                f"+ rotor_inertia2 (1 - gear2), is negative, and bar OA's izz would be J1 plus "
+                f"it = {izz1!r} (gear2 = {n2!r}, J1 = {v['J1']!r}); MuJoCo needs the principal "
+                f"inertias ixx = iyy = izz/2 above mjMINVAL = {MJ_MINVAL}",
+                name="rotor_inertia2", value=jr2)
+    return armature1, armature2, izz1, izz2 + jr2 * n2
 
 
 def _check_body(v: dict[str, float], bar: str, izz: float) -> None:
