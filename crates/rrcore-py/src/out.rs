@@ -149,16 +149,24 @@ pub(crate) fn fill_fresh<R>(
 /// Two float64 arrays (`M1`, `M2`).
 pub(crate) type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
-/// Two new float64 arrays of `len` zeros, filled by `fill` before anyone else sees them.
+/// Two new float64 arrays of `len` values, written by `fill` before anyone else sees them:
+/// `fill` must write every value when it returns Ok (the small path's kernel does; on an error
+/// the arrays are dropped unseen). Not zeroed first: for a one-sample call, numpy's zeroing
+/// allocation was a measurable part of the call.
+#[allow(unsafe_code)]
 pub(crate) fn fresh_pair<'py>(
     py: Python<'py>,
     len: usize,
     fill: impl FnOnce(&mut [f64], &mut [f64]) -> PyResult<()>,
 ) -> PyResult<ArrayPair<'py>> {
-    let pair = [
-        PyArray1::<f64>::zeros(py, len, false),
-        PyArray1::<f64>::zeros(py, len, false),
-    ];
+    // SAFETY: float64 arrays (any bit pattern is a value, nothing to drop), written whole by
+    // `fill` before they are returned, and dropped without being read when it fails.
+    let pair = unsafe {
+        [
+            PyArray1::<f64>::new(py, len, false),
+            PyArray1::<f64>::new(py, len, false),
+        ]
+    };
     fill_fresh(&pair, |mut s| {
         let (m2, m1) = (s.pop().unwrap_or_default(), s.pop().unwrap_or_default());
         fill(m1, m2)
