@@ -15,7 +15,7 @@ Checks:
   text and from a file; URDF written by hand in the same structure reads;
 * every refusal, by its message.
 
-Measured: Pinocchio 4.2e-16, MuJoCo 6.2e-16 (with drives 5.1e-16) of the
+Measured: Pinocchio 4.2e-16, MuJoCo 6.2e-16 (with drives 5.2e-16) of the
 largest torque; ``pytest -s`` prints them.
 
 Reference: Pinocchio's RNEA and MuJoCo's inverse dynamics (independent rigid-body codes) on the
