@@ -357,7 +357,7 @@ THIRD = """<link name="C" /><joint name="C" type="continuous"><parent link="B" /
     (edited('<mass value="2.0" />', '<mass value="-2.0" />'),
      r"URDF text: m1 = -2: must be positive.* \(read from links 'OA', 'AB', 'B'\)"),
     (edited('<mass value="2.0" />', '<mass value="two" />'),
-     r"link 'OA' mass: value = 'two' is not 1 finite numbers"),
+     r"link 'OA' mass: value = 'two' is not a finite number"),
     ("<robot><link", r"URDF text: not well-formed XML"),
     ("<sdf version='1.6'/>", r"the root element is <sdf>, not <robot>"),
 ])

@@ -308,7 +308,8 @@ class _Reader:
         except ValueError:
             values = ()
         if len(values) != n or not all(map(math.isfinite, values)):
-            self.fail(f"{where}: {attr} = {text!r} is not {n} finite numbers")
+            what = "a finite number" if n == 1 else f"{n} finite numbers"
+            self.fail(f"{where}: {attr} = {text!r} is not {what}")
         return values
 
     def origin(self, el: ET.Element, where: str) -> tuple[float, ...]:
